@@ -1,0 +1,39 @@
+// Loading and validating a scenario file. Every refusal is a ConfigError whose message names
+// the file, the line, the key path, the value and what is allowed.
+#pragma once
+
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "shipland/sim/scenario.hpp"
+
+namespace shipland::config {
+
+class ConfigError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+enum class TimingMode { kLockstep, kRealtime };
+const char* ToString(TimingMode mode);
+
+struct TimingConfig {
+  TimingMode mode = TimingMode::kLockstep;
+};
+
+struct ScenarioConfig {
+  std::string source;  // the file it came from
+  sim::Scenario scenario;
+  TimingConfig timing;
+  // Conditions that the paper's theory asks for but its own scenario does not meet
+  // (Theorem 1, READING 6): reported, not refused.
+  std::vector<std::string> warnings;
+};
+
+// Reads and validates a scenario file. Throws ConfigError.
+ScenarioConfig LoadScenarioFile(const std::string& path);
+// The same from YAML text; `source` names it in messages.
+ScenarioConfig LoadScenarioText(const std::string& yaml, const std::string& source);
+
+}  // namespace shipland::config

@@ -1,0 +1,211 @@
+#include "shipland/config/scenario_config.hpp"
+
+#include <cmath>
+#include <sstream>
+
+#include "yaml_reader.hpp"
+
+namespace shipland::config {
+
+namespace {
+
+constexpr double kDegToRad = 3.14159265358979323846 / 180.0;
+
+std::string Format(double v) {
+  std::ostringstream s;
+  s << v;
+  return s.str();
+}
+
+// True if a is a whole multiple of b, to round-off.
+bool IsMultiple(double a, double b) {
+  const double r = a / b;
+  return std::llround(r) >= 1 && std::abs(r - std::round(r)) < 1e-9 * std::max(1.0, r);
+}
+
+void ReadSimulation(MapReader m, sim::SimulationSettings& s) {
+  s.horizon_s = m.Number("horizon_s", Positive());
+  s.plant_dt_s = m.Number("plant_dt_s", Positive());
+  s.control_dt_s = m.Number("control_dt_s", Positive());
+  s.noise_dt_s = m.Number("noise_dt_s", Positive());
+  s.seed = m.Unsigned("seed");
+  m.Finish();
+  const YAML::Node& n = m.node();
+  if (!IsMultiple(s.control_dt_s, s.plant_dt_s)) {
+    m.Fail(n["control_dt_s"], "control_dt_s",
+           Format(s.control_dt_s) + " is not allowed: must be a whole multiple of plant_dt_s (" +
+               Format(s.plant_dt_s) + ")");
+  }
+  if (!IsMultiple(s.noise_dt_s, s.plant_dt_s)) {
+    m.Fail(n["noise_dt_s"], "noise_dt_s",
+           Format(s.noise_dt_s) + " is not allowed: must be a whole multiple of plant_dt_s (" +
+               Format(s.plant_dt_s) + ")");
+  }
+  if (!IsMultiple(s.horizon_s, s.control_dt_s)) {
+    m.Fail(n["horizon_s"], "horizon_s",
+           Format(s.horizon_s) + " is not allowed: must be a whole multiple of control_dt_s (" +
+               Format(s.control_dt_s) + ")");
+  }
+}
+
+void ReadTiming(MapReader m, TimingConfig& t) {
+  const std::string mode = m.OneOf("mode", {"lockstep", "realtime"});
+  t.mode = mode == "realtime" ? TimingMode::kRealtime : TimingMode::kLockstep;
+  m.Finish();
+}
+
+void ReadQuadrotor(MapReader m, core::QuadrotorParams& p, core::QuadrotorState& x0) {
+  p.mass_kg = m.Number("mass_kg", Positive());
+  p.inertia_kgm2 = m.Vector<3>("inertia_kgm2", Positive());
+  p.Kt_Ns_per_m = m.Vector<3>("translational_friction_Ns_per_m", NonNegative());
+  p.Kr_Nms_per_rad = m.Vector<3>("rotational_friction_Nms_per_rad", NonNegative());
+  p.gravity_mps2 = m.Number("gravity_mps2", Positive());
+  MapReader init = m.Map("initial");
+  x0 = core::QuadrotorState{};
+  x0.p_E_m.z() = init.Number("altitude_m", Any());
+  Eigen::Vector3d att = init.Vector<3>("attitude_deg", Any());
+  const YAML::Node pitch = init.node()["attitude_deg"][1];
+  const std::string bad_tilt = OpenInterval(-90.0, 90.0, "degrees (Assumption 2)")(att.y());
+  if (!bad_tilt.empty()) init.Fail(pitch, "attitude_deg[1]", pitch.Scalar() + " is not allowed: pitch " + bad_tilt);
+  const std::string bad_roll = OpenInterval(-90.0, 90.0, "degrees (n(eta1) > 0)")(att.x());
+  if (!bad_roll.empty()) {
+    const YAML::Node roll = init.node()["attitude_deg"][0];
+    init.Fail(roll, "attitude_deg[0]", roll.Scalar() + " is not allowed: roll " + bad_roll);
+  }
+  x0.eta_rad = att * kDegToRad;
+  x0.V_B_mps = init.Vector<3>("body_velocity_mps", Any());
+  x0.Omega_B_radps = init.Vector<3>("body_rate_degps", Any()) * kDegToRad;
+  init.Finish();
+  m.Finish();
+}
+
+void ReadVessel(MapReader m, core::VesselParams& p, core::VesselState& x0) {
+  MapReader inertia = m.Map("inertia");
+  p.m11_kg = inertia.Number("m11_kg", Positive());
+  p.m22_kg = inertia.Number("m22_kg", Positive());
+  p.m33_kg = inertia.Number("m33_kg", Positive());
+  p.m44_kgm2 = inertia.Number("m44_kgm2", Positive());
+  inertia.Finish();
+  MapReader damping = m.Map("damping");
+  p.d11 = damping.Number("d11", NonNegative());
+  p.d22 = damping.Number("d22", NonNegative());
+  p.d33 = damping.Number("d33", NonNegative());
+  p.d44 = damping.Number("d44", NonNegative());
+  damping.Finish();
+  MapReader inputs = m.Map("inputs");
+  p.tau_x_N = inputs.Number("tau_x_N", Any());
+  p.tau_y_N = inputs.Number("tau_y_N", Any());
+  p.tau_z_Nm = inputs.Number("tau_z_Nm", Any());
+  inputs.Finish();
+  MapReader init = m.Map("initial");
+  x0 = core::VesselState{};
+  x0.z2_m = init.Number("heave_m", Any());
+  x0.psi2_rad = init.Number("heading_rad", Any());
+  const Eigen::Vector3d v = init.Vector<3>("body_velocity_mps", Any());
+  x0.u2_mps = v.x();
+  x0.v2_mps = v.y();
+  x0.w2_mps = v.z();
+  x0.r2_radps = init.Number("yaw_rate_radps", Any());
+  init.Finish();
+  m.Finish();
+}
+
+void ReadDisturbance(MapReader m, core::VesselDisturbanceParams& vd,
+                     core::QuadrotorDisturbanceParams& qd) {
+  MapReader v = m.Map("vessel");
+  vd.alpha = v.Vector<3>("alpha", Any());
+  vd.beta = v.Vector<3>("beta", Positive());
+  vd.heave_amplitude_N = v.Number("heave_amplitude_N", Any());
+  vd.heave_frequency_radps = v.Number("heave_frequency_radps", NonNegative());
+  v.Finish();
+  MapReader q = m.Map("quadrotor");
+  qd.force_bias_N = q.Vector<3>("force_bias_N", Any());
+  qd.force_sin_N = q.Vector<3>("force_sin_N", Any());
+  qd.force_cos_N = q.Vector<3>("force_cos_N", Any());
+  qd.omega0_radps = q.Number("omega0_radps", NonNegative());
+  qd.torque_linear = q.Vector<3>("torque_linear_Nms_per_rad", Any());
+  qd.torque_quadratic = q.Vector<3>("torque_quadratic_Nms2_per_rad2", Any());
+  qd.noise_variance = q.Number("noise_variance", NonNegative());
+  q.Finish();
+  m.Finish();
+}
+
+void ReadController(MapReader m, core::ControllerParams& c, core::Reference& ref) {
+  c.k1 = m.Vector<4>("k1", Positive());  // READING 6: "> 0"
+  c.k2 = m.Vector<4>("k2", Positive());
+  ref = core::Reference{};
+  ref.e1d = m.Vector<4>("e1d", Any());
+  MapReader sat = m.Map("saturation");
+  c.bounds.lower = sat.Vector<4>("lower", Any());
+  c.bounds.upper = sat.Vector<4>("upper", Any());
+  for (int i = 0; i < 4; ++i) {
+    if (c.bounds.lower[i] > c.bounds.upper[i]) {
+      const std::string item = "lower[" + std::to_string(i) + "]";
+      sat.Fail(sat.node()["lower"][i], item,
+               Format(c.bounds.lower[i]) + " is not allowed: must be <= upper[" +
+                   std::to_string(i) + "] (" + Format(c.bounds.upper[i]) + ")");
+    }
+  }
+  sat.Finish();
+  m.Finish();
+}
+
+ScenarioConfig Parse(const YAML::Node& root, const std::string& source) {
+  ScenarioConfig out;
+  out.source = source;
+  if (!root.IsDefined() || root.IsNull()) throw ConfigError(source + ": the file is empty");
+  MapReader top(root, "", source);
+  sim::Scenario& s = out.scenario;
+  ReadSimulation(top.Map("simulation"), s.sim);
+  if (top.Has("timing")) ReadTiming(top.Map("timing"), out.timing);
+  ReadQuadrotor(top.Map("quadrotor"), s.quadrotor, s.quadrotor_initial);
+  ReadVessel(top.Map("vessel"), s.vessel, s.vessel_initial);
+  ReadDisturbance(top.Map("disturbance"), s.vessel_disturbance, s.quadrotor_disturbance);
+  ReadController(top.Map("controller"), s.controller, s.reference);
+  MapReader obs = top.Map("observer");
+  s.observer.L = obs.Vector<4>("L", Positive());
+  obs.Finish();
+  top.Finish();
+
+  // Theorem 1 asks lambda_min(L) >= 1/2; the paper's own Section IV uses 0.3 (READING 6).
+  const double lmin = s.observer.L.minCoeff();
+  if (lmin < 0.5) {
+    out.warnings.push_back(Where(source, root["observer"]["L"]) +
+                           ": observer.L: lambda_min(L) = " + Format(lmin) +
+                           " is below the 1/2 that Theorem 1 asks for; the bound (32) is not "
+                           "guaranteed (the paper's Section IV runs with 0.3)");
+  }
+  return out;
+}
+
+}  // namespace
+
+const char* ToString(TimingMode mode) {
+  return mode == TimingMode::kRealtime ? "realtime" : "lockstep";
+}
+
+ScenarioConfig LoadScenarioFile(const std::string& path) {
+  YAML::Node root;
+  try {
+    root = YAML::LoadFile(path);
+  } catch (const YAML::BadFile&) {
+    throw ConfigError(path + ": cannot open the scenario file");
+  } catch (const YAML::ParserException& e) {
+    throw ConfigError(path + ":" + std::to_string(e.mark.line + 1) + ":" +
+                      std::to_string(e.mark.column + 1) + ": not valid YAML: " + e.msg);
+  }
+  return Parse(root, path);
+}
+
+ScenarioConfig LoadScenarioText(const std::string& yaml, const std::string& source) {
+  YAML::Node root;
+  try {
+    root = YAML::Load(yaml);
+  } catch (const YAML::ParserException& e) {
+    throw ConfigError(source + ":" + std::to_string(e.mark.line + 1) + ":" +
+                      std::to_string(e.mark.column + 1) + ": not valid YAML: " + e.msg);
+  }
+  return Parse(root, source);
+}
+
+}  // namespace shipland::config

@@ -1,0 +1,130 @@
+#include "yaml_reader.hpp"
+
+#include <cmath>
+#include <sstream>
+
+#include "shipland/config/scenario_config.hpp"
+
+namespace shipland::config {
+
+namespace {
+std::string Format(double v) {
+  std::ostringstream s;
+  s << v;
+  return s.str();
+}
+}  // namespace
+
+NumberCheck Positive() {
+  return [](double v) { return v > 0.0 ? std::string() : std::string("must be > 0"); };
+}
+NumberCheck NonNegative() {
+  return [](double v) { return v >= 0.0 ? std::string() : std::string("must be >= 0"); };
+}
+NumberCheck Any() {
+  return [](double) { return std::string(); };
+}
+NumberCheck OpenInterval(double lo, double hi, const std::string& unit) {
+  return [=](double v) {
+    if (v > lo && v < hi) return std::string();
+    return "must lie strictly between " + Format(lo) + " and " + Format(hi) + " " + unit;
+  };
+}
+
+std::string Where(const std::string& file, const YAML::Node& n) {
+  const YAML::Mark m = n.Mark();
+  if (m.line < 0) return file;
+  return file + ":" + std::to_string(m.line + 1) + ":" + std::to_string(m.column + 1);
+}
+
+MapReader::MapReader(const YAML::Node& node, std::string path, const std::string& file)
+    : node_(node), path_(std::move(path)), file_(file) {
+  if (!node_.IsMap()) {
+    throw ConfigError(Where(file_, node_) + ": " + (path_.empty() ? "the document" : path_) +
+                      ": expected a mapping of keys to values");
+  }
+}
+
+std::string MapReader::KeyPath(const std::string& key) const {
+  return path_.empty() ? key : path_ + "." + key;
+}
+
+void MapReader::Fail(const YAML::Node& at, const std::string& key, const std::string& what) const {
+  throw ConfigError(Where(file_, at.IsDefined() ? at : node_) + ": " + KeyPath(key) + ": " + what);
+}
+
+bool MapReader::Has(const std::string& key) {
+  read_.insert(key);
+  return static_cast<bool>(node_[key]);
+}
+
+YAML::Node MapReader::Required(const std::string& key, const std::string& expected) {
+  read_.insert(key);
+  const YAML::Node n = node_[key];
+  if (!n) {
+    throw ConfigError(Where(file_, node_) + ": " + (path_.empty() ? "the document" : path_) +
+                      ": missing key '" + KeyPath(key) + "' (" + expected + ")");
+  }
+  return n;
+}
+
+MapReader MapReader::Map(const std::string& key) {
+  const YAML::Node n = Required(key, "a mapping");
+  if (!n.IsMap()) Fail(n, key, "expected a mapping of keys to values");
+  return MapReader(n, KeyPath(key), file_);
+}
+
+double MapReader::ToNumber(const YAML::Node& n, const std::string& key) const {
+  if (!n.IsScalar()) Fail(n, key, "expected a number, got '" + YAML::Dump(n) + "'");
+  double v = 0.0;
+  if (!YAML::convert<double>::decode(n, v)) {
+    Fail(n, key, "'" + n.Scalar() + "' is not a number");
+  }
+  if (!std::isfinite(v)) Fail(n, key, n.Scalar() + " is not allowed: must be finite");
+  return v;
+}
+
+double MapReader::Number(const std::string& key, const NumberCheck& check) {
+  const YAML::Node n = Required(key, "a number");
+  const double v = ToNumber(n, key);
+  const std::string problem = check(v);
+  if (!problem.empty()) Fail(n, key, n.Scalar() + " is not allowed: " + problem);
+  return v;
+}
+
+std::uint64_t MapReader::Unsigned(const std::string& key) {
+  const YAML::Node n = Required(key, "a whole number >= 0");
+  std::uint64_t v = 0;
+  const std::string& text = n.IsScalar() ? n.Scalar() : std::string();
+  const bool digits = !text.empty() && text.find_first_not_of("0123456789") == std::string::npos;
+  if (!digits || !YAML::convert<std::uint64_t>::decode(n, v)) {
+    Fail(n, key, "'" + (n.IsScalar() ? text : YAML::Dump(n)) + "' is not a whole number >= 0");
+  }
+  return v;
+}
+
+std::string MapReader::OneOf(const std::string& key, const std::vector<std::string>& allowed) {
+  std::string list;
+  for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
+  const YAML::Node n = Required(key, "one of " + list);
+  if (n.IsScalar()) {
+    for (const auto& a : allowed) {
+      if (n.Scalar() == a) return a;
+    }
+  }
+  Fail(n, key, "'" + (n.IsScalar() ? n.Scalar() : YAML::Dump(n)) + "' is not allowed: must be one of " + list);
+}
+
+void MapReader::Finish() const {
+  for (auto it = node_.begin(); it != node_.end(); ++it) {
+    const std::string key = it->first.as<std::string>();
+    if (read_.count(key) == 0) {
+      std::string known;
+      for (const auto& k : read_) known += (known.empty() ? "" : ", ") + k;
+      throw ConfigError(Where(file_, it->first) + ": " + KeyPath(key) +
+                        ": unknown key; allowed here: " + known);
+    }
+  }
+}
+
+}  // namespace shipland::config

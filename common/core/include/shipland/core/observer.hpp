@@ -1,0 +1,43 @@
+// Nonlinear disturbance observer, eq. (13), for the lumped disturbance D of (11)-(12).
+//
+// Discretisation. With D_hat = z + L e2, (13) is dD_hat/dt = L (de2/dt - f - U0 - D_hat), the
+// form behind (14). Per channel, with f + U0 held over the step (zero-order hold) and e2
+// moving at the constant rate (e2_k - e2_{k-1}) / dt across it, the exact solution is
+//   D_hat_k = a D_hat_{k-1} + (1 - a) ((e2_k - e2_{k-1}) / dt - f_{k-1} - U0_{k-1}),
+// with a = exp(-l dt), for any dt > 0. For a constant D the error D - D_hat then decays as
+// exp(-L t) exactly, as (15) says. The state z of (13) is kept, with z(0) = -L e2(0) so that
+// D_hat(0) = 0 (READING 9).
+#pragma once
+
+#include "shipland/core/relative_model.hpp"
+#include "shipland/core/types.hpp"
+
+namespace shipland::core {
+
+struct ObserverParams {
+  Vec4 L = Vec4::Constant(0.3);  // diagonal of L, 1/s
+};
+
+class DisturbanceObserver {
+ public:
+  explicit DisturbanceObserver(const ObserverParams& params) : params_(params) {}
+
+  // Starts at the relative state of t = 0 with D_hat(0) = 0.
+  void Reset(const RelativeState& rel0);
+  // Advances over one step of length dt ending at rel_k. U0_prev is the unsaturated command
+  // that was held over that step; f of the step's start is remembered from the last call.
+  const Vec4& Update(const RelativeState& rel_k, const Vec4& U0_prev, double dt_s);
+
+  const Vec4& Dhat() const { return Dhat_; }
+  const Vec4& z() const { return z_; }
+  const ObserverParams& params() const { return params_; }
+
+ private:
+  ObserverParams params_;
+  Vec4 z_ = Vec4::Zero();
+  Vec4 Dhat_ = Vec4::Zero();
+  Vec4 e2_prev_ = Vec4::Zero();
+  Vec4 f_prev_ = Vec4::Zero();
+};
+
+}  // namespace shipland::core

@@ -1,0 +1,62 @@
+// The simulated vehicles: each model of (1)-(3) and (5)-(6) with its Section IV disturbances,
+// advanced by fixed-step RK4. The disturbance terms are evaluated at every RK4 stage (they
+// depend on time and state); the noise zeta is drawn every noise_period_steps steps and held.
+#pragma once
+
+#include <cstdint>
+
+#include "shipland/core/disturbances.hpp"
+#include "shipland/core/quadrotor.hpp"
+#include "shipland/core/relative_model.hpp"
+#include "shipland/core/vessel.hpp"
+
+namespace shipland::core {
+
+class QuadrotorPlant {
+ public:
+  QuadrotorPlant(const QuadrotorParams& params, const QuadrotorDisturbanceParams& dist,
+                 int noise_period_steps, std::uint64_t seed);
+
+  // Sets the state at t = 0, reseeds the noise and draws the first sample.
+  void Reset(const QuadrotorState& x0);
+  // Advances from t over dt with the input held (zero-order hold).
+  void Step(double t_s, double dt_s, const QuadrotorInput& input);
+
+  const QuadrotorState& state() const { return state_; }
+  // The disturbance terms at time t for the current state and the noise held from now on.
+  QuadrotorDisturbanceTerms DisturbanceAt(double t_s) const;
+  const QuadrotorModel& model() const { return model_; }
+
+ private:
+  QuadrotorModel model_;
+  QuadrotorDisturbanceParams dist_;
+  int noise_period_steps_;
+  std::uint64_t seed_;
+  GaussianNoise noise_;
+  double noise_stddev_;
+  QuadrotorState state_;
+  Vec3 zeta1_ = Vec3::Zero();
+  Vec3 zeta2_ = Vec3::Zero();
+  std::int64_t steps_ = 0;
+};
+
+class VesselPlant {
+ public:
+  VesselPlant(const VesselParams& params, const VesselDisturbanceParams& dist);
+
+  void Reset(const VesselState& x0);
+  void Step(double t_s, double dt_s);
+
+  const VesselState& state() const { return state_; }
+  VesselDisturbanceTerms DisturbanceAt(double t_s) const;
+  // What the ship side publishes: its motion and nominal accelerations (READING 3).
+  VesselKinematics Kinematics() const;
+  const VesselModel& model() const { return model_; }
+
+ private:
+  VesselModel model_;
+  VesselDisturbanceParams dist_;
+  VesselState state_;
+};
+
+}  // namespace shipland::core

@@ -1,0 +1,26 @@
+#include "shipland/core/observer.hpp"
+
+#include <cmath>
+
+namespace shipland::core {
+
+void DisturbanceObserver::Reset(const RelativeState& rel0) {
+  z_ = -params_.L.cwiseProduct(rel0.e2);
+  Dhat_ = z_ + params_.L.cwiseProduct(rel0.e2);  // (13): zero
+  e2_prev_ = rel0.e2;
+  f_prev_ = rel0.f;
+}
+
+const Vec4& DisturbanceObserver::Update(const RelativeState& rel, const Vec4& U0_prev,
+                                        double dt) {
+  const Vec4& L = params_.L;
+  const Vec4 a = (-L * dt).array().exp().matrix();
+  const Vec4 rate = (rel.e2 - e2_prev_) / dt - f_prev_ - U0_prev;
+  Dhat_ = a.cwiseProduct(Dhat_) + (Vec4::Ones() - a).cwiseProduct(rate);
+  z_ = Dhat_ - L.cwiseProduct(rel.e2);  // (13): D_hat = z + L e2
+  e2_prev_ = rel.e2;
+  f_prev_ = rel.f;
+  return Dhat_;
+}
+
+}  // namespace shipland::core

@@ -1,0 +1,42 @@
+// trajectory.csv: one row per control step, SI units and radians. The same schema comes out of
+// `shipland sim` and of a distributed run's recording.
+#pragma once
+
+#include <array>
+#include <cstdio>
+#include <string>
+
+#include "shipland/sim/simulator.hpp"
+
+namespace shipland::io {
+
+// One row, column by column in file order.
+struct TrajectoryRow {
+  static constexpr int kColumns = 49;
+  std::array<double, kColumns> v{};
+};
+
+// The header names, in file order.
+const std::array<const char*, TrajectoryRow::kColumns>& TrajectoryColumns();
+
+TrajectoryRow RowFromRecord(const sim::StepRecord& r);
+
+// Buffered writer; doubles are written in their shortest form that reads back exactly.
+class TrajectoryCsvWriter {
+ public:
+  explicit TrajectoryCsvWriter(const std::string& path);  // throws std::runtime_error
+  ~TrajectoryCsvWriter();
+  TrajectoryCsvWriter(const TrajectoryCsvWriter&) = delete;
+  TrajectoryCsvWriter& operator=(const TrajectoryCsvWriter&) = delete;
+
+  void Write(const TrajectoryRow& row);
+  void Close();  // throws if the data could not all be written
+
+ private:
+  void Flush();
+  std::string path_;
+  std::FILE* file_ = nullptr;
+  std::string buffer_;
+};
+
+}  // namespace shipland::io

@@ -1,0 +1,62 @@
+#include "shipland/io/summary_json.hpp"
+
+#include <fstream>
+#include <stdexcept>
+
+namespace shipland::io {
+
+namespace {
+nlohmann::json Array4(const core::Vec4& v) { return {v[0], v[1], v[2], v[3]}; }
+}  // namespace
+
+nlohmann::json SummaryToJson(const sim::Summary& s, const sim::SummaryOptions& o,
+                             const sim::Scenario& scenario, const RunInfo& info) {
+  nlohmann::json j;
+  j["scenario"] = info.scenario_file;
+  j["mode"] = info.mode;
+  j["seed"] = scenario.sim.seed;
+  j["horizon_s"] = o.horizon_s;
+  j["control_dt_s"] = scenario.sim.control_dt_s;
+  j["steps"] = s.steps;
+  j["finite"] = s.finite;
+  static const char* kE1[4] = {"z_e", "phi_e", "theta_e", "psi_e"};
+  nlohmann::json e1;
+  for (int i = 0; i < 4; ++i) {
+    e1[kE1[i]] = {{"final", s.e1_final[i]},
+                  {"rms_last_window", s.e1_rms_window[i]},
+                  {"max_abs", s.e1_max_abs[i]}};
+  }
+  j["e1"] = e1;
+  j["rms_window_s"] = o.rms_window_s;
+  j["settle_band_m"] = o.settle_band_m;
+  j["z_settle_time_s"] =
+      s.z_settle_time_s ? nlohmann::json(*s.z_settle_time_s) : nlohmann::json(nullptr);
+  j["saturated_fraction"] = s.saturated_fraction;
+  j["saturated_fraction_per_input"] = s.saturated_fraction_per_input;
+  j["observer_transient_s"] = o.observer_transient_s;
+  j["observer_error_max_after_transient"] = Array4(s.observer_error_max_after_transient);
+  j["bounds"] = {{"lower", Array4(scenario.controller.bounds.lower)},
+                 {"upper", Array4(scenario.controller.bounds.upper)}};
+  j["wall_time_s"] = info.wall_time_s;
+  j["real_time_factor"] = info.wall_time_s > 0 ? o.horizon_s / info.wall_time_s : 0.0;
+  return j;
+}
+
+void WriteJsonFile(const std::string& path, const nlohmann::json& j) {
+  std::ofstream out(path);
+  if (!out) throw std::runtime_error(path + ": cannot create");
+  out << j.dump(2) << '\n';
+  if (!out) throw std::runtime_error(path + ": write failed");
+}
+
+nlohmann::json ReadJsonFile(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw std::runtime_error(path + ": cannot open");
+  try {
+    return nlohmann::json::parse(in);
+  } catch (const nlohmann::json::parse_error& e) {
+    throw std::runtime_error(path + ": not valid JSON: " + e.what());
+  }
+}
+
+}  // namespace shipland::io

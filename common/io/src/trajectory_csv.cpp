@@ -1,0 +1,107 @@
+#include "shipland/io/trajectory_csv.hpp"
+
+#include <cerrno>
+#include <charconv>
+#include <cstring>
+#include <stdexcept>
+
+namespace shipland::io {
+
+const std::array<const char*, TrajectoryRow::kColumns>& TrajectoryColumns() {
+  static const std::array<const char*, TrajectoryRow::kColumns> names = {
+      "t",       "z_e",     "phi_e",   "theta_e", "psi_e",   "dz_e",   "p_e",    "q_e",
+      "r_e",     "U0_1",    "U0_2",    "U0_3",    "U0_4",    "U_1",    "U_2",    "U_3",
+      "U_4",     "Dhat_1",  "Dhat_2",  "Dhat_3",  "Dhat_4",  "D_1",    "D_2",    "D_3",
+      "D_4",     "z1",      "phi1",    "theta1",  "psi1",    "u1",     "v1",     "w1",
+      "p1",      "q1",      "r1",      "z2",      "psi2",    "u2",     "v2",     "w2",
+      "r2",      "sat_mask", "F_total", "M_x",    "M_y",     "M_z",    "heave_acc2", "yaw_acc2",
+      "k"};
+  return names;
+}
+
+TrajectoryRow RowFromRecord(const sim::StepRecord& r) {
+  TrajectoryRow row;
+  auto* p = row.v.data();
+  auto put4 = [&p](const core::Vec4& x) {
+    for (int i = 0; i < 4; ++i) *p++ = x[i];
+  };
+  auto put3 = [&p](const core::Vec3& x) {
+    for (int i = 0; i < 3; ++i) *p++ = x[i];
+  };
+  *p++ = r.t_s;
+  put4(r.rel.e1);
+  put4(r.rel.e2);
+  put4(r.control.U0);
+  put4(r.control.U);
+  put4(r.Dhat);
+  put4(r.D);
+  *p++ = r.quadrotor.p_E_m.z();
+  put3(r.quadrotor.eta_rad);
+  put3(r.quadrotor.V_B_mps);
+  put3(r.quadrotor.Omega_B_radps);
+  *p++ = r.vessel.z2_m;
+  *p++ = r.vessel.psi2_rad;
+  *p++ = r.vessel.u2_mps;
+  *p++ = r.vessel.v2_mps;
+  *p++ = r.vessel.w2_mps;
+  *p++ = r.vessel.r2_radps;
+  *p++ = static_cast<double>(r.control.saturated_mask);
+  *p++ = r.input.F_total_N;
+  put3(r.input.M_B_Nm);
+  *p++ = r.vessel_kinematics.heave_acc_mps2;
+  *p++ = r.vessel_kinematics.yaw_acc_radps2;
+  *p++ = static_cast<double>(r.k);
+  return row;
+}
+
+TrajectoryCsvWriter::TrajectoryCsvWriter(const std::string& path) : path_(path) {
+  file_ = std::fopen(path.c_str(), "wb");
+  if (file_ == nullptr) {
+    throw std::runtime_error(path + ": cannot create: " + std::strerror(errno));
+  }
+  buffer_.reserve(1 << 20);
+  const auto& names = TrajectoryColumns();
+  for (int i = 0; i < TrajectoryRow::kColumns; ++i) {
+    if (i > 0) buffer_ += ',';
+    buffer_ += names[i];
+  }
+  buffer_ += '\n';
+}
+
+TrajectoryCsvWriter::~TrajectoryCsvWriter() {
+  if (file_ != nullptr) {
+    Flush();
+    std::fclose(file_);
+  }
+}
+
+void TrajectoryCsvWriter::Write(const TrajectoryRow& row) {
+  char text[32];
+  for (int i = 0; i < TrajectoryRow::kColumns; ++i) {
+    if (i > 0) buffer_ += ',';
+    const auto res = std::to_chars(text, text + sizeof(text), row.v[i]);
+    buffer_.append(text, res.ptr);
+  }
+  buffer_ += '\n';
+  if (buffer_.size() > (1u << 20) - 4096) Flush();
+}
+
+void TrajectoryCsvWriter::Flush() {
+  if (!buffer_.empty() && file_ != nullptr) {
+    if (std::fwrite(buffer_.data(), 1, buffer_.size(), file_) != buffer_.size()) {
+      buffer_.clear();
+      throw std::runtime_error(path_ + ": write failed: " + std::strerror(errno));
+    }
+  }
+  buffer_.clear();
+}
+
+void TrajectoryCsvWriter::Close() {
+  if (file_ == nullptr) return;
+  Flush();
+  const bool ok = std::fclose(file_) == 0;
+  file_ = nullptr;
+  if (!ok) throw std::runtime_error(path_ + ": close failed: " + std::strerror(errno));
+}
+
+}  // namespace shipland::io

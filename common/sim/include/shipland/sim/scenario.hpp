@@ -1,0 +1,41 @@
+// Everything one run needs, as plain structs of the core's parameter types.
+#pragma once
+
+#include <cstdint>
+
+#include "shipland/core/controller.hpp"
+#include "shipland/core/disturbances.hpp"
+#include "shipland/core/observer.hpp"
+#include "shipland/core/quadrotor.hpp"
+#include "shipland/core/vessel.hpp"
+
+namespace shipland::sim {
+
+// What the paper leaves open (READING 9).
+struct SimulationSettings {
+  double horizon_s = 60.0;
+  double plant_dt_s = 0.001;    // RK4 step of both vehicles
+  double control_dt_s = 0.001;  // observer and controller period; a multiple of plant_dt_s
+  double noise_dt_s = 0.001;    // how often zeta is drawn; a multiple of plant_dt_s
+  std::uint64_t seed = 1;
+};
+
+struct Scenario {
+  SimulationSettings sim;
+  core::QuadrotorParams quadrotor;
+  core::QuadrotorState quadrotor_initial;
+  core::QuadrotorDisturbanceParams quadrotor_disturbance;
+  core::VesselParams vessel;
+  core::VesselState vessel_initial;
+  core::VesselDisturbanceParams vessel_disturbance;
+  core::ControllerParams controller;
+  core::ObserverParams observer;
+  core::Reference reference;
+
+  // Derived step counts (the settings are validated to be whole multiples).
+  std::int64_t ControlSteps() const;         // number of control steps in the horizon
+  int PlantStepsPerControlStep() const;
+  int PlantStepsPerNoiseDraw() const;
+};
+
+}  // namespace shipland::sim

@@ -1,0 +1,49 @@
+// Figures of merit of one run, accumulated step by step from the trajectory.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <optional>
+
+#include "shipland/core/types.hpp"
+#include "shipland/sim/simulator.hpp"
+
+namespace shipland::sim {
+
+struct SummaryOptions {
+  double horizon_s = 60.0;
+  double rms_window_s = 10.0;        // RMS of e1 over the last this many seconds
+  double settle_band_m = 0.05;       // |z_e| threshold for the settling time
+  double observer_transient_s = 10.0;  // max |D - D_hat| is taken after this time
+};
+
+struct Summary {
+  core::Vec4 e1_final = core::Vec4::Zero();
+  core::Vec4 e1_rms_window = core::Vec4::Zero();
+  core::Vec4 e1_max_abs = core::Vec4::Zero();
+  std::optional<double> z_settle_time_s;  // empty: |z_e| was outside the band at the end
+  double saturated_fraction = 0.0;         // fraction of steps with any input clipped
+  std::array<double, 4> saturated_fraction_per_input{};
+  core::Vec4 observer_error_max_after_transient = core::Vec4::Zero();
+  std::int64_t steps = 0;
+  bool finite = true;  // false if any state became NaN or infinite
+};
+
+class SummaryAccumulator {
+ public:
+  explicit SummaryAccumulator(const SummaryOptions& options) : options_(options) {}
+  void Add(const StepRecord& r);
+  Summary Result() const;
+
+ private:
+  SummaryOptions options_;
+  Summary s_;
+  core::Vec4 sum_sq_ = core::Vec4::Zero();
+  std::int64_t window_count_ = 0;
+  std::int64_t saturated_steps_ = 0;
+  std::array<std::int64_t, 4> saturated_per_input_{};
+  bool inside_band_ = false;
+  double entered_band_s_ = 0.0;
+};
+
+}  // namespace shipland::sim

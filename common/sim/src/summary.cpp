@@ -1,0 +1,50 @@
+#include "shipland/sim/summary.hpp"
+
+#include <cmath>
+
+namespace shipland::sim {
+
+void SummaryAccumulator::Add(const StepRecord& r) {
+  const core::Vec4& e1 = r.rel.e1;
+  s_.e1_final = e1;
+  s_.e1_max_abs = s_.e1_max_abs.cwiseMax(e1.cwiseAbs());
+  // A small tolerance keeps the window from losing its first sample to round-off in t.
+  if (r.t_s >= options_.horizon_s - options_.rms_window_s - 1e-9) {
+    sum_sq_ += e1.cwiseAbs2();
+    ++window_count_;
+  }
+  const bool inside = std::abs(e1[0]) < options_.settle_band_m;
+  if (inside && !inside_band_) entered_band_s_ = r.t_s;
+  inside_band_ = inside;
+  if (r.control.saturated_mask != 0) ++saturated_steps_;
+  for (int i = 0; i < 4; ++i) {
+    if (r.control.saturated_mask & (1u << i)) ++saturated_per_input_[i];
+  }
+  if (r.t_s >= options_.observer_transient_s - 1e-9) {
+    s_.observer_error_max_after_transient =
+        s_.observer_error_max_after_transient.cwiseMax((r.D - r.Dhat).cwiseAbs());
+  }
+  if (!r.quadrotor.Pack().allFinite() || !r.vessel.Pack().allFinite() ||
+      !r.control.U0.allFinite()) {
+    s_.finite = false;
+  }
+  ++s_.steps;
+}
+
+Summary SummaryAccumulator::Result() const {
+  Summary out = s_;
+  if (window_count_ > 0) {
+    out.e1_rms_window = (sum_sq_ / static_cast<double>(window_count_)).cwiseSqrt();
+  }
+  if (inside_band_) out.z_settle_time_s = entered_band_s_;
+  if (s_.steps > 0) {
+    const double n = static_cast<double>(s_.steps);
+    out.saturated_fraction = static_cast<double>(saturated_steps_) / n;
+    for (int i = 0; i < 4; ++i) {
+      out.saturated_fraction_per_input[i] = static_cast<double>(saturated_per_input_[i]) / n;
+    }
+  }
+  return out;
+}
+
+}  // namespace shipland::sim

@@ -1,0 +1,117 @@
+#!/usr/bin/python3
+"""Figures of a shipland run, corresponding to Figs. 2-5 of the paper.
+
+Usage: plot_run.py RUN_DIR  (reads RUN_DIR/trajectory.csv and RUN_DIR/summary.json,
+writes RUN_DIR/fig2_altitude_attitude.png ... fig5_observer_error.png).
+Runs with Debian's /usr/bin/python3, which has python3-matplotlib and python3-numpy.
+"""
+import json
+import os
+import sys
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+
+def load(run_dir):
+    path = os.path.join(run_dir, "trajectory.csv")
+    data = np.genfromtxt(path, delimiter=",", names=True)
+    if data.size < 2:
+        sys.exit(f"{path}: fewer than two rows, nothing to plot")
+    summary = {}
+    spath = os.path.join(run_dir, "summary.json")
+    if os.path.exists(spath):
+        with open(spath) as f:
+            summary = json.load(f)
+    return data, summary
+
+
+def figure(rows, title):
+    fig, axes = plt.subplots(rows, 1, figsize=(8, 2.2 * rows + 0.6), sharex=True)
+    fig.suptitle(title)
+    return fig, np.atleast_1d(axes)
+
+
+def finish(fig, axes, path):
+    axes[-1].set_xlabel("time t [s]")
+    for ax in axes:
+        ax.grid(True, alpha=0.3)
+        ax.legend(loc="best", fontsize=8)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    print(path)
+
+
+def main():
+    if len(sys.argv) != 2:
+        sys.exit("usage: plot_run.py RUN_DIR")
+    run_dir = sys.argv[1]
+    d, summary = load(run_dir)
+    t = d["t"]
+    deg = 180.0 / np.pi
+
+    # Fig. 2: altitude and attitude of the quadrotor and the vessel.
+    fig, ax = figure(4, "Fig. 2: altitude and attitude of the quadrotor and the vessel")
+    ax[0].plot(t, d["z1"], label="quadrotor $z_1$")
+    ax[0].plot(t, d["z2"], "--", label="vessel $z_2$")
+    ax[0].set_ylabel("altitude [m]")
+    ax[1].plot(t, d["phi1"] * deg, label=r"quadrotor $\phi_1$")
+    ax[1].plot(t, 0 * t, "--", label=r"vessel $\phi_2$ (zero)")
+    ax[1].set_ylabel("roll [deg]")
+    ax[2].plot(t, d["theta1"] * deg, label=r"quadrotor $\theta_1$")
+    ax[2].plot(t, 0 * t, "--", label=r"vessel $\theta_2$ (zero)")
+    ax[2].set_ylabel("pitch [deg]")
+    ax[3].plot(t, d["psi1"], label=r"quadrotor $\psi_1$")
+    ax[3].plot(t, d["psi2"], "--", label=r"vessel $\psi_2$")
+    ax[3].set_ylabel("yaw [rad]")
+    finish(fig, ax, os.path.join(run_dir, "fig2_altitude_attitude.png"))
+
+    # Fig. 3: velocities of both vehicles.
+    fig, ax = figure(4, "Fig. 3: velocities of the quadrotor and the vessel")
+    ax[0].plot(t, d["dz_e"] + d["w2"], label=r"quadrotor $\dot z_1$")
+    ax[0].plot(t, d["w2"], "--", label=r"vessel $w_2$")
+    ax[0].set_ylabel("vertical speed [m/s]")
+    for name, lab in (("u1", "$u_1$"), ("v1", "$v_1$"), ("w1", "$w_1$")):
+        ax[1].plot(t, d[name], label="quadrotor " + lab)
+    ax[1].plot(t, d["u2"], "--", label="vessel $u_2$")
+    ax[1].plot(t, d["v2"], "--", label="vessel $v_2$")
+    ax[1].set_ylabel("body velocity [m/s]")
+    ax[2].plot(t, d["p1"], label="quadrotor $p_1$")
+    ax[2].plot(t, d["q1"], label="quadrotor $q_1$")
+    ax[2].set_ylabel("roll/pitch rate [rad/s]")
+    ax[3].plot(t, d["r1"], label="quadrotor $r_1$")
+    ax[3].plot(t, d["r2"], "--", label="vessel $r_2$")
+    ax[3].set_ylabel("yaw rate [rad/s]")
+    finish(fig, ax, os.path.join(run_dir, "fig3_velocities.png"))
+
+    # Fig. 4: the four inputs, before (U0) and after (U) saturation, with the bounds.
+    bounds = summary.get("bounds", {})
+    lower, upper = bounds.get("lower"), bounds.get("upper")
+    units = ["m/s$^2$", "rad/s$^2$", "rad/s$^2$", "rad/s$^2$"]
+    fig, ax = figure(4, "Fig. 4: control inputs of the quadrotor")
+    for i in range(4):
+        ax[i].plot(t, d[f"U0_{i + 1}"], color="0.6", label=f"$U_{{0{i + 1}}}$ (designed)")
+        ax[i].plot(t, d[f"U_{i + 1}"], label=f"$U_{i + 1}$ (saturated)")
+        if lower and upper:
+            ax[i].axhline(lower[i], color="r", ls=":", label="bounds")
+            ax[i].axhline(upper[i], color="r", ls=":")
+            span = upper[i] - lower[i]
+            ax[i].set_ylim(lower[i] - 0.4 * span, upper[i] + 0.4 * span)
+        ax[i].set_ylabel(f"$U_{i + 1}$ [{units[i]}]")
+    finish(fig, ax, os.path.join(run_dir, "fig4_inputs.png"))
+
+    # Fig. 5: lumped-disturbance observation errors D - D_hat.
+    fig, ax = figure(4, r"Fig. 5: lumped disturbance observation errors $D - \hat D$")
+    for i in range(4):
+        err = d[f"D_{i + 1}"] - d[f"Dhat_{i + 1}"]
+        ax[i].plot(t, err, label=rf"$\tilde D_{i + 1}$")
+        ax[i].set_ylabel(rf"$\tilde D_{i + 1}$ [{units[i]}]")
+    finish(fig, ax, os.path.join(run_dir, "fig5_observer_error.png"))
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,110 @@
+// `shipland sim`: the single-process reference simulator.
+#include <spdlog/spdlog.h>
+
+#include <chrono>
+#include <filesystem>
+
+#include "commands.hpp"
+#include "progress.hpp"
+#include "shipland/config/scenario_config.hpp"
+#include "shipland/io/summary_json.hpp"
+#include "shipland/io/trajectory_csv.hpp"
+#include "shipland/sim/simulator.hpp"
+#include "shipland/sim/summary.hpp"
+
+namespace shipland::tools {
+
+namespace {
+
+struct SimOptions {
+  std::string config;
+  std::string out = "out/sim";
+  bool progress = true;
+  std::optional<std::uint64_t> seed;
+  std::optional<double> horizon_s;
+};
+
+int RunSim(const SimOptions& o) {
+  config::ScenarioConfig cfg;
+  try {
+    cfg = config::LoadScenarioFile(o.config);
+  } catch (const config::ConfigError& e) {
+    spdlog::error("{}", e.what());
+    return 2;
+  }
+  for (const auto& w : cfg.warnings) spdlog::warn("{}", w);
+  sim::Scenario& scenario = cfg.scenario;
+  if (o.seed) scenario.sim.seed = *o.seed;
+  if (o.horizon_s) scenario.sim.horizon_s = *o.horizon_s;
+
+  std::error_code ec;
+  std::filesystem::create_directories(o.out, ec);
+  if (ec) {
+    spdlog::error("{}: cannot create the output directory: {}", o.out, ec.message());
+    return 1;
+  }
+  const std::string csv_path = (std::filesystem::path(o.out) / "trajectory.csv").string();
+  const std::string summary_path = (std::filesystem::path(o.out) / "summary.json").string();
+
+  try {
+    const auto start = std::chrono::steady_clock::now();
+    sim::Simulator simulator(scenario);
+    sim::SummaryOptions sopt;
+    sopt.horizon_s = static_cast<double>(simulator.control_steps()) * scenario.sim.control_dt_s;
+    sim::SummaryAccumulator summary(sopt);
+    io::TrajectoryCsvWriter csv(csv_path);
+    Progress progress("sim", simulator.control_steps(), o.progress);
+    spdlog::info("simulating {} s of {} in {} control steps of {} s (plant step {} s, seed {})",
+                 sopt.horizon_s, o.config, simulator.control_steps(), scenario.sim.control_dt_s,
+                 scenario.sim.plant_dt_s, scenario.sim.seed);
+    for (;;) {
+      const sim::StepRecord& r = simulator.record();
+      csv.Write(io::RowFromRecord(r));
+      summary.Add(r);
+      if ((r.k & 1023) == 0) progress.Update(r.k);
+      if (simulator.Done()) break;
+      simulator.Advance();
+    }
+    csv.Close();
+    progress.Finish();
+    const double wall =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    const sim::Summary s = summary.Result();
+    io::WriteJsonFile(summary_path, io::SummaryToJson(s, sopt, scenario,
+                                                      io::RunInfo{o.config, "sim", wall}));
+    spdlog::info("wrote {} and {} ({:.3f} s wall, {:.0f}x real time)", csv_path, summary_path,
+                 wall, sopt.horizon_s / wall);
+    spdlog::info("final e1 = [{:.4g} m, {:.4g}, {:.4g}, {:.4g} rad]; |z_e| < {} m from t = {}",
+                 s.e1_final[0], s.e1_final[1], s.e1_final[2], s.e1_final[3], sopt.settle_band_m,
+                 s.z_settle_time_s ? fmt::format("{:.3f} s", *s.z_settle_time_s)
+                                   : std::string("never (outside at the end)"));
+    if (!s.finite) {
+      spdlog::error("the simulation diverged: a state became NaN or infinite");
+      return 1;
+    }
+  } catch (const std::exception& e) {
+    spdlog::error("{}", e.what());
+    return 1;
+  }
+  return 0;
+}
+
+}  // namespace
+
+Action AddSimCommand(CLI::App& app) {
+  auto o = std::make_shared<SimOptions>();
+  CLI::App* sub = app.add_subcommand(
+      "sim", "Run a scenario in one process (the reference for every distributed run); writes "
+             "DIR/trajectory.csv and DIR/summary.json");
+  sub->add_option("config", o->config, "scenario file, e.g. configs/paper.yaml")
+      ->required()
+      ->check(CLI::ExistingFile);
+  sub->add_option("--out", o->out, "output directory")->capture_default_str();
+  sub->add_option("--seed", o->seed, "override simulation.seed");
+  sub->add_option("--horizon", o->horizon_s, "override simulation.horizon_s (seconds)")
+      ->check(CLI::PositiveNumber);
+  sub->add_flag("!--no-progress", o->progress, "do not show progress on stderr");
+  return [o] { return RunSim(*o); };
+}
+
+}  // namespace shipland::tools

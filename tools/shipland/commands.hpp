@@ -1,0 +1,15 @@
+// The subcommands of `shipland`. Each registers its options on the parent app and returns the
+// action to run once the command line has been parsed.
+#pragma once
+
+#include <CLI/CLI.hpp>
+#include <functional>
+
+namespace shipland::tools {
+
+using Action = std::function<int()>;
+
+Action AddSimCommand(CLI::App& app);
+Action AddPlotCommand(CLI::App& app);
+
+}  // namespace shipland::tools

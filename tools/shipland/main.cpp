@@ -1,0 +1,33 @@
+// shipland: one command with subcommands, in the style of `fastdds` or `ros2` verbs.
+#include <spdlog/spdlog.h>
+
+#include <CLI/CLI.hpp>
+
+#include "commands.hpp"
+
+int main(int argc, char** argv) {
+  CLI::App app{"shipland: land a quadrotor on a moving vessel (disturbance observer + saturated "
+               "backstepping), as a distributed DDS system or a single-process simulator"};
+  app.set_version_flag("--version", std::string("shipland ") + SHIPLAND_VERSION);
+  app.require_subcommand(1);
+  std::string level = "info";
+  app.add_option("--log-level", level, "trace, debug, info, warn, error or off")
+      ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error", "off"}));
+
+  std::vector<std::pair<CLI::App*, shipland::tools::Action>> commands;
+  auto add = [&](auto adder) {
+    const std::size_t before = app.get_subcommands({}).size();
+    auto action = adder(app);
+    commands.emplace_back(app.get_subcommands({}).at(before), std::move(action));
+  };
+  add(shipland::tools::AddSimCommand);
+  add(shipland::tools::AddPlotCommand);
+
+  CLI11_PARSE(app, argc, argv);
+  spdlog::set_level(spdlog::level::from_str(level));
+  spdlog::set_pattern("[%H:%M:%S.%e] [%^%l%$] %v");
+  for (auto& [sub, action] : commands) {
+    if (sub->parsed()) return action();
+  }
+  return 2;
+}
