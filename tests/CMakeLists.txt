@@ -1,1 +1,38 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
 
+set(SHIPLAND_TEST_DEFS SHIPLAND_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+add_executable(shipland_unit_tests
+  unit/test_kinematics.cpp
+  unit/test_relative_model.cpp
+  unit/test_observer.cpp
+  unit/test_controller.cpp
+  unit/test_closed_loop.cpp
+  unit/test_config.cpp)
+target_link_libraries(shipland_unit_tests PRIVATE shipland_config shipland_io shipland_sim
+                                                  GTest::gtest_main)
+target_compile_definitions(shipland_unit_tests PRIVATE ${SHIPLAND_TEST_DEFS})
+gtest_discover_tests(shipland_unit_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
+
+# The core and the simulator compiled again with Eigen's runtime allocation guard, so that a
+# test can assert a step allocates nothing (the guard only exists where Eigen code is compiled
+# with EIGEN_RUNTIME_NO_MALLOC).
+add_executable(shipland_no_alloc_tests unit/test_no_alloc.cpp ${SHIPLAND_CORE_SOURCE_FILES}
+  ${PROJECT_SOURCE_DIR}/common/sim/src/simulator.cpp)
+target_include_directories(shipland_no_alloc_tests PRIVATE
+  ${PROJECT_SOURCE_DIR}/common/core/include ${PROJECT_SOURCE_DIR}/common/sim/include)
+target_compile_definitions(shipland_no_alloc_tests PRIVATE EIGEN_RUNTIME_NO_MALLOC)
+# eigen_assert, which the guard reports through, is compiled out under NDEBUG.
+target_compile_options(shipland_no_alloc_tests PRIVATE -UNDEBUG)
+target_link_libraries(shipland_no_alloc_tests PRIVATE Eigen3::Eigen GTest::gtest_main)
+gtest_discover_tests(shipland_no_alloc_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
+
+# The command line as a user runs it.
+add_test(NAME cli.sim_repeatable_and_plot
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/sim_repeatable.sh $<TARGET_FILE:shipland>
+          ${PROJECT_SOURCE_DIR}/configs/paper.yaml ${CMAKE_CURRENT_BINARY_DIR}/cli_sim)
+add_test(NAME cli.errors
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/errors.sh $<TARGET_FILE:shipland>
+          ${PROJECT_SOURCE_DIR}/configs/paper.yaml ${CMAKE_CURRENT_BINARY_DIR}/cli_errors)
+set_tests_properties(cli.sim_repeatable_and_plot cli.errors PROPERTIES LABELS cli)

@@ -1,0 +1,100 @@
+// The paper's Section IV scenario closes the loop (Theorem 1's claims, Figs. 2-5).
+#include <gtest/gtest.h>
+
+#include <cstring>
+
+#include "shipland/config/scenario_config.hpp"
+#include "shipland/io/trajectory_csv.hpp"
+#include "shipland/sim/simulator.hpp"
+#include "shipland/sim/summary.hpp"
+
+using namespace shipland;
+
+namespace {
+sim::Scenario Paper() {
+  return config::LoadScenarioFile(std::string(SHIPLAND_SOURCE_DIR) + "/configs/paper.yaml")
+      .scenario;
+}
+}  // namespace
+
+TEST(ClosedLoop, PaperScenarioLands) {
+  const sim::Scenario s = Paper();
+  sim::Simulator simulator(s);
+  sim::SummaryOptions opt;
+  opt.horizon_s = s.sim.horizon_s;
+  sim::SummaryAccumulator acc(opt);
+  core::Vec4 max_err_late = core::Vec4::Zero();
+  core::Vec4 max_e1_late = core::Vec4::Zero();
+  std::int64_t outside = 0;
+  for (;;) {
+    const sim::StepRecord& r = simulator.record();
+    acc.Add(r);
+    // U stays inside its bounds at every step.
+    for (int i = 0; i < 4; ++i) {
+      if (r.control.U[i] < s.controller.bounds.lower[i] ||
+          r.control.U[i] > s.controller.bounds.upper[i]) {
+        ++outside;
+      }
+    }
+    if (r.t_s >= 10.0) {
+      max_err_late = max_err_late.cwiseMax((r.D - r.Dhat).cwiseAbs());
+      max_e1_late = max_e1_late.cwiseMax(r.rel.e1.cwiseAbs());
+    }
+    if (simulator.Done()) break;
+    simulator.Advance();
+  }
+  EXPECT_EQ(outside, 0);
+  const sim::Summary sum = acc.Result();
+  ASSERT_TRUE(sum.finite);
+  EXPECT_EQ(sum.steps, 60001);
+  // e1 starts at [0.5 m, -9.7 deg, 9.7 deg, -2 rad] ...
+  EXPECT_GT(sum.e1_max_abs[0], 0.49);
+  EXPECT_GT(sum.e1_max_abs[3], 1.99);
+  // ... and after 10 s stays in a small neighbourhood of zero: a few cm, a fraction of a degree
+  // (the noise zeta keeps it from reaching zero exactly).
+  EXPECT_LT(max_e1_late[0], 0.03);
+  EXPECT_LT(max_e1_late[1], 0.01);
+  EXPECT_LT(max_e1_late[2], 0.01);
+  EXPECT_LT(max_e1_late[3], 0.01);
+  ASSERT_TRUE(sum.z_settle_time_s.has_value());
+  EXPECT_LT(*sum.z_settle_time_s, 10.0);
+  // Saturation is real in the transient (U4, the yaw channel, starts at its bound) ...
+  EXPECT_GT(sum.saturated_fraction_per_input[3], 0.0);
+  // ... and D - D_hat stays bounded after the transient: of the order of the noise
+  // (zeta has standard deviation 0.1, i.e. 0.05 m/s^2 in channel 1, 0.08 rad/s^2 in 2-3).
+  for (int i = 0; i < 4; ++i) EXPECT_LT(max_err_late[i], 1.0) << "channel " << i;
+}
+
+TEST(ClosedLoop, SameSeedIsBitIdenticalAndSeedMatters) {
+  auto run = [](const sim::Scenario& s) {
+    sim::Simulator simulator(s);
+    std::vector<io::TrajectoryRow> rows;
+    for (;;) {
+      rows.push_back(io::RowFromRecord(simulator.record()));
+      if (simulator.Done()) break;
+      simulator.Advance();
+    }
+    return rows;
+  };
+  sim::Scenario s = Paper();
+  s.sim.horizon_s = 5.0;
+  const auto a = run(s);
+  const auto b = run(s);
+  ASSERT_EQ(a.size(), b.size());
+  EXPECT_EQ(std::memcmp(a.data(), b.data(), a.size() * sizeof(io::TrajectoryRow)), 0);
+  s.sim.seed = 2;
+  const auto c = run(s);
+  EXPECT_NE(std::memcmp(a.data(), c.data(), a.size() * sizeof(io::TrajectoryRow)), 0);
+}
+
+TEST(ClosedLoop, ResetRestartsTheSameRun) {
+  sim::Scenario s = Paper();
+  s.sim.horizon_s = 1.0;
+  sim::Simulator simulator(s);
+  while (!simulator.Done()) simulator.Advance();
+  const io::TrajectoryRow first_end = io::RowFromRecord(simulator.record());
+  simulator.Reset();
+  EXPECT_EQ(simulator.record().k, 0);
+  while (!simulator.Done()) simulator.Advance();
+  EXPECT_EQ(io::RowFromRecord(simulator.record()).v, first_end.v);
+}

@@ -1,0 +1,137 @@
+// Scenario files: the paper's loads; each class of bad input is refused with a message that
+// names the file, the line and the key.
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <sstream>
+
+#include "shipland/config/scenario_config.hpp"
+
+using namespace shipland::config;
+
+namespace {
+const std::string kPaperPath = std::string(SHIPLAND_SOURCE_DIR) + "/configs/paper.yaml";
+
+std::string PaperText() {
+  std::ifstream in(kPaperPath);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+// The paper's text with one substring replaced (which must be there).
+std::string With(const std::string& from, const std::string& to) {
+  std::string t = PaperText();
+  const auto pos = t.find(from);
+  EXPECT_NE(pos, std::string::npos) << from;
+  if (pos != std::string::npos) t.replace(pos, from.size(), to);
+  return t;
+}
+
+std::string ErrorOf(const std::string& text) {
+  try {
+    LoadScenarioText(text, "bad.yaml");
+  } catch (const ConfigError& e) {
+    return e.what();
+  }
+  ADD_FAILURE() << "accepted";
+  return "";
+}
+
+void ExpectRefused(const std::string& text, const std::vector<std::string>& parts) {
+  const std::string msg = ErrorOf(text);
+  EXPECT_EQ(msg.rfind("bad.yaml:", 0), 0u) << msg;  // file and line first
+  for (const auto& p : parts) EXPECT_NE(msg.find(p), std::string::npos) << msg << "\n  lacks: " << p;
+}
+}  // namespace
+
+TEST(Config, PaperLoadsWithEverySectionIvNumber) {
+  const ScenarioConfig c = LoadScenarioFile(kPaperPath);
+  const auto& s = c.scenario;
+  EXPECT_EQ(s.quadrotor.mass_kg, 2.0);
+  EXPECT_EQ(s.quadrotor.inertia_kgm2.z(), 2.4832);
+  EXPECT_NEAR(s.quadrotor_initial.eta_rad.x(), -9.7 * M_PI / 180, 1e-15);
+  EXPECT_NEAR(s.quadrotor_initial.Omega_B_radps.z(), 5.73 * M_PI / 180, 1e-15);
+  EXPECT_EQ(s.vessel.m22_kg, 250.0);
+  EXPECT_EQ(s.vessel.d44, 50.0);
+  EXPECT_EQ(s.vessel_initial.psi2_rad, 2.0);
+  EXPECT_EQ(s.vessel_disturbance.beta.y(), 1.75);
+  EXPECT_EQ(s.quadrotor_disturbance.torque_quadratic.z(), 0.15);
+  EXPECT_EQ(s.controller.k2[1], 3.5);
+  EXPECT_EQ(s.controller.bounds.lower[1], -2.0);
+  EXPECT_EQ(s.controller.bounds.upper[0], 10.0);
+  EXPECT_EQ(s.observer.L[3], 0.3);
+  EXPECT_EQ(s.ControlSteps(), 60000);
+  EXPECT_EQ(c.timing.mode, TimingMode::kLockstep);
+  // Theorem 1 is a warning, not a refusal (READING 6).
+  ASSERT_EQ(c.warnings.size(), 1u);
+  EXPECT_NE(c.warnings[0].find("observer.L"), std::string::npos);
+  EXPECT_NE(c.warnings[0].find("Theorem 1"), std::string::npos);
+}
+
+TEST(Config, TheoremWarningGoesAwayWithLargeEnoughL) {
+  const auto c = LoadScenarioText(With("L: [0.3, 0.3, 0.3, 0.3]", "L: [0.5, 0.6, 0.7, 0.8]"), "x");
+  EXPECT_TRUE(c.warnings.empty());
+}
+
+TEST(Config, UnknownKeyRefused) {
+  ExpectRefused(With("  mass_kg: 2.0", "  mass_kg: 2.0\n  mas_kg: 2.0"),
+                {"quadrotor.mas_kg", "unknown key", "mass_kg"});
+  ExpectRefused(PaperText() + "extra_section: 1\n", {"extra_section", "unknown key"});
+}
+
+TEST(Config, MissingKeyRefused) {
+  ExpectRefused(With("  gravity_mps2: 9.8", "  # gravity removed"), {"missing key 'quadrotor.gravity_mps2'"});
+  ExpectRefused(With("d44: 50.0", "dd: 50.0"), {"vessel.damping.d44"});
+}
+
+TEST(Config, WrongTypeRefused) {
+  ExpectRefused(With("mass_kg: 2.0", "mass_kg: two"), {"quadrotor.mass_kg", "'two' is not a number"});
+  ExpectRefused(With("k1: [0.01, 0.1, 1.0, 2.0]", "k1: [0.01, 0.1, 1.0]"),
+                {"controller.k1", "list of 4 numbers"});
+  ExpectRefused(With("seed: 1", "seed: -3"), {"simulation.seed", "whole number"});
+  ExpectRefused(With("mode: lockstep", "mode: fast"), {"timing.mode", "lockstep, realtime"});
+  ExpectRefused(With("  inertia: {m11_kg", "  inertia: 3\n  x: {m11_kg"), {"vessel.inertia", "mapping"});
+}
+
+TEST(Config, NonPositiveMassOrInertiaRefused) {
+  ExpectRefused(With("mass_kg: 2.0", "mass_kg: -2.0"), {":14:", "quadrotor.mass_kg", "-2.0", "> 0"});
+  ExpectRefused(With("mass_kg: 2.0", "mass_kg: 0"), {"quadrotor.mass_kg", "> 0"});
+  ExpectRefused(With("[1.2416, 1.2416, 2.4832]", "[1.2416, 0.0, 2.4832]"),
+                {"quadrotor.inertia_kgm2[1]", "> 0"});
+  ExpectRefused(With("m33_kg: 90.0", "m33_kg: -90.0"), {"vessel.inertia.m33_kg", "> 0"});
+}
+
+TEST(Config, NonPositiveGainRefused) {
+  ExpectRefused(With("k1: [0.01,", "k1: [0.0,"), {"controller.k1[0]", "> 0"});
+  ExpectRefused(With("k2: [1.0, 3.5", "k2: [1.0, -3.5"), {"controller.k2[1]", "> 0"});
+  ExpectRefused(With("L: [0.3, 0.3, 0.3, 0.3]", "L: [0.3, 0.3, 0.3, 0]"), {"observer.L[3]", "> 0"});
+}
+
+TEST(Config, BoundsWithLowerAboveUpperRefused) {
+  ExpectRefused(With("lower: [0.0, -2.0, -2.0, -6.0]", "lower: [0.0, -2.0, 7.0, -6.0]"),
+                {"controller.saturation.lower[2]", "7", "upper[2]", "6"});
+}
+
+TEST(Config, PitchOutsideOpenIntervalRefused) {
+  ExpectRefused(With("attitude_deg: [-9.7, 9.7, 0.0]", "attitude_deg: [-9.7, 90, 0.0]"),
+                {"quadrotor.initial.attitude_deg[1]", "90", "-90 and 90"});
+  ExpectRefused(With("attitude_deg: [-9.7, 9.7, 0.0]", "attitude_deg: [-9.7, -95.5, 0.0]"),
+                {"quadrotor.initial.attitude_deg[1]", "-95.5"});
+}
+
+TEST(Config, StepsMustDivide) {
+  ExpectRefused(With("control_dt_s: 0.001", "control_dt_s: 0.0015"),
+                {"simulation.control_dt_s", "multiple of plant_dt_s"});
+}
+
+TEST(Config, FileProblemsRefused) {
+  try {
+    LoadScenarioFile("/nonexistent/scenario.yaml");
+    FAIL();
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("/nonexistent/scenario.yaml: cannot open"), std::string::npos);
+  }
+  EXPECT_NE(ErrorOf("").find("empty"), std::string::npos);
+  EXPECT_NE(ErrorOf("simulation: [1, 2\n").find("not valid YAML"), std::string::npos);
+}
