@@ -107,10 +107,9 @@ void BM_SimulatorPaperScenario(benchmark::State& state) {
   }
   state.counters["real_time_x"] = benchmark::Counter(
       s.sim.horizon_s * static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
-  state.counters["steps_per_s"] =
-      benchmark::Counter(static_cast<double>(simulator.control_steps()) *
-                             static_cast<double>(state.iterations()),
-                         benchmark::Counter::kIsRate);
+  state.counters["steps_per_s"] = benchmark::Counter(
+      static_cast<double>(simulator.control_steps()) * static_cast<double>(state.iterations()),
+      benchmark::Counter::kIsRate);
 }
 BENCHMARK(BM_SimulatorPaperScenario)->Unit(benchmark::kMillisecond);
 

@@ -41,7 +41,8 @@ std::string ErrorOf(const std::string& text) {
 void ExpectRefused(const std::string& text, const std::vector<std::string>& parts) {
   const std::string msg = ErrorOf(text);
   EXPECT_EQ(msg.rfind("bad.yaml:", 0), 0u) << msg;  // file and line first
-  for (const auto& p : parts) EXPECT_NE(msg.find(p), std::string::npos) << msg << "\n  lacks: " << p;
+  for (const auto& p : parts)
+    EXPECT_NE(msg.find(p), std::string::npos) << msg << "\n  lacks: " << p;
 }
 }  // namespace
 
@@ -81,21 +82,25 @@ TEST(Config, UnknownKeyRefused) {
 }
 
 TEST(Config, MissingKeyRefused) {
-  ExpectRefused(With("  gravity_mps2: 9.8", "  # gravity removed"), {"missing key 'quadrotor.gravity_mps2'"});
+  ExpectRefused(With("  gravity_mps2: 9.8", "  # gravity removed"),
+                {"missing key 'quadrotor.gravity_mps2'"});
   ExpectRefused(With("d44: 50.0", "dd: 50.0"), {"vessel.damping.d44"});
 }
 
 TEST(Config, WrongTypeRefused) {
-  ExpectRefused(With("mass_kg: 2.0", "mass_kg: two"), {"quadrotor.mass_kg", "'two' is not a number"});
+  ExpectRefused(With("mass_kg: 2.0", "mass_kg: two"),
+                {"quadrotor.mass_kg", "'two' is not a number"});
   ExpectRefused(With("k1: [0.01, 0.1, 1.0, 2.0]", "k1: [0.01, 0.1, 1.0]"),
                 {"controller.k1", "list of 4 numbers"});
   ExpectRefused(With("seed: 1", "seed: -3"), {"simulation.seed", "whole number"});
   ExpectRefused(With("mode: lockstep", "mode: fast"), {"timing.mode", "lockstep, realtime"});
-  ExpectRefused(With("  inertia: {m11_kg", "  inertia: 3\n  x: {m11_kg"), {"vessel.inertia", "mapping"});
+  ExpectRefused(With("  inertia: {m11_kg", "  inertia: 3\n  x: {m11_kg"),
+                {"vessel.inertia", "mapping"});
 }
 
 TEST(Config, NonPositiveMassOrInertiaRefused) {
-  ExpectRefused(With("mass_kg: 2.0", "mass_kg: -2.0"), {":14:", "quadrotor.mass_kg", "-2.0", "> 0"});
+  ExpectRefused(With("mass_kg: 2.0", "mass_kg: -2.0"),
+                {":14:", "quadrotor.mass_kg", "-2.0", "> 0"});
   ExpectRefused(With("mass_kg: 2.0", "mass_kg: 0"), {"quadrotor.mass_kg", "> 0"});
   ExpectRefused(With("[1.2416, 1.2416, 2.4832]", "[1.2416, 0.0, 2.4832]"),
                 {"quadrotor.inertia_kgm2[1]", "> 0"});
@@ -130,7 +135,8 @@ TEST(Config, FileProblemsRefused) {
     LoadScenarioFile("/nonexistent/scenario.yaml");
     FAIL();
   } catch (const ConfigError& e) {
-    EXPECT_NE(std::string(e.what()).find("/nonexistent/scenario.yaml: cannot open"), std::string::npos);
+    EXPECT_NE(std::string(e.what()).find("/nonexistent/scenario.yaml: cannot open"),
+              std::string::npos);
   }
   EXPECT_NE(ErrorOf("").find("empty"), std::string::npos);
   EXPECT_NE(ErrorOf("simulation: [1, 2\n").find("not valid YAML"), std::string::npos);

@@ -21,8 +21,12 @@ void* operator new(std::size_t n) {
   if (void* p = std::malloc(n == 0 ? 1 : n)) return p;
   throw std::bad_alloc();
 }
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+void operator delete(void* p) noexcept {
+  std::free(p);
+}
+void operator delete(void* p, std::size_t) noexcept {
+  std::free(p);
+}
 
 using namespace shipland;
 
@@ -67,7 +71,8 @@ TEST(NoAlloc, ObserverControllerAndPlantStepsAllocateNothing) {
   core::ControlOutput out;
   const long n = AllocationsIn([&] {
     for (int k = 0; k < 100; ++k) {
-      const core::QuadrotorInput in = core::ThrustTorqueFromInput(s.quadrotor, quad.state().eta_rad, out.U);
+      const core::QuadrotorInput in =
+          core::ThrustTorqueFromInput(s.quadrotor, quad.state().eta_rad, out.U);
       vessel.Step(k * 1e-3, 1e-3);
       quad.Step(k * 1e-3, 1e-3, in);
       const core::RelativeState rel =

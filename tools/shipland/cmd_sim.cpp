@@ -70,10 +70,10 @@ int RunSim(const SimOptions& o) {
     const double wall =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     const sim::Summary s = summary.Result();
-    io::WriteJsonFile(summary_path, io::SummaryToJson(s, sopt, scenario,
-                                                      io::RunInfo{o.config, "sim", wall}));
-    spdlog::info("wrote {} and {} ({:.3f} s wall, {:.0f}x real time)", csv_path, summary_path,
-                 wall, sopt.horizon_s / wall);
+    io::WriteJsonFile(summary_path,
+                      io::SummaryToJson(s, sopt, scenario, io::RunInfo{o.config, "sim", wall}));
+    spdlog::info("wrote {} and {} ({:.3f} s wall, {:.0f}x real time)", csv_path, summary_path, wall,
+                 sopt.horizon_s / wall);
     spdlog::info("final e1 = [{:.4g} m, {:.4g}, {:.4g}, {:.4g} rad]; |z_e| < {} m from t = {}",
                  s.e1_final[0], s.e1_final[1], s.e1_final[2], s.e1_final[3], sopt.settle_band_m,
                  s.z_settle_time_s ? fmt::format("{:.3f} s", *s.z_settle_time_s)
@@ -94,8 +94,9 @@ int RunSim(const SimOptions& o) {
 Action AddSimCommand(CLI::App& app) {
   auto o = std::make_shared<SimOptions>();
   CLI::App* sub = app.add_subcommand(
-      "sim", "Run a scenario in one process (the reference for every distributed run); writes "
-             "DIR/trajectory.csv and DIR/summary.json");
+      "sim",
+      "Run a scenario in one process (the reference for every distributed run); writes "
+      "DIR/trajectory.csv and DIR/summary.json");
   sub->add_option("config", o->config, "scenario file, e.g. configs/paper.yaml")
       ->required()
       ->check(CLI::ExistingFile);

@@ -6,8 +6,9 @@
 #include "commands.hpp"
 
 int main(int argc, char** argv) {
-  CLI::App app{"shipland: land a quadrotor on a moving vessel (disturbance observer + saturated "
-               "backstepping), as a distributed DDS system or a single-process simulator"};
+  CLI::App app{
+      "shipland: land a quadrotor on a moving vessel (disturbance observer + saturated "
+      "backstepping), as a distributed DDS system or a single-process simulator"};
   app.set_version_flag("--version", std::string("shipland ") + SHIPLAND_VERSION);
   app.require_subcommand(1);
   std::string level = "info";

@@ -66,7 +66,8 @@ void ReadQuadrotor(MapReader m, core::QuadrotorParams& p, core::QuadrotorState& 
   Eigen::Vector3d att = init.Vector<3>("attitude_deg", Any());
   const YAML::Node pitch = init.node()["attitude_deg"][1];
   const std::string bad_tilt = OpenInterval(-90.0, 90.0, "degrees (Assumption 2)")(att.y());
-  if (!bad_tilt.empty()) init.Fail(pitch, "attitude_deg[1]", pitch.Scalar() + " is not allowed: pitch " + bad_tilt);
+  if (!bad_tilt.empty())
+    init.Fail(pitch, "attitude_deg[1]", pitch.Scalar() + " is not allowed: pitch " + bad_tilt);
   const std::string bad_roll = OpenInterval(-90.0, 90.0, "degrees (n(eta1) > 0)")(att.x());
   if (!bad_roll.empty()) {
     const YAML::Node roll = init.node()["attitude_deg"][0];

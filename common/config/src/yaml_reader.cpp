@@ -112,7 +112,9 @@ std::string MapReader::OneOf(const std::string& key, const std::vector<std::stri
       if (n.Scalar() == a) return a;
     }
   }
-  Fail(n, key, "'" + (n.IsScalar() ? n.Scalar() : YAML::Dump(n)) + "' is not allowed: must be one of " + list);
+  Fail(n, key,
+       "'" + (n.IsScalar() ? n.Scalar() : YAML::Dump(n)) + "' is not allowed: must be one of " +
+           list);
 }
 
 void MapReader::Finish() const {

@@ -58,8 +58,8 @@ Eigen::Matrix<double, N, 1> MapReader::Vector(const std::string& key, const Numb
   if (!n.IsSequence() || n.size() != static_cast<std::size_t>(N)) {
     Fail(n, key,
          "expected a list of " + std::to_string(N) + " numbers, got " +
-             (n.IsSequence() ? "a list of " + std::to_string(n.size()) : std::string("'") +
-                                                                            YAML::Dump(n) + "'"));
+             (n.IsSequence() ? "a list of " + std::to_string(n.size())
+                             : std::string("'") + YAML::Dump(n) + "'"));
   }
   Eigen::Matrix<double, N, 1> v;
   for (int i = 0; i < N; ++i) {

@@ -25,16 +25,16 @@ ControlOutput BacksteppingController::Compute(const RelativeState& rel, const Ve
   const Vec4& k1 = params_.k1;
   const Vec4& k2 = params_.k2;
   ControlOutput out;
-  out.z1 = rel.e1 - ref.e1d;                                           // (16)
+  out.z1 = rel.e1 - ref.e1d;  // (16)
   const Vec4 inner = -k1.cwiseProduct(out.z1) + ref.e1d_dot;
-  out.alpha = rel.R_inv * inner;                                       // (22)
-  out.z2 = rel.e2 - out.alpha;                                         // (17)
+  out.alpha = rel.R_inv * inner;  // (22)
+  out.z2 = rel.e2 - out.alpha;    // (17)
   const Vec4 alpha_dot =
       rel.R_inv_dot * inner +
       rel.R_inv * (-k1.cwiseProduct(rel.e1_dot - ref.e1d_dot) + ref.e1d_ddot);  // (27)
-  out.U0 = -k2.cwiseProduct(out.z2) - rel.R.transpose() * out.z1 + alpha_dot - rel.f -
-           Dhat;                                                       // (26)
-  out.U = Saturate(out.U0, params_.bounds, &out.saturated_mask);       // (10)
+  out.U0 =
+      -k2.cwiseProduct(out.z2) - rel.R.transpose() * out.z1 + alpha_dot - rel.f - Dhat;  // (26)
+  out.U = Saturate(out.U0, params_.bounds, &out.saturated_mask);                         // (10)
   return out;
 }
 

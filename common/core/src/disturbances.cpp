@@ -10,8 +10,8 @@ double SignedPower(double x, double beta) {
   return x > 0.0 ? m : -m;
 }
 
-VesselDisturbanceTerms EvalVesselDisturbance(const VesselDisturbanceParams& p, double t,
-                                             double u2, double v2, double r2) {
+VesselDisturbanceTerms EvalVesselDisturbance(const VesselDisturbanceParams& p, double t, double u2,
+                                             double v2, double r2) {
   VesselDisturbanceTerms d;
   d.d_tf.x() = p.alpha.x() * SignedPower(u2, p.beta.x());
   d.d_tf.y() = p.alpha.y() * SignedPower(v2, p.beta.y());
@@ -20,9 +20,9 @@ VesselDisturbanceTerms EvalVesselDisturbance(const VesselDisturbanceParams& p, d
   return d;
 }
 
-QuadrotorDisturbanceTerms EvalQuadrotorDisturbance(const QuadrotorDisturbanceParams& p,
-                                                   double t, const Vec3& Omega,
-                                                   const Vec3& zeta1, const Vec3& zeta2) {
+QuadrotorDisturbanceTerms EvalQuadrotorDisturbance(const QuadrotorDisturbanceParams& p, double t,
+                                                   const Vec3& Omega, const Vec3& zeta1,
+                                                   const Vec3& zeta2) {
   QuadrotorDisturbanceTerms d;
   const double s = std::sin(p.omega0_radps * t), c = std::cos(p.omega0_radps * t);
   d.d_f_N = p.force_bias_N + s * p.force_sin_N + c * p.force_cos_N + zeta1;

@@ -11,8 +11,7 @@ void DisturbanceObserver::Reset(const RelativeState& rel0) {
   f_prev_ = rel0.f;
 }
 
-const Vec4& DisturbanceObserver::Update(const RelativeState& rel, const Vec4& U0_prev,
-                                        double dt) {
+const Vec4& DisturbanceObserver::Update(const RelativeState& rel, const Vec4& U0_prev, double dt) {
   const Vec4& L = params_.L;
   const Vec4 a = (-L * dt).array().exp().matrix();
   const Vec4 rate = (rel.e2 - e2_prev_) / dt - f_prev_ - U0_prev;

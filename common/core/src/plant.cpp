@@ -45,7 +45,9 @@ QuadrotorDisturbanceTerms QuadrotorPlant::DisturbanceAt(double t) const {
 VesselPlant::VesselPlant(const VesselParams& params, const VesselDisturbanceParams& dist)
     : model_(params), dist_(dist) {}
 
-void VesselPlant::Reset(const VesselState& x0) { state_ = x0; }
+void VesselPlant::Reset(const VesselState& x0) {
+  state_ = x0;
+}
 
 void VesselPlant::Step(double t, double dt) {
   const auto rhs = [&](double tau, const VesselState::Packed& x) {

@@ -52,7 +52,9 @@ Mat3 EulerRateMatrix(const EulerTrig& a) {  // (2)
 
 }  // namespace
 
-Mat3 BodyToEarth(const Vec3& eta) { return BodyToEarth(EulerTrig(eta)); }
+Mat3 BodyToEarth(const Vec3& eta) {
+  return BodyToEarth(EulerTrig(eta));
+}
 
 Eigen::Matrix<double, 1, 3> AltitudeRow(const Vec3& eta) {
   const double sf = std::sin(eta.x()), cf = std::cos(eta.x());
@@ -60,13 +62,15 @@ Eigen::Matrix<double, 1, 3> AltitudeRow(const Vec3& eta) {
   return {-st, ct * sf, ct * cf};
 }
 
-Mat3 EulerRateMatrix(const Vec3& eta) { return EulerRateMatrix(EulerTrig(eta)); }
+Mat3 EulerRateMatrix(const Vec3& eta) {
+  return EulerRateMatrix(EulerTrig(eta));
+}
 
 Mat3 EulerRateMatrixInverse(const Vec3& eta) {
   const double sf = std::sin(eta.x()), cf = std::cos(eta.x());
   const double st = std::sin(eta.y()), ct = std::cos(eta.y());
   Mat3 r;
-  r << 1.0, 0.0, -st,  //
+  r << 1.0, 0.0, -st,    //
       0.0, cf, sf * ct,  //
       0.0, -sf, cf * ct;
   return r;
@@ -77,7 +81,7 @@ Mat3 EulerRateMatrixInverseDot(const Vec3& eta, const Vec3& eta_dot) {
   const double st = std::sin(eta.y()), ct = std::cos(eta.y());
   const double fd = eta_dot.x(), td = eta_dot.y();
   Mat3 r;
-  r << 0.0, 0.0, -ct * td,  //
+  r << 0.0, 0.0, -ct * td,                         //
       0.0, -sf * fd, cf * ct * fd - sf * st * td,  //
       0.0, -cf * fd, -sf * ct * fd - cf * st * td;
   return r;
@@ -97,8 +101,8 @@ QuadrotorState::Packed QuadrotorModel::Derivative(const QuadrotorState::Packed& 
   // (3): m1 V' + S(Omega) m1 V = F - K_t V - m1 R^T g + d_f
   const Vec3 F(0.0, 0.0, u.F_total_N);
   const Vec3 gravity_B = R.row(2).transpose() * (m * params_.gravity_mps2);  // R^T g
-  const Vec3 V_dot = (F - params_.Kt_Ns_per_m.cwiseProduct(V) - gravity_B + d_f) / m -
-                     Omega.cross(V);
+  const Vec3 V_dot =
+      (F - params_.Kt_Ns_per_m.cwiseProduct(V) - gravity_B + d_f) / m - Omega.cross(V);
   // (3): I1 Omega' + S(Omega) I1 Omega = T - K_r Omega + d_m
   const Vec3 IOmega = I.cwiseProduct(Omega);
   const Vec3 Omega_dot =
@@ -106,7 +110,7 @@ QuadrotorState::Packed QuadrotorModel::Derivative(const QuadrotorState::Packed& 
           .cwiseQuotient(I);
 
   QuadrotorState::Packed dx;
-  dx.segment<3>(0) = R * V;                         // position; its z row is (1)
+  dx.segment<3>(0) = R * V;                          // position; its z row is (1)
   dx.segment<3>(3) = EulerRateMatrix(trig) * Omega;  // (1)
   dx.segment<3>(6) = V_dot;
   dx.segment<3>(9) = Omega_dot;

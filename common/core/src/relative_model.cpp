@@ -63,16 +63,14 @@ Vec4 ModelDisturbance(const QuadrotorParams& quad, const VesselParams& vessel, c
   return d;
 }
 
-Vec4 InputFromThrustTorque(const QuadrotorParams& quad, const Vec3& eta,
-                           const QuadrotorInput& in) {
+Vec4 InputFromThrustTorque(const QuadrotorParams& quad, const Vec3& eta, const QuadrotorInput& in) {
   Vec4 U;
   U[0] = std::cos(eta.y()) * std::cos(eta.x()) * in.F_total_N / quad.mass_kg;
   U.tail<3>() = in.M_B_Nm.cwiseQuotient(quad.inertia_kgm2);
   return U;
 }
 
-QuadrotorInput ThrustTorqueFromInput(const QuadrotorParams& quad, const Vec3& eta,
-                                     const Vec4& U) {
+QuadrotorInput ThrustTorqueFromInput(const QuadrotorParams& quad, const Vec3& eta, const Vec4& U) {
   QuadrotorInput in;
   in.F_total_N = quad.mass_kg * U[0] / (std::cos(eta.y()) * std::cos(eta.x()));
   in.M_B_Nm = quad.inertia_kgm2.cwiseProduct(U.tail<3>());

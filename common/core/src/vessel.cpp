@@ -45,8 +45,7 @@ VesselNominalAccel VesselModel::NominalAccel(const VesselState& s) const {
   VesselNominalAccel a;
   a.heave_mps2 = -p.d33 * s.w2_mps / p.m33_kg;
   a.yaw_radps2 =
-      (p.tau_z_Nm - p.d44 * s.r2_radps + (p.m11_kg - p.m22_kg) * s.u2_mps * s.v2_mps) /
-      p.m44_kgm2;
+      (p.tau_z_Nm - p.d44 * s.r2_radps + (p.m11_kg - p.m22_kg) * s.u2_mps * s.v2_mps) / p.m44_kgm2;
   return a;
 }
 

@@ -35,7 +35,8 @@ CsvTable ReadCsvTable(const std::string& path) {
     while (*p != '\0') {
       char* end = nullptr;
       row.push_back(std::strtod(p, &end));
-      if (end == p) throw std::runtime_error(path + ":" + std::to_string(line_no) + ": not a number");
+      if (end == p)
+        throw std::runtime_error(path + ":" + std::to_string(line_no) + ": not a number");
       p = end;
       if (*p == ',') ++p;
     }

@@ -6,7 +6,9 @@
 namespace shipland::io {
 
 namespace {
-nlohmann::json Array4(const core::Vec4& v) { return {v[0], v[1], v[2], v[3]}; }
+nlohmann::json Array4(const core::Vec4& v) {
+  return {v[0], v[1], v[2], v[3]};
+}
 }  // namespace
 
 nlohmann::json SummaryToJson(const sim::Summary& s, const sim::SummaryOptions& o,

@@ -5,10 +5,14 @@
 namespace shipland::sim {
 
 namespace {
-std::int64_t Ratio(double a, double b) { return static_cast<std::int64_t>(std::llround(a / b)); }
+std::int64_t Ratio(double a, double b) {
+  return static_cast<std::int64_t>(std::llround(a / b));
+}
 }  // namespace
 
-std::int64_t Scenario::ControlSteps() const { return Ratio(sim.horizon_s, sim.control_dt_s); }
+std::int64_t Scenario::ControlSteps() const {
+  return Ratio(sim.horizon_s, sim.control_dt_s);
+}
 int Scenario::PlantStepsPerControlStep() const {
   return static_cast<int>(Ratio(sim.control_dt_s, sim.plant_dt_s));
 }
@@ -20,8 +24,8 @@ core::Vec4 TrueLumpedDisturbance(const Scenario& s, const core::QuadrotorPlant& 
                                  const core::VesselPlant& vessel, double t,
                                  const core::ControlOutput& control, core::Vec4* d_out) {
   const core::Vec4 d =
-      core::ModelDisturbance(s.quadrotor, s.vessel, quad.state().eta_rad,
-                             quad.DisturbanceAt(t), vessel.DisturbanceAt(t));  // (8)
+      core::ModelDisturbance(s.quadrotor, s.vessel, quad.state().eta_rad, quad.DisturbanceAt(t),
+                             vessel.DisturbanceAt(t));  // (8)
   if (d_out != nullptr) *d_out = d;
   return control.U - control.U0 + d;  // (12)
 }

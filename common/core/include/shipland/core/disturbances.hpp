@@ -43,9 +43,9 @@ struct QuadrotorDisturbanceTerms {
 };
 
 // d_f and d_m of Section IV at time t and body rates Omega, with the held noise samples.
-QuadrotorDisturbanceTerms EvalQuadrotorDisturbance(const QuadrotorDisturbanceParams& p,
-                                                   double t_s, const Vec3& Omega_B_radps,
-                                                   const Vec3& zeta1, const Vec3& zeta2);
+QuadrotorDisturbanceTerms EvalQuadrotorDisturbance(const QuadrotorDisturbanceParams& p, double t_s,
+                                                   const Vec3& Omega_B_radps, const Vec3& zeta1,
+                                                   const Vec3& zeta2);
 
 // Normally distributed samples from a seeded 64-bit Mersenne Twister. The transform from
 // the generator's integers to normals is written out here (Box-Muller) rather than taken

@@ -11,18 +11,18 @@
 namespace shipland::core {
 
 struct QuadrotorParams {
-  double mass_kg = 2.0;                                // m1
-  Vec3 inertia_kgm2 = Vec3(1.2416, 1.2416, 2.4832);    // diag(Ix, Iy, Iz)
-  Vec3 Kt_Ns_per_m = Vec3::Constant(0.01);             // translational friction K_t
-  Vec3 Kr_Nms_per_rad = Vec3::Constant(0.001);         // rotational friction K_r
-  double gravity_mps2 = 9.8;                           // g_s
+  double mass_kg = 2.0;                              // m1
+  Vec3 inertia_kgm2 = Vec3(1.2416, 1.2416, 2.4832);  // diag(Ix, Iy, Iz)
+  Vec3 Kt_Ns_per_m = Vec3::Constant(0.01);           // translational friction K_t
+  Vec3 Kr_Nms_per_rad = Vec3::Constant(0.001);       // rotational friction K_r
+  double gravity_mps2 = 9.8;                         // g_s
 };
 
 struct QuadrotorState {
-  Vec3 p_E_m = Vec3::Zero();            // position in E; p_E_m.z() is the altitude z1
-  Vec3 eta_rad = Vec3::Zero();          // eta1 = [phi1, theta1, psi1]
-  Vec3 V_B_mps = Vec3::Zero();          // V1 = [u1, v1, w1] in B1
-  Vec3 Omega_B_radps = Vec3::Zero();    // Omega1 = [p1, q1, r1] in B1
+  Vec3 p_E_m = Vec3::Zero();          // position in E; p_E_m.z() is the altitude z1
+  Vec3 eta_rad = Vec3::Zero();        // eta1 = [phi1, theta1, psi1]
+  Vec3 V_B_mps = Vec3::Zero();        // V1 = [u1, v1, w1] in B1
+  Vec3 Omega_B_radps = Vec3::Zero();  // Omega1 = [p1, q1, r1] in B1
 
   using Packed = Eigen::Matrix<double, 12, 1>;
   Packed Pack() const;

@@ -40,9 +40,8 @@ RelativeState ComputeRelative(const QuadrotorParams& quad, const QuadrotorState&
                               const VesselKinematics& vessel);
 
 // d of (8): the part of the relative acceleration that the disturbance terms cause.
-Vec4 ModelDisturbance(const QuadrotorParams& quad, const VesselParams& vessel,
-                      const Vec3& eta1_rad, const QuadrotorDisturbanceTerms& dq,
-                      const VesselDisturbanceTerms& dv);
+Vec4 ModelDisturbance(const QuadrotorParams& quad, const VesselParams& vessel, const Vec3& eta1_rad,
+                      const QuadrotorDisturbanceTerms& dq, const VesselDisturbanceTerms& dv);
 
 // U of (8) from thrust and torques (READING 5): U1 = n F_total / m1 is an acceleration,
 // U2..U4 = M / I are angular accelerations.

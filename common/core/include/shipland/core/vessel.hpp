@@ -11,8 +11,8 @@ namespace shipland::core {
 
 struct VesselParams {
   double m11_kg = 200.0, m22_kg = 250.0, m33_kg = 90.0, m44_kgm2 = 80.0;  // M1, M2
-  double d11 = 70.0, d22 = 100.0, d33 = 60.0, d44 = 50.0;                // D1, D2
-  double tau_x_N = 15.0, tau_y_N = 10.0, tau_z_Nm = 5.0;                 // Gamma1, Gamma2
+  double d11 = 70.0, d22 = 100.0, d33 = 60.0, d44 = 50.0;                 // D1, D2
+  double tau_x_N = 15.0, tau_y_N = 10.0, tau_z_Nm = 5.0;                  // Gamma1, Gamma2
 };
 
 struct VesselState {

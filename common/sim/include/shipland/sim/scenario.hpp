@@ -33,7 +33,7 @@ struct Scenario {
   core::Reference reference;
 
   // Derived step counts (the settings are validated to be whole multiples).
-  std::int64_t ControlSteps() const;         // number of control steps in the horizon
+  std::int64_t ControlSteps() const;  // number of control steps in the horizon
   int PlantStepsPerControlStep() const;
   int PlantStepsPerNoiseDraw() const;
 };

@@ -12,8 +12,8 @@ namespace shipland::sim {
 
 struct SummaryOptions {
   double horizon_s = 60.0;
-  double rms_window_s = 10.0;        // RMS of e1 over the last this many seconds
-  double settle_band_m = 0.05;       // |z_e| threshold for the settling time
+  double rms_window_s = 10.0;          // RMS of e1 over the last this many seconds
+  double settle_band_m = 0.05;         // |z_e| threshold for the settling time
   double observer_transient_s = 10.0;  // max |D - D_hat| is taken after this time
 };
 
@@ -22,7 +22,7 @@ struct Summary {
   core::Vec4 e1_rms_window = core::Vec4::Zero();
   core::Vec4 e1_max_abs = core::Vec4::Zero();
   std::optional<double> z_settle_time_s;  // empty: |z_e| was outside the band at the end
-  double saturated_fraction = 0.0;         // fraction of steps with any input clipped
+  double saturated_fraction = 0.0;        // fraction of steps with any input clipped
   std::array<double, 4> saturated_fraction_per_input{};
   core::Vec4 observer_error_max_after_transient = core::Vec4::Zero();
   std::int64_t steps = 0;
