@@ -36,3 +36,13 @@ add_test(NAME cli.errors
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/errors.sh $<TARGET_FILE:shipland>
           ${PROJECT_SOURCE_DIR}/configs/paper.yaml ${CMAKE_CURRENT_BINARY_DIR}/cli_errors)
 set_tests_properties(cli.sim_repeatable_and_plot cli.errors PROPERTIES LABELS cli)
+
+# DDS glue. Every DDS test process ignores a stray DEFAULT_FASTRTPS_PROFILES.xml in its working
+# directory (SKIP_DEFAULT_XML_FILE is the name Fast DDS 2.9 reads), and a fixture first removes
+# shared-memory files that crashed runs left in /dev/shm.
+add_executable(shipland_dds_tests dds/test_dds.cpp)
+target_link_libraries(shipland_dds_tests PRIVATE shipland_dds GTest::gtest_main)
+add_test(NAME dds.shm_clean COMMAND fastdds shm clean)
+set_tests_properties(dds.shm_clean PROPERTIES FIXTURES_SETUP dds_shm LABELS dds)
+gtest_discover_tests(shipland_dds_tests DISCOVERY_TIMEOUT 60
+  PROPERTIES LABELS dds FIXTURES_REQUIRED dds_shm ENVIRONMENT SKIP_DEFAULT_XML_FILE=1)

@@ -1,0 +1,207 @@
+// Typed DataWriter and DataReader wrappers. Each attaches its listener to the DataWriter or
+// DataReader itself (not to the publisher or participant) and counts what the DDS status
+// callbacks report. A reader's listener only hands samples off to a latest-value mailbox; the
+// component's own loop reads it. No control math runs on a middleware thread.
+#pragma once
+
+#include <atomic>
+#include <chrono>
+#include <condition_variable>
+#include <cstdint>
+#include <fastdds/dds/publisher/DataWriter.hpp>
+#include <fastdds/dds/publisher/DataWriterListener.hpp>
+#include <fastdds/dds/subscriber/DataReader.hpp>
+#include <fastdds/dds/subscriber/DataReaderListener.hpp>
+#include <fastdds/dds/subscriber/SampleInfo.hpp>
+#include <functional>
+#include <mutex>
+#include <optional>
+#include <string>
+
+#include "shipland/dds/clock.hpp"
+#include "shipland/dds/participant.hpp"
+
+namespace shipland::dds {
+
+struct WriterCounters {
+  std::atomic<std::uint64_t> published{0};
+  std::atomic<std::uint32_t> offered_deadline_missed{0};
+  std::atomic<std::int32_t> matched{0};
+};
+
+struct ReaderCounters {
+  std::atomic<std::uint64_t> received{0};
+  std::atomic<std::uint32_t> requested_deadline_missed{0};
+  std::atomic<std::uint32_t> samples_lost{0};
+  std::atomic<std::uint32_t> liveliness_changes{0};
+  std::atomic<std::int32_t> matched{0};
+};
+
+template <typename PubSubType>
+class Writer : public eprosima::fastdds::dds::DataWriterListener {
+ public:
+  using Sample = typename PubSubType::type;
+
+  Writer(Participant& p, const std::string& topic, const std::string& profile) : topic_(topic) {
+    writer_ =
+        p.publisher()->create_datawriter_with_profile(p.GetTopic<PubSubType>(topic), profile, this);
+    if (writer_ == nullptr) {
+      throw DdsError("cannot create a writer for " + topic + " from QoS profile '" + profile + "'");
+    }
+    publisher_ = p.publisher();
+  }
+  ~Writer() override {
+    if (writer_ != nullptr) publisher_->delete_datawriter(writer_);
+  }
+  Writer(const Writer&) = delete;
+  Writer& operator=(const Writer&) = delete;
+
+  // Writes the sample as it is (the caller stamps it, see StampNow).
+  bool Publish(Sample& sample) {
+    if (!writer_->write(&sample)) return false;
+    counters_.published.fetch_add(1, std::memory_order_relaxed);
+    return true;
+  }
+
+  const WriterCounters& counters() const { return counters_; }
+  const std::string& topic() const { return topic_; }
+  eprosima::fastdds::dds::DataWriter* get() const { return writer_; }
+
+  void on_offered_deadline_missed(
+      eprosima::fastdds::dds::DataWriter*,
+      const eprosima::fastdds::dds::OfferedDeadlineMissedStatus& status) override {
+    counters_.offered_deadline_missed.store(static_cast<std::uint32_t>(status.total_count));
+  }
+  void on_publication_matched(
+      eprosima::fastdds::dds::DataWriter*,
+      const eprosima::fastdds::dds::PublicationMatchedStatus& status) override {
+    counters_.matched.store(status.current_count);
+  }
+
+ private:
+  std::string topic_;
+  eprosima::fastdds::dds::Publisher* publisher_ = nullptr;
+  eprosima::fastdds::dds::DataWriter* writer_ = nullptr;
+  WriterCounters counters_;
+};
+
+// What a reader hands to its consumer: the sample and when it arrived on this host.
+template <typename Sample>
+struct Received {
+  Sample sample;
+  std::int64_t receive_system_ns = 0;
+  std::int64_t receive_steady_ns = 0;
+};
+
+// The newest sample, with a condition variable for a consumer that waits for one.
+template <typename Sample>
+class Mailbox {
+ public:
+  void Put(Received<Sample>&& r) {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      latest_ = std::move(r);
+      ++version_;
+    }
+    cv_.notify_all();
+  }
+  std::optional<Received<Sample>> Latest() const {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return latest_;
+  }
+  std::uint64_t version() const {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return version_;
+  }
+  // Waits until pred(latest) holds or the timeout passes; returns the sample if it held.
+  template <typename Pred>
+  std::optional<Received<Sample>> WaitFor(Pred pred, std::chrono::nanoseconds timeout) {
+    std::unique_lock<std::mutex> lock(mutex_);
+    const bool ok = cv_.wait_for(lock, timeout, [&] { return latest_ && pred(latest_->sample); });
+    if (!ok) return std::nullopt;
+    return latest_;
+  }
+
+ private:
+  mutable std::mutex mutex_;
+  std::condition_variable cv_;
+  std::optional<Received<Sample>> latest_;
+  std::uint64_t version_ = 0;
+};
+
+template <typename PubSubType>
+class Reader : public eprosima::fastdds::dds::DataReaderListener {
+ public:
+  using Sample = typename PubSubType::type;
+  // Called on the middleware thread for every sample, in order, after the mailbox is filled;
+  // it must only hand the sample off (the recorder queues it).
+  using Tap = std::function<void(const Received<Sample>&)>;
+
+  Reader(Participant& p, const std::string& topic, const std::string& profile, Tap tap = nullptr)
+      : topic_(topic), tap_(std::move(tap)) {
+    reader_ = p.subscriber()->create_datareader_with_profile(p.GetTopic<PubSubType>(topic), profile,
+                                                             this);
+    if (reader_ == nullptr) {
+      throw DdsError("cannot create a reader for " + topic + " from QoS profile '" + profile + "'");
+    }
+    subscriber_ = p.subscriber();
+  }
+  ~Reader() override {
+    if (reader_ != nullptr) {
+      reader_->set_listener(nullptr);
+      subscriber_->delete_datareader(reader_);
+    }
+  }
+  Reader(const Reader&) = delete;
+  Reader& operator=(const Reader&) = delete;
+
+  Mailbox<Sample>& mailbox() { return mailbox_; }
+  const ReaderCounters& counters() const { return counters_; }
+  bool heard() const { return counters_.received.load() > 0; }
+  const std::string& topic() const { return topic_; }
+
+  void on_data_available(eprosima::fastdds::dds::DataReader* reader) override {
+    Received<Sample> r;
+    eprosima::fastdds::dds::SampleInfo info;
+    while (reader->take_next_sample(&r.sample, &info) == ReturnCode_OK()) {
+      if (!info.valid_data) continue;
+      r.receive_system_ns = SystemNowNs();
+      r.receive_steady_ns = SteadyNowNs();
+      counters_.received.fetch_add(1, std::memory_order_relaxed);
+      if (tap_) tap_(r);
+      mailbox_.Put(Received<Sample>(r));
+    }
+  }
+  void on_requested_deadline_missed(
+      eprosima::fastdds::dds::DataReader*,
+      const eprosima::fastdds::dds::RequestedDeadlineMissedStatus& status) override {
+    counters_.requested_deadline_missed.store(static_cast<std::uint32_t>(status.total_count));
+  }
+  void on_sample_lost(eprosima::fastdds::dds::DataReader*,
+                      const eprosima::fastdds::dds::SampleLostStatus& status) override {
+    counters_.samples_lost.store(static_cast<std::uint32_t>(status.total_count));
+  }
+  void on_liveliness_changed(eprosima::fastdds::dds::DataReader*,
+                             const eprosima::fastdds::dds::LivelinessChangedStatus&) override {
+    counters_.liveliness_changes.fetch_add(1);
+  }
+  void on_subscription_matched(
+      eprosima::fastdds::dds::DataReader*,
+      const eprosima::fastdds::dds::SubscriptionMatchedStatus& status) override {
+    counters_.matched.store(status.current_count);
+  }
+
+ private:
+  static eprosima::fastrtps::types::ReturnCode_t ReturnCode_OK() {
+    return eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK;
+  }
+
+  std::string topic_;
+  Tap tap_;
+  eprosima::fastdds::dds::Subscriber* subscriber_ = nullptr;
+  eprosima::fastdds::dds::DataReader* reader_ = nullptr;
+  Mailbox<Sample> mailbox_;
+  ReaderCounters counters_;
+};
+
+}  // namespace shipland::dds

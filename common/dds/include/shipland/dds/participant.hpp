@@ -1,0 +1,63 @@
+// A DomainParticipant created from a named profile of a Fast DDS XML QoS file, with one
+// publisher, one subscriber and the topics it has been asked for. Throws DdsError on the first
+// failure; the destructor deletes what it created.
+#pragma once
+
+#include <fastdds/dds/domain/DomainParticipant.hpp>
+#include <fastdds/dds/publisher/Publisher.hpp>
+#include <fastdds/dds/subscriber/Subscriber.hpp>
+#include <fastdds/dds/topic/Topic.hpp>
+#include <fastdds/dds/topic/TypeSupport.hpp>
+#include <map>
+#include <mutex>
+#include <stdexcept>
+#include <string>
+
+namespace shipland::dds {
+
+class DdsError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+// The QoS file used when none is named: $SHIPLAND_QOS_FILE, else configs/qos/shipland_qos.xml.
+std::string DefaultQosFile();
+
+// Loads an XML profile file once per process (Fast DDS keeps profiles globally).
+void LoadQosProfiles(const std::string& xml_file);
+
+class Participant {
+ public:
+  Participant(int domain_id, const std::string& qos_file, const std::string& profile);
+  ~Participant();
+  Participant(const Participant&) = delete;
+  Participant& operator=(const Participant&) = delete;
+
+  // The topic of that name, with its type registered on first use.
+  template <typename PubSubType>
+  eprosima::fastdds::dds::Topic* GetTopic(const std::string& name) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    auto it = topics_.find(name);
+    if (it != topics_.end()) return it->second;
+    eprosima::fastdds::dds::TypeSupport type(new PubSubType());
+    return CreateTopic(name, type);
+  }
+
+  eprosima::fastdds::dds::DomainParticipant* get() const { return participant_; }
+  eprosima::fastdds::dds::Publisher* publisher() const { return publisher_; }
+  eprosima::fastdds::dds::Subscriber* subscriber() const { return subscriber_; }
+  int domain_id() const { return domain_id_; }
+
+ private:
+  eprosima::fastdds::dds::Topic* CreateTopic(const std::string& name,
+                                             eprosima::fastdds::dds::TypeSupport& type);
+
+  int domain_id_;
+  eprosima::fastdds::dds::DomainParticipant* participant_ = nullptr;
+  eprosima::fastdds::dds::Publisher* publisher_ = nullptr;
+  eprosima::fastdds::dds::Subscriber* subscriber_ = nullptr;
+  std::mutex mutex_;
+  std::map<std::string, eprosima::fastdds::dds::Topic*> topics_;
+};
+
+}  // namespace shipland::dds

@@ -1,0 +1,151 @@
+#include "shipland/dds/conversions.hpp"
+
+#include "shipland/dds/clock.hpp"
+
+namespace shipland::dds {
+
+namespace {
+template <std::size_t N, typename V>
+std::array<double, N> Arr(const V& v) {
+  std::array<double, N> a{};
+  for (std::size_t i = 0; i < N; ++i) a[i] = v[static_cast<int>(i)];
+  return a;
+}
+core::Vec3 V3(const std::array<double, 3>& a) {
+  return core::Vec3(a[0], a[1], a[2]);
+}
+core::Vec4 V4(const std::array<double, 4>& a) {
+  return core::Vec4(a[0], a[1], a[2], a[3]);
+}
+}  // namespace
+
+void StampNow(msg::StepStamp& stamp, std::uint64_t seq, double sim_time_s) {
+  stamp.seq(seq);
+  stamp.sim_time_s(sim_time_s);
+  stamp.publish_system_ns(SystemNowNs());
+  stamp.publish_steady_ns(SteadyNowNs());
+}
+
+msg::VesselState ToMsg(const core::VesselState& s, const core::VesselKinematics& k) {
+  msg::VesselState m;
+  m.x2_m(s.x2_m);
+  m.y2_m(s.y2_m);
+  m.z2_m(s.z2_m);
+  m.psi2_rad(s.psi2_rad);
+  m.u2_mps(s.u2_mps);
+  m.v2_mps(s.v2_mps);
+  m.w2_mps(s.w2_mps);
+  m.r2_radps(s.r2_radps);
+  m.heave_acc_mps2(k.heave_acc_mps2);
+  m.yaw_acc_radps2(k.yaw_acc_radps2);
+  return m;
+}
+
+core::VesselState VesselStateFromMsg(const msg::VesselState& m) {
+  core::VesselState s;
+  s.x2_m = m.x2_m();
+  s.y2_m = m.y2_m();
+  s.z2_m = m.z2_m();
+  s.psi2_rad = m.psi2_rad();
+  s.u2_mps = m.u2_mps();
+  s.v2_mps = m.v2_mps();
+  s.w2_mps = m.w2_mps();
+  s.r2_radps = m.r2_radps();
+  return s;
+}
+
+core::VesselKinematics VesselKinematicsFromMsg(const msg::VesselState& m) {
+  core::VesselNominalAccel a;
+  a.heave_mps2 = m.heave_acc_mps2();
+  a.yaw_radps2 = m.yaw_acc_radps2();
+  return core::KinematicsOf(VesselStateFromMsg(m), a);
+}
+
+msg::QuadrotorState ToMsg(const core::QuadrotorState& s) {
+  msg::QuadrotorState m;
+  m.p_E_m(Arr<3>(s.p_E_m));
+  m.eta_rad(Arr<3>(s.eta_rad));
+  m.V_B_mps(Arr<3>(s.V_B_mps));
+  m.Omega_B_radps(Arr<3>(s.Omega_B_radps));
+  return m;
+}
+
+core::QuadrotorState QuadrotorStateFromMsg(const msg::QuadrotorState& m) {
+  core::QuadrotorState s;
+  s.p_E_m = V3(m.p_E_m());
+  s.eta_rad = V3(m.eta_rad());
+  s.V_B_mps = V3(m.V_B_mps());
+  s.Omega_B_radps = V3(m.Omega_B_radps());
+  return s;
+}
+
+msg::ControlCommand ToMsg(const core::ControlOutput& c, const core::QuadrotorInput& in) {
+  msg::ControlCommand m;
+  m.U0(Arr<4>(c.U0));
+  m.U(Arr<4>(c.U));
+  std::array<bool, 4> sat{};
+  for (int i = 0; i < 4; ++i) sat[i] = (c.saturated_mask & (1u << i)) != 0;
+  m.saturated(sat);
+  m.F_total_N(in.F_total_N);
+  m.M_B_Nm(Arr<3>(in.M_B_Nm));
+  return m;
+}
+
+core::ControlOutput ControlOutputFromMsg(const msg::ControlCommand& m) {
+  core::ControlOutput c;
+  c.U0 = V4(m.U0());
+  c.U = V4(m.U());
+  c.saturated_mask = 0;
+  for (int i = 0; i < 4; ++i) {
+    if (m.saturated()[i]) c.saturated_mask |= static_cast<std::uint8_t>(1u << i);
+  }
+  return c;
+}
+
+core::QuadrotorInput QuadrotorInputFromMsg(const msg::ControlCommand& m) {
+  core::QuadrotorInput in;
+  in.F_total_N = m.F_total_N();
+  in.M_B_Nm = V3(m.M_B_Nm());
+  return in;
+}
+
+msg::DisturbanceEstimate ToMsg(const core::Vec4& Dhat, const core::Vec4& z) {
+  msg::DisturbanceEstimate m;
+  m.Dhat(Arr<4>(Dhat));
+  m.z(Arr<4>(z));
+  return m;
+}
+
+core::Vec4 DhatFromMsg(const msg::DisturbanceEstimate& m) {
+  return V4(m.Dhat());
+}
+
+msg::VesselTruth ToMsg(const core::VesselDisturbanceTerms& d) {
+  msg::VesselTruth m;
+  m.d_tf_N(Arr<3>(d.d_tf));
+  m.d_t4_Nm(d.d_t4);
+  return m;
+}
+
+core::VesselDisturbanceTerms VesselTruthFromMsg(const msg::VesselTruth& m) {
+  core::VesselDisturbanceTerms d;
+  d.d_tf = V3(m.d_tf_N());
+  d.d_t4 = m.d_t4_Nm();
+  return d;
+}
+
+msg::QuadrotorTruth ToMsg(const core::QuadrotorDisturbanceTerms& d) {
+  msg::QuadrotorTruth m;
+  m.d_f_N(Arr<3>(d.d_f_N));
+  m.d_m_Nm(Arr<3>(d.d_m_Nm));
+  return m;
+}
+
+core::QuadrotorDisturbanceTerms QuadrotorTruthFromMsg(const msg::QuadrotorTruth& m) {
+  core::QuadrotorDisturbanceTerms d;
+  d.d_f_N = V3(m.d_f_N());
+  d.d_m_Nm = V3(m.d_m_Nm());
+  return d;
+}
+
+}  // namespace shipland::dds

@@ -1,0 +1,75 @@
+#include "shipland/dds/participant.hpp"
+
+#include <fastrtps/types/TypesBase.h>
+#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <set>
+
+#include "ShiplandTypesTypeObject.h"
+
+namespace shipland::dds {
+
+using eprosima::fastdds::dds::DomainParticipantFactory;
+using eprosima::fastrtps::types::ReturnCode_t;
+
+std::string DefaultQosFile() {
+  if (const char* env = std::getenv("SHIPLAND_QOS_FILE")) return env;
+  return SHIPLAND_QOS_FILE;
+}
+
+void LoadQosProfiles(const std::string& xml_file) {
+  static std::mutex mutex;
+  static std::set<std::string> loaded;
+  std::lock_guard<std::mutex> lock(mutex);
+  if (loaded.count(xml_file) != 0) return;
+  if (DomainParticipantFactory::get_instance()->load_XML_profiles_file(xml_file) !=
+      ReturnCode_t::RETCODE_OK) {
+    throw DdsError(xml_file +
+                   ": cannot load the Fast DDS XML QoS profiles (missing file or "
+                   "invalid XML; Fast DDS logs the detail)");
+  }
+  loaded.insert(xml_file);
+}
+
+Participant::Participant(int domain_id, const std::string& qos_file, const std::string& profile)
+    : domain_id_(domain_id) {
+  static std::once_flag types_once;
+  std::call_once(types_once, [] { registerShiplandTypesTypes(); });  // type objects
+  LoadQosProfiles(qos_file);
+  auto* factory = DomainParticipantFactory::get_instance();
+  participant_ = factory->create_participant_with_profile(domain_id, profile);
+  if (participant_ == nullptr) {
+    throw DdsError(qos_file + ": cannot create a participant on domain " +
+                   std::to_string(domain_id) + " from profile '" + profile + "'");
+  }
+  publisher_ = participant_->create_publisher(eprosima::fastdds::dds::PUBLISHER_QOS_DEFAULT);
+  subscriber_ = participant_->create_subscriber(eprosima::fastdds::dds::SUBSCRIBER_QOS_DEFAULT);
+  if (publisher_ == nullptr || subscriber_ == nullptr) {
+    factory->delete_participant(participant_);
+    throw DdsError("cannot create a publisher or subscriber on domain " +
+                   std::to_string(domain_id));
+  }
+}
+
+Participant::~Participant() {
+  if (participant_ != nullptr) {
+    participant_->delete_contained_entities();
+    DomainParticipantFactory::get_instance()->delete_participant(participant_);
+  }
+}
+
+eprosima::fastdds::dds::Topic* Participant::CreateTopic(const std::string& name,
+                                                        eprosima::fastdds::dds::TypeSupport& type) {
+  if (type.register_type(participant_) != ReturnCode_t::RETCODE_OK) {
+    // Already registered by another topic of the same type is fine; anything else is not.
+    if (participant_->find_type(type.get_type_name()).empty()) {
+      throw DdsError("cannot register type " + type.get_type_name());
+    }
+  }
+  auto* topic = participant_->create_topic(name, type.get_type_name(),
+                                           eprosima::fastdds::dds::TOPIC_QOS_DEFAULT);
+  if (topic == nullptr) throw DdsError("cannot create topic " + name);
+  topics_[name] = topic;
+  return topic;
+}
+
+}  // namespace shipland::dds

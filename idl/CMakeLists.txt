@@ -1,0 +1,1 @@
+shipland_add_idl_library(shipland_idl ShiplandTypes.idl)
