@@ -28,6 +28,7 @@ include(ShiplandIdl)
 
 add_subdirectory(idl)
 add_subdirectory(common)
+add_subdirectory(components)
 add_subdirectory(tools)
 
 if(SHIPLAND_BUILD_TESTS)

@@ -8,7 +8,8 @@ simulation:
   seed: 1
 
 timing:
-  mode: lockstep           # lockstep | realtime
+  mode: lockstep           # lockstep | realtime (`shipland launch --mode` overrides)
+  startup_timeout_s: 10.0  # give up on an input never heard from, or a stalled loop
 
 quadrotor:
   mass_kg: 2.0                                   # m1

@@ -11,26 +11,59 @@
     </participant>
 
     <!-- Per-step samples (VesselState, QuadrotorState, DisturbanceEstimate, ControlCommand,
-         LandingStatus and the truth topics). Deadline 100 ms: a hundred steps of the default
-         1 kHz plant. -->
-    <data_writer profile_name="shipland.step.writer">
+         LandingStatus and the truth topics).
+
+         lockstep: reliable, whole history kept and offered to late joiners (transient local),
+         so that nothing is lost whatever the order the processes start in. A lockstep run has no
+         rate of its own (it runs as fast as the machine allows); the 1 s deadline flags a loop
+         that has stalled. -->
+    <data_writer profile_name="shipland.lockstep.step.writer">
       <topic>
         <historyQos><kind>KEEP_ALL</kind></historyQos>
       </topic>
+      <times>
+        <!-- a late-joining reader is served its history within a heartbeat, not 3 s -->
+        <heartbeatPeriod><sec>0</sec><nanosec>50000000</nanosec></heartbeatPeriod>
+      </times>
       <qos>
         <reliability><kind>RELIABLE</kind></reliability>
-        <durability><kind>VOLATILE</kind></durability>
-        <deadline><period><sec>0</sec><nanosec>100000000</nanosec></period></deadline>
+        <durability><kind>TRANSIENT_LOCAL</kind></durability>
+        <deadline><period><sec>1</sec><nanosec>0</nanosec></period></deadline>
       </qos>
     </data_writer>
-    <data_reader profile_name="shipland.step.reader">
+    <data_reader profile_name="shipland.lockstep.step.reader">
       <topic>
         <historyQos><kind>KEEP_ALL</kind></historyQos>
       </topic>
       <qos>
         <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>TRANSIENT_LOCAL</kind></durability>
+        <deadline><period><sec>1</sec><nanosec>0</nanosec></period></deadline>
+      </qos>
+    </data_reader>
+
+    <!-- realtime: the default plant and control rate is 1 kHz (simulation.plant_dt_s and
+         control_dt_s of 1 ms); the deadline is ten periods, 10 ms. Reliable with a short
+         history, so a late sample is still delivered but a slow reader cannot stall the
+         writer for long. A scenario with another rate needs its own deadline here. -->
+    <data_writer profile_name="shipland.realtime.step.writer">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>100</depth></historyQos>
+      </topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
         <durability><kind>VOLATILE</kind></durability>
-        <deadline><period><sec>0</sec><nanosec>100000000</nanosec></period></deadline>
+        <deadline><period><sec>0</sec><nanosec>10000000</nanosec></period></deadline>
+      </qos>
+    </data_writer>
+    <data_reader profile_name="shipland.realtime.step.reader">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>100</depth></historyQos>
+      </topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+        <deadline><period><sec>0</sec><nanosec>10000000</nanosec></period></deadline>
       </qos>
     </data_reader>
 

@@ -89,15 +89,15 @@ TEST(Dds, ReliableStreamLosesNothingAndDeadlinesAreCounted) {
   std::vector<std::uint64_t> seqs;
   std::mutex m;
   shipland::dds::Reader<msg::VesselStatePubSubType> reader(
-      air, "shipland/test/vessel_state", "shipland.step.reader",
+      air, "shipland/test/vessel_state", "shipland.lockstep.step.reader",
       [&](const shipland::dds::Received<msg::VesselState>& r) {
         std::lock_guard<std::mutex> lock(m);
         seqs.push_back(r.sample.stamp().seq());
       });
   shipland::dds::Reader<msg::QuadrotorStatePubSubType> silent(air, "shipland/test/never",
-                                                              "shipland.step.reader");
+                                                              "shipland.lockstep.step.reader");
   shipland::dds::Writer<msg::VesselStatePubSubType> writer(ship, "shipland/test/vessel_state",
-                                                           "shipland.step.writer");
+                                                           "shipland.lockstep.step.writer");
   ASSERT_TRUE(WaitUntil([&] { return writer.counters().matched.load() > 0; }, 10s));
 
   const int n = 500;
@@ -120,7 +120,7 @@ TEST(Dds, ReliableStreamLosesNothingAndDeadlinesAreCounted) {
   EXPECT_DOUBLE_EQ(latest->sample.z2_m(), 0.001 * (n - 1));
   EXPECT_GE(latest->receive_steady_ns, latest->sample.stamp().publish_steady_ns());
 
-  // The writer stops: the 100 ms deadline of the profile is missed on both ends, as the
+  // The writer stops: the 1 s deadline of the profile is missed on both ends, as the
   // listeners on the endpoints report it.
   EXPECT_TRUE(
       WaitUntil([&] { return reader.counters().requested_deadline_missed.load() > 0; }, 5s));

@@ -51,6 +51,7 @@ void ReadSimulation(MapReader m, sim::SimulationSettings& s) {
 void ReadTiming(MapReader m, TimingConfig& t) {
   const std::string mode = m.OneOf("mode", {"lockstep", "realtime"});
   t.mode = mode == "realtime" ? TimingMode::kRealtime : TimingMode::kLockstep;
+  if (m.Has("startup_timeout_s")) t.startup_timeout_s = m.Number("startup_timeout_s", Positive());
   m.Finish();
 }
 
@@ -180,6 +181,12 @@ ScenarioConfig Parse(const YAML::Node& root, const std::string& source) {
 }
 
 }  // namespace
+
+TimingMode ParseTimingMode(const std::string& text) {
+  if (text == "lockstep") return TimingMode::kLockstep;
+  if (text == "realtime") return TimingMode::kRealtime;
+  throw ConfigError("timing mode '" + text + "' is not allowed: must be one of lockstep, realtime");
+}
 
 const char* ToString(TimingMode mode) {
   return mode == TimingMode::kRealtime ? "realtime" : "lockstep";

@@ -20,7 +20,12 @@ const char* ToString(TimingMode mode);
 
 struct TimingConfig {
   TimingMode mode = TimingMode::kLockstep;
+  // How long a component waits for an input it has never heard from, or for the next step
+  // of a stalled lockstep loop, before it gives up with an error.
+  double startup_timeout_s = 10.0;
 };
+
+TimingMode ParseTimingMode(const std::string& text);  // throws ConfigError
 
 struct ScenarioConfig {
   std::string source;  // the file it came from

@@ -63,6 +63,14 @@ class Writer : public eprosima::fastdds::dds::DataWriterListener {
     return true;
   }
 
+  // Blocks until every matched reliable reader acknowledged what was written, or the timeout.
+  bool WaitForAcknowledgments(double timeout_s) {
+    const auto sec = static_cast<std::int32_t>(timeout_s);
+    const auto nsec = static_cast<std::uint32_t>((timeout_s - sec) * 1e9);
+    return writer_->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(sec, nsec)) ==
+           eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK;
+  }
+
   const WriterCounters& counters() const { return counters_; }
   const std::string& topic() const { return topic_; }
   eprosima::fastdds::dds::DataWriter* get() const { return writer_; }
@@ -129,6 +137,29 @@ class Mailbox {
   std::uint64_t version_ = 0;
 };
 
+// Wakes a component's loop when any of its inputs has a new sample.
+class Signal {
+ public:
+  void Notify() {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      ++count_;
+    }
+    cv_.notify_all();
+  }
+  // Waits until pred() holds (checked at every notification) or the timeout passes.
+  template <typename Pred>
+  bool WaitFor(Pred pred, std::chrono::nanoseconds timeout) {
+    std::unique_lock<std::mutex> lock(mutex_);
+    return cv_.wait_for(lock, timeout, [&] { return pred(); });
+  }
+
+ private:
+  std::mutex mutex_;
+  std::condition_variable cv_;
+  std::uint64_t count_ = 0;
+};
+
 template <typename PubSubType>
 class Reader : public eprosima::fastdds::dds::DataReaderListener {
  public:
@@ -137,8 +168,9 @@ class Reader : public eprosima::fastdds::dds::DataReaderListener {
   // it must only hand the sample off (the recorder queues it).
   using Tap = std::function<void(const Received<Sample>&)>;
 
-  Reader(Participant& p, const std::string& topic, const std::string& profile, Tap tap = nullptr)
-      : topic_(topic), tap_(std::move(tap)) {
+  Reader(Participant& p, const std::string& topic, const std::string& profile, Tap tap = nullptr,
+         Signal* signal = nullptr)
+      : topic_(topic), tap_(std::move(tap)), signal_(signal) {
     reader_ = p.subscriber()->create_datareader_with_profile(p.GetTopic<PubSubType>(topic), profile,
                                                              this);
     if (reader_ == nullptr) {
@@ -170,6 +202,7 @@ class Reader : public eprosima::fastdds::dds::DataReaderListener {
       counters_.received.fetch_add(1, std::memory_order_relaxed);
       if (tap_) tap_(r);
       mailbox_.Put(Received<Sample>(r));
+      if (signal_ != nullptr) signal_->Notify();
     }
   }
   void on_requested_deadline_missed(
@@ -198,6 +231,7 @@ class Reader : public eprosima::fastdds::dds::DataReaderListener {
 
   std::string topic_;
   Tap tap_;
+  Signal* signal_;
   eprosima::fastdds::dds::Subscriber* subscriber_ = nullptr;
   eprosima::fastdds::dds::DataReader* reader_ = nullptr;
   Mailbox<Sample> mailbox_;

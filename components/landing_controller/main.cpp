@@ -1,0 +1,96 @@
+// landing_controller (air side): the backstepping law (16)-(27) with saturation (10),
+// publishing ControlCommand (U0, U, which inputs saturated, F_total and M) and LandingStatus.
+#include <spdlog/spdlog.h>
+
+#include <cmath>
+
+#include "shipland/components/component.hpp"
+#include "shipland/components/loop.hpp"
+#include "shipland/core/controller.hpp"
+#include "shipland/dds/conversions.hpp"
+
+namespace core = shipland::core;
+namespace msg = shipland::msg;
+namespace sdds = shipland::dds;
+namespace sim = shipland::sim;
+namespace components = shipland::components;
+namespace topics = shipland::dds::topics;
+
+namespace {
+
+constexpr double kTouchdownBand_m = 0.05;
+
+int Run(components::Component& c) {
+  const sim::Scenario& s = c.scenario();
+  auto& quad_in = c.Input<msg::QuadrotorStatePubSubType>(topics::kQuadrotorState);
+  auto& vessel_in = c.Input<msg::VesselStatePubSubType>(topics::kVesselState);
+  auto& estimate_in = c.Input<msg::DisturbanceEstimatePubSubType>(topics::kDisturbanceEstimate);
+  auto& command_out = c.Output<msg::ControlCommandPubSubType>(topics::kControlCommand);
+  auto& status_out = c.Output<msg::LandingStatusPubSubType>(topics::kLandingStatus);
+  c.Start();
+
+  core::BacksteppingController controller(s.controller);
+  const std::int64_t steps = s.ControlSteps();
+  auto command = [&](const msg::QuadrotorState& q, const msg::VesselState& v,
+                     const msg::DisturbanceEstimate& e) {
+    const core::QuadrotorState x1 = sdds::QuadrotorStateFromMsg(q);
+    const core::RelativeState rel =
+        core::ComputeRelative(s.quadrotor, x1, sdds::VesselKinematicsFromMsg(v));
+    const core::ControlOutput out = controller.Compute(rel, sdds::DhatFromMsg(e), s.reference);
+    const core::QuadrotorInput in = core::ThrustTorqueFromInput(s.quadrotor, x1.eta_rad, out.U);
+    msg::ControlCommand m = sdds::ToMsg(out, in);
+    m.state_publish_steady_ns(q.stamp().publish_steady_ns());
+    sdds::StampNow(m.stamp(), q.stamp().seq(), q.stamp().sim_time_s());
+    command_out.Publish(m);
+    msg::LandingStatus st;
+    for (int i = 0; i < 4; ++i) {
+      st.e1()[i] = rel.e1[i];
+      st.e2()[i] = rel.e2[i];
+    }
+    st.within_touchdown_band(std::abs(rel.e1[0]) < kTouchdownBand_m);
+    st.stamp(m.stamp());
+    status_out.Publish(st);
+  };
+
+  spdlog::info("{} mode, {} steps", c.mode(), steps);
+  if (c.lockstep()) {
+    for (std::int64_t k = 0; k <= steps; ++k) {
+      const bool ok = c.WaitUntil(
+          [&] {
+            return components::LatestSeq(quad_in) >= k && components::LatestSeq(vessel_in) >= k &&
+                   components::LatestSeq(estimate_in) >= k;
+          },
+          "the states and estimate of step " + std::to_string(k));
+      if (!ok) return 1;
+      command(quad_in.mailbox().Latest()->sample, vessel_in.mailbox().Latest()->sample,
+              estimate_in.mailbox().Latest()->sample);
+    }
+  } else {
+    std::uint64_t seen = 0;
+    for (;;) {
+      if (!c.WaitUntil(
+              [&] {
+                return estimate_in.mailbox().version() != seen && quad_in.heard() &&
+                       vessel_in.heard();
+              },
+              "a new DisturbanceEstimate")) {
+        return components::Component::StopRequested() ? 0 : 1;
+      }
+      seen = estimate_in.mailbox().version();
+      const auto e = estimate_in.mailbox().Latest();
+      command(quad_in.mailbox().Latest()->sample, vessel_in.mailbox().Latest()->sample, e->sample);
+      if (static_cast<std::int64_t>(e->sample.stamp().seq()) >= steps) break;
+    }
+  }
+  c.Finish();
+  spdlog::info("done");
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  return components::RunComponent(
+      argc, argv, "landing_controller",
+      "Air side: the saturated backstepping landing law (16)-(27), publishing ControlCommand", Run);
+}

@@ -1,0 +1,123 @@
+// What every component process shares: its command line, its scenario, its participant, its
+// inputs and outputs, a ComponentStatus once a second, and waiting for inputs with a watchdog
+// for those never heard from (DDS raises no deadline event before a first sample).
+#pragma once
+
+#include <atomic>
+#include <chrono>
+#include <functional>
+#include <memory>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "ShiplandTypesPubSubTypes.h"
+#include "shipland/config/scenario_config.hpp"
+#include "shipland/dds/endpoints.hpp"
+#include "shipland/dds/participant.hpp"
+#include "shipland/dds/topics.hpp"
+
+namespace shipland::components {
+
+struct Options {
+  std::string config;
+  int domain = 0;
+  std::string log_level = "info";
+  std::string mode;  // empty: the scenario's timing.mode
+  std::string qos_file;
+};
+
+class Component {
+ public:
+  // Loads the scenario (throws config::ConfigError) and joins the domain (throws dds::DdsError).
+  Component(std::string name, const Options& options);
+  ~Component();
+  Component(const Component&) = delete;
+  Component& operator=(const Component&) = delete;
+
+  const std::string& name() const { return name_; }
+  const config::ScenarioConfig& config() const { return config_; }
+  const sim::Scenario& scenario() const { return config_.scenario; }
+  const std::string& mode() const { return mode_; }
+  bool lockstep() const { return mode_ == "lockstep"; }
+  dds::Participant& participant() { return *participant_; }
+
+  // A per-step input; its new samples wake WaitUntil.
+  template <typename PubSubType>
+  dds::Reader<PubSubType>& Input(const char* topic) {
+    auto r = std::make_shared<dds::Reader<PubSubType>>(
+        *participant_, topic, dds::topics::StepReaderProfile(mode_), nullptr, &signal_);
+    auto* raw = r.get();
+    inputs_.push_back(InputEntry{topic, &raw->counters(), [raw]() -> std::uint64_t {
+                                   const auto latest = raw->mailbox().Latest();
+                                   return latest ? latest->sample.stamp().seq() : 0;
+                                 }});
+    endpoints_.push_back(std::move(r));
+    return *raw;
+  }
+
+  // A per-step output.
+  template <typename PubSubType>
+  dds::Writer<PubSubType>& Output(const char* topic) {
+    auto w = std::make_shared<dds::Writer<PubSubType>>(*participant_, topic,
+                                                       dds::topics::StepWriterProfile(mode_));
+    auto* raw = w.get();
+    outputs_.push_back(
+        OutputEntry{&raw->counters(), [raw](double s) { return raw->WaitForAcknowledgments(s); }});
+    endpoints_.push_back(std::move(w));
+    return *raw;
+  }
+
+  // Starts the status thread; call once inputs and outputs exist.
+  void Start();
+
+  // Waits until ready() holds. Returns false if the component is asked to stop (SIGINT,
+  // SIGTERM), if an input was never heard from within timing.startup_timeout_s, or if no
+  // progress was made for that long; each failure is logged with what was awaited.
+  bool WaitUntil(const std::function<bool()>& ready, const std::string& what);
+  // Waits up to timeout for ready(); false on timeout or stop, without logging.
+  bool WaitFor(const std::function<bool()>& ready, std::chrono::nanoseconds timeout);
+
+  // Waits until the matched readers acknowledged everything written and reports STOPPED.
+  void Finish();
+
+  static bool StopRequested();
+
+ private:
+  struct InputEntry {
+    std::string topic;
+    const dds::ReaderCounters* counters;
+    std::function<std::uint64_t()> last_seq;
+  };
+  struct OutputEntry {
+    const dds::WriterCounters* counters;
+    std::function<bool(double)> wait_for_acks;
+  };
+  void StatusLoop();
+  void PublishStatus(msg::ComponentState state);
+  std::string NeverHeard() const;
+
+  std::string name_;
+  config::ScenarioConfig config_;
+  std::string mode_;
+  std::string host_;
+  std::unique_ptr<dds::Participant> participant_;
+  std::unique_ptr<dds::Writer<msg::ComponentStatusPubSubType>> status_writer_;
+  dds::Signal signal_;
+  std::vector<InputEntry> inputs_;
+  std::vector<OutputEntry> outputs_;
+  std::vector<std::shared_ptr<void>> endpoints_;
+  std::chrono::steady_clock::time_point started_;
+  std::atomic<bool> finished_{false};
+  std::atomic<bool> status_stop_{false};
+  std::uint64_t deadline_seen_ = 0;
+  std::thread status_thread_;
+};
+
+// The whole main of a component: parses the command line (with --help), sets up logging,
+// loads the scenario, runs body, and maps failures to one log line and a non-zero exit
+// (2 for a bad command line or scenario, 1 for anything else).
+int RunComponent(int argc, char** argv, const std::string& name, const std::string& description,
+                 const std::function<int(Component&)>& body);
+
+}  // namespace shipland::components

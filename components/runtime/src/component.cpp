@@ -1,0 +1,198 @@
+#include "shipland/components/component.hpp"
+
+#include <spdlog/spdlog.h>
+#include <unistd.h>
+
+#include <CLI/CLI.hpp>
+#include <csignal>
+#include <cstdlib>
+
+#include "shipland/dds/clock.hpp"
+#include "shipland/dds/fastdds_log.hpp"
+
+namespace shipland::components {
+
+namespace {
+std::atomic<bool> g_stop{false};
+void OnSignal(int) {
+  g_stop.store(true);
+}
+
+std::string HostName() {
+  char buf[256] = {0};
+  if (gethostname(buf, sizeof(buf) - 1) != 0) return "unknown";
+  return buf;
+}
+}  // namespace
+
+bool Component::StopRequested() {
+  return g_stop.load();
+}
+
+Component::Component(std::string name, const Options& options)
+    : name_(std::move(name)),
+      config_(config::LoadScenarioFile(options.config)),
+      mode_(options.mode.empty() ? config::ToString(config_.timing.mode)
+                                 : config::ToString(config::ParseTimingMode(options.mode))),
+      host_(HostName()),
+      started_(std::chrono::steady_clock::now()) {
+  const std::string qos = options.qos_file.empty() ? dds::DefaultQosFile() : options.qos_file;
+  participant_ =
+      std::make_unique<dds::Participant>(options.domain, qos, dds::topics::kParticipantProfile);
+  status_writer_ = std::make_unique<dds::Writer<msg::ComponentStatusPubSubType>>(
+      *participant_, dds::topics::kComponentStatus, dds::topics::kStatusWriterProfile);
+}
+
+Component::~Component() {
+  status_stop_.store(true);
+  if (status_thread_.joinable()) status_thread_.join();
+  endpoints_.clear();  // before the participant goes
+  status_writer_.reset();
+}
+
+void Component::Start() {
+  started_ = std::chrono::steady_clock::now();
+  PublishStatus(msg::STARTING);
+  status_thread_ = std::thread([this] { StatusLoop(); });
+}
+
+std::string Component::NeverHeard() const {
+  std::string out;
+  for (const auto& in : inputs_) {
+    if (in.counters->received.load() == 0) out += (out.empty() ? "" : ", ") + in.topic;
+  }
+  return out;
+}
+
+bool Component::WaitFor(const std::function<bool()>& ready, std::chrono::nanoseconds timeout) {
+  return signal_.WaitFor([&] { return g_stop.load() || ready(); }, timeout) && !g_stop.load();
+}
+
+bool Component::WaitUntil(const std::function<bool()>& ready, const std::string& what) {
+  const auto timeout = std::chrono::duration<double>(config_.timing.startup_timeout_s);
+  const auto begin = std::chrono::steady_clock::now();
+  for (;;) {
+    if (signal_.WaitFor([&] { return g_stop.load() || ready(); }, std::chrono::milliseconds(100))) {
+      if (g_stop.load()) {
+        spdlog::info("{}: asked to stop while waiting for {}", name_, what);
+        return false;
+      }
+      return true;
+    }
+    const auto now = std::chrono::steady_clock::now();
+    if (now - begin < timeout) continue;
+    const std::string never = NeverHeard();
+    if (!never.empty()) {
+      spdlog::error(
+          "{}: never heard from {} (no sample within timing.startup_timeout_s = {} s "
+          "on domain {})",
+          name_, never, config_.timing.startup_timeout_s, participant_->domain_id());
+    } else {
+      spdlog::error("{}: no progress for {} s while waiting for {}", name_,
+                    config_.timing.startup_timeout_s, what);
+    }
+    return false;
+  }
+}
+
+void Component::PublishStatus(msg::ComponentState state) {
+  msg::ComponentStatus s;
+  s.component_name(name_);
+  s.host(host_);
+  s.pid(static_cast<std::int32_t>(getpid()));
+  s.publish_system_ns(dds::SystemNowNs());
+  std::uint64_t published = 0;
+  std::uint32_t offered = 0;
+  for (const auto& out : outputs_) {
+    published += out.counters->published.load();
+    offered += out.counters->offered_deadline_missed.load();
+  }
+  s.samples_published(published);
+  s.offered_deadline_missed(offered);
+  std::uint64_t deadline_total = offered;
+  bool all_heard = true;
+  for (const auto& in : inputs_) {
+    msg::InputStatus i;
+    i.topic(in.topic);
+    i.heard(in.counters->received.load() > 0);
+    i.received(in.counters->received.load());
+    i.last_seq(in.last_seq());
+    i.deadline_missed(in.counters->requested_deadline_missed.load());
+    i.samples_lost(in.counters->samples_lost.load());
+    i.liveliness_changes(in.counters->liveliness_changes.load());
+    deadline_total += i.deadline_missed();
+    all_heard = all_heard && i.heard();
+    s.inputs().push_back(i);
+  }
+  if (state == msg::RUNNING) {
+    if (!all_heard) state = msg::STARTING;
+    if (deadline_total > deadline_seen_) state = msg::DEGRADED;
+  }
+  deadline_seen_ = deadline_total;
+  s.state(state);
+  status_writer_->Publish(s);
+}
+
+void Component::StatusLoop() {
+  auto next = std::chrono::steady_clock::now();
+  while (!status_stop_.load()) {
+    next += std::chrono::seconds(1);
+    while (!status_stop_.load() && std::chrono::steady_clock::now() < next) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+    if (status_stop_.load() || finished_.load()) break;
+    PublishStatus(msg::RUNNING);
+  }
+}
+
+void Component::Finish() {
+  for (const auto& out : outputs_) {
+    if (!out.wait_for_acks(5.0)) {
+      spdlog::warn("{}: not every reader acknowledged the last samples within 5 s", name_);
+    }
+  }
+  finished_.store(true);
+  status_stop_.store(true);
+  if (status_thread_.joinable()) status_thread_.join();
+  PublishStatus(msg::STOPPED);
+  status_writer_->WaitForAcknowledgments(1.0);
+}
+
+int RunComponent(int argc, char** argv, const std::string& name, const std::string& description,
+                 const std::function<int(Component&)>& body) {
+  CLI::App app{description, name};
+  Options o;
+  app.add_option("--config", o.config, "scenario file, e.g. configs/paper.yaml")->required();
+  app.add_option("--domain", o.domain, "DDS domain id")
+      ->capture_default_str()
+      ->check(CLI::Range(0, 232));
+  app.add_option("--log-level", o.log_level, "trace, debug, info, warn, error or off")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error", "off"}));
+  app.add_option("--mode", o.mode, "override the scenario's timing.mode")
+      ->check(CLI::IsMember({"lockstep", "realtime"}));
+  app.add_option("--qos", o.qos_file, "Fast DDS XML QoS profile file (default: the project's)");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? 0 : 2;
+  }
+  spdlog::set_level(spdlog::level::from_str(o.log_level));
+  spdlog::set_pattern("[%H:%M:%S.%e] [" + name + "] [%^%l%$] %v");
+  std::signal(SIGINT, OnSignal);
+  std::signal(SIGTERM, OnSignal);
+  dds::ForwardFastDdsLogToSpdlog();
+  try {
+    Component c(name, o);
+    for (const auto& w : c.config().warnings) spdlog::debug("{}", w);
+    return body(c);
+  } catch (const config::ConfigError& e) {
+    spdlog::error("{}", e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    spdlog::error("{}", e.what());
+    return 1;
+  }
+}
+
+}  // namespace shipland::components
