@@ -2,6 +2,7 @@
 // names the file, the line and the key.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <fstream>
 #include <sstream>
 
