@@ -99,9 +99,16 @@ TEST(Config, WrongTypeRefused) {
                 {"vessel.inertia", "mapping"});
 }
 
+// ":N:" for the 1-based line of the first occurrence of text in the paper's file.
+std::string LineOf(const std::string& text) {
+  const std::string t = PaperText();
+  const auto pos = t.find(text);
+  return ":" + std::to_string(1 + std::count(t.begin(), t.begin() + pos, '\n')) + ":";
+}
+
 TEST(Config, NonPositiveMassOrInertiaRefused) {
   ExpectRefused(With("mass_kg: 2.0", "mass_kg: -2.0"),
-                {":14:", "quadrotor.mass_kg", "-2.0", "> 0"});
+                {LineOf("mass_kg: 2.0"), "quadrotor.mass_kg", "-2.0", "> 0"});
   ExpectRefused(With("mass_kg: 2.0", "mass_kg: 0"), {"quadrotor.mass_kg", "> 0"});
   ExpectRefused(With("[1.2416, 1.2416, 2.4832]", "[1.2416, 0.0, 2.4832]"),
                 {"quadrotor.inertia_kgm2[1]", "> 0"});
