@@ -4,9 +4,29 @@
      the deadline bounds the gap between two samples of a topic. -->
 <dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
   <profiles>
+    <!-- Shared memory between processes of one host, UDP to others. The shared-memory segment
+         is 16 MiB instead of Fast DDS's 512 KiB: with the default, a lockstep start (many
+         endpoints announcing themselves while transient-local histories are served) was seen
+         to overflow the segment and lose samples that reliability did not recover. -->
+    <transport_descriptors>
+      <transport_descriptor>
+        <transport_id>shipland_shm</transport_id>
+        <type>SHM</type>
+        <segment_size>16777216</segment_size>
+      </transport_descriptor>
+      <transport_descriptor>
+        <transport_id>shipland_udp</transport_id>
+        <type>UDPv4</type>
+      </transport_descriptor>
+    </transport_descriptors>
     <participant profile_name="shipland.participant">
       <rtps>
         <name>shipland</name>
+        <userTransports>
+          <transport_id>shipland_shm</transport_id>
+          <transport_id>shipland_udp</transport_id>
+        </userTransports>
+        <useBuiltinTransports>false</useBuiltinTransports>
       </rtps>
     </participant>
 

@@ -58,6 +58,12 @@ int RunPlot(const PlotOptions& o) {
 
 }  // namespace
 
+int Plot(const std::string& dir) {
+  PlotOptions o;
+  o.dir = dir;
+  return RunPlot(o);
+}
+
 Action AddPlotCommand(CLI::App& app) {
   auto o = std::make_shared<PlotOptions>();
   CLI::App* sub = app.add_subcommand(

@@ -11,5 +11,11 @@ using Action = std::function<int()>;
 
 Action AddSimCommand(CLI::App& app);
 Action AddPlotCommand(CLI::App& app);
+Action AddRecordCommand(CLI::App& app);
+Action AddExportCommand(CLI::App& app);
+Action AddLaunchCommand(CLI::App& app);
+
+// Runs the plotting script on a run directory; 0 on success.
+int Plot(const std::string& dir);
 
 }  // namespace shipland::tools

@@ -23,6 +23,9 @@ int main(int argc, char** argv) {
   };
   add(shipland::tools::AddSimCommand);
   add(shipland::tools::AddPlotCommand);
+  add(shipland::tools::AddLaunchCommand);
+  add(shipland::tools::AddRecordCommand);
+  add(shipland::tools::AddExportCommand);
 
   CLI11_PARSE(app, argc, argv);
   spdlog::set_level(spdlog::level::from_str(level));

@@ -1,0 +1,141 @@
+#include "codecs.hpp"
+
+#include <type_traits>
+
+#include "shipland/dds/topics.hpp"
+
+namespace shipland::recording {
+
+namespace {
+
+namespace topics = shipland::dds::topics;
+
+// One double member: getter and setter through the generated accessors.
+#define SHIPLAND_SCALAR(T, member)                                                 \
+  Field<T> {                                                                       \
+#member, [](const T& m) { return static_cast<double>(m.member()); },             \
+        [](T& m, double v) { m.member(static_cast<std::decay_t<decltype(m.member())>>(v)); } \
+  }
+
+template <typename T, typename Get, typename Ref>
+void AddArray(std::vector<Field<T>>& out, const std::string& name, std::size_t n, Get get,
+              Ref ref) {
+  for (std::size_t i = 0; i < n; ++i) {
+    out.push_back(Field<T>{name + "_" + std::to_string(i),
+                           [get, i](const T& m) { return static_cast<double>(get(m)[i]); },
+                           [ref, i](T& m, double v) {
+                             auto& a = ref(m);
+                             a[i] = static_cast<std::decay_t<decltype(a[i])>>(v);
+                           }});
+  }
+}
+
+#define SHIPLAND_ARRAY(T, out, member, n)                                    \
+  AddArray<T>(                                                               \
+      out, #member, n, [](const T& m) -> const auto& { return m.member(); }, \
+      [](T & m) -> auto& { return m.member(); })
+
+}  // namespace
+
+const std::vector<std::string>& StampColumns() {
+  static const std::vector<std::string> c = {"seq",
+                                             "sim_time_s",
+                                             "publish_system_ns",
+                                             "publish_steady_ns",
+                                             "receive_system_ns",
+                                             "receive_steady_ns"};
+  return c;
+}
+
+const Codec<msg::VesselState>& VesselStateCodec() {
+  using T = msg::VesselState;
+  static const Codec<T> c = [] {
+    Codec<T> k{"vessel_state", topics::kVesselState, "shipland::msg::VesselState", {}};
+    k.fields = {SHIPLAND_SCALAR(T, x2_m),           SHIPLAND_SCALAR(T, y2_m),
+                SHIPLAND_SCALAR(T, z2_m),           SHIPLAND_SCALAR(T, psi2_rad),
+                SHIPLAND_SCALAR(T, u2_mps),         SHIPLAND_SCALAR(T, v2_mps),
+                SHIPLAND_SCALAR(T, w2_mps),         SHIPLAND_SCALAR(T, r2_radps),
+                SHIPLAND_SCALAR(T, heave_acc_mps2), SHIPLAND_SCALAR(T, yaw_acc_radps2)};
+    return k;
+  }();
+  return c;
+}
+
+const Codec<msg::VesselTruth>& VesselTruthCodec() {
+  using T = msg::VesselTruth;
+  static const Codec<T> c = [] {
+    Codec<T> k{"vessel_truth", topics::kVesselTruth, "shipland::msg::VesselTruth", {}};
+    SHIPLAND_ARRAY(T, k.fields, d_tf_N, 3);
+    k.fields.push_back(SHIPLAND_SCALAR(T, d_t4_Nm));
+    return k;
+  }();
+  return c;
+}
+
+const Codec<msg::QuadrotorState>& QuadrotorStateCodec() {
+  using T = msg::QuadrotorState;
+  static const Codec<T> c = [] {
+    Codec<T> k{"quadrotor_state", topics::kQuadrotorState, "shipland::msg::QuadrotorState", {}};
+    SHIPLAND_ARRAY(T, k.fields, p_E_m, 3);
+    SHIPLAND_ARRAY(T, k.fields, eta_rad, 3);
+    SHIPLAND_ARRAY(T, k.fields, V_B_mps, 3);
+    SHIPLAND_ARRAY(T, k.fields, Omega_B_radps, 3);
+    k.fields.push_back(SHIPLAND_SCALAR(T, command_seq));
+    return k;
+  }();
+  return c;
+}
+
+const Codec<msg::QuadrotorTruth>& QuadrotorTruthCodec() {
+  using T = msg::QuadrotorTruth;
+  static const Codec<T> c = [] {
+    Codec<T> k{"quadrotor_truth", topics::kQuadrotorTruth, "shipland::msg::QuadrotorTruth", {}};
+    SHIPLAND_ARRAY(T, k.fields, d_f_N, 3);
+    SHIPLAND_ARRAY(T, k.fields, d_m_Nm, 3);
+    return k;
+  }();
+  return c;
+}
+
+const Codec<msg::DisturbanceEstimate>& DisturbanceEstimateCodec() {
+  using T = msg::DisturbanceEstimate;
+  static const Codec<T> c = [] {
+    Codec<T> k{"disturbance_estimate",
+               topics::kDisturbanceEstimate,
+               "shipland::msg::DisturbanceEstimate",
+               {}};
+    SHIPLAND_ARRAY(T, k.fields, Dhat, 4);
+    SHIPLAND_ARRAY(T, k.fields, z, 4);
+    return k;
+  }();
+  return c;
+}
+
+const Codec<msg::ControlCommand>& ControlCommandCodec() {
+  using T = msg::ControlCommand;
+  static const Codec<T> c = [] {
+    Codec<T> k{"control_command", topics::kControlCommand, "shipland::msg::ControlCommand", {}};
+    SHIPLAND_ARRAY(T, k.fields, U0, 4);
+    SHIPLAND_ARRAY(T, k.fields, U, 4);
+    SHIPLAND_ARRAY(T, k.fields, saturated, 4);
+    k.fields.push_back(SHIPLAND_SCALAR(T, F_total_N));
+    SHIPLAND_ARRAY(T, k.fields, M_B_Nm, 3);
+    k.fields.push_back(SHIPLAND_SCALAR(T, state_publish_steady_ns));
+    return k;
+  }();
+  return c;
+}
+
+const Codec<msg::LandingStatus>& LandingStatusCodec() {
+  using T = msg::LandingStatus;
+  static const Codec<T> c = [] {
+    Codec<T> k{"landing_status", topics::kLandingStatus, "shipland::msg::LandingStatus", {}};
+    SHIPLAND_ARRAY(T, k.fields, e1, 4);
+    SHIPLAND_ARRAY(T, k.fields, e2, 4);
+    k.fields.push_back(SHIPLAND_SCALAR(T, within_touchdown_band));
+    return k;
+  }();
+  return c;
+}
+
+}  // namespace shipland::recording

@@ -1,0 +1,303 @@
+#include <spdlog/spdlog.h>
+
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <mutex>
+#include <sstream>
+#include <thread>
+#include <vector>
+
+#include "ShiplandTypesPubSubTypes.h"
+#include "codecs.hpp"
+#include "database.hpp"
+#include "shipland/config/scenario_config.hpp"
+#include "shipland/dds/clock.hpp"
+#include "shipland/dds/endpoints.hpp"
+#include "shipland/dds/participant.hpp"
+#include "shipland/dds/topics.hpp"
+#include "shipland/recording/recording.hpp"
+
+namespace shipland::recording {
+
+extern const char* const kIdlText;
+
+namespace {
+
+namespace topics = shipland::dds::topics;
+
+struct PendingRow {
+  int table = 0;
+  std::int64_t stamp_ints[4] = {0, 0, 0, 0};  // seq, publish_system, publish_steady (+ unused)
+  double sim_time_s = 0.0;
+  std::int64_t receive_system_ns = 0, receive_steady_ns = 0;
+  std::vector<double> values;
+};
+
+struct PendingStatus {
+  msg::ComponentStatus status;
+  std::int64_t receive_system_ns = 0;
+};
+
+std::string StateName(msg::ComponentState s) {
+  switch (s) {
+    case msg::STARTING:
+      return "starting";
+    case msg::RUNNING:
+      return "running";
+    case msg::DEGRADED:
+      return "degraded";
+    case msg::STOPPED:
+      return "stopped";
+  }
+  return "unknown";
+}
+
+std::string InputsJson(const msg::ComponentStatus& s) {
+  std::ostringstream o;
+  o << "[";
+  for (std::size_t i = 0; i < s.inputs().size(); ++i) {
+    const auto& in = s.inputs()[i];
+    o << (i ? "," : "") << "{\"topic\":\"" << in.topic().to_string()
+      << "\",\"heard\":" << (in.heard() ? "true" : "false") << ",\"received\":" << in.received()
+      << ",\"last_seq\":" << in.last_seq() << ",\"deadline_missed\":" << in.deadline_missed()
+      << ",\"samples_lost\":" << in.samples_lost()
+      << ",\"liveliness_changes\":" << in.liveliness_changes() << "}";
+  }
+  o << "]";
+  return o.str();
+}
+
+std::string ReadText(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+class Recorder {
+ public:
+  Recorder(const RecorderOptions& o)
+      : options_(o),
+        config_(config::LoadScenarioFile(o.scenario_file)),
+        mode_(o.mode.empty() ? config::ToString(config_.timing.mode) : o.mode),
+        final_seq_(config_.scenario.ControlSteps()) {
+    std::error_code ec;
+    std::filesystem::remove(o.out, ec);
+    db_ = std::make_unique<Database>(o.out, true);
+    db_->Exec("PRAGMA journal_mode=WAL; PRAGMA synchronous=NORMAL;");
+    db_->Exec("CREATE TABLE meta(key TEXT PRIMARY KEY, value TEXT)");
+    db_->Exec(
+        "CREATE TABLE topics(topic TEXT PRIMARY KEY, table_name TEXT, type_name TEXT, idl TEXT)");
+    db_->Exec(
+        "CREATE TABLE component_status(receive_system_ns INTEGER, component TEXT, host TEXT, pid "
+        "INTEGER, state TEXT, publish_system_ns INTEGER, samples_published INTEGER, "
+        "offered_deadline_missed INTEGER, inputs TEXT)");
+    Statement meta(*db_, "INSERT INTO meta VALUES(?, ?)");
+    const std::pair<std::string, std::string> rows[] = {
+        {"scenario_file", o.scenario_file},
+        {"scenario_yaml", ReadText(o.scenario_file)},
+        {"mode", mode_},
+        {"domain", std::to_string(o.domain)},
+        {"shipland_version", SHIPLAND_VERSION_STRING},
+        {"started_system_ns", std::to_string(dds::SystemNowNs())},
+        {"final_seq", std::to_string(final_seq_)}};
+    for (const auto& [k, v] : rows) {
+      meta.Bind(1, k);
+      meta.Bind(2, v);
+      meta.Step();
+      meta.Reset();
+    }
+    const std::string qos = o.qos_file.empty() ? dds::DefaultQosFile() : o.qos_file;
+    participant_ = std::make_unique<dds::Participant>(o.domain, qos, topics::kParticipantProfile);
+    Add<msg::VesselStatePubSubType>(VesselStateCodec());
+    Add<msg::VesselTruthPubSubType>(VesselTruthCodec());
+    Add<msg::QuadrotorStatePubSubType>(QuadrotorStateCodec());
+    Add<msg::QuadrotorTruthPubSubType>(QuadrotorTruthCodec());
+    Add<msg::DisturbanceEstimatePubSubType>(DisturbanceEstimateCodec());
+    Add<msg::ControlCommandPubSubType>(ControlCommandCodec());
+    Add<msg::LandingStatusPubSubType>(LandingStatusCodec());
+    status_reader_ = std::make_unique<dds::Reader<msg::ComponentStatusPubSubType>>(
+        *participant_, topics::kComponentStatus, topics::kStatusReaderProfile,
+        [this](const dds::Received<msg::ComponentStatus>& r) {
+          std::lock_guard<std::mutex> lock(mutex_);
+          status_queue_.push_back(PendingStatus{r.sample, r.receive_system_ns});
+        });
+    spdlog::info("recording domain {} ({} mode) into {}", o.domain, mode_, o.out);
+  }
+
+  ~Recorder() {
+    readers_.clear();
+    status_reader_.reset();
+  }
+
+  std::map<std::string, std::int64_t> Run(const std::atomic<bool>& stop) {
+    const auto idle_limit = std::chrono::duration<double>(config_.timing.startup_timeout_s);
+    auto last_data = std::chrono::steady_clock::now();
+    bool any = false;
+    for (;;) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(50));
+      const std::size_t n = Flush();
+      const auto now = std::chrono::steady_clock::now();
+      if (n > 0) {
+        last_data = now;
+        any = true;
+      }
+      if (stop.load()) break;
+      if (Complete()) {
+        // The last steps are in; give stragglers (status) a moment.
+        std::this_thread::sleep_for(std::chrono::milliseconds(200));
+        break;
+      }
+      if (any && now - last_data > idle_limit) {
+        spdlog::warn("no sample for {} s: stopping", config_.timing.startup_timeout_s);
+        break;
+      }
+    }
+    Flush();
+    std::map<std::string, std::int64_t> counts;
+    for (std::size_t i = 0; i < tables_.size(); ++i) counts[tables_[i].name] = tables_[i].count;
+    return counts;
+  }
+
+ private:
+  struct Table {
+    std::string name;
+    std::unique_ptr<Statement> insert;
+    std::int64_t count = 0;
+    std::int64_t max_seq = -1;
+  };
+
+  template <typename PubSubType, typename Sample = typename PubSubType::type>
+  void Add(const Codec<Sample>& codec) {
+    std::string cols =
+        "seq INTEGER, sim_time_s REAL, publish_system_ns INTEGER, "
+        "publish_steady_ns INTEGER, receive_system_ns INTEGER, receive_steady_ns "
+        "INTEGER";
+    std::string marks = "?, ?, ?, ?, ?, ?";
+    for (const auto& f : codec.fields) {
+      cols += ", " + f.name + " REAL";
+      marks += ", ?";
+    }
+    db_->Exec("CREATE TABLE " + codec.table + "(" + cols + ")");
+    Statement t(*db_, "INSERT INTO topics VALUES(?, ?, ?, ?)");
+    t.Bind(1, codec.topic);
+    t.Bind(2, codec.table);
+    t.Bind(3, codec.type_name);
+    t.Bind(4, std::string(kIdlText));
+    t.Step();
+    const int index = static_cast<int>(tables_.size());
+    tables_.push_back(Table{
+        codec.table,
+        std::make_unique<Statement>(*db_, "INSERT INTO " + codec.table + " VALUES(" + marks + ")"),
+        0, -1});
+    const Codec<Sample>* c = &codec;
+    auto reader = std::make_shared<dds::Reader<PubSubType>>(
+        *participant_, codec.topic, dds::topics::StepReaderProfile(mode_),
+        [this, index, c](const dds::Received<Sample>& r) {
+          PendingRow row;
+          row.table = index;
+          row.stamp_ints[0] = static_cast<std::int64_t>(r.sample.stamp().seq());
+          row.stamp_ints[1] = r.sample.stamp().publish_system_ns();
+          row.stamp_ints[2] = r.sample.stamp().publish_steady_ns();
+          row.sim_time_s = r.sample.stamp().sim_time_s();
+          row.receive_system_ns = r.receive_system_ns;
+          row.receive_steady_ns = r.receive_steady_ns;
+          row.values.reserve(c->fields.size());
+          for (const auto& f : c->fields) row.values.push_back(f.get(r.sample));
+          std::lock_guard<std::mutex> lock(mutex_);
+          queue_.push_back(std::move(row));
+        });
+    readers_.push_back(std::move(reader));
+  }
+
+  // Writes what the listeners queued, in one transaction. Returns the number of rows.
+  std::size_t Flush() {
+    std::vector<PendingRow> rows;
+    std::vector<PendingStatus> statuses;
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      rows.swap(queue_);
+      statuses.swap(status_queue_);
+    }
+    if (rows.empty() && statuses.empty()) return 0;
+    db_->Exec("BEGIN");
+    for (const auto& r : rows) {
+      Table& t = tables_[static_cast<std::size_t>(r.table)];
+      Statement& s = *t.insert;
+      s.Bind(1, r.stamp_ints[0]);
+      s.Bind(2, r.sim_time_s);
+      s.Bind(3, r.stamp_ints[1]);
+      s.Bind(4, r.stamp_ints[2]);
+      s.Bind(5, r.receive_system_ns);
+      s.Bind(6, r.receive_steady_ns);
+      for (std::size_t i = 0; i < r.values.size(); ++i)
+        s.Bind(static_cast<int>(7 + i), r.values[i]);
+      s.Step();
+      s.Reset();
+      ++t.count;
+      t.max_seq = std::max(t.max_seq, r.stamp_ints[0]);
+    }
+    if (!statuses.empty()) {
+      Statement s(*db_, "INSERT INTO component_status VALUES(?, ?, ?, ?, ?, ?, ?, ?, ?)");
+      for (const auto& p : statuses) {
+        s.Bind(1, p.receive_system_ns);
+        s.Bind(2, p.status.component_name().to_string());
+        s.Bind(3, p.status.host().to_string());
+        s.Bind(4, static_cast<std::int64_t>(p.status.pid()));
+        s.Bind(5, StateName(p.status.state()));
+        s.Bind(6, p.status.publish_system_ns());
+        s.Bind(7, static_cast<std::int64_t>(p.status.samples_published()));
+        s.Bind(8, static_cast<std::int64_t>(p.status.offered_deadline_missed()));
+        s.Bind(9, InputsJson(p.status));
+        s.Step();
+        s.Reset();
+      }
+    }
+    db_->Exec("COMMIT");
+    return rows.size() + statuses.size();
+  }
+
+  bool Complete() const {
+    for (const auto& t : tables_) {
+      if (t.max_seq < final_seq_) return false;
+    }
+    return true;
+  }
+
+  RecorderOptions options_;
+  config::ScenarioConfig config_;
+  std::string mode_;
+  std::int64_t final_seq_;
+  std::unique_ptr<Database> db_;
+  std::vector<Table> tables_;
+  std::unique_ptr<dds::Participant> participant_;
+  std::vector<std::shared_ptr<void>> readers_;
+  std::unique_ptr<dds::Reader<msg::ComponentStatusPubSubType>> status_reader_;
+  std::mutex mutex_;
+  std::vector<PendingRow> queue_;
+  std::vector<PendingStatus> status_queue_;
+};
+
+}  // namespace
+
+std::map<std::string, std::int64_t> Record(const RecorderOptions& options,
+                                           const std::atomic<bool>& stop) {
+  Recorder r(options);
+  return r.Run(stop);
+}
+
+std::map<std::string, std::int64_t> CountSamples(const std::string& recording) {
+  Database db(recording, false);
+  Statement tables(db, "SELECT table_name FROM topics ORDER BY table_name");
+  std::map<std::string, std::int64_t> counts;
+  while (tables.Step()) {
+    const std::string name = tables.Text(0);
+    Statement n(db, "SELECT COUNT(*) FROM " + name);
+    n.Step();
+    counts[name] = n.Int(0);
+  }
+  return counts;
+}
+
+}  // namespace shipland::recording

@@ -1,0 +1,83 @@
+// `shipland record` and `shipland export`.
+#include <spdlog/spdlog.h>
+
+#include <csignal>
+
+#include "commands.hpp"
+#include "shipland/config/scenario_config.hpp"
+#include "shipland/dds/participant.hpp"
+#include "shipland/recording/recording.hpp"
+
+namespace shipland::tools {
+
+namespace {
+
+std::atomic<bool> g_stop_recording{false};
+void OnStop(int) {
+  g_stop_recording.store(true);
+}
+
+int RunRecord(const recording::RecorderOptions& o) {
+  std::signal(SIGINT, OnStop);
+  std::signal(SIGTERM, OnStop);
+  try {
+    const auto counts = recording::Record(o, g_stop_recording);
+    std::string line;
+    for (const auto& [table, n] : counts) line += fmt::format(" {}={}", table, n);
+    spdlog::info("recorded into {}:{}", o.out, line);
+    return 0;
+  } catch (const config::ConfigError& e) {
+    spdlog::error("{}", e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    spdlog::error("{}", e.what());
+    return 1;
+  }
+}
+
+struct ExportOptions {
+  std::string recording;
+  std::string csv_dir;
+};
+
+int RunExport(const ExportOptions& o) {
+  try {
+    const auto r = recording::Export(o.recording, o.csv_dir, true);
+    spdlog::info("wrote {} trajectory rows and one CSV per topic into {}", r.rows, o.csv_dir);
+    return 0;
+  } catch (const std::exception& e) {
+    spdlog::error("{}", e.what());
+    return 1;
+  }
+}
+
+}  // namespace
+
+Action AddRecordCommand(CLI::App& app) {
+  auto o = std::make_shared<recording::RecorderOptions>();
+  o->out = "recording.sqlite";
+  CLI::App* sub = app.add_subcommand(
+      "record", "Store every sample of every shipland topic on a domain in a SQLite file");
+  sub->add_option("--config", o->scenario_file, "scenario file of the run (stored with it)")
+      ->required()
+      ->check(CLI::ExistingFile);
+  sub->add_option("--domain", o->domain, "DDS domain id")->required()->check(CLI::Range(0, 232));
+  sub->add_option("--out", o->out, "SQLite file to write (replaced)")->capture_default_str();
+  sub->add_option("--mode", o->mode, "override the scenario's timing.mode")
+      ->check(CLI::IsMember({"lockstep", "realtime"}));
+  sub->add_option("--qos", o->qos_file, "Fast DDS XML QoS profile file");
+  return [o] { return RunRecord(*o); };
+}
+
+Action AddExportCommand(CLI::App& app) {
+  auto o = std::make_shared<ExportOptions>();
+  CLI::App* sub = app.add_subcommand(
+      "export", "Write a recording as CSV: one file per topic, and trajectory.csv + summary.json");
+  sub->add_option("recording", o->recording, "a recording.sqlite")
+      ->required()
+      ->check(CLI::ExistingFile);
+  sub->add_option("--csv", o->csv_dir, "output directory")->required();
+  return [o] { return RunExport(*o); };
+}
+
+}  // namespace shipland::tools

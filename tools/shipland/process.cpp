@@ -1,0 +1,105 @@
+#include "process.hpp"
+
+#include <fcntl.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstring>
+#include <filesystem>
+#include <stdexcept>
+#include <thread>
+
+namespace shipland::tools {
+
+std::string DescribeExit(int status) {
+  if (WIFEXITED(status)) return "exited with status " + std::to_string(WEXITSTATUS(status));
+  if (WIFSIGNALED(status)) {
+    const int sig = WTERMSIG(status);
+    const char* name = sigabbrev_np(sig);
+    return "killed by signal " + std::to_string(sig) +
+           (name ? std::string(" (SIG") + name + ")" : "");
+  }
+  return "ended with wait status " + std::to_string(status);
+}
+
+ProcessSet::~ProcessSet() {
+  StopAll(std::chrono::milliseconds(2000));
+}
+
+Child& ProcessSet::Start(const std::string& name, const std::vector<std::string>& argv,
+                         const std::string& log_path) {
+  const int fd = open(log_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  if (fd < 0) throw std::runtime_error(log_path + ": cannot create: " + std::strerror(errno));
+  std::vector<char*> args;
+  for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
+  args.push_back(nullptr);
+  const pid_t pid = fork();
+  if (pid < 0) {
+    close(fd);
+    throw std::runtime_error("cannot start " + name + ": fork failed");
+  }
+  if (pid == 0) {
+    setpgid(0, 0);  // its own group: a Ctrl-C reaches the launcher, which stops it in order
+    dup2(fd, STDOUT_FILENO);
+    dup2(fd, STDERR_FILENO);
+    execv(args[0], args.data());
+    dprintf(fd, "cannot execute %s: %s\n", args[0], std::strerror(errno));
+    _exit(127);
+  }
+  close(fd);
+  setpgid(pid, pid);
+  children_.push_back(Child{name, pid, log_path, false, 0});
+  return children_.back();
+}
+
+std::vector<Child*> ProcessSet::Poll() {
+  std::vector<Child*> ended;
+  for (auto& c : children_) {
+    if (c.exited) continue;
+    int status = 0;
+    if (waitpid(c.pid, &status, WNOHANG) == c.pid) {
+      c.exited = true;
+      c.status = status;
+      ended.push_back(&c);
+    }
+  }
+  return ended;
+}
+
+void ProcessSet::Stop(Child& c, std::chrono::milliseconds grace) {
+  if (c.exited) return;
+  kill(c.pid, SIGCONT);  // a stopped process cannot act on SIGTERM
+  kill(c.pid, SIGTERM);
+  const auto end = std::chrono::steady_clock::now() + grace;
+  while (std::chrono::steady_clock::now() < end) {
+    int status = 0;
+    if (waitpid(c.pid, &status, WNOHANG) == c.pid) {
+      c.exited = true;
+      c.status = status;
+      return;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  kill(c.pid, SIGKILL);
+  waitpid(c.pid, &c.status, 0);
+  c.exited = true;
+}
+
+void ProcessSet::StopAll(std::chrono::milliseconds grace) {
+  for (auto& c : children_) {
+    if (!c.exited) {
+      kill(c.pid, SIGCONT);
+      kill(c.pid, SIGTERM);
+    }
+  }
+  for (auto& c : children_) Stop(c, grace);
+}
+
+std::string ExecutableDir() {
+  std::error_code ec;
+  const auto p = std::filesystem::read_symlink("/proc/self/exe", ec);
+  return ec ? std::string(".") : p.parent_path().string();
+}
+
+}  // namespace shipland::tools

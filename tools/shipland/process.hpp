@@ -1,0 +1,47 @@
+// Child processes of `shipland launch`: started in their own process groups with output to a
+// log file, watched without blocking, and stopped with SIGTERM then SIGKILL.
+#pragma once
+
+#include <sys/types.h>
+
+#include <chrono>
+#include <deque>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace shipland::tools {
+
+struct Child {
+  std::string name;
+  pid_t pid = -1;
+  std::string log_path;
+  bool exited = false;
+  int status = 0;  // as waitpid gives it, once exited
+};
+
+// "exited with status 2", "killed by signal 9 (SIGKILL)".
+std::string DescribeExit(int status);
+
+class ProcessSet {
+ public:
+  ~ProcessSet();  // stops whatever is still running
+  // Starts argv[0] with the given arguments; stdout and stderr go to log_path. Throws
+  // std::runtime_error if it cannot be started.
+  Child& Start(const std::string& name, const std::vector<std::string>& argv,
+               const std::string& log_path);
+  // Reaps whatever exited since the last call; returns those children.
+  std::vector<Child*> Poll();
+  // SIGTERM to every running child, SIGKILL after grace; reaps them all.
+  void StopAll(std::chrono::milliseconds grace);
+  void Stop(Child& c, std::chrono::milliseconds grace);
+  std::deque<Child>& children() { return children_; }
+
+ private:
+  std::deque<Child> children_;  // a deque: references to its elements stay valid
+};
+
+// The directory of the running executable (where the component executables are built).
+std::string ExecutableDir();
+
+}  // namespace shipland::tools
