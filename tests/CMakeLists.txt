@@ -46,3 +46,27 @@ add_test(NAME dds.shm_clean COMMAND fastdds shm clean)
 set_tests_properties(dds.shm_clean PROPERTIES FIXTURES_SETUP dds_shm LABELS dds)
 gtest_discover_tests(shipland_dds_tests DISCOVERY_TIMEOUT 60
   PROPERTIES LABELS dds FIXTURES_REQUIRED dds_shm ENVIRONMENT SKIP_DEFAULT_XML_FILE=1)
+
+# Multi-process integration tests: real component executables, each run on a domain of its
+# own (`shipland launch` claims a free one), after the shared-memory clean-up fixture.
+set(SHIPLAND_IT ${CMAKE_CURRENT_SOURCE_DIR}/integration)
+set(SHIPLAND_PAPER ${PROJECT_SOURCE_DIR}/configs/paper.yaml)
+add_test(NAME integration.lockstep_matches_sim
+  COMMAND bash ${SHIPLAND_IT}/lockstep_matches_sim.sh $<TARGET_FILE:shipland> ${SHIPLAND_PAPER}
+          ${CMAKE_CURRENT_BINARY_DIR}/it_lockstep)
+add_test(NAME integration.realtime_closes_loop
+  COMMAND bash ${SHIPLAND_IT}/realtime_closes_loop.sh $<TARGET_FILE:shipland> ${SHIPLAND_PAPER}
+          ${CMAKE_CURRENT_BINARY_DIR}/it_realtime)
+add_test(NAME integration.kill_component
+  COMMAND bash ${SHIPLAND_IT}/kill_component.sh $<TARGET_FILE:shipland> ${SHIPLAND_PAPER}
+          ${CMAKE_CURRENT_BINARY_DIR}/it_kill)
+add_test(NAME integration.component_errors
+  COMMAND bash ${SHIPLAND_IT}/component_errors.sh $<TARGET_FILE_DIR:shipland> ${SHIPLAND_PAPER}
+          ${CMAKE_CURRENT_BINARY_DIR}/it_component_errors)
+set_tests_properties(integration.lockstep_matches_sim integration.realtime_closes_loop
+  integration.kill_component integration.component_errors
+  PROPERTIES LABELS integration FIXTURES_REQUIRED dds_shm TIMEOUT 600
+             ENVIRONMENT SKIP_DEFAULT_XML_FILE=1)
+# The realtime test measures closed-loop behaviour on the steady clock: it runs alone, so that
+# the other multi-process tests do not take its CPU.
+set_tests_properties(integration.realtime_closes_loop PROPERTIES RUN_SERIAL TRUE)

@@ -1,5 +1,5 @@
 add_executable(shipland shipland/main.cpp shipland/cmd_sim.cpp shipland/cmd_plot.cpp
-                        shipland/cmd_record.cpp shipland/cmd_launch.cpp shipland/process.cpp
+                        shipland/cmd_record.cpp shipland/cmd_launch.cpp shipland/cmd_compare.cpp shipland/process.cpp
                         shipland/progress.cpp)
 target_link_libraries(shipland PRIVATE shipland_config shipland_io shipland_sim shipland_recording
                                        shipland_dds CLI11::CLI11

@@ -21,8 +21,9 @@ int Run(components::Component& c) {
   auto& quad_in = c.Input<msg::QuadrotorStatePubSubType>(topics::kQuadrotorState);
   auto& vessel_in = c.Input<msg::VesselStatePubSubType>(topics::kVesselState);
   auto& command_in = c.Input<msg::ControlCommandPubSubType>(topics::kControlCommand);
-  auto& estimate_out = c.Output<msg::DisturbanceEstimatePubSubType>(topics::kDisturbanceEstimate);
-  c.Start();
+  auto& estimate_out =
+      c.Output<msg::DisturbanceEstimatePubSubType>(topics::kDisturbanceEstimate, 1);
+  if (!c.Start()) return 1;
 
   core::DisturbanceObserver observer(s.observer);
   const std::int64_t steps = s.ControlSteps();

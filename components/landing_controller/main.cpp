@@ -25,9 +25,11 @@ int Run(components::Component& c) {
   auto& quad_in = c.Input<msg::QuadrotorStatePubSubType>(topics::kQuadrotorState);
   auto& vessel_in = c.Input<msg::VesselStatePubSubType>(topics::kVesselState);
   auto& estimate_in = c.Input<msg::DisturbanceEstimatePubSubType>(topics::kDisturbanceEstimate);
-  auto& command_out = c.Output<msg::ControlCommandPubSubType>(topics::kControlCommand);
-  auto& status_out = c.Output<msg::LandingStatusPubSubType>(topics::kLandingStatus);
-  c.Start();
+  // Read by the plant and the observer, and in lockstep by the vessel too.
+  auto& command_out =
+      c.Output<msg::ControlCommandPubSubType>(topics::kControlCommand, c.lockstep() ? 3 : 2);
+  auto& status_out = c.Output<msg::LandingStatusPubSubType>(topics::kLandingStatus, 0);
+  if (!c.Start()) return 1;
 
   core::BacksteppingController controller(s.controller);
   const std::int64_t steps = s.ControlSteps();

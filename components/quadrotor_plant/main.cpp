@@ -33,10 +33,10 @@ void ReportLatency(std::vector<std::int64_t>& ns) {
 
 int Run(components::Component& c) {
   const sim::Scenario& s = c.scenario();
-  auto& state_out = c.Output<msg::QuadrotorStatePubSubType>(topics::kQuadrotorState);
-  auto& truth_out = c.Output<msg::QuadrotorTruthPubSubType>(topics::kQuadrotorTruth);
+  auto& state_out = c.Output<msg::QuadrotorStatePubSubType>(topics::kQuadrotorState, 2);
+  auto& truth_out = c.Output<msg::QuadrotorTruthPubSubType>(topics::kQuadrotorTruth, 0);
   auto& command = c.Input<msg::ControlCommandPubSubType>(topics::kControlCommand);
-  c.Start();
+  if (!c.Start()) return 1;
 
   core::QuadrotorPlant quad(s.quadrotor, s.quadrotor_disturbance, s.PlantStepsPerNoiseDraw(),
                             s.sim.seed);
@@ -88,10 +88,6 @@ int Run(components::Component& c) {
       publish(k + 1);
     }
   } else {
-    if (!c.WaitUntil([&] { return state_out.counters().matched.load() >= 2; },
-                     "the observer and the controller to subscribe to QuadrotorState")) {
-      return 1;
-    }
     // Until the first command arrives, hold hover thrust at the initial attitude.
     core::QuadrotorInput held =
         core::ThrustTorqueFromInput(s.quadrotor, s.quadrotor_initial.eta_rad,

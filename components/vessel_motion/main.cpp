@@ -18,11 +18,11 @@ namespace {
 
 int Run(components::Component& c) {
   const sim::Scenario& s = c.scenario();
-  auto& state_out = c.Output<msg::VesselStatePubSubType>(topics::kVesselState);
-  auto& truth_out = c.Output<msg::VesselTruthPubSubType>(topics::kVesselTruth);
+  auto& state_out = c.Output<msg::VesselStatePubSubType>(topics::kVesselState, 2);
+  auto& truth_out = c.Output<msg::VesselTruthPubSubType>(topics::kVesselTruth, 0);
   auto* command =
       c.lockstep() ? &c.Input<msg::ControlCommandPubSubType>(topics::kControlCommand) : nullptr;
-  c.Start();
+  if (!c.Start()) return 1;
 
   core::VesselPlant vessel(s.vessel, s.vessel_disturbance);
   vessel.Reset(s.vessel_initial);
@@ -58,10 +58,6 @@ int Run(components::Component& c) {
       publish(k + 1);
     }
   } else {
-    if (!c.WaitUntil([&] { return state_out.counters().matched.load() >= 2; },
-                     "the observer and the controller to subscribe to VesselState")) {
-      return 1;
-    }
     components::Pacer pacer(dt_control);
     for (std::int64_t k = 0; k <= steps && !components::Component::StopRequested(); ++k) {
       pacer.Wait();

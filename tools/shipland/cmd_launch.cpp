@@ -129,8 +129,8 @@ int RunLaunch(const LaunchOptions& o) {
         });
 
     const std::vector<std::string> common = {
-        "--config", o.scenario, "--domain",    std::to_string(domain),
-        "--mode",   mode,       "--log-level", o.log_level};
+        "--config", o.scenario,    "--domain",  std::to_string(domain), "--mode",
+        mode,       "--log-level", o.log_level, "--with-recorder"};
     // The recorder first, so that it is subscribed before the first sample.
     std::vector<std::string> rec = {
         bin + "/shipland", "--log-level",          o.log_level, "record", "--config", o.scenario,

@@ -14,6 +14,7 @@ Action AddPlotCommand(CLI::App& app);
 Action AddRecordCommand(CLI::App& app);
 Action AddExportCommand(CLI::App& app);
 Action AddLaunchCommand(CLI::App& app);
+Action AddCompareCommand(CLI::App& app);
 
 // Runs the plotting script on a run directory; 0 on success.
 int Plot(const std::string& dir);

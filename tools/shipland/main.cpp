@@ -26,6 +26,7 @@ int main(int argc, char** argv) {
   add(shipland::tools::AddLaunchCommand);
   add(shipland::tools::AddRecordCommand);
   add(shipland::tools::AddExportCommand);
+  add(shipland::tools::AddCompareCommand);
 
   CLI11_PARSE(app, argc, argv);
   spdlog::set_level(spdlog::level::from_str(level));

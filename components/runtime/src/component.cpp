@@ -13,6 +13,7 @@
 namespace shipland::components {
 
 namespace {
+constexpr std::int64_t kSilentAfter_ns = 500'000'000;
 std::atomic<bool> g_stop{false};
 void OnSignal(int) {
   g_stop.store(true);
@@ -35,6 +36,7 @@ Component::Component(std::string name, const Options& options)
       mode_(options.mode.empty() ? config::ToString(config_.timing.mode)
                                  : config::ToString(config::ParseTimingMode(options.mode))),
       host_(HostName()),
+      with_recorder_(options.with_recorder),
       started_(std::chrono::steady_clock::now()) {
   const std::string qos = options.qos_file.empty() ? dds::DefaultQosFile() : options.qos_file;
   participant_ =
@@ -50,10 +52,49 @@ Component::~Component() {
   status_writer_.reset();
 }
 
-void Component::Start() {
+bool Component::Start() {
   started_ = std::chrono::steady_clock::now();
   PublishStatus(msg::STARTING);
   status_thread_ = std::thread([this] { StatusLoop(); });
+  // Inputs without a writer, and outputs short of readers, as text (empty when all is there).
+  auto missing_writers = [this] {
+    std::string out;
+    for (const auto& in : inputs_) {
+      if (in.counters->matched.load() < 1) out += (out.empty() ? "" : ", ") + in.topic;
+    }
+    return out;
+  };
+  auto missing_readers = [this] {
+    std::string out;
+    for (const auto& o : outputs_) {
+      const int n = o.counters->matched.load();
+      if (n < o.readers) {
+        out += (out.empty() ? "" : ", ") + o.topic + " (" + std::to_string(n) + " of " +
+               std::to_string(o.readers) + ")";
+      }
+    }
+    return out;
+  };
+  const auto timeout = std::chrono::duration<double>(config_.timing.startup_timeout_s);
+  while (!missing_writers().empty() || !missing_readers().empty()) {
+    if (g_stop.load()) return false;
+    if (std::chrono::steady_clock::now() - started_ > timeout) {
+      const std::string where =
+          fmt::format("within timing.startup_timeout_s = {} s on domain {}",
+                      config_.timing.startup_timeout_s, participant_->domain_id());
+      if (!missing_writers().empty()) {
+        spdlog::error("{}: never heard from {} (no writer discovered {})", name_, missing_writers(),
+                      where);
+      }
+      if (!missing_readers().empty()) {
+        spdlog::error("{}: too few readers of {} discovered {}", name_, missing_readers(), where);
+      }
+      return false;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  spdlog::debug("{}: every peer discovered", name_);
+  return true;
 }
 
 std::string Component::NeverHeard() const {
@@ -78,6 +119,14 @@ bool Component::WaitUntil(const std::function<bool()>& ready, const std::string&
         return false;
       }
       return true;
+    }
+    // 100 ms without the awaited sample: take what the readers hold, in case a data-available
+    // notification was missed.
+    std::size_t polled = 0;
+    for (const auto& in : inputs_) polled += in.poll();
+    if (polled > 0) {
+      spdlog::warn("{}: {} sample(s) found by polling while waiting for {}", name_, polled, what);
+      continue;
     }
     const auto now = std::chrono::steady_clock::now();
     if (now - begin < timeout) continue;
@@ -109,8 +158,8 @@ void Component::PublishStatus(msg::ComponentState state) {
   }
   s.samples_published(published);
   s.offered_deadline_missed(offered);
-  std::uint64_t deadline_total = offered;
-  bool all_heard = true;
+  bool all_heard = true, any_silent = false;
+  const std::int64_t now_ns = dds::SteadyNowNs();
   for (const auto& in : inputs_) {
     msg::InputStatus i;
     i.topic(in.topic);
@@ -120,15 +169,16 @@ void Component::PublishStatus(msg::ComponentState state) {
     i.deadline_missed(in.counters->requested_deadline_missed.load());
     i.samples_lost(in.counters->samples_lost.load());
     i.liveliness_changes(in.counters->liveliness_changes.load());
-    deadline_total += i.deadline_missed();
     all_heard = all_heard && i.heard();
+    if (i.heard() && now_ns - in.last_receive_ns() > kSilentAfter_ns) any_silent = true;
     s.inputs().push_back(i);
   }
+  // Running: every input heard and none silent for over half a second. Deadline misses are
+  // counted (per input and offered) but a late sample alone does not degrade the state.
   if (state == msg::RUNNING) {
     if (!all_heard) state = msg::STARTING;
-    if (deadline_total > deadline_seen_) state = msg::DEGRADED;
+    if (any_silent) state = msg::DEGRADED;
   }
-  deadline_seen_ = deadline_total;
   s.state(state);
   status_writer_->Publish(s);
 }
@@ -172,6 +222,8 @@ int RunComponent(int argc, char** argv, const std::string& name, const std::stri
   app.add_option("--mode", o.mode, "override the scenario's timing.mode")
       ->check(CLI::IsMember({"lockstep", "realtime"}));
   app.add_option("--qos", o.qos_file, "Fast DDS XML QoS profile file (default: the project's)");
+  app.add_flag("--with-recorder", o.with_recorder,
+               "a recorder reads every output: wait until it is subscribed before the first step");
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

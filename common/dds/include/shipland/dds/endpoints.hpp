@@ -192,19 +192,18 @@ class Reader : public eprosima::fastdds::dds::DataReaderListener {
   bool heard() const { return counters_.received.load() > 0; }
   const std::string& topic() const { return topic_; }
 
-  void on_data_available(eprosima::fastdds::dds::DataReader* reader) override {
-    Received<Sample> r;
-    eprosima::fastdds::dds::SampleInfo info;
-    while (reader->take_next_sample(&r.sample, &info) == ReturnCode_OK()) {
-      if (!info.valid_data) continue;
-      r.receive_system_ns = SystemNowNs();
-      r.receive_steady_ns = SteadyNowNs();
-      counters_.received.fetch_add(1, std::memory_order_relaxed);
-      if (tap_) tap_(r);
-      mailbox_.Put(Received<Sample>(r));
-      if (signal_ != nullptr) signal_->Notify();
-    }
+  void on_data_available(eprosima::fastdds::dds::DataReader*) override { TakeAll(); }
+
+  // Takes whatever the reader holds from the calling thread. A component's loop calls it when
+  // it has waited long for an input, as a safety net for a data-available notification that
+  // never came; it returns how many samples it found.
+  std::size_t Poll() {
+    const std::size_t n = TakeAll();
+    polled_.fetch_add(n);
+    return n;
   }
+  std::uint64_t polled() const { return polled_.load(); }
+
   void on_requested_deadline_missed(
       eprosima::fastdds::dds::DataReader*,
       const eprosima::fastdds::dds::RequestedDeadlineMissedStatus& status) override {
@@ -225,6 +224,24 @@ class Reader : public eprosima::fastdds::dds::DataReaderListener {
   }
 
  private:
+  std::size_t TakeAll() {
+    std::lock_guard<std::mutex> lock(take_mutex_);
+    std::size_t n = 0;
+    Received<Sample> r;
+    eprosima::fastdds::dds::SampleInfo info;
+    while (reader_->take_next_sample(&r.sample, &info) == ReturnCode_OK()) {
+      if (!info.valid_data) continue;
+      r.receive_system_ns = SystemNowNs();
+      r.receive_steady_ns = SteadyNowNs();
+      counters_.received.fetch_add(1, std::memory_order_relaxed);
+      if (tap_) tap_(r);
+      mailbox_.Put(Received<Sample>(r));
+      if (signal_ != nullptr) signal_->Notify();
+      ++n;
+    }
+    return n;
+  }
+
   static eprosima::fastrtps::types::ReturnCode_t ReturnCode_OK() {
     return eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK;
   }
@@ -236,6 +253,8 @@ class Reader : public eprosima::fastdds::dds::DataReaderListener {
   eprosima::fastdds::dds::DataReader* reader_ = nullptr;
   Mailbox<Sample> mailbox_;
   ReaderCounters counters_;
+  std::mutex take_mutex_;
+  std::atomic<std::uint64_t> polled_{0};
 };
 
 }  // namespace shipland::dds

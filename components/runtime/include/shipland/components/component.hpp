@@ -25,6 +25,7 @@ struct Options {
   std::string log_level = "info";
   std::string mode;  // empty: the scenario's timing.mode
   std::string qos_file;
+  bool with_recorder = false;  // a recorder subscribes to every output: wait for it too
 };
 
 class Component {
@@ -48,28 +49,36 @@ class Component {
     auto r = std::make_shared<dds::Reader<PubSubType>>(
         *participant_, topic, dds::topics::StepReaderProfile(mode_), nullptr, &signal_);
     auto* raw = r.get();
-    inputs_.push_back(InputEntry{topic, &raw->counters(), [raw]() -> std::uint64_t {
+    inputs_.push_back(InputEntry{topic, &raw->counters(),
+                                 [raw]() -> std::uint64_t {
                                    const auto latest = raw->mailbox().Latest();
                                    return latest ? latest->sample.stamp().seq() : 0;
+                                 },
+                                 [raw]() { return raw->Poll(); },
+                                 [raw]() -> std::int64_t {
+                                   const auto latest = raw->mailbox().Latest();
+                                   return latest ? latest->receive_steady_ns : 0;
                                  }});
     endpoints_.push_back(std::move(r));
     return *raw;
   }
 
-  // A per-step output.
+  // A per-step output read by `readers` other components (the recorder not counted).
   template <typename PubSubType>
-  dds::Writer<PubSubType>& Output(const char* topic) {
+  dds::Writer<PubSubType>& Output(const char* topic, int readers) {
     auto w = std::make_shared<dds::Writer<PubSubType>>(*participant_, topic,
                                                        dds::topics::StepWriterProfile(mode_));
     auto* raw = w.get();
-    outputs_.push_back(
-        OutputEntry{&raw->counters(), [raw](double s) { return raw->WaitForAcknowledgments(s); }});
+    outputs_.push_back(OutputEntry{topic, &raw->counters(), readers + (with_recorder_ ? 1 : 0),
+                                   [raw](double s) { return raw->WaitForAcknowledgments(s); }});
     endpoints_.push_back(std::move(w));
     return *raw;
   }
 
-  // Starts the status thread; call once inputs and outputs exist.
-  void Start();
+  // Starts the status thread, then waits until every input has matched its writer and every
+  // output its readers, so that no step is published while discovery is still under way.
+  // False (logged) on timeout or stop.
+  bool Start();
 
   // Waits until ready() holds. Returns false if the component is asked to stop (SIGINT,
   // SIGTERM), if an input was never heard from within timing.startup_timeout_s, or if no
@@ -88,9 +97,13 @@ class Component {
     std::string topic;
     const dds::ReaderCounters* counters;
     std::function<std::uint64_t()> last_seq;
+    std::function<std::size_t()> poll;
+    std::function<std::int64_t()> last_receive_ns;
   };
   struct OutputEntry {
+    std::string topic;
     const dds::WriterCounters* counters;
+    int readers;
     std::function<bool(double)> wait_for_acks;
   };
   void StatusLoop();
@@ -101,6 +114,7 @@ class Component {
   config::ScenarioConfig config_;
   std::string mode_;
   std::string host_;
+  bool with_recorder_;
   std::unique_ptr<dds::Participant> participant_;
   std::unique_ptr<dds::Writer<msg::ComponentStatusPubSubType>> status_writer_;
   dds::Signal signal_;
@@ -110,7 +124,6 @@ class Component {
   std::chrono::steady_clock::time_point started_;
   std::atomic<bool> finished_{false};
   std::atomic<bool> status_stop_{false};
-  std::uint64_t deadline_seen_ = 0;
   std::thread status_thread_;
 };
 

@@ -1,0 +1,25 @@
+#!/usr/bin/env bash
+# A component given a bad scenario exits non-zero with one clear line naming the file and key;
+# a component whose inputs never appear reports them as never heard from and exits non-zero.
+source "$(dirname "$0")/lib.sh"
+bin=$1 paper=$2 work=$3
+rm -rf "$work"; mkdir -p "$work"
+sed 's/k2: \[1.0, 3.5/k2: [1.0, -3.5/' "$paper" > "$work/bad.yaml"
+status=0
+"$bin/landing_controller" --config "$work/bad.yaml" --domain 231 > "$work/bad.log" 2>&1 || status=$?
+cat "$work/bad.log"
+[ "$status" -eq 2 ] || fail "bad scenario: exit status $status, expected 2"
+[ "$(grep -c error "$work/bad.log")" -eq 1 ] || fail "expected one error line"
+grep -q "bad.yaml:[0-9]*:[0-9]*: controller.k2\[1\]: -3.5 is not allowed: must be > 0" "$work/bad.log" || fail "message lacks file, key or value"
+
+# Domain 231 is outside the 1..200 that `shipland launch` claims: nobody publishes there.
+scenario_variant "$paper" "$work/short.yaml" 1.0 1.0
+status=0
+SKIP_DEFAULT_XML_FILE=1 "$bin/disturbance_observer" --config "$work/short.yaml" --domain 231 > "$work/never.log" 2>&1 || status=$?
+cat "$work/never.log"
+[ "$status" -ne 0 ] || fail "an observer without inputs exited 0"
+grep -q "never heard from shipland/quadrotor_state, shipland/vessel_state, shipland/control_command" "$work/never.log" || fail "inputs not reported as never heard from"
+status=0
+"$bin/vessel_motion" --help > "$work/help.log" 2>&1 || status=$?
+[ "$status" -eq 0 ] && grep -q -- "--domain" "$work/help.log" || fail "--help"
+echo "component errors are clear"

@@ -1,0 +1,25 @@
+#!/usr/bin/env bash
+# Killing one component mid-run (SIGKILL) makes `shipland launch` report which one died and
+# exit non-zero, and leaves no process behind.
+source "$(dirname "$0")/lib.sh"
+shipland=$1 paper=$2 work=$3
+rm -rf "$work"; mkdir -p "$work"
+scenario_variant "$paper" "$work/paper.yaml" 60.0
+"$shipland" launch "$work/paper.yaml" --out "$work/run" --no-progress --no-plot > "$work/launch.log" 2>&1 &
+launcher=$!
+# Wait until the loop runs (the controller has published commands), then kill the controller.
+for _ in $(seq 1 200); do
+  grep -q "lockstep mode" "$work/run/logs/landing_controller.log" 2>/dev/null && break
+  sleep 0.1
+done
+sleep 1
+victim=$(pgrep -f -- "landing_controller --config $work/paper.yaml") || fail "controller not running"
+kill -9 $victim
+status=0
+wait $launcher || status=$?
+cat "$work/launch.log"
+[ "$status" -ne 0 ] || fail "launch exited 0 after a component was killed"
+grep -q "landing_controller killed by signal 9 (SIGKILL)" "$work/launch.log" || fail "the dead component was not named"
+sleep 0.5
+assert_no_leftovers "$work/"
+echo "a killed component is reported"
