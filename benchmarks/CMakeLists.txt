@@ -13,3 +13,10 @@ add_custom_target(bench
           ${PROJECT_SOURCE_DIR}/configs/paper.yaml ${CMAKE_BINARY_DIR}/bench
   DEPENDS shipland_bench_core shipland
   USES_TERMINAL)
+
+# `cmake --build build --target bench-distributed`: the four-process figures (a few minutes).
+add_custom_target(bench-distributed
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/distributed.sh $<TARGET_FILE:shipland>
+          ${PROJECT_SOURCE_DIR}/configs/paper.yaml ${CMAKE_BINARY_DIR}/bench-distributed
+  DEPENDS shipland
+  USES_TERMINAL)
