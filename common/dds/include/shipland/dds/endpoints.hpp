@@ -17,6 +17,8 @@
 #include <mutex>
 #include <optional>
 #include <string>
+#include <type_traits>
+#include <utility>
 
 #include "shipland/dds/clock.hpp"
 #include "shipland/dds/participant.hpp"
@@ -101,13 +103,25 @@ struct Received {
   std::int64_t receive_steady_ns = 0;
 };
 
+// True for sample types with a step stamp (every per-step type).
+template <typename T, typename = void>
+struct HasStamp : std::false_type {};
+template <typename T>
+struct HasStamp<T, std::void_t<decltype(std::declval<const T&>().stamp().seq())>> : std::true_type {
+};
+
 // The newest sample, with a condition variable for a consumer that waits for one.
 template <typename Sample>
 class Mailbox {
  public:
+  // Keeps r unless the mailbox already holds a later step (two threads may take samples of
+  // one reader at once: its listener and a poll; the later step must win either way).
   void Put(Received<Sample>&& r) {
     {
       std::lock_guard<std::mutex> lock(mutex_);
+      if constexpr (HasStamp<Sample>::value) {
+        if (latest_ && latest_->sample.stamp().seq() > r.sample.stamp().seq()) return;
+      }
       latest_ = std::move(r);
       ++version_;
     }
@@ -224,8 +238,10 @@ class Reader : public eprosima::fastdds::dds::DataReaderListener {
   }
 
  private:
+  // No lock of ours around take: Fast DDS holds the reader's own lock while it calls
+  // on_data_available, so a lock taken here as well would invert the order against a poll
+  // from another thread (a deadlock seen in lockstep runs).
   std::size_t TakeAll() {
-    std::lock_guard<std::mutex> lock(take_mutex_);
     std::size_t n = 0;
     Received<Sample> r;
     eprosima::fastdds::dds::SampleInfo info;
@@ -253,7 +269,6 @@ class Reader : public eprosima::fastdds::dds::DataReaderListener {
   eprosima::fastdds::dds::DataReader* reader_ = nullptr;
   Mailbox<Sample> mailbox_;
   ReaderCounters counters_;
-  std::mutex take_mutex_;
   std::atomic<std::uint64_t> polled_{0};
 };
 
