@@ -63,8 +63,11 @@ add_test(NAME integration.kill_component
 add_test(NAME integration.component_errors
   COMMAND bash ${SHIPLAND_IT}/component_errors.sh $<TARGET_FILE_DIR:shipland> ${SHIPLAND_PAPER}
           ${CMAKE_CURRENT_BINARY_DIR}/it_component_errors)
+add_test(NAME integration.interrupt_and_freeze
+  COMMAND bash ${SHIPLAND_IT}/interrupt_and_freeze.sh $<TARGET_FILE:shipland> ${SHIPLAND_PAPER}
+          ${CMAKE_CURRENT_BINARY_DIR}/it_interrupt)
 set_tests_properties(integration.lockstep_matches_sim integration.realtime_closes_loop
-  integration.kill_component integration.component_errors
+  integration.kill_component integration.component_errors integration.interrupt_and_freeze
   PROPERTIES LABELS integration FIXTURES_REQUIRED dds_shm TIMEOUT 600
              ENVIRONMENT SKIP_DEFAULT_XML_FILE=1)
 # The realtime test measures closed-loop behaviour on the steady clock: it runs alone, so that
