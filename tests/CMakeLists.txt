@@ -9,8 +9,9 @@ add_executable(shipland_unit_tests
   unit/test_observer.cpp
   unit/test_controller.cpp
   unit/test_closed_loop.cpp
-  unit/test_config.cpp)
-target_link_libraries(shipland_unit_tests PRIVATE shipland_config shipland_io shipland_sim
+  unit/test_config.cpp
+  unit/test_replay.cpp)
+target_link_libraries(shipland_unit_tests PRIVATE shipland_config shipland_io shipland_sim shipland_replay
                                                   GTest::gtest_main)
 target_compile_definitions(shipland_unit_tests PRIVATE ${SHIPLAND_TEST_DEFS})
 gtest_discover_tests(shipland_unit_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)

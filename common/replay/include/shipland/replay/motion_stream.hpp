@@ -1,0 +1,91 @@
+// A recorded vessel motion stream and its playback.
+//
+// CSV schema (one header row, one row per sample; every column name is a quantity and a unit,
+// so units are declared, never guessed):
+//   t_s                                   time, strictly increasing               required
+//   heave_m | heave_ft                    heave z2, up                            required
+//   heading_rad | heading_deg             heading psi2                            required
+//   surge_mps | surge_ftps | surge_kn     surge u2                                required
+//   sway_mps | sway_ftps | sway_kn        sway v2                                 required
+//   heave_rate_mps | heave_rate_ftps      heave rate w2               derived from heave if absent
+//   yaw_rate_radps | yaw_rate_degps       yaw rate r2                 derived from heading if
+//   absent heave_acc_mps2 | heave_acc_ftps2      heave acceleration          derived from heave
+//   rate if absent yaw_acc_radps2 | yaw_acc_degps2       yaw acceleration            derived from
+//   yaw rate if absent x_m | x_ft, y_m | y_ft                horizontal position in E    zero if
+//   absent
+// Derivation: a centred finite difference (one-sided at the two ends), then a centred moving
+// average over derive_window_s. Headings are unwrapped across +-pi on load.
+#pragma once
+
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace shipland::replay {
+
+// A refused stream; the message names the file, the line and the column.
+class StreamError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+struct MotionSample {
+  double t_s = 0.0;
+  double x2_m = 0.0, y2_m = 0.0;
+  double z2_m = 0.0;
+  double psi2_rad = 0.0;
+  double u2_mps = 0.0, v2_mps = 0.0;
+  double w2_mps = 0.0;
+  double r2_radps = 0.0;
+  double heave_acc_mps2 = 0.0;
+  double yaw_acc_radps2 = 0.0;
+};
+
+struct MotionStream {
+  std::string source;
+  std::vector<MotionSample> samples;
+  std::vector<std::string> notes;  // what was derived or adjusted on load, and how
+  double start_s() const { return samples.front().t_s; }
+  double end_s() const { return samples.back().t_s; }
+};
+
+struct CsvOptions {
+  double max_gap_s = 1.0;         // a longer step between two rows is refused
+  double derive_window_s = 0.05;  // moving-average window after differencing
+};
+
+MotionStream LoadMotionCsv(const std::string& path, const CsvOptions& options = {});
+MotionStream ParseMotionCsv(const std::string& text, const std::string& source,
+                            const CsvOptions& options = {});
+
+enum class Interpolation {
+  kLinear,   // every field linear between samples
+  kHermite,  // heave and heading cubic Hermite with their rates as slopes; the rates returned
+             // are that cubic's derivative, so position and rate stay consistent
+};
+enum class EndPolicy {
+  kStop,  // nothing past the end
+  kHold,  // the last sample, unchanged
+  kLoop,  // from the start again
+};
+
+// Plays a stream: the motion at any stream time, between samples by the chosen interpolation.
+// Never extrapolates.
+class MotionPlayer {
+ public:
+  MotionPlayer(MotionStream stream, Interpolation interpolation, EndPolicy end);
+
+  // The motion at stream time t; empty before the start, and past the end with kStop.
+  std::optional<MotionSample> At(double t_s) const;
+  const MotionStream& stream() const { return stream_; }
+
+ private:
+  MotionSample Between(std::size_t i, double t_s) const;
+
+  MotionStream stream_;
+  Interpolation interpolation_;
+  EndPolicy end_;
+};
+
+}  // namespace shipland::replay

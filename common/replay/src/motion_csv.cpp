@@ -1,0 +1,266 @@
+#include <cmath>
+#include <cstdlib>
+#include <fstream>
+#include <functional>
+#include <sstream>
+
+#include "shipland/replay/motion_stream.hpp"
+
+namespace shipland::replay {
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+constexpr double kFt = 0.3048;
+constexpr double kKnot = 1852.0 / 3600.0;
+constexpr double kDeg = kPi / 180.0;
+
+struct Unit {
+  const char* name;
+  double to_si;
+};
+
+enum Quantity {
+  kT,
+  kX,
+  kY,
+  kHeave,
+  kHeading,
+  kSurge,
+  kSway,
+  kHeaveRate,
+  kYawRate,
+  kHeaveAcc,
+  kYawAcc,
+  kCount
+};
+
+struct QuantitySpec {
+  const char* name;
+  std::vector<Unit> units;
+  bool required;
+};
+
+const std::vector<QuantitySpec>& Specs() {
+  static const std::vector<QuantitySpec> s = {
+      {"t", {{"s", 1.0}}, true},
+      {"x", {{"m", 1.0}, {"ft", kFt}}, false},
+      {"y", {{"m", 1.0}, {"ft", kFt}}, false},
+      {"heave", {{"m", 1.0}, {"ft", kFt}}, true},
+      {"heading", {{"rad", 1.0}, {"deg", kDeg}}, true},
+      {"surge", {{"mps", 1.0}, {"ftps", kFt}, {"kn", kKnot}}, true},
+      {"sway", {{"mps", 1.0}, {"ftps", kFt}, {"kn", kKnot}}, true},
+      {"heave_rate", {{"mps", 1.0}, {"ftps", kFt}}, false},
+      {"yaw_rate", {{"radps", 1.0}, {"degps", kDeg}}, false},
+      {"heave_acc", {{"mps2", 1.0}, {"ftps2", kFt}}, false},
+      {"yaw_acc", {{"radps2", 1.0}, {"degps2", kDeg}}, false},
+  };
+  return s;
+}
+
+std::string Allowed(const QuantitySpec& q) {
+  std::string out;
+  for (const auto& u : q.units)
+    out += (out.empty() ? "" : ", ") + std::string(q.name) + "_" + u.name;
+  return out;
+}
+
+std::string Trim(const std::string& s) {
+  const auto b = s.find_first_not_of(" \t\r");
+  const auto e = s.find_last_not_of(" \t\r");
+  return b == std::string::npos ? "" : s.substr(b, e - b + 1);
+}
+
+std::vector<std::string> Split(const std::string& line) {
+  std::vector<std::string> cells;
+  std::stringstream s(line);
+  std::string cell;
+  while (std::getline(s, cell, ',')) cells.push_back(Trim(cell));
+  if (!line.empty() && line.back() == ',') cells.emplace_back();
+  return cells;
+}
+
+// Centred differences of y over t (one-sided at the ends), then a centred moving average over
+// a window of w seconds.
+std::vector<double> Derivative(const std::vector<double>& t, const std::vector<double>& y,
+                               double w) {
+  const std::size_t n = t.size();
+  std::vector<double> d(n, 0.0);
+  if (n < 2) return d;
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::size_t a = i == 0 ? 0 : i - 1, b = i + 1 == n ? i : i + 1;
+    d[i] = (y[b] - y[a]) / (t[b] - t[a]);
+  }
+  if (w <= 0.0) return d;
+  std::vector<double> out(n, 0.0);
+  std::size_t lo = 0, hi = 0;
+  double sum = 0.0;
+  for (std::size_t i = 0; i < n; ++i) {
+    while (hi < n && t[hi] <= t[i] + w / 2) sum += d[hi++];
+    while (t[lo] < t[i] - w / 2) sum -= d[lo++];
+    out[i] = sum / static_cast<double>(hi - lo);
+  }
+  return out;
+}
+
+}  // namespace
+
+MotionStream ParseMotionCsv(const std::string& text, const std::string& source,
+                            const CsvOptions& options) {
+  std::stringstream in(text);
+  std::string line;
+  std::size_t line_no = 0;
+  // The header: first non-empty line.
+  while (std::getline(in, line)) {
+    ++line_no;
+    if (!Trim(line).empty()) break;
+  }
+  if (Trim(line).empty()) throw StreamError(source + ": the file is empty (expected a header row)");
+  const std::vector<std::string> header = Split(line);
+  const auto& specs = Specs();
+  std::vector<int> column_of(kCount, -1);
+  std::vector<double> scale(kCount, 1.0);
+  for (std::size_t c = 0; c < header.size(); ++c) {
+    const std::string& name = header[c];
+    const std::string where = source + ":" + std::to_string(line_no) + ": column " +
+                              std::to_string(c + 1) + " '" + name + "'";
+    // The longest quantity name that prefixes the column name, followed by '_'.
+    int best = -1;
+    for (int q = 0; q < kCount; ++q) {
+      const std::string p = std::string(specs[q].name) + "_";
+      if (name.rfind(p, 0) == 0 &&
+          (best < 0 || p.size() > std::string(specs[best].name).size() + 1))
+        best = q;
+    }
+    if (best < 0) {
+      std::string known;
+      for (const auto& s : specs)
+        known += (known.empty() ? "" : ", ") + std::string(s.name) + "_<unit>";
+      throw StreamError(where + ": unknown column; known: " + known);
+    }
+    const std::string unit = name.substr(std::string(specs[best].name).size() + 1);
+    bool found = false;
+    for (const auto& u : specs[best].units) {
+      if (unit == u.name) {
+        scale[best] = u.to_si;
+        found = true;
+      }
+    }
+    if (!found) {
+      throw StreamError(where + ": unit '" + unit + "' is not declared for " + specs[best].name +
+                        "; allowed: " + Allowed(specs[best]));
+    }
+    if (column_of[best] >= 0) throw StreamError(where + ": " + specs[best].name + " appears twice");
+    column_of[best] = static_cast<int>(c);
+  }
+  for (int q = 0; q < kCount; ++q) {
+    if (specs[q].required && column_of[q] < 0) {
+      throw StreamError(source + ":" + std::to_string(line_no) + ": missing required column " +
+                        specs[q].name + " (as " + Allowed(specs[q]) + ")");
+    }
+  }
+
+  std::vector<std::vector<double>> v(kCount);
+  while (std::getline(in, line)) {
+    ++line_no;
+    if (Trim(line).empty()) continue;
+    const std::vector<std::string> cells = Split(line);
+    const std::string at = source + ":" + std::to_string(line_no);
+    if (cells.size() != header.size()) {
+      throw StreamError(at + ": " + std::to_string(cells.size()) + " cells, the header has " +
+                        std::to_string(header.size()));
+    }
+    for (int q = 0; q < kCount; ++q) {
+      if (column_of[q] < 0) continue;
+      const std::size_t c = static_cast<std::size_t>(column_of[q]);
+      const std::string& cell = cells[c];
+      char* end = nullptr;
+      const double x = std::strtod(cell.c_str(), &end);
+      const std::string col = at + ": column " + std::to_string(c + 1) + " '" + header[c] + "'";
+      if (cell.empty() || end == cell.c_str() || *end != '\0') {
+        throw StreamError(col + ": '" + cell + "' is not a number");
+      }
+      if (!std::isfinite(x))
+        throw StreamError(col + ": " + cell + " is not allowed: must be finite");
+      v[q].push_back(x * scale[q]);
+    }
+    const auto& t = v[kT];
+    const std::size_t n = t.size();
+    if (n >= 2) {
+      const std::string col = at + ": column " + std::to_string(column_of[kT] + 1) + " 't_s'";
+      if (t[n - 1] <= t[n - 2]) {
+        throw StreamError(col + ": " + cells[static_cast<std::size_t>(column_of[kT])] +
+                          (t[n - 1] == t[n - 2] ? " repeats the previous row's time"
+                                                : " is before the previous row's time") +
+                          " (time must increase strictly)");
+      }
+      if (t[n - 1] - t[n - 2] > options.max_gap_s) {
+        std::ostringstream gap;
+        gap << col << ": a gap of " << t[n - 1] - t[n - 2]
+            << " s after the previous row is longer than the "
+            << "allowed " << options.max_gap_s << " s";
+        throw StreamError(gap.str());
+      }
+    }
+  }
+  if (v[kT].empty()) throw StreamError(source + ": no data rows after the header");
+
+  MotionStream s;
+  s.source = source;
+  const auto& t = v[kT];
+  const std::size_t n = t.size();
+  // Unwrap the heading across +-pi.
+  std::vector<double> psi = v[kHeading];
+  int wraps = 0;
+  for (std::size_t i = 1; i < n; ++i) {
+    double d = psi[i] - psi[i - 1];
+    double k = 0.0;
+    while (d + k > kPi) k -= 2 * kPi;
+    while (d + k < -kPi) k += 2 * kPi;
+    if (k != 0.0) {
+      ++wraps;
+      for (std::size_t j = i; j < n; ++j) psi[j] += k;
+    }
+  }
+  if (wraps > 0)
+    s.notes.push_back("heading unwrapped across +-pi at " + std::to_string(wraps) + " row(s)");
+  const double w = options.derive_window_s;
+  auto derive = [&](Quantity target, const std::vector<double>& from, const char* what) {
+    if (column_of[target] >= 0) return;
+    v[target] = Derivative(t, from, w);
+    std::ostringstream note;
+    note << specs[target].name << " derived from " << what
+         << " by centred finite differences and a " << w << " s centred moving average";
+    s.notes.push_back(note.str());
+  };
+  derive(kHeaveRate, v[kHeave], "heave");
+  derive(kYawRate, psi, "heading");
+  derive(kHeaveAcc, v[kHeaveRate], "heave rate");
+  derive(kYawAcc, v[kYawRate], "yaw rate");
+  s.samples.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    MotionSample& m = s.samples[i];
+    m.t_s = t[i];
+    m.x2_m = column_of[kX] >= 0 ? v[kX][i] : 0.0;
+    m.y2_m = column_of[kY] >= 0 ? v[kY][i] : 0.0;
+    m.z2_m = v[kHeave][i];
+    m.psi2_rad = psi[i];
+    m.u2_mps = v[kSurge][i];
+    m.v2_mps = v[kSway][i];
+    m.w2_mps = v[kHeaveRate][i];
+    m.r2_radps = v[kYawRate][i];
+    m.heave_acc_mps2 = v[kHeaveAcc][i];
+    m.yaw_acc_radps2 = v[kYawAcc][i];
+  }
+  return s;
+}
+
+MotionStream LoadMotionCsv(const std::string& path, const CsvOptions& options) {
+  std::ifstream in(path);
+  if (!in) throw StreamError(path + ": cannot open the motion log");
+  std::stringstream text;
+  text << in.rdbuf();
+  return ParseMotionCsv(text.str(), path, options);
+}
+
+}  // namespace shipland::replay
