@@ -8,3 +8,5 @@ foreach(name vessel_motion quadrotor_plant disturbance_observer landing_controll
   add_executable(${name} ${name}/main.cpp)
   target_link_libraries(${name} PRIVATE shipland_component)
 endforeach()
+# The ship side replays recordings and CSV motion logs.
+target_link_libraries(vessel_motion PRIVATE shipland_recording)

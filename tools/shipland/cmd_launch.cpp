@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <optional>
 #include <thread>
 
 #include "ShiplandTypesPubSubTypes.h"
@@ -47,6 +48,10 @@ struct LaunchOptions {
   bool progress = true;
   std::string log_level = "info";
   double status_timeout_s = 3.0;
+  // Vessel replay (passed to vessel_motion only).
+  std::string vessel_replay;
+  std::optional<double> rate, start_s, end_s;
+  bool loop = false;
 };
 
 // A DDS domain no other shipland launch on this machine holds: the first of 1..200 whose lock
@@ -148,6 +153,16 @@ int RunLaunch(const LaunchOptions& o) {
     for (const char* name : kComponents) {
       std::vector<std::string> argv = {bin + "/" + name};
       argv.insert(argv.end(), common.begin(), common.end());
+      if (std::string(name) == "vessel_motion") {
+        if (!o.vessel_replay.empty()) {
+          argv.insert(argv.end(),
+                      {"--replay", std::filesystem::absolute(o.vessel_replay).string()});
+        }
+        if (o.rate) argv.insert(argv.end(), {"--rate", fmt::format("{}", *o.rate)});
+        if (o.start_s) argv.insert(argv.end(), {"--start", fmt::format("{}", *o.start_s)});
+        if (o.end_s) argv.insert(argv.end(), {"--end", fmt::format("{}", *o.end_s)});
+        if (o.loop) argv.insert(argv.end(), {"--at-end", "loop"});
+      }
       procs.Start(name, argv, (out / "logs" / (std::string(name) + ".log")).string());
     }
 
@@ -276,6 +291,17 @@ Action AddLaunchCommand(CLI::App& app) {
                   "stopped")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
+  sub->add_option("--vessel-replay", o->vessel_replay,
+                  "replay this shipland recording (.sqlite) or CSV motion log as the vessel's "
+                  "motion (overrides vessel.source)")
+      ->check(CLI::ExistingFile);
+  sub->add_option("--rate", o->rate,
+                  "realtime replay: stream seconds per run second (0.5, 2, ...; 0 = as fast as "
+                  "possible)")
+      ->check(CLI::NonNegativeNumber);
+  sub->add_option("--start", o->start_s, "replay: stream time at run time 0 (s)");
+  sub->add_option("--end", o->end_s, "replay: stream time where the stream ends (s)");
+  sub->add_flag("--loop", o->loop, "replay: start the stream again at its end");
   sub->add_flag("!--no-plot", o->plot, "do not write the figures");
   sub->add_flag("!--no-progress", o->progress, "do not show progress on stderr");
   return [o] { return RunLaunch(*o); };

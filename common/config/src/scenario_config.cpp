@@ -1,6 +1,7 @@
 #include "shipland/config/scenario_config.hpp"
 
 #include <cmath>
+#include <filesystem>
 #include <sstream>
 
 #include "yaml_reader.hpp"
@@ -81,6 +82,33 @@ void ReadQuadrotor(MapReader m, core::QuadrotorParams& p, core::QuadrotorState& 
   m.Finish();
 }
 
+// vessel.source: a relative file name is taken from the scenario file's directory.
+void ReadVesselSource(MapReader m, const std::string& scenario_file, bool check_files,
+                      VesselSourceConfig& v) {
+  const std::string kind = m.OneOf("kind", {"sim", "replay"});
+  v.kind = kind == "replay" ? VesselSourceConfig::Kind::kReplay : VesselSourceConfig::Kind::kSim;
+  if (v.kind == VesselSourceConfig::Kind::kReplay || m.Has("file")) {
+    const YAML::Node f = m.node()["file"];
+    if (!f || !f.IsScalar() || f.Scalar().empty()) {
+      m.Fail(f, "file", "replay needs a file: a shipland recording (.sqlite) or a CSV motion log");
+    }
+    m.Has("file");
+    std::filesystem::path path(f.Scalar());
+    if (path.is_relative()) path = std::filesystem::path(scenario_file).parent_path() / path;
+    if (check_files && !std::filesystem::exists(path)) {
+      m.Fail(f, "file", path.string() + ": no such file");
+    }
+    v.file = path.string();
+  }
+  if (m.Has("interpolation")) v.interpolation = m.OneOf("interpolation", {"linear", "hermite"});
+  if (m.Has("end")) v.end = m.OneOf("end", {"stop", "hold", "loop"});
+  if (m.Has("rate")) v.rate = m.Number("rate", NonNegative());
+  if (m.Has("start_s")) v.start_s = m.Number("start_s", Any());
+  if (m.Has("end_s")) v.end_s = m.Number("end_s", Any());
+  if (m.Has("max_gap_s")) v.max_gap_s = m.Number("max_gap_s", Positive());
+  m.Finish();
+}
+
 void ReadVessel(MapReader m, core::VesselParams& p, core::VesselState& x0) {
   MapReader inertia = m.Map("inertia");
   p.m11_kg = inertia.Number("m11_kg", Positive());
@@ -152,7 +180,8 @@ void ReadController(MapReader m, core::ControllerParams& c, core::Reference& ref
   m.Finish();
 }
 
-ScenarioConfig Parse(const YAML::Node& root, const std::string& source) {
+// check_files: referenced files must exist (not so for a scenario read back from a recording).
+ScenarioConfig Parse(const YAML::Node& root, const std::string& source, bool check_files) {
   ScenarioConfig out;
   out.source = source;
   if (!root.IsDefined() || root.IsNull()) throw ConfigError(source + ": the file is empty");
@@ -161,7 +190,13 @@ ScenarioConfig Parse(const YAML::Node& root, const std::string& source) {
   ReadSimulation(top.Map("simulation"), s.sim);
   if (top.Has("timing")) ReadTiming(top.Map("timing"), out.timing);
   ReadQuadrotor(top.Map("quadrotor"), s.quadrotor, s.quadrotor_initial);
-  ReadVessel(top.Map("vessel"), s.vessel, s.vessel_initial);
+  {
+    MapReader vessel = top.Map("vessel");
+    if (vessel.Has("source")) {
+      ReadVesselSource(vessel.Map("source"), source, check_files, out.vessel_source);
+    }
+    ReadVessel(vessel, s.vessel, s.vessel_initial);
+  }
   ReadDisturbance(top.Map("disturbance"), s.vessel_disturbance, s.quadrotor_disturbance);
   ReadController(top.Map("controller"), s.controller, s.reference);
   MapReader obs = top.Map("observer");
@@ -202,7 +237,7 @@ ScenarioConfig LoadScenarioFile(const std::string& path) {
     throw ConfigError(path + ":" + std::to_string(e.mark.line + 1) + ":" +
                       std::to_string(e.mark.column + 1) + ": not valid YAML: " + e.msg);
   }
-  return Parse(root, path);
+  return Parse(root, path, true);
 }
 
 ScenarioConfig LoadScenarioText(const std::string& yaml, const std::string& source) {
@@ -213,7 +248,7 @@ ScenarioConfig LoadScenarioText(const std::string& yaml, const std::string& sour
     throw ConfigError(source + ":" + std::to_string(e.mark.line + 1) + ":" +
                       std::to_string(e.mark.column + 1) + ": not valid YAML: " + e.msg);
   }
-  return Parse(root, source);
+  return Parse(root, source, false);
 }
 
 }  // namespace shipland::config

@@ -209,7 +209,8 @@ void Component::Finish() {
 }
 
 int RunComponent(int argc, char** argv, const std::string& name, const std::string& description,
-                 const std::function<int(Component&)>& body) {
+                 const std::function<int(Component&)>& body,
+                 const std::function<void(CLI::App&)>& add_options) {
   CLI::App app{description, name};
   Options o;
   app.add_option("--config", o.config, "scenario file, e.g. configs/paper.yaml")->required();
@@ -224,6 +225,7 @@ int RunComponent(int argc, char** argv, const std::string& name, const std::stri
   app.add_option("--qos", o.qos_file, "Fast DDS XML QoS profile file (default: the project's)");
   app.add_flag("--with-recorder", o.with_recorder,
                "a recorder reads every output: wait until it is subscribed before the first step");
+  if (add_options) add_options(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

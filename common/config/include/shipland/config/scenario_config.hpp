@@ -27,10 +27,24 @@ struct TimingConfig {
 
 TimingMode ParseTimingMode(const std::string& text);  // throws ConfigError
 
+// Where the ship side's motion comes from (scenario key vessel.source; absent: the model).
+struct VesselSourceConfig {
+  enum class Kind { kSim, kReplay };
+  Kind kind = Kind::kSim;
+  std::string file;  // replay: a shipland recording (.sqlite) or a CSV motion log
+  std::string interpolation = "hermite";  // linear | hermite
+  std::string end = "stop";               // stop | hold | loop, past the end of the stream
+  double rate = 1.0;                      // realtime: stream seconds per run second; 0 = unpaced
+  double start_s = 0.0;                   // stream time at run time 0
+  double end_s = -1.0;     // stream time where the stream ends (< 0: its last sample)
+  double max_gap_s = 1.0;  // CSV: a longer step between rows is refused
+};
+
 struct ScenarioConfig {
   std::string source;  // the file it came from
   sim::Scenario scenario;
   TimingConfig timing;
+  VesselSourceConfig vessel_source;
   // Conditions that the paper's theory asks for but its own scenario does not meet
   // (Theorem 1, READING 6): reported, not refused.
   std::vector<std::string> warnings;

@@ -11,6 +11,8 @@
 #include <thread>
 #include <vector>
 
+#include <CLI/CLI.hpp>
+
 #include "ShiplandTypesPubSubTypes.h"
 #include "shipland/config/scenario_config.hpp"
 #include "shipland/dds/endpoints.hpp"
@@ -130,7 +132,9 @@ class Component {
 // The whole main of a component: parses the command line (with --help), sets up logging,
 // loads the scenario, runs body, and maps failures to one log line and a non-zero exit
 // (2 for a bad command line or scenario, 1 for anything else).
+// add_options, where given, registers the component's own options on the command line.
 int RunComponent(int argc, char** argv, const std::string& name, const std::string& description,
-                 const std::function<int(Component&)>& body);
+                 const std::function<int(Component&)>& body,
+                 const std::function<void(CLI::App&)>& add_options = nullptr);
 
 }  // namespace shipland::components
