@@ -67,8 +67,20 @@ add_test(NAME integration.component_errors
 add_test(NAME integration.interrupt_and_freeze
   COMMAND bash ${SHIPLAND_IT}/interrupt_and_freeze.sh $<TARGET_FILE:shipland> ${SHIPLAND_PAPER}
           ${CMAKE_CURRENT_BINARY_DIR}/it_interrupt)
+add_test(NAME integration.replay
+  COMMAND bash ${SHIPLAND_IT}/replay.sh $<TARGET_FILE:shipland> ${SHIPLAND_PAPER}
+          ${CMAKE_CURRENT_BINARY_DIR}/it_replay)
+add_test(NAME integration.replay_errors
+  COMMAND bash ${SHIPLAND_IT}/replay_errors.sh $<TARGET_FILE_DIR:shipland> ${SHIPLAND_PAPER}
+          ${CMAKE_CURRENT_BINARY_DIR}/it_replay_errors)
+add_test(NAME integration.replay_rate
+  COMMAND bash ${SHIPLAND_IT}/replay_rate.sh $<TARGET_FILE:shipland> ${SHIPLAND_PAPER}
+          ${CMAKE_CURRENT_BINARY_DIR}/it_replay_rate
+          ${PROJECT_SOURCE_DIR}/configs/vessel_jonswap_hs0.2_tp8.csv)
+set_tests_properties(integration.replay_rate PROPERTIES RUN_SERIAL TRUE)
 set_tests_properties(integration.lockstep_matches_sim integration.realtime_closes_loop
   integration.kill_component integration.component_errors integration.interrupt_and_freeze
+  integration.replay integration.replay_errors integration.replay_rate
   PROPERTIES LABELS integration FIXTURES_REQUIRED dds_shm TIMEOUT 600
              ENVIRONMENT SKIP_DEFAULT_XML_FILE=1)
 # The realtime test measures closed-loop behaviour on the steady clock: it runs alone, so that

@@ -1,0 +1,20 @@
+#!/usr/bin/env bash
+# A motion log that fails validation is refused before anything is published, with its file
+# and line in the one error line; an undeclared unit names the column.
+source "$(dirname "$0")/lib.sh"
+bin=$1 paper=$2 work=$3
+rm -rf "$work"; mkdir -p "$work"
+scenario_variant "$paper" "$work/short.yaml" 1.0 2.0
+printf 't_s,heave_m,heading_rad,surge_mps,sway_mps\n0,0,0,1,0\n0.1,0,0,1,0\n0.1,0,0,1,0\n' > "$work/repeat.csv"
+printf 't_s,heave_in,heading_rad,surge_mps,sway_mps\n0,0,0,1,0\n' > "$work/unit.csv"
+check() {  # check CSV PATTERN
+  local status=0
+  SKIP_DEFAULT_XML_FILE=1 "$bin/vessel_motion" --config "$work/short.yaml" --domain 232 --replay "$1" > "$work/out.log" 2>&1 || status=$?
+  cat "$work/out.log"
+  [ "$status" -ne 0 ] || fail "$1 was accepted"
+  grep -q -- "$2" "$work/out.log" || fail "the message lacks '$2'"
+  ! grep -q "lockstep mode" "$work/out.log" || fail "the loop started on a refused stream"
+}
+check "$work/repeat.csv" "repeat.csv:4: column 1 't_s': 0.1 repeats the previous row's time"
+check "$work/unit.csv" "unit.csv:1: column 2 'heave_in': unit 'in' is not declared"
+echo "bad motion logs are refused"
