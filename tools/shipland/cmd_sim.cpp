@@ -33,6 +33,13 @@ int RunSim(const SimOptions& o) {
     return 2;
   }
   for (const auto& w : cfg.warnings) spdlog::warn("{}", w);
+  if (cfg.vessel_source.kind == config::VesselSourceConfig::Kind::kReplay) {
+    spdlog::error(
+        "{}: vessel.source replays {}, but shipland sim runs the vessel model only; "
+        "run it with shipland launch",
+        o.config, cfg.vessel_source.file);
+    return 2;
+  }
   sim::Scenario& scenario = cfg.scenario;
   if (o.seed) scenario.sim.seed = *o.seed;
   if (o.horizon_s) scenario.sim.horizon_s = *o.horizon_s;
