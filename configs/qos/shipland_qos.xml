@@ -27,6 +27,14 @@
           <transport_id>shipland_udp</transport_id>
         </userTransports>
         <useBuiltinTransports>false</useBuiltinTransports>
+        <!-- Announce every second (Fast DDS: 3 s), so that a late joiner such as
+             `shipland monitor` finds every participant within one status period. -->
+        <builtin>
+          <discovery_config>
+            <leaseDuration><sec>10</sec></leaseDuration>
+            <leaseAnnouncement><sec>1</sec></leaseAnnouncement>
+          </discovery_config>
+        </builtin>
       </rtps>
     </participant>
 
@@ -106,6 +114,18 @@
         <reliability><kind>RELIABLE</kind></reliability>
         <durability><kind>TRANSIENT_LOCAL</kind></durability>
         <deadline><period><sec>2</sec><nanosec>0</nanosec></period></deadline>
+      </qos>
+    </data_reader>
+
+    <!-- `shipland monitor`: best effort, volatile, no deadline, so that it matches every
+         writer's QoS, is never served a history and never slows a writer down. -->
+    <data_reader profile_name="shipland.monitor.reader">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>100</depth></historyQos>
+      </topic>
+      <qos>
+        <reliability><kind>BEST_EFFORT</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
       </qos>
     </data_reader>
   </profiles>

@@ -118,7 +118,7 @@ int RunLaunch(const LaunchOptions& o) {
   ProcessSet procs;
   int failures = 0;
   try {
-    dds::ForwardFastDdsLogToSpdlog();
+    dds::FastDdsLogGuard log_guard;
     dds::Participant participant(domain, dds::DefaultQosFile(), topics::kParticipantProfile);
     dds::Reader<msg::LandingStatusPubSubType> landing(participant, topics::kLandingStatus,
                                                       topics::StepReaderProfile(mode));

@@ -5,6 +5,7 @@
 
 #include "commands.hpp"
 #include "shipland/config/scenario_config.hpp"
+#include "shipland/dds/fastdds_log.hpp"
 #include "shipland/dds/participant.hpp"
 #include "shipland/recording/recording.hpp"
 
@@ -20,6 +21,7 @@ void OnStop(int) {
 int RunRecord(const recording::RecorderOptions& o) {
   std::signal(SIGINT, OnStop);
   std::signal(SIGTERM, OnStop);
+  dds::FastDdsLogGuard log_guard;
   try {
     const auto counts = recording::Record(o, g_stop_recording);
     std::string line;

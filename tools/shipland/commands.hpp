@@ -15,6 +15,7 @@ Action AddRecordCommand(CLI::App& app);
 Action AddExportCommand(CLI::App& app);
 Action AddLaunchCommand(CLI::App& app);
 Action AddCompareCommand(CLI::App& app);
+Action AddMonitorCommand(CLI::App& app);
 
 // Runs the plotting script on a run directory; 0 on success.
 int Plot(const std::string& dir);

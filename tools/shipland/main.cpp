@@ -27,6 +27,7 @@ int main(int argc, char** argv) {
   add(shipland::tools::AddRecordCommand);
   add(shipland::tools::AddExportCommand);
   add(shipland::tools::AddCompareCommand);
+  add(shipland::tools::AddMonitorCommand);
 
   CLI11_PARSE(app, argc, argv);
   spdlog::set_level(spdlog::level::from_str(level));

@@ -35,4 +35,11 @@ void ForwardFastDdsLogToSpdlog() {
   Log::SetVerbosity(Log::Kind::Warning);
 }
 
+void StopFastDdsLog() {
+  using eprosima::fastdds::dds::Log;
+  Log::Flush();
+  Log::KillThread();
+  Log::ClearConsumers();
+}
+
 }  // namespace shipland::dds

@@ -235,7 +235,7 @@ int RunComponent(int argc, char** argv, const std::string& name, const std::stri
   spdlog::set_pattern("[%H:%M:%S.%e] [" + name + "] [%^%l%$] %v");
   std::signal(SIGINT, OnSignal);
   std::signal(SIGTERM, OnSignal);
-  dds::ForwardFastDdsLogToSpdlog();
+  dds::FastDdsLogGuard log_guard;
   try {
     Component c(name, o);
     for (const auto& w : c.config().warnings) spdlog::debug("{}", w);

@@ -101,7 +101,14 @@ struct Received {
   Sample sample;
   std::int64_t receive_system_ns = 0;
   std::int64_t receive_steady_ns = 0;
+  // Bytes 2-3 of the writer's GUID prefix: the host that Fast DDS names the writer's machine by.
+  std::uint16_t writer_host = 0;
 };
+
+// The host part of a GUID prefix (Fast DDS puts a host id in bytes 2 and 3).
+inline std::uint16_t HostIdOf(const eprosima::fastrtps::rtps::GuidPrefix_t& p) {
+  return static_cast<std::uint16_t>((p.value[2] << 8) | p.value[3]);
+}
 
 // True for sample types with a step stamp (every per-step type).
 template <typename T, typename = void>
@@ -249,6 +256,7 @@ class Reader : public eprosima::fastdds::dds::DataReaderListener {
       if (!info.valid_data) continue;
       r.receive_system_ns = SystemNowNs();
       r.receive_steady_ns = SteadyNowNs();
+      r.writer_host = HostIdOf(info.sample_identity.writer_guid().guidPrefix);
       counters_.received.fetch_add(1, std::memory_order_relaxed);
       if (tap_) tap_(r);
       mailbox_.Put(Received<Sample>(r));

@@ -7,4 +7,17 @@ namespace shipland::dds {
 // process, before creating participants.
 void ForwardFastDdsLogToSpdlog();
 
+// Forwards what Fast DDS still holds, then stops its log thread and drops the consumer. Call
+// after the last participant is gone and before the process exits, so that no entry reaches
+// spdlog while static objects are being destroyed.
+void StopFastDdsLog();
+
+// Calls StopFastDdsLog when it goes out of scope (declare it before the participants).
+struct FastDdsLogGuard {
+  FastDdsLogGuard() { ForwardFastDdsLogToSpdlog(); }
+  ~FastDdsLogGuard() { StopFastDdsLog(); }
+  FastDdsLogGuard(const FastDdsLogGuard&) = delete;
+  FastDdsLogGuard& operator=(const FastDdsLogGuard&) = delete;
+};
+
 }  // namespace shipland::dds

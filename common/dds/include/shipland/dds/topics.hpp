@@ -26,5 +26,6 @@ inline std::string StepReaderProfile(const std::string& mode) {
 }
 inline constexpr const char* kStatusWriterProfile = "shipland.status.writer";
 inline constexpr const char* kStatusReaderProfile = "shipland.status.reader";
+inline constexpr const char* kMonitorReaderProfile = "shipland.monitor.reader";
 
 }  // namespace shipland::dds::topics

@@ -1,0 +1,43 @@
+#!/usr/bin/env bash
+# `shipland monitor --once` on a running lockstep launch sees all four components running and
+# every per-step topic flowing, and exits 0; with the observer frozen (SIGSTOP) it reports it
+# missing and exits 1; on a domain where nothing runs it exits 1. --json gives one object.
+source "$(dirname "$0")/lib.sh"
+shipland=$1 paper=$2 work=$3
+rm -rf "$work"; mkdir -p "$work"
+scenario_variant "$paper" "$work/paper.yaml" 60.0
+domain=$((201 + $$ % 20))  # outside the 1..200 that launch claims by itself
+"$shipland" launch "$work/paper.yaml" --domain $domain --out "$work/run" --no-progress --no-plot --status-timeout 30 > "$work/launch.log" 2>&1 &
+launcher=$!
+trap 'kill -CONT $(pgrep -f -- "$work/paper.yaml") 2>/dev/null || true; kill $launcher 2>/dev/null || true; wait $launcher 2>/dev/null || true' EXIT
+for _ in $(seq 1 200); do
+  grep -q "lockstep mode" "$work/run/logs/landing_controller.log" 2>/dev/null && break
+  sleep 0.1
+done
+sleep 1
+"$shipland" monitor --domain $domain --once > "$work/once.txt" || { cat "$work/once.txt"; fail "--once failed on a healthy run"; }
+cat "$work/once.txt"
+[ "$(grep -cE '^(vessel_motion|quadrotor_plant|disturbance_observer|landing_controller) .* running ' "$work/once.txt")" -eq 4 ] || fail "not all four running"
+for t in vessel_state quadrotor_state disturbance_estimate control_command landing_status; do
+  rate=$(awk -v t="shipland/$t" '$1 == t {print $2}' "$work/once.txt")
+  awk -v r="$rate" 'BEGIN { exit !(r > 50) }' || fail "$t flows at $rate Hz"
+done
+"$shipland" monitor --domain $domain --json --duration 2 > "$work/json.txt"
+/usr/bin/python3 -c "
+import json, sys
+lines = open('$work/json.txt').read().splitlines()
+assert len(lines) >= 1, lines
+j = json.loads(lines[-1])
+assert {c['name'] for c in j['components'] if c['state'] == 'running'} >= {'vessel_motion', 'quadrotor_plant', 'disturbance_observer', 'landing_controller'}, j['components']
+print('json ok:', len(lines), 'objects')" || fail "--json"
+kill -STOP "$(pgrep -f -- "disturbance_observer --config $work/paper.yaml")"
+sleep 2.5
+status=0
+"$shipland" monitor --domain $domain --once > "$work/frozen.txt" 2>&1 || status=$?
+cat "$work/frozen.txt"
+[ "$status" -eq 1 ] || fail "--once exited $status with a frozen component"
+grep -qE '^disturbance_observer .* MISSING' "$work/frozen.txt" || fail "the frozen observer is not shown missing"
+status=0
+"$shipland" monitor --domain 232 --once > "$work/empty.txt" 2>&1 || status=$?
+[ "$status" -eq 1 ] || fail "--once exited $status on an empty domain"
+echo "the monitor sees the system"

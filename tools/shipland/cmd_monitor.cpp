@@ -1,0 +1,101 @@
+// `shipland monitor`: a live view of a running system on a domain.
+#include <spdlog/spdlog.h>
+#include <unistd.h>
+
+#include <csignal>
+#include <iostream>
+#include <thread>
+
+#include "commands.hpp"
+#include "shipland/dds/fastdds_log.hpp"
+#include "shipland/dds/participant.hpp"
+#include "shipland/monitor/monitor.hpp"
+
+namespace shipland::tools {
+
+namespace {
+
+std::atomic<bool> g_stop_monitor{false};
+void OnStopMonitor(int) {
+  g_stop_monitor.store(true);
+}
+
+struct MonitorOptions {
+  int domain = 0;
+  bool json = false;
+  bool once = false;
+  double window_s = 5.0;
+  double duration_s = 0.0;
+  std::vector<std::string> expect = {"vessel_motion", "quadrotor_plant", "disturbance_observer",
+                                     "landing_controller"};
+};
+
+int RunMonitor(const MonitorOptions& o) {
+  std::signal(SIGINT, OnStopMonitor);
+  std::signal(SIGTERM, OnStopMonitor);
+  setenv("SKIP_DEFAULT_XML_FILE", "1", 1);
+  try {
+    dds::FastDdsLogGuard log_guard;
+    monitor::Monitor m(o.domain, dds::DefaultQosFile(), o.expect, o.window_s);
+    const bool tty = isatty(STDOUT_FILENO) != 0 && !o.json;
+    auto show = [&](const monitor::Snapshot& s) {
+      if (o.json) {
+        std::cout << monitor::ToJson(s).dump() << std::endl;
+      } else {
+        if (tty && !o.once) std::cout << "\033[H\033[2J";
+        std::cout << monitor::FormatTable(s, o.domain) << std::endl;
+      }
+    };
+    if (o.once) {
+      // Two status periods and a half: every live component has reported by then.
+      std::this_thread::sleep_for(std::chrono::milliseconds(2500));
+      const monitor::Snapshot s = m.Take();
+      show(s);
+      if (s.any_missing) spdlog::error("a component is missing");
+      if (s.any_deadline_missed) spdlog::error("a deadline was missed");
+      return s.any_missing || s.any_deadline_missed ? 1 : 0;
+    }
+    const auto start = std::chrono::steady_clock::now();
+    auto next = start;
+    while (!g_stop_monitor.load()) {
+      next += std::chrono::seconds(1);
+      while (!g_stop_monitor.load() && std::chrono::steady_clock::now() < next) {
+        std::this_thread::sleep_for(std::chrono::milliseconds(20));
+      }
+      if (g_stop_monitor.load()) break;
+      show(m.Take());
+      if (o.duration_s > 0 &&
+          std::chrono::steady_clock::now() - start >= std::chrono::duration<double>(o.duration_s)) {
+        break;
+      }
+    }
+    return 0;
+  } catch (const std::exception& e) {
+    spdlog::error("{}", e.what());
+    return 1;
+  }
+}
+
+}  // namespace
+
+Action AddMonitorCommand(CLI::App& app) {
+  auto o = std::make_shared<MonitorOptions>();
+  CLI::App* sub = app.add_subcommand(
+      "monitor",
+      "Live table of every shipland component and topic on a domain: state, rates, latency, "
+      "deadline misses, lost samples");
+  sub->add_option("--domain", o->domain, "DDS domain id")->required()->check(CLI::Range(0, 232));
+  sub->add_flag("--json", o->json, "one JSON object per refresh on stdout");
+  sub->add_flag("--once", o->once,
+                "print one table after 2.5 s and exit 1 if a component is missing or a deadline "
+                "was missed");
+  sub->add_option("--window", o->window_s, "sliding window for rates and latency (s)")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  sub->add_option("--duration", o->duration_s, "stop after this many seconds (0: until Ctrl-C)")
+      ->check(CLI::NonNegativeNumber);
+  sub->add_option("--expect", o->expect, "components that must be there")->capture_default_str();
+  return [o] { return RunMonitor(*o); };
+}
+
+}  // namespace shipland::tools
