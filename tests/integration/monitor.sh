@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # `shipland monitor --once` on a running lockstep launch sees all four components running and
 # every per-step topic flowing, and exits 0; with the observer frozen (SIGSTOP) it reports it
-# missing and exits 1; on a domain where nothing runs it exits 1. --json gives one object.
+# missing and exits 1, and after SIGCONT it reports again; on a domain where nothing runs
+# --once exits 1. --json gives one object per refresh.
 source "$(dirname "$0")/lib.sh"
 shipland=$1 paper=$2 work=$3
 rm -rf "$work"; mkdir -p "$work"
@@ -37,6 +38,12 @@ status=0
 cat "$work/frozen.txt"
 [ "$status" -eq 1 ] || fail "--once exited $status with a frozen component"
 grep -qE '^disturbance_observer .* MISSING' "$work/frozen.txt" || fail "the frozen observer is not shown missing"
+# SIGCONT: it reports again and is running once more.
+kill -CONT "$(pgrep -f -- "disturbance_observer --config $work/paper.yaml")"
+sleep 1.5
+"$shipland" monitor --domain $domain --once --expect disturbance_observer > "$work/back.txt" 2>&1 || true
+cat "$work/back.txt"
+grep -qE '^disturbance_observer .* (running|degraded) ' "$work/back.txt" || fail "the observer did not come back after SIGCONT"
 status=0
 "$shipland" monitor --domain 232 --once > "$work/empty.txt" 2>&1 || status=$?
 [ "$status" -eq 1 ] || fail "--once exited $status on an empty domain"
