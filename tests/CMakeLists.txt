@@ -78,12 +78,16 @@ add_test(NAME integration.replay_rate
           ${CMAKE_CURRENT_BINARY_DIR}/it_replay_rate
           ${PROJECT_SOURCE_DIR}/configs/vessel_jonswap_hs0.2_tp8.csv)
 set_tests_properties(integration.replay_rate PROPERTIES RUN_SERIAL TRUE)
+add_test(NAME integration.metrics
+  COMMAND bash ${SHIPLAND_IT}/metrics.sh $<TARGET_FILE:shipland> ${SHIPLAND_PAPER}
+          ${CMAKE_CURRENT_BINARY_DIR}/it_metrics)
 add_test(NAME integration.monitor
   COMMAND bash ${SHIPLAND_IT}/monitor.sh $<TARGET_FILE:shipland> ${SHIPLAND_PAPER}
           ${CMAKE_CURRENT_BINARY_DIR}/it_monitor)
 set_tests_properties(integration.lockstep_matches_sim integration.realtime_closes_loop
   integration.kill_component integration.component_errors integration.interrupt_and_freeze
   integration.replay integration.replay_errors integration.replay_rate integration.monitor
+  integration.metrics
   PROPERTIES LABELS integration FIXTURES_REQUIRED dds_shm TIMEOUT 600
              ENVIRONMENT SKIP_DEFAULT_XML_FILE=1)
 # The realtime test measures closed-loop behaviour on the steady clock: it runs alone, so that

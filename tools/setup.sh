@@ -10,6 +10,7 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   libfastrtps-dev fastddsgen fastdds-tools
   libsqlite3-dev sqlite3
+  prometheus-cpp-dev curl
   python3-matplotlib python3-numpy
   iproute2 procps
 )

@@ -22,6 +22,7 @@
 #include "shipland/dds/fastdds_log.hpp"
 #include "shipland/dds/participant.hpp"
 #include "shipland/dds/topics.hpp"
+#include "shipland/monitor/monitor.hpp"
 #include "shipland/recording/recording.hpp"
 
 namespace shipland::tools {
@@ -166,6 +167,19 @@ int RunLaunch(const LaunchOptions& o) {
       procs.Start(name, argv, (out / "logs" / (std::string(name) + ".log")).string());
     }
 
+    // Metrics for dashboards, when the scenario asks for them (monitoring.metrics_port).
+    std::unique_ptr<monitor::Monitor> watch;
+    std::unique_ptr<monitor::MetricsExporter> metrics;
+    if (cfg.monitoring.metrics_port > 0) {
+      watch = std::make_unique<monitor::Monitor>(
+          domain, dds::DefaultQosFile(),
+          std::vector<std::string>(std::begin(kComponents), std::end(kComponents)));
+      metrics = std::make_unique<monitor::MetricsExporter>(cfg.monitoring.metrics_bind,
+                                                           cfg.monitoring.metrics_port);
+      spdlog::info("metrics on http://{}:{}/metrics", cfg.monitoring.metrics_bind,
+                   cfg.monitoring.metrics_port);
+    }
+    auto next_metrics = Clock::now();
     Progress progress("launch", steps, o.progress);
     const auto status_timeout = std::chrono::duration<double>(o.status_timeout_s);
     const auto startup_timeout =
@@ -216,6 +230,10 @@ int RunLaunch(const LaunchOptions& o) {
         }
       }
       if (failures > 0) break;
+      if (metrics && Clock::now() >= next_metrics) {
+        next_metrics += std::chrono::seconds(1);
+        metrics->Update(watch->Take());
+      }
       if (const auto l = landing.mailbox().Latest()) {
         progress.Update(static_cast<std::int64_t>(l->sample.stamp().seq()));
       }

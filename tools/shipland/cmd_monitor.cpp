@@ -26,6 +26,8 @@ struct MonitorOptions {
   bool once = false;
   double window_s = 5.0;
   double duration_s = 0.0;
+  int metrics_port = 0;
+  std::string metrics_bind = "127.0.0.1";
   std::vector<std::string> expect = {"vessel_motion", "quadrotor_plant", "disturbance_observer",
                                      "landing_controller"};
 };
@@ -37,6 +39,11 @@ int RunMonitor(const MonitorOptions& o) {
   try {
     dds::FastDdsLogGuard log_guard;
     monitor::Monitor m(o.domain, dds::DefaultQosFile(), o.expect, o.window_s);
+    std::unique_ptr<monitor::MetricsExporter> metrics;
+    if (o.metrics_port > 0) {
+      metrics = std::make_unique<monitor::MetricsExporter>(o.metrics_bind, o.metrics_port);
+      spdlog::info("metrics on http://{}:{}/metrics", o.metrics_bind, o.metrics_port);
+    }
     const bool tty = isatty(STDOUT_FILENO) != 0 && !o.json;
     auto show = [&](const monitor::Snapshot& s) {
       if (o.json) {
@@ -63,7 +70,9 @@ int RunMonitor(const MonitorOptions& o) {
         std::this_thread::sleep_for(std::chrono::milliseconds(20));
       }
       if (g_stop_monitor.load()) break;
-      show(m.Take());
+      const monitor::Snapshot snap = m.Take();
+      if (metrics) metrics->Update(snap);
+      show(snap);
       if (o.duration_s > 0 &&
           std::chrono::steady_clock::now() - start >= std::chrono::duration<double>(o.duration_s)) {
         break;
@@ -94,6 +103,11 @@ Action AddMonitorCommand(CLI::App& app) {
       ->check(CLI::PositiveNumber);
   sub->add_option("--duration", o->duration_s, "stop after this many seconds (0: until Ctrl-C)")
       ->check(CLI::NonNegativeNumber);
+  sub->add_option("--metrics-port", o->metrics_port,
+                  "serve the figures in the Prometheus text format on this port (0: off)")
+      ->check(CLI::Range(0, 65535));
+  sub->add_option("--metrics-bind", o->metrics_bind, "address the metrics endpoint listens on")
+      ->capture_default_str();
   sub->add_option("--expect", o->expect, "components that must be there")->capture_default_str();
   return [o] { return RunMonitor(*o); };
 }

@@ -189,6 +189,24 @@ ScenarioConfig Parse(const YAML::Node& root, const std::string& source, bool che
   sim::Scenario& s = out.scenario;
   ReadSimulation(top.Map("simulation"), s.sim);
   if (top.Has("timing")) ReadTiming(top.Map("timing"), out.timing);
+  if (top.Has("monitoring")) {
+    MapReader m = top.Map("monitoring");
+    if (m.Has("metrics_port")) {
+      const double port = m.Number("metrics_port", [](double v) {
+        return v >= 0 && v <= 65535 && v == static_cast<int>(v)
+                   ? std::string()
+                   : std::string("must be a whole number from 0 to 65535");
+      });
+      out.monitoring.metrics_port = static_cast<int>(port);
+    }
+    if (m.Has("metrics_bind")) {
+      const YAML::Node b = m.node()["metrics_bind"];
+      if (!b.IsScalar() || b.Scalar().empty())
+        m.Fail(b, "metrics_bind", "expected an address such as 127.0.0.1");
+      out.monitoring.metrics_bind = b.Scalar();
+    }
+    m.Finish();
+  }
   ReadQuadrotor(top.Map("quadrotor"), s.quadrotor, s.quadrotor_initial);
   {
     MapReader vessel = top.Map("vessel");

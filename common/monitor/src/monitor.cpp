@@ -34,6 +34,7 @@ const char* StateName(msg::ComponentState s) {
 struct TopicStats {
   std::mutex mutex;
   std::deque<std::pair<std::int64_t, std::int64_t>> samples;  // (receive steady ns, latency ns)
+  std::vector<double> fresh_us;  // latencies not yet handed out by Take()
   std::uint64_t received = 0;
   bool cross_host = false;
 };
@@ -67,6 +68,8 @@ struct Monitor::Impl {
                     : r.receive_system_ns - r.sample.stamp().publish_system_ns();
           std::lock_guard<std::mutex> lock(s->mutex);
           s->samples.emplace_back(r.receive_steady_ns, latency);
+          if (s->fresh_us.size() < 100000)
+            s->fresh_us.push_back(static_cast<double>(latency) / 1e3);
           ++s->received;
           if (!local) s->cross_host = true;
         }));
@@ -117,6 +120,7 @@ Snapshot Monitor::Take() {
       for (const auto& s : st->samples) lat.push_back(s.second);
       v.received = st->received;
       v.cross_host = st->cross_host;
+      v.new_latencies_us.swap(st->fresh_us);
     }
     // Over the window, or over the time since the monitor started if that is shorter.
     const double span =

@@ -40,11 +40,18 @@ struct VesselSourceConfig {
   double max_gap_s = 1.0;  // CSV: a longer step between rows is refused
 };
 
+// Metrics for existing dashboards (scenario key monitoring; off unless a port is given).
+struct MonitoringConfig {
+  int metrics_port = 0;                    // Prometheus text format on /metrics; 0 = off
+  std::string metrics_bind = "127.0.0.1";  // address to listen on (0.0.0.0: every interface)
+};
+
 struct ScenarioConfig {
   std::string source;  // the file it came from
   sim::Scenario scenario;
   TimingConfig timing;
   VesselSourceConfig vessel_source;
+  MonitoringConfig monitoring;
   // Conditions that the paper's theory asks for but its own scenario does not meet
   // (Theorem 1, READING 6): reported, not refused.
   std::vector<std::string> warnings;

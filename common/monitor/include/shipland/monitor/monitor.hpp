@@ -37,6 +37,7 @@ struct TopicView {
   std::uint64_t deadline_missed = 0;
   std::uint64_t samples_lost = 0;
   std::uint64_t liveliness_changes = 0;
+  std::vector<double> new_latencies_us;  // every sample's latency since the previous Take()
 };
 
 struct Snapshot {
@@ -63,6 +64,20 @@ class Monitor {
 };
 
 std::string FormatTable(const Snapshot& s, int domain);
+
+// The snapshot's figures in the Prometheus text format on http://BIND:PORT/metrics
+// (prometheus-cpp): gauges per component and topic, counters' totals, and a histogram of the
+// publish-to-receive latency of every sample.
+class MetricsExporter {
+ public:
+  MetricsExporter(const std::string& bind_address, int port);  // throws std::runtime_error
+  ~MetricsExporter();
+  void Update(const Snapshot& s);
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
 nlohmann::json ToJson(const Snapshot& s);
 
 }  // namespace shipland::monitor

@@ -1,0 +1,33 @@
+#!/usr/bin/env bash
+# Metrics for existing dashboards: with monitoring.metrics_port in the scenario, `shipland
+# launch` serves the monitor's figures in the Prometheus text format; curl, a real HTTP client,
+# scrapes them from loopback while the run goes on.
+source "$(dirname "$0")/lib.sh"
+shipland=$1 paper=$2 work=$3
+rm -rf "$work"; mkdir -p "$work"
+scenario_variant "$paper" "$work/paper.yaml" 60.0
+port=$(/usr/bin/python3 -c 'import socket; s = socket.socket(); s.bind(("127.0.0.1", 0)); print(s.getsockname()[1])')
+printf 'monitoring:\n  metrics_port: %s\n  metrics_bind: 127.0.0.1\n' "$port" >> "$work/paper.yaml"
+"$shipland" launch "$work/paper.yaml" --out "$work/run" --no-progress --no-plot > "$work/launch.log" 2>&1 &
+launcher=$!
+trap 'kill $launcher 2>/dev/null || true; wait $launcher 2>/dev/null || true' EXIT
+ok=0
+for _ in $(seq 1 100); do
+  sleep 0.2
+  curl -sf "http://127.0.0.1:$port/metrics" > "$work/metrics.txt" || continue
+  grep -q 'shipland_component_up{component="landing_controller"} 1' "$work/metrics.txt" &&
+    grep -q 'shipland_topic_rate_hz{topic="shipland/control_command"}' "$work/metrics.txt" && { ok=1; break; }
+done
+cat "$work/launch.log"
+[ "$ok" -eq 1 ] || { cat "$work/metrics.txt" 2>/dev/null | head -40; fail "no shipland metrics on port $port"; }
+sleep 2
+curl -sf "http://127.0.0.1:$port/metrics" > "$work/metrics.txt" || fail "the endpoint went away"
+for c in vessel_motion quadrotor_plant disturbance_observer landing_controller; do
+  grep -q "shipland_component_up{component=\"$c\"} 1" "$work/metrics.txt" || fail "$c is not up"
+done
+rate=$(sed -n 's/^shipland_topic_rate_hz{topic="shipland\/quadrotor_state"} //p' "$work/metrics.txt")
+awk -v r="$rate" 'BEGIN { exit !(r > 50) }' || fail "quadrotor_state rate $rate"
+count=$(sed -n 's/^shipland_topic_latency_microseconds_count{clock="steady",topic="shipland\/vessel_state"} //p' "$work/metrics.txt")
+[ -n "$count" ] && [ "$count" -gt 100 ] || fail "the latency histogram holds '$count' samples"
+grep -q 'shipland_topic_latency_microseconds_bucket{clock="steady",topic="shipland/vessel_state",le="1000"}' "$work/metrics.txt" || fail "no histogram buckets"
+echo "metrics scraped: quadrotor_state at $rate Hz, $count vessel_state latencies"
