@@ -19,6 +19,20 @@ core::Vec4 V4(const std::array<double, 4>& a) {
 }
 }  // namespace
 
+const char* ComponentStateName(msg::ComponentState state) {
+  switch (state) {
+    case msg::STARTING:
+      return "starting";
+    case msg::RUNNING:
+      return "running";
+    case msg::DEGRADED:
+      return "degraded";
+    case msg::STOPPED:
+      return "stopped";
+  }
+  return "unknown";
+}
+
 void StampNow(msg::StepStamp& stamp, std::uint64_t seq, double sim_time_s) {
   stamp.seq(seq);
   stamp.sim_time_s(sim_time_s);

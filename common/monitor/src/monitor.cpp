@@ -6,6 +6,7 @@
 
 #include "ShiplandTypesPubSubTypes.h"
 #include "shipland/dds/clock.hpp"
+#include "shipland/dds/conversions.hpp"
 #include "shipland/dds/endpoints.hpp"
 #include "shipland/dds/participant.hpp"
 #include "shipland/dds/topics.hpp"
@@ -15,20 +16,6 @@ namespace shipland::monitor {
 namespace topics = shipland::dds::topics;
 
 namespace {
-
-const char* StateName(msg::ComponentState s) {
-  switch (s) {
-    case msg::STARTING:
-      return "starting";
-    case msg::RUNNING:
-      return "running";
-    case msg::DEGRADED:
-      return "degraded";
-    case msg::STOPPED:
-      return "stopped";
-  }
-  return "unknown";
-}
 
 // Arrivals and latencies of one topic within the window.
 struct TopicStats {
@@ -151,7 +138,7 @@ Snapshot Monitor::Take() {
       c.host = s.host().to_string();
       c.pid = s.pid();
       c.status_age_s = static_cast<double>(now - it->second.first) / 1e9;
-      c.state = StateName(s.state());
+      c.state = dds::ComponentStateName(s.state());
       if (s.state() != msg::STOPPED && c.status_age_s > impl_->missing_after_s) c.state = "missing";
       c.samples_published = s.samples_published();
       c.offered_deadline_missed = s.offered_deadline_missed();

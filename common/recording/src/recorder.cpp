@@ -13,6 +13,7 @@
 #include "database.hpp"
 #include "shipland/config/scenario_config.hpp"
 #include "shipland/dds/clock.hpp"
+#include "shipland/dds/conversions.hpp"
 #include "shipland/dds/endpoints.hpp"
 #include "shipland/dds/participant.hpp"
 #include "shipland/dds/topics.hpp"
@@ -38,20 +39,6 @@ struct PendingStatus {
   msg::ComponentStatus status;
   std::int64_t receive_system_ns = 0;
 };
-
-std::string StateName(msg::ComponentState s) {
-  switch (s) {
-    case msg::STARTING:
-      return "starting";
-    case msg::RUNNING:
-      return "running";
-    case msg::DEGRADED:
-      return "degraded";
-    case msg::STOPPED:
-      return "stopped";
-  }
-  return "unknown";
-}
 
 std::string InputsJson(const msg::ComponentStatus& s) {
   std::ostringstream o;
@@ -245,7 +232,7 @@ class Recorder {
         s.Bind(2, p.status.component_name().to_string());
         s.Bind(3, p.status.host().to_string());
         s.Bind(4, static_cast<std::int64_t>(p.status.pid()));
-        s.Bind(5, StateName(p.status.state()));
+        s.Bind(5, dds::ComponentStateName(p.status.state()));
         s.Bind(6, p.status.publish_system_ns());
         s.Bind(7, static_cast<std::int64_t>(p.status.samples_published()));
         s.Bind(8, static_cast<std::int64_t>(p.status.offered_deadline_missed()));

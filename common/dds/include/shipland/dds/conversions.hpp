@@ -10,6 +10,9 @@
 
 namespace shipland::dds {
 
+// "starting", "running", "degraded" or "stopped".
+const char* ComponentStateName(msg::ComponentState state);
+
 // Fills seq and simulated time, and the publish times from this host's clocks.
 void StampNow(msg::StepStamp& stamp, std::uint64_t seq, double sim_time_s);
 
