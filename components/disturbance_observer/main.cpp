@@ -2,6 +2,9 @@
 // vehicles' states and the unsaturated command U0 held over the last step.
 #include <spdlog/spdlog.h>
 
+#include <map>
+#include <mutex>
+
 #include "shipland/components/component.hpp"
 #include "shipland/components/loop.hpp"
 #include "shipland/core/observer.hpp"
@@ -16,11 +19,22 @@ namespace topics = shipland::dds::topics;
 
 namespace {
 
+constexpr std::uint64_t kNoCommand = ~std::uint64_t{0};  // see QuadrotorState.command_seq
+
 int Run(components::Component& c) {
   const sim::Scenario& s = c.scenario();
   auto& quad_in = c.Input<msg::QuadrotorStatePubSubType>(topics::kQuadrotorState);
   auto& vessel_in = c.Input<msg::VesselStatePubSubType>(topics::kVesselState);
-  auto& command_in = c.Input<msg::ControlCommandPubSubType>(topics::kControlCommand);
+  // Realtime: U0 of the recent commands by seq, so that the observer integrates with the
+  // command the plant actually held (QuadrotorState.command_seq), not merely the newest.
+  std::mutex recent_mutex;
+  std::map<std::uint64_t, core::Vec4> recent_U0;
+  auto& command_in = c.Input<msg::ControlCommandPubSubType>(
+      topics::kControlCommand, [&](const sdds::Received<msg::ControlCommand>& r) {
+        std::lock_guard<std::mutex> lock(recent_mutex);
+        recent_U0[r.sample.stamp().seq()] = sdds::ControlOutputFromMsg(r.sample).U0;
+        while (recent_U0.size() > 4096) recent_U0.erase(recent_U0.begin());
+      });
   auto& estimate_out =
       c.Output<msg::DisturbanceEstimatePubSubType>(topics::kDisturbanceEstimate, 1);
   if (!c.Start()) return 1;
@@ -62,6 +76,8 @@ int Run(components::Component& c) {
   } else {
     std::uint64_t seen = 0;
     double t_prev = 0.0;
+    // What the plant holds before the first command: hover thrust, no torque.
+    const core::Vec4 hover_U(s.quadrotor.gravity_mps2, 0.0, 0.0, 0.0);
     bool first = true;
     for (;;) {
       if (!c.WaitUntil([&] { return quad_in.mailbox().version() != seen && vessel_in.heard(); },
@@ -71,12 +87,19 @@ int Run(components::Component& c) {
       seen = quad_in.mailbox().version();
       const auto q = quad_in.mailbox().Latest();
       const auto v = vessel_in.mailbox().Latest();
-      const auto cmd = command_in.mailbox().Latest();
       const double t = q->sample.stamp().sim_time_s();
       const double dt = t - t_prev;
       if (!first && dt <= 0.0) continue;  // a repeated or out-of-order state
-      const core::Vec4 U0_prev =
-          cmd ? sdds::ControlOutputFromMsg(cmd->sample).U0 : core::Vec4::Zero();
+      core::Vec4 U0_prev = hover_U;
+      if (q->sample.command_seq() != kNoCommand) {
+        std::lock_guard<std::mutex> lock(recent_mutex);
+        const auto it = recent_U0.find(q->sample.command_seq());
+        if (it != recent_U0.end()) {
+          U0_prev = it->second;
+        } else if (const auto cmd = command_in.mailbox().Latest()) {
+          U0_prev = sdds::ControlOutputFromMsg(cmd->sample).U0;  // not seen yet: the newest
+        }
+      }
       estimate(q->sample, v->sample, first, U0_prev, dt);
       first = false;
       t_prev = t;

@@ -20,6 +20,9 @@ namespace topics = shipland::dds::topics;
 
 namespace {
 
+// QuadrotorState.command_seq while no command has been held yet (realtime start: hover).
+constexpr std::uint64_t kNoCommand = ~std::uint64_t{0};
+
 // Latency from a QuadrotorState's publish to this process receiving the command computed from
 // it, both on this host's steady clock.
 void ReportLatency(std::vector<std::int64_t>& ns) {
@@ -94,8 +97,12 @@ int Run(components::Component& c) {
                                     core::Vec4(s.quadrotor.gravity_mps2, 0.0, 0.0, 0.0));
     std::int64_t last_cmd = -1;
     components::Pacer pacer(dt_control);
+    held_seq = kNoCommand;  // hover, until the first command arrives
     for (std::int64_t k = 0; k <= steps && !components::Component::StopRequested(); ++k) {
       pacer.Wait();
+      // State k carries the seq of the command held over the step that led to it; then the
+      // newest command is taken up for the next step.
+      publish(k);
       const auto cmd = command.mailbox().Latest();
       if (cmd && static_cast<std::int64_t>(cmd->sample.stamp().seq()) != last_cmd) {
         last_cmd = static_cast<std::int64_t>(cmd->sample.stamp().seq());
@@ -103,7 +110,6 @@ int Run(components::Component& c) {
         held_seq = cmd->sample.stamp().seq();
         note_latency(*cmd);
       }
-      publish(k);
       if (k < steps) advance(k, held);
     }
   }

@@ -45,11 +45,13 @@ class Component {
   bool lockstep() const { return mode_ == "lockstep"; }
   dds::Participant& participant() { return *participant_; }
 
-  // A per-step input; its new samples wake WaitUntil.
+  // A per-step input; its new samples wake WaitUntil. tap, where given, sees every sample on
+  // the middleware thread and must only hand it off.
   template <typename PubSubType>
-  dds::Reader<PubSubType>& Input(const char* topic) {
+  dds::Reader<PubSubType>& Input(const char* topic,
+                                 typename dds::Reader<PubSubType>::Tap tap = nullptr) {
     auto r = std::make_shared<dds::Reader<PubSubType>>(
-        *participant_, topic, dds::topics::StepReaderProfile(mode_), nullptr, &signal_);
+        *participant_, topic, dds::topics::StepReaderProfile(mode_), std::move(tap), &signal_);
     auto* raw = r.get();
     inputs_.push_back(InputEntry{topic, &raw->counters(),
                                  [raw]() -> std::uint64_t {
