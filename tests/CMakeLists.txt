@@ -52,44 +52,27 @@ gtest_discover_tests(shipland_dds_tests DISCOVERY_TIMEOUT 60
 # own (`shipland launch` claims a free one), after the shared-memory clean-up fixture.
 set(SHIPLAND_IT ${CMAKE_CURRENT_SOURCE_DIR}/integration)
 set(SHIPLAND_PAPER ${PROJECT_SOURCE_DIR}/configs/paper.yaml)
-add_test(NAME integration.lockstep_matches_sim
-  COMMAND bash ${SHIPLAND_IT}/lockstep_matches_sim.sh $<TARGET_FILE:shipland> ${SHIPLAND_PAPER}
-          ${CMAKE_CURRENT_BINARY_DIR}/it_lockstep)
-add_test(NAME integration.realtime_closes_loop
-  COMMAND bash ${SHIPLAND_IT}/realtime_closes_loop.sh $<TARGET_FILE:shipland> ${SHIPLAND_PAPER}
-          ${CMAKE_CURRENT_BINARY_DIR}/it_realtime)
-add_test(NAME integration.kill_component
-  COMMAND bash ${SHIPLAND_IT}/kill_component.sh $<TARGET_FILE:shipland> ${SHIPLAND_PAPER}
-          ${CMAKE_CURRENT_BINARY_DIR}/it_kill)
-add_test(NAME integration.component_errors
-  COMMAND bash ${SHIPLAND_IT}/component_errors.sh $<TARGET_FILE_DIR:shipland> ${SHIPLAND_PAPER}
-          ${CMAKE_CURRENT_BINARY_DIR}/it_component_errors)
-add_test(NAME integration.interrupt_and_freeze
-  COMMAND bash ${SHIPLAND_IT}/interrupt_and_freeze.sh $<TARGET_FILE:shipland> ${SHIPLAND_PAPER}
-          ${CMAKE_CURRENT_BINARY_DIR}/it_interrupt)
-add_test(NAME integration.replay
-  COMMAND bash ${SHIPLAND_IT}/replay.sh $<TARGET_FILE:shipland> ${SHIPLAND_PAPER}
-          ${CMAKE_CURRENT_BINARY_DIR}/it_replay)
-add_test(NAME integration.replay_errors
-  COMMAND bash ${SHIPLAND_IT}/replay_errors.sh $<TARGET_FILE_DIR:shipland> ${SHIPLAND_PAPER}
-          ${CMAKE_CURRENT_BINARY_DIR}/it_replay_errors)
-add_test(NAME integration.replay_rate
-  COMMAND bash ${SHIPLAND_IT}/replay_rate.sh $<TARGET_FILE:shipland> ${SHIPLAND_PAPER}
-          ${CMAKE_CURRENT_BINARY_DIR}/it_replay_rate
-          ${PROJECT_SOURCE_DIR}/configs/vessel_jonswap_hs0.2_tp8.csv)
-set_tests_properties(integration.replay_rate PROPERTIES RUN_SERIAL TRUE)
-add_test(NAME integration.metrics
-  COMMAND bash ${SHIPLAND_IT}/metrics.sh $<TARGET_FILE:shipland> ${SHIPLAND_PAPER}
-          ${CMAKE_CURRENT_BINARY_DIR}/it_metrics)
-add_test(NAME integration.monitor
-  COMMAND bash ${SHIPLAND_IT}/monitor.sh $<TARGET_FILE:shipland> ${SHIPLAND_PAPER}
-          ${CMAKE_CURRENT_BINARY_DIR}/it_monitor)
-set_tests_properties(integration.lockstep_matches_sim integration.realtime_closes_loop
-  integration.kill_component integration.component_errors integration.interrupt_and_freeze
-  integration.replay integration.replay_errors integration.replay_rate integration.monitor
-  integration.metrics
-  PROPERTIES LABELS integration FIXTURES_REQUIRED dds_shm TIMEOUT 600
-             ENVIRONMENT SKIP_DEFAULT_XML_FILE=1)
-# The realtime test measures closed-loop behaviour on the steady clock: it runs alone, so that
-# the other multi-process tests do not take its CPU.
-set_tests_properties(integration.realtime_closes_loop PROPERTIES RUN_SERIAL TRUE)
+# shipland_integration_test(NAME BINARY [ARGS...]): runs integration/NAME.sh with BINARY, the
+# paper's scenario, a work directory of its own and ARGS.
+function(shipland_integration_test name binary)
+  add_test(NAME integration.${name}
+    COMMAND bash ${SHIPLAND_IT}/${name}.sh ${binary} ${SHIPLAND_PAPER}
+            ${CMAKE_CURRENT_BINARY_DIR}/it_${name} ${ARGN})
+  set_tests_properties(integration.${name} PROPERTIES LABELS integration
+    FIXTURES_REQUIRED dds_shm TIMEOUT 600 ENVIRONMENT SKIP_DEFAULT_XML_FILE=1)
+endfunction()
+shipland_integration_test(lockstep_matches_sim $<TARGET_FILE:shipland>)
+shipland_integration_test(realtime_closes_loop $<TARGET_FILE:shipland>)
+shipland_integration_test(kill_component $<TARGET_FILE:shipland>)
+shipland_integration_test(component_errors $<TARGET_FILE_DIR:shipland>)
+shipland_integration_test(interrupt_and_freeze $<TARGET_FILE:shipland>)
+shipland_integration_test(replay $<TARGET_FILE:shipland>)
+shipland_integration_test(replay_errors $<TARGET_FILE_DIR:shipland>)
+shipland_integration_test(replay_rate $<TARGET_FILE:shipland>
+  ${PROJECT_SOURCE_DIR}/configs/vessel_jonswap_hs0.2_tp8.csv)
+shipland_integration_test(metrics $<TARGET_FILE:shipland>)
+shipland_integration_test(monitor $<TARGET_FILE:shipland>)
+# The realtime tests measure behaviour on the steady clock: they run alone, so that the other
+# multi-process tests do not take their CPU.
+set_tests_properties(integration.realtime_closes_loop integration.replay_rate
+  PROPERTIES RUN_SERIAL TRUE)

@@ -6,18 +6,10 @@ shipland=$1 paper=$2 work=$3
 rm -rf "$work"; mkdir -p "$work"
 scenario_variant "$paper" "$work/paper.yaml" 60.0
 
-wait_running() {  # wait_running LOGDIR: until the controller has started its loop
-  for _ in $(seq 1 200); do
-    grep -q "lockstep mode" "$1/landing_controller.log" 2>/dev/null && return 0
-    sleep 0.1
-  done
-  fail "the components did not start"
-}
-
 # 1. SIGINT, as Ctrl-C sends it.
 "$shipland" launch "$work/paper.yaml" --out "$work/int" --no-progress --no-plot > "$work/int.log" 2>&1 &
 launcher=$!
-wait_running "$work/int/logs"
+wait_loop_started "$work/int/logs"
 sleep 1
 kill -INT $launcher
 status=0
@@ -31,7 +23,7 @@ assert_no_leftovers "$work/"
 # 2. SIGSTOP on the observer: its ComponentStatus goes quiet.
 "$shipland" launch "$work/paper.yaml" --out "$work/stop" --no-progress --no-plot --status-timeout 2 > "$work/stop.log" 2>&1 &
 launcher=$!
-wait_running "$work/stop/logs"
+wait_loop_started "$work/stop/logs"
 sleep 1.5
 kill -STOP "$(pgrep -f -- "disturbance_observer --config $work/paper.yaml")"
 status=0

@@ -8,10 +8,7 @@ scenario_variant "$paper" "$work/paper.yaml" 60.0
 "$shipland" launch "$work/paper.yaml" --out "$work/run" --no-progress --no-plot > "$work/launch.log" 2>&1 &
 launcher=$!
 # Wait until the loop runs (the controller has published commands), then kill the controller.
-for _ in $(seq 1 200); do
-  grep -q "lockstep mode" "$work/run/logs/landing_controller.log" 2>/dev/null && break
-  sleep 0.1
-done
+wait_loop_started "$work/run/logs"
 sleep 1
 victim=$(pgrep -f -- "landing_controller --config $work/paper.yaml") || fail "controller not running"
 kill -9 $victim

@@ -11,10 +11,7 @@ domain=$((201 + $$ % 20))  # outside the 1..200 that launch claims by itself
 "$shipland" launch "$work/paper.yaml" --domain $domain --out "$work/run" --no-progress --no-plot --status-timeout 30 > "$work/launch.log" 2>&1 &
 launcher=$!
 trap 'kill -CONT $(pgrep -f -- "$work/paper.yaml") 2>/dev/null || true; kill $launcher 2>/dev/null || true; wait $launcher 2>/dev/null || true' EXIT
-for _ in $(seq 1 200); do
-  grep -q "lockstep mode" "$work/run/logs/landing_controller.log" 2>/dev/null && break
-  sleep 0.1
-done
+wait_loop_started "$work/run/logs"
 sleep 1
 "$shipland" monitor --domain $domain --once > "$work/once.txt" || { cat "$work/once.txt"; fail "--once failed on a healthy run"; }
 cat "$work/once.txt"

@@ -29,7 +29,7 @@ namespace topics = shipland::dds::topics;
 
 struct PendingRow {
   int table = 0;
-  std::int64_t stamp_ints[4] = {0, 0, 0, 0};  // seq, publish_system, publish_steady (+ unused)
+  std::int64_t seq = 0, publish_system_ns = 0, publish_steady_ns = 0;
   double sim_time_s = 0.0;
   std::int64_t receive_system_ns = 0, receive_steady_ns = 0;
   std::vector<double> values;
@@ -65,8 +65,7 @@ std::string ReadText(const std::string& path) {
 class Recorder {
  public:
   Recorder(const RecorderOptions& o)
-      : options_(o),
-        config_(config::LoadScenarioFile(o.scenario_file)),
+      : config_(config::LoadScenarioFile(o.scenario_file)),
         mode_(o.mode.empty() ? config::ToString(config_.timing.mode) : o.mode),
         final_seq_(config_.scenario.ControlSteps()) {
     std::error_code ec;
@@ -184,9 +183,9 @@ class Recorder {
         [this, index, c](const dds::Received<Sample>& r) {
           PendingRow row;
           row.table = index;
-          row.stamp_ints[0] = static_cast<std::int64_t>(r.sample.stamp().seq());
-          row.stamp_ints[1] = r.sample.stamp().publish_system_ns();
-          row.stamp_ints[2] = r.sample.stamp().publish_steady_ns();
+          row.seq = static_cast<std::int64_t>(r.sample.stamp().seq());
+          row.publish_system_ns = r.sample.stamp().publish_system_ns();
+          row.publish_steady_ns = r.sample.stamp().publish_steady_ns();
           row.sim_time_s = r.sample.stamp().sim_time_s();
           row.receive_system_ns = r.receive_system_ns;
           row.receive_steady_ns = r.receive_steady_ns;
@@ -212,10 +211,10 @@ class Recorder {
     for (const auto& r : rows) {
       Table& t = tables_[static_cast<std::size_t>(r.table)];
       Statement& s = *t.insert;
-      s.Bind(1, r.stamp_ints[0]);
+      s.Bind(1, r.seq);
       s.Bind(2, r.sim_time_s);
-      s.Bind(3, r.stamp_ints[1]);
-      s.Bind(4, r.stamp_ints[2]);
+      s.Bind(3, r.publish_system_ns);
+      s.Bind(4, r.publish_steady_ns);
       s.Bind(5, r.receive_system_ns);
       s.Bind(6, r.receive_steady_ns);
       for (std::size_t i = 0; i < r.values.size(); ++i)
@@ -223,7 +222,7 @@ class Recorder {
       s.Step();
       s.Reset();
       ++t.count;
-      t.max_seq = std::max(t.max_seq, r.stamp_ints[0]);
+      t.max_seq = std::max(t.max_seq, r.seq);
     }
     if (!statuses.empty()) {
       Statement s(*db_, "INSERT INTO component_status VALUES(?, ?, ?, ?, ?, ?, ?, ?, ?)");
@@ -252,7 +251,6 @@ class Recorder {
     return true;
   }
 
-  RecorderOptions options_;
   config::ScenarioConfig config_;
   std::string mode_;
   std::int64_t final_seq_;

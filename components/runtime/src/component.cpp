@@ -105,10 +105,6 @@ std::string Component::NeverHeard() const {
   return out;
 }
 
-bool Component::WaitFor(const std::function<bool()>& ready, std::chrono::nanoseconds timeout) {
-  return signal_.WaitFor([&] { return g_stop.load() || ready(); }, timeout) && !g_stop.load();
-}
-
 bool Component::WaitUntil(const std::function<bool()>& ready, const std::string& what) {
   const auto timeout = std::chrono::duration<double>(config_.timing.startup_timeout_s);
   const auto begin = std::chrono::steady_clock::now();

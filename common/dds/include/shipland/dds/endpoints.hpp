@@ -117,7 +117,7 @@ template <typename T>
 struct HasStamp<T, std::void_t<decltype(std::declval<const T&>().stamp().seq())>> : std::true_type {
 };
 
-// The newest sample, with a condition variable for a consumer that waits for one.
+// The newest sample. A consumer that waits for one waits on the reader's Signal.
 template <typename Sample>
 class Mailbox {
  public:
@@ -132,7 +132,6 @@ class Mailbox {
       latest_ = std::move(r);
       ++version_;
     }
-    cv_.notify_all();
   }
   std::optional<Received<Sample>> Latest() const {
     std::lock_guard<std::mutex> lock(mutex_);
@@ -142,18 +141,9 @@ class Mailbox {
     std::lock_guard<std::mutex> lock(mutex_);
     return version_;
   }
-  // Waits until pred(latest) holds or the timeout passes; returns the sample if it held.
-  template <typename Pred>
-  std::optional<Received<Sample>> WaitFor(Pred pred, std::chrono::nanoseconds timeout) {
-    std::unique_lock<std::mutex> lock(mutex_);
-    const bool ok = cv_.wait_for(lock, timeout, [&] { return latest_ && pred(latest_->sample); });
-    if (!ok) return std::nullopt;
-    return latest_;
-  }
 
  private:
   mutable std::mutex mutex_;
-  std::condition_variable cv_;
   std::optional<Received<Sample>> latest_;
   std::uint64_t version_ = 0;
 };
@@ -162,10 +152,9 @@ class Mailbox {
 class Signal {
  public:
   void Notify() {
-    {
-      std::lock_guard<std::mutex> lock(mutex_);
-      ++count_;
-    }
+    // Taking the lock orders the notification after a waiter's check of its predicate, so
+    // no wake-up is lost between the check and the wait.
+    { std::lock_guard<std::mutex> lock(mutex_); }
     cv_.notify_all();
   }
   // Waits until pred() holds (checked at every notification) or the timeout passes.
@@ -178,7 +167,6 @@ class Signal {
  private:
   std::mutex mutex_;
   std::condition_variable cv_;
-  std::uint64_t count_ = 0;
 };
 
 template <typename PubSubType>
@@ -218,12 +206,7 @@ class Reader : public eprosima::fastdds::dds::DataReaderListener {
   // Takes whatever the reader holds from the calling thread. A component's loop calls it when
   // it has waited long for an input, as a safety net for a data-available notification that
   // never came; it returns how many samples it found.
-  std::size_t Poll() {
-    const std::size_t n = TakeAll();
-    polled_.fetch_add(n);
-    return n;
-  }
-  std::uint64_t polled() const { return polled_.load(); }
+  std::size_t Poll() { return TakeAll(); }
 
   void on_requested_deadline_missed(
       eprosima::fastdds::dds::DataReader*,
@@ -277,7 +260,6 @@ class Reader : public eprosima::fastdds::dds::DataReaderListener {
   eprosima::fastdds::dds::DataReader* reader_ = nullptr;
   Mailbox<Sample> mailbox_;
   ReaderCounters counters_;
-  std::atomic<std::uint64_t> polled_{0};
 };
 
 }  // namespace shipland::dds

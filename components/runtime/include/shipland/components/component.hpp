@@ -88,8 +88,6 @@ class Component {
   // SIGTERM), if an input was never heard from within timing.startup_timeout_s, or if no
   // progress was made for that long; each failure is logged with what was awaited.
   bool WaitUntil(const std::function<bool()>& ready, const std::string& what);
-  // Waits up to timeout for ready(); false on timeout or stop, without logging.
-  bool WaitFor(const std::function<bool()>& ready, std::chrono::nanoseconds timeout);
 
   // Waits until the matched readers acknowledged everything written and reports STOPPED.
   void Finish();
