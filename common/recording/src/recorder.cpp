@@ -141,6 +141,8 @@ class Recorder {
       }
     }
     Flush();
+    // Back to a single file: no -wal or -shm beside the recording once it is complete.
+    db_->Exec("PRAGMA journal_mode=DELETE");
     std::map<std::string, std::int64_t> counts;
     for (std::size_t i = 0; i < tables_.size(); ++i) counts[tables_[i].name] = tables_[i].count;
     return counts;
