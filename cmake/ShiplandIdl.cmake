@@ -1,6 +1,7 @@
 # shipland_add_idl_library(<target> <idl>...)
 # Generates C++ type support (with type objects, so dynamic-type tools can read the topics) from
 # IDL files with fastddsgen at build time, into the build tree, and builds it as a library.
+# Type objects are registered once per process, not per sample (RegisterTypesOnce.cmake).
 # Nothing generated is committed.
 find_program(FASTDDSGEN fastddsgen REQUIRED)
 
@@ -17,7 +18,9 @@ function(shipland_add_idl_library target)
       OUTPUT ${outputs}
       COMMAND ${CMAKE_COMMAND} -E make_directory ${out_dir}
       COMMAND ${FASTDDSGEN} -typeobject -replace -d ${out_dir} ${idl_abs}
-      DEPENDS ${idl_abs}
+      COMMAND ${CMAKE_COMMAND} -DFILE=${out_dir}/${name}TypeObject.cxx -DNAME=${name}
+              -P ${CMAKE_CURRENT_FUNCTION_LIST_DIR}/RegisterTypesOnce.cmake
+      DEPENDS ${idl_abs} ${CMAKE_CURRENT_FUNCTION_LIST_DIR}/RegisterTypesOnce.cmake
       COMMENT "fastddsgen ${name}.idl"
       VERBATIM)
     list(APPEND sources ${out_dir}/${name}.cxx ${out_dir}/${name}PubSubTypes.cxx
