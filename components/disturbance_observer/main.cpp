@@ -23,26 +23,36 @@ constexpr std::uint64_t kNoCommand = ~std::uint64_t{0};  // see QuadrotorState.c
 
 int Run(components::Component& c) {
   const sim::Scenario& s = c.scenario();
+  // Realtime: a new QuadrotorState triggers an estimate; the vessel's state and the commands
+  // are read alongside it and need not wake the loop.
   auto& quad_in = c.Input<msg::QuadrotorStatePubSubType>(topics::kQuadrotorState);
-  auto& vessel_in = c.Input<msg::VesselStatePubSubType>(topics::kVesselState);
-  // Realtime: U0 of the recent commands by seq, so that the observer integrates with the
-  // command the plant actually held (QuadrotorState.command_seq), not merely the newest.
+  auto& vessel_in =
+      c.Input<msg::VesselStatePubSubType>(topics::kVesselState, nullptr, c.lockstep());
+  // Realtime: the recent commands by seq, so that the observer integrates with the command
+  // the plant actually held (QuadrotorState.command_seq), not merely the newest.
   std::mutex recent_mutex;
-  std::map<std::uint64_t, core::Vec4> recent_U0;
+  std::map<std::uint64_t, sdds::Received<msg::ControlCommand>> recent;
   auto& command_in = c.Input<msg::ControlCommandPubSubType>(
-      topics::kControlCommand, [&](const sdds::Received<msg::ControlCommand>& r) {
+      topics::kControlCommand,
+      [&](const sdds::Received<msg::ControlCommand>& r) {
         std::lock_guard<std::mutex> lock(recent_mutex);
-        recent_U0[r.sample.stamp().seq()] = sdds::ControlOutputFromMsg(r.sample).U0;
-        while (recent_U0.size() > 4096) recent_U0.erase(recent_U0.begin());
-      });
+        recent[r.sample.stamp().seq()] = r;
+        while (recent.size() > 4096) recent.erase(recent.begin());
+      },
+      c.lockstep());
   auto& estimate_out =
       c.Output<msg::DisturbanceEstimatePubSubType>(topics::kDisturbanceEstimate, 1);
   if (!c.Start()) return 1;
 
   core::DisturbanceObserver observer(s.observer);
   const std::int64_t steps = s.ControlSteps();
-  auto estimate = [&](const msg::QuadrotorState& q, const msg::VesselState& v, bool first,
+  auto estimate = [&](const sdds::Received<msg::QuadrotorState>& qr,
+                      const sdds::Received<msg::VesselState>& vr, bool first,
                       const core::Vec4& U0_prev, double dt) {
+    quad_in.MarkUsed(qr);
+    vessel_in.MarkUsed(vr);
+    const msg::QuadrotorState& q = qr.sample;
+    const msg::VesselState& v = vr.sample;
     const core::RelativeState rel = core::ComputeRelative(
         s.quadrotor, sdds::QuadrotorStateFromMsg(q), sdds::VesselKinematicsFromMsg(v));
     if (first) {
@@ -68,10 +78,13 @@ int Run(components::Component& c) {
       if (!ok) return 1;
       const auto q = quad_in.mailbox().Latest();
       const auto v = vessel_in.mailbox().Latest();
-      const core::Vec4 U0_prev =
-          k == 0 ? core::Vec4::Zero()
-                 : sdds::ControlOutputFromMsg(command_in.mailbox().Latest()->sample).U0;
-      estimate(q->sample, v->sample, k == 0, U0_prev, s.sim.control_dt_s);
+      core::Vec4 U0_prev = core::Vec4::Zero();
+      if (k > 0) {
+        const auto cmd = command_in.mailbox().Latest();
+        command_in.MarkUsed(*cmd);
+        U0_prev = sdds::ControlOutputFromMsg(cmd->sample).U0;
+      }
+      estimate(*q, *v, k == 0, U0_prev, s.sim.control_dt_s);
     }
   } else {
     std::uint64_t seen = 0;
@@ -93,14 +106,16 @@ int Run(components::Component& c) {
       core::Vec4 U0_prev = hover_U;
       if (q->sample.command_seq() != kNoCommand) {
         std::lock_guard<std::mutex> lock(recent_mutex);
-        const auto it = recent_U0.find(q->sample.command_seq());
-        if (it != recent_U0.end()) {
-          U0_prev = it->second;
+        const auto it = recent.find(q->sample.command_seq());
+        if (it != recent.end()) {
+          command_in.MarkUsed(it->second);
+          U0_prev = sdds::ControlOutputFromMsg(it->second.sample).U0;
         } else if (const auto cmd = command_in.mailbox().Latest()) {
+          command_in.MarkUsed(*cmd);
           U0_prev = sdds::ControlOutputFromMsg(cmd->sample).U0;  // not seen yet: the newest
         }
       }
-      estimate(q->sample, v->sample, first, U0_prev, dt);
+      estimate(*q, *v, first, U0_prev, dt);
       first = false;
       t_prev = t;
       if (static_cast<std::int64_t>(q->sample.stamp().seq()) >= steps) break;

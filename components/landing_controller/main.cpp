@@ -22,8 +22,12 @@ constexpr double kTouchdownBand_m = 0.05;
 
 int Run(components::Component& c) {
   const sim::Scenario& s = c.scenario();
-  auto& quad_in = c.Input<msg::QuadrotorStatePubSubType>(topics::kQuadrotorState);
-  auto& vessel_in = c.Input<msg::VesselStatePubSubType>(topics::kVesselState);
+  // Realtime: a new estimate (computed from the newest state) triggers a command; the states
+  // are read alongside it and need not wake the loop.
+  auto& quad_in =
+      c.Input<msg::QuadrotorStatePubSubType>(topics::kQuadrotorState, nullptr, c.lockstep());
+  auto& vessel_in =
+      c.Input<msg::VesselStatePubSubType>(topics::kVesselState, nullptr, c.lockstep());
   auto& estimate_in = c.Input<msg::DisturbanceEstimatePubSubType>(topics::kDisturbanceEstimate);
   // Read by the plant and the observer, and in lockstep by the vessel too.
   auto& command_out =
@@ -33,8 +37,15 @@ int Run(components::Component& c) {
 
   core::BacksteppingController controller(s.controller);
   const std::int64_t steps = s.ControlSteps();
-  auto command = [&](const msg::QuadrotorState& q, const msg::VesselState& v,
-                     const msg::DisturbanceEstimate& e) {
+  auto command = [&](const sdds::Received<msg::QuadrotorState>& qr,
+                     const sdds::Received<msg::VesselState>& vr,
+                     const sdds::Received<msg::DisturbanceEstimate>& er) {
+    quad_in.MarkUsed(qr);
+    vessel_in.MarkUsed(vr);
+    estimate_in.MarkUsed(er);
+    const msg::QuadrotorState& q = qr.sample;
+    const msg::VesselState& v = vr.sample;
+    const msg::DisturbanceEstimate& e = er.sample;
     const core::QuadrotorState x1 = sdds::QuadrotorStateFromMsg(q);
     const core::RelativeState rel =
         core::ComputeRelative(s.quadrotor, x1, sdds::VesselKinematicsFromMsg(v));
@@ -64,8 +75,8 @@ int Run(components::Component& c) {
           },
           "the states and estimate of step " + std::to_string(k));
       if (!ok) return 1;
-      command(quad_in.mailbox().Latest()->sample, vessel_in.mailbox().Latest()->sample,
-              estimate_in.mailbox().Latest()->sample);
+      command(*quad_in.mailbox().Latest(), *vessel_in.mailbox().Latest(),
+              *estimate_in.mailbox().Latest());
     }
   } else {
     std::uint64_t seen = 0;
@@ -80,7 +91,7 @@ int Run(components::Component& c) {
       }
       seen = estimate_in.mailbox().version();
       const auto e = estimate_in.mailbox().Latest();
-      command(quad_in.mailbox().Latest()->sample, vessel_in.mailbox().Latest()->sample, e->sample);
+      command(*quad_in.mailbox().Latest(), *vessel_in.mailbox().Latest(), *e);
       if (static_cast<std::int64_t>(e->sample.stamp().seq()) >= steps) break;
     }
   }

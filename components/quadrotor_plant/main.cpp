@@ -67,6 +67,7 @@ int Run(components::Component& c) {
     }
   };
   auto note_latency = [&](const sdds::Received<msg::ControlCommand>& r) {
+    command.MarkUsed(r);
     latency_ns.push_back(r.receive_steady_ns - r.sample.state_publish_steady_ns());
   };
 

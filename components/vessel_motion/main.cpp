@@ -143,6 +143,7 @@ int Run(components::Component& c) {
                        "ControlCommand " + std::to_string(k))) {
         return 1;
       }
+      command->MarkUsed(*command->mailbox().Latest());  // the command paces the vessel
       advance(k);
       if (!publish(k + 1)) return 1;
     }

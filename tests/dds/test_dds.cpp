@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <thread>
 #include <vector>
 
@@ -147,4 +148,51 @@ TEST(Dds, BadProfilesAreRefusedByName) {
     EXPECT_NE(std::string(e.what()).find("no.such.writer"), std::string::npos) << e.what();
   }
   EXPECT_THROW(shipland::dds::LoadQosProfiles("/nonexistent/qos.xml"), shipland::dds::DdsError);
+}
+
+// The latency histograms of ComponentStatus: buckets as the IDL documents them, quantiles
+// within one bucket of the exact ones, the exact max, and a period restarting at each drain.
+TEST(LatencyHistogram, BucketsQuantilesAndDrain) {
+  using shipland::dds::LatencyBucketOf;
+  using shipland::dds::LatencyBucketUpperUs;
+  EXPECT_EQ(LatencyBucketOf(-5.0), 0);
+  EXPECT_EQ(LatencyBucketOf(0.99), 0);
+  EXPECT_EQ(LatencyBucketOf(1.0), 1);
+  EXPECT_EQ(LatencyBucketOf(1.25), 1);
+  EXPECT_EQ(LatencyBucketOf(10.0), 11);
+  EXPECT_EQ(LatencyBucketOf(1e7), shipland::dds::kLatencyBuckets - 1);
+  for (int i = 1; i < shipland::dds::kLatencyBuckets - 1; ++i) {
+    EXPECT_EQ(LatencyBucketOf(0.999 * LatencyBucketUpperUs(i)), i) << i;
+    EXPECT_EQ(LatencyBucketOf(1.001 * LatencyBucketUpperUs(i - 1)), i) << i;
+  }
+
+  shipland::dds::LatencyHistogram h;
+  std::vector<double> us;
+  for (int i = 0; i < 1000; ++i) us.push_back(50.0 + 0.45 * i);  // 50 .. 499.55 us
+  us.push_back(12345.0);
+  for (double v : us) h.Record(static_cast<std::int64_t>(v * 1e3), false);
+  const auto w = h.Drain();
+  EXPECT_EQ(w.total, us.size());
+  EXPECT_DOUBLE_EQ(w.max_us, 12345.0);
+  EXPECT_FALSE(w.cross_host);
+  std::sort(us.begin(), us.end());
+  for (double q : {0.5, 0.9, 0.99}) {
+    const double exact = us[static_cast<std::size_t>(q * (us.size() - 1))];
+    const double est = shipland::dds::LatencyQuantileUs(w.counts, q, w.max_us);
+    EXPECT_NEAR(est / exact, 1.0, 0.26) << "q " << q << ": " << est << " vs " << exact;
+  }
+  EXPECT_DOUBLE_EQ(shipland::dds::LatencyQuantileUs(w.counts, 1.0, w.max_us), 12345.0);
+
+  h.Record(2000, true);  // 2 us, from another host
+  const auto w2 = h.Drain();
+  EXPECT_EQ(w2.total, us.size() + 1);
+  EXPECT_TRUE(w2.cross_host);
+  EXPECT_DOUBLE_EQ(w2.max_us, 2.0);
+  std::uint64_t n = 0;
+  for (auto c : w2.counts) n += c;
+  EXPECT_EQ(n, 1u);
+  const auto w3 = h.Drain();
+  EXPECT_DOUBLE_EQ(w3.max_us, 0.0);
+  EXPECT_FALSE(w3.cross_host);
+  EXPECT_DOUBLE_EQ(shipland::dds::LatencyQuantileUs(w3.counts, 0.5, w3.max_us), 0.0);
 }

@@ -16,7 +16,7 @@ for _ in $(seq 1 100); do
   sleep 0.2
   curl -sf "http://127.0.0.1:$port/metrics" > "$work/metrics.txt" || continue
   grep -q 'shipland_component_up{component="landing_controller"} 1' "$work/metrics.txt" &&
-    grep -q 'shipland_topic_rate_hz{topic="shipland/control_command"}' "$work/metrics.txt" && { ok=1; break; }
+    grep -q 'shipland_input_rate_hz{consumer="quadrotor_plant",topic="shipland/control_command"}' "$work/metrics.txt" && { ok=1; break; }
 done
 cat "$work/launch.log"
 [ "$ok" -eq 1 ] || { cat "$work/metrics.txt" 2>/dev/null | head -40; fail "no shipland metrics on port $port"; }
@@ -25,9 +25,10 @@ curl -sf "http://127.0.0.1:$port/metrics" > "$work/metrics.txt" || fail "the end
 for c in vessel_motion quadrotor_plant disturbance_observer landing_controller; do
   grep -q "shipland_component_up{component=\"$c\"} 1" "$work/metrics.txt" || fail "$c is not up"
 done
-rate=$(sed -n 's/^shipland_topic_rate_hz{topic="shipland\/quadrotor_state"} //p' "$work/metrics.txt")
+rate=$(sed -n 's/^shipland_input_rate_hz{consumer="landing_controller",topic="shipland\/quadrotor_state"} //p' "$work/metrics.txt")
 awk -v r="$rate" 'BEGIN { exit !(r > 50) }' || fail "quadrotor_state rate $rate"
-count=$(sed -n 's/^shipland_topic_latency_microseconds_count{clock="steady",topic="shipland\/vessel_state"} //p' "$work/metrics.txt")
+count=$(sed -n 's/^shipland_input_latency_microseconds_count{clock="steady",consumer="disturbance_observer",topic="shipland\/vessel_state"} //p' "$work/metrics.txt")
 [ -n "$count" ] && [ "$count" -gt 100 ] || fail "the latency histogram holds '$count' samples"
-grep -q 'shipland_topic_latency_microseconds_bucket{clock="steady",topic="shipland/vessel_state",le="1000"}' "$work/metrics.txt" || fail "no histogram buckets"
+grep -qE 'shipland_input_latency_microseconds_bucket\{clock="steady",consumer="disturbance_observer",topic="shipland/vessel_state",le="1000(\.0+)?"\}' "$work/metrics.txt" || fail "no histogram buckets"
+grep -q 'shipland_input_age_at_use_p99_microseconds{consumer="quadrotor_plant",topic="shipland/control_command"}' "$work/metrics.txt" || fail "no age at use"
 echo "metrics scraped: quadrotor_state at $rate Hz, $count vessel_state latencies"

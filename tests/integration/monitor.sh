@@ -16,9 +16,17 @@ sleep 1
 "$shipland" monitor --domain $domain --once > "$work/once.txt" || { cat "$work/once.txt"; fail "--once failed on a healthy run"; }
 cat "$work/once.txt"
 [ "$(grep -cE '^(vessel_motion|quadrotor_plant|disturbance_observer|landing_controller) .* running ' "$work/once.txt")" -eq 4 ] || fail "not all four running"
-for t in vessel_state quadrotor_state disturbance_estimate control_command landing_status; do
-  rate=$(awk -v t="shipland/$t" '$1 == t {print $2}' "$work/once.txt")
-  awk -v r="$rate" 'BEGIN { exit !(r > 50) }' || fail "$t flows at $rate Hz"
+# Every input of every consumer (the seven of DESIGN.md's table) flows, with age-at-use figures.
+for input in "vessel_state disturbance_observer" "vessel_state landing_controller" \
+             "quadrotor_state disturbance_observer" "quadrotor_state landing_controller" \
+             "disturbance_estimate landing_controller" "control_command quadrotor_plant" \
+             "control_command disturbance_observer" "control_command vessel_motion"; do
+  set -- $input
+  row=$(awk -v t="shipland/$1" -v c="$2" '$1 == t && $2 == c' "$work/once.txt")
+  [ -n "$row" ] || fail "no row for $1 read by $2"
+  rate=$(awk '{print $3}' <<<"$row")
+  awk -v r="$rate" 'BEGIN { exit !(r > 50) }' || fail "$1 reaches $2 at $rate Hz"
+  [ "$(awk '{print $5}' <<<"$row")" != "-" ] || fail "$2 reports no age at use for $1"
 done
 "$shipland" monitor --domain $domain --json --duration 2 > "$work/json.txt"
 /usr/bin/python3 -c "
@@ -27,6 +35,8 @@ lines = open('$work/json.txt').read().splitlines()
 assert len(lines) >= 1, lines
 j = json.loads(lines[-1])
 assert {c['name'] for c in j['components'] if c['state'] == 'running'} >= {'vessel_motion', 'quadrotor_plant', 'disturbance_observer', 'landing_controller'}, j['components']
+cmd = [i for i in j['inputs'] if i['topic'] == 'shipland/control_command' and i['consumer'] == 'quadrotor_plant']
+assert cmd and cmd[0]['used'] > 0 and cmd[0]['age_at_use_us']['max'] >= cmd[0]['age_at_use_us']['p50'] > 0, cmd
 print('json ok:', len(lines), 'objects')" || fail "--json"
 kill -STOP "$(pgrep -f -- "disturbance_observer --config $work/paper.yaml")"
 sleep 2.5

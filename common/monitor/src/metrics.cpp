@@ -5,6 +5,7 @@
 #include <prometheus/registry.h>
 
 #include <stdexcept>
+#include <vector>
 
 #include "shipland/monitor/monitor.hpp"
 
@@ -45,30 +46,35 @@ struct MetricsExporter::Impl {
           .Register(*registry);
   prometheus::Family<prometheus::Gauge>& rate =
       prometheus::BuildGauge()
-          .Name("shipland_topic_rate_hz")
-          .Help("samples per second over the monitor's window")
+          .Name("shipland_input_rate_hz")
+          .Help("samples per second the consumer received, over the monitor's window")
           .Register(*registry);
   prometheus::Family<prometheus::Gauge>& deadline =
       prometheus::BuildGauge()
-          .Name("shipland_topic_deadline_missed")
-          .Help("requested deadline misses, total over the topic's readers")
+          .Name("shipland_input_deadline_missed")
+          .Help("requested deadline misses of the consumer's reader, total")
           .Register(*registry);
   prometheus::Family<prometheus::Gauge>& lost =
       prometheus::BuildGauge()
-          .Name("shipland_topic_samples_lost")
-          .Help("samples lost, total over the topic's readers")
+          .Name("shipland_input_samples_lost")
+          .Help("samples lost by the consumer's reader, total")
           .Register(*registry);
   prometheus::Family<prometheus::Gauge>& live =
       prometheus::BuildGauge()
-          .Name("shipland_topic_liveliness_changes")
-          .Help("liveliness changes, total over the topic's readers")
+          .Name("shipland_input_liveliness_changes")
+          .Help("liveliness changes seen by the consumer's reader, total")
           .Register(*registry);
   prometheus::Family<prometheus::Histogram>& latency =
       prometheus::BuildHistogram()
-          .Name("shipland_topic_latency_microseconds")
+          .Name("shipland_input_latency_microseconds")
           .Help(
               "publish to receive, per sample (steady clock on one host, system clock across "
-              "hosts)")
+              "hosts; the sum is estimated from bucket centres)")
+          .Register(*registry);
+  prometheus::Family<prometheus::Gauge>& age_p99 =
+      prometheus::BuildGauge()
+          .Name("shipland_input_age_at_use_p99_microseconds")
+          .Help("age of the samples when the consumer used them, p99 over the monitor's window")
           .Register(*registry);
 };
 
@@ -85,9 +91,25 @@ MetricsExporter::MetricsExporter(const std::string& bind, int port)
 
 MetricsExporter::~MetricsExporter() = default;
 
+namespace {
+// Prometheus buckets: every third-or-fourth of the histogram's own bounds, 1, 2, 5, 10, ... us
+// to 10 s (10^(k/10) for k = 0, 3, 7, 10, ...: 1.995 and 5.012 rather than 2 and 5).
+std::vector<int> PrometheusBounds() {
+  std::vector<int> b;  // indices of dds buckets whose upper bound ends a Prometheus bucket
+  for (int i = 0; i < dds::kLatencyBuckets - 1; ++i) {
+    if (i % 10 == 0 || i % 10 == 3 || i % 10 == 7) b.push_back(i);
+  }
+  return b;
+}
+}  // namespace
+
 void MetricsExporter::Update(const Snapshot& s) {
-  static const prometheus::Histogram::BucketBoundaries kBuckets = {
-      25, 50, 100, 200, 500, 1000, 2000, 5000, 10000, 20000, 50000, 100000};
+  static const std::vector<int> kBounds = PrometheusBounds();
+  static const prometheus::Histogram::BucketBoundaries kBuckets = [] {
+    prometheus::Histogram::BucketBoundaries b;
+    for (int i : kBounds) b.push_back(dds::LatencyBucketUpperUs(i));
+    return b;
+  }();
   for (const auto& c : s.components) {
     const prometheus::Labels l{{"component", c.name}};
     impl_->up.Add(l).Set(c.state == "missing" ? 0 : 1);
@@ -95,15 +117,31 @@ void MetricsExporter::Update(const Snapshot& s) {
     impl_->status_age.Add(l).Set(c.status_age_s);
     impl_->offered.Add(l).Set(static_cast<double>(c.offered_deadline_missed));
   }
-  for (const auto& t : s.topics) {
-    const prometheus::Labels l{{"topic", t.topic}};
+  for (const auto& t : s.inputs) {
+    const prometheus::Labels l{{"topic", t.topic}, {"consumer", t.consumer}};
     impl_->rate.Add(l).Set(t.rate_hz);
     impl_->deadline.Add(l).Set(static_cast<double>(t.deadline_missed));
     impl_->lost.Add(l).Set(static_cast<double>(t.samples_lost));
     impl_->live.Add(l).Set(static_cast<double>(t.liveliness_changes));
-    auto& h = impl_->latency.Add(
-        {{"topic", t.topic}, {"clock", t.cross_host ? "system" : "steady"}}, kBuckets);
-    for (double us : t.new_latencies_us) h.Observe(us);
+    impl_->age_p99.Add(l).Set(t.age_p99_us);
+    auto& h = impl_->latency.Add({{"topic", t.topic},
+                                  {"consumer", t.consumer},
+                                  {"clock", t.latency_cross_host ? "system" : "steady"}},
+                                 kBuckets);
+    std::vector<double> increments(kBuckets.size() + 1, 0.0);
+    double sum = 0.0;
+    std::size_t b = 0;
+    for (int i = 0; i < dds::kLatencyBuckets; ++i) {
+      while (b < kBounds.size() && i > kBounds[b]) ++b;
+      const auto n = static_cast<double>(t.new_latency_counts[i]);
+      if (n == 0) continue;
+      increments[b] += n;
+      const double hi =
+          i == dds::kLatencyBuckets - 1 ? t.latency_max_us : dds::LatencyBucketUpperUs(i);
+      const double lo = i == 0 ? 0.0 : dds::LatencyBucketUpperUs(i - 1);
+      sum += n * 0.5 * (lo + hi);
+    }
+    h.ObserveMultiple(increments, sum);
   }
 }
 

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <deque>
 #include <sstream>
+#include <tuple>
 
 #include "ShiplandTypesPubSubTypes.h"
 #include "shipland/dds/clock.hpp"
@@ -17,50 +18,35 @@ namespace topics = shipland::dds::topics;
 
 namespace {
 
-// Arrivals and latencies of one topic within the window.
-struct TopicStats {
-  std::mutex mutex;
-  std::deque<std::pair<std::int64_t, std::int64_t>> samples;  // (receive steady ns, latency ns)
-  std::vector<double> fresh_us;  // latencies not yet handed out by Take()
-  std::uint64_t received = 0;
-  bool cross_host = false;
+struct Entry {
+  std::int64_t receive_steady_ns;
+  std::uint64_t id;  // arrival order, for what is new since the previous Take()
+  msg::ComponentStatus status;
 };
+
+template <typename Array>
+void AddCounts(std::array<std::uint64_t, dds::kLatencyBuckets>& sum, const Array& counts) {
+  for (int i = 0; i < dds::kLatencyBuckets; ++i) sum[i] += counts[i];
+}
+
+dds::LatencyCounts Narrow(const std::array<std::uint64_t, dds::kLatencyBuckets>& wide) {
+  dds::LatencyCounts out{};
+  for (int i = 0; i < dds::kLatencyBuckets; ++i) {
+    out[i] = static_cast<std::uint32_t>(std::min<std::uint64_t>(wide[i], UINT32_MAX));
+  }
+  return out;
+}
 
 }  // namespace
 
 struct Monitor::Impl {
-  std::int64_t started_ns = dds::SteadyNowNs();
   std::vector<std::string> expected;
   double window_s, missing_after_s;
   std::unique_ptr<dds::Participant> participant;
-  std::uint16_t own_host = 0;
-  std::map<std::string, std::unique_ptr<TopicStats>> stats;
-  std::vector<std::shared_ptr<void>> readers;
   std::unique_ptr<dds::Reader<msg::ComponentStatusPubSubType>> status;
-  std::mutex status_mutex;
-  std::map<std::string, std::pair<std::int64_t, msg::ComponentStatus>> last_status;
-
-  template <typename PubSubType>
-  void Watch(const char* topic) {
-    auto& st = stats[topic];
-    st = std::make_unique<TopicStats>();
-    TopicStats* s = st.get();
-    const std::uint16_t me = own_host;
-    readers.push_back(std::make_shared<dds::Reader<PubSubType>>(
-        *participant, topic, topics::kMonitorReaderProfile,
-        [s, me](const dds::Received<typename PubSubType::type>& r) {
-          const bool local = r.writer_host == me;
-          const std::int64_t latency =
-              local ? r.receive_steady_ns - r.sample.stamp().publish_steady_ns()
-                    : r.receive_system_ns - r.sample.stamp().publish_system_ns();
-          std::lock_guard<std::mutex> lock(s->mutex);
-          s->samples.emplace_back(r.receive_steady_ns, latency);
-          if (s->fresh_us.size() < 100000)
-            s->fresh_us.push_back(static_cast<double>(latency) / 1e3);
-          ++s->received;
-          if (!local) s->cross_host = true;
-        }));
-  }
+  std::mutex mutex;
+  std::uint64_t next_id = 0, exported_up_to = 0;
+  std::map<std::string, std::deque<Entry>> history;  // per component, oldest first
 };
 
 Monitor::Monitor(int domain, const std::string& qos_file, std::vector<std::string> expected,
@@ -71,23 +57,19 @@ Monitor::Monitor(int domain, const std::string& qos_file, std::vector<std::strin
   impl_->missing_after_s = missing_after_s;
   impl_->participant =
       std::make_unique<dds::Participant>(domain, qos_file, topics::kParticipantProfile);
-  impl_->own_host = dds::HostIdOf(impl_->participant->get()->guid().guidPrefix);
-  impl_->Watch<msg::VesselStatePubSubType>(topics::kVesselState);
-  impl_->Watch<msg::QuadrotorStatePubSubType>(topics::kQuadrotorState);
-  impl_->Watch<msg::DisturbanceEstimatePubSubType>(topics::kDisturbanceEstimate);
-  impl_->Watch<msg::ControlCommandPubSubType>(topics::kControlCommand);
-  impl_->Watch<msg::LandingStatusPubSubType>(topics::kLandingStatus);
   Impl* impl = impl_.get();
   impl_->status = std::make_unique<dds::Reader<msg::ComponentStatusPubSubType>>(
       *impl_->participant, topics::kComponentStatus, topics::kStatusReaderProfile,
       [impl](const dds::Received<msg::ComponentStatus>& r) {
-        std::lock_guard<std::mutex> lock(impl->status_mutex);
-        impl->last_status[r.sample.component_name().to_string()] = {r.receive_steady_ns, r.sample};
+        std::lock_guard<std::mutex> lock(impl->mutex);
+        auto& h = impl->history[r.sample.component_name().to_string()];
+        // A restarted component (another pid) starts a new history: its counters restart.
+        if (!h.empty() && h.back().status.pid() != r.sample.pid()) h.clear();
+        h.push_back(Entry{r.receive_steady_ns, ++impl->next_id, r.sample});
       });
 }
 
 Monitor::~Monitor() {
-  impl_->readers.clear();
   impl_->status.reset();
 }
 
@@ -96,66 +78,87 @@ Snapshot Monitor::Take() {
   snap.window_s = impl_->window_s;
   const std::int64_t now = dds::SteadyNowNs();
   const std::int64_t horizon = now - static_cast<std::int64_t>(impl_->window_s * 1e9);
-  std::map<std::string, TopicView> views;
-  for (auto& [topic, st] : impl_->stats) {
-    TopicView v;
-    v.topic = topic;
-    std::vector<std::int64_t> lat;
-    {
-      std::lock_guard<std::mutex> lock(st->mutex);
-      while (!st->samples.empty() && st->samples.front().first < horizon) st->samples.pop_front();
-      for (const auto& s : st->samples) lat.push_back(s.second);
-      v.received = st->received;
-      v.cross_host = st->cross_host;
-      v.new_latencies_us.swap(st->fresh_us);
-    }
-    // Over the window, or over the time since the monitor started if that is shorter.
-    const double span =
-        std::min(impl_->window_s, static_cast<double>(now - impl_->started_ns) / 1e9);
-    v.rate_hz = span > 0 ? static_cast<double>(lat.size()) / span : 0.0;
-    if (!lat.empty()) {
-      std::sort(lat.begin(), lat.end());
-      auto at = [&](double q) { return lat[static_cast<std::size_t>(q * (lat.size() - 1))] / 1e3; };
-      v.latency_p50_us = at(0.5);
-      v.latency_p99_us = at(0.99);
-      v.latency_max_us = lat.back() / 1e3;
-    }
-    views[topic] = v;
-  }
   std::vector<std::string> names = impl_->expected;
-  std::lock_guard<std::mutex> lock(impl_->status_mutex);
-  for (const auto& [name, _] : impl_->last_status) {
+  std::lock_guard<std::mutex> lock(impl_->mutex);
+  for (const auto& [name, _] : impl_->history) {
     if (std::find(names.begin(), names.end(), name) == names.end()) names.push_back(name);
   }
+  const std::uint64_t exported = impl_->exported_up_to;
+  impl_->exported_up_to = impl_->next_id;
   for (const auto& name : names) {
     ComponentView c;
     c.name = name;
-    const auto it = impl_->last_status.find(name);
-    if (it == impl_->last_status.end()) {
+    const auto it = impl_->history.find(name);
+    if (it == impl_->history.end() || it->second.empty()) {
       c.state = "missing";
-    } else {
-      const msg::ComponentStatus& s = it->second.second;
-      c.host = s.host().to_string();
-      c.pid = s.pid();
-      c.status_age_s = static_cast<double>(now - it->second.first) / 1e9;
-      c.state = dds::ComponentStateName(s.state());
-      if (s.state() != msg::STOPPED && c.status_age_s > impl_->missing_after_s) c.state = "missing";
-      c.samples_published = s.samples_published();
-      c.offered_deadline_missed = s.offered_deadline_missed();
-      if (c.offered_deadline_missed > 0) snap.any_deadline_missed = true;
-      for (const auto& in : s.inputs()) {
-        auto& v = views[in.topic().to_string()];
-        v.topic = in.topic().to_string();
-        v.deadline_missed += in.deadline_missed();
-        v.samples_lost += in.samples_lost();
-        v.liveliness_changes += in.liveliness_changes();
-        if (in.deadline_missed() > 0) snap.any_deadline_missed = true;
-      }
+      snap.any_missing = true;
+      snap.components.push_back(c);
+      continue;
     }
+    auto& h = it->second;
+    // Keep the window, and always the newest status.
+    while (h.size() > 1 && h.front().receive_steady_ns < horizon) h.pop_front();
+    const msg::ComponentStatus& s = h.back().status;
+    c.host = s.host().to_string();
+    c.pid = s.pid();
+    c.status_age_s = static_cast<double>(now - h.back().receive_steady_ns) / 1e9;
+    c.state = dds::ComponentStateName(s.state());
+    if (s.state() != msg::STOPPED && c.status_age_s > impl_->missing_after_s) c.state = "missing";
+    c.samples_published = s.samples_published();
+    c.offered_deadline_missed = s.offered_deadline_missed();
+    if (c.offered_deadline_missed > 0) snap.any_deadline_missed = true;
     if (c.state == "missing") snap.any_missing = true;
     snap.components.push_back(c);
+
+    const msg::ComponentStatus& oldest = h.front().status;
+    const double span_s =
+        static_cast<double>(s.publish_system_ns() - oldest.publish_system_ns()) / 1e9;
+    for (std::size_t k = 0; k < s.inputs().size(); ++k) {
+      const msg::InputStatus& in = s.inputs()[k];
+      InputView v;
+      v.topic = in.topic().to_string();
+      v.consumer = name;
+      v.received = in.received();
+      v.used = in.used();
+      v.deadline_missed = in.deadline_missed();
+      v.samples_lost = in.samples_lost();
+      v.liveliness_changes = in.liveliness_changes();
+      if (in.deadline_missed() > 0) snap.any_deadline_missed = true;
+      // Each status's histograms cover the period before it: the oldest one's lies before
+      // the window, unless it is the only one.
+      std::array<std::uint64_t, dds::kLatencyBuckets> latency{}, age{};
+      for (std::size_t e = h.size() > 1 ? 1 : 0; e < h.size(); ++e) {
+        const auto& inputs = h[e].status.inputs();
+        if (k >= inputs.size() || inputs[k].topic() != in.topic()) continue;
+        const msg::InputStatus& i = inputs[k];
+        AddCounts(latency, i.latency_hist());
+        AddCounts(age, i.age_hist());
+        v.latency_max_us = std::max(v.latency_max_us, i.latency_max_us());
+        v.age_max_us = std::max(v.age_max_us, i.age_max_us());
+        v.latency_cross_host = v.latency_cross_host || i.latency_cross_host();
+        v.age_cross_host = v.age_cross_host || i.age_cross_host();
+      }
+      for (const auto& e : h) {
+        if (e.id <= exported) continue;
+        const auto& inputs = e.status.inputs();
+        if (k < inputs.size() && inputs[k].topic() == in.topic()) {
+          AddCounts(v.new_latency_counts, inputs[k].latency_hist());
+        }
+      }
+      const dds::LatencyCounts lat = Narrow(latency), ag = Narrow(age);
+      v.latency_p50_us = dds::LatencyQuantileUs(lat, 0.5, v.latency_max_us);
+      v.latency_p99_us = dds::LatencyQuantileUs(lat, 0.99, v.latency_max_us);
+      v.age_p50_us = dds::LatencyQuantileUs(ag, 0.5, v.age_max_us);
+      v.age_p99_us = dds::LatencyQuantileUs(ag, 0.99, v.age_max_us);
+      if (span_s > 0 && k < oldest.inputs().size() && oldest.inputs()[k].topic() == in.topic()) {
+        v.rate_hz = static_cast<double>(in.received() - oldest.inputs()[k].received()) / span_s;
+      }
+      snap.inputs.push_back(v);
+    }
   }
-  for (auto& [_, v] : views) snap.topics.push_back(v);
+  std::sort(snap.inputs.begin(), snap.inputs.end(), [](const InputView& a, const InputView& b) {
+    return std::tie(a.topic, a.consumer) < std::tie(b.topic, b.consumer);
+  });
   return snap;
 }
 
@@ -176,20 +179,29 @@ std::string FormatTable(const Snapshot& s, int domain) {
                   static_cast<unsigned long long>(c.samples_published));
     o << line;
   }
-  std::snprintf(line, sizeof(line), "%-32s %9s %10s %10s %10s %-7s %9s %6s %6s\n", "TOPIC",
-                "RATE Hz", "p50 us", "p99 us", "max us", "CLOCK", "DEADLINE", "LOST", "LIVE");
+  std::snprintf(line, sizeof(line), "%-30s %-20s %8s %27s %27s %-7s %8s %5s %5s\n", "TOPIC",
+                "CONSUMER", "RATE Hz", "LATENCY p50/p99/max us", "AGE AT USE p50/p99/max us",
+                "CLOCK", "DEADLINE", "LOST", "LIVE");
   o << line;
-  for (const auto& t : s.topics) {
-    std::snprintf(line, sizeof(line), "%-32s %9.1f %10.1f %10.1f %10.1f %-7s %9llu %6llu %6llu\n",
-                  t.topic.c_str(), t.rate_hz, t.latency_p50_us, t.latency_p99_us, t.latency_max_us,
-                  t.cross_host ? "system*" : "steady",
-                  static_cast<unsigned long long>(t.deadline_missed),
+  auto triple = [](double a, double b, double c) {
+    char t[64];
+    std::snprintf(t, sizeof(t), "%.0f/%.0f/%.0f", a, b, c);
+    return std::string(t);
+  };
+  bool any_cross = false;
+  for (const auto& t : s.inputs) {
+    const bool cross = t.latency_cross_host || t.age_cross_host;
+    any_cross = any_cross || cross;
+    std::snprintf(line, sizeof(line), "%-30s %-20s %8.1f %27s %27s %-7s %8llu %5llu %5llu\n",
+                  t.topic.c_str(), t.consumer.c_str(), t.rate_hz,
+                  triple(t.latency_p50_us, t.latency_p99_us, t.latency_max_us).c_str(),
+                  t.used > 0 ? triple(t.age_p50_us, t.age_p99_us, t.age_max_us).c_str() : "-",
+                  cross ? "system*" : "steady", static_cast<unsigned long long>(t.deadline_missed),
                   static_cast<unsigned long long>(t.samples_lost),
                   static_cast<unsigned long long>(t.liveliness_changes));
     o << line;
   }
-  if (std::any_of(s.topics.begin(), s.topics.end(),
-                  [](const TopicView& t) { return t.cross_host; })) {
+  if (any_cross) {
     o << "* cross-host: latency on the system clock, as good as the hosts' clock synchronisation\n";
   }
   return o.str();
@@ -210,15 +222,20 @@ nlohmann::json ToJson(const Snapshot& s) {
                                {"samples_published", c.samples_published},
                                {"offered_deadline_missed", c.offered_deadline_missed}});
   }
-  for (const auto& t : s.topics) {
-    j["topics"].push_back(
+  j["inputs"] = nlohmann::json::array();
+  for (const auto& t : s.inputs) {
+    j["inputs"].push_back(
         {{"topic", t.topic},
+         {"consumer", t.consumer},
          {"rate_hz", t.rate_hz},
          {"latency_us",
           {{"p50", t.latency_p50_us}, {"p99", t.latency_p99_us}, {"max", t.latency_max_us}}},
-         {"clock", t.cross_host ? "system" : "steady"},
-         {"cross_host", t.cross_host},
+         {"latency_clock", t.latency_cross_host ? "system" : "steady"},
+         {"age_at_use_us", {{"p50", t.age_p50_us}, {"p99", t.age_p99_us}, {"max", t.age_max_us}}},
+         {"age_clock", t.age_cross_host ? "system" : "steady"},
+         {"cross_host", t.latency_cross_host || t.age_cross_host},
          {"received", t.received},
+         {"used", t.used},
          {"deadline_missed", t.deadline_missed},
          {"samples_lost", t.samples_lost},
          {"liveliness_changes", t.liveliness_changes}});

@@ -1,5 +1,7 @@
 #include "shipland/components/component.hpp"
 
+#include <algorithm>
+
 #include <spdlog/spdlog.h>
 #include <unistd.h>
 
@@ -165,6 +167,15 @@ void Component::PublishStatus(msg::ComponentState state) {
     i.deadline_missed(in.counters->requested_deadline_missed.load());
     i.samples_lost(in.counters->samples_lost.load());
     i.liveliness_changes(in.counters->liveliness_changes.load());
+    const dds::LatencyWindow latency = in.receive_latency->Drain();
+    std::copy(latency.counts.begin(), latency.counts.end(), i.latency_hist().begin());
+    i.latency_max_us(latency.max_us);
+    i.latency_cross_host(latency.cross_host);
+    const dds::LatencyWindow age = in.use_age->Drain();
+    i.used(age.total);
+    std::copy(age.counts.begin(), age.counts.end(), i.age_hist().begin());
+    i.age_max_us(age.max_us);
+    i.age_cross_host(age.cross_host);
     all_heard = all_heard && i.heard();
     if (i.heard() && now_ns - in.last_receive_ns() > kSilentAfter_ns) any_silent = true;
     s.inputs().push_back(i);

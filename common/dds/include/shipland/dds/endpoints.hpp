@@ -21,6 +21,7 @@
 #include <utility>
 
 #include "shipland/dds/clock.hpp"
+#include "shipland/dds/latency_histogram.hpp"
 #include "shipland/dds/participant.hpp"
 
 namespace shipland::dds {
@@ -186,6 +187,7 @@ class Reader : public eprosima::fastdds::dds::DataReaderListener {
       throw DdsError("cannot create a reader for " + topic + " from QoS profile '" + profile + "'");
     }
     subscriber_ = p.subscriber();
+    own_host_ = HostIdOf(p.get()->guid().guidPrefix);
   }
   ~Reader() override {
     if (reader_ != nullptr) {
@@ -200,6 +202,17 @@ class Reader : public eprosima::fastdds::dds::DataReaderListener {
   const ReaderCounters& counters() const { return counters_; }
   bool heard() const { return counters_.received.load() > 0; }
   const std::string& topic() const { return topic_; }
+
+  // The component used r (a sample of this reader) now: records how old it was.
+  void MarkUsed(const Received<Sample>& r) {
+    const bool here = r.writer_host == own_host_;
+    const std::int64_t age_ns = here ? SteadyNowNs() - r.sample.stamp().publish_steady_ns()
+                                     : SystemNowNs() - r.sample.stamp().publish_system_ns();
+    use_age_.Record(age_ns, !here);
+  }
+  // Publish -> receive of every per-step sample taken, and publish -> use of those marked used.
+  LatencyHistogram& receive_latency() { return receive_latency_; }
+  LatencyHistogram& use_age() { return use_age_; }
 
   void on_data_available(eprosima::fastdds::dds::DataReader*) override { TakeAll(); }
 
@@ -240,6 +253,12 @@ class Reader : public eprosima::fastdds::dds::DataReaderListener {
       r.receive_system_ns = SystemNowNs();
       r.receive_steady_ns = SteadyNowNs();
       r.writer_host = HostIdOf(info.sample_identity.writer_guid().guidPrefix);
+      if constexpr (HasStamp<Sample>::value) {
+        const bool here = r.writer_host == own_host_;
+        receive_latency_.Record(here ? r.receive_steady_ns - r.sample.stamp().publish_steady_ns()
+                                     : r.receive_system_ns - r.sample.stamp().publish_system_ns(),
+                                !here);
+      }
       counters_.received.fetch_add(1, std::memory_order_relaxed);
       if (tap_) tap_(r);
       mailbox_.Put(Received<Sample>(r));
@@ -260,6 +279,9 @@ class Reader : public eprosima::fastdds::dds::DataReaderListener {
   eprosima::fastdds::dds::DataReader* reader_ = nullptr;
   Mailbox<Sample> mailbox_;
   ReaderCounters counters_;
+  LatencyHistogram receive_latency_;
+  LatencyHistogram use_age_;
+  std::uint16_t own_host_ = 0;
 };
 
 }  // namespace shipland::dds

@@ -1,12 +1,17 @@
-// Joins a domain and keeps, for every shipland component, its last ComponentStatus, and for
-// every per-step topic, its samples' arrival rate and latency over a sliding window.
+// Joins a domain and keeps every shipland component's ComponentStatus over a sliding window.
+// Each component measures what it receives and uses (dds/latency_histogram.hpp); the monitor
+// subscribes to ComponentStatus alone, so it costs the running system one reader at 1 Hz per
+// component and cannot disturb the per-step topics.
 //
-// Latency is receive time minus the sample's publish stamp, both on one clock: the steady
-// clock when the writer is on this host (Fast DDS's GUID host id), else the system clock, and
-// the topic is then marked cross-host: that figure is only as good as the hosts' clock
-// synchronisation.
+// Per input of a component (a topic as that consumer sees it): the rate it received at, the
+// latency from publish to receive and the age of the samples when it used them (p50 / p99 /
+// max, from the summed histograms of the window), and its deadline, lost-sample and liveliness
+// counters. Latency and age are on the consumer's steady clock when the writer is on its host,
+// else on the system clock and marked cross-host: that figure is only as good as the hosts'
+// clock synchronisation.
 #pragma once
 
+#include <array>
 #include <chrono>
 #include <map>
 #include <memory>
@@ -14,6 +19,8 @@
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
+
+#include "shipland/dds/latency_histogram.hpp"
 
 namespace shipland::monitor {
 
@@ -27,23 +34,25 @@ struct ComponentView {
   std::uint32_t offered_deadline_missed = 0;
 };
 
-struct TopicView {
+struct InputView {
   std::string topic;
-  double rate_hz = 0.0;
+  std::string consumer;  // the component reading it
+  double rate_hz = 0.0;  // samples received per second over the window (0 until two statuses)
   double latency_p50_us = 0.0, latency_p99_us = 0.0, latency_max_us = 0.0;
-  bool cross_host = false;  // some writer is on another host: system-clock latency
-  std::uint64_t received = 0;
-  // As the components that read the topic counted them (totals since each started).
-  std::uint64_t deadline_missed = 0;
-  std::uint64_t samples_lost = 0;
-  std::uint64_t liveliness_changes = 0;
-  std::vector<double> new_latencies_us;  // every sample's latency since the previous Take()
+  bool latency_cross_host = false;
+  double age_p50_us = 0.0, age_p99_us = 0.0, age_max_us = 0.0;
+  bool age_cross_host = false;
+  std::uint64_t received = 0, used = 0;  // totals since the consumer started
+  std::uint64_t deadline_missed = 0, samples_lost = 0, liveliness_changes = 0;  // totals
+  // Publish -> receive histogram of the statuses that arrived since the previous Take() (for
+  // the Prometheus histogram), in the buckets of dds/latency_histogram.hpp.
+  std::array<std::uint64_t, dds::kLatencyBuckets> new_latency_counts{};
 };
 
 struct Snapshot {
   double window_s = 0.0;
   std::vector<ComponentView> components;
-  std::vector<TopicView> topics;
+  std::vector<InputView> inputs;  // by topic, then consumer
   bool any_missing = false;
   bool any_deadline_missed = false;
 };
@@ -66,8 +75,8 @@ class Monitor {
 std::string FormatTable(const Snapshot& s, int domain);
 
 // The snapshot's figures in the Prometheus text format on http://BIND:PORT/metrics
-// (prometheus-cpp): gauges per component and topic, counters' totals, and a histogram of the
-// publish-to-receive latency of every sample.
+// (prometheus-cpp): gauges per component and input, counters' totals, and a histogram of the
+// publish-to-receive latency of every sample each input received.
 class MetricsExporter {
  public:
   MetricsExporter(const std::string& bind_address, int port);  // throws std::runtime_error

@@ -45,13 +45,18 @@ class Component {
   bool lockstep() const { return mode_ == "lockstep"; }
   dds::Participant& participant() { return *participant_; }
 
-  // A per-step input; its new samples wake WaitUntil. tap, where given, sees every sample on
-  // the middleware thread and must only hand it off.
+  // A per-step input. tap, where given, sees every sample on the middleware thread and must
+  // only hand it off. With wakes_loop, its new samples wake WaitUntil; an input the loop only
+  // reads alongside another (its trigger) need not, and then costs no wake-up per sample (it
+  // is still seen at the next wake-up, or by the 100 ms poll). The component marks the samples
+  // it uses (Reader::MarkUsed) for the age-at-use figures of its status.
   template <typename PubSubType>
   dds::Reader<PubSubType>& Input(const char* topic,
-                                 typename dds::Reader<PubSubType>::Tap tap = nullptr) {
+                                 typename dds::Reader<PubSubType>::Tap tap = nullptr,
+                                 bool wakes_loop = true) {
     auto r = std::make_shared<dds::Reader<PubSubType>>(
-        *participant_, topic, dds::topics::StepReaderProfile(mode_), std::move(tap), &signal_);
+        *participant_, topic, dds::topics::StepReaderProfile(mode_), std::move(tap),
+        wakes_loop ? &signal_ : nullptr);
     auto* raw = r.get();
     inputs_.push_back(InputEntry{topic, &raw->counters(),
                                  [raw]() -> std::uint64_t {
@@ -62,7 +67,8 @@ class Component {
                                  [raw]() -> std::int64_t {
                                    const auto latest = raw->mailbox().Latest();
                                    return latest ? latest->receive_steady_ns : 0;
-                                 }});
+                                 },
+                                 &raw->receive_latency(), &raw->use_age()});
     endpoints_.push_back(std::move(r));
     return *raw;
   }
@@ -101,6 +107,8 @@ class Component {
     std::function<std::uint64_t()> last_seq;
     std::function<std::size_t()> poll;
     std::function<std::int64_t()> last_receive_ns;
+    dds::LatencyHistogram* receive_latency;
+    dds::LatencyHistogram* use_age;
   };
   struct OutputEntry {
     std::string topic;
