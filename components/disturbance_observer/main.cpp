@@ -2,6 +2,7 @@
 // vehicles' states and the unsaturated command U0 held over the last step.
 #include <spdlog/spdlog.h>
 
+#include <deque>
 #include <map>
 #include <mutex>
 
@@ -23,9 +24,14 @@ constexpr std::uint64_t kNoCommand = ~std::uint64_t{0};  // see QuadrotorState.c
 
 int Run(components::Component& c) {
   const sim::Scenario& s = c.scenario();
-  // Realtime: a new QuadrotorState triggers an estimate; the vessel's state and the commands
-  // are read alongside it and need not wake the loop.
-  auto& quad_in = c.Input<msg::QuadrotorStatePubSubType>(topics::kQuadrotorState);
+  // Realtime: every QuadrotorState, in order, gives an estimate (the observer integrates each
+  // step even when woken late); the vessel's state and the commands are read alongside it and
+  // need not wake the loop.
+  components::Backlog<msg::QuadrotorState> states;
+  auto& quad_in = c.Input<msg::QuadrotorStatePubSubType>(
+      topics::kQuadrotorState, [&](const sdds::Received<msg::QuadrotorState>& r) {
+        if (!c.lockstep()) states.Push(r);
+      });
   auto& vessel_in =
       c.Input<msg::VesselStatePubSubType>(topics::kVesselState, nullptr, c.lockstep());
   // Realtime: the recent commands by seq, so that the observer integrates with the command
@@ -87,38 +93,43 @@ int Run(components::Component& c) {
       estimate(*q, *v, k == 0, U0_prev, s.sim.control_dt_s);
     }
   } else {
-    std::uint64_t seen = 0;
     double t_prev = 0.0;
     // What the plant holds before the first command: hover thrust, no torque.
     const core::Vec4 hover_U(s.quadrotor.gravity_mps2, 0.0, 0.0, 0.0);
-    bool first = true;
-    for (;;) {
-      if (!c.WaitUntil([&] { return quad_in.mailbox().version() != seen && vessel_in.heard(); },
+    bool first = true, done = false;
+    std::deque<sdds::Received<msg::QuadrotorState>> batch;
+    while (!done) {
+      if (!c.WaitUntil([&] { return !states.empty() && vessel_in.heard(); },
                        "a new QuadrotorState")) {
         return components::Component::StopRequested() ? 0 : 1;
       }
-      seen = quad_in.mailbox().version();
-      const auto q = quad_in.mailbox().Latest();
+      states.TakeAll(batch);
       const auto v = vessel_in.mailbox().Latest();
-      const double t = q->sample.stamp().sim_time_s();
-      const double dt = t - t_prev;
-      if (!first && dt <= 0.0) continue;  // a repeated or out-of-order state
-      core::Vec4 U0_prev = hover_U;
-      if (q->sample.command_seq() != kNoCommand) {
-        std::lock_guard<std::mutex> lock(recent_mutex);
-        const auto it = recent.find(q->sample.command_seq());
-        if (it != recent.end()) {
-          command_in.MarkUsed(it->second);
-          U0_prev = sdds::ControlOutputFromMsg(it->second.sample).U0;
-        } else if (const auto cmd = command_in.mailbox().Latest()) {
-          command_in.MarkUsed(*cmd);
-          U0_prev = sdds::ControlOutputFromMsg(cmd->sample).U0;  // not seen yet: the newest
+      for (const auto& q : batch) {
+        const double t = q.sample.stamp().sim_time_s();
+        const double dt = t - t_prev;
+        if (!first && dt <= 0.0) continue;  // a repeated or out-of-order state
+        core::Vec4 U0_prev = hover_U;
+        if (q.sample.command_seq() != kNoCommand) {
+          std::lock_guard<std::mutex> lock(recent_mutex);
+          const auto it = recent.find(q.sample.command_seq());
+          if (it != recent.end()) {
+            command_in.MarkUsed(it->second);
+            U0_prev = sdds::ControlOutputFromMsg(it->second.sample).U0;
+          } else if (const auto cmd = command_in.mailbox().Latest()) {
+            command_in.MarkUsed(*cmd);
+            U0_prev = sdds::ControlOutputFromMsg(cmd->sample).U0;  // not seen yet: the newest
+          }
         }
+        estimate(q, *v, first, U0_prev, dt);
+        first = false;
+        t_prev = t;
+        if (static_cast<std::int64_t>(q.sample.stamp().seq()) >= steps) done = true;
       }
-      estimate(*q, *v, first, U0_prev, dt);
-      first = false;
-      t_prev = t;
-      if (static_cast<std::int64_t>(q->sample.stamp().seq()) >= steps) break;
+    }
+    if (states.dropped() > 0) {
+      spdlog::warn("{} states dropped: the observer fell more than 1000 steps behind",
+                   states.dropped());
     }
   }
   c.Finish();

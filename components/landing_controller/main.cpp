@@ -3,6 +3,10 @@
 #include <spdlog/spdlog.h>
 
 #include <cmath>
+#include <deque>
+#include <map>
+#include <mutex>
+#include <optional>
 
 #include "shipland/components/component.hpp"
 #include "shipland/components/loop.hpp"
@@ -22,13 +26,27 @@ constexpr double kTouchdownBand_m = 0.05;
 
 int Run(components::Component& c) {
   const sim::Scenario& s = c.scenario();
-  // Realtime: a new estimate (computed from the newest state) triggers a command; the states
-  // are read alongside it and need not wake the loop.
-  auto& quad_in =
-      c.Input<msg::QuadrotorStatePubSubType>(topics::kQuadrotorState, nullptr, c.lockstep());
+  // Realtime: every estimate, in order, gives a command, from the QuadrotorState it was
+  // computed from (same seq, kept by a tap) when that is still at hand; the states are read
+  // alongside the estimates and need not wake the loop.
+  std::mutex recent_mutex;
+  std::map<std::uint64_t, sdds::Received<msg::QuadrotorState>> recent;
+  auto& quad_in = c.Input<msg::QuadrotorStatePubSubType>(
+      topics::kQuadrotorState,
+      [&](const sdds::Received<msg::QuadrotorState>& r) {
+        if (c.lockstep()) return;
+        std::lock_guard<std::mutex> lock(recent_mutex);
+        recent[r.sample.stamp().seq()] = r;
+        while (recent.size() > 1000) recent.erase(recent.begin());
+      },
+      c.lockstep());
   auto& vessel_in =
       c.Input<msg::VesselStatePubSubType>(topics::kVesselState, nullptr, c.lockstep());
-  auto& estimate_in = c.Input<msg::DisturbanceEstimatePubSubType>(topics::kDisturbanceEstimate);
+  components::Backlog<msg::DisturbanceEstimate> estimates;
+  auto& estimate_in = c.Input<msg::DisturbanceEstimatePubSubType>(
+      topics::kDisturbanceEstimate, [&](const sdds::Received<msg::DisturbanceEstimate>& r) {
+        if (!c.lockstep()) estimates.Push(r);
+      });
   // Read by the plant and the observer, and in lockstep by the vessel too.
   auto& command_out =
       c.Output<msg::ControlCommandPubSubType>(topics::kControlCommand, c.lockstep() ? 3 : 2);
@@ -79,20 +97,30 @@ int Run(components::Component& c) {
               *estimate_in.mailbox().Latest());
     }
   } else {
-    std::uint64_t seen = 0;
-    for (;;) {
-      if (!c.WaitUntil(
-              [&] {
-                return estimate_in.mailbox().version() != seen && quad_in.heard() &&
-                       vessel_in.heard();
-              },
-              "a new DisturbanceEstimate")) {
+    std::deque<sdds::Received<msg::DisturbanceEstimate>> batch;
+    bool done = false;
+    while (!done) {
+      if (!c.WaitUntil([&] { return !estimates.empty() && quad_in.heard() && vessel_in.heard(); },
+                       "a new DisturbanceEstimate")) {
         return components::Component::StopRequested() ? 0 : 1;
       }
-      seen = estimate_in.mailbox().version();
-      const auto e = estimate_in.mailbox().Latest();
-      command(*quad_in.mailbox().Latest(), *vessel_in.mailbox().Latest(), *e);
-      if (static_cast<std::int64_t>(e->sample.stamp().seq()) >= steps) break;
+      estimates.TakeAll(batch);
+      const auto v = vessel_in.mailbox().Latest();
+      for (const auto& e : batch) {
+        std::optional<sdds::Received<msg::QuadrotorState>> q;
+        {
+          std::lock_guard<std::mutex> lock(recent_mutex);
+          const auto it = recent.find(e.sample.stamp().seq());
+          if (it != recent.end()) q = it->second;
+        }
+        if (!q) q = quad_in.mailbox().Latest();
+        command(*q, *v, e);
+        if (static_cast<std::int64_t>(e.sample.stamp().seq()) >= steps) done = true;
+      }
+    }
+    if (estimates.dropped() > 0) {
+      spdlog::warn("{} estimates dropped: the controller fell more than 1000 steps behind",
+                   estimates.dropped());
     }
   }
   c.Finish();
