@@ -24,7 +24,7 @@ assert_no_leftovers() {
 # wait_loop_started LOGDIR: until the controller of a launch has started its step loop.
 wait_loop_started() {
   for _ in $(seq 1 200); do
-    grep -q "lockstep mode" "$1/landing_controller.log" 2>/dev/null && return 0
+    grep -qE "(lockstep|realtime) mode" "$1/landing_controller.log" 2>/dev/null && return 0
     sleep 0.1
   done
   fail "the components did not start (see $1)"

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # `shipland monitor --once` on a running lockstep launch sees all four components running and
 # every per-step topic flowing, and exits 0; with the observer frozen (SIGSTOP) it reports it
-# missing and exits 1, and after SIGCONT it reports again; on a domain where nothing runs
+# missing, the controller's deadline misses on its estimate rise and --once exits 1, and after
+# SIGCONT it is running again; on a domain where nothing runs
 # --once exits 1. --json gives one object per refresh.
 source "$(dirname "$0")/lib.sh"
 shipland=$1 paper=$2 work=$3
@@ -38,6 +39,9 @@ assert {c['name'] for c in j['components'] if c['state'] == 'running'} >= {'vess
 cmd = [i for i in j['inputs'] if i['topic'] == 'shipland/control_command' and i['consumer'] == 'quadrotor_plant']
 assert cmd and cmd[0]['used'] > 0 and cmd[0]['age_at_use_us']['max'] >= cmd[0]['age_at_use_us']['p50'] > 0, cmd
 print('json ok:', len(lines), 'objects')" || fail "--json"
+# The controller's deadline misses on the observer's estimate (column DEADLINE) before the freeze.
+deadline_of() { awk '$1 == "shipland/disturbance_estimate" && $2 == "landing_controller" {print $7}' "$1"; }
+before=$(deadline_of "$work/once.txt")
 kill -STOP "$(pgrep -f -- "disturbance_observer --config $work/paper.yaml")"
 sleep 2.5
 status=0
@@ -45,12 +49,18 @@ status=0
 cat "$work/frozen.txt"
 [ "$status" -eq 1 ] || fail "--once exited $status with a frozen component"
 grep -qE '^disturbance_observer .* MISSING' "$work/frozen.txt" || fail "the frozen observer is not shown missing"
+after=$(deadline_of "$work/frozen.txt")
+[ "$after" -gt "$before" ] || fail "the controller's deadline misses on the estimate did not rise ($before -> $after)"
+echo "deadline misses of the controller on the estimate: $before -> $after"
 # SIGCONT: it reports again and is running once more.
 kill -CONT "$(pgrep -f -- "disturbance_observer --config $work/paper.yaml")"
-sleep 1.5
-"$shipland" monitor --domain $domain --once --expect disturbance_observer > "$work/back.txt" 2>&1 || true
+back=0
+for _ in 1 2 3 4; do
+  "$shipland" monitor --domain $domain --once --expect disturbance_observer > "$work/back.txt" 2>&1 || true
+  grep -qE '^disturbance_observer .* running ' "$work/back.txt" && { back=1; break; }
+done
 cat "$work/back.txt"
-grep -qE '^disturbance_observer .* (running|degraded) ' "$work/back.txt" || fail "the observer did not come back after SIGCONT"
+[ "$back" -eq 1 ] || fail "the observer is not running again after SIGCONT"
 status=0
 "$shipland" monitor --domain 232 --once > "$work/empty.txt" 2>&1 || status=$?
 [ "$status" -eq 1 ] || fail "--once exited $status on an empty domain"

@@ -1,4 +1,5 @@
 // shipland: one command with subcommands, in the style of `fastdds` or `ros2` verbs.
+#include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
 
 #include <CLI/CLI.hpp>
@@ -30,6 +31,8 @@ int main(int argc, char** argv) {
   add(shipland::tools::AddMonitorCommand);
 
   CLI11_PARSE(app, argc, argv);
+  // Log lines go to stderr: stdout carries what a command outputs (tables, --json lines).
+  spdlog::set_default_logger(spdlog::stderr_color_mt("shipland"));
   spdlog::set_level(spdlog::level::from_str(level));
   spdlog::set_pattern("[%H:%M:%S.%e] [%^%l%$] %v");
   for (auto& [sub, action] : commands) {
