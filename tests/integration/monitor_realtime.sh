@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # A realtime launch at the scenario's 1 kHz seen by `shipland monitor --json`: all four
 # components running, and every input of every consumer received at the configured rate within
-# 10%, over a window of 4 s of the run; every consumer reports the age of what it used.
+# 10%, over a window of 4 s of the run; every consumer reports the age of what it used, and
+# every component its CPU use.
 source "$(dirname "$0")/lib.sh"
 shipland=$1 paper=$2 work=$3
 rm -rf "$work"; mkdir -p "$work"
@@ -26,6 +27,9 @@ expected = {("shipland/vessel_state", "disturbance_observer"), ("shipland/vessel
             ("shipland/quadrotor_state", "disturbance_observer"), ("shipland/quadrotor_state", "landing_controller"),
             ("shipland/disturbance_estimate", "landing_controller"),
             ("shipland/control_command", "quadrotor_plant"), ("shipland/control_command", "disturbance_observer")}
+for c in s["components"]:  # a 1 kHz loop uses CPU; a figure of 0 or over two cores is wrong
+    print(f"{c['name']:22s} CPU {c['cpu_percent']:5.1f} % ({c['cpu_time_s']:.2f} s)")
+    assert 0 < c["cpu_percent"] < 200 and c["cpu_time_s"] > 0, c
 seen = {(i["topic"], i["consumer"]): i for i in s["inputs"]}
 assert expected <= set(seen), sorted(seen)
 bad = []

@@ -108,11 +108,13 @@ Snapshot Monitor::Take() {
     c.offered_deadline_missed = s.offered_deadline_missed();
     if (c.offered_deadline_missed > 0) snap.any_deadline_missed = true;
     if (c.state == "missing") snap.any_missing = true;
-    snap.components.push_back(c);
-
     const msg::ComponentStatus& oldest = h.front().status;
     const double span_s =
         static_cast<double>(s.publish_system_ns() - oldest.publish_system_ns()) / 1e9;
+    c.cpu_time_s = s.cpu_time_s();
+    if (span_s > 0) c.cpu_percent = 100.0 * (s.cpu_time_s() - oldest.cpu_time_s()) / span_s;
+    snap.components.push_back(c);
+
     for (std::size_t k = 0; k < s.inputs().size(); ++k) {
       const msg::InputStatus& in = s.inputs()[k];
       InputView v;
@@ -166,17 +168,17 @@ std::string FormatTable(const Snapshot& s, int domain) {
   std::ostringstream o;
   char line[256];
   o << "shipland monitor: domain " << domain << ", window " << s.window_s << " s\n";
-  std::snprintf(line, sizeof(line), "%-22s %-16s %8s  %-9s %10s %12s\n", "COMPONENT", "HOST", "PID",
-                "STATE", "STATUS AGE", "PUBLISHED");
+  std::snprintf(line, sizeof(line), "%-22s %-16s %8s  %-9s %10s %12s %6s\n", "COMPONENT", "HOST",
+                "PID", "STATE", "STATUS AGE", "PUBLISHED", "CPU %");
   o << line;
   for (const auto& c : s.components) {
     std::string age =
         c.status_age_s < 0 ? "never" : std::to_string(c.status_age_s).substr(0, 4) + " s";
-    std::snprintf(line, sizeof(line), "%-22s %-16s %8s  %-9s %10s %12llu\n", c.name.c_str(),
+    std::snprintf(line, sizeof(line), "%-22s %-16s %8s  %-9s %10s %12llu %6.1f\n", c.name.c_str(),
                   c.host.empty() ? "-" : c.host.c_str(),
                   c.pid ? std::to_string(c.pid).c_str() : "-",
                   c.state == "missing" ? "MISSING" : c.state.c_str(), age.c_str(),
-                  static_cast<unsigned long long>(c.samples_published));
+                  static_cast<unsigned long long>(c.samples_published), c.cpu_percent);
     o << line;
   }
   std::snprintf(line, sizeof(line), "%-30s %-20s %8s %27s %27s %-7s %8s %5s %5s\n", "TOPIC",
@@ -220,7 +222,9 @@ nlohmann::json ToJson(const Snapshot& s) {
                                {"state", c.state},
                                {"status_age_s", c.status_age_s},
                                {"samples_published", c.samples_published},
-                               {"offered_deadline_missed", c.offered_deadline_missed}});
+                               {"offered_deadline_missed", c.offered_deadline_missed},
+                               {"cpu_time_s", c.cpu_time_s},
+                               {"cpu_percent", c.cpu_percent}});
   }
   j["inputs"] = nlohmann::json::array();
   for (const auto& t : s.inputs) {

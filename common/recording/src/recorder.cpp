@@ -49,7 +49,19 @@ std::string InputsJson(const msg::ComponentStatus& s) {
       << "\",\"heard\":" << (in.heard() ? "true" : "false") << ",\"received\":" << in.received()
       << ",\"last_seq\":" << in.last_seq() << ",\"deadline_missed\":" << in.deadline_missed()
       << ",\"samples_lost\":" << in.samples_lost()
-      << ",\"liveliness_changes\":" << in.liveliness_changes() << "}";
+      << ",\"liveliness_changes\":" << in.liveliness_changes() << ",\"used\":" << in.used();
+    // This status period's histograms (buckets of dds/latency_histogram.hpp) and maxima.
+    auto hist = [&](const char* name, const auto& counts) {
+      o << ",\"" << name << "\":[";
+      for (std::size_t b = 0; b < counts.size(); ++b) o << (b ? "," : "") << counts[b];
+      o << "]";
+    };
+    hist("latency_hist", in.latency_hist());
+    o << ",\"latency_max_us\":" << in.latency_max_us()
+      << ",\"latency_cross_host\":" << (in.latency_cross_host() ? "true" : "false");
+    hist("age_hist", in.age_hist());
+    o << ",\"age_max_us\":" << in.age_max_us()
+      << ",\"age_cross_host\":" << (in.age_cross_host() ? "true" : "false") << "}";
   }
   o << "]";
   return o.str();
@@ -78,7 +90,7 @@ class Recorder {
     db_->Exec(
         "CREATE TABLE component_status(receive_system_ns INTEGER, component TEXT, host TEXT, pid "
         "INTEGER, state TEXT, publish_system_ns INTEGER, samples_published INTEGER, "
-        "offered_deadline_missed INTEGER, inputs TEXT)");
+        "offered_deadline_missed INTEGER, cpu_time_s REAL, inputs TEXT)");
     Statement meta(*db_, "INSERT INTO meta VALUES(?, ?)");
     const std::pair<std::string, std::string> rows[] = {
         {"scenario_file", o.scenario_file},
@@ -227,7 +239,7 @@ class Recorder {
       t.max_seq = std::max(t.max_seq, r.seq);
     }
     if (!statuses.empty()) {
-      Statement s(*db_, "INSERT INTO component_status VALUES(?, ?, ?, ?, ?, ?, ?, ?, ?)");
+      Statement s(*db_, "INSERT INTO component_status VALUES(?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
       for (const auto& p : statuses) {
         s.Bind(1, p.receive_system_ns);
         s.Bind(2, p.status.component_name().to_string());
@@ -237,7 +249,8 @@ class Recorder {
         s.Bind(6, p.status.publish_system_ns());
         s.Bind(7, static_cast<std::int64_t>(p.status.samples_published()));
         s.Bind(8, static_cast<std::int64_t>(p.status.offered_deadline_missed()));
-        s.Bind(9, InputsJson(p.status));
+        s.Bind(9, p.status.cpu_time_s());
+        s.Bind(10, InputsJson(p.status));
         s.Step();
         s.Reset();
       }

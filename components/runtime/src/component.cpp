@@ -3,6 +3,7 @@
 #include <algorithm>
 
 #include <spdlog/spdlog.h>
+#include <sys/resource.h>
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
@@ -155,6 +156,10 @@ void Component::PublishStatus(msg::ComponentState state) {
     offered += out.counters->offered_deadline_missed.load();
   }
   s.samples_published(published);
+  rusage usage{};
+  getrusage(RUSAGE_SELF, &usage);
+  s.cpu_time_s(static_cast<double>(usage.ru_utime.tv_sec + usage.ru_stime.tv_sec) +
+               static_cast<double>(usage.ru_utime.tv_usec + usage.ru_stime.tv_usec) / 1e6);
   s.offered_deadline_missed(offered);
   bool all_heard = true, any_silent = false;
   const std::int64_t now_ns = dds::SteadyNowNs();

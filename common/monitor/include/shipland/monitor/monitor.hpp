@@ -32,6 +32,8 @@ struct ComponentView {
   double status_age_s = -1.0;  // since the last ComponentStatus; < 0: never seen
   std::uint64_t samples_published = 0;
   std::uint32_t offered_deadline_missed = 0;
+  double cpu_time_s = 0.0;   // the process's CPU time since start
+  double cpu_percent = 0.0;  // of one core, over the window (0 until two statuses)
 };
 
 struct InputView {
