@@ -14,9 +14,14 @@ add_custom_target(bench
   DEPENDS shipland_bench_core shipland
   USES_TERMINAL)
 
-# `cmake --build build --target bench-distributed`: the four-process figures (a few minutes).
+# `cmake --build build --target bench-distributed`: `shipland bench` on the paper's scenario
+# (the four-process figures; about five minutes), table on stdout, JSON in the build tree.
 add_custom_target(bench-distributed
-  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/distributed.sh $<TARGET_FILE:shipland>
-          ${PROJECT_SOURCE_DIR}/configs/paper.yaml ${CMAKE_BINARY_DIR}/bench-distributed
+  COMMAND shipland bench ${PROJECT_SOURCE_DIR}/configs/paper.yaml
+          --out ${CMAKE_BINARY_DIR}/bench-distributed
   DEPENDS shipland
   USES_TERMINAL)
+
+# One DDS hop, shipland's endpoints against bare Fast DDS (started by `shipland bench`).
+add_executable(shipland_pingpong pingpong.cpp)
+target_link_libraries(shipland_pingpong PRIVATE shipland_dds CLI11::CLI11)

@@ -73,8 +73,9 @@ shipland_integration_test(replay_rate $<TARGET_FILE:shipland>
 shipland_integration_test(metrics $<TARGET_FILE:shipland>)
 shipland_integration_test(monitor $<TARGET_FILE:shipland>)
 shipland_integration_test(monitor_realtime $<TARGET_FILE:shipland>)
+shipland_integration_test(bench_runs $<TARGET_FILE:shipland>)
 # The realtime tests measure behaviour on the steady clock: they run alone, so that the other
 # multi-process tests do not take their CPU.
 set_tests_properties(integration.realtime_closes_loop integration.replay_rate
-  integration.monitor_realtime
+  integration.monitor_realtime integration.bench_runs
   PROPERTIES RUN_SERIAL TRUE)

@@ -31,4 +31,5 @@ count=$(sed -n 's/^shipland_input_latency_microseconds_count{clock="steady",cons
 [ -n "$count" ] && [ "$count" -gt 100 ] || fail "the latency histogram holds '$count' samples"
 grep -qE 'shipland_input_latency_microseconds_bucket\{clock="steady",consumer="disturbance_observer",topic="shipland/vessel_state",le="1000(\.0+)?"\}' "$work/metrics.txt" || fail "no histogram buckets"
 grep -q 'shipland_input_age_at_use_p99_microseconds{consumer="quadrotor_plant",topic="shipland/control_command"}' "$work/metrics.txt" || fail "no age at use"
+grep -qE 'shipland_component_cpu_percent\{component="quadrotor_plant"\} [0-9]' "$work/metrics.txt" || fail "no CPU use"
 echo "metrics scraped: quadrotor_state at $rate Hz, $count vessel_state latencies"

@@ -55,32 +55,6 @@ struct LaunchOptions {
   bool loop = false;
 };
 
-// A DDS domain no other shipland launch on this machine holds: the first of 1..200 whose lock
-// file can be taken. The lock lives as long as the returned descriptor.
-int ClaimFreeDomain(int* fd_out) {
-  std::filesystem::create_directories("/tmp/shipland-domains");
-  for (int d = 1; d <= 200; ++d) {
-    const std::string path = "/tmp/shipland-domains/" + std::to_string(d) + ".lock";
-    const int fd = open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0666);
-    if (fd < 0) continue;
-    if (flock(fd, LOCK_EX | LOCK_NB) == 0) {
-      *fd_out = fd;
-      return d;
-    }
-    close(fd);
-  }
-  throw std::runtime_error("no free DDS domain among 1..200 (/tmp/shipland-domains)");
-}
-
-bool LogContains(const std::string& path, const std::string& text) {
-  std::ifstream in(path);
-  std::string line;
-  while (std::getline(in, line)) {
-    if (line.find(text) != std::string::npos) return true;
-  }
-  return false;
-}
-
 int RunLaunch(const LaunchOptions& o) {
   config::ScenarioConfig cfg;
   try {

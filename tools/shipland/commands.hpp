@@ -16,6 +16,7 @@ Action AddExportCommand(CLI::App& app);
 Action AddLaunchCommand(CLI::App& app);
 Action AddCompareCommand(CLI::App& app);
 Action AddMonitorCommand(CLI::App& app);
+Action AddBenchCommand(CLI::App& app);
 
 // Runs the plotting script on a run directory; 0 on success.
 int Plot(const std::string& dir);

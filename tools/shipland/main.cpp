@@ -29,6 +29,7 @@ int main(int argc, char** argv) {
   add(shipland::tools::AddExportCommand);
   add(shipland::tools::AddCompareCommand);
   add(shipland::tools::AddMonitorCommand);
+  add(shipland::tools::AddBenchCommand);
 
   CLI11_PARSE(app, argc, argv);
   // Log lines go to stderr: stdout carries what a command outputs (tables, --json lines).

@@ -41,6 +41,14 @@ class ProcessSet {
   std::deque<Child> children_;  // a deque: references to its elements stay valid
 };
 
+// A DDS domain no other shipland launch or bench on this machine holds: the first of 1..200
+// whose lock file (/tmp/shipland-domains/N.lock) can be taken. The lock lasts as long as the
+// descriptor stored in *fd_out. Throws std::runtime_error when all are taken.
+int ClaimFreeDomain(int* fd_out);
+
+// True if the file has a line containing text.
+bool LogContains(const std::string& path, const std::string& text);
+
 // The directory of the running executable (where the component executables are built).
 std::string ExecutableDir();
 

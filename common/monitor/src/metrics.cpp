@@ -44,6 +44,11 @@ struct MetricsExporter::Impl {
           .Name("shipland_component_offered_deadline_missed")
           .Help("offered deadline misses, total")
           .Register(*registry);
+  prometheus::Family<prometheus::Gauge>& cpu =
+      prometheus::BuildGauge()
+          .Name("shipland_component_cpu_percent")
+          .Help("CPU time of the process as a percentage of one core, over the monitor's window")
+          .Register(*registry);
   prometheus::Family<prometheus::Gauge>& rate =
       prometheus::BuildGauge()
           .Name("shipland_input_rate_hz")
@@ -116,6 +121,7 @@ void MetricsExporter::Update(const Snapshot& s) {
     impl_->state.Add(l).Set(StateValue(c.state));
     impl_->status_age.Add(l).Set(c.status_age_s);
     impl_->offered.Add(l).Set(static_cast<double>(c.offered_deadline_missed));
+    impl_->cpu.Add(l).Set(c.cpu_percent);
   }
   for (const auto& t : s.inputs) {
     const prometheus::Labels l{{"topic", t.topic}, {"consumer", t.consumer}};

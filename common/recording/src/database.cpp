@@ -1,4 +1,4 @@
-#include "database.hpp"
+#include "shipland/recording/database.hpp"
 
 namespace shipland::recording {
 

@@ -5,7 +5,7 @@
 #include <vector>
 
 #include "codecs.hpp"
-#include "database.hpp"
+#include "shipland/recording/database.hpp"
 #include "shipland/config/scenario_config.hpp"
 #include "shipland/dds/conversions.hpp"
 #include "shipland/io/summary_json.hpp"

@@ -10,7 +10,7 @@
 
 #include "ShiplandTypesPubSubTypes.h"
 #include "codecs.hpp"
-#include "database.hpp"
+#include "shipland/recording/database.hpp"
 #include "shipland/config/scenario_config.hpp"
 #include "shipland/dds/clock.hpp"
 #include "shipland/dds/conversions.hpp"

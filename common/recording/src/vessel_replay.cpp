@@ -4,7 +4,7 @@
 #include <filesystem>
 
 #include "codecs.hpp"
-#include "database.hpp"
+#include "shipland/recording/database.hpp"
 #include "shipland/recording/recording.hpp"
 
 namespace shipland::recording {

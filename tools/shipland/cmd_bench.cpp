@@ -1,0 +1,478 @@
+// `shipland bench`: the distributed system's performance figures, measured in one run.
+//  (a) one DDS hop of a QuadrotorState between two processes through shipland's endpoints, and
+//      the same hop with bare Fast DDS (same QoS profiles, same transports), interleaved in
+//      rounds, as a ratio;
+//  (b) the lockstep loop's steps per second on the scenario against `shipland sim`'s;
+//  (c) a realtime run: latency from a QuadrotorState's publish to the plant's receipt of the
+//      command computed from it, every consumer's publish->receive latency, deadline misses
+//      per topic, and each component's CPU use without and then with `shipland monitor`
+//      attached (the monitor joins halfway through the run).
+// Prints a table and writes DIR/bench.json. Nothing here passes or fails on a time.
+#include <spdlog/spdlog.h>
+#include <sys/wait.h>
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <regex>
+#include <set>
+#include <sstream>
+#include <thread>
+
+#include "commands.hpp"
+#include "process.hpp"
+#include "shipland/dds/clock.hpp"
+#include "shipland/dds/latency_histogram.hpp"
+#include "shipland/dds/participant.hpp"
+#include "shipland/recording/database.hpp"
+
+namespace shipland::tools {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+using nlohmann::json;
+
+struct BenchOptions {
+  std::string scenario = "configs/paper.yaml";
+  std::string out = "out/bench";
+  std::vector<std::string> parts = {"pingpong", "lockstep", "realtime"};
+  int pings = 3000;
+  int rounds = 4;
+  std::optional<double> horizon_s;
+  std::string qos;
+};
+
+// Runs a child to its end (or kills it after timeout_s); its exit status as waitpid gives it.
+int RunToEnd(ProcessSet& procs, const std::string& name, const std::vector<std::string>& argv,
+             const std::string& log, double timeout_s) {
+  Child& c = procs.Start(name, argv, log);
+  const auto by = Clock::now() + std::chrono::duration<double>(timeout_s);
+  while (!c.exited) {
+    procs.Poll();
+    if (c.exited) break;
+    if (Clock::now() > by) {
+      spdlog::error("{} still running after {:.0f} s: stopping it (see {})", name, timeout_s, log);
+      procs.Stop(c, std::chrono::milliseconds(3000));
+      return -1;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  return c.status;
+}
+
+bool Succeeded(int status) {
+  return status >= 0 && WIFEXITED(status) && WEXITSTATUS(status) == 0;
+}
+
+std::string ReadFile(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+double Median(std::vector<double> v) {
+  if (v.empty()) return 0.0;
+  std::sort(v.begin(), v.end());
+  const std::size_t n = v.size();
+  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+// The scenario with another horizon, written into the bench's directory (file paths in it made
+// absolute, as they were relative to the original).
+std::string ScenarioWithHorizon(const std::string& scenario, double horizon_s,
+                                const std::filesystem::path& dir) {
+  YAML::Node root = YAML::LoadFile(scenario);
+  root["simulation"]["horizon_s"] = horizon_s;
+  const auto base = std::filesystem::absolute(scenario).parent_path();
+  if (root["vessel"] && root["vessel"]["source"] && root["vessel"]["source"]["file"]) {
+    const std::filesystem::path f = root["vessel"]["source"]["file"].as<std::string>();
+    if (f.is_relative()) root["vessel"]["source"]["file"] = (base / f).string();
+  }
+  const auto path = dir / "scenario.yaml";
+  std::ofstream(path) << YAML::Dump(root) << "\n";
+  return path.string();
+}
+
+// (a) Ping-pong, rounds of shipland and bare interleaved so that both see the same machine.
+json BenchPingPong(const BenchOptions& o, int domain, const std::filesystem::path& dir,
+                   ProcessSet& procs) {
+  const std::string exe = ExecutableDir() + "/shipland_pingpong";
+  json rounds = json::array();
+  std::map<std::string, std::vector<double>> p50, p99, max;
+  bool data_sharing = false;
+  for (int r = 0; r < o.rounds; ++r) {
+    for (const std::string impl : {"shipland", "bare"}) {
+      spdlog::info("bench: ping-pong round {}/{} ({}, {} round trips)", r + 1, o.rounds, impl,
+                   o.pings);
+      const std::vector<std::string> common = {"--impl", impl, "--domain", std::to_string(domain),
+                                               "--qos",  o.qos};
+      std::vector<std::string> pong = {exe, "--role", "pong"};
+      pong.insert(pong.end(), common.begin(), common.end());
+      const auto tag = impl + "_" + std::to_string(r + 1);
+      Child& pong_child = procs.Start("pong", pong, (dir / ("pong_" + tag + ".log")).string());
+      const auto result = dir / ("ping_" + tag + ".json");
+      std::vector<std::string> ping = {
+          exe, "--role", "ping", "--count", std::to_string(o.pings), "--out", result.string()};
+      ping.insert(ping.end(), common.begin(), common.end());
+      const int status =
+          RunToEnd(procs, "ping", ping, (dir / ("ping_" + tag + ".log")).string(), 120.0);
+      procs.Stop(pong_child, std::chrono::milliseconds(3000));
+      if (!Succeeded(status)) {
+        throw std::runtime_error("ping-pong (" + impl + ") failed: see " +
+                                 (dir / ("ping_" + tag + ".log")).string());
+      }
+      json j = json::parse(ReadFile(result.string()));
+      j["round"] = r + 1;
+      p50[impl].push_back(j["one_hop_us"]["p50"]);
+      p99[impl].push_back(j["one_hop_us"]["p99"]);
+      max[impl].push_back(j["one_hop_us"]["max"]);
+      data_sharing = data_sharing || j["data_sharing"].get<bool>();
+      rounds.push_back(j);
+    }
+  }
+  json out;
+  out["rounds"] = rounds;
+  for (const char* impl : {"shipland", "bare"}) {
+    out[impl] = {{"p50_us", Median(p50[impl])},
+                 {"p99_us", Median(p99[impl])},
+                 {"max_us", *std::max_element(max[impl].begin(), max[impl].end())}};
+  }
+  out["ratio_p50"] = Median(p50["shipland"]) / Median(p50["bare"]);
+  out["ratio_p99"] = Median(p99["shipland"]) / Median(p99["bare"]);
+  const std::string xml = ReadFile(o.qos);
+  out["transport"] = data_sharing                                        ? "data-sharing"
+                     : xml.find("<type>SHM</type>") != std::string::npos ? "shared memory"
+                                                                         : "UDP";
+  return out;
+}
+
+// (b) Lockstep: the four-process loop against the single-process simulator.
+json BenchLockstep(const std::string& scenario, const std::filesystem::path& dir,
+                   ProcessSet& procs) {
+  const std::string shipland = ExecutableDir() + "/shipland";
+  spdlog::info("bench: shipland sim {}", scenario);
+  if (!Succeeded(RunToEnd(procs, "sim",
+                          {shipland, "--log-level", "warn", "sim", scenario, "--out",
+                           (dir / "sim").string(), "--no-progress"},
+                          (dir / "sim.log").string(), 600.0))) {
+    throw std::runtime_error("shipland sim failed: see " + (dir / "sim.log").string());
+  }
+  spdlog::info("bench: shipland launch {} (lockstep)", scenario);
+  if (!Succeeded(RunToEnd(procs, "launch",
+                          {shipland, "launch", scenario, "--mode", "lockstep", "--out",
+                           (dir / "lockstep").string(), "--no-progress", "--no-plot"},
+                          (dir / "lockstep.log").string(), 1800.0))) {
+    throw std::runtime_error("the lockstep launch failed: see " + (dir / "lockstep.log").string());
+  }
+  const json sim = json::parse(ReadFile((dir / "sim" / "summary.json").string()));
+  const double steps = sim["steps"].get<double>();
+  const double sim_rate = steps / sim["wall_time_s"].get<double>();
+  recording::Database db((dir / "lockstep" / "recording.sqlite").string(), false);
+  recording::Statement q(db,
+                         "SELECT MIN(publish_steady_ns), MAX(publish_steady_ns), COUNT(*) FROM "
+                         "control_command");
+  q.Step();
+  const double span_s = static_cast<double>(q.Int(1) - q.Int(0)) / 1e9;
+  const double loop_rate = static_cast<double>(q.Int(2) - 1) / span_s;
+  const json whole = json::parse(ReadFile((dir / "lockstep" / "summary.json").string()));
+  return {{"steps", steps},
+          {"distributed_steps_per_s", loop_rate},
+          {"distributed_with_startup_steps_per_s", steps / whole["wall_time_s"].get<double>()},
+          {"sim_steps_per_s", sim_rate},
+          {"sim_over_distributed", sim_rate / loop_rate}};
+}
+
+// CPU use of one component over the status rows whose publish time lies in [from, to].
+std::optional<double> CpuPercent(const std::vector<std::pair<std::int64_t, double>>& rows,
+                                 std::int64_t from, std::int64_t to) {
+  const std::pair<std::int64_t, double>* first = nullptr;
+  const std::pair<std::int64_t, double>* last = nullptr;
+  for (const auto& r : rows) {
+    if (r.first < from || r.first > to) continue;
+    if (first == nullptr) first = &r;
+    last = &r;
+  }
+  if (first == nullptr || first == last) return std::nullopt;
+  return 100.0 * (last->second - first->second) /
+         (static_cast<double>(last->first - first->first) / 1e9);
+}
+
+// (c) Realtime, with the monitor attached for the second half.
+json BenchRealtime(const std::string& scenario, double horizon_s, int domain,
+                   const std::filesystem::path& dir, ProcessSet& procs) {
+  const std::string shipland = ExecutableDir() + "/shipland";
+  const auto run = dir / "realtime";
+  spdlog::info("bench: shipland launch {} (realtime, {:.0f} s; the monitor joins halfway)",
+               scenario, horizon_s);
+  Child& launch =
+      procs.Start("launch",
+                  {shipland, "launch", scenario, "--mode", "realtime", "--domain",
+                   std::to_string(domain), "--out", run.string(), "--no-progress", "--no-plot"},
+                  (dir / "realtime.log").string());
+  const std::string controller_log = (run / "logs" / "landing_controller.log").string();
+  auto wait_until = [&](auto done, double timeout_s) {
+    const auto by = Clock::now() + std::chrono::duration<double>(timeout_s);
+    while (!done() && !launch.exited && Clock::now() < by) {
+      procs.Poll();
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+  };
+  wait_until([&] { return LogContains(controller_log, "realtime mode"); }, 60.0);
+  if (launch.exited || !LogContains(controller_log, "realtime mode")) {
+    throw std::runtime_error("the realtime launch did not start: see " +
+                             (dir / "realtime.log").string());
+  }
+  const auto loop_start = Clock::now();
+  wait_until(
+      [&] { return Clock::now() - loop_start > std::chrono::duration<double>(horizon_s / 2); },
+      horizon_s);
+  const std::int64_t attach_ns = dds::SystemNowNs();
+  Child& mon =
+      procs.Start("monitor", {shipland, "monitor", "--domain", std::to_string(domain), "--json"},
+                  (dir / "monitor.jsonl").string());
+  wait_until([] { return false; }, horizon_s + 60.0);
+  procs.Stop(mon, std::chrono::milliseconds(3000));
+  if (!launch.exited) {
+    procs.Stop(launch, std::chrono::milliseconds(5000));
+    throw std::runtime_error("the realtime launch did not end: see " +
+                             (dir / "realtime.log").string());
+  }
+  if (!Succeeded(launch.status)) {
+    throw std::runtime_error("the realtime launch failed: see " + (dir / "realtime.log").string());
+  }
+
+  json out;
+  const std::string plant_log = ReadFile((run / "logs" / "quadrotor_plant.log").string());
+  std::smatch m;
+  const std::regex line(
+      R"(latency over (\d+) commands: p50 ([\d.]+) us, p99 ([\d.]+) us, max ([\d.]+) us)");
+  if (!std::regex_search(plant_log, m, line)) {
+    throw std::runtime_error("no state->command latency line in the plant's log");
+  }
+  out["end_to_end"] = {{"commands", std::stoll(m[1])},
+                       {"p50_us", std::stod(m[2])},
+                       {"p99_us", std::stod(m[3])},
+                       {"max_us", std::stod(m[4])}};
+
+  recording::Database db((run / "recording.sqlite").string(), false);
+  recording::Statement q(db,
+                         "SELECT component, state, publish_system_ns, cpu_time_s, inputs, "
+                         "offered_deadline_missed FROM component_status ORDER BY "
+                         "publish_system_ns");
+  struct Input {
+    dds::LatencyCounts counts{};
+    double max_us = 0;
+    std::uint64_t deadline_missed = 0, received = 0;
+  };
+  std::map<std::pair<std::string, std::string>, Input> inputs;              // (topic, consumer)
+  std::map<std::string, std::vector<std::pair<std::int64_t, double>>> cpu;  // while running
+  std::map<std::string, std::int64_t> offered;
+  while (q.Step()) {
+    const std::string comp = q.Text(0);
+    if (q.Text(1) == "running") cpu[comp].emplace_back(q.Int(2), q.Double(3));
+    offered[comp] = std::max<std::int64_t>(offered[comp], q.Int(5));
+    const json status_inputs = json::parse(q.Text(4));
+    for (const auto& i : status_inputs) {
+      Input& in = inputs[{i["topic"].get<std::string>(), comp}];
+      const auto& h = i["latency_hist"];
+      for (int b = 0; b < dds::kLatencyBuckets && b < static_cast<int>(h.size()); ++b) {
+        in.counts[b] += h[b].get<std::uint32_t>();
+      }
+      in.max_us = std::max(in.max_us, i["latency_max_us"].get<double>());
+      in.deadline_missed = std::max(in.deadline_missed, i["deadline_missed"].get<std::uint64_t>());
+      in.received = std::max(in.received, i["received"].get<std::uint64_t>());
+    }
+  }
+  out["inputs"] = json::array();
+  std::uint64_t misses = 0;
+  for (const auto& [key, in] : inputs) {
+    misses += in.deadline_missed;
+    out["inputs"].push_back({{"topic", key.first},
+                             {"consumer", key.second},
+                             {"received", in.received},
+                             {"deadline_missed", in.deadline_missed},
+                             {"latency_p50_us", dds::LatencyQuantileUs(in.counts, 0.5, in.max_us)},
+                             {"latency_p99_us", dds::LatencyQuantileUs(in.counts, 0.99, in.max_us)},
+                             {"latency_max_us", in.max_us}});
+  }
+  out["deadline_missed_total"] = misses;
+  out["components"] = json::array();
+  for (const auto& [comp, rows] : cpu) {
+    if (rows.empty()) continue;
+    const std::int64_t second = 1000000000;
+    const auto before = CpuPercent(rows, rows.front().first + second, attach_ns);
+    const auto after = CpuPercent(rows, attach_ns + 2 * second, rows.back().first);
+    json c = {{"name", comp}, {"offered_deadline_missed", offered[comp]}};
+    c["cpu_percent_without_monitor"] = before ? json(*before) : json(nullptr);
+    c["cpu_percent_with_monitor"] = after ? json(*after) : json(nullptr);
+    c["monitor_overhead"] =
+        before && after && *before > 0 ? json(*after / *before - 1.0) : json(nullptr);
+    out["components"].push_back(c);
+  }
+  // What the monitor saw, as a check that it was attached.
+  std::set<std::string> seen;
+  std::ifstream mj((dir / "monitor.jsonl").string());
+  std::string l;
+  while (std::getline(mj, l)) {
+    if (l.empty() || l[0] != '{') continue;
+    const json snapshot = json::parse(l);
+    for (const auto& c : snapshot["components"]) {
+      if (c["state"] == "running") seen.insert(c["name"].get<std::string>());
+    }
+  }
+  out["monitor_saw_running"] = seen;
+  out["horizon_s"] = horizon_s;
+  return out;
+}
+
+std::string Verdict(double value, double target) {
+  if (value <= target) return "met";
+  return fmt::format("missed by {:.0f}%", 100.0 * (value / target - 1.0));
+}
+
+void PrintTable(const json& r) {
+  std::ostringstream o;
+  o << "\nshipland bench (" << r["scenario"].get<std::string>() << ")\n";
+  if (r.contains("pingpong")) {
+    const json& p = r["pingpong"];
+    o << fmt::format(
+        "one hop, QuadrotorState, {} (median of {} rounds):\n"
+        "  {:10s} p50 {:8.1f} us   p99 {:8.1f} us   max {:8.1f} us\n"
+        "  {:10s} p50 {:8.1f} us   p99 {:8.1f} us   max {:8.1f} us\n"
+        "  shipland / bare: p50 {:.2f}x, p99 {:.2f}x  (target <= 1.2x: {})\n",
+        p["transport"].get<std::string>(), p["rounds"].size() / 2, "shipland",
+        p["shipland"]["p50_us"].get<double>(), p["shipland"]["p99_us"].get<double>(),
+        p["shipland"]["max_us"].get<double>(), "bare", p["bare"]["p50_us"].get<double>(),
+        p["bare"]["p99_us"].get<double>(), p["bare"]["max_us"].get<double>(),
+        p["ratio_p50"].get<double>(), p["ratio_p99"].get<double>(),
+        Verdict(p["ratio_p50"].get<double>(), 1.2));
+  }
+  if (r.contains("lockstep")) {
+    const json& l = r["lockstep"];
+    o << fmt::format(
+        "lockstep, {:.0f} steps: distributed loop {:.0f} steps/s (with start-up {:.0f}); "
+        "shipland sim {:.0f} steps/s; sim / distributed {:.0f}x\n",
+        l["steps"].get<double>(), l["distributed_steps_per_s"].get<double>(),
+        l["distributed_with_startup_steps_per_s"].get<double>(), l["sim_steps_per_s"].get<double>(),
+        l["sim_over_distributed"].get<double>());
+  }
+  if (r.contains("realtime")) {
+    const json& t = r["realtime"];
+    const json& e = t["end_to_end"];
+    o << fmt::format(
+        "realtime, {:.0f} s: QuadrotorState publish -> command at the plant over {} commands:\n"
+        "  p50 {:.1f} us (target < 100: {}), p99 {:.1f} us (target < 500: {}), max {:.1f} us\n",
+        t["horizon_s"].get<double>(), e["commands"].get<std::int64_t>(), e["p50_us"].get<double>(),
+        Verdict(e["p50_us"].get<double>(), 100.0), e["p99_us"].get<double>(),
+        Verdict(e["p99_us"].get<double>(), 500.0), e["max_us"].get<double>());
+    o << fmt::format("  {:30s} {:22s} {:>9s} {:>9s} {:>10s} {:>10s} {:>10s}\n", "TOPIC", "CONSUMER",
+                     "RECEIVED", "DEADLINE", "p50 us", "p99 us", "max us");
+    for (const auto& i : t["inputs"]) {
+      o << fmt::format("  {:30s} {:22s} {:>9} {:>9} {:>10.1f} {:>10.1f} {:>10.1f}\n",
+                       i["topic"].get<std::string>(), i["consumer"].get<std::string>(),
+                       i["received"].get<std::uint64_t>(),
+                       i["deadline_missed"].get<std::uint64_t>(), i["latency_p50_us"].get<double>(),
+                       i["latency_p99_us"].get<double>(), i["latency_max_us"].get<double>());
+    }
+    o << fmt::format("  deadline misses in all: {} (target 0)\n",
+                     t["deadline_missed_total"].get<std::uint64_t>());
+    o << fmt::format("  {:22s} {:>14s} {:>14s} {:>10s}   (target < +5%)\n", "CPU % of a core",
+                     "no monitor", "monitor", "change");
+    for (const auto& c : t["components"]) {
+      auto num = [](const json& v, const char* f) {
+        return v.is_null() ? std::string("-") : fmt::format(f, v.get<double>());
+      };
+      o << fmt::format("  {:22s} {:>14s} {:>14s} {:>10s}\n", c["name"].get<std::string>(),
+                       num(c["cpu_percent_without_monitor"], "{:.1f}"),
+                       num(c["cpu_percent_with_monitor"], "{:.1f}"),
+                       c["monitor_overhead"].is_null()
+                           ? std::string("-")
+                           : fmt::format("{:+.1f}%", 100.0 * c["monitor_overhead"].get<double>()));
+    }
+  }
+  std::cout << o.str() << std::flush;
+}
+
+int RunBench(const BenchOptions& o) {
+  setenv("SKIP_DEFAULT_XML_FILE", "1", 1);
+  const std::filesystem::path dir(o.out);
+  std::error_code ec;
+  std::filesystem::remove_all(dir, ec);
+  std::filesystem::create_directories(dir);
+  BenchOptions opt = o;
+  if (opt.qos.empty()) {
+    opt.qos = dds::DefaultQosFile();
+  } else {
+    setenv("SHIPLAND_QOS_FILE", opt.qos.c_str(), 1);  // every process of the bench uses it
+  }
+  const std::set<std::string> parts(o.parts.begin(), o.parts.end());
+  json result;
+  result["scenario"] = o.scenario;
+  result["qos_file"] = opt.qos;
+  int lock_fd = -1;
+  ProcessSet procs;
+  try {
+    std::string scenario = o.scenario;
+    if (o.horizon_s) scenario = ScenarioWithHorizon(o.scenario, *o.horizon_s, dir);
+    const double horizon = YAML::LoadFile(scenario)["simulation"]["horizon_s"].as<double>();
+    const int domain = ClaimFreeDomain(&lock_fd);
+    if (parts.count("pingpong")) {
+      std::filesystem::create_directories(dir / "pingpong");
+      result["pingpong"] = BenchPingPong(opt, domain, dir / "pingpong", procs);
+    }
+    if (parts.count("lockstep")) result["lockstep"] = BenchLockstep(scenario, dir, procs);
+    if (parts.count("realtime")) {
+      result["realtime"] = BenchRealtime(scenario, horizon, domain, dir, procs);
+    }
+  } catch (const std::exception& e) {
+    spdlog::error("bench: {}", e.what());
+    return 1;
+  }
+  std::ofstream((dir / "bench.json").string()) << result.dump(2) << "\n";
+  PrintTable(result);
+  spdlog::info("wrote {}", (dir / "bench.json").string());
+  return 0;
+}
+
+}  // namespace
+
+Action AddBenchCommand(CLI::App& app) {
+  auto o = std::make_shared<BenchOptions>();
+  CLI::App* sub = app.add_subcommand(
+      "bench",
+      "Measure the distributed system: one DDS hop (shipland against bare Fast DDS, same QoS), "
+      "the lockstep loop against `shipland sim`, and a realtime run's end-to-end latency, "
+      "deadline misses and CPU use with and without the monitor; prints a table and writes "
+      "DIR/bench.json (several minutes on the paper's scenario)");
+  sub->add_option("scenario", o->scenario, "scenario file")
+      ->capture_default_str()
+      ->check(CLI::ExistingFile);
+  sub->add_option("--out", o->out, "output directory (replaced)")->capture_default_str();
+  sub->add_option("--only", o->parts, "the parts to run")
+      ->check(CLI::IsMember({"pingpong", "lockstep", "realtime"}))
+      ->delimiter(',');
+  sub->add_option("--pings", o->pings, "round trips per ping-pong round")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  sub->add_option("--rounds", o->rounds, "ping-pong rounds per implementation")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  sub->add_option("--horizon", o->horizon_s,
+                  "run the lockstep and realtime parts over this many seconds instead of the "
+                  "scenario's horizon")
+      ->check(CLI::PositiveNumber);
+  sub->add_option("--qos", o->qos,
+                  "Fast DDS XML QoS file for every process of the bench (default: the project's)")
+      ->check(CLI::ExistingFile);
+  return [o] { return RunBench(*o); };
+}
+
+}  // namespace shipland::tools
