@@ -134,6 +134,8 @@ class BareEndpoint : public Endpoint, public fdds::DataReaderListener {
     }
     participant_ = factory->create_participant_with_profile(o.domain, topics::kParticipantProfile);
     if (participant_ == nullptr) throw std::runtime_error("cannot create the participant");
+    type_->auto_fill_type_object(false);  // as shipland's participants announce types
+    type_->auto_fill_type_information(false);
     type_.register_type(participant_);
     auto* out =
         participant_->create_topic(out_topic, type_.get_type_name(), fdds::TOPIC_QOS_DEFAULT);

@@ -74,6 +74,10 @@ shipland_integration_test(metrics $<TARGET_FILE:shipland>)
 shipland_integration_test(monitor $<TARGET_FILE:shipland>)
 shipland_integration_test(monitor_realtime $<TARGET_FILE:shipland>)
 shipland_integration_test(bench_runs $<TARGET_FILE:shipland>)
+# Deployment over two hosts: network namespaces (root; reported as skipped, with the reason,
+# where they cannot be made).
+shipland_integration_test(two_hosts $<TARGET_FILE:shipland> ${PROJECT_SOURCE_DIR}/deploy/ship-air.yaml)
+set_tests_properties(integration.two_hosts PROPERTIES SKIP_RETURN_CODE 77)
 # The realtime tests measure behaviour on the steady clock: they run alone, so that the other
 # multi-process tests do not take their CPU.
 set_tests_properties(integration.realtime_closes_loop integration.replay_rate

@@ -1,8 +1,8 @@
 add_executable(shipland shipland/main.cpp shipland/cmd_sim.cpp shipland/cmd_plot.cpp
-                        shipland/cmd_record.cpp shipland/cmd_launch.cpp shipland/cmd_compare.cpp shipland/cmd_monitor.cpp shipland/cmd_bench.cpp shipland/process.cpp
+                        shipland/cmd_record.cpp shipland/cmd_launch.cpp shipland/cmd_compare.cpp shipland/cmd_monitor.cpp shipland/cmd_bench.cpp shipland/deploy_profiles.cpp shipland/process.cpp
                         shipland/progress.cpp)
 target_link_libraries(shipland PRIVATE shipland_config shipland_io shipland_sim shipland_recording
-                                       shipland_dds shipland_monitor CLI11::CLI11 yaml-cpp
+                                       shipland_dds shipland_monitor CLI11::CLI11 yaml-cpp tinyxml2
                                        spdlog::spdlog)
 target_compile_definitions(shipland PRIVATE
   SHIPLAND_PLOT_SCRIPT="${CMAKE_CURRENT_SOURCE_DIR}/plot/plot_run.py"

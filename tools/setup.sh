@@ -8,7 +8,7 @@ packages=(
   build-essential cmake git
   libeigen3-dev libspdlog-dev libyaml-cpp-dev libcli11-dev nlohmann-json3-dev
   libgtest-dev libgmock-dev libbenchmark-dev
-  libfastrtps-dev fastddsgen fastdds-tools
+  libfastrtps-dev fastddsgen fastdds-tools libtinyxml2-dev
   libsqlite3-dev sqlite3
   prometheus-cpp-dev curl
   python3-matplotlib python3-numpy

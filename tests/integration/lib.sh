@@ -29,3 +29,56 @@ wait_loop_started() {
   done
   fail "the components did not start (see $1)"
 }
+
+# Two network namespaces joined by a veth pair stand in for the hosts `ship` (10.77.0.1) and
+# `air` (10.77.0.2) of deploy/ship-air.yaml. Sets SHIP, AIR (namespace names) and SHIP_IF,
+# AIR_IF (their ends of the link). Exits 77 (reported as skipped, with the reason) where the
+# machine cannot create namespaces. The caller's trap must call netns_teardown.
+netns_setup() {
+  if [ "$(id -u)" -ne 0 ]; then
+    echo "SKIPPED: creating network namespaces (ip netns) needs root; run the tests as root"
+    exit 77
+  fi
+  SHIP=shipland-ship-$$ AIR=shipland-air-$$ SHIP_IF=sls$$ AIR_IF=sla$$
+  if ! ip netns add "$SHIP" 2> "$work/netns.err"; then
+    echo "SKIPPED: this machine cannot create network namespaces: $(cat "$work/netns.err")"
+    exit 77
+  fi
+  ip netns add "$AIR"
+  ip link add "$SHIP_IF" type veth peer name "$AIR_IF"
+  ip link set "$SHIP_IF" netns "$SHIP"
+  ip link set "$AIR_IF" netns "$AIR"
+  ip -n "$SHIP" addr add 10.77.0.1/24 dev "$SHIP_IF"
+  ip -n "$AIR" addr add 10.77.0.2/24 dev "$AIR_IF"
+  for ns in "$SHIP" "$AIR"; do ip -n "$ns" link set lo up; done
+  ip -n "$SHIP" link set "$SHIP_IF" up
+  ip -n "$AIR" link set "$AIR_IF" up
+}
+
+# netns_multicast on|off: whether multicast (discovery) is routed over the link.
+netns_multicast() {
+  if [ "$1" = on ]; then
+    ip -n "$SHIP" route replace 224.0.0.0/4 dev "$SHIP_IF"
+    ip -n "$AIR" route replace 224.0.0.0/4 dev "$AIR_IF"
+  else
+    ip -n "$SHIP" route del 224.0.0.0/4 2>/dev/null || true
+    ip -n "$AIR" route del 224.0.0.0/4 2>/dev/null || true
+  fi
+}
+
+# Kills whatever still runs in the namespaces and removes them (safe to call twice).
+netns_teardown() {
+  for ns in "${SHIP:-}" "${AIR:-}"; do
+    [ -n "$ns" ] || continue
+    ip netns pids "$ns" 2>/dev/null | xargs -r kill -9 2>/dev/null || true
+    for _ in $(seq 1 50); do
+      [ -z "$(ip netns pids "$ns" 2>/dev/null)" ] && break
+      sleep 0.1
+    done
+    ip netns del "$ns" 2>/dev/null || true
+    if ip netns list | grep -qw "$ns"; then echo "could not remove network namespace $ns" >&2; fi
+  done
+}
+
+# packets NS IF rx|tx: the interface's packet counter in that namespace.
+packets() { ip netns exec "$1" cat "/sys/class/net/$2/statistics/$3_packets"; }

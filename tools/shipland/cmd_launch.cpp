@@ -1,5 +1,7 @@
 // `shipland launch`: the four component processes and the recorder on this machine, on a free
-// DDS domain; then trajectory.csv, summary.json and the figures from the recording.
+// DDS domain; then trajectory.csv, summary.json and the figures from the recording. With
+// --deploy M --host H, the processes the manifest places on H only, with H's transport and
+// discovery; the components of the other hosts are waited for through their ComponentStatus.
 #include <fcntl.h>
 #include <signal.h>
 #include <spdlog/spdlog.h>
@@ -11,12 +13,15 @@
 #include <fstream>
 #include <map>
 #include <optional>
+#include <set>
 #include <thread>
 
 #include "ShiplandTypesPubSubTypes.h"
 #include "commands.hpp"
+#include "deploy_profiles.hpp"
 #include "process.hpp"
 #include "progress.hpp"
+#include "shipland/config/deployment.hpp"
 #include "shipland/config/scenario_config.hpp"
 #include "shipland/dds/endpoints.hpp"
 #include "shipland/dds/fastdds_log.hpp"
@@ -53,7 +58,93 @@ struct LaunchOptions {
   std::string vessel_replay;
   std::optional<double> rate, start_s, end_s;
   bool loop = false;
+  // Deployment over hosts.
+  std::string deploy;
+  std::string host;
+  std::optional<double> peer_timeout_s;
 };
+
+// What the launch needs to know of the deployment, resolved for this host.
+struct HostPlan {
+  config::Deployment deployment;
+  const config::HostConfig* host = nullptr;
+  std::vector<std::string> local;   // processes started here
+  std::vector<std::string> remote;  // components of the other hosts, watched by their status
+  std::string address;              // this host's, or empty
+  std::string server_address;       // discovery server's, or empty
+  double peer_timeout_s = 60.0;
+  bool deployed = false;  // --deploy was given
+};
+
+// An executable on PATH, as execv needs it.
+std::string FindOnPath(const std::string& name) {
+  const char* path = std::getenv("PATH");
+  std::string dirs = path ? path : "/usr/local/bin:/usr/bin:/bin";
+  std::size_t start = 0;
+  while (start <= dirs.size()) {
+    const std::size_t end = std::min(dirs.find(':', start), dirs.size());
+    const std::filesystem::path candidate =
+        std::filesystem::path(dirs.substr(start, end - start)) / name;
+    if (access(candidate.c_str(), X_OK) == 0) return candidate.string();
+    start = end + 1;
+  }
+  throw std::runtime_error(name + " is not on PATH (Debian package fastdds-tools)");
+}
+
+// Returns 0 and fills plan, or the exit status after logging why not.
+int PlanHost(const LaunchOptions& o, HostPlan* plan) {
+  try {
+    plan->deployment =
+        o.deploy.empty() ? config::LocalDeployment() : config::LoadDeploymentFile(o.deploy);
+  } catch (const config::ConfigError& e) {
+    spdlog::error("{}", e.what());
+    return 2;
+  }
+  plan->deployed = !o.deploy.empty();
+  const config::Deployment& d = plan->deployment;
+  std::string host = o.host;
+  if (host.empty()) {
+    if (d.hosts.size() != 1) {
+      spdlog::error("{} names {} hosts ({}): say which this one is with --host", d.file,
+                    d.hosts.size(), d.HostNames());
+      return 2;
+    }
+    host = d.hosts.front().name;
+  }
+  plan->host = d.FindHost(host);
+  if (plan->host == nullptr) {
+    spdlog::error("--host {}: not a host of {}; hosts: {}", host, d.file, d.HostNames());
+    return 2;
+  }
+  plan->local = d.On(host);
+  if (plan->local.empty()) {
+    spdlog::error("{}: host {} runs nothing (no component is assigned to it)", d.file, host);
+    return 2;
+  }
+  for (const char* c : kComponents) {
+    if (d.placement.at(c) != host) plan->remote.push_back(c);
+  }
+  plan->peer_timeout_s = o.peer_timeout_s.value_or(d.peer_timeout_s);
+  try {
+    plan->address = HostAddress(*plan->host);
+    if (plan->host->discovery.kind == config::DiscoveryConfig::Kind::kServer) {
+      plan->server_address = HostAddress(*d.FindHost(plan->host->discovery.server_host));
+    }
+  } catch (const std::exception& e) {
+    spdlog::error("{}: {}", d.file, e.what());
+    return 2;
+  }
+  return 0;
+}
+
+// "vessel_motion on ship (10.77.0.1)".
+std::string Where(const HostPlan& p, const std::string& component) {
+  const std::string& h = p.deployment.placement.at(component);
+  const config::HostConfig* hc = p.deployment.FindHost(h);
+  std::string addr = hc && !hc->address.empty() ? " (" + hc->address + ")" : "";
+  if (hc && addr.empty() && !hc->interface_name.empty()) addr = " (" + hc->interface_name + ")";
+  return component + " on " + h + addr;
+}
 
 int RunLaunch(const LaunchOptions& o) {
   config::ScenarioConfig cfg;
@@ -68,8 +159,20 @@ int RunLaunch(const LaunchOptions& o) {
   const std::int64_t steps = cfg.scenario.ControlSteps();
   const double horizon = static_cast<double>(steps) * cfg.scenario.sim.control_dt_s;
 
+  HostPlan plan;
+  if (const int rc = PlanHost(o, &plan); rc != 0) return rc;
+  const config::HostConfig& me = *plan.host;
+  const bool several_hosts = plan.deployment.hosts.size() > 1;
+
   int lock_fd = -1;
-  int domain = o.domain;
+  int domain = o.domain >= 0 ? o.domain : plan.deployment.domain.value_or(-1);
+  if (domain < 0 && several_hosts) {
+    spdlog::error(
+        "{}: the hosts of a deployment must agree on a DDS domain: set domain: in "
+        "the manifest or pass --domain",
+        plan.deployment.file);
+    return 2;
+  }
   try {
     if (domain < 0) domain = ClaimFreeDomain(&lock_fd);
   } catch (const std::exception& e) {
@@ -77,10 +180,33 @@ int RunLaunch(const LaunchOptions& o) {
     return 1;
   }
   const std::filesystem::path out(o.out);
-  std::filesystem::create_directories(out / "logs");
+  const std::filesystem::path logs = std::filesystem::path(me.log_dir).is_absolute()
+                                         ? std::filesystem::path(me.log_dir)
+                                         : out / me.log_dir;
+  std::filesystem::create_directories(logs);
   const std::string recording = (out / "recording.sqlite").string();
   const std::string bin = ExecutableDir();
   setenv("SKIP_DEFAULT_XML_FILE", "1", 1);  // a stray DEFAULT_FASTRTPS_PROFILES.xml changes nothing
+  // This host's transport and discovery, as profiles every process here loads.
+  if (NeedsOwnProfiles(me)) {
+    const std::string xml =
+        std::filesystem::absolute(out / ("fastdds_" + me.name + ".xml")).string();
+    try {
+      WriteHostProfiles(dds::DefaultQosFile(), me, plan.server_address, xml);
+    } catch (const std::exception& e) {
+      spdlog::error("{}", e.what());
+      return 1;
+    }
+    setenv("SHIPLAND_QOS_FILE", xml.c_str(), 1);
+    spdlog::info(
+        "host {}: transport {}, discovery {}; profiles in {} (watch this host with "
+        "`shipland monitor --domain {} --qos {}`)",
+        me.name, config::ToString(me.transport),
+        me.discovery.kind == config::DiscoveryConfig::Kind::kServer
+            ? fmt::format("server {}:{}", plan.server_address, me.discovery.server_port)
+            : std::string("multicast"),
+        xml, domain, xml);
+  }
 
   struct sigaction sa {};
   sa.sa_handler = OnInterrupt;
@@ -88,7 +214,22 @@ int RunLaunch(const LaunchOptions& o) {
   sigaction(SIGTERM, &sa, nullptr);
 
   spdlog::info("launching {} in {} mode on domain {}: {} s in {} steps; logs in {}", o.scenario,
-               mode, domain, horizon, steps, (out / "logs").string());
+               mode, domain, horizon, steps, logs.string());
+  if (plan.deployed) {
+    std::string here, there;
+    for (const auto& p : plan.local) here += (here.empty() ? "" : ", ") + p;
+    for (const auto& c : plan.remote) there += (there.empty() ? "" : ", ") + Where(plan, c);
+    spdlog::info("host {} of {}: starting {}{}", me.name, plan.deployment.file, here,
+                 there.empty() ? ""
+                               : "; waiting up to " + fmt::format("{}", plan.peer_timeout_s) +
+                                     " s for " + there);
+  }
+  const bool record_here =
+      std::find(plan.local.begin(), plan.local.end(), "recorder") != plan.local.end();
+  std::size_t local_components = 0;
+  for (const char* c : kComponents) {
+    if (std::find(plan.local.begin(), plan.local.end(), c) != plan.local.end()) ++local_components;
+  }
   const auto start = Clock::now();
   ProcessSet procs;
   int failures = 0;
@@ -108,24 +249,57 @@ int RunLaunch(const LaunchOptions& o) {
           last_state[r.sample.component_name().to_string()] = r.sample.state();
         });
 
-    const std::vector<std::string> common = {
+    std::vector<std::string> common = {
         "--config", o.scenario,    "--domain",  std::to_string(domain), "--mode",
         mode,       "--log-level", o.log_level, "--with-recorder"};
-    // The recorder first, so that it is subscribed before the first sample.
-    std::vector<std::string> rec = {
-        bin + "/shipland", "--log-level",          o.log_level, "record", "--config", o.scenario,
-        "--domain",        std::to_string(domain), "--mode",    mode,     "--out",    recording};
-    Child& recorder = procs.Start("recorder", rec, (out / "logs" / "recorder.log").string());
-    const auto ready_by = Clock::now() + std::chrono::seconds(10);
-    while (!LogContains(recorder.log_path, "recording domain") && Clock::now() < ready_by &&
-           procs.Poll().empty()) {
-      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    if (plan.deployed) common.insert(common.end(), {"--host-name", me.name});
+    if (several_hosts) {
+      // The components of the other hosts may start later: wait for them as long as for peers.
+      common.insert(common.end(),
+                    {"--startup-timeout",
+                     fmt::format("{}", cfg.timing.startup_timeout_s + plan.peer_timeout_s)});
     }
-    if (recorder.exited || !LogContains(recorder.log_path, "recording domain")) {
-      spdlog::error("the recorder did not start (see {})", recorder.log_path);
-      return 1;
+    if (!plan.deployment.clocks_synchronised) common.push_back("--clocks-unsynchronised");
+    auto is_local = [&](const std::string& p) {
+      return std::find(plan.local.begin(), plan.local.end(), p) != plan.local.end();
+    };
+    // The discovery server first, when this host serves it.
+    if (me.discovery.kind == config::DiscoveryConfig::Kind::kServer &&
+        me.discovery.server_host == me.name && me.discovery.start_server) {
+      Child& server =
+          procs.Start("discovery_server",
+                      {FindOnPath("fastdds"), "discovery", "-i", "0", "-l", plan.server_address,
+                       "-p", std::to_string(me.discovery.server_port)},
+                      (logs / "discovery_server.log").string());
+      std::this_thread::sleep_for(std::chrono::milliseconds(500));
+      procs.Poll();
+      if (server.exited) {
+        spdlog::error("the discovery server did not start: {} (see {})",
+                      DescribeExit(server.status), server.log_path);
+        return 1;
+      }
+      spdlog::info("discovery server on {}:{} (pid {})", plan.server_address,
+                   me.discovery.server_port, server.pid);
+    }
+    // The recorder first, so that it is subscribed before the first sample.
+    Child* recorder = nullptr;
+    if (record_here) {
+      std::vector<std::string> rec = {
+          bin + "/shipland", "--log-level",          o.log_level, "record", "--config", o.scenario,
+          "--domain",        std::to_string(domain), "--mode",    mode,     "--out",    recording};
+      recorder = &procs.Start("recorder", rec, (logs / "recorder.log").string());
+      const auto ready_by = Clock::now() + std::chrono::seconds(10);
+      while (!LogContains(recorder->log_path, "recording domain") && Clock::now() < ready_by &&
+             procs.Poll().empty()) {
+        std::this_thread::sleep_for(std::chrono::milliseconds(20));
+      }
+      if (recorder->exited || !LogContains(recorder->log_path, "recording domain")) {
+        spdlog::error("the recorder did not start (see {})", recorder->log_path);
+        return 1;
+      }
     }
     for (const char* name : kComponents) {
+      if (!is_local(name)) continue;
       std::vector<std::string> argv = {bin + "/" + name};
       argv.insert(argv.end(), common.begin(), common.end());
       if (std::string(name) == "vessel_motion") {
@@ -138,7 +312,7 @@ int RunLaunch(const LaunchOptions& o) {
         if (o.end_s) argv.insert(argv.end(), {"--end", fmt::format("{}", *o.end_s)});
         if (o.loop) argv.insert(argv.end(), {"--at-end", "loop"});
       }
-      procs.Start(name, argv, (out / "logs" / (std::string(name) + ".log")).string());
+      procs.Start(name, argv, (logs / (std::string(name) + ".log")).string());
     }
 
     // Metrics for dashboards, when the scenario asks for them (monitoring.metrics_port).
@@ -158,8 +332,42 @@ int RunLaunch(const LaunchOptions& o) {
     const auto status_timeout = std::chrono::duration<double>(o.status_timeout_s);
     const auto startup_timeout =
         std::chrono::duration<double>(cfg.timing.startup_timeout_s + o.status_timeout_s);
-    int components_done = 0;
-    while (components_done < 4) {
+    const auto peer_timeout = std::chrono::duration<double>(plan.peer_timeout_s);
+    std::set<std::string> discovered;
+    // The components of the other hosts, through their ComponentStatus: discovered within the
+    // peer timeout, and publishing until they stop. Counts the problems it logged.
+    auto check_remote = [&](Clock::time_point now) {
+      int problems = 0;
+      std::lock_guard<std::mutex> lock(status_mutex);
+      for (const auto& c : plan.remote) {
+        const auto it = last_status.find(c);
+        if (it == last_status.end()) {
+          if (now - start > peer_timeout) {
+            const std::string& h = plan.deployment.placement.at(c);
+            spdlog::error(
+                "{} was not discovered within {:.0f} s: start that host's part there "
+                "(shipland launch {} --deploy {} --host {}), or check the network and the "
+                "discovery ({})",
+                Where(plan, c), peer_timeout.count(), o.scenario, o.deploy, h,
+                me.discovery.kind == config::DiscoveryConfig::Kind::kServer
+                    ? fmt::format("discovery server at {}:{}", plan.server_address,
+                                  me.discovery.server_port)
+                    : std::string("multicast on the hosts' network"));
+            ++problems;
+          }
+          continue;
+        }
+        if (discovered.insert(c).second) spdlog::info("discovered {}", Where(plan, c));
+        if (now - it->second > status_timeout && last_state[c] != msg::STOPPED) {
+          spdlog::error("{} stopped publishing ComponentStatus ({:.1f} s since the last)",
+                        Where(plan, c), std::chrono::duration<double>(now - it->second).count());
+          ++problems;
+        }
+      }
+      return problems;
+    };
+    std::size_t components_done = 0;
+    while (components_done < local_components) {
       std::this_thread::sleep_for(std::chrono::milliseconds(50));
       if (g_interrupted.load()) {
         spdlog::warn("interrupted: stopping every component");
@@ -175,6 +383,11 @@ int RunLaunch(const LaunchOptions& o) {
           }
           continue;
         }
+        if (c->name == "discovery_server") {
+          spdlog::error("the discovery server {} (see {})", DescribeExit(c->status), c->log_path);
+          ++failures;
+          continue;
+        }
         if (ok) {
           ++components_done;
           continue;
@@ -188,7 +401,7 @@ int RunLaunch(const LaunchOptions& o) {
       {
         std::lock_guard<std::mutex> lock(status_mutex);
         for (auto& c : procs.children()) {
-          if (c.exited || c.name == "recorder") continue;
+          if (c.exited || c.name == "recorder" || c.name == "discovery_server") continue;
           const auto it = last_status.find(c.name);
           if (it == last_status.end()) {
             if (now - start > startup_timeout) {
@@ -203,6 +416,7 @@ int RunLaunch(const LaunchOptions& o) {
           }
         }
       }
+      failures += check_remote(now);
       if (failures > 0) break;
       if (metrics && Clock::now() >= next_metrics) {
         next_metrics += std::chrono::seconds(1);
@@ -220,18 +434,40 @@ int RunLaunch(const LaunchOptions& o) {
     progress.Finish();
     // The components are done; the recorder ends by itself once it has the last step.
     const auto rec_by = Clock::now() + std::chrono::seconds(15);
-    while (!recorder.exited && Clock::now() < rec_by) {
+    while (recorder != nullptr && !recorder->exited && Clock::now() < rec_by) {
       for (Child* c : procs.Poll()) {
-        if (!(WIFEXITED(c->status) && WEXITSTATUS(c->status) == 0)) {
+        if (c == recorder && !(WIFEXITED(c->status) && WEXITSTATUS(c->status) == 0)) {
           spdlog::error("recorder {} (see {})", DescribeExit(c->status), c->log_path);
           return 1;
         }
       }
       std::this_thread::sleep_for(std::chrono::milliseconds(20));
     }
-    if (!recorder.exited) {
+    if (recorder != nullptr && !recorder->exited) {
       spdlog::warn("the recorder had not seen the last step after 15 s: stopping it");
-      procs.Stop(recorder, std::chrono::milliseconds(5000));
+      procs.Stop(*recorder, std::chrono::milliseconds(5000));
+    }
+    // The discovery server outlives this host's part until the other hosts' components stop
+    // (they may still be discovering each other through it).
+    for (auto& c : procs.children()) {
+      if (c.name != "discovery_server" || c.exited) continue;
+      const auto by = Clock::now() + peer_timeout;
+      auto others_done = [&] {
+        std::lock_guard<std::mutex> lock(status_mutex);
+        for (const auto& r : plan.remote) {
+          const auto it = last_status.find(r);
+          if (it != last_status.end() && last_state[r] != msg::STOPPED &&
+              Clock::now() - it->second < status_timeout) {
+            return false;
+          }
+        }
+        return true;
+      };
+      if (!others_done()) spdlog::info("keeping the discovery server until the other hosts stop");
+      while (!others_done() && Clock::now() < by && !g_interrupted.load()) {
+        std::this_thread::sleep_for(std::chrono::milliseconds(100));
+      }
+      procs.Stop(c, std::chrono::milliseconds(3000));
     }
   } catch (const std::exception& e) {
     spdlog::error("{}", e.what());
@@ -239,6 +475,12 @@ int RunLaunch(const LaunchOptions& o) {
     return 1;
   }
   const double wall = std::chrono::duration<double>(Clock::now() - start).count();
+  if (!record_here) {
+    spdlog::info("host {}: its part is done after {:.2f} s (the recording is on {})", me.name, wall,
+                 plan.deployment.placement.at("recorder"));
+    if (lock_fd >= 0) close(lock_fd);
+    return 0;
+  }
   try {
     const auto counts = recording::CountSamples(recording);
     std::string line;
@@ -294,6 +536,18 @@ Action AddLaunchCommand(CLI::App& app) {
   sub->add_option("--start", o->start_s, "replay: stream time at run time 0 (s)");
   sub->add_option("--end", o->end_s, "replay: stream time where the stream ends (s)");
   sub->add_flag("--loop", o->loop, "replay: start the stream again at its end");
+  sub->add_option("--deploy", o->deploy,
+                  "deployment manifest (deploy/local.yaml, deploy/ship-air.yaml): which host runs "
+                  "what, with which transport and discovery")
+      ->check(CLI::ExistingFile);
+  sub->add_option("--host", o->host,
+                  "with --deploy: the manifest host this machine is; starts that host's part only")
+      ->needs("--deploy");
+  sub->add_option("--peer-timeout", o->peer_timeout_s,
+                  "with --deploy: seconds to wait for the components of the other hosts "
+                  "(default: the manifest's peer_timeout_s, else 60)")
+      ->needs("--deploy")
+      ->check(CLI::PositiveNumber);
   sub->add_flag("!--no-plot", o->plot, "do not write the figures");
   sub->add_flag("!--no-progress", o->progress, "do not show progress on stderr");
   return [o] { return RunLaunch(*o); };

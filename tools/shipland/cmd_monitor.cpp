@@ -28,6 +28,7 @@ struct MonitorOptions {
   double duration_s = 0.0;
   int metrics_port = 0;
   std::string metrics_bind = "127.0.0.1";
+  std::string qos;  // empty: the project's (or $SHIPLAND_QOS_FILE)
   std::vector<std::string> expect = {"vessel_motion", "quadrotor_plant", "disturbance_observer",
                                      "landing_controller"};
 };
@@ -38,7 +39,8 @@ int RunMonitor(const MonitorOptions& o) {
   setenv("SKIP_DEFAULT_XML_FILE", "1", 1);
   try {
     dds::FastDdsLogGuard log_guard;
-    monitor::Monitor m(o.domain, dds::DefaultQosFile(), o.expect, o.window_s);
+    monitor::Monitor m(o.domain, o.qos.empty() ? dds::DefaultQosFile() : o.qos, o.expect,
+                       o.window_s);
     std::unique_ptr<monitor::MetricsExporter> metrics;
     if (o.metrics_port > 0) {
       metrics = std::make_unique<monitor::MetricsExporter>(o.metrics_bind, o.metrics_port);
@@ -108,6 +110,10 @@ Action AddMonitorCommand(CLI::App& app) {
       ->check(CLI::Range(0, 65535));
   sub->add_option("--metrics-bind", o->metrics_bind, "address the metrics endpoint listens on")
       ->capture_default_str();
+  sub->add_option("--qos", o->qos,
+                  "Fast DDS XML QoS file; on a deployed host, the fastdds_HOST.xml its launch "
+                  "wrote (same transport and discovery)")
+      ->check(CLI::ExistingFile);
   sub->add_option("--expect", o->expect, "components that must be there")->capture_default_str();
   return [o] { return RunMonitor(*o); };
 }

@@ -117,6 +117,22 @@ std::string MapReader::OneOf(const std::string& key, const std::vector<std::stri
            list);
 }
 
+std::string MapReader::Text(const std::string& key) {
+  const YAML::Node n = Required(key, "a text");
+  if (!n.IsScalar() || n.Scalar().empty()) {
+    Fail(n, key, "expected a non-empty text, got '" + YAML::Dump(n) + "'");
+  }
+  return n.Scalar();
+}
+
+bool MapReader::Bool(const std::string& key) {
+  const YAML::Node n = Required(key, "true or false");
+  if (n.IsScalar() && (n.Scalar() == "true" || n.Scalar() == "false")) return n.Scalar() == "true";
+  Fail(n, key,
+       "'" + (n.IsScalar() ? n.Scalar() : YAML::Dump(n)) +
+           "' is not allowed: must be true or false");
+}
+
 void MapReader::Finish() const {
   for (auto it = node_.begin(); it != node_.end(); ++it) {
     const std::string key = it->first.as<std::string>();

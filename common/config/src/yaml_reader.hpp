@@ -27,6 +27,8 @@ class MapReader {
   double Number(const std::string& key, const NumberCheck& check);
   std::uint64_t Unsigned(const std::string& key);
   std::string OneOf(const std::string& key, const std::vector<std::string>& allowed);
+  std::string Text(const std::string& key);  // a non-empty scalar
+  bool Bool(const std::string& key);          // true or false
   template <int N>
   Eigen::Matrix<double, N, 1> Vector(const std::string& key, const NumberCheck& check);
 

@@ -59,6 +59,12 @@ Participant::~Participant() {
 
 eprosima::fastdds::dds::Topic* Participant::CreateTopic(const std::string& name,
                                                         eprosima::fastdds::dds::TypeSupport& type) {
+  // Endpoints announce their type by name only, not with its TypeObject: Debian's Fast DDS 2.9
+  // discovery server (fast-discovery-server) was seen to crash (SIGSEGV in
+  // TypeObjectFactory::get_type_name) on the type objects of shipland's clients, and no
+  // shipland process needs them (recordings carry the IDL text).
+  type->auto_fill_type_object(false);
+  type->auto_fill_type_information(false);
   if (type.register_type(participant_) != ReturnCode_t::RETCODE_OK) {
     // Already registered by another topic of the same type is fine; anything else is not.
     if (participant_->find_type(type.get_type_name()).empty()) {

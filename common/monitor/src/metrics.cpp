@@ -130,10 +130,11 @@ void MetricsExporter::Update(const Snapshot& s) {
     impl_->lost.Add(l).Set(static_cast<double>(t.samples_lost));
     impl_->live.Add(l).Set(static_cast<double>(t.liveliness_changes));
     impl_->age_p99.Add(l).Set(t.age_p99_us);
-    auto& h = impl_->latency.Add({{"topic", t.topic},
-                                  {"consumer", t.consumer},
-                                  {"clock", t.latency_cross_host ? "system" : "steady"}},
-                                 kBuckets);
+    auto& h =
+        impl_->latency.Add({{"topic", t.topic},
+                            {"consumer", t.consumer},
+                            {"clock", ClockName(t.latency_cross_host, t.clocks_synchronised)}},
+                           kBuckets);
     std::vector<double> increments(kBuckets.size() + 1, 0.0);
     double sum = 0.0;
     std::size_t b = 0;

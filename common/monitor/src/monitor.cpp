@@ -125,6 +125,7 @@ Snapshot Monitor::Take() {
       v.deadline_missed = in.deadline_missed();
       v.samples_lost = in.samples_lost();
       v.liveliness_changes = in.liveliness_changes();
+      v.clocks_synchronised = s.clocks_synchronised();
       if (in.deadline_missed() > 0) snap.any_deadline_missed = true;
       // Each status's histograms cover the period before it: the oldest one's lies before
       // the window, unless it is the only one.
@@ -190,15 +191,19 @@ std::string FormatTable(const Snapshot& s, int domain) {
     std::snprintf(t, sizeof(t), "%.0f/%.0f/%.0f", a, b, c);
     return std::string(t);
   };
-  bool any_cross = false;
+  bool any_cross = false, any_unsynced = false;
   for (const auto& t : s.inputs) {
     const bool cross = t.latency_cross_host || t.age_cross_host;
     any_cross = any_cross || cross;
+    any_unsynced = any_unsynced || (cross && !t.clocks_synchronised);
     std::snprintf(line, sizeof(line), "%-30s %-20s %8.1f %27s %27s %-7s %8llu %5llu %5llu\n",
                   t.topic.c_str(), t.consumer.c_str(), t.rate_hz,
                   triple(t.latency_p50_us, t.latency_p99_us, t.latency_max_us).c_str(),
                   t.used > 0 ? triple(t.age_p50_us, t.age_p99_us, t.age_max_us).c_str() : "-",
-                  cross ? "system*" : "steady", static_cast<unsigned long long>(t.deadline_missed),
+                  !cross                  ? "steady"
+                  : t.clocks_synchronised ? "system*"
+                                          : "unsync!",
+                  static_cast<unsigned long long>(t.deadline_missed),
                   static_cast<unsigned long long>(t.samples_lost),
                   static_cast<unsigned long long>(t.liveliness_changes));
     o << line;
@@ -206,7 +211,16 @@ std::string FormatTable(const Snapshot& s, int domain) {
   if (any_cross) {
     o << "* cross-host: latency on the system clock, as good as the hosts' clock synchronisation\n";
   }
+  if (any_unsynced) {
+    o << "! cross-host with clocks the deployment calls unsynchronised: latency and age are "
+         "not usable (rates and deadline misses are)\n";
+  }
   return o.str();
+}
+
+std::string ClockName(bool cross_host, bool clocks_synchronised) {
+  if (!cross_host) return "steady";
+  return clocks_synchronised ? "system" : "system-unsynchronised";
 }
 
 nlohmann::json ToJson(const Snapshot& s) {
@@ -234,10 +248,11 @@ nlohmann::json ToJson(const Snapshot& s) {
          {"rate_hz", t.rate_hz},
          {"latency_us",
           {{"p50", t.latency_p50_us}, {"p99", t.latency_p99_us}, {"max", t.latency_max_us}}},
-         {"latency_clock", t.latency_cross_host ? "system" : "steady"},
+         {"latency_clock", ClockName(t.latency_cross_host, t.clocks_synchronised)},
          {"age_at_use_us", {{"p50", t.age_p50_us}, {"p99", t.age_p99_us}, {"max", t.age_max_us}}},
-         {"age_clock", t.age_cross_host ? "system" : "steady"},
+         {"age_clock", ClockName(t.age_cross_host, t.clocks_synchronised)},
          {"cross_host", t.latency_cross_host || t.age_cross_host},
+         {"clocks_synchronised", t.clocks_synchronised},
          {"received", t.received},
          {"used", t.used},
          {"deadline_missed", t.deadline_missed},

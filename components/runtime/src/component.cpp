@@ -38,9 +38,11 @@ Component::Component(std::string name, const Options& options)
       config_(config::LoadScenarioFile(options.config)),
       mode_(options.mode.empty() ? config::ToString(config_.timing.mode)
                                  : config::ToString(config::ParseTimingMode(options.mode))),
-      host_(HostName()),
+      host_(options.host_name.empty() ? HostName() : options.host_name),
       with_recorder_(options.with_recorder),
+      clocks_synchronised_(options.clocks_synchronised),
       started_(std::chrono::steady_clock::now()) {
+  if (options.startup_timeout_s > 0) config_.timing.startup_timeout_s = options.startup_timeout_s;
   const std::string qos = options.qos_file.empty() ? dds::DefaultQosFile() : options.qos_file;
   participant_ =
       std::make_unique<dds::Participant>(options.domain, qos, dds::topics::kParticipantProfile);
@@ -156,6 +158,7 @@ void Component::PublishStatus(msg::ComponentState state) {
     offered += out.counters->offered_deadline_missed.load();
   }
   s.samples_published(published);
+  s.clocks_synchronised(clocks_synchronised_);
   rusage usage{};
   getrusage(RUSAGE_SELF, &usage);
   s.cpu_time_s(static_cast<double>(usage.ru_utime.tv_sec + usage.ru_stime.tv_sec) +
@@ -237,6 +240,15 @@ int RunComponent(int argc, char** argv, const std::string& name, const std::stri
   app.add_option("--qos", o.qos_file, "Fast DDS XML QoS profile file (default: the project's)");
   app.add_flag("--with-recorder", o.with_recorder,
                "a recorder reads every output: wait until it is subscribed before the first step");
+  app.add_option("--startup-timeout", o.startup_timeout_s,
+                 "seconds to wait for every peer before the first step (default: the scenario's "
+                 "timing.startup_timeout_s)")
+      ->check(CLI::PositiveNumber);
+  app.add_option("--host-name", o.host_name,
+                 "the host named in ComponentStatus (default: this machine's host name)");
+  app.add_flag("!--clocks-unsynchronised", o.clocks_synchronised,
+               "this host's clock is not synchronised with the others': ComponentStatus says so "
+               "and the monitor marks cross-host latency as unusable");
   if (add_options) add_options(app);
   try {
     app.parse(argc, argv);

@@ -44,6 +44,9 @@ struct InputView {
   bool latency_cross_host = false;
   double age_p50_us = 0.0, age_p99_us = 0.0, age_max_us = 0.0;
   bool age_cross_host = false;
+  // The consumer's deployment says its clock is synchronised with the other hosts'; when not,
+  // cross-host figures are marked unusable.
+  bool clocks_synchronised = true;
   std::uint64_t received = 0, used = 0;  // totals since the consumer started
   std::uint64_t deadline_missed = 0, samples_lost = 0, liveliness_changes = 0;  // totals
   // Publish -> receive histogram of the statuses that arrived since the previous Take() (for
@@ -75,6 +78,10 @@ class Monitor {
 };
 
 std::string FormatTable(const Snapshot& s, int domain);
+
+// The clock a figure was taken on: "steady" (same host), "system" (cross-host, clocks
+// synchronised) or "system-unsynchronised" (cross-host, clocks not synchronised: unusable).
+std::string ClockName(bool cross_host, bool clocks_synchronised);
 
 // The snapshot's figures in the Prometheus text format on http://BIND:PORT/metrics
 // (prometheus-cpp): gauges per component and input, counters' totals, and a histogram of the

@@ -27,7 +27,10 @@ struct Options {
   std::string log_level = "info";
   std::string mode;  // empty: the scenario's timing.mode
   std::string qos_file;
-  bool with_recorder = false;  // a recorder subscribes to every output: wait for it too
+  bool with_recorder = false;       // a recorder subscribes to every output: wait for it too
+  double startup_timeout_s = 0;     // > 0: replaces the scenario's timing.startup_timeout_s
+  std::string host_name;            // the host named in ComponentStatus; empty: gethostname()
+  bool clocks_synchronised = true;  // whether cross-host latency figures can be trusted
 };
 
 class Component {
@@ -125,6 +128,7 @@ class Component {
   std::string mode_;
   std::string host_;
   bool with_recorder_;
+  bool clocks_synchronised_;
   std::unique_ptr<dds::Participant> participant_;
   std::unique_ptr<dds::Writer<msg::ComponentStatusPubSubType>> status_writer_;
   dds::Signal signal_;

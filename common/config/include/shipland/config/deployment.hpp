@@ -1,0 +1,63 @@
+// Deployment manifests (deploy/*.yaml): which host runs which component, and how each host's
+// processes discover the others and which transports they use. `shipland launch --deploy M
+// --host H` starts the part of H.
+#pragma once
+
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "shipland/config/scenario_config.hpp"
+
+namespace shipland::config {
+
+// What a manifest places: the four components and the recorder.
+const std::vector<std::string>& DeployableProcesses();
+
+struct DiscoveryConfig {
+  enum class Kind { kMulticast, kServer };
+  Kind kind = Kind::kMulticast;
+  std::string server_host;  // kServer: the manifest host the server listens on
+  int server_port = 11811;
+  bool start_server = true;  // kServer: that host's launch runs `fastdds discovery` itself
+};
+
+enum class Transport {
+  kShmUdp,  // shared memory (and data-sharing) between processes of a host, UDP to others
+  kUdp,     // UDP only, data-sharing off: every sample goes through the network stack
+};
+const char* ToString(Transport t);
+
+struct HostConfig {
+  std::string name;
+  std::string address;         // IPv4, or empty
+  std::string interface_name;  // or a network interface whose IPv4 address is meant
+  Transport transport = Transport::kShmUdp;
+  DiscoveryConfig discovery;
+  std::string log_dir = "logs";  // relative to the launch's --out unless absolute
+};
+
+struct Deployment {
+  std::string file;
+  std::optional<int> domain;
+  bool clocks_synchronised = true;
+  double peer_timeout_s = 60.0;
+  std::vector<HostConfig> hosts;
+  std::map<std::string, std::string> placement;  // process -> host name
+
+  const HostConfig* FindHost(const std::string& name) const;
+  // The processes placed on a host, in DeployableProcesses() order.
+  std::vector<std::string> On(const std::string& host) const;
+  std::string HostNames() const;  // "ship, air"
+};
+
+// Everything on one host called "local", multicast discovery, shared memory + UDP: what
+// `shipland launch` does without --deploy.
+Deployment LocalDeployment();
+
+// Throws ConfigError naming file, line, key, value and what is allowed.
+Deployment LoadDeploymentFile(const std::string& path);
+Deployment LoadDeploymentText(const std::string& yaml, const std::string& source);
+
+}  // namespace shipland::config

@@ -1,0 +1,222 @@
+#include "shipland/config/deployment.hpp"
+
+#include <arpa/inet.h>
+
+#include <algorithm>
+#include <set>
+
+#include "yaml_reader.hpp"
+
+namespace shipland::config {
+
+namespace {
+
+const char* const kTransports[] = {"shm+udp", "udp"};
+
+Transport ParseTransport(MapReader& r) {
+  return r.OneOf("transport", {"shm+udp", "udp"}) == "udp" ? Transport::kUdp : Transport::kShmUdp;
+}
+
+DiscoveryConfig ParseDiscovery(MapReader d) {
+  DiscoveryConfig out;
+  out.kind = d.OneOf("kind", {"multicast", "server"}) == "server"
+                 ? DiscoveryConfig::Kind::kServer
+                 : DiscoveryConfig::Kind::kMulticast;
+  if (out.kind == DiscoveryConfig::Kind::kServer) {
+    out.server_host = d.Text("server_host");
+    if (d.Has("server_port")) {
+      const double port = d.Number("server_port", [](double v) {
+        return v >= 1 && v <= 65535 && v == static_cast<int>(v) ? std::string()
+                                                                : "must be a port, 1..65535";
+      });
+      out.server_port = static_cast<int>(port);
+    }
+    if (d.Has("start_server")) out.start_server = d.Bool("start_server");
+  } else {
+    // The server keys mean nothing for multicast, but a manifest may keep them for switching.
+    for (const char* k : {"server_host", "server_port", "start_server"}) d.Has(k);
+  }
+  d.Finish();
+  return out;
+}
+
+bool IsIPv4(const std::string& text) {
+  in_addr a{};
+  return inet_pton(AF_INET, text.c_str(), &a) == 1;
+}
+
+Deployment Parse(const YAML::Node& root, const std::string& file) {
+  if (!root.IsDefined() || root.IsNull()) throw ConfigError(file + ": the file is empty");
+  MapReader top(root, "", file);
+  Deployment d;
+  d.file = file;
+  if (top.Has("domain")) {
+    d.domain = static_cast<int>(top.Number("domain", [](double v) {
+      return v >= 0 && v <= 232 && v == static_cast<int>(v) ? std::string()
+                                                            : "must be a DDS domain id, 0..232";
+    }));
+  }
+  if (top.Has("clocks")) {
+    d.clocks_synchronised =
+        top.OneOf("clocks", {"synchronised", "unsynchronised"}) == "synchronised";
+  }
+  if (top.Has("peer_timeout_s")) d.peer_timeout_s = top.Number("peer_timeout_s", Positive());
+  HostConfig defaults;
+  if (top.Has("transport")) defaults.transport = ParseTransport(top);
+  if (top.Has("discovery")) defaults.discovery = ParseDiscovery(top.Map("discovery"));
+  if (top.Has("log_dir")) defaults.log_dir = top.Text("log_dir");
+
+  MapReader hosts = top.Map("hosts");
+  for (auto it = hosts.node().begin(); it != hosts.node().end(); ++it) {
+    const std::string name = it->first.as<std::string>();
+    hosts.Has(name);
+    for (const auto& h : d.hosts) {
+      if (h.name == name) hosts.Fail(it->first, name, "the host is named twice");
+    }
+    HostConfig h = defaults;
+    h.name = name;
+    if (it->second.IsNull()) hosts.Fail(it->first, name, "expected address: or interface:");
+    MapReader r(it->second, hosts.KeyPath(name), file);
+    if (r.Has("address")) {
+      h.address = r.Text("address");
+      if (!IsIPv4(h.address)) {
+        r.Fail(r.node()["address"], "address",
+               "'" + h.address + "' is not allowed: must be an IPv4 address such as 10.0.0.2");
+      }
+    }
+    if (r.Has("interface")) {
+      h.interface_name = r.Text("interface");
+      if (h.interface_name.size() > 15 ||
+          h.interface_name.find_first_of("/ \t:") != std::string::npos) {
+        r.Fail(r.node()["interface"], "interface",
+               "'" + h.interface_name + "' is not allowed: must be a network interface name");
+      }
+    }
+    if (r.Has("transport")) h.transport = ParseTransport(r);
+    if (r.Has("discovery")) h.discovery = ParseDiscovery(r.Map("discovery"));
+    if (r.Has("log_dir")) h.log_dir = r.Text("log_dir");
+    r.Finish();
+    d.hosts.push_back(h);
+  }
+  if (d.hosts.empty()) top.Fail(hosts.node(), "hosts", "name at least one host");
+
+  MapReader placed = top.Map("components");
+  const auto& known = DeployableProcesses();
+  for (auto it = placed.node().begin(); it != placed.node().end(); ++it) {
+    const std::string process = it->first.as<std::string>();
+    placed.Has(process);
+    if (std::find(known.begin(), known.end(), process) == known.end()) {
+      std::string list;
+      for (const auto& k : known) list += (list.empty() ? "" : ", ") + k;
+      placed.Fail(it->first, process, "unknown component; allowed: " + list);
+    }
+    if (d.placement.count(process)) {
+      placed.Fail(it->first, process,
+                  "assigned twice (to " + d.placement[process] + " and to " +
+                      (it->second.IsScalar() ? it->second.Scalar() : "?") +
+                      "): a component runs on one host");
+    }
+    const std::string host = it->second.IsScalar() ? it->second.Scalar() : "";
+    if (d.FindHost(host) == nullptr) {
+      placed.Fail(it->second, process,
+                  "'" + (it->second.IsScalar() ? host : YAML::Dump(it->second)) +
+                      "' is not a host of this manifest; hosts: " + d.HostNames());
+    }
+    d.placement[process] = host;
+  }
+  for (const auto& p : known) {
+    if (p == "recorder") continue;
+    if (!d.placement.count(p)) {
+      placed.Fail(placed.node(), p, "not assigned to any host: every component runs somewhere");
+    }
+  }
+  // The recorder, when not placed, runs beside the landing controller.
+  if (!d.placement.count("recorder")) d.placement["recorder"] = d.placement["landing_controller"];
+  placed.Finish();
+  top.Finish();
+
+  for (const auto& h : d.hosts) {
+    if (h.discovery.kind != DiscoveryConfig::Kind::kServer) continue;
+    const HostConfig* server = d.FindHost(h.discovery.server_host);
+    if (server == nullptr) {
+      throw ConfigError(file + ": discovery.server_host: '" + h.discovery.server_host +
+                        "' is not a host of this manifest; hosts: " + d.HostNames());
+    }
+    if (server->address.empty()) {
+      throw ConfigError(file + ": hosts." + server->name +
+                        ": the discovery server's host needs an address: (the other hosts "
+                        "connect to it)");
+    }
+  }
+  return d;
+}
+
+}  // namespace
+
+const std::vector<std::string>& DeployableProcesses() {
+  static const std::vector<std::string> k = {
+      "vessel_motion", "quadrotor_plant", "disturbance_observer", "landing_controller", "recorder"};
+  return k;
+}
+
+const char* ToString(Transport t) {
+  return kTransports[t == Transport::kUdp ? 1 : 0];
+}
+
+const HostConfig* Deployment::FindHost(const std::string& name) const {
+  for (const auto& h : hosts) {
+    if (h.name == name) return &h;
+  }
+  return nullptr;
+}
+
+std::vector<std::string> Deployment::On(const std::string& host) const {
+  std::vector<std::string> out;
+  for (const auto& p : DeployableProcesses()) {
+    const auto it = placement.find(p);
+    if (it != placement.end() && it->second == host) out.push_back(p);
+  }
+  return out;
+}
+
+std::string Deployment::HostNames() const {
+  std::string out;
+  for (const auto& h : hosts) out += (out.empty() ? "" : ", ") + h.name;
+  return out;
+}
+
+Deployment LocalDeployment() {
+  Deployment d;
+  d.file = "(everything on this machine)";
+  HostConfig h;
+  h.name = "local";
+  d.hosts.push_back(h);
+  for (const auto& p : DeployableProcesses()) d.placement[p] = "local";
+  return d;
+}
+
+Deployment LoadDeploymentFile(const std::string& path) {
+  YAML::Node root;
+  try {
+    root = YAML::LoadFile(path);
+  } catch (const YAML::BadFile&) {
+    throw ConfigError(path + ": cannot open the deployment manifest");
+  } catch (const YAML::ParserException& e) {
+    throw ConfigError(path + ":" + std::to_string(e.mark.line + 1) + ":" +
+                      std::to_string(e.mark.column + 1) + ": not valid YAML: " + e.msg);
+  }
+  return Parse(root, path);
+}
+
+Deployment LoadDeploymentText(const std::string& yaml, const std::string& source) {
+  YAML::Node root;
+  try {
+    root = YAML::Load(yaml);
+  } catch (const YAML::ParserException& e) {
+    throw ConfigError(source + ":" + std::to_string(e.mark.line + 1) + ":" +
+                      std::to_string(e.mark.column + 1) + ": not valid YAML: " + e.msg);
+  }
+  return Parse(root, source);
+}
+
+}  // namespace shipland::config

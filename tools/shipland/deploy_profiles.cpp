@@ -1,0 +1,124 @@
+#include "deploy_profiles.hpp"
+
+#include <arpa/inet.h>
+#include <ifaddrs.h>
+#include <netinet/in.h>
+#include <tinyxml2.h>
+
+#include <stdexcept>
+
+namespace shipland::tools {
+
+namespace {
+
+using tinyxml2::XMLElement;
+
+XMLElement* Child(XMLElement* parent, const char* name) {
+  XMLElement* e = parent->FirstChildElement(name);
+  if (e == nullptr) e = parent->InsertNewChildElement(name);
+  return e;
+}
+
+XMLElement* AddText(XMLElement* parent, const char* name, const std::string& text) {
+  XMLElement* e = parent->InsertNewChildElement(name);
+  e->SetText(text.c_str());
+  return e;
+}
+
+}  // namespace
+
+std::string HostAddress(const config::HostConfig& h) {
+  if (!h.address.empty()) return h.address;
+  if (h.interface_name.empty()) return "";
+  ifaddrs* list = nullptr;
+  if (getifaddrs(&list) != 0) throw std::runtime_error("cannot list the network interfaces");
+  std::string found;
+  bool exists = false;
+  for (ifaddrs* i = list; i != nullptr; i = i->ifa_next) {
+    if (i->ifa_name == nullptr || h.interface_name != i->ifa_name) continue;
+    exists = true;
+    if (i->ifa_addr != nullptr && i->ifa_addr->sa_family == AF_INET) {
+      char buf[INET_ADDRSTRLEN] = {0};
+      inet_ntop(AF_INET, &reinterpret_cast<sockaddr_in*>(i->ifa_addr)->sin_addr, buf, sizeof(buf));
+      found = buf;
+      break;
+    }
+  }
+  freeifaddrs(list);
+  if (found.empty()) {
+    throw std::runtime_error("host " + h.name + ": interface '" + h.interface_name + "' " +
+                             (exists ? "has no IPv4 address" : "does not exist on this machine"));
+  }
+  return found;
+}
+
+bool NeedsOwnProfiles(const config::HostConfig& h) {
+  return h.transport == config::Transport::kUdp ||
+         h.discovery.kind == config::DiscoveryConfig::Kind::kServer;
+}
+
+void WriteHostProfiles(const std::string& base_xml, const config::HostConfig& h,
+                       const std::string& server_address, const std::string& out_xml) {
+  tinyxml2::XMLDocument doc;
+  if (doc.LoadFile(base_xml.c_str()) != tinyxml2::XML_SUCCESS) {
+    throw std::runtime_error(base_xml + ": cannot read the QoS profiles: " + doc.ErrorStr());
+  }
+  XMLElement* dds = doc.FirstChildElement("dds");
+  XMLElement* profiles = dds ? dds->FirstChildElement("profiles") : nullptr;
+  if (profiles == nullptr) throw std::runtime_error(base_xml + ": no <dds><profiles>");
+  const bool udp = h.transport == config::Transport::kUdp;
+  bool participant_found = false;
+  for (XMLElement* e = profiles->FirstChildElement(); e != nullptr; e = e->NextSiblingElement()) {
+    const std::string tag = e->Name();
+    if (tag == "participant" && e->Attribute("profile_name", "shipland.participant")) {
+      participant_found = true;
+      XMLElement* rtps = Child(e, "rtps");
+      if (udp) {
+        XMLElement* transports = Child(rtps, "userTransports");
+        for (XMLElement* id = transports->FirstChildElement("transport_id"); id != nullptr;) {
+          XMLElement* next = id->NextSiblingElement("transport_id");
+          if (id->GetText() != nullptr && std::string(id->GetText()) == "shipland_shm") {
+            transports->DeleteChild(id);
+          }
+          id = next;
+        }
+      }
+      if (h.discovery.kind == config::DiscoveryConfig::Kind::kServer) {
+        XMLElement* dc = Child(Child(rtps, "builtin"), "discovery_config");
+        XMLElement* protocol = doc.NewElement("discoveryProtocol");
+        protocol->SetText("CLIENT");
+        dc->InsertFirstChild(protocol);
+        XMLElement* server =
+            Child(dc, "discoveryServersList")->InsertNewChildElement("RemoteServer");
+        server->SetAttribute("prefix", kDiscoveryServerPrefix);
+        XMLElement* locator = server->InsertNewChildElement("metatrafficUnicastLocatorList")
+                                  ->InsertNewChildElement("locator");
+        XMLElement* v4 = locator->InsertNewChildElement("udpv4");
+        AddText(v4, "address", server_address);
+        AddText(v4, "port", std::to_string(h.discovery.server_port));
+      }
+    } else if (udp && (tag == "data_writer" || tag == "data_reader")) {
+      XMLElement* sharing = Child(Child(e, "qos"), "data_sharing");
+      sharing->DeleteChildren();
+      AddText(sharing, "kind", "OFF");
+    }
+  }
+  if (!participant_found) {
+    throw std::runtime_error(base_xml + ": no participant profile 'shipland.participant'");
+  }
+  doc.InsertAfterChild(
+      doc.FirstChild(),
+      doc.NewComment(
+          (" written by shipland launch for host " + h.name + " (transport " +
+           config::ToString(h.transport) + ", discovery " +
+           (h.discovery.kind == config::DiscoveryConfig::Kind::kServer
+                ? "server " + server_address + ":" + std::to_string(h.discovery.server_port)
+                : std::string("multicast")) +
+           ") from " + base_xml + " ")
+              .c_str()));
+  if (doc.SaveFile(out_xml.c_str()) != tinyxml2::XML_SUCCESS) {
+    throw std::runtime_error(out_xml + ": cannot write the host's QoS profiles");
+  }
+}
+
+}  // namespace shipland::tools
