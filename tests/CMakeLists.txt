@@ -10,6 +10,7 @@ add_executable(shipland_unit_tests
   unit/test_controller.cpp
   unit/test_closed_loop.cpp
   unit/test_config.cpp
+  unit/test_deployment.cpp
   unit/test_replay.cpp)
 target_link_libraries(shipland_unit_tests PRIVATE shipland_config shipland_io shipland_sim shipland_replay
                                                   GTest::gtest_main)
@@ -76,10 +77,12 @@ shipland_integration_test(monitor_realtime $<TARGET_FILE:shipland>)
 shipland_integration_test(bench_runs $<TARGET_FILE:shipland>)
 # Deployment over two hosts: network namespaces (root; reported as skipped, with the reason,
 # where they cannot be made).
+shipland_integration_test(deploy_errors $<TARGET_FILE:shipland> ${PROJECT_SOURCE_DIR}/deploy)
 shipland_integration_test(two_hosts $<TARGET_FILE:shipland> ${PROJECT_SOURCE_DIR}/deploy/ship-air.yaml)
-set_tests_properties(integration.two_hosts PROPERTIES SKIP_RETURN_CODE 77)
+shipland_integration_test(link_cut $<TARGET_FILE:shipland> ${PROJECT_SOURCE_DIR}/deploy/ship-air.yaml)
+set_tests_properties(integration.two_hosts integration.link_cut PROPERTIES SKIP_RETURN_CODE 77)
 # The realtime tests measure behaviour on the steady clock: they run alone, so that the other
 # multi-process tests do not take their CPU.
 set_tests_properties(integration.realtime_closes_loop integration.replay_rate
-  integration.monitor_realtime integration.bench_runs
+  integration.monitor_realtime integration.bench_runs integration.link_cut
   PROPERTIES RUN_SERIAL TRUE)

@@ -25,6 +25,11 @@ run() {
     pids+=($!)
     [ "$h" = "$first" ] && sleep 3
   done
+  if [ "${WATCH:-}" = 1 ]; then  # what a monitor on air says about the clocks
+    sleep 3
+    ip netns exec "$AIR" "$shipland" monitor --domain 42 --qos "$work/$name/air/fastdds_air.xml" --json \
+      --duration 3 > "$work/$name.monitor.jsonl" 2> "$work/$name.monitor.log" || true
+  fi
   for i in 0 1; do
     wait "${pids[$i]}" || { tail -n 30 "$work/$name".*.log; fail "$name: a host's launch failed"; }
   done
@@ -42,9 +47,19 @@ netns_multicast on
 run multicast "$manifest" air ship
 
 netns_multicast off  # nothing but the discovery server can introduce the hosts now
-sed 's/^  kind: multicast .*/  kind: server/' "$manifest" > "$work/ship-air-server.yaml"
+# ... and with clocks the manifest calls unsynchronised, which the monitor must say.
+sed -e 's/^  kind: multicast .*/  kind: server/' -e 's/^clocks: synchronised .*/clocks: unsynchronised/' \
+  "$manifest" > "$work/ship-air-server.yaml"
 grep -q '^  kind: server' "$work/ship-air-server.yaml" || fail "could not switch the manifest to a discovery server"
-run server "$work/ship-air-server.yaml" ship air
+WATCH=1 run server "$work/ship-air-server.yaml" ship air
 grep -q "discovery server on 10.77.0.1:11811" "$work/server.ship.log" || fail "ship did not start the discovery server"
 grep -q "CLIENT" "$work/server/air/fastdds_air.xml" || fail "air's profiles are not a discovery client's"
+/usr/bin/python3 - "$work/server.monitor.jsonl" <<'PY' || fail "the monitor's clock marks"
+import json, sys
+s = [json.loads(l) for l in open(sys.argv[1]) if l.startswith("{")][-1]
+clock = {(i["topic"], i["consumer"]): i["latency_clock"] for i in s["inputs"]}
+print("latency clocks seen on air:", sorted(set(clock.values())))
+assert clock[("shipland/vessel_state", "landing_controller")] == "system-unsynchronised", clock
+assert clock[("shipland/quadrotor_state", "landing_controller")] == "steady", clock
+PY
 echo "two hosts match shipland sim with multicast discovery and with a discovery server"

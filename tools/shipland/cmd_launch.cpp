@@ -333,7 +333,7 @@ int RunLaunch(const LaunchOptions& o) {
     const auto startup_timeout =
         std::chrono::duration<double>(cfg.timing.startup_timeout_s + o.status_timeout_s);
     const auto peer_timeout = std::chrono::duration<double>(plan.peer_timeout_s);
-    std::set<std::string> discovered;
+    std::set<std::string> discovered, silent;
     // The components of the other hosts, through their ComponentStatus: discovered within the
     // peer timeout, and publishing until they stop. Counts the problems it logged.
     auto check_remote = [&](Clock::time_point now) {
@@ -358,9 +358,20 @@ int RunLaunch(const LaunchOptions& o) {
           continue;
         }
         if (discovered.insert(c).second) spdlog::info("discovered {}", Where(plan, c));
-        if (now - it->second > status_timeout && last_state[c] != msg::STOPPED) {
-          spdlog::error("{} stopped publishing ComponentStatus ({:.1f} s since the last)",
-                        Where(plan, c), std::chrono::duration<double>(now - it->second).count());
+        // Another host's silence may be the network's: warn, and give up only after the peer
+        // timeout (a link that comes back brings the streams back without a restart).
+        const double silent_s = std::chrono::duration<double>(now - it->second).count();
+        if (last_state[c] == msg::STOPPED || now - it->second <= status_timeout) {
+          if (silent.erase(c)) spdlog::info("{} is heard again", Where(plan, c));
+          continue;
+        }
+        if (silent.insert(c).second) {
+          spdlog::warn("no ComponentStatus from {} for {:.1f} s: is the link to {} down?",
+                       Where(plan, c), silent_s, plan.deployment.placement.at(c));
+        }
+        if (now - it->second > peer_timeout) {
+          spdlog::error("{} has been silent for {:.0f} s (the peer timeout)", Where(plan, c),
+                        silent_s);
           ++problems;
         }
       }
