@@ -4,18 +4,8 @@
 # appear gives up after the peer timeout naming the missing component and its host (exit 1),
 # leaving no process behind; deploy/local.yaml runs like a plain launch.
 source "$(dirname "$0")/lib.sh"
-set +e
 shipland=$1 paper=$2 work=$3 deploy=$4
 rm -rf "$work"; mkdir -p "$work"
-failed=0
-expect() {  # expect STATUS PATTERN -- command...
-  local want=$1 pattern=$2; shift 3
-  local out status
-  out=$("$@" 2>&1); status=$?
-  if [ "$status" -ne "$want" ] || ! grep -q -- "$pattern" <<<"$out"; then
-    echo "FAILED: $* -> status $status (want $want), output:"; echo "$out"; failed=1
-  fi
-}
 scenario_variant "$paper" "$work/paper.yaml" 2.0
 m=$deploy/ship-air.yaml
 expect 2 "names 2 hosts (ship, air): say which this one is with --host" -- "$shipland" launch "$work/paper.yaml" --deploy "$m" --out "$work/o"
@@ -30,7 +20,7 @@ sed 's/address: 10.77.0.2/interface: nosuch0/' "$m" > "$work/iface.yaml"
 expect 2 "host air: interface 'nosuch0' does not exist on this machine" -- "$shipland" launch "$work/paper.yaml" --deploy "$work/iface.yaml" --host air --out "$work/o"
 sed 's/^domain: 42.*//' "$m" > "$work/nodomain.yaml"
 expect 2 "must agree on a DDS domain" -- "$shipland" launch "$work/paper.yaml" --deploy "$work/nodomain.yaml" --host air --out "$work/o"
-[ -d "$work/o/logs" ] && { echo "FAILED: a refused launch created $work/o/logs"; failed=1; }
+[ -d "$work/o/logs" ] && { echo "FAILED: a refused launch created $work/o/logs"; expect_failed=1; }
 
 # Air alone on this machine: its components wait, the launch gives up after the peer timeout.
 sed -e 's/10.77.0.1/127.0.0.1/; s/10.77.0.2/127.0.0.1/' "$m" > "$work/loopback.yaml"
@@ -38,7 +28,7 @@ domain=$((211 + $$ % 10))
 start=$(date +%s)
 expect 1 "vessel_motion on ship (127.0.0.1) was not discovered within 3 s: start that host's part there (shipland launch .* --host ship)" -- \
   "$shipland" launch "$work/paper.yaml" --deploy "$work/loopback.yaml" --host air --domain $domain --peer-timeout 3 --out "$work/alone" --no-progress --no-plot
-[ $(( $(date +%s) - start )) -lt 30 ] || { echo "FAILED: the peer timeout took too long"; failed=1; }
+[ $(( $(date +%s) - start )) -lt 30 ] || { echo "FAILED: the peer timeout took too long"; expect_failed=1; }
 sleep 0.5
 assert_no_leftovers "$work/alone"
 
@@ -48,5 +38,5 @@ assert_no_leftovers "$work/alone"
 "$shipland" sim "$work/paper.yaml" --out "$work/sim" --no-progress 2> /dev/null
 "$shipland" compare "$work/sim/trajectory.csv" "$work/local/trajectory.csv" --tolerance 1e-9 > /dev/null \
   || fail "deploy/local.yaml differs from shipland sim"
-[ "$failed" -eq 0 ] || exit 1
+[ "$expect_failed" -eq 0 ] || exit 1
 echo "deployment errors are clear; a lone host times out naming its peer; local.yaml matches sim"

@@ -82,3 +82,15 @@ netns_teardown() {
 
 # packets NS IF rx|tx: the interface's packet counter in that namespace.
 packets() { ip netns exec "$1" cat "/sys/class/net/$2/statistics/$3_packets"; }
+
+# expect STATUS PATTERN -- COMMAND...: runs the command; unless it exits with STATUS and its
+# output matches PATTERN (grep), prints both and sets expect_failed=1 (the caller decides).
+expect_failed=0
+expect() {
+  local want=$1 pattern=$2; shift 3
+  local out status
+  out=$("$@" 2>&1) && status=0 || status=$?
+  if [ "$status" -ne "$want" ] || ! grep -q -- "$pattern" <<<"$out"; then
+    echo "FAILED: $* -> status $status (want $want), output:"; echo "$out"; expect_failed=1
+  fi
+}

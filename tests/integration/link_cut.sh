@@ -9,7 +9,7 @@ source "$(dirname "$0")/lib.sh"
 shipland=$1 paper=$2 work=$3 manifest=$4
 rm -rf "$work"; mkdir -p "$work"
 launchers=()
-trap 'for p in "${launchers[@]}"; do kill "$p" 2>/dev/null; done; netns_teardown' EXIT
+trap 'for p in "${launchers[@]}"; do kill "$p" 2>/dev/null || true; done; netns_teardown' EXIT
 netns_setup
 netns_multicast on
 scenario_variant "$paper" "$work/paper.yaml" 16.0

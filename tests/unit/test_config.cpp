@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "shipland/config/scenario_config.hpp"
+#include "text_fixture.hpp"
 
 using namespace shipland::config;
 
@@ -14,29 +15,16 @@ namespace {
 const std::string kPaperPath = std::string(SHIPLAND_SOURCE_DIR) + "/configs/paper.yaml";
 
 std::string PaperText() {
-  std::ifstream in(kPaperPath);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
+  return shipland::testing::ReadText(kPaperPath);
 }
 
 // The paper's text with one substring replaced (which must be there).
 std::string With(const std::string& from, const std::string& to) {
-  std::string t = PaperText();
-  const auto pos = t.find(from);
-  EXPECT_NE(pos, std::string::npos) << from;
-  if (pos != std::string::npos) t.replace(pos, from.size(), to);
-  return t;
+  return shipland::testing::Replaced(PaperText(), from, to);
 }
 
 std::string ErrorOf(const std::string& text) {
-  try {
-    LoadScenarioText(text, "bad.yaml");
-  } catch (const ConfigError& e) {
-    return e.what();
-  }
-  ADD_FAILURE() << "accepted";
-  return "";
+  return shipland::testing::RefusalOf([&] { LoadScenarioText(text, "bad.yaml"); });
 }
 
 void ExpectRefused(const std::string& text, const std::vector<std::string>& parts) {

@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "shipland/config/deployment.hpp"
+#include "text_fixture.hpp"
 
 using namespace shipland::config;
 
@@ -13,28 +14,15 @@ namespace {
 const std::string kShipAir = std::string(SHIPLAND_SOURCE_DIR) + "/deploy/ship-air.yaml";
 
 std::string ShipAirText() {
-  std::ifstream in(kShipAir);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
+  return shipland::testing::ReadText(kShipAir);
 }
 
 std::string With(const std::string& from, const std::string& to) {
-  std::string t = ShipAirText();
-  const auto pos = t.find(from);
-  EXPECT_NE(pos, std::string::npos) << from;
-  if (pos != std::string::npos) t.replace(pos, from.size(), to);
-  return t;
+  return shipland::testing::Replaced(ShipAirText(), from, to);
 }
 
 std::string ErrorOf(const std::string& text) {
-  try {
-    LoadDeploymentText(text, "bad.yaml");
-  } catch (const ConfigError& e) {
-    return e.what();
-  }
-  ADD_FAILURE() << "accepted";
-  return "";
+  return shipland::testing::RefusalOf([&] { LoadDeploymentText(text, "bad.yaml"); });
 }
 
 void ExpectContains(const std::string& text, const std::string& part) {
@@ -128,15 +116,11 @@ TEST(Deployment, BadValuesAreRefusedWithWhatIsAllowed) {
 }
 
 TEST(Deployment, ADiscoveryServerOnAnUnknownOrAddresslessHostIsRefused) {
-  auto replaced = [](std::string t, const std::string& from, const std::string& to) {
-    const auto pos = t.find(from);
-    EXPECT_NE(pos, std::string::npos) << from;
-    return pos == std::string::npos ? t : t.replace(pos, from.size(), to);
-  };
+  using shipland::testing::Replaced;
   const std::string server = With("kind: multicast", "kind: server");
-  ExpectContains(ErrorOf(replaced(server, "server_host: ship", "server_host: dock")),
+  ExpectContains(ErrorOf(Replaced(server, "server_host: ship", "server_host: dock")),
                  "discovery.server_host: 'dock' is not a host of this manifest");
-  ExpectContains(ErrorOf(replaced(server, "address: 10.77.0.1", "interface: eth0")),
+  ExpectContains(ErrorOf(Replaced(server, "address: 10.77.0.1", "interface: eth0")),
                  "hosts.ship: the discovery server's host needs an address:");
 }
 

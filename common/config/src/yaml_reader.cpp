@@ -31,6 +31,31 @@ NumberCheck OpenInterval(double lo, double hi, const std::string& unit) {
   };
 }
 
+namespace {
+ConfigError NotYaml(const std::string& source, const YAML::ParserException& e) {
+  return ConfigError(source + ":" + std::to_string(e.mark.line + 1) + ":" +
+                     std::to_string(e.mark.column + 1) + ": not valid YAML: " + e.msg);
+}
+}  // namespace
+
+YAML::Node LoadYamlFile(const std::string& path, const std::string& what) {
+  try {
+    return YAML::LoadFile(path);
+  } catch (const YAML::BadFile&) {
+    throw ConfigError(path + ": cannot open the " + what);
+  } catch (const YAML::ParserException& e) {
+    throw NotYaml(path, e);
+  }
+}
+
+YAML::Node LoadYamlText(const std::string& yaml, const std::string& source) {
+  try {
+    return YAML::Load(yaml);
+  } catch (const YAML::ParserException& e) {
+    throw NotYaml(source, e);
+  }
+}
+
 std::string Where(const std::string& file, const YAML::Node& n) {
   const YAML::Mark m = n.Mark();
   if (m.line < 0) return file;

@@ -28,7 +28,7 @@ class MapReader {
   std::uint64_t Unsigned(const std::string& key);
   std::string OneOf(const std::string& key, const std::vector<std::string>& allowed);
   std::string Text(const std::string& key);  // a non-empty scalar
-  bool Bool(const std::string& key);          // true or false
+  bool Bool(const std::string& key);         // true or false
   template <int N>
   Eigen::Matrix<double, N, 1> Vector(const std::string& key, const NumberCheck& check);
 
@@ -50,6 +50,11 @@ class MapReader {
   std::string file_;
   std::set<std::string> read_;
 };
+
+// A YAML document from a file or a text; throws ConfigError naming the file ("cannot open the
+// <what>") or the line and column where the YAML is not valid.
+YAML::Node LoadYamlFile(const std::string& path, const std::string& what);
+YAML::Node LoadYamlText(const std::string& yaml, const std::string& source);
 
 // Location prefix "file:line:column" of a node (1-based), or "file" when unknown.
 std::string Where(const std::string& file, const YAML::Node& n);
