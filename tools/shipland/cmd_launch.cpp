@@ -517,9 +517,10 @@ Action AddLaunchCommand(CLI::App& app) {
   auto o = std::make_shared<LaunchOptions>();
   CLI::App* sub = app.add_subcommand(
       "launch",
-      "Run a scenario as the four DDS component processes plus the recorder on this machine; "
-      "writes DIR/recording.sqlite, DIR/trajectory.csv, DIR/summary.json, the figures and "
-      "DIR/logs/");
+      "Run a scenario as the four DDS component processes plus the recorder on this machine "
+      "(with --deploy M --host H: the part of a deployment that host H runs); writes "
+      "DIR/recording.sqlite, DIR/trajectory.csv, DIR/summary.json, the figures and DIR/logs/ "
+      "(on the host with the recorder)");
   sub->add_option("scenario", o->scenario, "scenario file, e.g. configs/paper.yaml")
       ->required()
       ->check(CLI::ExistingFile);
