@@ -5,11 +5,11 @@
 #include <vector>
 
 #include "codecs.hpp"
-#include "shipland/recording/database.hpp"
 #include "shipland/config/scenario_config.hpp"
 #include "shipland/dds/conversions.hpp"
 #include "shipland/io/summary_json.hpp"
 #include "shipland/io/trajectory_csv.hpp"
+#include "shipland/recording/database.hpp"
 #include "shipland/recording/recording.hpp"
 #include "shipland/sim/simulator.hpp"
 

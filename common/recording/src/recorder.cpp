@@ -10,13 +10,13 @@
 
 #include "ShiplandTypesPubSubTypes.h"
 #include "codecs.hpp"
-#include "shipland/recording/database.hpp"
 #include "shipland/config/scenario_config.hpp"
 #include "shipland/dds/clock.hpp"
 #include "shipland/dds/conversions.hpp"
 #include "shipland/dds/endpoints.hpp"
 #include "shipland/dds/participant.hpp"
 #include "shipland/dds/topics.hpp"
+#include "shipland/recording/database.hpp"
 #include "shipland/recording/recording.hpp"
 
 namespace shipland::recording {
