@@ -22,8 +22,9 @@ sed 's/^domain: 42.*//' "$m" > "$work/nodomain.yaml"
 expect 2 "must agree on a DDS domain" -- "$shipland" launch "$work/paper.yaml" --deploy "$work/nodomain.yaml" --host air --out "$work/o"
 [ -d "$work/o/logs" ] && { echo "FAILED: a refused launch created $work/o/logs"; expect_failed=1; }
 
-# Air alone on this machine: its components wait, the launch gives up after the peer timeout.
-sed -e 's/10.77.0.1/127.0.0.1/; s/10.77.0.2/127.0.0.1/' "$m" > "$work/loopback.yaml"
+# Air alone on this machine: its components wait, the launch gives up after the peer timeout
+# (air names its interface, lo, rather than an address: it is looked up on this machine.)
+sed -e 's/10.77.0.1/127.0.0.1/; s/address: 10.77.0.2/interface: lo/' "$m" > "$work/loopback.yaml"
 domain=$((211 + $$ % 10))
 start=$(date +%s)
 expect 1 "vessel_motion on ship (127.0.0.1) was not discovered within 3 s: start that host's part there (shipland launch .* --host ship)" -- \
