@@ -24,7 +24,8 @@ expect 2 "must agree on a DDS domain" -- "$shipland" launch "$work/paper.yaml" -
 
 # Air alone on this machine: its components wait, the launch gives up after the peer timeout
 # (air names its interface, lo, rather than an address: it is looked up on this machine.)
-sed -e 's/10.77.0.1/127.0.0.1/; s/address: 10.77.0.2/interface: lo/' "$m" > "$work/loopback.yaml"
+# Its logs go where its log_dir says.
+sed -e 's/10.77.0.1/127.0.0.1/; s/address: 10.77.0.2/interface: lo\n    log_dir: airlogs/' "$m" > "$work/loopback.yaml"
 domain=$((211 + $$ % 10))
 start=$(date +%s)
 expect 1 "vessel_motion on ship (127.0.0.1) was not discovered within 3 s: start that host's part there (shipland launch .* --host ship)" -- \
@@ -32,6 +33,7 @@ expect 1 "vessel_motion on ship (127.0.0.1) was not discovered within 3 s: start
 [ $(( $(date +%s) - start )) -lt 30 ] || { echo "FAILED: the peer timeout took too long"; expect_failed=1; }
 sleep 0.5
 assert_no_leftovers "$work/alone"
+[ -s "$work/alone/airlogs/quadrotor_plant.log" ] || { echo "FAILED: no plant log in air's log_dir"; expect_failed=1; }
 
 # deploy/local.yaml is what a plain launch does.
 "$shipland" launch "$work/paper.yaml" --deploy "$deploy/local.yaml" --out "$work/local" --no-progress --no-plot > "$work/local.log" 2>&1 \
