@@ -76,7 +76,7 @@ netns_teardown() {
       sleep 0.1
     done
     ip netns del "$ns" 2>/dev/null || true
-    if ip netns list | grep -qw "$ns"; then echo "could not remove network namespace $ns" >&2; fi
+    if [ -e "/run/netns/$ns" ]; then echo "could not remove network namespace $ns" >&2; fi
   done
 }
 
