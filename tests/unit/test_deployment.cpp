@@ -68,6 +68,15 @@ TEST(Deployment, PerHostOverridesReplaceTheDefaults) {
   EXPECT_EQ(d.FindHost("ship")->transport, Transport::kUdp);  // the default stays
 }
 
+TEST(Deployment, AHostWithNothingUnderItKeepsTheDefaults) {
+  const Deployment d =
+      LoadDeploymentText(With("  ship:\n    address: 10.77.0.1\n", "  ship:\n"), "m.yaml");
+  const HostConfig* ship = d.FindHost("ship");
+  ASSERT_NE(ship, nullptr);
+  EXPECT_TRUE(ship->address.empty());
+  EXPECT_EQ(ship->transport, Transport::kUdp);
+}
+
 TEST(Deployment, TheRecorderDefaultsToTheControllersHost) {
   const Deployment d = LoadDeploymentText(With("  recorder: air\n", ""), "m.yaml");
   EXPECT_EQ(d.placement.at("recorder"), "air");

@@ -70,7 +70,6 @@ struct HostPlan {
   const config::HostConfig* host = nullptr;
   std::vector<std::string> local;   // processes started here
   std::vector<std::string> remote;  // components of the other hosts, watched by their status
-  std::string address;              // this host's, or empty
   std::string server_address;       // discovery server's, or empty
   double peer_timeout_s = 60.0;
   bool deployed = false;  // --deploy was given
@@ -126,7 +125,7 @@ int PlanHost(const LaunchOptions& o, HostPlan* plan) {
   }
   plan->peer_timeout_s = o.peer_timeout_s.value_or(d.peer_timeout_s);
   try {
-    plan->address = HostAddress(*plan->host);
+    HostAddress(*plan->host);  // an interface: must exist here
     if (plan->host->discovery.kind == config::DiscoveryConfig::Kind::kServer) {
       plan->server_address = HostAddress(*d.FindHost(plan->host->discovery.server_host));
     }
@@ -224,12 +223,11 @@ int RunLaunch(const LaunchOptions& o) {
                                : "; waiting up to " + fmt::format("{}", plan.peer_timeout_s) +
                                      " s for " + there);
   }
-  const bool record_here =
-      std::find(plan.local.begin(), plan.local.end(), "recorder") != plan.local.end();
-  std::size_t local_components = 0;
-  for (const char* c : kComponents) {
-    if (std::find(plan.local.begin(), plan.local.end(), c) != plan.local.end()) ++local_components;
-  }
+  auto is_local = [&](const std::string& p) {
+    return std::find(plan.local.begin(), plan.local.end(), p) != plan.local.end();
+  };
+  const bool record_here = is_local("recorder");
+  const std::size_t local_components = plan.local.size() - (record_here ? 1 : 0);
   const auto start = Clock::now();
   ProcessSet procs;
   int failures = 0;
@@ -260,9 +258,6 @@ int RunLaunch(const LaunchOptions& o) {
                      fmt::format("{}", cfg.timing.startup_timeout_s + plan.peer_timeout_s)});
     }
     if (!plan.deployment.clocks_synchronised) common.push_back("--clocks-unsynchronised");
-    auto is_local = [&](const std::string& p) {
-      return std::find(plan.local.begin(), plan.local.end(), p) != plan.local.end();
-    };
     // The discovery server first, when this host serves it.
     if (me.discovery.kind == config::DiscoveryConfig::Kind::kServer &&
         me.discovery.server_host == me.name && me.discovery.start_server) {

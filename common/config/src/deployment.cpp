@@ -14,7 +14,9 @@ namespace {
 const char* const kTransports[] = {"shm+udp", "udp"};
 
 Transport ParseTransport(MapReader& r) {
-  return r.OneOf("transport", {"shm+udp", "udp"}) == "udp" ? Transport::kUdp : Transport::kShmUdp;
+  return r.OneOf("transport", {kTransports[0], kTransports[1]}) == kTransports[1]
+             ? Transport::kUdp
+             : Transport::kShmUdp;
 }
 
 DiscoveryConfig ParseDiscovery(MapReader d) {
@@ -75,8 +77,9 @@ Deployment Parse(const YAML::Node& root, const std::string& file) {
     }
     HostConfig h = defaults;
     h.name = name;
-    if (it->second.IsNull()) hosts.Fail(it->first, name, "expected address: or interface:");
-    MapReader r(it->second, hosts.KeyPath(name), file);
+    // A host named with nothing under it (`local:`) keeps every default, like `local: {}`.
+    const YAML::Node body = it->second.IsNull() ? YAML::Node(YAML::NodeType::Map) : it->second;
+    MapReader r(body, hosts.KeyPath(name), file);
     if (r.Has("address")) {
       h.address = r.Text("address");
       if (!IsIPv4(h.address)) {
