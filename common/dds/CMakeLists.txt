@@ -2,6 +2,6 @@
 # mailboxes, listener counters, IDL <-> core conversions, Fast DDS log into spdlog.
 add_library(shipland_dds src/participant.cpp src/conversions.cpp src/clock.cpp src/fastdds_log.cpp)
 target_include_directories(shipland_dds PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(shipland_dds PUBLIC shipland_idl shipland_core fastrtps spdlog::spdlog)
+target_link_libraries(shipland_dds PUBLIC shipland_idl shipland_core shipland_sim fastrtps spdlog::spdlog)
 target_compile_definitions(shipland_dds PRIVATE
   SHIPLAND_QOS_FILE="${PROJECT_SOURCE_DIR}/configs/qos/shipland_qos.xml")

@@ -1,18 +1,17 @@
-// vessel_motion (ship side): publishes VesselState, from the vessel model (5)-(6) with its
-// Section IV disturbances, or from a recorded stream (a shipland recording or a CSV motion
-// log). Nothing downstream can tell the two apart except through the data. It also publishes,
-// as simulation truth, the disturbance terms behind the motion (zero for a CSV log).
+// vessel_motion (ship side): the vessel role bound to DDS. It publishes VesselState, from the
+// vessel model (5)-(6) with its Section IV disturbances or from a recorded stream (a shipland
+// recording or a CSV motion log): nothing downstream can tell the two apart except through the
+// data. It also publishes, as simulation truth, the disturbance terms behind the motion (zero
+// for a CSV log).
 #include <spdlog/spdlog.h>
 
 #include <optional>
 
 #include "shipland/components/component.hpp"
-#include "shipland/components/loop.hpp"
-#include "shipland/core/plant.hpp"
 #include "shipland/dds/conversions.hpp"
 #include "shipland/recording/vessel_replay.hpp"
+#include "shipland/sim/roles.hpp"
 
-namespace core = shipland::core;
 namespace msg = shipland::msg;
 namespace sdds = shipland::dds;
 namespace sim = shipland::sim;
@@ -62,12 +61,10 @@ config::VesselSourceConfig SourceOf(const components::Component& c) {
 }
 
 int Run(components::Component& c) {
-  const sim::Scenario& s = c.scenario();
   const config::VesselSourceConfig src = SourceOf(c);
-  const bool replaying = src.kind == config::VesselSourceConfig::Kind::kReplay;
   // Open and validate the stream before anything is published.
   std::optional<recording::VesselReplay> replay;
-  if (replaying) {
+  if (src.kind == config::VesselSourceConfig::Kind::kReplay) {
     replay.emplace(recording::OpenVesselReplay(src));
     const auto& st = replay->player.stream();
     spdlog::info(
@@ -77,96 +74,59 @@ int Run(components::Component& c) {
         src.interpolation, src.end);
     for (const auto& n : st.notes) spdlog::info("{}: {}", src.file, n);
   }
+  sim::VesselMotionRole vessel(c.scenario(), replay ? &*replay : nullptr);
 
-  auto& state_out = c.Output<msg::VesselStatePubSubType>(topics::kVesselState, 2);
-  auto& truth_out = c.Output<msg::VesselTruthPubSubType>(topics::kVesselTruth, 0);
+  auto& state_out = c.Out<msg::VesselStatePubSubType>(topics::kVesselState);
+  auto& truth_out = c.Out<msg::VesselTruthPubSubType>(topics::kVesselTruth);
   auto* command =
-      c.lockstep() ? &c.Input<msg::ControlCommandPubSubType>(topics::kControlCommand) : nullptr;
+      c.lockstep() ? &c.In<msg::ControlCommandPubSubType>(topics::kControlCommand) : nullptr;
   if (!c.Start()) return 1;
-
-  core::VesselPlant vessel(s.vessel, s.vessel_disturbance);
-  vessel.Reset(s.vessel_initial);
-  const std::int64_t steps = s.ControlSteps();
-  const int sub = s.PlantStepsPerControlStep();
-  const double dt_plant = s.sim.plant_dt_s, dt_control = s.sim.control_dt_s;
 
   // Publishes step k; false if a replayed stream has nothing for it.
   auto publish = [&](std::int64_t k) {
-    const double t = static_cast<double>(k) * dt_control;
-    msg::VesselState m;
-    msg::VesselTruth truth;
-    if (replaying) {
-      const double ts = replay->StreamTime(t);
-      const auto sample = replay->player.At(ts);
-      if (!sample) {
-        spdlog::error(
-            "{}: the stream has no sample for run time {} s (stream time {} s; it "
-            "covers {} to {} s and vessel.source.end is stop)",
-            src.file, t, ts, replay->player.stream().start_s(), replay->player.stream().end_s());
-        return false;
-      }
-      core::VesselState v;
-      v.x2_m = sample->x2_m;
-      v.y2_m = sample->y2_m;
-      v.z2_m = sample->z2_m;
-      v.psi2_rad = sample->psi2_rad;
-      v.u2_mps = sample->u2_mps;
-      v.v2_mps = sample->v2_mps;
-      v.w2_mps = sample->w2_mps;
-      v.r2_radps = sample->r2_radps;
-      m = sdds::ToMsg(v, core::KinematicsOf(v, {sample->heave_acc_mps2, sample->yaw_acc_radps2}));
-      truth = sdds::ToMsg(replay->TruthAt(ts));
-    } else {
-      m = sdds::ToMsg(vessel.state(), vessel.Kinematics());
-      truth = sdds::ToMsg(vessel.DisturbanceAt(t));
+    const auto v = vessel.Output(k);
+    if (!v) {
+      spdlog::error("{}", replay->Gap(sim::StepTime(c.scenario(), k)));
+      return false;
     }
-    sdds::StampNow(m.stamp(), static_cast<std::uint64_t>(k), t);
+    msg::VesselState m = sdds::StateMsgOf(*v);
     state_out.Publish(m);
+    msg::VesselTruth truth = sdds::TruthMsgOf(*v);
     truth.stamp(m.stamp());
     truth_out.Publish(truth);
     return true;
   };
-  auto advance = [&](std::int64_t k) {
-    if (replaying) return;
-    for (int j = 0; j < sub; ++j) {
-      vessel.Step(static_cast<double>(k * sub + j) * dt_plant, dt_plant);
-    }
-  };
 
-  spdlog::info("{} mode, {} steps of {} s, vessel from {}", c.mode(), steps, dt_control,
-               replaying ? "a recorded stream" : "the model");
+  spdlog::info("{} mode, {} steps of {} s, vessel from {}", c.mode(), c.steps(),
+               c.scenario().sim.control_dt_s, replay ? "a recorded stream" : "the model");
+  bool ok = false;
   if (c.lockstep()) {
-    if (!publish(0)) return 1;
-    for (std::int64_t k = 0; k < steps; ++k) {
-      // Step k -> k+1 only once the command of step k exists (lockstep).
-      if (!c.WaitUntil([&] { return components::LatestSeq(*command) >= k; },
-                       "ControlCommand " + std::to_string(k))) {
-        return 1;
+    // State n once the command of step n - 1 exists: the command paces the vessel.
+    ok = c.RunLockstep([&](std::int64_t n) {
+      if (n > 0) {
+        command->MarkUsed(*command->Latest());
+        vessel.Advance(n - 1);
       }
-      command->MarkUsed(*command->mailbox().Latest());  // the command paces the vessel
-      advance(k);
-      if (!publish(k + 1)) return 1;
-    }
+      return publish(n);
+    });
   } else {
-    const bool paced = !replaying || src.rate > 0.0;
-    components::Pacer pacer(dt_control);
-    for (std::int64_t k = 0; k <= steps && !components::Component::StopRequested(); ++k) {
-      if (paced) pacer.Wait();
-      if (!publish(k)) return 1;
-      if (k < steps) advance(k);
-    }
+    ok = c.RunPaced(
+        [&](std::int64_t n) {
+          if (!publish(n)) return false;
+          if (n < c.steps()) vessel.Advance(n);
+          return true;
+        },
+        !replay || src.rate > 0.0);
   }
+  if (!ok) return 1;
   c.Finish();
-  spdlog::info("done at t = {} s", static_cast<double>(steps) * dt_control);
+  spdlog::info("done at t = {} s", sim::StepTime(c.scenario(), c.steps()));
   return 0;
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  return components::RunComponent(
-      argc, argv, "vessel_motion",
-      "Ship side: the vessel's motion, from its 4-DOF model (5)-(6) or a recorded stream, "
-      "published as VesselState over DDS",
-      Run, AddReplayOptions);
+  return components::RunComponent(argc, argv, shipland::sim::topology::kVesselMotion, Run,
+                                  AddReplayOptions);
 }

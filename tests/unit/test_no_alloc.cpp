@@ -57,33 +57,29 @@ TEST(NoAlloc, GuardsCatchAnAllocation) {
                "");
 }
 
-TEST(NoAlloc, ObserverControllerAndPlantStepsAllocateNothing) {
+// The four roles as a component process runs them, one step each, from their samples.
+TEST(NoAlloc, RoleStepsAllocateNothing) {
   sim::Scenario s;  // the paper's numbers are the structs' defaults
-  core::QuadrotorPlant quad(s.quadrotor, s.quadrotor_disturbance, 1, 1);
-  core::VesselPlant vessel(s.vessel, s.vessel_disturbance);
-  core::QuadrotorState x0;
-  x0.eta_rad = core::Vec3(-0.17, 0.17, 0.0);
-  quad.Reset(x0);
-  vessel.Reset(core::VesselState{});
-  core::DisturbanceObserver obs(s.observer);
-  core::BacksteppingController ctrl(s.controller);
-  obs.Reset(core::ComputeRelative(s.quadrotor, quad.state(), vessel.Kinematics()));
-  core::ControlOutput out;
+  s.quadrotor_initial.eta_rad = core::Vec3(-0.17, 0.17, 0.0);
+  sim::VesselMotionRole vessel(s);
+  sim::QuadrotorPlantRole plant(s);
+  sim::ObserverRole observer(s);
+  const sim::ControllerRole controller(s);
+  sim::CommandSample command;
+  command.input = plant.HoverInput();
   const long n = AllocationsIn([&] {
-    for (int k = 0; k < 100; ++k) {
-      const core::QuadrotorInput in =
-          core::ThrustTorqueFromInput(s.quadrotor, quad.state().eta_rad, out.U);
-      vessel.Step(k * 1e-3, 1e-3);
-      quad.Step(k * 1e-3, 1e-3, in);
-      const core::RelativeState rel =
-          core::ComputeRelative(s.quadrotor, quad.state(), vessel.Kinematics());
-      const core::Vec4 U0_prev = out.U0;
-      obs.Update(rel, U0_prev, 1e-3);
-      out = ctrl.Compute(rel, obs.Dhat(), s.reference);
+    for (std::int64_t k = 0; k < 100; ++k) {
+      const sim::VesselSample v = *vessel.Output(k);
+      const sim::QuadrotorSample q = plant.Output(k);
+      const sim::EstimateSample e =
+          observer.Step(q, v.kinematics, command.control.U0, s.sim.control_dt_s);
+      command = controller.Step(q, v.kinematics, e.Dhat);
+      plant.Advance(k, command.input, k);
+      vessel.Advance(k);
     }
   });
   EXPECT_EQ(n, 0);
-  EXPECT_TRUE(out.U.allFinite());
+  EXPECT_TRUE(command.control.U.allFinite());
 }
 
 TEST(NoAlloc, SimulatorAdvanceAllocatesNothing) {

@@ -162,4 +162,50 @@ core::QuadrotorDisturbanceTerms QuadrotorTruthFromMsg(const msg::QuadrotorTruth&
   return d;
 }
 
+namespace {
+template <typename M>
+M Stamped(M m, std::int64_t k, double t_s) {
+  StampNow(m.stamp(), static_cast<std::uint64_t>(k), t_s);
+  return m;
+}
+}  // namespace
+
+msg::VesselState StateMsgOf(const sim::VesselSample& v) {
+  return Stamped(ToMsg(v.state, v.kinematics), v.k, v.t_s);
+}
+msg::VesselTruth TruthMsgOf(const sim::VesselSample& v) {
+  return Stamped(ToMsg(v.truth), v.k, v.t_s);
+}
+msg::QuadrotorState StateMsgOf(const sim::QuadrotorSample& q) {
+  msg::QuadrotorState m = ToMsg(q.state);
+  m.command_seq(q.command_k == sim::kNoCommand ? kNoCommandSeq
+                                                : static_cast<std::uint64_t>(q.command_k));
+  return Stamped(m, q.k, q.t_s);
+}
+msg::QuadrotorTruth TruthMsgOf(const sim::QuadrotorSample& q) {
+  return Stamped(ToMsg(q.truth), q.k, q.t_s);
+}
+msg::DisturbanceEstimate EstimateMsgOf(const sim::EstimateSample& e) {
+  return Stamped(ToMsg(e.Dhat, e.z), e.k, e.t_s);
+}
+msg::ControlCommand CommandMsgOf(const sim::CommandSample& c) {
+  return Stamped(ToMsg(c.control, c.input), c.k, c.t_s);
+}
+msg::LandingStatus StatusMsgOf(const sim::CommandSample& c) {
+  msg::LandingStatus m;
+  m.e1(Arr<4>(c.e1));
+  m.e2(Arr<4>(c.e2));
+  m.within_touchdown_band(c.within_touchdown_band);
+  return Stamped(m, c.k, c.t_s);
+}
+sim::QuadrotorSample QuadrotorSampleFromMsg(const msg::QuadrotorState& m) {
+  sim::QuadrotorSample q;
+  q.k = static_cast<std::int64_t>(m.stamp().seq());
+  q.t_s = m.stamp().sim_time_s();
+  q.state = QuadrotorStateFromMsg(m);
+  q.command_k =
+      m.command_seq() == kNoCommandSeq ? sim::kNoCommand : static_cast<std::int64_t>(m.command_seq());
+  return q;
+}
+
 }  // namespace shipland::dds

@@ -118,9 +118,8 @@ ExportResult Export(const std::string& recording, const std::string& dir, bool p
     r.Dhat = dds::DhatFromMsg(*e);
     r.control = dds::ControlOutputFromMsg(*c);
     r.input = dds::QuadrotorInputFromMsg(*c);
-    r.d = core::ModelDisturbance(s.quadrotor, s.vessel, r.quadrotor.eta_rad,
-                                 dds::QuadrotorTruthFromMsg(*qt), dds::VesselTruthFromMsg(*vt));
-    r.D = r.control.U - r.control.U0 + r.d;  // (12)
+    r.D = sim::TrueLumpedDisturbance(s, r.quadrotor.eta_rad, dds::QuadrotorTruthFromMsg(*qt),
+                                     dds::VesselTruthFromMsg(*vt), r.control, &r.d);
     csv.Write(io::RowFromRecord(r));
     summary.Add(r);
     ++result.rows;

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <filesystem>
 
+#include <spdlog/fmt/fmt.h>
+
 #include "codecs.hpp"
 #include "shipland/recording/database.hpp"
 #include "shipland/recording/recording.hpp"
@@ -72,6 +74,31 @@ core::VesselDisturbanceTerms VesselReplay::TruthAt(double t) const {
   return std::prev(it)->second;
 }
 
+std::optional<sim::VesselSample> VesselReplay::At(double t_run) const {
+  const double ts = StreamTime(t_run);
+  const auto sample = player.At(ts);
+  if (!sample) return std::nullopt;
+  sim::VesselSample v;
+  v.state.x2_m = sample->x2_m;
+  v.state.y2_m = sample->y2_m;
+  v.state.z2_m = sample->z2_m;
+  v.state.psi2_rad = sample->psi2_rad;
+  v.state.u2_mps = sample->u2_mps;
+  v.state.v2_mps = sample->v2_mps;
+  v.state.w2_mps = sample->w2_mps;
+  v.state.r2_radps = sample->r2_radps;
+  v.kinematics = core::KinematicsOf(v.state, {sample->heave_acc_mps2, sample->yaw_acc_radps2});
+  v.truth = TruthAt(ts);
+  return v;
+}
+
+std::string VesselReplay::Gap(double t_run) const {
+  return fmt::format(
+      "{}: the stream has no sample for run time {} s (stream time {} s; it covers {} to {} s "
+      "and vessel.source.end is stop)",
+      file, t_run, StreamTime(t_run), player.stream().start_s(), player.stream().end_s());
+}
+
 VesselReplay OpenVesselReplay(const config::VesselSourceConfig& src) {
   const std::string ext = std::filesystem::path(src.file).extension().string();
   const bool is_recording = ext == ".sqlite" || ext == ".db";
@@ -100,8 +127,8 @@ VesselReplay OpenVesselReplay(const config::VesselSourceConfig& src) {
   const auto end = src.end == "hold"   ? replay::EndPolicy::kHold
                    : src.end == "loop" ? replay::EndPolicy::kLoop
                                        : replay::EndPolicy::kStop;
-  return VesselReplay{replay::MotionPlayer(std::move(stream), interp, end), std::move(truth),
-                      src.start_s, src.rate};
+  return VesselReplay(replay::MotionPlayer(std::move(stream), interp, end), std::move(truth),
+                      src.start_s, src.rate, src.file);
 }
 
 }  // namespace shipland::recording

@@ -42,6 +42,7 @@ Component::Component(std::string name, const Options& options)
       with_recorder_(options.with_recorder),
       clocks_synchronised_(options.clocks_synchronised),
       started_(std::chrono::steady_clock::now()) {
+  sim::topology::Role(name_);  // throws for a name that is not a role
   if (options.startup_timeout_s > 0) config_.timing.startup_timeout_s = options.startup_timeout_s;
   const std::string qos = options.qos_file.empty() ? dds::DefaultQosFile() : options.qos_file;
   participant_ =
@@ -53,11 +54,23 @@ Component::Component(std::string name, const Options& options)
 Component::~Component() {
   status_stop_.store(true);
   if (status_thread_.joinable()) status_thread_.join();
-  endpoints_.clear();  // before the participant goes
-  status_writer_.reset();
+  inputs_.clear();  // readers first: their listeners may still be delivering
+  writers_.clear();
+  status_writer_.reset();  // all before the participant goes
 }
 
 bool Component::Start() {
+  // The binding must be the topology's: every declared input and output bound.
+  for (const auto& spec : sim::topology::InputsOf(name_, topology_mode())) {
+    const bool bound = std::any_of(inputs_.begin(), inputs_.end(),
+                                   [&](const auto& in) { return in->topic() == spec.topic; });
+    if (!bound) throw std::logic_error(name_ + " never bound its input " + spec.topic);
+  }
+  for (const auto& t : sim::topology::OutputsOf(name_)) {
+    const bool bound = std::any_of(outputs_.begin(), outputs_.end(),
+                                   [&](const auto& o) { return o.topic == t.name; });
+    if (!bound) throw std::logic_error(name_ + " never bound its output " + t.name);
+  }
   started_ = std::chrono::steady_clock::now();
   PublishStatus(msg::STARTING);
   status_thread_ = std::thread([this] { StatusLoop(); });
@@ -65,7 +78,7 @@ bool Component::Start() {
   auto missing_writers = [this] {
     std::string out;
     for (const auto& in : inputs_) {
-      if (in.counters->matched.load() < 1) out += (out.empty() ? "" : ", ") + in.topic;
+      if (in->counters().matched.load() < 1) out += (out.empty() ? "" : ", ") + in->topic();
     }
     return out;
   };
@@ -105,7 +118,7 @@ bool Component::Start() {
 std::string Component::NeverHeard() const {
   std::string out;
   for (const auto& in : inputs_) {
-    if (in.counters->received.load() == 0) out += (out.empty() ? "" : ", ") + in.topic;
+    if (!in->heard()) out += (out.empty() ? "" : ", ") + in->topic();
   }
   return out;
 }
@@ -124,7 +137,7 @@ bool Component::WaitUntil(const std::function<bool()>& ready, const std::string&
     // 100 ms without the awaited sample: take what the readers hold, in case a data-available
     // notification was missed.
     std::size_t polled = 0;
-    for (const auto& in : inputs_) polled += in.poll();
+    for (const auto& in : inputs_) polled += in->Poll();
     if (polled > 0) {
       spdlog::warn("{}: {} sample(s) found by polling while waiting for {}", name_, polled, what);
       continue;
@@ -143,6 +156,35 @@ bool Component::WaitUntil(const std::function<bool()>& ready, const std::string&
     }
     return false;
   }
+}
+
+bool Component::RunLockstep(const std::function<bool(std::int64_t)>& step) {
+  for (std::int64_t n = 0; n <= steps(); ++n) {
+    // Step n needs sample n - lag of every input (sim/topology.cpp).
+    auto ready = [this, n] {
+      for (const auto& in : inputs_) {
+        if (in->LatestSeq() < n - in->spec().lag) return false;
+      }
+      return true;
+    };
+    if (!WaitUntil(ready, "the inputs of step " + std::to_string(n))) return false;
+    if (!step(n)) return false;
+  }
+  return true;
+}
+
+bool Component::RunPaced(const std::function<bool(std::int64_t)>& step, bool paced) {
+  const auto period = std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+      std::chrono::duration<double>(config_.scenario.sim.control_dt_s));
+  auto next = std::chrono::steady_clock::now();
+  for (std::int64_t n = 0; n <= steps() && !StopRequested(); ++n) {
+    if (paced) {
+      std::this_thread::sleep_until(next);
+      next += period;
+    }
+    if (!step(n)) return false;
+  }
+  return true;
 }
 
 void Component::PublishStatus(msg::ComponentState state) {
@@ -167,25 +209,26 @@ void Component::PublishStatus(msg::ComponentState state) {
   bool all_heard = true, any_silent = false;
   const std::int64_t now_ns = dds::SteadyNowNs();
   for (const auto& in : inputs_) {
+    const dds::ReaderCounters& counters = in->counters();
     msg::InputStatus i;
-    i.topic(in.topic);
-    i.heard(in.counters->received.load() > 0);
-    i.received(in.counters->received.load());
-    i.last_seq(in.last_seq());
-    i.deadline_missed(in.counters->requested_deadline_missed.load());
-    i.samples_lost(in.counters->samples_lost.load());
-    i.liveliness_changes(in.counters->liveliness_changes.load());
-    const dds::LatencyWindow latency = in.receive_latency->Drain();
+    i.topic(in->topic());
+    i.heard(counters.received.load() > 0);
+    i.received(counters.received.load());
+    i.last_seq(static_cast<std::uint64_t>(std::max<std::int64_t>(in->LatestSeq(), 0)));
+    i.deadline_missed(counters.requested_deadline_missed.load());
+    i.samples_lost(counters.samples_lost.load());
+    i.liveliness_changes(counters.liveliness_changes.load());
+    const dds::LatencyWindow latency = in->receive_latency().Drain();
     std::copy(latency.counts.begin(), latency.counts.end(), i.latency_hist().begin());
     i.latency_max_us(latency.max_us);
     i.latency_cross_host(latency.cross_host);
-    const dds::LatencyWindow age = in.use_age->Drain();
+    const dds::LatencyWindow age = in->use_age().Drain();
     i.used(age.total);
     std::copy(age.counts.begin(), age.counts.end(), i.age_hist().begin());
     i.age_max_us(age.max_us);
     i.age_cross_host(age.cross_host);
     all_heard = all_heard && i.heard();
-    if (i.heard() && now_ns - in.last_receive_ns() > kSilentAfter_ns) any_silent = true;
+    if (i.heard() && now_ns - in->LastReceiveSteadyNs() > kSilentAfter_ns) any_silent = true;
     s.inputs().push_back(i);
   }
   // Running: every input heard and none silent for over half a second. Deadline misses are
@@ -211,9 +254,12 @@ void Component::StatusLoop() {
 }
 
 void Component::Finish() {
+  // Asked to stop, the peers may be gone: do not wait for them long.
+  const double wait_s = StopRequested() ? 0.5 : 5.0;
   for (const auto& out : outputs_) {
-    if (!out.wait_for_acks(5.0)) {
-      spdlog::warn("{}: not every reader acknowledged the last samples within 5 s", name_);
+    if (!out.wait_for_acks(wait_s)) {
+      spdlog::warn("{}: not every reader acknowledged the last samples within {} s", name_,
+                   wait_s);
     }
   }
   finished_.store(true);
@@ -223,10 +269,13 @@ void Component::Finish() {
   status_writer_->WaitForAcknowledgments(1.0);
 }
 
-int RunComponent(int argc, char** argv, const std::string& name, const std::string& description,
+int RunComponent(int argc, char** argv, const std::string& name,
                  const std::function<int(Component&)>& body,
                  const std::function<void(CLI::App&)>& add_options) {
-  CLI::App app{description, name};
+  const sim::topology::RoleSpec& role = sim::topology::Role(name);
+  CLI::App app{std::string(role.side) == "ship" ? std::string("Ship side: ") + role.summary
+                                                : std::string("Air side: ") + role.summary,
+               name};
   Options o;
   app.add_option("--config", o.config, "scenario file, e.g. configs/paper.yaml")->required();
   app.add_option("--domain", o.domain, "DDS domain id")

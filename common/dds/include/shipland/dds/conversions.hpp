@@ -7,6 +7,7 @@
 #include "shipland/core/quadrotor.hpp"
 #include "shipland/core/relative_model.hpp"
 #include "shipland/core/vessel.hpp"
+#include "shipland/sim/roles.hpp"
 
 namespace shipland::dds {
 
@@ -34,5 +35,18 @@ msg::VesselTruth ToMsg(const core::VesselDisturbanceTerms& d);
 core::VesselDisturbanceTerms VesselTruthFromMsg(const msg::VesselTruth& m);
 msg::QuadrotorTruth ToMsg(const core::QuadrotorDisturbanceTerms& d);
 core::QuadrotorDisturbanceTerms QuadrotorTruthFromMsg(const msg::QuadrotorTruth& m);
+
+// A role's outputs as the samples of its topics, stamped now with the step and its time.
+// QuadrotorState.command_seq is all ones while the plant holds no command (kNoCommand).
+inline constexpr std::uint64_t kNoCommandSeq = ~std::uint64_t{0};
+msg::VesselState StateMsgOf(const sim::VesselSample& v);
+msg::VesselTruth TruthMsgOf(const sim::VesselSample& v);
+msg::QuadrotorState StateMsgOf(const sim::QuadrotorSample& q);
+msg::QuadrotorTruth TruthMsgOf(const sim::QuadrotorSample& q);
+msg::DisturbanceEstimate EstimateMsgOf(const sim::EstimateSample& e);
+msg::ControlCommand CommandMsgOf(const sim::CommandSample& c);
+msg::LandingStatus StatusMsgOf(const sim::CommandSample& c);
+// A QuadrotorState as the plant role's sample (truth not carried: zero).
+sim::QuadrotorSample QuadrotorSampleFromMsg(const msg::QuadrotorState& m);
 
 }  // namespace shipland::dds

@@ -1,19 +1,21 @@
-// Topic names and QoS profile names, in one place.
+// QoS profile names, in one place, and the topic names.
 #pragma once
 
 #include <string>
 
+#include "shipland/sim/topology.hpp"
+
 namespace shipland::dds::topics {
 
-inline constexpr const char* kVesselState = "shipland/vessel_state";
-inline constexpr const char* kQuadrotorState = "shipland/quadrotor_state";
-inline constexpr const char* kDisturbanceEstimate = "shipland/disturbance_estimate";
-inline constexpr const char* kControlCommand = "shipland/control_command";
-inline constexpr const char* kLandingStatus = "shipland/landing_status";
-inline constexpr const char* kComponentStatus = "shipland/component_status";
-// Simulation truth: only the recorder reads these.
-inline constexpr const char* kVesselTruth = "shipland/truth/vessel";
-inline constexpr const char* kQuadrotorTruth = "shipland/truth/quadrotor";
+// Topic names come from the topology (sim/topology.hpp), declared there once.
+using sim::topology::kComponentStatus;
+using sim::topology::kControlCommand;
+using sim::topology::kDisturbanceEstimate;
+using sim::topology::kLandingStatus;
+using sim::topology::kQuadrotorState;
+using sim::topology::kQuadrotorTruth;
+using sim::topology::kVesselState;
+using sim::topology::kVesselTruth;
 
 inline constexpr const char* kParticipantProfile = "shipland.participant";
 

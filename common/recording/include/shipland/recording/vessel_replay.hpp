@@ -2,30 +2,41 @@
 // VesselTruth samples) or a CSV motion log (see shipland/replay/motion_stream.hpp).
 #pragma once
 
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "shipland/config/scenario_config.hpp"
 #include "shipland/core/vessel.hpp"
 #include "shipland/replay/motion_stream.hpp"
+#include "shipland/sim/roles.hpp"
 
 namespace shipland::recording {
 
 // The VesselState stream of a recording, in step order.
 replay::MotionStream LoadRecordedVesselStream(const std::string& recording);
 
-struct VesselReplay {
+// As a stream for the vessel role (sim::VesselStream): the motion at a run time.
+struct VesselReplay final : sim::VesselStream {
+  VesselReplay(replay::MotionPlayer p, std::vector<std::pair<double, core::VesselDisturbanceTerms>> t,
+               double start, double r, std::string f)
+      : player(std::move(p)), truth(std::move(t)), start_s(start), rate(r), file(std::move(f)) {}
+
   replay::MotionPlayer player;
   // The disturbance terms the recorded vessel applied, by stream time: a recording has them;
   // a CSV log has none, and its motion is taken whole (the vessel part of d is zero).
   std::vector<std::pair<double, core::VesselDisturbanceTerms>> truth;
   double start_s = 0.0;  // stream time at run time 0
   double rate = 1.0;     // stream seconds per run second (realtime); 0: unpaced
+  std::string file;      // where the stream came from, for messages
 
   // Stream time for a run time: t_stream = start + t_run * rate (rate 0 counts as 1).
   double StreamTime(double t_run_s) const;
   // The recorded disturbance at stream time t (the sample at or before it), or zero.
   core::VesselDisturbanceTerms TruthAt(double t_stream_s) const;
+
+  std::optional<sim::VesselSample> At(double t_run_s) const override;
+  std::string Gap(double t_run_s) const override;
 };
 
 // Opens the replay a scenario's vessel.source names (by extension: .sqlite or .db is a

@@ -1,15 +1,14 @@
-// The single-process reference simulator. Per control step k -> k+1: the vessel and the
-// quadrotor advance over the control period with the command of step k held (zero-order
-// hold), then the observer updates from the new relative state, then the controller computes
-// the command of step k+1. The distributed system runs the same objects in the same order.
+// The single-process reference simulator: the four roles of sim/roles.hpp bound to each other
+// directly. Per control step k -> k+1: the vessel and the quadrotor advance over the control
+// period with the command of step k held (zero-order hold), then the observer updates from the
+// new relative state, then the controller computes the command of step k+1. The component
+// processes bind the same roles to DDS, in the order sim/topology.hpp declares.
 #pragma once
 
 #include <cstdint>
 
-#include "shipland/core/controller.hpp"
-#include "shipland/core/observer.hpp"
-#include "shipland/core/plant.hpp"
 #include "shipland/core/relative_model.hpp"
+#include "shipland/sim/roles.hpp"
 #include "shipland/sim/scenario.hpp"
 
 namespace shipland::sim {
@@ -29,14 +28,11 @@ struct StepRecord {
   core::Vec4 D = core::Vec4::Zero();     // (12): U - U0 + d, simulation truth
 };
 
-// The true lumped disturbance (12) for a command, given both plants at time t.
-core::Vec4 TrueLumpedDisturbance(const Scenario& s, const core::QuadrotorPlant& quad,
-                                 const core::VesselPlant& vessel, double t_s,
-                                 const core::ControlOutput& control, core::Vec4* d_out);
-
 class Simulator {
  public:
   explicit Simulator(const Scenario& scenario);
+  Simulator(const Simulator&) = delete;  // the roles refer to scenario_
+  Simulator& operator=(const Simulator&) = delete;
 
   // Back to t = 0; record() then holds step 0.
   void Reset();
@@ -49,16 +45,15 @@ class Simulator {
   const Scenario& scenario() const { return scenario_; }
 
  private:
-  void Sense(double t);    // states and relative model at t
-  void Command(double t);  // observer estimate in, command out
+  // Step k from the plants' outputs: relative model, estimate, command, true D.
+  void Close(std::int64_t k, const core::Vec4& U0_prev);
 
   Scenario scenario_;
   std::int64_t steps_;
-  int substeps_;
-  core::QuadrotorPlant quad_;
-  core::VesselPlant vessel_;
-  core::DisturbanceObserver observer_;
-  core::BacksteppingController controller_;
+  VesselMotionRole vessel_;
+  QuadrotorPlantRole plant_;
+  ObserverRole observer_;
+  ControllerRole controller_;
   StepRecord record_;
 };
 

@@ -1,23 +1,35 @@
-// What every component process shares: its command line, its scenario, its participant, its
-// inputs and outputs, a ComponentStatus once a second, and waiting for inputs with a watchdog
-// for those never heard from (DDS raises no deadline event before a first sample).
+// What binds a role (sim/roles.hpp) to DDS: its command line, its scenario, its participant,
+// its inputs and outputs as the topology (sim/topology.hpp) declares them, a ComponentStatus
+// once a second, and the loops of the two timing modes. A component's main creates its role,
+// binds its inputs and outputs here and hands each step to the loop; it does nothing else.
+//
+// Lifetimes: every input owns what its reader's listener fills (mailbox, backlog, history),
+// and the component owns the inputs and outputs and deletes them, readers first, before its
+// participant; so no middleware thread can reach a destroyed object, however a main returns.
 #pragma once
 
 #include <atomic>
 #include <chrono>
+#include <cstdint>
+#include <deque>
 #include <functional>
+#include <map>
 #include <memory>
+#include <mutex>
+#include <optional>
 #include <string>
 #include <thread>
 #include <vector>
 
 #include <CLI/CLI.hpp>
+#include <spdlog/spdlog.h>
 
 #include "ShiplandTypesPubSubTypes.h"
 #include "shipland/config/scenario_config.hpp"
 #include "shipland/dds/endpoints.hpp"
 #include "shipland/dds/participant.hpp"
 #include "shipland/dds/topics.hpp"
+#include "shipland/sim/topology.hpp"
 
 namespace shipland::components {
 
@@ -33,9 +45,118 @@ struct Options {
   bool clocks_synchronised = true;  // whether cross-host latency figures can be trusted
 };
 
+// What the status thread reads of an input, whatever its sample type.
+class InputBase {
+ public:
+  virtual ~InputBase() = default;
+  virtual const std::string& topic() const = 0;
+  virtual const dds::ReaderCounters& counters() const = 0;
+  virtual std::int64_t LatestSeq() const = 0;  // -1 before the first sample
+  virtual std::int64_t LastReceiveSteadyNs() const = 0;
+  virtual std::size_t Poll() = 0;
+  virtual dds::LatencyHistogram& receive_latency() = 0;
+  virtual dds::LatencyHistogram& use_age() = 0;
+  const sim::topology::InputSpec& spec() const { return spec_; }
+  bool heard() const { return counters().received.load() > 0; }
+
+ protected:
+  explicit InputBase(const sim::topology::InputSpec& spec) : spec_(spec) {}
+
+ private:
+  sim::topology::InputSpec spec_;
+};
+
+// One input of a role: the newest sample, and as the topology declares, in realtime every
+// sample of a trigger in order (a backlog) and the recent samples by step (a history).
+template <typename PubSubType>
+class Input final : public InputBase {
+ public:
+  using Sample = typename PubSubType::type;
+  using Received = dds::Received<Sample>;
+  static constexpr std::size_t kBacklogCapacity = 1000;
+
+  Input(dds::Participant& p, const sim::topology::InputSpec& spec, bool realtime,
+        dds::Signal* signal)
+      : InputBase(spec),
+        keep_backlog_(realtime && spec.trigger),
+        history_capacity_(realtime ? static_cast<std::size_t>(spec.history) : 0) {
+    reader_ = std::make_unique<dds::Reader<PubSubType>>(
+        p, spec.topic, dds::topics::StepReaderProfile(realtime ? "realtime" : "lockstep"),
+        [this](const Received& r) { Keep(r); }, signal);
+  }
+  ~Input() override { reader_.reset(); }  // no listener runs past this line
+
+  std::optional<Received> Latest() const { return reader_->mailbox().Latest(); }
+  std::int64_t LatestSeq() const override {
+    const auto latest = Latest();
+    return latest ? static_cast<std::int64_t>(latest->sample.stamp().seq()) : -1;
+  }
+  // The sample of step seq among the recent ones (realtime, with a history), if still held.
+  std::optional<Received> AtSeq(std::uint64_t seq) const {
+    std::lock_guard<std::mutex> lock(mutex_);
+    const auto it = history_.find(seq);
+    if (it == history_.end()) return std::nullopt;
+    return it->second;
+  }
+  bool BacklogEmpty() const {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return backlog_.empty();
+  }
+  // Moves every queued trigger sample into out (cleared first), oldest first.
+  void TakeBacklog(std::deque<Received>& out) {
+    out.clear();
+    std::lock_guard<std::mutex> lock(mutex_);
+    out.swap(backlog_);
+  }
+  // Trigger samples dropped because the loop fell kBacklogCapacity steps behind.
+  std::uint64_t dropped() const {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return dropped_;
+  }
+  void MarkUsed(const Received& r) { reader_->MarkUsed(r); }
+
+  const std::string& topic() const override { return reader_->topic(); }
+  const dds::ReaderCounters& counters() const override { return reader_->counters(); }
+  std::int64_t LastReceiveSteadyNs() const override {
+    const auto latest = Latest();
+    return latest ? latest->receive_steady_ns : 0;
+  }
+  std::size_t Poll() override { return reader_->Poll(); }
+  dds::LatencyHistogram& receive_latency() override { return reader_->receive_latency(); }
+  dds::LatencyHistogram& use_age() override { return reader_->use_age(); }
+
+ private:
+  // On the middleware thread: hand off only.
+  void Keep(const Received& r) {
+    if (!keep_backlog_ && history_capacity_ == 0) return;
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (keep_backlog_) {
+      backlog_.push_back(r);
+      if (backlog_.size() > kBacklogCapacity) {
+        backlog_.pop_front();
+        ++dropped_;
+      }
+    }
+    if (history_capacity_ > 0) {
+      history_[r.sample.stamp().seq()] = r;
+      while (history_.size() > history_capacity_) history_.erase(history_.begin());
+    }
+  }
+
+  const bool keep_backlog_;
+  const std::size_t history_capacity_;
+  mutable std::mutex mutex_;
+  std::deque<Received> backlog_;
+  std::map<std::uint64_t, Received> history_;
+  std::uint64_t dropped_ = 0;
+  // Last, so that it is created after and deleted before what its listener fills.
+  std::unique_ptr<dds::Reader<PubSubType>> reader_;
+};
+
 class Component {
  public:
   // Loads the scenario (throws config::ConfigError) and joins the domain (throws dds::DdsError).
+  // name must be a role of the topology.
   Component(std::string name, const Options& options);
   ~Component();
   Component(const Component&) = delete;
@@ -46,57 +167,63 @@ class Component {
   const sim::Scenario& scenario() const { return config_.scenario; }
   const std::string& mode() const { return mode_; }
   bool lockstep() const { return mode_ == "lockstep"; }
+  std::int64_t steps() const { return config_.scenario.ControlSteps(); }
   dds::Participant& participant() { return *participant_; }
 
-  // A per-step input. tap, where given, sees every sample on the middleware thread and must
-  // only hand it off. With wakes_loop, its new samples wake WaitUntil; an input the loop only
-  // reads alongside another (its trigger) need not, and then costs no wake-up per sample (it
-  // is still seen at the next wake-up, or by the 100 ms poll). The component marks the samples
-  // it uses (Reader::MarkUsed) for the age-at-use figures of its status.
+  // The role's input on topic, as the topology declares it for this mode: its trigger inputs
+  // (and in lockstep every input) wake the loop. Throws std::logic_error where the topology
+  // says the role does not read topic in this mode.
   template <typename PubSubType>
-  dds::Reader<PubSubType>& Input(const char* topic,
-                                 typename dds::Reader<PubSubType>::Tap tap = nullptr,
-                                 bool wakes_loop = true) {
-    auto r = std::make_shared<dds::Reader<PubSubType>>(
-        *participant_, topic, dds::topics::StepReaderProfile(mode_), std::move(tap),
-        wakes_loop ? &signal_ : nullptr);
-    auto* raw = r.get();
-    inputs_.push_back(InputEntry{topic, &raw->counters(),
-                                 [raw]() -> std::uint64_t {
-                                   const auto latest = raw->mailbox().Latest();
-                                   return latest ? latest->sample.stamp().seq() : 0;
-                                 },
-                                 [raw]() { return raw->Poll(); },
-                                 [raw]() -> std::int64_t {
-                                   const auto latest = raw->mailbox().Latest();
-                                   return latest ? latest->receive_steady_ns : 0;
-                                 },
-                                 &raw->receive_latency(), &raw->use_age()});
-    endpoints_.push_back(std::move(r));
+  Input<PubSubType>& In(const char* topic) {
+    const auto* spec = sim::topology::FindInput(name_, topic, topology_mode());
+    if (spec == nullptr) {
+      throw std::logic_error(name_ + " does not read " + topic + " in " + mode_ +
+                             " (sim/topology.cpp)");
+    }
+    const bool wakes = lockstep() || spec->trigger;
+    auto in = std::make_unique<Input<PubSubType>>(*participant_, *spec, !lockstep(),
+                                                  wakes ? &signal_ : nullptr);
+    auto* raw = in.get();
+    inputs_.push_back(std::move(in));
     return *raw;
   }
 
-  // A per-step output read by `readers` other components (the recorder not counted).
+  // The role's output on topic; its readers are counted from the topology (plus the recorder
+  // with --with-recorder). Throws std::logic_error if the role does not write topic.
   template <typename PubSubType>
-  dds::Writer<PubSubType>& Output(const char* topic, int readers) {
-    auto w = std::make_shared<dds::Writer<PubSubType>>(*participant_, topic,
+  dds::Writer<PubSubType>& Out(const char* topic) {
+    if (sim::topology::Topic(topic).writer != name_) {
+      throw std::logic_error(name_ + " does not write " + topic + " (sim/topology.cpp)");
+    }
+    auto w = std::make_unique<dds::Writer<PubSubType>>(*participant_, topic,
                                                        dds::topics::StepWriterProfile(mode_));
     auto* raw = w.get();
-    outputs_.push_back(OutputEntry{topic, &raw->counters(), readers + (with_recorder_ ? 1 : 0),
+    const int readers =
+        sim::topology::ReaderCount(topic, topology_mode()) + (with_recorder_ ? 1 : 0);
+    outputs_.push_back(OutputEntry{topic, &raw->counters(), readers,
                                    [raw](double s) { return raw->WaitForAcknowledgments(s); }});
-    endpoints_.push_back(std::move(w));
+    writers_.push_back(std::shared_ptr<void>(std::move(w)));
     return *raw;
   }
 
-  // Starts the status thread, then waits until every input has matched its writer and every
-  // output its readers, so that no step is published while discovery is still under way.
-  // False (logged) on timeout or stop.
+  // Checks that every input and output the topology declares is bound, starts the status
+  // thread, then waits until every input has matched its writer and every output its readers,
+  // so that no step is published while discovery is still under way. False (logged) on
+  // timeout or stop.
   bool Start();
 
-  // Waits until ready() holds. Returns false if the component is asked to stop (SIGINT,
-  // SIGTERM), if an input was never heard from within timing.startup_timeout_s, or if no
-  // progress was made for that long; each failure is logged with what was awaited.
-  bool WaitUntil(const std::function<bool()>& ready, const std::string& what);
+  // Lockstep: runs step(n) for n = 0 .. steps(), each once every input holds the sample that
+  // step n needs (the topology's lag). False if step returns false or the wait fails.
+  bool RunLockstep(const std::function<bool(std::int64_t n)>& step);
+  // Realtime, for a paced role: step(n) for n = 0 .. steps() at the control period on the
+  // steady clock (a late tick is not made up for twice), or unpaced. Stops early on SIGINT.
+  bool RunPaced(const std::function<bool(std::int64_t n)>& step, bool paced = true);
+  // Realtime, for a triggered role: step(r) for every sample of the trigger input in order,
+  // once every other input of the same step has been heard, until the trigger's step reaches steps(). True
+  // when asked to stop as well.
+  template <typename PubSubType>
+  bool RunTriggered(Input<PubSubType>& trigger,
+                    const std::function<bool(const typename Input<PubSubType>::Received&)>& step);
 
   // Waits until the matched readers acknowledged everything written and reports STOPPED.
   void Finish();
@@ -104,21 +231,19 @@ class Component {
   static bool StopRequested();
 
  private:
-  struct InputEntry {
-    std::string topic;
-    const dds::ReaderCounters* counters;
-    std::function<std::uint64_t()> last_seq;
-    std::function<std::size_t()> poll;
-    std::function<std::int64_t()> last_receive_ns;
-    dds::LatencyHistogram* receive_latency;
-    dds::LatencyHistogram* use_age;
-  };
   struct OutputEntry {
     std::string topic;
     const dds::WriterCounters* counters;
     int readers;
     std::function<bool(double)> wait_for_acks;
   };
+  sim::topology::Mode topology_mode() const {
+    return lockstep() ? sim::topology::Mode::kLockstep : sim::topology::Mode::kRealtime;
+  }
+  // Waits until ready() holds. False if asked to stop (SIGINT, SIGTERM), if an input was
+  // never heard from within timing.startup_timeout_s, or if no progress was made for that
+  // long; each failure is logged with what was awaited.
+  bool WaitUntil(const std::function<bool()>& ready, const std::string& what);
   void StatusLoop();
   void PublishStatus(msg::ComponentState state);
   std::string NeverHeard() const;
@@ -132,20 +257,52 @@ class Component {
   std::unique_ptr<dds::Participant> participant_;
   std::unique_ptr<dds::Writer<msg::ComponentStatusPubSubType>> status_writer_;
   dds::Signal signal_;
-  std::vector<InputEntry> inputs_;
+  std::vector<std::unique_ptr<InputBase>> inputs_;
   std::vector<OutputEntry> outputs_;
-  std::vector<std::shared_ptr<void>> endpoints_;
+  std::vector<std::shared_ptr<void>> writers_;
   std::chrono::steady_clock::time_point started_;
   std::atomic<bool> finished_{false};
   std::atomic<bool> status_stop_{false};
   std::thread status_thread_;
 };
 
+template <typename PubSubType>
+bool Component::RunTriggered(
+    Input<PubSubType>& trigger,
+    const std::function<bool(const typename Input<PubSubType>::Received&)>& step) {
+  // Inputs of the same step (lag 0) must have been heard; one of the step before (the
+  // observer's command) has none before the loop closes.
+  auto others_heard = [this, &trigger] {
+    for (const auto& in : inputs_) {
+      if (in.get() != &trigger && in->spec().lag == 0 && !in->heard()) return false;
+    }
+    return true;
+  };
+  std::deque<typename Input<PubSubType>::Received> batch;
+  for (;;) {
+    if (!WaitUntil([&] { return !trigger.BacklogEmpty() && others_heard(); },
+                   "a new sample of " + trigger.topic())) {
+      return StopRequested();
+    }
+    trigger.TakeBacklog(batch);
+    for (const auto& r : batch) {
+      if (!step(r)) return false;
+      if (static_cast<std::int64_t>(r.sample.stamp().seq()) < steps()) continue;
+      if (trigger.dropped() > 0) {
+        spdlog::warn("{}: {} samples of {} dropped: the loop fell more than {} steps behind",
+                     name_, trigger.dropped(), trigger.topic(),
+                     Input<PubSubType>::kBacklogCapacity);
+      }
+      return true;
+    }
+  }
+}
+
 // The whole main of a component: parses the command line (with --help), sets up logging,
 // loads the scenario, runs body, and maps failures to one log line and a non-zero exit
 // (2 for a bad command line or scenario, 1 for anything else).
 // add_options, where given, registers the component's own options on the command line.
-int RunComponent(int argc, char** argv, const std::string& name, const std::string& description,
+int RunComponent(int argc, char** argv, const std::string& name,
                  const std::function<int(Component&)>& body,
                  const std::function<void(CLI::App&)>& add_options = nullptr);
 

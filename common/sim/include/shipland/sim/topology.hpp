@@ -1,0 +1,88 @@
+// The topology of the landing system, declared once: the roles, the topics, who writes and
+// who reads each of them in each timing mode. The component runtime derives its reader counts,
+// its wake-ups and its lockstep wait conditions from this table; the launcher, the monitor and
+// the deployment loader take the component names from it; a test checks the README's process
+// table against ProcessTableMarkdown().
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace shipland::sim::topology {
+
+enum class Mode { kLockstep, kRealtime };
+// "lockstep" or "realtime"; throws std::invalid_argument for anything else.
+Mode ModeFromString(const std::string& mode);
+
+inline constexpr const char* kVesselState = "shipland/vessel_state";
+inline constexpr const char* kQuadrotorState = "shipland/quadrotor_state";
+inline constexpr const char* kDisturbanceEstimate = "shipland/disturbance_estimate";
+inline constexpr const char* kControlCommand = "shipland/control_command";
+inline constexpr const char* kLandingStatus = "shipland/landing_status";
+inline constexpr const char* kComponentStatus = "shipland/component_status";
+// Simulation truth: only the recorder reads these.
+inline constexpr const char* kVesselTruth = "shipland/truth/vessel";
+inline constexpr const char* kQuadrotorTruth = "shipland/truth/quadrotor";
+
+inline constexpr const char* kVesselMotion = "vessel_motion";
+inline constexpr const char* kQuadrotorPlant = "quadrotor_plant";
+inline constexpr const char* kDisturbanceObserver = "disturbance_observer";
+inline constexpr const char* kLandingController = "landing_controller";
+// Not a role: it reads every per-step topic and writes nothing the loop needs.
+inline constexpr const char* kRecorder = "recorder";
+
+struct RoleSpec {
+  const char* name;
+  const char* side;  // "ship" or "air"
+  const char* summary;
+  // Realtime: a paced role steps on its own steady clock; the others step on their trigger.
+  bool paced_in_realtime;
+};
+
+struct TopicSpec {
+  const char* name;
+  const char* type;  // the IDL type
+  const char* writer;
+  bool truth;  // simulation truth, read by the recorder alone
+};
+
+// One role reading one topic.
+struct InputSpec {
+  const char* topic;
+  const char* reader;
+  bool lockstep;  // read in lockstep
+  bool realtime;  // read in realtime
+  // Lockstep: the reader's step n needs this input's sample n - lag (none while n - lag < 0).
+  int lag;
+  // Realtime: each sample of the trigger, in order, makes one step of the reader. The other
+  // inputs are read alongside it and do not wake the loop.
+  bool trigger;
+  // Realtime: how many recent samples the reader keeps by step number, to find the one that
+  // belongs to its trigger's step (0: the newest only).
+  int history;
+  const char* note;  // for the README's table, e.g. "lockstep only, as its clock"
+};
+
+const std::vector<RoleSpec>& Roles();
+const std::vector<TopicSpec>& Topics();
+const std::vector<InputSpec>& Inputs();
+
+// Throws std::invalid_argument naming the unknown role or topic.
+const RoleSpec& Role(const std::string& name);
+const TopicSpec& Topic(const std::string& name);
+// The role names, in the order of the loop (vessel_motion first).
+std::vector<std::string> RoleNames();
+// What a role reads in a mode, in declaration order.
+std::vector<InputSpec> InputsOf(const std::string& role, Mode mode);
+// The topics a role writes.
+std::vector<TopicSpec> OutputsOf(const std::string& role);
+// The roles that read a topic in a mode (the recorder not counted).
+int ReaderCount(const std::string& topic, Mode mode);
+// Whether role reads topic in mode (nullptr if not).
+const InputSpec* FindInput(const std::string& role, const std::string& topic, Mode mode);
+
+// The README's "process | reads | writes" table, rows only, one per role.
+std::string ProcessTableMarkdown();
+
+}  // namespace shipland::sim::topology

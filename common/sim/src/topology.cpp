@@ -1,0 +1,138 @@
+#include "shipland/sim/topology.hpp"
+
+#include <stdexcept>
+
+namespace shipland::sim::topology {
+
+Mode ModeFromString(const std::string& mode) {
+  if (mode == "lockstep") return Mode::kLockstep;
+  if (mode == "realtime") return Mode::kRealtime;
+  throw std::invalid_argument("unknown timing mode '" + mode + "' (lockstep or realtime)");
+}
+
+const std::vector<RoleSpec>& Roles() {
+  static const std::vector<RoleSpec> roles = {
+      {kVesselMotion, "ship", "the vessel's motion: model (5)-(6) or a recorded stream", true},
+      {kQuadrotorPlant, "air", "the quadrotor (1)-(3), standing in for the vehicle", true},
+      {kDisturbanceObserver, "air", "the disturbance observer (13)", false},
+      {kLandingController, "air", "the backstepping law (16)-(27) with saturation (10)", false},
+  };
+  return roles;
+}
+
+const std::vector<TopicSpec>& Topics() {
+  static const std::vector<TopicSpec> topics = {
+      {kVesselState, "VesselState", kVesselMotion, false},
+      {kVesselTruth, "VesselTruth", kVesselMotion, true},
+      {kQuadrotorState, "QuadrotorState", kQuadrotorPlant, false},
+      {kQuadrotorTruth, "QuadrotorTruth", kQuadrotorPlant, true},
+      {kDisturbanceEstimate, "DisturbanceEstimate", kDisturbanceObserver, false},
+      {kControlCommand, "ControlCommand", kLandingController, false},
+      {kLandingStatus, "LandingStatus", kLandingController, false},
+  };
+  return topics;
+}
+
+// Step n of each role, in lockstep: the plant and the vessel make state n from the command of
+// step n - 1; the observer makes estimate n from the states of step n and the command held
+// over the step before; the controller makes command n from the states and estimate of n.
+// In realtime the plant and the vessel are paced by their clocks, the observer steps on each
+// QuadrotorState and the controller on each DisturbanceEstimate.
+const std::vector<InputSpec>& Inputs() {
+  static const std::vector<InputSpec> inputs = {
+      {kControlCommand, kVesselMotion, true, false, 1, false, 0, "lockstep only, as its clock"},
+      {kControlCommand, kQuadrotorPlant, true, true, 1, false, 0, ""},
+      {kQuadrotorState, kDisturbanceObserver, true, true, 0, true, 0, ""},
+      {kVesselState, kDisturbanceObserver, true, true, 0, false, 0, ""},
+      {kControlCommand, kDisturbanceObserver, true, true, 1, false, 4096, ""},
+      {kQuadrotorState, kLandingController, true, true, 0, false, 1000, ""},
+      {kVesselState, kLandingController, true, true, 0, false, 0, ""},
+      {kDisturbanceEstimate, kLandingController, true, true, 0, true, 0, ""},
+  };
+  return inputs;
+}
+
+const RoleSpec& Role(const std::string& name) {
+  for (const auto& r : Roles()) {
+    if (name == r.name) return r;
+  }
+  throw std::invalid_argument("unknown role '" + name + "'");
+}
+
+const TopicSpec& Topic(const std::string& name) {
+  for (const auto& t : Topics()) {
+    if (name == t.name) return t;
+  }
+  throw std::invalid_argument("unknown topic '" + name + "'");
+}
+
+std::vector<std::string> RoleNames() {
+  std::vector<std::string> out;
+  for (const auto& r : Roles()) out.emplace_back(r.name);
+  return out;
+}
+
+namespace {
+bool In(const InputSpec& i, Mode mode) {
+  return mode == Mode::kLockstep ? i.lockstep : i.realtime;
+}
+// "shipland/vessel_state" -> "VesselState", as the README names topics by type.
+std::string TypeOf(const char* topic) {
+  return Topic(topic).type;
+}
+}  // namespace
+
+std::vector<InputSpec> InputsOf(const std::string& role, Mode mode) {
+  Role(role);
+  std::vector<InputSpec> out;
+  for (const auto& i : Inputs()) {
+    if (role == i.reader && In(i, mode)) out.push_back(i);
+  }
+  return out;
+}
+
+std::vector<TopicSpec> OutputsOf(const std::string& role) {
+  Role(role);
+  std::vector<TopicSpec> out;
+  for (const auto& t : Topics()) {
+    if (role == t.writer) out.push_back(t);
+  }
+  return out;
+}
+
+int ReaderCount(const std::string& topic, Mode mode) {
+  Topic(topic);
+  int n = 0;
+  for (const auto& i : Inputs()) {
+    if (topic == i.topic && In(i, mode)) ++n;
+  }
+  return n;
+}
+
+const InputSpec* FindInput(const std::string& role, const std::string& topic, Mode mode) {
+  for (const auto& i : Inputs()) {
+    if (role == i.reader && topic == i.topic && In(i, mode)) return &i;
+  }
+  return nullptr;
+}
+
+std::string ProcessTableMarkdown() {
+  std::string out;
+  for (const auto& r : Roles()) {
+    std::string reads, writes;
+    for (const auto& i : Inputs()) {
+      if (r.name != std::string(i.reader)) continue;
+      if (!reads.empty()) reads += ", ";
+      reads += "`" + TypeOf(i.topic) + "`";
+      if (i.note[0] != '\0') reads += std::string(" (") + i.note + ")";
+    }
+    for (const auto& t : OutputsOf(r.name)) {
+      if (!writes.empty()) writes += ", ";
+      writes += std::string("`") + t.type + "`";
+    }
+    out += std::string("| `") + r.name + "` | " + reads + " | " + writes + " |\n";
+  }
+  return out;
+}
+
+}  // namespace shipland::sim::topology
