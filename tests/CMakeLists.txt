@@ -11,7 +11,8 @@ add_executable(shipland_unit_tests
   unit/test_closed_loop.cpp
   unit/test_config.cpp
   unit/test_deployment.cpp
-  unit/test_replay.cpp)
+  unit/test_replay.cpp
+  unit/test_roles.cpp)
 target_link_libraries(shipland_unit_tests PRIVATE shipland_config shipland_io shipland_sim shipland_replay
                                                   GTest::gtest_main)
 target_compile_definitions(shipland_unit_tests PRIVATE ${SHIPLAND_TEST_DEFS})
@@ -37,7 +38,10 @@ add_test(NAME cli.sim_repeatable_and_plot
 add_test(NAME cli.errors
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/errors.sh $<TARGET_FILE:shipland>
           ${PROJECT_SOURCE_DIR}/configs/paper.yaml ${CMAKE_CURRENT_BINARY_DIR}/cli_errors)
-set_tests_properties(cli.sim_repeatable_and_plot cli.errors PROPERTIES LABELS cli)
+add_test(NAME cli.topology_readme
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/topology_readme.sh $<TARGET_FILE:shipland>
+          ${PROJECT_SOURCE_DIR}/README.md)
+set_tests_properties(cli.sim_repeatable_and_plot cli.errors cli.topology_readme PROPERTIES LABELS cli)
 
 # DDS glue. Every DDS test process ignores a stray DEFAULT_FASTRTPS_PROFILES.xml in its working
 # directory (SKIP_DEFAULT_XML_FILE is the name Fast DDS 2.9 reads), and a fixture first removes

@@ -42,8 +42,7 @@ void OnInterrupt(int) {
   g_interrupted.store(true);
 }
 
-const char* const kComponents[] = {"vessel_motion", "quadrotor_plant", "disturbance_observer",
-                                   "landing_controller"};
+const std::vector<std::string> kComponents = sim::topology::RoleNames();
 
 struct LaunchOptions {
   std::string scenario;
@@ -120,7 +119,7 @@ int PlanHost(const LaunchOptions& o, HostPlan* plan) {
     spdlog::error("{}: host {} runs nothing (no component is assigned to it)", d.file, host);
     return 2;
   }
-  for (const char* c : kComponents) {
+  for (const auto& c : kComponents) {
     if (d.placement.at(c) != host) plan->remote.push_back(c);
   }
   plan->peer_timeout_s = o.peer_timeout_s.value_or(d.peer_timeout_s);
@@ -293,11 +292,11 @@ int RunLaunch(const LaunchOptions& o) {
         return 1;
       }
     }
-    for (const char* name : kComponents) {
+    for (const auto& name : kComponents) {
       if (!is_local(name)) continue;
       std::vector<std::string> argv = {bin + "/" + name};
       argv.insert(argv.end(), common.begin(), common.end());
-      if (std::string(name) == "vessel_motion") {
+      if (name == sim::topology::kVesselMotion) {
         if (!o.vessel_replay.empty()) {
           argv.insert(argv.end(),
                       {"--replay", std::filesystem::absolute(o.vessel_replay).string()});
@@ -307,7 +306,7 @@ int RunLaunch(const LaunchOptions& o) {
         if (o.end_s) argv.insert(argv.end(), {"--end", fmt::format("{}", *o.end_s)});
         if (o.loop) argv.insert(argv.end(), {"--at-end", "loop"});
       }
-      procs.Start(name, argv, (logs / (std::string(name) + ".log")).string());
+      procs.Start(name, argv, (logs / (name + ".log")).string());
     }
 
     // Metrics for dashboards, when the scenario asks for them (monitoring.metrics_port).
@@ -315,8 +314,7 @@ int RunLaunch(const LaunchOptions& o) {
     std::unique_ptr<monitor::MetricsExporter> metrics;
     if (cfg.monitoring.metrics_port > 0) {
       watch = std::make_unique<monitor::Monitor>(
-          domain, dds::DefaultQosFile(),
-          std::vector<std::string>(std::begin(kComponents), std::end(kComponents)));
+          domain, dds::DefaultQosFile(), kComponents);
       metrics = std::make_unique<monitor::MetricsExporter>(cfg.monitoring.metrics_bind,
                                                            cfg.monitoring.metrics_port);
       spdlog::info("metrics on http://{}:{}/metrics", cfg.monitoring.metrics_bind,

@@ -6,6 +6,8 @@
 #include <iostream>
 #include <thread>
 
+#include "shipland/sim/topology.hpp"
+
 #include "commands.hpp"
 #include "shipland/dds/fastdds_log.hpp"
 #include "shipland/dds/participant.hpp"
@@ -29,8 +31,7 @@ struct MonitorOptions {
   int metrics_port = 0;
   std::string metrics_bind = "127.0.0.1";
   std::string qos;  // empty: the project's (or $SHIPLAND_QOS_FILE)
-  std::vector<std::string> expect = {"vessel_motion", "quadrotor_plant", "disturbance_observer",
-                                     "landing_controller"};
+  std::vector<std::string> expect = sim::topology::RoleNames();
 };
 
 int RunMonitor(const MonitorOptions& o) {

@@ -17,6 +17,7 @@ Action AddLaunchCommand(CLI::App& app);
 Action AddCompareCommand(CLI::App& app);
 Action AddMonitorCommand(CLI::App& app);
 Action AddBenchCommand(CLI::App& app);
+Action AddTopologyCommand(CLI::App& app);
 
 // Runs the plotting script on a run directory; 0 on success.
 int Plot(const std::string& dir);

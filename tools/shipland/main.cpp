@@ -30,6 +30,7 @@ int main(int argc, char** argv) {
   add(shipland::tools::AddCompareCommand);
   add(shipland::tools::AddMonitorCommand);
   add(shipland::tools::AddBenchCommand);
+  add(shipland::tools::AddTopologyCommand);
 
   CLI11_PARSE(app, argc, argv);
   // Log lines go to stderr: stdout carries what a command outputs (tables, --json lines).

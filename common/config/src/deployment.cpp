@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <set>
 
+#include "shipland/sim/topology.hpp"
 #include "yaml_reader.hpp"
 
 namespace shipland::config {
@@ -134,7 +135,9 @@ Deployment Parse(const YAML::Node& root, const std::string& file) {
     }
   }
   // The recorder, when not placed, runs beside the landing controller.
-  if (!d.placement.count("recorder")) d.placement["recorder"] = d.placement["landing_controller"];
+  if (!d.placement.count(sim::topology::kRecorder)) {
+    d.placement[sim::topology::kRecorder] = d.placement[sim::topology::kLandingController];
+  }
   placed.Finish();
   top.Finish();
 
@@ -157,8 +160,11 @@ Deployment Parse(const YAML::Node& root, const std::string& file) {
 }  // namespace
 
 const std::vector<std::string>& DeployableProcesses() {
-  static const std::vector<std::string> k = {
-      "vessel_motion", "quadrotor_plant", "disturbance_observer", "landing_controller", "recorder"};
+  static const std::vector<std::string> k = [] {
+    std::vector<std::string> names = sim::topology::RoleNames();
+    names.emplace_back(sim::topology::kRecorder);
+    return names;
+  }();
   return k;
 }
 

@@ -1,0 +1,140 @@
+// The roles and the declared topology: the roles composed the way the component processes
+// compose them (each air-side role computing the relative model from its own inputs, through
+// the samples of its topics) equal the simulator bit for bit; the topology is consistent.
+#include <gtest/gtest.h>
+
+#include <set>
+
+#include "shipland/sim/roles.hpp"
+#include "shipland/sim/simulator.hpp"
+#include "shipland/sim/topology.hpp"
+
+namespace sim = shipland::sim;
+namespace core = shipland::core;
+namespace topo = shipland::sim::topology;
+
+namespace {
+
+sim::Scenario Short() {
+  sim::Scenario s;  // the paper's numbers are the structs' defaults
+  s.quadrotor_initial.p_E_m.z() = 2.5;
+  s.quadrotor_initial.eta_rad = core::Vec3(-0.17, 0.17, 0.3);
+  s.sim.horizon_s = 2.0;
+  return s;
+}
+
+TEST(Roles, ComposedAsTheProcessesDoEqualTheSimulatorBitForBit) {
+  const sim::Scenario s = Short();
+  sim::Simulator simulator(s);
+  sim::VesselMotionRole vessel(s);
+  sim::QuadrotorPlantRole plant(s);
+  sim::ObserverRole observer(s);
+  const sim::ControllerRole controller(s);
+  sim::CommandSample command;
+  for (std::int64_t k = 0; k <= simulator.control_steps(); ++k) {
+    if (k > 0) {
+      plant.Advance(k - 1, command.input, command.k);
+      vessel.Advance(k - 1);
+      simulator.Advance();
+    }
+    const sim::VesselSample v = *vessel.Output(k);
+    const sim::QuadrotorSample q = plant.Output(k);
+    const core::Vec4 U0_prev = k > 0 ? command.control.U0 : core::Vec4::Zero();
+    const sim::EstimateSample e = observer.Step(q, v.kinematics, U0_prev, s.sim.control_dt_s);
+    command = controller.Step(q, v.kinematics, e.Dhat);
+    const sim::StepRecord& r = simulator.record();
+    ASSERT_EQ(r.k, k);
+    ASSERT_EQ(q.command_k, k - 1);
+    ASSERT_TRUE(r.quadrotor.Pack() == q.state.Pack()) << "step " << k;
+    ASSERT_EQ(r.vessel.z2_m, v.state.z2_m) << "step " << k;
+    ASSERT_TRUE(r.Dhat == e.Dhat) << "step " << k;
+    ASSERT_TRUE(r.control.U == command.control.U) << "step " << k;
+    ASSERT_TRUE(r.control.U0 == command.control.U0) << "step " << k;
+    ASSERT_TRUE(r.rel.e1 == command.e1) << "step " << k;
+    const core::Vec4 D = sim::TrueLumpedDisturbance(s, q.state.eta_rad, q.truth, v.truth,
+                                                    command.control, nullptr);
+    ASSERT_TRUE(r.D == D) << "step " << k;
+  }
+}
+
+TEST(Roles, PlantTimeIsTheControlStepsPlantSubStep) {
+  sim::Scenario s;
+  s.sim.plant_dt_s = 0.0005;
+  s.sim.control_dt_s = 0.002;
+  EXPECT_EQ(sim::PlantTime(s, 3, 2), 14 * 0.0005);
+  EXPECT_EQ(sim::StepTime(s, 3), 3 * 0.002);
+}
+
+class CountingStream : public sim::VesselStream {
+ public:
+  std::optional<sim::VesselSample> At(double t) const override {
+    if (t > 0.0015) return std::nullopt;
+    sim::VesselSample v;
+    v.state.z2_m = t;
+    return v;
+  }
+  std::string Gap(double t) const override { return "none at " + std::to_string(t); }
+};
+
+TEST(Roles, VesselFromAStreamIsStampedWithTheStepAndEndsWhereTheStreamDoes) {
+  const sim::Scenario s;
+  const CountingStream stream;
+  sim::VesselMotionRole vessel(s, &stream);
+  EXPECT_TRUE(vessel.replaying());
+  const auto v1 = vessel.Output(1);
+  ASSERT_TRUE(v1);
+  EXPECT_EQ(v1->k, 1);
+  EXPECT_EQ(v1->state.z2_m, 0.001);
+  vessel.Advance(1);  // nothing to integrate
+  EXPECT_FALSE(vessel.Output(2));
+}
+
+TEST(Topology, ReaderCountsFollowTheDeclaredInputs) {
+  EXPECT_EQ(topo::ReaderCount(topo::kControlCommand, topo::Mode::kLockstep), 3);
+  EXPECT_EQ(topo::ReaderCount(topo::kControlCommand, topo::Mode::kRealtime), 2);
+  EXPECT_EQ(topo::ReaderCount(topo::kQuadrotorState, topo::Mode::kRealtime), 2);
+  EXPECT_EQ(topo::ReaderCount(topo::kDisturbanceEstimate, topo::Mode::kLockstep), 1);
+  EXPECT_EQ(topo::ReaderCount(topo::kVesselTruth, topo::Mode::kLockstep), 0);
+  EXPECT_EQ(topo::FindInput(topo::kVesselMotion, topo::kControlCommand, topo::Mode::kRealtime),
+            nullptr);
+  EXPECT_THROW(topo::Role("autopilot"), std::invalid_argument);
+  EXPECT_THROW(topo::ReaderCount("shipland/none", topo::Mode::kLockstep), std::invalid_argument);
+}
+
+TEST(Topology, EveryTopicHasARoleAsWriterAndEveryTriggeredRoleOneTrigger) {
+  std::set<std::string> roles;
+  for (const auto& r : topo::Roles()) roles.insert(r.name);
+  for (const auto& t : topo::Topics()) EXPECT_TRUE(roles.count(t.writer)) << t.name;
+  for (const auto& i : topo::Inputs()) {
+    EXPECT_NO_THROW(topo::Topic(i.topic));
+    EXPECT_TRUE(roles.count(i.reader)) << i.reader;
+    EXPECT_NE(topo::Topic(i.topic).writer, std::string(i.reader)) << "a role reading itself";
+    EXPECT_TRUE(i.lag == 0 || i.lag == 1) << i.reader << " " << i.topic;
+  }
+  for (const auto& r : topo::Roles()) {
+    int triggers = 0;
+    for (const auto& i : topo::InputsOf(r.name, topo::Mode::kRealtime)) triggers += i.trigger;
+    EXPECT_EQ(triggers, r.paced_in_realtime ? 0 : 1) << r.name;
+    // Lockstep: each role's first step needs nothing from a later one (no deadlock at n = 0)
+    // other than samples of step 0 from roles that come before it in the loop.
+    for (const auto& i : topo::InputsOf(r.name, topo::Mode::kLockstep)) {
+      if (i.lag > 0) continue;
+      const std::string writer = topo::Topic(i.topic).writer;
+      const auto names = topo::RoleNames();
+      const auto wi = std::find(names.begin(), names.end(), writer) - names.begin();
+      const auto ri = std::find(names.begin(), names.end(), std::string(r.name)) - names.begin();
+      EXPECT_LT(wi, ri) << r.name << " waits for " << i.topic << " of the same step";
+    }
+  }
+}
+
+TEST(Topology, ProcessTableHasARowPerRole) {
+  const std::string t = topo::ProcessTableMarkdown();
+  EXPECT_NE(t.find("| `vessel_motion` | `ControlCommand` (lockstep only, as its clock) | "
+                   "`VesselState`, `VesselTruth` |"),
+            std::string::npos)
+      << t;
+  EXPECT_EQ(std::count(t.begin(), t.end(), '\n'), 4);
+}
+
+}  // namespace
