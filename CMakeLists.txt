@@ -12,6 +12,19 @@ set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 
 option(SHIPLAND_BUILD_TESTS "Build the test suite" ON)
 option(SHIPLAND_BUILD_BENCHMARKS "Build the benchmarks" ON)
+# Sanitizers for the whole build: "address,undefined" or "thread" (empty: none).
+set(SHIPLAND_SANITIZE "" CACHE STRING "sanitizers to build with: address,undefined or thread")
+if(SHIPLAND_SANITIZE)
+  if(NOT SHIPLAND_SANITIZE MATCHES "^(address|undefined|address,undefined|undefined,address|thread)$")
+    message(FATAL_ERROR "SHIPLAND_SANITIZE=${SHIPLAND_SANITIZE}: allowed are address, undefined, "
+                        "address,undefined and thread")
+  endif()
+  add_compile_options(-fsanitize=${SHIPLAND_SANITIZE} -fno-omit-frame-pointer -g)
+  add_link_options(-fsanitize=${SHIPLAND_SANITIZE})
+  if(SHIPLAND_SANITIZE MATCHES "undefined")
+    add_compile_options(-fno-sanitize-recover=undefined)
+  endif()
+endif()
 
 add_compile_options(-Wall -Wextra -Wpedantic)
 
@@ -35,6 +48,6 @@ if(SHIPLAND_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
 endif()
-if(SHIPLAND_BUILD_BENCHMARKS)
-  add_subdirectory(benchmarks)
-endif()
+# Always: shipland_pingpong serves `shipland bench`; the Google Benchmark figures only with
+# SHIPLAND_BUILD_BENCHMARKS.
+add_subdirectory(benchmarks)

@@ -1,3 +1,20 @@
+# One DDS hop, shipland's endpoints against bare Fast DDS. `shipland bench` starts it, so it is
+# built with or without SHIPLAND_BUILD_BENCHMARKS.
+add_executable(shipland_pingpong pingpong.cpp)
+target_link_libraries(shipland_pingpong PRIVATE shipland_dds CLI11::CLI11)
+add_dependencies(shipland shipland_pingpong)
+
+# `cmake --build build --target bench-distributed`: `shipland bench` on the paper's scenario
+# (the four-process figures; about five minutes), table on stdout, JSON in the build tree.
+add_custom_target(bench-distributed
+  COMMAND shipland bench ${PROJECT_SOURCE_DIR}/configs/paper.yaml
+          --out ${CMAKE_BINARY_DIR}/bench-distributed
+  DEPENDS shipland
+  USES_TERMINAL)
+
+if(NOT SHIPLAND_BUILD_BENCHMARKS)
+  return()
+endif()
 find_package(benchmark REQUIRED)
 
 add_executable(shipland_bench_core bench_core.cpp)
@@ -13,15 +30,3 @@ add_custom_target(bench
           ${PROJECT_SOURCE_DIR}/configs/paper.yaml ${CMAKE_BINARY_DIR}/bench
   DEPENDS shipland_bench_core shipland
   USES_TERMINAL)
-
-# `cmake --build build --target bench-distributed`: `shipland bench` on the paper's scenario
-# (the four-process figures; about five minutes), table on stdout, JSON in the build tree.
-add_custom_target(bench-distributed
-  COMMAND shipland bench ${PROJECT_SOURCE_DIR}/configs/paper.yaml
-          --out ${CMAKE_BINARY_DIR}/bench-distributed
-  DEPENDS shipland
-  USES_TERMINAL)
-
-# One DDS hop, shipland's endpoints against bare Fast DDS (started by `shipland bench`).
-add_executable(shipland_pingpong pingpong.cpp)
-target_link_libraries(shipland_pingpong PRIVATE shipland_dds CLI11::CLI11)

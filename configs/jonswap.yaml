@@ -6,7 +6,7 @@ simulation:
   horizon_s: 60.0          # not given in the paper
   plant_dt_s: 0.001        # RK4 step of both vehicles
   control_dt_s: 0.001      # observer and controller period, a multiple of plant_dt_s
-  noise_dt_s: 0.001        # zeta is drawn once per plant step and held (READING 8)
+  noise_dt_s: 0.001        # zeta is drawn once per plant step and held (docs/modelling.md M8)
   seed: 1
 
 timing:
@@ -64,4 +64,4 @@ controller:
     upper: [10.0, 6.0, 6.0, 6.0]
 
 observer:
-  L: [0.3, 0.3, 0.3, 0.3]                        # diagonal; Theorem 1 asks >= 0.5 (READING 6)
+  L: [0.3, 0.3, 0.3, 0.3]                        # diagonal; Theorem 1 asks >= 0.5 (docs/modelling.md M6)

@@ -1,10 +1,10 @@
 # The paper's scenario: every number of Section IV, plus what the paper leaves open
-# (READING 9). Angles are in the unit their key names; U is in accelerations (READING 5).
+# (docs/modelling.md M9). Angles are in the unit their key names; U is in accelerations (docs/modelling.md M5).
 simulation:
   horizon_s: 60.0          # not given in the paper
   plant_dt_s: 0.001        # RK4 step of both vehicles
   control_dt_s: 0.001      # observer and controller period, a multiple of plant_dt_s
-  noise_dt_s: 0.001        # zeta is drawn once per plant step and held (READING 8)
+  noise_dt_s: 0.001        # zeta is drawn once per plant step and held (docs/modelling.md M8)
   seed: 1
 
 timing:
@@ -57,4 +57,4 @@ controller:
     upper: [10.0, 6.0, 6.0, 6.0]
 
 observer:
-  L: [0.3, 0.3, 0.3, 0.3]                        # diagonal; Theorem 1 asks >= 0.5 (READING 6)
+  L: [0.3, 0.3, 0.3, 0.3]                        # diagonal; Theorem 1 asks >= 0.5 (docs/modelling.md M6)

@@ -8,10 +8,11 @@ set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS
              ${PROJECT_SOURCE_DIR}/idl/ShiplandTypes.idl)
 
 add_library(shipland_recording src/codecs.cpp src/database.cpp src/recorder.cpp src/export.cpp
-                               src/vessel_replay.cpp
+                               src/vessel_replay.cpp src/reader.cpp
                                ${CMAKE_CURRENT_BINARY_DIR}/idl_text.cpp)
 target_include_directories(shipland_recording PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
                                               PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_compile_definitions(shipland_recording PRIVATE SHIPLAND_VERSION_STRING="${PROJECT_VERSION}")
 target_link_libraries(shipland_recording PUBLIC shipland_dds shipland_config shipland_io shipland_replay
-                                                shipland_sim SQLite::SQLite3 spdlog::spdlog)
+                                                shipland_sim SQLite::SQLite3 spdlog::spdlog
+                                                nlohmann_json::nlohmann_json)

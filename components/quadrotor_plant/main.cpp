@@ -19,11 +19,16 @@ namespace topics = shipland::dds::topics;
 namespace {
 
 // Latency from a QuadrotorState's publish to this process receiving the command computed from
-// it, both on this host's steady clock.
-void ReportLatency(std::vector<std::int64_t>& ns) {
+// it, both on this host's steady clock: figures of the final ComponentStatus (`shipland bench`
+// reads them from the recording), and a log line for people.
+void ReportLatency(components::Component& c, std::vector<std::int64_t>& ns) {
   if (ns.empty()) return;
   std::sort(ns.begin(), ns.end());
   auto at = [&](double q) { return ns[static_cast<std::size_t>(q * (ns.size() - 1))] / 1e3; };
+  c.SetFigure("state_to_command_commands", static_cast<double>(ns.size()));
+  c.SetFigure("state_to_command_p50_us", at(0.5));
+  c.SetFigure("state_to_command_p99_us", at(0.99));
+  c.SetFigure("state_to_command_max_us", ns.back() / 1e3);
   spdlog::info(
       "state->command latency over {} commands: p50 {:.1f} us, p99 {:.1f} us, max {:.1f} us",
       ns.size(), at(0.5), at(0.99), ns.back() / 1e3);
@@ -53,8 +58,7 @@ int Run(components::Component& c) {
   };
 
   spdlog::info("{} mode, {} steps of {} s (plant step {} s, seed {})", c.mode(), c.steps(),
-               c.scenario().sim.control_dt_s, c.scenario().sim.plant_dt_s,
-               c.scenario().sim.seed);
+               c.scenario().sim.control_dt_s, c.scenario().sim.plant_dt_s, c.scenario().sim.seed);
   bool ok = false;
   if (c.lockstep()) {
     // State n from the command of step n - 1.
@@ -88,8 +92,8 @@ int Run(components::Component& c) {
     });
   }
   if (!ok) return 1;
+  ReportLatency(c, latency_ns);
   c.Finish();
-  ReportLatency(latency_ns);
   spdlog::info("done at t = {} s", sim::StepTime(c.scenario(), c.steps()));
   return 0;
 }

@@ -26,6 +26,6 @@ names = {"vessel_motion", "quadrotor_plant", "disturbance_observer", "landing_co
 assert {c["name"] for c in t["components"]} == names, t["components"]
 for c in t["components"]:
     assert c["cpu_percent_without_monitor"] and c["cpu_percent_with_monitor"], c
-assert set(t["monitor_saw_running"]) == names, t["monitor_saw_running"]
+assert set(t["monitor_saw_running"]) == names | {"recorder"}, t["monitor_saw_running"]
 print("bench.json complete:", json.dumps({"ratio_p50": p["ratio_p50"], "transport": p["transport"]}))
 PY

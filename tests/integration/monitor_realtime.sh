@@ -22,7 +22,7 @@ dt = float(re.search(r"control_dt_s:\s*([0-9.eE+-]+)", open(sys.argv[2]).read())
 rate = 1.0 / dt
 s = lines[-1]  # 5 s into the monitor: its 4 s window lies within the run
 running = {c["name"] for c in s["components"] if c["state"] == "running"}
-assert running == {"vessel_motion", "quadrotor_plant", "disturbance_observer", "landing_controller"}, s["components"]
+assert running == {"vessel_motion", "quadrotor_plant", "disturbance_observer", "landing_controller", "recorder"}, s["components"]
 expected = {("shipland/vessel_state", "disturbance_observer"), ("shipland/vessel_state", "landing_controller"),
             ("shipland/quadrotor_state", "disturbance_observer"), ("shipland/quadrotor_state", "landing_controller"),
             ("shipland/disturbance_estimate", "landing_controller"),

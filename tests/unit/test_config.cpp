@@ -53,7 +53,7 @@ TEST(Config, PaperLoadsWithEverySectionIvNumber) {
   EXPECT_EQ(s.observer.L[3], 0.3);
   EXPECT_EQ(s.ControlSteps(), 60000);
   EXPECT_EQ(c.timing.mode, TimingMode::kLockstep);
-  // Theorem 1 is a warning, not a refusal (READING 6).
+  // Theorem 1 is a warning, not a refusal (docs/modelling.md M6).
   ASSERT_EQ(c.warnings.size(), 1u);
   EXPECT_NE(c.warnings[0].find("observer.L"), std::string::npos);
   EXPECT_NE(c.warnings[0].find("Theorem 1"), std::string::npos);

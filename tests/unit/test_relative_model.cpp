@@ -68,6 +68,6 @@ TEST(RelativeModel, ThrustTorqueRoundTrip) {
   const Vec4 U(9.9, 0.5, -1.0, 2.0);
   const Vec4 back = InputFromThrustTorque(qp, eta, ThrustTorqueFromInput(qp, eta, U));
   EXPECT_LT((back - U).norm(), 1e-12);
-  // Hover at level attitude needs F_total = m g (READING 5).
+  // Hover at level attitude needs F_total = m g (docs/modelling.md M5).
   EXPECT_NEAR(ThrustTorqueFromInput(qp, Vec3::Zero(), Vec4(9.8, 0, 0, 0)).F_total_N, 19.6, 1e-12);
 }

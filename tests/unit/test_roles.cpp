@@ -5,6 +5,9 @@
 
 #include <set>
 
+#include <cmath>
+
+#include "shipland/core/checks.hpp"
 #include "shipland/sim/roles.hpp"
 #include "shipland/sim/simulator.hpp"
 #include "shipland/sim/topology.hpp"
@@ -51,8 +54,8 @@ TEST(Roles, ComposedAsTheProcessesDoEqualTheSimulatorBitForBit) {
     ASSERT_TRUE(r.control.U == command.control.U) << "step " << k;
     ASSERT_TRUE(r.control.U0 == command.control.U0) << "step " << k;
     ASSERT_TRUE(r.rel.e1 == command.e1) << "step " << k;
-    const core::Vec4 D = sim::TrueLumpedDisturbance(s, q.state.eta_rad, q.truth, v.truth,
-                                                    command.control, nullptr);
+    const core::Vec4 D =
+        sim::TrueLumpedDisturbance(s, q.state.eta_rad, q.truth, v.truth, command.control, nullptr);
     ASSERT_TRUE(r.D == D) << "step " << k;
   }
 }
@@ -135,6 +138,58 @@ TEST(Topology, ProcessTableHasARowPerRole) {
             std::string::npos)
       << t;
   EXPECT_EQ(std::count(t.begin(), t.end(), '\n'), 4);
+}
+
+}  // namespace
+
+namespace {
+
+template <typename F>
+std::string RefusalOf(F make) {
+  try {
+    make();
+  } catch (const core::ParameterError& e) {
+    return e.what();
+  }
+  return "(accepted)";
+}
+
+TEST(Parameters, CheckedWhereTheyAreUsed) {
+  sim::Scenario s;
+  s.quadrotor.mass_kg = -1.0;
+  EXPECT_EQ(RefusalOf([&] { sim::QuadrotorPlantRole r(s); }),
+            "QuadrotorParams.mass_kg: -1 is not allowed: must be finite and > 0");
+  s = sim::Scenario{};
+  s.quadrotor.inertia_kgm2[2] = std::nan("");
+  EXPECT_EQ(RefusalOf([&] { core::QuadrotorModel m(s.quadrotor); }),
+            "QuadrotorParams.inertia_kgm2[2]: nan is not allowed: must be finite and > 0");
+  s = sim::Scenario{};
+  s.controller.k2[1] = 0.0;
+  EXPECT_EQ(RefusalOf([&] { sim::ControllerRole r(s); }),
+            "ControllerParams.k2[1]: 0 is not allowed: must be finite and > 0");
+  s = sim::Scenario{};
+  s.controller.bounds.lower[0] = 11.0;
+  EXPECT_EQ(RefusalOf([&] { core::BacksteppingController c(s.controller); }),
+            "ControllerParams.bounds.lower[0]: 11 is not allowed: must be <= "
+            "ControllerParams.bounds.upper[0] = 10");
+  s = sim::Scenario{};
+  s.observer.L[3] = -0.3;
+  EXPECT_EQ(RefusalOf([&] { sim::ObserverRole r(s); }),
+            "ObserverParams.L[3]: -0.29999999999999999 is not allowed: must be finite and > 0");
+  s = sim::Scenario{};
+  s.vessel.d33 = -60.0;
+  EXPECT_EQ(RefusalOf([&] { sim::VesselMotionRole r(s); }),
+            "VesselParams.d33: -60 is not allowed: must be finite and >= 0");
+  s = sim::Scenario{};
+  s.quadrotor_disturbance.noise_variance = -0.01;
+  EXPECT_NE(RefusalOf([&] { sim::Simulator r(s); }).find("noise_variance"), std::string::npos);
+  s = sim::Scenario{};
+  s.sim.control_dt_s = 0.0;
+  EXPECT_EQ(RefusalOf([&] { sim::ControllerRole r(s); }),
+            "sim.control_dt_s: 0 is not allowed: must be finite and > 0");
+  EXPECT_EQ(RefusalOf([&] { core::QuadrotorPlant p(s.quadrotor, s.quadrotor_disturbance, 0, 1); }),
+            "QuadrotorPlant noise period: 0 plant steps is not allowed: must be >= 1");
+  EXPECT_EQ(RefusalOf([] { sim::Simulator r(sim::Scenario{}); }), "(accepted)");
 }
 
 }  // namespace

@@ -20,21 +20,31 @@
 #include <map>
 #include <nlohmann/json.hpp>
 #include <optional>
-#include <regex>
 #include <set>
 #include <sstream>
 #include <thread>
 
+#include "ShiplandTypes.h"
 #include "commands.hpp"
-#include "process.hpp"
 #include "shipland/dds/clock.hpp"
+#include "shipland/dds/fastdds_log.hpp"
 #include "shipland/dds/latency_histogram.hpp"
 #include "shipland/dds/participant.hpp"
-#include "shipland/recording/database.hpp"
+#include "shipland/launch/process.hpp"
+#include "shipland/monitor/monitor.hpp"
+#include "shipland/recording/reader.hpp"
+#include "shipland/sim/topology.hpp"
 
 namespace shipland::tools {
 
 namespace {
+
+using launch::Child;
+using launch::ClaimFreeDomain;
+using launch::DescribeExit;
+using launch::ExecutableDir;
+using launch::LogContains;
+using launch::ProcessSet;
 
 using Clock = std::chrono::steady_clock;
 using nlohmann::json;
@@ -175,13 +185,17 @@ json BenchLockstep(const std::string& scenario, const std::filesystem::path& dir
   const json sim = json::parse(ReadFile((dir / "sim" / "summary.json").string()));
   const double steps = sim["steps"].get<double>();
   const double sim_rate = steps / sim["wall_time_s"].get<double>();
-  recording::Database db((dir / "lockstep" / "recording.sqlite").string(), false);
-  recording::Statement q(db,
-                         "SELECT MIN(publish_steady_ns), MAX(publish_steady_ns), COUNT(*) FROM "
-                         "control_command");
-  q.Step();
-  const double span_s = static_cast<double>(q.Int(1) - q.Int(0)) / 1e9;
-  const double loop_rate = static_cast<double>(q.Int(2) - 1) / span_s;
+  std::map<std::int64_t, recording::Timing> times;
+  recording::RecordingReader((dir / "lockstep" / "recording.sqlite").string())
+      .Samples<msg::ControlCommand>(&times);
+  if (times.size() < 2) throw std::runtime_error("the lockstep recording has no commands");
+  std::int64_t first = INT64_MAX, last = INT64_MIN;
+  for (const auto& [seq, t] : times) {
+    first = std::min(first, t.publish_steady_ns);
+    last = std::max(last, t.publish_steady_ns);
+  }
+  const double span_s = static_cast<double>(last - first) / 1e9;
+  const double loop_rate = static_cast<double>(times.size() - 1) / span_s;
   const json whole = json::parse(ReadFile((dir / "lockstep" / "summary.json").string()));
   return {{"steps", steps},
           {"distributed_steps_per_s", loop_rate},
@@ -217,7 +231,14 @@ json BenchRealtime(const std::string& scenario, double horizon_s, int domain,
                   {shipland, "launch", scenario, "--mode", "realtime", "--domain",
                    std::to_string(domain), "--out", run.string(), "--no-progress", "--no-plot"},
                   (dir / "realtime.log").string());
-  const std::string controller_log = (run / "logs" / "landing_controller.log").string();
+  // The loop runs once the controller reports running (through its ComponentStatus).
+  monitor::Monitor watch(domain, dds::DefaultQosFile(), sim::topology::RoleNames());
+  auto controller_running = [&] {
+    for (const auto& c : watch.Take().components) {
+      if (c.name == sim::topology::kLandingController && c.state == "running") return true;
+    }
+    return false;
+  };
   auto wait_until = [&](auto done, double timeout_s) {
     const auto by = Clock::now() + std::chrono::duration<double>(timeout_s);
     while (!done() && !launch.exited && Clock::now() < by) {
@@ -225,8 +246,8 @@ json BenchRealtime(const std::string& scenario, double horizon_s, int domain,
       std::this_thread::sleep_for(std::chrono::milliseconds(20));
     }
   };
-  wait_until([&] { return LogContains(controller_log, "realtime mode"); }, 60.0);
-  if (launch.exited || !LogContains(controller_log, "realtime mode")) {
+  wait_until(controller_running, 60.0);
+  if (launch.exited || !controller_running()) {
     throw std::runtime_error("the realtime launch did not start: see " +
                              (dir / "realtime.log").string());
   }
@@ -250,23 +271,23 @@ json BenchRealtime(const std::string& scenario, double horizon_s, int domain,
   }
 
   json out;
-  const std::string plant_log = ReadFile((run / "logs" / "quadrotor_plant.log").string());
-  std::smatch m;
-  const std::regex line(
-      R"(latency over (\d+) commands: p50 ([\d.]+) us, p99 ([\d.]+) us, max ([\d.]+) us)");
-  if (!std::regex_search(plant_log, m, line)) {
-    throw std::runtime_error("no state->command latency line in the plant's log");
+  const auto statuses =
+      recording::RecordingReader((run / "recording.sqlite").string()).ComponentStatuses();
+  // The plant's state->command latency, from the figures of its final ComponentStatus.
+  const recording::StatusRow* plant_final = nullptr;
+  for (const auto& s : statuses) {
+    if (s.component == sim::topology::kQuadrotorPlant && s.figures.count("state_to_command_p50_us"))
+      plant_final = &s;
   }
-  out["end_to_end"] = {{"commands", std::stoll(m[1])},
-                       {"p50_us", std::stod(m[2])},
-                       {"p99_us", std::stod(m[3])},
-                       {"max_us", std::stod(m[4])}};
+  if (plant_final == nullptr) {
+    throw std::runtime_error("the recording has no state->command latency of the plant");
+  }
+  const auto& fig = plant_final->figures;
+  out["end_to_end"] = {{"commands", static_cast<std::int64_t>(fig.at("state_to_command_commands"))},
+                       {"p50_us", fig.at("state_to_command_p50_us")},
+                       {"p99_us", fig.at("state_to_command_p99_us")},
+                       {"max_us", fig.at("state_to_command_max_us")}};
 
-  recording::Database db((run / "recording.sqlite").string(), false);
-  recording::Statement q(db,
-                         "SELECT component, state, publish_system_ns, cpu_time_s, inputs, "
-                         "offered_deadline_missed FROM component_status ORDER BY "
-                         "publish_system_ns");
   struct Input {
     dds::LatencyCounts counts{};
     double max_us = 0;
@@ -275,12 +296,12 @@ json BenchRealtime(const std::string& scenario, double horizon_s, int domain,
   std::map<std::pair<std::string, std::string>, Input> inputs;              // (topic, consumer)
   std::map<std::string, std::vector<std::pair<std::int64_t, double>>> cpu;  // while running
   std::map<std::string, std::int64_t> offered;
-  while (q.Step()) {
-    const std::string comp = q.Text(0);
-    if (q.Text(1) == "running") cpu[comp].emplace_back(q.Int(2), q.Double(3));
-    offered[comp] = std::max<std::int64_t>(offered[comp], q.Int(5));
-    const json status_inputs = json::parse(q.Text(4));
-    for (const auto& i : status_inputs) {
+  for (const auto& s : statuses) {
+    const std::string& comp = s.component;
+    if (comp == sim::topology::kRecorder) continue;
+    if (s.state == "running") cpu[comp].emplace_back(s.publish_system_ns, s.cpu_time_s);
+    offered[comp] = std::max<std::int64_t>(offered[comp], s.offered_deadline_missed);
+    for (const auto& i : s.inputs) {
       Input& in = inputs[{i["topic"].get<std::string>(), comp}];
       const auto& h = i["latency_hist"];
       for (int b = 0; b < dds::kLatencyBuckets && b < static_cast<int>(h.size()); ++b) {

@@ -63,7 +63,8 @@ int RunMonitor(const MonitorOptions& o) {
       show(s);
       if (s.any_missing) spdlog::error("a component is missing");
       if (s.any_deadline_missed) spdlog::error("a deadline was missed");
-      return s.any_missing || s.any_deadline_missed ? 1 : 0;
+      if (s.scenarios_differ) spdlog::error("the components read different scenario files");
+      return s.any_missing || s.any_deadline_missed || s.scenarios_differ ? 1 : 0;
     }
     const auto start = std::chrono::steady_clock::now();
     auto next = start;

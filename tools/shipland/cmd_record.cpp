@@ -68,6 +68,8 @@ Action AddRecordCommand(CLI::App& app) {
   sub->add_option("--mode", o->mode, "override the scenario's timing.mode")
       ->check(CLI::IsMember({"lockstep", "realtime"}));
   sub->add_option("--qos", o->qos_file, "Fast DDS XML QoS profile file");
+  sub->add_option("--host-name", o->host_name,
+                  "the host named in the recorder's ComponentStatus (default: this machine's)");
   return [o] { return RunRecord(*o); };
 }
 

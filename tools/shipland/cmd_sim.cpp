@@ -5,16 +5,18 @@
 #include <filesystem>
 
 #include "commands.hpp"
-#include "progress.hpp"
 #include "shipland/config/scenario_config.hpp"
 #include "shipland/io/summary_json.hpp"
 #include "shipland/io/trajectory_csv.hpp"
+#include "shipland/launch/progress.hpp"
 #include "shipland/sim/simulator.hpp"
 #include "shipland/sim/summary.hpp"
 
 namespace shipland::tools {
 
 namespace {
+
+using launch::Progress;
 
 struct SimOptions {
   std::string config;

@@ -1,7 +1,9 @@
 #include "shipland/config/scenario_config.hpp"
 
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <sstream>
 
 #include "yaml_reader.hpp"
@@ -161,7 +163,7 @@ void ReadDisturbance(MapReader m, core::VesselDisturbanceParams& vd,
 }
 
 void ReadController(MapReader m, core::ControllerParams& c, core::Reference& ref) {
-  c.k1 = m.Vector<4>("k1", Positive());  // READING 6: "> 0"
+  c.k1 = m.Vector<4>("k1", Positive());  // docs/modelling.md M6: "> 0"
   c.k2 = m.Vector<4>("k2", Positive());
   ref = core::Reference{};
   ref.e1d = m.Vector<4>("e1d", Any());
@@ -222,7 +224,8 @@ ScenarioConfig Parse(const YAML::Node& root, const std::string& source, bool che
   obs.Finish();
   top.Finish();
 
-  // Theorem 1 asks lambda_min(L) >= 1/2; the paper's own Section IV uses 0.3 (READING 6).
+  // Theorem 1 asks lambda_min(L) >= 1/2; the paper's own Section IV uses 0.3 (docs/modelling.md
+  // M6).
   const double lmin = s.observer.L.minCoeff();
   if (lmin < 0.5) {
     out.warnings.push_back(Where(source, root["observer"]["L"]) +
@@ -245,14 +248,32 @@ const char* ToString(TimingMode mode) {
   return mode == TimingMode::kRealtime ? "realtime" : "lockstep";
 }
 
+std::string ScenarioDigest(const std::string& text) {
+  std::uint64_t h = 0xcbf29ce484222325ULL;  // FNV-1a 64
+  for (const unsigned char c : text) {
+    h ^= c;
+    h *= 0x100000001b3ULL;
+  }
+  char buf[17];
+  std::snprintf(buf, sizeof(buf), "%016llx", static_cast<unsigned long long>(h));
+  return buf;
+}
+
 ScenarioConfig LoadScenarioFile(const std::string& path) {
   const YAML::Node root = LoadYamlFile(path, "scenario file");
-  return Parse(root, path, true);
+  ScenarioConfig c = Parse(root, path, true);
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream text;
+  text << in.rdbuf();
+  c.digest = ScenarioDigest(text.str());
+  return c;
 }
 
 ScenarioConfig LoadScenarioText(const std::string& yaml, const std::string& source) {
   const YAML::Node root = LoadYamlText(yaml, source);
-  return Parse(root, source, false);
+  ScenarioConfig c = Parse(root, source, false);
+  c.digest = ScenarioDigest(yaml);
+  return c;
 }
 
 }  // namespace shipland::config

@@ -1,6 +1,14 @@
 #include "shipland/core/controller.hpp"
 
+#include "shipland/core/checks.hpp"
+
 namespace shipland::core {
+
+BacksteppingController::BacksteppingController(const ControllerParams& params) : params_(params) {
+  RequirePositive("ControllerParams.k1", params.k1);
+  RequirePositive("ControllerParams.k2", params.k2);
+  RequireOrdered("ControllerParams.bounds", params.bounds.lower, params.bounds.upper);
+}
 
 Vec4 Saturate(const Vec4& U0, const SaturationBounds& b, std::uint8_t* mask) {
   Vec4 U;

@@ -2,7 +2,13 @@
 
 #include <cmath>
 
+#include "shipland/core/checks.hpp"
+
 namespace shipland::core {
+
+DisturbanceObserver::DisturbanceObserver(const ObserverParams& params) : params_(params) {
+  RequirePositive("ObserverParams.L", params.L);
+}
 
 void DisturbanceObserver::Reset(const RelativeState& rel0) {
   z_ = -params_.L.cwiseProduct(rel0.e2);

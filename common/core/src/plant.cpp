@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "shipland/core/checks.hpp"
 #include "shipland/core/rk4.hpp"
 
 namespace shipland::core {
@@ -11,10 +12,22 @@ QuadrotorPlant::QuadrotorPlant(const QuadrotorParams& params,
                                std::uint64_t seed)
     : model_(params),
       dist_(dist),
-      noise_period_steps_(noise_period_steps < 1 ? 1 : noise_period_steps),
+      noise_period_steps_(noise_period_steps),
       seed_(seed),
       noise_(seed),
-      noise_stddev_(std::sqrt(dist.noise_variance)) {}
+      noise_stddev_(std::sqrt(dist.noise_variance)) {
+  if (noise_period_steps < 1) {
+    throw ParameterError("QuadrotorPlant noise period: " + std::to_string(noise_period_steps) +
+                         " plant steps is not allowed: must be >= 1");
+  }
+  RequireFinite("QuadrotorDisturbanceParams.force_bias_N", dist.force_bias_N);
+  RequireFinite("QuadrotorDisturbanceParams.force_sin_N", dist.force_sin_N);
+  RequireFinite("QuadrotorDisturbanceParams.force_cos_N", dist.force_cos_N);
+  RequireNonNegative("QuadrotorDisturbanceParams.omega0_radps", dist.omega0_radps);
+  RequireFinite("QuadrotorDisturbanceParams.torque_linear", dist.torque_linear);
+  RequireFinite("QuadrotorDisturbanceParams.torque_quadratic", dist.torque_quadratic);
+  RequireNonNegative("QuadrotorDisturbanceParams.noise_variance", dist.noise_variance);
+}
 
 void QuadrotorPlant::Reset(const QuadrotorState& x0) {
   state_ = x0;
@@ -43,7 +56,12 @@ QuadrotorDisturbanceTerms QuadrotorPlant::DisturbanceAt(double t) const {
 }
 
 VesselPlant::VesselPlant(const VesselParams& params, const VesselDisturbanceParams& dist)
-    : model_(params), dist_(dist) {}
+    : model_(params), dist_(dist) {
+  RequireFinite("VesselDisturbanceParams.alpha", dist.alpha);
+  RequirePositive("VesselDisturbanceParams.beta", dist.beta);
+  RequireFinite("VesselDisturbanceParams.heave_amplitude_N", dist.heave_amplitude_N);
+  RequireNonNegative("VesselDisturbanceParams.heave_frequency_radps", dist.heave_frequency_radps);
+}
 
 void VesselPlant::Reset(const VesselState& x0) {
   state_ = x0;

@@ -2,7 +2,17 @@
 
 #include <cmath>
 
+#include "shipland/core/checks.hpp"
+
 namespace shipland::core {
+
+QuadrotorModel::QuadrotorModel(const QuadrotorParams& params) : params_(params) {
+  RequirePositive("QuadrotorParams.mass_kg", params.mass_kg);
+  RequirePositive("QuadrotorParams.inertia_kgm2", params.inertia_kgm2);
+  RequireNonNegative("QuadrotorParams.Kt_Ns_per_m", params.Kt_Ns_per_m);
+  RequireNonNegative("QuadrotorParams.Kr_Nms_per_rad", params.Kr_Nms_per_rad);
+  RequirePositive("QuadrotorParams.gravity_mps2", params.gravity_mps2);
+}
 
 QuadrotorState::Packed QuadrotorState::Pack() const {
   Packed x;

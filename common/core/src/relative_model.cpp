@@ -46,7 +46,7 @@ RelativeState ComputeRelative(const QuadrotorParams& quad, const QuadrotorState&
   // f1 of (8), with the vessel's nominal heave acceleration in place of -(d33/m33) w2.
   rel.f[0] = -m_row.dot(quad.Kt_Ns_per_m.cwiseProduct(V)) / quad.mass_kg - v.heave_acc_mps2 -
              quad.gravity_mps2;
-  // f2 of (8) as READING 2.
+  // f2 of (8) as docs/modelling.md M2.
   const Vec3 f2 = -quad.Kr_Nms_per_rad.cwiseProduct(Omega).cwiseQuotient(I) -
                   Omega.cross(I.cwiseProduct(Omega)).cwiseQuotient(I) - R_r12 * r2_dot_vec -
                   R_r12_dot * r2_vec;

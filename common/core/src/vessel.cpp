@@ -2,7 +2,23 @@
 
 #include <cmath>
 
+#include "shipland/core/checks.hpp"
+
 namespace shipland::core {
+
+VesselModel::VesselModel(const VesselParams& p) : params_(p) {
+  RequirePositive("VesselParams.m11_kg", p.m11_kg);
+  RequirePositive("VesselParams.m22_kg", p.m22_kg);
+  RequirePositive("VesselParams.m33_kg", p.m33_kg);
+  RequirePositive("VesselParams.m44_kgm2", p.m44_kgm2);
+  RequireNonNegative("VesselParams.d11", p.d11);
+  RequireNonNegative("VesselParams.d22", p.d22);
+  RequireNonNegative("VesselParams.d33", p.d33);
+  RequireNonNegative("VesselParams.d44", p.d44);
+  RequireFinite("VesselParams.tau_x_N", p.tau_x_N);
+  RequireFinite("VesselParams.tau_y_N", p.tau_y_N);
+  RequireFinite("VesselParams.tau_z_Nm", p.tau_z_Nm);
+}
 
 VesselState::Packed VesselState::Pack() const {
   Packed x;
@@ -32,7 +48,7 @@ VesselState::Packed VesselModel::Derivative(const VesselState::Packed& x,
   dx[1] = u * std::sin(psi) + v * std::cos(psi);
   dx[2] = w;  // (5) with J' = [0 0 1]
   dx[3] = r;  // (5) with R'_r2 = I
-  // (6) as READING 1
+  // (6) as docs/modelling.md M1
   dx[4] = (p.m22_kg * v * r - p.d11 * u + p.tau_x_N + d.d_tf.x()) / p.m11_kg;
   dx[5] = (-p.m11_kg * u * r - p.d22 * v + p.tau_y_N + d.d_tf.y()) / p.m22_kg;
   dx[6] = (-p.d33 * w + d.d_tf.z()) / p.m33_kg;

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <deque>
+#include <set>
 #include <sstream>
 #include <tuple>
 
@@ -39,33 +40,50 @@ dds::LatencyCounts Narrow(const std::array<std::uint64_t, dds::kLatencyBuckets>&
 
 }  // namespace
 
-struct Monitor::Impl {
+struct StatusAggregator::Impl {
   std::vector<std::string> expected;
   double window_s, missing_after_s;
-  std::unique_ptr<dds::Participant> participant;
-  std::unique_ptr<dds::Reader<msg::ComponentStatusPubSubType>> status;
   std::mutex mutex;
   std::uint64_t next_id = 0, exported_up_to = 0;
   std::map<std::string, std::deque<Entry>> history;  // per component, oldest first
 };
 
-Monitor::Monitor(int domain, const std::string& qos_file, std::vector<std::string> expected,
-                 double window_s, double missing_after_s)
+StatusAggregator::StatusAggregator(std::vector<std::string> expected, double window_s,
+                                   double missing_after_s)
     : impl_(std::make_unique<Impl>()) {
   impl_->expected = std::move(expected);
   impl_->window_s = window_s;
   impl_->missing_after_s = missing_after_s;
+}
+
+StatusAggregator::~StatusAggregator() = default;
+
+void StatusAggregator::Add(const msg::ComponentStatus& status, std::int64_t receive_steady_ns) {
+  std::lock_guard<std::mutex> lock(impl_->mutex);
+  auto& h = impl_->history[status.component_name().to_string()];
+  // A restarted component (another pid) starts a new history: its counters restart.
+  if (!h.empty() && h.back().status.pid() != status.pid()) h.clear();
+  h.push_back(Entry{receive_steady_ns, ++impl_->next_id, status});
+}
+
+struct Monitor::Impl {
+  Impl(std::vector<std::string> expected, double window_s, double missing_after_s)
+      : aggregator(std::move(expected), window_s, missing_after_s) {}
+  StatusAggregator aggregator;
+  std::unique_ptr<dds::Participant> participant;
+  std::unique_ptr<dds::Reader<msg::ComponentStatusPubSubType>> status;
+};
+
+Monitor::Monitor(int domain, const std::string& qos_file, std::vector<std::string> expected,
+                 double window_s, double missing_after_s)
+    : impl_(std::make_unique<Impl>(std::move(expected), window_s, missing_after_s)) {
   impl_->participant =
       std::make_unique<dds::Participant>(domain, qos_file, topics::kParticipantProfile);
-  Impl* impl = impl_.get();
+  StatusAggregator* aggregator = &impl_->aggregator;
   impl_->status = std::make_unique<dds::Reader<msg::ComponentStatusPubSubType>>(
       *impl_->participant, topics::kComponentStatus, topics::kStatusReaderProfile,
-      [impl](const dds::Received<msg::ComponentStatus>& r) {
-        std::lock_guard<std::mutex> lock(impl->mutex);
-        auto& h = impl->history[r.sample.component_name().to_string()];
-        // A restarted component (another pid) starts a new history: its counters restart.
-        if (!h.empty() && h.back().status.pid() != r.sample.pid()) h.clear();
-        h.push_back(Entry{r.receive_steady_ns, ++impl->next_id, r.sample});
+      [aggregator](const dds::Received<msg::ComponentStatus>& r) {
+        aggregator->Add(r.sample, r.receive_steady_ns);
       });
 }
 
@@ -74,9 +92,12 @@ Monitor::~Monitor() {
 }
 
 Snapshot Monitor::Take() {
+  return impl_->aggregator.Take(dds::SteadyNowNs());
+}
+
+Snapshot StatusAggregator::Take(std::int64_t now, bool consume_new) {
   Snapshot snap;
   snap.window_s = impl_->window_s;
-  const std::int64_t now = dds::SteadyNowNs();
   const std::int64_t horizon = now - static_cast<std::int64_t>(impl_->window_s * 1e9);
   std::vector<std::string> names = impl_->expected;
   std::lock_guard<std::mutex> lock(impl_->mutex);
@@ -84,7 +105,7 @@ Snapshot Monitor::Take() {
     if (std::find(names.begin(), names.end(), name) == names.end()) names.push_back(name);
   }
   const std::uint64_t exported = impl_->exported_up_to;
-  impl_->exported_up_to = impl_->next_id;
+  if (consume_new) impl_->exported_up_to = impl_->next_id;
   for (const auto& name : names) {
     ComponentView c;
     c.name = name;
@@ -113,6 +134,8 @@ Snapshot Monitor::Take() {
         static_cast<double>(s.publish_system_ns() - oldest.publish_system_ns()) / 1e9;
     c.cpu_time_s = s.cpu_time_s();
     if (span_s > 0) c.cpu_percent = 100.0 * (s.cpu_time_s() - oldest.cpu_time_s()) / span_s;
+    c.scenario_digest = s.scenario_digest().to_string();
+    for (const auto& f : s.figures()) c.figures[f.name().to_string()] = f.value();
     snap.components.push_back(c);
 
     for (std::size_t k = 0; k < s.inputs().size(); ++k) {
@@ -159,6 +182,11 @@ Snapshot Monitor::Take() {
       snap.inputs.push_back(v);
     }
   }
+  std::set<std::string> digests;
+  for (const auto& c : snap.components) {
+    if (!c.scenario_digest.empty()) digests.insert(c.scenario_digest);
+  }
+  snap.scenarios_differ = digests.size() > 1;
   std::sort(snap.inputs.begin(), snap.inputs.end(), [](const InputView& a, const InputView& b) {
     return std::tie(a.topic, a.consumer) < std::tie(b.topic, b.consumer);
   });
@@ -208,6 +236,13 @@ std::string FormatTable(const Snapshot& s, int domain) {
                   static_cast<unsigned long long>(t.liveliness_changes));
     o << line;
   }
+  if (s.scenarios_differ) {
+    o << "! the components read different scenario files (digests:";
+    for (const auto& c : s.components) {
+      if (!c.scenario_digest.empty()) o << " " << c.name << "=" << c.scenario_digest;
+    }
+    o << ")\n";
+  }
   if (any_cross) {
     o << "* cross-host: latency on the system clock, as good as the hosts' clock synchronisation\n";
   }
@@ -229,6 +264,7 @@ nlohmann::json ToJson(const Snapshot& s) {
   j["window_s"] = s.window_s;
   j["any_missing"] = s.any_missing;
   j["any_deadline_missed"] = s.any_deadline_missed;
+  j["scenarios_differ"] = s.scenarios_differ;
   for (const auto& c : s.components) {
     j["components"].push_back({{"name", c.name},
                                {"host", c.host},
@@ -238,7 +274,9 @@ nlohmann::json ToJson(const Snapshot& s) {
                                {"samples_published", c.samples_published},
                                {"offered_deadline_missed", c.offered_deadline_missed},
                                {"cpu_time_s", c.cpu_time_s},
-                               {"cpu_percent", c.cpu_percent}});
+                               {"cpu_percent", c.cpu_percent},
+                               {"scenario_digest", c.scenario_digest},
+                               {"figures", c.figures}});
   }
   j["inputs"] = nlohmann::json::array();
   for (const auto& t : s.inputs) {

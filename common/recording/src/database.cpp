@@ -70,6 +70,9 @@ std::string Statement::ColumnName(int i) const {
 bool Statement::IsInteger(int i) const {
   return sqlite3_column_type(stmt_, i) == SQLITE_INTEGER;
 }
+bool Statement::IsText(int i) const {
+  return sqlite3_column_type(stmt_, i) == SQLITE_TEXT;
+}
 bool Statement::IsNull(int i) const {
   return sqlite3_column_type(stmt_, i) == SQLITE_NULL;
 }

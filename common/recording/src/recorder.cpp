@@ -1,9 +1,14 @@
 #include <spdlog/spdlog.h>
+#include <sys/resource.h>
+#include <unistd.h>
 
 #include <chrono>
 #include <filesystem>
 #include <fstream>
 #include <mutex>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <set>
 #include <sstream>
 #include <thread>
 #include <vector>
@@ -17,7 +22,9 @@
 #include "shipland/dds/participant.hpp"
 #include "shipland/dds/topics.hpp"
 #include "shipland/recording/database.hpp"
+#include "shipland/recording/reader.hpp"
 #include "shipland/recording/recording.hpp"
+#include "shipland/sim/topology.hpp"
 
 namespace shipland::recording {
 
@@ -41,30 +48,37 @@ struct PendingStatus {
 };
 
 std::string InputsJson(const msg::ComponentStatus& s) {
-  std::ostringstream o;
-  o << "[";
-  for (std::size_t i = 0; i < s.inputs().size(); ++i) {
-    const auto& in = s.inputs()[i];
-    o << (i ? "," : "") << "{\"topic\":\"" << in.topic().to_string()
-      << "\",\"heard\":" << (in.heard() ? "true" : "false") << ",\"received\":" << in.received()
-      << ",\"last_seq\":" << in.last_seq() << ",\"deadline_missed\":" << in.deadline_missed()
-      << ",\"samples_lost\":" << in.samples_lost()
-      << ",\"liveliness_changes\":" << in.liveliness_changes() << ",\"used\":" << in.used();
+  nlohmann::json inputs = nlohmann::json::array();
+  for (const auto& in : s.inputs()) {
     // This status period's histograms (buckets of dds/latency_histogram.hpp) and maxima.
-    auto hist = [&](const char* name, const auto& counts) {
-      o << ",\"" << name << "\":[";
-      for (std::size_t b = 0; b < counts.size(); ++b) o << (b ? "," : "") << counts[b];
-      o << "]";
-    };
-    hist("latency_hist", in.latency_hist());
-    o << ",\"latency_max_us\":" << in.latency_max_us()
-      << ",\"latency_cross_host\":" << (in.latency_cross_host() ? "true" : "false");
-    hist("age_hist", in.age_hist());
-    o << ",\"age_max_us\":" << in.age_max_us()
-      << ",\"age_cross_host\":" << (in.age_cross_host() ? "true" : "false") << "}";
+    inputs.push_back({{"topic", in.topic().to_string()},
+                      {"heard", in.heard()},
+                      {"received", in.received()},
+                      {"last_seq", in.last_seq()},
+                      {"deadline_missed", in.deadline_missed()},
+                      {"samples_lost", in.samples_lost()},
+                      {"liveliness_changes", in.liveliness_changes()},
+                      {"used", in.used()},
+                      {"latency_hist", in.latency_hist()},
+                      {"latency_max_us", in.latency_max_us()},
+                      {"latency_cross_host", in.latency_cross_host()},
+                      {"age_hist", in.age_hist()},
+                      {"age_max_us", in.age_max_us()},
+                      {"age_cross_host", in.age_cross_host()}});
   }
-  o << "]";
-  return o.str();
+  return inputs.dump();
+}
+
+std::string FiguresJson(const msg::ComponentStatus& s) {
+  nlohmann::json figures = nlohmann::json::object();
+  for (const auto& f : s.figures()) figures[f.name().to_string()] = f.value();
+  return figures.dump();
+}
+
+std::string HostName() {
+  char buf[256] = {0};
+  if (gethostname(buf, sizeof(buf) - 1) != 0) return "unknown";
+  return buf;
 }
 
 std::string ReadText(const std::string& path) {
@@ -79,7 +93,8 @@ class Recorder {
   Recorder(const RecorderOptions& o)
       : config_(config::LoadScenarioFile(o.scenario_file)),
         mode_(o.mode.empty() ? config::ToString(config_.timing.mode) : o.mode),
-        final_seq_(config_.scenario.ControlSteps()) {
+        final_seq_(config_.scenario.ControlSteps()),
+        host_(o.host_name.empty() ? HostName() : o.host_name) {
     std::error_code ec;
     std::filesystem::remove(o.out, ec);
     db_ = std::make_unique<Database>(o.out, true);
@@ -90,7 +105,8 @@ class Recorder {
     db_->Exec(
         "CREATE TABLE component_status(receive_system_ns INTEGER, component TEXT, host TEXT, pid "
         "INTEGER, state TEXT, publish_system_ns INTEGER, samples_published INTEGER, "
-        "offered_deadline_missed INTEGER, cpu_time_s REAL, inputs TEXT)");
+        "offered_deadline_missed INTEGER, cpu_time_s REAL, inputs TEXT, scenario_digest TEXT, "
+        "figures TEXT)");
     Statement meta(*db_, "INSERT INTO meta VALUES(?, ?)");
     const std::pair<std::string, std::string> rows[] = {
         {"scenario_file", o.scenario_file},
@@ -121,18 +137,26 @@ class Recorder {
           std::lock_guard<std::mutex> lock(mutex_);
           status_queue_.push_back(PendingStatus{r.sample, r.receive_system_ns});
         });
+    // The recorder reports itself too: `shipland launch` starts the components once it is
+    // running (its readers exist), and the monitor shows it.
+    status_writer_ = std::make_unique<dds::Writer<msg::ComponentStatusPubSubType>>(
+        *participant_, topics::kComponentStatus, topics::kStatusWriterProfile);
+    PublishStatus(msg::RUNNING);
     spdlog::info("recording domain {} ({} mode) into {}", o.domain, mode_, o.out);
   }
 
   ~Recorder() {
     readers_.clear();
     status_reader_.reset();
+    status_writer_.reset();
   }
 
   std::map<std::string, std::int64_t> Run(const std::atomic<bool>& stop) {
     const auto idle_limit = std::chrono::duration<double>(config_.timing.startup_timeout_s);
     auto last_data = std::chrono::steady_clock::now();
     bool any = false;
+    auto next_status = std::chrono::steady_clock::now() + std::chrono::seconds(1);
+    std::optional<std::chrono::steady_clock::time_point> complete_at;
     for (;;) {
       std::this_thread::sleep_for(std::chrono::milliseconds(50));
       const std::size_t n = Flush();
@@ -141,11 +165,17 @@ class Recorder {
         last_data = now;
         any = true;
       }
+      if (now >= next_status) {
+        next_status += std::chrono::seconds(1);
+        PublishStatus(msg::RUNNING);
+      }
       if (stop.load()) break;
       if (Complete()) {
-        // The last steps are in; give stragglers (status) a moment.
-        std::this_thread::sleep_for(std::chrono::milliseconds(200));
-        break;
+        // The last steps are in; the final ComponentStatus of every component (with its
+        // figures) follows, unless a component is on a host that has it stopped otherwise.
+        if (!complete_at) complete_at = now;
+        if (AllStopped() || now - *complete_at > std::chrono::seconds(3)) break;
+        continue;
       }
       if (any && now - last_data > idle_limit) {
         spdlog::warn("no sample for {} s: stopping", config_.timing.startup_timeout_s);
@@ -239,7 +269,7 @@ class Recorder {
       t.max_seq = std::max(t.max_seq, r.seq);
     }
     if (!statuses.empty()) {
-      Statement s(*db_, "INSERT INTO component_status VALUES(?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
+      Statement s(*db_, "INSERT INTO component_status VALUES(?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
       for (const auto& p : statuses) {
         s.Bind(1, p.receive_system_ns);
         s.Bind(2, p.status.component_name().to_string());
@@ -251,12 +281,41 @@ class Recorder {
         s.Bind(8, static_cast<std::int64_t>(p.status.offered_deadline_missed()));
         s.Bind(9, p.status.cpu_time_s());
         s.Bind(10, InputsJson(p.status));
+        s.Bind(11, p.status.scenario_digest().to_string());
+        s.Bind(12, FiguresJson(p.status));
+        if (p.status.state() == msg::STOPPED)
+          stopped_.insert(p.status.component_name().to_string());
         s.Step();
         s.Reset();
       }
     }
     db_->Exec("COMMIT");
     return rows.size() + statuses.size();
+  }
+
+  bool AllStopped() const {
+    for (const auto& role : sim::topology::RoleNames()) {
+      if (!stopped_.count(role)) return false;
+    }
+    return true;
+  }
+
+  void PublishStatus(msg::ComponentState state) {
+    msg::ComponentStatus s;
+    s.component_name(sim::topology::kRecorder);
+    s.host(host_);
+    s.pid(static_cast<std::int32_t>(getpid()));
+    s.state(state);
+    s.publish_system_ns(dds::SystemNowNs());
+    std::int64_t rows = 0;
+    for (const auto& t : tables_) rows += t.count;
+    s.samples_published(static_cast<std::uint64_t>(rows));  // rows stored
+    s.scenario_digest(config_.digest);
+    rusage usage{};
+    getrusage(RUSAGE_SELF, &usage);
+    s.cpu_time_s(static_cast<double>(usage.ru_utime.tv_sec + usage.ru_stime.tv_sec) +
+                 static_cast<double>(usage.ru_utime.tv_usec + usage.ru_stime.tv_usec) / 1e6);
+    status_writer_->Publish(s);
   }
 
   bool Complete() const {
@@ -277,6 +336,9 @@ class Recorder {
   std::mutex mutex_;
   std::vector<PendingRow> queue_;
   std::vector<PendingStatus> status_queue_;
+  std::unique_ptr<dds::Writer<msg::ComponentStatusPubSubType>> status_writer_;
+  std::set<std::string> stopped_;  // components whose STOPPED status is stored
+  std::string host_;
 };
 
 }  // namespace
@@ -288,16 +350,7 @@ std::map<std::string, std::int64_t> Record(const RecorderOptions& options,
 }
 
 std::map<std::string, std::int64_t> CountSamples(const std::string& recording) {
-  Database db(recording, false);
-  Statement tables(db, "SELECT table_name FROM topics ORDER BY table_name");
-  std::map<std::string, std::int64_t> counts;
-  while (tables.Step()) {
-    const std::string name = tables.Text(0);
-    Statement n(db, "SELECT COUNT(*) FROM " + name);
-    n.Step();
-    counts[name] = n.Int(0);
-  }
-  return counts;
+  return RecordingReader(recording).CountSamples();
 }
 
 }  // namespace shipland::recording

@@ -5,8 +5,8 @@
 
 #include <spdlog/fmt/fmt.h>
 
-#include "codecs.hpp"
-#include "shipland/recording/database.hpp"
+#include "shipland/dds/conversions.hpp"
+#include "shipland/recording/reader.hpp"
 #include "shipland/recording/recording.hpp"
 
 namespace shipland::recording {
@@ -36,25 +36,22 @@ void Trim(replay::MotionStream& s, double start, double end) {
 }  // namespace
 
 replay::MotionStream LoadRecordedVesselStream(const std::string& recording) {
-  Database db(recording, false);
-  Statement q(db,
-              "SELECT sim_time_s, x2_m, y2_m, z2_m, psi2_rad, u2_mps, v2_mps, w2_mps, r2_radps, "
-              "heave_acc_mps2, yaw_acc_radps2 FROM vessel_state ORDER BY seq");
+  const RecordingReader rec(recording);
   replay::MotionStream s;
   s.source = recording;
-  while (q.Step()) {
+  for (const auto& [seq, v] : rec.Samples<msg::VesselState>()) {
     replay::MotionSample m;
-    m.t_s = q.Double(0);
-    m.x2_m = q.Double(1);
-    m.y2_m = q.Double(2);
-    m.z2_m = q.Double(3);
-    m.psi2_rad = q.Double(4);
-    m.u2_mps = q.Double(5);
-    m.v2_mps = q.Double(6);
-    m.w2_mps = q.Double(7);
-    m.r2_radps = q.Double(8);
-    m.heave_acc_mps2 = q.Double(9);
-    m.yaw_acc_radps2 = q.Double(10);
+    m.t_s = v.stamp().sim_time_s();
+    m.x2_m = v.x2_m();
+    m.y2_m = v.y2_m();
+    m.z2_m = v.z2_m();
+    m.psi2_rad = v.psi2_rad();
+    m.u2_mps = v.u2_mps();
+    m.v2_mps = v.v2_mps();
+    m.w2_mps = v.w2_mps();
+    m.r2_radps = v.r2_radps();
+    m.heave_acc_mps2 = v.heave_acc_mps2();
+    m.yaw_acc_radps2 = v.yaw_acc_radps2();
     if (!s.samples.empty() && m.t_s <= s.samples.back().t_s) continue;  // a repeated step
     s.samples.push_back(m);
   }
@@ -106,15 +103,11 @@ VesselReplay OpenVesselReplay(const config::VesselSourceConfig& src) {
   std::vector<std::pair<double, core::VesselDisturbanceTerms>> truth;
   if (is_recording) {
     stream = LoadRecordedVesselStream(src.file);
-    Database db(src.file, false);
-    Statement q(
-        db,
-        "SELECT sim_time_s, d_tf_N_0, d_tf_N_1, d_tf_N_2, d_t4_Nm FROM vessel_truth ORDER BY seq");
-    while (q.Step()) {
-      core::VesselDisturbanceTerms d;
-      d.d_tf = core::Vec3(q.Double(1), q.Double(2), q.Double(3));
-      d.d_t4 = q.Double(4);
-      if (truth.empty() || q.Double(0) > truth.back().first) truth.emplace_back(q.Double(0), d);
+    for (const auto& [seq, m] : RecordingReader(src.file).Samples<msg::VesselTruth>()) {
+      const double t = m.stamp().sim_time_s();
+      if (truth.empty() || t > truth.back().first) {
+        truth.emplace_back(t, dds::VesselTruthFromMsg(m));
+      }
     }
   } else {
     replay::CsvOptions o;

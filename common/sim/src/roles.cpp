@@ -2,7 +2,25 @@
 
 #include <cmath>
 
+#include "shipland/core/checks.hpp"
+
 namespace shipland::sim {
+
+namespace {
+// The step settings every role derives its times from (the core checks its own parameters).
+const Scenario& Checked(const Scenario& s) {
+  core::RequirePositive("sim.horizon_s", s.sim.horizon_s);
+  core::RequirePositive("sim.plant_dt_s", s.sim.plant_dt_s);
+  core::RequirePositive("sim.control_dt_s", s.sim.control_dt_s);
+  core::RequirePositive("sim.noise_dt_s", s.sim.noise_dt_s);
+  if (s.PlantStepsPerControlStep() < 1 || s.PlantStepsPerNoiseDraw() < 1 || s.ControlSteps() < 1) {
+    throw core::ParameterError(
+        "sim: control_dt_s and noise_dt_s must be whole multiples of plant_dt_s, and horizon_s "
+        "at least one control step");
+  }
+  return s;
+}
+}  // namespace
 
 double StepTime(const Scenario& s, std::int64_t k) {
   return static_cast<double>(k) * s.sim.control_dt_s;
@@ -15,7 +33,7 @@ double PlantTime(const Scenario& s, std::int64_t k, int j) {
 // --- vessel_motion ---------------------------------------------------------------------------
 
 VesselMotionRole::VesselMotionRole(const Scenario& s, const VesselStream* stream)
-    : s_(s), stream_(stream), plant_(s.vessel, s.vessel_disturbance) {
+    : s_(Checked(s)), stream_(stream), plant_(s.vessel, s.vessel_disturbance) {
   Reset();
 }
 
@@ -51,7 +69,7 @@ void VesselMotionRole::Advance(std::int64_t k) {
 // --- quadrotor_plant -------------------------------------------------------------------------
 
 QuadrotorPlantRole::QuadrotorPlantRole(const Scenario& s)
-    : s_(s),
+    : s_(Checked(s)),
       plant_(s.quadrotor, s.quadrotor_disturbance, s.PlantStepsPerNoiseDraw(), s.sim.seed) {
   Reset();
 }
@@ -85,7 +103,7 @@ core::QuadrotorInput QuadrotorPlantRole::HoverInput() const {
 
 // --- disturbance_observer --------------------------------------------------------------------
 
-ObserverRole::ObserverRole(const Scenario& s) : s_(s), observer_(s.observer) {}
+ObserverRole::ObserverRole(const Scenario& s) : s_(Checked(s)), observer_(s.observer) {}
 
 EstimateSample ObserverRole::Step(std::int64_t k, const core::RelativeState& rel,
                                   const core::Vec4& U0_prev, double dt_s) {
@@ -114,7 +132,7 @@ core::Vec4 ObserverRole::HoverU0() const {
 
 // --- landing_controller ----------------------------------------------------------------------
 
-ControllerRole::ControllerRole(const Scenario& s) : s_(s), controller_(s.controller) {}
+ControllerRole::ControllerRole(const Scenario& s) : s_(Checked(s)), controller_(s.controller) {}
 
 CommandSample ControllerRole::Step(std::int64_t k, const core::RelativeState& rel,
                                    const core::QuadrotorState& x1, const core::Vec4& Dhat) const {

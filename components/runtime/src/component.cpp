@@ -200,6 +200,16 @@ void Component::PublishStatus(msg::ComponentState state) {
     offered += out.counters->offered_deadline_missed.load();
   }
   s.samples_published(published);
+  s.scenario_digest(config_.digest);
+  {
+    std::lock_guard<std::mutex> lock(figures_mutex_);
+    for (const auto& [n, v] : figures_) {
+      msg::Figure f;
+      f.name(n);
+      f.value(v);
+      s.figures().push_back(f);
+    }
+  }
   s.clocks_synchronised(clocks_synchronised_);
   rusage usage{};
   getrusage(RUSAGE_SELF, &usage);
@@ -253,13 +263,24 @@ void Component::StatusLoop() {
   }
 }
 
+void Component::SetFigure(const std::string& name, double value) {
+  std::lock_guard<std::mutex> lock(figures_mutex_);
+  for (auto& f : figures_) {
+    if (f.first == name) {
+      f.second = value;
+      return;
+    }
+  }
+  if (figures_.size() >= 8) throw std::logic_error(name_ + ": more than 8 figures");
+  figures_.emplace_back(name, value);
+}
+
 void Component::Finish() {
   // Asked to stop, the peers may be gone: do not wait for them long.
   const double wait_s = StopRequested() ? 0.5 : 5.0;
   for (const auto& out : outputs_) {
     if (!out.wait_for_acks(wait_s)) {
-      spdlog::warn("{}: not every reader acknowledged the last samples within {} s", name_,
-                   wait_s);
+      spdlog::warn("{}: not every reader acknowledged the last samples within {} s", name_, wait_s);
     }
   }
   finished_.store(true);

@@ -48,14 +48,20 @@ struct MonitoringConfig {
 
 struct ScenarioConfig {
   std::string source;  // the file it came from
+  // FNV-1a 64 of the scenario's bytes as read, in hex: the processes of one run report it in
+  // ComponentStatus, so that a run whose hosts read different files is caught.
+  std::string digest;
   sim::Scenario scenario;
   TimingConfig timing;
   VesselSourceConfig vessel_source;
   MonitoringConfig monitoring;
   // Conditions that the paper's theory asks for but its own scenario does not meet
-  // (Theorem 1, READING 6): reported, not refused.
+  // (Theorem 1, docs/modelling.md M6): reported, not refused.
   std::vector<std::string> warnings;
 };
+
+// The digest of ScenarioConfig::digest for a text: 16 hex digits.
+std::string ScenarioDigest(const std::string& text);
 
 // Reads and validates a scenario file. Throws ConfigError.
 ScenarioConfig LoadScenarioFile(const std::string& path);

@@ -8,7 +8,7 @@
 
 namespace shipland::core {
 
-// Bounds of (10): lower = -U^-, upper = U^+, per input, in the units of U (READING 5).
+// Bounds of (10): lower = -U^-, upper = U^+, per input, in the units of U (docs/modelling.md M5).
 struct SaturationBounds {
   Vec4 lower = Vec4(0.0, -2.0, -2.0, -6.0);
   Vec4 upper = Vec4(10.0, 6.0, 6.0, 6.0);
@@ -41,7 +41,9 @@ struct ControlOutput {
 
 class BacksteppingController {
  public:
-  explicit BacksteppingController(const ControllerParams& params) : params_(params) {}
+  // Throws ParameterError for a gain that is not > 0 (docs/modelling.md M6) or bounds with
+  // lower > upper.
+  explicit BacksteppingController(const ControllerParams& params);
 
   // One evaluation of (16)-(27) and (10) at the current relative state, with the observer's
   // estimate D_hat.

@@ -1,6 +1,6 @@
 // The disturbance models of Section IV: d_tf, d_tm on the vessel and d_f, d_m on the
 // quadrotor, with the noise zeta drawn from a seeded generator and held between draws
-// (READING 8).
+// (docs/modelling.md M8).
 #pragma once
 
 #include <cstdint>
@@ -30,7 +30,7 @@ struct QuadrotorDisturbanceParams {
   double noise_variance = 0.01;  // of each component of zeta1 and zeta2
 };
 
-// sgn(x) |x|^beta; READING 4 applies it to all three vessel terms.
+// sgn(x) |x|^beta; docs/modelling.md M4 applies it to all three vessel terms.
 double SignedPower(double x, double beta);
 
 // d_tf and d_tm of Section IV at time t and vessel velocities (u2, v2, r2).

@@ -6,7 +6,7 @@
 //   D_hat_k = a D_hat_{k-1} + (1 - a) ((e2_k - e2_{k-1}) / dt - f_{k-1} - U0_{k-1}),
 // with a = exp(-l dt), for any dt > 0. For a constant D the error D - D_hat then decays as
 // exp(-L t) exactly, as (15) says. The state z of (13) is kept, with z(0) = -L e2(0) so that
-// D_hat(0) = 0 (READING 9).
+// D_hat(0) = 0 (docs/modelling.md M9).
 #pragma once
 
 #include "shipland/core/relative_model.hpp"
@@ -20,7 +20,8 @@ struct ObserverParams {
 
 class DisturbanceObserver {
  public:
-  explicit DisturbanceObserver(const ObserverParams& params) : params_(params) {}
+  // Throws ParameterError for a gain of L that is not > 0.
+  explicit DisturbanceObserver(const ObserverParams& params);
 
   // Starts at the relative state of t = 0 with D_hat(0) = 0.
   void Reset(const RelativeState& rel0);

@@ -49,7 +49,7 @@ class VesselPlant {
 
   const VesselState& state() const { return state_; }
   VesselDisturbanceTerms DisturbanceAt(double t_s) const;
-  // What the ship side publishes: its motion and nominal accelerations (READING 3).
+  // What the ship side publishes: its motion and nominal accelerations (docs/modelling.md M3).
   VesselKinematics Kinematics() const;
   const VesselModel& model() const { return model_; }
 

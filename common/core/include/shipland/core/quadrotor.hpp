@@ -1,7 +1,8 @@
 // Quadrotor 6-DOF rigid-body model, eqs. (1)-(3) of the paper.
 //
 // Frames: E is the earth frame with z up (altitude), B1 the quadrotor body frame. Z-Y-X Euler
-// angles eta1 = [phi, theta, psi]. Thrust F = [0, 0, F_total] acts along body z (READING 10).
+// angles eta1 = [phi, theta, psi]. Thrust F = [0, 0, F_total] acts along body z (docs/modelling.md
+// M10).
 #pragma once
 
 #include <Eigen/Core>
@@ -48,7 +49,8 @@ Mat3 EulerRateMatrixInverseDot(const Vec3& eta_rad, const Vec3& eta_dot_radps);
 
 class QuadrotorModel {
  public:
-  explicit QuadrotorModel(const QuadrotorParams& params) : params_(params) {}
+  // Throws ParameterError for a mass, inertia or gravity that is not > 0, or a friction < 0.
+  explicit QuadrotorModel(const QuadrotorParams& params);
 
   // Time derivative of the state under (1) and (3), with the disturbance force d_f (body, N)
   // and torque d_m (body, Nm) already evaluated.

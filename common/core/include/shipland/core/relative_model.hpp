@@ -2,7 +2,7 @@
 //
 // e1 = [z_e, phi_e, theta_e, psi_e] with z_e = z1 - z2 and eta_e = eta1 - eta2, where
 // eta2 = [0, 0, psi2]; e2 = [dz_e, Omega_e] with Omega_e = Omega1 - R_r12 [0, 0, r2].
-// The vessel's nominal heave and yaw accelerations are inputs (READING 3).
+// The vessel's nominal heave and yaw accelerations are inputs (docs/modelling.md M3).
 #pragma once
 
 #include "shipland/core/disturbances.hpp"
@@ -43,7 +43,7 @@ RelativeState ComputeRelative(const QuadrotorParams& quad, const QuadrotorState&
 Vec4 ModelDisturbance(const QuadrotorParams& quad, const VesselParams& vessel, const Vec3& eta1_rad,
                       const QuadrotorDisturbanceTerms& dq, const VesselDisturbanceTerms& dv);
 
-// U of (8) from thrust and torques (READING 5): U1 = n F_total / m1 is an acceleration,
+// U of (8) from thrust and torques (docs/modelling.md M5): U1 = n F_total / m1 is an acceleration,
 // U2..U4 = M / I are angular accelerations.
 Vec4 InputFromThrustTorque(const QuadrotorParams& quad, const Vec3& eta1_rad,
                            const QuadrotorInput& in);

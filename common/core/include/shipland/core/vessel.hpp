@@ -1,5 +1,5 @@
-// Vessel 4-DOF model (surge, sway, heave, yaw), eqs. (5)-(6) of the paper read as READING 1:
-// Fossen's surface-vessel Coriolis terms plus a decoupled, damped heave. Roll and pitch are
+// Vessel 4-DOF model (surge, sway, heave, yaw), eqs. (5)-(6) of the paper read as docs/modelling.md
+// M1: Fossen's surface-vessel Coriolis terms plus a decoupled, damped heave. Roll and pitch are
 // zero, so J' = [0 0 1] and R'_r2 = I.
 #pragma once
 
@@ -33,8 +33,8 @@ struct VesselDisturbanceTerms {
   double d_t4 = 0.0;
 };
 
-// The vessel's nominal accelerations: (6) without its disturbance terms (READING 3). These
-// are what the ship side publishes and what f of (8) uses.
+// The vessel's nominal accelerations: (6) without its disturbance terms (docs/modelling.md M3).
+// These are what the ship side publishes and what f of (8) uses.
 struct VesselNominalAccel {
   double heave_mps2 = 0.0;  // dw2 without d_t3: -d33 w2 / m33
   double yaw_radps2 = 0.0;  // dr2 without d_t4: the r2' of (8)
@@ -42,7 +42,9 @@ struct VesselNominalAccel {
 
 class VesselModel {
  public:
-  explicit VesselModel(const VesselParams& params) : params_(params) {}
+  // Throws ParameterError for an inertia that is not > 0, a damping < 0 or a thrust that is
+  // not finite.
+  explicit VesselModel(const VesselParams& params);
 
   // (5)-(6) with the disturbance terms already evaluated.
   VesselState::Packed Derivative(const VesselState::Packed& x,

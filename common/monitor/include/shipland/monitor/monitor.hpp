@@ -20,6 +20,7 @@
 #include <string>
 #include <vector>
 
+#include "ShiplandTypes.h"
 #include "shipland/dds/latency_histogram.hpp"
 
 namespace shipland::monitor {
@@ -32,8 +33,10 @@ struct ComponentView {
   double status_age_s = -1.0;  // since the last ComponentStatus; < 0: never seen
   std::uint64_t samples_published = 0;
   std::uint32_t offered_deadline_missed = 0;
-  double cpu_time_s = 0.0;   // the process's CPU time since start
-  double cpu_percent = 0.0;  // of one core, over the window (0 until two statuses)
+  double cpu_time_s = 0.0;      // the process's CPU time since start
+  double cpu_percent = 0.0;     // of one core, over the window (0 until two statuses)
+  std::string scenario_digest;  // of the scenario file the component read
+  std::map<std::string, double> figures;
 };
 
 struct InputView {
@@ -60,8 +63,33 @@ struct Snapshot {
   std::vector<InputView> inputs;  // by topic, then consumer
   bool any_missing = false;
   bool any_deadline_missed = false;
+  // The components (recorder included) report more than one scenario digest: the processes
+  // of this run read different scenario files.
+  bool scenarios_differ = false;
 };
 
+// What the monitor and the launch know of the components: every ComponentStatus kept over a
+// sliding window, per component, and a Snapshot of them at a time. No middleware: the monitor
+// feeds it from its reader, a test feeds it directly. This is the one place that decides
+// whether a component is alive (missing after missing_after_s of silence, unless it said it
+// stopped).
+class StatusAggregator {
+ public:
+  StatusAggregator(std::vector<std::string> expected, double window_s, double missing_after_s);
+  ~StatusAggregator();
+  // A status received at receive_steady_ns (this host's steady clock).
+  void Add(const msg::ComponentStatus& status, std::int64_t receive_steady_ns);
+  // The components and their inputs as of now_steady_ns. InputView::new_latency_counts holds
+  // what arrived since the last Take that consumed it (consume_new); a Take for liveness
+  // alone passes false and leaves them for the next metrics update.
+  Snapshot Take(std::int64_t now_steady_ns, bool consume_new = true);
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+// The aggregator fed by a ComponentStatus reader on a domain.
 class Monitor {
  public:
   // expected: components listed as missing until they report. A component silent for more

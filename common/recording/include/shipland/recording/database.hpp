@@ -44,6 +44,7 @@ class Statement {
   std::string ColumnName(int i) const;
   bool IsInteger(int i) const;
   bool IsNull(int i) const;
+  bool IsText(int i) const;
   double Double(int i) const;
   std::int64_t Int(int i) const;
   std::string Text(int i) const;

@@ -28,6 +28,7 @@ struct RecorderOptions {
   std::string scenario_file;  // stored with its text, so that export can rebuild the run
   std::string mode;           // "lockstep" or "realtime"; empty: the scenario's
   std::string qos_file;       // empty: the project's
+  std::string host_name;      // named in its ComponentStatus; empty: gethostname()
 };
 
 // Records until stop becomes true, or every per-step topic has delivered its last step, or

@@ -3,9 +3,11 @@
 // process binds the same role to DDS readers and writers (components/). Which role reads and
 // writes which topic is declared once, in sim/topology.hpp.
 //
-// A role owns its state and parameters, takes the inputs of step k as core types and returns
-// its outputs of step k. It reads no clock and knows no middleware: time comes in as the step
-// number, from which every role derives the same simulated times (StepTime, PlantTime).
+// A role's constructor throws core::ParameterError for parameters it cannot run with, naming
+// the parameter, the value and what is allowed. A role owns its state and parameters, takes the
+// inputs of step k as core types and returns its outputs of step k. It reads no clock and knows no
+// middleware: time comes in as the step number, from which every role derives the same simulated
+// times (StepTime, PlantTime).
 #pragma once
 
 #include <cstdint>
@@ -58,7 +60,7 @@ struct CommandSample {
   std::int64_t k = 0;
   double t_s = 0.0;
   core::ControlOutput control;  // computed at t_k, held until t_k+1
-  core::QuadrotorInput input;   // the same command as thrust and torques (READING 5)
+  core::QuadrotorInput input;   // the same command as thrust and torques (docs/modelling.md M5)
   core::Vec4 e1 = core::Vec4::Zero();
   core::Vec4 e2 = core::Vec4::Zero();
   bool within_touchdown_band = false;  // |z_e| < kTouchdownBand_m
@@ -139,8 +141,8 @@ class ObserverRole {
 class ControllerRole {
  public:
   explicit ControllerRole(const Scenario& s);
-  CommandSample Step(std::int64_t k, const core::RelativeState& rel,
-                     const core::QuadrotorState& x1, const core::Vec4& Dhat) const;
+  CommandSample Step(std::int64_t k, const core::RelativeState& rel, const core::QuadrotorState& x1,
+                     const core::Vec4& Dhat) const;
   // The same from the two vehicles' samples: the relative model (7)-(9) first.
   CommandSample Step(const QuadrotorSample& q, const core::VesselKinematics& v,
                      const core::Vec4& Dhat) const;

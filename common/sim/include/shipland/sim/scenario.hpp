@@ -11,7 +11,7 @@
 
 namespace shipland::sim {
 
-// What the paper leaves open (READING 9).
+// What the paper leaves open (docs/modelling.md M9).
 struct SimulationSettings {
   double horizon_s = 60.0;
   double plant_dt_s = 0.001;    // RK4 step of both vehicles

@@ -21,8 +21,8 @@
 #include <thread>
 #include <vector>
 
-#include <CLI/CLI.hpp>
 #include <spdlog/spdlog.h>
+#include <CLI/CLI.hpp>
 
 #include "ShiplandTypesPubSubTypes.h"
 #include "shipland/config/scenario_config.hpp"
@@ -219,11 +219,15 @@ class Component {
   // steady clock (a late tick is not made up for twice), or unpaced. Stops early on SIGINT.
   bool RunPaced(const std::function<bool(std::int64_t n)>& step, bool paced = true);
   // Realtime, for a triggered role: step(r) for every sample of the trigger input in order,
-  // once every other input of the same step has been heard, until the trigger's step reaches steps(). True
-  // when asked to stop as well.
+  // once every other input of the same step has been heard, until the trigger's step reaches
+  // steps(). True when asked to stop as well.
   template <typename PubSubType>
   bool RunTriggered(Input<PubSubType>& trigger,
                     const std::function<bool(const typename Input<PubSubType>::Received&)>& step);
+
+  // A summary figure (name with its unit) carried in every ComponentStatus from now on; at most
+  // eight. Set before Finish, it is in the final status the recorder stores.
+  void SetFigure(const std::string& name, double value);
 
   // Waits until the matched readers acknowledged everything written and reports STOPPED.
   void Finish();
@@ -264,6 +268,8 @@ class Component {
   std::atomic<bool> finished_{false};
   std::atomic<bool> status_stop_{false};
   std::thread status_thread_;
+  std::mutex figures_mutex_;
+  std::vector<std::pair<std::string, double>> figures_;
 };
 
 template <typename PubSubType>
@@ -289,9 +295,8 @@ bool Component::RunTriggered(
       if (!step(r)) return false;
       if (static_cast<std::int64_t>(r.sample.stamp().seq()) < steps()) continue;
       if (trigger.dropped() > 0) {
-        spdlog::warn("{}: {} samples of {} dropped: the loop fell more than {} steps behind",
-                     name_, trigger.dropped(), trigger.topic(),
-                     Input<PubSubType>::kBacklogCapacity);
+        spdlog::warn("{}: {} samples of {} dropped: the loop fell more than {} steps behind", name_,
+                     trigger.dropped(), trigger.topic(), Input<PubSubType>::kBacklogCapacity);
       }
       return true;
     }

@@ -1,4 +1,4 @@
-#include "deploy_profiles.hpp"
+#include "shipland/launch/deploy_profiles.hpp"
 
 #include <arpa/inet.h>
 #include <ifaddrs.h>
@@ -7,7 +7,7 @@
 
 #include <stdexcept>
 
-namespace shipland::tools {
+namespace shipland::launch {
 
 namespace {
 
@@ -121,4 +121,4 @@ void WriteHostProfiles(const std::string& base_xml, const config::HostConfig& h,
   }
 }
 
-}  // namespace shipland::tools
+}  // namespace shipland::launch

@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-namespace shipland::tools {
+namespace shipland::launch {
 
 struct Child {
   std::string name;
@@ -49,7 +49,12 @@ int ClaimFreeDomain(int* fd_out);
 // True if the file has a line containing text.
 bool LogContains(const std::string& path, const std::string& text);
 
+// The last error a child logged, as ": <message>" (its log's last "[error]" line without the
+// time and name in front), or "" when it logged none: what `shipland launch` prints when the
+// child fails, so that the user sees why without opening the log.
+std::string LastErrorOf(const Child& c);
+
 // The directory of the running executable (where the component executables are built).
 std::string ExecutableDir();
 
-}  // namespace shipland::tools
+}  // namespace shipland::launch

@@ -1,10 +1,10 @@
-#include "progress.hpp"
+#include "shipland/launch/progress.hpp"
 
 #include <unistd.h>
 
 #include <cstdio>
 
-namespace shipland::tools {
+namespace shipland::launch {
 
 Progress::Progress(std::string label, std::int64_t total, bool enabled)
     : label_(std::move(label)),
@@ -38,4 +38,4 @@ void Progress::Finish() {
   if (tty_) std::fprintf(stderr, "\n");
 }
 
-}  // namespace shipland::tools
+}  // namespace shipland::launch

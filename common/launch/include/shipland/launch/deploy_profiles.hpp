@@ -7,7 +7,7 @@
 
 #include "shipland/config/deployment.hpp"
 
-namespace shipland::tools {
+namespace shipland::launch {
 
 // The IPv4 address a host of the manifest is reached at: its address:, or the address of its
 // interface: on this machine. Empty when it names neither. Throws std::runtime_error when the
@@ -30,4 +30,4 @@ void WriteHostProfiles(const std::string& base_xml, const config::HostConfig& h,
 // True when the host needs profiles of its own (anything but the defaults of the base file).
 bool NeedsOwnProfiles(const config::HostConfig& h);
 
-}  // namespace shipland::tools
+}  // namespace shipland::launch

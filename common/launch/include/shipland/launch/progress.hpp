@@ -6,7 +6,7 @@
 #include <cstdint>
 #include <string>
 
-namespace shipland::tools {
+namespace shipland::launch {
 
 class Progress {
  public:
@@ -23,4 +23,4 @@ class Progress {
   std::chrono::steady_clock::time_point start_, last_draw_;
 };
 
-}  // namespace shipland::tools
+}  // namespace shipland::launch

@@ -1,4 +1,4 @@
-#include "process.hpp"
+#include "shipland/launch/process.hpp"
 
 #include <fcntl.h>
 #include <signal.h>
@@ -12,7 +12,7 @@
 #include <stdexcept>
 #include <thread>
 
-namespace shipland::tools {
+namespace shipland::launch {
 
 std::string DescribeExit(int status) {
   if (WIFEXITED(status)) return "exited with status " + std::to_string(WEXITSTATUS(status));
@@ -128,4 +128,17 @@ std::string ExecutableDir() {
   return ec ? std::string(".") : p.parent_path().string();
 }
 
-}  // namespace shipland::tools
+std::string LastErrorOf(const Child& c) {
+  std::ifstream in(c.log_path);
+  std::string line, last;
+  while (std::getline(in, line)) {
+    const auto at = line.find("[error] ");
+    if (at != std::string::npos) last = line.substr(at + 8);
+  }
+  if (last.empty()) return "";
+  // A component names itself at the start of its message; the launch names it already.
+  if (last.rfind(c.name + ": ", 0) == 0) last = last.substr(c.name.size() + 2);
+  return ": " + last;
+}
+
+}  // namespace shipland::launch

@@ -1,0 +1,7 @@
+# Launching a run: the plan (what to start where, pure), the supervisor that carries it out on
+# this host, child processes, this host's Fast DDS profiles, progress on stderr.
+add_library(shipland_launch src/plan.cpp src/supervisor.cpp src/process.cpp
+                            src/deploy_profiles.cpp src/progress.cpp)
+target_include_directories(shipland_launch PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(shipland_launch PUBLIC shipland_config shipland_monitor shipland_dds
+                                      PRIVATE tinyxml2 spdlog::spdlog)

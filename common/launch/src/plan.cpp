@@ -1,0 +1,163 @@
+#include "shipland/launch/plan.hpp"
+
+#include <unistd.h>
+
+#include <spdlog/fmt/fmt.h>
+#include <algorithm>
+#include <cstdlib>
+#include <filesystem>
+
+#include "shipland/launch/deploy_profiles.hpp"
+#include "shipland/sim/topology.hpp"
+
+namespace shipland::launch {
+
+namespace {
+
+// An executable on PATH, as execv needs it.
+std::string FindOnPath(const std::string& name) {
+  const char* path = std::getenv("PATH");
+  const std::string dirs = path ? path : "/usr/local/bin:/usr/bin:/bin";
+  std::size_t start = 0;
+  while (start <= dirs.size()) {
+    const std::size_t end = std::min(dirs.find(':', start), dirs.size());
+    const std::filesystem::path candidate =
+        std::filesystem::path(dirs.substr(start, end - start)) / name;
+    if (access(candidate.c_str(), X_OK) == 0) return candidate.string();
+    start = end + 1;
+  }
+  throw std::runtime_error(name + " is not on PATH (Debian package fastdds-tools)");
+}
+
+}  // namespace
+
+bool Plan::IsLocal(const std::string& process) const {
+  return std::find(local.begin(), local.end(), process) != local.end();
+}
+
+std::string Plan::Where(const std::string& component) const {
+  const std::string& h = deployment.placement.at(component);
+  const config::HostConfig* hc = deployment.FindHost(h);
+  std::string addr = hc && !hc->address.empty() ? " (" + hc->address + ")" : "";
+  if (hc && addr.empty() && !hc->interface_name.empty()) addr = " (" + hc->interface_name + ")";
+  return component + " on " + h + addr;
+}
+
+Plan MakePlan(const Request& r) {
+  Plan p;
+  try {
+    p.scenario = config::LoadScenarioFile(r.scenario);
+    if (!r.mode.empty()) p.scenario.timing.mode = config::ParseTimingMode(r.mode);
+    p.deployment =
+        r.deploy.empty() ? config::LocalDeployment() : config::LoadDeploymentFile(r.deploy);
+  } catch (const config::ConfigError& e) {
+    throw PlanError(e.what());
+  }
+  p.mode = config::ToString(p.scenario.timing.mode);
+  p.steps = p.scenario.scenario.ControlSteps();
+  p.horizon_s = static_cast<double>(p.steps) * p.scenario.scenario.sim.control_dt_s;
+  p.deployed = !r.deploy.empty();
+  const config::Deployment& d = p.deployment;
+  p.host = r.host;
+  if (p.host.empty()) {
+    if (d.hosts.size() != 1) {
+      throw PlanError(fmt::format("{} names {} hosts ({}): say which this one is with --host",
+                                  d.file, d.hosts.size(), d.HostNames()));
+    }
+    p.host = d.hosts.front().name;
+  }
+  if (d.FindHost(p.host) == nullptr) {
+    throw PlanError(
+        fmt::format("--host {}: not a host of {}; hosts: {}", p.host, d.file, d.HostNames()));
+  }
+  p.local = d.On(p.host);
+  if (p.local.empty()) {
+    throw PlanError(
+        fmt::format("{}: host {} runs nothing (no component is assigned to it)", d.file, p.host));
+  }
+  for (const auto& c : sim::topology::RoleNames()) {
+    if (d.placement.at(c) != p.host) p.remote.push_back(c);
+  }
+  p.peer_timeout_s = r.peer_timeout_s.value_or(d.peer_timeout_s);
+  try {
+    HostAddress(p.me());  // an interface: must exist here
+    if (p.me().discovery.kind == config::DiscoveryConfig::Kind::kServer) {
+      p.server_address = HostAddress(*d.FindHost(p.me().discovery.server_host));
+    }
+  } catch (const std::exception& e) {
+    throw PlanError(d.file + ": " + e.what());
+  }
+  p.domain = r.domain >= 0 ? r.domain : d.domain.value_or(-1);
+  if (p.domain < 0 && p.SeveralHosts()) {
+    throw PlanError(fmt::format(
+        "{}: the hosts of a deployment must agree on a DDS domain: set domain: in the manifest "
+        "or pass --domain",
+        d.file));
+  }
+  const std::filesystem::path out(r.out);
+  const std::filesystem::path log_dir(p.me().log_dir);
+  p.out = out.string();
+  p.logs = (log_dir.is_absolute() ? log_dir : out / log_dir).string();
+  p.recording = (out / "recording.sqlite").string();
+  p.record_here = p.IsLocal(sim::topology::kRecorder);
+  if (NeedsOwnProfiles(p.me())) {
+    p.host_profiles = std::filesystem::absolute(out / ("fastdds_" + p.host + ".xml")).string();
+  }
+  return p;
+}
+
+std::vector<ProcessSpec> Processes(const Plan& p, const Request& r, int domain,
+                                   const std::string& bin) {
+  const config::HostConfig& me = p.me();
+  const std::filesystem::path logs(p.logs);
+  auto log_of = [&](const std::string& name) { return (logs / (name + ".log")).string(); };
+  std::vector<ProcessSpec> out;
+  // The discovery server first, when this host serves it.
+  if (me.discovery.kind == config::DiscoveryConfig::Kind::kServer &&
+      me.discovery.server_host == me.name && me.discovery.start_server) {
+    out.push_back({"discovery_server",
+                   {FindOnPath("fastdds"), "discovery", "-i", "0", "-l", p.server_address, "-p",
+                    std::to_string(me.discovery.server_port)},
+                   log_of("discovery_server")});
+  }
+  // The recorder next, so that it is subscribed before the first sample.
+  if (p.record_here) {
+    ProcessSpec rec{
+        sim::topology::kRecorder,
+        {bin + "/shipland", "--log-level", r.log_level, "record", "--config", r.scenario,
+         "--domain", std::to_string(domain), "--mode", p.mode, "--out", p.recording},
+        log_of(sim::topology::kRecorder)};
+    if (p.deployed) rec.argv.insert(rec.argv.end(), {"--host-name", me.name});
+    out.push_back(rec);
+  }
+  std::vector<std::string> common = {
+      "--config", r.scenario,    "--domain",  std::to_string(domain), "--mode",
+      p.mode,     "--log-level", r.log_level, "--with-recorder"};
+  if (p.deployed) common.insert(common.end(), {"--host-name", me.name});
+  if (p.SeveralHosts()) {
+    // The components of the other hosts may start later: wait for them as long as for peers.
+    common.insert(common.end(),
+                  {"--startup-timeout",
+                   fmt::format("{}", p.scenario.timing.startup_timeout_s + p.peer_timeout_s)});
+  }
+  if (!p.deployment.clocks_synchronised) common.push_back("--clocks-unsynchronised");
+  for (const auto& name : sim::topology::RoleNames()) {
+    if (!p.IsLocal(name)) continue;
+    ProcessSpec c{name, {bin + "/" + name}, log_of(name)};
+    c.argv.insert(c.argv.end(), common.begin(), common.end());
+    if (name == sim::topology::kVesselMotion) {
+      if (!r.vessel_replay.empty()) {
+        c.argv.insert(c.argv.end(),
+                      {"--replay", std::filesystem::absolute(r.vessel_replay).string()});
+      }
+      if (r.rate) c.argv.insert(c.argv.end(), {"--rate", fmt::format("{}", *r.rate)});
+      if (r.start_s) c.argv.insert(c.argv.end(), {"--start", fmt::format("{}", *r.start_s)});
+      if (r.end_s) c.argv.insert(c.argv.end(), {"--end", fmt::format("{}", *r.end_s)});
+      if (r.loop) c.argv.insert(c.argv.end(), {"--at-end", "loop"});
+    }
+    out.push_back(c);
+  }
+  return out;
+}
+
+}  // namespace shipland::launch

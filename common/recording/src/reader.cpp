@@ -1,0 +1,221 @@
+#include "shipland/recording/reader.hpp"
+
+#include <charconv>
+#include <filesystem>
+#include <fstream>
+
+#include "codecs.hpp"
+#include "shipland/recording/database.hpp"
+#include "shipland/recording/recording.hpp"
+
+namespace shipland::recording {
+
+namespace {
+
+const Codec<msg::VesselState>& CodecFor(const msg::VesselState*) {
+  return VesselStateCodec();
+}
+const Codec<msg::VesselTruth>& CodecFor(const msg::VesselTruth*) {
+  return VesselTruthCodec();
+}
+const Codec<msg::QuadrotorState>& CodecFor(const msg::QuadrotorState*) {
+  return QuadrotorStateCodec();
+}
+const Codec<msg::QuadrotorTruth>& CodecFor(const msg::QuadrotorTruth*) {
+  return QuadrotorTruthCodec();
+}
+const Codec<msg::DisturbanceEstimate>& CodecFor(const msg::DisturbanceEstimate*) {
+  return DisturbanceEstimateCodec();
+}
+const Codec<msg::ControlCommand>& CodecFor(const msg::ControlCommand*) {
+  return ControlCommandCodec();
+}
+const Codec<msg::LandingStatus>& CodecFor(const msg::LandingStatus*) {
+  return LandingStatusCodec();
+}
+
+// The per-step tables the schema knows, whatever a file's `topics` says.
+const std::vector<std::string>& SchemaTables() {
+  static const std::vector<std::string> t = {
+      VesselStateCodec().table,    VesselTruthCodec().table,         QuadrotorStateCodec().table,
+      QuadrotorTruthCodec().table, DisturbanceEstimateCodec().table, ControlCommandCodec().table,
+      LandingStatusCodec().table};
+  return t;
+}
+
+bool Known(const std::string& table) {
+  const auto& t = SchemaTables();
+  return table == "component_status" || std::find(t.begin(), t.end(), table) != t.end();
+}
+
+}  // namespace
+
+RecordingReader::RecordingReader(const std::string& path) : path_(path) {
+  if (!std::filesystem::exists(path)) throw RecordingError(path + ": no such file");
+  db_ = std::make_unique<Database>(path, false);
+  Statement s(*db_, "SELECT name FROM sqlite_master WHERE type = 'table' AND name = 'meta'");
+  if (!s.Step()) throw RecordingError(path + ": not a shipland recording (no table meta)");
+}
+
+RecordingReader::~RecordingReader() = default;
+
+std::optional<std::string> RecordingReader::FindMeta(const std::string& key) const {
+  Statement s(*db_, "SELECT value FROM meta WHERE key = ?");
+  s.Bind(1, key);
+  if (!s.Step()) return std::nullopt;
+  return s.Text(0);
+}
+
+std::string RecordingReader::Meta(const std::string& key) const {
+  auto v = FindMeta(key);
+  if (!v) throw RecordingError(path_ + ": not a shipland recording (no meta '" + key + "')");
+  return *v;
+}
+
+config::ScenarioConfig RecordingReader::Scenario() const {
+  return config::LoadScenarioText(Meta("scenario_yaml"), Meta("scenario_file") + " (as recorded)");
+}
+
+std::vector<TopicTable> RecordingReader::Topics() const {
+  Statement s(*db_, "SELECT topic, table_name, type_name FROM topics ORDER BY table_name");
+  std::vector<TopicTable> out;
+  while (s.Step()) out.push_back(TopicTable{s.Text(0), s.Text(1), s.Text(2)});
+  return out;
+}
+
+std::map<std::string, std::int64_t> RecordingReader::CountSamples() const {
+  std::map<std::string, std::int64_t> counts;
+  for (const auto& t : Topics()) {
+    if (!Known(t.table)) continue;
+    Statement n(*db_, "SELECT COUNT(*) FROM " + t.table);
+    n.Step();
+    counts[t.table] = n.Int(0);
+  }
+  return counts;
+}
+
+template <typename Sample>
+std::map<std::int64_t, Sample> RecordingReader::Samples(
+    std::map<std::int64_t, Timing>* timings) const {
+  const Codec<Sample>& codec = CodecFor(static_cast<const Sample*>(nullptr));
+  std::string cols =
+      "seq, sim_time_s, publish_system_ns, publish_steady_ns, receive_system_ns, "
+      "receive_steady_ns";
+  for (const auto& f : codec.fields) cols += ", " + f.name;
+  Statement s(*db_, "SELECT " + cols + " FROM " + codec.table + " ORDER BY receive_steady_ns");
+  std::map<std::int64_t, Sample> out;
+  while (s.Step()) {
+    const std::int64_t seq = s.Int(0);
+    if (out.count(seq)) continue;
+    Sample m;
+    m.stamp().seq(static_cast<std::uint64_t>(seq));
+    m.stamp().sim_time_s(s.Double(1));
+    m.stamp().publish_system_ns(s.Int(2));
+    m.stamp().publish_steady_ns(s.Int(3));
+    for (std::size_t i = 0; i < codec.fields.size(); ++i) {
+      codec.fields[i].set(m, s.Double(static_cast<int>(6 + i)));
+    }
+    if (timings != nullptr) (*timings)[seq] = Timing{s.Int(2), s.Int(3), s.Int(4), s.Int(5)};
+    out.emplace(seq, std::move(m));
+  }
+  return out;
+}
+
+template std::map<std::int64_t, msg::VesselState> RecordingReader::Samples(
+    std::map<std::int64_t, Timing>*) const;
+template std::map<std::int64_t, msg::VesselTruth> RecordingReader::Samples(
+    std::map<std::int64_t, Timing>*) const;
+template std::map<std::int64_t, msg::QuadrotorState> RecordingReader::Samples(
+    std::map<std::int64_t, Timing>*) const;
+template std::map<std::int64_t, msg::QuadrotorTruth> RecordingReader::Samples(
+    std::map<std::int64_t, Timing>*) const;
+template std::map<std::int64_t, msg::DisturbanceEstimate> RecordingReader::Samples(
+    std::map<std::int64_t, Timing>*) const;
+template std::map<std::int64_t, msg::ControlCommand> RecordingReader::Samples(
+    std::map<std::int64_t, Timing>*) const;
+template std::map<std::int64_t, msg::LandingStatus> RecordingReader::Samples(
+    std::map<std::int64_t, Timing>*) const;
+
+std::vector<StatusRow> RecordingReader::ComponentStatuses() const {
+  Statement s(*db_, "SELECT * FROM component_status ORDER BY publish_system_ns");
+  std::map<std::string, int> col;
+  for (int i = 0; i < s.Columns(); ++i) col[s.ColumnName(i)] = i;
+  auto text = [&](const char* name) {
+    const auto it = col.find(name);
+    return it == col.end() || s.IsNull(it->second) ? std::string() : s.Text(it->second);
+  };
+  auto integer = [&](const char* name) {
+    const auto it = col.find(name);
+    return it == col.end() || s.IsNull(it->second) ? std::int64_t{0} : s.Int(it->second);
+  };
+  std::vector<StatusRow> out;
+  while (s.Step()) {
+    StatusRow r;
+    r.receive_system_ns = integer("receive_system_ns");
+    r.component = text("component");
+    r.host = text("host");
+    r.pid = integer("pid");
+    r.state = text("state");
+    r.publish_system_ns = integer("publish_system_ns");
+    r.samples_published = integer("samples_published");
+    r.offered_deadline_missed = integer("offered_deadline_missed");
+    const auto cpu = col.find("cpu_time_s");
+    r.cpu_time_s = cpu == col.end() ? 0.0 : s.Double(cpu->second);
+    const std::string inputs = text("inputs");
+    r.inputs = inputs.empty() ? nlohmann::json::array() : nlohmann::json::parse(inputs);
+    r.scenario_digest = text("scenario_digest");
+    const std::string figures = text("figures");
+    if (!figures.empty())
+      r.figures = nlohmann::json::parse(figures).get<std::map<std::string, double>>();
+    out.push_back(std::move(r));
+  }
+  return out;
+}
+
+std::vector<std::string> RecordingReader::ExportableTables() const {
+  std::vector<std::string> out;
+  for (const auto& t : Topics()) {
+    if (Known(t.table)) out.push_back(t.table);
+  }
+  out.emplace_back("component_status");
+  return out;
+}
+
+void RecordingReader::WriteTableCsv(const std::string& table, const std::string& path) const {
+  if (!Known(table)) {
+    throw RecordingError(path_ + ": '" + table + "' is not a table of the recording schema");
+  }
+  std::ofstream out(path);
+  if (!out) throw RecordingError(path + ": cannot create");
+  Statement s(*db_, "SELECT * FROM " + table + " ORDER BY rowid");
+  const int n = s.Columns();
+  for (int i = 0; i < n; ++i) out << (i ? "," : "") << s.ColumnName(i);
+  out << '\n';
+  char buf[32];
+  while (s.Step()) {
+    for (int i = 0; i < n; ++i) {
+      if (i) out << ',';
+      if (s.IsNull(i)) {
+        out << "nan";  // SQLite keeps a NaN as NULL
+      } else if (s.IsInteger(i)) {
+        out << s.Int(i);
+      } else if (s.IsText(i)) {
+        const std::string t = s.Text(i);
+        if (t.find_first_of(",\"\n") == std::string::npos) {
+          out << t;
+        } else {  // quoted, with quotes doubled
+          out << '"';
+          for (const char c : t) out << (c == '"' ? "\"\"" : std::string(1, c));
+          out << '"';
+        }
+      } else {
+        const auto r = std::to_chars(buf, buf + sizeof(buf), s.Double(i));
+        out.write(buf, r.ptr - buf);
+      }
+    }
+    out << '\n';
+  }
+  if (!out) throw RecordingError(path + ": write failed");
+}
+
+}  // namespace shipland::recording
