@@ -1,12 +1,14 @@
-# The four component processes. Each is a short main over the runtime below.
-add_library(shipland_component runtime/src/component.cpp)
+# The four component processes. The runtime binds a role to DDS (or to a loopback bus, in
+# tests); each role's binding is a few dozen lines in <role>/binding.cpp; each main hands its
+# command line to the runtime with that binding.
+add_library(shipland_component runtime/src/component.cpp
+                               vessel_motion/binding.cpp quadrotor_plant/binding.cpp
+                               disturbance_observer/binding.cpp landing_controller/binding.cpp)
 target_include_directories(shipland_component PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/runtime/include)
 target_link_libraries(shipland_component PUBLIC shipland_dds shipland_config shipland_sim
-                                                CLI11::CLI11 spdlog::spdlog)
+                                                shipland_recording CLI11::CLI11 spdlog::spdlog)
 
 foreach(name vessel_motion quadrotor_plant disturbance_observer landing_controller)
   add_executable(${name} ${name}/main.cpp)
   target_link_libraries(${name} PRIVATE shipland_component)
 endforeach()
-# The ship side replays recordings and CSV motion logs.
-target_link_libraries(vessel_motion PRIVATE shipland_recording)

@@ -18,6 +18,15 @@ target_link_libraries(shipland_unit_tests PRIVATE shipland_config shipland_io sh
 target_compile_definitions(shipland_unit_tests PRIVATE ${SHIPLAND_TEST_DEFS})
 gtest_discover_tests(shipland_unit_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
 
+# The component runtime, the recorder and the monitor without processes (a loopback bus).
+add_executable(shipland_runtime_tests unit/test_runtime.cpp unit/test_aggregator.cpp
+  unit/test_launch_plan.cpp)
+target_link_libraries(shipland_runtime_tests PRIVATE shipland_component shipland_recording
+                                                     shipland_monitor shipland_launch GTest::gtest_main)
+target_compile_definitions(shipland_runtime_tests PRIVATE ${SHIPLAND_TEST_DEFS})
+gtest_discover_tests(shipland_runtime_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit
+  ENVIRONMENT SKIP_DEFAULT_XML_FILE=1)
+
 # The core and the simulator compiled again with Eigen's runtime allocation guard, so that a
 # test can assert a step allocates nothing (the guard only exists where Eigen code is compiled
 # with EIGEN_RUNTIME_NO_MALLOC).

@@ -19,6 +19,7 @@
 #include "shipland/dds/clock.hpp"
 #include "shipland/dds/conversions.hpp"
 #include "shipland/dds/endpoints.hpp"
+#include "shipland/dds/loopback.hpp"
 #include "shipland/dds/participant.hpp"
 #include "shipland/dds/topics.hpp"
 #include "shipland/recording/database.hpp"
@@ -123,7 +124,10 @@ class Recorder {
       meta.Reset();
     }
     const std::string qos = o.qos_file.empty() ? dds::DefaultQosFile() : o.qos_file;
-    participant_ = std::make_unique<dds::Participant>(o.domain, qos, topics::kParticipantProfile);
+    loopback_ = o.loopback;
+    if (loopback_ == nullptr) {
+      participant_ = std::make_unique<dds::Participant>(o.domain, qos, topics::kParticipantProfile);
+    }
     Add<msg::VesselStatePubSubType>(VesselStateCodec());
     Add<msg::VesselTruthPubSubType>(VesselTruthCodec());
     Add<msg::QuadrotorStatePubSubType>(QuadrotorStateCodec());
@@ -131,16 +135,20 @@ class Recorder {
     Add<msg::DisturbanceEstimatePubSubType>(DisturbanceEstimateCodec());
     Add<msg::ControlCommandPubSubType>(ControlCommandCodec());
     Add<msg::LandingStatusPubSubType>(LandingStatusCodec());
-    status_reader_ = std::make_unique<dds::Reader<msg::ComponentStatusPubSubType>>(
-        *participant_, topics::kComponentStatus, topics::kStatusReaderProfile,
-        [this](const dds::Received<msg::ComponentStatus>& r) {
-          std::lock_guard<std::mutex> lock(mutex_);
-          status_queue_.push_back(PendingStatus{r.sample, r.receive_system_ns});
-        });
+    auto keep_status = [this](const dds::Received<msg::ComponentStatus>& r) {
+      std::lock_guard<std::mutex> lock(mutex_);
+      status_queue_.push_back(PendingStatus{r.sample, r.receive_system_ns});
+    };
+    status_reader_ = MakeReader<msg::ComponentStatusPubSubType>(
+        topics::kComponentStatus, topics::kStatusReaderProfile, keep_status);
     // The recorder reports itself too: `shipland launch` starts the components once it is
     // running (its readers exist), and the monitor shows it.
-    status_writer_ = std::make_unique<dds::Writer<msg::ComponentStatusPubSubType>>(
-        *participant_, topics::kComponentStatus, topics::kStatusWriterProfile);
+    if (loopback_ != nullptr) {
+      status_writer_ = loopback_->MakeWriter<msg::ComponentStatus>(topics::kComponentStatus);
+    } else {
+      status_writer_ = std::make_unique<dds::Writer<msg::ComponentStatusPubSubType>>(
+          *participant_, topics::kComponentStatus, topics::kStatusWriterProfile);
+    }
     PublishStatus(msg::RUNNING);
     spdlog::info("recording domain {} ({} mode) into {}", o.domain, mode_, o.out);
   }
@@ -222,22 +230,23 @@ class Recorder {
         std::make_unique<Statement>(*db_, "INSERT INTO " + codec.table + " VALUES(" + marks + ")"),
         0, -1});
     const Codec<Sample>* c = &codec;
-    auto reader = std::make_shared<dds::Reader<PubSubType>>(
-        *participant_, codec.topic, dds::topics::StepReaderProfile(mode_),
-        [this, index, c](const dds::Received<Sample>& r) {
-          PendingRow row;
-          row.table = index;
-          row.seq = static_cast<std::int64_t>(r.sample.stamp().seq());
-          row.publish_system_ns = r.sample.stamp().publish_system_ns();
-          row.publish_steady_ns = r.sample.stamp().publish_steady_ns();
-          row.sim_time_s = r.sample.stamp().sim_time_s();
-          row.receive_system_ns = r.receive_system_ns;
-          row.receive_steady_ns = r.receive_steady_ns;
-          row.values.reserve(c->fields.size());
-          for (const auto& f : c->fields) row.values.push_back(f.get(r.sample));
-          std::lock_guard<std::mutex> lock(mutex_);
-          queue_.push_back(std::move(row));
-        });
+    auto reader =
+        MakeReader<PubSubType>(codec.topic, dds::topics::StepReaderProfile(mode_),
+                               [this, index, c](const dds::Received<Sample>& r) {
+                                 PendingRow row;
+                                 row.table = index;
+                                 row.seq = static_cast<std::int64_t>(r.sample.stamp().seq());
+                                 row.publish_system_ns = r.sample.stamp().publish_system_ns();
+                                 row.publish_steady_ns = r.sample.stamp().publish_steady_ns();
+                                 row.sim_time_s = r.sample.stamp().sim_time_s();
+                                 row.receive_system_ns = r.receive_system_ns;
+                                 row.receive_steady_ns = r.receive_steady_ns;
+                                 row.values.reserve(c->fields.size());
+                                 for (const auto& f : c->fields)
+                                   row.values.push_back(f.get(r.sample));
+                                 std::lock_guard<std::mutex> lock(mutex_);
+                                 queue_.push_back(std::move(row));
+                               });
     readers_.push_back(std::move(reader));
   }
 
@@ -330,13 +339,23 @@ class Recorder {
   std::int64_t final_seq_;
   std::unique_ptr<Database> db_;
   std::vector<Table> tables_;
+  // On the loopback bus (tests) or DDS.
+  template <typename PubSubType, typename Sample = typename PubSubType::type>
+  std::unique_ptr<dds::SampleReader<Sample>> MakeReader(
+      const std::string& topic, const std::string& profile,
+      typename dds::SampleReader<Sample>::Tap tap) {
+    if (loopback_ != nullptr) return loopback_->MakeReader<Sample>(topic, std::move(tap), nullptr);
+    return std::make_unique<dds::Reader<PubSubType>>(*participant_, topic, profile, std::move(tap));
+  }
+
+  dds::LoopbackBus* loopback_ = nullptr;
   std::unique_ptr<dds::Participant> participant_;
   std::vector<std::shared_ptr<void>> readers_;
-  std::unique_ptr<dds::Reader<msg::ComponentStatusPubSubType>> status_reader_;
+  std::unique_ptr<dds::SampleReader<msg::ComponentStatus>> status_reader_;
   std::mutex mutex_;
   std::vector<PendingRow> queue_;
   std::vector<PendingStatus> status_queue_;
-  std::unique_ptr<dds::Writer<msg::ComponentStatusPubSubType>> status_writer_;
+  std::unique_ptr<dds::SampleWriter<msg::ComponentStatus>> status_writer_;
   std::set<std::string> stopped_;  // components whose STOPPED status is stored
   std::string host_;
 };

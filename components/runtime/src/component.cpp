@@ -33,7 +33,7 @@ bool Component::StopRequested() {
   return g_stop.load();
 }
 
-Component::Component(std::string name, const Options& options)
+Component::Component(std::string name, const Options& options, dds::LoopbackBus* loopback)
     : name_(std::move(name)),
       config_(config::LoadScenarioFile(options.config)),
       mode_(options.mode.empty() ? config::ToString(config_.timing.mode)
@@ -41,9 +41,14 @@ Component::Component(std::string name, const Options& options)
       host_(options.host_name.empty() ? HostName() : options.host_name),
       with_recorder_(options.with_recorder),
       clocks_synchronised_(options.clocks_synchronised),
+      loopback_(loopback),
       started_(std::chrono::steady_clock::now()) {
   sim::topology::Role(name_);  // throws for a name that is not a role
   if (options.startup_timeout_s > 0) config_.timing.startup_timeout_s = options.startup_timeout_s;
+  if (loopback_ != nullptr) {
+    status_writer_ = loopback_->MakeWriter<msg::ComponentStatus>(dds::topics::kComponentStatus);
+    return;
+  }
   const std::string qos = options.qos_file.empty() ? dds::DefaultQosFile() : options.qos_file;
   participant_ =
       std::make_unique<dds::Participant>(options.domain, qos, dds::topics::kParticipantProfile);
@@ -97,9 +102,8 @@ bool Component::Start() {
   while (!missing_writers().empty() || !missing_readers().empty()) {
     if (g_stop.load()) return false;
     if (std::chrono::steady_clock::now() - started_ > timeout) {
-      const std::string where =
-          fmt::format("within timing.startup_timeout_s = {} s on domain {}",
-                      config_.timing.startup_timeout_s, participant_->domain_id());
+      const std::string where = fmt::format("within timing.startup_timeout_s = {} s on domain {}",
+                                            config_.timing.startup_timeout_s, domain_name());
       if (!missing_writers().empty()) {
         spdlog::error("{}: never heard from {} (no writer discovered {})", name_, missing_writers(),
                       where);
@@ -149,7 +153,7 @@ bool Component::WaitUntil(const std::function<bool()>& ready, const std::string&
       spdlog::error(
           "{}: never heard from {} (no sample within timing.startup_timeout_s = {} s "
           "on domain {})",
-          name_, never, config_.timing.startup_timeout_s, participant_->domain_id());
+          name_, never, config_.timing.startup_timeout_s, domain_name());
     } else {
       spdlog::error("{}: no progress for {} s while waiting for {}", name_,
                     config_.timing.startup_timeout_s, what);

@@ -23,25 +23,13 @@
 #include "shipland/dds/clock.hpp"
 #include "shipland/dds/latency_histogram.hpp"
 #include "shipland/dds/participant.hpp"
+#include "shipland/dds/ports.hpp"
 
 namespace shipland::dds {
 
-struct WriterCounters {
-  std::atomic<std::uint64_t> published{0};
-  std::atomic<std::uint32_t> offered_deadline_missed{0};
-  std::atomic<std::int32_t> matched{0};
-};
-
-struct ReaderCounters {
-  std::atomic<std::uint64_t> received{0};
-  std::atomic<std::uint32_t> requested_deadline_missed{0};
-  std::atomic<std::uint32_t> samples_lost{0};
-  std::atomic<std::uint32_t> liveliness_changes{0};
-  std::atomic<std::int32_t> matched{0};
-};
-
 template <typename PubSubType>
-class Writer : public eprosima::fastdds::dds::DataWriterListener {
+class Writer : public eprosima::fastdds::dds::DataWriterListener,
+               public SampleWriter<typename PubSubType::type> {
  public:
   using Sample = typename PubSubType::type;
 
@@ -60,22 +48,22 @@ class Writer : public eprosima::fastdds::dds::DataWriterListener {
   Writer& operator=(const Writer&) = delete;
 
   // Writes the sample as it is (the caller stamps it, see StampNow).
-  bool Publish(Sample& sample) {
+  bool Publish(Sample& sample) override {
     if (!writer_->write(&sample)) return false;
     counters_.published.fetch_add(1, std::memory_order_relaxed);
     return true;
   }
 
   // Blocks until every matched reliable reader acknowledged what was written, or the timeout.
-  bool WaitForAcknowledgments(double timeout_s) {
+  bool WaitForAcknowledgments(double timeout_s) override {
     const auto sec = static_cast<std::int32_t>(timeout_s);
     const auto nsec = static_cast<std::uint32_t>((timeout_s - sec) * 1e9);
     return writer_->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(sec, nsec)) ==
            eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK;
   }
 
-  const WriterCounters& counters() const { return counters_; }
-  const std::string& topic() const { return topic_; }
+  const WriterCounters& counters() const override { return counters_; }
+  const std::string& topic() const override { return topic_; }
   eprosima::fastdds::dds::DataWriter* get() const { return writer_; }
 
   void on_offered_deadline_missed(
@@ -96,87 +84,19 @@ class Writer : public eprosima::fastdds::dds::DataWriterListener {
   WriterCounters counters_;
 };
 
-// What a reader hands to its consumer: the sample and when it arrived on this host.
-template <typename Sample>
-struct Received {
-  Sample sample;
-  std::int64_t receive_system_ns = 0;
-  std::int64_t receive_steady_ns = 0;
-  // Bytes 2-3 of the writer's GUID prefix: the host that Fast DDS names the writer's machine by.
-  std::uint16_t writer_host = 0;
-};
-
 // The host part of a GUID prefix (Fast DDS puts a host id in bytes 2 and 3).
 inline std::uint16_t HostIdOf(const eprosima::fastrtps::rtps::GuidPrefix_t& p) {
   return static_cast<std::uint16_t>((p.value[2] << 8) | p.value[3]);
 }
 
-// True for sample types with a step stamp (every per-step type).
-template <typename T, typename = void>
-struct HasStamp : std::false_type {};
-template <typename T>
-struct HasStamp<T, std::void_t<decltype(std::declval<const T&>().stamp().seq())>> : std::true_type {
-};
-
-// The newest sample. A consumer that waits for one waits on the reader's Signal.
-template <typename Sample>
-class Mailbox {
- public:
-  // Keeps r unless the mailbox already holds a later step (two threads may take samples of
-  // one reader at once: its listener and a poll; the later step must win either way).
-  void Put(Received<Sample>&& r) {
-    {
-      std::lock_guard<std::mutex> lock(mutex_);
-      if constexpr (HasStamp<Sample>::value) {
-        if (latest_ && latest_->sample.stamp().seq() > r.sample.stamp().seq()) return;
-      }
-      latest_ = std::move(r);
-      ++version_;
-    }
-  }
-  std::optional<Received<Sample>> Latest() const {
-    std::lock_guard<std::mutex> lock(mutex_);
-    return latest_;
-  }
-  std::uint64_t version() const {
-    std::lock_guard<std::mutex> lock(mutex_);
-    return version_;
-  }
-
- private:
-  mutable std::mutex mutex_;
-  std::optional<Received<Sample>> latest_;
-  std::uint64_t version_ = 0;
-};
-
-// Wakes a component's loop when any of its inputs has a new sample.
-class Signal {
- public:
-  void Notify() {
-    // Taking the lock orders the notification after a waiter's check of its predicate, so
-    // no wake-up is lost between the check and the wait.
-    { std::lock_guard<std::mutex> lock(mutex_); }
-    cv_.notify_all();
-  }
-  // Waits until pred() holds (checked at every notification) or the timeout passes.
-  template <typename Pred>
-  bool WaitFor(Pred pred, std::chrono::nanoseconds timeout) {
-    std::unique_lock<std::mutex> lock(mutex_);
-    return cv_.wait_for(lock, timeout, [&] { return pred(); });
-  }
-
- private:
-  std::mutex mutex_;
-  std::condition_variable cv_;
-};
-
 template <typename PubSubType>
-class Reader : public eprosima::fastdds::dds::DataReaderListener {
+class Reader : public eprosima::fastdds::dds::DataReaderListener,
+               public SampleReader<typename PubSubType::type> {
  public:
   using Sample = typename PubSubType::type;
   // Called on the middleware thread for every sample, in order, after the mailbox is filled;
   // it must only hand the sample off (the recorder queues it).
-  using Tap = std::function<void(const Received<Sample>&)>;
+  using Tap = typename SampleReader<Sample>::Tap;
 
   Reader(Participant& p, const std::string& topic, const std::string& profile, Tap tap = nullptr,
          Signal* signal = nullptr)
@@ -198,28 +118,29 @@ class Reader : public eprosima::fastdds::dds::DataReaderListener {
   Reader(const Reader&) = delete;
   Reader& operator=(const Reader&) = delete;
 
-  Mailbox<Sample>& mailbox() { return mailbox_; }
-  const ReaderCounters& counters() const { return counters_; }
-  bool heard() const { return counters_.received.load() > 0; }
-  const std::string& topic() const { return topic_; }
+  Mailbox<Sample>& mailbox() override { return mailbox_; }
+  const ReaderCounters& counters() const override { return counters_; }
+  const std::string& topic() const override { return topic_; }
 
   // The component used r (a sample of this reader) now: records how old it was.
-  void MarkUsed(const Received<Sample>& r) {
-    const bool here = r.writer_host == own_host_;
-    const std::int64_t age_ns = here ? SteadyNowNs() - r.sample.stamp().publish_steady_ns()
-                                     : SystemNowNs() - r.sample.stamp().publish_system_ns();
-    use_age_.Record(age_ns, !here);
+  void MarkUsed(const Received<Sample>& r) override {
+    if constexpr (HasStamp<Sample>::value) {
+      const bool here = r.writer_host == own_host_;
+      const std::int64_t age_ns = here ? SteadyNowNs() - r.sample.stamp().publish_steady_ns()
+                                       : SystemNowNs() - r.sample.stamp().publish_system_ns();
+      use_age_.Record(age_ns, !here);
+    }
   }
   // Publish -> receive of every per-step sample taken, and publish -> use of those marked used.
-  LatencyHistogram& receive_latency() { return receive_latency_; }
-  LatencyHistogram& use_age() { return use_age_; }
+  LatencyHistogram& receive_latency() override { return receive_latency_; }
+  LatencyHistogram& use_age() override { return use_age_; }
 
   void on_data_available(eprosima::fastdds::dds::DataReader*) override { TakeAll(); }
 
   // Takes whatever the reader holds from the calling thread. A component's loop calls it when
   // it has waited long for an input, as a safety net for a data-available notification that
   // never came; it returns how many samples it found.
-  std::size_t Poll() { return TakeAll(); }
+  std::size_t Poll() override { return TakeAll(); }
 
   void on_requested_deadline_missed(
       eprosima::fastdds::dds::DataReader*,

@@ -15,6 +15,10 @@
 
 #include "shipland/sim/summary.hpp"
 
+namespace shipland::dds {
+class LoopbackBus;
+}
+
 namespace shipland::recording {
 
 class RecordingError : public std::runtime_error {
@@ -29,6 +33,8 @@ struct RecorderOptions {
   std::string mode;           // "lockstep" or "realtime"; empty: the scenario's
   std::string qos_file;       // empty: the project's
   std::string host_name;      // named in its ComponentStatus; empty: gethostname()
+  // Tests: record from this in-process bus instead of a DDS domain.
+  dds::LoopbackBus* loopback = nullptr;
 };
 
 // Records until stop becomes true, or every per-step topic has delivered its last step, or

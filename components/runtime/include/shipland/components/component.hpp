@@ -27,6 +27,7 @@
 #include "ShiplandTypesPubSubTypes.h"
 #include "shipland/config/scenario_config.hpp"
 #include "shipland/dds/endpoints.hpp"
+#include "shipland/dds/loopback.hpp"
 #include "shipland/dds/participant.hpp"
 #include "shipland/dds/topics.hpp"
 #include "shipland/sim/topology.hpp"
@@ -75,14 +76,14 @@ class Input final : public InputBase {
   using Received = dds::Received<Sample>;
   static constexpr std::size_t kBacklogCapacity = 1000;
 
-  Input(dds::Participant& p, const sim::topology::InputSpec& spec, bool realtime,
-        dds::Signal* signal)
+  using MakeReader = std::function<std::unique_ptr<dds::SampleReader<Sample>>(
+      typename dds::SampleReader<Sample>::Tap)>;
+  // make creates the reader on the component's transport, with the tap it is given.
+  Input(const sim::topology::InputSpec& spec, bool realtime, const MakeReader& make)
       : InputBase(spec),
         keep_backlog_(realtime && spec.trigger),
         history_capacity_(realtime ? static_cast<std::size_t>(spec.history) : 0) {
-    reader_ = std::make_unique<dds::Reader<PubSubType>>(
-        p, spec.topic, dds::topics::StepReaderProfile(realtime ? "realtime" : "lockstep"),
-        [this](const Received& r) { Keep(r); }, signal);
+    reader_ = make([this](const Received& r) { Keep(r); });
   }
   ~Input() override { reader_.reset(); }  // no listener runs past this line
 
@@ -150,14 +151,15 @@ class Input final : public InputBase {
   std::map<std::uint64_t, Received> history_;
   std::uint64_t dropped_ = 0;
   // Last, so that it is created after and deleted before what its listener fills.
-  std::unique_ptr<dds::Reader<PubSubType>> reader_;
+  std::unique_ptr<dds::SampleReader<Sample>> reader_;
 };
 
 class Component {
  public:
-  // Loads the scenario (throws config::ConfigError) and joins the domain (throws dds::DdsError).
-  // name must be a role of the topology.
-  Component(std::string name, const Options& options);
+  // Loads the scenario (throws config::ConfigError) and joins the domain (throws dds::DdsError),
+  // or with a loopback bus, binds to it instead of DDS (for tests: several components in one
+  // process). name must be a role of the topology.
+  Component(std::string name, const Options& options, dds::LoopbackBus* loopback = nullptr);
   ~Component();
   Component(const Component&) = delete;
   Component& operator=(const Component&) = delete;
@@ -168,7 +170,6 @@ class Component {
   const std::string& mode() const { return mode_; }
   bool lockstep() const { return mode_ == "lockstep"; }
   std::int64_t steps() const { return config_.scenario.ControlSteps(); }
-  dds::Participant& participant() { return *participant_; }
 
   // The role's input on topic, as the topology declares it for this mode: its trigger inputs
   // (and in lockstep every input) wake the loop. Throws std::logic_error where the topology
@@ -180,9 +181,15 @@ class Component {
       throw std::logic_error(name_ + " does not read " + topic + " in " + mode_ +
                              " (sim/topology.cpp)");
     }
-    const bool wakes = lockstep() || spec->trigger;
-    auto in = std::make_unique<Input<PubSubType>>(*participant_, *spec, !lockstep(),
-                                                  wakes ? &signal_ : nullptr);
+    dds::Signal* signal = lockstep() || spec->trigger ? &signal_ : nullptr;
+    using Sample = typename PubSubType::type;
+    auto make = [&](typename dds::SampleReader<Sample>::Tap tap)
+        -> std::unique_ptr<dds::SampleReader<Sample>> {
+      if (loopback_ != nullptr) return loopback_->MakeReader<Sample>(topic, std::move(tap), signal);
+      return std::make_unique<dds::Reader<PubSubType>>(
+          *participant_, topic, dds::topics::StepReaderProfile(mode_), std::move(tap), signal);
+    };
+    auto in = std::make_unique<Input<PubSubType>>(*spec, !lockstep(), make);
     auto* raw = in.get();
     inputs_.push_back(std::move(in));
     return *raw;
@@ -191,12 +198,18 @@ class Component {
   // The role's output on topic; its readers are counted from the topology (plus the recorder
   // with --with-recorder). Throws std::logic_error if the role does not write topic.
   template <typename PubSubType>
-  dds::Writer<PubSubType>& Out(const char* topic) {
+  dds::SampleWriter<typename PubSubType::type>& Out(const char* topic) {
     if (sim::topology::Topic(topic).writer != name_) {
       throw std::logic_error(name_ + " does not write " + topic + " (sim/topology.cpp)");
     }
-    auto w = std::make_unique<dds::Writer<PubSubType>>(*participant_, topic,
-                                                       dds::topics::StepWriterProfile(mode_));
+    using Sample = typename PubSubType::type;
+    std::unique_ptr<dds::SampleWriter<Sample>> w;
+    if (loopback_ != nullptr) {
+      w = loopback_->MakeWriter<Sample>(topic);
+    } else {
+      w = std::make_unique<dds::Writer<PubSubType>>(*participant_, topic,
+                                                    dds::topics::StepWriterProfile(mode_));
+    }
     auto* raw = w.get();
     const int readers =
         sim::topology::ReaderCount(topic, topology_mode()) + (with_recorder_ ? 1 : 0);
@@ -251,6 +264,10 @@ class Component {
   void StatusLoop();
   void PublishStatus(msg::ComponentState state);
   std::string NeverHeard() const;
+  // "42" (the DDS domain) or "loopback", for messages.
+  std::string domain_name() const {
+    return participant_ ? std::to_string(participant_->domain_id()) : "loopback";
+  }
 
   std::string name_;
   config::ScenarioConfig config_;
@@ -258,8 +275,9 @@ class Component {
   std::string host_;
   bool with_recorder_;
   bool clocks_synchronised_;
+  dds::LoopbackBus* loopback_;
   std::unique_ptr<dds::Participant> participant_;
-  std::unique_ptr<dds::Writer<msg::ComponentStatusPubSubType>> status_writer_;
+  std::unique_ptr<dds::SampleWriter<msg::ComponentStatus>> status_writer_;
   dds::Signal signal_;
   std::vector<std::unique_ptr<InputBase>> inputs_;
   std::vector<OutputEntry> outputs_;

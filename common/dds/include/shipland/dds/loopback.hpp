@@ -1,0 +1,153 @@
+// Topics in one process, without a middleware: a sample published on a topic is delivered at
+// once, in the publishing thread, to every reader of that topic (mailbox, tap, signal and
+// counters, as dds::Reader does). Writers and readers match when they share a topic name and
+// sample type. For unit tests of the component runtime, the monitor and the recorder.
+#pragma once
+
+#include <algorithm>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <stdexcept>
+#include <string>
+#include <typeindex>
+#include <vector>
+
+#include "shipland/dds/ports.hpp"
+
+namespace shipland::dds {
+
+class LoopbackBus {
+ public:
+  template <typename Sample>
+  class Writer;
+  template <typename Sample>
+  class Reader;
+
+  LoopbackBus() = default;
+  LoopbackBus(const LoopbackBus&) = delete;
+  LoopbackBus& operator=(const LoopbackBus&) = delete;
+
+  template <typename Sample>
+  std::unique_ptr<SampleWriter<Sample>> MakeWriter(const std::string& topic) {
+    return std::make_unique<Writer<Sample>>(*this, topic);
+  }
+  template <typename Sample>
+  std::unique_ptr<SampleReader<Sample>> MakeReader(const std::string& topic,
+                                                   typename SampleReader<Sample>::Tap tap,
+                                                   Signal* signal) {
+    return std::make_unique<Reader<Sample>>(*this, topic, std::move(tap), signal);
+  }
+
+  template <typename Sample>
+  class Writer final : public SampleWriter<Sample> {
+   public:
+    Writer(LoopbackBus& bus, std::string topic) : bus_(bus), topic_(std::move(topic)) {
+      std::lock_guard<std::mutex> lock(bus_.mutex_);
+      Channel& ch = bus_.ChannelOf<Sample>(topic_);
+      ch.writers.push_back(&counters_);
+      counters_.matched.store(static_cast<std::int32_t>(ch.readers.size()));
+      for (void* r : ch.readers) static_cast<Reader<Sample>*>(r)->counters_.matched.fetch_add(1);
+    }
+    ~Writer() override {
+      std::lock_guard<std::mutex> lock(bus_.mutex_);
+      Channel& ch = bus_.ChannelOf<Sample>(topic_);
+      ch.writers.erase(std::find(ch.writers.begin(), ch.writers.end(), &counters_));
+      for (void* r : ch.readers) static_cast<Reader<Sample>*>(r)->counters_.matched.fetch_sub(1);
+    }
+    bool Publish(Sample& sample) override {
+      std::lock_guard<std::mutex> lock(bus_.mutex_);
+      for (void* r : bus_.ChannelOf<Sample>(topic_).readers) {
+        static_cast<Reader<Sample>*>(r)->Deliver(sample);
+      }
+      counters_.published.fetch_add(1, std::memory_order_relaxed);
+      return true;
+    }
+    bool WaitForAcknowledgments(double) override { return true; }  // delivered in Publish
+    const WriterCounters& counters() const override { return counters_; }
+    const std::string& topic() const override { return topic_; }
+
+   private:
+    LoopbackBus& bus_;
+    std::string topic_;
+    WriterCounters counters_;
+  };
+
+  template <typename Sample>
+  class Reader final : public SampleReader<Sample> {
+   public:
+    using Tap = typename SampleReader<Sample>::Tap;
+    Reader(LoopbackBus& bus, std::string topic, Tap tap, Signal* signal)
+        : bus_(bus), topic_(std::move(topic)), tap_(std::move(tap)), signal_(signal) {
+      std::lock_guard<std::mutex> lock(bus_.mutex_);
+      Channel& ch = bus_.ChannelOf<Sample>(topic_);
+      ch.readers.push_back(this);
+      counters_.matched.store(static_cast<std::int32_t>(ch.writers.size()));
+      for (WriterCounters* w : ch.writers) w->matched.fetch_add(1);
+    }
+    ~Reader() override {
+      std::lock_guard<std::mutex> lock(bus_.mutex_);
+      Channel& ch = bus_.ChannelOf<Sample>(topic_);
+      ch.readers.erase(std::find(ch.readers.begin(), ch.readers.end(), this));
+      for (WriterCounters* w : ch.writers) w->matched.fetch_sub(1);
+    }
+    Mailbox<Sample>& mailbox() override { return mailbox_; }
+    const ReaderCounters& counters() const override { return counters_; }
+    const std::string& topic() const override { return topic_; }
+    void MarkUsed(const Received<Sample>& r) override {
+      if constexpr (HasStamp<Sample>::value) {
+        use_age_.Record(SteadyNowNs() - r.sample.stamp().publish_steady_ns(), false);
+      }
+    }
+    std::size_t Poll() override { return 0; }  // nothing is ever held back
+    LatencyHistogram& receive_latency() override { return receive_latency_; }
+    LatencyHistogram& use_age() override { return use_age_; }
+
+   private:
+    friend class Writer<Sample>;
+    void Deliver(const Sample& s) {
+      Received<Sample> r;
+      r.sample = s;
+      r.receive_system_ns = SystemNowNs();
+      r.receive_steady_ns = SteadyNowNs();
+      if constexpr (HasStamp<Sample>::value) {
+        receive_latency_.Record(r.receive_steady_ns - s.stamp().publish_steady_ns(), false);
+      }
+      counters_.received.fetch_add(1, std::memory_order_relaxed);
+      if (tap_) tap_(r);
+      mailbox_.Put(std::move(r));
+      if (signal_ != nullptr) signal_->Notify();
+    }
+
+    LoopbackBus& bus_;
+    std::string topic_;
+    Tap tap_;
+    Signal* signal_;
+    Mailbox<Sample> mailbox_;
+    ReaderCounters counters_;
+    LatencyHistogram receive_latency_;
+    LatencyHistogram use_age_;
+  };
+
+ private:
+  struct Channel {
+    std::type_index type = typeid(void);
+    std::vector<void*> readers;  // Reader<Sample>* of the channel's type
+    std::vector<WriterCounters*> writers;
+  };
+  // Called with mutex_ held. Throws std::logic_error when the topic has another type.
+  template <typename Sample>
+  Channel& ChannelOf(const std::string& topic) {
+    auto [it, added] = channels_.try_emplace(topic);
+    if (added) it->second.type = typeid(Sample);
+    if (it->second.type != std::type_index(typeid(Sample))) {
+      throw std::logic_error("loopback topic " + topic + " used with two sample types");
+    }
+    return it->second;
+  }
+
+  std::mutex mutex_;
+  std::map<std::string, Channel> channels_;
+};
+
+}  // namespace shipland::dds

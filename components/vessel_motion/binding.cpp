@@ -1,0 +1,122 @@
+// vessel_motion (ship side): the vessel role bound to DDS. It publishes VesselState, from the
+// vessel model (5)-(6) with its Section IV disturbances or from a recorded stream (a shipland
+// recording or a CSV motion log): nothing downstream can tell the two apart except through the
+// data. It also publishes, as simulation truth, the disturbance terms behind the motion (zero
+// for a CSV log).
+#include <spdlog/spdlog.h>
+
+#include <optional>
+
+#include "shipland/components/bindings.hpp"
+#include "shipland/dds/conversions.hpp"
+#include "shipland/recording/vessel_replay.hpp"
+#include "shipland/sim/roles.hpp"
+
+namespace msg = shipland::msg;
+namespace sdds = shipland::dds;
+namespace sim = shipland::sim;
+namespace components = shipland::components;
+namespace config = shipland::config;
+namespace recording = shipland::recording;
+namespace topics = shipland::dds::topics;
+
+namespace shipland::components {
+
+void AddReplayOptions(CLI::App& app, ReplayOverrides& o) {
+  app.add_option("--replay", o.file,
+                 "replay this shipland recording (.sqlite) or CSV motion log instead of the model")
+      ->check(CLI::ExistingFile);
+  app.add_option("--rate", o.rate,
+                 "realtime replay: stream seconds per run second (0.5, 2, ...; 0 = unpaced)")
+      ->check(CLI::NonNegativeNumber);
+  app.add_option("--start", o.start_s, "stream time at run time 0 (s)");
+  app.add_option("--end", o.end_s, "stream time where the stream ends (s)");
+  app.add_option("--interpolation", o.interpolation, "between samples")
+      ->check(CLI::IsMember({"linear", "hermite"}));
+  app.add_option("--at-end", o.end, "past the end of the stream")
+      ->check(CLI::IsMember({"stop", "hold", "loop"}));
+}
+
+namespace {
+
+config::VesselSourceConfig SourceOf(const components::Component& c, const ReplayOverrides& o) {
+  config::VesselSourceConfig src = c.config().vessel_source;
+  if (!o.file.empty()) {
+    src.kind = config::VesselSourceConfig::Kind::kReplay;
+    src.file = o.file;
+  }
+  if (o.rate) src.rate = *o.rate;
+  if (o.start_s) src.start_s = *o.start_s;
+  if (o.end_s) src.end_s = *o.end_s;
+  if (!o.interpolation.empty()) src.interpolation = o.interpolation;
+  if (!o.end.empty()) src.end = o.end;
+  return src;
+}
+
+}  // namespace
+
+int BindVesselMotion(Component& c, const ReplayOverrides& overrides) {
+  const config::VesselSourceConfig src = SourceOf(c, overrides);
+  // Open and validate the stream before anything is published.
+  std::optional<recording::VesselReplay> replay;
+  if (src.kind == config::VesselSourceConfig::Kind::kReplay) {
+    replay.emplace(recording::OpenVesselReplay(src));
+    const auto& st = replay->player.stream();
+    spdlog::info(
+        "replaying {}: {} samples, stream time {} to {} s, from {} s at rate {}, {} "
+        "interpolation, at the end: {}",
+        src.file, st.samples.size(), st.start_s(), st.end_s(), src.start_s, src.rate,
+        src.interpolation, src.end);
+    for (const auto& n : st.notes) spdlog::info("{}: {}", src.file, n);
+  }
+  sim::VesselMotionRole vessel(c.scenario(), replay ? &*replay : nullptr);
+
+  auto& state_out = c.Out<msg::VesselStatePubSubType>(topics::kVesselState);
+  auto& truth_out = c.Out<msg::VesselTruthPubSubType>(topics::kVesselTruth);
+  auto* command =
+      c.lockstep() ? &c.In<msg::ControlCommandPubSubType>(topics::kControlCommand) : nullptr;
+  if (!c.Start()) return 1;
+
+  // Publishes step k; false if a replayed stream has nothing for it.
+  auto publish = [&](std::int64_t k) {
+    const auto v = vessel.Output(k);
+    if (!v) {
+      spdlog::error("{}", replay->Gap(sim::StepTime(c.scenario(), k)));
+      return false;
+    }
+    msg::VesselState m = sdds::StateMsgOf(*v);
+    state_out.Publish(m);
+    msg::VesselTruth truth = sdds::TruthMsgOf(*v);
+    truth.stamp(m.stamp());
+    truth_out.Publish(truth);
+    return true;
+  };
+
+  spdlog::info("{} mode, {} steps of {} s, vessel from {}", c.mode(), c.steps(),
+               c.scenario().sim.control_dt_s, replay ? "a recorded stream" : "the model");
+  bool ok = false;
+  if (c.lockstep()) {
+    // State n once the command of step n - 1 exists: the command paces the vessel.
+    ok = c.RunLockstep([&](std::int64_t n) {
+      if (n > 0) {
+        command->MarkUsed(*command->Latest());
+        vessel.Advance(n - 1);
+      }
+      return publish(n);
+    });
+  } else {
+    ok = c.RunPaced(
+        [&](std::int64_t n) {
+          if (!publish(n)) return false;
+          if (n < c.steps()) vessel.Advance(n);
+          return true;
+        },
+        !replay || src.rate > 0.0);
+  }
+  if (!ok) return 1;
+  c.Finish();
+  spdlog::info("done at t = {} s", sim::StepTime(c.scenario(), c.steps()));
+  return 0;
+}
+
+}  // namespace shipland::components

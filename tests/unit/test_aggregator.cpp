@@ -1,0 +1,105 @@
+// The monitor's aggregation of ComponentStatus (the one liveness implementation that the
+// monitor and the launch share), fed directly with statuses and times.
+#include <gtest/gtest.h>
+
+#include "ShiplandTypes.h"
+#include "shipland/monitor/monitor.hpp"
+
+namespace monitor = shipland::monitor;
+namespace msg = shipland::msg;
+
+namespace {
+
+constexpr std::int64_t kSecond = 1'000'000'000;
+
+msg::ComponentStatus Status(const std::string& name, int pid, msg::ComponentState state,
+                            std::int64_t publish_ns, std::uint64_t received, double cpu_s,
+                            const std::string& digest = "00000000000000aa") {
+  msg::ComponentStatus s;
+  s.component_name(name);
+  s.host("air");
+  s.pid(pid);
+  s.state(state);
+  s.publish_system_ns(publish_ns);
+  s.cpu_time_s(cpu_s);
+  s.scenario_digest(digest);
+  msg::InputStatus in;
+  in.topic("shipland/quadrotor_state");
+  in.heard(received > 0);
+  in.received(received);
+  in.latency_hist()[31] = 10;  // 10 samples in [1000, 1259) us
+  in.latency_max_us(1200.0);
+  s.inputs().push_back(in);
+  return s;
+}
+
+const monitor::ComponentView& View(const monitor::Snapshot& s, const std::string& name) {
+  for (const auto& c : s.components) {
+    if (c.name == name) return c;
+  }
+  throw std::runtime_error("no view of " + name);
+}
+
+TEST(StatusAggregator, RateCpuAndLatencyOverTheWindow) {
+  monitor::StatusAggregator a({"landing_controller"}, 5.0, 2.0);
+  for (int i = 0; i <= 4; ++i) {
+    a.Add(Status("landing_controller", 7, msg::RUNNING, i * kSecond, 1000 * i, 0.5 * i),
+          i * kSecond);
+  }
+  const monitor::Snapshot s = a.Take(4 * kSecond + kSecond / 2);
+  const auto& c = View(s, "landing_controller");
+  EXPECT_EQ(c.state, "running");
+  EXPECT_NEAR(c.status_age_s, 0.5, 1e-9);
+  EXPECT_NEAR(c.cpu_percent, 50.0, 1e-9);
+  ASSERT_EQ(s.inputs.size(), 1u);
+  EXPECT_NEAR(s.inputs[0].rate_hz, 1000.0, 1e-9);
+  EXPECT_GE(s.inputs[0].latency_p50_us, 1000.0);
+  EXPECT_LT(s.inputs[0].latency_p50_us, 1259.0);
+  EXPECT_EQ(s.inputs[0].latency_max_us, 1200.0);
+  EXPECT_FALSE(s.any_missing);
+  EXPECT_FALSE(s.scenarios_differ);
+}
+
+TEST(StatusAggregator, SilentIsMissingUnlessItSaidItStopped) {
+  monitor::StatusAggregator a({"vessel_motion", "quadrotor_plant", "recorder"}, 5.0, 2.0);
+  a.Add(Status("vessel_motion", 1, msg::RUNNING, 0, 0, 0), 0);
+  a.Add(Status("quadrotor_plant", 2, msg::STOPPED, 0, 0, 0), 0);
+  monitor::Snapshot s = a.Take(kSecond);
+  EXPECT_EQ(View(s, "vessel_motion").state, "running");
+  EXPECT_EQ(View(s, "recorder").state, "missing");  // never heard
+  EXPECT_LT(View(s, "recorder").status_age_s, 0.0);
+  EXPECT_TRUE(s.any_missing);
+  s = a.Take(3 * kSecond);
+  EXPECT_EQ(View(s, "vessel_motion").state, "missing");
+  EXPECT_EQ(View(s, "quadrotor_plant").state, "stopped");
+}
+
+TEST(StatusAggregator, ARestartedComponentStartsAFreshHistory) {
+  monitor::StatusAggregator a({"disturbance_observer"}, 5.0, 2.0);
+  a.Add(Status("disturbance_observer", 10, msg::RUNNING, 0, 5000, 3.0), 0);
+  a.Add(Status("disturbance_observer", 11, msg::RUNNING, kSecond, 100, 0.1), kSecond);
+  const monitor::Snapshot s = a.Take(kSecond);
+  EXPECT_EQ(View(s, "disturbance_observer").pid, 11);
+  EXPECT_EQ(s.inputs[0].rate_hz, 0.0);  // one status of the new process: no rate yet
+}
+
+TEST(StatusAggregator, DifferentScenariosAreReported) {
+  monitor::StatusAggregator a({"vessel_motion", "landing_controller"}, 5.0, 2.0);
+  a.Add(Status("vessel_motion", 1, msg::RUNNING, 0, 0, 0, "1111111111111111"), 0);
+  a.Add(Status("landing_controller", 2, msg::RUNNING, 0, 0, 0, "2222222222222222"), 0);
+  const monitor::Snapshot s = a.Take(kSecond / 2);
+  EXPECT_TRUE(s.scenarios_differ);
+  EXPECT_NE(monitor::FormatTable(s, 3).find("different scenario files"), std::string::npos);
+  EXPECT_TRUE(monitor::ToJson(s)["scenarios_differ"].get<bool>());
+}
+
+TEST(StatusAggregator, NewHistogramsAreLeftForTheTakeThatConsumesThem) {
+  monitor::StatusAggregator a({"landing_controller"}, 5.0, 2.0);
+  a.Add(Status("landing_controller", 7, msg::RUNNING, 0, 10, 0), 0);
+  a.Take(kSecond / 4, false);  // liveness only
+  const monitor::Snapshot s = a.Take(kSecond / 2, true);
+  EXPECT_EQ(s.inputs[0].new_latency_counts[31], 10u);
+  EXPECT_EQ(a.Take(kSecond, true).inputs[0].new_latency_counts[31], 0u);
+}
+
+}  // namespace

@@ -1,0 +1,132 @@
+// The launch plan: what `shipland launch` starts where, decided before anything runs.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+
+#include "shipland/launch/plan.hpp"
+
+namespace launch = shipland::launch;
+
+namespace {
+
+const std::string kSource = SHIPLAND_SOURCE_DIR;
+
+bool Has(const std::vector<std::string>& argv, const std::string& a, const std::string& b) {
+  for (std::size_t i = 0; i + 1 < argv.size(); ++i) {
+    if (argv[i] == a && argv[i + 1] == b) return true;
+  }
+  return false;
+}
+
+TEST(LaunchPlan, OneHostRunsTheRecorderFirstAndTheFourComponents) {
+  launch::Request r;
+  r.scenario = kSource + "/configs/paper.yaml";
+  r.out = "/tmp/shipland_plan";
+  const launch::Plan p = launch::MakePlan(r);
+  EXPECT_EQ(p.mode, "lockstep");
+  EXPECT_EQ(p.steps, 60000);
+  EXPECT_FALSE(p.deployed);
+  EXPECT_TRUE(p.record_here);
+  EXPECT_TRUE(p.remote.empty());
+  EXPECT_EQ(p.domain, -1);  // a free one, claimed at launch
+  EXPECT_TRUE(p.host_profiles.empty());
+  const auto procs = launch::Processes(p, r, 17, "/opt/bin");
+  ASSERT_EQ(procs.size(), 5u);
+  EXPECT_EQ(procs[0].name, "recorder");
+  EXPECT_EQ(procs[0].argv[0], "/opt/bin/shipland");
+  EXPECT_TRUE(Has(procs[0].argv, "--out", "/tmp/shipland_plan/recording.sqlite"));
+  EXPECT_EQ(procs[1].name, "vessel_motion");
+  EXPECT_EQ(procs[4].name, "landing_controller");
+  for (std::size_t i = 1; i < procs.size(); ++i) {
+    EXPECT_TRUE(Has(procs[i].argv, "--domain", "17"));
+    EXPECT_TRUE(Has(procs[i].argv, "--mode", "lockstep"));
+    EXPECT_NE(std::find(procs[i].argv.begin(), procs[i].argv.end(), "--with-recorder"),
+              procs[i].argv.end());
+    EXPECT_EQ(std::find(procs[i].argv.begin(), procs[i].argv.end(), "--host-name"),
+              procs[i].argv.end());
+    EXPECT_EQ(procs[i].log_path, "/tmp/shipland_plan/logs/" + procs[i].name + ".log");
+  }
+}
+
+TEST(LaunchPlan, ReplayOptionsGoToTheVesselAlone) {
+  launch::Request r;
+  r.scenario = kSource + "/configs/paper.yaml";
+  r.mode = "realtime";
+  r.vessel_replay = kSource + "/configs/vessel_jonswap_hs0.2_tp8.csv";
+  r.rate = 2.0;
+  r.loop = true;
+  const launch::Plan p = launch::MakePlan(r);
+  EXPECT_EQ(p.mode, "realtime");
+  for (const auto& proc : launch::Processes(p, r, 3, "/b")) {
+    const bool vessel = proc.name == "vessel_motion";
+    EXPECT_EQ(Has(proc.argv, "--rate", "2"), vessel) << proc.name;
+    EXPECT_EQ(Has(proc.argv, "--at-end", "loop"), vessel) << proc.name;
+    EXPECT_EQ(Has(proc.argv, "--replay", r.vessel_replay), vessel) << proc.name;
+  }
+}
+
+TEST(LaunchPlan, EachHostOfShipAirRunsItsPartAndWaitsForTheOther) {
+  launch::Request r;
+  r.scenario = kSource + "/configs/paper.yaml";
+  r.deploy = kSource + "/deploy/ship-air.yaml";
+  r.host = "ship";
+  const launch::Plan ship = launch::MakePlan(r);
+  EXPECT_EQ(ship.local, std::vector<std::string>{"vessel_motion"});
+  EXPECT_EQ(ship.remote.size(), 3u);
+  EXPECT_FALSE(ship.record_here);
+  EXPECT_EQ(ship.domain, 42);
+  EXPECT_FALSE(ship.host_profiles.empty());  // UDP only
+  const auto procs = launch::Processes(ship, r, ship.domain, "/b");
+  ASSERT_EQ(procs.size(), 1u);
+  EXPECT_TRUE(Has(procs[0].argv, "--host-name", "ship"));
+  EXPECT_TRUE(Has(procs[0].argv, "--startup-timeout", "70"));  // scenario's 10 s + peer 60 s
+  EXPECT_EQ(ship.Where("landing_controller"), "landing_controller on air (10.77.0.2)");
+  r.host = "air";
+  const launch::Plan air = launch::MakePlan(r);
+  EXPECT_TRUE(air.record_here);
+  EXPECT_EQ(air.remote, std::vector<std::string>{"vessel_motion"});
+  const auto air_procs = launch::Processes(air, r, air.domain, "/b");
+  EXPECT_EQ(air_procs.size(), 4u);
+  EXPECT_TRUE(Has(air_procs[0].argv, "--host-name", "air"));  // the recorder
+}
+
+TEST(LaunchPlan, WhatCannotRunIsRefusedBeforeAnythingStarts) {
+  launch::Request r;
+  r.scenario = kSource + "/configs/paper.yaml";
+  r.deploy = kSource + "/deploy/ship-air.yaml";
+  EXPECT_THROW(launch::MakePlan(r), launch::PlanError);  // two hosts: which is this one?
+  r.host = "dock";
+  try {
+    launch::MakePlan(r);
+    ADD_FAILURE() << "an unknown host was accepted";
+  } catch (const launch::PlanError& e) {
+    EXPECT_NE(std::string(e.what()).find("--host dock: not a host of"), std::string::npos);
+  }
+  // Several hosts without a domain.
+  std::ifstream in(r.deploy);
+  std::stringstream text;
+  text << in.rdbuf();
+  std::string manifest = text.str();
+  const auto at = manifest.find("domain: 42");
+  ASSERT_NE(at, std::string::npos);
+  manifest.erase(at, std::string("domain: 42").size());
+  const auto path = std::filesystem::temp_directory_path() / "shipland_no_domain.yaml";
+  std::ofstream(path) << manifest;
+  r.deploy = path.string();
+  r.host = "air";
+  try {
+    launch::MakePlan(r);
+    ADD_FAILURE() << "two hosts without a domain were accepted";
+  } catch (const launch::PlanError& e) {
+    EXPECT_NE(std::string(e.what()).find("must agree on a DDS domain"), std::string::npos);
+  }
+  r.domain = 9;
+  EXPECT_EQ(launch::MakePlan(r).domain, 9);
+  r = launch::Request{};
+  r.scenario = kSource + "/configs/none.yaml";
+  EXPECT_THROW(launch::MakePlan(r), launch::PlanError);
+}
+
+}  // namespace

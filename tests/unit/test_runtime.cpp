@@ -1,0 +1,235 @@
+// The component runtime, the recorder and the monitor's aggregation without processes: the
+// four role bindings run as threads of this test over a loopback bus (dds/loopback.hpp).
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <thread>
+
+#include "ShiplandTypes.h"
+#include "shipland/components/bindings.hpp"
+#include "shipland/dds/conversions.hpp"
+#include "shipland/dds/loopback.hpp"
+#include "shipland/recording/reader.hpp"
+#include "shipland/recording/recording.hpp"
+#include "shipland/sim/simulator.hpp"
+#include "shipland/sim/topology.hpp"
+
+namespace components = shipland::components;
+namespace config = shipland::config;
+namespace sdds = shipland::dds;
+namespace msg = shipland::msg;
+namespace recording = shipland::recording;
+namespace sim = shipland::sim;
+namespace topo = shipland::sim::topology;
+
+namespace {
+
+// configs/paper.yaml with another horizon, in the test's temporary directory.
+std::string PaperWithHorizon(const std::string& horizon, const std::string& name) {
+  std::ifstream in(std::string(SHIPLAND_SOURCE_DIR) + "/configs/paper.yaml");
+  std::stringstream text;
+  text << in.rdbuf();
+  std::string s = text.str();
+  const std::string key = "horizon_s: 60.0";
+  const auto at = s.find(key);
+  EXPECT_NE(at, std::string::npos);
+  s.replace(at, key.size(), "horizon_s: " + horizon);
+  const auto path = std::filesystem::temp_directory_path() / name;
+  std::ofstream(path) << s;
+  return path.string();
+}
+
+struct FourRun {
+  std::vector<int> exit_codes;
+};
+
+// The four bindings, each in a thread of its own, on one bus, until they return.
+FourRun RunFour(sdds::LoopbackBus& bus, const components::Options& o) {
+  FourRun r;
+  r.exit_codes.assign(4, -1);
+  std::vector<std::unique_ptr<components::Component>> comps;
+  for (const auto& name : topo::RoleNames()) {
+    comps.push_back(std::make_unique<components::Component>(name, o, &bus));
+  }
+  const components::ReplayOverrides none;
+  std::vector<std::thread> threads;
+  threads.emplace_back([&] { r.exit_codes[0] = components::BindVesselMotion(*comps[0], none); });
+  threads.emplace_back([&] { r.exit_codes[1] = components::BindQuadrotorPlant(*comps[1]); });
+  threads.emplace_back([&] { r.exit_codes[2] = components::BindDisturbanceObserver(*comps[2]); });
+  threads.emplace_back([&] { r.exit_codes[3] = components::BindLandingController(*comps[3]); });
+  for (auto& t : threads) t.join();
+  return r;
+}
+
+TEST(Runtime, FourBindingsOverLoopbackInLockstepEqualTheSimulatorBitForBit) {
+  const std::string scenario = PaperWithHorizon("0.5", "shipland_runtime_lockstep.yaml");
+  components::Options o;
+  o.config = scenario;
+  o.mode = "lockstep";
+  sdds::LoopbackBus bus;
+  std::vector<msg::ControlCommand> commands;
+  std::vector<msg::ComponentStatus> statuses;
+  std::mutex m;
+  auto cmd_reader = bus.MakeReader<msg::ControlCommand>(
+      topo::kControlCommand,
+      [&](const sdds::Received<msg::ControlCommand>& r) {
+        std::lock_guard<std::mutex> lock(m);
+        commands.push_back(r.sample);
+      },
+      nullptr);
+  auto status_reader = bus.MakeReader<msg::ComponentStatus>(
+      topo::kComponentStatus,
+      [&](const sdds::Received<msg::ComponentStatus>& r) {
+        std::lock_guard<std::mutex> lock(m);
+        statuses.push_back(r.sample);
+      },
+      nullptr);
+  const FourRun r = RunFour(bus, o);
+  EXPECT_EQ(r.exit_codes, std::vector<int>({0, 0, 0, 0}));
+
+  sim::Simulator simulator(config::LoadScenarioFile(scenario).scenario);
+  ASSERT_EQ(static_cast<std::int64_t>(commands.size()), simulator.control_steps() + 1);
+  for (std::size_t k = 0; k < commands.size(); ++k) {
+    if (k > 0) simulator.Advance();
+    ASSERT_EQ(commands[k].stamp().seq(), k);
+    const auto c = sdds::ControlOutputFromMsg(commands[k]);
+    ASSERT_TRUE(c.U == simulator.record().control.U) << "step " << k;
+    ASSERT_TRUE(c.U0 == simulator.record().control.U0) << "step " << k;
+  }
+  // Every component said it stopped, with the scenario's digest; the plant gave its figures.
+  int stopped = 0;
+  for (const auto& s : statuses) {
+    EXPECT_EQ(s.scenario_digest(), config::LoadScenarioFile(scenario).digest);
+    if (s.state() != msg::STOPPED) continue;
+    ++stopped;
+    if (s.component_name() == topo::kQuadrotorPlant) {
+      ASSERT_FALSE(s.figures().empty());
+      EXPECT_EQ(s.figures()[0].name(), "state_to_command_commands");
+      EXPECT_EQ(s.figures()[0].value(), 500.0);
+    }
+  }
+  EXPECT_EQ(stopped, 4);
+}
+
+TEST(Runtime, TheRecorderOverLoopbackKeepsEveryStepAndItsExportEqualsTheSimulator) {
+  const std::string scenario = PaperWithHorizon("0.3", "shipland_runtime_record.yaml");
+  const auto dir = std::filesystem::temp_directory_path() / "shipland_runtime_record";
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  sdds::LoopbackBus bus;
+  recording::RecorderOptions ro;
+  ro.out = (dir / "recording.sqlite").string();
+  ro.scenario_file = scenario;
+  ro.mode = "lockstep";
+  ro.loopback = &bus;
+  std::atomic<bool> stop{false};
+  std::map<std::string, std::int64_t> counts;
+  // The recorder subscribes first, like `shipland launch` starts it first.
+  auto recorder = std::make_unique<std::thread>([&] { counts = recording::Record(ro, stop); });
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  components::Options o;
+  o.config = scenario;
+  o.mode = "lockstep";
+  o.with_recorder = true;
+  const FourRun r = RunFour(bus, o);
+  recorder->join();
+  EXPECT_EQ(r.exit_codes, std::vector<int>({0, 0, 0, 0}));
+  for (const auto& [table, n] : counts) EXPECT_EQ(n, 301) << table;
+  EXPECT_EQ(counts.size(), 7u);
+
+  const auto result = recording::Export(ro.out, (dir / "csv").string(), true);
+  EXPECT_EQ(result.rows, 301);
+  sim::Simulator simulator(config::LoadScenarioFile(scenario).scenario);
+  const recording::RecordingReader rec(ro.out);
+  const auto cmds = rec.Samples<msg::ControlCommand>();
+  ASSERT_EQ(cmds.size(), 301u);
+  for (const auto& [k, c] : cmds) {
+    if (k > 0) simulator.Advance();
+    ASSERT_TRUE(sdds::ControlOutputFromMsg(c).U == simulator.record().control.U) << "step " << k;
+  }
+  // The statuses are stored with their text, the digest and the figures.
+  bool plant_figures = false;
+  std::set<std::string> components;
+  for (const auto& s : rec.ComponentStatuses()) {
+    components.insert(s.component);
+    if (s.component == topo::kQuadrotorPlant && s.figures.count("state_to_command_p50_us")) {
+      plant_figures = true;
+    }
+    EXPECT_EQ(s.scenario_digest, config::LoadScenarioFile(scenario).digest);
+  }
+  EXPECT_TRUE(plant_figures);
+  EXPECT_EQ(components,
+            std::set<std::string>({"vessel_motion", "quadrotor_plant", "disturbance_observer",
+                                   "landing_controller", "recorder"}));
+  // The per-topic export keeps text as text.
+  std::ifstream status_csv(dir / "csv" / "component_status.csv");
+  std::string header, row;
+  std::getline(status_csv, header);
+  std::getline(status_csv, row);
+  EXPECT_NE(header.find("component,host"), std::string::npos) << header;
+  EXPECT_TRUE(row.find(",vessel_motion,") != std::string::npos ||
+              row.find(",quadrotor_plant,") != std::string::npos ||
+              row.find(",recorder,") != std::string::npos ||
+              row.find(",disturbance_observer,") != std::string::npos ||
+              row.find(",landing_controller,") != std::string::npos)
+      << row;
+}
+
+TEST(Runtime, AComponentWhosePeersNeverComeGivesUpNamingThem) {
+  const std::string scenario = PaperWithHorizon("0.1", "shipland_runtime_alone.yaml");
+  components::Options o;
+  o.config = scenario;
+  o.mode = "lockstep";
+  o.startup_timeout_s = 0.3;
+  sdds::LoopbackBus bus;
+  components::Component c(topo::kLandingController, o, &bus);
+  EXPECT_EQ(components::BindLandingController(c), 1);
+}
+
+TEST(Runtime, ABindingThatReadsATopicTheTopologyDoesNotDeclareIsRefused) {
+  const std::string scenario = PaperWithHorizon("0.1", "shipland_runtime_refused.yaml");
+  components::Options o;
+  o.config = scenario;
+  o.mode = "realtime";
+  sdds::LoopbackBus bus;
+  components::Component vessel(topo::kVesselMotion, o, &bus);
+  EXPECT_THROW(vessel.In<msg::ControlCommandPubSubType>(topo::kControlCommand), std::logic_error);
+  EXPECT_THROW(vessel.Out<msg::ControlCommandPubSubType>(topo::kControlCommand), std::logic_error);
+  // Outputs declared but never bound are refused at Start.
+  EXPECT_THROW(vessel.Start(), std::logic_error);
+  EXPECT_THROW(components::Component("autopilot", o, &bus), std::invalid_argument);
+}
+
+// An input's reader is deleted before what its listener fills: a writer publishing while the
+// component goes away reaches nothing destroyed (run under the sanitizers in CI).
+TEST(Runtime, AComponentDestroyedWhileItsInputsArePublishedReachesNothingDestroyed) {
+  const std::string scenario = PaperWithHorizon("0.1", "shipland_runtime_lifetime.yaml");
+  components::Options o;
+  o.config = scenario;
+  o.mode = "realtime";
+  sdds::LoopbackBus bus;
+  auto writer = bus.MakeWriter<msg::QuadrotorState>(topo::kQuadrotorState);
+  std::atomic<bool> done{false};
+  std::thread publisher([&] {
+    msg::QuadrotorState q;
+    for (std::uint64_t k = 0; !done.load(); ++k) {
+      sdds::StampNow(q.stamp(), k, 0.001 * static_cast<double>(k));
+      writer->Publish(q);
+    }
+  });
+  for (int i = 0; i < 20; ++i) {
+    auto c = std::make_unique<components::Component>(topo::kLandingController, o, &bus);
+    auto& in = c->In<msg::QuadrotorStatePubSubType>(topo::kQuadrotorState);
+    for (int w = 0; w < 2000 && in.LatestSeq() < 0; ++w) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    }
+    EXPECT_GE(in.LatestSeq(), 0);  // the input was being fed when it went away
+    c.reset();
+  }
+  done.store(true);
+  publisher.join();
+}
+
+}  // namespace
