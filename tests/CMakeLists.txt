@@ -61,6 +61,12 @@ add_test(NAME dds.shm_clean COMMAND fastdds shm clean)
 set_tests_properties(dds.shm_clean PROPERTIES FIXTURES_SETUP dds_shm LABELS dds)
 gtest_discover_tests(shipland_dds_tests DISCOVERY_TIMEOUT 60
   PROPERTIES LABELS dds FIXTURES_REQUIRED dds_shm ENVIRONMENT SKIP_DEFAULT_XML_FILE=1)
+# Each component's binding exiting early on real DDS while its inputs are still published.
+add_executable(shipland_component_exit_tests dds/test_component_exit.cpp)
+target_link_libraries(shipland_component_exit_tests PRIVATE shipland_component GTest::gtest_main)
+target_compile_definitions(shipland_component_exit_tests PRIVATE ${SHIPLAND_TEST_DEFS})
+gtest_discover_tests(shipland_component_exit_tests DISCOVERY_TIMEOUT 60
+  PROPERTIES LABELS dds FIXTURES_REQUIRED dds_shm ENVIRONMENT SKIP_DEFAULT_XML_FILE=1)
 
 # Multi-process integration tests: real component executables, each run on a domain of its
 # own (`shipland launch` claims a free one), after the shared-memory clean-up fixture.

@@ -219,6 +219,23 @@ std::optional<double> CpuPercent(const std::vector<std::pair<std::int64_t, doubl
          (static_cast<double>(last->first - first->first) / 1e9);
 }
 
+// The plant's state->command latency, from the figures of its final ComponentStatus.
+json EndToEnd(const std::vector<recording::StatusRow>& statuses) {
+  const recording::StatusRow* plant_final = nullptr;
+  for (const auto& s : statuses) {
+    if (s.component == sim::topology::kQuadrotorPlant && s.figures.count("state_to_command_p50_us"))
+      plant_final = &s;
+  }
+  if (plant_final == nullptr) {
+    throw std::runtime_error("the recording has no state->command latency of the plant");
+  }
+  const auto& fig = plant_final->figures;
+  return {{"commands", static_cast<std::int64_t>(fig.at("state_to_command_commands"))},
+          {"p50_us", fig.at("state_to_command_p50_us")},
+          {"p99_us", fig.at("state_to_command_p99_us")},
+          {"max_us", fig.at("state_to_command_max_us")}};
+}
+
 // (c) Realtime, with the monitor attached for the second half.
 json BenchRealtime(const std::string& scenario, double horizon_s, int domain,
                    const std::filesystem::path& dir, ProcessSet& procs) {
@@ -273,21 +290,7 @@ json BenchRealtime(const std::string& scenario, double horizon_s, int domain,
   json out;
   const auto statuses =
       recording::RecordingReader((run / "recording.sqlite").string()).ComponentStatuses();
-  // The plant's state->command latency, from the figures of its final ComponentStatus.
-  const recording::StatusRow* plant_final = nullptr;
-  for (const auto& s : statuses) {
-    if (s.component == sim::topology::kQuadrotorPlant && s.figures.count("state_to_command_p50_us"))
-      plant_final = &s;
-  }
-  if (plant_final == nullptr) {
-    throw std::runtime_error("the recording has no state->command latency of the plant");
-  }
-  const auto& fig = plant_final->figures;
-  out["end_to_end"] = {{"commands", static_cast<std::int64_t>(fig.at("state_to_command_commands"))},
-                       {"p50_us", fig.at("state_to_command_p50_us")},
-                       {"p99_us", fig.at("state_to_command_p99_us")},
-                       {"max_us", fig.at("state_to_command_max_us")}};
-
+  out["end_to_end"] = EndToEnd(statuses);
   struct Input {
     dds::LatencyCounts counts{};
     double max_us = 0;

@@ -134,6 +134,9 @@ std::string LastErrorOf(const Child& c) {
   while (std::getline(in, line)) {
     const auto at = line.find("[error] ");
     if (at != std::string::npos) last = line.substr(at + 8);
+    // An exception that escaped: the C++ runtime's own two lines.
+    if (line.rfind("terminate called", 0) == 0) last = line;
+    if (line.rfind("  what():", 0) == 0 && !last.empty()) last += ":" + line.substr(9);
   }
   if (last.empty()) return "";
   // A component names itself at the start of its message; the launch names it already.

@@ -200,6 +200,31 @@ struct Supervisor::Impl {
     return problems;
   }
 
+  // The components are done; the recorder ends by itself once it has the last step. False
+  // (logged) when it failed.
+  bool AwaitRecorder() {
+    Child* recorder = nullptr;
+    for (auto& c : procs.children()) {
+      if (c.name == sim::topology::kRecorder) recorder = &c;
+    }
+    const auto rec_by = Clock::now() + std::chrono::seconds(15);
+    while (recorder != nullptr && !recorder->exited && Clock::now() < rec_by) {
+      for (Child* c : procs.Poll()) {
+        if (c == recorder && !Succeeded(c->status)) {
+          spdlog::error("recorder {}{} (see {})", DescribeExit(c->status), LastErrorOf(*c),
+                        c->log_path);
+          return false;
+        }
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+    if (recorder != nullptr && !recorder->exited) {
+      spdlog::warn("the recorder had not seen the last step after 15 s: stopping it");
+      procs.Stop(*recorder, std::chrono::milliseconds(5000));
+    }
+    return true;
+  }
+
   // The discovery server outlives this host's part until the other hosts' components stop
   // (they may still be discovering each other through it).
   void KeepServerForOthers(const std::atomic<bool>& interrupted) {
@@ -294,26 +319,7 @@ int Supervisor::Run(const std::atomic<bool>& interrupted, bool show_progress) {
     return 1;
   }
   progress.Finish();
-  // The components are done; the recorder ends by itself once it has the last step.
-  Child* recorder = nullptr;
-  for (auto& c : m.procs.children()) {
-    if (c.name == sim::topology::kRecorder) recorder = &c;
-  }
-  const auto rec_by = Clock::now() + std::chrono::seconds(15);
-  while (recorder != nullptr && !recorder->exited && Clock::now() < rec_by) {
-    for (Child* c : m.procs.Poll()) {
-      if (c == recorder && !Succeeded(c->status)) {
-        spdlog::error("recorder {}{} (see {})", DescribeExit(c->status), LastErrorOf(*c),
-                      c->log_path);
-        return 1;
-      }
-    }
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
-  }
-  if (recorder != nullptr && !recorder->exited) {
-    spdlog::warn("the recorder had not seen the last step after 15 s: stopping it");
-    m.procs.Stop(*recorder, std::chrono::milliseconds(5000));
-  }
+  if (!m.AwaitRecorder()) return 1;
   m.KeepServerForOthers(interrupted);
   return 0;
 }

@@ -25,6 +25,7 @@
 #include <CLI/CLI.hpp>
 
 #include "ShiplandTypesPubSubTypes.h"
+#include "shipland/components/input.hpp"
 #include "shipland/config/scenario_config.hpp"
 #include "shipland/dds/endpoints.hpp"
 #include "shipland/dds/loopback.hpp"
@@ -44,114 +45,6 @@ struct Options {
   double startup_timeout_s = 0;     // > 0: replaces the scenario's timing.startup_timeout_s
   std::string host_name;            // the host named in ComponentStatus; empty: gethostname()
   bool clocks_synchronised = true;  // whether cross-host latency figures can be trusted
-};
-
-// What the status thread reads of an input, whatever its sample type.
-class InputBase {
- public:
-  virtual ~InputBase() = default;
-  virtual const std::string& topic() const = 0;
-  virtual const dds::ReaderCounters& counters() const = 0;
-  virtual std::int64_t LatestSeq() const = 0;  // -1 before the first sample
-  virtual std::int64_t LastReceiveSteadyNs() const = 0;
-  virtual std::size_t Poll() = 0;
-  virtual dds::LatencyHistogram& receive_latency() = 0;
-  virtual dds::LatencyHistogram& use_age() = 0;
-  const sim::topology::InputSpec& spec() const { return spec_; }
-  bool heard() const { return counters().received.load() > 0; }
-
- protected:
-  explicit InputBase(const sim::topology::InputSpec& spec) : spec_(spec) {}
-
- private:
-  sim::topology::InputSpec spec_;
-};
-
-// One input of a role: the newest sample, and as the topology declares, in realtime every
-// sample of a trigger in order (a backlog) and the recent samples by step (a history).
-template <typename PubSubType>
-class Input final : public InputBase {
- public:
-  using Sample = typename PubSubType::type;
-  using Received = dds::Received<Sample>;
-  static constexpr std::size_t kBacklogCapacity = 1000;
-
-  using MakeReader = std::function<std::unique_ptr<dds::SampleReader<Sample>>(
-      typename dds::SampleReader<Sample>::Tap)>;
-  // make creates the reader on the component's transport, with the tap it is given.
-  Input(const sim::topology::InputSpec& spec, bool realtime, const MakeReader& make)
-      : InputBase(spec),
-        keep_backlog_(realtime && spec.trigger),
-        history_capacity_(realtime ? static_cast<std::size_t>(spec.history) : 0) {
-    reader_ = make([this](const Received& r) { Keep(r); });
-  }
-  ~Input() override { reader_.reset(); }  // no listener runs past this line
-
-  std::optional<Received> Latest() const { return reader_->mailbox().Latest(); }
-  std::int64_t LatestSeq() const override {
-    const auto latest = Latest();
-    return latest ? static_cast<std::int64_t>(latest->sample.stamp().seq()) : -1;
-  }
-  // The sample of step seq among the recent ones (realtime, with a history), if still held.
-  std::optional<Received> AtSeq(std::uint64_t seq) const {
-    std::lock_guard<std::mutex> lock(mutex_);
-    const auto it = history_.find(seq);
-    if (it == history_.end()) return std::nullopt;
-    return it->second;
-  }
-  bool BacklogEmpty() const {
-    std::lock_guard<std::mutex> lock(mutex_);
-    return backlog_.empty();
-  }
-  // Moves every queued trigger sample into out (cleared first), oldest first.
-  void TakeBacklog(std::deque<Received>& out) {
-    out.clear();
-    std::lock_guard<std::mutex> lock(mutex_);
-    out.swap(backlog_);
-  }
-  // Trigger samples dropped because the loop fell kBacklogCapacity steps behind.
-  std::uint64_t dropped() const {
-    std::lock_guard<std::mutex> lock(mutex_);
-    return dropped_;
-  }
-  void MarkUsed(const Received& r) { reader_->MarkUsed(r); }
-
-  const std::string& topic() const override { return reader_->topic(); }
-  const dds::ReaderCounters& counters() const override { return reader_->counters(); }
-  std::int64_t LastReceiveSteadyNs() const override {
-    const auto latest = Latest();
-    return latest ? latest->receive_steady_ns : 0;
-  }
-  std::size_t Poll() override { return reader_->Poll(); }
-  dds::LatencyHistogram& receive_latency() override { return reader_->receive_latency(); }
-  dds::LatencyHistogram& use_age() override { return reader_->use_age(); }
-
- private:
-  // On the middleware thread: hand off only.
-  void Keep(const Received& r) {
-    if (!keep_backlog_ && history_capacity_ == 0) return;
-    std::lock_guard<std::mutex> lock(mutex_);
-    if (keep_backlog_) {
-      backlog_.push_back(r);
-      if (backlog_.size() > kBacklogCapacity) {
-        backlog_.pop_front();
-        ++dropped_;
-      }
-    }
-    if (history_capacity_ > 0) {
-      history_[r.sample.stamp().seq()] = r;
-      while (history_.size() > history_capacity_) history_.erase(history_.begin());
-    }
-  }
-
-  const bool keep_backlog_;
-  const std::size_t history_capacity_;
-  mutable std::mutex mutex_;
-  std::deque<Received> backlog_;
-  std::map<std::uint64_t, Received> history_;
-  std::uint64_t dropped_ = 0;
-  // Last, so that it is created after and deleted before what its listener fills.
-  std::unique_ptr<dds::SampleReader<Sample>> reader_;
 };
 
 class Component {
