@@ -100,14 +100,19 @@ class Reader : public eprosima::fastdds::dds::DataReaderListener,
 
   Reader(Participant& p, const std::string& topic, const std::string& profile, Tap tap = nullptr,
          Signal* signal = nullptr)
-      : topic_(topic), tap_(std::move(tap)), signal_(signal) {
-    reader_ = p.subscriber()->create_datareader_with_profile(p.GetTopic<PubSubType>(topic), profile,
-                                                             this);
+      : topic_(topic),
+        tap_(std::move(tap)),
+        signal_(signal),
+        subscriber_(p.subscriber()),
+        own_host_(HostIdOf(p.get()->guid().guidPrefix)) {
+    // The listener may be called before create_datareader returns (a writer in this process
+    // delivers as soon as they match): everything it reads is set above, and it takes from
+    // the DataReader it is handed, not from reader_ (seen as a SIGSEGV under a writer's flood).
+    reader_ =
+        subscriber_->create_datareader_with_profile(p.GetTopic<PubSubType>(topic), profile, this);
     if (reader_ == nullptr) {
       throw DdsError("cannot create a reader for " + topic + " from QoS profile '" + profile + "'");
     }
-    subscriber_ = p.subscriber();
-    own_host_ = HostIdOf(p.get()->guid().guidPrefix);
   }
   ~Reader() override {
     if (reader_ != nullptr) {
@@ -135,12 +140,12 @@ class Reader : public eprosima::fastdds::dds::DataReaderListener,
   LatencyHistogram& receive_latency() override { return receive_latency_; }
   LatencyHistogram& use_age() override { return use_age_; }
 
-  void on_data_available(eprosima::fastdds::dds::DataReader*) override { TakeAll(); }
+  void on_data_available(eprosima::fastdds::dds::DataReader* reader) override { TakeAll(reader); }
 
   // Takes whatever the reader holds from the calling thread. A component's loop calls it when
   // it has waited long for an input, as a safety net for a data-available notification that
   // never came; it returns how many samples it found.
-  std::size_t Poll() override { return TakeAll(); }
+  std::size_t Poll() override { return TakeAll(reader_); }
 
   void on_requested_deadline_missed(
       eprosima::fastdds::dds::DataReader*,
@@ -165,11 +170,11 @@ class Reader : public eprosima::fastdds::dds::DataReaderListener,
   // No lock of ours around take: Fast DDS holds the reader's own lock while it calls
   // on_data_available, so a lock taken here as well would invert the order against a poll
   // from another thread (a deadlock seen in lockstep runs).
-  std::size_t TakeAll() {
+  std::size_t TakeAll(eprosima::fastdds::dds::DataReader* reader) {
     std::size_t n = 0;
     Received<Sample> r;
     eprosima::fastdds::dds::SampleInfo info;
-    while (reader_->take_next_sample(&r.sample, &info) == ReturnCode_OK()) {
+    while (reader->take_next_sample(&r.sample, &info) == ReturnCode_OK()) {
       if (!info.valid_data) continue;
       r.receive_system_ns = SystemNowNs();
       r.receive_steady_ns = SteadyNowNs();
