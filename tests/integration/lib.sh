@@ -21,13 +21,16 @@ assert_no_leftovers() {
   [ -z "$left" ] || { ps -o pid,args -p $left; fail "processes left behind"; }
 }
 
-# wait_loop_started LOGDIR: until the controller of a launch has started its step loop.
+# wait_loop_started LOGDIR: until the loop of a launch runs, as its samples show: the recording
+# beside LOGDIR holds the controller's first LandingStatus (logs are for people, not tests).
 wait_loop_started() {
+  local rec="$1/../recording.sqlite" n
   for _ in $(seq 1 200); do
-    grep -qE "(lockstep|realtime) mode" "$1/landing_controller.log" 2>/dev/null && return 0
+    n=$(sqlite3 "file:$rec?mode=ro" "SELECT COUNT(*) FROM landing_status" 2>/dev/null || true)
+    [ -n "$n" ] && [ "$n" -gt 0 ] && return 0
     sleep 0.1
   done
-  fail "the components did not start (see $1)"
+  fail "the loop did not start: no LandingStatus in $rec (see $1)"
 }
 
 # Two network namespaces joined by a veth pair stand in for the hosts `ship` (10.77.0.1) and
