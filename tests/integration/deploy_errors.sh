@@ -2,7 +2,8 @@
 # `shipland launch --deploy`: a manifest or host it cannot use is refused before anything starts,
 # with one line naming file, key, value and what is allowed (exit 2); a host whose peers never
 # appear gives up after the peer timeout naming the missing component and its host (exit 1),
-# leaving no process behind; deploy/local.yaml runs like a plain launch.
+# leaving no process behind; a host that read another scenario file is refused by name;
+# deploy/local.yaml runs like a plain launch.
 source "$(dirname "$0")/lib.sh"
 shipland=$1 paper=$2 work=$3 deploy=$4
 rm -rf "$work"; mkdir -p "$work"
@@ -34,6 +35,27 @@ expect 1 "vessel_motion on ship (127.0.0.1) was not discovered within 3 s: start
 sleep 0.5
 assert_no_leftovers "$work/alone"
 [ -s "$work/alone/airlogs/quadrotor_plant.log" ] || { echo "FAILED: no plant log in air's log_dir"; expect_failed=1; }
+
+# The ship side started (by hand, as its own host would) with another scenario file: air's launch
+# sees its digest in vessel_motion's ComponentStatus and refuses the run, naming both.
+cp "$work/paper.yaml" "$work/ship_paper.yaml"
+echo "# edited on the ship" >> "$work/ship_paper.yaml"
+domain=$((221 + $$ % 10))
+"$shipland" launch "$work/paper.yaml" --deploy "$work/loopback.yaml" --host air --domain $domain \
+  --peer-timeout 20 --out "$work/differ" --no-progress --no-plot > "$work/differ.log" 2>&1 &
+air=$!
+for _ in $(seq 1 100); do [ -s "$work/differ/fastdds_air.xml" ] && break; sleep 0.1; done
+SHIPLAND_QOS_FILE="$work/differ/fastdds_air.xml" "$(dirname "$shipland")/vessel_motion" \
+  --config "$work/ship_paper.yaml" --domain $domain --mode lockstep --with-recorder \
+  --host-name ship --startup-timeout 20 > "$work/differ_ship.log" 2>&1 &
+ship=$!
+status=0; wait $air || status=$?
+kill $ship 2>/dev/null || true; wait $ship 2>/dev/null || true
+if [ "$status" -ne 1 ] || ! grep -q "vessel_motion on ship read a different scenario (digest [0-9a-f]*) from the one this launch read (.*paper.yaml, digest [0-9a-f]*)" "$work/differ.log"; then
+  cat "$work/differ.log"; echo "FAILED: different scenario files were not refused (exit $status)"; expect_failed=1
+fi
+sleep 0.5
+assert_no_leftovers "$work/differ"
 
 # deploy/local.yaml is what a plain launch does.
 "$shipland" launch "$work/paper.yaml" --deploy "$deploy/local.yaml" --out "$work/local" --no-progress --no-plot > "$work/local.log" 2>&1 \
