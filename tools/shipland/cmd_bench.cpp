@@ -43,7 +43,6 @@ using launch::Child;
 using launch::ClaimFreeDomain;
 using launch::DescribeExit;
 using launch::ExecutableDir;
-using launch::LogContains;
 using launch::ProcessSet;
 
 using Clock = std::chrono::steady_clock;

@@ -113,15 +113,6 @@ int ClaimFreeDomain(int* fd_out) {
   throw std::runtime_error("no free DDS domain among 1..200 (/tmp/shipland-domains)");
 }
 
-bool LogContains(const std::string& path, const std::string& text) {
-  std::ifstream in(path);
-  std::string line;
-  while (std::getline(in, line)) {
-    if (line.find(text) != std::string::npos) return true;
-  }
-  return false;
-}
-
 std::string ExecutableDir() {
   std::error_code ec;
   const auto p = std::filesystem::read_symlink("/proc/self/exe", ec);

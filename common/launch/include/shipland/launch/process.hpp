@@ -46,9 +46,6 @@ class ProcessSet {
 // descriptor stored in *fd_out. Throws std::runtime_error when all are taken.
 int ClaimFreeDomain(int* fd_out);
 
-// True if the file has a line containing text.
-bool LogContains(const std::string& path, const std::string& text);
-
 // The last error a child logged, as ": <message>" (its log's last "[error]" line without the
 // time and name in front), or "" when it logged none: what `shipland launch` prints when the
 // child fails, so that the user sees why without opening the log.
