@@ -20,8 +20,9 @@ grep -q "interrupted: stopping every component" "$work/int.log" || fail "no word
 sleep 0.5
 assert_no_leftovers "$work/"
 
-# 2. SIGSTOP on the observer: its ComponentStatus goes quiet.
-"$shipland" launch "$work/paper.yaml" --out "$work/stop" --no-progress --no-plot --status-timeout 2 > "$work/stop.log" 2>&1 &
+# 2. SIGSTOP on the observer: its ComponentStatus goes quiet (UDP only: see udp_only_manifest).
+udp_only_manifest "$paper" "$work/udp.yaml"
+"$shipland" launch "$work/paper.yaml" --deploy "$work/udp.yaml" --out "$work/stop" --no-progress --no-plot --status-timeout 2 > "$work/stop.log" 2>&1 &
 launcher=$!
 wait_loop_started "$work/stop/logs"
 sleep 1.5

@@ -9,12 +9,13 @@ shipland=$1 paper=$2 work=$3
 rm -rf "$work"; mkdir -p "$work"
 scenario_variant "$paper" "$work/paper.yaml" 60.0
 domain=$((201 + $$ % 20))  # outside the 1..200 that launch claims by itself
-"$shipland" launch "$work/paper.yaml" --domain $domain --out "$work/run" --no-progress --no-plot --status-timeout 30 > "$work/launch.log" 2>&1 &
+udp_only_manifest "$paper" "$work/udp.yaml"  # the observer is frozen below
+"$shipland" launch "$work/paper.yaml" --deploy "$work/udp.yaml" --domain $domain --out "$work/run" --no-progress --no-plot --status-timeout 30 > "$work/launch.log" 2>&1 &
 launcher=$!
 trap 'kill -CONT $(pgrep -f -- "$work/paper.yaml") 2>/dev/null || true; kill $launcher 2>/dev/null || true; wait $launcher 2>/dev/null || true' EXIT
 wait_loop_started "$work/run/logs"
 sleep 1
-"$shipland" monitor --domain $domain --once > "$work/once.txt" || { cat "$work/once.txt"; fail "--once failed on a healthy run"; }
+"$shipland" monitor --qos "$work/run/fastdds_local.xml" --domain $domain --once > "$work/once.txt" || { cat "$work/once.txt"; fail "--once failed on a healthy run"; }
 cat "$work/once.txt"
 [ "$(grep -cE '^(vessel_motion|quadrotor_plant|disturbance_observer|landing_controller) .* running ' "$work/once.txt")" -eq 4 ] || fail "not all four running"
 # Every input of every consumer (the seven of DESIGN.md's table) flows, with age-at-use figures.
@@ -29,7 +30,7 @@ for input in "vessel_state disturbance_observer" "vessel_state landing_controlle
   awk -v r="$rate" 'BEGIN { exit !(r > 50) }' || fail "$1 reaches $2 at $rate Hz"
   [ "$(awk '{print $5}' <<<"$row")" != "-" ] || fail "$2 reports no age at use for $1"
 done
-"$shipland" monitor --domain $domain --json --duration 2 > "$work/json.txt"
+"$shipland" monitor --qos "$work/run/fastdds_local.xml" --domain $domain --json --duration 2 > "$work/json.txt"
 /usr/bin/python3 -c "
 import json, sys
 lines = open('$work/json.txt').read().splitlines()
@@ -45,7 +46,7 @@ before=$(deadline_of "$work/once.txt")
 kill -STOP "$(pgrep -f -- "disturbance_observer --config $work/paper.yaml")"
 sleep 2.5
 status=0
-"$shipland" monitor --domain $domain --once > "$work/frozen.txt" 2>&1 || status=$?
+"$shipland" monitor --qos "$work/run/fastdds_local.xml" --domain $domain --once > "$work/frozen.txt" 2>&1 || status=$?
 cat "$work/frozen.txt"
 [ "$status" -eq 1 ] || fail "--once exited $status with a frozen component"
 grep -qE '^disturbance_observer .* MISSING' "$work/frozen.txt" || fail "the frozen observer is not shown missing"
@@ -56,7 +57,7 @@ echo "deadline misses of the controller on the estimate: $before -> $after"
 kill -CONT "$(pgrep -f -- "disturbance_observer --config $work/paper.yaml")"
 back=0
 for _ in 1 2 3 4; do
-  "$shipland" monitor --domain $domain --once --expect disturbance_observer > "$work/back.txt" 2>&1 || true
+  "$shipland" monitor --qos "$work/run/fastdds_local.xml" --domain $domain --once --expect disturbance_observer > "$work/back.txt" 2>&1 || true
   grep -qE '^disturbance_observer .* running ' "$work/back.txt" && { back=1; break; }
 done
 cat "$work/back.txt"
