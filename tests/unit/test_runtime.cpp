@@ -2,6 +2,7 @@
 // four role bindings run as threads of this test over a loopback bus (dds/loopback.hpp).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -11,6 +12,7 @@
 #include "shipland/components/bindings.hpp"
 #include "shipland/dds/conversions.hpp"
 #include "shipland/dds/loopback.hpp"
+#include "shipland/recording/database.hpp"
 #include "shipland/recording/reader.hpp"
 #include "shipland/recording/recording.hpp"
 #include "shipland/sim/simulator.hpp"
@@ -230,6 +232,114 @@ TEST(Runtime, AComponentDestroyedWhileItsInputsArePublishedReachesNothingDestroy
   }
   done.store(true);
   publisher.join();
+}
+
+}  // namespace
+
+namespace {
+
+// A recording of a short lockstep run, made over the loopback bus.
+std::string RecordShortRun(const std::string& name) {
+  const std::string scenario = PaperWithHorizon("0.05", name + ".yaml");
+  const auto dir = std::filesystem::temp_directory_path() / name;
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  sdds::LoopbackBus bus;
+  recording::RecorderOptions ro;
+  ro.out = (dir / "recording.sqlite").string();
+  ro.scenario_file = scenario;
+  ro.mode = "lockstep";
+  ro.loopback = &bus;
+  std::atomic<bool> stop{false};
+  std::thread recorder([&] { recording::Record(ro, stop); });
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  components::Options o;
+  o.config = scenario;
+  o.mode = "lockstep";
+  o.with_recorder = true;
+  RunFour(bus, o);
+  recorder.join();
+  return ro.out;
+}
+
+void Sql(const std::string& db, const std::string& sql) {
+  recording::Database d(db, true);
+  d.Exec(sql);
+}
+
+std::vector<std::vector<std::string>> ReadCsv(const std::string& path) {
+  std::ifstream in(path);
+  std::vector<std::vector<std::string>> rows;
+  std::string line;
+  while (std::getline(in, line)) {
+    std::vector<std::string> cells;
+    std::string cell;
+    bool quoted = false;
+    for (std::size_t i = 0; i < line.size(); ++i) {
+      const char c = line[i];
+      if (quoted && c == '"' && i + 1 < line.size() && line[i + 1] == '"') {
+        cell += '"';
+        ++i;
+      } else if (c == '"') {
+        quoted = !quoted;
+      } else if (c == ',' && !quoted) {
+        cells.push_back(cell);
+        cell.clear();
+      } else {
+        cell += c;
+      }
+    }
+    cells.push_back(cell);
+    rows.push_back(cells);
+  }
+  return rows;
+}
+
+TEST(Export, KeepsTextNanNullAndLargeIntegersCellForCell) {
+  const std::string db = RecordShortRun("shipland_export_cells");
+  Sql(db,
+      "DELETE FROM component_status; INSERT INTO component_status VALUES("
+      "9223372036854775807, 'a, b \"quoted\"', NULL, -9223372036854775808, 'running', 0, "
+      "18446744073709551, 0, 0.1, '[]', '00ff', '{}')");
+  const auto csv = std::filesystem::path(db).parent_path() / "csv";
+  recording::Export(db, csv.string(), true);
+  const auto rows = ReadCsv((csv / "component_status.csv").string());
+  ASSERT_EQ(rows.size(), 2u);
+  EXPECT_EQ(rows[0][0], "receive_system_ns");
+  const std::vector<std::string> want = {"9223372036854775807",
+                                         "a, b \"quoted\"",
+                                         "nan",
+                                         "-9223372036854775808",
+                                         "running",
+                                         "0",
+                                         "18446744073709551",
+                                         "0",
+                                         "0.1",
+                                         "[]",
+                                         "00ff",
+                                         "{}"};
+  EXPECT_EQ(rows[1], want);
+  // A NaN in a per-step table (SQLite keeps it as NULL) is written as nan, not 0.
+  Sql(db, "UPDATE vessel_state SET z2_m = NULL WHERE seq = 3");
+  recording::Export(db, csv.string(), true);
+  const auto vessel = ReadCsv((csv / "vessel_state.csv").string());
+  const auto col = std::find(vessel[0].begin(), vessel[0].end(), "z2_m") - vessel[0].begin();
+  EXPECT_EQ(vessel[4][static_cast<std::size_t>(col)], "nan");
+}
+
+TEST(Export, WritesNothingOutsideItsFolderWhateverTheRecordingNames) {
+  const std::string db = RecordShortRun("shipland_export_escape");
+  const auto dir = std::filesystem::path(db).parent_path();
+  Sql(db,
+      "CREATE TABLE \"../x\"(seq INTEGER); INSERT INTO topics VALUES("
+      "'shipland/x', '../x', 'x', '')");
+  std::filesystem::remove(dir / "x.csv");
+  recording::Export(db, (dir / "csv").string(), true);
+  EXPECT_FALSE(std::filesystem::exists(dir / "x.csv"));
+  EXPECT_TRUE(std::filesystem::exists(dir / "csv" / "vessel_state.csv"));
+  const recording::RecordingReader rec(db);
+  EXPECT_THROW(rec.WriteTableCsv("../x", (dir / "y.csv").string()), recording::RecordingError);
+  EXPECT_FALSE(std::filesystem::exists(dir / "y.csv"));
 }
 
 }  // namespace
