@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # A motion log that fails validation is refused before anything is published, with its file
-# and line in the one error line; an undeclared unit names the column.
+# and line in the one error line; an undeclared unit names the column; `shipland launch`
+# prints that line itself.
 source "$(dirname "$0")/lib.sh"
 bin=$1 paper=$2 work=$3
 rm -rf "$work"; mkdir -p "$work"
@@ -17,4 +18,15 @@ check() {  # check CSV PATTERN
 }
 check "$work/repeat.csv" "repeat.csv:4: column 1 't_s': 0.1 repeats the previous row's time"
 check "$work/unit.csv" "unit.csv:1: column 2 'heave_in': unit 'in' is not declared"
+# Through `shipland launch`, the user sees the same line from the launch itself, not only in
+# logs/vessel_motion.log.
+status=0
+"$bin/shipland" launch "$work/short.yaml" --vessel-replay "$work/repeat.csv" --out "$work/launch" \
+  --no-progress --no-plot > "$work/launch.log" 2>&1 || status=$?
+cat "$work/launch.log"
+[ "$status" -eq 1 ] || fail "the launch with a refused log exited $status"
+grep -q "vessel_motion exited with status [0-9]*: .*repeat.csv:4: column 1 't_s': 0.1 repeats the previous row's time" "$work/launch.log" \
+  || fail "the launch did not print vessel_motion's error"
+sleep 0.5
+assert_no_leftovers "$work/launch"
 echo "bad motion logs are refused"

@@ -6,6 +6,7 @@
 #include <fstream>
 
 #include "shipland/launch/plan.hpp"
+#include "shipland/launch/process.hpp"
 
 namespace launch = shipland::launch;
 
@@ -127,6 +128,24 @@ TEST(LaunchPlan, WhatCannotRunIsRefusedBeforeAnythingStarts) {
   r = launch::Request{};
   r.scenario = kSource + "/configs/none.yaml";
   EXPECT_THROW(launch::MakePlan(r), launch::PlanError);
+}
+
+TEST(LastErrorOf, TheChildsLastErrorLineOrItsUncaughtException) {
+  const auto path = std::filesystem::temp_directory_path() / "shipland_last_error.log";
+  launch::Child c;
+  c.name = "vessel_motion";
+  c.log_path = path.string();
+  std::ofstream(path) << "[12:00:00.001] [vessel_motion] [info] lockstep mode\n"
+                      << "[12:00:00.002] [vessel_motion] [error] vessel_motion: first\n"
+                      << "[12:00:00.003] [vessel_motion] [error] log.csv:4: column 1 bad\n";
+  EXPECT_EQ(launch::LastErrorOf(c), ": log.csv:4: column 1 bad");
+  std::ofstream(path) << "[12:00:00.001] [vessel_motion] [info] lockstep mode\n"
+                      << "terminate called after throwing an instance of 'std::runtime_error'\n"
+                      << "  what():  owner died\n";
+  EXPECT_EQ(launch::LastErrorOf(c),
+            ": terminate called after throwing an instance of 'std::runtime_error':  owner died");
+  std::ofstream(path) << "[12:00:00.001] [vessel_motion] [info] done\n";
+  EXPECT_EQ(launch::LastErrorOf(c), "");
 }
 
 }  // namespace

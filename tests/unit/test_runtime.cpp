@@ -115,36 +115,53 @@ TEST(Runtime, FourBindingsOverLoopbackInLockstepEqualTheSimulatorBitForBit) {
   EXPECT_EQ(stopped, 4);
 }
 
-TEST(Runtime, TheRecorderOverLoopbackKeepsEveryStepAndItsExportEqualsTheSimulator) {
-  const std::string scenario = PaperWithHorizon("0.3", "shipland_runtime_record.yaml");
-  const auto dir = std::filesystem::temp_directory_path() / "shipland_runtime_record";
-  std::filesystem::remove_all(dir);
-  std::filesystem::create_directories(dir);
+// A lockstep run of the four bindings with the recorder, over the loopback bus; the recorder
+// subscribes first, like `shipland launch` starts it first.
+struct RecordedRun {
+  std::string scenario, recording;
+  std::filesystem::path dir;
+  FourRun run;
+  std::map<std::string, std::int64_t> counts;
+};
+RecordedRun RecordRun(const std::string& horizon, const std::string& name) {
+  RecordedRun out;
+  out.scenario = PaperWithHorizon(horizon, name + ".yaml");
+  out.dir = std::filesystem::temp_directory_path() / name;
+  std::filesystem::remove_all(out.dir);
+  std::filesystem::create_directories(out.dir);
   sdds::LoopbackBus bus;
   recording::RecorderOptions ro;
-  ro.out = (dir / "recording.sqlite").string();
-  ro.scenario_file = scenario;
+  ro.out = (out.dir / "recording.sqlite").string();
+  ro.scenario_file = out.scenario;
   ro.mode = "lockstep";
   ro.loopback = &bus;
   std::atomic<bool> stop{false};
-  std::map<std::string, std::int64_t> counts;
-  // The recorder subscribes first, like `shipland launch` starts it first.
-  auto recorder = std::make_unique<std::thread>([&] { counts = recording::Record(ro, stop); });
+  std::thread recorder([&] { out.counts = recording::Record(ro, stop); });
   std::this_thread::sleep_for(std::chrono::milliseconds(200));
   components::Options o;
-  o.config = scenario;
+  o.config = out.scenario;
   o.mode = "lockstep";
   o.with_recorder = true;
-  const FourRun r = RunFour(bus, o);
-  recorder->join();
+  out.run = RunFour(bus, o);
+  recorder.join();
+  out.recording = ro.out;
+  return out;
+}
+
+TEST(Runtime, TheRecorderOverLoopbackKeepsEveryStepAndItsExportEqualsTheSimulator) {
+  const RecordedRun rr = RecordRun("0.3", "shipland_runtime_record");
+  const FourRun& r = rr.run;
+  const auto& counts = rr.counts;
+  const auto& dir = rr.dir;
+  const std::string& scenario = rr.scenario;
   EXPECT_EQ(r.exit_codes, std::vector<int>({0, 0, 0, 0}));
   for (const auto& [table, n] : counts) EXPECT_EQ(n, 301) << table;
   EXPECT_EQ(counts.size(), 7u);
 
-  const auto result = recording::Export(ro.out, (dir / "csv").string(), true);
+  const auto result = recording::Export(rr.recording, (dir / "csv").string(), true);
   EXPECT_EQ(result.rows, 301);
   sim::Simulator simulator(config::LoadScenarioFile(scenario).scenario);
-  const recording::RecordingReader rec(ro.out);
+  const recording::RecordingReader rec(rr.recording);
   const auto cmds = rec.Samples<msg::ControlCommand>();
   ASSERT_EQ(cmds.size(), 301u);
   for (const auto& [k, c] : cmds) {
@@ -238,30 +255,6 @@ TEST(Runtime, AComponentDestroyedWhileItsInputsArePublishedReachesNothingDestroy
 
 namespace {
 
-// A recording of a short lockstep run, made over the loopback bus.
-std::string RecordShortRun(const std::string& name) {
-  const std::string scenario = PaperWithHorizon("0.05", name + ".yaml");
-  const auto dir = std::filesystem::temp_directory_path() / name;
-  std::filesystem::remove_all(dir);
-  std::filesystem::create_directories(dir);
-  sdds::LoopbackBus bus;
-  recording::RecorderOptions ro;
-  ro.out = (dir / "recording.sqlite").string();
-  ro.scenario_file = scenario;
-  ro.mode = "lockstep";
-  ro.loopback = &bus;
-  std::atomic<bool> stop{false};
-  std::thread recorder([&] { recording::Record(ro, stop); });
-  std::this_thread::sleep_for(std::chrono::milliseconds(200));
-  components::Options o;
-  o.config = scenario;
-  o.mode = "lockstep";
-  o.with_recorder = true;
-  RunFour(bus, o);
-  recorder.join();
-  return ro.out;
-}
-
 void Sql(const std::string& db, const std::string& sql) {
   recording::Database d(db, true);
   d.Exec(sql);
@@ -296,7 +289,7 @@ std::vector<std::vector<std::string>> ReadCsv(const std::string& path) {
 }
 
 TEST(Export, KeepsTextNanNullAndLargeIntegersCellForCell) {
-  const std::string db = RecordShortRun("shipland_export_cells");
+  const std::string db = RecordRun("0.05", "shipland_export_cells").recording;
   Sql(db,
       "DELETE FROM component_status; INSERT INTO component_status VALUES("
       "9223372036854775807, 'a, b \"quoted\"', NULL, -9223372036854775808, 'running', 0, "
@@ -328,7 +321,7 @@ TEST(Export, KeepsTextNanNullAndLargeIntegersCellForCell) {
 }
 
 TEST(Export, WritesNothingOutsideItsFolderWhateverTheRecordingNames) {
-  const std::string db = RecordShortRun("shipland_export_escape");
+  const std::string db = RecordRun("0.05", "shipland_export_escape").recording;
   const auto dir = std::filesystem::path(db).parent_path();
   Sql(db,
       "CREATE TABLE \"../x\"(seq INTEGER); INSERT INTO topics VALUES("

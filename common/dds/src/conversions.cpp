@@ -179,7 +179,7 @@ msg::VesselTruth TruthMsgOf(const sim::VesselSample& v) {
 msg::QuadrotorState StateMsgOf(const sim::QuadrotorSample& q) {
   msg::QuadrotorState m = ToMsg(q.state);
   m.command_seq(q.command_k == sim::kNoCommand ? kNoCommandSeq
-                                                : static_cast<std::uint64_t>(q.command_k));
+                                               : static_cast<std::uint64_t>(q.command_k));
   return Stamped(m, q.k, q.t_s);
 }
 msg::QuadrotorTruth TruthMsgOf(const sim::QuadrotorSample& q) {
@@ -203,8 +203,8 @@ sim::QuadrotorSample QuadrotorSampleFromMsg(const msg::QuadrotorState& m) {
   q.k = static_cast<std::int64_t>(m.stamp().seq());
   q.t_s = m.stamp().sim_time_s();
   q.state = QuadrotorStateFromMsg(m);
-  q.command_k =
-      m.command_seq() == kNoCommandSeq ? sim::kNoCommand : static_cast<std::int64_t>(m.command_seq());
+  q.command_k = m.command_seq() == kNoCommandSeq ? sim::kNoCommand
+                                                 : static_cast<std::int64_t>(m.command_seq());
   return q;
 }
 

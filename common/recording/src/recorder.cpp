@@ -1,5 +1,4 @@
 #include <spdlog/spdlog.h>
-#include <sys/resource.h>
 #include <unistd.h>
 
 #include <chrono>
@@ -19,9 +18,9 @@
 #include "shipland/dds/clock.hpp"
 #include "shipland/dds/conversions.hpp"
 #include "shipland/dds/endpoints.hpp"
-#include "shipland/dds/loopback.hpp"
 #include "shipland/dds/participant.hpp"
 #include "shipland/dds/topics.hpp"
+#include "shipland/dds/transport.hpp"
 #include "shipland/recording/database.hpp"
 #include "shipland/recording/reader.hpp"
 #include "shipland/recording/recording.hpp"
@@ -76,12 +75,6 @@ std::string FiguresJson(const msg::ComponentStatus& s) {
   return figures.dump();
 }
 
-std::string HostName() {
-  char buf[256] = {0};
-  if (gethostname(buf, sizeof(buf) - 1) != 0) return "unknown";
-  return buf;
-}
-
 std::string ReadText(const std::string& path) {
   std::ifstream in(path);
   std::stringstream s;
@@ -95,7 +88,7 @@ class Recorder {
       : config_(config::LoadScenarioFile(o.scenario_file)),
         mode_(o.mode.empty() ? config::ToString(config_.timing.mode) : o.mode),
         final_seq_(config_.scenario.ControlSteps()),
-        host_(o.host_name.empty() ? HostName() : o.host_name) {
+        host_(o.host_name.empty() ? dds::HostName() : o.host_name) {
     std::error_code ec;
     std::filesystem::remove(o.out, ec);
     db_ = std::make_unique<Database>(o.out, true);
@@ -124,10 +117,8 @@ class Recorder {
       meta.Reset();
     }
     const std::string qos = o.qos_file.empty() ? dds::DefaultQosFile() : o.qos_file;
-    loopback_ = o.loopback;
-    if (loopback_ == nullptr) {
-      participant_ = std::make_unique<dds::Participant>(o.domain, qos, topics::kParticipantProfile);
-    }
+    transport_ = o.loopback != nullptr ? std::make_unique<dds::Transport>(*o.loopback)
+                                       : std::make_unique<dds::Transport>(o.domain, qos);
     Add<msg::VesselStatePubSubType>(VesselStateCodec());
     Add<msg::VesselTruthPubSubType>(VesselTruthCodec());
     Add<msg::QuadrotorStatePubSubType>(QuadrotorStateCodec());
@@ -139,16 +130,12 @@ class Recorder {
       std::lock_guard<std::mutex> lock(mutex_);
       status_queue_.push_back(PendingStatus{r.sample, r.receive_system_ns});
     };
-    status_reader_ = MakeReader<msg::ComponentStatusPubSubType>(
+    status_reader_ = transport_->MakeReader<msg::ComponentStatusPubSubType>(
         topics::kComponentStatus, topics::kStatusReaderProfile, keep_status);
     // The recorder reports itself too: `shipland launch` starts the components once it is
     // running (its readers exist), and the monitor shows it.
-    if (loopback_ != nullptr) {
-      status_writer_ = loopback_->MakeWriter<msg::ComponentStatus>(topics::kComponentStatus);
-    } else {
-      status_writer_ = std::make_unique<dds::Writer<msg::ComponentStatusPubSubType>>(
-          *participant_, topics::kComponentStatus, topics::kStatusWriterProfile);
-    }
+    status_writer_ = transport_->MakeWriter<msg::ComponentStatusPubSubType>(
+        topics::kComponentStatus, topics::kStatusWriterProfile);
     PublishStatus(msg::RUNNING);
     spdlog::info("recording domain {} ({} mode) into {}", o.domain, mode_, o.out);
   }
@@ -230,23 +217,22 @@ class Recorder {
         std::make_unique<Statement>(*db_, "INSERT INTO " + codec.table + " VALUES(" + marks + ")"),
         0, -1});
     const Codec<Sample>* c = &codec;
-    auto reader =
-        MakeReader<PubSubType>(codec.topic, dds::topics::StepReaderProfile(mode_),
-                               [this, index, c](const dds::Received<Sample>& r) {
-                                 PendingRow row;
-                                 row.table = index;
-                                 row.seq = static_cast<std::int64_t>(r.sample.stamp().seq());
-                                 row.publish_system_ns = r.sample.stamp().publish_system_ns();
-                                 row.publish_steady_ns = r.sample.stamp().publish_steady_ns();
-                                 row.sim_time_s = r.sample.stamp().sim_time_s();
-                                 row.receive_system_ns = r.receive_system_ns;
-                                 row.receive_steady_ns = r.receive_steady_ns;
-                                 row.values.reserve(c->fields.size());
-                                 for (const auto& f : c->fields)
-                                   row.values.push_back(f.get(r.sample));
-                                 std::lock_guard<std::mutex> lock(mutex_);
-                                 queue_.push_back(std::move(row));
-                               });
+    auto reader = transport_->MakeReader<PubSubType>(
+        codec.topic, dds::topics::StepReaderProfile(mode_),
+        [this, index, c](const dds::Received<Sample>& r) {
+          PendingRow row;
+          row.table = index;
+          row.seq = static_cast<std::int64_t>(r.sample.stamp().seq());
+          row.publish_system_ns = r.sample.stamp().publish_system_ns();
+          row.publish_steady_ns = r.sample.stamp().publish_steady_ns();
+          row.sim_time_s = r.sample.stamp().sim_time_s();
+          row.receive_system_ns = r.receive_system_ns;
+          row.receive_steady_ns = r.receive_steady_ns;
+          row.values.reserve(c->fields.size());
+          for (const auto& f : c->fields) row.values.push_back(f.get(r.sample));
+          std::lock_guard<std::mutex> lock(mutex_);
+          queue_.push_back(std::move(row));
+        });
     readers_.push_back(std::move(reader));
   }
 
@@ -320,10 +306,7 @@ class Recorder {
     for (const auto& t : tables_) rows += t.count;
     s.samples_published(static_cast<std::uint64_t>(rows));  // rows stored
     s.scenario_digest(config_.digest);
-    rusage usage{};
-    getrusage(RUSAGE_SELF, &usage);
-    s.cpu_time_s(static_cast<double>(usage.ru_utime.tv_sec + usage.ru_stime.tv_sec) +
-                 static_cast<double>(usage.ru_utime.tv_usec + usage.ru_stime.tv_usec) / 1e6);
+    s.cpu_time_s(dds::ProcessCpuTimeS());
     status_writer_->Publish(s);
   }
 
@@ -339,17 +322,7 @@ class Recorder {
   std::int64_t final_seq_;
   std::unique_ptr<Database> db_;
   std::vector<Table> tables_;
-  // On the loopback bus (tests) or DDS.
-  template <typename PubSubType, typename Sample = typename PubSubType::type>
-  std::unique_ptr<dds::SampleReader<Sample>> MakeReader(
-      const std::string& topic, const std::string& profile,
-      typename dds::SampleReader<Sample>::Tap tap) {
-    if (loopback_ != nullptr) return loopback_->MakeReader<Sample>(topic, std::move(tap), nullptr);
-    return std::make_unique<dds::Reader<PubSubType>>(*participant_, topic, profile, std::move(tap));
-  }
-
-  dds::LoopbackBus* loopback_ = nullptr;
-  std::unique_ptr<dds::Participant> participant_;
+  std::unique_ptr<dds::Transport> transport_;
   std::vector<std::shared_ptr<void>> readers_;
   std::unique_ptr<dds::SampleReader<msg::ComponentStatus>> status_reader_;
   std::mutex mutex_;

@@ -22,6 +22,10 @@ const Scenario& Checked(const Scenario& s) {
 }
 }  // namespace
 
+core::Vec4 HoverU(const Scenario& s) {
+  return core::Vec4(s.quadrotor.gravity_mps2, 0.0, 0.0, 0.0);
+}
+
 double StepTime(const Scenario& s, std::int64_t k) {
   return static_cast<double>(k) * s.sim.control_dt_s;
 }
@@ -97,8 +101,7 @@ void QuadrotorPlantRole::Advance(std::int64_t k, const core::QuadrotorInput& inp
 }
 
 core::QuadrotorInput QuadrotorPlantRole::HoverInput() const {
-  return core::ThrustTorqueFromInput(s_.quadrotor, s_.quadrotor_initial.eta_rad,
-                                     core::Vec4(s_.quadrotor.gravity_mps2, 0.0, 0.0, 0.0));
+  return core::ThrustTorqueFromInput(s_.quadrotor, s_.quadrotor_initial.eta_rad, HoverU(s_));
 }
 
 // --- disturbance_observer --------------------------------------------------------------------
@@ -124,10 +127,6 @@ EstimateSample ObserverRole::Step(std::int64_t k, const core::RelativeState& rel
 EstimateSample ObserverRole::Step(const QuadrotorSample& q, const core::VesselKinematics& v,
                                   const core::Vec4& U0_prev, double dt_s) {
   return Step(q.k, core::ComputeRelative(s_.quadrotor, q.state, v), U0_prev, dt_s);
-}
-
-core::Vec4 ObserverRole::HoverU0() const {
-  return core::Vec4(s_.quadrotor.gravity_mps2, 0.0, 0.0, 0.0);
 }
 
 // --- landing_controller ----------------------------------------------------------------------

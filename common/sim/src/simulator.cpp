@@ -60,8 +60,8 @@ void Simulator::Close(std::int64_t k, const core::Vec4& U0_prev) {
   const CommandSample c = controller_.Step(k, record_.rel, q.state, record_.Dhat);
   record_.control = c.control;
   record_.input = c.input;
-  record_.D = TrueLumpedDisturbance(scenario_, q.state.eta_rad, q.truth, v.truth, c.control,
-                                    &record_.d);
+  record_.D =
+      TrueLumpedDisturbance(scenario_, q.state.eta_rad, q.truth, v.truth, c.control, &record_.d);
 }
 
 }  // namespace shipland::sim

@@ -3,7 +3,6 @@
 #include <algorithm>
 
 #include <spdlog/spdlog.h>
-#include <sys/resource.h>
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
@@ -22,11 +21,6 @@ void OnSignal(int) {
   g_stop.store(true);
 }
 
-std::string HostName() {
-  char buf[256] = {0};
-  if (gethostname(buf, sizeof(buf) - 1) != 0) return "unknown";
-  return buf;
-}
 }  // namespace
 
 bool Component::StopRequested() {
@@ -38,22 +32,17 @@ Component::Component(std::string name, const Options& options, dds::LoopbackBus*
       config_(config::LoadScenarioFile(options.config)),
       mode_(options.mode.empty() ? config::ToString(config_.timing.mode)
                                  : config::ToString(config::ParseTimingMode(options.mode))),
-      host_(options.host_name.empty() ? HostName() : options.host_name),
+      host_(options.host_name.empty() ? dds::HostName() : options.host_name),
       with_recorder_(options.with_recorder),
       clocks_synchronised_(options.clocks_synchronised),
-      loopback_(loopback),
       started_(std::chrono::steady_clock::now()) {
   sim::topology::Role(name_);  // throws for a name that is not a role
   if (options.startup_timeout_s > 0) config_.timing.startup_timeout_s = options.startup_timeout_s;
-  if (loopback_ != nullptr) {
-    status_writer_ = loopback_->MakeWriter<msg::ComponentStatus>(dds::topics::kComponentStatus);
-    return;
-  }
   const std::string qos = options.qos_file.empty() ? dds::DefaultQosFile() : options.qos_file;
-  participant_ =
-      std::make_unique<dds::Participant>(options.domain, qos, dds::topics::kParticipantProfile);
-  status_writer_ = std::make_unique<dds::Writer<msg::ComponentStatusPubSubType>>(
-      *participant_, dds::topics::kComponentStatus, dds::topics::kStatusWriterProfile);
+  transport_ = loopback != nullptr ? std::make_unique<dds::Transport>(*loopback)
+                                   : std::make_unique<dds::Transport>(options.domain, qos);
+  status_writer_ = transport_->MakeWriter<msg::ComponentStatusPubSubType>(
+      dds::topics::kComponentStatus, dds::topics::kStatusWriterProfile);
 }
 
 Component::~Component() {
@@ -102,8 +91,8 @@ bool Component::Start() {
   while (!missing_writers().empty() || !missing_readers().empty()) {
     if (g_stop.load()) return false;
     if (std::chrono::steady_clock::now() - started_ > timeout) {
-      const std::string where = fmt::format("within timing.startup_timeout_s = {} s on domain {}",
-                                            config_.timing.startup_timeout_s, domain_name());
+      const std::string where = fmt::format("within timing.startup_timeout_s = {} s on {}",
+                                            config_.timing.startup_timeout_s, transport_->Name());
       if (!missing_writers().empty()) {
         spdlog::error("{}: never heard from {} (no writer discovered {})", name_, missing_writers(),
                       where);
@@ -152,8 +141,8 @@ bool Component::WaitUntil(const std::function<bool()>& ready, const std::string&
     if (!never.empty()) {
       spdlog::error(
           "{}: never heard from {} (no sample within timing.startup_timeout_s = {} s "
-          "on domain {})",
-          name_, never, config_.timing.startup_timeout_s, domain_name());
+          "on {})",
+          name_, never, config_.timing.startup_timeout_s, transport_->Name());
     } else {
       spdlog::error("{}: no progress for {} s while waiting for {}", name_,
                     config_.timing.startup_timeout_s, what);
@@ -215,10 +204,7 @@ void Component::PublishStatus(msg::ComponentState state) {
     }
   }
   s.clocks_synchronised(clocks_synchronised_);
-  rusage usage{};
-  getrusage(RUSAGE_SELF, &usage);
-  s.cpu_time_s(static_cast<double>(usage.ru_utime.tv_sec + usage.ru_stime.tv_sec) +
-               static_cast<double>(usage.ru_utime.tv_usec + usage.ru_stime.tv_usec) / 1e6);
+  s.cpu_time_s(dds::ProcessCpuTimeS());
   s.offered_deadline_missed(offered);
   bool all_heard = true, any_silent = false;
   const std::int64_t now_ns = dds::SteadyNowNs();

@@ -18,8 +18,9 @@ replay::MotionStream LoadRecordedVesselStream(const std::string& recording);
 
 // As a stream for the vessel role (sim::VesselStream): the motion at a run time.
 struct VesselReplay final : sim::VesselStream {
-  VesselReplay(replay::MotionPlayer p, std::vector<std::pair<double, core::VesselDisturbanceTerms>> t,
-               double start, double r, std::string f)
+  VesselReplay(replay::MotionPlayer p,
+               std::vector<std::pair<double, core::VesselDisturbanceTerms>> t, double start,
+               double r, std::string f)
       : player(std::move(p)), truth(std::move(t)), start_s(start), rate(r), file(std::move(f)) {}
 
   replay::MotionPlayer player;

@@ -22,6 +22,9 @@
 
 namespace shipland::sim {
 
+// Hover: U = [g, 0, 0, 0], what the plant holds before any command (realtime start).
+core::Vec4 HoverU(const Scenario& s);
+
 // Simulated time of control step k, and of plant sub-step j of control step k.
 double StepTime(const Scenario& s, std::int64_t k);
 double PlantTime(const Scenario& s, std::int64_t k, int j);
@@ -128,8 +131,6 @@ class ObserverRole {
   // The same from the two vehicles' samples: the relative model (7)-(9) first.
   EstimateSample Step(const QuadrotorSample& q, const core::VesselKinematics& v,
                       const core::Vec4& U0_prev, double dt_s);
-  // The unsaturated command the plant holds before any command: hover, no torque.
-  core::Vec4 HoverU0() const;
 
  private:
   const Scenario& s_;

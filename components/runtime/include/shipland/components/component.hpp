@@ -31,6 +31,7 @@
 #include "shipland/dds/loopback.hpp"
 #include "shipland/dds/participant.hpp"
 #include "shipland/dds/topics.hpp"
+#include "shipland/dds/transport.hpp"
 #include "shipland/sim/topology.hpp"
 
 namespace shipland::components {
@@ -76,11 +77,9 @@ class Component {
     }
     dds::Signal* signal = lockstep() || spec->trigger ? &signal_ : nullptr;
     using Sample = typename PubSubType::type;
-    auto make = [&](typename dds::SampleReader<Sample>::Tap tap)
-        -> std::unique_ptr<dds::SampleReader<Sample>> {
-      if (loopback_ != nullptr) return loopback_->MakeReader<Sample>(topic, std::move(tap), signal);
-      return std::make_unique<dds::Reader<PubSubType>>(
-          *participant_, topic, dds::topics::StepReaderProfile(mode_), std::move(tap), signal);
+    auto make = [&](typename dds::SampleReader<Sample>::Tap tap) {
+      return transport_->MakeReader<PubSubType>(topic, dds::topics::StepReaderProfile(mode_),
+                                                std::move(tap), signal);
     };
     auto in = std::make_unique<Input<PubSubType>>(*spec, !lockstep(), make);
     auto* raw = in.get();
@@ -96,13 +95,8 @@ class Component {
       throw std::logic_error(name_ + " does not write " + topic + " (sim/topology.cpp)");
     }
     using Sample = typename PubSubType::type;
-    std::unique_ptr<dds::SampleWriter<Sample>> w;
-    if (loopback_ != nullptr) {
-      w = loopback_->MakeWriter<Sample>(topic);
-    } else {
-      w = std::make_unique<dds::Writer<PubSubType>>(*participant_, topic,
-                                                    dds::topics::StepWriterProfile(mode_));
-    }
+    std::unique_ptr<dds::SampleWriter<Sample>> w =
+        transport_->MakeWriter<PubSubType>(topic, dds::topics::StepWriterProfile(mode_));
     auto* raw = w.get();
     const int readers =
         sim::topology::ReaderCount(topic, topology_mode()) + (with_recorder_ ? 1 : 0);
@@ -157,10 +151,6 @@ class Component {
   void StatusLoop();
   void PublishStatus(msg::ComponentState state);
   std::string NeverHeard() const;
-  // "42" (the DDS domain) or "loopback", for messages.
-  std::string domain_name() const {
-    return participant_ ? std::to_string(participant_->domain_id()) : "loopback";
-  }
 
   std::string name_;
   config::ScenarioConfig config_;
@@ -168,8 +158,7 @@ class Component {
   std::string host_;
   bool with_recorder_;
   bool clocks_synchronised_;
-  dds::LoopbackBus* loopback_;
-  std::unique_ptr<dds::Participant> participant_;
+  std::unique_ptr<dds::Transport> transport_;
   std::unique_ptr<dds::SampleWriter<msg::ComponentStatus>> status_writer_;
   dds::Signal signal_;
   std::vector<std::unique_ptr<InputBase>> inputs_;

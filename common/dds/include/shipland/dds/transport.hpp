@@ -1,0 +1,58 @@
+// Where a process's readers and writers live: a Fast DDS participant on a domain, or an
+// in-process loopback bus (tests). The component runtime and the recorder make every endpoint
+// through it, so the choice is made once.
+#pragma once
+
+#include <memory>
+#include <string>
+
+#include "shipland/dds/endpoints.hpp"
+#include "shipland/dds/loopback.hpp"
+#include "shipland/dds/participant.hpp"
+#include "shipland/dds/topics.hpp"
+
+namespace shipland::dds {
+
+class Transport {
+ public:
+  // Joins domain with the participant profile of qos_file (throws DdsError).
+  Transport(int domain, const std::string& qos_file)
+      : participant_(std::make_unique<Participant>(domain, qos_file, topics::kParticipantProfile)) {
+  }
+  // Binds to bus, which must outlive the transport.
+  explicit Transport(LoopbackBus& bus) : bus_(&bus) {}
+
+  // profile names the Fast DDS QoS profile; the loopback has no QoS.
+  template <typename PubSubType, typename Sample = typename PubSubType::type>
+  std::unique_ptr<SampleReader<Sample>> MakeReader(const std::string& topic,
+                                                   const std::string& profile,
+                                                   typename SampleReader<Sample>::Tap tap,
+                                                   Signal* signal = nullptr) {
+    if (bus_ != nullptr) return bus_->MakeReader<Sample>(topic, std::move(tap), signal);
+    return std::make_unique<Reader<PubSubType>>(*participant_, topic, profile, std::move(tap),
+                                                signal);
+  }
+  template <typename PubSubType, typename Sample = typename PubSubType::type>
+  std::unique_ptr<SampleWriter<Sample>> MakeWriter(const std::string& topic,
+                                                   const std::string& profile) {
+    if (bus_ != nullptr) return bus_->MakeWriter<Sample>(topic);
+    return std::make_unique<Writer<PubSubType>>(*participant_, topic, profile);
+  }
+  // "domain 42" or "the loopback bus", for messages.
+  std::string Name() const {
+    return participant_ ? "domain " + std::to_string(participant_->domain_id())
+                        : std::string("the loopback bus");
+  }
+
+ private:
+  std::unique_ptr<Participant> participant_;
+  LoopbackBus* bus_ = nullptr;
+};
+
+// What a process says of itself in its ComponentStatus.
+// This machine's host name, or "unknown".
+std::string HostName();
+// User plus system CPU time of this process since it started (getrusage).
+double ProcessCpuTimeS();
+
+}  // namespace shipland::dds
