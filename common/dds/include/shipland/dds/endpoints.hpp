@@ -17,6 +17,7 @@
 #include <mutex>
 #include <optional>
 #include <string>
+#include <thread>
 #include <type_traits>
 #include <utility>
 
@@ -114,11 +115,17 @@ class Reader : public eprosima::fastdds::dds::DataReaderListener,
       throw DdsError("cannot create a reader for " + topic + " from QoS profile '" + profile + "'");
     }
   }
+  // A callback that Fast DDS had already begun when the listener is detached may still be
+  // running (a writer in this process delivers from its own thread): the destructor refuses new
+  // ones, detaches, deletes the reader and then waits until none is inside this object (a
+  // "pure virtual method called" abort was seen under a writer's flood without the wait).
   ~Reader() override {
+    closing_.store(true);
     if (reader_ != nullptr) {
       reader_->set_listener(nullptr);
       subscriber_->delete_datareader(reader_);
     }
+    while (in_flight_.load() > 0) std::this_thread::yield();
   }
   Reader(const Reader&) = delete;
   Reader& operator=(const Reader&) = delete;
@@ -140,7 +147,10 @@ class Reader : public eprosima::fastdds::dds::DataReaderListener,
   LatencyHistogram& receive_latency() override { return receive_latency_; }
   LatencyHistogram& use_age() override { return use_age_; }
 
-  void on_data_available(eprosima::fastdds::dds::DataReader* reader) override { TakeAll(reader); }
+  void on_data_available(eprosima::fastdds::dds::DataReader* reader) override {
+    const Callback c(*this);
+    if (c.open) TakeAll(reader);
+  }
 
   // Takes whatever the reader holds from the calling thread. A component's loop calls it when
   // it has waited long for an input, as a safety net for a data-available notification that
@@ -150,23 +160,42 @@ class Reader : public eprosima::fastdds::dds::DataReaderListener,
   void on_requested_deadline_missed(
       eprosima::fastdds::dds::DataReader*,
       const eprosima::fastdds::dds::RequestedDeadlineMissedStatus& status) override {
+    const Callback c(*this);
+    if (!c.open) return;
     counters_.requested_deadline_missed.store(static_cast<std::uint32_t>(status.total_count));
   }
   void on_sample_lost(eprosima::fastdds::dds::DataReader*,
                       const eprosima::fastdds::dds::SampleLostStatus& status) override {
+    const Callback c(*this);
+    if (!c.open) return;
     counters_.samples_lost.store(static_cast<std::uint32_t>(status.total_count));
   }
   void on_liveliness_changed(eprosima::fastdds::dds::DataReader*,
                              const eprosima::fastdds::dds::LivelinessChangedStatus&) override {
+    const Callback c(*this);
+    if (!c.open) return;
     counters_.liveliness_changes.fetch_add(1);
   }
   void on_subscription_matched(
       eprosima::fastdds::dds::DataReader*,
       const eprosima::fastdds::dds::SubscriptionMatchedStatus& status) override {
+    const Callback c(*this);
+    if (!c.open) return;
     counters_.matched.store(status.current_count);
   }
 
  private:
+  // Marks a callback inside this object for the destructor; open is false once it has begun.
+  struct Callback {
+    explicit Callback(Reader& r) : reader(r) {
+      reader.in_flight_.fetch_add(1);
+      open = !reader.closing_.load();
+    }
+    ~Callback() { reader.in_flight_.fetch_sub(1); }
+    Reader& reader;
+    bool open = false;
+  };
+
   // No lock of ours around take: Fast DDS holds the reader's own lock while it calls
   // on_data_available, so a lock taken here as well would invert the order against a poll
   // from another thread (a deadlock seen in lockstep runs).
@@ -208,6 +237,8 @@ class Reader : public eprosima::fastdds::dds::DataReaderListener,
   LatencyHistogram receive_latency_;
   LatencyHistogram use_age_;
   std::uint16_t own_host_ = 0;
+  std::atomic<int> in_flight_{0};
+  std::atomic<bool> closing_{false};
 };
 
 }  // namespace shipland::dds
