@@ -1,7 +1,7 @@
 # Everything on this machine: what `shipland launch` does without --deploy.
 #   shipland launch configs/paper.yaml --deploy deploy/local.yaml
 clocks: synchronised          # one machine, one clock
-transport: shm+udp            # shared memory (and data-sharing) between the processes
+transport: udp                # UDP only: one death stays one death (configs/qos/shipland_qos.xml)
 discovery:
   kind: multicast
 hosts:

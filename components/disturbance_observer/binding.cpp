@@ -61,8 +61,10 @@ int BindDisturbanceObserver(components::Component& c) {
     ok = c.RunTriggered(quad_in, [&](const sdds::Received<msg::QuadrotorState>& q) {
       const double t = q.sample.stamp().sim_time_s();
       if (!first && t - t_prev <= 0.0) return true;  // a repeated or out-of-order state
+      // Under the vehicle's own hold the command is not what was applied: hover is the
+      // nearest the observer knows.
       core::Vec4 U0_prev = sim::HoverU(s);
-      if (q.sample.command_seq() != sdds::kNoCommandSeq) {
+      if (q.sample.command_seq() != sdds::kNoCommandSeq && !q.sample.autopilot_hold()) {
         if (const auto held = command_in.AtSeq(q.sample.command_seq())) {
           U0_prev = U0_of(*held);
         } else if (const auto newest = command_in.Latest()) {

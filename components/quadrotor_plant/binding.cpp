@@ -45,6 +45,7 @@ int BindQuadrotorPlant(components::Component& c) {
   auto& command = c.In<msg::ControlCommandPubSubType>(topics::kControlCommand);
   if (!c.Start()) return 1;
 
+  std::int64_t hold_engagements = 0, hold_steps = 0;
   std::vector<std::int64_t> latency_ns;
   latency_ns.reserve(static_cast<std::size_t>(c.steps()) + 1);
   auto publish = [&](std::int64_t k) {
@@ -75,25 +76,63 @@ int BindQuadrotorPlant(components::Component& c) {
           return false;
         }
         plant.Advance(n - 1, take(*cmd), n - 1);
+        if (!plant.finite()) {
+          spdlog::error("the plant's state is not finite after step {}: stopping", n - 1);
+          return false;
+        }
       }
       publish(n);
       return true;
     });
   } else {
-    // State n, then the newest command is taken up for the step n -> n+1 (hover until the
-    // first command arrives).
+    // State n, then the newest valid command is taken up for the step n -> n+1. Without a
+    // fresh one for failsafe.plant_command_timeout_s (or before the first), the stand-in
+    // autopilot holds (AutopilotHold) until commands return. After a stall the steps that are
+    // past are integrated with what the plant holds, not published in a burst.
+    const double timeout_s = c.scenario().failsafe.plant_command_timeout_s;
     shipland::core::QuadrotorInput held = plant.HoverInput();
     std::int64_t held_k = sim::kNoCommand;
-    ok = c.RunPaced([&](std::int64_t n) {
-      publish(n);
+    std::int64_t held_at_ns = 0;
+    bool holding = false;
+    auto advance = [&](std::int64_t n) {
       const auto cmd = command.Latest();
       if (cmd && static_cast<std::int64_t>(cmd->sample.stamp().seq()) != held_k) {
         held_k = static_cast<std::int64_t>(cmd->sample.stamp().seq());
         held = take(*cmd);
+        held_at_ns = cmd->receive_steady_ns;
       }
-      if (n < c.steps()) plant.Advance(n, held, held_k);
+      const bool hold = held_k == sim::kNoCommand ||
+                        static_cast<double>(sdds::SteadyNowNs() - held_at_ns) * 1e-9 > timeout_s;
+      if (hold != holding && held_k != sim::kNoCommand) {
+        if (hold) {
+          ++hold_engagements;
+          spdlog::warn("no fresh command for {:.3f} s (failsafe.plant_command_timeout_s) at step "
+                       "{}: the autopilot holds",
+                       static_cast<double>(sdds::SteadyNowNs() - held_at_ns) * 1e-9, n);
+        } else {
+          spdlog::info("commands are back at step {}: following ControlCommand {}", n, held_k);
+        }
+      }
+      holding = hold;
+      if (hold) ++hold_steps;
+      plant.Advance(n, hold ? plant.AutopilotHold() : held, held_k, hold);
+      if (!plant.finite()) {
+        spdlog::error("the plant's state is not finite after step {} (t = {} s): stopping", n,
+                      sim::StepTime(c.scenario(), n + 1));
+        return false;
+      }
       return true;
-    });
+    };
+    ok = c.RunPaced(
+        [&](std::int64_t n) {
+          publish(n);
+          return n < c.steps() ? advance(n) : true;
+        },
+        true, advance);
+    c.SetFigure("autopilot_hold_engagements", static_cast<double>(hold_engagements));
+    c.SetFigure("autopilot_hold_steps", static_cast<double>(hold_steps));
+    c.SetFigure("stalls", static_cast<double>(c.stalls()));
+    c.SetFigure("stalled_steps", static_cast<double>(c.stalled_steps()));
   }
   if (!ok) return 1;
   ReportLatency(c, latency_ns);

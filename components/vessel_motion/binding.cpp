@@ -105,13 +105,18 @@ int BindVesselMotion(Component& c, const ReplayOverrides& overrides) {
       return publish(n);
     });
   } else {
+    // After a stall the deck has moved on: the steps past are advanced without publishing.
     ok = c.RunPaced(
         [&](std::int64_t n) {
           if (!publish(n)) return false;
           if (n < c.steps()) vessel.Advance(n);
           return true;
         },
-        !replay || src.rate > 0.0);
+        !replay || src.rate > 0.0,
+        [&](std::int64_t n) {
+          vessel.Advance(n);
+          return true;
+        });
   }
   if (!ok) return 1;
   c.Finish();

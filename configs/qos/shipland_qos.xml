@@ -4,16 +4,15 @@
      the deadline bounds the gap between two samples of a topic. -->
 <dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
   <profiles>
-    <!-- Shared memory between processes of one host, UDP to others. The shared-memory segment
-         is 16 MiB instead of Fast DDS's 512 KiB: with the default, a lockstep start (many
-         endpoints announcing themselves while transient-local histories are served) was seen
-         to overflow the segment and lose samples that reliability did not recover. -->
+    <!-- UDP only, on one host as between hosts. Measured with Debian's Fast DDS 2.9.1 on a
+         2-core machine (bare ping-pong, RTT p50): UDP best effort 44 us, shared memory 56 us,
+         data-sharing 81 us. Shared memory is not faster here, and it couples the processes'
+         fates: a process killed or stopped while it holds a segment's lock made a peer abort
+         (boost::interprocess "mutex timeout ... owner died": after SIGKILL of the plant in 2 of
+         3 runs, after a 1.5 s SIGSTOP of the controller in 1 of 4). Data-sharing has a teardown
+         infinite loop (fixed upstream after 2.9) and loses samples when a writer overtakes a
+         slow reader. One death must stay one death, so neither is used. -->
     <transport_descriptors>
-      <transport_descriptor>
-        <transport_id>shipland_shm</transport_id>
-        <type>SHM</type>
-        <segment_size>16777216</segment_size>
-      </transport_descriptor>
       <transport_descriptor>
         <transport_id>shipland_udp</transport_id>
         <type>UDPv4</type>
@@ -23,7 +22,6 @@
       <rtps>
         <name>shipland</name>
         <userTransports>
-          <transport_id>shipland_shm</transport_id>
           <transport_id>shipland_udp</transport_id>
         </userTransports>
         <useBuiltinTransports>false</useBuiltinTransports>
@@ -54,6 +52,7 @@
         <heartbeatPeriod><sec>0</sec><nanosec>50000000</nanosec></heartbeatPeriod>
       </times>
       <qos>
+        <data_sharing><kind>OFF</kind></data_sharing>
         <reliability><kind>RELIABLE</kind></reliability>
         <durability><kind>TRANSIENT_LOCAL</kind></durability>
         <deadline><period><sec>1</sec><nanosec>0</nanosec></period></deadline>
@@ -64,21 +63,24 @@
         <historyQos><kind>KEEP_ALL</kind></historyQos>
       </topic>
       <qos>
+        <data_sharing><kind>OFF</kind></data_sharing>
         <reliability><kind>RELIABLE</kind></reliability>
         <durability><kind>TRANSIENT_LOCAL</kind></durability>
         <deadline><period><sec>1</sec><nanosec>0</nanosec></period></deadline>
       </qos>
     </data_reader>
 
-    <!-- realtime: the default plant and control rate is 1 kHz (simulation.plant_dt_s and
-         control_dt_s of 1 ms); the deadline is ten periods, 10 ms. Reliable with a short
-         history, so a late sample is still delivered but a slow reader cannot stall the
-         writer for long. A scenario with another rate needs its own deadline here. -->
+    <!-- realtime: reliable with a short history, so a late sample is still delivered but a
+         slow reader cannot stall the writer for long. The deadline written here is replaced
+         by the components with the scenario's: failsafe.deadline_periods control periods, at
+         least failsafe.min_deadline_s (sim/failsafe.hpp); it applies as written to a reader
+         that does not know the scenario. -->
     <data_writer profile_name="shipland.realtime.step.writer">
       <topic>
         <historyQos><kind>KEEP_LAST</kind><depth>100</depth></historyQos>
       </topic>
       <qos>
+        <data_sharing><kind>OFF</kind></data_sharing>
         <reliability><kind>RELIABLE</kind></reliability>
         <durability><kind>VOLATILE</kind></durability>
         <deadline><period><sec>0</sec><nanosec>10000000</nanosec></period></deadline>
@@ -89,6 +91,7 @@
         <historyQos><kind>KEEP_LAST</kind><depth>100</depth></historyQos>
       </topic>
       <qos>
+        <data_sharing><kind>OFF</kind></data_sharing>
         <reliability><kind>RELIABLE</kind></reliability>
         <durability><kind>VOLATILE</kind></durability>
         <deadline><period><sec>0</sec><nanosec>10000000</nanosec></period></deadline>
@@ -101,6 +104,7 @@
         <historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos>
       </topic>
       <qos>
+        <data_sharing><kind>OFF</kind></data_sharing>
         <reliability><kind>RELIABLE</kind></reliability>
         <durability><kind>TRANSIENT_LOCAL</kind></durability>
         <deadline><period><sec>2</sec><nanosec>0</nanosec></period></deadline>
@@ -111,6 +115,7 @@
         <historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos>
       </topic>
       <qos>
+        <data_sharing><kind>OFF</kind></data_sharing>
         <reliability><kind>RELIABLE</kind></reliability>
         <durability><kind>TRANSIENT_LOCAL</kind></durability>
         <deadline><period><sec>2</sec><nanosec>0</nanosec></period></deadline>
@@ -124,6 +129,7 @@
         <historyQos><kind>KEEP_LAST</kind><depth>100</depth></historyQos>
       </topic>
       <qos>
+        <data_sharing><kind>OFF</kind></data_sharing>
         <reliability><kind>BEST_EFFORT</kind></reliability>
         <durability><kind>VOLATILE</kind></durability>
       </qos>

@@ -50,7 +50,7 @@ TEST(Deployment, LocalRunsEverythingOnOneHost) {
   const Deployment d = LoadDeploymentFile(std::string(SHIPLAND_SOURCE_DIR) + "/deploy/local.yaml");
   ASSERT_EQ(d.hosts.size(), 1u);
   EXPECT_EQ(d.On("local").size(), 5u);
-  EXPECT_EQ(d.hosts[0].transport, Transport::kShmUdp);
+  EXPECT_EQ(d.hosts[0].transport, Transport::kUdp);
   EXPECT_EQ(LocalDeployment().On("local"), d.On("local"));
 }
 

@@ -233,7 +233,9 @@ TEST(Runtime, AComponentDestroyedWhileItsInputsArePublishedReachesNothingDestroy
   std::atomic<bool> done{false};
   std::thread publisher([&] {
     msg::QuadrotorState q;
-    for (std::uint64_t k = 0; !done.load(); ++k) {
+    // Steps of the 0.1 s horizon over and over: each new reader accepts its first.
+    for (std::uint64_t n = 0; !done.load(); ++n) {
+      const std::uint64_t k = n % 100;
       sdds::StampNow(q.stamp(), k, 0.001 * static_cast<double>(k));
       writer->Publish(q);
     }

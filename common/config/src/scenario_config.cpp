@@ -182,6 +182,65 @@ void ReadController(MapReader m, core::ControllerParams& c, core::Reference& ref
   m.Finish();
 }
 
+// Every key optional: an absent one keeps its default (sim/failsafe.hpp).
+void ReadFailsafe(MapReader m, sim::FailsafeSettings& f) {
+  auto num = [&](MapReader& r, const char* key, double& v, const NumberCheck& check) {
+    if (r.Has(key)) v = r.Number(key, check);
+  };
+  num(m, "deadline_periods", f.deadline_periods, Positive());
+  num(m, "min_deadline_s", f.min_deadline_s, NonNegative());
+  num(m, "state_max_age_s", f.state_max_age_s, NonNegative());
+  num(m, "vessel_max_age_s", f.vessel_max_age_s, NonNegative());
+  num(m, "estimate_max_age_s", f.estimate_max_age_s, NonNegative());
+  num(m, "abort_after_s", f.abort_after_s, NonNegative());
+  if (m.Has("recover_samples")) {
+    const double n = m.Number("recover_samples", [](double v) {
+      return v >= 1 && v <= 1e6 && v == std::floor(v) ? std::string()
+                                                      : std::string("a whole number 1..1e6");
+    });
+    f.recover_samples = static_cast<int>(n);
+  }
+  num(m, "estimate_decay_s", f.estimate_decay_s, NonNegative());
+  num(m, "hold_clearance_m", f.hold_clearance_m, NonNegative());
+  num(m, "abort_height_m", f.abort_height_m, NonNegative());
+  num(m, "hold_gain_per_s", f.hold_gain_per_s, Positive());
+  num(m, "heave_margin_m", f.heave_margin_m, NonNegative());
+  num(m, "heave_window_s", f.heave_window_s, Positive());
+  num(m, "plant_command_timeout_s", f.plant_command_timeout_s, Positive());
+  if (m.Has("envelope")) {
+    MapReader e = m.Map("envelope");
+    sim::SampleEnvelope& v = f.envelope;
+    num(e, "max_abs_position_m", v.max_abs_position_m, Positive());
+    num(e, "max_abs_altitude_m", v.max_abs_altitude_m, Positive());
+    num(e, "max_abs_heave_m", v.max_abs_heave_m, Positive());
+    num(e, "max_abs_tilt_rad", v.max_abs_tilt_rad, Positive());
+    num(e, "max_abs_heading_rad", v.max_abs_heading_rad, Positive());
+    num(e, "max_abs_speed_mps", v.max_abs_speed_mps, Positive());
+    num(e, "max_abs_rate_radps", v.max_abs_rate_radps, Positive());
+    num(e, "max_abs_accel", v.max_abs_accel, Positive());
+    num(e, "max_abs_estimate", v.max_abs_estimate, Positive());
+    num(e, "max_abs_U0", v.max_abs_U0, Positive());
+    if (e.Has("seq_lead_steps")) {
+      v.seq_lead_steps = static_cast<std::int64_t>(e.Number("seq_lead_steps", [](double x) {
+        return x >= 0 && x <= 1e9 && x == std::floor(x) ? std::string()
+                                                        : std::string("a whole number 0..1e9");
+      }));
+    }
+    e.Finish();
+  }
+  if (m.Has("relative_envelope")) {
+    MapReader e = m.Map("relative_envelope");
+    sim::RelativeEnvelope& v = f.relative;
+    num(e, "max_abs_altitude_m", v.max_abs_altitude_m, Positive());
+    num(e, "max_abs_tilt_error_rad", v.max_abs_tilt_error_rad, Positive());
+    num(e, "max_abs_heading_error_rad", v.max_abs_heading_error_rad, Positive());
+    num(e, "max_abs_climb_mps", v.max_abs_climb_mps, Positive());
+    num(e, "max_abs_rate_error_radps", v.max_abs_rate_error_radps, Positive());
+    e.Finish();
+  }
+  m.Finish();
+}
+
 // check_files: referenced files must exist (not so for a scenario read back from a recording).
 ScenarioConfig Parse(const YAML::Node& root, const std::string& source, bool check_files) {
   ScenarioConfig out;
@@ -219,6 +278,7 @@ ScenarioConfig Parse(const YAML::Node& root, const std::string& source, bool che
   }
   ReadDisturbance(top.Map("disturbance"), s.vessel_disturbance, s.quadrotor_disturbance);
   ReadController(top.Map("controller"), s.controller, s.reference);
+  if (top.Has("failsafe")) ReadFailsafe(top.Map("failsafe"), s.failsafe);
   MapReader obs = top.Map("observer");
   s.observer.L = obs.Vector<4>("L", Positive());
   obs.Finish();

@@ -180,6 +180,7 @@ msg::QuadrotorState StateMsgOf(const sim::QuadrotorSample& q) {
   msg::QuadrotorState m = ToMsg(q.state);
   m.command_seq(q.command_k == sim::kNoCommand ? kNoCommandSeq
                                                : static_cast<std::uint64_t>(q.command_k));
+  m.autopilot_hold(q.autopilot_hold);
   return Stamped(m, q.k, q.t_s);
 }
 msg::QuadrotorTruth TruthMsgOf(const sim::QuadrotorSample& q) {
@@ -196,6 +197,7 @@ msg::LandingStatus StatusMsgOf(const sim::CommandSample& c) {
   m.e1(Arr<4>(c.e1));
   m.e2(Arr<4>(c.e2));
   m.within_touchdown_band(c.within_touchdown_band);
+  m.flight_mode(static_cast<std::uint8_t>(c.mode));
   return Stamped(m, c.k, c.t_s);
 }
 sim::QuadrotorSample QuadrotorSampleFromMsg(const msg::QuadrotorState& m) {
@@ -205,6 +207,7 @@ sim::QuadrotorSample QuadrotorSampleFromMsg(const msg::QuadrotorState& m) {
   q.state = QuadrotorStateFromMsg(m);
   q.command_k = m.command_seq() == kNoCommandSeq ? sim::kNoCommand
                                                  : static_cast<std::int64_t>(m.command_seq());
+  q.autopilot_hold = m.autopilot_hold();
   return q;
 }
 

@@ -53,7 +53,7 @@ std::string HostAddress(const config::HostConfig& h) {
 }
 
 bool NeedsOwnProfiles(const config::HostConfig& h) {
-  return h.transport == config::Transport::kUdp ||
+  return h.transport == config::Transport::kShmUdp ||
          h.discovery.kind == config::DiscoveryConfig::Kind::kServer;
 }
 
@@ -66,22 +66,27 @@ void WriteHostProfiles(const std::string& base_xml, const config::HostConfig& h,
   XMLElement* dds = doc.FirstChildElement("dds");
   XMLElement* profiles = dds ? dds->FirstChildElement("profiles") : nullptr;
   if (profiles == nullptr) throw std::runtime_error(base_xml + ": no <dds><profiles>");
-  const bool udp = h.transport == config::Transport::kUdp;
+  const bool shm = h.transport == config::Transport::kShmUdp;
+  if (shm) {
+    // The project's profiles are UDP only: add the shared-memory transport (a 16 MiB segment:
+    // with Fast DDS's 512 KiB a lockstep start was seen to overflow it and lose samples).
+    XMLElement* descriptors = Child(profiles, "transport_descriptors");
+    XMLElement* d = descriptors->InsertNewChildElement("transport_descriptor");
+    AddText(d, "transport_id", "shipland_shm");
+    AddText(d, "type", "SHM");
+    AddText(d, "segment_size", "16777216");
+  }
   bool participant_found = false;
   for (XMLElement* e = profiles->FirstChildElement(); e != nullptr; e = e->NextSiblingElement()) {
     const std::string tag = e->Name();
     if (tag == "participant" && e->Attribute("profile_name", "shipland.participant")) {
       participant_found = true;
       XMLElement* rtps = Child(e, "rtps");
-      if (udp) {
+      if (shm) {
         XMLElement* transports = Child(rtps, "userTransports");
-        for (XMLElement* id = transports->FirstChildElement("transport_id"); id != nullptr;) {
-          XMLElement* next = id->NextSiblingElement("transport_id");
-          if (id->GetText() != nullptr && std::string(id->GetText()) == "shipland_shm") {
-            transports->DeleteChild(id);
-          }
-          id = next;
-        }
+        XMLElement* id = doc.NewElement("transport_id");
+        id->SetText("shipland_shm");
+        transports->InsertFirstChild(id);
       }
       if (h.discovery.kind == config::DiscoveryConfig::Kind::kServer) {
         XMLElement* dc = Child(Child(rtps, "builtin"), "discovery_config");
@@ -97,10 +102,10 @@ void WriteHostProfiles(const std::string& base_xml, const config::HostConfig& h,
         AddText(v4, "address", server_address);
         AddText(v4, "port", std::to_string(h.discovery.server_port));
       }
-    } else if (udp && (tag == "data_writer" || tag == "data_reader")) {
+    } else if (shm && (tag == "data_writer" || tag == "data_reader")) {
       XMLElement* sharing = Child(Child(e, "qos"), "data_sharing");
       sharing->DeleteChildren();
-      AddText(sharing, "kind", "OFF");
+      AddText(sharing, "kind", "AUTOMATIC");
     }
   }
   if (!participant_found) {

@@ -81,6 +81,7 @@ const Codec<msg::QuadrotorState>& QuadrotorStateCodec() {
     SHIPLAND_ARRAY(T, k.fields, V_B_mps, 3);
     SHIPLAND_ARRAY(T, k.fields, Omega_B_radps, 3);
     k.fields.push_back(SHIPLAND_SCALAR(T, command_seq));
+    k.fields.push_back(SHIPLAND_SCALAR(T, autopilot_hold));
     return k;
   }();
   return c;
@@ -133,6 +134,7 @@ const Codec<msg::LandingStatus>& LandingStatusCodec() {
     SHIPLAND_ARRAY(T, k.fields, e1, 4);
     SHIPLAND_ARRAY(T, k.fields, e2, 4);
     k.fields.push_back(SHIPLAND_SCALAR(T, within_touchdown_band));
+    k.fields.push_back(SHIPLAND_SCALAR(T, flight_mode));
     return k;
   }();
   return c;

@@ -15,6 +15,7 @@
 #include "ShiplandTypesPubSubTypes.h"
 #include "codecs.hpp"
 #include "shipland/config/scenario_config.hpp"
+#include "shipland/dds/validation.hpp"
 #include "shipland/dds/clock.hpp"
 #include "shipland/dds/conversions.hpp"
 #include "shipland/dds/endpoints.hpp"
@@ -64,7 +65,9 @@ std::string InputsJson(const msg::ComponentStatus& s) {
                       {"latency_cross_host", in.latency_cross_host()},
                       {"age_hist", in.age_hist()},
                       {"age_max_us", in.age_max_us()},
-                      {"age_cross_host", in.age_cross_host()}});
+                      {"age_cross_host", in.age_cross_host()},
+                      {"refused", in.refused()},
+                      {"last_refusal", in.last_refusal().to_string()}});
   }
   return inputs.dump();
 }
@@ -232,7 +235,11 @@ class Recorder {
           for (const auto& f : c->fields) row.values.push_back(f.get(r.sample));
           std::lock_guard<std::mutex> lock(mutex_);
           queue_.push_back(std::move(row));
-        });
+        },
+        nullptr, dds::MakeStepGate<Sample>(codec.topic, config_.scenario),
+        mode_ == "lockstep" ? 0.0
+                            : sim::StepDeadlineS(config_.scenario.failsafe,
+                                                 config_.scenario.sim.control_dt_s));
     readers_.push_back(std::move(reader));
   }
 

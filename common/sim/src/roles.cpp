@@ -1,5 +1,6 @@
 #include "shipland/sim/roles.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include "shipland/core/checks.hpp"
@@ -81,6 +82,7 @@ QuadrotorPlantRole::QuadrotorPlantRole(const Scenario& s)
 void QuadrotorPlantRole::Reset() {
   plant_.Reset(s_.quadrotor_initial);
   command_k_ = kNoCommand;
+  autopilot_hold_ = false;
 }
 
 QuadrotorSample QuadrotorPlantRole::Output(std::int64_t k) const {
@@ -90,18 +92,43 @@ QuadrotorSample QuadrotorPlantRole::Output(std::int64_t k) const {
   q.state = plant_.state();
   q.truth = plant_.DisturbanceAt(q.t_s);
   q.command_k = command_k_;
+  q.autopilot_hold = autopilot_hold_;
   return q;
 }
 
 void QuadrotorPlantRole::Advance(std::int64_t k, const core::QuadrotorInput& input,
-                                 std::int64_t command_k) {
+                                 std::int64_t command_k, bool autopilot_hold) {
   const int sub = s_.PlantStepsPerControlStep();
   for (int j = 0; j < sub; ++j) plant_.Step(PlantTime(s_, k, j), s_.sim.plant_dt_s, input);
   command_k_ = command_k;
+  autopilot_hold_ = autopilot_hold;
 }
 
 core::QuadrotorInput QuadrotorPlantRole::HoverInput() const {
   return core::ThrustTorqueFromInput(s_.quadrotor, s_.quadrotor_initial.eta_rad, HoverU(s_));
+}
+
+core::QuadrotorInput QuadrotorPlantRole::AutopilotHold() const {
+  // Gains of the stand-in autopilot: attitude 4 /s^2 and 3 /s, climb rate 1 /s.
+  constexpr double kAttitude = 4.0, kRate = 3.0, kClimb = 1.0;
+  const core::QuadrotorState& x = plant_.state();
+  const core::Vec3 v_E = core::BodyToEarth(x.eta_rad) * x.V_B_mps;
+  const double n = std::max(std::cos(x.eta_rad[0]) * std::cos(x.eta_rad[1]), 0.3);
+  const double g = s_.quadrotor.gravity_mps2;
+  core::Vec4 U;
+  U[0] = std::clamp(g - kClimb * v_E[2], 0.0, 2.0 * g);
+  U[1] = -kAttitude * x.eta_rad[0] - kRate * x.Omega_B_radps[0];
+  U[2] = -kAttitude * x.eta_rad[1] - kRate * x.Omega_B_radps[1];
+  U[3] = -kRate * x.Omega_B_radps[2];
+  core::QuadrotorInput in = core::ThrustTorqueFromInput(s_.quadrotor, x.eta_rad, U);
+  in.F_total_N = s_.quadrotor.mass_kg * U[0] / n;
+  return in;
+}
+
+bool QuadrotorPlantRole::finite() const {
+  const core::QuadrotorState& x = plant_.state();
+  return x.p_E_m.allFinite() && x.eta_rad.allFinite() && x.V_B_mps.allFinite() &&
+         x.Omega_B_radps.allFinite();
 }
 
 // --- disturbance_observer --------------------------------------------------------------------
@@ -131,7 +158,73 @@ EstimateSample ObserverRole::Step(const QuadrotorSample& q, const core::VesselKi
 
 // --- landing_controller ----------------------------------------------------------------------
 
-ControllerRole::ControllerRole(const Scenario& s) : s_(Checked(s)), controller_(s.controller) {}
+namespace {
+core::ControllerParams HoldParams(const Scenario& s) {
+  core::RequirePositive("failsafe.hold_gain_per_s", s.failsafe.hold_gain_per_s);
+  core::ControllerParams p = s.controller;
+  p.k1[0] = s.failsafe.hold_gain_per_s;
+  p.k2[0] = std::max(p.k2[0], 2.0 * s.failsafe.hold_gain_per_s);
+  return p;
+}
+}  // namespace
+
+ControllerRole::ControllerRole(const Scenario& s)
+    : s_(Checked(s)),
+      controller_(s.controller),
+      hold_controller_(HoldParams(s)),
+      ladder_(s.failsafe, s.sim.control_dt_s),
+      deck_(s.failsafe) {}
+
+std::optional<ModeTransition> ControllerRole::Watch(double now_s,
+                                                   const FlightModeLadder::Views& views) {
+  std::optional<ModeTransition> t = ladder_.Update(now_s, views);
+  if (t && t->from == FlightMode::kTracking) degraded_since_s_ = now_s;
+  return t;
+}
+
+void ControllerRole::Reset() {
+  ladder_ = FlightModeLadder(s_.failsafe, s_.sim.control_dt_s);
+  deck_ = DeckBound(s_.failsafe);
+  last_good_Dhat_ = core::Vec4::Zero();
+  degraded_since_s_ = 0.0;
+}
+
+FlightModeLadder::Views ControllerRole::FreshViews(std::int64_t k) {
+  InputView v;
+  v.heard = true;
+  v.newest_seq = k;
+  return FlightModeLadder::Views{v, v, v};
+}
+
+CommandSample ControllerRole::Step(const Inputs& in, std::optional<ModeTransition>* transition) {
+  std::optional<ModeTransition> t = ladder_.Update(in.now_s, in.views);
+  if (t && t->from == FlightMode::kTracking) degraded_since_s_ = in.now_s;
+  if (in.vessel_new && ladder_.vessel_health().healthy()) deck_.Add(in.now_s, *in.vessel);
+  auto run = [&](FlightMode mode) {
+    core::Vec4 Dhat;
+    if (mode == FlightMode::kTracking && in.Dhat != nullptr) {
+      Dhat = *in.Dhat;
+      last_good_Dhat_ = Dhat;
+    } else {
+      Dhat = last_good_Dhat_ * EstimateDecay(s_.failsafe, in.now_s - degraded_since_s_);
+    }
+    const bool held = mode == FlightMode::kHoldClear || mode == FlightMode::kAbort;
+    return StepInMode(mode, *in.q, held && deck_.known() ? deck_.HeldDeck(in.now_s) : *in.vessel,
+                      Dhat);
+  };
+  CommandSample c = run(ladder_.mode());
+  if (!c.outside_envelope.empty()) {
+    if (auto d = ladder_.Diverged(in.now_s, c.outside_envelope)) {
+      if (d->from == FlightMode::kTracking) degraded_since_s_ = in.now_s;
+      t = d;
+      const std::string why = c.outside_envelope;
+      c = run(FlightMode::kAbort);
+      c.outside_envelope = why;
+    }
+  }
+  if (transition != nullptr) *transition = t;
+  return c;
+}
 
 CommandSample ControllerRole::Step(std::int64_t k, const core::RelativeState& rel,
                                    const core::QuadrotorState& x1, const core::Vec4& Dhat) const {
@@ -143,12 +236,37 @@ CommandSample ControllerRole::Step(std::int64_t k, const core::RelativeState& re
   c.e1 = rel.e1;
   c.e2 = rel.e2;
   c.within_touchdown_band = std::abs(rel.e1[0]) < kTouchdownBand_m;
+  c.outside_envelope = OutsideEnvelope(s_.failsafe.relative, rel);
   return c;
 }
 
 CommandSample ControllerRole::Step(const QuadrotorSample& q, const core::VesselKinematics& v,
                                    const core::Vec4& Dhat) const {
   return Step(q.k, core::ComputeRelative(s_.quadrotor, q.state, v), q.state, Dhat);
+}
+
+CommandSample ControllerRole::StepInMode(FlightMode mode, const QuadrotorSample& q,
+                                         const core::VesselKinematics& v,
+                                         const core::Vec4& Dhat) const {
+  if (mode == FlightMode::kTracking || mode == FlightMode::kNoEstimate) {
+    CommandSample c = Step(q, v, Dhat);
+    c.mode = mode;
+    return c;
+  }
+  const core::RelativeState rel = core::ComputeRelative(s_.quadrotor, q.state, v);
+  core::Reference ref;
+  ref.e1d[0] =
+      mode == FlightMode::kAbort ? s_.failsafe.abort_height_m : s_.failsafe.hold_clearance_m;
+  CommandSample c;
+  c.k = q.k;
+  c.t_s = StepTime(s_, q.k);
+  c.control = hold_controller_.Compute(rel, Dhat, ref);
+  c.input = core::ThrustTorqueFromInput(s_.quadrotor, q.state.eta_rad, c.control.U);
+  c.e1 = rel.e1;
+  c.e2 = rel.e2;
+  c.mode = mode;
+  c.outside_envelope = OutsideEnvelope(s_.failsafe.relative, rel);
+  return c;
 }
 
 core::Vec4 TrueLumpedDisturbance(const Scenario& s, const core::Vec3& eta1_rad,

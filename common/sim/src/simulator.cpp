@@ -34,6 +34,7 @@ void Simulator::Reset() {
   vessel_.Reset();
   plant_.Reset();
   observer_.Reset();
+  controller_.Reset();
   record_ = StepRecord{};
   Close(0, core::Vec4::Zero());
 }
@@ -57,7 +58,16 @@ void Simulator::Close(std::int64_t k, const core::Vec4& U0_prev) {
   // One relative model for both air-side roles (each computes the same from its inputs).
   record_.rel = core::ComputeRelative(scenario_.quadrotor, q.state, v.kinematics);
   record_.Dhat = observer_.Step(k, record_.rel, U0_prev, scenario_.sim.control_dt_s).Dhat;
-  const CommandSample c = controller_.Step(k, record_.rel, q.state, record_.Dhat);
+  // Nothing is ever stale in one process: the ladder stays at TRACKING unless the loop leaves
+  // the relative envelope.
+  ControllerRole::Inputs in;
+  in.now_s = q.t_s;
+  in.views = ControllerRole::FreshViews(k);
+  in.q = &q;
+  in.vessel = &v.kinematics;
+  in.vessel_new = true;
+  in.Dhat = &record_.Dhat;
+  const CommandSample c = controller_.Step(in, nullptr);
   record_.control = c.control;
   record_.input = c.input;
   record_.D =

@@ -166,18 +166,58 @@ bool Component::RunLockstep(const std::function<bool(std::int64_t)>& step) {
   return true;
 }
 
-bool Component::RunPaced(const std::function<bool(std::int64_t)>& step, bool paced) {
-  const auto period = std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+bool Component::RunPaced(const std::function<bool(std::int64_t)>& step, bool paced,
+                         const std::function<bool(std::int64_t)>& skip) {
+  using Clock = std::chrono::steady_clock;
+  const auto period = std::chrono::duration_cast<Clock::duration>(
       std::chrono::duration<double>(config_.scenario.sim.control_dt_s));
-  auto next = std::chrono::steady_clock::now();
+  const auto t0 = Clock::now();
   for (std::int64_t n = 0; n <= steps() && !StopRequested(); ++n) {
     if (paced) {
-      std::this_thread::sleep_until(next);
-      next += period;
+      const auto due = t0 + n * period;
+      const auto now = Clock::now();
+      if (now < due) {
+        std::this_thread::sleep_until(due);
+      } else if (skip && now - due > 2 * period) {
+        // A stall: the step due now is where the vehicles are; the ones in between pass
+        // without being published.
+        const std::int64_t now_step = std::min<std::int64_t>((now - t0) / period, steps());
+        if (now_step > n) {
+          ++stalls_;
+          stalled_steps_ += now_step - n;
+          spdlog::warn("{}: stalled for {:.1f} ms: {} step(s) integrated without publishing",
+                       name_, std::chrono::duration<double, std::milli>(now - due).count(),
+                       now_step - n);
+          for (; n < now_step; ++n) {
+            if (!skip(n)) return false;
+          }
+        }
+      }
     }
     if (!step(n)) return false;
   }
   return true;
+}
+
+bool Component::RunWoken(const std::function<Loop()>& step, std::chrono::nanoseconds tick) {
+  auto backlog = [this] {
+    for (const auto& in : inputs_) {
+      if (in->spec().trigger && in->HasBacklog()) return true;
+    }
+    return false;
+  };
+  for (;;) {
+    signal_.WaitFor([&] { return g_stop.load() || backlog(); }, tick);
+    if (g_stop.load()) return true;
+    switch (step()) {
+      case Loop::kContinue:
+        break;
+      case Loop::kDone:
+        return true;
+      case Loop::kFailed:
+        return false;
+    }
+  }
 }
 
 void Component::PublishStatus(msg::ComponentState state) {
@@ -227,6 +267,8 @@ void Component::PublishStatus(msg::ComponentState state) {
     std::copy(age.counts.begin(), age.counts.end(), i.age_hist().begin());
     i.age_max_us(age.max_us);
     i.age_cross_host(age.cross_host);
+    for (int k = 0; k < dds::kRefusalReasons; ++k) i.refused()[k] = counters.refused[k].load();
+    i.last_refusal(counters.LastRefusal().substr(0, 120));
     all_heard = all_heard && i.heard();
     if (i.heard() && now_ns - in->LastReceiveSteadyNs() > kSilentAfter_ns) any_silent = true;
     s.inputs().push_back(i);

@@ -33,7 +33,7 @@ struct HostConfig {
   std::string name;
   std::string address;         // IPv4, or empty
   std::string interface_name;  // or a network interface whose IPv4 address is meant
-  Transport transport = Transport::kShmUdp;
+  Transport transport = Transport::kUdp;  // the measured choice (configs/qos/shipland_qos.xml)
   DiscoveryConfig discovery;
   std::string log_dir = "logs";  // relative to the launch's --out unless absolute
 };

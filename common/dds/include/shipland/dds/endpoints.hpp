@@ -18,6 +18,7 @@
 #include <optional>
 #include <string>
 #include <thread>
+#include <memory>
 #include <type_traits>
 #include <utility>
 
@@ -28,15 +29,28 @@
 
 namespace shipland::dds {
 
+inline eprosima::fastrtps::Duration_t DurationOf(double s) {
+  const auto sec = static_cast<std::int32_t>(s);
+  return eprosima::fastrtps::Duration_t(sec, static_cast<std::uint32_t>((s - sec) * 1e9));
+}
+
 template <typename PubSubType>
 class Writer : public eprosima::fastdds::dds::DataWriterListener,
                public SampleWriter<typename PubSubType::type> {
  public:
   using Sample = typename PubSubType::type;
 
-  Writer(Participant& p, const std::string& topic, const std::string& profile) : topic_(topic) {
-    writer_ =
-        p.publisher()->create_datawriter_with_profile(p.GetTopic<PubSubType>(topic), profile, this);
+  // deadline_s > 0 replaces the profile's deadline (the scenario's rate decides it).
+  Writer(Participant& p, const std::string& topic, const std::string& profile,
+         double deadline_s = 0.0)
+      : topic_(topic) {
+    eprosima::fastdds::dds::DataWriterQos qos;
+    if (p.publisher()->get_datawriter_qos_from_profile(profile, qos) !=
+        eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
+      throw DdsError("no QoS profile '" + profile + "' for a writer of " + topic);
+    }
+    if (deadline_s > 0.0) qos.deadline().period = DurationOf(deadline_s);
+    writer_ = p.publisher()->create_datawriter(p.GetTopic<PubSubType>(topic), qos, this);
     if (writer_ == nullptr) {
       throw DdsError("cannot create a writer for " + topic + " from QoS profile '" + profile + "'");
     }
@@ -99,18 +113,27 @@ class Reader : public eprosima::fastdds::dds::DataReaderListener,
   // it must only hand the sample off (the recorder queues it).
   using Tap = typename SampleReader<Sample>::Tap;
 
+  // gate, where given, checks every sample before anything else sees it (validation.hpp);
+  // deadline_s > 0 replaces the profile's deadline (the scenario's rate decides it).
   Reader(Participant& p, const std::string& topic, const std::string& profile, Tap tap = nullptr,
-         Signal* signal = nullptr)
+         Signal* signal = nullptr, std::unique_ptr<SampleGate<Sample>> gate = nullptr,
+         double deadline_s = 0.0)
       : topic_(topic),
         tap_(std::move(tap)),
         signal_(signal),
+        gate_(std::move(gate)),
         subscriber_(p.subscriber()),
         own_host_(HostIdOf(p.get()->guid().guidPrefix)) {
     // The listener may be called before create_datareader returns (a writer in this process
     // delivers as soon as they match): everything it reads is set above, and it takes from
     // the DataReader it is handed, not from reader_ (seen as a SIGSEGV under a writer's flood).
-    reader_ =
-        subscriber_->create_datareader_with_profile(p.GetTopic<PubSubType>(topic), profile, this);
+    eprosima::fastdds::dds::DataReaderQos qos;
+    if (subscriber_->get_datareader_qos_from_profile(profile, qos) !=
+        eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
+      throw DdsError("no QoS profile '" + profile + "' for a reader of " + topic);
+    }
+    if (deadline_s > 0.0) qos.deadline().period = DurationOf(deadline_s);
+    reader_ = subscriber_->create_datareader(p.GetTopic<PubSubType>(topic), qos, this);
     if (reader_ == nullptr) {
       throw DdsError("cannot create a reader for " + topic + " from QoS profile '" + profile + "'");
     }
@@ -141,6 +164,14 @@ class Reader : public eprosima::fastdds::dds::DataReaderListener,
       const std::int64_t age_ns = here ? SteadyNowNs() - r.sample.stamp().publish_steady_ns()
                                        : SystemNowNs() - r.sample.stamp().publish_system_ns();
       use_age_.Record(age_ns, !here);
+    }
+  }
+  std::int64_t AgeNs(const Received<Sample>& r) const override {
+    if constexpr (HasStamp<Sample>::value) {
+      return r.writer_host == own_host_ ? SteadyNowNs() - r.sample.stamp().publish_steady_ns()
+                                        : SystemNowNs() - r.sample.stamp().publish_system_ns();
+    } else {
+      return SteadyNowNs() - r.receive_steady_ns;
     }
   }
   // Publish -> receive of every per-step sample taken, and publish -> use of those marked used.
@@ -182,6 +213,11 @@ class Reader : public eprosima::fastdds::dds::DataReaderListener,
     const Callback c(*this);
     if (!c.open) return;
     counters_.matched.store(status.current_count);
+    if (gate_ && status.current_count_change < 0) {
+      WriterId w{};
+      for (std::size_t i = 0; i < w.size(); ++i) w[i] = status.last_publication_handle.value[i];
+      gate_->WriterGone(w);
+    }
   }
 
  private:
@@ -207,7 +243,17 @@ class Reader : public eprosima::fastdds::dds::DataReaderListener,
       if (!info.valid_data) continue;
       r.receive_system_ns = SystemNowNs();
       r.receive_steady_ns = SteadyNowNs();
-      r.writer_host = HostIdOf(info.sample_identity.writer_guid().guidPrefix);
+      const auto& guid = info.sample_identity.writer_guid();
+      r.writer_host = HostIdOf(guid.guidPrefix);
+      for (std::size_t i = 0; i < 12; ++i) r.writer[i] = guid.guidPrefix.value[i];
+      for (std::size_t i = 0; i < 4; ++i) r.writer[12 + i] = guid.entityId.value[i];
+      if (gate_) {
+        std::string field;
+        if (const auto why = gate_->Check(r, &field)) {
+          counters_.Refused(*why, field);
+          continue;
+        }
+      }
       if constexpr (HasStamp<Sample>::value) {
         const bool here = r.writer_host == own_host_;
         receive_latency_.Record(here ? r.receive_steady_ns - r.sample.stamp().publish_steady_ns()
@@ -230,6 +276,7 @@ class Reader : public eprosima::fastdds::dds::DataReaderListener,
   std::string topic_;
   Tap tap_;
   Signal* signal_;
+  std::unique_ptr<SampleGate<Sample>> gate_;
   eprosima::fastdds::dds::Subscriber* subscriber_ = nullptr;
   eprosima::fastdds::dds::DataReader* reader_ = nullptr;
   Mailbox<Sample> mailbox_;

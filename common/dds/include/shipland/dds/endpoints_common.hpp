@@ -3,12 +3,14 @@
 // signal that wakes a component's loop.
 #pragma once
 
+#include <array>
 #include <atomic>
 #include <chrono>
 #include <condition_variable>
 #include <cstdint>
 #include <mutex>
 #include <optional>
+#include <string>
 #include <type_traits>
 #include <utility>
 
@@ -23,12 +25,54 @@ struct WriterCounters {
   std::atomic<std::int32_t> matched{0};
 };
 
+// Why a reader refused a sample (dds/validation.hpp); the order is InputStatus.refused's.
+enum class Refusal : int {
+  kNotFinite = 0,    // a field is NaN or infinite
+  kOutOfEnvelope,    // a field outside the physical envelope of its type
+  kSeqRepeated,      // the seq of the previous sample again
+  kSeqBackwards,     // a seq before the previous sample's
+  kSeqJump,          // further ahead than the time since the previous sample allows
+  kTimeMismatch,     // sim_time_s is not the time of step seq
+  kForeignWriter,    // not the writer the reader locked onto
+};
+inline constexpr int kRefusalReasons = 7;
+inline const char* ToString(Refusal r) {
+  static const char* names[kRefusalReasons] = {"not_finite",    "out_of_envelope",
+                                               "seq_repeated",  "seq_backwards",
+                                               "seq_jump",      "time_mismatch",
+                                               "foreign_writer"};
+  return names[static_cast<int>(r)];
+}
+
+// A writer as the reader sees it: its GUID (16 bytes; the loopback numbers its writers).
+using WriterId = std::array<std::uint8_t, 16>;
+
 struct ReaderCounters {
+  std::array<std::atomic<std::uint32_t>, kRefusalReasons> refused{};
+  // Counts a refusal and keeps its text ("seq_jump: seq = ... ").
+  void Refused(Refusal why, const std::string& field) {
+    refused[static_cast<int>(why)].fetch_add(1, std::memory_order_relaxed);
+    std::lock_guard<std::mutex> lock(refusal_mutex_);
+    last_refusal_ = std::string(ToString(why)) + ": " + field;
+  }
+  std::uint64_t RefusedTotal() const {
+    std::uint64_t n = 0;
+    for (const auto& r : refused) n += r.load(std::memory_order_relaxed);
+    return n;
+  }
+  std::string LastRefusal() const {
+    std::lock_guard<std::mutex> lock(refusal_mutex_);
+    return last_refusal_;
+  }
   std::atomic<std::uint64_t> received{0};
   std::atomic<std::uint32_t> requested_deadline_missed{0};
   std::atomic<std::uint32_t> samples_lost{0};
   std::atomic<std::uint32_t> liveliness_changes{0};
   std::atomic<std::int32_t> matched{0};
+
+ private:
+  mutable std::mutex refusal_mutex_;
+  std::string last_refusal_;
 };
 
 // What a reader hands to its consumer: the sample and when it arrived on this host.
@@ -39,6 +83,19 @@ struct Received {
   std::int64_t receive_steady_ns = 0;
   // Bytes 2-3 of the writer's GUID prefix: the host that Fast DDS names the writer's machine by.
   std::uint16_t writer_host = 0;
+  WriterId writer{};
+};
+
+// What a reader checks before a sample reaches anything (validation.hpp has the rules). Check
+// runs on the delivering thread; it returns the reason of a refusal, with *field (where given)
+// the offending field and its value as text.
+template <typename Sample>
+class SampleGate {
+ public:
+  virtual ~SampleGate() = default;
+  virtual std::optional<Refusal> Check(const Received<Sample>& r, std::string* field) = 0;
+  // The writer is gone (unmatched): the reader may lock onto another.
+  virtual void WriterGone(const WriterId& writer) = 0;
 };
 
 // True for sample types with a step stamp (every per-step type).

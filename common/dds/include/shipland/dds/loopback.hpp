@@ -33,10 +33,11 @@ class LoopbackBus {
     return std::make_unique<Writer<Sample>>(*this, topic);
   }
   template <typename Sample>
-  std::unique_ptr<SampleReader<Sample>> MakeReader(const std::string& topic,
-                                                   typename SampleReader<Sample>::Tap tap,
-                                                   Signal* signal) {
-    return std::make_unique<Reader<Sample>>(*this, topic, std::move(tap), signal);
+  std::unique_ptr<SampleReader<Sample>> MakeReader(
+      const std::string& topic, typename SampleReader<Sample>::Tap tap, Signal* signal,
+      std::unique_ptr<SampleGate<Sample>> gate = nullptr) {
+    return std::make_unique<Reader<Sample>>(*this, topic, std::move(tap), signal,
+                                            std::move(gate));
   }
 
   template <typename Sample>
@@ -44,6 +45,8 @@ class LoopbackBus {
    public:
     Writer(LoopbackBus& bus, std::string topic) : bus_(bus), topic_(std::move(topic)) {
       std::lock_guard<std::mutex> lock(bus_.mutex_);
+      const std::uint64_t n = ++bus_.writers_made_;
+      for (int i = 0; i < 8; ++i) id_[8 + i] = static_cast<std::uint8_t>(n >> (8 * (7 - i)));
       Channel& ch = bus_.ChannelOf<Sample>(topic_);
       ch.writers.push_back(&counters_);
       counters_.matched.store(static_cast<std::int32_t>(ch.readers.size()));
@@ -53,12 +56,16 @@ class LoopbackBus {
       std::lock_guard<std::mutex> lock(bus_.mutex_);
       Channel& ch = bus_.ChannelOf<Sample>(topic_);
       ch.writers.erase(std::find(ch.writers.begin(), ch.writers.end(), &counters_));
-      for (void* r : ch.readers) static_cast<Reader<Sample>*>(r)->counters_.matched.fetch_sub(1);
+      for (void* r : ch.readers) {
+        auto* reader = static_cast<Reader<Sample>*>(r);
+        reader->counters_.matched.fetch_sub(1);
+        if (reader->gate_) reader->gate_->WriterGone(id_);
+      }
     }
     bool Publish(Sample& sample) override {
       std::lock_guard<std::mutex> lock(bus_.mutex_);
       for (void* r : bus_.ChannelOf<Sample>(topic_).readers) {
-        static_cast<Reader<Sample>*>(r)->Deliver(sample);
+        static_cast<Reader<Sample>*>(r)->Deliver(sample, id_);
       }
       counters_.published.fetch_add(1, std::memory_order_relaxed);
       return true;
@@ -71,14 +78,20 @@ class LoopbackBus {
     LoopbackBus& bus_;
     std::string topic_;
     WriterCounters counters_;
+    WriterId id_{};
   };
 
   template <typename Sample>
   class Reader final : public SampleReader<Sample> {
    public:
     using Tap = typename SampleReader<Sample>::Tap;
-    Reader(LoopbackBus& bus, std::string topic, Tap tap, Signal* signal)
-        : bus_(bus), topic_(std::move(topic)), tap_(std::move(tap)), signal_(signal) {
+    Reader(LoopbackBus& bus, std::string topic, Tap tap, Signal* signal,
+           std::unique_ptr<SampleGate<Sample>> gate)
+        : bus_(bus),
+          topic_(std::move(topic)),
+          tap_(std::move(tap)),
+          signal_(signal),
+          gate_(std::move(gate)) {
       std::lock_guard<std::mutex> lock(bus_.mutex_);
       Channel& ch = bus_.ChannelOf<Sample>(topic_);
       ch.readers.push_back(this);
@@ -99,17 +112,32 @@ class LoopbackBus {
         use_age_.Record(SteadyNowNs() - r.sample.stamp().publish_steady_ns(), false);
       }
     }
+    std::int64_t AgeNs(const Received<Sample>& r) const override {
+      if constexpr (HasStamp<Sample>::value) {
+        return SteadyNowNs() - r.sample.stamp().publish_steady_ns();
+      } else {
+        return SteadyNowNs() - r.receive_steady_ns;
+      }
+    }
     std::size_t Poll() override { return 0; }  // nothing is ever held back
     LatencyHistogram& receive_latency() override { return receive_latency_; }
     LatencyHistogram& use_age() override { return use_age_; }
 
    private:
     friend class Writer<Sample>;
-    void Deliver(const Sample& s) {
+    void Deliver(const Sample& s, const WriterId& writer) {
       Received<Sample> r;
       r.sample = s;
       r.receive_system_ns = SystemNowNs();
       r.receive_steady_ns = SteadyNowNs();
+      r.writer = writer;
+      if (gate_) {
+        std::string field;
+        if (const auto why = gate_->Check(r, &field)) {
+          counters_.Refused(*why, field);
+          return;
+        }
+      }
       if constexpr (HasStamp<Sample>::value) {
         receive_latency_.Record(r.receive_steady_ns - s.stamp().publish_steady_ns(), false);
       }
@@ -123,6 +151,7 @@ class LoopbackBus {
     std::string topic_;
     Tap tap_;
     Signal* signal_;
+    std::unique_ptr<SampleGate<Sample>> gate_;
     Mailbox<Sample> mailbox_;
     ReaderCounters counters_;
     LatencyHistogram receive_latency_;
@@ -148,6 +177,7 @@ class LoopbackBus {
 
   std::mutex mutex_;
   std::map<std::string, Channel> channels_;
+  std::uint64_t writers_made_ = 0;
 };
 
 }  // namespace shipland::dds

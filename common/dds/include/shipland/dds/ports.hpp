@@ -35,6 +35,9 @@ class SampleReader {
   virtual const std::string& topic() const = 0;
   // The component used r (a sample of this reader) now: records how old it was.
   virtual void MarkUsed(const Received<Sample>& r) = 0;
+  // How old r is now: on the steady clock for a writer on this host, else on the system clock
+  // (as good as the hosts' clock synchronisation), as the monitor measures it.
+  virtual std::int64_t AgeNs(const Received<Sample>& r) const = 0;
   // Takes whatever the transport holds for this reader from the calling thread; returns how
   // many samples it found.
   virtual std::size_t Poll() = 0;

@@ -27,16 +27,21 @@ class Transport {
   std::unique_ptr<SampleReader<Sample>> MakeReader(const std::string& topic,
                                                    const std::string& profile,
                                                    typename SampleReader<Sample>::Tap tap,
-                                                   Signal* signal = nullptr) {
-    if (bus_ != nullptr) return bus_->MakeReader<Sample>(topic, std::move(tap), signal);
+                                                   Signal* signal = nullptr,
+                                                   std::unique_ptr<SampleGate<Sample>> gate = nullptr,
+                                                   double deadline_s = 0.0) {
+    if (bus_ != nullptr) {
+      return bus_->MakeReader<Sample>(topic, std::move(tap), signal, std::move(gate));
+    }
     return std::make_unique<Reader<PubSubType>>(*participant_, topic, profile, std::move(tap),
-                                                signal);
+                                                signal, std::move(gate), deadline_s);
   }
   template <typename PubSubType, typename Sample = typename PubSubType::type>
   std::unique_ptr<SampleWriter<Sample>> MakeWriter(const std::string& topic,
-                                                   const std::string& profile) {
+                                                   const std::string& profile,
+                                                   double deadline_s = 0.0) {
     if (bus_ != nullptr) return bus_->MakeWriter<Sample>(topic);
-    return std::make_unique<Writer<PubSubType>>(*participant_, topic, profile);
+    return std::make_unique<Writer<PubSubType>>(*participant_, topic, profile, deadline_s);
   }
   // "domain 42" or "the loopback bus", for messages.
   std::string Name() const {

@@ -18,6 +18,7 @@
 #include "shipland/core/observer.hpp"
 #include "shipland/core/plant.hpp"
 #include "shipland/core/relative_model.hpp"
+#include "shipland/sim/failsafe.hpp"
 #include "shipland/sim/scenario.hpp"
 
 namespace shipland::sim {
@@ -48,6 +49,7 @@ struct QuadrotorSample {
   core::QuadrotorState state;
   core::QuadrotorDisturbanceTerms truth;  // at t_k, with the noise held from t_k
   std::int64_t command_k = kNoCommand;    // the command held over the step that led here
+  bool autopilot_hold = false;            // the vehicle's own failsafe held it over that step
 };
 
 // What the observer role gives for step k (the DisturbanceEstimate sample).
@@ -67,6 +69,8 @@ struct CommandSample {
   core::Vec4 e1 = core::Vec4::Zero();
   core::Vec4 e2 = core::Vec4::Zero();
   bool within_touchdown_band = false;  // |z_e| < kTouchdownBand_m
+  FlightMode mode = FlightMode::kTracking;  // the failsafe ladder's (sim/failsafe.hpp)
+  std::string outside_envelope;             // where rel left failsafe.relative, or empty
 };
 inline constexpr double kTouchdownBand_m = 0.05;
 
@@ -105,16 +109,24 @@ class QuadrotorPlantRole {
   explicit QuadrotorPlantRole(const Scenario& s);
   void Reset();
   QuadrotorSample Output(std::int64_t k) const;
-  // t_k -> t_k+1 with input held; command_k names it (QuadrotorSample.command_k of step k+1).
-  void Advance(std::int64_t k, const core::QuadrotorInput& input, std::int64_t command_k);
+  // t_k -> t_k+1 with input held; command_k names it (QuadrotorSample.command_k of step k+1),
+  // autopilot_hold says the input is the vehicle's own hold (AutopilotHold).
+  void Advance(std::int64_t k, const core::QuadrotorInput& input, std::int64_t command_k,
+               bool autopilot_hold = false);
   // What the plant holds before any command: hover thrust at the initial attitude.
   core::QuadrotorInput HoverInput() const;
+  // The stand-in autopilot's hold, its own failsafe when commands stop: hover thrust corrected
+  // for tilt and climb rate, torques that level the attitude and stop the yaw rate.
+  core::QuadrotorInput AutopilotHold() const;
+  // The state is finite (the plant never integrates on from a non-finite state).
+  bool finite() const;
   const core::QuadrotorPlant& plant() const { return plant_; }
 
  private:
   const Scenario& s_;
   core::QuadrotorPlant plant_;
   std::int64_t command_k_ = kNoCommand;
+  bool autopilot_hold_ = false;
 };
 
 // disturbance_observer: the observer (13) of the lumped disturbance D.
@@ -138,19 +150,55 @@ class ObserverRole {
   bool started_ = false;
 };
 
-// landing_controller: the backstepping law (16)-(27) with saturation (10).
+// landing_controller: the backstepping law (16)-(27) with saturation (10), inside the failsafe
+// ladder (sim/failsafe.hpp).
 class ControllerRole {
  public:
   explicit ControllerRole(const Scenario& s);
+
+  // What one step sees: the state to answer, the newest valid vessel state and estimate, and
+  // how fresh each input is at now_s (on the clock the views were measured on).
+  struct Inputs {
+    double now_s = 0.0;
+    FlightModeLadder::Views views;
+    const QuadrotorSample* q = nullptr;              // required
+    const core::VesselKinematics* vessel = nullptr;  // the newest valid; required
+    bool vessel_new = false;                         // a sample not seen by an earlier step
+    const core::Vec4* Dhat = nullptr;                // the newest valid estimate, or none
+  };
+  // One step of the controller with its failsafes: the ladder is updated from the views, the
+  // law runs in its mode (StepInMode; in NO_ESTIMATE and worse with the last good D_hat
+  // decayed), and a relative state outside failsafe.relative latches ABORT. With every input
+  // fresh it is Step(*q, *vessel, *Dhat) exactly. The transition, if any, is in *transition.
+  CommandSample Step(const Inputs& in, std::optional<ModeTransition>* transition);
+  FlightMode mode() const { return ladder_.mode(); }
+  // The ladder alone, when there is no state to answer (the plant is silent).
+  std::optional<ModeTransition> Watch(double now_s, const FlightModeLadder::Views& views);
+  // The ladder back at TRACKING, nothing known of the deck.
+  void Reset();
+  // Fresh views of step k's inputs, for a composition where nothing is ever stale (the
+  // simulator, lockstep).
+  static FlightModeLadder::Views FreshViews(std::int64_t k);
   CommandSample Step(std::int64_t k, const core::RelativeState& rel, const core::QuadrotorState& x1,
                      const core::Vec4& Dhat) const;
   // The same from the two vehicles' samples: the relative model (7)-(9) first.
   CommandSample Step(const QuadrotorSample& q, const core::VesselKinematics& v,
                      const core::Vec4& Dhat) const;
+  // The law in a mode of the failsafe ladder. TRACKING and NO_ESTIMATE are Step (the caller
+  // decays D_hat in NO_ESTIMATE); HOLD_CLEAR and ABORT hold the quadrotor level at
+  // failsafe.hold_clearance_m or abort_height_m above held_deck (DeckBound::HeldDeck), with the
+  // altitude gain failsafe.hold_gain_per_s, heading held.
+  CommandSample StepInMode(FlightMode mode, const QuadrotorSample& q,
+                           const core::VesselKinematics& v, const core::Vec4& Dhat) const;
 
  private:
   const Scenario& s_;
   core::BacksteppingController controller_;
+  core::BacksteppingController hold_controller_;
+  FlightModeLadder ladder_;
+  DeckBound deck_;
+  core::Vec4 last_good_Dhat_ = core::Vec4::Zero();
+  double degraded_since_s_ = 0.0;
 };
 
 // The true lumped disturbance (12) of a command, from the two vehicles' truth at t_k, which

@@ -8,6 +8,7 @@
 #include "shipland/core/observer.hpp"
 #include "shipland/core/quadrotor.hpp"
 #include "shipland/core/vessel.hpp"
+#include "shipland/sim/failsafe.hpp"
 
 namespace shipland::sim {
 
@@ -31,6 +32,7 @@ struct Scenario {
   core::ControllerParams controller;
   core::ObserverParams observer;
   core::Reference reference;
+  FailsafeSettings failsafe;  // what the components do on stale or refused inputs
 
   // Derived step counts (the settings are validated to be whole multiples).
   std::int64_t ControlSteps() const;  // number of control steps in the horizon

@@ -32,6 +32,7 @@
 #include "shipland/dds/participant.hpp"
 #include "shipland/dds/topics.hpp"
 #include "shipland/dds/transport.hpp"
+#include "shipland/dds/validation.hpp"
 #include "shipland/sim/topology.hpp"
 
 namespace shipland::components {
@@ -79,7 +80,9 @@ class Component {
     using Sample = typename PubSubType::type;
     auto make = [&](typename dds::SampleReader<Sample>::Tap tap) {
       return transport_->MakeReader<PubSubType>(topic, dds::topics::StepReaderProfile(mode_),
-                                                std::move(tap), signal);
+                                                std::move(tap), signal,
+                                                dds::MakeStepGate<Sample>(topic, scenario()),
+                                                StepDeadlineS());
     };
     auto in = std::make_unique<Input<PubSubType>>(*spec, !lockstep(), make);
     auto* raw = in.get();
@@ -96,7 +99,8 @@ class Component {
     }
     using Sample = typename PubSubType::type;
     std::unique_ptr<dds::SampleWriter<Sample>> w =
-        transport_->MakeWriter<PubSubType>(topic, dds::topics::StepWriterProfile(mode_));
+        transport_->MakeWriter<PubSubType>(topic, dds::topics::StepWriterProfile(mode_),
+                                           StepDeadlineS());
     auto* raw = w.get();
     const int readers =
         sim::topology::ReaderCount(topic, topology_mode()) + (with_recorder_ ? 1 : 0);
@@ -116,8 +120,23 @@ class Component {
   // step n needs (the topology's lag). False if step returns false or the wait fails.
   bool RunLockstep(const std::function<bool(std::int64_t n)>& step);
   // Realtime, for a paced role: step(n) for n = 0 .. steps() at the control period on the
-  // steady clock (a late tick is not made up for twice), or unpaced. Stops early on SIGINT.
-  bool RunPaced(const std::function<bool(std::int64_t n)>& step, bool paced = true);
+  // steady clock, or unpaced. Stops early on SIGINT. After a stall (the loop more than two
+  // periods late), the steps that are past are not run in a burst: skip(n) advances each
+  // without publishing, up to the step due now, and the stall is counted (stalls()).
+  bool RunPaced(const std::function<bool(std::int64_t n)>& step, bool paced = true,
+                const std::function<bool(std::int64_t n)>& skip = nullptr);
+  std::int64_t stalls() const { return stalls_; }
+  std::int64_t stalled_steps() const { return stalled_steps_; }
+  // Realtime: step() each time a trigger input has new samples, and at least every tick,
+  // until it returns kDone (true) or kFailed (false), or a stop is asked for (true).
+  enum class Loop { kContinue, kDone, kFailed };
+  bool RunWoken(const std::function<Loop()>& step, std::chrono::nanoseconds tick);
+  // The QoS deadline of every per-step topic: realtime, from the control period
+  // (sim::StepDeadlineS); 0 in lockstep (the XML's).
+  double StepDeadlineS() const {
+    return lockstep() ? 0.0
+                      : sim::StepDeadlineS(scenario().failsafe, scenario().sim.control_dt_s);
+  }
   // Realtime, for a triggered role: step(r) for every sample of the trigger input in order,
   // once every other input of the same step has been heard, until the trigger's step reaches
   // steps(). True when asked to stop as well.
@@ -168,6 +187,8 @@ class Component {
   std::atomic<bool> finished_{false};
   std::atomic<bool> status_stop_{false};
   std::thread status_thread_;
+  std::int64_t stalls_ = 0;
+  std::int64_t stalled_steps_ = 0;
   std::mutex figures_mutex_;
   std::vector<std::pair<std::string, double>> figures_;
 };

@@ -13,6 +13,7 @@
 #include <string>
 
 #include "shipland/dds/ports.hpp"
+#include "shipland/sim/failsafe.hpp"
 #include "shipland/sim/topology.hpp"
 
 namespace shipland::components {
@@ -28,6 +29,9 @@ class InputBase {
   virtual std::size_t Poll() = 0;
   virtual dds::LatencyHistogram& receive_latency() = 0;
   virtual dds::LatencyHistogram& use_age() = 0;
+  // The input's freshness now, for the failsafe ladder.
+  virtual sim::InputView View() const = 0;
+  virtual bool HasBacklog() const = 0;
   const sim::topology::InputSpec& spec() const { return spec_; }
   bool heard() const { return counters().received.load() > 0; }
 
@@ -70,6 +74,7 @@ class Input final : public InputBase {
     if (it == history_.end()) return std::nullopt;
     return it->second;
   }
+  bool HasBacklog() const override { return !BacklogEmpty(); }
   bool BacklogEmpty() const {
     std::lock_guard<std::mutex> lock(mutex_);
     return backlog_.empty();
@@ -86,6 +91,16 @@ class Input final : public InputBase {
     return dropped_;
   }
   void MarkUsed(const Received& r) { reader_->MarkUsed(r); }
+  sim::InputView View() const override {
+    sim::InputView v;
+    v.refused = reader_->counters().RefusedTotal();
+    const auto latest = Latest();
+    if (!latest) return v;
+    v.heard = true;
+    v.age_s = static_cast<double>(reader_->AgeNs(*latest)) * 1e-9;
+    v.newest_seq = static_cast<std::int64_t>(latest->sample.stamp().seq());
+    return v;
+  }
 
   const std::string& topic() const override { return reader_->topic(); }
   const dds::ReaderCounters& counters() const override { return reader_->counters(); }

@@ -1,0 +1,298 @@
+// The checks every reader makes before a sample reaches anything (one mechanism for every
+// transport: dds::Reader and the loopback call the gate): fields finite and inside the physical
+// envelope of their type (scenario key failsafe.envelope), the stamp's time that of its step,
+// seq strictly increasing and never further ahead than the time since the previous sample
+// allows, and one writer per topic: the reader locks onto the first writer it accepts and
+// refuses every other until that one is gone. A refused sample is counted per reason
+// (InputStatus.refused) and logged at most once a second per input with the reason and field.
+#pragma once
+
+#include <spdlog/spdlog.h>
+
+#include <cmath>
+#include <cstdio>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <string>
+
+#include "ShiplandTypes.h"
+#include "shipland/dds/clock.hpp"
+#include "shipland/dds/endpoints_common.hpp"
+#include "shipland/sim/scenario.hpp"
+
+namespace shipland::dds {
+
+// What the field rules need of a scenario.
+struct ValidationLimits {
+  sim::SampleEnvelope envelope;
+  core::SaturationBounds bounds;
+  double control_dt_s = 0.001;
+  std::int64_t steps = 0;  // the horizon's last step
+  static ValidationLimits Of(const sim::Scenario& s) {
+    return ValidationLimits{s.failsafe.envelope, s.controller.bounds, s.sim.control_dt_s,
+                            s.ControlSteps()};
+  }
+};
+
+// A field's problem: its reason and "z2_m = nan" or "z2_m = 1e+308 (|z2_m| <= 30)".
+struct FieldProblem {
+  Refusal reason;
+  std::string field;
+};
+
+namespace detail {
+
+class FieldCheck {
+ public:
+  // |v| <= limit and finite.
+  FieldCheck& Abs(const char* name, double v, double limit) {
+    if (problem_) return *this;
+    if (!std::isfinite(v)) {
+      Fail(Refusal::kNotFinite, name, v, "");
+    } else if (std::abs(v) > limit) {
+      char lim[64];
+      std::snprintf(lim, sizeof(lim), " (|%s| <= %g)", name, limit);
+      Fail(Refusal::kOutOfEnvelope, name, v, lim);
+    }
+    return *this;
+  }
+  template <typename Array>
+  FieldCheck& AbsAll(const char* name, const Array& a, double limit) {
+    for (std::size_t i = 0; i < a.size() && !problem_; ++i) {
+      Abs((std::string(name) + "[" + std::to_string(i) + "]").c_str(), a[i], limit);
+    }
+    return *this;
+  }
+  // lo <= v <= hi and finite.
+  FieldCheck& Within(const char* name, double v, double lo, double hi) {
+    if (problem_) return *this;
+    if (!std::isfinite(v)) {
+      Fail(Refusal::kNotFinite, name, v, "");
+    } else if (v < lo || v > hi) {
+      char lim[96];
+      std::snprintf(lim, sizeof(lim), " (%g <= %s <= %g)", lo, name, hi);
+      Fail(Refusal::kOutOfEnvelope, name, v, lim);
+    }
+    return *this;
+  }
+  std::optional<FieldProblem> problem() const { return problem_; }
+
+ private:
+  void Fail(Refusal r, const std::string& name, double v, const char* limit) {
+    char buf[64];
+    std::snprintf(buf, sizeof(buf), " = %g", v);
+    problem_ = FieldProblem{r, name + buf + limit};
+  }
+  std::optional<FieldProblem> problem_;
+};
+
+inline void CheckStamp(FieldCheck& c, const msg::StepStamp& st, const ValidationLimits& l) {
+  c.Within("stamp.sim_time_s", st.sim_time_s(), 0.0,
+           static_cast<double>(l.steps + l.envelope.seq_lead_steps + 1) * l.control_dt_s);
+}
+
+}  // namespace detail
+
+// The field rules of each sample type.
+inline std::optional<FieldProblem> CheckFields(const msg::VesselState& m,
+                                               const ValidationLimits& l) {
+  const sim::SampleEnvelope& e = l.envelope;
+  detail::FieldCheck c;
+  detail::CheckStamp(c, m.stamp(), l);
+  c.Abs("x2_m", m.x2_m(), e.max_abs_position_m)
+      .Abs("y2_m", m.y2_m(), e.max_abs_position_m)
+      .Abs("z2_m", m.z2_m(), e.max_abs_heave_m)
+      .Abs("psi2_rad", m.psi2_rad(), e.max_abs_heading_rad)
+      .Abs("u2_mps", m.u2_mps(), e.max_abs_speed_mps)
+      .Abs("v2_mps", m.v2_mps(), e.max_abs_speed_mps)
+      .Abs("w2_mps", m.w2_mps(), e.max_abs_speed_mps)
+      .Abs("r2_radps", m.r2_radps(), e.max_abs_rate_radps)
+      .Abs("heave_acc_mps2", m.heave_acc_mps2(), e.max_abs_accel)
+      .Abs("yaw_acc_radps2", m.yaw_acc_radps2(), e.max_abs_accel);
+  return c.problem();
+}
+
+inline std::optional<FieldProblem> CheckFields(const msg::VesselTruth& m,
+                                               const ValidationLimits& l) {
+  detail::FieldCheck c;
+  detail::CheckStamp(c, m.stamp(), l);
+  c.AbsAll("d_tf_N", m.d_tf_N(), 1e6).Abs("d_t4_Nm", m.d_t4_Nm(), 1e6);
+  return c.problem();
+}
+
+inline std::optional<FieldProblem> CheckFields(const msg::QuadrotorState& m,
+                                               const ValidationLimits& l) {
+  const sim::SampleEnvelope& e = l.envelope;
+  detail::FieldCheck c;
+  detail::CheckStamp(c, m.stamp(), l);
+  c.Abs("p_E_m[0]", m.p_E_m()[0], e.max_abs_position_m)
+      .Abs("p_E_m[1]", m.p_E_m()[1], e.max_abs_position_m)
+      .Abs("p_E_m[2]", m.p_E_m()[2], e.max_abs_altitude_m)
+      .Abs("eta_rad[0]", m.eta_rad()[0], e.max_abs_tilt_rad)
+      .Abs("eta_rad[1]", m.eta_rad()[1], e.max_abs_tilt_rad)
+      .Abs("eta_rad[2]", m.eta_rad()[2], e.max_abs_heading_rad)
+      .AbsAll("V_B_mps", m.V_B_mps(), e.max_abs_speed_mps)
+      .AbsAll("Omega_B_radps", m.Omega_B_radps(), e.max_abs_rate_radps);
+  if (!c.problem() && m.command_seq() != ~std::uint64_t{0} &&
+      m.command_seq() > m.stamp().seq()) {
+    return FieldProblem{Refusal::kOutOfEnvelope,
+                        "command_seq = " + std::to_string(m.command_seq()) +
+                            " (a command of a later step than the state's " +
+                            std::to_string(m.stamp().seq()) + ")"};
+  }
+  return c.problem();
+}
+
+inline std::optional<FieldProblem> CheckFields(const msg::QuadrotorTruth& m,
+                                               const ValidationLimits& l) {
+  detail::FieldCheck c;
+  detail::CheckStamp(c, m.stamp(), l);
+  c.AbsAll("d_f_N", m.d_f_N(), 1e6).AbsAll("d_m_Nm", m.d_m_Nm(), 1e6);
+  return c.problem();
+}
+
+inline std::optional<FieldProblem> CheckFields(const msg::DisturbanceEstimate& m,
+                                               const ValidationLimits& l) {
+  detail::FieldCheck c;
+  detail::CheckStamp(c, m.stamp(), l);
+  c.AbsAll("Dhat", m.Dhat(), l.envelope.max_abs_estimate)
+      .AbsAll("z", m.z(), l.envelope.max_abs_estimate);
+  return c.problem();
+}
+
+inline std::optional<FieldProblem> CheckFields(const msg::ControlCommand& m,
+                                               const ValidationLimits& l) {
+  detail::FieldCheck c;
+  detail::CheckStamp(c, m.stamp(), l);
+  c.AbsAll("U0", m.U0(), l.envelope.max_abs_U0);
+  static const char* kU[4] = {"U[0]", "U[1]", "U[2]", "U[3]"};
+  for (int i = 0; i < 4; ++i) {
+    const double tol = 1e-9 * std::max(1.0, std::abs(l.bounds.upper[i]));
+    c.Within(kU[i], m.U()[i], l.bounds.lower[i] - tol, l.bounds.upper[i] + tol);
+  }
+  c.Within("F_total_N", m.F_total_N(), 0.0, 1e6).AbsAll("M_B_Nm", m.M_B_Nm(), 1e6);
+  return c.problem();
+}
+
+inline std::optional<FieldProblem> CheckFields(const msg::LandingStatus& m,
+                                               const ValidationLimits& l) {
+  detail::FieldCheck c;
+  detail::CheckStamp(c, m.stamp(), l);
+  c.AbsAll("e1", m.e1(), 1e9).AbsAll("e2", m.e2(), 1e9).Within("flight_mode", m.flight_mode(), 0,
+                                                               3);
+  return c.problem();
+}
+
+// The gate of one per-step input: CheckFields, the step rules and the writer lock.
+template <typename Sample>
+class StepGate final : public SampleGate<Sample> {
+ public:
+  StepGate(std::string topic, const ValidationLimits& limits)
+      : topic_(std::move(topic)), limits_(limits) {}
+
+  std::optional<Refusal> Check(const Received<Sample>& r, std::string* field) override {
+    std::optional<FieldProblem> p = CheckFields(r.sample, limits_);
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (!p) p = CheckStep(r);
+    if (!p) {
+      locked_ = r.writer;
+      has_lock_ = true;
+      last_seq_ = static_cast<std::int64_t>(r.sample.stamp().seq());
+      last_steady_ns_ = r.receive_steady_ns;
+      return std::nullopt;
+    }
+    if (field != nullptr) *field = p->field;
+    Log(r, *p);
+    return p->reason;
+  }
+
+  void WriterGone(const WriterId& w) override {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (has_lock_ && w == locked_) {
+      spdlog::warn("{}: the writer this reader locked onto is gone: another may take over",
+                   topic_);
+      has_lock_ = false;
+    }
+  }
+
+ private:
+  std::optional<FieldProblem> CheckStep(const Received<Sample>& r) {
+    const std::int64_t seq = static_cast<std::int64_t>(
+        std::min<std::uint64_t>(r.sample.stamp().seq(), std::uint64_t{1} << 62));
+    if (has_lock_ && r.writer != locked_) {
+      return FieldProblem{Refusal::kForeignWriter,
+                          "writer " + GuidText(r.writer) + " on host " +
+                              std::to_string(r.writer_host) + " (locked onto " +
+                              GuidText(locked_) + ")"};
+    }
+    const double t = r.sample.stamp().sim_time_s();
+    const double expected = static_cast<double>(seq) * limits_.control_dt_s;
+    if (std::abs(t - expected) > 1e-9 * std::max(1.0, expected)) {
+      char buf[128];
+      std::snprintf(buf, sizeof(buf), "stamp.sim_time_s = %.9g (step %lld is at %.9g s)", t,
+                    static_cast<long long>(seq), expected);
+      return FieldProblem{Refusal::kTimeMismatch, buf};
+    }
+    if (seq > limits_.steps) {
+      return FieldProblem{Refusal::kSeqJump, "seq = " + std::to_string(seq) +
+                                                 " (the horizon ends at step " +
+                                                 std::to_string(limits_.steps) + ")"};
+    }
+    if (last_seq_ < 0 || !has_lock_) return std::nullopt;  // the first of a writer
+    if (seq == last_seq_) return FieldProblem{Refusal::kSeqRepeated, "seq = " + std::to_string(seq)};
+    if (seq < last_seq_) {
+      return FieldProblem{Refusal::kSeqBackwards, "seq = " + std::to_string(seq) +
+                                                      " after " + std::to_string(last_seq_)};
+    }
+    const double elapsed_s = static_cast<double>(r.receive_steady_ns - last_steady_ns_) * 1e-9;
+    const std::int64_t allowed =
+        limits_.envelope.seq_lead_steps +
+        static_cast<std::int64_t>(std::max(0.0, elapsed_s) / limits_.control_dt_s);
+    if (seq - last_seq_ > allowed) {
+      return FieldProblem{Refusal::kSeqJump, "seq = " + std::to_string(seq) + " after " +
+                                                 std::to_string(last_seq_) + ", " +
+                                                 std::to_string(allowed) + " allowed"};
+    }
+    return std::nullopt;
+  }
+
+  static std::string GuidText(const WriterId& w) {
+    std::string out;
+    char b[4];
+    for (std::size_t i = 0; i < w.size(); ++i) {
+      std::snprintf(b, sizeof(b), "%02x", w[i]);
+      out += b;
+      if (i == 11) out += '|';
+    }
+    return out;
+  }
+
+  // At most one line a second per input, with how many were refused since the last.
+  void Log(const Received<Sample>& r, const FieldProblem& p) {
+    ++since_log_;
+    if (r.receive_steady_ns - last_log_ns_ < 1'000'000'000 && last_log_ns_ != 0) return;
+    spdlog::warn("{}: refused {} sample(s) since the last report; latest seq {}: {}: {}", topic_,
+                 since_log_, r.sample.stamp().seq(), ToString(p.reason), p.field);
+    since_log_ = 0;
+    last_log_ns_ = r.receive_steady_ns;
+  }
+
+  std::string topic_;
+  ValidationLimits limits_;
+  std::mutex mutex_;
+  bool has_lock_ = false;
+  WriterId locked_{};
+  std::int64_t last_seq_ = -1;
+  std::int64_t last_steady_ns_ = 0;
+  std::int64_t last_log_ns_ = 0;
+  std::uint64_t since_log_ = 0;
+};
+
+template <typename Sample>
+std::unique_ptr<SampleGate<Sample>> MakeStepGate(const std::string& topic,
+                                                 const sim::Scenario& s) {
+  return std::make_unique<StepGate<Sample>>(topic, ValidationLimits::Of(s));
+}
+
+}  // namespace shipland::dds
