@@ -99,25 +99,48 @@ int BindLandingController(components::Component& c) {
     // that is still at hand; and, woken at least every control period, the newest state
     // without its estimate once the estimate has gone stale (NO_ESTIMATE and worse).
     const double give_up_s = c.config().timing.startup_timeout_s;
-    std::deque<sdds::Received<msg::DisturbanceEstimate>> batch;
+    std::deque<sdds::Received<msg::DisturbanceEstimate>> batch, pending;
     std::optional<sdds::Received<msg::DisturbanceEstimate>> last_estimate;
     const double estimate_max_age_s =
         sim::MaxAgeS(s.failsafe, s.failsafe.estimate_max_age_s, s.sim.control_dt_s);
+    bool armed = false;
+    auto ladder_fresh = [&](const sim::FlightModeLadder::Views& v) {
+      const auto& f = s.failsafe;
+      const double dt = s.sim.control_dt_s;
+      return v.state.age_s <= sim::MaxAgeS(f, f.state_max_age_s, dt) &&
+             v.vessel.age_s <= sim::MaxAgeS(f, f.vessel_max_age_s, dt) &&
+             v.estimate.age_s <= sim::MaxAgeS(f, f.estimate_max_age_s, dt);
+    };
     const auto tick = std::chrono::duration_cast<std::chrono::nanoseconds>(
         std::chrono::duration<double>(s.sim.control_dt_s));
     ok = c.RunWoken(
         [&] {
           const double now_s = static_cast<double>(sdds::SteadyNowNs()) * 1e-9;
-          const sim::FlightModeLadder::Views views{quad_in.View(), vessel_in.View(),
-                                                   estimate_in.View()};
+          sim::FlightModeLadder::Views views{quad_in.View(), vessel_in.View(),
+                                             estimate_in.View()};
+          // The ladder is armed once every input has been fresh at once: until then the loop
+          // is still catching up with its start, which the startup timeout watches.
+          if (!armed) {
+            armed = ladder_fresh(views);
+            if (!armed) views.state.age_s = views.vessel.age_s = views.estimate.age_s = 0.0;
+          }
           estimate_in.TakeBacklog(batch);
-          for (const auto& e : batch) {
+          pending.insert(pending.end(), batch.begin(), batch.end());
+          // An estimate can arrive before the state it was computed from (each reader has its
+          // own delivery): it waits for that state.
+          while (!pending.empty()) {
+            const auto& e = pending.front();
             const auto seq = static_cast<std::int64_t>(e.sample.stamp().seq());
-            if (seq <= last_seq) continue;
+            if (seq <= last_seq) {
+              pending.pop_front();
+              continue;
+            }
             auto q = quad_in.AtSeq(e.sample.stamp().seq());
             if (!q) q = quad_in.Latest();
+            if (!q || static_cast<std::int64_t>(q->sample.stamp().seq()) < seq) break;
             last_estimate = e;
             command(*q, *vessel_in.Latest(), &e, now_s, views);
+            pending.pop_front();
           }
           const auto q = quad_in.Latest();
           if (q && static_cast<std::int64_t>(q->sample.stamp().seq()) > last_seq &&

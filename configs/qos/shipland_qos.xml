@@ -73,8 +73,8 @@
     <!-- realtime: reliable with a short history, so a late sample is still delivered but a
          slow reader cannot stall the writer for long. The deadline written here is replaced
          by the components with the scenario's: failsafe.deadline_periods control periods, at
-         least failsafe.min_deadline_s (sim/failsafe.hpp); it applies as written to a reader
-         that does not know the scenario. -->
+         least failsafe.min_deadline_s (sim/failsafe.hpp). As written (1 s) it applies to a
+         reader that does not know the scenario, and matches every writer's shorter one. -->
     <data_writer profile_name="shipland.realtime.step.writer">
       <topic>
         <historyQos><kind>KEEP_LAST</kind><depth>100</depth></historyQos>
@@ -83,7 +83,7 @@
         <data_sharing><kind>OFF</kind></data_sharing>
         <reliability><kind>RELIABLE</kind></reliability>
         <durability><kind>VOLATILE</kind></durability>
-        <deadline><period><sec>0</sec><nanosec>10000000</nanosec></period></deadline>
+        <deadline><period><sec>1</sec><nanosec>0</nanosec></period></deadline>
       </qos>
     </data_writer>
     <data_reader profile_name="shipland.realtime.step.reader">
@@ -94,7 +94,7 @@
         <data_sharing><kind>OFF</kind></data_sharing>
         <reliability><kind>RELIABLE</kind></reliability>
         <durability><kind>VOLATILE</kind></durability>
-        <deadline><period><sec>0</sec><nanosec>10000000</nanosec></period></deadline>
+        <deadline><period><sec>1</sec><nanosec>0</nanosec></period></deadline>
       </qos>
     </data_reader>
 

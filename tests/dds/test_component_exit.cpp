@@ -45,9 +45,15 @@ template <typename PubSubType>
 class Flood {
  public:
   Flood(sdds::Participant& p, const char* topic, const std::string& mode)
-      : writer_(p, topic, shipland::dds::topics::StepWriterProfile(mode)), thread_([this] {
+      // Realtime: the components' deadline (sim::StepDeadlineS of the paper's 1 kHz), or the
+      // writer would not match them. The steps of the horizon over and over: each reader
+      // takes every one through its gate (and refuses most).
+      : writer_(p, topic, shipland::dds::topics::StepWriterProfile(mode),
+                mode == "realtime" ? 0.05 : 0.0),
+        thread_([this] {
           typename PubSubType::type m;
-          for (std::uint64_t k = 0; !stop_.load(); ++k) {
+          for (std::uint64_t n = 0; !stop_.load(); ++n) {
+            const std::uint64_t k = n % 100;
             sdds::StampNow(m.stamp(), k, 0.001 * static_cast<double>(k));
             writer_.Publish(m);
             if (k % 8 == 0) std::this_thread::sleep_for(std::chrono::microseconds(500));

@@ -78,7 +78,7 @@ TEST(LaunchPlan, EachHostOfShipAirRunsItsPartAndWaitsForTheOther) {
   EXPECT_EQ(ship.remote.size(), 3u);
   EXPECT_FALSE(ship.record_here);
   EXPECT_EQ(ship.domain, 42);
-  EXPECT_TRUE(ship.host_profiles.empty());  // UDP only: the project's profiles as they are
+  EXPECT_FALSE(ship.host_profiles.empty());  // a deployed host writes its own
   const auto procs = launch::Processes(ship, r, ship.domain, "/b");
   ASSERT_EQ(procs.size(), 1u);
   EXPECT_TRUE(Has(procs[0].argv, "--host-name", "ship"));

@@ -182,6 +182,13 @@ Action AddLaunchCommand(CLI::App& app) {
                   "(default: the manifest's peer_timeout_s, else 60)")
       ->needs("--deploy")
       ->check(CLI::PositiveNumber);
+  sub->add_option("--faults", o->faults_file,
+                  "a fault schedule to apply (YAML with faults:, see docs/failsafe.md), beside "
+                  "the scenario's faults:; realtime only")
+      ->check(CLI::ExistingFile);
+  sub->add_flag("--stop-on-recorder-loss", o->stop_on_recorder_loss,
+                "realtime: end the run when the recorder dies (by default the flight goes on "
+                "and the launch fails at its end)");
   sub->add_flag("!--no-plot", show->plot, "do not write the figures");
   sub->add_flag("!--no-progress", show->progress, "do not show progress on stderr");
   return [o, show] { return RunLaunch(*o, *show); };

@@ -18,6 +18,7 @@ Action AddCompareCommand(CLI::App& app);
 Action AddMonitorCommand(CLI::App& app);
 Action AddBenchCommand(CLI::App& app);
 Action AddTopologyCommand(CLI::App& app);
+Action AddInjectCommand(CLI::App& app);
 
 // Runs the plotting script on a run directory; 0 on success.
 int Plot(const std::string& dir);

@@ -31,6 +31,7 @@ int main(int argc, char** argv) {
   add(shipland::tools::AddMonitorCommand);
   add(shipland::tools::AddBenchCommand);
   add(shipland::tools::AddTopologyCommand);
+  add(shipland::tools::AddInjectCommand);
 
   CLI11_PARSE(app, argc, argv);
   // Log lines go to stderr: stdout carries what a command outputs (tables, --json lines).

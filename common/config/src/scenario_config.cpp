@@ -1,5 +1,6 @@
 #include "shipland/config/scenario_config.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -7,6 +8,7 @@
 #include <sstream>
 
 #include "yaml_reader.hpp"
+#include "shipland/sim/topology.hpp"
 
 namespace shipland::config {
 
@@ -241,6 +243,60 @@ void ReadFailsafe(MapReader m, sim::FailsafeSettings& f) {
   m.Finish();
 }
 
+const char* const kFaultKinds[] = {"freeze", "kill", "drop", "delay", "corrupt", "second_writer"};
+
+std::vector<FaultSpec> ReadFaults(const YAML::Node& list, const std::string& file) {
+  std::vector<FaultSpec> out;
+  if (!list.IsSequence()) {
+    throw ConfigError(Where(file, list) + ": faults: expected a list of faults, got '" +
+                      YAML::Dump(list) + "'");
+  }
+  std::vector<std::string> roles = sim::topology::RoleNames();
+  for (std::size_t i = 0; i < list.size(); ++i) {
+    const YAML::Node n = list[i];
+    if (!n.IsMap()) {
+      throw ConfigError(Where(file, n) + ": faults[" + std::to_string(i) +
+                        "]: expected a mapping such as {kind: freeze, target: vessel_motion, "
+                        "at_s: 5, duration_s: 2}");
+    }
+    MapReader m(n, "faults[" + std::to_string(i) + "]", file);
+    FaultSpec f;
+    f.where = Where(file, n);
+    const std::string kind = m.OneOf("kind", std::vector<std::string>(std::begin(kFaultKinds),
+                                                                      std::end(kFaultKinds)));
+    for (int k = 0; k < 6; ++k) {
+      if (kind == kFaultKinds[k]) f.kind = static_cast<FaultSpec::Kind>(k);
+    }
+    f.at_s = m.Number("at_s", NonNegative());
+    const bool on_component =
+        f.kind == FaultSpec::Kind::kFreeze || f.kind == FaultSpec::Kind::kKill;
+    if (f.kind != FaultSpec::Kind::kKill) f.duration_s = m.Number("duration_s", Positive());
+    if (on_component) {
+      f.target = m.OneOf("target", roles);
+    } else {
+      const YAML::Node t = m.node()["topic"];
+      const std::string topic = m.Text("topic");
+      for (const auto& spec : sim::topology::Topics()) {
+        if (topic == spec.name || topic == spec.type) f.topic = spec.name;
+      }
+      if (f.topic.empty()) {
+        std::string allowed;
+        for (const auto& spec : sim::topology::Topics()) {
+          if (!spec.truth) allowed += (allowed.empty() ? "" : ", ") + std::string(spec.type);
+        }
+        m.Fail(t, "topic", "'" + topic + "' is not a topic: must be one of " + allowed);
+      }
+    }
+    if (f.kind == FaultSpec::Kind::kCorrupt) f.field = m.Text("field");
+    if (f.kind == FaultSpec::Kind::kDelay) f.delay_s = m.Number("delay_s", Positive());
+    m.Finish();
+    out.push_back(f);
+  }
+  std::stable_sort(out.begin(), out.end(),
+                   [](const FaultSpec& a, const FaultSpec& b) { return a.at_s < b.at_s; });
+  return out;
+}
+
 // check_files: referenced files must exist (not so for a scenario read back from a recording).
 ScenarioConfig Parse(const YAML::Node& root, const std::string& source, bool check_files) {
   ScenarioConfig out;
@@ -279,6 +335,7 @@ ScenarioConfig Parse(const YAML::Node& root, const std::string& source, bool che
   ReadDisturbance(top.Map("disturbance"), s.vessel_disturbance, s.quadrotor_disturbance);
   ReadController(top.Map("controller"), s.controller, s.reference);
   if (top.Has("failsafe")) ReadFailsafe(top.Map("failsafe"), s.failsafe);
+  if (top.Has("faults")) out.faults = ReadFaults(root["faults"], source);
   MapReader obs = top.Map("observer");
   s.observer.L = obs.Vector<4>("L", Positive());
   obs.Finish();
@@ -297,6 +354,31 @@ ScenarioConfig Parse(const YAML::Node& root, const std::string& source, bool che
 }
 
 }  // namespace
+
+const char* ToString(FaultSpec::Kind k) {
+  return kFaultKinds[static_cast<int>(k)];
+}
+
+std::string FaultSpec::Describe() const {
+  std::string out = std::string(ToString(kind)) + " " + (target.empty() ? topic : target);
+  if (kind == Kind::kCorrupt) out += " field " + field;
+  out += " at " + Format(at_s) + " s";
+  if (kind != Kind::kKill) out += " for " + Format(duration_s) + " s";
+  if (kind == Kind::kDelay) out += " by " + Format(delay_s) + " s";
+  return out;
+}
+
+std::vector<FaultSpec> LoadFaultsFile(const std::string& path) {
+  const YAML::Node root = LoadYamlFile(path, "fault schedule");
+  if (!root.IsMap() || !root["faults"]) {
+    throw ConfigError(path + ": a fault schedule is a mapping with one key, faults: (a list)");
+  }
+  MapReader top(root, "", path);
+  (void)top.Has("faults");
+  std::vector<FaultSpec> faults = ReadFaults(root["faults"], path);
+  top.Finish();
+  return faults;
+}
 
 TimingMode ParseTimingMode(const std::string& text) {
   if (text == "lockstep") return TimingMode::kLockstep;

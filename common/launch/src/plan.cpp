@@ -50,10 +50,21 @@ Plan MakePlan(const Request& r) {
     if (!r.mode.empty()) p.scenario.timing.mode = config::ParseTimingMode(r.mode);
     p.deployment =
         r.deploy.empty() ? config::LocalDeployment() : config::LoadDeploymentFile(r.deploy);
+    p.faults = p.scenario.faults;
+    if (!r.faults_file.empty()) {
+      for (const auto& f : config::LoadFaultsFile(r.faults_file)) p.faults.push_back(f);
+      std::stable_sort(p.faults.begin(), p.faults.end(),
+                       [](const auto& a, const auto& b) { return a.at_s < b.at_s; });
+    }
   } catch (const config::ConfigError& e) {
     throw PlanError(e.what());
   }
   p.mode = config::ToString(p.scenario.timing.mode);
+  if (!p.faults.empty() && p.mode != "realtime") {
+    throw PlanError(p.faults.front().where + ": faults: a fault schedule applies to realtime runs "
+                    "(in lockstep nothing is ever stale, and a lost sample stalls every "
+                    "process): run with --mode realtime");
+  }
   p.steps = p.scenario.scenario.ControlSteps();
   p.horizon_s = static_cast<double>(p.steps) * p.scenario.scenario.sim.control_dt_s;
   p.deployed = !r.deploy.empty();
@@ -100,7 +111,8 @@ Plan MakePlan(const Request& r) {
   p.logs = (log_dir.is_absolute() ? log_dir : out / log_dir).string();
   p.recording = (out / "recording.sqlite").string();
   p.record_here = p.IsLocal(sim::topology::kRecorder);
-  if (NeedsOwnProfiles(p.me())) {
+  // A deployed host always writes its profiles, so that a monitor there joins with the same.
+  if (p.deployed || NeedsOwnProfiles(p.me())) {
     p.host_profiles = std::filesystem::absolute(out / ("fastdds_" + p.host + ".xml")).string();
   }
   return p;
@@ -141,6 +153,9 @@ std::vector<ProcessSpec> Processes(const Plan& p, const Request& r, int domain,
                    fmt::format("{}", p.scenario.timing.startup_timeout_s + p.peer_timeout_s)});
   }
   if (!p.deployment.clocks_synchronised) common.push_back("--clocks-unsynchronised");
+  if (!r.faults_file.empty()) {
+    common.insert(common.end(), {"--faults", std::filesystem::absolute(r.faults_file).string()});
+  }
   for (const auto& name : sim::topology::RoleNames()) {
     if (!p.IsLocal(name)) continue;
     ProcessSpec c{name, {bin + "/" + name}, log_of(name)};

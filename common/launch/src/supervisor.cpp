@@ -3,7 +3,10 @@
 #include <spdlog/spdlog.h>
 #include <sys/wait.h>
 
+#include <signal.h>
+
 #include <chrono>
+#include <optional>
 #include <map>
 #include <set>
 #include <thread>
@@ -13,6 +16,7 @@
 #include "shipland/dds/endpoints.hpp"
 #include "shipland/dds/participant.hpp"
 #include "shipland/dds/topics.hpp"
+#include "shipland/dds/validation.hpp"
 #include "shipland/launch/process.hpp"
 #include "shipland/launch/progress.hpp"
 #include "shipland/monitor/monitor.hpp"
@@ -51,6 +55,124 @@ struct Supervisor::Impl {
   std::unique_ptr<monitor::MetricsExporter> metrics;
   Clock::time_point start = Clock::now();
   std::set<std::string> discovered, silent, mismatched;
+  // The fault schedule as applied here.
+  std::unique_ptr<dds::Writer<msg::FaultEventPubSubType>> fault_writer;
+  std::optional<Clock::time_point> run_t0;  // run time 0, from the controller's LandingStatus
+  std::vector<bool> applied, ended;
+  std::set<std::string> killed_by_schedule, frozen;
+  std::map<std::string, Clock::time_point> thawed_at;
+  std::vector<std::string> deaths;  // unscheduled, realtime: reported at the end
+  bool recorder_lost = false;
+
+  bool realtime() const { return plan.mode == "realtime"; }
+
+  double RunTime(Clock::time_point now) const {
+    return run_t0 ? std::chrono::duration<double>(now - *run_t0).count() : -1.0;
+  }
+
+  Child* LocalChild(const std::string& name) {
+    for (auto& c : procs.children()) {
+      if (c.name == name && !c.exited) return &c;
+    }
+    return nullptr;
+  }
+
+  void Announce(std::size_t i, const config::FaultSpec& f, double t, const std::string& detail) {
+    spdlog::warn("fault {} at run time {:.3f} s: {}: {}", i, t, f.Describe(), detail);
+    if (!fault_writer) return;
+    msg::FaultEvent e;
+    e.publish_system_ns(dds::SystemNowNs());
+    e.index(static_cast<std::uint32_t>(i));
+    e.kind(config::ToString(f.kind));
+    e.target(f.target);
+    e.topic(f.topic);
+    e.field(f.field);
+    e.at_s(f.at_s);
+    e.duration_s(f.duration_s);
+    e.run_time_s(t);
+    e.detail(detail.substr(0, 160));
+    fault_writer->Publish(e);
+  }
+
+  // Applies what is due of the schedule: this host's freezes and kills, the second writers it
+  // starts, and the announcement of the topic faults its components apply.
+  void ApplyFaults(Clock::time_point now) {
+    if (const auto l = landing->mailbox().Latest(); l && !run_t0) {
+      run_t0 = now - std::chrono::duration_cast<Clock::duration>(
+                         std::chrono::duration<double>(l->sample.stamp().sim_time_s()));
+    }
+    const double t = RunTime(now);
+    if (t < 0) return;
+    for (std::size_t i = 0; i < plan.faults.size(); ++i) {
+      const config::FaultSpec& f = plan.faults[i];
+      using K = config::FaultSpec::Kind;
+      const bool process = f.kind == K::kFreeze || f.kind == K::kKill;
+      if (process && !plan.IsLocal(f.target)) continue;  // its host's launch applies it
+      if (!applied[i] && t >= f.at_s) {
+        applied[i] = true;
+        if (process) {
+          Child* c = LocalChild(f.target);
+          if (c == nullptr) {
+            Announce(i, f, t, "not applied: " + f.target + " is not running");
+            continue;
+          }
+          if (f.kind == K::kKill) {
+            killed_by_schedule.insert(f.target);
+            ::kill(c->pid, SIGKILL);
+            Announce(i, f, t, fmt::format("SIGKILL pid {}", c->pid));
+          } else {
+            frozen.insert(f.target);
+            ::kill(c->pid, SIGSTOP);
+            Announce(i, f, t, fmt::format("SIGSTOP pid {}", c->pid));
+          }
+        } else if (f.kind == K::kSecondWriter) {
+          const std::string name = fmt::format("second_writer_{}", i);
+          std::vector<std::string> argv = {bin + "/shipland", "inject",
+                                           "--config", request.scenario,
+                                           "--domain", std::to_string(domain),
+                                           "--topic", f.topic,
+                                           "--duration", fmt::format("{}", f.duration_s),
+                                           "--mode", plan.mode};
+          Child& c = procs.Start(name, argv, plan.logs + "/" + name + ".log");
+          Announce(i, f, t, fmt::format("second writer of {} started, pid {}", f.topic, c.pid));
+        } else {
+          Announce(i, f, t,
+                   "applied by " + std::string(sim::topology::Topic(f.topic).writer) +
+                       " on the samples of its time");
+        }
+      }
+      if (applied[i] && !ended[i] && f.kind != K::kKill && t >= f.at_s + f.duration_s) {
+        ended[i] = true;
+        if (f.kind == K::kFreeze) {
+          Child* c = LocalChild(f.target);
+          if (c != nullptr) {
+            ::kill(c->pid, SIGCONT);
+            Announce(i, f, t, fmt::format("SIGCONT pid {}", c->pid));
+          }
+          frozen.erase(f.target);
+          thawed_at[f.target] = now;
+        } else {
+          Announce(i, f, t, "ends");
+        }
+      }
+    }
+  }
+
+  // Whether the silence of a component is the schedule's doing (frozen, or just thawed).
+  bool SilenceScheduled(const std::string& name, Clock::time_point now) const {
+    if (frozen.count(name)) return true;
+    const auto it = thawed_at.find(name);
+    return it != thawed_at.end() &&
+           now - it->second < std::chrono::duration<double>(request.status_timeout_s + 2.0);
+  }
+
+  // Every frozen process goes on again before anything is stopped.
+  void ThawAll() {
+    for (const auto& name : frozen) {
+      if (Child* c = LocalChild(name)) ::kill(c->pid, SIGCONT);
+    }
+    frozen.clear();
+  }
 
   Impl(const Plan& p, const Request& r, int d, std::string b)
       : plan(p), request(r), domain(d), bin(std::move(b)) {}
@@ -93,25 +215,44 @@ struct Supervisor::Impl {
     return true;
   }
 
-  // Problems of the processes that exited since the last call; counts components done.
+  // Problems of the processes that exited since the last call; counts components done. In
+  // realtime a death is reported and the flight goes on (one death is one death): it is a
+  // problem at the end (deaths), not at once. A death the schedule caused is neither.
   int CheckExits(std::size_t* components_done) {
     int problems = 0;
     for (Child* c : procs.Poll()) {
       const bool ok = Succeeded(c->status);
-      if (c->name == sim::topology::kRecorder) {
+      const std::string what =
+          fmt::format("{} {}{} (see {})", c->name, DescribeExit(c->status), LastErrorOf(*c),
+                      c->log_path);
+      if (c->name.rfind("second_writer_", 0) == 0) {
+        if (!ok) spdlog::warn("{}", what);
+      } else if (c->name == sim::topology::kRecorder) {
         if (!ok) {
-          spdlog::error("recorder {}{} (see {})", DescribeExit(c->status), LastErrorOf(*c),
-                        c->log_path);
-          ++problems;
+          if (realtime() && !request.stop_on_recorder_loss) {
+            spdlog::error("{}: THE RUN IS NOT BEING RECORDED; the flight goes on "
+                          "(--stop-on-recorder-loss ends it instead)",
+                          what);
+            recorder_lost = true;
+          } else {
+            spdlog::error("{}", what);
+            ++problems;
+          }
         }
       } else if (c->name == "discovery_server") {
         spdlog::error("the discovery server {} (see {})", DescribeExit(c->status), c->log_path);
         ++problems;
       } else if (ok) {
         ++*components_done;
+      } else if (killed_by_schedule.count(c->name)) {
+        spdlog::warn("{}, as the fault schedule asked; the flight goes on", what);
+        ++*components_done;
+      } else if (realtime()) {
+        spdlog::error("{}; the flight goes on without it", what);
+        deaths.push_back(what);
+        ++*components_done;
       } else {
-        spdlog::error("{} {}{} (see {})", c->name, DescribeExit(c->status), LastErrorOf(*c),
-                      c->log_path);
+        spdlog::error("{}", what);
         ++problems;
       }
     }
@@ -125,7 +266,10 @@ struct Supervisor::Impl {
     const auto startup = std::chrono::duration<double>(plan.scenario.timing.startup_timeout_s +
                                                        request.status_timeout_s);
     for (auto& c : procs.children()) {
-      if (c.exited || c.name == sim::topology::kRecorder || c.name == "discovery_server") continue;
+      if (c.exited || c.name == sim::topology::kRecorder || c.name == "discovery_server" ||
+          c.name.rfind("second_writer_", 0) == 0) {
+        continue;
+      }
       const auto* v = Find(s, c.name);
       if (v == nullptr || v->status_age_s < 0) {
         if (now - start > startup) {
@@ -133,10 +277,22 @@ struct Supervisor::Impl {
                         startup.count());
           ++problems;
         }
-      } else if (v->state == "missing") {
-        spdlog::error("{} stopped publishing ComponentStatus ({:.1f} s since the last)", c.name,
-                      v->status_age_s);
-        ++problems;
+      } else if (v->state == "missing" && !SilenceScheduled(c.name, now)) {
+        if (realtime()) {
+          // Realtime: the others go on; it fails the launch at the end, and is said once.
+          if (silent.insert(c.name).second) {
+            spdlog::error("{} stopped publishing ComponentStatus ({:.1f} s since the last): "
+                          "frozen or starved; the flight goes on",
+                          c.name, v->status_age_s);
+            deaths.push_back(c.name + " stopped publishing ComponentStatus");
+          }
+        } else {
+          spdlog::error("{} stopped publishing ComponentStatus ({:.1f} s since the last)",
+                        c.name, v->status_age_s);
+          ++problems;
+        }
+      } else if (v->state != "missing" && silent.erase(c.name)) {
+        spdlog::info("{} is heard again", c.name);
       }
     }
     return problems;
@@ -268,7 +424,12 @@ int Supervisor::Run(const std::atomic<bool>& interrupted, bool show_progress) {
   m.participant = std::make_unique<dds::Participant>(m.domain, dds::DefaultQosFile(),
                                                      topics::kParticipantProfile);
   m.landing = std::make_unique<dds::Reader<msg::LandingStatusPubSubType>>(
-      *m.participant, topics::kLandingStatus, topics::StepReaderProfile(m.plan.mode));
+      *m.participant, topics::kLandingStatus, topics::StepReaderProfile(m.plan.mode), nullptr,
+      nullptr, dds::MakeStepGate<msg::LandingStatus>(topics::kLandingStatus, m.plan.scenario.scenario,
+                                            dds::StepRule::kAny),
+      m.plan.mode == "lockstep" ? 0.0
+                                : sim::StepDeadlineS(m.plan.scenario.scenario.failsafe,
+                                                     m.plan.scenario.scenario.sim.control_dt_s));
   monitor::StatusAggregator* agg = m.statuses.get();
   m.status = std::make_unique<dds::Reader<msg::ComponentStatusPubSubType>>(
       *m.participant, topics::kComponentStatus, topics::kStatusReaderProfile,
@@ -280,6 +441,13 @@ int Supervisor::Run(const std::atomic<bool>& interrupted, bool show_progress) {
   if (mon.metrics_port > 0) {
     m.metrics = std::make_unique<monitor::MetricsExporter>(mon.metrics_bind, mon.metrics_port);
     spdlog::info("metrics on http://{}:{}/metrics", mon.metrics_bind, mon.metrics_port);
+  }
+  m.applied.assign(m.plan.faults.size(), false);
+  m.ended.assign(m.plan.faults.size(), false);
+  if (!m.plan.faults.empty()) {
+    m.fault_writer = std::make_unique<dds::Writer<msg::FaultEventPubSubType>>(
+        *m.participant, topics::kFaultEvent, topics::kFaultWriterProfile);
+    for (const auto& f : m.plan.faults) spdlog::info("fault scheduled: {} ({})", f.Describe(), f.where);
   }
   m.start = Clock::now();
   if (!m.StartAll()) {
@@ -294,7 +462,9 @@ int Supervisor::Run(const std::atomic<bool>& interrupted, bool show_progress) {
   Progress progress("launch", m.plan.steps, show_progress);
   while (components_done < local_components) {
     std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    if (!m.plan.faults.empty()) m.ApplyFaults(Clock::now());
     if (interrupted.load()) {
+      m.ThawAll();
       spdlog::warn("interrupted: stopping every component");
       m.procs.StopAll(std::chrono::milliseconds(3000));
       return 130;
@@ -313,14 +483,23 @@ int Supervisor::Run(const std::atomic<bool>& interrupted, bool show_progress) {
       progress.Update(static_cast<std::int64_t>(l->sample.stamp().seq()));
     }
   }
+  m.ThawAll();
   if (failures > 0) {
     m.procs.StopAll(std::chrono::milliseconds(3000));
     spdlog::error("launch failed: {} problem(s); every process is stopped", failures);
     return 1;
   }
   progress.Finish();
-  if (!m.AwaitRecorder()) return 1;
+  if (m.fault_writer) m.fault_writer->WaitForAcknowledgments(2.0);
+  if (!m.recorder_lost && !m.AwaitRecorder()) return 1;
   m.KeepServerForOthers(interrupted);
+  if (!m.deaths.empty() || m.recorder_lost) {
+    for (const auto& d : m.deaths) spdlog::error("during the flight: {}", d);
+    if (m.recorder_lost) spdlog::error("during the flight: the recorder died");
+    spdlog::error("launch failed: {} component problem(s) during the flight",
+                  m.deaths.size() + (m.recorder_lost ? 1 : 0));
+    return 1;
+  }
   return 0;
 }
 

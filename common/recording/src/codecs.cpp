@@ -1,4 +1,4 @@
-#include "codecs.hpp"
+#include "shipland/recording/codecs.hpp"
 
 #include <type_traits>
 

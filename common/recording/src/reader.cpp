@@ -4,7 +4,7 @@
 #include <filesystem>
 #include <fstream>
 
-#include "codecs.hpp"
+#include "shipland/recording/codecs.hpp"
 #include "shipland/recording/database.hpp"
 #include "shipland/recording/recording.hpp"
 
@@ -45,7 +45,8 @@ const std::vector<std::string>& SchemaTables() {
 
 bool Known(const std::string& table) {
   const auto& t = SchemaTables();
-  return table == "component_status" || std::find(t.begin(), t.end(), table) != t.end();
+  return table == "component_status" || table == "fault_event" ||
+         std::find(t.begin(), t.end(), table) != t.end();
 }
 
 }  // namespace
@@ -172,12 +173,39 @@ std::vector<StatusRow> RecordingReader::ComponentStatuses() const {
   return out;
 }
 
+std::vector<FaultRow> RecordingReader::FaultEvents() const {
+  std::vector<FaultRow> out;
+  Statement has(*db_, "SELECT name FROM sqlite_master WHERE type = 'table' AND name = 'fault_event'");
+  if (!has.Step()) return out;
+  Statement s(*db_,
+              "SELECT publish_system_ns, idx, kind, target, topic, field, at_s, duration_s, "
+              "run_time_s, detail FROM fault_event ORDER BY rowid");
+  auto text = [&](int i) { return s.IsNull(i) ? std::string() : s.Text(i); };
+  while (s.Step()) {
+    FaultRow r;
+    r.publish_system_ns = s.Int(0);
+    r.index = s.Int(1);
+    r.kind = text(2);
+    r.target = text(3);
+    r.topic = text(4);
+    r.field = text(5);
+    r.at_s = s.Double(6);
+    r.duration_s = s.Double(7);
+    r.run_time_s = s.Double(8);
+    r.detail = text(9);
+    out.push_back(std::move(r));
+  }
+  return out;
+}
+
 std::vector<std::string> RecordingReader::ExportableTables() const {
   std::vector<std::string> out;
   for (const auto& t : Topics()) {
     if (Known(t.table)) out.push_back(t.table);
   }
   out.emplace_back("component_status");
+  Statement has(*db_, "SELECT name FROM sqlite_master WHERE type = 'table' AND name = 'fault_event'");
+  if (has.Step()) out.emplace_back("fault_event");
   return out;
 }
 

@@ -13,7 +13,7 @@
 #include <vector>
 
 #include "ShiplandTypesPubSubTypes.h"
-#include "codecs.hpp"
+#include "shipland/recording/codecs.hpp"
 #include "shipland/config/scenario_config.hpp"
 #include "shipland/dds/validation.hpp"
 #include "shipland/dds/clock.hpp"
@@ -135,6 +135,16 @@ class Recorder {
     };
     status_reader_ = transport_->MakeReader<msg::ComponentStatusPubSubType>(
         topics::kComponentStatus, topics::kStatusReaderProfile, keep_status);
+    db_->Exec(
+        "CREATE TABLE fault_event(receive_system_ns INTEGER, publish_system_ns INTEGER, idx "
+        "INTEGER, kind TEXT, target TEXT, topic TEXT, field TEXT, at_s REAL, duration_s REAL, "
+        "run_time_s REAL, detail TEXT)");
+    auto keep_fault = [this](const dds::Received<msg::FaultEvent>& r) {
+      std::lock_guard<std::mutex> lock(mutex_);
+      fault_queue_.push_back(std::make_pair(r.sample, r.receive_system_ns));
+    };
+    fault_reader_ = transport_->MakeReader<msg::FaultEventPubSubType>(
+        topics::kFaultEvent, topics::kFaultReaderProfile, keep_fault);
     // The recorder reports itself too: `shipland launch` starts the components once it is
     // running (its readers exist), and the monitor shows it.
     status_writer_ = transport_->MakeWriter<msg::ComponentStatusPubSubType>(
@@ -146,6 +156,7 @@ class Recorder {
   ~Recorder() {
     readers_.clear();
     status_reader_.reset();
+    fault_reader_.reset();
     status_writer_.reset();
   }
 
@@ -236,7 +247,7 @@ class Recorder {
           std::lock_guard<std::mutex> lock(mutex_);
           queue_.push_back(std::move(row));
         },
-        nullptr, dds::MakeStepGate<Sample>(codec.topic, config_.scenario),
+        nullptr, dds::MakeStepGate<Sample>(codec.topic, config_.scenario, dds::StepRule::kAny),
         mode_ == "lockstep" ? 0.0
                             : sim::StepDeadlineS(config_.scenario.failsafe,
                                                  config_.scenario.sim.control_dt_s));
@@ -247,13 +258,36 @@ class Recorder {
   std::size_t Flush() {
     std::vector<PendingRow> rows;
     std::vector<PendingStatus> statuses;
+    std::vector<std::pair<msg::FaultEvent, std::int64_t>> faults;
     {
       std::lock_guard<std::mutex> lock(mutex_);
       rows.swap(queue_);
       statuses.swap(status_queue_);
+      faults.swap(fault_queue_);
     }
-    if (rows.empty() && statuses.empty()) return 0;
+    if (rows.empty() && statuses.empty() && faults.empty()) return 0;
     db_->Exec("BEGIN");
+    if (!faults.empty()) {
+      Statement s(*db_, "INSERT INTO fault_event VALUES(?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
+      for (const auto& [f, received] : faults) {
+        s.Bind(1, received);
+        s.Bind(2, static_cast<std::int64_t>(f.publish_system_ns()));
+        s.Bind(3, static_cast<std::int64_t>(f.index()));
+        s.Bind(4, f.kind().to_string());
+        s.Bind(5, f.target().to_string());
+        s.Bind(6, f.topic().to_string());
+        s.Bind(7, f.field().to_string());
+        s.Bind(8, f.at_s());
+        s.Bind(9, f.duration_s());
+        s.Bind(10, f.run_time_s());
+        s.Bind(11, f.detail().to_string());
+        s.Step();
+        s.Reset();
+        spdlog::info("fault {}: {} {} at run time {:.3f} s: {}", f.index(), f.kind().to_string(),
+                     f.target().to_string() + f.topic().to_string(), f.run_time_s(),
+                     f.detail().to_string());
+      }
+    }
     for (const auto& r : rows) {
       Table& t = tables_[static_cast<std::size_t>(r.table)];
       Statement& s = *t.insert;
@@ -292,7 +326,7 @@ class Recorder {
       }
     }
     db_->Exec("COMMIT");
-    return rows.size() + statuses.size();
+    return rows.size() + statuses.size() + faults.size();
   }
 
   bool AllStopped() const {
@@ -332,6 +366,8 @@ class Recorder {
   std::unique_ptr<dds::Transport> transport_;
   std::vector<std::shared_ptr<void>> readers_;
   std::unique_ptr<dds::SampleReader<msg::ComponentStatus>> status_reader_;
+  std::unique_ptr<dds::SampleReader<msg::FaultEvent>> fault_reader_;
+  std::vector<std::pair<msg::FaultEvent, std::int64_t>> fault_queue_;
   std::mutex mutex_;
   std::vector<PendingRow> queue_;
   std::vector<PendingStatus> status_queue_;

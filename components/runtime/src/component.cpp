@@ -37,6 +37,12 @@ Component::Component(std::string name, const Options& options, dds::LoopbackBus*
       clocks_synchronised_(options.clocks_synchronised),
       started_(std::chrono::steady_clock::now()) {
   sim::topology::Role(name_);  // throws for a name that is not a role
+  faults_ = config_.faults;
+  if (!options.faults_file.empty()) {
+    for (const auto& f : config::LoadFaultsFile(options.faults_file)) faults_.push_back(f);
+    std::stable_sort(faults_.begin(), faults_.end(),
+                     [](const auto& a, const auto& b) { return a.at_s < b.at_s; });
+  }
   if (options.startup_timeout_s > 0) config_.timing.startup_timeout_s = options.startup_timeout_s;
   const std::string qos = options.qos_file.empty() ? dds::DefaultQosFile() : options.qos_file;
   transport_ = loopback != nullptr ? std::make_unique<dds::Transport>(*loopback)
@@ -178,16 +184,18 @@ bool Component::RunPaced(const std::function<bool(std::int64_t)>& step, bool pac
       const auto now = Clock::now();
       if (now < due) {
         std::this_thread::sleep_until(due);
-      } else if (skip && now - due > 2 * period) {
+      } else if (skip && now - due > std::max<Clock::duration>(2 * period,
+                                                                std::chrono::milliseconds(10))) {
         // A stall: the step due now is where the vehicles are; the ones in between pass
         // without being published.
         const std::int64_t now_step = std::min<std::int64_t>((now - t0) / period, steps());
         if (now_step > n) {
           ++stalls_;
           stalled_steps_ += now_step - n;
-          spdlog::warn("{}: stalled for {:.1f} ms: {} step(s) integrated without publishing",
-                       name_, std::chrono::duration<double, std::milli>(now - due).count(),
-                       now_step - n);
+          const double late_ms = std::chrono::duration<double, std::milli>(now - due).count();
+          spdlog::log(late_ms > 100.0 ? spdlog::level::warn : spdlog::level::debug,
+                      "{}: stalled for {:.1f} ms: {} step(s) integrated without publishing",
+                      name_, late_ms, now_step - n);
           for (; n < now_step; ++n) {
             if (!skip(n)) return false;
           }
@@ -200,6 +208,11 @@ bool Component::RunPaced(const std::function<bool(std::int64_t)>& step, bool pac
 }
 
 bool Component::RunWoken(const std::function<Loop()>& step, std::chrono::nanoseconds tick) {
+  // Freshness means something once every input has been heard from; before, the startup
+  // timeout is what applies.
+  if (!WaitUntil([this] { return NeverHeard().empty(); }, "the first sample of every input")) {
+    return StopRequested();
+  }
   auto backlog = [this] {
     for (const auto& in : inputs_) {
       if (in->spec().trigger && in->HasBacklog()) return true;
@@ -351,6 +364,10 @@ int RunComponent(int argc, char** argv, const std::string& name,
   app.add_flag("!--clocks-unsynchronised", o.clocks_synchronised,
                "this host's clock is not synchronised with the others': ComponentStatus says so "
                "and the monitor marks cross-host latency as unusable");
+  app.add_option("--faults", o.faults_file,
+                 "a fault schedule (YAML with faults:) to apply beside the scenario's: this "
+                 "component applies the drop, delay and corrupt faults of the topics it writes")
+      ->check(CLI::ExistingFile);
   if (add_options) add_options(app);
   try {
     app.parse(argc, argv);

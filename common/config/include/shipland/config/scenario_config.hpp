@@ -46,6 +46,25 @@ struct MonitoringConfig {
   std::string metrics_bind = "127.0.0.1";  // address to listen on (0.0.0.0: every interface)
 };
 
+// One fault of a declarative schedule (scenario key `faults:`, or `shipland launch --faults
+// FILE`): what happens, to whom, when (run time in s: simulated time, which realtime keeps
+// with the wall clock) and for how long. docs/failsafe.md lists the kinds.
+struct FaultSpec {
+  enum class Kind { kFreeze, kKill, kDrop, kDelay, kCorrupt, kSecondWriter };
+  Kind kind = Kind::kFreeze;
+  double at_s = 0.0;
+  double duration_s = 0.0;  // freeze, drop, delay, corrupt, second_writer
+  std::string target;       // freeze, kill: a component
+  std::string topic;        // drop, delay, corrupt, second_writer: a per-step topic's name
+  std::string field;        // corrupt: the field set to NaN
+  double delay_s = 0.0;     // delay: how late each sample is published
+  std::string where;        // file:line, for messages
+  // True while the fault acts on samples of simulated time t (topic faults).
+  bool Covers(double t) const { return t >= at_s && t < at_s + duration_s; }
+  std::string Describe() const;  // "freeze vessel_motion at 5 s for 2 s"
+};
+const char* ToString(FaultSpec::Kind k);
+
 struct ScenarioConfig {
   std::string source;  // the file it came from
   // FNV-1a 64 of the scenario's bytes as read, in hex: the processes of one run report it in
@@ -55,6 +74,7 @@ struct ScenarioConfig {
   TimingConfig timing;
   VesselSourceConfig vessel_source;
   MonitoringConfig monitoring;
+  std::vector<FaultSpec> faults;  // in time order
   // Conditions that the paper's theory asks for but its own scenario does not meet
   // (Theorem 1, docs/modelling.md M6): reported, not refused.
   std::vector<std::string> warnings;
@@ -65,6 +85,9 @@ std::string ScenarioDigest(const std::string& text);
 
 // Reads and validates a scenario file. Throws ConfigError.
 ScenarioConfig LoadScenarioFile(const std::string& path);
+// A fault schedule file: a mapping with one key, `faults:`, a list as in a scenario. Throws
+// ConfigError with file:line for anything that is not a fault shipland can apply.
+std::vector<FaultSpec> LoadFaultsFile(const std::string& path);
 // The same from YAML text; `source` names it in messages.
 ScenarioConfig LoadScenarioText(const std::string& yaml, const std::string& source);
 

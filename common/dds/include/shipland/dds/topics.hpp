@@ -11,6 +11,7 @@ namespace shipland::dds::topics {
 using sim::topology::kComponentStatus;
 using sim::topology::kControlCommand;
 using sim::topology::kDisturbanceEstimate;
+using sim::topology::kFaultEvent;
 using sim::topology::kLandingStatus;
 using sim::topology::kQuadrotorState;
 using sim::topology::kQuadrotorTruth;
@@ -26,6 +27,9 @@ inline std::string StepWriterProfile(const std::string& mode) {
 inline std::string StepReaderProfile(const std::string& mode) {
   return "shipland." + mode + ".step.reader";
 }
+// FaultEvent: reliable, every event kept and offered to a late joiner.
+inline constexpr const char* kFaultWriterProfile = "shipland.lockstep.step.writer";
+inline constexpr const char* kFaultReaderProfile = "shipland.lockstep.step.reader";
 inline constexpr const char* kStatusWriterProfile = "shipland.status.writer";
 inline constexpr const char* kStatusReaderProfile = "shipland.status.reader";
 inline constexpr const char* kMonitorReaderProfile = "shipland.monitor.reader";

@@ -184,12 +184,23 @@ inline std::optional<FieldProblem> CheckFields(const msg::LandingStatus& m,
   return c.problem();
 }
 
+// How far a sample's seq may run ahead. Every rule refuses a seq past the horizon, a repeated
+// one and one that goes backwards.
+enum class StepRule {
+  kLockstep,  // each writer publishes every step in order: the next seq is the previous + 1
+  // the writers are paced on real time and the reader exists before the run starts: step
+  // seq's time may not be further ahead of the time since the reader was created than
+  // failsafe.envelope.seq_lead_steps (a consumer that fell behind may jump to the newest)
+  kRealtime,
+  kAny,  // a reader that may join a run late (a recorder, a launch): no bound from time
+};
+
 // The gate of one per-step input: CheckFields, the step rules and the writer lock.
 template <typename Sample>
 class StepGate final : public SampleGate<Sample> {
  public:
-  StepGate(std::string topic, const ValidationLimits& limits)
-      : topic_(std::move(topic)), limits_(limits) {}
+  StepGate(std::string topic, const ValidationLimits& limits, StepRule rule)
+      : topic_(std::move(topic)), limits_(limits), rule_(rule), created_ns_(SteadyNowNs()) {}
 
   std::optional<Refusal> Check(const Received<Sample>& r, std::string* field) override {
     std::optional<FieldProblem> p = CheckFields(r.sample, limits_);
@@ -199,7 +210,6 @@ class StepGate final : public SampleGate<Sample> {
       locked_ = r.writer;
       has_lock_ = true;
       last_seq_ = static_cast<std::int64_t>(r.sample.stamp().seq());
-      last_steady_ns_ = r.receive_steady_ns;
       return std::nullopt;
     }
     if (field != nullptr) *field = p->field;
@@ -210,7 +220,7 @@ class StepGate final : public SampleGate<Sample> {
   void WriterGone(const WriterId& w) override {
     std::lock_guard<std::mutex> lock(mutex_);
     if (has_lock_ && w == locked_) {
-      spdlog::warn("{}: the writer this reader locked onto is gone: another may take over",
+      spdlog::info("{}: the writer this reader locked onto is gone: another may take over",
                    topic_);
       has_lock_ = false;
     }
@@ -239,20 +249,29 @@ class StepGate final : public SampleGate<Sample> {
                                                  " (the horizon ends at step " +
                                                  std::to_string(limits_.steps) + ")"};
     }
+    if (rule_ == StepRule::kRealtime) {
+      const double run_s = static_cast<double>(r.receive_steady_ns - created_ns_) * 1e-9;
+      const double ahead_s =
+          expected - run_s - static_cast<double>(limits_.envelope.seq_lead_steps) *
+                                 limits_.control_dt_s;
+      if (ahead_s > 0.0) {
+        char buf[160];
+        std::snprintf(buf, sizeof(buf),
+                      "seq = %lld is at %.3f s, %.3f s ahead of the %.3f s this reader has run",
+                      static_cast<long long>(seq), expected, ahead_s, run_s);
+        return FieldProblem{Refusal::kSeqJump, buf};
+      }
+    }
     if (last_seq_ < 0 || !has_lock_) return std::nullopt;  // the first of a writer
     if (seq == last_seq_) return FieldProblem{Refusal::kSeqRepeated, "seq = " + std::to_string(seq)};
     if (seq < last_seq_) {
       return FieldProblem{Refusal::kSeqBackwards, "seq = " + std::to_string(seq) +
                                                       " after " + std::to_string(last_seq_)};
     }
-    const double elapsed_s = static_cast<double>(r.receive_steady_ns - last_steady_ns_) * 1e-9;
-    const std::int64_t allowed =
-        limits_.envelope.seq_lead_steps +
-        static_cast<std::int64_t>(std::max(0.0, elapsed_s) / limits_.control_dt_s);
-    if (seq - last_seq_ > allowed) {
+    if (rule_ == StepRule::kLockstep && seq != last_seq_ + 1) {
       return FieldProblem{Refusal::kSeqJump, "seq = " + std::to_string(seq) + " after " +
-                                                 std::to_string(last_seq_) + ", " +
-                                                 std::to_string(allowed) + " allowed"};
+                                                 std::to_string(last_seq_) +
+                                                 " (lockstep: every step in order)"};
     }
     return std::nullopt;
   }
@@ -280,19 +299,20 @@ class StepGate final : public SampleGate<Sample> {
 
   std::string topic_;
   ValidationLimits limits_;
+  StepRule rule_;
+  std::int64_t created_ns_;
   std::mutex mutex_;
   bool has_lock_ = false;
   WriterId locked_{};
   std::int64_t last_seq_ = -1;
-  std::int64_t last_steady_ns_ = 0;
   std::int64_t last_log_ns_ = 0;
   std::uint64_t since_log_ = 0;
 };
 
 template <typename Sample>
 std::unique_ptr<SampleGate<Sample>> MakeStepGate(const std::string& topic,
-                                                 const sim::Scenario& s) {
-  return std::make_unique<StepGate<Sample>>(topic, ValidationLimits::Of(s));
+                                                 const sim::Scenario& s, StepRule rule) {
+  return std::make_unique<StepGate<Sample>>(topic, ValidationLimits::Of(s), rule);
 }
 
 }  // namespace shipland::dds

@@ -35,6 +35,11 @@ struct Request {
   std::string deploy;  // empty: everything on this machine (config::LocalDeployment)
   std::string host;
   std::optional<double> peer_timeout_s;
+  // Faults (docs/failsafe.md): a schedule beside the scenario's faults:.
+  std::string faults_file;
+  // Realtime: the recorder's death ends the run (by default it is reported and the flight
+  // goes on: the recorder is not flight-critical).
+  bool stop_on_recorder_loss = false;
 };
 
 // One process to start: its name, its command line and where its output goes.
@@ -62,6 +67,10 @@ struct Plan {
   std::string out, logs, recording;
   std::string host_profiles;  // this host's Fast DDS profile file to write; empty: the project's
   bool record_here = false;
+  // The fault schedule: the scenario's and the --faults file's, in time order. This host's
+  // launch applies the freeze and kill faults of its own components and starts the second
+  // writers; the writing component applies the topic faults.
+  std::vector<config::FaultSpec> faults;
 
   const config::HostConfig& me() const { return *deployment.FindHost(host); }
   bool IsLocal(const std::string& process) const;

@@ -40,6 +40,14 @@ struct StatusRow {
   std::map<std::string, double> figures;
 };
 
+// One row of `fault_event`: a fault of the schedule as the launch applied it.
+struct FaultRow {
+  std::int64_t publish_system_ns = 0;
+  std::int64_t index = 0;
+  std::string kind, target, topic, field, detail;
+  double at_s = 0.0, duration_s = 0.0, run_time_s = 0.0;
+};
+
 // Publish and receive times of one recorded sample.
 struct Timing {
   std::int64_t publish_system_ns = 0, publish_steady_ns = 0;
@@ -72,6 +80,8 @@ class RecordingReader {
 
   // Every ComponentStatus, in publish order.
   std::vector<StatusRow> ComponentStatuses() const;
+  // The faults applied, in the order applied (none for a recording made before faults were).
+  std::vector<FaultRow> FaultEvents() const;
 
   // The tables that CSV export writes: every per-step table of `topics` and component_status.
   std::vector<std::string> ExportableTables() const;

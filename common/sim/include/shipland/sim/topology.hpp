@@ -21,6 +21,8 @@ inline constexpr const char* kDisturbanceEstimate = "shipland/disturbance_estima
 inline constexpr const char* kControlCommand = "shipland/control_command";
 inline constexpr const char* kLandingStatus = "shipland/landing_status";
 inline constexpr const char* kComponentStatus = "shipland/component_status";
+// The launch's record of the faults it applied (FaultEvent): not a role's topic.
+inline constexpr const char* kFaultEvent = "shipland/fault_event";
 // Simulation truth: only the recorder reads these.
 inline constexpr const char* kVesselTruth = "shipland/truth/vessel";
 inline constexpr const char* kQuadrotorTruth = "shipland/truth/quadrotor";

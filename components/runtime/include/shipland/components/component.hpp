@@ -25,6 +25,7 @@
 #include <CLI/CLI.hpp>
 
 #include "ShiplandTypesPubSubTypes.h"
+#include "shipland/components/faults.hpp"
 #include "shipland/components/input.hpp"
 #include "shipland/config/scenario_config.hpp"
 #include "shipland/dds/endpoints.hpp"
@@ -47,6 +48,7 @@ struct Options {
   double startup_timeout_s = 0;     // > 0: replaces the scenario's timing.startup_timeout_s
   std::string host_name;            // the host named in ComponentStatus; empty: gethostname()
   bool clocks_synchronised = true;  // whether cross-host latency figures can be trusted
+  std::string faults_file;          // a fault schedule beside the scenario's faults:
 };
 
 class Component {
@@ -63,6 +65,8 @@ class Component {
   const config::ScenarioConfig& config() const { return config_; }
   const sim::Scenario& scenario() const { return config_.scenario; }
   const std::string& mode() const { return mode_; }
+  // The fault schedule: the scenario's faults: and those of --faults FILE, in time order.
+  const std::vector<config::FaultSpec>& faults() const { return faults_; }
   bool lockstep() const { return mode_ == "lockstep"; }
   std::int64_t steps() const { return config_.scenario.ControlSteps(); }
 
@@ -81,7 +85,9 @@ class Component {
     auto make = [&](typename dds::SampleReader<Sample>::Tap tap) {
       return transport_->MakeReader<PubSubType>(topic, dds::topics::StepReaderProfile(mode_),
                                                 std::move(tap), signal,
-                                                dds::MakeStepGate<Sample>(topic, scenario()),
+                                                dds::MakeStepGate<Sample>(topic, scenario(),
+                                                                          lockstep() ? dds::StepRule::kLockstep
+                                                                                     : dds::StepRule::kRealtime),
                                                 StepDeadlineS());
     };
     auto in = std::make_unique<Input<PubSubType>>(*spec, !lockstep(), make);
@@ -101,6 +107,12 @@ class Component {
     std::unique_ptr<dds::SampleWriter<Sample>> w =
         transport_->MakeWriter<PubSubType>(topic, dds::topics::StepWriterProfile(mode_),
                                            StepDeadlineS());
+    // The schedule's faults on this topic are applied here, where it is written.
+    std::vector<config::FaultSpec> faults;
+    for (const auto& f : faults_) {
+      if (f.topic == topic && f.kind != config::FaultSpec::Kind::kSecondWriter) faults.push_back(f);
+    }
+    if (!faults.empty()) w = std::make_unique<FaultyWriter<Sample>>(std::move(w), faults);
     auto* raw = w.get();
     const int readers =
         sim::topology::ReaderCount(topic, topology_mode()) + (with_recorder_ ? 1 : 0);
@@ -173,6 +185,7 @@ class Component {
 
   std::string name_;
   config::ScenarioConfig config_;
+  std::vector<config::FaultSpec> faults_;
   std::string mode_;
   std::string host_;
   bool with_recorder_;
