@@ -94,6 +94,7 @@ int BindQuadrotorPlant(components::Component& c) {
     std::int64_t held_k = sim::kNoCommand;
     std::int64_t held_at_ns = 0;
     bool holding = false;
+    double hold_altitude_m = plant.altitude_m();
     auto advance = [&](std::int64_t n) {
       const auto cmd = command.Latest();
       if (cmd && static_cast<std::int64_t>(cmd->sample.stamp().seq()) != held_k) {
@@ -113,9 +114,10 @@ int BindQuadrotorPlant(components::Component& c) {
           spdlog::info("commands are back at step {}: following ControlCommand {}", n, held_k);
         }
       }
+      if (hold && !holding) hold_altitude_m = plant.altitude_m();
       holding = hold;
       if (hold) ++hold_steps;
-      plant.Advance(n, hold ? plant.AutopilotHold() : held, held_k, hold);
+      plant.Advance(n, hold ? plant.AutopilotHold(hold_altitude_m) : held, held_k, hold);
       if (!plant.finite()) {
         spdlog::error("the plant's state is not finite after step {} (t = {} s): stopping", n,
                       sim::StepTime(c.scenario(), n + 1));

@@ -108,15 +108,17 @@ core::QuadrotorInput QuadrotorPlantRole::HoverInput() const {
   return core::ThrustTorqueFromInput(s_.quadrotor, s_.quadrotor_initial.eta_rad, HoverU(s_));
 }
 
-core::QuadrotorInput QuadrotorPlantRole::AutopilotHold() const {
-  // Gains of the stand-in autopilot: attitude 4 /s^2 and 3 /s, climb rate 1 /s.
-  constexpr double kAttitude = 4.0, kRate = 3.0, kClimb = 1.0;
+core::QuadrotorInput QuadrotorPlantRole::AutopilotHold(double hold_altitude_m) const {
+  // Gains of the stand-in autopilot: attitude 4 /s^2 and 3 /s; altitude 1 /s^2 and 2 /s
+  // (critically damped).
+  constexpr double kAttitude = 4.0, kRate = 3.0, kAltitude = 1.0, kClimb = 2.0;
   const core::QuadrotorState& x = plant_.state();
   const core::Vec3 v_E = core::BodyToEarth(x.eta_rad) * x.V_B_mps;
   const double n = std::max(std::cos(x.eta_rad[0]) * std::cos(x.eta_rad[1]), 0.3);
   const double g = s_.quadrotor.gravity_mps2;
   core::Vec4 U;
-  U[0] = std::clamp(g - kClimb * v_E[2], 0.0, 2.0 * g);
+  U[0] = std::clamp(g - kClimb * v_E[2] - kAltitude * (x.p_E_m[2] - hold_altitude_m), 0.0,
+                    2.0 * g);
   U[1] = -kAttitude * x.eta_rad[0] - kRate * x.Omega_B_radps[0];
   U[2] = -kAttitude * x.eta_rad[1] - kRate * x.Omega_B_radps[1];
   U[3] = -kRate * x.Omega_B_radps[2];

@@ -115,9 +115,11 @@ class QuadrotorPlantRole {
                bool autopilot_hold = false);
   // What the plant holds before any command: hover thrust at the initial attitude.
   core::QuadrotorInput HoverInput() const;
-  // The stand-in autopilot's hold, its own failsafe when commands stop: hover thrust corrected
-  // for tilt and climb rate, torques that level the attitude and stop the yaw rate.
-  core::QuadrotorInput AutopilotHold() const;
+  // The stand-in autopilot's hold, its own failsafe when commands stop: thrust that holds
+  // hold_altitude_m (the altitude where the hold engaged), corrected for tilt, and torques
+  // that level the attitude and stop the yaw rate.
+  core::QuadrotorInput AutopilotHold(double hold_altitude_m) const;
+  double altitude_m() const { return plant_.state().p_E_m[2]; }
   // The state is finite (the plant never integrates on from a non-finite state).
   bool finite() const;
   const core::QuadrotorPlant& plant() const { return plant_; }

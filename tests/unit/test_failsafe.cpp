@@ -1,0 +1,471 @@
+// The failsafes, rule by rule, with the clock injected: what every reader refuses
+// (dds/validation.hpp), the flight-mode ladder and the deck bound (sim/failsafe.hpp), the
+// controller in its modes and the plant's own hold (sim/roles.hpp), the topic faults a writer
+// applies (components/faults.hpp) and the fault schedule's file format.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+
+#include "shipland/components/faults.hpp"
+#include "shipland/config/scenario_config.hpp"
+#include "shipland/dds/conversions.hpp"
+#include "shipland/dds/loopback.hpp"
+#include "shipland/dds/validation.hpp"
+#include "shipland/sim/roles.hpp"
+#include "text_fixture.hpp"
+
+namespace {
+
+using namespace shipland;
+namespace sdds = shipland::dds;
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+const config::ScenarioConfig& Paper() {
+  static const config::ScenarioConfig c =
+      config::LoadScenarioFile(std::string(SHIPLAND_SOURCE_DIR) + "/configs/paper.yaml");
+  return c;
+}
+const sim::Scenario& S() { return Paper().scenario; }
+
+// A received sample of step k from writer w, arrived at steady time now_ns.
+template <typename Sample>
+sdds::Received<Sample> At(Sample m, std::uint64_t k, std::int64_t now_ns, std::uint8_t w = 1) {
+  sdds::StampNow(m.stamp(), k, static_cast<double>(k) * S().sim.control_dt_s);
+  sdds::Received<Sample> r;
+  r.sample = m;
+  r.receive_steady_ns = now_ns;
+  r.writer[15] = w;
+  return r;
+}
+
+template <typename Sample>
+std::optional<sdds::Refusal> Check(sdds::SampleGate<Sample>& gate, const sdds::Received<Sample>& r,
+                                   std::string* field = nullptr) {
+  return gate.Check(r, field);
+}
+
+msg::VesselState Vessel() {
+  msg::VesselState v;
+  v.z2_m(0.1);
+  v.psi2_rad(2.0);
+  return v;
+}
+
+// --- validation at every reader ----------------------------------------------------------------
+
+TEST(Validation, NonFiniteAndOutOfEnvelopeFieldsAreRefusedNamingTheField) {
+  sdds::StepGate<msg::VesselState> gate("VesselState", sdds::ValidationLimits::Of(S()),
+                                        sdds::StepRule::kAny);
+  const std::int64_t t = sdds::SteadyNowNs();
+  std::string field;
+  msg::VesselState v = Vessel();
+  v.z2_m(kNaN);
+  EXPECT_EQ(Check(gate, At(v, 0, t), &field), sdds::Refusal::kNotFinite);
+  EXPECT_NE(field.find("z2_m = nan"), std::string::npos) << field;
+  v.z2_m(1e308);
+  EXPECT_EQ(Check(gate, At(v, 0, t), &field), sdds::Refusal::kOutOfEnvelope);
+  EXPECT_NE(field.find("z2_m = 1e+308 (|z2_m| <= 30)"), std::string::npos) << field;
+  v.z2_m(0.1);
+  v.r2_radps(std::numeric_limits<double>::infinity());
+  EXPECT_EQ(Check(gate, At(v, 0, t)), sdds::Refusal::kNotFinite);
+  v.r2_radps(0.0);
+  EXPECT_EQ(Check(gate, At(v, 0, t)), std::nullopt);  // a good one passes
+}
+
+TEST(Validation, CommandsBeyondTheSaturationBoundsAndStatesAheadOfTheirCommandAreRefused) {
+  sdds::StepGate<msg::ControlCommand> commands("ControlCommand", sdds::ValidationLimits::Of(S()),
+                                               sdds::StepRule::kAny);
+  const std::int64_t t = sdds::SteadyNowNs();
+  msg::ControlCommand c;
+  c.U()[0] = 10.5;  // upper[0] is 10 in the paper
+  c.F_total_N(20.0);
+  std::string field;
+  EXPECT_EQ(Check(commands, At(c, 0, t), &field), sdds::Refusal::kOutOfEnvelope);
+  EXPECT_NE(field.find("U[0]"), std::string::npos) << field;
+  c.U()[0] = 10.0;
+  c.U0()[3] = 1e7;  // beyond max_abs_U0
+  EXPECT_EQ(Check(commands, At(c, 0, t)), sdds::Refusal::kOutOfEnvelope);
+  c.U0()[3] = 1e5;
+  EXPECT_EQ(Check(commands, At(c, 0, t)), std::nullopt);
+
+  sdds::StepGate<msg::QuadrotorState> states("QuadrotorState", sdds::ValidationLimits::Of(S()),
+                                             sdds::StepRule::kAny);
+  msg::QuadrotorState q;
+  q.command_seq(5);  // held a command of step 5 before step 3: impossible
+  EXPECT_EQ(Check(states, At(q, 3, t), &field), sdds::Refusal::kOutOfEnvelope);
+  EXPECT_NE(field.find("command_seq"), std::string::npos);
+  q.command_seq(sdds::kNoCommandSeq);
+  EXPECT_EQ(Check(states, At(q, 3, t)), std::nullopt);
+}
+
+TEST(Validation, SeqRepeatsBackwardsPastTheHorizonAndStampTimeAreRefused) {
+  sdds::StepGate<msg::VesselState> gate("VesselState", sdds::ValidationLimits::Of(S()),
+                                        sdds::StepRule::kAny);
+  const std::int64_t t = sdds::SteadyNowNs();
+  EXPECT_EQ(Check(gate, At(Vessel(), 10, t)), std::nullopt);
+  EXPECT_EQ(Check(gate, At(Vessel(), 10, t)), sdds::Refusal::kSeqRepeated);
+  EXPECT_EQ(Check(gate, At(Vessel(), 9, t)), sdds::Refusal::kSeqBackwards);
+  EXPECT_EQ(Check(gate, At(Vessel(), 12, t)), std::nullopt);  // a lost sample is no fault
+  auto wrong_time = At(Vessel(), 13, t);
+  wrong_time.sample.stamp().sim_time_s(0.5);
+  EXPECT_EQ(Check(gate, wrong_time), sdds::Refusal::kTimeMismatch);
+  // The forged command of the issue: seq 2^62, which no horizon reaches.
+  auto forged = At(Vessel(), std::uint64_t{1} << 62, t);
+  EXPECT_TRUE(Check(gate, forged).has_value());
+  const std::int64_t last = S().ControlSteps();
+  auto past = At(Vessel(), static_cast<std::uint64_t>(last + 1), t);
+  std::string field;
+  EXPECT_EQ(Check(gate, past, &field), sdds::Refusal::kSeqJump);
+  EXPECT_NE(field.find("horizon"), std::string::npos) << field;
+}
+
+TEST(Validation, LockstepTakesEveryStepInOrderAndRealtimeNothingAheadOfItsClock) {
+  const std::int64_t t = sdds::SteadyNowNs();
+  sdds::StepGate<msg::VesselState> lockstep("VesselState", sdds::ValidationLimits::Of(S()),
+                                            sdds::StepRule::kLockstep);
+  EXPECT_EQ(Check(lockstep, At(Vessel(), 0, t)), std::nullopt);
+  EXPECT_EQ(Check(lockstep, At(Vessel(), 1, t)), std::nullopt);
+  EXPECT_EQ(Check(lockstep, At(Vessel(), 3, t)), sdds::Refusal::kSeqJump);
+
+  sdds::StepGate<msg::VesselState> realtime("VesselState", sdds::ValidationLimits::Of(S()),
+                                            sdds::StepRule::kRealtime);
+  const std::int64_t created = sdds::SteadyNowNs();
+  const std::int64_t lead = S().failsafe.envelope.seq_lead_steps;  // 50 steps of 1 ms
+  // One second after the reader was created, step 1000 + lead is the furthest allowed.
+  const std::int64_t one_s = created + 1'000'000'000;
+  EXPECT_EQ(Check(realtime, At(Vessel(), static_cast<std::uint64_t>(1000 + lead - 5), one_s)),
+            std::nullopt);
+  EXPECT_EQ(Check(realtime, At(Vessel(), static_cast<std::uint64_t>(1000 + lead + 50), one_s)),
+            sdds::Refusal::kSeqJump);
+  // A consumer that fell behind may jump to the newest: no bound from the previous sample.
+  EXPECT_EQ(Check(realtime, At(Vessel(), 1900, created + 2'000'000'000)), std::nullopt);
+}
+
+TEST(Validation, OneWriterPerTopicUntilItIsGone) {
+  sdds::StepGate<msg::ControlCommand> gate("ControlCommand", sdds::ValidationLimits::Of(S()),
+                                           sdds::StepRule::kAny);
+  const std::int64_t t = sdds::SteadyNowNs();
+  msg::ControlCommand c;
+  EXPECT_EQ(Check(gate, At(c, 0, t, 1)), std::nullopt);
+  std::string field;
+  EXPECT_EQ(Check(gate, At(c, 1, t, 2), &field), sdds::Refusal::kForeignWriter);
+  EXPECT_NE(field.find("locked onto"), std::string::npos) << field;
+  EXPECT_EQ(Check(gate, At(c, 1, t, 1)), std::nullopt);
+  sdds::WriterId first{};
+  first[15] = 1;
+  gate.WriterGone(first);
+  EXPECT_EQ(Check(gate, At(c, 2, t, 2)), std::nullopt);  // the second takes over
+  EXPECT_EQ(Check(gate, At(c, 3, t, 1)), sdds::Refusal::kForeignWriter);
+}
+
+TEST(Validation, TheLoopbackCountsRefusalsPerReasonAndDeliversNothingRefused) {
+  sdds::LoopbackBus bus;
+  auto reader = bus.MakeReader<msg::VesselState>(
+      "v", nullptr, nullptr,
+      std::make_unique<sdds::StepGate<msg::VesselState>>("v", sdds::ValidationLimits::Of(S()),
+                                                          sdds::StepRule::kAny));
+  auto writer = bus.MakeWriter<msg::VesselState>("v");
+  auto forger = bus.MakeWriter<msg::VesselState>("v");
+  msg::VesselState v = Vessel();
+  sdds::StampNow(v.stamp(), 0, 0.0);
+  writer->Publish(v);
+  v.z2_m(kNaN);
+  sdds::StampNow(v.stamp(), 1, 0.001);
+  writer->Publish(v);
+  v.z2_m(0.3);
+  forger->Publish(v);
+  EXPECT_EQ(reader->counters().received.load(), 1u);
+  EXPECT_EQ(reader->counters().refused[static_cast<int>(sdds::Refusal::kNotFinite)].load(), 1u);
+  EXPECT_EQ(reader->counters().refused[static_cast<int>(sdds::Refusal::kForeignWriter)].load(), 1u);
+  EXPECT_EQ(reader->mailbox().Latest()->sample.z2_m(), 0.1);
+  EXPECT_NE(reader->counters().LastRefusal().find("foreign_writer"), std::string::npos);
+}
+
+// --- the ladder ----------------------------------------------------------------------------------
+
+sim::InputView Fresh(std::int64_t seq) {
+  sim::InputView v;
+  v.heard = true;
+  v.age_s = 0.001;
+  v.newest_seq = seq;
+  return v;
+}
+sim::InputView Stale(std::int64_t seq, double age) {
+  sim::InputView v = Fresh(seq);
+  v.age_s = age;
+  return v;
+}
+
+TEST(Ladder, EachStaleInputSendsItsModeAtOnceAndRecoveryWaitsForFreshSamples) {
+  sim::FailsafeSettings f;
+  f.recover_samples = 5;
+  sim::FlightModeLadder ladder(f, 0.001);  // max age: the 50 ms deadline
+  double t = 0.0;
+  std::int64_t k = 0;
+  auto step = [&](const sim::InputView& state, const sim::InputView& vessel,
+                  const sim::InputView& estimate) {
+    t += 0.001;
+    return ladder.Update(t, {state, vessel, estimate});
+  };
+  auto fresh = [&] {
+    ++k;
+    return step(Fresh(k), Fresh(k), Fresh(k));
+  };
+  EXPECT_FALSE(fresh());
+  EXPECT_EQ(ladder.mode(), sim::FlightMode::kTracking);
+  // The estimate 51 ms old: NO_ESTIMATE on that very evaluation.
+  ++k;
+  auto tr = step(Fresh(k), Fresh(k), Stale(k, 0.051));
+  ASSERT_TRUE(tr);
+  EXPECT_EQ(tr->to, sim::FlightMode::kNoEstimate);
+  EXPECT_NE(tr->cause.find("DisturbanceEstimate stale: age 0.051 s > 0.050 s"), std::string::npos)
+      << tr->cause;
+  // Fresh again: four samples are not enough, the fifth is.
+  for (int i = 0; i < 4; ++i) EXPECT_FALSE(fresh());
+  EXPECT_EQ(ladder.mode(), sim::FlightMode::kNoEstimate);
+  tr = fresh();
+  ASSERT_TRUE(tr);
+  EXPECT_EQ(tr->to, sim::FlightMode::kTracking);
+  // The vessel stale: HOLD_CLEAR, and ABORT once it has been for abort_after_s.
+  ++k;
+  tr = step(Fresh(k), Stale(k, 0.06), Fresh(k));
+  ASSERT_TRUE(tr);
+  EXPECT_EQ(tr->to, sim::FlightMode::kHoldClear);
+  const double since = t;
+  while (t + 0.001 - since < f.abort_after_s) {
+    ++k;
+    EXPECT_FALSE(step(Fresh(k), Stale(k, 0.5), Fresh(k)));
+  }
+  ++k;
+  tr = step(Fresh(k), Stale(k, 1.0), Fresh(k));
+  ASSERT_TRUE(tr);
+  EXPECT_EQ(tr->to, sim::FlightMode::kAbort);
+  EXPECT_NE(tr->cause.find("abort_after_s"), std::string::npos) << tr->cause;
+  // The plant's state stale is ABORT whatever else holds.
+  sim::FlightModeLadder other(f, 0.001);
+  tr = other.Update(1.0, {Stale(3, 0.2), Fresh(3), Fresh(3)});
+  ASSERT_TRUE(tr);
+  EXPECT_EQ(tr->to, sim::FlightMode::kAbort);
+}
+
+TEST(Ladder, ARefusalAmongFreshSamplesRestartsTheRecoveryCount) {
+  sim::FailsafeSettings f;
+  f.recover_samples = 3;
+  sim::InputHealth h(0.05, f.recover_samples);
+  EXPECT_FALSE(h.Update(Stale(0, 0.1)));
+  EXPECT_FALSE(h.Update(Fresh(1)));
+  EXPECT_FALSE(h.Update(Fresh(2)));
+  sim::InputView refused = Fresh(3);
+  refused.refused = 1;
+  EXPECT_FALSE(h.Update(refused));
+  sim::InputView v = Fresh(4);
+  v.refused = 1;
+  EXPECT_FALSE(h.Update(v));
+  v.newest_seq = 5;
+  EXPECT_FALSE(h.Update(v));
+  v.newest_seq = 6;
+  EXPECT_TRUE(h.Update(v));
+}
+
+TEST(Ladder, DivergenceLatchesAbort) {
+  sim::FailsafeSettings f;
+  sim::FlightModeLadder ladder(f, 0.001);
+  auto tr = ladder.Diverged(2.0, "|psi_e| = 28.5 rad > 6.3");
+  ASSERT_TRUE(tr);
+  EXPECT_EQ(tr->to, sim::FlightMode::kAbort);
+  EXPECT_FALSE(ladder.Update(2.1, {Fresh(1), Fresh(1), Fresh(1)}));
+  EXPECT_EQ(ladder.mode(), sim::FlightMode::kAbort);
+  core::RelativeState rel;
+  rel.e1[3] = 28.5;
+  EXPECT_NE(sim::OutsideEnvelope(f.relative, rel).find("psi_e"), std::string::npos);
+  rel.e1[3] = kNaN;
+  EXPECT_EQ(sim::OutsideEnvelope(f.relative, rel), "the relative state is not finite");
+}
+
+TEST(DeckBound, GrowsWithAgeAtTheRecentHeaveRateUpToThePeakToPeak) {
+  sim::FailsafeSettings f;
+  f.heave_margin_m = 0.1;
+  sim::DeckBound deck(f);
+  EXPECT_FALSE(deck.known());
+  core::VesselKinematics v;
+  for (int i = 0; i <= 100; ++i) {  // 1 s of heave 0.2 sin(2 pi t): rate up to 1.26 m/s
+    const double t = 0.01 * i;
+    v.z2_m = 0.2 * std::sin(2 * M_PI * t);
+    v.w2_mps = 0.4 * M_PI * std::cos(2 * M_PI * t);
+    v.psi2_rad = 2.0;
+    deck.Add(t, v);
+  }
+  const double last = v.z2_m;
+  EXPECT_NEAR(deck.HighestHeave(1.0), last + 0.1, 1e-12);
+  EXPECT_NEAR(deck.HighestHeave(1.1), last + 0.4 * M_PI * 0.1 + 0.1, 1e-9);
+  EXPECT_NEAR(deck.HighestHeave(10.0), last + 0.4 + 0.1, 1e-9);  // peak to peak
+  const core::VesselKinematics held = deck.HeldDeck(10.0);
+  EXPECT_EQ(held.psi2_rad, 2.0);
+  EXPECT_EQ(held.w2_mps, 0.0);
+  EXPECT_EQ(held.r2_radps, 0.0);
+}
+
+TEST(Ladder, NoEstimateDecaysTheLastGoodEstimateToZero) {
+  sim::FailsafeSettings f;
+  f.estimate_decay_s = 2.0;
+  EXPECT_EQ(sim::EstimateDecay(f, 0.0), 1.0);
+  EXPECT_EQ(sim::EstimateDecay(f, 1.0), 0.5);
+  EXPECT_EQ(sim::EstimateDecay(f, 5.0), 0.0);
+}
+
+// --- the controller and the plant in their failsafes --------------------------------------------
+
+TEST(ControllerModes, FreshInputsAreThePapersLawExactly) {
+  sim::ControllerRole stateful(S());
+  const sim::ControllerRole plain(S());
+  sim::QuadrotorPlantRole plant(S());
+  sim::VesselMotionRole vessel(S());
+  const sim::QuadrotorSample q = plant.Output(0);
+  const core::VesselKinematics v = vessel.Output(0)->kinematics;
+  const core::Vec4 Dhat(0.1, -0.2, 0.3, 0.05);
+  sim::ControllerRole::Inputs in;
+  in.now_s = 0.0;
+  in.views = sim::ControllerRole::FreshViews(0);
+  in.q = &q;
+  in.vessel = &v;
+  in.vessel_new = true;
+  in.Dhat = &Dhat;
+  std::optional<sim::ModeTransition> t;
+  const sim::CommandSample a = stateful.Step(in, &t);
+  const sim::CommandSample b = plain.Step(q, v, Dhat);
+  EXPECT_FALSE(t);
+  EXPECT_EQ(a.mode, sim::FlightMode::kTracking);
+  EXPECT_TRUE(a.control.U == b.control.U);
+  EXPECT_TRUE(a.control.U0 == b.control.U0);
+}
+
+TEST(ControllerModes, HoldClearClimbsLevelAboveTheHeldDeckAndAbortHigher) {
+  const sim::ControllerRole controller(S());
+  sim::QuadrotorPlantRole plant(S());
+  sim::QuadrotorSample q = plant.Output(0);  // 0.5 m, tilted 9.7 deg
+  core::VesselKinematics deck;
+  deck.z2_m = 0.0;
+  deck.psi2_rad = 2.0;
+  const sim::CommandSample hold =
+      controller.StepInMode(sim::FlightMode::kHoldClear, q, deck, core::Vec4::Zero());
+  const sim::CommandSample abort =
+      controller.StepInMode(sim::FlightMode::kAbort, q, deck, core::Vec4::Zero());
+  // Below the hold height (1 m by default): more than hover thrust, and more still for ABORT.
+  EXPECT_GT(hold.control.U0[0], S().quadrotor.gravity_mps2);
+  EXPECT_GT(abort.control.U0[0], hold.control.U0[0]);
+  EXPECT_EQ(hold.mode, sim::FlightMode::kHoldClear);
+  // Level, still and at the hold height above the deck, heading the deck's: it hovers.
+  q.state = core::QuadrotorState{};
+  q.state.p_E_m[2] = S().failsafe.hold_clearance_m;
+  q.state.eta_rad[2] = 2.0;
+  const sim::CommandSample still =
+      controller.StepInMode(sim::FlightMode::kHoldClear, q, deck, core::Vec4::Zero());
+  EXPECT_NEAR(still.control.U0[0], S().quadrotor.gravity_mps2, 1e-9);
+  for (int i = 1; i < 4; ++i) EXPECT_NEAR(still.control.U0[i], 0.0, 1e-9) << i;
+}
+
+TEST(PlantFailsafe, TheAutopilotHoldLevelsTheVehicleAndHoldsItsHeight) {
+  sim::Scenario s = S();
+  s.quadrotor_initial.V_B_mps = core::Vec3::Zero();
+  s.quadrotor_initial.Omega_B_radps = core::Vec3::Zero();
+  sim::QuadrotorPlantRole plant(s);
+  for (std::int64_t k = 0; k < 5000; ++k) plant.Advance(k, plant.AutopilotHold(0.5), -1, true);
+  const sim::QuadrotorSample q = plant.Output(5000);
+  EXPECT_TRUE(q.autopilot_hold);
+  EXPECT_TRUE(plant.finite());
+  EXPECT_LT(std::abs(q.state.eta_rad[0]), 0.01);  // from 9.7 deg to level
+  EXPECT_LT(std::abs(q.state.eta_rad[1]), 0.01);
+  EXPECT_NEAR(q.state.p_E_m[2], 0.5, 0.05);  // it holds the altitude it engaged at
+}
+
+// --- topic faults and the schedule's format -------------------------------------------------------
+
+TEST(Faults, AWriterDropsDelaysAndCorruptsTheSamplesOfTheScheduledTimes) {
+  sdds::LoopbackBus bus;
+  auto reader = bus.MakeReader<msg::VesselState>("v", nullptr, nullptr);
+  std::vector<config::FaultSpec> faults(3);
+  faults[0].kind = config::FaultSpec::Kind::kDrop;
+  faults[0].at_s = 0.002;
+  faults[0].duration_s = 0.002;  // steps 2, 3
+  faults[1].kind = config::FaultSpec::Kind::kCorrupt;
+  faults[1].at_s = 0.005;
+  faults[1].duration_s = 0.001;  // step 5
+  faults[1].field = "z2_m";
+  faults[2].kind = config::FaultSpec::Kind::kDelay;
+  faults[2].at_s = 0.007;
+  faults[2].duration_s = 0.001;  // step 7, until step 9
+  faults[2].delay_s = 0.002;
+  components::FaultyWriter<msg::VesselState> w(bus.MakeWriter<msg::VesselState>("v"), faults);
+  std::vector<std::pair<std::uint64_t, double>> got;
+  for (std::uint64_t k = 0; k < 11; ++k) {
+    msg::VesselState v = Vessel();
+    sdds::StampNow(v.stamp(), k, 0.001 * static_cast<double>(k));
+    w.Publish(v);
+    const auto l = reader->mailbox().Latest();
+    if (l && (got.empty() || got.back().first != l->sample.stamp().seq())) {
+      got.emplace_back(l->sample.stamp().seq(), l->sample.z2_m());
+    }
+  }
+  std::vector<std::uint64_t> seqs;
+  for (const auto& [k, z] : got) seqs.push_back(k);
+  EXPECT_EQ(seqs, (std::vector<std::uint64_t>{0, 1, 4, 5, 6, 8, 9, 10}));  // 7 behind 8
+  EXPECT_TRUE(std::isnan(got[3].second));
+  EXPECT_EQ(reader->counters().received.load(), 9u);  // 7 arrived late, kept by no mailbox
+  EXPECT_THROW(components::FaultyWriter<msg::VesselState>(
+                   bus.MakeWriter<msg::VesselState>("v"),
+                   {config::FaultSpec{config::FaultSpec::Kind::kCorrupt, 0, 1, "", "v", "nope"}}),
+               config::ConfigError);
+}
+
+TEST(Faults, TheScheduleIsReadWithEveryMistakeNamed) {
+  using shipland::testing::RefusalOf;
+  const std::string paper = shipland::testing::ReadText(std::string(SHIPLAND_SOURCE_DIR) + "/configs/paper.yaml");
+  auto with = [&](const std::string& faults) {
+    return config::LoadScenarioText(paper + "\nfaults:\n" + faults, "s.yaml");
+  };
+  const auto c = with(
+      "  - {kind: corrupt, topic: VesselState, field: z2_m, at_s: 3, duration_s: 1}\n"
+      "  - {kind: freeze, target: vessel_motion, at_s: 1, duration_s: 2}\n");
+  ASSERT_EQ(c.faults.size(), 2u);
+  EXPECT_EQ(c.faults[0].kind, config::FaultSpec::Kind::kFreeze);  // in time order
+  EXPECT_EQ(c.faults[1].topic, "shipland/vessel_state");
+  EXPECT_EQ(c.faults[0].Describe(), "freeze vessel_motion at 1 s for 2 s");
+  EXPECT_NE(RefusalOf([&] { with("  - {kind: melt, target: vessel_motion, at_s: 1}\n"); })
+                .find("kind: 'melt' is not allowed"),
+            std::string::npos);
+  EXPECT_NE(RefusalOf([&] { with("  - {kind: freeze, target: radar, at_s: 1, duration_s: 1}\n"); })
+                .find("target"),
+            std::string::npos);
+  EXPECT_NE(RefusalOf([&] { with("  - {kind: drop, topic: Weather, at_s: 1, duration_s: 1}\n"); })
+                .find("'Weather' is not a topic"),
+            std::string::npos);
+  EXPECT_NE(RefusalOf([&] { with("  - {kind: freeze, target: vessel_motion, at_s: 1}\n"); })
+                .find("duration_s"),
+            std::string::npos);
+  EXPECT_NE(RefusalOf([&] { with("  - {kind: kill, target: vessel_motion, at_s: -1}\n"); })
+                .find("at_s"),
+            std::string::npos);
+  EXPECT_NE(RefusalOf([&] { with("  kill: now\n"); }).find("expected a list of faults"),
+            std::string::npos);
+}
+
+TEST(Faults, TheFailsafeSectionSetsWhatItNamesAndRefusesTheRest) {
+  using shipland::testing::RefusalOf;
+  const std::string paper = shipland::testing::ReadText(std::string(SHIPLAND_SOURCE_DIR) + "/configs/paper.yaml");
+  const auto c = config::LoadScenarioText(
+      paper + "\nfailsafe:\n  hold_clearance_m: 0.3\n  envelope: {max_abs_heave_m: 5}\n", "s.yaml");
+  EXPECT_EQ(c.scenario.failsafe.hold_clearance_m, 0.3);
+  EXPECT_EQ(c.scenario.failsafe.envelope.max_abs_heave_m, 5.0);
+  EXPECT_EQ(c.scenario.failsafe.abort_height_m, 3.0);  // the default
+  EXPECT_NE(RefusalOf([&] {
+              config::LoadScenarioText(paper + "\nfailsafe:\n  hold_gain_per_s: 0\n", "s.yaml");
+            }).find("hold_gain_per_s"),
+            std::string::npos);
+  EXPECT_NE(RefusalOf([&] {
+              config::LoadScenarioText(paper + "\nfailsafe:\n  hold_clearance: 1\n", "s.yaml");
+            }).find("hold_clearance"),
+            std::string::npos);
+}
+
+}  // namespace
