@@ -118,6 +118,10 @@ int BindLandingController(components::Component& c) {
           const double now_s = static_cast<double>(sdds::SteadyNowNs()) * 1e-9;
           sim::FlightModeLadder::Views views{quad_in.View(), vessel_in.View(),
                                              estimate_in.View()};
+          // A writer that has published its last step is done, not stale.
+          for (sim::InputView* v : {&views.state, &views.vessel, &views.estimate}) {
+            if (v->newest_seq >= c.steps()) v->age_s = 0.0;
+          }
           // The ladder is armed once every input has been fresh at once: until then the loop
           // is still catching up with its start, which the startup timeout watches.
           if (!armed) {

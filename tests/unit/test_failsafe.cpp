@@ -266,6 +266,10 @@ TEST(Ladder, ARefusalAmongFreshSamplesRestartsTheRecoveryCount) {
   EXPECT_FALSE(h.Update(v));
   v.newest_seq = 6;
   EXPECT_TRUE(h.Update(v));
+  // A writer that jumps a thousand steps after a stall has sent one sample, not a thousand.
+  EXPECT_FALSE(h.Update(Stale(6, 2.0)));
+  v.newest_seq = 1006;
+  EXPECT_FALSE(h.Update(v));
 }
 
 TEST(Ladder, DivergenceLatchesAbort) {

@@ -3,14 +3,18 @@
 // run it (launch/supervisor.hpp), and then, as a separate step on the host with the recorder,
 // exports trajectory.csv, summary.json and the figures from the recording.
 #include <signal.h>
+#include <nlohmann/json.hpp>
 #include <spdlog/spdlog.h>
 #include <unistd.h>
 
 #include <atomic>
 #include <chrono>
 #include <filesystem>
+#include <fstream>
+#include <sstream>
 
 #include "commands.hpp"
+#include "shipland/recording/fault_report.hpp"
 #include "shipland/dds/fastdds_log.hpp"
 #include "shipland/dds/participant.hpp"
 #include "shipland/launch/deploy_profiles.hpp"
@@ -49,6 +53,19 @@ int ExportRun(const launch::Plan& plan, const Display& show, double wall) {
                  (std::filesystem::path(plan.out) / "trajectory.csv").string());
     spdlog::info("final e1 = [{:.4g} m, {:.4g}, {:.4g}, {:.4g} rad]", r.summary.e1_final[0],
                  r.summary.e1_final[1], r.summary.e1_final[2], r.summary.e1_final[3]);
+    // The faults and refusals of the run, into summary.json and for people.
+    const nlohmann::json report = recording::FaultReport(plan.recording);
+    const std::string summary_path = (std::filesystem::path(plan.out) / "summary.json").string();
+    nlohmann::json summary;
+    {
+      std::ifstream in(summary_path);
+      summary = nlohmann::json::parse(in);
+    }
+    summary["faults"] = report["faults"];
+    summary["refused"] = report["refused"];
+    std::ofstream(summary_path) << summary.dump(2) << '\n';
+    std::istringstream lines(recording::FaultReportText(report));
+    for (std::string line; std::getline(lines, line);) spdlog::warn("{}", line);
   } catch (const std::exception& e) {
     spdlog::error("{}", e.what());
     return 1;

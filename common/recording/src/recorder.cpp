@@ -132,6 +132,7 @@ class Recorder {
     auto keep_status = [this](const dds::Received<msg::ComponentStatus>& r) {
       std::lock_guard<std::mutex> lock(mutex_);
       status_queue_.push_back(PendingStatus{r.sample, r.receive_system_ns});
+      last_status_[r.sample.component_name().to_string()] = std::chrono::steady_clock::now();
     };
     status_reader_ = transport_->MakeReader<msg::ComponentStatusPubSubType>(
         topics::kComponentStatus, topics::kStatusReaderProfile, keep_status);
@@ -185,6 +186,13 @@ class Recorder {
         if (!complete_at) complete_at = now;
         if (AllStopped() || now - *complete_at > std::chrono::seconds(3)) break;
         continue;
+      }
+      // A run where a component died never completes: once every role has stopped or gone
+      // silent (and one has stopped), nothing more will come.
+      if (any && StoppedOrGone(now)) {
+        spdlog::warn("every component has stopped or gone silent before the horizon's last step: "
+                     "stopping");
+        break;
       }
       if (any && now - last_data > idle_limit) {
         spdlog::warn("no sample for {} s: stopping", config_.timing.startup_timeout_s);
@@ -329,6 +337,17 @@ class Recorder {
     return rows.size() + statuses.size() + faults.size();
   }
 
+  bool StoppedOrGone(std::chrono::steady_clock::time_point now) const {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (stopped_.empty()) return false;
+    for (const auto& role : sim::topology::RoleNames()) {
+      if (stopped_.count(role)) continue;
+      const auto it = last_status_.find(role);
+      if (it == last_status_.end() || now - it->second < std::chrono::seconds(3)) return false;
+    }
+    return true;
+  }
+
   bool AllStopped() const {
     for (const auto& role : sim::topology::RoleNames()) {
       if (!stopped_.count(role)) return false;
@@ -368,9 +387,10 @@ class Recorder {
   std::unique_ptr<dds::SampleReader<msg::ComponentStatus>> status_reader_;
   std::unique_ptr<dds::SampleReader<msg::FaultEvent>> fault_reader_;
   std::vector<std::pair<msg::FaultEvent, std::int64_t>> fault_queue_;
-  std::mutex mutex_;
+  mutable std::mutex mutex_;
   std::vector<PendingRow> queue_;
   std::vector<PendingStatus> status_queue_;
+  std::map<std::string, std::chrono::steady_clock::time_point> last_status_;  // under mutex_
   std::unique_ptr<dds::SampleWriter<msg::ComponentStatus>> status_writer_;
   std::set<std::string> stopped_;  // components whose STOPPED status is stored
   std::string host_;

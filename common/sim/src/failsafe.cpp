@@ -106,8 +106,10 @@ bool InputHealth::Update(const InputView& v) {
     last_seq_ = v.newest_seq;
     return healthy_;
   }
+  // One per evaluation that sees a newer sample: a writer that jumps ahead after a stall
+  // (a burst of seq at once) does not recover by that alone.
   if (v.newest_seq > last_seq_) {
-    run_ += last_seq_ < 0 ? 1 : v.newest_seq - last_seq_;
+    ++run_;
     last_seq_ = v.newest_seq;
   }
   if (!healthy_ && run_ >= recover_) healthy_ = true;

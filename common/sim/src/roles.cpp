@@ -202,6 +202,9 @@ CommandSample ControllerRole::Step(const Inputs& in, std::optional<ModeTransitio
   std::optional<ModeTransition> t = ladder_.Update(in.now_s, in.views);
   if (t && t->from == FlightMode::kTracking) degraded_since_s_ = in.now_s;
   if (in.vessel_new && ladder_.vessel_health().healthy()) deck_.Add(in.now_s, *in.vessel);
+  auto holding = [](FlightMode m) { return m == FlightMode::kHoldClear || m == FlightMode::kAbort; };
+  auto begin_hold = [&] { hold_floor_m_ = in.q->state.p_E_m[2]; };
+  if (t && holding(t->to) && !holding(t->from)) begin_hold();
   auto run = [&](FlightMode mode) {
     core::Vec4 Dhat;
     if (mode == FlightMode::kTracking && in.Dhat != nullptr) {
@@ -210,14 +213,19 @@ CommandSample ControllerRole::Step(const Inputs& in, std::optional<ModeTransitio
     } else {
       Dhat = last_good_Dhat_ * EstimateDecay(s_.failsafe, in.now_s - degraded_since_s_);
     }
-    const bool held = mode == FlightMode::kHoldClear || mode == FlightMode::kAbort;
-    return StepInMode(mode, *in.q, held && deck_.known() ? deck_.HeldDeck(in.now_s) : *in.vessel,
-                      Dhat);
+    if (!holding(mode)) return StepInMode(mode, *in.q, *in.vessel, Dhat);
+    // Clear of the deck bound, and never lower than where the hold began.
+    const core::VesselKinematics deck = deck_.known() ? deck_.HeldDeck(in.now_s) : *in.vessel;
+    const double above = mode == FlightMode::kAbort ? s_.failsafe.abort_height_m
+                                                    : s_.failsafe.hold_clearance_m;
+    return StepInMode(mode, *in.q, deck, Dhat,
+                      std::max(above, hold_floor_m_ - deck.z2_m));
   };
   CommandSample c = run(ladder_.mode());
   if (!c.outside_envelope.empty()) {
     if (auto d = ladder_.Diverged(in.now_s, c.outside_envelope)) {
       if (d->from == FlightMode::kTracking) degraded_since_s_ = in.now_s;
+      if (!holding(d->from)) begin_hold();
       t = d;
       const std::string why = c.outside_envelope;
       c = run(FlightMode::kAbort);
@@ -248,8 +256,8 @@ CommandSample ControllerRole::Step(const QuadrotorSample& q, const core::VesselK
 }
 
 CommandSample ControllerRole::StepInMode(FlightMode mode, const QuadrotorSample& q,
-                                         const core::VesselKinematics& v,
-                                         const core::Vec4& Dhat) const {
+                                         const core::VesselKinematics& v, const core::Vec4& Dhat,
+                                         std::optional<double> height_m) const {
   if (mode == FlightMode::kTracking || mode == FlightMode::kNoEstimate) {
     CommandSample c = Step(q, v, Dhat);
     c.mode = mode;
@@ -257,8 +265,9 @@ CommandSample ControllerRole::StepInMode(FlightMode mode, const QuadrotorSample&
   }
   const core::RelativeState rel = core::ComputeRelative(s_.quadrotor, q.state, v);
   core::Reference ref;
-  ref.e1d[0] =
-      mode == FlightMode::kAbort ? s_.failsafe.abort_height_m : s_.failsafe.hold_clearance_m;
+  ref.e1d[0] = height_m ? *height_m
+                        : (mode == FlightMode::kAbort ? s_.failsafe.abort_height_m
+                                                      : s_.failsafe.hold_clearance_m);
   CommandSample c;
   c.k = q.k;
   c.t_s = StepTime(s_, q.k);

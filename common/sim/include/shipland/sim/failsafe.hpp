@@ -113,7 +113,8 @@ struct InputView {
 };
 
 // One input's health with hysteresis: unhealthy as soon as it is stale, healthy again only
-// after recover_samples consecutive fresh samples with no refusal among them.
+// after recover_samples consecutive fresh samples with no refusal among them (counted once
+// per evaluation that sees a newer sample).
 class InputHealth {
  public:
   InputHealth(double max_age_s, int recover_samples)

@@ -187,11 +187,12 @@ class ControllerRole {
   CommandSample Step(const QuadrotorSample& q, const core::VesselKinematics& v,
                      const core::Vec4& Dhat) const;
   // The law in a mode of the failsafe ladder. TRACKING and NO_ESTIMATE are Step (the caller
-  // decays D_hat in NO_ESTIMATE); HOLD_CLEAR and ABORT hold the quadrotor level at
-  // failsafe.hold_clearance_m or abort_height_m above held_deck (DeckBound::HeldDeck), with the
-  // altitude gain failsafe.hold_gain_per_s, heading held.
+  // decays D_hat in NO_ESTIMATE); HOLD_CLEAR and ABORT hold the quadrotor level at height_m
+  // above held_deck (DeckBound::HeldDeck; by default failsafe.hold_clearance_m or
+  // abort_height_m), with the altitude gain failsafe.hold_gain_per_s, heading held.
   CommandSample StepInMode(FlightMode mode, const QuadrotorSample& q,
-                           const core::VesselKinematics& v, const core::Vec4& Dhat) const;
+                           const core::VesselKinematics& v, const core::Vec4& Dhat,
+                           std::optional<double> height_m = std::nullopt) const;
 
  private:
   const Scenario& s_;
@@ -201,6 +202,8 @@ class ControllerRole {
   DeckBound deck_;
   core::Vec4 last_good_Dhat_ = core::Vec4::Zero();
   double degraded_since_s_ = 0.0;
+  // HOLD_CLEAR and ABORT never descend: the altitude (absolute) at which the hold began.
+  double hold_floor_m_ = 0.0;
 };
 
 // The true lumped disturbance (12) of a command, from the two vehicles' truth at t_k, which

@@ -1,0 +1,185 @@
+#include "shipland/recording/fault_report.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <map>
+#include <vector>
+
+#include "shipland/dds/endpoints_common.hpp"
+#include "shipland/recording/reader.hpp"
+#include "shipland/sim/failsafe.hpp"
+
+namespace shipland::recording {
+
+namespace {
+
+struct StatusAt {
+  double t_s;
+  int mode;
+};
+
+// The heave at simulated time t, linear between the recorded samples (the deck the vessel
+// had there, also across a gap of a frozen vessel_motion, which integrates on without
+// publishing).
+double HeaveAt(const std::map<double, double>& z2, double t) {
+  if (z2.empty()) return std::numeric_limits<double>::quiet_NaN();
+  auto hi = z2.lower_bound(t);
+  if (hi == z2.end()) return std::prev(hi)->second;
+  if (hi == z2.begin() || hi->first == t) return hi->second;
+  auto lo = std::prev(hi);
+  const double w = (t - lo->first) / (hi->first - lo->first);
+  return lo->second + w * (hi->second - lo->second);
+}
+
+}  // namespace
+
+nlohmann::json FaultReport(const std::string& path) {
+  const RecordingReader rec(path);
+  const auto statuses = rec.Samples<msg::LandingStatus>();
+  const auto states = rec.Samples<msg::QuadrotorState>();
+  const auto vessels = rec.Samples<msg::VesselState>();
+  std::vector<StatusAt> modes;
+  for (const auto& [k, s] : statuses) modes.push_back({s.stamp().sim_time_s(), s.flight_mode()});
+  std::map<double, double> z2;
+  for (const auto& [k, v] : vessels) z2[v.stamp().sim_time_s()] = v.z2_m();
+  const double run_end = modes.empty() ? 0.0 : modes.back().t_s;
+
+  // Each fault: its first event (applied) and its end (SIGCONT, "ends"), by index.
+  struct Span {
+    FaultRow first;
+    double begin_s = 0.0, end_s = -1.0;
+  };
+  std::map<std::int64_t, Span> spans;
+  for (const auto& e : rec.FaultEvents()) {
+    auto [it, added] = spans.try_emplace(e.index);
+    if (added) {
+      it->second.first = e;
+      it->second.begin_s = e.run_time_s;
+    } else {
+      it->second.end_s = e.run_time_s;
+    }
+  }
+  nlohmann::json faults = nlohmann::json::array();
+  for (const auto& [index, span] : spans) {
+    const FaultRow& f = span.first;
+    const double begin = span.begin_s;
+    const double end = span.end_s >= 0 ? span.end_s : begin;
+    nlohmann::json j = {{"index", index},       {"kind", f.kind},
+                        {"target", f.target},   {"topic", f.topic},
+                        {"field", f.field},     {"at_s", f.at_s},
+                        {"duration_s", f.duration_s}, {"applied_at_s", begin},
+                        {"ended_at_s", end},    {"detail", f.detail}};
+    // Transitions from the fault's beginning until TRACKING holds again after its end.
+    nlohmann::json transitions = nlohmann::json::array();
+    double in_mode[4] = {0, 0, 0, 0};
+    double detect = -1.0, recovered = -1.0, lowest = std::numeric_limits<double>::infinity();
+    int mode = 0;
+    double prev_t = begin;
+    for (const auto& m : modes) {
+      if (m.t_s < begin) {
+        mode = m.mode;
+        continue;
+      }
+      if (m.t_s > run_end) break;
+      in_mode[std::clamp(mode, 0, 3)] += m.t_s - prev_t;
+      prev_t = m.t_s;
+      if (m.mode != mode) {
+        transitions.push_back({{"t_s", m.t_s},
+                               {"from", sim::ToString(static_cast<sim::FlightMode>(mode))},
+                               {"to", sim::ToString(static_cast<sim::FlightMode>(m.mode))}});
+        if (detect < 0 && m.mode != 0) detect = m.t_s - begin;
+        mode = m.mode;
+      }
+      if (mode == 0 && detect >= 0 && m.t_s >= end) {
+        recovered = m.t_s - end;
+        break;
+      }
+    }
+    const double window_end = recovered >= 0 ? end + recovered : run_end;
+    bool hold_seen = false;
+    double hold_after = -1.0;
+    std::int64_t hold_steps = 0;
+    for (const auto& [k, q] : states) {
+      const double t = q.stamp().sim_time_s();
+      if (t < begin) continue;
+      if (q.autopilot_hold()) {
+        ++hold_steps;
+        if (!hold_seen) hold_after = t - begin;
+        hold_seen = true;
+      }
+      if (t > window_end) continue;
+      const double clearance = q.p_E_m()[2] - HeaveAt(z2, t);
+      if (std::isfinite(clearance)) lowest = std::min(lowest, clearance);
+    }
+    j["transitions"] = transitions;
+    j["detect_s"] = detect >= 0 ? nlohmann::json(detect) : nlohmann::json();
+    j["recover_s"] = recovered >= 0 ? nlohmann::json(recovered) : nlohmann::json();
+    j["time_in_mode_s"] = {{"TRACKING", in_mode[0]},
+                           {"NO_ESTIMATE", in_mode[1]},
+                           {"HOLD_CLEAR", in_mode[2]},
+                           {"ABORT", in_mode[3]}};
+    j["lowest_clearance_m"] = std::isfinite(lowest) ? nlohmann::json(lowest) : nlohmann::json();
+    j["autopilot_hold_after_s"] = hold_seen ? nlohmann::json(hold_after) : nlohmann::json();
+    j["autopilot_hold_steps"] = hold_steps;
+    faults.push_back(j);
+  }
+
+  // Refusals: each component's last status per input, summed per reason.
+  std::map<std::string, nlohmann::json> last;
+  for (const auto& s : rec.ComponentStatuses()) last[s.component] = s.inputs;
+  nlohmann::json refused = nlohmann::json::object();
+  for (const auto& [component, inputs] : last) {
+    for (const auto& in : inputs) {
+      if (!in.contains("refused")) continue;
+      nlohmann::json per = nlohmann::json::object();
+      std::uint64_t total = 0;
+      for (int r = 0; r < dds::kRefusalReasons && r < static_cast<int>(in["refused"].size());
+           ++r) {
+        const auto n = in["refused"][r].get<std::uint64_t>();
+        total += n;
+        if (n > 0) per[dds::ToString(static_cast<dds::Refusal>(r))] = n;
+      }
+      if (total == 0) continue;
+      per["last"] = in.value("last_refusal", "");
+      refused[component][in["topic"].get<std::string>()] = per;
+    }
+  }
+  return {{"faults", faults}, {"refused", refused}};
+}
+
+std::string FaultReportText(const nlohmann::json& report) {
+  std::string out;
+  auto num = [](const nlohmann::json& v, const char* unit) {
+    return v.is_null() ? std::string("never") : fmt::format("{:.3f} {}", v.get<double>(), unit);
+  };
+  for (const auto& f : report["faults"]) {
+    std::string modes;
+    for (const auto& t : f["transitions"]) {
+      modes += fmt::format(" {}@{:.3f}", t["to"].get<std::string>(), t["t_s"].get<double>());
+    }
+    const std::string who = f["target"].get<std::string>() + f["topic"].get<std::string>();
+    out += fmt::format(
+        "fault {} {} {} at {:.3f} s: detected after {}, recovered {} after its end; modes:{}; "
+        "lowest clearance {}; autopilot hold after {} ({} steps)\n",
+        f["index"].get<int>(), f["kind"].get<std::string>(), who,
+        f["applied_at_s"].get<double>(), num(f["detect_s"], "s"), num(f["recover_s"], "s"),
+        modes.empty() ? " none" : modes, num(f["lowest_clearance_m"], "m"),
+        num(f["autopilot_hold_after_s"], "s"), f["autopilot_hold_steps"].get<std::int64_t>());
+  }
+  for (const auto& [component, topics] : report["refused"].items()) {
+    for (const auto& [topic, per] : topics.items()) {
+      std::string reasons;
+      for (const auto& [reason, n] : per.items()) {
+        if (reason != "last") reasons += fmt::format(" {}={}", reason, n.get<std::uint64_t>());
+      }
+      out += fmt::format("{} refused on {}:{} (last: {})\n", component, topic, reasons,
+                         per["last"].get<std::string>());
+    }
+  }
+  return out;
+}
+
+}  // namespace shipland::recording

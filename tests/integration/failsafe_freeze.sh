@@ -1,0 +1,104 @@
+#!/usr/bin/env bash
+# The failsafe ladder and the vehicle's own failsafe, in realtime, from a fault schedule:
+#  - vessel_motion frozen (SIGSTOP) at 0.5 s for 2 s: the controller enters HOLD_CLEAR within two
+#    deadlines of the last VesselState it had, the quadrotor stays at least the configured
+#    clearance above the deck from then until TRACKING returns (ABORT after abort_after_s);
+#  - disturbance_observer frozen at 4.5 s for 1 s: NO_ESTIMATE, then TRACKING;
+#  - landing_controller killed at 7 s: the plant's autopilot hold engages within its timeout
+#    (and two deadlines) and holds; the launch names the dead process and the flight goes on.
+# No value that is not finite reaches a recorded ControlCommand or QuadrotorState, and the
+# summary lists each fault with its transitions, times and lowest clearance.
+# The freeze comes at 0.5 s, while the quadrotor still descends slowly (0.15 m/s at 0.47 m):
+# with the paper's thrust bound (U1 <= 10 m/s^2, 0.2 m/s^2 above gravity) a descent at v needs
+# v^2 / 0.4 m to stop, so no hold can keep a clearance that braking alone takes away.
+source "$(dirname "$0")/lib.sh"
+shipland=$1 paper=$2 work=$3
+rm -rf "$work"; mkdir -p "$work"
+scenario_variant "$paper" "$work/s.yaml" 9.0 3.0
+sed -i 's/^  mode: .*/  mode: realtime/' "$work/s.yaml"
+cat >> "$work/s.yaml" <<'YAML'
+
+failsafe:
+  hold_clearance_m: 0.25
+YAML
+cat > "$work/faults.yaml" <<'YAML'
+faults:
+  - {kind: freeze, target: vessel_motion, at_s: 0.5, duration_s: 2.0}
+  - {kind: freeze, target: disturbance_observer, at_s: 4.5, duration_s: 1.0}
+  - {kind: kill, target: landing_controller, at_s: 7.0}
+YAML
+status=0
+"$shipland" launch "$work/s.yaml" --faults "$work/faults.yaml" --out "$work/run" --no-progress --no-plot > "$work/launch.log" 2>&1 || status=$?
+cat "$work/launch.log"
+[ "$status" -eq 0 ] || fail "launch exited $status; a scheduled fault is not a failure"
+grep "landing_controller killed by signal 9 (SIGKILL)" "$work/launch.log" | grep -q "as the fault schedule asked" || fail "the killed controller was not named"
+grep -q "fault 0 freeze vessel_motion" "$work/launch.log" || fail "the summary line of fault 0 is missing"
+/usr/bin/python3 - "$work/run/recording.sqlite" "$work/run/summary.json" <<'PY'
+import json, sqlite3, sys
+db = sqlite3.connect(sys.argv[1])
+summary = json.load(open(sys.argv[2]))
+deadline, clearance, timeout = 0.05, 0.25, 0.1  # failsafe defaults at 1 kHz, the test's clearance
+faults = {f["index"]: f for f in summary["faults"]}
+assert len(faults) == 3, summary["faults"]
+for f in faults.values():
+    print(f"fault {f['index']} {f['kind']} {f['target']}: detect {f['detect_s']}, recover {f['recover_s']}, "
+          f"modes {[t['to'] for t in f['transitions']]}, lowest clearance {f['lowest_clearance_m']}, "
+          f"time in mode {f['time_in_mode_s']}")
+modes = db.execute("SELECT sim_time_s, flight_mode FROM landing_status ORDER BY seq").fetchall()
+def first_mode(mode, after):
+    return next((t for t, m in modes if m == mode and t >= after), None)
+def back_to_tracking(after):
+    return next((t for t, m in modes if m == 0 and t >= after), None)
+
+# 1. The vessel frozen at (about) 1 s.
+v0 = faults[0]["applied_at_s"]
+last_vessel = db.execute("SELECT MAX(sim_time_s) FROM vessel_state WHERE sim_time_s <= ?", (v0 + 0.01,)).fetchone()[0]
+hold = first_mode(2, v0 - 0.1)
+assert hold is not None, "never HOLD_CLEAR"
+print(f"HOLD_CLEAR at {hold:.3f} s, {hold - last_vessel:.3f} s after the last VesselState ({last_vessel:.3f} s)")
+assert hold - last_vessel <= 2 * deadline + 0.002, f"HOLD_CLEAR {hold - last_vessel:.3f} s after the last fresh sample"
+assert [t["to"] for t in faults[0]["transitions"]][:3] == ["HOLD_CLEAR", "ABORT", "TRACKING"], faults[0]["transitions"]
+back = back_to_tracking(faults[0]["ended_at_s"])
+assert back is not None and faults[0]["recover_s"] is not None
+# Clearance above the deck from HOLD_CLEAR until TRACKING is back (the deck between the samples
+# around the gap: the frozen vessel integrated on without publishing).
+deck = db.execute("SELECT sim_time_s, z2_m FROM vessel_state ORDER BY seq").fetchall()
+import bisect
+times = [t for t, _ in deck]
+def heave(t):
+    i = bisect.bisect_left(times, t)
+    if i < len(times) and times[i] == t: return deck[i][1]
+    lo, hi = deck[i - 1], deck[min(i, len(deck) - 1)]
+    return lo[1] + (t - lo[0]) / (hi[0] - lo[0]) * (hi[1] - lo[1]) if hi[0] > lo[0] else lo[1]
+worst = min(z - heave(t) for t, z in db.execute(
+    "SELECT sim_time_s, p_E_m_2 FROM quadrotor_state WHERE sim_time_s BETWEEN ? AND ?", (hold, back)))
+print(f"lowest clearance from HOLD_CLEAR to TRACKING: {worst:.3f} m (configured {clearance} m)")
+assert worst >= clearance, f"{worst} m above the deck"
+
+# 2. The observer frozen at 4.5 s.
+o0 = faults[1]["applied_at_s"]
+no_est = first_mode(1, o0)
+assert no_est is not None and no_est - o0 <= 2 * deadline + 0.05, f"NO_ESTIMATE at {no_est}"
+assert back_to_tracking(faults[1]["ended_at_s"]) is not None, "not back to TRACKING after the observer"
+assert faults[1]["transitions"][0]["to"] == "NO_ESTIMATE", faults[1]["transitions"]
+
+# 3. The controller killed at 7 s: the vehicle's own hold.
+k0 = faults[2]["applied_at_s"]
+last_cmd = db.execute("SELECT MAX(sim_time_s) FROM control_command").fetchone()[0]
+held = db.execute("SELECT MIN(sim_time_s), COUNT(*) FROM quadrotor_state WHERE autopilot_hold = 1 AND sim_time_s > 0.5").fetchone()
+assert held[0] is not None, "the plant never held"
+print(f"last command at {last_cmd:.3f} s, autopilot hold from {held[0]:.3f} s ({held[1]} states)")
+assert held[0] - last_cmd <= timeout + 2 * deadline, f"hold {held[0] - last_cmd:.3f} s after the last command"
+hold_alt = db.execute("SELECT MIN(p_E_m_2), MAX(p_E_m_2) FROM quadrotor_state WHERE autopilot_hold = 1 AND sim_time_s > 0.5").fetchone()
+assert hold_alt[1] - hold_alt[0] < 0.2, f"the hold let the altitude wander {hold_alt}"
+
+# Nothing non-finite was ever recorded (SQLite keeps NaN as NULL).
+for table, cols in (("control_command", ["U0_0", "U_0", "U_1", "U_2", "U_3", "F_total_N", "M_B_Nm_0"]),
+                    ("quadrotor_state", ["p_E_m_0", "p_E_m_2", "eta_rad_0", "V_B_mps_2", "Omega_B_radps_0"])):
+    bad = db.execute(f"SELECT COUNT(*) FROM {table} WHERE " + " OR ".join(f"{c} IS NULL" for c in cols)).fetchone()[0]
+    assert bad == 0, f"{bad} non-finite rows in {table}"
+events = db.execute("SELECT idx, detail FROM fault_event ORDER BY rowid").fetchall()
+assert any("SIGSTOP" in d for _, d in events) and any("SIGCONT" in d for _, d in events) and any("SIGKILL" in d for _, d in events), events
+PY
+assert_no_leftovers "$work/"
+echo "freezes and a kill handled by the failsafes"
