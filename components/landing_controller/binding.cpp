@@ -81,6 +81,8 @@ int BindLandingController(components::Component& c) {
     command_out.Publish(m);
     msg::LandingStatus st = sdds::StatusMsgOf(out);
     st.stamp(m.stamp());
+    st.vessel_seq(v.sample.stamp().seq());
+    st.estimate_seq(e != nullptr ? e->sample.stamp().seq() : sdds::kNoCommandSeq);
     status_out.Publish(st);
   };
 

@@ -52,11 +52,19 @@ def back_to_tracking(after):
 
 # 1. The vessel frozen at (about) 1 s.
 v0 = faults[0]["applied_at_s"]
-last_vessel = db.execute("SELECT MAX(sim_time_s) FROM vessel_state WHERE sim_time_s <= ?", (v0 + 0.01,)).fetchone()[0]
 hold = first_mode(2, v0 - 0.1)
 assert hold is not None, "never HOLD_CLEAR"
-print(f"HOLD_CLEAR at {hold:.3f} s, {hold - last_vessel:.3f} s after the last VesselState ({last_vessel:.3f} s)")
-assert hold - last_vessel <= 2 * deadline + 0.002, f"HOLD_CLEAR {hold - last_vessel:.3f} s after the last fresh sample"
+# Detection on the wall clock (one host, one steady clock): the first HOLD_CLEAR status's
+# publish time minus that of the last fresh sample, the VesselState that status still had (or
+# the newest recorded before it, if the recorder lost that one: a later detection, never an
+# earlier one).
+hold_seq, vessel_seq, hold_pub = db.execute(
+    "SELECT seq, vessel_seq, publish_steady_ns FROM landing_status WHERE flight_mode = 2 ORDER BY seq LIMIT 1").fetchone()
+last_vessel_pub, last_vessel_seq = db.execute(
+    "SELECT publish_steady_ns, seq FROM vessel_state WHERE seq <= ? ORDER BY seq DESC LIMIT 1", (vessel_seq,)).fetchone()
+detect = (hold_pub - last_vessel_pub) / 1e9
+print(f"HOLD_CLEAR at step {hold_seq}, {detect:.3f} s after VesselState {last_vessel_seq} (the last it had: {vessel_seq})")
+assert detect <= 2 * deadline, f"HOLD_CLEAR {detect:.3f} s after the last fresh sample"
 assert [t["to"] for t in faults[0]["transitions"]][:3] == ["HOLD_CLEAR", "ABORT", "TRACKING"], faults[0]["transitions"]
 back = back_to_tracking(faults[0]["ended_at_s"])
 assert back is not None and faults[0]["recover_s"] is not None

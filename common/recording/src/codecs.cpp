@@ -135,6 +135,8 @@ const Codec<msg::LandingStatus>& LandingStatusCodec() {
     SHIPLAND_ARRAY(T, k.fields, e2, 4);
     k.fields.push_back(SHIPLAND_SCALAR(T, within_touchdown_band));
     k.fields.push_back(SHIPLAND_SCALAR(T, flight_mode));
+    k.fields.push_back(SHIPLAND_SCALAR(T, vessel_seq));
+    k.fields.push_back(SHIPLAND_SCALAR(T, estimate_seq));
     return k;
   }();
   return c;
