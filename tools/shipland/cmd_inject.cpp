@@ -102,6 +102,29 @@ int Inject(const InjectOptions& o, const config::ScenarioConfig& sc,
       return 1;
     }
   }
+  // Published before discovery, a sample reaches nobody: wait for the topic's readers (their
+  // number steady for half a second).
+  {
+    const auto by = std::chrono::steady_clock::now() + std::chrono::duration<double>(o.wait_s);
+    int seen = 0;
+    auto steady_since = std::chrono::steady_clock::now();
+    while (std::chrono::steady_clock::now() < by) {
+      const int n = writer.counters().matched.load();
+      if (n != seen) {
+        seen = n;
+        steady_since = std::chrono::steady_clock::now();
+      } else if (n > 0 && std::chrono::steady_clock::now() - steady_since >
+                              std::chrono::milliseconds(500)) {
+        break;
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+    if (seen == 0) {
+      spdlog::error("no reader of {} within {} s", codec.topic, o.wait_s);
+      return 1;
+    }
+    spdlog::info("{} reader(s) of {} matched", seen, codec.topic);
+  }
   const std::int64_t count =
       o.count > 0 ? o.count
                   : (o.duration_s > 0 ? static_cast<std::int64_t>(o.duration_s / dt) : 1);
