@@ -97,6 +97,7 @@ shipland_integration_test(monitor_realtime $<TARGET_FILE:shipland>)
 shipland_integration_test(bench_runs $<TARGET_FILE:shipland>)
 shipland_integration_test(failsafe_freeze $<TARGET_FILE:shipland>)
 shipland_integration_test(failsafe_forged $<TARGET_FILE:shipland>)
+shipland_integration_test(failsafe_chaos $<TARGET_FILE_DIR:shipland>)
 # Deployment over two hosts: network namespaces (root; reported as skipped, with the reason,
 # where they cannot be made).
 shipland_integration_test(deploy_errors $<TARGET_FILE:shipland> ${PROJECT_SOURCE_DIR}/deploy)
