@@ -33,6 +33,8 @@ int BindLandingController(components::Component& c) {
   if (!c.Start()) return 1;
 
   std::int64_t last_vessel_seq = -1, last_seq = -1, transitions = 0, not_finite = 0;
+  std::int64_t diverged_at = -1;
+  std::string diverged_why;
   double time_in_mode[4] = {0, 0, 0, 0};
   double last_now_s = -1.0;
   const double t0_s = static_cast<double>(sdds::SteadyNowNs()) * 1e-9;
@@ -61,6 +63,12 @@ int BindLandingController(components::Component& c) {
     last_now_s = now_s;
     std::optional<sim::ModeTransition> t;
     const sim::CommandSample out = controller.Step(in, &t);
+    if (t && t->cause.rfind("diverged", 0) == 0 && diverged_at < 0) {
+      diverged_at = qs.k;
+      diverged_why = t->cause;
+      spdlog::error("the loop diverged at step {} (t = {:.3f} s): {}; flying ABORT", qs.k, qs.t_s,
+                    t->cause);
+    }
     if (t) {
       ++transitions;
       spdlog::log(t->to > t->from ? spdlog::level::warn : spdlog::level::info,
@@ -118,8 +126,7 @@ int BindLandingController(components::Component& c) {
     ok = c.RunWoken(
         [&] {
           const double now_s = static_cast<double>(sdds::SteadyNowNs()) * 1e-9;
-          sim::FlightModeLadder::Views views{quad_in.View(), vessel_in.View(),
-                                             estimate_in.View()};
+          sim::FlightModeLadder::Views views{quad_in.View(), vessel_in.View(), estimate_in.View()};
           // A writer that has published its last step is done, not stale.
           for (sim::InputView* v : {&views.state, &views.vessel, &views.estimate}) {
             if (v->newest_seq >= c.steps()) v->age_s = 0.0;
@@ -176,8 +183,13 @@ int BindLandingController(components::Component& c) {
                 time_in_mode[m]);
   }
   if (not_finite > 0) c.SetFigure("commands_not_finite", static_cast<double>(not_finite));
+  if (diverged_at >= 0) c.SetFigure("diverged_at_step", static_cast<double>(diverged_at));
   if (!ok) return 1;
   c.Finish();
+  if (diverged_at >= 0) {
+    spdlog::error("the loop diverged at step {}: {}", diverged_at, diverged_why);
+    return 1;
+  }
   spdlog::info("done");
   return 0;
 }

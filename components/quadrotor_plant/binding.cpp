@@ -107,9 +107,10 @@ int BindQuadrotorPlant(components::Component& c) {
       if (hold != holding && held_k != sim::kNoCommand) {
         if (hold) {
           ++hold_engagements;
-          spdlog::warn("no fresh command for {:.3f} s (failsafe.plant_command_timeout_s) at step "
-                       "{}: the autopilot holds",
-                       static_cast<double>(sdds::SteadyNowNs() - held_at_ns) * 1e-9, n);
+          spdlog::warn(
+              "no fresh command for {:.3f} s (failsafe.plant_command_timeout_s) at step "
+              "{}: the autopilot holds",
+              static_cast<double>(sdds::SteadyNowNs() - held_at_ns) * 1e-9, n);
         } else {
           spdlog::info("commands are back at step {}: following ControlCommand {}", n, held_k);
         }
@@ -139,7 +140,7 @@ int BindQuadrotorPlant(components::Component& c) {
   if (!ok) return 1;
   ReportLatency(c, latency_ns);
   c.Finish();
-  spdlog::info("done at t = {} s", sim::StepTime(c.scenario(), c.steps()));
+  spdlog::info("{}", c.EndText());
   return 0;
 }
 

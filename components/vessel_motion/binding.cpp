@@ -120,7 +120,7 @@ int BindVesselMotion(Component& c, const ReplayOverrides& overrides) {
   }
   if (!ok) return 1;
   c.Finish();
-  spdlog::info("done at t = {} s", sim::StepTime(c.scenario(), c.steps()));
+  spdlog::info("{}", c.EndText());
   return 0;
 }
 

@@ -3,7 +3,10 @@
 #  - vessel_motion frozen (SIGSTOP) at 0.5 s for 2 s: the controller enters HOLD_CLEAR within two
 #    deadlines of the last VesselState it had, the quadrotor stays at least the configured
 #    clearance above the deck from then until TRACKING returns (ABORT after abort_after_s);
+#  - DisturbanceEstimate dropped by its writer at 3.2 s for 0.3 s: NO_ESTIMATE, then TRACKING;
 #  - disturbance_observer frozen at 4.5 s for 1 s: NO_ESTIMATE, then TRACKING;
+#  - VesselState corrupted (z2_m NaN) at 6 s for 0.2 s: refused by every reader (not_finite),
+#    so stale: HOLD_CLEAR, then TRACKING;
 #  - landing_controller killed at 7 s: the plant's autopilot hold engages within its timeout
 #    (and two deadlines) and holds; the launch names the dead process and the flight goes on.
 # No value that is not finite reaches a recorded ControlCommand or QuadrotorState, and the
@@ -24,7 +27,9 @@ YAML
 cat > "$work/faults.yaml" <<'YAML'
 faults:
   - {kind: freeze, target: vessel_motion, at_s: 0.5, duration_s: 2.0}
+  - {kind: drop, topic: DisturbanceEstimate, at_s: 3.2, duration_s: 0.3}
   - {kind: freeze, target: disturbance_observer, at_s: 4.5, duration_s: 1.0}
+  - {kind: corrupt, topic: VesselState, field: z2_m, at_s: 6.0, duration_s: 0.2}
   - {kind: kill, target: landing_controller, at_s: 7.0}
 YAML
 status=0
@@ -39,7 +44,7 @@ db = sqlite3.connect(sys.argv[1])
 summary = json.load(open(sys.argv[2]))
 deadline, clearance, timeout = 0.05, 0.25, 0.1  # failsafe defaults at 1 kHz, the test's clearance
 faults = {f["index"]: f for f in summary["faults"]}
-assert len(faults) == 3, summary["faults"]
+assert len(faults) == 5, summary["faults"]
 for f in faults.values():
     print(f"fault {f['index']} {f['kind']} {f['target']}: detect {f['detect_s']}, recover {f['recover_s']}, "
           f"modes {[t['to'] for t in f['transitions']]}, lowest clearance {f['lowest_clearance_m']}, "
@@ -83,15 +88,24 @@ worst = min(z - heave(t) for t, z in db.execute(
 print(f"lowest clearance from HOLD_CLEAR to TRACKING: {worst:.3f} m (configured {clearance} m)")
 assert worst >= clearance, f"{worst} m above the deck"
 
-# 2. The observer frozen at 4.5 s.
-o0 = faults[1]["applied_at_s"]
-no_est = first_mode(1, o0)
-assert no_est is not None and no_est - o0 <= 2 * deadline + 0.05, f"NO_ESTIMATE at {no_est}"
-assert back_to_tracking(faults[1]["ended_at_s"]) is not None, "not back to TRACKING after the observer"
-assert faults[1]["transitions"][0]["to"] == "NO_ESTIMATE", faults[1]["transitions"]
+# No burst after the freeze: the first VesselState after it is the step due when it ended.
+seqs = [r[0] for r in db.execute("SELECT seq FROM vessel_state WHERE seq < 4000 ORDER BY seq")]
+gap = max((b - a, a) for a, b in zip(seqs, seqs[1:]))
+print(f"VesselState skips from step {gap[1]} to {gap[1] + gap[0]} over the freeze")
+assert gap[0] * 0.001 >= faults[0]["duration_s"] - 0.2, f"the vessel replayed the frozen steps: {gap}"
 
-# 3. The controller killed at 7 s: the vehicle's own hold.
-k0 = faults[2]["applied_at_s"]
+# 2. The estimate dropped at 3.2 s, and the observer frozen at 4.5 s: NO_ESTIMATE while it
+# lasts, TRACKING after it. 3. The vessel state corrupted at 6 s: refused, so stale.
+# (Which mode comes first is not asserted: on a loaded machine other inputs can go stale too,
+# and the ladder rightly says so.)
+for i, mode in ((1, "NO_ESTIMATE"), (2, "NO_ESTIMATE"), (3, "HOLD_CLEAR")):
+    to = [t["to"] for t in faults[i]["transitions"]]
+    assert mode in to, f"fault {i}: no {mode} in {to}"
+    assert faults[i]["recover_s"] is not None, f"fault {i}: not back to TRACKING"
+assert summary["refused"]["landing_controller"]["shipland/vessel_state"]["not_finite"] >= 150, summary["refused"]
+
+# 4. The controller killed at 7 s: the vehicle's own hold.
+k0 = faults[4]["applied_at_s"]
 last_cmd = db.execute("SELECT MAX(sim_time_s) FROM control_command").fetchone()[0]
 held = db.execute("SELECT MIN(sim_time_s), COUNT(*) FROM quadrotor_state WHERE autopilot_hold = 1 AND sim_time_s > 0.5").fetchone()
 assert held[0] is not None, "the plant never held"

@@ -26,7 +26,9 @@ const config::ScenarioConfig& Paper() {
       config::LoadScenarioFile(std::string(SHIPLAND_SOURCE_DIR) + "/configs/paper.yaml");
   return c;
 }
-const sim::Scenario& S() { return Paper().scenario; }
+const sim::Scenario& S() {
+  return Paper().scenario;
+}
 
 // A received sample of step k from writer w, arrived at steady time now_ns.
 template <typename Sample>
@@ -164,7 +166,7 @@ TEST(Validation, TheLoopbackCountsRefusalsPerReasonAndDeliversNothingRefused) {
   auto reader = bus.MakeReader<msg::VesselState>(
       "v", nullptr, nullptr,
       std::make_unique<sdds::StepGate<msg::VesselState>>("v", sdds::ValidationLimits::Of(S()),
-                                                          sdds::StepRule::kAny));
+                                                         sdds::StepRule::kAny));
   auto writer = bus.MakeWriter<msg::VesselState>("v");
   auto forger = bus.MakeWriter<msg::VesselState>("v");
   msg::VesselState v = Vessel();
@@ -369,6 +371,34 @@ TEST(ControllerModes, HoldClearClimbsLevelAboveTheHeldDeckAndAbortHigher) {
   for (int i = 1; i < 4; ++i) EXPECT_NEAR(still.control.U0[i], 0.0, 1e-9) << i;
 }
 
+TEST(ControllerModes, LeavingTheRelativeEnvelopeLatchesAbortAndClimbs) {
+  sim::Scenario s = S();
+  s.failsafe.relative.max_abs_heading_error_rad = 1.0;  // psi_e(0) = -2 rad is outside
+  sim::ControllerRole controller(s);
+  sim::QuadrotorPlantRole plant(s);
+  sim::VesselMotionRole vessel(s);
+  const sim::QuadrotorSample q = plant.Output(0);
+  const core::VesselKinematics v = vessel.Output(0)->kinematics;
+  const core::Vec4 Dhat = core::Vec4::Zero();
+  sim::ControllerRole::Inputs in;
+  in.views = sim::ControllerRole::FreshViews(0);
+  in.q = &q;
+  in.vessel = &v;
+  in.vessel_new = true;
+  in.Dhat = &Dhat;
+  std::optional<sim::ModeTransition> t;
+  const sim::CommandSample c = controller.Step(in, &t);
+  ASSERT_TRUE(t);
+  EXPECT_EQ(t->to, sim::FlightMode::kAbort);
+  EXPECT_NE(t->cause.find("diverged: |psi_e| = 2 rad > 1"), std::string::npos) << t->cause;
+  EXPECT_EQ(c.mode, sim::FlightMode::kAbort);
+  EXPECT_GT(c.control.U0[0], s.quadrotor.gravity_mps2);  // climbing to the abort height
+  in.now_s = 1.0;
+  controller.Step(in, &t);
+  EXPECT_FALSE(t);  // latched
+  EXPECT_EQ(controller.mode(), sim::FlightMode::kAbort);
+}
+
 TEST(PlantFailsafe, TheAutopilotHoldLevelsTheVehicleAndHoldsItsHeight) {
   sim::Scenario s = S();
   s.quadrotor_initial.V_B_mps = core::Vec3::Zero();
@@ -383,7 +413,8 @@ TEST(PlantFailsafe, TheAutopilotHoldLevelsTheVehicleAndHoldsItsHeight) {
   EXPECT_NEAR(q.state.p_E_m[2], 0.5, 0.05);  // it holds the altitude it engaged at
 }
 
-// --- topic faults and the schedule's format -------------------------------------------------------
+// --- topic faults and the schedule's format
+// -------------------------------------------------------
 
 TEST(Faults, AWriterDropsDelaysAndCorruptsTheSamplesOfTheScheduledTimes) {
   sdds::LoopbackBus bus;
@@ -424,7 +455,8 @@ TEST(Faults, AWriterDropsDelaysAndCorruptsTheSamplesOfTheScheduledTimes) {
 
 TEST(Faults, TheScheduleIsReadWithEveryMistakeNamed) {
   using shipland::testing::RefusalOf;
-  const std::string paper = shipland::testing::ReadText(std::string(SHIPLAND_SOURCE_DIR) + "/configs/paper.yaml");
+  const std::string paper =
+      shipland::testing::ReadText(std::string(SHIPLAND_SOURCE_DIR) + "/configs/paper.yaml");
   auto with = [&](const std::string& faults) {
     return config::LoadScenarioText(paper + "\nfaults:\n" + faults, "s.yaml");
   };
@@ -435,28 +467,33 @@ TEST(Faults, TheScheduleIsReadWithEveryMistakeNamed) {
   EXPECT_EQ(c.faults[0].kind, config::FaultSpec::Kind::kFreeze);  // in time order
   EXPECT_EQ(c.faults[1].topic, "shipland/vessel_state");
   EXPECT_EQ(c.faults[0].Describe(), "freeze vessel_motion at 1 s for 2 s");
-  EXPECT_NE(RefusalOf([&] { with("  - {kind: melt, target: vessel_motion, at_s: 1}\n"); })
-                .find("kind: 'melt' is not allowed"),
+  EXPECT_NE(RefusalOf([&] {
+              with("  - {kind: melt, target: vessel_motion, at_s: 1}\n");
+            }).find("kind: 'melt' is not allowed"),
             std::string::npos);
-  EXPECT_NE(RefusalOf([&] { with("  - {kind: freeze, target: radar, at_s: 1, duration_s: 1}\n"); })
-                .find("target"),
+  EXPECT_NE(RefusalOf([&] {
+              with("  - {kind: freeze, target: radar, at_s: 1, duration_s: 1}\n");
+            }).find("target"),
             std::string::npos);
-  EXPECT_NE(RefusalOf([&] { with("  - {kind: drop, topic: Weather, at_s: 1, duration_s: 1}\n"); })
-                .find("'Weather' is not a topic"),
+  EXPECT_NE(RefusalOf([&] {
+              with("  - {kind: drop, topic: Weather, at_s: 1, duration_s: 1}\n");
+            }).find("'Weather' is not a topic"),
             std::string::npos);
-  EXPECT_NE(RefusalOf([&] { with("  - {kind: freeze, target: vessel_motion, at_s: 1}\n"); })
-                .find("duration_s"),
+  EXPECT_NE(RefusalOf([&] {
+              with("  - {kind: freeze, target: vessel_motion, at_s: 1}\n");
+            }).find("duration_s"),
             std::string::npos);
-  EXPECT_NE(RefusalOf([&] { with("  - {kind: kill, target: vessel_motion, at_s: -1}\n"); })
-                .find("at_s"),
-            std::string::npos);
+  EXPECT_NE(
+      RefusalOf([&] { with("  - {kind: kill, target: vessel_motion, at_s: -1}\n"); }).find("at_s"),
+      std::string::npos);
   EXPECT_NE(RefusalOf([&] { with("  kill: now\n"); }).find("expected a list of faults"),
             std::string::npos);
 }
 
 TEST(Faults, TheFailsafeSectionSetsWhatItNamesAndRefusesTheRest) {
   using shipland::testing::RefusalOf;
-  const std::string paper = shipland::testing::ReadText(std::string(SHIPLAND_SOURCE_DIR) + "/configs/paper.yaml");
+  const std::string paper =
+      shipland::testing::ReadText(std::string(SHIPLAND_SOURCE_DIR) + "/configs/paper.yaml");
   const auto c = config::LoadScenarioText(
       paper + "\nfailsafe:\n  hold_clearance_m: 0.3\n  envelope: {max_abs_heave_m: 5}\n", "s.yaml");
   EXPECT_EQ(c.scenario.failsafe.hold_clearance_m, 0.3);

@@ -22,7 +22,9 @@
 #include "shipland/dds/fastdds_log.hpp"
 #include "shipland/dds/participant.hpp"
 #include "shipland/dds/topics.hpp"
+#include "shipland/dds/validation.hpp"
 #include "shipland/recording/codecs.hpp"
+#include "shipland/sim/topology.hpp"
 
 namespace shipland::tools {
 
@@ -40,6 +42,8 @@ struct InjectOptions {
   std::optional<std::uint64_t> seq;
   std::vector<std::string> sets;
   double wait_s = 10.0;
+  int readers = -1;       // < 0: the topology's readers of the topic
+  double settle_s = 1.0;  // after the writer has matched them
 };
 
 double ParseValue(const std::string& v) {
@@ -85,10 +89,11 @@ int Inject(const InjectOptions& o, const config::ScenarioConfig& sc,
   // The real writer's newest seq, to follow it.
   const double dt = sc.scenario.sim.control_dt_s;
   // The run's deadline (realtime: from its rate), or the writer would not match its readers.
-  const double deadline_s =
-      mode == "realtime" ? sim::StepDeadlineS(sc.scenario.failsafe, dt) : 0.0;
-  dds::Reader<PubSubType> reader(p, codec.topic, topics::StepReaderProfile(mode), nullptr,
-                                 nullptr, nullptr, deadline_s);
+  const double deadline_s = mode == "realtime" ? sim::StepDeadlineS(sc.scenario.failsafe, dt) : 0.0;
+  // It follows the writer its gate locks onto, never another forger.
+  dds::Reader<PubSubType> reader(
+      p, codec.topic, topics::StepReaderProfile(mode), nullptr, nullptr,
+      dds::MakeStepGate<Sample>(codec.topic, sc.scenario, dds::StepRule::kAny), deadline_s);
   dds::Writer<PubSubType> writer(p, codec.topic, topics::StepWriterProfile(mode), deadline_s);
   const auto period = std::chrono::duration<double>(dt);
   if (!o.seq) {
@@ -102,32 +107,32 @@ int Inject(const InjectOptions& o, const config::ScenarioConfig& sc,
       return 1;
     }
   }
-  // Published before discovery, a sample reaches nobody: wait for the topic's readers (their
-  // number steady for half a second).
+  // Published before discovery, a sample reaches nobody: wait until the topic's readers (as
+  // the topology declares them for the mode) have matched, or --wait has passed.
   {
+    const int expected = o.readers >= 0 ? o.readers
+                                        : sim::topology::ReaderCount(
+                                              codec.topic, sim::topology::ModeFromString(mode));
     const auto by = std::chrono::steady_clock::now() + std::chrono::duration<double>(o.wait_s);
-    int seen = 0;
-    auto steady_since = std::chrono::steady_clock::now();
-    while (std::chrono::steady_clock::now() < by) {
-      const int n = writer.counters().matched.load();
-      if (n != seen) {
-        seen = n;
-        steady_since = std::chrono::steady_clock::now();
-      } else if (n > 0 && std::chrono::steady_clock::now() - steady_since >
-                              std::chrono::milliseconds(500)) {
-        break;
-      }
+    while (writer.counters().matched.load() < expected && std::chrono::steady_clock::now() < by) {
       std::this_thread::sleep_for(std::chrono::milliseconds(10));
     }
+    const int seen = writer.counters().matched.load();
     if (seen == 0) {
       spdlog::error("no reader of {} within {} s", codec.topic, o.wait_s);
       return 1;
     }
+    if (seen < expected) {
+      spdlog::warn("{} of the {} readers of {} matched within {} s: publishing anyway", seen,
+                   expected, codec.topic, o.wait_s);
+    }
     spdlog::info("{} reader(s) of {} matched", seen, codec.topic);
+    // The writer sees a reader before that reader has matched the writer on its side, and
+    // until then the reader drops what it is sent: give discovery time to finish.
+    std::this_thread::sleep_for(std::chrono::duration<double>(o.settle_s));
   }
   const std::int64_t count =
-      o.count > 0 ? o.count
-                  : (o.duration_s > 0 ? static_cast<std::int64_t>(o.duration_s / dt) : 1);
+      o.count > 0 ? o.count : (o.duration_s > 0 ? static_cast<std::int64_t>(o.duration_s / dt) : 1);
   std::int64_t published = 0;
   auto next = std::chrono::steady_clock::now();
   for (std::int64_t i = 0; i < count; ++i) {
@@ -147,7 +152,11 @@ int Inject(const InjectOptions& o, const config::ScenarioConfig& sc,
     next += std::chrono::duration_cast<std::chrono::steady_clock::duration>(period);
     std::this_thread::sleep_until(next);
   }
-  writer.WaitForAcknowledgments(1.0);
+  // A reader that has not yet matched this writer on its side drops the data until it has:
+  // reliability repairs that, if the writer stays long enough to be asked.
+  if (!writer.WaitForAcknowledgments(o.wait_s)) {
+    spdlog::warn("not every reader acknowledged the samples within {} s", o.wait_s);
+  }
   spdlog::info("published {} sample(s) of {}", published, codec.topic);
   std::cout << published << '\n';
   return 0;
@@ -184,9 +193,10 @@ int RunInject(const InjectOptions& o) {
       return Inject<msg::DisturbanceEstimatePubSubType>(
           o, sc, recording::DisturbanceEstimateCodec(), [](msg::DisturbanceEstimate&) {});
     }
-    spdlog::error("--topic {}: must be one of ControlCommand, VesselState, QuadrotorState, "
-                  "DisturbanceEstimate (or their topic names)",
-                  o.topic);
+    spdlog::error(
+        "--topic {}: must be one of ControlCommand, VesselState, QuadrotorState, "
+        "DisturbanceEstimate (or their topic names)",
+        o.topic);
     return 2;
   } catch (const config::ConfigError& e) {
     spdlog::error("{}", e.what());
@@ -223,6 +233,14 @@ Action AddInjectCommand(CLI::App& app) {
       ->check(CLI::PositiveNumber);
   sub->add_option("--seq", o->seq, "the seq of every sample, instead of following the topic");
   sub->add_option("--set", o->sets, "FIELD=VALUE (a recording column name; nan allowed)");
+  sub->add_option("--readers", o->readers,
+                  "readers to wait for before publishing (default: the topology's readers of the "
+                  "topic; add 1 for a recorder)")
+      ->check(CLI::NonNegativeNumber);
+  sub->add_option("--settle", o->settle_s,
+                  "seconds to wait after they matched, so that they have matched this writer too")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
   sub->add_option("--wait", o->wait_s, "seconds to wait for a sample to follow")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);

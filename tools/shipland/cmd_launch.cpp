@@ -3,9 +3,9 @@
 // run it (launch/supervisor.hpp), and then, as a separate step on the host with the recorder,
 // exports trajectory.csv, summary.json and the figures from the recording.
 #include <signal.h>
-#include <nlohmann/json.hpp>
 #include <spdlog/spdlog.h>
 #include <unistd.h>
+#include <nlohmann/json.hpp>
 
 #include <atomic>
 #include <chrono>
@@ -14,13 +14,13 @@
 #include <sstream>
 
 #include "commands.hpp"
-#include "shipland/recording/fault_report.hpp"
 #include "shipland/dds/fastdds_log.hpp"
 #include "shipland/dds/participant.hpp"
 #include "shipland/launch/deploy_profiles.hpp"
 #include "shipland/launch/plan.hpp"
 #include "shipland/launch/process.hpp"
 #include "shipland/launch/supervisor.hpp"
+#include "shipland/recording/fault_report.hpp"
 #include "shipland/recording/recording.hpp"
 #include "shipland/sim/topology.hpp"
 
@@ -63,6 +63,7 @@ int ExportRun(const launch::Plan& plan, const Display& show, double wall) {
     }
     summary["faults"] = report["faults"];
     summary["refused"] = report["refused"];
+    summary["vessel_lead_s"] = report["vessel_lead_s"];
     std::ofstream(summary_path) << summary.dump(2) << '\n';
     std::istringstream lines(recording::FaultReportText(report));
     for (std::string line; std::getline(lines, line);) spdlog::warn("{}", line);

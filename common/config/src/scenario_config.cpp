@@ -7,8 +7,8 @@
 #include <fstream>
 #include <sstream>
 
-#include "yaml_reader.hpp"
 #include "shipland/sim/topology.hpp"
+#include "yaml_reader.hpp"
 
 namespace shipland::config {
 
@@ -262,8 +262,8 @@ std::vector<FaultSpec> ReadFaults(const YAML::Node& list, const std::string& fil
     MapReader m(n, "faults[" + std::to_string(i) + "]", file);
     FaultSpec f;
     f.where = Where(file, n);
-    const std::string kind = m.OneOf("kind", std::vector<std::string>(std::begin(kFaultKinds),
-                                                                      std::end(kFaultKinds)));
+    const std::string kind =
+        m.OneOf("kind", std::vector<std::string>(std::begin(kFaultKinds), std::end(kFaultKinds)));
     for (int k = 0; k < 6; ++k) {
       if (kind == kFaultKinds[k]) f.kind = static_cast<FaultSpec::Kind>(k);
     }

@@ -61,7 +61,8 @@ Plan MakePlan(const Request& r) {
   }
   p.mode = config::ToString(p.scenario.timing.mode);
   if (!p.faults.empty() && p.mode != "realtime") {
-    throw PlanError(p.faults.front().where + ": faults: a fault schedule applies to realtime runs "
+    throw PlanError(p.faults.front().where +
+                    ": faults: a fault schedule applies to realtime runs "
                     "(in lockstep nothing is ever stale, and a lost sample stalls every "
                     "process): run with --mode realtime");
   }

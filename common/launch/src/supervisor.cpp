@@ -6,8 +6,8 @@
 #include <signal.h>
 
 #include <chrono>
-#include <optional>
 #include <map>
+#include <optional>
 #include <set>
 #include <thread>
 
@@ -128,11 +128,11 @@ struct Supervisor::Impl {
         } else if (f.kind == K::kSecondWriter) {
           const std::string name = fmt::format("second_writer_{}", i);
           std::vector<std::string> argv = {bin + "/shipland", "inject",
-                                           "--config", request.scenario,
-                                           "--domain", std::to_string(domain),
-                                           "--topic", f.topic,
-                                           "--duration", fmt::format("{}", f.duration_s),
-                                           "--mode", plan.mode};
+                                           "--config",        request.scenario,
+                                           "--domain",        std::to_string(domain),
+                                           "--topic",         f.topic,
+                                           "--duration",      fmt::format("{}", f.duration_s),
+                                           "--mode",          plan.mode};
           Child& c = procs.Start(name, argv, plan.logs + "/" + name + ".log");
           Announce(i, f, t, fmt::format("second writer of {} started, pid {}", f.topic, c.pid));
         } else {
@@ -222,17 +222,17 @@ struct Supervisor::Impl {
     int problems = 0;
     for (Child* c : procs.Poll()) {
       const bool ok = Succeeded(c->status);
-      const std::string what =
-          fmt::format("{} {}{} (see {})", c->name, DescribeExit(c->status), LastErrorOf(*c),
-                      c->log_path);
+      const std::string what = fmt::format("{} {}{} (see {})", c->name, DescribeExit(c->status),
+                                           LastErrorOf(*c), c->log_path);
       if (c->name.rfind("second_writer_", 0) == 0) {
         if (!ok) spdlog::warn("{}", what);
       } else if (c->name == sim::topology::kRecorder) {
         if (!ok) {
           if (realtime() && !request.stop_on_recorder_loss) {
-            spdlog::error("{}: THE RUN IS NOT BEING RECORDED; the flight goes on "
-                          "(--stop-on-recorder-loss ends it instead)",
-                          what);
+            spdlog::error(
+                "{}: THE RUN IS NOT BEING RECORDED; the flight goes on "
+                "(--stop-on-recorder-loss ends it instead)",
+                what);
             recorder_lost = true;
           } else {
             spdlog::error("{}", what);
@@ -281,14 +281,15 @@ struct Supervisor::Impl {
         if (realtime()) {
           // Realtime: the others go on; it fails the launch at the end, and is said once.
           if (silent.insert(c.name).second) {
-            spdlog::error("{} stopped publishing ComponentStatus ({:.1f} s since the last): "
-                          "frozen or starved; the flight goes on",
-                          c.name, v->status_age_s);
+            spdlog::error(
+                "{} stopped publishing ComponentStatus ({:.1f} s since the last): "
+                "frozen or starved; the flight goes on",
+                c.name, v->status_age_s);
             deaths.push_back(c.name + " stopped publishing ComponentStatus");
           }
         } else {
-          spdlog::error("{} stopped publishing ComponentStatus ({:.1f} s since the last)",
-                        c.name, v->status_age_s);
+          spdlog::error("{} stopped publishing ComponentStatus ({:.1f} s since the last)", c.name,
+                        v->status_age_s);
           ++problems;
         }
       } else if (v->state != "missing" && silent.erase(c.name)) {
@@ -425,7 +426,8 @@ int Supervisor::Run(const std::atomic<bool>& interrupted, bool show_progress) {
                                                      topics::kParticipantProfile);
   m.landing = std::make_unique<dds::Reader<msg::LandingStatusPubSubType>>(
       *m.participant, topics::kLandingStatus, topics::StepReaderProfile(m.plan.mode), nullptr,
-      nullptr, dds::MakeStepGate<msg::LandingStatus>(topics::kLandingStatus, m.plan.scenario.scenario,
+      nullptr,
+      dds::MakeStepGate<msg::LandingStatus>(topics::kLandingStatus, m.plan.scenario.scenario,
                                             dds::StepRule::kAny),
       m.plan.mode == "lockstep" ? 0.0
                                 : sim::StepDeadlineS(m.plan.scenario.scenario.failsafe,
@@ -447,7 +449,8 @@ int Supervisor::Run(const std::atomic<bool>& interrupted, bool show_progress) {
   if (!m.plan.faults.empty()) {
     m.fault_writer = std::make_unique<dds::Writer<msg::FaultEventPubSubType>>(
         *m.participant, topics::kFaultEvent, topics::kFaultWriterProfile);
-    for (const auto& f : m.plan.faults) spdlog::info("fault scheduled: {} ({})", f.Describe(), f.where);
+    for (const auto& f : m.plan.faults)
+      spdlog::info("fault scheduled: {} ({})", f.Describe(), f.where);
   }
   m.start = Clock::now();
   if (!m.StartAll()) {

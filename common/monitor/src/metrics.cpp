@@ -64,6 +64,11 @@ struct MetricsExporter::Impl {
           .Name("shipland_input_samples_lost")
           .Help("samples lost by the consumer's reader, total")
           .Register(*registry);
+  prometheus::Family<prometheus::Gauge>& refused =
+      prometheus::BuildGauge()
+          .Name("shipland_input_refused_total")
+          .Help("samples the consumer's reader refused (dds/validation.hpp), per reason, total")
+          .Register(*registry);
   prometheus::Family<prometheus::Gauge>& live =
       prometheus::BuildGauge()
           .Name("shipland_input_liveliness_changes")
@@ -129,6 +134,13 @@ void MetricsExporter::Update(const Snapshot& s) {
     impl_->deadline.Add(l).Set(static_cast<double>(t.deadline_missed));
     impl_->lost.Add(l).Set(static_cast<double>(t.samples_lost));
     impl_->live.Add(l).Set(static_cast<double>(t.liveliness_changes));
+    for (int r = 0; r < dds::kRefusalReasons; ++r) {
+      impl_->refused
+          .Add({{"topic", t.topic},
+                {"consumer", t.consumer},
+                {"reason", dds::ToString(static_cast<dds::Refusal>(r))}})
+          .Set(static_cast<double>(t.refused[r]));
+    }
     impl_->age_p99.Add(l).Set(t.age_p99_us);
     auto& h =
         impl_->latency.Add({{"topic", t.topic},

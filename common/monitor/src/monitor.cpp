@@ -15,6 +15,16 @@
 
 namespace shipland::monitor {
 
+namespace {
+nlohmann::json RefusedJson(const InputView& t) {
+  nlohmann::json j = nlohmann::json::object();
+  for (int r = 0; r < dds::kRefusalReasons; ++r) {
+    j[dds::ToString(static_cast<dds::Refusal>(r))] = t.refused[r];
+  }
+  return j;
+}
+}  // namespace
+
 namespace topics = shipland::dds::topics;
 
 namespace {
@@ -148,6 +158,11 @@ Snapshot StatusAggregator::Take(std::int64_t now, bool consume_new) {
       v.deadline_missed = in.deadline_missed();
       v.samples_lost = in.samples_lost();
       v.liveliness_changes = in.liveliness_changes();
+      for (int r = 0; r < dds::kRefusalReasons; ++r) {
+        v.refused[r] = in.refused()[r];
+        v.refused_total += in.refused()[r];
+      }
+      v.last_refusal = in.last_refusal().to_string();
       v.clocks_synchronised = s.clocks_synchronised();
       if (in.deadline_missed() > 0) snap.any_deadline_missed = true;
       // Each status's histograms cover the period before it: the oldest one's lies before
@@ -210,9 +225,9 @@ std::string FormatTable(const Snapshot& s, int domain) {
                   static_cast<unsigned long long>(c.samples_published), c.cpu_percent);
     o << line;
   }
-  std::snprintf(line, sizeof(line), "%-30s %-20s %8s %27s %27s %-7s %8s %5s %5s\n", "TOPIC",
+  std::snprintf(line, sizeof(line), "%-30s %-20s %8s %27s %27s %-7s %8s %5s %5s %8s\n", "TOPIC",
                 "CONSUMER", "RATE Hz", "LATENCY p50/p99/max us", "AGE AT USE p50/p99/max us",
-                "CLOCK", "DEADLINE", "LOST", "LIVE");
+                "CLOCK", "DEADLINE", "LOST", "LIVE", "REFUSED");
   o << line;
   auto triple = [](double a, double b, double c) {
     char t[64];
@@ -224,7 +239,7 @@ std::string FormatTable(const Snapshot& s, int domain) {
     const bool cross = t.latency_cross_host || t.age_cross_host;
     any_cross = any_cross || cross;
     any_unsynced = any_unsynced || (cross && !t.clocks_synchronised);
-    std::snprintf(line, sizeof(line), "%-30s %-20s %8.1f %27s %27s %-7s %8llu %5llu %5llu\n",
+    std::snprintf(line, sizeof(line), "%-30s %-20s %8.1f %27s %27s %-7s %8llu %5llu %5llu %8llu\n",
                   t.topic.c_str(), t.consumer.c_str(), t.rate_hz,
                   triple(t.latency_p50_us, t.latency_p99_us, t.latency_max_us).c_str(),
                   t.used > 0 ? triple(t.age_p50_us, t.age_p99_us, t.age_max_us).c_str() : "-",
@@ -233,8 +248,15 @@ std::string FormatTable(const Snapshot& s, int domain) {
                                           : "unsync!",
                   static_cast<unsigned long long>(t.deadline_missed),
                   static_cast<unsigned long long>(t.samples_lost),
-                  static_cast<unsigned long long>(t.liveliness_changes));
+                  static_cast<unsigned long long>(t.liveliness_changes),
+                  static_cast<unsigned long long>(t.refused_total));
     o << line;
+  }
+  for (const auto& t : s.inputs) {
+    if (t.refused_total > 0) {
+      o << "! " << t.consumer << " refused " << t.refused_total << " sample(s) of " << t.topic
+        << "; the latest: " << t.last_refusal << "\n";
+    }
   }
   if (s.scenarios_differ) {
     o << "! the components read different scenario files (digests:";
@@ -295,7 +317,9 @@ nlohmann::json ToJson(const Snapshot& s) {
          {"used", t.used},
          {"deadline_missed", t.deadline_missed},
          {"samples_lost", t.samples_lost},
-         {"liveliness_changes", t.liveliness_changes}});
+         {"liveliness_changes", t.liveliness_changes},
+         {"refused", RefusedJson(t)},
+         {"last_refusal", t.last_refusal}});
   }
   return j;
 }

@@ -11,6 +11,7 @@
 #include "shipland/dds/endpoints_common.hpp"
 #include "shipland/recording/reader.hpp"
 #include "shipland/sim/failsafe.hpp"
+#include "shipland/sim/topology.hpp"
 
 namespace shipland::recording {
 
@@ -42,7 +43,23 @@ nlohmann::json FaultReport(const std::string& path) {
   const auto states = rec.Samples<msg::QuadrotorState>();
   const auto vessels = rec.Samples<msg::VesselState>();
   std::vector<StatusAt> modes;
-  for (const auto& [k, s] : statuses) modes.push_back({s.stamp().sim_time_s(), s.flight_mode()});
+  std::vector<double> vessel_lead;  // how far the vessel's steps run ahead of the plant's
+  const double dt = rec.Scenario().scenario.sim.control_dt_s;
+  for (const auto& [k, s] : statuses) {
+    modes.push_back({s.stamp().sim_time_s(), s.flight_mode()});
+    if (s.flight_mode() == 0 && s.vessel_seq() < (std::uint64_t{1} << 62)) {
+      vessel_lead.push_back((static_cast<double>(s.vessel_seq()) - static_cast<double>(k)) * dt);
+    }
+  }
+  // In realtime the vessel and the plant pace their steps from their own starts: the modes are
+  // on the plant's steps (the states the commands answer), a fault of VesselState on the
+  // vessel's, shifted by the median lead.
+  double lead_s = 0.0;
+  if (!vessel_lead.empty()) {
+    std::nth_element(vessel_lead.begin(), vessel_lead.begin() + vessel_lead.size() / 2,
+                     vessel_lead.end());
+    lead_s = vessel_lead[vessel_lead.size() / 2];
+  }
   std::map<double, double> z2;
   for (const auto& [k, v] : vessels) z2[v.stamp().sim_time_s()] = v.z2_m();
   const double run_end = modes.empty() ? 0.0 : modes.back().t_s;
@@ -65,13 +82,23 @@ nlohmann::json FaultReport(const std::string& path) {
   nlohmann::json faults = nlohmann::json::array();
   for (const auto& [index, span] : spans) {
     const FaultRow& f = span.first;
-    const double begin = span.begin_s;
-    const double end = span.end_s >= 0 ? span.end_s : begin;
-    nlohmann::json j = {{"index", index},       {"kind", f.kind},
-                        {"target", f.target},   {"topic", f.topic},
-                        {"field", f.field},     {"at_s", f.at_s},
-                        {"duration_s", f.duration_s}, {"applied_at_s", begin},
-                        {"ended_at_s", end},    {"detail", f.detail}};
+    // A topic fault acts on the samples of its scheduled times (the writer applies it); the
+    // launch's announcement of it is on the launch's clock, a few ms off.
+    const bool on_topic = f.kind == "drop" || f.kind == "delay" || f.kind == "corrupt";
+    const double shift = on_topic && f.topic == sim::topology::kVesselState ? lead_s : 0.0;
+    const double begin = on_topic ? f.at_s - shift : span.begin_s;
+    const double end =
+        on_topic ? f.at_s + f.duration_s - shift : (span.end_s >= 0 ? span.end_s : begin);
+    nlohmann::json j = {{"index", index},
+                        {"kind", f.kind},
+                        {"target", f.target},
+                        {"topic", f.topic},
+                        {"field", f.field},
+                        {"at_s", f.at_s},
+                        {"duration_s", f.duration_s},
+                        {"applied_at_s", begin},
+                        {"ended_at_s", end},
+                        {"detail", f.detail}};
     // Transitions from the fault's beginning until TRACKING holds again after its end.
     nlohmann::json transitions = nlohmann::json::array();
     double in_mode[4] = {0, 0, 0, 0};
@@ -136,8 +163,7 @@ nlohmann::json FaultReport(const std::string& path) {
       if (!in.contains("refused")) continue;
       nlohmann::json per = nlohmann::json::object();
       std::uint64_t total = 0;
-      for (int r = 0; r < dds::kRefusalReasons && r < static_cast<int>(in["refused"].size());
-           ++r) {
+      for (int r = 0; r < dds::kRefusalReasons && r < static_cast<int>(in["refused"].size()); ++r) {
         const auto n = in["refused"][r].get<std::uint64_t>();
         total += n;
         if (n > 0) per[dds::ToString(static_cast<dds::Refusal>(r))] = n;
@@ -147,7 +173,7 @@ nlohmann::json FaultReport(const std::string& path) {
       refused[component][in["topic"].get<std::string>()] = per;
     }
   }
-  return {{"faults", faults}, {"refused", refused}};
+  return {{"faults", faults}, {"refused", refused}, {"vessel_lead_s", lead_s}};
 }
 
 std::string FaultReportText(const nlohmann::json& report) {
@@ -164,10 +190,10 @@ std::string FaultReportText(const nlohmann::json& report) {
     out += fmt::format(
         "fault {} {} {} at {:.3f} s: detected after {}, recovered {} after its end; modes:{}; "
         "lowest clearance {}; autopilot hold after {} ({} steps)\n",
-        f["index"].get<int>(), f["kind"].get<std::string>(), who,
-        f["applied_at_s"].get<double>(), num(f["detect_s"], "s"), num(f["recover_s"], "s"),
-        modes.empty() ? " none" : modes, num(f["lowest_clearance_m"], "m"),
-        num(f["autopilot_hold_after_s"], "s"), f["autopilot_hold_steps"].get<std::int64_t>());
+        f["index"].get<int>(), f["kind"].get<std::string>(), who, f["applied_at_s"].get<double>(),
+        num(f["detect_s"], "s"), num(f["recover_s"], "s"), modes.empty() ? " none" : modes,
+        num(f["lowest_clearance_m"], "m"), num(f["autopilot_hold_after_s"], "s"),
+        f["autopilot_hold_steps"].get<std::int64_t>());
   }
   for (const auto& [component, topics] : report["refused"].items()) {
     for (const auto& [topic, per] : topics.items()) {

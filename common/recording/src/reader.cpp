@@ -175,7 +175,8 @@ std::vector<StatusRow> RecordingReader::ComponentStatuses() const {
 
 std::vector<FaultRow> RecordingReader::FaultEvents() const {
   std::vector<FaultRow> out;
-  Statement has(*db_, "SELECT name FROM sqlite_master WHERE type = 'table' AND name = 'fault_event'");
+  Statement has(*db_,
+                "SELECT name FROM sqlite_master WHERE type = 'table' AND name = 'fault_event'");
   if (!has.Step()) return out;
   Statement s(*db_,
               "SELECT publish_system_ns, idx, kind, target, topic, field, at_s, duration_s, "
@@ -204,7 +205,8 @@ std::vector<std::string> RecordingReader::ExportableTables() const {
     if (Known(t.table)) out.push_back(t.table);
   }
   out.emplace_back("component_status");
-  Statement has(*db_, "SELECT name FROM sqlite_master WHERE type = 'table' AND name = 'fault_event'");
+  Statement has(*db_,
+                "SELECT name FROM sqlite_master WHERE type = 'table' AND name = 'fault_event'");
   if (has.Step()) out.emplace_back("fault_event");
   return out;
 }

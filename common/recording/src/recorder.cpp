@@ -13,15 +13,15 @@
 #include <vector>
 
 #include "ShiplandTypesPubSubTypes.h"
-#include "shipland/recording/codecs.hpp"
 #include "shipland/config/scenario_config.hpp"
-#include "shipland/dds/validation.hpp"
 #include "shipland/dds/clock.hpp"
 #include "shipland/dds/conversions.hpp"
 #include "shipland/dds/endpoints.hpp"
 #include "shipland/dds/participant.hpp"
 #include "shipland/dds/topics.hpp"
 #include "shipland/dds/transport.hpp"
+#include "shipland/dds/validation.hpp"
+#include "shipland/recording/codecs.hpp"
 #include "shipland/recording/database.hpp"
 #include "shipland/recording/reader.hpp"
 #include "shipland/recording/recording.hpp"
@@ -190,8 +190,9 @@ class Recorder {
       // A run where a component died never completes: once every role has stopped or gone
       // silent (and one has stopped), nothing more will come.
       if (any && StoppedOrGone(now)) {
-        spdlog::warn("every component has stopped or gone silent before the horizon's last step: "
-                     "stopping");
+        spdlog::warn(
+            "every component has stopped or gone silent before the horizon's last step: "
+            "stopping");
         break;
       }
       if (any && now - last_data > idle_limit) {
@@ -256,9 +257,9 @@ class Recorder {
           queue_.push_back(std::move(row));
         },
         nullptr, dds::MakeStepGate<Sample>(codec.topic, config_.scenario, dds::StepRule::kAny),
-        mode_ == "lockstep" ? 0.0
-                            : sim::StepDeadlineS(config_.scenario.failsafe,
-                                                 config_.scenario.sim.control_dt_s));
+        mode_ == "lockstep"
+            ? 0.0
+            : sim::StepDeadlineS(config_.scenario.failsafe, config_.scenario.sim.control_dt_s));
     readers_.push_back(std::move(reader));
   }
 

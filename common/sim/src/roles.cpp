@@ -117,8 +117,7 @@ core::QuadrotorInput QuadrotorPlantRole::AutopilotHold(double hold_altitude_m) c
   const double n = std::max(std::cos(x.eta_rad[0]) * std::cos(x.eta_rad[1]), 0.3);
   const double g = s_.quadrotor.gravity_mps2;
   core::Vec4 U;
-  U[0] = std::clamp(g - kClimb * v_E[2] - kAltitude * (x.p_E_m[2] - hold_altitude_m), 0.0,
-                    2.0 * g);
+  U[0] = std::clamp(g - kClimb * v_E[2] - kAltitude * (x.p_E_m[2] - hold_altitude_m), 0.0, 2.0 * g);
   U[1] = -kAttitude * x.eta_rad[0] - kRate * x.Omega_B_radps[0];
   U[2] = -kAttitude * x.eta_rad[1] - kRate * x.Omega_B_radps[1];
   U[3] = -kRate * x.Omega_B_radps[2];
@@ -178,7 +177,7 @@ ControllerRole::ControllerRole(const Scenario& s)
       deck_(s.failsafe) {}
 
 std::optional<ModeTransition> ControllerRole::Watch(double now_s,
-                                                   const FlightModeLadder::Views& views) {
+                                                    const FlightModeLadder::Views& views) {
   std::optional<ModeTransition> t = ladder_.Update(now_s, views);
   if (t && t->from == FlightMode::kTracking) degraded_since_s_ = now_s;
   return t;
@@ -202,7 +201,9 @@ CommandSample ControllerRole::Step(const Inputs& in, std::optional<ModeTransitio
   std::optional<ModeTransition> t = ladder_.Update(in.now_s, in.views);
   if (t && t->from == FlightMode::kTracking) degraded_since_s_ = in.now_s;
   if (in.vessel_new && ladder_.vessel_health().healthy()) deck_.Add(in.now_s, *in.vessel);
-  auto holding = [](FlightMode m) { return m == FlightMode::kHoldClear || m == FlightMode::kAbort; };
+  auto holding = [](FlightMode m) {
+    return m == FlightMode::kHoldClear || m == FlightMode::kAbort;
+  };
   auto begin_hold = [&] { hold_floor_m_ = in.q->state.p_E_m[2]; };
   if (t && holding(t->to) && !holding(t->from)) begin_hold();
   auto run = [&](FlightMode mode) {
@@ -216,10 +217,9 @@ CommandSample ControllerRole::Step(const Inputs& in, std::optional<ModeTransitio
     if (!holding(mode)) return StepInMode(mode, *in.q, *in.vessel, Dhat);
     // Clear of the deck bound, and never lower than where the hold began.
     const core::VesselKinematics deck = deck_.known() ? deck_.HeldDeck(in.now_s) : *in.vessel;
-    const double above = mode == FlightMode::kAbort ? s_.failsafe.abort_height_m
-                                                    : s_.failsafe.hold_clearance_m;
-    return StepInMode(mode, *in.q, deck, Dhat,
-                      std::max(above, hold_floor_m_ - deck.z2_m));
+    const double above =
+        mode == FlightMode::kAbort ? s_.failsafe.abort_height_m : s_.failsafe.hold_clearance_m;
+    return StepInMode(mode, *in.q, deck, Dhat, std::max(above, hold_floor_m_ - deck.z2_m));
   };
   CommandSample c = run(ladder_.mode());
   if (!c.outside_envelope.empty()) {

@@ -11,6 +11,7 @@
 
 #include "shipland/dds/clock.hpp"
 #include "shipland/dds/fastdds_log.hpp"
+#include "shipland/sim/roles.hpp"
 
 namespace shipland::components {
 
@@ -168,6 +169,7 @@ bool Component::RunLockstep(const std::function<bool(std::int64_t)>& step) {
     };
     if (!WaitUntil(ready, "the inputs of step " + std::to_string(n))) return false;
     if (!step(n)) return false;
+    last_step_ = n;
   }
   return true;
 }
@@ -184,8 +186,8 @@ bool Component::RunPaced(const std::function<bool(std::int64_t)>& step, bool pac
       const auto now = Clock::now();
       if (now < due) {
         std::this_thread::sleep_until(due);
-      } else if (skip && now - due > std::max<Clock::duration>(2 * period,
-                                                                std::chrono::milliseconds(10))) {
+      } else if (skip &&
+                 now - due > std::max<Clock::duration>(2 * period, std::chrono::milliseconds(10))) {
         // A stall: the step due now is where the vehicles are; the ones in between pass
         // without being published.
         const std::int64_t now_step = std::min<std::int64_t>((now - t0) / period, steps());
@@ -194,8 +196,8 @@ bool Component::RunPaced(const std::function<bool(std::int64_t)>& step, bool pac
           stalled_steps_ += now_step - n;
           const double late_ms = std::chrono::duration<double, std::milli>(now - due).count();
           spdlog::log(late_ms > 100.0 ? spdlog::level::warn : spdlog::level::debug,
-                      "{}: stalled for {:.1f} ms: {} step(s) integrated without publishing",
-                      name_, late_ms, now_step - n);
+                      "{}: stalled for {:.1f} ms: {} step(s) integrated without publishing", name_,
+                      late_ms, now_step - n);
           for (; n < now_step; ++n) {
             if (!skip(n)) return false;
           }
@@ -203,8 +205,15 @@ bool Component::RunPaced(const std::function<bool(std::int64_t)>& step, bool pac
       }
     }
     if (!step(n)) return false;
+    last_step_ = n;
   }
   return true;
+}
+
+std::string Component::EndText() const {
+  const double t = sim::StepTime(config_.scenario, std::max<std::int64_t>(last_step_, 0));
+  if (last_step_ >= steps()) return fmt::format("done at t = {} s", t);
+  return fmt::format("stopped at step {} (t = {} s) of {}", last_step_, t, steps());
 }
 
 bool Component::RunWoken(const std::function<Loop()>& step, std::chrono::nanoseconds tick) {

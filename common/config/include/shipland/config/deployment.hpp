@@ -31,8 +31,8 @@ const char* ToString(Transport t);
 
 struct HostConfig {
   std::string name;
-  std::string address;         // IPv4, or empty
-  std::string interface_name;  // or a network interface whose IPv4 address is meant
+  std::string address;                    // IPv4, or empty
+  std::string interface_name;             // or a network interface whose IPv4 address is meant
   Transport transport = Transport::kUdp;  // the measured choice (configs/qos/shipland_qos.xml)
   DiscoveryConfig discovery;
   std::string log_dir = "logs";  // relative to the launch's --out unless absolute

@@ -27,19 +27,18 @@ struct WriterCounters {
 
 // Why a reader refused a sample (dds/validation.hpp); the order is InputStatus.refused's.
 enum class Refusal : int {
-  kNotFinite = 0,    // a field is NaN or infinite
-  kOutOfEnvelope,    // a field outside the physical envelope of its type
-  kSeqRepeated,      // the seq of the previous sample again
-  kSeqBackwards,     // a seq before the previous sample's
-  kSeqJump,          // further ahead than the time since the previous sample allows
-  kTimeMismatch,     // sim_time_s is not the time of step seq
-  kForeignWriter,    // not the writer the reader locked onto
+  kNotFinite = 0,  // a field is NaN or infinite
+  kOutOfEnvelope,  // a field outside the physical envelope of its type
+  kSeqRepeated,    // the seq of the previous sample again
+  kSeqBackwards,   // a seq before the previous sample's
+  kSeqJump,        // further ahead than the time since the previous sample allows
+  kTimeMismatch,   // sim_time_s is not the time of step seq
+  kForeignWriter,  // not the writer the reader locked onto
 };
 inline constexpr int kRefusalReasons = 7;
 inline const char* ToString(Refusal r) {
-  static const char* names[kRefusalReasons] = {"not_finite",    "out_of_envelope",
-                                               "seq_repeated",  "seq_backwards",
-                                               "seq_jump",      "time_mismatch",
+  static const char* names[kRefusalReasons] = {"not_finite",    "out_of_envelope", "seq_repeated",
+                                               "seq_backwards", "seq_jump",        "time_mismatch",
                                                "foreign_writer"};
   return names[static_cast<int>(r)];
 }

@@ -36,8 +36,7 @@ class LoopbackBus {
   std::unique_ptr<SampleReader<Sample>> MakeReader(
       const std::string& topic, typename SampleReader<Sample>::Tap tap, Signal* signal,
       std::unique_ptr<SampleGate<Sample>> gate = nullptr) {
-    return std::make_unique<Reader<Sample>>(*this, topic, std::move(tap), signal,
-                                            std::move(gate));
+    return std::make_unique<Reader<Sample>>(*this, topic, std::move(tap), signal, std::move(gate));
   }
 
   template <typename Sample>

@@ -24,12 +24,10 @@ class Transport {
 
   // profile names the Fast DDS QoS profile; the loopback has no QoS.
   template <typename PubSubType, typename Sample = typename PubSubType::type>
-  std::unique_ptr<SampleReader<Sample>> MakeReader(const std::string& topic,
-                                                   const std::string& profile,
-                                                   typename SampleReader<Sample>::Tap tap,
-                                                   Signal* signal = nullptr,
-                                                   std::unique_ptr<SampleGate<Sample>> gate = nullptr,
-                                                   double deadline_s = 0.0) {
+  std::unique_ptr<SampleReader<Sample>> MakeReader(
+      const std::string& topic, const std::string& profile, typename SampleReader<Sample>::Tap tap,
+      Signal* signal = nullptr, std::unique_ptr<SampleGate<Sample>> gate = nullptr,
+      double deadline_s = 0.0) {
     if (bus_ != nullptr) {
       return bus_->MakeReader<Sample>(topic, std::move(tap), signal, std::move(gate));
     }

@@ -134,8 +134,7 @@ inline std::optional<FieldProblem> CheckFields(const msg::QuadrotorState& m,
       .Abs("eta_rad[2]", m.eta_rad()[2], e.max_abs_heading_rad)
       .AbsAll("V_B_mps", m.V_B_mps(), e.max_abs_speed_mps)
       .AbsAll("Omega_B_radps", m.Omega_B_radps(), e.max_abs_rate_radps);
-  if (!c.problem() && m.command_seq() != ~std::uint64_t{0} &&
-      m.command_seq() > m.stamp().seq()) {
+  if (!c.problem() && m.command_seq() != ~std::uint64_t{0} && m.command_seq() > m.stamp().seq()) {
     return FieldProblem{Refusal::kOutOfEnvelope,
                         "command_seq = " + std::to_string(m.command_seq()) +
                             " (a command of a later step than the state's " +
@@ -179,8 +178,9 @@ inline std::optional<FieldProblem> CheckFields(const msg::LandingStatus& m,
                                                const ValidationLimits& l) {
   detail::FieldCheck c;
   detail::CheckStamp(c, m.stamp(), l);
-  c.AbsAll("e1", m.e1(), 1e9).AbsAll("e2", m.e2(), 1e9).Within("flight_mode", m.flight_mode(), 0,
-                                                               3);
+  c.AbsAll("e1", m.e1(), 1e9)
+      .AbsAll("e2", m.e2(), 1e9)
+      .Within("flight_mode", m.flight_mode(), 0, 3);
   return c.problem();
 }
 
@@ -220,8 +220,7 @@ class StepGate final : public SampleGate<Sample> {
   void WriterGone(const WriterId& w) override {
     std::lock_guard<std::mutex> lock(mutex_);
     if (has_lock_ && w == locked_) {
-      spdlog::info("{}: the writer this reader locked onto is gone: another may take over",
-                   topic_);
+      spdlog::info("{}: the writer this reader locked onto is gone: another may take over", topic_);
       has_lock_ = false;
     }
   }
@@ -231,10 +230,9 @@ class StepGate final : public SampleGate<Sample> {
     const std::int64_t seq = static_cast<std::int64_t>(
         std::min<std::uint64_t>(r.sample.stamp().seq(), std::uint64_t{1} << 62));
     if (has_lock_ && r.writer != locked_) {
-      return FieldProblem{Refusal::kForeignWriter,
-                          "writer " + GuidText(r.writer) + " on host " +
-                              std::to_string(r.writer_host) + " (locked onto " +
-                              GuidText(locked_) + ")"};
+      return FieldProblem{Refusal::kForeignWriter, "writer " + GuidText(r.writer) + " on host " +
+                                                       std::to_string(r.writer_host) +
+                                                       " (locked onto " + GuidText(locked_) + ")"};
     }
     const double t = r.sample.stamp().sim_time_s();
     const double expected = static_cast<double>(seq) * limits_.control_dt_s;
@@ -252,8 +250,8 @@ class StepGate final : public SampleGate<Sample> {
     if (rule_ == StepRule::kRealtime) {
       const double run_s = static_cast<double>(r.receive_steady_ns - created_ns_) * 1e-9;
       const double ahead_s =
-          expected - run_s - static_cast<double>(limits_.envelope.seq_lead_steps) *
-                                 limits_.control_dt_s;
+          expected - run_s -
+          static_cast<double>(limits_.envelope.seq_lead_steps) * limits_.control_dt_s;
       if (ahead_s > 0.0) {
         char buf[160];
         std::snprintf(buf, sizeof(buf),
@@ -263,10 +261,11 @@ class StepGate final : public SampleGate<Sample> {
       }
     }
     if (last_seq_ < 0 || !has_lock_) return std::nullopt;  // the first of a writer
-    if (seq == last_seq_) return FieldProblem{Refusal::kSeqRepeated, "seq = " + std::to_string(seq)};
+    if (seq == last_seq_)
+      return FieldProblem{Refusal::kSeqRepeated, "seq = " + std::to_string(seq)};
     if (seq < last_seq_) {
-      return FieldProblem{Refusal::kSeqBackwards, "seq = " + std::to_string(seq) +
-                                                      " after " + std::to_string(last_seq_)};
+      return FieldProblem{Refusal::kSeqBackwards,
+                          "seq = " + std::to_string(seq) + " after " + std::to_string(last_seq_)};
     }
     if (rule_ == StepRule::kLockstep && seq != last_seq_ + 1) {
       return FieldProblem{Refusal::kSeqJump, "seq = " + std::to_string(seq) + " after " +
@@ -310,8 +309,8 @@ class StepGate final : public SampleGate<Sample> {
 };
 
 template <typename Sample>
-std::unique_ptr<SampleGate<Sample>> MakeStepGate(const std::string& topic,
-                                                 const sim::Scenario& s, StepRule rule) {
+std::unique_ptr<SampleGate<Sample>> MakeStepGate(const std::string& topic, const sim::Scenario& s,
+                                                 StepRule rule) {
   return std::make_unique<StepGate<Sample>>(topic, ValidationLimits::Of(s), rule);
 }
 

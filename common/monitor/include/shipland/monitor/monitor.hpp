@@ -21,6 +21,7 @@
 #include <vector>
 
 #include "ShiplandTypes.h"
+#include "shipland/dds/endpoints_common.hpp"
 #include "shipland/dds/latency_histogram.hpp"
 
 namespace shipland::monitor {
@@ -52,6 +53,10 @@ struct InputView {
   bool clocks_synchronised = true;
   std::uint64_t received = 0, used = 0;  // totals since the consumer started
   std::uint64_t deadline_missed = 0, samples_lost = 0, liveliness_changes = 0;  // totals
+  // Samples the consumer's reader refused (dds/validation.hpp), per reason, and the latest.
+  std::array<std::uint64_t, dds::kRefusalReasons> refused{};
+  std::uint64_t refused_total = 0;
+  std::string last_refusal;
   // Publish -> receive histogram of the statuses that arrived since the previous Take() (for
   // the Prometheus histogram), in the buckets of dds/latency_histogram.hpp.
   std::array<std::uint64_t, dds::kLatencyBuckets> new_latency_counts{};

@@ -49,17 +49,17 @@ struct FailsafeSettings {
   double deadline_periods = 10.0;
   double min_deadline_s = 0.05;
   // Largest age accepted per input; 0: the deadline.
-  double state_max_age_s = 0.0;     // QuadrotorState at the controller
-  double vessel_max_age_s = 0.0;    // VesselState at the controller
-  double estimate_max_age_s = 0.0;  // DisturbanceEstimate at the controller
-  double abort_after_s = 1.0;       // vessel state stale this long: ABORT
-  int recover_samples = 50;         // consecutive fresh samples before an input counts again
-  double estimate_decay_s = 1.0;    // NO_ESTIMATE: the last good D_hat goes to zero over this
-  double hold_clearance_m = 1.0;    // HOLD_CLEAR: height above the deck bound
-  double abort_height_m = 3.0;      // ABORT: height above the deck bound
-  double hold_gain_per_s = 1.0;     // altitude gain k1 of the law in HOLD_CLEAR and ABORT
-  double heave_margin_m = 0.1;      // added to the deck bound
-  double heave_window_s = 20.0;     // recent heave kept for the bound
+  double state_max_age_s = 0.0;          // QuadrotorState at the controller
+  double vessel_max_age_s = 0.0;         // VesselState at the controller
+  double estimate_max_age_s = 0.0;       // DisturbanceEstimate at the controller
+  double abort_after_s = 1.0;            // vessel state stale this long: ABORT
+  int recover_samples = 50;              // consecutive fresh samples before an input counts again
+  double estimate_decay_s = 1.0;         // NO_ESTIMATE: the last good D_hat goes to zero over this
+  double hold_clearance_m = 1.0;         // HOLD_CLEAR: height above the deck bound
+  double abort_height_m = 3.0;           // ABORT: height above the deck bound
+  double hold_gain_per_s = 1.0;          // altitude gain k1 of the law in HOLD_CLEAR and ABORT
+  double heave_margin_m = 0.1;           // added to the deck bound
+  double heave_window_s = 20.0;          // recent heave kept for the bound
   double plant_command_timeout_s = 0.1;  // the vehicle's own failsafe (quadrotor_plant)
   SampleEnvelope envelope;
   RelativeEnvelope relative;
@@ -107,9 +107,9 @@ class DeckBound {
 // The freshness of one input as the ladder sees it at one evaluation.
 struct InputView {
   bool heard = false;
-  double age_s = 0.0;              // now minus the newest valid sample's publish time
-  std::int64_t newest_seq = -1;    // of the newest valid sample
-  std::uint64_t refused = 0;       // samples refused so far (all reasons)
+  double age_s = 0.0;            // now minus the newest valid sample's publish time
+  std::int64_t newest_seq = -1;  // of the newest valid sample
+  std::uint64_t refused = 0;     // samples refused so far (all reasons)
 };
 
 // One input's health with hysteresis: unhealthy as soon as it is stale, healthy again only

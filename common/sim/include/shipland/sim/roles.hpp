@@ -68,7 +68,7 @@ struct CommandSample {
   core::QuadrotorInput input;   // the same command as thrust and torques (docs/modelling.md M5)
   core::Vec4 e1 = core::Vec4::Zero();
   core::Vec4 e2 = core::Vec4::Zero();
-  bool within_touchdown_band = false;  // |z_e| < kTouchdownBand_m
+  bool within_touchdown_band = false;       // |z_e| < kTouchdownBand_m
   FlightMode mode = FlightMode::kTracking;  // the failsafe ladder's (sim/failsafe.hpp)
   std::string outside_envelope;             // where rel left failsafe.relative, or empty
 };

@@ -83,12 +83,11 @@ class Component {
     dds::Signal* signal = lockstep() || spec->trigger ? &signal_ : nullptr;
     using Sample = typename PubSubType::type;
     auto make = [&](typename dds::SampleReader<Sample>::Tap tap) {
-      return transport_->MakeReader<PubSubType>(topic, dds::topics::StepReaderProfile(mode_),
-                                                std::move(tap), signal,
-                                                dds::MakeStepGate<Sample>(topic, scenario(),
-                                                                          lockstep() ? dds::StepRule::kLockstep
-                                                                                     : dds::StepRule::kRealtime),
-                                                StepDeadlineS());
+      return transport_->MakeReader<PubSubType>(
+          topic, dds::topics::StepReaderProfile(mode_), std::move(tap), signal,
+          dds::MakeStepGate<Sample>(
+              topic, scenario(), lockstep() ? dds::StepRule::kLockstep : dds::StepRule::kRealtime),
+          StepDeadlineS());
     };
     auto in = std::make_unique<Input<PubSubType>>(*spec, !lockstep(), make);
     auto* raw = in.get();
@@ -104,9 +103,8 @@ class Component {
       throw std::logic_error(name_ + " does not write " + topic + " (sim/topology.cpp)");
     }
     using Sample = typename PubSubType::type;
-    std::unique_ptr<dds::SampleWriter<Sample>> w =
-        transport_->MakeWriter<PubSubType>(topic, dds::topics::StepWriterProfile(mode_),
-                                           StepDeadlineS());
+    std::unique_ptr<dds::SampleWriter<Sample>> w = transport_->MakeWriter<PubSubType>(
+        topic, dds::topics::StepWriterProfile(mode_), StepDeadlineS());
     // The schedule's faults on this topic are applied here, where it is written.
     std::vector<config::FaultSpec> faults;
     for (const auto& f : faults_) {
@@ -138,6 +136,10 @@ class Component {
   bool RunPaced(const std::function<bool(std::int64_t n)>& step, bool paced = true,
                 const std::function<bool(std::int64_t n)>& skip = nullptr);
   std::int64_t stalls() const { return stalls_; }
+  // The last step RunPaced or RunLockstep ran (-1 before the first).
+  std::int64_t last_step() const { return last_step_; }
+  // "done at t = 60 s", or where the loop was asked to stop: for a paced role's last log line.
+  std::string EndText() const;
   std::int64_t stalled_steps() const { return stalled_steps_; }
   // Realtime: step() each time a trigger input has new samples, and at least every tick,
   // until it returns kDone (true) or kFailed (false), or a stop is asked for (true).
@@ -146,8 +148,7 @@ class Component {
   // The QoS deadline of every per-step topic: realtime, from the control period
   // (sim::StepDeadlineS); 0 in lockstep (the XML's).
   double StepDeadlineS() const {
-    return lockstep() ? 0.0
-                      : sim::StepDeadlineS(scenario().failsafe, scenario().sim.control_dt_s);
+    return lockstep() ? 0.0 : sim::StepDeadlineS(scenario().failsafe, scenario().sim.control_dt_s);
   }
   // Realtime, for a triggered role: step(r) for every sample of the trigger input in order,
   // once every other input of the same step has been heard, until the trigger's step reaches
@@ -201,6 +202,7 @@ class Component {
   std::atomic<bool> status_stop_{false};
   std::thread status_thread_;
   std::int64_t stalls_ = 0;
+  std::int64_t last_step_ = -1;
   std::int64_t stalled_steps_ = 0;
   std::mutex figures_mutex_;
   std::vector<std::pair<std::string, double>> figures_;

@@ -59,11 +59,14 @@ inline const std::map<std::string, std::function<void(msg::QuadrotorState&)>>& N
   using T = msg::QuadrotorState;
   static const auto m = [] {
     std::map<std::string, std::function<void(T&)>> f;
-    detail::AddArrayNaN<T>(f, "p_E_m", 3, [](T& s) -> auto& { return s.p_E_m(); });
-    detail::AddArrayNaN<T>(f, "eta_rad", 3, [](T& s) -> auto& { return s.eta_rad(); });
-    detail::AddArrayNaN<T>(f, "V_B_mps", 3, [](T& s) -> auto& { return s.V_B_mps(); });
-    detail::AddArrayNaN<T>(f, "Omega_B_radps", 3,
-                           [](T& s) -> auto& { return s.Omega_B_radps(); });
+    detail::AddArrayNaN<T>(
+        f, "p_E_m", 3, [](T & s) -> auto& { return s.p_E_m(); });
+    detail::AddArrayNaN<T>(
+        f, "eta_rad", 3, [](T & s) -> auto& { return s.eta_rad(); });
+    detail::AddArrayNaN<T>(
+        f, "V_B_mps", 3, [](T & s) -> auto& { return s.V_B_mps(); });
+    detail::AddArrayNaN<T>(
+        f, "Omega_B_radps", 3, [](T & s) -> auto& { return s.Omega_B_radps(); });
     return f;
   }();
   return m;
@@ -74,8 +77,10 @@ inline const std::map<std::string, std::function<void(msg::DisturbanceEstimate&)
   using T = msg::DisturbanceEstimate;
   static const auto m = [] {
     std::map<std::string, std::function<void(T&)>> f;
-    detail::AddArrayNaN<T>(f, "Dhat", 4, [](T& s) -> auto& { return s.Dhat(); });
-    detail::AddArrayNaN<T>(f, "z", 4, [](T& s) -> auto& { return s.z(); });
+    detail::AddArrayNaN<T>(
+        f, "Dhat", 4, [](T & s) -> auto& { return s.Dhat(); });
+    detail::AddArrayNaN<T>(
+        f, "z", 4, [](T & s) -> auto& { return s.z(); });
     return f;
   }();
   return m;
@@ -86,9 +91,12 @@ inline const std::map<std::string, std::function<void(msg::ControlCommand&)>>& N
   using T = msg::ControlCommand;
   static const auto m = [] {
     std::map<std::string, std::function<void(T&)>> f;
-    detail::AddArrayNaN<T>(f, "U0", 4, [](T& s) -> auto& { return s.U0(); });
-    detail::AddArrayNaN<T>(f, "U", 4, [](T& s) -> auto& { return s.U(); });
-    detail::AddArrayNaN<T>(f, "M_B_Nm", 3, [](T& s) -> auto& { return s.M_B_Nm(); });
+    detail::AddArrayNaN<T>(
+        f, "U0", 4, [](T & s) -> auto& { return s.U0(); });
+    detail::AddArrayNaN<T>(
+        f, "U", 4, [](T & s) -> auto& { return s.U(); });
+    detail::AddArrayNaN<T>(
+        f, "M_B_Nm", 3, [](T & s) -> auto& { return s.M_B_Nm(); });
     f["F_total_N"] = [](T& s) { s.F_total_N(detail::kNaN); };
     return f;
   }();
@@ -100,8 +108,10 @@ inline const std::map<std::string, std::function<void(msg::LandingStatus&)>>& Na
   using T = msg::LandingStatus;
   static const auto m = [] {
     std::map<std::string, std::function<void(T&)>> f;
-    detail::AddArrayNaN<T>(f, "e1", 4, [](T& s) -> auto& { return s.e1(); });
-    detail::AddArrayNaN<T>(f, "e2", 4, [](T& s) -> auto& { return s.e2(); });
+    detail::AddArrayNaN<T>(
+        f, "e1", 4, [](T & s) -> auto& { return s.e1(); });
+    detail::AddArrayNaN<T>(
+        f, "e2", 4, [](T & s) -> auto& { return s.e2(); });
     return f;
   }();
   return m;
@@ -137,8 +147,7 @@ class FaultyWriter final : public dds::SampleWriter<Sample> {
     for (const auto& f : faults_) {
       if (f.kind == config::FaultSpec::Kind::kCorrupt && NaNFields<Sample>().count(f.field) == 0) {
         throw config::ConfigError(f.where + ": faults: field '" + f.field + "' of " + f.topic +
-                                  " cannot be corrupted: must be one of " +
-                                  NaNFieldList<Sample>());
+                                  " cannot be corrupted: must be one of " + NaNFieldList<Sample>());
       }
     }
     active_.assign(faults_.size(), false);
