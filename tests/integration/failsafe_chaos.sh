@@ -9,8 +9,7 @@
 source "$(dirname "$0")/lib.sh"
 bin=$1 paper=$2 work=$3
 rm -rf "$work"; mkdir -p "$work"
-scenario_variant "$paper" "$work/s.yaml" 3.0 2.0
-sed -i 's/^  mode: .*/  mode: realtime/' "$work/s.yaml"
+realtime_variant "$paper" "$work/s.yaml" 3.0 2.0
 roles=(vessel_motion quadrotor_plant disturbance_observer landing_controller)
 rounds=${CHAOS_ROUNDS:-10}
 export SKIP_DEFAULT_XML_FILE=1

@@ -17,8 +17,7 @@
 source "$(dirname "$0")/lib.sh"
 shipland=$1 paper=$2 work=$3
 rm -rf "$work"; mkdir -p "$work"
-scenario_variant "$paper" "$work/s.yaml" 9.0 3.0
-sed -i 's/^  mode: .*/  mode: realtime/' "$work/s.yaml"
+realtime_variant "$paper" "$work/s.yaml" 9.0 3.0
 cat >> "$work/s.yaml" <<'YAML'
 
 failsafe:

@@ -8,8 +8,7 @@
 source "$(dirname "$0")/lib.sh"
 shipland=$1 paper=$2 work=$3
 rm -rf "$work"; mkdir -p "$work"
-scenario_variant "$paper" "$work/rt.yaml" 4.0 3.0
-sed -i 's/^  mode: .*/  mode: realtime/' "$work/rt.yaml"
+realtime_variant "$paper" "$work/rt.yaml" 4.0 3.0
 for variant in goes_on stops; do
   extra=()
   [ "$variant" = stops ] && extra=(--stop-on-recorder-loss)

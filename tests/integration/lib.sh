@@ -9,6 +9,13 @@ scenario_variant() {
   grep -q "horizon_s: $3" "$2" || { echo "could not set the horizon in $2"; exit 1; }
 }
 
+# realtime_variant SRC DST HORIZON [STARTUP_TIMEOUT]: scenario_variant in realtime mode.
+realtime_variant() {
+  scenario_variant "$@"
+  sed -i 's/^  mode: .*/  mode: realtime/' "$2"
+  grep -q "^  mode: realtime" "$2" || { echo "could not set realtime mode in $2"; exit 1; }
+}
+
 fail() { echo "FAIL: $*"; exit 1; }
 
 # The number of rows of a table in a recording.

@@ -467,25 +467,16 @@ TEST(Faults, TheScheduleIsReadWithEveryMistakeNamed) {
   EXPECT_EQ(c.faults[0].kind, config::FaultSpec::Kind::kFreeze);  // in time order
   EXPECT_EQ(c.faults[1].topic, "shipland/vessel_state");
   EXPECT_EQ(c.faults[0].Describe(), "freeze vessel_motion at 1 s for 2 s");
-  EXPECT_NE(RefusalOf([&] {
-              with("  - {kind: melt, target: vessel_motion, at_s: 1}\n");
-            }).find("kind: 'melt' is not allowed"),
-            std::string::npos);
-  EXPECT_NE(RefusalOf([&] {
-              with("  - {kind: freeze, target: radar, at_s: 1, duration_s: 1}\n");
-            }).find("target"),
-            std::string::npos);
-  EXPECT_NE(RefusalOf([&] {
-              with("  - {kind: drop, topic: Weather, at_s: 1, duration_s: 1}\n");
-            }).find("'Weather' is not a topic"),
-            std::string::npos);
-  EXPECT_NE(RefusalOf([&] {
-              with("  - {kind: freeze, target: vessel_motion, at_s: 1}\n");
-            }).find("duration_s"),
-            std::string::npos);
-  EXPECT_NE(
-      RefusalOf([&] { with("  - {kind: kill, target: vessel_motion, at_s: -1}\n"); }).find("at_s"),
-      std::string::npos);
+  const std::pair<const char*, const char*> refused[] = {
+      {"  - {kind: melt, target: vessel_motion, at_s: 1}\n", "kind: 'melt' is not allowed"},
+      {"  - {kind: freeze, target: radar, at_s: 1, duration_s: 1}\n", "target"},
+      {"  - {kind: drop, topic: Weather, at_s: 1, duration_s: 1}\n", "'Weather' is not a topic"},
+      {"  - {kind: freeze, target: vessel_motion, at_s: 1}\n", "duration_s"},
+      {"  - {kind: kill, target: vessel_motion, at_s: -1}\n", "at_s"},
+  };
+  for (const auto& [faults, says] : refused) {
+    EXPECT_NE(RefusalOf([&] { with(faults); }).find(says), std::string::npos) << faults;
+  }
   EXPECT_NE(RefusalOf([&] { with("  kill: now\n"); }).find("expected a list of faults"),
             std::string::npos);
 }
