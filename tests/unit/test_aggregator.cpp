@@ -77,10 +77,30 @@ TEST(StatusAggregator, SilentIsMissingUnlessItSaidItStopped) {
 TEST(StatusAggregator, ARestartedComponentStartsAFreshHistory) {
   monitor::StatusAggregator a({"disturbance_observer"}, 5.0, 2.0);
   a.Add(Status("disturbance_observer", 10, msg::RUNNING, 0, 5000, 3.0), 0);
-  a.Add(Status("disturbance_observer", 11, msg::RUNNING, kSecond, 100, 0.1), kSecond);
-  const monitor::Snapshot s = a.Take(kSecond);
+  // Pid 10 silent for more than the 2 s after which it is missing: pid 11 is its restart.
+  a.Add(Status("disturbance_observer", 11, msg::RUNNING, 3 * kSecond, 100, 0.1), 3 * kSecond);
+  const monitor::Snapshot s = a.Take(3 * kSecond);
   EXPECT_EQ(View(s, "disturbance_observer").pid, 11);
   EXPECT_EQ(s.inputs[0].rate_hz, 0.0);  // one status of the new process: no rate yet
+  EXPECT_EQ(View(s, "disturbance_observer").impostor_statuses, 0u);
+}
+
+TEST(StatusAggregator, AForgedStatusUnderALiveComponentsNameIsRefusedAndHidesNoFreeze) {
+  monitor::StatusAggregator a({"landing_controller"}, 5.0, 2.0);
+  a.Add(Status("landing_controller", 10, msg::RUNNING, 0, 5000, 3.0), 0);
+  // Pid 10 freezes at t = 0; a forger says RUNNING under its name every second. (Once pid 10
+  // has been missing, another pid counts as its restart: the launch, which knows its
+  // children's pids, checks those.)
+  for (int t = 1; t <= 2; ++t) {
+    a.Add(Status("landing_controller", 66, msg::RUNNING, t * kSecond, 5000, 3.0), t * kSecond);
+  }
+  const monitor::Snapshot s = a.Take(2 * kSecond + kSecond / 2);
+  const auto& v = View(s, "landing_controller");
+  EXPECT_EQ(v.pid, 10);
+  EXPECT_EQ(v.state, "missing");  // the freeze is seen
+  EXPECT_TRUE(s.any_missing);
+  EXPECT_EQ(v.impostor_statuses, 2u);  // refused while pid 10 counted as alive (up to 2 s)
+  EXPECT_EQ(v.impostor, "pid 66 on host air");
 }
 
 TEST(StatusAggregator, DifferentScenariosAreReported) {

@@ -16,6 +16,7 @@
 #include "shipland/dds/endpoints.hpp"
 #include "shipland/dds/participant.hpp"
 #include "shipland/dds/topics.hpp"
+#include "shipland/dds/transport.hpp"
 #include "shipland/dds/validation.hpp"
 #include "shipland/launch/process.hpp"
 #include "shipland/launch/progress.hpp"
@@ -271,6 +272,19 @@ struct Supervisor::Impl {
         continue;
       }
       const auto* v = Find(s, c.name);
+      // A status under this name from another process than the child is not the child's.
+      const bool here = v != nullptr && (v->host == plan.me().name || v->host == dds::HostName());
+      if (here && v->pid != c.pid && v->status_age_s >= 0) {
+        if (silent.insert(c.name + "@pid").second) {
+          spdlog::error("{} (pid {}) is not the process reporting as {} (pid {} on {})", c.name,
+                        c.pid, c.name, v->pid, v->host);
+          if (realtime()) {
+            deaths.push_back(c.name + " impersonated by pid " + std::to_string(v->pid));
+          } else {
+            ++problems;
+          }
+        }
+      }
       if (v == nullptr || v->status_age_s < 0) {
         if (now - start > startup) {
           spdlog::error("{} never published ComponentStatus within {:.0f} s", c.name,

@@ -56,6 +56,7 @@ struct StatusAggregator::Impl {
   std::mutex mutex;
   std::uint64_t next_id = 0, exported_up_to = 0;
   std::map<std::string, std::deque<Entry>> history;  // per component, oldest first
+  std::map<std::string, std::pair<std::uint64_t, std::string>> impostors;  // count, latest
 };
 
 StatusAggregator::StatusAggregator(std::vector<std::string> expected, double window_s,
@@ -70,9 +71,26 @@ StatusAggregator::~StatusAggregator() = default;
 
 void StatusAggregator::Add(const msg::ComponentStatus& status, std::int64_t receive_steady_ns) {
   std::lock_guard<std::mutex> lock(impl_->mutex);
-  auto& h = impl_->history[status.component_name().to_string()];
-  // A restarted component (another pid) starts a new history: its counters restart.
-  if (!h.empty() && h.back().status.pid() != status.pid()) h.clear();
+  const std::string name = status.component_name().to_string();
+  auto& h = impl_->history[name];
+  const auto same = [&](const msg::ComponentStatus& a) {
+    return a.pid() == status.pid() && a.host() == status.host();
+  };
+  if (!h.empty() && !same(h.back().status)) {
+    // Another process under this name: a restart once the one heard is stopped or silent
+    // (its counters restart); while it is alive, an impostor, refused.
+    const auto& last = h.back();
+    const bool gone = last.status.state() == msg::STOPPED ||
+                      static_cast<double>(receive_steady_ns - last.receive_steady_ns) / 1e9 >
+                          impl_->missing_after_s;
+    if (!gone) {
+      auto& imp = impl_->impostors[name];
+      ++imp.first;
+      imp.second = "pid " + std::to_string(status.pid()) + " on host " + status.host().to_string();
+      return;
+    }
+    h.clear();
+  }
   h.push_back(Entry{receive_steady_ns, ++impl_->next_id, status});
 }
 
@@ -146,6 +164,10 @@ Snapshot StatusAggregator::Take(std::int64_t now, bool consume_new) {
     if (span_s > 0) c.cpu_percent = 100.0 * (s.cpu_time_s() - oldest.cpu_time_s()) / span_s;
     c.scenario_digest = s.scenario_digest().to_string();
     for (const auto& f : s.figures()) c.figures[f.name().to_string()] = f.value();
+    if (const auto imp = impl_->impostors.find(c.name); imp != impl_->impostors.end()) {
+      c.impostor_statuses = imp->second.first;
+      c.impostor = imp->second.second;
+    }
     snap.components.push_back(c);
 
     for (std::size_t k = 0; k < s.inputs().size(); ++k) {
@@ -258,6 +280,12 @@ std::string FormatTable(const Snapshot& s, int domain) {
         << "; the latest: " << t.last_refusal << "\n";
     }
   }
+  for (const auto& c : s.components) {
+    if (c.impostor_statuses > 0) {
+      o << "! " << c.impostor_statuses << " ComponentStatus from " << c.impostor
+        << " claiming to be " << c.name << " (pid " << c.pid << " on " << c.host << ") refused\n";
+    }
+  }
   if (s.scenarios_differ) {
     o << "! the components read different scenario files (digests:";
     for (const auto& c : s.components) {
@@ -298,7 +326,9 @@ nlohmann::json ToJson(const Snapshot& s) {
                                {"cpu_time_s", c.cpu_time_s},
                                {"cpu_percent", c.cpu_percent},
                                {"scenario_digest", c.scenario_digest},
-                               {"figures", c.figures}});
+                               {"figures", c.figures},
+                               {"impostor_statuses", c.impostor_statuses},
+                               {"impostor", c.impostor}});
   }
   j["inputs"] = nlohmann::json::array();
   for (const auto& t : s.inputs) {

@@ -38,6 +38,10 @@ struct ComponentView {
   double cpu_percent = 0.0;     // of one core, over the window (0 until two statuses)
   std::string scenario_digest;  // of the scenario file the component read
   std::map<std::string, double> figures;
+  // Statuses under this name from another process while this one is alive (a forgery, or two
+  // processes started as one component): refused, with the latest impostor.
+  std::uint64_t impostor_statuses = 0;
+  std::string impostor;  // "pid 123 on host x"
 };
 
 struct InputView {
