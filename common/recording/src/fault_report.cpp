@@ -62,7 +62,9 @@ nlohmann::json FaultReport(const std::string& path) {
   }
   std::map<double, double> z2;
   for (const auto& [k, v] : vessels) z2[v.stamp().sim_time_s()] = v.z2_m();
-  const double run_end = modes.empty() ? 0.0 : modes.back().t_s;
+  // The run's end: its last state (the controller may have died before).
+  double run_end = modes.empty() ? 0.0 : modes.back().t_s;
+  if (!states.empty()) run_end = std::max(run_end, states.rbegin()->second.stamp().sim_time_s());
 
   // Each fault: its first event (applied) and its end (SIGCONT, "ends"), by index.
   struct Span {
@@ -79,6 +81,16 @@ nlohmann::json FaultReport(const std::string& path) {
       it->second.end_s = e.run_time_s;
     }
   }
+  // Each fault's window ends where the next one begins: what follows is the next one's doing.
+  auto begin_of = [&](const Span& span) {
+    const FaultRow& f = span.first;
+    const bool on_topic = f.kind == "drop" || f.kind == "delay" || f.kind == "corrupt";
+    const double shift = on_topic && f.topic == sim::topology::kVesselState ? lead_s : 0.0;
+    return on_topic ? f.at_s - shift : span.begin_s;
+  };
+  std::vector<double> begins;
+  for (const auto& [index, span] : spans) begins.push_back(begin_of(span));
+  std::sort(begins.begin(), begins.end());
   nlohmann::json faults = nlohmann::json::array();
   for (const auto& [index, span] : spans) {
     const FaultRow& f = span.first;
@@ -86,9 +98,11 @@ nlohmann::json FaultReport(const std::string& path) {
     // launch's announcement of it is on the launch's clock, a few ms off.
     const bool on_topic = f.kind == "drop" || f.kind == "delay" || f.kind == "corrupt";
     const double shift = on_topic && f.topic == sim::topology::kVesselState ? lead_s : 0.0;
-    const double begin = on_topic ? f.at_s - shift : span.begin_s;
+    const double begin = begin_of(span);
     const double end =
         on_topic ? f.at_s + f.duration_s - shift : (span.end_s >= 0 ? span.end_s : begin);
+    const auto later = std::upper_bound(begins.begin(), begins.end(), begin);
+    const double limit = later == begins.end() ? run_end : std::max(*later, end);
     nlohmann::json j = {{"index", index},
                         {"kind", f.kind},
                         {"target", f.target},
@@ -110,7 +124,7 @@ nlohmann::json FaultReport(const std::string& path) {
         mode = m.mode;
         continue;
       }
-      if (m.t_s > run_end) break;
+      if (m.t_s > limit) break;
       in_mode[std::clamp(mode, 0, 3)] += m.t_s - prev_t;
       prev_t = m.t_s;
       if (m.mode != mode) {
@@ -125,13 +139,13 @@ nlohmann::json FaultReport(const std::string& path) {
         break;
       }
     }
-    const double window_end = recovered >= 0 ? end + recovered : run_end;
+    const double window_end = recovered >= 0 ? end + recovered : limit;
     bool hold_seen = false;
     double hold_after = -1.0;
     std::int64_t hold_steps = 0;
     for (const auto& [k, q] : states) {
       const double t = q.stamp().sim_time_s();
-      if (t < begin) continue;
+      if (t < begin || t > limit) continue;
       if (q.autopilot_hold()) {
         ++hold_steps;
         if (!hold_seen) hold_after = t - begin;
