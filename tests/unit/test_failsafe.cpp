@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <fstream>
 #include <limits>
 
 #include "shipland/components/faults.hpp"
@@ -478,6 +479,20 @@ TEST(Faults, TheScheduleIsReadWithEveryMistakeNamed) {
     EXPECT_NE(RefusalOf([&] { with(faults); }).find(says), std::string::npos) << faults;
   }
   EXPECT_NE(RefusalOf([&] { with("  kill: now\n"); }).find("expected a list of faults"),
+            std::string::npos);
+}
+
+TEST(Faults, AScheduleFileHoldsOneKey) {
+  using shipland::testing::RefusalOf;
+  const std::string path = ::testing::TempDir() + "shipland_faults.yaml";
+  std::ofstream(path) << "faults:\n  - {kind: kill, target: quadrotor_plant, at_s: 2}\n";
+  const auto faults = config::LoadFaultsFile(path);
+  ASSERT_EQ(faults.size(), 1u);
+  EXPECT_EQ(faults[0].Describe(), "kill quadrotor_plant at 2 s");
+  std::ofstream(path) << "faults: []\nextra: 1\n";
+  EXPECT_NE(RefusalOf([&] { config::LoadFaultsFile(path); }).find("extra"), std::string::npos);
+  std::ofstream(path) << "- {kind: kill}\n";
+  EXPECT_NE(RefusalOf([&] { config::LoadFaultsFile(path); }).find("one key, faults:"),
             std::string::npos);
 }
 

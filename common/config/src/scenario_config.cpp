@@ -370,11 +370,13 @@ std::string FaultSpec::Describe() const {
 
 std::vector<FaultSpec> LoadFaultsFile(const std::string& path) {
   const YAML::Node root = LoadYamlFile(path, "fault schedule");
-  if (!root.IsMap() || !root["faults"]) {
+  if (!root.IsMap()) {
     throw ConfigError(path + ": a fault schedule is a mapping with one key, faults: (a list)");
   }
   MapReader top(root, "", path);
-  (void)top.Has("faults");
+  if (!top.Has("faults")) {
+    throw ConfigError(path + ": a fault schedule is a mapping with one key, faults: (a list)");
+  }
   std::vector<FaultSpec> faults = ReadFaults(root["faults"], path);
   top.Finish();
   return faults;
