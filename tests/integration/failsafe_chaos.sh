@@ -4,11 +4,12 @@
 # processes (over UDP, the default transport). No other process ever dies of a signal or
 # aborts (no "owner died", "terminate called", "Aborted" or "pure virtual" in any log): each
 # either finishes its horizon or gives up with its own error and exit status 1.
-# Domain 226 is outside the 1..200 that `shipland launch` claims. CHAOS_ROUNDS changes the
-# number of rounds, CHAOS_QOS the Fast DDS profile file (to measure another transport).
+# The domain is claimed as `shipland launch` claims its own. CHAOS_ROUNDS changes the number of
+# rounds, CHAOS_QOS the Fast DDS profile file (to measure another transport).
 source "$(dirname "$0")/lib.sh"
 bin=$1 paper=$2 work=$3
 rm -rf "$work"; mkdir -p "$work"
+claim_domain
 realtime_variant "$paper" "$work/s.yaml" 3.0 2.0
 roles=(vessel_motion quadrotor_plant disturbance_observer landing_controller)
 rounds=${CHAOS_ROUNDS:-10}
@@ -21,7 +22,7 @@ for round in $(seq 1 "$rounds"); do
     mkdir -p "$run"
     declare -A pid=()
     for r in "${roles[@]}"; do
-      "$bin/$r" --config "$work/s.yaml" --domain 226 ${CHAOS_QOS:+--qos "$CHAOS_QOS"} > "$run/$r.log" 2>&1 &
+      "$bin/$r" --config "$work/s.yaml" --domain "$DOMAIN" ${CHAOS_QOS:+--qos "$CHAOS_QOS"} > "$run/$r.log" 2>&1 &
       pid[$r]=$!
     done
     sleep 1.2

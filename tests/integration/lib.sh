@@ -18,6 +18,19 @@ realtime_variant() {
 
 fail() { echo "FAIL: $*"; exit 1; }
 
+# claim_domain: sets DOMAIN to a DDS domain no `shipland launch` or other test of this machine
+# holds, by the launch's own locks (/tmp/shipland-domains/N.lock, flock), taken from 200
+# downwards (launches claim upwards) and held on descriptor 9 until the test exits.
+claim_domain() {
+  mkdir -p /tmp/shipland-domains
+  local d
+  for d in $(seq 200 -1 1); do
+    exec 9> "/tmp/shipland-domains/$d.lock"
+    if flock -n 9; then DOMAIN=$d; return 0; fi
+  done
+  fail "no free DDS domain among 1..200"
+}
+
 # The number of rows of a table in a recording.
 rows() { sqlite3 "$1" "SELECT COUNT(*) FROM $2"; }
 
