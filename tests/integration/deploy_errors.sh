@@ -27,7 +27,7 @@ expect 2 "must agree on a DDS domain" -- "$shipland" launch "$work/paper.yaml" -
 # (air names its interface, lo, rather than an address: it is looked up on this machine.)
 # Its logs go where its log_dir says.
 sed -e 's/10.77.0.1/127.0.0.1/; s/address: 10.77.0.2/interface: lo\n    log_dir: airlogs/' "$m" > "$work/loopback.yaml"
-domain=$((211 + $$ % 10))
+claim_domain; domain=$DOMAIN
 start=$(date +%s)
 expect 1 "vessel_motion on ship (127.0.0.1) was not discovered within 3 s: start that host's part there (shipland launch .* --host ship)" -- \
   "$shipland" launch "$work/paper.yaml" --deploy "$work/loopback.yaml" --host air --domain $domain --peer-timeout 3 --out "$work/alone" --no-progress --no-plot
@@ -40,7 +40,7 @@ assert_no_leftovers "$work/alone"
 # sees its digest in vessel_motion's ComponentStatus and refuses the run, naming both.
 cp "$work/paper.yaml" "$work/ship_paper.yaml"
 echo "# edited on the ship" >> "$work/ship_paper.yaml"
-domain=$((221 + $$ % 10))
+claim_domain; domain=$DOMAIN
 "$shipland" launch "$work/paper.yaml" --deploy "$work/loopback.yaml" --host air --domain $domain \
   --peer-timeout 20 --out "$work/differ" --no-progress --no-plot > "$work/differ.log" 2>&1 &
 air=$!

@@ -8,7 +8,7 @@ source "$(dirname "$0")/lib.sh"
 shipland=$1 paper=$2 work=$3
 rm -rf "$work"; mkdir -p "$work"
 scenario_variant "$paper" "$work/paper.yaml" 60.0
-domain=$((201 + $$ % 20))  # outside the 1..200 that launch claims by itself
+claim_domain; domain=$DOMAIN  # held as a launch holds its own
 udp_only_manifest "$paper" "$work/udp.yaml"  # the observer is frozen below
 "$shipland" launch "$work/paper.yaml" --deploy "$work/udp.yaml" --domain $domain --out "$work/run" --no-progress --no-plot --status-timeout 30 > "$work/launch.log" 2>&1 &
 launcher=$!

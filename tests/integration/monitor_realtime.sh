@@ -7,7 +7,7 @@ source "$(dirname "$0")/lib.sh"
 shipland=$1 paper=$2 work=$3
 rm -rf "$work"; mkdir -p "$work"
 scenario_variant "$paper" "$work/paper.yaml" 7.0
-domain=$((221 + $$ % 10))  # outside the 1..200 that launch claims by itself
+claim_domain; domain=$DOMAIN  # held as a launch holds its own
 "$shipland" launch "$work/paper.yaml" --mode realtime --domain $domain --out "$work/run" --no-progress --no-plot > "$work/launch.log" 2>&1 &
 launcher=$!
 trap 'kill $launcher 2>/dev/null || true; wait $launcher 2>/dev/null || true' EXIT
