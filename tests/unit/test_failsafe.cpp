@@ -448,9 +448,12 @@ TEST(Faults, AWriterDropsDelaysAndCorruptsTheSamplesOfTheScheduledTimes) {
   EXPECT_EQ(seqs, (std::vector<std::uint64_t>{0, 1, 4, 5, 6, 8, 9, 10}));  // 7 behind 8
   EXPECT_TRUE(std::isnan(got[3].second));
   EXPECT_EQ(reader->counters().received.load(), 9u);  // 7 arrived late, kept by no mailbox
-  EXPECT_THROW(components::FaultyWriter<msg::VesselState>(
-                   bus.MakeWriter<msg::VesselState>("v"),
-                   {config::FaultSpec{config::FaultSpec::Kind::kCorrupt, 0, 1, "", "v", "nope"}}),
+  config::FaultSpec no_such_field;
+  no_such_field.kind = config::FaultSpec::Kind::kCorrupt;
+  no_such_field.duration_s = 1.0;
+  no_such_field.field = "nope";
+  EXPECT_THROW(components::FaultyWriter<msg::VesselState>(bus.MakeWriter<msg::VesselState>("v"),
+                                                          {no_such_field}),
                config::ConfigError);
 }
 
