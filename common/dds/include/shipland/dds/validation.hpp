@@ -59,7 +59,9 @@ class FieldCheck {
   }
   template <typename Array>
   FieldCheck& AbsAll(const char* name, const Array& a, double limit) {
+    // The element's name is only spelled out for a refusal: a good sample allocates nothing.
     for (std::size_t i = 0; i < a.size() && !problem_; ++i) {
+      if (std::isfinite(a[i]) && std::abs(a[i]) <= limit) continue;
       Abs((std::string(name) + "[" + std::to_string(i) + "]").c_str(), a[i], limit);
     }
     return *this;
