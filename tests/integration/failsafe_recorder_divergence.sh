@@ -2,7 +2,7 @@
 # 1. The recorder is not flight-critical: killed mid-run in realtime, its death is reported
 #    loudly, every component flies to its horizon and exits 0, and the launch exits 1 at the end
 #    saying the run was not recorded; with --stop-on-recorder-loss the run ends at once.
-# 2. Divergence is a fault: a relative state outside failsafe.relative_envelope sends the
+# 3. Divergence is a fault: a relative state outside failsafe.relative_envelope sends the
 #    controller to ABORT, and the launch exits non-zero naming the step (here the envelope is
 #    set so tight that the paper's initial heading error, 2 rad, is outside it at step 0).
 source "$(dirname "$0")/lib.sh"
@@ -34,6 +34,22 @@ for variant in goes_on stops; do
   sleep 0.5
   assert_no_leftovers "$work/"
 done
+
+# 2. A component killed by hand (not by a schedule) in realtime: named at once, the flight goes
+#    on to the horizon without it, and the launch exits 1 at the end naming it.
+"$shipland" launch "$work/rt.yaml" --out "$work/death" --no-progress --no-plot > "$work/death.log" 2>&1 &
+launcher=$!
+wait_loop_started "$work/death/logs"
+kill -9 "$(pgrep -f -- "disturbance_observer --config $work/rt.yaml")"
+status=0
+wait $launcher || status=$?
+cat "$work/death.log"
+[ "$status" -eq 1 ] || fail "launch exited $status after a component died, expected 1"
+grep -q "disturbance_observer killed by signal 9 (SIGKILL).*the flight goes on without it" "$work/death.log" || fail "the death was not named at once"
+grep -q "during the flight: disturbance_observer killed by signal 9" "$work/death.log" || fail "the end does not name the death"
+grep -q "done at t = 4" "$work/death/logs/quadrotor_plant.log" || fail "the plant did not fly to its horizon"
+sleep 0.5
+assert_no_leftovers "$work/"
 
 scenario_variant "$paper" "$work/tight.yaml" 0.5
 cat >> "$work/tight.yaml" <<'YAML'
