@@ -2,6 +2,7 @@
 # 1. The recorder is not flight-critical: killed mid-run in realtime, its death is reported
 #    loudly, every component flies to its horizon and exits 0, and the launch exits 1 at the end
 #    saying the run was not recorded; with --stop-on-recorder-loss the run ends at once.
+# 2. A component killed by hand in realtime: named at once, the flight goes on, exit 1 at the end.
 # 3. Divergence is a fault: a relative state outside failsafe.relative_envelope sends the
 #    controller to ABORT, and the launch exits non-zero naming the step (here the envelope is
 #    set so tight that the paper's initial heading error, 2 rad, is outside it at step 0).
