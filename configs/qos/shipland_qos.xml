@@ -11,11 +11,25 @@
          (boost::interprocess "mutex timeout ... owner died": after SIGKILL of the plant in 2 of
          3 runs, after a 1.5 s SIGSTOP of the controller in 1 of 4). Data-sharing has a teardown
          infinite loop (fixed upstream after 2.9) and loses samples when a writer overtakes a
-         slow reader. One death must stay one death, so neither is used. -->
+         slow reader. One death must stay one death, so neither is used.
+
+         Socket buffers of 4 MiB. With the system's default (208 KiB), a realtime run of
+         configs/paper.yaml (1 kHz, 20 s) with two busy processes beside it lost samples
+         between writer and recorder: the kernel dropped datagrams while the recorder waited
+         for a CPU (UDP RcvbufErrors), and a KEEP_LAST 100 writer had overwritten them before
+         the 3 s heartbeat asked for them again. Recorded of published QuadrotorState: 17625
+         of 19868 (11 % lost) and 18922 of 19852 (4.7 %); with a 20 ms heartbeat and depth
+         1000 it was worse, 12278 of 18635 (the repair traffic is load too). With 4 MiB: none
+         lost in 6 of 6 runs (depth 100 or 1000 alike); what is missing there is steps the
+         writers themselves skipped after a stall (OutputStatus.published says which). The
+         kernel caps the size at net.core.rmem_max / wmem_max (`shipland launch` warns when
+         they are lower). Measured with tests/integration/recorder_load.sh's load. -->
     <transport_descriptors>
       <transport_descriptor>
         <transport_id>shipland_udp</transport_id>
         <type>UDPv4</type>
+        <sendBufferSize>4194304</sendBufferSize>
+        <receiveBufferSize>4194304</receiveBufferSize>
       </transport_descriptor>
     </transport_descriptors>
     <participant profile_name="shipland.participant">

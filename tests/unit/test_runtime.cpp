@@ -136,7 +136,7 @@ RecordedRun RecordRun(const std::string& horizon, const std::string& name) {
   ro.mode = "lockstep";
   ro.loopback = &bus;
   std::atomic<bool> stop{false};
-  std::thread recorder([&] { out.counts = recording::Record(ro, stop); });
+  std::thread recorder([&] { out.counts = recording::Record(ro, stop).counts; });
   std::this_thread::sleep_for(std::chrono::milliseconds(200));
   components::Options o;
   o.config = out.scenario;
@@ -295,7 +295,7 @@ TEST(Export, KeepsTextNanNullAndLargeIntegersCellForCell) {
   Sql(db,
       "DELETE FROM component_status; INSERT INTO component_status VALUES("
       "9223372036854775807, 'a, b \"quoted\"', NULL, -9223372036854775808, 'running', 0, "
-      "18446744073709551, 0, 0.1, '[]', '00ff', '{}')");
+      "18446744073709551, 0, 0.1, '[]', '00ff', '{}', '[{\"topic\": \"t\"}]')");
   const auto csv = std::filesystem::path(db).parent_path() / "csv";
   recording::Export(db, csv.string(), true);
   const auto rows = ReadCsv((csv / "component_status.csv").string());
@@ -312,7 +312,8 @@ TEST(Export, KeepsTextNanNullAndLargeIntegersCellForCell) {
                                          "0.1",
                                          "[]",
                                          "00ff",
-                                         "{}"};
+                                         "{}",
+                                         "[{\"topic\": \"t\"}]"};
   EXPECT_EQ(rows[1], want);
   // A NaN in a per-step table (SQLite keeps it as NULL) is written as nan, not 0.
   Sql(db, "UPDATE vessel_state SET z2_m = NULL WHERE seq = 3");

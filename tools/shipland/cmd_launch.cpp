@@ -42,6 +42,7 @@ struct Display {
 
 // After the run, on the host with the recorder: trajectory.csv, summary.json and the figures.
 int ExportRun(const launch::Plan& plan, const Display& show, double wall) {
+  bool failed = false;  // the run went non-finite: figures still written, exit 1
   try {
     const auto counts = recording::CountSamples(plan.recording);
     std::string line;
@@ -53,6 +54,11 @@ int ExportRun(const launch::Plan& plan, const Display& show, double wall) {
                  (std::filesystem::path(plan.out) / "trajectory.csv").string());
     spdlog::info("final e1 = [{:.4g} m, {:.4g}, {:.4g}, {:.4g} rad]", r.summary.e1_final[0],
                  r.summary.e1_final[1], r.summary.e1_final[2], r.summary.e1_final[3]);
+    bool warning = false;
+    for (const auto& line : recording::ExportReport(r, &warning)) {
+      spdlog::log(warning ? spdlog::level::warn : spdlog::level::info, "{}", line);
+    }
+    if (!r.summary.finite) failed = true;
     // The faults and refusals of the run, into summary.json and for people.
     const nlohmann::json report = recording::FaultReport(plan.recording);
     const std::string summary_path = (std::filesystem::path(plan.out) / "summary.json").string();
@@ -71,7 +77,9 @@ int ExportRun(const launch::Plan& plan, const Display& show, double wall) {
     spdlog::error("{}", e.what());
     return 1;
   }
-  return show.plot && Plot(plan.out) != 0 ? 1 : 0;
+  if (show.plot && Plot(plan.out) != 0) return 1;
+  if (failed) spdlog::error("the run is not finite (summary.json: first_non_finite): exit 1");
+  return failed ? 1 : 0;
 }
 
 int RunLaunch(const launch::Request& o, const Display& show) {

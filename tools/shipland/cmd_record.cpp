@@ -7,6 +7,7 @@
 #include "shipland/config/scenario_config.hpp"
 #include "shipland/dds/fastdds_log.hpp"
 #include "shipland/dds/participant.hpp"
+#include "shipland/dds/teardown.hpp"
 #include "shipland/recording/recording.hpp"
 
 namespace shipland::tools {
@@ -23,10 +24,20 @@ int RunRecord(const recording::RecorderOptions& o) {
   std::signal(SIGTERM, OnStop);
   dds::FastDdsLogGuard log_guard;
   try {
-    const auto counts = recording::Record(o, g_stop_recording);
+    const auto r = recording::Record(o, g_stop_recording);
     std::string line;
-    for (const auto& [table, n] : counts) line += fmt::format(" {}={}", table, n);
-    spdlog::info("recorded into {}:{}", o.out, line);
+    std::int64_t missing = 0;
+    for (const auto& [table, n] : r.counts) {
+      const std::int64_t m = r.missing.at(table);
+      missing += m;
+      line +=
+          m > 0 ? fmt::format(" {}={} ({} missing)", table, n, m) : fmt::format(" {}={}", table, n);
+    }
+    spdlog::log(missing > 0 ? spdlog::level::warn : spdlog::level::info, "recorded into {}:{}{}",
+                o.out, line,
+                r.reached_end ? "" : " (the horizon's last step is not in every table)");
+    // The file is closed; a middleware that hangs in its teardown does not keep this process.
+    if (!r.teardown_finished) dds::ExitNow(0);
     return 0;
   } catch (const config::ConfigError& e) {
     spdlog::error("{}", e.what());
@@ -46,6 +57,10 @@ int RunExport(const ExportOptions& o) {
   try {
     const auto r = recording::Export(o.recording, o.csv_dir, true);
     spdlog::info("wrote {} trajectory rows and one CSV per topic into {}", r.rows, o.csv_dir);
+    bool warning = false;
+    for (const auto& line : recording::ExportReport(r, &warning)) {
+      spdlog::log(warning ? spdlog::level::warn : spdlog::level::info, "{}", line);
+    }
     return 0;
   } catch (const std::exception& e) {
     spdlog::error("{}", e.what());

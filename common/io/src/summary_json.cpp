@@ -21,6 +21,10 @@ nlohmann::json SummaryToJson(const sim::Summary& s, const sim::SummaryOptions& o
   j["control_dt_s"] = scenario.sim.control_dt_s;
   j["steps"] = s.steps;
   j["finite"] = s.finite;
+  j["first_non_finite"] =
+      s.first_non_finite_step
+          ? nlohmann::json{{"step", *s.first_non_finite_step}, {"t_s", s.first_non_finite_t_s}}
+          : nlohmann::json(nullptr);
   static const char* kE1[4] = {"z_e", "phi_e", "theta_e", "psi_e"};
   nlohmann::json e1;
   for (int i = 0; i < 4; ++i) {

@@ -1,3 +1,5 @@
+#include <fmt/format.h>
+
 #include <filesystem>
 #include <map>
 #include <vector>
@@ -22,6 +24,16 @@ const T* AtOrBefore(const std::map<std::int64_t, T>& m, std::int64_t seq) {
   return &std::prev(it)->second;
 }
 
+// The sample of exactly that seq; null if none.
+template <typename T>
+const T* Exactly(const std::map<std::int64_t, T>& m, std::int64_t seq) {
+  auto it = m.find(seq);
+  return it == m.end() ? nullptr : &it->second;
+}
+
+// Seqs at or above this are not steps (kNoCommandSeq, "none").
+constexpr std::uint64_t kSeqLimit = std::uint64_t{1} << 62;
+
 }  // namespace
 
 ExportResult Export(const std::string& recording, const std::string& dir, bool per_topic,
@@ -40,17 +52,33 @@ ExportResult Export(const std::string& recording, const std::string& dir, bool p
   const auto quad_truth = rec.Samples<msg::QuadrotorTruth>();
   const auto vessel_truth = rec.Samples<msg::VesselTruth>();
 
+  const auto status = rec.Samples<msg::LandingStatus>();
+
   sim::SummaryOptions sopt;
   sopt.horizon_s = static_cast<double>(s.ControlSteps()) * s.sim.control_dt_s;
   sim::SummaryAccumulator summary(sopt);
   io::TrajectoryCsvWriter csv((std::filesystem::path(dir) / "trajectory.csv").string());
   ExportResult result;
+  // Each quadrotor step with the samples its command was computed from: the vessel state and
+  // the estimate that the controller's LandingStatus names (in realtime the vessel numbers its
+  // steps from its own start, so VesselState k is not the deck of QuadrotorState k). A step
+  // the controller did not answer keeps the vessel offset of the last one it did.
+  std::int64_t vessel_offset = 0;
   for (const auto& [seq, q] : quad) {
-    const auto* v = AtOrBefore(vessel, seq);
-    const auto* e = AtOrBefore(estimate, seq);
+    const msg::LandingStatus* ls = Exactly(status, seq);
+    if (ls != nullptr && ls->vessel_seq() < kSeqLimit) {
+      vessel_offset = static_cast<std::int64_t>(ls->vessel_seq()) - seq;
+    }
+    const std::int64_t vseq = seq + vessel_offset;
+    const auto* v = AtOrBefore(vessel, vseq);
+    const auto* vt = AtOrBefore(vessel_truth, vseq);
+    const msg::DisturbanceEstimate* e = nullptr;
+    if (ls != nullptr && ls->estimate_seq() < kSeqLimit) {
+      e = Exactly(estimate, static_cast<std::int64_t>(ls->estimate_seq()));
+    }
+    if (e == nullptr) e = AtOrBefore(estimate, seq);
     const auto* c = AtOrBefore(command, seq);
     const auto* qt = AtOrBefore(quad_truth, seq);
-    const auto* vt = AtOrBefore(vessel_truth, seq);
     if (!v || !e || !c || !qt || !vt) continue;  // realtime: before the loop closed
     sim::StepRecord r;
     r.k = seq;
@@ -59,6 +87,14 @@ ExportResult Export(const std::string& recording, const std::string& dir, bool p
     r.vessel = dds::VesselStateFromMsg(*v);
     r.vessel_kinematics = dds::VesselKinematicsFromMsg(*v);
     r.rel = core::ComputeRelative(s.quadrotor, r.quadrotor, r.vessel_kinematics);
+    // Tracking, the controller's own e1 and e2 (in the holds it flies to a held deck: there
+    // the error to the deck it had is the one that matters).
+    if (ls != nullptr && ls->flight_mode() == 0) {
+      for (int i = 0; i < 4; ++i) {
+        r.rel.e1[i] = ls->e1()[static_cast<std::size_t>(i)];
+        r.rel.e2[i] = ls->e2()[static_cast<std::size_t>(i)];
+      }
+    }
     r.Dhat = dds::DhatFromMsg(*e);
     r.control = dds::ControlOutputFromMsg(*c);
     r.input = dds::QuadrotorInputFromMsg(*c);
@@ -70,15 +106,123 @@ ExportResult Export(const std::string& recording, const std::string& dir, bool p
   }
   csv.Close();
   result.summary = summary.Result();
-  io::WriteJsonFile(
-      (std::filesystem::path(dir) / "summary.json").string(),
-      io::SummaryToJson(result.summary, sopt, s, io::RunInfo{scenario_file, mode, wall_time_s}));
+  nlohmann::json j =
+      io::SummaryToJson(result.summary, sopt, s, io::RunInfo{scenario_file, mode, wall_time_s});
+  if (!result.summary.finite) {
+    result.first_non_finite =
+        "the trajectory at step " + std::to_string(*result.summary.first_non_finite_step) +
+        " (t = " + fmt::format("{:.3f}", result.summary.first_non_finite_t_s) + " s)";
+  }
+  // Non-finite samples in any table (a NaN state the consumers refused is still the run's).
+  nlohmann::json non_finite = nlohmann::json::object();
+  std::int64_t first_seq = result.summary.first_non_finite_step.value_or(-1);
+  for (const auto& nf : rec.NonFiniteSamples()) {
+    nlohmann::json e = {{"topic", nf.topic}, {"samples", nf.samples}, {"injected", nf.injected}};
+    if (nf.first_seq >= 0) {
+      e["first"] = {{"seq", nf.first_seq}, {"t_s", nf.first_t_s}, {"fields", nf.first_fields}};
+      result.summary.finite = false;
+      if (first_seq < 0 || nf.first_seq < first_seq) {
+        first_seq = nf.first_seq;
+        result.first_non_finite = nf.topic + " seq " + std::to_string(nf.first_seq) +
+                                  " (t = " + fmt::format("{:.3f}", nf.first_t_s) +
+                                  " s): " + nf.first_fields;
+        j["first_non_finite"] = {{"step", nf.first_seq},
+                                 {"t_s", nf.first_t_s},
+                                 {"topic", nf.topic},
+                                 {"fields", nf.first_fields}};
+      }
+    }
+    non_finite[nf.table] = e;
+  }
+  j["finite"] = result.summary.finite;
+  j["non_finite"] = non_finite;
+  // What the recording holds.
+  result.closed = rec.Closed();
+  result.complete = result.closed;
+  const std::int64_t last_step = s.ControlSteps();
+  nlohmann::json topics = nlohmann::json::object();
+  for (const auto& c : rec.Coverage()) {
+    nlohmann::json ranges = nlohmann::json::array();
+    for (const auto& [a, b] : c.ranges) ranges.push_back({a, b});
+    nlohmann::json t = {{"topic", c.topic},     {"stored", c.stored},
+                        {"seqs", c.distinct},   {"last_seq", c.last_seq},
+                        {"missing", c.missing}, {"missing_ranges", ranges},
+                        {"invalid", c.invalid}, {"refused", c.refused}};
+    if (c.published) {
+      t["published"] = *c.published;
+      t["writer_last_seq"] = *c.writer_last_seq;
+      t["lost"] = c.Lost();
+      // Steps the writer passed without publishing (realtime, after a stall).
+      t["unpublished"] = std::max<std::int64_t>(*c.writer_last_seq + 1 - *c.published, 0);
+    }
+    topics[c.table] = t;
+    result.coverage.push_back(c);
+    result.missing += c.missing;
+    result.lost += c.Lost();
+    if (c.last_seq < last_step) result.complete = false;
+  }
+  j["recording"] = {{"closed", result.closed},
+                    {"complete", result.complete},
+                    {"missing", result.missing},
+                    {"lost", result.lost},
+                    {"topics", topics}};
+  if (const auto counted = rec.FindMeta("recorder_counts")) {
+    j["recording"]["recorder_counted"] = nlohmann::json::parse(*counted, nullptr, false);
+  }
+  io::WriteJsonFile((std::filesystem::path(dir) / "summary.json").string(), j);
   if (per_topic) {
     for (const auto& t : rec.ExportableTables()) {
       rec.WriteTableCsv(t, (std::filesystem::path(dir) / (t + ".csv")).string());
     }
   }
   return result;
+}
+
+std::vector<std::string> ExportReport(const ExportResult& r, bool* warning) {
+  std::vector<std::string> out;
+  bool warn = false;
+  if (!r.closed) {
+    out.push_back(
+        "the recording is incomplete: its recorder did not close it (killed or crashed); it "
+        "holds what was committed up to then");
+    warn = true;
+  }
+  if (!r.summary.finite) {
+    out.push_back("the run went NaN or infinite: first at " + r.first_non_finite);
+    warn = true;
+  }
+  std::int64_t stored_steps = -1;
+  for (const auto& c : r.coverage) {
+    if (c.missing == 0) {
+      stored_steps = std::max(stored_steps, c.last_seq);
+      continue;
+    }
+    warn = true;
+    std::string ranges;
+    for (const auto& [a, b] : c.ranges) {
+      ranges += (ranges.empty() ? "" : ", ") +
+                (a == b ? std::to_string(a) : std::to_string(a) + "-" + std::to_string(b));
+    }
+    if (c.ranges.size() < static_cast<std::size_t>(c.missing) && c.ranges.size() == 10) {
+      ranges += ", ...";
+    }
+    std::string why;
+    if (c.published) {
+      const std::int64_t unpublished =
+          std::max<std::int64_t>(*c.writer_last_seq + 1 - *c.published, 0);
+      why = fmt::format(
+          "; its writer published {} of seqs 0-{}: {} lost on the way, {} never "
+          "published (steps passed after a stall)",
+          *c.published, *c.writer_last_seq, c.Lost(), unpublished);
+    }
+    out.push_back(fmt::format("recording: {} misses {} of seqs 0-{} ({}){}", c.topic, c.missing,
+                              c.last_seq, ranges, why));
+  }
+  if (!warn) {
+    out.push_back(fmt::format("recording: every seq of every per-step topic, 0-{}", stored_steps));
+  }
+  if (warning != nullptr) *warning = warn;
+  return out;
 }
 
 }  // namespace shipland::recording

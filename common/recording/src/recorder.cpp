@@ -1,6 +1,7 @@
 #include <spdlog/spdlog.h>
 #include <unistd.h>
 
+#include <array>
 #include <chrono>
 #include <filesystem>
 #include <fstream>
@@ -18,6 +19,7 @@
 #include "shipland/dds/conversions.hpp"
 #include "shipland/dds/endpoints.hpp"
 #include "shipland/dds/participant.hpp"
+#include "shipland/dds/teardown.hpp"
 #include "shipland/dds/topics.hpp"
 #include "shipland/dds/transport.hpp"
 #include "shipland/dds/validation.hpp"
@@ -41,6 +43,15 @@ struct PendingRow {
   double sim_time_s = 0.0;
   std::int64_t receive_system_ns = 0, receive_steady_ns = 0;
   std::vector<double> values;
+  std::string refused_as;  // what every consumer refuses it for; empty: valid
+};
+
+// A sample the recorder did not store: from a second writer, a repeated or backward seq.
+struct PendingRefusal {
+  int table = 0;
+  std::int64_t seq = 0, receive_system_ns = 0;
+  dds::Refusal reason = dds::Refusal::kForeignWriter;
+  std::string detail;
 };
 
 struct PendingStatus {
@@ -70,6 +81,16 @@ std::string InputsJson(const msg::ComponentStatus& s) {
                       {"last_refusal", in.last_refusal().to_string()}});
   }
   return inputs.dump();
+}
+
+std::string OutputsJson(const msg::ComponentStatus& s) {
+  nlohmann::json outputs = nlohmann::json::array();
+  for (const auto& o : s.outputs()) {
+    outputs.push_back({{"topic", o.topic().to_string()},
+                       {"published", o.published()},
+                       {"last_seq", o.last_seq()}});
+  }
+  return outputs.dump();
 }
 
 std::string FiguresJson(const msg::ComponentStatus& s) {
@@ -103,7 +124,10 @@ class Recorder {
         "CREATE TABLE component_status(receive_system_ns INTEGER, component TEXT, host TEXT, pid "
         "INTEGER, state TEXT, publish_system_ns INTEGER, samples_published INTEGER, "
         "offered_deadline_missed INTEGER, cpu_time_s REAL, inputs TEXT, scenario_digest TEXT, "
-        "figures TEXT)");
+        "figures TEXT, outputs TEXT)");
+    db_->Exec(
+        "CREATE TABLE refused(receive_system_ns INTEGER, table_name TEXT, seq INTEGER, reason "
+        "TEXT, detail TEXT)");
     Statement meta(*db_, "INSERT INTO meta VALUES(?, ?)");
     const std::pair<std::string, std::string> rows[] = {
         {"scenario_file", o.scenario_file},
@@ -154,14 +178,36 @@ class Recorder {
     spdlog::info("recording domain {} ({} mode) into {}", o.domain, mode_, o.out);
   }
 
-  ~Recorder() {
-    readers_.clear();
-    status_reader_.reset();
-    fault_reader_.reset();
-    status_writer_.reset();
+  ~Recorder() { TearDown(); }
+
+  // Ends the DDS side within dds::kTeardownBoundS. False when the middleware did not finish
+  // (logged; the caller ends the process without it). The database is closed before.
+  bool TearDown() {
+    if (!transport_) return true;
+    struct Entities {
+      std::vector<std::shared_ptr<void>> readers;
+      std::unique_ptr<dds::SampleReader<msg::ComponentStatus>> status_reader;
+      std::unique_ptr<dds::SampleReader<msg::FaultEvent>> fault_reader;
+      std::unique_ptr<dds::SampleWriter<msg::ComponentStatus>> status_writer;
+      std::unique_ptr<dds::Transport> transport;
+    };
+    auto e = std::make_shared<Entities>();
+    e->readers = std::move(readers_);
+    e->status_reader = std::move(status_reader_);
+    e->fault_reader = std::move(fault_reader_);
+    e->status_writer = std::move(status_writer_);
+    e->transport = std::move(transport_);
+    return dds::TearDownWithin(sim::topology::kRecorder, dds::kTeardownBoundS, [e] {
+      // Readers first (their listeners may still be delivering), the participant last.
+      e->readers.clear();
+      e->status_reader.reset();
+      e->fault_reader.reset();
+      e->status_writer.reset();
+      e->transport.reset();
+    });
   }
 
-  std::map<std::string, std::int64_t> Run(const std::atomic<bool>& stop) {
+  RecordResult Run(const std::atomic<bool>& stop) {
     const auto idle_limit = std::chrono::duration<double>(config_.timing.startup_timeout_s);
     auto last_data = std::chrono::steady_clock::now();
     bool any = false;
@@ -201,19 +247,84 @@ class Recorder {
       }
     }
     Flush();
-    // Back to a single file: no -wal or -shm beside the recording once it is complete.
+    RecordResult result;
+    result.reached_end = Complete();
+    nlohmann::json counted = nlohmann::json::object();
+    for (const auto& t : tables_) {
+      result.counts[t.name] = t.count;
+      result.missing[t.name] = std::max<std::int64_t>(t.Missing(), 0);
+      nlohmann::json refused = nlohmann::json::object();
+      for (int k = 0; k < dds::kRefusalReasons; ++k) {
+        if (t.refused[k] > 0) refused[dds::ToString(static_cast<dds::Refusal>(k))] = t.refused[k];
+      }
+      counted[t.name] = {{"stored", t.count},     {"distinct", t.distinct},
+                         {"last_seq", t.max_seq}, {"missing", result.missing[t.name]},
+                         {"invalid", t.invalid},  {"refused", refused}};
+    }
+    // What the recorder counted, and that it closed the file: a recording without
+    // closed_system_ns was cut short (the recorder killed) and holds what it had committed.
+    {
+      Statement meta(*db_, "INSERT OR REPLACE INTO meta VALUES(?, ?)");
+      const std::pair<std::string, std::string> rows[] = {
+          {"recorder_counts", counted.dump()},
+          {"reached_end", result.reached_end ? "1" : "0"},
+          {"closed_system_ns", std::to_string(dds::SystemNowNs())}};
+      for (const auto& [k, v] : rows) {
+        meta.Bind(1, k);
+        meta.Bind(2, v);
+        meta.Step();
+        meta.Reset();
+      }
+    }
+    // Back to a single file: no -wal or -shm beside the recording once it is closed.
     db_->Exec("PRAGMA journal_mode=DELETE");
-    std::map<std::string, std::int64_t> counts;
-    for (std::size_t i = 0; i < tables_.size(); ++i) counts[tables_[i].name] = tables_[i].count;
-    return counts;
+    for (auto& t : tables_) t.insert.reset();
+    db_.reset();
+    PublishStatus(msg::STOPPED);
+    status_writer_->WaitForAcknowledgments(0.5);
+    result.teardown_finished = TearDown();
+    return result;
   }
 
  private:
   struct Table {
-    std::string name;
+    std::string name, topic;
     std::unique_ptr<Statement> insert;
-    std::int64_t count = 0;
-    std::int64_t max_seq = -1;
+    std::int64_t count = 0;     // rows stored
+    std::int64_t max_seq = -1;  // the newest seq stored
+    std::vector<bool> seen;     // by seq, 0 ... the horizon's last step
+    std::int64_t distinct = 0;  // seqs stored at least once
+    std::array<std::uint32_t, dds::kRefusalReasons> refused{};  // not stored, by reason
+    std::uint32_t invalid = 0;  // stored, but refused by every consumer (refused_as)
+    std::string last_refusal;
+    // Seqs before the newest stored that are not in the recording.
+    std::int64_t Missing() const { return max_seq + 1 - distinct; }
+  };
+
+  // Refuses what the recorder does not store (a second writer, a repeated or backward seq),
+  // queued into table `refused` with its reason.
+  template <typename Sample>
+  class RecordGate final : public dds::SampleGate<Sample> {
+   public:
+    RecordGate(Recorder& r, int table, std::unique_ptr<dds::SampleGate<Sample>> inner)
+        : r_(r), table_(table), inner_(std::move(inner)) {}
+    std::optional<dds::Refusal> Check(const dds::Received<Sample>& s, std::string* field) override {
+      std::string detail;
+      const auto why = inner_->Check(s, &detail);
+      if (why) {
+        std::lock_guard<std::mutex> lock(r_.mutex_);
+        r_.refusal_queue_.push_back(
+            PendingRefusal{table_, dds::SeqOf(s.sample), s.receive_system_ns, *why, detail});
+      }
+      if (field != nullptr) *field = detail;
+      return why;
+    }
+    void WriterGone(const dds::WriterId& w) override { inner_->WriterGone(w); }
+
+   private:
+    Recorder& r_;
+    int table_;
+    std::unique_ptr<dds::SampleGate<Sample>> inner_;
   };
 
   template <typename PubSubType, typename Sample = typename PubSubType::type>
@@ -227,6 +338,8 @@ class Recorder {
       cols += ", " + f.name + " REAL";
       marks += ", ?";
     }
+    cols += ", refused_as TEXT";
+    marks += ", ?";
     db_->Exec("CREATE TABLE " + codec.table + "(" + cols + ")");
     Statement t(*db_, "INSERT INTO topics VALUES(?, ?, ?, ?)");
     t.Bind(1, codec.topic);
@@ -235,14 +348,18 @@ class Recorder {
     t.Bind(4, std::string(kIdlText));
     t.Step();
     const int index = static_cast<int>(tables_.size());
-    tables_.push_back(Table{
-        codec.table,
-        std::make_unique<Statement>(*db_, "INSERT INTO " + codec.table + " VALUES(" + marks + ")"),
-        0, -1});
+    Table table;
+    table.name = codec.table;
+    table.topic = codec.topic;
+    table.insert =
+        std::make_unique<Statement>(*db_, "INSERT INTO " + codec.table + " VALUES(" + marks + ")");
+    table.seen.assign(static_cast<std::size_t>(final_seq_ + 1), false);
+    tables_.push_back(std::move(table));
     const Codec<Sample>* c = &codec;
+    const dds::ValidationLimits limits = dds::ValidationLimits::Of(config_.scenario);
     auto reader = transport_->MakeReader<PubSubType>(
         codec.topic, dds::topics::StepReaderProfile(mode_),
-        [this, index, c](const dds::Received<Sample>& r) {
+        [this, index, c, limits](const dds::Received<Sample>& r) {
           PendingRow row;
           row.table = index;
           row.seq = static_cast<std::int64_t>(r.sample.stamp().seq());
@@ -253,10 +370,17 @@ class Recorder {
           row.receive_steady_ns = r.receive_steady_ns;
           row.values.reserve(c->fields.size());
           for (const auto& f : c->fields) row.values.push_back(f.get(r.sample));
+          if (const auto p = dds::CheckFields(r.sample, limits)) {
+            row.refused_as = std::string(dds::ToString(p->reason)) + ": " + p->field;
+          }
           std::lock_guard<std::mutex> lock(mutex_);
           queue_.push_back(std::move(row));
         },
-        nullptr, dds::MakeStepGate<Sample>(codec.topic, config_.scenario, dds::StepRule::kAny),
+        nullptr,
+        std::unique_ptr<dds::SampleGate<Sample>>(std::make_unique<RecordGate<Sample>>(
+            *this, index,
+            std::make_unique<dds::StepGate<Sample>>(codec.topic, limits, dds::StepRule::kAny,
+                                                    /*check_fields=*/false))),
         mode_ == "lockstep"
             ? 0.0
             : sim::StepDeadlineS(config_.scenario.failsafe, config_.scenario.sim.control_dt_s));
@@ -268,14 +392,31 @@ class Recorder {
     std::vector<PendingRow> rows;
     std::vector<PendingStatus> statuses;
     std::vector<std::pair<msg::FaultEvent, std::int64_t>> faults;
+    std::vector<PendingRefusal> refusals;
     {
       std::lock_guard<std::mutex> lock(mutex_);
       rows.swap(queue_);
       statuses.swap(status_queue_);
       faults.swap(fault_queue_);
+      refusals.swap(refusal_queue_);
     }
-    if (rows.empty() && statuses.empty() && faults.empty()) return 0;
+    if (rows.empty() && statuses.empty() && faults.empty() && refusals.empty()) return 0;
     db_->Exec("BEGIN");
+    if (!refusals.empty()) {
+      Statement s(*db_, "INSERT INTO refused VALUES(?, ?, ?, ?, ?)");
+      for (const auto& r : refusals) {
+        Table& t = tables_[static_cast<std::size_t>(r.table)];
+        ++t.refused[static_cast<int>(r.reason)];
+        t.last_refusal = std::string(dds::ToString(r.reason)) + ": " + r.detail;
+        s.Bind(1, r.receive_system_ns);
+        s.Bind(2, t.name);
+        s.Bind(3, r.seq);
+        s.Bind(4, std::string(dds::ToString(r.reason)));
+        s.Bind(5, r.detail);
+        s.Step();
+        s.Reset();
+      }
+    }
     if (!faults.empty()) {
       Statement s(*db_, "INSERT INTO fault_event VALUES(?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
       for (const auto& [f, received] : faults) {
@@ -308,13 +449,24 @@ class Recorder {
       s.Bind(6, r.receive_steady_ns);
       for (std::size_t i = 0; i < r.values.size(); ++i)
         s.Bind(static_cast<int>(7 + i), r.values[i]);
+      if (!r.refused_as.empty()) {  // else NULL
+        s.Bind(static_cast<int>(7 + r.values.size()), r.refused_as);
+        ++t.invalid;
+      }
       s.Step();
       s.Reset();
       ++t.count;
       t.max_seq = std::max(t.max_seq, r.seq);
+      // The step gate keeps seqs inside 0 ... the horizon.
+      if (r.seq >= 0 && r.seq < static_cast<std::int64_t>(t.seen.size()) &&
+          !t.seen[static_cast<std::size_t>(r.seq)]) {
+        t.seen[static_cast<std::size_t>(r.seq)] = true;
+        ++t.distinct;
+      }
     }
     if (!statuses.empty()) {
-      Statement s(*db_, "INSERT INTO component_status VALUES(?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
+      Statement s(*db_,
+                  "INSERT INTO component_status VALUES(?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
       for (const auto& p : statuses) {
         s.Bind(1, p.receive_system_ns);
         s.Bind(2, p.status.component_name().to_string());
@@ -328,6 +480,7 @@ class Recorder {
         s.Bind(10, InputsJson(p.status));
         s.Bind(11, p.status.scenario_digest().to_string());
         s.Bind(12, FiguresJson(p.status));
+        s.Bind(13, OutputsJson(p.status));
         if (p.status.state() == msg::STOPPED)
           stopped_.insert(p.status.component_name().to_string());
         s.Step();
@@ -368,6 +521,20 @@ class Recorder {
     s.samples_published(static_cast<std::uint64_t>(rows));  // rows stored
     s.scenario_digest(config_.digest);
     s.cpu_time_s(dds::ProcessCpuTimeS());
+    // One input per recorded topic: what is stored, and as samples_lost the seqs before the
+    // newest that are not (a gap: lost on the way, or never published; the writers'
+    // OutputStatus tells which).
+    for (const auto& t : tables_) {
+      msg::InputStatus i;
+      i.topic(t.topic);
+      i.heard(t.count > 0);
+      i.received(static_cast<std::uint64_t>(t.count));
+      i.last_seq(static_cast<std::uint64_t>(std::max<std::int64_t>(t.max_seq, 0)));
+      i.samples_lost(static_cast<std::uint32_t>(std::max<std::int64_t>(t.Missing(), 0)));
+      for (int k = 0; k < dds::kRefusalReasons; ++k) i.refused()[k] = t.refused[k];
+      i.last_refusal(t.last_refusal.substr(0, 120));
+      s.inputs().push_back(i);
+    }
     status_writer_->Publish(s);
   }
 
@@ -388,6 +555,7 @@ class Recorder {
   std::unique_ptr<dds::SampleReader<msg::ComponentStatus>> status_reader_;
   std::unique_ptr<dds::SampleReader<msg::FaultEvent>> fault_reader_;
   std::vector<std::pair<msg::FaultEvent, std::int64_t>> fault_queue_;
+  std::vector<PendingRefusal> refusal_queue_;
   mutable std::mutex mutex_;
   std::vector<PendingRow> queue_;
   std::vector<PendingStatus> status_queue_;
@@ -399,8 +567,7 @@ class Recorder {
 
 }  // namespace
 
-std::map<std::string, std::int64_t> Record(const RecorderOptions& options,
-                                           const std::atomic<bool>& stop) {
+RecordResult Record(const RecorderOptions& options, const std::atomic<bool>& stop) {
   Recorder r(options);
   return r.Run(stop);
 }

@@ -25,7 +25,12 @@ void SummaryAccumulator::Add(const StepRecord& r) {
         s_.observer_error_max_after_transient.cwiseMax((r.D - r.Dhat).cwiseAbs());
   }
   if (!r.quadrotor.Pack().allFinite() || !r.vessel.Pack().allFinite() ||
-      !r.control.U0.allFinite()) {
+      !r.control.U0.allFinite() || !r.control.U.allFinite() || !r.Dhat.allFinite() ||
+      !e1.allFinite() || !r.rel.e2.allFinite()) {
+    if (s_.finite) {
+      s_.first_non_finite_step = r.k;
+      s_.first_non_finite_t_s = r.t_s;
+    }
     s_.finite = false;
   }
   ++s_.steps;

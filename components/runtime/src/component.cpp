@@ -11,6 +11,7 @@
 
 #include "shipland/dds/clock.hpp"
 #include "shipland/dds/fastdds_log.hpp"
+#include "shipland/dds/teardown.hpp"
 #include "shipland/sim/roles.hpp"
 
 namespace shipland::components {
@@ -253,6 +254,11 @@ void Component::PublishStatus(msg::ComponentState state) {
   for (const auto& out : outputs_) {
     published += out.counters->published.load();
     offered += out.counters->offered_deadline_missed.load();
+    msg::OutputStatus o;
+    o.topic(out.topic);
+    o.published(out.counters->published.load());
+    o.last_seq(out.counters->last_seq.load());
+    s.outputs().push_back(o);
   }
   s.samples_published(published);
   s.scenario_digest(config_.digest);
@@ -389,9 +395,15 @@ int RunComponent(int argc, char** argv, const std::string& name,
   std::signal(SIGTERM, OnSignal);
   dds::FastDdsLogGuard log_guard;
   try {
-    Component c(name, o);
-    for (const auto& w : c.config().warnings) spdlog::debug("{}", w);
-    return body(c);
+    auto c = std::make_unique<Component>(name, o);
+    for (const auto& w : c->config().warnings) spdlog::debug("{}", w);
+    const int rc = body(*c);
+    // Its samples are out and acknowledged (Finish): a middleware that hangs in its teardown
+    // does not keep the process.
+    if (!dds::TearDownWithin(name, dds::kTeardownBoundS, [&c] { c.reset(); })) {
+      dds::ExitNow(rc);
+    }
+    return rc;
   } catch (const config::ConfigError& e) {
     spdlog::error("{}", e.what());
     return 2;

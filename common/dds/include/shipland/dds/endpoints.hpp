@@ -65,7 +65,7 @@ class Writer : public eprosima::fastdds::dds::DataWriterListener,
   // Writes the sample as it is (the caller stamps it, see StampNow).
   bool Publish(Sample& sample) override {
     if (!writer_->write(&sample)) return false;
-    counters_.published.fetch_add(1, std::memory_order_relaxed);
+    counters_.Wrote(SeqOf(sample));
     return true;
   }
 

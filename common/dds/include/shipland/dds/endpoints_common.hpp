@@ -3,6 +3,7 @@
 // signal that wakes a component's loop.
 #pragma once
 
+#include <algorithm>
 #include <array>
 #include <atomic>
 #include <chrono>
@@ -23,6 +24,12 @@ struct WriterCounters {
   std::atomic<std::uint64_t> published{0};
   std::atomic<std::uint32_t> offered_deadline_missed{0};
   std::atomic<std::int32_t> matched{0};
+  std::atomic<std::int64_t> last_seq{-1};  // seq of the latest written (per-step types)
+  // Counts one written sample (seq: its stamp's, or -1 for a type without one).
+  void Wrote(std::int64_t seq) {
+    published.fetch_add(1, std::memory_order_relaxed);
+    if (seq >= 0) last_seq.store(seq, std::memory_order_relaxed);
+  }
 };
 
 // Why a reader refused a sample (dds/validation.hpp); the order is InputStatus.refused's.
@@ -103,6 +110,17 @@ struct HasStamp : std::false_type {};
 template <typename T>
 struct HasStamp<T, std::void_t<decltype(std::declval<const T&>().stamp().seq())>> : std::true_type {
 };
+
+// The seq of a sample, -1 for a type without a step stamp.
+template <typename Sample>
+std::int64_t SeqOf(const Sample& s) {
+  if constexpr (HasStamp<Sample>::value) {
+    return static_cast<std::int64_t>(
+        std::min<std::uint64_t>(s.stamp().seq(), std::uint64_t{1} << 62));
+  } else {
+    return -1;
+  }
+}
 
 // The newest sample. A consumer that waits for one waits on the reader's Signal.
 template <typename Sample>

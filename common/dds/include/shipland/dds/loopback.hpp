@@ -66,7 +66,7 @@ class LoopbackBus {
       for (void* r : bus_.ChannelOf<Sample>(topic_).readers) {
         static_cast<Reader<Sample>*>(r)->Deliver(sample, id_);
       }
-      counters_.published.fetch_add(1, std::memory_order_relaxed);
+      counters_.Wrote(SeqOf(sample));
       return true;
     }
     bool WaitForAcknowledgments(double) override { return true; }  // delivered in Publish

@@ -201,11 +201,19 @@ enum class StepRule {
 template <typename Sample>
 class StepGate final : public SampleGate<Sample> {
  public:
-  StepGate(std::string topic, const ValidationLimits& limits, StepRule rule)
-      : topic_(std::move(topic)), limits_(limits), rule_(rule), created_ns_(SteadyNowNs()) {}
+  // check_fields false: only the step rules and the writer lock (a recorder, which keeps what
+  // the topic's writer sent whatever it holds, and marks what the consumers refuse).
+  StepGate(std::string topic, const ValidationLimits& limits, StepRule rule,
+           bool check_fields = true)
+      : topic_(std::move(topic)),
+        limits_(limits),
+        rule_(rule),
+        check_fields_(check_fields),
+        created_ns_(SteadyNowNs()) {}
 
   std::optional<Refusal> Check(const Received<Sample>& r, std::string* field) override {
-    std::optional<FieldProblem> p = CheckFields(r.sample, limits_);
+    std::optional<FieldProblem> p;
+    if (check_fields_) p = CheckFields(r.sample, limits_);
     std::lock_guard<std::mutex> lock(mutex_);
     if (!p) p = CheckStep(r);
     if (!p) {
@@ -301,6 +309,7 @@ class StepGate final : public SampleGate<Sample> {
   std::string topic_;
   ValidationLimits limits_;
   StepRule rule_;
+  bool check_fields_;
   std::int64_t created_ns_;
   std::mutex mutex_;
   bool has_lock_ = false;

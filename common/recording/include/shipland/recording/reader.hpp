@@ -38,6 +38,36 @@ struct StatusRow {
   nlohmann::json inputs = nlohmann::json::array();  // per input: counters and histograms
   std::string scenario_digest;
   std::map<std::string, double> figures;
+  nlohmann::json outputs = nlohmann::json::array();  // per topic written: published, last_seq
+};
+
+// How completely one per-step topic is in the recording.
+struct TopicCoverage {
+  std::string table, topic;
+  std::int64_t stored = 0;                                    // rows
+  std::int64_t distinct = 0;                                  // seqs
+  std::int64_t last_seq = -1;                                 // the newest seq stored
+  std::int64_t missing = 0;                                   // seqs in 0 ... last_seq not stored
+  std::vector<std::pair<std::int64_t, std::int64_t>> ranges;  // the first 10 missing ranges
+  std::int64_t invalid = 0;  // stored with refused_as (every consumer refused them)
+  std::int64_t refused = 0;  // not stored (table refused: second writer, repeated seq)
+  // From the writer's latest ComponentStatus (OutputStatus), where the recording has one.
+  std::optional<std::int64_t> published, writer_last_seq;
+  // Seqs the writer published that are not stored, as of that status (0 where unknown).
+  std::int64_t Lost() const {
+    return published ? std::max<std::int64_t>(*published - distinct, 0) : 0;
+  }
+};
+
+// The first NaN or infinite value of one per-step topic, and how many samples had one.
+struct NonFinite {
+  std::string table, topic;
+  std::int64_t samples = 0;     // with at least one non-finite field
+  std::int64_t injected = 0;    // of those, ones whose every non-finite field a corrupt fault
+                                // of the recorded schedule names (the run's own doing)
+  std::int64_t first_seq = -1;  // the first sample not explained by a fault (-1: none)
+  double first_t_s = 0.0;
+  std::string first_fields;  // its non-finite fields, "z2_m, w2_mps"
 };
 
 // One row of `fault_event`: a fault of the schedule as the launch applied it.
@@ -82,6 +112,14 @@ class RecordingReader {
   std::vector<StatusRow> ComponentStatuses() const;
   // The faults applied, in the order applied (none for a recording made before faults were).
   std::vector<FaultRow> FaultEvents() const;
+
+  // True when the recorder closed the file (meta closed_system_ns); a recording without it was
+  // cut short (recorder or launch killed) and holds what had been committed.
+  bool Closed() const;
+  // Per per-step table: what is stored, what is missing and what the writer says it sent.
+  std::vector<TopicCoverage> Coverage() const;
+  // Per per-step table with a non-finite value in any stored sample, in topology order.
+  std::vector<NonFinite> NonFiniteSamples() const;
 
   // The tables that CSV export writes: every per-step table of `topics` and component_status.
   std::vector<std::string> ExportableTables() const;

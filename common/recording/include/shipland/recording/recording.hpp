@@ -4,7 +4,11 @@
 // version, start time), table `topics` (topic, table_name, type_name, idl: the IDL text), one
 // table per per-step topic (the stamp columns seq, sim_time_s, publish_system_ns,
 // publish_steady_ns, receive_system_ns, receive_steady_ns, then one column per number of the
-// sample), and `component_status`.
+// sample, then refused_as: NULL, or the reason every consumer refuses that sample for, such as
+// "not_finite: z2_m = nan"), `component_status` (with each writer's OutputStatus as outputs),
+// `refused` (samples not stored: a second writer, a repeated or backward seq) and
+// `fault_event`. meta closed_system_ns and recorder_counts are written when the recorder
+// closes the file; without them the recording was cut short.
 #pragma once
 
 #include <atomic>
@@ -12,7 +16,9 @@
 #include <map>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
+#include "shipland/recording/reader.hpp"
 #include "shipland/sim/summary.hpp"
 
 namespace shipland::dds {
@@ -37,22 +43,45 @@ struct RecorderOptions {
   dds::LoopbackBus* loopback = nullptr;
 };
 
+struct RecordResult {
+  std::map<std::string, std::int64_t> counts;   // rows stored per table
+  std::map<std::string, std::int64_t> missing;  // seqs before the newest stored that are not
+  bool reached_end = false;                     // every per-step table has the horizon's last step
+  bool teardown_finished = true;                // false: DDS did not end within its bound (ExitNow)
+};
+
 // Records until stop becomes true, or every per-step topic has delivered its last step, or
-// nothing arrived for timing.startup_timeout_s after the first sample. Returns samples stored
-// per table. Throws RecordingError, config::ConfigError or dds::DdsError.
-std::map<std::string, std::int64_t> Record(const RecorderOptions& options,
-                                           const std::atomic<bool>& stop);
+// nothing arrived for timing.startup_timeout_s after the first sample; then closes the file
+// (meta closed_system_ns) and tears DDS down within dds::kTeardownBoundS. Throws
+// RecordingError, config::ConfigError or dds::DdsError.
+RecordResult Record(const RecorderOptions& options, const std::atomic<bool>& stop);
 
 // Samples per table in a recording.
 std::map<std::string, std::int64_t> CountSamples(const std::string& recording);
 
 struct ExportResult {
   std::int64_t rows = 0;
-  sim::Summary summary;
+  sim::Summary summary;      // finite: also false for a non-finite sample in any table
+  bool closed = true;        // the recorder closed the file (else it was cut short)
+  bool complete = true;      // closed, and every per-step table reaches the horizon's last step
+  std::int64_t missing = 0;  // seqs missing inside the recorded range, over every table
+  std::int64_t lost = 0;     // of those, published by their writer (lost on the way)
+  // Where the run first went non-finite: "shipland/quadrotor_state seq 5123 (t = 5.123 s):
+  // p_E_m_0, ..." (empty when finite).
+  std::string first_non_finite;
+  std::vector<TopicCoverage> coverage;
 };
 
+// For people: what the recording holds and where it is short, one line each; warning is set
+// when any line is one (missing or lost samples, a recording cut short, a non-finite run).
+std::vector<std::string> ExportReport(const ExportResult& r, bool* warning);
+
 // Writes DIR/trajectory.csv (the schema of `shipland sim`) and DIR/summary.json from a
-// recording, and with per_topic also DIR/<table>.csv for every table.
+// recording, and with per_topic also DIR/<table>.csv for every table. Realtime rows pair each
+// QuadrotorState with the VesselState and DisturbanceEstimate its command was computed from
+// (LandingStatus.vessel_seq, estimate_seq), and take e1, e2 from the controller where it was
+// tracking. summary.json says what the recording holds ("recording": closed, complete, per
+// topic stored / missing / lost) and where the run first went non-finite.
 ExportResult Export(const std::string& recording, const std::string& dir, bool per_topic,
                     double wall_time_s = 0.0);
 

@@ -27,6 +27,9 @@ struct Summary {
   core::Vec4 observer_error_max_after_transient = core::Vec4::Zero();
   std::int64_t steps = 0;
   bool finite = true;  // false if any state became NaN or infinite
+  // The first step with a NaN or infinite state, command or estimate (when finite is false).
+  std::optional<std::int64_t> first_non_finite_step;
+  double first_non_finite_t_s = 0.0;
 };
 
 class SummaryAccumulator {
