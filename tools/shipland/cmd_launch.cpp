@@ -145,8 +145,18 @@ int RunLaunch(const launch::Request& o, const Display& show) {
     spdlog::error("{}", e.what());
     rc = 1;
   }
-  if (rc != 0) return rc;
   const double wall = std::chrono::duration<double>(Clock::now() - start).count();
+  if (rc != 0) {
+    // What was recorded of a failed run is exported all the same: the summary says how far it
+    // got and what went wrong (a NaN, a sample outside the envelope); the launch still fails.
+    std::error_code ec;
+    if (plan.record_here && std::filesystem::exists(plan.recording, ec)) {
+      spdlog::warn("the run failed; exporting what was recorded into {}", plan.out);
+      ExportRun(plan, Display{false, false}, wall);
+    }
+    if (lock_fd >= 0) close(lock_fd);
+    return rc;
+  }
   if (!plan.record_here) {
     spdlog::info("host {}: its part is done after {:.2f} s (the recording is on {})", me.name, wall,
                  plan.deployment.placement.at(sim::topology::kRecorder));

@@ -88,7 +88,10 @@ int RunSim(const SimOptions& o) {
                  s.z_settle_time_s ? fmt::format("{:.3f} s", *s.z_settle_time_s)
                                    : std::string("never (outside at the end)"));
     if (!s.finite) {
-      spdlog::error("the simulation diverged: a state became NaN or infinite");
+      spdlog::error(
+          "the simulation diverged: a state, command or estimate became NaN or infinite at step "
+          "{} (t = {:.3f} s)",
+          s.first_non_finite_step.value_or(-1), s.first_non_finite_t_s);
       return 1;
     }
   } catch (const std::exception& e) {

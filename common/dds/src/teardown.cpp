@@ -22,7 +22,9 @@ struct Done {
 
 bool HangRequested(const std::string& what) {
   const char* v = std::getenv("SHIPLAND_TEST_HANG_TEARDOWN");
-  return v != nullptr && what == v;
+  if (v == nullptr) return false;
+  const std::string names = std::string(",") + v + ",";
+  return names.find("," + what + ",") != std::string::npos;
 }
 
 }  // namespace

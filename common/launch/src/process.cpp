@@ -4,6 +4,7 @@
 #include <signal.h>
 #include <sys/file.h>
 #include <sys/wait.h>
+#include <sys/prctl.h>
 #include <unistd.h>
 
 #include <cstring>
@@ -36,6 +37,7 @@ Child& ProcessSet::Start(const std::string& name, const std::vector<std::string>
   std::vector<char*> args;
   for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
   args.push_back(nullptr);
+  const pid_t parent = getpid();
   const pid_t pid = fork();
   if (pid < 0) {
     close(fd);
@@ -43,6 +45,10 @@ Child& ProcessSet::Start(const std::string& name, const std::vector<std::string>
   }
   if (pid == 0) {
     setpgid(0, 0);  // its own group: a Ctrl-C reaches the launcher, which stops it in order
+    // A launcher that dies (even by SIGKILL) stops its processes as a Ctrl-C would: the
+    // recorder closes its file, nothing is left running without the one that watched it.
+    prctl(PR_SET_PDEATHSIG, SIGTERM);
+    if (getppid() != parent) _exit(1);  // it died before the line above
     dup2(fd, STDOUT_FILENO);
     dup2(fd, STDERR_FILENO);
     execv(args[0], args.data());

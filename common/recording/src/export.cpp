@@ -187,8 +187,18 @@ std::vector<std::string> ExportReport(const ExportResult& r, bool* warning) {
         "holds what was committed up to then");
     warn = true;
   }
+  if (r.closed && !r.complete) {
+    std::int64_t last = -1;
+    for (const auto& c : r.coverage) last = std::max(last, c.last_seq);
+    out.push_back(fmt::format(
+        "the recording ends before the horizon: its newest step is {} (the run was stopped, or "
+        "a component ended early)",
+        last));
+    warn = true;
+  }
   if (!r.summary.finite) {
-    out.push_back("the run went NaN or infinite: first at " + r.first_non_finite);
+    out.push_back("the run is not finite (NaN, infinite or outside the physical envelope): first "
+                  "at " + r.first_non_finite);
     warn = true;
   }
   std::int64_t stored_steps = -1;

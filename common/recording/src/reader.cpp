@@ -6,6 +6,7 @@
 #include <fstream>
 #include <set>
 
+#include "shipland/dds/endpoints_common.hpp"
 #include "shipland/recording/codecs.hpp"
 #include "shipland/recording/database.hpp"
 #include "shipland/recording/recording.hpp"
@@ -316,9 +317,12 @@ std::vector<NonFinite> RecordingReader::NonFiniteSamples() const {
   for (const auto& t : Topics()) {
     if (!IsStepTable(t.table)) continue;
     const std::vector<std::string> fields = FieldNames(t.table);
+    const bool marked = HasColumn(*db_, t.table, "refused_as");
     std::string cols = "seq, sim_time_s";
     for (const auto& f : fields) cols += ", " + f;
+    cols += marked ? ", refused_as" : ", NULL";
     Statement s(*db_, "SELECT " + cols + " FROM " + t.table + " ORDER BY seq, rowid");
+    const int mark_col = static_cast<int>(2 + fields.size());
     const std::set<std::string>* faulted = nullptr;
     if (const auto it = corrupted.find(ShortType(t.type_name)); it != corrupted.end()) {
       faulted = &it->second;
@@ -335,6 +339,15 @@ std::vector<NonFinite> RecordingReader::NonFiniteSamples() const {
         if (!s.IsNull(col) && std::isfinite(s.Double(col))) continue;
         bad += (bad.empty() ? "" : ", ") + fields[i];
         if (faulted == nullptr || faulted->count(fields[i]) == 0) explained = false;
+      }
+      // Finite but refused by every consumer for what it holds (outside the envelope).
+      if (bad.empty() && !s.IsNull(mark_col)) {
+        const std::string why = s.Text(mark_col);
+        if (why.rfind(dds::ToString(dds::Refusal::kOutOfEnvelope), 0) == 0 ||
+            why.rfind(dds::ToString(dds::Refusal::kNotFinite), 0) == 0) {
+          bad = why;
+          explained = false;
+        }
       }
       if (bad.empty()) continue;
       ++nf.samples;

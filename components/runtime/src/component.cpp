@@ -162,13 +162,33 @@ bool Component::WaitUntil(const std::function<bool()>& ready, const std::string&
 bool Component::RunLockstep(const std::function<bool(std::int64_t)>& step) {
   for (std::int64_t n = 0; n <= steps(); ++n) {
     // Step n needs sample n - lag of every input (sim/topology.cpp).
-    auto ready = [this, n] {
+    // A sample refused for what it holds (NaN, outside the envelope) never comes again: in
+    // lockstep the run cannot go on, and says why at once instead of timing out.
+    auto refused = [this]() -> const InputBase* {
+      for (const auto& in : inputs_) {
+        const auto& r = in->counters().refused;
+        if (r[static_cast<int>(dds::Refusal::kNotFinite)].load() > 0 ||
+            r[static_cast<int>(dds::Refusal::kOutOfEnvelope)].load() > 0) {
+          return in.get();
+        }
+      }
+      return nullptr;
+    };
+    auto ready = [this, n, &refused] {
+      if (refused() != nullptr) return true;
       for (const auto& in : inputs_) {
         if (in->LatestSeq() < n - in->spec().lag) return false;
       }
       return true;
     };
     if (!WaitUntil(ready, "the inputs of step " + std::to_string(n))) return false;
+    if (const InputBase* in = refused()) {
+      spdlog::error(
+          "{}: step {}: a {} sample was refused ({}): a lockstep run cannot go on without it "
+          "(the loop diverged, or a component is misconfigured)",
+          name_, n, in->topic(), in->counters().LastRefusal());
+      return false;
+    }
     if (!step(n)) return false;
     last_step_ = n;
   }

@@ -17,7 +17,8 @@ inline constexpr double kTeardownBoundS = 5.0;
 // caller ends the process with ExitNow (returning from main would run static destructors
 // beside a thread still inside the middleware).
 //
-// Test hook: with the environment variable SHIPLAND_TEST_HANG_TEARDOWN set to what, the
+// Test hook: with the environment variable SHIPLAND_TEST_HANG_TEARDOWN naming what (a comma
+// separated list of names: "recorder,vessel_motion"), the
 // teardown thread blocks forever before it starts, as a hung middleware would.
 bool TearDownWithin(const std::string& what, double bound_s, std::function<void()> teardown);
 

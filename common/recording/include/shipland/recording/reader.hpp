@@ -59,7 +59,8 @@ struct TopicCoverage {
   }
 };
 
-// The first NaN or infinite value of one per-step topic, and how many samples had one.
+// The samples of one per-step topic with a NaN or infinite value, or one outside the physical
+// envelope that every reader checks (refused_as out_of_envelope): how many, and the first.
 struct NonFinite {
   std::string table, topic;
   std::int64_t samples = 0;     // with at least one non-finite field
@@ -118,7 +119,7 @@ class RecordingReader {
   bool Closed() const;
   // Per per-step table: what is stored, what is missing and what the writer says it sent.
   std::vector<TopicCoverage> Coverage() const;
-  // Per per-step table with a non-finite value in any stored sample, in topology order.
+  // Per per-step table with a non-finite or out-of-envelope value in any stored sample.
   std::vector<NonFinite> NonFiniteSamples() const;
 
   // The tables that CSV export writes: every per-step table of `topics` and component_status.
