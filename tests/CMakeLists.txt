@@ -102,6 +102,7 @@ shipland_integration_test(failsafe_chaos $<TARGET_FILE_DIR:shipland>)
 # processes each on two cores starve each other into real (and correctly reported) staleness.
 set_tests_properties(integration.failsafe_freeze integration.failsafe_forged PROPERTIES RUN_SERIAL TRUE)
 shipland_integration_test(failsafe_recorder_divergence $<TARGET_FILE:shipland>)
+shipland_integration_test(recording_truth $<TARGET_FILE:shipland>)
 # Deployment over two hosts: network namespaces (root; reported as skipped, with the reason,
 # where they cannot be made).
 shipland_integration_test(deploy_errors $<TARGET_FILE:shipland> ${PROJECT_SOURCE_DIR}/deploy)
