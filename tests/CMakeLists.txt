@@ -103,6 +103,9 @@ shipland_integration_test(failsafe_chaos $<TARGET_FILE_DIR:shipland>)
 set_tests_properties(integration.failsafe_freeze integration.failsafe_forged PROPERTIES RUN_SERIAL TRUE)
 shipland_integration_test(failsafe_recorder_divergence $<TARGET_FILE:shipland>)
 shipland_integration_test(recording_truth $<TARGET_FILE:shipland>)
+# Loads the machine's two cores itself: alone, so that the load is the one it sets.
+shipland_integration_test(recorder_load $<TARGET_FILE:shipland>)
+set_tests_properties(integration.recorder_load PROPERTIES RUN_SERIAL TRUE)
 # Deployment over two hosts: network namespaces (root; reported as skipped, with the reason,
 # where they cannot be made).
 shipland_integration_test(deploy_errors $<TARGET_FILE:shipland> ${PROJECT_SOURCE_DIR}/deploy)

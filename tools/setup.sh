@@ -30,6 +30,19 @@ else
   echo "setup: all ${#packages[@]} packages present"
 fi
 
+# The QoS asks for 4 MiB UDP socket buffers, so that a process starved of CPU for a moment
+# loses nothing (configs/qos/shipland_qos.xml has the figures); the kernel caps them here.
+for limit in rmem_max wmem_max; do
+  current=$(cat "/proc/sys/net/core/$limit" 2>/dev/null || echo 0)
+  if [ "$current" -lt 4194304 ]; then
+    if [ "$(id -u)" -eq 0 ] && sysctl -qw "net.core.$limit=4194304" 2>/dev/null; then
+      echo "setup: net.core.$limit raised from $current to 4194304 bytes (until reboot)"
+    else
+      echo "setup: net.core.$limit is $current bytes; shipland's QoS asks for 4194304 (sysctl -w net.core.$limit=4194304 as root)" >&2
+    fi
+  fi
+done
+
 build_type=${SHIPLAND_BUILD_TYPE:-Release}
 cmake -S . -B build -DCMAKE_BUILD_TYPE="$build_type"
 cmake --build build -j "$(nproc)"

@@ -21,9 +21,12 @@
          of 19868 (11 % lost) and 18922 of 19852 (4.7 %); with a 20 ms heartbeat and depth
          1000 it was worse, 12278 of 18635 (the repair traffic is load too). With 4 MiB: none
          lost in 6 of 6 runs (depth 100 or 1000 alike); what is missing there is steps the
-         writers themselves skipped after a stall (OutputStatus.published says which). The
-         kernel caps the size at net.core.rmem_max / wmem_max (`shipland launch` warns when
-         they are lower). Measured with tests/integration/recorder_load.sh's load. -->
+         writers themselves skipped after a stall (OutputStatus.published says which). With
+         the recorder also stopped for 0.2 s a dozen times in a 15 s run (the load of
+         tests/integration/recorder_load.sh): 208 KiB buffers lost 2709 of 14885 published
+         QuadrotorState (18 %), 4 MiB buffers none of 15001. The kernel caps the size at
+         net.core.rmem_max / wmem_max (`shipland launch` warns when they are lower,
+         tools/setup.sh raises them). -->
     <transport_descriptors>
       <transport_descriptor>
         <transport_id>shipland_udp</transport_id>

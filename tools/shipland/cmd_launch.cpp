@@ -40,6 +40,22 @@ struct Display {
   bool progress = true;
 };
 
+// The project's QoS asks for 4 MiB socket buffers (configs/qos/shipland_qos.xml says why);
+// the kernel gives at most net.core.rmem_max / wmem_max.
+void WarnSmallSocketBuffers() {
+  constexpr long kAsked = 4194304;
+  for (const char* limit : {"rmem_max", "wmem_max"}) {
+    std::ifstream in(std::string("/proc/sys/net/core/") + limit);
+    long bytes = 0;
+    if (!(in >> bytes) || bytes >= kAsked) continue;
+    spdlog::warn(
+        "net.core.{} is {} bytes, below the {} the QoS asks for socket buffers: a process "
+        "starved of CPU for a moment (the recorder most of all) can lose samples; raise it with "
+        "`sysctl -w net.core.{}={}` (as root)",
+        limit, bytes, kAsked, limit, kAsked);
+  }
+}
+
 // After the run, on the host with the recorder: trajectory.csv, summary.json and the figures.
 int ExportRun(const launch::Plan& plan, const Display& show, double wall) {
   bool failed = false;  // the run went non-finite: figures still written, exit 1
@@ -119,6 +135,7 @@ int RunLaunch(const launch::Request& o, const Display& show) {
             : std::string("multicast"),
         plan.host_profiles, domain, plan.host_profiles);
   }
+  WarnSmallSocketBuffers();
   struct sigaction sa {};
   sa.sa_handler = OnInterrupt;
   sigaction(SIGINT, &sa, nullptr);
