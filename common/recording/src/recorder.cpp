@@ -112,7 +112,8 @@ class Recorder {
       : config_(config::LoadScenarioFile(o.scenario_file)),
         mode_(o.mode.empty() ? config::ToString(config_.timing.mode) : o.mode),
         final_seq_(config_.scenario.ControlSteps()),
-        host_(o.host_name.empty() ? dds::HostName() : o.host_name) {
+        host_(o.host_name.empty() ? dds::HostName() : o.host_name),
+        teardown_bound_s_(o.teardown_bound_s) {
     std::error_code ec;
     std::filesystem::remove(o.out, ec);
     db_ = std::make_unique<Database>(o.out, true);
@@ -197,7 +198,7 @@ class Recorder {
     e->fault_reader = std::move(fault_reader_);
     e->status_writer = std::move(status_writer_);
     e->transport = std::move(transport_);
-    return dds::TearDownWithin(sim::topology::kRecorder, dds::kTeardownBoundS, [e] {
+    return dds::TearDownWithin(sim::topology::kRecorder, teardown_bound_s_, [e] {
       // Readers first (their listeners may still be delivering), the participant last.
       e->readers.clear();
       e->status_reader.reset();
@@ -563,6 +564,7 @@ class Recorder {
   std::unique_ptr<dds::SampleWriter<msg::ComponentStatus>> status_writer_;
   std::set<std::string> stopped_;  // components whose STOPPED status is stored
   std::string host_;
+  double teardown_bound_s_;
 };
 
 }  // namespace

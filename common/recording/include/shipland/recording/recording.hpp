@@ -41,6 +41,7 @@ struct RecorderOptions {
   std::string host_name;      // named in its ComponentStatus; empty: gethostname()
   // Tests: record from this in-process bus instead of a DDS domain.
   dds::LoopbackBus* loopback = nullptr;
+  double teardown_bound_s = 5.0;  // dds::kTeardownBoundS
 };
 
 struct RecordResult {
