@@ -8,8 +8,9 @@ clocks: synchronised          # NTP or PTP keeps the hosts' clocks together (els
 peer_timeout_s: 60            # how long a host waits for the components of the others
 # UDP only, data-sharing off: right for separate machines, and necessary when the "hosts" are
 # network namespaces or containers of one machine (shared memory would bypass the network).
-# `transport: shm+udp` under a host opts into shared memory and data-sharing among its
-# processes (not the default: a process dying while it holds a segment's lock can abort a peer).
+# `transport: shm+udp` under a host opts into shared memory among its processes (not the
+# default: a process dying while it holds a segment's lock can abort a peer). Data-sharing is
+# never used (configs/qos/shipland_qos.xml has the measurements).
 transport: udp
 discovery:
   kind: multicast             # multicast on a LAN; server where multicast is not carried

@@ -30,9 +30,9 @@ else
   echo "setup: all ${#packages[@]} packages present"
 fi
 
-# The QoS asks for 4 MiB UDP socket buffers, so that a process starved of CPU for a moment
-# loses nothing (configs/qos/shipland_qos.xml has the figures); the kernel caps them here.
-for limit in rmem_max wmem_max; do
+# The recorder's QoS asks for a 4 MiB UDP receive buffer, so that it loses nothing when starved
+# of CPU for a moment (configs/qos/shipland_qos.xml has the figures); the kernel caps it here.
+for limit in rmem_max; do
   current=$(cat "/proc/sys/net/core/$limit" 2>/dev/null || echo 0)
   if [ "$current" -lt 4194304 ]; then
     if [ "$(id -u)" -eq 0 ] && sysctl -qw "net.core.$limit=4194304" 2>/dev/null; then

@@ -13,25 +13,31 @@
          infinite loop (fixed upstream after 2.9) and loses samples when a writer overtakes a
          slow reader. One death must stay one death, so neither is used.
 
-         Socket buffers of 4 MiB. With the system's default (208 KiB), a realtime run of
-         configs/paper.yaml (1 kHz, 20 s) with two busy processes beside it lost samples
-         between writer and recorder: the kernel dropped datagrams while the recorder waited
-         for a CPU (UDP RcvbufErrors), and a KEEP_LAST 100 writer had overwritten them before
-         the 3 s heartbeat asked for them again. Recorded of published QuadrotorState: 17625
-         of 19868 (11 % lost) and 18922 of 19852 (4.7 %); with a 20 ms heartbeat and depth
+         The recorder's socket receive buffer is 4 MiB. With the system's default (208 KiB), a
+         realtime run of configs/paper.yaml (1 kHz, 20 s) with two busy processes beside it lost
+         samples between writer and recorder: the kernel dropped datagrams while the recorder
+         waited for a CPU (UDP RcvbufErrors), and a KEEP_LAST 100 writer had overwritten them
+         before the 3 s heartbeat asked for them again. Recorded of published QuadrotorState:
+         17625 of 19868 (11 % lost) and 18922 of 19852 (4.7 %); with a 20 ms heartbeat and depth
          1000 it was worse, 12278 of 18635 (the repair traffic is load too). With 4 MiB: none
          lost in 6 of 6 runs (depth 100 or 1000 alike); what is missing there is steps the
-         writers themselves skipped after a stall (OutputStatus.published says which). With
-         the recorder also stopped for 0.2 s a dozen times in a 15 s run (the load of
-         tests/integration/recorder_load.sh): 208 KiB buffers lost 2709 of 14885 published
-         QuadrotorState (18 %), 4 MiB buffers none of 15001. The kernel caps the size at
-         net.core.rmem_max / wmem_max (`shipland launch` warns when they are lower,
-         tools/setup.sh raises them). -->
+         writers themselves skipped after a stall (OutputStatus.published says which). With the
+         recorder also stopped for 0.2 s a dozen times in a 15 s run (the load of
+         tests/integration/recorder_load.sh): 208 KiB lost 2709 of 14885 published
+         QuadrotorState (18 %), 4 MiB none of 15001. The components keep the default: a
+         consumer that holds a second of backlog answers it all before what is new (with 4 MiB,
+         after the observer's 1 s freeze in tests/integration/failsafe_freeze.sh, the plant
+         fell back on its autopilot hold for 45 ms); for them the newest sample is what counts.
+         The kernel caps the size at net.core.rmem_max (`shipland launch` warns when it is
+         lower, tools/setup.sh raises it). -->
     <transport_descriptors>
       <transport_descriptor>
         <transport_id>shipland_udp</transport_id>
         <type>UDPv4</type>
-        <sendBufferSize>4194304</sendBufferSize>
+      </transport_descriptor>
+      <transport_descriptor>
+        <transport_id>shipland_udp_recorder</transport_id>
+        <type>UDPv4</type>
         <receiveBufferSize>4194304</receiveBufferSize>
       </transport_descriptor>
     </transport_descriptors>
@@ -44,6 +50,23 @@
         <useBuiltinTransports>false</useBuiltinTransports>
         <!-- Announce every second (Fast DDS: 3 s), so that a late joiner such as
              `shipland monitor` finds every participant within one status period. -->
+        <builtin>
+          <discovery_config>
+            <leaseDuration><sec>10</sec></leaseDuration>
+            <leaseAnnouncement><sec>1</sec></leaseAnnouncement>
+          </discovery_config>
+        </builtin>
+      </rtps>
+    </participant>
+
+    <!-- The recorder: the same, with the 4 MiB receive buffer. -->
+    <participant profile_name="shipland.recorder.participant">
+      <rtps>
+        <name>shipland_recorder</name>
+        <userTransports>
+          <transport_id>shipland_udp_recorder</transport_id>
+        </userTransports>
+        <useBuiltinTransports>false</useBuiltinTransports>
         <builtin>
           <discovery_config>
             <leaseDuration><sec>10</sec></leaseDuration>

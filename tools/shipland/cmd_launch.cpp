@@ -40,17 +40,17 @@ struct Display {
   bool progress = true;
 };
 
-// The project's QoS asks for 4 MiB socket buffers (configs/qos/shipland_qos.xml says why);
-// the kernel gives at most net.core.rmem_max / wmem_max.
+// The project's QoS asks for a 4 MiB socket receive buffer for the recorder
+// (configs/qos/shipland_qos.xml says why); the kernel gives at most net.core.rmem_max.
 void WarnSmallSocketBuffers() {
   constexpr long kAsked = 4194304;
-  for (const char* limit : {"rmem_max", "wmem_max"}) {
+  for (const char* limit : {"rmem_max"}) {
     std::ifstream in(std::string("/proc/sys/net/core/") + limit);
     long bytes = 0;
     if (!(in >> bytes) || bytes >= kAsked) continue;
     spdlog::warn(
-        "net.core.{} is {} bytes, below the {} the QoS asks for socket buffers: a process "
-        "starved of CPU for a moment (the recorder most of all) can lose samples; raise it with "
+        "net.core.{} is {} bytes, below the {} the QoS asks for the recorder's socket: a "
+        "recorder starved of CPU for a moment can lose samples; raise it with "
         "`sysctl -w net.core.{}={}` (as root)",
         limit, bytes, kAsked, limit, kAsked);
   }

@@ -6,8 +6,13 @@
 #include <tinyxml2.h>
 
 #include <stdexcept>
+#include <string>
+
+#include "shipland/dds/topics.hpp"
 
 namespace shipland::launch {
+
+namespace dds_topics = shipland::dds::topics;
 
 namespace {
 
@@ -79,7 +84,10 @@ void WriteHostProfiles(const std::string& base_xml, const config::HostConfig& h,
   bool participant_found = false;
   for (XMLElement* e = profiles->FirstChildElement(); e != nullptr; e = e->NextSiblingElement()) {
     const std::string tag = e->Name();
-    if (tag == "participant" && e->Attribute("profile_name", "shipland.participant")) {
+    const char* name = e->Attribute("profile_name");
+    if (tag == "participant" && name != nullptr &&
+        (std::string(name) == dds_topics::kParticipantProfile ||
+         std::string(name) == dds_topics::kRecorderParticipantProfile)) {
       participant_found = true;
       XMLElement* rtps = Child(e, "rtps");
       if (shm) {
@@ -102,11 +110,11 @@ void WriteHostProfiles(const std::string& base_xml, const config::HostConfig& h,
         AddText(v4, "address", server_address);
         AddText(v4, "port", std::to_string(h.discovery.server_port));
       }
-    } else if (shm && (tag == "data_writer" || tag == "data_reader")) {
-      XMLElement* sharing = Child(Child(e, "qos"), "data_sharing");
-      sharing->DeleteChildren();
-      AddText(sharing, "kind", "AUTOMATIC");
     }
+    // Data-sharing stays OFF also with shared memory: measured slower (ping-pong RTT p50 81 us
+    // against 56 us over the shared-memory transport), it loses samples when a writer
+    // overtakes a slow reader, and Fast DDS 2.9.1's listener can spin forever in a reader's
+    // teardown (configs/qos/shipland_qos.xml).
   }
   if (!participant_found) {
     throw std::runtime_error(base_xml + ": no participant profile 'shipland.participant'");

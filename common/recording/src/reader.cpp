@@ -323,10 +323,14 @@ std::vector<NonFinite> RecordingReader::NonFiniteSamples() const {
     cols += marked ? ", refused_as" : ", NULL";
     Statement s(*db_, "SELECT " + cols + " FROM " + t.table + " ORDER BY seq, rowid");
     const int mark_col = static_cast<int>(2 + fields.size());
-    const std::set<std::string>* faulted = nullptr;
-    if (const auto it = corrupted.find(ShortType(t.type_name)); it != corrupted.end()) {
-      faulted = &it->second;
+    // A fault names its topic by the DDS name (the schedule's file by the type's).
+    std::set<std::string> faulted_fields;
+    for (const auto& name : {t.topic, ShortType(t.type_name)}) {
+      if (const auto it = corrupted.find(name); it != corrupted.end()) {
+        faulted_fields.insert(it->second.begin(), it->second.end());
+      }
     }
+    const std::set<std::string>* faulted = faulted_fields.empty() ? nullptr : &faulted_fields;
     NonFinite nf;
     nf.table = t.table;
     nf.topic = t.topic;

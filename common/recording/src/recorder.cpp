@@ -146,7 +146,8 @@ class Recorder {
     }
     const std::string qos = o.qos_file.empty() ? dds::DefaultQosFile() : o.qos_file;
     transport_ = o.loopback != nullptr ? std::make_unique<dds::Transport>(*o.loopback)
-                                       : std::make_unique<dds::Transport>(o.domain, qos);
+                                       : std::make_unique<dds::Transport>(
+                                             o.domain, qos, topics::kRecorderParticipantProfile);
     Add<msg::VesselStatePubSubType>(VesselStateCodec());
     Add<msg::VesselTruthPubSubType>(VesselTruthCodec());
     Add<msg::QuadrotorStatePubSubType>(QuadrotorStateCodec());

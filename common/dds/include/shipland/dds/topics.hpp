@@ -19,6 +19,8 @@ using sim::topology::kVesselState;
 using sim::topology::kVesselTruth;
 
 inline constexpr const char* kParticipantProfile = "shipland.participant";
+// The recorder's: the same, with 4 MiB socket receive buffers (the QoS file says why).
+inline constexpr const char* kRecorderParticipantProfile = "shipland.recorder.participant";
 
 // Per-step writer and reader profiles for a timing mode ("lockstep" or "realtime").
 inline std::string StepWriterProfile(const std::string& mode) {

@@ -16,9 +16,9 @@ namespace shipland::dds {
 class Transport {
  public:
   // Joins domain with the participant profile of qos_file (throws DdsError).
-  Transport(int domain, const std::string& qos_file)
-      : participant_(std::make_unique<Participant>(domain, qos_file, topics::kParticipantProfile)) {
-  }
+  Transport(int domain, const std::string& qos_file,
+            const std::string& profile = topics::kParticipantProfile)
+      : participant_(std::make_unique<Participant>(domain, qos_file, profile)) {}
   // Binds to bus, which must outlive the transport.
   explicit Transport(LoopbackBus& bus) : bus_(&bus) {}
 

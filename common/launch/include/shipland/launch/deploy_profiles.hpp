@@ -20,8 +20,8 @@ inline constexpr const char* kDiscoveryServerPrefix = "44.53.00.5f.45.50.52.4f.5
 // Writes base_xml with the host's choices applied to out_xml (the UDP transport is not restricted
 // to the host's address: a white list was seen to stop discovery-server clients from discovering
 // anything, so Fast DDS uses every interface):
-//  - transport udp: the participant's shared-memory transport removed and data-sharing OFF in
-//    every writer and reader profile;
+//  - transport shm+udp: the shared-memory transport (16 MiB segment) added beside UDP;
+//    data-sharing stays OFF in every profile, as in the base file;
 //  - discovery server: every participant a CLIENT of the server at server_address:port.
 // Throws std::runtime_error if the base file cannot be read or lacks shipland's profiles.
 void WriteHostProfiles(const std::string& base_xml, const config::HostConfig& h,
