@@ -26,6 +26,18 @@ if(SHIPLAND_SANITIZE)
   endif()
 endif()
 
+# Fuzz targets (tests/fuzz, tools/fuzz.sh): clang's libFuzzer with ASan and UBSan; every library
+# is instrumented for coverage.
+option(SHIPLAND_FUZZ "build the libFuzzer targets (needs clang)" OFF)
+if(SHIPLAND_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "SHIPLAND_FUZZ needs clang (CC=clang CXX=clang++): libFuzzer is clang's")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined
+                      -fno-omit-frame-pointer -g)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
 add_compile_options(-Wall -Wextra -Wpedantic)
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)

@@ -118,3 +118,4 @@ set_tests_properties(integration.two_hosts integration.link_cut PROPERTIES SKIP_
 set_tests_properties(integration.realtime_closes_loop integration.replay_rate
   integration.monitor_realtime integration.bench_runs integration.link_cut
   PROPERTIES RUN_SERIAL TRUE)
+add_subdirectory(fuzz)

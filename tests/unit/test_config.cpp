@@ -137,3 +137,42 @@ TEST(Config, FileProblemsRefused) {
   EXPECT_NE(ErrorOf("").find("empty"), std::string::npos);
   EXPECT_NE(ErrorOf("simulation: [1, 2\n").find("not valid YAML"), std::string::npos);
 }
+
+// Findings of fuzzing the scenario reader (tests/fuzz/regressions/scenario): refused with
+// file:line, never an abort.
+TEST(Config, AKeyThatIsNotAPlainNameIsRefusedWithItsLine) {
+  ExpectRefused("[a, b]: 1\n" + PaperText(), {"bad.yaml:1:1", "a key is a list"});
+  ExpectRefused(With("  mass_kg: 2.0", "  {x: 1}: 2\n  mass_kg: 2.0"),
+                {"quadrotor", "a key is a mapping"});
+}
+
+TEST(Config, ADuplicateKeyIsRefusedNamingBothLines) {
+  // Whichever comes first, the other is never silently taken or ignored.
+  const std::string twice = With("  mass_kg: 2.0", "  mass_kg: 2.0\n  mass_kg: -5.0");
+  const std::string msg = ErrorOf(twice);
+  EXPECT_NE(msg.find("quadrotor.mass_kg: given twice (first at line"), std::string::npos) << msg;
+  const auto line = [&](const std::string& key) {
+    std::istringstream in(twice);
+    std::string l;
+    for (int n = 1; std::getline(in, l); ++n) {
+      if (l.find(key) != std::string::npos) return n;
+    }
+    return -1;
+  };
+  const int first = line("mass_kg: 2.0"), second = line("mass_kg: -5.0");
+  EXPECT_EQ(msg.rfind("bad.yaml:" + std::to_string(second) + ":", 0), 0u) << msg;
+  EXPECT_NE(msg.find("first at line " + std::to_string(first) + ")"), std::string::npos) << msg;
+  ExpectRefused("seed: 1\nseed: 2\n", {"bad.yaml:2:1", "seed: given twice (first at line 1)"});
+}
+
+TEST(Config, SizesBeyondWhatARunCanHoldAreRefusedWithWhatIsAllowed) {
+  ExpectRefused(With("horizon_s: 60.0", "horizon_s: 1.0e12"),
+                {"simulation.horizon_s", "1e+12 is not allowed", "at most 10000000"});
+  ExpectRefused(With("horizon_s: 60.0", "horizon_s: 1.0e308"), {"at most 10000000"});
+  ExpectRefused(With("plant_dt_s: 0.001", "plant_dt_s: 1.0e-300"),
+                {"simulation.plant_dt_s", "at most 1000 plant steps per control step"});
+  // A text over 1 MiB is refused before it is parsed.
+  const std::string big = PaperText() + "# " + std::string(1u << 20, 'x') + "\n";
+  const std::string msg = ErrorOf(big);
+  EXPECT_NE(msg.find("bytes is not allowed: at most 1048576 bytes"), std::string::npos) << msg;
+}

@@ -161,3 +161,37 @@ TEST(MotionCsv, BadInputNamesFileLineAndColumn) {
   expect(ErrorOf(good + Row(0.7, 0, 0) + "\n", o),
          {"log.csv:4: column 1 't_s'", "gap of 0.6 s", "0.5 s"});
 }
+
+// Findings of fuzzing the motion-log parser (tests/fuzz/regressions/motion_csv): values no
+// reader accepts are refused with file:line and column, and nothing loops on them.
+TEST(MotionCsv, ValuesOutsideTheEnvelopeAreRefusedWithFileLineAndColumn) {
+  auto expect = [](const std::string& msg, const std::vector<std::string>& parts) {
+    for (const auto& p : parts)
+      EXPECT_NE(msg.find(p), std::string::npos) << msg << "\n  lacks: " << p;
+  };
+  const std::string good = kHeader + "\n" + Row(0, 0, 0) + "\n";
+  expect(ErrorOf(good + Row(0.01, 0, 1e12) + "\n"),
+         {"log.csv:3: column 4 'heading_rad'", "1000000000000", "at most 10000 rad"});
+  expect(ErrorOf(good + Row(0.01, 1e308, 0) + "\n"),
+         {"log.csv:3: column 2 'heave_m'", "at most 30 m"});
+  expect(ErrorOf(good + Row(0.01, -1e308, 0) + "\n"), {"log.csv:3: column 2 'heave_m'"});
+  // A heave that steps by 20 m between two rows 1 ms apart derives a heave rate no reader
+  // accepts (400 m/s after the 50 ms average): refused at its row.
+  std::string step = "t_s,heave_m,heading_rad,surge_mps,sway_mps\n";
+  for (int i = 0; i < 200; ++i) {
+    step += std::to_string(i * 0.001) + (i < 100 ? ",0" : ",20") + ",0,1,0\n";
+  }
+  expect(ErrorOf(step), {"log.csv:", "heave_rate derived here", "at most 100"});
+}
+
+TEST(MotionCsv, AHeadingThatWrapsAtEveryRowIsUnwrappedInOnePass) {
+  std::string text = "t_s,heave_m,heading_rad,yaw_rate_radps,surge_mps,sway_mps\n";
+  for (int i = 0; i < 200000; ++i) {
+    text += std::to_string(i * 0.001) + ",0," + (i % 2 ? "3.0" : "-3.0") + ",0,1,0\n";
+  }
+  const MotionStream s = ParseMotionCsv(text, "wraps.csv");
+  ASSERT_EQ(s.samples.size(), 200000u);
+  for (const auto& m : s.samples) ASSERT_LT(std::abs(m.psi2_rad), 4.0);
+  EXPECT_NE(s.notes.front().find("unwrapped across +-pi at 199999 row(s)"), std::string::npos)
+      << s.notes.front();
+}

@@ -4,9 +4,13 @@
 
 #include <CLI/CLI.hpp>
 
+#include <new>
+
 #include "commands.hpp"
+#include "shipland/dds/teardown.hpp"
 
 int main(int argc, char** argv) {
+  shipland::dds::InstallLastResort("shipland");
   CLI::App app{
       "shipland: land a quadrotor on a moving vessel (disturbance observer + saturated "
       "backstepping), as a distributed DDS system or a single-process simulator"};
@@ -38,8 +42,17 @@ int main(int argc, char** argv) {
   spdlog::set_default_logger(spdlog::stderr_color_mt("shipland"));
   spdlog::set_level(spdlog::level::from_str(level));
   spdlog::set_pattern("[%H:%M:%S.%e] [%^%l%$] %v");
-  for (auto& [sub, action] : commands) {
-    if (sub->parsed()) return action();
+  // What a command's libraries throw past it is one line and exit 1, never an abort.
+  try {
+    for (auto& [sub, action] : commands) {
+      if (sub->parsed()) return action();
+    }
+  } catch (const std::bad_alloc&) {
+    spdlog::error("out of memory");
+    return 1;
+  } catch (const std::exception& e) {
+    spdlog::error("{}", e.what());
+    return 1;
   }
   return 2;
 }

@@ -206,12 +206,20 @@ Deployment LocalDeployment() {
 
 Deployment LoadDeploymentFile(const std::string& path) {
   const YAML::Node root = LoadYamlFile(path, "deployment manifest");
-  return Parse(root, path);
+  try {
+    return Parse(root, path);
+  } catch (const YAML::Exception& e) {
+    throw FromYaml(path, e);
+  }
 }
 
 Deployment LoadDeploymentText(const std::string& yaml, const std::string& source) {
   const YAML::Node root = LoadYamlText(yaml, source);
-  return Parse(root, source);
+  try {
+    return Parse(root, source);
+  } catch (const YAML::Exception& e) {
+    throw FromYaml(source, e);
+  }
 }
 
 }  // namespace shipland::config

@@ -36,6 +36,26 @@ void ReadSimulation(MapReader m, sim::SimulationSettings& s) {
   s.seed = m.Unsigned("seed");
   m.Finish();
   const YAML::Node& n = m.node();
+  // Sizes first (a ratio past what an integer holds makes the multiples meaningless).
+  const double steps = s.horizon_s / s.control_dt_s;
+  if (!(steps <= static_cast<double>(sim::kMaxControlSteps))) {
+    m.Fail(n["horizon_s"], "horizon_s",
+           Format(s.horizon_s) + " is not allowed: horizon_s / control_dt_s is " + Format(steps) +
+               " steps, at most " + std::to_string(sim::kMaxControlSteps) +
+               " are allowed (a run keeps one row per step and topic: 10^7 is 2.8 h at 1 kHz)");
+  }
+  const double substeps = s.control_dt_s / s.plant_dt_s;
+  if (!(substeps <= static_cast<double>(sim::kMaxPlantSubsteps))) {
+    m.Fail(n["plant_dt_s"], "plant_dt_s",
+           Format(s.plant_dt_s) + " is not allowed: control_dt_s / plant_dt_s is " +
+               Format(substeps) + ", at most " + std::to_string(sim::kMaxPlantSubsteps) +
+               " plant steps per control step are allowed");
+  }
+  if (!(s.noise_dt_s / s.plant_dt_s <= static_cast<double>(sim::kMaxControlSteps))) {
+    m.Fail(n["noise_dt_s"], "noise_dt_s",
+           Format(s.noise_dt_s) + " is not allowed: at most " +
+               std::to_string(sim::kMaxControlSteps) + " plant steps per noise step");
+  }
   if (!IsMultiple(s.control_dt_s, s.plant_dt_s)) {
     m.Fail(n["control_dt_s"], "control_dt_s",
            Format(s.control_dt_s) + " is not allowed: must be a whole multiple of plant_dt_s (" +
@@ -377,7 +397,12 @@ std::vector<FaultSpec> LoadFaultsFile(const std::string& path) {
   if (!top.Has("faults")) {
     throw ConfigError(path + ": a fault schedule is a mapping with one key, faults: (a list)");
   }
-  std::vector<FaultSpec> faults = ReadFaults(root["faults"], path);
+  std::vector<FaultSpec> faults;
+  try {
+    faults = ReadFaults(root["faults"], path);
+  } catch (const YAML::Exception& e) {
+    throw FromYaml(path, e);
+  }
   top.Finish();
   return faults;
 }
@@ -405,7 +430,12 @@ std::string ScenarioDigest(const std::string& text) {
 
 ScenarioConfig LoadScenarioFile(const std::string& path) {
   const YAML::Node root = LoadYamlFile(path, "scenario file");
-  ScenarioConfig c = Parse(root, path, true);
+  ScenarioConfig c;
+  try {
+    c = Parse(root, path, true);
+  } catch (const YAML::Exception& e) {
+    throw FromYaml(path, e);
+  }
   std::ifstream in(path, std::ios::binary);
   std::ostringstream text;
   text << in.rdbuf();
@@ -415,7 +445,12 @@ ScenarioConfig LoadScenarioFile(const std::string& path) {
 
 ScenarioConfig LoadScenarioText(const std::string& yaml, const std::string& source) {
   const YAML::Node root = LoadYamlText(yaml, source);
-  ScenarioConfig c = Parse(root, source, false);
+  ScenarioConfig c;
+  try {
+    c = Parse(root, source, false);
+  } catch (const YAML::Exception& e) {
+    throw FromYaml(source, e);
+  }
   c.digest = ScenarioDigest(yaml);
   return c;
 }

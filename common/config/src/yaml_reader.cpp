@@ -1,6 +1,8 @@
 #include "yaml_reader.hpp"
 
 #include <cmath>
+#include <filesystem>
+#include <map>
 #include <sstream>
 
 #include "shipland/config/scenario_config.hpp"
@@ -38,22 +40,43 @@ ConfigError NotYaml(const std::string& source, const YAML::ParserException& e) {
 }
 }  // namespace
 
+void CheckSize(const std::string& source, std::uintmax_t bytes) {
+  if (bytes > kMaxYamlBytes) {
+    throw ConfigError(source + ": " + std::to_string(bytes) + " bytes is not allowed: at most " +
+                      std::to_string(kMaxYamlBytes) + " bytes (1 MiB)");
+  }
+}
+
 YAML::Node LoadYamlFile(const std::string& path, const std::string& what) {
+  std::error_code ec;
+  const std::uintmax_t bytes = std::filesystem::file_size(path, ec);
+  if (!ec) CheckSize(path, bytes);
   try {
     return YAML::LoadFile(path);
   } catch (const YAML::BadFile&) {
     throw ConfigError(path + ": cannot open the " + what);
   } catch (const YAML::ParserException& e) {
     throw NotYaml(path, e);
+  } catch (const YAML::Exception& e) {
+    throw ConfigError(path + ": cannot read the " + what + ": " + e.msg);
   }
 }
 
 YAML::Node LoadYamlText(const std::string& yaml, const std::string& source) {
+  CheckSize(source, yaml.size());
   try {
     return YAML::Load(yaml);
   } catch (const YAML::ParserException& e) {
     throw NotYaml(source, e);
+  } catch (const YAML::Exception& e) {
+    throw ConfigError(source + ": cannot read it: " + e.msg);
   }
+}
+
+ConfigError FromYaml(const std::string& source, const YAML::Exception& e) {
+  if (e.mark.line < 0) return ConfigError(source + ": " + e.msg);
+  return ConfigError(source + ":" + std::to_string(e.mark.line + 1) + ":" +
+                     std::to_string(e.mark.column + 1) + ": " + e.msg);
 }
 
 std::string Where(const std::string& file, const YAML::Node& n) {
@@ -67,6 +90,23 @@ MapReader::MapReader(const YAML::Node& node, std::string path, const std::string
   if (!node_.IsMap()) {
     throw ConfigError(Where(file_, node_) + ": " + (path_.empty() ? "the document" : path_) +
                       ": expected a mapping of keys to values");
+  }
+  // Every key a plain name, each once: yaml-cpp keeps a repeated key's pairs and a lookup
+  // finds the first, so the second would never be checked (or the first never used).
+  std::map<std::string, int> first_line;
+  for (auto it = node_.begin(); it != node_.end(); ++it) {
+    const YAML::Node& key = it->first;
+    if (!key.IsScalar()) {
+      const char* what = key.IsSequence() ? "a list" : key.IsMap() ? "a mapping" : "empty";
+      throw ConfigError(Where(file_, key) + ": " + (path_.empty() ? "the document" : path_) +
+                        ": a key is " + what + "; a key must be a plain name");
+    }
+    const auto [at, added] = first_line.emplace(key.Scalar(), key.Mark().line + 1);
+    if (!added) {
+      throw ConfigError(Where(file_, key) + ": " + KeyPath(key.Scalar()) +
+                        ": given twice (first at line " + std::to_string(at->second) +
+                        "); each key may appear once");
+    }
   }
 }
 
@@ -160,7 +200,7 @@ bool MapReader::Bool(const std::string& key) {
 
 void MapReader::Finish() const {
   for (auto it = node_.begin(); it != node_.end(); ++it) {
-    const std::string key = it->first.as<std::string>();
+    const std::string key = it->first.Scalar();  // a scalar: the constructor checked
     if (read_.count(key) == 0) {
       std::string known;
       for (const auto& k : read_) known += (known.empty() ? "" : ", ") + k;

@@ -5,9 +5,12 @@
 #include <yaml-cpp/yaml.h>
 
 #include <Eigen/Core>
+#include <cstdint>
 #include <functional>
 #include <set>
 #include <string>
+
+#include "shipland/config/scenario_config.hpp"
 
 namespace shipland::config {
 
@@ -53,8 +56,13 @@ class MapReader {
 
 // A YAML document from a file or a text; throws ConfigError naming the file ("cannot open the
 // <what>") or the line and column where the YAML is not valid.
+// A YAML file or text larger than this is refused before it is parsed.
+inline constexpr std::uintmax_t kMaxYamlBytes = 1u << 20;
 YAML::Node LoadYamlFile(const std::string& path, const std::string& what);
 YAML::Node LoadYamlText(const std::string& yaml, const std::string& source);
+// A yaml-cpp exception that got past the readers (a conversion of a node the reader did not
+// expect) as a ConfigError at its place in source.
+ConfigError FromYaml(const std::string& source, const YAML::Exception& e);
 
 // Location prefix "file:line:column" of a node (1-based), or "file" when unknown.
 std::string Where(const std::string& file, const YAML::Node& n);

@@ -6,8 +6,10 @@
 #include <condition_variable>
 #include <cstdio>
 #include <cstdlib>
+#include <exception>
 #include <memory>
 #include <mutex>
+#include <new>
 #include <thread>
 
 namespace shipland::dds {
@@ -59,6 +61,34 @@ bool TearDownWithin(const std::string& what, double bound_s, std::function<void(
       "is already written)",
       what, bound_s);
   return false;
+}
+
+namespace {
+std::string g_program = "shipland";
+
+[[noreturn]] void LastResort() {
+  std::string what = "an unknown exception";
+  if (const std::exception_ptr e = std::current_exception()) {
+    try {
+      std::rethrow_exception(e);
+    } catch (const std::bad_alloc&) {
+      what = "out of memory (std::bad_alloc)";
+    } catch (const std::exception& x) {
+      what = x.what();
+    } catch (...) {
+    }
+  } else {
+    what = "std::terminate without an exception";
+  }
+  std::fprintf(stderr, "%s: internal error: %s (uncaught; please report it)\n", g_program.c_str(),
+               what.c_str());
+  ExitNow(1);
+}
+}  // namespace
+
+void InstallLastResort(const std::string& program) {
+  g_program = program;
+  std::set_terminate(LastResort);
 }
 
 void ExitNow(int code) {

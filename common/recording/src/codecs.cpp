@@ -1,5 +1,7 @@
 #include "shipland/recording/codecs.hpp"
 
+#include <cmath>
+#include <limits>
 #include <type_traits>
 
 #include "shipland/dds/topics.hpp"
@@ -10,11 +12,29 @@ namespace {
 
 namespace topics = shipland::dds::topics;
 
+// A stored number as the field's type: integers and booleans from whatever a file holds (NaN,
+// 1e300) without an out-of-range conversion: NaN is 0, others are clamped to the type's range.
+template <typename T>
+T ToField(double v) {
+  if constexpr (std::is_floating_point_v<T>) {
+    return static_cast<T>(v);
+  } else if constexpr (std::is_same_v<T, bool>) {
+    return v != 0.0 && !std::isnan(v);
+  } else {
+    if (std::isnan(v)) return T{0};
+    constexpr double lo = static_cast<double>(std::numeric_limits<T>::min());
+    constexpr double hi = static_cast<double>(std::numeric_limits<T>::max());
+    if (v <= lo) return std::numeric_limits<T>::min();
+    if (v >= hi) return std::numeric_limits<T>::max();  // hi may round up past the maximum
+    return static_cast<T>(v);
+  }
+}
+
 // One double member: getter and setter through the generated accessors.
 #define SHIPLAND_SCALAR(T, member)                                                 \
   Field<T> {                                                                       \
 #member, [](const T& m) { return static_cast<double>(m.member()); },             \
-        [](T& m, double v) { m.member(static_cast<std::decay_t<decltype(m.member())>>(v)); } \
+        [](T& m, double v) { m.member(ToField<std::decay_t<decltype(m.member())>>(v)); } \
   }
 
 template <typename T, typename Get, typename Ref>
@@ -25,7 +45,7 @@ void AddArray(std::vector<Field<T>>& out, const std::string& name, std::size_t n
                            [get, i](const T& m) { return static_cast<double>(get(m)[i]); },
                            [ref, i](T& m, double v) {
                              auto& a = ref(m);
-                             a[i] = static_cast<std::decay_t<decltype(a[i])>>(v);
+                             a[i] = ToField<std::decay_t<decltype(a[i])>>(v);
                            }});
   }
 }

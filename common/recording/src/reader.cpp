@@ -1,5 +1,6 @@
 #include "shipland/recording/reader.hpp"
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <filesystem>
@@ -45,6 +46,10 @@ const std::vector<std::string>& SchemaTables() {
       LandingStatusCodec().table};
   return t;
 }
+
+// No run has a step beyond this (sim::kMaxControlSteps is far below): a larger seq in a file is
+// not a step, and arithmetic on it cannot overflow.
+constexpr std::int64_t kMaxSeq = std::int64_t{1} << 62;
 
 bool IsStepTable(const std::string& table) {
   const auto& t = SchemaTables();
@@ -115,7 +120,7 @@ std::map<std::int64_t, Sample> RecordingReader::Samples(
   std::map<std::int64_t, Sample> out;
   while (s.Step()) {
     const std::int64_t seq = s.Int(0);
-    if (out.count(seq)) continue;
+    if (seq < 0 || seq > kMaxSeq || out.count(seq)) continue;  // not a step of any run
     Sample m;
     m.stamp().seq(static_cast<std::uint64_t>(seq));
     m.stamp().sim_time_s(s.Double(1));
@@ -170,14 +175,30 @@ std::vector<StatusRow> RecordingReader::ComponentStatuses() const {
     r.offered_deadline_missed = integer("offered_deadline_missed");
     const auto cpu = col.find("cpu_time_s");
     r.cpu_time_s = cpu == col.end() ? 0.0 : s.Double(cpu->second);
-    const std::string inputs = text("inputs");
-    r.inputs = inputs.empty() ? nlohmann::json::array() : nlohmann::json::parse(inputs);
     r.scenario_digest = text("scenario_digest");
-    const std::string figures = text("figures");
-    if (!figures.empty())
-      r.figures = nlohmann::json::parse(figures).get<std::map<std::string, double>>();
-    const std::string outputs = text("outputs");
-    if (!outputs.empty()) r.outputs = nlohmann::json::parse(outputs);
+    // The JSON columns as the recorder wrote them; anything else is refused, not trusted.
+    try {
+      const std::string inputs = text("inputs");
+      r.inputs = inputs.empty() ? nlohmann::json::array() : nlohmann::json::parse(inputs);
+      const std::string figures = text("figures");
+      if (!figures.empty())
+        r.figures = nlohmann::json::parse(figures).get<std::map<std::string, double>>();
+      const std::string outputs = text("outputs");
+      if (!outputs.empty()) r.outputs = nlohmann::json::parse(outputs);
+      if (!r.inputs.is_array() || !r.outputs.is_array()) {
+        throw RecordingError("inputs and outputs must be JSON lists");
+      }
+      for (const auto& o : r.outputs) {
+        if (!o.is_object() || !o.value("topic", nlohmann::json("")).is_string() ||
+            !o.value("published", nlohmann::json(0)).is_number_integer() ||
+            !o.value("last_seq", nlohmann::json(0)).is_number_integer()) {
+          throw RecordingError("an output is not {topic, published, last_seq}");
+        }
+      }
+    } catch (const std::exception& e) {
+      throw RecordingError(path_ + ": component_status row " + std::to_string(out.size() + 1) +
+                           " of " + r.component + ": not as the recorder writes it: " + e.what());
+    }
     out.push_back(std::move(r));
   }
   return out;
@@ -286,7 +307,7 @@ std::vector<TopicCoverage> RecordingReader::Coverage() const {
     std::int64_t expect = 0;
     while (seqs.Step()) {
       const std::int64_t k = seqs.Int(0);
-      if (k < 0) continue;
+      if (k < 0 || k > kMaxSeq) continue;  // not a step of any run
       if (k > expect) {
         c.missing += k - expect;
         if (c.ranges.size() < 10) c.ranges.emplace_back(expect, k - 1);
@@ -297,8 +318,8 @@ std::vector<TopicCoverage> RecordingReader::Coverage() const {
     }
     const auto w = written.find(t.topic);
     if (w != written.end()) {
-      c.published = w->second.first;
-      c.writer_last_seq = w->second.second;
+      c.published = std::clamp<std::int64_t>(w->second.first, 0, kMaxSeq);
+      c.writer_last_seq = std::clamp<std::int64_t>(w->second.second, -1, kMaxSeq);
     }
     const auto r = refused.find(t.table);
     if (r != refused.end()) c.refused = r->second;

@@ -1,5 +1,6 @@
 #include <cmath>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <functional>
 #include <sstream>
@@ -39,21 +40,24 @@ struct QuantitySpec {
   const char* name;
   std::vector<Unit> units;
   bool required;
+  // |value| in SI units at most this: the defaults of failsafe.envelope (sim/failsafe.hpp),
+  // beyond which every reader refuses a VesselState anyway; for t, a 30-year log.
+  double max_abs;
 };
 
 const std::vector<QuantitySpec>& Specs() {
   static const std::vector<QuantitySpec> s = {
-      {"t", {{"s", 1.0}}, true},
-      {"x", {{"m", 1.0}, {"ft", kFt}}, false},
-      {"y", {{"m", 1.0}, {"ft", kFt}}, false},
-      {"heave", {{"m", 1.0}, {"ft", kFt}}, true},
-      {"heading", {{"rad", 1.0}, {"deg", kDeg}}, true},
-      {"surge", {{"mps", 1.0}, {"ftps", kFt}, {"kn", kKnot}}, true},
-      {"sway", {{"mps", 1.0}, {"ftps", kFt}, {"kn", kKnot}}, true},
-      {"heave_rate", {{"mps", 1.0}, {"ftps", kFt}}, false},
-      {"yaw_rate", {{"radps", 1.0}, {"degps", kDeg}}, false},
-      {"heave_acc", {{"mps2", 1.0}, {"ftps2", kFt}}, false},
-      {"yaw_acc", {{"radps2", 1.0}, {"degps2", kDeg}}, false},
+      {"t", {{"s", 1.0}}, true, 1.0e9},
+      {"x", {{"m", 1.0}, {"ft", kFt}}, false, 1.0e4},
+      {"y", {{"m", 1.0}, {"ft", kFt}}, false, 1.0e4},
+      {"heave", {{"m", 1.0}, {"ft", kFt}}, true, 30.0},
+      {"heading", {{"rad", 1.0}, {"deg", kDeg}}, true, 1.0e4},
+      {"surge", {{"mps", 1.0}, {"ftps", kFt}, {"kn", kKnot}}, true, 100.0},
+      {"sway", {{"mps", 1.0}, {"ftps", kFt}, {"kn", kKnot}}, true, 100.0},
+      {"heave_rate", {{"mps", 1.0}, {"ftps", kFt}}, false, 100.0},
+      {"yaw_rate", {{"radps", 1.0}, {"degps", kDeg}}, false, 50.0},
+      {"heave_acc", {{"mps2", 1.0}, {"ftps2", kFt}}, false, 1.0e3},
+      {"yaw_acc", {{"radps2", 1.0}, {"degps2", kDeg}}, false, 1.0e3},
   };
   return s;
 }
@@ -161,6 +165,7 @@ MotionStream ParseMotionCsv(const std::string& text, const std::string& source,
   }
 
   std::vector<std::vector<double>> v(kCount);
+  std::vector<std::size_t> row_line;  // the file line of each data row
   while (std::getline(in, line)) {
     ++line_no;
     if (Trim(line).empty()) continue;
@@ -182,7 +187,19 @@ MotionStream ParseMotionCsv(const std::string& text, const std::string& source,
       }
       if (!std::isfinite(x))
         throw StreamError(col + ": " + cell + " is not allowed: must be finite");
-      v[q].push_back(x * scale[q]);
+      const double si = x * scale[q];
+      if (!(std::abs(si) <= specs[q].max_abs)) {
+        std::ostringstream msg;
+        msg << col << ": " << cell << " is not allowed: |" << specs[q].name << "| must be at most "
+            << specs[q].max_abs << " " << specs[q].units[0].name << " (failsafe.envelope)";
+        throw StreamError(msg.str());
+      }
+      v[q].push_back(si);
+    }
+    row_line.push_back(line_no);
+    if (row_line.size() > kMaxRows) {
+      throw StreamError(at + ": more than " + std::to_string(kMaxRows) +
+                        " data rows are not allowed");
     }
     const auto& t = v[kT];
     const std::size_t n = t.size();
@@ -209,17 +226,22 @@ MotionStream ParseMotionCsv(const std::string& text, const std::string& source,
   s.source = source;
   const auto& t = v[kT];
   const std::size_t n = t.size();
-  // Unwrap the heading across +-pi.
+  // Unwrap the heading across +-pi: each step between rows taken as the one within +-pi, the
+  // whole turns carried on (one pass; the values are bounded, so the turns are few).
   std::vector<double> psi = v[kHeading];
   int wraps = 0;
+  double turns = 0.0;
   for (std::size_t i = 1; i < n; ++i) {
-    double d = psi[i] - psi[i - 1];
-    double k = 0.0;
-    while (d + k > kPi) k -= 2 * kPi;
-    while (d + k < -kPi) k += 2 * kPi;
-    if (k != 0.0) {
-      ++wraps;
-      for (std::size_t j = i; j < n; ++j) psi[j] += k;
+    const double d = v[kHeading][i] - v[kHeading][i - 1];
+    const double k = -2 * kPi * std::round(d / (2 * kPi));
+    if (k != 0.0) ++wraps;
+    turns += k;
+    psi[i] = v[kHeading][i] + turns;
+    if (!(std::abs(psi[i]) <= specs[kHeading].max_abs)) {
+      throw StreamError(source + ":" + std::to_string(row_line[i]) + ": column " +
+                        std::to_string(column_of[kHeading] + 1) +
+                        ": the heading unwrapped across +-pi reaches " + std::to_string(psi[i]) +
+                        " rad; at most 10000 rad is allowed (failsafe.envelope)");
     }
   }
   if (wraps > 0)
@@ -237,6 +259,19 @@ MotionStream ParseMotionCsv(const std::string& text, const std::string& source,
   derive(kYawRate, psi, "heading");
   derive(kHeaveAcc, v[kHeaveRate], "heave rate");
   derive(kYawAcc, v[kYawRate], "yaw rate");
+  // A derived rate or acceleration inside the envelope too (a jump in heave between two rows
+  // 1 ms apart is a heave rate no reader accepts).
+  for (const Quantity q : {kHeaveRate, kYawRate, kHeaveAcc, kYawAcc}) {
+    if (column_of[q] >= 0) continue;
+    for (std::size_t i = 0; i < n; ++i) {
+      if (std::abs(v[q][i]) <= specs[q].max_abs) continue;
+      std::ostringstream msg;
+      msg << source << ":" << row_line[i] << ": " << specs[q].name << " derived here is " << v[q][i]
+          << " " << specs[q].units[0].name << "; at most " << specs[q].max_abs
+          << " is allowed (failsafe.envelope): the log jumps";
+      throw StreamError(msg.str());
+    }
+  }
   s.samples.resize(n);
   for (std::size_t i = 0; i < n; ++i) {
     MotionSample& m = s.samples[i];
@@ -256,6 +291,12 @@ MotionStream ParseMotionCsv(const std::string& text, const std::string& source,
 }
 
 MotionStream LoadMotionCsv(const std::string& path, const CsvOptions& options) {
+  std::error_code ec;
+  const std::uintmax_t bytes = std::filesystem::file_size(path, ec);
+  if (!ec && bytes > kMaxCsvBytes) {
+    throw StreamError(path + ": " + std::to_string(bytes) + " bytes is not allowed: at most " +
+                      std::to_string(kMaxCsvBytes) + " bytes (1 GiB)");
+  }
   std::ifstream in(path);
   if (!in) throw StreamError(path + ": cannot open the motion log");
   std::stringstream text;

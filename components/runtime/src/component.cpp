@@ -373,6 +373,7 @@ void Component::Finish() {
 int RunComponent(int argc, char** argv, const std::string& name,
                  const std::function<int(Component&)>& body,
                  const std::function<void(CLI::App&)>& add_options) {
+  dds::InstallLastResort(name);
   const sim::topology::RoleSpec& role = sim::topology::Role(name);
   CLI::App app{std::string(role.side) == "ship" ? std::string("Ship side: ") + role.summary
                                                 : std::string("Air side: ") + role.summary,
@@ -427,6 +428,9 @@ int RunComponent(int argc, char** argv, const std::string& name,
   } catch (const config::ConfigError& e) {
     spdlog::error("{}", e.what());
     return 2;
+  } catch (const std::bad_alloc&) {
+    spdlog::error("out of memory");
+    return 1;
   } catch (const std::exception& e) {
     spdlog::error("{}", e.what());
     return 1;

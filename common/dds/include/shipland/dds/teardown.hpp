@@ -25,4 +25,9 @@ bool TearDownWithin(const std::string& what, double bound_s, std::function<void(
 // Flushes the logs and ends the process with code, without destructors or atexit handlers.
 [[noreturn]] void ExitNow(int code);
 
+// The last resort of every shipland process: an exception that escapes everything (on a thread
+// of the middleware, in a destructor) ends it with one line naming program and what was thrown,
+// and exit code 1, instead of "terminate called ..." and an abort.
+void InstallLastResort(const std::string& program);
+
 }  // namespace shipland::dds

@@ -17,6 +17,8 @@
 // average over derive_window_s. Headings are unwrapped across +-pi on load.
 #pragma once
 
+#include <cstddef>
+#include <cstdint>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -49,6 +51,10 @@ struct MotionStream {
   double start_s() const { return samples.front().t_s; }
   double end_s() const { return samples.back().t_s; }
 };
+
+// Sizes a motion log may have: a longer file or more rows are refused before they are held.
+inline constexpr std::uintmax_t kMaxCsvBytes = std::uintmax_t{1} << 30;
+inline constexpr std::size_t kMaxRows = 20'000'000;  // 5.5 h at 1 kHz
 
 struct CsvOptions {
   double max_gap_s = 1.0;         // a longer step between two rows is refused

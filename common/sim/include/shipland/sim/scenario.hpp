@@ -12,6 +12,11 @@
 
 namespace shipland::sim {
 
+// The largest run a scenario may ask for: a run keeps one row per control step and topic (the
+// recording, trajectory.csv), and 10^7 steps is 2.8 h at 1 kHz, a few GB of recording.
+inline constexpr std::int64_t kMaxControlSteps = 10'000'000;
+inline constexpr std::int64_t kMaxPlantSubsteps = 1000;  // plant steps per control step
+
 // What the paper leaves open (docs/modelling.md M9).
 struct SimulationSettings {
   double horizon_s = 60.0;
