@@ -13,5 +13,16 @@ expect 0 "Usage" -- "$shipland" --help
 expect 0 "--out" -- "$shipland" sim --help
 expect 0 "dir" -- "$shipland" plot --help
 expect 106 "A subcommand is required" -- "$shipland"
+# Hostile files (the findings of fuzzing, tests/fuzz/regressions/): one line naming the file and
+# line, exit 2, from every command that reads them; never "terminate called" or an abort.
+fuzz=$(dirname "$0")/../fuzz/regressions
+for cmd in sim launch; do
+  expect 2 "key_is_a_list.yaml:1:1: the document: a key is a list" -- "$shipland" $cmd "$fuzz/scenario/key_is_a_list.yaml" --out "$work/o"
+  expect 2 "duplicate_key.yaml:16:3: quadrotor.mass_kg: given twice (first at line 15 as .2.0., here as .-5.0.)" -- "$shipland" $cmd "$fuzz/scenario/duplicate_key.yaml" --out "$work/o"
+  expect 2 "horizon_1e12.yaml:.*at most 10000000" -- "$shipland" $cmd "$fuzz/scenario/horizon_1e12.yaml" --out "$work/o"
+done
+expect 2 "key_is_a_mapping.yaml:1:1: the document: a key is a mapping" -- "$shipland" launch "$config" --deploy "$fuzz/deployment/key_is_a_mapping.yaml" --host ship --out "$work/o"
+expect 2 "duplicate_key.yaml:.*transport: given twice" -- "$shipland" launch "$config" --deploy "$fuzz/deployment/duplicate_key.yaml" --host ship --out "$work/o"
+if grep -rq "terminate called" "$work" 2>/dev/null; then echo "FAILED: an abort reached the user"; expect_failed=1; fi
 [ "$expect_failed" -eq 0 ] && echo "errors are clear"
 exit "$expect_failed"

@@ -19,7 +19,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     return 0;
   }
   if (s.samples.empty()) std::abort();  // a stream without samples must have been refused
-  for (const auto interpolation : {replay::Interpolation::kLinear, replay::Interpolation::kHermite}) {
+  for (const auto interpolation :
+       {replay::Interpolation::kLinear, replay::Interpolation::kHermite}) {
     const replay::MotionPlayer player(s, interpolation, replay::EndPolicy::kLoop);
     const double t0 = s.samples.front().t_s, t1 = s.samples.back().t_s;
     for (int i = 0; i <= 16; ++i) {

@@ -18,12 +18,13 @@ namespace fs = std::filesystem;
 namespace recording = shipland::recording;
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  static const fs::path dir = fs::temp_directory_path() / ("shipland-fuzz-rec-" + std::to_string(getpid()));
+  static const fs::path dir =
+      fs::temp_directory_path() / ("shipland-fuzz-rec-" + std::to_string(getpid()));
   fs::remove_all(dir);
   fs::create_directories(dir / "box");
   const fs::path file = dir / "box" / "recording.sqlite";
-  std::ofstream(file, std::ios::binary).write(reinterpret_cast<const char*>(data),
-                                              static_cast<std::streamsize>(size));
+  std::ofstream(file, std::ios::binary)
+      .write(reinterpret_cast<const char*>(data), static_cast<std::streamsize>(size));
   try {
     const recording::RecordingReader rec(file.string());
     (void)rec.CountSamples();

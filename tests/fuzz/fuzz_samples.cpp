@@ -9,6 +9,7 @@
 
 #include "ShiplandTypesPubSubTypes.h"
 #include "shipland/config/scenario_config.hpp"
+#include "shipland/dds/hardened_type.hpp"
 #include "shipland/dds/validation.hpp"
 #include "shipland/recording/codecs.hpp"
 
@@ -25,7 +26,8 @@ const shipland::sim::Scenario& Scenario() {
 
 template <typename PubSubType, typename Sample = typename PubSubType::type>
 void Check(const std::uint8_t* data, std::size_t size, const recording::Codec<Sample>* codec) {
-  PubSubType type;
+  if (size == 0) return;
+  sdds::HardenedType<PubSubType> type;  // what every participant registers
   eprosima::fastrtps::rtps::SerializedPayload_t payload(static_cast<std::uint32_t>(size));
   std::memcpy(payload.data, data, size);
   payload.length = static_cast<std::uint32_t>(size);
@@ -55,17 +57,33 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const std::uint8_t* p = data + 1;
   const std::size_t n = size - 1;
   switch (data[0] % 9) {
-    case 0: Check<msg::VesselStatePubSubType>(p, n, &recording::VesselStateCodec()); break;
-    case 1: Check<msg::VesselTruthPubSubType>(p, n, &recording::VesselTruthCodec()); break;
-    case 2: Check<msg::QuadrotorStatePubSubType>(p, n, &recording::QuadrotorStateCodec()); break;
-    case 3: Check<msg::QuadrotorTruthPubSubType>(p, n, &recording::QuadrotorTruthCodec()); break;
+    case 0:
+      Check<msg::VesselStatePubSubType>(p, n, &recording::VesselStateCodec());
+      break;
+    case 1:
+      Check<msg::VesselTruthPubSubType>(p, n, &recording::VesselTruthCodec());
+      break;
+    case 2:
+      Check<msg::QuadrotorStatePubSubType>(p, n, &recording::QuadrotorStateCodec());
+      break;
+    case 3:
+      Check<msg::QuadrotorTruthPubSubType>(p, n, &recording::QuadrotorTruthCodec());
+      break;
     case 4:
       Check<msg::DisturbanceEstimatePubSubType>(p, n, &recording::DisturbanceEstimateCodec());
       break;
-    case 5: Check<msg::ControlCommandPubSubType>(p, n, &recording::ControlCommandCodec()); break;
-    case 6: Check<msg::LandingStatusPubSubType>(p, n, &recording::LandingStatusCodec()); break;
-    case 7: Check<msg::ComponentStatusPubSubType, msg::ComponentStatus>(p, n, nullptr); break;
-    default: Check<msg::FaultEventPubSubType, msg::FaultEvent>(p, n, nullptr); break;
+    case 5:
+      Check<msg::ControlCommandPubSubType>(p, n, &recording::ControlCommandCodec());
+      break;
+    case 6:
+      Check<msg::LandingStatusPubSubType>(p, n, &recording::LandingStatusCodec());
+      break;
+    case 7:
+      Check<msg::ComponentStatusPubSubType, msg::ComponentStatus>(p, n, nullptr);
+      break;
+    default:
+      Check<msg::FaultEventPubSubType, msg::FaultEvent>(p, n, nullptr);
+      break;
   }
   return 0;
 }

@@ -120,9 +120,10 @@ expect() {
   fi
 }
 
-# udp_only_manifest PAPER OUT: deploy/local.yaml with transport udp (no shared memory). The freeze tests use it: with the shared-memory transport a peer of a SIGSTOPped
-# process was seen to abort ("boost::interprocess ... owner died"), which is the transport's
-# own problem; these tests are about what the launch and the monitor see of a frozen component.
+# udp_only_manifest PAPER OUT: deploy/local.yaml with transport udp (no shared memory). The
+# freeze tests use it: with the shared-memory transport a peer of a SIGSTOPped process was seen
+# to abort ("boost::interprocess ... owner died"), which is the transport's own problem; these
+# tests are about what the launch and the monitor see of a frozen component.
 udp_only_manifest() {
   sed 's/^transport: shm+udp.*/transport: udp/' "$(dirname "$1")/../deploy/local.yaml" > "$2"
   grep -q '^transport: udp' "$2" || fail "could not make $2 UDP only"

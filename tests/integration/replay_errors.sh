@@ -18,6 +18,11 @@ check() {  # check CSV PATTERN
 }
 check "$work/repeat.csv" "repeat.csv:4: column 1 't_s': 0.1 repeats the previous row's time"
 check "$work/unit.csv" "unit.csv:1: column 2 'heave_in': unit 'in' is not declared"
+# Values no reader accepts (fuzzing found a 1e12 heading looping for ever and a 1e308 heave
+# flying NaN): refused with file, line and column.
+fuzz=$(dirname "$0")/../fuzz/regressions/motion_csv
+check "$fuzz/heading_1e12.csv" "heading_1e12.csv:3: column 3 'heading_rad': 1e12 is not allowed: |heading| must be at most 10000 rad"
+check "$fuzz/heave_1e308.csv" "heave_1e308.csv:3: column 2 'heave_m': 1e308 is not allowed: |heave| must be at most 30 m"
 # Through `shipland launch`, the user sees the same line from the launch itself, not only in
 # logs/vessel_motion.log.
 status=0

@@ -161,8 +161,11 @@ TEST(Config, ADuplicateKeyIsRefusedNamingBothLines) {
   };
   const int first = line("mass_kg: 2.0"), second = line("mass_kg: -5.0");
   EXPECT_EQ(msg.rfind("bad.yaml:" + std::to_string(second) + ":", 0), 0u) << msg;
-  EXPECT_NE(msg.find("first at line " + std::to_string(first) + ")"), std::string::npos) << msg;
-  ExpectRefused("seed: 1\nseed: 2\n", {"bad.yaml:2:1", "seed: given twice (first at line 1)"});
+  EXPECT_NE(msg.find("first at line " + std::to_string(first) + " as '2.0', here as '-5.0')"),
+            std::string::npos)
+      << msg;
+  ExpectRefused("seed: 1\nseed: 2\n",
+                {"bad.yaml:2:1", "seed: given twice (first at line 1 as '1', here as '2')"});
 }
 
 TEST(Config, SizesBeyondWhatARunCanHoldAreRefusedWithWhatIsAllowed) {

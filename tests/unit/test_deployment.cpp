@@ -86,7 +86,8 @@ TEST(Deployment, AComponentAssignedTwiceIsRefused) {
   const std::string e =
       ErrorOf(With("  recorder: air\n", "  recorder: air\n  vessel_motion: air\n"));
   ExpectContains(e, "bad.yaml:");
-  ExpectContains(e, "components.vessel_motion: assigned twice (to ship and to air)");
+  ExpectContains(e, "components.vessel_motion: given twice (first at line");
+  ExpectContains(e, "as 'ship', here as 'air'); each key may appear once");
 }
 
 TEST(Deployment, AComponentNotAssignedIsRefused) {

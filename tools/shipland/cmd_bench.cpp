@@ -459,7 +459,8 @@ int RunBench(const BenchOptions& o) {
     spdlog::error("bench: {}", e.what());
     return 1;
   }
-  std::ofstream((dir / "bench.json").string()) << result.dump(2) << "\n";
+  std::ofstream((dir / "bench.json").string())
+      << result.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) << "\n";
   PrintTable(result);
   spdlog::info("wrote {}", (dir / "bench.json").string());
   return 0;

@@ -86,7 +86,9 @@ int ExportRun(const launch::Plan& plan, const Display& show, double wall) {
     summary["faults"] = report["faults"];
     summary["refused"] = report["refused"];
     summary["vessel_lead_s"] = report["vessel_lead_s"];
-    std::ofstream(summary_path) << summary.dump(2) << '\n';
+    std::ofstream(summary_path) << summary.dump(2, ' ', false,
+                                                nlohmann::json::error_handler_t::replace)
+                                << '\n';
     std::istringstream lines(recording::FaultReportText(report));
     for (std::string line; std::getline(lines, line);) spdlog::warn("{}", line);
   } catch (const std::exception& e) {

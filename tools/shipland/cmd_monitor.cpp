@@ -50,7 +50,9 @@ int RunMonitor(const MonitorOptions& o) {
     const bool tty = isatty(STDOUT_FILENO) != 0 && !o.json;
     auto show = [&](const monitor::Snapshot& s) {
       if (o.json) {
-        std::cout << monitor::ToJson(s).dump() << std::endl;
+        std::cout << monitor::ToJson(s).dump(-1, ' ', false,
+                                             nlohmann::json::error_handler_t::replace)
+                  << std::endl;
       } else {
         if (tty && !o.once) std::cout << "\033[H\033[2J";
         std::cout << monitor::FormatTable(s, o.domain) << std::endl;

@@ -93,19 +93,26 @@ MapReader::MapReader(const YAML::Node& node, std::string path, const std::string
   }
   // Every key a plain name, each once: yaml-cpp keeps a repeated key's pairs and a lookup
   // finds the first, so the second would never be checked (or the first never used).
-  std::map<std::string, int> first_line;
+  std::map<std::string, std::pair<int, YAML::Node>> first;  // line and value of each key
   for (auto it = node_.begin(); it != node_.end(); ++it) {
-    const YAML::Node& key = it->first;
+    const YAML::Node key = it->first;  // a copy: the iterator's pair is a temporary
     if (!key.IsScalar()) {
       const char* what = key.IsSequence() ? "a list" : key.IsMap() ? "a mapping" : "empty";
       throw ConfigError(Where(file_, key) + ": " + (path_.empty() ? "the document" : path_) +
                         ": a key is " + what + "; a key must be a plain name");
     }
-    const auto [at, added] = first_line.emplace(key.Scalar(), key.Mark().line + 1);
+    const YAML::Node value = it->second;
+    const auto [at, added] =
+        first.emplace(key.Scalar(), std::make_pair(key.Mark().line + 1, value));
     if (!added) {
+      const YAML::Node& before = at->second.second;
+      const std::string values =
+          before.IsScalar() && value.IsScalar()
+              ? " as '" + before.Scalar() + "', here as '" + value.Scalar() + "'"
+              : "";
       throw ConfigError(Where(file_, key) + ": " + KeyPath(key.Scalar()) +
-                        ": given twice (first at line " + std::to_string(at->second) +
-                        "); each key may appear once");
+                        ": given twice (first at line " + std::to_string(at->second.first) +
+                        values + "); each key may appear once");
     }
   }
 }

@@ -51,7 +51,7 @@ nlohmann::json SummaryToJson(const sim::Summary& s, const sim::SummaryOptions& o
 void WriteJsonFile(const std::string& path, const nlohmann::json& j) {
   std::ofstream out(path);
   if (!out) throw std::runtime_error(path + ": cannot create");
-  out << j.dump(2) << '\n';
+  out << j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) << '\n';
   if (!out) throw std::runtime_error(path + ": write failed");
 }
 

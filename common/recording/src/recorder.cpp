@@ -37,6 +37,9 @@ namespace {
 
 namespace topics = shipland::dds::topics;
 
+// Text from the wire (a forged ComponentStatus) may not be UTF-8: replaced, never thrown on.
+constexpr auto kReplaceBadUtf8 = nlohmann::json::error_handler_t::replace;
+
 struct PendingRow {
   int table = 0;
   std::int64_t seq = 0, publish_system_ns = 0, publish_steady_ns = 0;
@@ -80,7 +83,7 @@ std::string InputsJson(const msg::ComponentStatus& s) {
                       {"refused", in.refused()},
                       {"last_refusal", in.last_refusal().to_string()}});
   }
-  return inputs.dump();
+  return inputs.dump(-1, ' ', false, kReplaceBadUtf8);
 }
 
 std::string OutputsJson(const msg::ComponentStatus& s) {
@@ -90,13 +93,13 @@ std::string OutputsJson(const msg::ComponentStatus& s) {
                        {"published", o.published()},
                        {"last_seq", o.last_seq()}});
   }
-  return outputs.dump();
+  return outputs.dump(-1, ' ', false, kReplaceBadUtf8);
 }
 
 std::string FiguresJson(const msg::ComponentStatus& s) {
   nlohmann::json figures = nlohmann::json::object();
   for (const auto& f : s.figures()) figures[f.name().to_string()] = f.value();
-  return figures.dump();
+  return figures.dump(-1, ' ', false, kReplaceBadUtf8);
 }
 
 std::string ReadText(const std::string& path) {
@@ -268,7 +271,7 @@ class Recorder {
     {
       Statement meta(*db_, "INSERT OR REPLACE INTO meta VALUES(?, ?)");
       const std::pair<std::string, std::string> rows[] = {
-          {"recorder_counts", counted.dump()},
+          {"recorder_counts", counted.dump(-1, ' ', false, kReplaceBadUtf8)},
           {"reached_end", result.reached_end ? "1" : "0"},
           {"closed_system_ns", std::to_string(dds::SystemNowNs())}};
       for (const auto& [k, v] : rows) {

@@ -8,6 +8,8 @@
 #include <fastdds/dds/subscriber/Subscriber.hpp>
 #include <fastdds/dds/topic/Topic.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
+
+#include "shipland/dds/hardened_type.hpp"
 #include <map>
 #include <mutex>
 #include <stdexcept>
@@ -39,7 +41,7 @@ class Participant {
     std::lock_guard<std::mutex> lock(mutex_);
     auto it = topics_.find(name);
     if (it != topics_.end()) return it->second;
-    eprosima::fastdds::dds::TypeSupport type(new PubSubType());
+    eprosima::fastdds::dds::TypeSupport type(new HardenedType<PubSubType>());
     return CreateTopic(name, type);
   }
 
