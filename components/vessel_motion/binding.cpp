@@ -28,9 +28,11 @@ void AddReplayOptions(CLI::App& app, ReplayOverrides& o) {
       ->check(CLI::ExistingFile);
   app.add_option("--rate", o.rate,
                  "realtime replay: stream seconds per run second (0.5, 2, ...; 0 = unpaced)")
-      ->check(CLI::NonNegativeNumber);
-  app.add_option("--start", o.start_s, "stream time at run time 0 (s)");
-  app.add_option("--end", o.end_s, "stream time where the stream ends (s)");
+      ->check(CLI::Range(0.0, 1.0e9));
+  app.add_option("--start", o.start_s, "stream time at run time 0 (s)")
+      ->check(CLI::Range(-1.0e9, 1.0e9));
+  app.add_option("--end", o.end_s, "stream time where the stream ends (s)")
+      ->check(CLI::Range(-1.0e9, 1.0e9));
   app.add_option("--interpolation", o.interpolation, "between samples")
       ->check(CLI::IsMember({"linear", "hermite"}));
   app.add_option("--at-end", o.end, "past the end of the stream")

@@ -19,7 +19,7 @@ fuzz=$(dirname "$0")/../fuzz/regressions
 for cmd in sim launch; do
   expect 2 "key_is_a_list.yaml:1:1: the document: a key is a list" -- "$shipland" $cmd "$fuzz/scenario/key_is_a_list.yaml" --out "$work/o"
   expect 2 "duplicate_key.yaml:16:3: quadrotor.mass_kg: given twice (first at line 15 as .2.0., here as .-5.0.)" -- "$shipland" $cmd "$fuzz/scenario/duplicate_key.yaml" --out "$work/o"
-  expect 2 "horizon_1e12.yaml:.*at most 10000000" -- "$shipland" $cmd "$fuzz/scenario/horizon_1e12.yaml" --out "$work/o"
+  expect 2 "horizon_1e12.yaml:4:14: simulation.horizon_s: 1.0e12 is not allowed: .*at most 1e9 s" -- "$shipland" $cmd "$fuzz/scenario/horizon_1e12.yaml" --out "$work/o"
 done
 expect 2 "key_is_a_mapping.yaml:1:1: the document: a key is a mapping" -- "$shipland" launch "$config" --deploy "$fuzz/deployment/key_is_a_mapping.yaml" --host ship --out "$work/o"
 expect 2 "duplicate_key.yaml:.*transport: given twice" -- "$shipland" launch "$config" --deploy "$fuzz/deployment/duplicate_key.yaml" --host ship --out "$work/o"

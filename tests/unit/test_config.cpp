@@ -169,11 +169,16 @@ TEST(Config, ADuplicateKeyIsRefusedNamingBothLines) {
 }
 
 TEST(Config, SizesBeyondWhatARunCanHoldAreRefusedWithWhatIsAllowed) {
-  ExpectRefused(With("horizon_s: 60.0", "horizon_s: 1.0e12"),
-                {"simulation.horizon_s", "1e+12 is not allowed", "at most 10000000"});
-  ExpectRefused(With("horizon_s: 60.0", "horizon_s: 1.0e308"), {"at most 10000000"});
+  ExpectRefused(With("horizon_s: 60.0", "horizon_s: 1.0e5"),
+                {"simulation.horizon_s", "100000 is not allowed", "1e+08 steps, at most 10000000"});
+  ExpectRefused(With("horizon_s: 60.0", "horizon_s: 1.0e12"), {"at most 1e9 s"});
   ExpectRefused(With("plant_dt_s: 0.001", "plant_dt_s: 1.0e-300"),
                 {"simulation.plant_dt_s", "at most 1000 plant steps per control step"});
+  // Times end in clocks and timers that count nanoseconds in 64 bits.
+  ExpectRefused(With("horizon_s: 60.0", "horizon_s: 1.0e300"),
+                {"simulation.horizon_s", "at most 1e9 s"});
+  ExpectRefused(With("startup_timeout_s: 10.0", "startup_timeout_s: 1.0e300"),
+                {"timing.startup_timeout_s", "at most 1e9 s"});
   // A text over 1 MiB is refused before it is parsed.
   const std::string big = PaperText() + "# " + std::string(1u << 20, 'x') + "\n";
   const std::string msg = ErrorOf(big);

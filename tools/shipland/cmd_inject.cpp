@@ -228,22 +228,22 @@ Action AddInjectCommand(CLI::App& app) {
   sub->add_option("--mode", o->mode, "the run's timing mode (its QoS profiles)")
       ->check(CLI::IsMember({"lockstep", "realtime"}));
   sub->add_option("--duration", o->duration_s, "publish at the control rate for this long (s)")
-      ->check(CLI::PositiveNumber);
+      ->check(CLI::Range(1.0e-9, 1.0e9));
   sub->add_option("--count", o->count, "publish this many samples (default 1)")
-      ->check(CLI::PositiveNumber);
+      ->check(CLI::Range(1.0e-9, 1.0e9));
   sub->add_option("--seq", o->seq, "the seq of every sample, instead of following the topic");
   sub->add_option("--set", o->sets, "FIELD=VALUE (a recording column name; nan allowed)");
   sub->add_option("--readers", o->readers,
                   "readers to wait for before publishing (default: the topology's readers of the "
                   "topic; add 1 for a recorder)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(CLI::Range(0.0, 1.0e9));
   sub->add_option("--settle", o->settle_s,
                   "seconds to wait after they matched, so that they have matched this writer too")
       ->capture_default_str()
-      ->check(CLI::NonNegativeNumber);
+      ->check(CLI::Range(0.0, 1.0e9));
   sub->add_option("--wait", o->wait_s, "seconds to wait for a sample to follow")
       ->capture_default_str()
-      ->check(CLI::PositiveNumber);
+      ->check(CLI::Range(1.0e-9, 1.0e9));
   return [o] { return RunInject(*o); };
 }
 

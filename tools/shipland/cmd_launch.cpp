@@ -213,7 +213,7 @@ Action AddLaunchCommand(CLI::App& app) {
                   "seconds without ComponentStatus after which a live component counts as "
                   "stopped")
       ->capture_default_str()
-      ->check(CLI::PositiveNumber);
+      ->check(CLI::Range(1.0e-9, 1.0e9));
   sub->add_option("--vessel-replay", o->vessel_replay,
                   "replay this shipland recording (.sqlite) or CSV motion log as the vessel's "
                   "motion (overrides vessel.source)")
@@ -221,9 +221,11 @@ Action AddLaunchCommand(CLI::App& app) {
   sub->add_option("--rate", o->rate,
                   "realtime replay: stream seconds per run second (0.5, 2, ...; 0 = as fast as "
                   "possible)")
-      ->check(CLI::NonNegativeNumber);
-  sub->add_option("--start", o->start_s, "replay: stream time at run time 0 (s)");
-  sub->add_option("--end", o->end_s, "replay: stream time where the stream ends (s)");
+      ->check(CLI::Range(0.0, 1.0e9));
+  sub->add_option("--start", o->start_s, "replay: stream time at run time 0 (s)")
+      ->check(CLI::Range(-1.0e9, 1.0e9));
+  sub->add_option("--end", o->end_s, "replay: stream time where the stream ends (s)")
+      ->check(CLI::Range(-1.0e9, 1.0e9));
   sub->add_flag("--loop", o->loop, "replay: start the stream again at its end");
   sub->add_option("--deploy", o->deploy,
                   "deployment manifest (deploy/local.yaml, deploy/ship-air.yaml): which host runs "
@@ -236,7 +238,7 @@ Action AddLaunchCommand(CLI::App& app) {
                   "with --deploy: seconds to wait for the components of the other hosts "
                   "(default: the manifest's peer_timeout_s, else 60)")
       ->needs("--deploy")
-      ->check(CLI::PositiveNumber);
+      ->check(CLI::Range(1.0e-9, 1.0e9));
   sub->add_option("--faults", o->faults_file,
                   "a fault schedule to apply (YAML with faults:, see docs/failsafe.md), beside "
                   "the scenario's faults:; realtime only")

@@ -106,9 +106,9 @@ Action AddMonitorCommand(CLI::App& app) {
                 "was missed");
   sub->add_option("--window", o->window_s, "sliding window for rates and latency (s)")
       ->capture_default_str()
-      ->check(CLI::PositiveNumber);
+      ->check(CLI::Range(1.0e-9, 1.0e9));
   sub->add_option("--duration", o->duration_s, "stop after this many seconds (0: until Ctrl-C)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(CLI::Range(0.0, 1.0e9));
   sub->add_option("--metrics-port", o->metrics_port,
                   "serve the figures in the Prometheus text format on this port (0: off)")
       ->check(CLI::Range(0, 65535));

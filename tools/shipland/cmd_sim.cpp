@@ -44,7 +44,15 @@ int RunSim(const SimOptions& o) {
   }
   sim::Scenario& scenario = cfg.scenario;
   if (o.seed) scenario.sim.seed = *o.seed;
-  if (o.horizon_s) scenario.sim.horizon_s = *o.horizon_s;
+  if (o.horizon_s) {
+    scenario.sim.horizon_s = *o.horizon_s;
+    const double steps = *o.horizon_s / scenario.sim.control_dt_s;
+    if (!(steps <= static_cast<double>(sim::kMaxControlSteps))) {
+      spdlog::error("--horizon {}: {} control steps is not allowed: at most {}", *o.horizon_s,
+                    steps, sim::kMaxControlSteps);
+      return 2;
+    }
+  }
 
   std::error_code ec;
   std::filesystem::create_directories(o.out, ec);
@@ -115,7 +123,7 @@ Action AddSimCommand(CLI::App& app) {
   sub->add_option("--out", o->out, "output directory")->capture_default_str();
   sub->add_option("--seed", o->seed, "override simulation.seed");
   sub->add_option("--horizon", o->horizon_s, "override simulation.horizon_s (seconds)")
-      ->check(CLI::PositiveNumber);
+      ->check(CLI::Range(1.0e-9, 1.0e9));
   sub->add_flag("!--no-progress", o->progress, "do not show progress on stderr");
   return [o] { return RunSim(*o); };
 }

@@ -29,10 +29,10 @@ bool IsMultiple(double a, double b) {
 }
 
 void ReadSimulation(MapReader m, sim::SimulationSettings& s) {
-  s.horizon_s = m.Number("horizon_s", Positive());
-  s.plant_dt_s = m.Number("plant_dt_s", Positive());
-  s.control_dt_s = m.Number("control_dt_s", Positive());
-  s.noise_dt_s = m.Number("noise_dt_s", Positive());
+  s.horizon_s = m.Number("horizon_s", Seconds());
+  s.plant_dt_s = m.Number("plant_dt_s", Seconds());
+  s.control_dt_s = m.Number("control_dt_s", Seconds());
+  s.noise_dt_s = m.Number("noise_dt_s", Seconds());
   s.seed = m.Unsigned("seed");
   m.Finish();
   const YAML::Node& n = m.node();
@@ -76,7 +76,7 @@ void ReadSimulation(MapReader m, sim::SimulationSettings& s) {
 void ReadTiming(MapReader m, TimingConfig& t) {
   const std::string mode = m.OneOf("mode", {"lockstep", "realtime"});
   t.mode = mode == "realtime" ? TimingMode::kRealtime : TimingMode::kLockstep;
-  if (m.Has("startup_timeout_s")) t.startup_timeout_s = m.Number("startup_timeout_s", Positive());
+  if (m.Has("startup_timeout_s")) t.startup_timeout_s = m.Number("startup_timeout_s", Seconds());
   m.Finish();
 }
 
@@ -127,9 +127,12 @@ void ReadVesselSource(MapReader m, const std::string& scenario_file, bool check_
   if (m.Has("interpolation")) v.interpolation = m.OneOf("interpolation", {"linear", "hermite"});
   if (m.Has("end")) v.end = m.OneOf("end", {"stop", "hold", "loop"});
   if (m.Has("rate")) v.rate = m.Number("rate", NonNegative());
-  if (m.Has("start_s")) v.start_s = m.Number("start_s", Any());
-  if (m.Has("end_s")) v.end_s = m.Number("end_s", Any());
-  if (m.Has("max_gap_s")) v.max_gap_s = m.Number("max_gap_s", Positive());
+  const NumberCheck within = [](double x) {
+    return std::abs(x) <= kMaxSeconds ? std::string() : std::string("must be within +-1e9 s");
+  };
+  if (m.Has("start_s")) v.start_s = m.Number("start_s", within);
+  if (m.Has("end_s")) v.end_s = m.Number("end_s", within);
+  if (m.Has("max_gap_s")) v.max_gap_s = m.Number("max_gap_s", Seconds());
   m.Finish();
 }
 
@@ -209,12 +212,14 @@ void ReadFailsafe(MapReader m, sim::FailsafeSettings& f) {
   auto num = [&](MapReader& r, const char* key, double& v, const NumberCheck& check) {
     if (r.Has(key)) v = r.Number(key, check);
   };
-  num(m, "deadline_periods", f.deadline_periods, Positive());
-  num(m, "min_deadline_s", f.min_deadline_s, NonNegative());
-  num(m, "state_max_age_s", f.state_max_age_s, NonNegative());
-  num(m, "vessel_max_age_s", f.vessel_max_age_s, NonNegative());
-  num(m, "estimate_max_age_s", f.estimate_max_age_s, NonNegative());
-  num(m, "abort_after_s", f.abort_after_s, NonNegative());
+  num(m, "deadline_periods", f.deadline_periods, [](double x) {
+    return x > 0 && x <= 1e6 ? std::string() : std::string("must be > 0 and at most 1e6");
+  });
+  num(m, "min_deadline_s", f.min_deadline_s, Seconds(true));
+  num(m, "state_max_age_s", f.state_max_age_s, Seconds(true));
+  num(m, "vessel_max_age_s", f.vessel_max_age_s, Seconds(true));
+  num(m, "estimate_max_age_s", f.estimate_max_age_s, Seconds(true));
+  num(m, "abort_after_s", f.abort_after_s, Seconds(true));
   if (m.Has("recover_samples")) {
     const double n = m.Number("recover_samples", [](double v) {
       return v >= 1 && v <= 1e6 && v == std::floor(v) ? std::string()
@@ -222,13 +227,13 @@ void ReadFailsafe(MapReader m, sim::FailsafeSettings& f) {
     });
     f.recover_samples = static_cast<int>(n);
   }
-  num(m, "estimate_decay_s", f.estimate_decay_s, NonNegative());
+  num(m, "estimate_decay_s", f.estimate_decay_s, Seconds(true));
   num(m, "hold_clearance_m", f.hold_clearance_m, NonNegative());
   num(m, "abort_height_m", f.abort_height_m, NonNegative());
   num(m, "hold_gain_per_s", f.hold_gain_per_s, Positive());
   num(m, "heave_margin_m", f.heave_margin_m, NonNegative());
-  num(m, "heave_window_s", f.heave_window_s, Positive());
-  num(m, "plant_command_timeout_s", f.plant_command_timeout_s, Positive());
+  num(m, "heave_window_s", f.heave_window_s, Seconds());
+  num(m, "plant_command_timeout_s", f.plant_command_timeout_s, Seconds());
   if (m.Has("envelope")) {
     MapReader e = m.Map("envelope");
     sim::SampleEnvelope& v = f.envelope;
@@ -287,10 +292,10 @@ std::vector<FaultSpec> ReadFaults(const YAML::Node& list, const std::string& fil
     for (int k = 0; k < 6; ++k) {
       if (kind == kFaultKinds[k]) f.kind = static_cast<FaultSpec::Kind>(k);
     }
-    f.at_s = m.Number("at_s", NonNegative());
+    f.at_s = m.Number("at_s", Seconds(true));
     const bool on_component =
         f.kind == FaultSpec::Kind::kFreeze || f.kind == FaultSpec::Kind::kKill;
-    if (f.kind != FaultSpec::Kind::kKill) f.duration_s = m.Number("duration_s", Positive());
+    if (f.kind != FaultSpec::Kind::kKill) f.duration_s = m.Number("duration_s", Seconds());
     if (on_component) {
       f.target = m.OneOf("target", roles);
     } else {
@@ -308,7 +313,7 @@ std::vector<FaultSpec> ReadFaults(const YAML::Node& list, const std::string& fil
       }
     }
     if (f.kind == FaultSpec::Kind::kCorrupt) f.field = m.Text("field");
-    if (f.kind == FaultSpec::Kind::kDelay) f.delay_s = m.Number("delay_s", Positive());
+    if (f.kind == FaultSpec::Kind::kDelay) f.delay_s = m.Number("delay_s", Seconds());
     m.Finish();
     out.push_back(f);
   }

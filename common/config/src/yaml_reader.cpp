@@ -23,6 +23,13 @@ NumberCheck Positive() {
 NumberCheck NonNegative() {
   return [](double v) { return v >= 0.0 ? std::string() : std::string("must be >= 0"); };
 }
+NumberCheck Seconds(bool zero_allowed) {
+  return [zero_allowed](double v) {
+    if ((zero_allowed ? v >= 0.0 : v > 0.0) && v <= kMaxSeconds) return std::string();
+    return std::string(zero_allowed ? "must be >= 0" : "must be > 0") +
+           " and at most 1e9 s (the clocks count nanoseconds in 64 bits)";
+  };
+}
 NumberCheck Any() {
   return [](double) { return std::string(); };
 }

@@ -18,6 +18,10 @@ namespace shipland::config {
 using NumberCheck = std::function<std::string(double)>;
 NumberCheck Positive();
 NumberCheck NonNegative();
+// A time in seconds: > 0 (or >= 0 with zero_allowed) and at most kMaxSeconds, so that every
+// clock and timer it reaches (nanoseconds in 64 bits) can hold it.
+inline constexpr double kMaxSeconds = 1.0e9;
+NumberCheck Seconds(bool zero_allowed = false);
 NumberCheck Any();
 NumberCheck OpenInterval(double lo, double hi, const std::string& unit);
 

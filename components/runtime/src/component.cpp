@@ -394,7 +394,7 @@ int RunComponent(int argc, char** argv, const std::string& name,
   app.add_option("--startup-timeout", o.startup_timeout_s,
                  "seconds to wait for every peer before the first step (default: the scenario's "
                  "timing.startup_timeout_s)")
-      ->check(CLI::PositiveNumber);
+      ->check(CLI::Range(1.0e-9, 1.0e9));
   app.add_option("--host-name", o.host_name,
                  "the host named in ComponentStatus (default: this machine's host name)");
   app.add_flag("!--clocks-unsynchronised", o.clocks_synchronised,
