@@ -150,9 +150,13 @@
         <deadline><period><sec>2</sec><nanosec>0</nanosec></period></deadline>
       </qos>
     </data_writer>
+    <!-- The reader's history is shared by every writer (the topic has no key): with depth 1 a
+         burst of statuses (a repair after a loss on a loaded link) kept only the last writer's,
+         and in the two-host test one component's status went unheard for 30 s while its
+         samples flowed. 64 holds every process's status many times over. -->
     <data_reader profile_name="shipland.status.reader">
       <topic>
-        <historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos>
+        <historyQos><kind>KEEP_LAST</kind><depth>64</depth></historyQos>
       </topic>
       <qos>
         <data_sharing><kind>OFF</kind></data_sharing>

@@ -14,7 +14,7 @@ expect 2 "\-\-host boat: not a host of .*ship-air.yaml; hosts: ship, air" -- "$s
 expect 107 "requires --deploy" -- "$shipland" launch "$work/paper.yaml" --host air --out "$work/o"
 sed 's/^  vessel_motion: ship/  vessel_motion: ship\n  vessel_motion: air/' "$m" > "$work/twice.yaml"
 line=$(grep -n '^  vessel_motion: air' "$work/twice.yaml" | cut -d: -f1)
-expect 2 "twice.yaml:$line:3: components.vessel_motion: assigned twice (to ship and to air)" -- "$shipland" launch "$work/paper.yaml" --deploy "$work/twice.yaml" --host air --out "$work/o"
+expect 2 "twice.yaml:$line:3: components.vessel_motion: given twice (first at line $((line - 1)) as 'ship', here as 'air')" -- "$shipland" launch "$work/paper.yaml" --deploy "$work/twice.yaml" --host air --out "$work/o"
 sed 's/address: 10.77.0.1/address: 10.77.0/' "$m" > "$work/addr.yaml"
 expect 2 "hosts.ship.address: '10.77.0' is not allowed: must be an IPv4 address" -- "$shipland" launch "$work/paper.yaml" --deploy "$work/addr.yaml" --host air --out "$work/o"
 sed 's/address: 10.77.0.2/interface: nosuch0/' "$m" > "$work/iface.yaml"
