@@ -17,9 +17,9 @@ inline constexpr double kTeardownBoundS = 5.0;
 // caller ends the process with ExitNow (returning from main would run static destructors
 // beside a thread still inside the middleware).
 //
-// Test hook: with the environment variable SHIPLAND_TEST_HANG_TEARDOWN naming what (a comma
-// separated list of names: "recorder,vessel_motion"), the
-// teardown thread blocks forever before it starts, as a hung middleware would.
+// Test hook: when the environment variable SHIPLAND_TEST_HANG_TEARDOWN names what (a comma
+// separated list: "recorder,vessel_motion"), the teardown thread blocks forever before it
+// starts, as a hung middleware would.
 bool TearDownWithin(const std::string& what, double bound_s, std::function<void()> teardown);
 
 // Flushes the logs and ends the process with code, without destructors or atexit handlers.
