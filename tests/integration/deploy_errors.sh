@@ -11,7 +11,7 @@ scenario_variant "$paper" "$work/paper.yaml" 2.0
 m=$deploy/ship-air.yaml
 expect 2 "names 2 hosts (ship, air): say which this one is with --host" -- "$shipland" launch "$work/paper.yaml" --deploy "$m" --out "$work/o"
 expect 2 "\-\-host boat: not a host of .*ship-air.yaml; hosts: ship, air" -- "$shipland" launch "$work/paper.yaml" --deploy "$m" --host boat --out "$work/o"
-expect 107 "requires --deploy" -- "$shipland" launch "$work/paper.yaml" --host air --out "$work/o"
+expect 2 "requires --deploy" -- "$shipland" launch "$work/paper.yaml" --host air --out "$work/o"
 sed 's/^  vessel_motion: ship/  vessel_motion: ship\n  vessel_motion: air/' "$m" > "$work/twice.yaml"
 line=$(grep -n '^  vessel_motion: air' "$work/twice.yaml" | cut -d: -f1)
 expect 2 "twice.yaml:$line:3: components.vessel_motion: given twice (first at line $((line - 1)) as 'ship', here as 'air')" -- "$shipland" launch "$work/paper.yaml" --deploy "$work/twice.yaml" --host air --out "$work/o"

@@ -37,7 +37,13 @@ int main(int argc, char** argv) {
   add(shipland::tools::AddTopologyCommand);
   add(shipland::tools::AddInjectCommand);
 
-  CLI11_PARSE(app, argc, argv);
+  // One set of exit codes for every command: 0 done, 1 the run failed, 2 bad input or usage
+  // (CLI11's own codes, 105 and up, are not passed on).
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? 0 : 2;
+  }
   // Log lines go to stderr: stdout carries what a command outputs (tables, --json lines).
   spdlog::set_default_logger(spdlog::stderr_color_mt("shipland"));
   spdlog::set_level(spdlog::level::from_str(level));
