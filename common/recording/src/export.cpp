@@ -197,8 +197,10 @@ std::vector<std::string> ExportReport(const ExportResult& r, bool* warning) {
     warn = true;
   }
   if (!r.summary.finite) {
-    out.push_back("the run is not finite (NaN, infinite or outside the physical envelope): first "
-                  "at " + r.first_non_finite);
+    out.push_back(
+        "the run is not finite (NaN, infinite or outside the physical envelope): first "
+        "at " +
+        r.first_non_finite);
     warn = true;
   }
   std::int64_t stored_steps = -1;

@@ -9,11 +9,11 @@
 #include <fastdds/dds/topic/Topic.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
 
-#include "shipland/dds/hardened_type.hpp"
 #include <map>
 #include <mutex>
 #include <stdexcept>
 #include <string>
+#include "shipland/dds/hardened_type.hpp"
 
 namespace shipland::dds {
 
