@@ -107,6 +107,10 @@ shipland_integration_test(recording_truth $<TARGET_FILE:shipland>)
 # Loads the machine's two cores itself: alone, so that the load is the one it sets.
 shipland_integration_test(recorder_load $<TARGET_FILE:shipland>)
 set_tests_properties(integration.recorder_load PROPERTIES RUN_SERIAL TRUE)
+# The niceness of what a launch starts (root: it raises priorities; skipped, with the reason,
+# without it).
+shipland_integration_test(launch_priority $<TARGET_FILE:shipland>)
+set_tests_properties(integration.launch_priority PROPERTIES SKIP_RETURN_CODE 77)
 # Deployment over two hosts: network namespaces (root; reported as skipped, with the reason,
 # where they cannot be made).
 shipland_integration_test(deploy_errors $<TARGET_FILE:shipland> ${PROJECT_SOURCE_DIR}/deploy)

@@ -29,7 +29,8 @@
          after the observer's 1 s freeze in tests/integration/failsafe_freeze.sh, the plant
          fell back on its autopilot hold for 45 ms); for them the newest sample is what counts.
          The kernel caps the size at net.core.rmem_max (`shipland launch` warns when it is
-         lower, tools/setup.sh raises it). -->
+         lower, tools/setup.sh raises it). The realtime profiles below give the rest of what
+         keeps the recording whole. -->
     <transport_descriptors>
       <transport_descriptor>
         <transport_id>shipland_udp</transport_id>
@@ -110,19 +111,36 @@
       </qos>
     </data_reader>
 
-    <!-- realtime: reliable with a short history, so a late sample is still delivered but a
-         slow reader cannot stall the writer for long. The deadline written here is replaced
-         by the components with the scenario's: failsafe.deadline_periods control periods, at
-         least failsafe.min_deadline_s (sim/failsafe.hpp). As written (1 s) it applies to a
-         reader that does not know the scenario, and matches every writer's shorter one. -->
+    <!-- realtime: the writer is reliable and keeps the last second (1000 samples at 1 kHz) for
+         a reader that asks for it again, announcing what it has every 50 ms; the components
+         read best effort (for them the newest sample is what counts: a lost one is never
+         waited for, and a stalled consumer is not served a backlog), the recorder reliably
+         (shipland.recorder.realtime.step.reader). tests/integration/recorder_load.sh (two busy
+         processes beside a 15 s run at 1 kHz, the recorder stopped 0.2 s every second), runs
+         with a loss of a published sample in the recording, on this 2-core machine:
+           KEEP_LAST 100, 3 s heartbeat, every reader reliable, same priority   4 of 11
+           the same, the launch's processes at nice -5                          2 of 6
+           KEEP_LAST 1000, 50 ms heartbeat, components best effort, nice -5     1 of 14
+           and transient local writers for the recorder's late start           0 of 9
+         With a 3 s heartbeat one dropped datagram held every later sample back in a reliable
+         reader until the next heartbeat (gaps of 5 s were seen), with a 100-sample history a
+         recorder more than 0.1 s behind could not be repaired; what was left are the first
+         samples, written before the recorder's reader had matched the writer. The deadline
+         written here is replaced by the components with the scenario's:
+         failsafe.deadline_periods control periods, at least failsafe.min_deadline_s
+         (sim/failsafe.hpp). As written (1 s) it applies to a reader that does not know the
+         scenario, and matches every writer's shorter one. -->
     <data_writer profile_name="shipland.realtime.step.writer">
       <topic>
-        <historyQos><kind>KEEP_LAST</kind><depth>100</depth></historyQos>
+        <historyQos><kind>KEEP_LAST</kind><depth>1000</depth></historyQos>
       </topic>
+      <times>
+        <heartbeatPeriod><sec>0</sec><nanosec>50000000</nanosec></heartbeatPeriod>
+      </times>
       <qos>
         <data_sharing><kind>OFF</kind></data_sharing>
         <reliability><kind>RELIABLE</kind></reliability>
-        <durability><kind>VOLATILE</kind></durability>
+        <durability><kind>TRANSIENT_LOCAL</kind></durability>
         <deadline><period><sec>1</sec><nanosec>0</nanosec></period></deadline>
       </qos>
     </data_writer>
@@ -132,8 +150,22 @@
       </topic>
       <qos>
         <data_sharing><kind>OFF</kind></data_sharing>
-        <reliability><kind>RELIABLE</kind></reliability>
+        <reliability><kind>BEST_EFFORT</kind></reliability>
         <durability><kind>VOLATILE</kind></durability>
+        <deadline><period><sec>1</sec><nanosec>0</nanosec></period></deadline>
+      </qos>
+    </data_reader>
+
+    <!-- The recorder's realtime per-step reader: reliable, served the writer's history from
+         its start, and room for 2 s of what arrives after a sample it still waits for. -->
+    <data_reader profile_name="shipland.recorder.realtime.step.reader">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>2000</depth></historyQos>
+      </topic>
+      <qos>
+        <data_sharing><kind>OFF</kind></data_sharing>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>TRANSIENT_LOCAL</kind></durability>
         <deadline><period><sec>1</sec><nanosec>0</nanosec></period></deadline>
       </qos>
     </data_reader>

@@ -246,6 +246,12 @@ Action AddLaunchCommand(CLI::App& app) {
   sub->add_flag("--stop-on-recorder-loss", o->stop_on_recorder_loss,
                 "realtime: end the run when the recorder dies (by default the flight goes on "
                 "and the launch fails at its end)");
+  sub->add_option("--nice", o->nice_increment,
+                  "niceness added to the launcher's for every process it starts (negative: "
+                  "before other work on this machine; needs root or CAP_SYS_NICE, else a "
+                  "warning; 0 keeps the launcher's)")
+      ->capture_default_str()
+      ->check(CLI::Range(-20, 19));
   sub->add_flag("!--no-plot", show->plot, "do not write the figures");
   sub->add_flag("!--no-progress", show->progress, "do not show progress on stderr");
   return [o, show] { return RunLaunch(*o, *show); };

@@ -4,9 +4,11 @@
 #include <signal.h>
 #include <sys/file.h>
 #include <sys/prctl.h>
+#include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <cerrno>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -24,6 +26,17 @@ std::string DescribeExit(int status) {
            (name ? std::string(" (SIG") + name + ")" : "");
   }
   return "ended with wait status " + std::to_string(status);
+}
+
+std::string CheckNiceIncrement(int increment) {
+  if (increment == 0) return "";
+  std::string why;
+  std::thread probe([&] {
+    errno = 0;
+    if (nice(increment) == -1 && errno != 0) why = std::strerror(errno);
+  });
+  probe.join();
+  return why;
 }
 
 ProcessSet::~ProcessSet() {
@@ -49,6 +62,13 @@ Child& ProcessSet::Start(const std::string& name, const std::vector<std::string>
     // recorder closes its file, nothing is left running without the one that watched it.
     prctl(PR_SET_PDEATHSIG, SIGTERM);
     if (getppid() != parent) _exit(1);  // it died before the line above
+    if (nice_increment_ != 0) {
+      errno = 0;
+      if (nice(nice_increment_) == -1 && errno != 0) {
+        dprintf(fd, "cannot change the niceness by %d (%s): running at the launcher's\n",
+                nice_increment_, std::strerror(errno));
+      }
+    }
     dup2(fd, STDOUT_FILENO);
     dup2(fd, STDERR_FILENO);
     execv(args[0], args.data());

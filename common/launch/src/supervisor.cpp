@@ -466,6 +466,15 @@ int Supervisor::Run(const std::atomic<bool>& interrupted, bool show_progress) {
     for (const auto& f : m.plan.faults)
       spdlog::info("fault scheduled: {} ({})", f.Describe(), f.where);
   }
+  if (const std::string why = CheckNiceIncrement(m.request.nice_increment); !why.empty()) {
+    spdlog::warn(
+        "the processes run at the launcher's priority: changing the niceness by {} needs root "
+        "or CAP_SYS_NICE ({}); other work on this machine can starve them (--nice 0 says this "
+        "is intended)",
+        m.request.nice_increment, why);
+  } else {
+    m.procs.SetNiceIncrement(m.request.nice_increment);
+  }
   m.start = Clock::now();
   if (!m.StartAll()) {
     m.procs.StopAll(std::chrono::milliseconds(3000));

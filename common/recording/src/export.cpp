@@ -152,8 +152,7 @@ ExportResult Export(const std::string& recording, const std::string& dir, bool p
       t["published"] = *c.published;
       t["writer_last_seq"] = *c.writer_last_seq;
       t["lost"] = c.Lost();
-      // Steps the writer passed without publishing (realtime, after a stall).
-      t["unpublished"] = std::max<std::int64_t>(*c.writer_last_seq + 1 - *c.published, 0);
+      t["unpublished"] = c.Unpublished();
     }
     topics[c.table] = t;
     result.coverage.push_back(c);
@@ -220,12 +219,10 @@ std::vector<std::string> ExportReport(const ExportResult& r, bool* warning) {
     }
     std::string why;
     if (c.published) {
-      const std::int64_t unpublished =
-          std::max<std::int64_t>(*c.writer_last_seq + 1 - *c.published, 0);
       why = fmt::format(
           "; its writer published {} of seqs 0-{}: {} lost on the way, {} never "
           "published (steps passed after a stall)",
-          *c.published, *c.writer_last_seq, c.Lost(), unpublished);
+          *c.published, *c.writer_last_seq, c.Lost(), c.Unpublished());
     }
     out.push_back(fmt::format("recording: {} misses {} of seqs 0-{} ({}){}", c.topic, c.missing,
                               c.last_seq, ranges, why));

@@ -363,7 +363,7 @@ class Recorder {
     const Codec<Sample>* c = &codec;
     const dds::ValidationLimits limits = dds::ValidationLimits::Of(config_.scenario);
     auto reader = transport_->MakeReader<PubSubType>(
-        codec.topic, dds::topics::StepReaderProfile(mode_),
+        codec.topic, dds::topics::RecorderStepReaderProfile(mode_),
         [this, index, c, limits](const dds::Received<Sample>& r) {
           PendingRow row;
           row.table = index;

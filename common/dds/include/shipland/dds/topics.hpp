@@ -29,6 +29,10 @@ inline std::string StepWriterProfile(const std::string& mode) {
 inline std::string StepReaderProfile(const std::string& mode) {
   return "shipland." + mode + ".step.reader";
 }
+// The recorder's per-step readers: realtime ones hold more of what arrives out of order.
+inline std::string RecorderStepReaderProfile(const std::string& mode) {
+  return mode == "realtime" ? "shipland.recorder.realtime.step.reader" : StepReaderProfile(mode);
+}
 // FaultEvent: reliable, every event kept and offered to a late joiner.
 inline constexpr const char* kFaultWriterProfile = "shipland.lockstep.step.writer";
 inline constexpr const char* kFaultReaderProfile = "shipland.lockstep.step.reader";

@@ -40,6 +40,11 @@ struct Request {
   // Realtime: the recorder's death ends the run (by default it is reported and the flight
   // goes on: the recorder is not flight-critical).
   bool stop_on_recorder_loss = false;
+  // Added to the launcher's niceness for every process it starts: the flight stack and its
+  // recorder come before other work on the machine (tests/integration/recorder_load.sh:
+  // with two busy processes beside a 1 kHz run, the recorder at the same priority fell behind
+  // and lost samples in about half the runs, at -5 in none).
+  int nice_increment = -5;
 };
 
 // One process to start: its name, its command line and where its output goes.

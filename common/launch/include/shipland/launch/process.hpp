@@ -36,10 +36,19 @@ class ProcessSet {
   void StopAll(std::chrono::milliseconds grace);
   void Stop(Child& c, std::chrono::milliseconds grace);
   std::deque<Child>& children() { return children_; }
+  // Every child started from now on runs with this added to the launcher's niceness (negative:
+  // a higher priority; a child that may not logs why in its log and runs at the launcher's).
+  void SetNiceIncrement(int increment) { nice_increment_ = increment; }
 
  private:
   std::deque<Child> children_;  // a deque: references to its elements stay valid
+  int nice_increment_ = 0;
 };
+
+// Whether this process may give its children the niceness increment (a negative one needs
+// root, CAP_SYS_NICE or RLIMIT_NICE): tried on a thread of its own, which Linux schedules
+// apart, so the caller's priority stays as it was. "" when it may, else the reason.
+std::string CheckNiceIncrement(int increment);
 
 // A DDS domain no other shipland launch or bench on this machine holds: the first of 1..200
 // whose lock file (/tmp/shipland-domains/N.lock) can be taken. The lock lasts as long as the

@@ -57,6 +57,10 @@ struct TopicCoverage {
   std::int64_t Lost() const {
     return published ? std::max<std::int64_t>(*published - distinct, 0) : 0;
   }
+  // Steps its writer passed without publishing (realtime, after a stall); 0 when unknown.
+  std::int64_t Unpublished() const {
+    return published ? std::max<std::int64_t>(*writer_last_seq + 1 - *published, 0) : 0;
+  }
 };
 
 // The samples of one per-step topic with a NaN or infinite value, or one outside the physical
