@@ -110,6 +110,8 @@ set_tests_properties(integration.recorder_load PROPERTIES RUN_SERIAL TRUE)
 # The niceness of what a launch starts (root: it raises priorities; skipped, with the reason,
 # without it).
 shipland_integration_test(launch_priority $<TARGET_FILE:shipland>)
+shipland_integration_test(shm_transport $<TARGET_FILE:shipland>)
+shipland_integration_test(launch_paths $<TARGET_FILE:shipland>)
 set_tests_properties(integration.launch_priority PROPERTIES SKIP_RETURN_CODE 77)
 # Deployment over two hosts: network namespaces (root; reported as skipped, with the reason,
 # where they cannot be made).

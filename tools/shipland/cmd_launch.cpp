@@ -112,6 +112,7 @@ int RunLaunch(const launch::Request& o, const Display& show) {
   int domain = plan.domain;
   try {
     if (domain < 0) domain = launch::ClaimFreeDomain(&lock_fd);
+    std::filesystem::create_directories(plan.out);
     std::filesystem::create_directories(plan.logs);
   } catch (const std::exception& e) {
     spdlog::error("{}", e.what());

@@ -2,6 +2,8 @@
 
 #include <spdlog/spdlog.h>
 
+#include <atomic>
+#include <cstring>
 #include <fastdds/dds/log/Log.hpp>
 #include <memory>
 
@@ -10,6 +12,19 @@ namespace shipland::dds {
 namespace {
 class SpdlogConsumer : public eprosima::fastdds::dds::LogConsumer {
  public:
+  // Fast DDS 2.9.1's shared-memory transport fills its whole segment once at start (one
+  // buffer, to map the pages) and, at the first real allocation, recycles that buffer through
+  // the path meant for a full segment, which logs "Buffer is being invalidated, segment_size
+  // may be insufficient" although nothing was in use. That first one per process is hidden;
+  // any later one is a full segment and stays a warning.
+  bool IsInitArtifact(const char* category, const std::string& message) {
+    if (std::strcmp(category, "RTPS_TRANSPORT_SHM") != 0 ||
+        message.rfind("Buffer is being invalidated", 0) != 0) {
+      return false;
+    }
+    return !shm_invalidation_seen_.exchange(true);
+  }
+
   void Consume(const eprosima::fastdds::dds::Log::Entry& entry) override {
     using Kind = eprosima::fastdds::dds::Log::Kind;
     const char* category = entry.context.category ? entry.context.category : "";
@@ -18,13 +33,23 @@ class SpdlogConsumer : public eprosima::fastdds::dds::LogConsumer {
         spdlog::error("[fastdds {}] {}", category, entry.message);
         break;
       case Kind::Warning:
-        spdlog::warn("[fastdds {}] {}", category, entry.message);
+        if (IsInitArtifact(category, entry.message)) {
+          spdlog::debug(
+              "[fastdds {}] {} (the segment Fast DDS 2.9.1 filled itself at start to map it; "
+              "not a lack of space)",
+              category, entry.message);
+        } else {
+          spdlog::warn("[fastdds {}] {}", category, entry.message);
+        }
         break;
       default:
         spdlog::debug("[fastdds {}] {}", category, entry.message);
         break;
     }
   }
+
+ private:
+  std::atomic<bool> shm_invalidation_seen_{false};
 };
 }  // namespace
 
