@@ -63,3 +63,4 @@ endif()
 # Always: shipland_pingpong serves `shipland bench`; the Google Benchmark figures only with
 # SHIPLAND_BUILD_BENCHMARKS.
 add_subdirectory(benchmarks)
+include(ShiplandInstall)

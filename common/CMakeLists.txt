@@ -1,6 +1,7 @@
 add_subdirectory(core)
 add_subdirectory(sim)
 add_subdirectory(config)
+add_subdirectory(resources)
 add_subdirectory(io)
 add_subdirectory(dds)
 add_subdirectory(recording)

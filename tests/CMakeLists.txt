@@ -112,6 +112,12 @@ set_tests_properties(integration.recorder_load PROPERTIES RUN_SERIAL TRUE)
 shipland_integration_test(launch_priority $<TARGET_FILE:shipland>)
 shipland_integration_test(shm_transport $<TARGET_FILE:shipland>)
 shipland_integration_test(launch_paths $<TARGET_FILE:shipland>)
+# Installed files alone (root hides the source and build trees in a mount namespace), and the
+# Debian package (root: dpkg; reported as skipped, with the reason, without it). The package
+# test installs into /usr and builds the package in the build tree: alone.
+shipland_integration_test(install_prefix $<TARGET_FILE:shipland> ${CMAKE_BINARY_DIR})
+shipland_integration_test(debian_package $<TARGET_FILE:shipland> ${CMAKE_BINARY_DIR})
+set_tests_properties(integration.debian_package PROPERTIES SKIP_RETURN_CODE 77 RUN_SERIAL TRUE)
 set_tests_properties(integration.launch_priority PROPERTIES SKIP_RETURN_CODE 77)
 # Deployment over two hosts: network namespaces (root; reported as skipped, with the reason,
 # where they cannot be made).

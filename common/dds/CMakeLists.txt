@@ -3,6 +3,5 @@
 add_library(shipland_dds src/participant.cpp src/conversions.cpp src/clock.cpp src/fastdds_log.cpp
                         src/transport.cpp src/teardown.cpp)
 target_include_directories(shipland_dds PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(shipland_dds PUBLIC shipland_idl shipland_core shipland_sim fastrtps spdlog::spdlog)
-target_compile_definitions(shipland_dds PRIVATE
-  SHIPLAND_QOS_FILE="${PROJECT_SOURCE_DIR}/configs/qos/shipland_qos.xml")
+target_link_libraries(shipland_dds PUBLIC shipland_idl shipland_core shipland_sim fastrtps spdlog::spdlog
+                                   PRIVATE shipland_resources)

@@ -33,6 +33,7 @@
 #include "shipland/launch/process.hpp"
 #include "shipland/monitor/monitor.hpp"
 #include "shipland/recording/reader.hpp"
+#include "shipland/resources/resources.hpp"
 #include "shipland/sim/topology.hpp"
 
 namespace shipland::tools {
@@ -42,7 +43,6 @@ namespace {
 using launch::Child;
 using launch::ClaimFreeDomain;
 using launch::DescribeExit;
-using launch::ExecutableDir;
 using launch::ProcessSet;
 
 using Clock = std::chrono::steady_clock;
@@ -113,7 +113,7 @@ std::string ScenarioWithHorizon(const std::string& scenario, double horizon_s,
 // (a) Ping-pong, rounds of shipland and bare interleaved so that both see the same machine.
 json BenchPingPong(const BenchOptions& o, int domain, const std::filesystem::path& dir,
                    ProcessSet& procs) {
-  const std::string exe = ExecutableDir() + "/shipland_pingpong";
+  const std::string exe = resources::ExecutableDir() + "/shipland_pingpong";
   json rounds = json::array();
   std::map<std::string, std::vector<double>> p50, p99, max;
   bool data_sharing = false;
@@ -166,7 +166,7 @@ json BenchPingPong(const BenchOptions& o, int domain, const std::filesystem::pat
 // (b) Lockstep: the four-process loop against the single-process simulator.
 json BenchLockstep(const std::string& scenario, const std::filesystem::path& dir,
                    ProcessSet& procs) {
-  const std::string shipland = ExecutableDir() + "/shipland";
+  const std::string shipland = resources::ExecutableDir() + "/shipland";
   spdlog::info("bench: shipland sim {}", scenario);
   if (!Succeeded(RunToEnd(procs, "sim",
                           {shipland, "--log-level", "warn", "sim", scenario, "--out",
@@ -238,7 +238,7 @@ json EndToEnd(const std::vector<recording::StatusRow>& statuses) {
 // (c) Realtime, with the monitor attached for the second half.
 json BenchRealtime(const std::string& scenario, double horizon_s, int domain,
                    const std::filesystem::path& dir, ProcessSet& procs) {
-  const std::string shipland = ExecutableDir() + "/shipland";
+  const std::string shipland = resources::ExecutableDir() + "/shipland";
   const auto run = dir / "realtime";
   spdlog::info("bench: shipland launch {} (realtime, {:.0f} s; the monitor joins halfway)",
                scenario, horizon_s);

@@ -22,6 +22,7 @@
 #include "shipland/launch/supervisor.hpp"
 #include "shipland/recording/fault_report.hpp"
 #include "shipland/recording/recording.hpp"
+#include "shipland/resources/resources.hpp"
 #include "shipland/sim/topology.hpp"
 
 namespace shipland::tools {
@@ -159,7 +160,7 @@ int RunLaunch(const launch::Request& o, const Display& show) {
   int rc = 1;
   try {
     dds::FastDdsLogGuard log_guard;
-    launch::Supervisor supervisor(plan, o, domain, launch::ExecutableDir());
+    launch::Supervisor supervisor(plan, o, domain, resources::ExecutableDir());
     rc = supervisor.Run(g_interrupted, show.progress);
   } catch (const std::exception& e) {
     spdlog::error("{}", e.what());

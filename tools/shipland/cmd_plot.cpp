@@ -7,6 +7,7 @@
 #include <filesystem>
 
 #include "commands.hpp"
+#include "shipland/resources/resources.hpp"
 
 namespace shipland::tools {
 
@@ -20,7 +21,7 @@ struct PlotOptions {
 
 std::string DefaultScript() {
   if (const char* env = std::getenv("SHIPLAND_PLOT_SCRIPT")) return env;
-  return SHIPLAND_PLOT_SCRIPT;
+  return resources::Find().plot_script;
 }
 
 int RunPlot(const PlotOptions& o) {
@@ -31,6 +32,13 @@ int RunPlot(const PlotOptions& o) {
     return 2;
   }
   const std::string script = o.script.empty() ? DefaultScript() : o.script;
+  if (script.empty()) {
+    spdlog::error(
+        "no plotting script found: looked beside {} (installed) and in the source tree "
+        "(set --script or SHIPLAND_PLOT_SCRIPT)",
+        resources::ExecutablePath());
+    return 2;
+  }
   if (!std::filesystem::exists(script)) {
     spdlog::error("{}: plotting script not found (set --script or SHIPLAND_PLOT_SCRIPT)", script);
     return 2;

@@ -8,13 +8,22 @@
 
 #include "commands.hpp"
 #include "shipland/dds/teardown.hpp"
+#include "shipland/resources/resources.hpp"
 
 int main(int argc, char** argv) {
   shipland::dds::InstallLastResort("shipland");
   CLI::App app{
       "shipland: land a quadrotor on a moving vessel (disturbance observer + saturated "
       "backstepping), as a distributed DDS system or a single-process simulator"};
-  app.set_version_flag("--version", std::string("shipland ") + SHIPLAND_VERSION);
+  app.set_version_flag("--version", [] {
+    namespace res = shipland::resources;
+    const res::Resources& r = res::Find();
+    return std::string("shipland ") + SHIPLAND_VERSION + "\nresources: " +
+           (r.dir.empty() ? "none found (looked for " + res::SearchedPlaces() + ")"
+                          : r.dir + " (" + r.kind + ")") +
+           "\nfast dds: " + res::FastDdsRuntimeVersion() + " (built against " +
+           res::FastDdsBuildVersion() + ")";
+  });
   app.require_subcommand(1);
   std::string level = "info";
   app.add_option("--log-level", level, "trace, debug, info, warn, error or off")

@@ -5,6 +5,7 @@
 #include <set>
 
 #include "ShiplandTypesTypeObject.h"
+#include "shipland/resources/resources.hpp"
 
 namespace shipland::dds {
 
@@ -13,7 +14,12 @@ using eprosima::fastrtps::types::ReturnCode_t;
 
 std::string DefaultQosFile() {
   if (const char* env = std::getenv("SHIPLAND_QOS_FILE")) return env;
-  return SHIPLAND_QOS_FILE;
+  const resources::Resources& r = resources::Find();
+  if (r.qos_file.empty()) {
+    throw DdsError("no QoS profiles found: looked for " + resources::SearchedPlaces() +
+                   "; install shipland or name a file with SHIPLAND_QOS_FILE or --qos");
+  }
+  return r.qos_file;
 }
 
 void LoadQosProfiles(const std::string& xml_file) {

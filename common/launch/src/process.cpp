@@ -139,12 +139,6 @@ int ClaimFreeDomain(int* fd_out) {
   throw std::runtime_error("no free DDS domain among 1..200 (/tmp/shipland-domains)");
 }
 
-std::string ExecutableDir() {
-  std::error_code ec;
-  const auto p = std::filesystem::read_symlink("/proc/self/exe", ec);
-  return ec ? std::string(".") : p.parent_path().string();
-}
-
 std::string LastErrorOf(const Child& c) {
   std::ifstream in(c.log_path);
   std::string line, last;

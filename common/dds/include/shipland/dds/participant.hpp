@@ -22,7 +22,8 @@ class DdsError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-// The QoS file used when none is named: $SHIPLAND_QOS_FILE, else configs/qos/shipland_qos.xml.
+// The QoS file used when none is named: $SHIPLAND_QOS_FILE, else the project's, installed or in
+// the source tree (shipland/resources/resources.hpp); throws DdsError when there is none.
 std::string DefaultQosFile();
 
 // Loads an XML profile file once per process (Fast DDS keeps profiles globally).

@@ -60,7 +60,4 @@ int ClaimFreeDomain(int* fd_out);
 // child fails, so that the user sees why without opening the log.
 std::string LastErrorOf(const Child& c);
 
-// The directory of the running executable (where the component executables are built).
-std::string ExecutableDir();
-
 }  // namespace shipland::launch
