@@ -112,6 +112,10 @@ set_tests_properties(integration.recorder_load PROPERTIES RUN_SERIAL TRUE)
 shipland_integration_test(launch_priority $<TARGET_FILE:shipland>)
 shipland_integration_test(shm_transport $<TARGET_FILE:shipland>)
 shipland_integration_test(launch_paths $<TARGET_FILE:shipland>)
+shipland_integration_test(exit_codes $<TARGET_FILE:shipland>)
+# Counts the launches of this machine: alone.
+shipland_integration_test(monitor_attach $<TARGET_FILE:shipland>)
+set_tests_properties(integration.monitor_attach PROPERTIES RUN_SERIAL TRUE)
 # Installed files alone (root hides the source and build trees in a mount namespace), and the
 # Debian package (root: dpkg; reported as skipped, with the reason, without it). The package
 # test installs into /usr and builds the package in the build tree: alone.

@@ -140,6 +140,9 @@ int RunLaunch(const launch::Request& o, const Display& show) {
         plan.host_profiles, domain, plan.host_profiles);
   }
   WarnSmallSocketBuffers();
+  // Told to `shipland monitor` on this machine, which then needs no --domain.
+  const launch::LaunchRegistration registration(launch::LaunchRecord{
+      static_cast<long>(getpid()), domain, o.scenario, plan.out, me.name, plan.host_profiles});
   struct sigaction sa {};
   sa.sa_handler = OnInterrupt;
   sigaction(SIGINT, &sa, nullptr);

@@ -11,6 +11,7 @@
 #include "commands.hpp"
 #include "shipland/dds/fastdds_log.hpp"
 #include "shipland/dds/participant.hpp"
+#include "shipland/launch/process.hpp"
 #include "shipland/monitor/monitor.hpp"
 
 namespace shipland::tools {
@@ -23,7 +24,7 @@ void OnStopMonitor(int) {
 }
 
 struct MonitorOptions {
-  int domain = 0;
+  int domain = -1;  // < 0: the launch running on this machine
   bool json = false;
   bool once = false;
   double window_s = 5.0;
@@ -34,7 +35,35 @@ struct MonitorOptions {
   std::vector<std::string> expect = sim::topology::RoleNames();
 };
 
-int RunMonitor(const MonitorOptions& o) {
+// Without --domain: the one launch running on this machine (its domain, and its host's
+// profiles unless --qos names others). 2 when there is none or more than one.
+int ChooseLaunch(MonitorOptions& o) {
+  const std::vector<launch::LaunchRecord> running = launch::RunningLaunches();
+  if (running.empty()) {
+    spdlog::error(
+        "no shipland launch is running on this machine: give --domain N to watch a domain "
+        "(a launch prints its domain when it starts)");
+    return 2;
+  }
+  if (running.size() > 1) {
+    std::string list;
+    for (const auto& r : running)
+      list += fmt::format("\n  --domain {}: {}", r.domain, r.Describe());
+    spdlog::error("{} shipland launches are running on this machine; say which with --domain:{}",
+                  running.size(), list);
+    return 2;
+  }
+  const launch::LaunchRecord& r = running.front();
+  o.domain = r.domain;
+  if (o.qos.empty()) o.qos = r.qos_file;
+  spdlog::info("watching domain {}: the launch of {}", r.domain, r.Describe());
+  return 0;
+}
+
+int RunMonitor(MonitorOptions o) {
+  if (o.domain < 0) {
+    if (const int rc = ChooseLaunch(o); rc != 0) return rc;
+  }
   std::signal(SIGINT, OnStopMonitor);
   std::signal(SIGTERM, OnStopMonitor);
   setenv("SKIP_DEFAULT_XML_FILE", "1", 1);
@@ -99,7 +128,9 @@ Action AddMonitorCommand(CLI::App& app) {
       "monitor",
       "Live table of every shipland component and topic on a domain: state, rates, latency, "
       "deadline misses, lost samples");
-  sub->add_option("--domain", o->domain, "DDS domain id")->required()->check(CLI::Range(0, 232));
+  sub->add_option("--domain", o->domain,
+                  "DDS domain id (default: that of the shipland launch running on this machine)")
+      ->check(CLI::Range(0, 232));
   sub->add_flag("--json", o->json, "one JSON object per refresh on stdout");
   sub->add_flag("--once", o->once,
                 "print one table after 2.5 s and exit 1 if a component is missing or a deadline "

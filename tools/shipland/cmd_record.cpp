@@ -61,7 +61,15 @@ int RunExport(const ExportOptions& o) {
     for (const auto& line : recording::ExportReport(r, &warning)) {
       spdlog::log(warning ? spdlog::level::warn : spdlog::level::info, "{}", line);
     }
+    // As `shipland launch` does: a run that went non-finite is a failed run.
+    if (!r.summary.finite) {
+      spdlog::error("the run is not finite (summary.json: first_non_finite): exit 1");
+      return 1;
+    }
     return 0;
+  } catch (const recording::RecordingError& e) {
+    spdlog::error("{}", e.what());  // not a recording, or not one of this shipland
+    return 2;
   } catch (const std::exception& e) {
     spdlog::error("{}", e.what());
     return 1;

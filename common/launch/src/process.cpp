@@ -8,10 +8,14 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <spdlog/spdlog.h>
+
+#include <algorithm>
 #include <cerrno>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <stdexcept>
 #include <thread>
 
@@ -137,6 +141,74 @@ int ClaimFreeDomain(int* fd_out) {
     close(fd);
   }
   throw std::runtime_error("no free DDS domain among 1..200 (/tmp/shipland-domains)");
+}
+
+namespace {
+constexpr const char* kRegistry = "/tmp/shipland-domains";
+}  // namespace
+
+std::string LaunchRecord::Describe() const {
+  return scenario + " (pid " + std::to_string(pid) + ", host " + host + ", out " + out + ")";
+}
+
+LaunchRegistration::LaunchRegistration(LaunchRecord r) {
+  std::error_code ec;
+  std::filesystem::create_directories(kRegistry, ec);
+  path_ = std::string(kRegistry) + "/launch-" + std::to_string(r.pid) + ".json";
+  const nlohmann::json j = {{"pid", r.pid}, {"domain", r.domain}, {"scenario", r.scenario},
+                            {"out", r.out}, {"host", r.host},     {"qos_file", r.qos_file}};
+  // Written whole, then renamed: a reader never sees half of it.
+  const std::string tmp = path_ + ".tmp";
+  {
+    std::ofstream f(tmp);
+    f << j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace) << "\n";
+    if (!f) {
+      spdlog::warn("{}: cannot write (shipland monitor will need --domain {})", tmp, r.domain);
+      path_.clear();
+      return;
+    }
+  }
+  std::filesystem::rename(tmp, path_, ec);
+  if (ec) path_.clear();
+}
+
+LaunchRegistration::~LaunchRegistration() {
+  if (path_.empty()) return;
+  std::error_code ec;
+  std::filesystem::remove(path_, ec);
+}
+
+std::vector<LaunchRecord> RunningLaunches() {
+  std::vector<std::pair<std::filesystem::file_time_type, LaunchRecord>> found;
+  std::error_code ec;
+  for (const auto& e : std::filesystem::directory_iterator(kRegistry, ec)) {
+    const std::string name = e.path().filename().string();
+    if (name.rfind("launch-", 0) != 0 || e.path().extension() != ".json") continue;
+    LaunchRecord r;
+    try {
+      std::ifstream in(e.path());
+      const nlohmann::json j = nlohmann::json::parse(in);
+      r.pid = j.at("pid").get<long>();
+      r.domain = j.at("domain").get<int>();
+      r.scenario = j.at("scenario").get<std::string>();
+      r.out = j.at("out").get<std::string>();
+      r.host = j.at("host").get<std::string>();
+      r.qos_file = j.at("qos_file").get<std::string>();
+    } catch (const std::exception&) {
+      continue;  // being written, or not ours
+    }
+    // A launch that is gone (SIGKILL) left its file: kill(pid, 0) fails with ESRCH.
+    if (r.pid <= 0 || (kill(static_cast<pid_t>(r.pid), 0) != 0 && errno == ESRCH)) {
+      std::filesystem::remove(e.path(), ec);
+      continue;
+    }
+    found.emplace_back(std::filesystem::last_write_time(e.path(), ec), r);
+  }
+  std::sort(found.begin(), found.end(),
+            [](const auto& a, const auto& b) { return a.first < b.first; });
+  std::vector<LaunchRecord> out;
+  for (auto& f : found) out.push_back(std::move(f.second));
+  return out;
 }
 
 std::string LastErrorOf(const Child& c) {

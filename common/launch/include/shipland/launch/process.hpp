@@ -55,6 +55,30 @@ std::string CheckNiceIncrement(int increment);
 // descriptor stored in *fd_out. Throws std::runtime_error when all are taken.
 int ClaimFreeDomain(int* fd_out);
 
+// What a running launch tells the other shipland commands of this machine (`shipland monitor`
+// without --domain): a file /tmp/shipland-domains/launch-PID.json, there while it runs.
+struct LaunchRecord {
+  long pid = 0;
+  int domain = -1;
+  std::string scenario, out, host, qos_file;  // qos_file: the host's profiles, or ""
+  std::string Describe() const;  // "configs/paper.yaml (pid 123, host local, out out/launch)"
+};
+
+class LaunchRegistration {
+ public:
+  explicit LaunchRegistration(LaunchRecord r);  // writes the file (a failure is only logged)
+  ~LaunchRegistration();                        // removes it
+  LaunchRegistration(const LaunchRegistration&) = delete;
+  LaunchRegistration& operator=(const LaunchRegistration&) = delete;
+
+ private:
+  std::string path_;
+};
+
+// The launches running on this machine, oldest first; files of launches that are gone (killed
+// before they could remove theirs) are skipped and removed.
+std::vector<LaunchRecord> RunningLaunches();
+
 // The last error a child logged, as ": <message>" (its log's last "[error]" line without the
 // time and name in front), or "" when it logged none: what `shipland launch` prints when the
 // child fails, so that the user sees why without opening the log.
