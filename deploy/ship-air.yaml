@@ -16,7 +16,7 @@ discovery:
   kind: multicast             # multicast on a LAN; server where multicast is not carried
   server_host: ship           # kind server: the discovery server listens on ship's address
   server_port: 11811
-  start_server: true          # ship's launch runs `fastdds discovery` itself
+  start_server: true          # ship's launch runs the discovery server itself
 hosts:
   ship:
     address: 10.77.0.1

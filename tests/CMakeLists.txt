@@ -113,6 +113,7 @@ shipland_integration_test(launch_priority $<TARGET_FILE:shipland>)
 shipland_integration_test(shm_transport $<TARGET_FILE:shipland>)
 shipland_integration_test(launch_paths $<TARGET_FILE:shipland>)
 shipland_integration_test(exit_codes $<TARGET_FILE:shipland>)
+shipland_integration_test(discovery_server_life $<TARGET_FILE:shipland>)
 # Counts the launches of this machine: alone.
 shipland_integration_test(monitor_attach $<TARGET_FILE:shipland>)
 set_tests_properties(integration.monitor_attach PROPERTIES RUN_SERIAL TRUE)

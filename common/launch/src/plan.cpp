@@ -128,8 +128,11 @@ std::vector<ProcessSpec> Processes(const Plan& p, const Request& r, int domain,
   // The discovery server first, when this host serves it.
   if (me.discovery.kind == config::DiscoveryConfig::Kind::kServer &&
       me.discovery.server_host == me.name && me.discovery.start_server) {
+    // The server itself, not `fastdds discovery`: that Python front end runs it as a child of
+    // its own, which lived on when the launch died (the front end got the launch's SIGTERM and
+    // went, the server stayed and held the port for the next launch).
     out.push_back({"discovery_server",
-                   {FindOnPath("fastdds"), "discovery", "-i", "0", "-l", p.server_address, "-p",
+                   {FindOnPath("fast-discovery-server"), "-i", "0", "-l", p.server_address, "-p",
                     std::to_string(me.discovery.server_port)},
                    log_of("discovery_server")});
   }

@@ -100,9 +100,13 @@ std::vector<Child*> ProcessSet::Poll() {
 }
 
 void ProcessSet::Stop(Child& c, std::chrono::milliseconds grace) {
-  if (c.exited) return;
-  kill(c.pid, SIGCONT);  // a stopped process cannot act on SIGTERM
-  kill(c.pid, SIGTERM);
+  // Its process group: whatever the child started goes too (each child leads its own group).
+  if (c.exited) {
+    kill(-c.pid, SIGTERM);
+    return;
+  }
+  kill(-c.pid, SIGCONT);  // a stopped process cannot act on SIGTERM
+  kill(-c.pid, SIGTERM);
   const auto end = std::chrono::steady_clock::now() + grace;
   while (std::chrono::steady_clock::now() < end) {
     int status = 0;
@@ -113,7 +117,7 @@ void ProcessSet::Stop(Child& c, std::chrono::milliseconds grace) {
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
   }
-  kill(c.pid, SIGKILL);
+  kill(-c.pid, SIGKILL);
   waitpid(c.pid, &c.status, 0);
   c.exited = true;
 }
@@ -121,8 +125,8 @@ void ProcessSet::Stop(Child& c, std::chrono::milliseconds grace) {
 void ProcessSet::StopAll(std::chrono::milliseconds grace) {
   for (auto& c : children_) {
     if (!c.exited) {
-      kill(c.pid, SIGCONT);
-      kill(c.pid, SIGTERM);
+      kill(-c.pid, SIGCONT);
+      kill(-c.pid, SIGTERM);
     }
   }
   for (auto& c : children_) Stop(c, grace);

@@ -20,7 +20,7 @@ struct DiscoveryConfig {
   Kind kind = Kind::kMulticast;
   std::string server_host;  // kServer: the manifest host the server listens on
   int server_port = 11811;
-  bool start_server = true;  // kServer: that host's launch runs `fastdds discovery` itself
+  bool start_server = true;  // kServer: that host's launch runs the discovery server itself
 };
 
 enum class Transport {
