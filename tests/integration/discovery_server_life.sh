@@ -59,4 +59,17 @@ done
   --no-plot --no-progress > "$work/b.log" 2>&1 || { cat "$work/b.log"; fail "the next server-mode launch failed"; }
 grep -q "discovery server on 127.0.0.1:$port" "$work/b.log" || fail "the next launch started no server"
 gone_within 3 || fail "the discovery server outlived the last launch"
-echo "discovery server: lives and ends with its launch"
+
+# A port already taken (here by a server of the test's own): the launch says why, exit 1.
+fast-discovery-server -i 0 -l 127.0.0.1 -p "$port" > "$work/squatter.log" 2>&1 &
+squatter=$!
+trap 'kill $squatter 2>/dev/null || true' EXIT
+sleep 0.5
+rc=0
+"$shipland" launch "$work/short.yaml" --deploy "$work/server.yaml" --host local --out "$work/c" \
+  --no-plot --no-progress > "$work/c.log" 2>&1 || rc=$?
+kill $squatter; wait $squatter 2>/dev/null || true
+[ "$rc" -eq 1 ] || { cat "$work/c.log"; fail "a taken port: launch exited $rc, not 1"; }
+grep -q "the discovery server did not start: exited with status 1: Discovery Server wasn't able to allocate the specified listening port" \
+  "$work/c.log" || { cat "$work/c.log"; fail "a taken port: the launch did not say why"; }
+echo "discovery server: lives and ends with its launch, and a taken port is named"

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # A manifest whose host writes its logs to an absolute directory (as a service does, say
 # /var/log/shipland) and an --out that does not exist yet: the launch makes both, the logs go to
-# the absolute one, the recording and summary to --out.
+# the absolute one, the recording and summary to --out. And a component executable that is not
+# there is named with the reason in the launch's output.
 source "$(dirname "$0")/lib.sh"
 shipland=$1 paper=$2 work=$3
 rm -rf "$work"; mkdir -p "$work"
@@ -19,4 +20,15 @@ for f in recording.sqlite summary.json trajectory.csv; do
   [ -s "$work/var/lib/shipland/run/$f" ] || fail "no $f in --out"
 done
 [ ! -e "$work/var/lib/shipland/run/logs" ] || fail "logs written under --out as well"
-echo "absolute log_dir and a new --out: both made, each file where it belongs"
+
+# A component executable missing beside shipland: the launch names it and why, exit 1.
+mkdir -p "$work/bin"
+bin=$(dirname "$shipland")
+cp "$shipland" "$bin/vessel_motion" "$bin/quadrotor_plant" "$bin/disturbance_observer" "$work/bin/"
+rc=0
+"$work/bin/shipland" launch "$work/s.yaml" --out "$work/missing" --no-plot --no-progress \
+  > "$work/missing.log" 2>&1 || rc=$?
+[ "$rc" -eq 1 ] || { cat "$work/missing.log"; fail "a missing component: launch exited $rc, not 1"; }
+grep -q "landing_controller exited with status 127: cannot execute $work/bin/landing_controller: No such file or directory" \
+  "$work/missing.log" || { cat "$work/missing.log"; fail "a missing component: the launch did not say why"; }
+echo "absolute log_dir and a new --out: both made, each file where it belongs; a missing executable named"

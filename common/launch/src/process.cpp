@@ -215,16 +215,40 @@ std::vector<LaunchRecord> RunningLaunches() {
   return out;
 }
 
+namespace {
+// A line without its terminal colour codes (ESC [ ... m), as Fast DDS's own log writes them.
+std::string WithoutColours(const std::string& line) {
+  std::string out;
+  for (std::size_t i = 0; i < line.size(); ++i) {
+    if (line[i] == '\033' && i + 1 < line.size() && line[i + 1] == '[') {
+      while (i < line.size() && line[i] != 'm') ++i;
+      continue;
+    }
+    out += line[i];
+  }
+  return out;
+}
+}  // namespace
+
 std::string LastErrorOf(const Child& c) {
   std::ifstream in(c.log_path);
-  std::string line, last;
-  while (std::getline(in, line)) {
+  std::string raw, last, native;
+  while (std::getline(in, raw)) {
+    const std::string line = WithoutColours(raw);
+    // Fast DDS's own log (the discovery server has no other): "[CATEGORY Error] message ->
+    // Function f"; the first says why, what follows are its consequences.
+    if (const auto e = line.find(" Error] "); e != std::string::npos && native.empty()) {
+      native = line.substr(e + 8, line.find(" -> Function") - (e + 8));
+    }
     const auto at = line.find("[error] ");
     if (at != std::string::npos) last = line.substr(at + 8);
+    // The child's own line when execv failed (ProcessSet::Start).
+    if (line.rfind("cannot execute ", 0) == 0) last = line;
     // An exception that escaped: the C++ runtime's own two lines.
     if (line.rfind("terminate called", 0) == 0) last = line;
     if (line.rfind("  what():", 0) == 0 && !last.empty()) last += ":" + line.substr(9);
   }
+  if (last.empty()) last = native;
   if (last.empty()) return "";
   // A component names itself at the start of its message; the launch names it already.
   if (last.rfind(c.name + ": ", 0) == 0) last = last.substr(c.name.size() + 2);
