@@ -13,7 +13,7 @@ packages=(
   prometheus-cpp-dev curl
   python3-matplotlib python3-numpy
   iproute2 procps
-  lintian dpkg-dev
+  lintian dpkg-dev file
 )
 missing=()
 for p in "${packages[@]}"; do
