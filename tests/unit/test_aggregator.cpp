@@ -2,6 +2,8 @@
 // monitor and the launch share), fed directly with statuses and times.
 #include <gtest/gtest.h>
 
+#include <sstream>
+
 #include "ShiplandTypes.h"
 #include "shipland/monitor/monitor.hpp"
 
@@ -123,3 +125,25 @@ TEST(StatusAggregator, NewHistogramsAreLeftForTheTakeThatConsumesThem) {
 }
 
 }  // namespace
+
+// A consumer that measures no latency (the recorder) shows "-", not a latency of 0 us.
+TEST(StatusAggregator, NoLatencyMeasuredShowsADash) {
+  monitor::StatusAggregator a({"recorder", "landing_controller"}, 5.0, 2.0);
+  msg::ComponentStatus rec = Status("recorder", 8, msg::RUNNING, 0, 1000, 0.1);
+  rec.inputs()[0].latency_hist()[31] = 0;
+  rec.inputs()[0].latency_max_us(0.0);
+  a.Add(rec, 0);
+  a.Add(Status("landing_controller", 7, msg::RUNNING, 0, 1000, 0.1), 0);
+  const monitor::Snapshot s = a.Take(kSecond / 2);
+  ASSERT_EQ(s.inputs.size(), 2u);
+  const std::string table = monitor::FormatTable(s, 3);
+  std::string recorder_line, controller_line;
+  std::istringstream lines(table);
+  for (std::string line; std::getline(lines, line);) {
+    if (line.find("shipland/quadrotor_state") != 0) continue;
+    (line.find(" recorder ") != std::string::npos ? recorder_line : controller_line) = line;
+  }
+  EXPECT_NE(recorder_line.find(" - "), std::string::npos) << recorder_line;
+  EXPECT_EQ(recorder_line.find("0/0/0"), std::string::npos) << recorder_line;
+  EXPECT_NE(controller_line.find("/1200"), std::string::npos) << controller_line;
+}

@@ -209,6 +209,7 @@ Snapshot StatusAggregator::Take(std::int64_t now, bool consume_new) {
         }
       }
       const dds::LatencyCounts lat = Narrow(latency), ag = Narrow(age);
+      for (const auto n : lat) v.latency_measured = v.latency_measured || n > 0;
       v.latency_p50_us = dds::LatencyQuantileUs(lat, 0.5, v.latency_max_us);
       v.latency_p99_us = dds::LatencyQuantileUs(lat, 0.99, v.latency_max_us);
       v.age_p50_us = dds::LatencyQuantileUs(ag, 0.5, v.age_max_us);
@@ -263,7 +264,9 @@ std::string FormatTable(const Snapshot& s, int domain) {
     any_unsynced = any_unsynced || (cross && !t.clocks_synchronised);
     std::snprintf(line, sizeof(line), "%-30s %-20s %8.1f %27s %27s %-7s %8llu %5llu %5llu %8llu\n",
                   t.topic.c_str(), t.consumer.c_str(), t.rate_hz,
-                  triple(t.latency_p50_us, t.latency_p99_us, t.latency_max_us).c_str(),
+                  t.latency_measured
+                      ? triple(t.latency_p50_us, t.latency_p99_us, t.latency_max_us).c_str()
+                      : "-",
                   t.used > 0 ? triple(t.age_p50_us, t.age_p99_us, t.age_max_us).c_str() : "-",
                   !cross                  ? "steady"
                   : t.clocks_synchronised ? "system*"

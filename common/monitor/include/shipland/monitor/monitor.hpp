@@ -50,6 +50,8 @@ struct InputView {
   double rate_hz = 0.0;  // samples received per second over the window (0 until two statuses)
   double latency_p50_us = 0.0, latency_p99_us = 0.0, latency_max_us = 0.0;
   bool latency_cross_host = false;
+  // Whether the consumer measured any latency in the window (the recorder does not).
+  bool latency_measured = false;
   double age_p50_us = 0.0, age_p99_us = 0.0, age_max_us = 0.0;
   bool age_cross_host = false;
   // The consumer's deployment says its clock is synchronised with the other hosts'; when not,
