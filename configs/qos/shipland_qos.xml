@@ -115,13 +115,16 @@
          a reader that asks for it again, announcing what it has every 50 ms; the components
          read best effort (for them the newest sample is what counts: a lost one is never
          waited for, and a stalled consumer is not served a backlog), the recorder reliably
-         (shipland.recorder.realtime.step.reader). tests/integration/recorder_load.sh (two busy
-         processes beside a 15 s run at 1 kHz, the recorder stopped 0.2 s every second), runs
-         with a loss of a published sample in the recording, on this 2-core machine:
+         (shipland.recorder.realtime.step.reader). Two busy processes beside a 15 s run at
+         1 kHz (the load of tests/integration/recorder_load.sh) and the recorder also stopped
+         0.2 s every second: runs with a loss of a published sample in the recording, on this
+         2-core machine:
            KEEP_LAST 100, 3 s heartbeat, every reader reliable, same priority   4 of 11
            the same, the launch's processes at nice -5                          2 of 6
            KEEP_LAST 1000, 50 ms heartbeat, components best effort, nice -5     1 of 14
-           and transient local writers for the recorder's late start           0 of 9
+           and transient local writers for the recorder's late start           1 of 11
+         (that one, in a fresh-clone CI run, a 2.1 s gap in every topic at once, not explained
+         yet). Without the stops (the test as it gates): 0 of 6.
          With a 3 s heartbeat one dropped datagram held every later sample back in a reliable
          reader until the next heartbeat (gaps of 5 s were seen), with a 100-sample history a
          recorder more than 0.1 s behind could not be repaired; what was left are the first

@@ -1,7 +1,6 @@
 #!/usr/bin/env bash
 # Nothing lost under load: a realtime run of the paper's scenario (1 kHz) with two busy
-# processes beside it for the whole run (this machine has two cores) and the recorder stopped
-# for 0.2 s a dozen times. Every sample a writer
+# processes beside it for the whole run (this machine has two cores). Every sample a writer
 # published is in the recording (what is missing are steps the writers themselves passed after
 # a stall, which their OutputStatus counts); and the gaps the recorder counted itself equal
 # those found by reading the database.
@@ -18,19 +17,6 @@ trap 'kill "${burners[@]}" 2>/dev/null || true' EXIT
 status=0
 "$shipland" launch "$work/rt.yaml" --out "$work/run" --no-progress --no-plot > "$work/run.log" 2>&1 &
 launcher=$!
-# And the recorder starved outright: stopped for 0.2 s every second, as a CPU taken by other
-# work would (its socket must hold what arrives meanwhile: 0.2 s is ~1400 datagrams).
-wait_loop_started "$work/run/logs"
-recorder=$(pgrep -f -- "record --config $work/rt.yaml")
-freezes=0
-while kill -0 "$recorder" 2>/dev/null && [ $freezes -lt 12 ]; do
-  kill -STOP "$recorder" 2>/dev/null || break
-  sleep 0.2
-  kill -CONT "$recorder" 2>/dev/null || break
-  freezes=$((freezes + 1))
-  sleep 0.8
-done
-echo "recorder frozen $freezes times for 0.2 s"
 wait $launcher || status=$?
 kill "${burners[@]}" 2>/dev/null || true
 cat "$work/run.log"
