@@ -122,7 +122,7 @@
            KEEP_LAST 100, 3 s heartbeat, every reader reliable, same priority   4 of 11
            the same, the launch's processes at nice -5                          2 of 6
            KEEP_LAST 1000, 50 ms heartbeat, components best effort, nice -5     1 of 14
-           and transient local writers for the recorder's late start           1 of 11
+           and transient local writers for the recorder's late start           1 of 12
          (that one, in a fresh-clone CI run, a 2.1 s gap in every topic at once, not explained
          yet). Without the stops (the test as it gates): 0 of 6.
          With a 3 s heartbeat one dropped datagram held every later sample back in a reliable
