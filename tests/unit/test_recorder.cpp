@@ -1,6 +1,7 @@
 // The recorder's account of a run, over a loopback bus written by the test: the gaps it counts,
 // what it refuses and what it marks, what the recording reader finds, and a teardown that hangs.
 #include <gtest/gtest.h>
+#include <spdlog/spdlog.h>
 #include <stdlib.h>
 
 #include <atomic>
@@ -93,6 +94,10 @@ struct RecorderThread {
           if (r.sample.component_name().to_string() == topo::kRecorder) up.store(true);
         },
         nullptr);
+    // spdlog's registry is made on first use; made here, before the recorder's thread logs,
+    // as a process's main does (libspdlog is not instrumented, so ThreadSanitizer cannot see
+    // the guard of a first use from two threads at once and reported a race).
+    spdlog::default_logger();
     thread = std::thread([this, o] { result = recording::Record(o, stop); });
     for (int i = 0; i < 500 && !up.load(); ++i) {
       std::this_thread::sleep_for(std::chrono::milliseconds(10));
