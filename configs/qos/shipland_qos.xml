@@ -174,10 +174,21 @@
     </data_reader>
 
     <!-- ComponentStatus, once a second: deadline two periods. -->
+    <!-- A status lost on the way (the launch's socket overflows while it waits for a CPU: it
+         also reads LandingStatus at the step rate) held every later one back in the reliable
+         reader until the writer's next heartbeat, 3 s by default, and the launch took the
+         component for frozen ("stopped publishing ComponentStatus (4.2 s since the last)"). It
+         failed integration.replay once in a CI run. A lockstep launch stopped (SIGSTOP) for
+         1.2 s three times in a 10 s run (tests/integration/launch_stalled.sh) failed 4 of 8
+         runs so; with a 200 ms heartbeat 0 of 6: a loss is repaired, or passed over once the
+         next status replaces it, within 0.2 s. -->
     <data_writer profile_name="shipland.status.writer">
       <topic>
         <historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos>
       </topic>
+      <times>
+        <heartbeatPeriod><sec>0</sec><nanosec>200000000</nanosec></heartbeatPeriod>
+      </times>
       <qos>
         <data_sharing><kind>OFF</kind></data_sharing>
         <reliability><kind>RELIABLE</kind></reliability>

@@ -1,0 +1,26 @@
+#!/usr/bin/env bash
+# A launch that itself waits for a CPU (stopped 1.2 s, three times, in a 10 s lockstep run)
+# loses datagrams on its socket, among them components' ComponentStatus: it must not take a
+# component that goes on stepping for frozen. The run ends at its horizon with exit 0, every
+# step recorded, and no component reported silent.
+source "$(dirname "$0")/lib.sh"
+shipland=$1 paper=$2 work=$3
+rm -rf "$work"; mkdir -p "$work"
+scenario_variant "$paper" "$work/paper.yaml" 10.0
+"$shipland" launch "$work/paper.yaml" --out "$work/run" --no-progress --no-plot > "$work/launch.log" 2>&1 &
+launcher=$!
+wait_loop_started "$work/run/logs"
+for i in 1 2 3; do
+  sleep 1
+  kill -STOP $launcher
+  sleep 1.2
+  kill -CONT $launcher
+done
+status=0
+wait $launcher || status=$?
+cat "$work/launch.log"
+[ "$status" -eq 0 ] || fail "the stalled launch exited $status"
+! grep -q "stopped publishing ComponentStatus" "$work/launch.log" || fail "a stepping component was taken for silent"
+grep -q "recording: every seq of every per-step topic, 0-10000" "$work/launch.log" || fail "not every step was recorded"
+assert_no_leftovers "$work/"
+echo "a stalled launch does not take a working component for frozen"
