@@ -1,7 +1,7 @@
 # One DDS hop, shipland's endpoints against bare Fast DDS. `shipland bench` starts it, so it is
 # built with or without SHIPLAND_BUILD_BENCHMARKS.
 add_executable(shipland_pingpong pingpong.cpp)
-target_link_libraries(shipland_pingpong PRIVATE shipland_dds CLI11::CLI11)
+target_link_libraries(shipland_pingpong PRIVATE shipland_dds shipland_security CLI11::CLI11)
 add_dependencies(shipland shipland_pingpong)
 
 # `cmake --build build --target bench-distributed`: `shipland bench` on the paper's scenario

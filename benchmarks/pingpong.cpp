@@ -39,6 +39,7 @@
 #include "shipland/dds/endpoints.hpp"
 #include "shipland/dds/participant.hpp"
 #include "shipland/dds/topics.hpp"
+#include "shipland/security/security.hpp"
 
 namespace fdds = eprosima::fastdds::dds;
 namespace sdds = shipland::dds;
@@ -58,7 +59,7 @@ void OnSignal(int) {
 }
 
 struct Options {
-  std::string role, impl, qos, out;
+  std::string role, impl, qos, out, security_dir, security_mode = "encrypt";
   int domain = 0;
   int count = 5000;
   int warmup = 500;
@@ -132,7 +133,7 @@ class BareEndpoint : public Endpoint, public fdds::DataReaderListener {
     if (factory->load_XML_profiles_file(o.qos) != ReturnCode_t::RETCODE_OK) {
       throw std::runtime_error(o.qos + ": cannot load the XML profiles");
     }
-    participant_ = factory->create_participant_with_profile(o.domain, topics::kParticipantProfile);
+    participant_ = sdds::CreateParticipant(o.domain, topics::kParticipantProfile);
     if (participant_ == nullptr) throw std::runtime_error("cannot create the participant");
     type_->auto_fill_type_object(false);  // as shipland's participants announce types
     type_->auto_fill_type_information(false);
@@ -308,8 +309,21 @@ int main(int argc, char** argv) {
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
   app.add_option("--out", o.out, "ping: write the JSON result here (default: stdout)");
+  app.add_option("--security", o.security_dir,
+                 "DDS Security: credentials from `shipland security init`; joins as bench");
+  app.add_option("--security-mode", o.security_mode, "encrypt or sign")
+      ->check(CLI::IsMember({"encrypt", "sign"}));
   CLI11_PARSE(app, argc, argv);
   setenv("SKIP_DEFAULT_XML_FILE", "1", 1);
+  if (!o.security_dir.empty()) {
+    try {
+      shipland::security::Enable(o.security_dir, "local", "bench",
+                                 shipland::security::ModeFromString(o.security_mode));
+    } catch (const shipland::security::SecurityError& e) {
+      std::fprintf(stderr, "shipland_pingpong: %s\n", e.what());
+      return 2;
+    }
+  }
   signal(SIGINT, OnSignal);
   signal(SIGTERM, OnSignal);
   const bool ping = o.role == "ping";

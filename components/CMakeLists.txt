@@ -6,7 +6,8 @@ add_library(shipland_component runtime/src/component.cpp
                                disturbance_observer/binding.cpp landing_controller/binding.cpp)
 target_include_directories(shipland_component PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/runtime/include)
 target_link_libraries(shipland_component PUBLIC shipland_dds shipland_config shipland_sim
-                                                shipland_recording CLI11::CLI11 spdlog::spdlog)
+                                                shipland_recording CLI11::CLI11 spdlog::spdlog
+                                         PRIVATE shipland_security)
 
 foreach(name vessel_motion quadrotor_plant disturbance_observer landing_controller)
   add_executable(${name} ${name}/main.cpp)

@@ -131,6 +131,11 @@ shipland_integration_test(deploy_errors $<TARGET_FILE:shipland> ${PROJECT_SOURCE
 shipland_integration_test(two_hosts $<TARGET_FILE:shipland> ${PROJECT_SOURCE_DIR}/deploy/ship-air.yaml)
 shipland_integration_test(link_cut $<TARGET_FILE:shipland> ${PROJECT_SOURCE_DIR}/deploy/ship-air.yaml)
 set_tests_properties(integration.two_hosts integration.link_cut PROPERTIES SKIP_RETURN_CODE 77)
+# DDS Security: one host, and across the two namespaces with a capture of the link.
+shipland_integration_test(security $<TARGET_FILE:shipland>)
+shipland_integration_test(security_two_hosts $<TARGET_FILE:shipland>
+  ${PROJECT_SOURCE_DIR}/deploy/ship-air.yaml)
+set_tests_properties(integration.security_two_hosts PROPERTIES SKIP_RETURN_CODE 77)
 # The realtime tests measure behaviour on the steady clock: they run alone, so that the other
 # multi-process tests do not take their CPU.
 set_tests_properties(integration.realtime_closes_loop integration.replay_rate

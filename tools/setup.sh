@@ -14,6 +14,7 @@ packages=(
   python3-matplotlib python3-numpy
   iproute2 procps
   lintian dpkg-dev file
+  libssl-dev openssl tshark
 )
 missing=()
 for p in "${packages[@]}"; do

@@ -3,5 +3,5 @@
 add_library(shipland_launch src/plan.cpp src/supervisor.cpp src/process.cpp
                             src/deploy_profiles.cpp src/progress.cpp)
 target_include_directories(shipland_launch PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(shipland_launch PUBLIC shipland_config shipland_monitor shipland_dds
+target_link_libraries(shipland_launch PUBLIC shipland_config shipland_monitor shipland_dds shipland_security
                                       PRIVATE tinyxml2 spdlog::spdlog)

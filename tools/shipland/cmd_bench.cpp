@@ -56,7 +56,20 @@ struct BenchOptions {
   int rounds = 4;
   std::optional<double> horizon_s;
   std::string qos;
+  std::string security_dir, security_mode;  // DDS Security for every process of the bench
 };
+
+// --security DIR --security-mode M for every process of the bench, or nothing (set once by
+// RunBench).
+std::vector<std::string> g_security_args;
+std::vector<std::string> SecurityArgs() {
+  return g_security_args;
+}
+
+std::vector<std::string> With(std::vector<std::string> argv, const std::vector<std::string>& more) {
+  argv.insert(argv.end(), more.begin(), more.end());
+  return argv;
+}
 
 // Runs a child to its end (or kills it after timeout_s); its exit status as waitpid gives it.
 int RunToEnd(ProcessSet& procs, const std::string& name, const std::vector<std::string>& argv,
@@ -121,8 +134,8 @@ json BenchPingPong(const BenchOptions& o, int domain, const std::filesystem::pat
     for (const std::string impl : {"shipland", "bare"}) {
       spdlog::info("bench: ping-pong round {}/{} ({}, {} round trips)", r + 1, o.rounds, impl,
                    o.pings);
-      const std::vector<std::string> common = {"--impl", impl, "--domain", std::to_string(domain),
-                                               "--qos",  o.qos};
+      const std::vector<std::string> common = With(
+          {"--impl", impl, "--domain", std::to_string(domain), "--qos", o.qos}, SecurityArgs());
       std::vector<std::string> pong = {exe, "--role", "pong"};
       pong.insert(pong.end(), common.begin(), common.end());
       const auto tag = impl + "_" + std::to_string(r + 1);
@@ -176,8 +189,9 @@ json BenchLockstep(const std::string& scenario, const std::filesystem::path& dir
   }
   spdlog::info("bench: shipland launch {} (lockstep)", scenario);
   if (!Succeeded(RunToEnd(procs, "launch",
-                          {shipland, "launch", scenario, "--mode", "lockstep", "--out",
-                           (dir / "lockstep").string(), "--no-progress", "--no-plot"},
+                          With({shipland, "launch", scenario, "--mode", "lockstep", "--out",
+                                (dir / "lockstep").string(), "--no-progress", "--no-plot"},
+                               SecurityArgs()),
                           (dir / "lockstep.log").string(), 1800.0))) {
     throw std::runtime_error("the lockstep launch failed: see " + (dir / "lockstep.log").string());
   }
@@ -242,11 +256,12 @@ json BenchRealtime(const std::string& scenario, double horizon_s, int domain,
   const auto run = dir / "realtime";
   spdlog::info("bench: shipland launch {} (realtime, {:.0f} s; the monitor joins halfway)",
                scenario, horizon_s);
-  Child& launch =
-      procs.Start("launch",
-                  {shipland, "launch", scenario, "--mode", "realtime", "--domain",
-                   std::to_string(domain), "--out", run.string(), "--no-progress", "--no-plot"},
-                  (dir / "realtime.log").string());
+  Child& launch = procs.Start(
+      "launch",
+      With({shipland, "launch", scenario, "--mode", "realtime", "--domain", std::to_string(domain),
+            "--out", run.string(), "--no-progress", "--no-plot"},
+           SecurityArgs()),
+      (dir / "realtime.log").string());
   // The loop runs once the controller reports running (through its ComponentStatus).
   monitor::Monitor watch(domain, dds::DefaultQosFile(), sim::topology::RoleNames());
   auto controller_running = [&] {
@@ -272,9 +287,10 @@ json BenchRealtime(const std::string& scenario, double horizon_s, int domain,
       [&] { return Clock::now() - loop_start > std::chrono::duration<double>(horizon_s / 2); },
       horizon_s);
   const std::int64_t attach_ns = dds::SystemNowNs();
-  Child& mon =
-      procs.Start("monitor", {shipland, "monitor", "--domain", std::to_string(domain), "--json"},
-                  (dir / "monitor.jsonl").string());
+  Child& mon = procs.Start(
+      "monitor",
+      With({shipland, "monitor", "--domain", std::to_string(domain), "--json"}, SecurityArgs()),
+      (dir / "monitor.jsonl").string());
   wait_until([] { return false; }, horizon_s + 60.0);
   procs.Stop(mon, std::chrono::milliseconds(3000));
   if (!launch.exited) {
@@ -436,10 +452,21 @@ int RunBench(const BenchOptions& o) {
   } else {
     setenv("SHIPLAND_QOS_FILE", opt.qos.c_str(), 1);  // every process of the bench uses it
   }
+  if (!opt.security_dir.empty()) {
+    opt.security_dir = std::filesystem::absolute(opt.security_dir).string();
+    // The bench's own participant watches ComponentStatus as the monitor does.
+    if (!EnableSecurity(opt.security_dir, opt.security_mode, "monitor")) return 2;
+    g_security_args = {"--security", opt.security_dir, "--security-mode",
+                       opt.security_mode.empty() ? "encrypt" : opt.security_mode};
+  }
   const std::set<std::string> parts(o.parts.begin(), o.parts.end());
   json result;
   result["scenario"] = o.scenario;
   result["qos_file"] = opt.qos;
+  result["security"] =
+      opt.security_dir.empty()
+          ? std::string("none")
+          : (opt.security_mode.empty() ? std::string("encrypt") : opt.security_mode);
   int lock_fd = -1;
   ProcessSet procs;
   try {
@@ -496,6 +523,9 @@ Action AddBenchCommand(CLI::App& app) {
   sub->add_option("--qos", o->qos,
                   "Fast DDS XML QoS file for every process of the bench (default: the project's)")
       ->check(CLI::ExistingFile);
+  AddSecurityOptions(*sub, &o->security_dir, &o->security_mode,
+                     "every process of the bench joins with its identity (the ping-pong as "
+                     "bench, the runs as a secured launch), to compare with the bench without it");
   return [o] { return RunBench(*o); };
 }
 

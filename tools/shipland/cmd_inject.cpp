@@ -6,6 +6,7 @@
 // fixes the seq.
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <iostream>
@@ -44,6 +45,7 @@ struct InjectOptions {
   double wait_s = 10.0;
   int readers = -1;       // < 0: the topology's readers of the topic
   double settle_s = 1.0;  // after the writer has matched them
+  std::string security_dir, security_mode, identity = "monitor";
 };
 
 double ParseValue(const std::string& v) {
@@ -114,10 +116,12 @@ int Inject(const InjectOptions& o, const config::ScenarioConfig& sc,
                                         : sim::topology::ReaderCount(
                                               codec.topic, sim::topology::ModeFromString(mode));
     const auto by = std::chrono::steady_clock::now() + std::chrono::duration<double>(o.wait_s);
-    while (writer.counters().matched.load() < expected && std::chrono::steady_clock::now() < by) {
+    // Its own reader (same participant, same QoS) matches the writer at once: not a reader.
+    const auto others = [&] { return std::max(0, writer.counters().matched.load() - 1); };
+    while (others() < expected && std::chrono::steady_clock::now() < by) {
       std::this_thread::sleep_for(std::chrono::milliseconds(10));
     }
-    const int seen = writer.counters().matched.load();
+    const int seen = others();
     if (seen == 0) {
       spdlog::error("no reader of {} within {} s", codec.topic, o.wait_s);
       return 1;
@@ -244,7 +248,17 @@ Action AddInjectCommand(CLI::App& app) {
   sub->add_option("--wait", o->wait_s, "seconds to wait for a sample to follow")
       ->capture_default_str()
       ->check(CLI::Range(1.0e-9, 1.0e9));
-  return [o] { return RunInject(*o); };
+  AddSecurityOptions(*sub, &o->security_dir, &o->security_mode,
+                     "it joins with the identity of --identity (a test of the permissions: only "
+                     "the topic's writer may publish it)");
+  sub->add_option("--identity", o->identity,
+                  "with --security: whose credentials to join with (a process of the process "
+                  "table, recorder, monitor, launch or bench)")
+      ->capture_default_str();
+  return [o] {
+    if (!EnableSecurity(o->security_dir, o->security_mode, o->identity)) return 2;
+    return RunInject(*o);
+  };
 }
 
 }  // namespace shipland::tools

@@ -23,6 +23,7 @@
 #include "shipland/recording/fault_report.hpp"
 #include "shipland/recording/recording.hpp"
 #include "shipland/resources/resources.hpp"
+#include "shipland/security/security.hpp"
 #include "shipland/sim/topology.hpp"
 
 namespace shipland::tools {
@@ -108,6 +109,19 @@ int RunLaunch(const launch::Request& o, const Display& show) {
   } catch (const launch::PlanError& e) {
     spdlog::error("{}", e.what());
     return 2;
+  }
+  if (!plan.security_dir.empty()) {
+    // Every credential this host's processes will use, checked before anything starts.
+    try {
+      const security::Mode mode = security::ModeFromString(plan.security_mode);
+      for (const auto& p : plan.local) security::Load(plan.security_dir, p, mode);
+      security::Enable(plan.security_dir, plan.host, "launch", mode);
+    } catch (const security::SecurityError& e) {
+      spdlog::error("{}", e.what());
+      return 2;
+    }
+    spdlog::info("DDS Security ({}): every process joins with its identity from {}",
+                 plan.security_mode, plan.security_dir);
   }
   int lock_fd = -1;
   int domain = plan.domain;
@@ -257,6 +271,9 @@ Action AddLaunchCommand(CLI::App& app) {
                   "warning; 0 keeps the launcher's)")
       ->capture_default_str()
       ->check(CLI::Range(-20, 19));
+  AddSecurityOptions(*sub, &o->security_dir, &o->security_mode,
+                     "every process it starts (and the launch itself) joins with its own "
+                     "identity and permissions (overrides the manifest's security:)");
   sub->add_flag("!--no-plot", show->plot, "do not write the figures");
   sub->add_flag("!--no-progress", show->progress, "do not show progress on stderr");
   return [o, show] { return RunLaunch(*o, *show); };

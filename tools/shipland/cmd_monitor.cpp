@@ -150,7 +150,13 @@ Action AddMonitorCommand(CLI::App& app) {
                   "wrote (same transport and discovery)")
       ->check(CLI::ExistingFile);
   sub->add_option("--expect", o->expect, "components that must be there")->capture_default_str();
-  return [o] { return RunMonitor(*o); };
+  auto sec = std::make_shared<std::pair<std::string, std::string>>();
+  AddSecurityOptions(*sub, &sec->first, &sec->second,
+                     "it joins as the monitor (may read ComponentStatus, nothing else)");
+  return [o, sec] {
+    if (!EnableSecurity(sec->first, sec->second, "monitor")) return 2;
+    return RunMonitor(*o);
+  };
 }
 
 }  // namespace shipland::tools

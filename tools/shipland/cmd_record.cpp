@@ -93,7 +93,13 @@ Action AddRecordCommand(CLI::App& app) {
   sub->add_option("--qos", o->qos_file, "Fast DDS XML QoS profile file");
   sub->add_option("--host-name", o->host_name,
                   "the host named in the recorder's ComponentStatus (default: this machine's)");
-  return [o] { return RunRecord(*o); };
+  auto sec = std::make_shared<std::pair<std::string, std::string>>();
+  AddSecurityOptions(*sub, &sec->first, &sec->second,
+                     "it joins as the recorder (reads every topic, writes only its status)");
+  return [o, sec] {
+    if (!EnableSecurity(sec->first, sec->second, "recorder")) return 2;
+    return RunRecord(*o);
+  };
 }
 
 Action AddExportCommand(CLI::App& app) {

@@ -19,6 +19,14 @@ Action AddMonitorCommand(CLI::App& app);
 Action AddBenchCommand(CLI::App& app);
 Action AddTopologyCommand(CLI::App& app);
 Action AddInjectCommand(CLI::App& app);
+Action AddSecurityCommand(CLI::App& app);
+
+// --security DIR and --security-mode encrypt|sign on a command; `what` says what it secures.
+void AddSecurityOptions(CLI::App& sub, std::string* dir, std::string* mode,
+                        const std::string& what);
+// With a directory: checks `identity`'s credentials and secures every participant this process
+// creates afterwards; on a refused file logs the one-line reason and returns false.
+bool EnableSecurity(const std::string& dir, const std::string& mode, const std::string& identity);
 
 // Runs the plotting script on a run directory; 0 on success.
 int Plot(const std::string& dir);

@@ -45,6 +45,7 @@ int main(int argc, char** argv) {
   add(shipland::tools::AddBenchCommand);
   add(shipland::tools::AddTopologyCommand);
   add(shipland::tools::AddInjectCommand);
+  add(shipland::tools::AddSecurityCommand);
 
   // One set of exit codes for every command: 0 done, 1 the run failed, 2 bad input or usage
   // (CLI11's own codes, 105 and up, are not passed on).

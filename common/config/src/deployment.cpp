@@ -63,6 +63,21 @@ Deployment Parse(const YAML::Node& root, const std::string& file) {
     d.clocks_synchronised =
         top.OneOf("clocks", {"synchronised", "unsynchronised"}) == "synchronised";
   }
+  if (top.Has("security")) {
+    SecurityConfig sec;
+    if (root["security"].IsMap()) {
+      MapReader r = top.Map("security");
+      sec.dir = r.Text("dir");
+      if (r.Has("mode")) sec.mode = r.OneOf("mode", {"encrypt", "sign"});
+      r.Finish();
+    } else {
+      sec.dir = top.Text("security");
+    }
+    if (!sec.dir.empty() && sec.dir[0] != '/' && file.find('/') != std::string::npos) {
+      sec.dir = file.substr(0, file.rfind('/') + 1) + sec.dir;
+    }
+    d.security = sec;
+  }
   if (top.Has("peer_timeout_s")) d.peer_timeout_s = top.Number("peer_timeout_s", Positive());
   HostConfig defaults;
   if (top.Has("transport")) defaults.transport = ParseTransport(top);

@@ -25,6 +25,15 @@ class SpdlogConsumer : public eprosima::fastdds::dds::LogConsumer {
     return !shm_invalidation_seen_.exchange(true);
   }
 
+  // DDS Security: a peer's samples that arrive before its keys (the key exchange follows the
+  // handshake, and the peer starts writing once its side has matched) cannot be decoded yet;
+  // Fast DDS drops them, and reliability sends them again once the keys are in. A secured
+  // start logs dozens of these per process.
+  static bool IsKeyExchangeTransient(const char* category, const std::string& message) {
+    return std::strcmp(category, "SECURITY_CRYPTO") == 0 &&
+           message.rfind("No key material yet", 0) == 0;
+  }
+
   void Consume(const eprosima::fastdds::dds::Log::Entry& entry) override {
     using Kind = eprosima::fastdds::dds::Log::Kind;
     const char* category = entry.context.category ? entry.context.category : "";
@@ -33,7 +42,10 @@ class SpdlogConsumer : public eprosima::fastdds::dds::LogConsumer {
         spdlog::error("[fastdds {}] {}", category, entry.message);
         break;
       case Kind::Warning:
-        if (IsInitArtifact(category, entry.message)) {
+        if (IsKeyExchangeTransient(category, entry.message)) {
+          spdlog::debug("[fastdds {}] {} (a sample ahead of its writer's keys)", category,
+                        entry.message);
+        } else if (IsInitArtifact(category, entry.message)) {
           spdlog::debug(
               "[fastdds {}] {} (the segment Fast DDS 2.9.1 filled itself at start to map it; "
               "not a lack of space)",

@@ -36,16 +36,48 @@ void LoadQosProfiles(const std::string& xml_file) {
   loaded.insert(xml_file);
 }
 
+namespace {
+std::vector<std::pair<std::string, std::string>>& Properties() {
+  static std::vector<std::pair<std::string, std::string>> properties;
+  return properties;
+}
+}  // namespace
+
+void SetParticipantProperties(std::vector<std::pair<std::string, std::string>> properties) {
+  Properties() = std::move(properties);
+}
+
+bool ParticipantsSecured() {
+  return !Properties().empty();
+}
+
+eprosima::fastdds::dds::DomainParticipant* CreateParticipant(int domain_id,
+                                                             const std::string& profile) {
+  auto* factory = DomainParticipantFactory::get_instance();
+  if (Properties().empty()) return factory->create_participant_with_profile(domain_id, profile);
+  eprosima::fastdds::dds::DomainParticipantQos qos;
+  if (factory->get_participant_qos_from_profile(profile, qos) != ReturnCode_t::RETCODE_OK) {
+    return nullptr;
+  }
+  for (const auto& [name, value] : Properties()) {
+    qos.properties().properties().emplace_back(name, value);
+  }
+  return factory->create_participant(domain_id, qos);
+}
+
 Participant::Participant(int domain_id, const std::string& qos_file, const std::string& profile)
     : domain_id_(domain_id) {
   static std::once_flag types_once;
   std::call_once(types_once, [] { registerShiplandTypesTypes(); });  // type objects
   LoadQosProfiles(qos_file);
   auto* factory = DomainParticipantFactory::get_instance();
-  participant_ = factory->create_participant_with_profile(domain_id, profile);
+  participant_ = CreateParticipant(domain_id, profile);
   if (participant_ == nullptr) {
     throw DdsError(qos_file + ": cannot create a participant on domain " +
-                   std::to_string(domain_id) + " from profile '" + profile + "'");
+                   std::to_string(domain_id) + " from profile '" + profile + "'" +
+                   (ParticipantsSecured() ? " with its security credentials (Fast DDS's log "
+                                            "above says why)"
+                                          : ""));
   }
   publisher_ = participant_->create_publisher(eprosima::fastdds::dds::PUBLISHER_QOS_DEFAULT);
   subscriber_ = participant_->create_subscriber(eprosima::fastdds::dds::SUBSCRIBER_QOS_DEFAULT);

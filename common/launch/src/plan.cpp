@@ -8,6 +8,7 @@
 #include <filesystem>
 
 #include "shipland/launch/deploy_profiles.hpp"
+#include "shipland/security/security.hpp"
 #include "shipland/sim/topology.hpp"
 
 namespace shipland::launch {
@@ -113,6 +114,22 @@ Plan MakePlan(const Request& r) {
   p.recording = (out / "recording.sqlite").string();
   p.record_here = p.IsLocal(sim::topology::kRecorder);
   // A deployed host always writes its profiles, so that a monitor there joins with the same.
+  if (!r.security_dir.empty() || d.security) {
+    const std::string dir = !r.security_dir.empty() ? r.security_dir : d.security->dir;
+    p.security_mode = !r.security_mode.empty() ? r.security_mode
+                      : d.security             ? d.security->mode
+                                               : "encrypt";
+    if (p.me().discovery.kind == config::DiscoveryConfig::Kind::kServer) {
+      throw PlanError(d.file +
+                      ": DDS Security with discovery.kind server is not supported: Debian's "
+                      "fast-discovery-server joins without credentials; use kind multicast");
+    }
+    try {
+      p.security_dir = security::HostDirectory(dir, p.host);
+    } catch (const security::SecurityError& e) {
+      throw PlanError(std::string("security: ") + e.what());
+    }
+  }
   if (p.deployed || NeedsOwnProfiles(p.me())) {
     p.host_profiles = std::filesystem::absolute(out / ("fastdds_" + p.host + ".xml")).string();
   }
@@ -144,6 +161,10 @@ std::vector<ProcessSpec> Processes(const Plan& p, const Request& r, int domain,
          "--domain", std::to_string(domain), "--mode", p.mode, "--out", p.recording},
         log_of(sim::topology::kRecorder)};
     if (p.deployed) rec.argv.insert(rec.argv.end(), {"--host-name", me.name});
+    if (!p.security_dir.empty()) {
+      rec.argv.insert(rec.argv.end(),
+                      {"--security", p.security_dir, "--security-mode", p.security_mode});
+    }
     out.push_back(rec);
   }
   std::vector<std::string> common = {
@@ -157,6 +178,9 @@ std::vector<ProcessSpec> Processes(const Plan& p, const Request& r, int domain,
                    fmt::format("{}", p.scenario.timing.startup_timeout_s + p.peer_timeout_s)});
   }
   if (!p.deployment.clocks_synchronised) common.push_back("--clocks-unsynchronised");
+  if (!p.security_dir.empty()) {
+    common.insert(common.end(), {"--security", p.security_dir, "--security-mode", p.security_mode});
+  }
   if (!r.faults_file.empty()) {
     common.insert(common.end(), {"--faults", std::filesystem::absolute(r.faults_file).string()});
   }

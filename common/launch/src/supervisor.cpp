@@ -211,6 +211,22 @@ struct Supervisor::Impl {
           spdlog::error("the recorder did not start{} (see {})", LastErrorOf(c), c.log_path);
           return false;
         }
+      } else if (!plan.security_dir.empty()) {
+        // Secured, one at a time: each process authenticates with those already up before the
+        // next starts. Started together on two cores, a handshake reply sometimes came later
+        // than Fast DDS 2.9.1's first resend of the request (1 s); the replier then answered
+        // the new request with its reply to the old one, which the requester drops, and that
+        // pair never matched ("too few readers ... discovered"): 5 of 40 secured lockstep
+        // launches on this 2-core machine, none of 20 started one at a time.
+        const auto by = Clock::now() + std::chrono::seconds(10);
+        auto heard = [&] {
+          const auto* v = Find(Now(), spec.name);
+          return v != nullptr && v->status_age_s >= 0;
+        };
+        while (!heard() && !c.exited && Clock::now() < by) {
+          procs.Poll();
+          std::this_thread::sleep_for(std::chrono::milliseconds(20));
+        }
       }
     }
     return true;

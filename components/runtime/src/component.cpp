@@ -12,6 +12,7 @@
 #include "shipland/dds/clock.hpp"
 #include "shipland/dds/fastdds_log.hpp"
 #include "shipland/dds/teardown.hpp"
+#include "shipland/security/security.hpp"
 #include "shipland/sim/roles.hpp"
 
 namespace shipland::components {
@@ -404,6 +405,14 @@ int RunComponent(int argc, char** argv, const std::string& name,
                  "a fault schedule (YAML with faults:) to apply beside the scenario's: this "
                  "component applies the drop, delay and corrupt faults of the topics it writes")
       ->check(CLI::ExistingFile);
+  app.add_option(
+      "--security", o.security_dir,
+      "DDS Security: a host's directory from `shipland security init` (or the init "
+      "directory); the component joins with its own identity and permissions, and "
+      "refuses to start (exit 2) when a file is missing, expired or not signed by its CA");
+  app.add_option("--security-mode", o.security_mode,
+                 "encrypt (default) or sign: which of the directory's governance documents applies")
+      ->check(CLI::IsMember({"encrypt", "sign"}));
   if (add_options) add_options(app);
   try {
     app.parse(argc, argv);
@@ -415,6 +424,15 @@ int RunComponent(int argc, char** argv, const std::string& name,
   std::signal(SIGINT, OnSignal);
   std::signal(SIGTERM, OnSignal);
   dds::FastDdsLogGuard log_guard;
+  if (!o.security_dir.empty()) {
+    try {
+      security::Enable(o.security_dir, o.host_name.empty() ? "local" : o.host_name, name,
+                       security::ModeFromString(o.security_mode));
+    } catch (const security::SecurityError& e) {
+      spdlog::error("{}", e.what());
+      return 2;
+    }
+  }
   try {
     auto c = std::make_unique<Component>(name, o);
     for (const auto& w : c->config().warnings) spdlog::debug("{}", w);

@@ -38,8 +38,15 @@ struct HostConfig {
   std::string log_dir = "logs";  // relative to the launch's --out unless absolute
 };
 
+// DDS Security for every process of the deployment (`security:` in the manifest).
+struct SecurityConfig {
+  std::string dir;  // from `shipland security init`, relative to the manifest's directory
+  std::string mode = "encrypt";  // or "sign": which governance document applies
+};
+
 struct Deployment {
   std::string file;
+  std::optional<SecurityConfig> security;
   std::optional<int> domain;
   bool clocks_synchronised = true;
   double peer_timeout_s = 60.0;

@@ -52,7 +52,10 @@ class Writer : public eprosima::fastdds::dds::DataWriterListener,
     if (deadline_s > 0.0) qos.deadline().period = DurationOf(deadline_s);
     writer_ = p.publisher()->create_datawriter(p.GetTopic<PubSubType>(topic), qos, this);
     if (writer_ == nullptr) {
-      throw DdsError("cannot create a writer for " + topic + " from QoS profile '" + profile + "'");
+      throw DdsError("cannot create a writer for " + topic + " from QoS profile '" + profile + "'" +
+                     (ParticipantsSecured() ? ": DDS Security: this identity's permissions do "
+                                              "not allow publishing it"
+                                            : ""));
     }
     publisher_ = p.publisher();
   }
@@ -135,7 +138,10 @@ class Reader : public eprosima::fastdds::dds::DataReaderListener,
     if (deadline_s > 0.0) qos.deadline().period = DurationOf(deadline_s);
     reader_ = subscriber_->create_datareader(p.GetTopic<PubSubType>(topic), qos, this);
     if (reader_ == nullptr) {
-      throw DdsError("cannot create a reader for " + topic + " from QoS profile '" + profile + "'");
+      throw DdsError("cannot create a reader for " + topic + " from QoS profile '" + profile + "'" +
+                     (ParticipantsSecured() ? ": DDS Security: this identity's permissions do "
+                                              "not allow subscribing to it"
+                                            : ""));
     }
   }
   // A callback that Fast DDS had already begun when the listener is detached may still be

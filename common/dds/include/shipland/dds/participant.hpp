@@ -13,6 +13,9 @@
 #include <mutex>
 #include <stdexcept>
 #include <string>
+#include <utility>
+#include <vector>
+
 #include "shipland/dds/hardened_type.hpp"
 
 namespace shipland::dds {
@@ -28,6 +31,17 @@ std::string DefaultQosFile();
 
 // Loads an XML profile file once per process (Fast DDS keeps profiles globally).
 void LoadQosProfiles(const std::string& xml_file);
+
+// Properties every participant this process creates afterwards gets on top of its profile's:
+// the DDS Security plugins and credentials (shipland/security/security.hpp). Set once, before
+// the first participant; empty (the default) is an unsecured participant.
+void SetParticipantProperties(std::vector<std::pair<std::string, std::string>> properties);
+bool ParticipantsSecured();
+
+// A participant from a loaded profile, with the properties above; nullptr when Fast DDS refuses
+// it (its log says why).
+eprosima::fastdds::dds::DomainParticipant* CreateParticipant(int domain_id,
+                                                             const std::string& profile);
 
 class Participant {
  public:

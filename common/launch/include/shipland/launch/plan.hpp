@@ -45,6 +45,9 @@ struct Request {
   // with two busy processes beside a 1 kHz run, the recorder at the same priority fell behind
   // and lost samples in about half the runs, at -5 in none).
   int nice_increment = -5;
+  // DDS Security (shipland security init): overrides the manifest's security:.
+  std::string security_dir;
+  std::string security_mode;  // empty: the manifest's, else encrypt
 };
 
 // One process to start: its name, its command line and where its output goes.
@@ -76,6 +79,9 @@ struct Plan {
   // launch applies the freeze and kill faults of its own components and starts the second
   // writers; the writing component applies the topic faults.
   std::vector<config::FaultSpec> faults;
+  // DDS Security: this host's directory of credentials (absolute; empty: unsecured) and mode.
+  std::string security_dir;
+  std::string security_mode;
 
   const config::HostConfig& me() const { return *deployment.FindHost(host); }
   bool IsLocal(const std::string& process) const;

@@ -49,6 +49,8 @@ struct Options {
   std::string host_name;            // the host named in ComponentStatus; empty: gethostname()
   bool clocks_synchronised = true;  // whether cross-host latency figures can be trusted
   std::string faults_file;          // a fault schedule beside the scenario's faults:
+  std::string security_dir;  // DDS Security credentials (shipland security init); empty: none
+  std::string security_mode = "encrypt";
 };
 
 class Component {

@@ -1,0 +1,103 @@
+// DDS Security for shipland: the credentials `shipland security init` makes (two CAs, one
+// identity and one permissions document per process, a governance document per protection
+// mode), their checks before a participant is created, and the Fast DDS properties that enforce
+// them. The permissions follow the declared topology (sim/topology.hpp): a process may publish
+// what the process table says it writes and subscribe what it reads, nothing else.
+//
+// Layout of DIR after `shipland security init DIR`:
+//   DIR/ca/identity_ca.key, DIR/ca/permissions_ca.key   the CA keys: never copied to a host
+//   DIR/ca/policy.yaml                                   what init was asked (renew reads it)
+//   DIR/hosts/HOST/                                      what HOST receives, whole:
+//     identity_ca.pem, permissions_ca.pem, governance_encrypt.p7s, governance_sign.p7s
+//     NAME/cert.pem, NAME/key.pem, NAME/permissions.p7s  one per process placed on HOST
+//   DIR/hosts/HOST/COPY.txt                              which files go where
+#pragma once
+
+#include <stdexcept>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace shipland::security {
+
+// A refused credential: what() is one line naming the file and the reason.
+class SecurityError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+// The identities shipland issues: the four components, the recorder, the monitor, the launch
+// (its supervisor reads ComponentStatus and LandingStatus and writes FaultEvent) and the bench.
+std::vector<std::string> IdentityNames();
+// The topics an identity may publish and subscribe, from the topology.
+struct Grant {
+  std::vector<std::string> publish;
+  std::vector<std::string> subscribe;
+};
+Grant GrantOf(const std::string& identity);
+
+enum class Mode { kEncrypt, kSign };
+// "encrypt" or "sign"; throws SecurityError for anything else.
+Mode ModeFromString(const std::string& mode);
+const char* ToString(Mode mode);
+
+struct InitOptions {
+  std::string dir;
+  int days = 365;
+  // Hosts and which identities each receives; empty: one host "local" with every identity.
+  std::vector<std::pair<std::string, std::vector<std::string>>> hosts;
+  // The DDS domain the permissions and governance apply to; -1: every domain (0-232).
+  int domain = -1;
+};
+
+// Creates the CAs and every host's files; refuses (SecurityError) when DIR/ca exists already.
+// Logs each file it writes.
+void Init(const InitOptions& options);
+
+// Reissues every identity's key, certificate and permissions document, valid for `days` from
+// now, from the CAs and the policy of an earlier Init; the CAs are not changed.
+void Renew(const std::string& dir, int days);
+
+struct CertificateInfo {
+  std::string file;
+  std::string subject;
+  std::string issuer;
+  std::string not_after;  // "2027-12-15 12:00:00 UTC"
+  double days_left = 0;   // negative once expired
+};
+// Every certificate under DIR (the CAs and each host's), sorted by file name.
+std::vector<CertificateInfo> Check(const std::string& dir);
+
+// The checked credentials of one process.
+struct Credentials {
+  std::string identity;
+  std::string identity_ca, certificate, private_key;
+  std::string permissions_ca, governance, permissions;
+  Mode mode = Mode::kEncrypt;
+};
+
+// The directory a process of `host` uses under DIR: DIR itself when it holds identity_ca.pem,
+// else DIR/hosts/HOST, else DIR/hosts/<the only host>.
+std::string HostDirectory(const std::string& dir, const std::string& host);
+
+// Checks one identity's files under a host directory before anything joins a domain: present
+// and readable, the CAs self-signed CA certificates, the certificate issued by the identity CA
+// and valid now (else the message gives its dates), the key the certificate's, the governance
+// and the permissions signed by the permissions CA and by nothing else. Throws SecurityError.
+Credentials Load(const std::string& host_dir, const std::string& identity, Mode mode);
+
+// The participant properties that make Fast DDS enforce the credentials (absolute file:// URIs).
+std::vector<std::pair<std::string, std::string>> ParticipantProperties(const Credentials& c);
+
+}  // namespace shipland::security
+
+namespace shipland::security {
+
+// Checks `identity`'s credentials under DIR (a host directory, or an init directory with
+// hosts/HOST/) and makes every participant this process creates afterwards use them. Throws
+// SecurityError, naming the file and the reason, when any is refused. Returns the host
+// directory used.
+std::string Enable(const std::string& dir, const std::string& host, const std::string& identity,
+                   Mode mode);
+
+}  // namespace shipland::security
