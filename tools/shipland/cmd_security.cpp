@@ -29,6 +29,14 @@ int RunInit(const InitOptions& o) {
       const config::Deployment d = config::LoadDeploymentFile(o.deploy);
       if (init.domain < 0 && d.domain) init.domain = *d.domain;
       for (const auto& h : d.hosts) {
+        if (!h.address.empty()) {
+          init.peers.push_back(h.address);
+        } else {
+          spdlog::warn(
+              "{}: host {} names an interface, not an address: add its address to every "
+              "DIR/hosts/*/peers file",
+              o.deploy, h.name);
+        }
         std::vector<std::string> ids = d.On(h.name);
         // Every host may run a launch, a monitor and a bench.
         for (const char* n : {"monitor", "launch", "bench"}) ids.emplace_back(n);

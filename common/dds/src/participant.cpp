@@ -1,6 +1,8 @@
 #include "shipland/dds/participant.hpp"
 
+#include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
 #include <fastrtps/types/TypesBase.h>
+#include <fastrtps/utils/IPLocator.h>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <set>
 
@@ -41,10 +43,52 @@ std::vector<std::pair<std::string, std::string>>& Properties() {
   static std::vector<std::pair<std::string, std::string>> properties;
   return properties;
 }
+std::vector<std::string>& Peers() {
+  static std::vector<std::string> peers;
+  return peers;
+}
+
+// Every participant id a host may hold on one domain (Fast DDS's default is 4; a host runs the
+// launch, the recorder, its components and a monitor).
+constexpr std::uint32_t kPeerParticipantIds = 32;
+
+eprosima::fastrtps::rtps::Locator_t Udpv4(const std::string& address) {
+  eprosima::fastrtps::rtps::Locator_t l;
+  l.kind = LOCATOR_KIND_UDPv4;
+  l.port = 0;  // filled in by Fast DDS: the well-known port(s) of the domain
+  eprosima::fastrtps::rtps::IPLocator::setIPv4(l, address);
+  return l;
+}
+
+// One discovery socket, unicast, and the peers as initial peers (see the header).
+void OneDiscoverySocket(eprosima::fastdds::dds::DomainParticipantQos& qos) {
+  auto& builtin = qos.wire_protocol().builtin;
+  if (builtin.discovery_config.discoveryProtocol !=
+      eprosima::fastrtps::rtps::DiscoveryProtocol_t::SIMPLE) {
+    return;  // a discovery server's clients have their own locators
+  }
+  builtin.metatrafficMulticastLocatorList.clear();
+  if (builtin.metatrafficUnicastLocatorList.empty()) {
+    builtin.metatrafficUnicastLocatorList.push_back(Udpv4("0.0.0.0"));
+  }
+  if (builtin.initialPeersList.empty()) {
+    for (const auto& p : Peers().empty() ? std::vector<std::string>{"127.0.0.1"} : Peers()) {
+      builtin.initialPeersList.push_back(Udpv4(p));
+    }
+  }
+  for (auto& t : qos.transport().user_transports) {
+    if (auto udp =
+            std::dynamic_pointer_cast<eprosima::fastdds::rtps::UDPv4TransportDescriptor>(t)) {
+      udp->maxInitialPeersRange = kPeerParticipantIds;
+    }
+  }
+}
 }  // namespace
 
-void SetParticipantProperties(std::vector<std::pair<std::string, std::string>> properties) {
+void SetParticipantProperties(std::vector<std::pair<std::string, std::string>> properties,
+                              std::vector<std::string> peers) {
   Properties() = std::move(properties);
+  Peers() = std::move(peers);
 }
 
 bool ParticipantsSecured() {
@@ -62,6 +106,7 @@ eprosima::fastdds::dds::DomainParticipant* CreateParticipant(int domain_id,
   for (const auto& [name, value] : Properties()) {
     qos.properties().properties().emplace_back(name, value);
   }
+  OneDiscoverySocket(qos);
   return factory->create_participant(domain_id, qos);
 }
 

@@ -99,6 +99,14 @@ std::vector<Child*> ProcessSet::Poll() {
   return ended;
 }
 
+bool ProcessSet::HasEnded(const Child& c) {
+  if (c.exited) return true;
+  siginfo_t info{};
+  info.si_pid = 0;
+  return waitid(P_PID, static_cast<id_t>(c.pid), &info, WEXITED | WNOHANG | WNOWAIT) == 0 &&
+         info.si_pid == c.pid;
+}
+
 void ProcessSet::Stop(Child& c, std::chrono::milliseconds grace) {
   // Its process group: whatever the child started goes too (each child leads its own group).
   if (c.exited) {

@@ -188,8 +188,8 @@ struct Supervisor::Impl {
       Child& c = procs.Start(spec.name, spec.argv, spec.log_path);
       if (spec.name == "discovery_server") {
         std::this_thread::sleep_for(std::chrono::milliseconds(500));
-        procs.Poll();
-        if (c.exited) {
+        if (ProcessSet::HasEnded(c)) {
+          procs.Poll();
           spdlog::error("the discovery server did not start: {}{} (see {})", DescribeExit(c.status),
                         LastErrorOf(c), c.log_path);
           return false;
@@ -203,29 +203,14 @@ struct Supervisor::Impl {
           const auto* v = Find(Now(), sim::topology::kRecorder);
           return v != nullptr && v->status_age_s >= 0;
         };
-        while (!heard() && !c.exited && Clock::now() < by) {
-          procs.Poll();
+        // Waiting peeks at the children: their exits are for CheckExits to report.
+        while (!heard() && !ProcessSet::HasEnded(c) && Clock::now() < by) {
           std::this_thread::sleep_for(std::chrono::milliseconds(20));
         }
-        if (c.exited || !heard()) {
+        if (ProcessSet::HasEnded(c) || !heard()) {
+          procs.Poll();
           spdlog::error("the recorder did not start{} (see {})", LastErrorOf(c), c.log_path);
           return false;
-        }
-      } else if (!plan.security_dir.empty()) {
-        // Secured, one at a time: each process authenticates with those already up before the
-        // next starts. Started together on two cores, a handshake reply sometimes came later
-        // than Fast DDS 2.9.1's first resend of the request (1 s); the replier then answered
-        // the new request with its reply to the old one, which the requester drops, and that
-        // pair never matched ("too few readers ... discovered"): 5 of 40 secured lockstep
-        // launches on this 2-core machine, none of 20 started one at a time.
-        const auto by = Clock::now() + std::chrono::seconds(10);
-        auto heard = [&] {
-          const auto* v = Find(Now(), spec.name);
-          return v != nullptr && v->status_age_s >= 0;
-        };
-        while (!heard() && !c.exited && Clock::now() < by) {
-          procs.Poll();
-          std::this_thread::sleep_for(std::chrono::milliseconds(20));
         }
       }
     }

@@ -185,7 +185,31 @@ struct Authority {
 struct Policy {
   int domain = -1;
   std::vector<std::pair<std::string, std::vector<std::string>>> hosts;
+  std::vector<std::string> peers;
 };
+
+void WritePeers(const fs::path& host_dir, const std::vector<std::string>& peers) {
+  std::string text =
+      "# The IPv4 addresses of the deployment's hosts: secured participants find each other by\n"
+      "# unicast to these (one per line). Edit when a host's address changes.\n";
+  for (const auto& p : peers.empty() ? std::vector<std::string>{"127.0.0.1"} : peers) {
+    text += p + "\n";
+  }
+  WriteText((host_dir / "peers").string(), text);
+}
+
+std::vector<std::string> ReadPeers(const fs::path& host_dir) {
+  std::ifstream in(host_dir / "peers");
+  std::vector<std::string> out;
+  for (std::string line; std::getline(in, line);) {
+    const auto hash = line.find('#');
+    if (hash != std::string::npos) line.erase(hash);
+    line.erase(0, line.find_first_not_of(" \t"));
+    line.erase(line.find_last_not_of(" \t\r") + 1);
+    if (!line.empty()) out.push_back(line);
+  }
+  return out;
+}
 
 void WritePolicy(const fs::path& path, const Policy& p, int days) {
   YAML::Emitter e;
@@ -347,7 +371,7 @@ void Init(const InitOptions& o) {
                         ": exists already (an earlier init): use `shipland security renew " +
                         o.dir + "` to reissue the certificates, or another directory");
   }
-  Policy policy{o.domain, o.hosts};
+  Policy policy{o.domain, o.hosts, o.peers};
   if (policy.hosts.empty()) policy.hosts.emplace_back("local", IdentityNames());
   MakeDir(ca_dir, fs::perms::owner_all);
   // The CAs outlive the identities they issue: ten years, or the identities' days if longer.
@@ -377,6 +401,7 @@ void Init(const InitOptions& o) {
     pki::WriteCert((h / kPermissionsCa).string(), perm_ca.cert.get());
     for (const auto& [m, doc] : governance) WriteText((h / GovernanceFile(m)).string(), doc);
     for (const auto& id : ids) IssueIdentity(h, id, id_ca, perm_ca, o.days, policy.domain);
+    WritePeers(h, policy.peers);
     WriteCopyNote(h, host, ids);
     std::string names;
     for (const auto& n : ids) names += (names.empty() ? "" : " ") + n;
@@ -534,6 +559,7 @@ Credentials Load(const std::string& host_dir_arg, const std::string& identity, M
                           ", the subject of " + c.certificate);
     }
   }
+  c.peers = ReadPeers(dir);
   return c;
 }
 

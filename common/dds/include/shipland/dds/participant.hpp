@@ -35,7 +35,17 @@ void LoadQosProfiles(const std::string& xml_file);
 // Properties every participant this process creates afterwards gets on top of its profile's:
 // the DDS Security plugins and credentials (shipland/security/security.hpp). Set once, before
 // the first participant; empty (the default) is an unsecured participant.
-void SetParticipantProperties(std::vector<std::pair<std::string, std::string>> properties);
+//
+// A secured participant also receives its discovery traffic on one socket (unicast, no
+// multicast) and finds its peers through `peers` (IPv4 addresses, every participant id on each):
+// Fast DDS 2.9.1's SecurityManager matches a newly discovered participant's handshake endpoints
+// through one shared scratch proxy without a lock, so two participants discovered at once on two
+// receive threads (the multicast and the unicast discovery sockets) sometimes left one of them
+// unmatched for good ("Attempting to add existing reader, updating information"; that pair never
+// authenticates: 5 of 45 secured lockstep launches on the 2-core reference machine; fixed
+// upstream in 2.9.2, Fast DDS PR 3373). With one discovery socket there is one receive thread.
+void SetParticipantProperties(std::vector<std::pair<std::string, std::string>> properties,
+                              std::vector<std::string> peers = {});
 bool ParticipantsSecured();
 
 // A participant from a loaded profile, with the properties above; nullptr when Fast DDS refuses

@@ -32,6 +32,8 @@ class ProcessSet {
                const std::string& log_path);
   // Reaps whatever exited since the last call; returns those children.
   std::vector<Child*> Poll();
+  // Whether a child has ended, without reaping it: the next Poll() still reports it.
+  static bool HasEnded(const Child& c);
   // SIGTERM to every running child, SIGKILL after grace; reaps them all.
   void StopAll(std::chrono::milliseconds grace);
   void Stop(Child& c, std::chrono::milliseconds grace);

@@ -10,6 +10,7 @@
 //   DIR/hosts/HOST/                                      what HOST receives, whole:
 //     identity_ca.pem, permissions_ca.pem, governance_encrypt.p7s, governance_sign.p7s
 //     NAME/cert.pem, NAME/key.pem, NAME/permissions.p7s  one per process placed on HOST
+//   DIR/hosts/HOST/peers                                 every host's address, for discovery
 //   DIR/hosts/HOST/COPY.txt                              which files go where
 #pragma once
 
@@ -48,6 +49,9 @@ struct InitOptions {
   std::vector<std::pair<std::string, std::vector<std::string>>> hosts;
   // The DDS domain the permissions and governance apply to; -1: every domain (0-232).
   int domain = -1;
+  // The hosts' IPv4 addresses, written to each host's `peers` (see Credentials::peers);
+  // empty: 127.0.0.1.
+  std::vector<std::string> peers;
 };
 
 // Creates the CAs and every host's files; refuses (SecurityError) when DIR/ca exists already.
@@ -74,6 +78,10 @@ struct Credentials {
   std::string identity_ca, certificate, private_key;
   std::string permissions_ca, governance, permissions;
   Mode mode = Mode::kEncrypt;
+  // Where the other participants are: the addresses in the host directory's `peers` file (one
+  // per line, # comments), 127.0.0.1 without one. Secured participants discover each other by
+  // unicast to these (shipland/dds/participant.hpp says why).
+  std::vector<std::string> peers;
 };
 
 // The directory a process of `host` uses under DIR: DIR itself when it holds identity_ca.pem,
