@@ -37,15 +37,34 @@ done
 
 "$shipland" sim "$work/paper.yaml" --out "$work/sim" --no-progress 2> "$work/sim.log"
 
-# 1. The secured run, with an intruder beside it.
+# The intruder's QoS: shipland's own, discovering as the secured processes do (unicast to every
+# participant id on 127.0.0.1), so that its announcements reach them. That it discovers an
+# unsecured run shows it would see one.
+/usr/bin/python3 - "$(dirname "$paper")/qos/shipland_qos.xml" "$work/intruder.xml" <<'PY'
+import sys
+x = open(sys.argv[1]).read()
+x = x.replace("<type>UDPv4</type>", "<type>UDPv4</type><maxInitialPeersRange>32</maxInitialPeersRange>")
+x = x.replace("<builtin>", "<builtin><initialPeersList><locator><udpv4><address>127.0.0.1</address></udpv4></locator></initialPeersList>", 1)
+open(sys.argv[2], "w").write(x)
+PY
+grep -q "initialPeersList" "$work/intruder.xml" || fail "could not write the intruder's profile"
 claim_domain; domain=$DOMAIN
+scenario_variant "$paper" "$work/clear.yaml" 3.0
+"$shipland" launch "$work/clear.yaml" --domain $domain --out "$work/clear" --no-progress --no-plot > "$work/clear.log" 2>&1 &
+clear_launch=$!
+wait_loop_started "$work/clear/logs"
+SHIPLAND_QOS_FILE=$work/intruder.xml "$shipland" monitor --domain $domain --once > "$work/clear_monitor.txt" 2>&1 || true
+wait $clear_launch || { cat "$work/clear.log"; fail "the unsecured launch failed"; }
+grep -Eq "^landing_controller +[^-]" "$work/clear_monitor.txt" || { cat "$work/clear_monitor.txt"; fail "the intruder's profile does not discover even an unsecured run"; }
+
+# 1. The secured run, with an intruder beside it.
 "$shipland" launch "$work/paper.yaml" --domain $domain --security "$sec" --out "$work/run" \
   --no-progress --no-plot > "$work/launch.log" 2>&1 &
 launcher=$!
 wait_loop_started "$work/run/logs"
 # The intruder's monitor: no credentials, same domain, sees nobody.
 status=0
-"$shipland" monitor --domain $domain --once > "$work/intruder_monitor.txt" 2>&1 || status=$?
+SHIPLAND_QOS_FILE=$work/intruder.xml "$shipland" monitor --domain $domain --once > "$work/intruder_monitor.txt" 2>&1 || status=$?
 cat "$work/intruder_monitor.txt"
 [ "$status" -eq 1 ] || fail "the unsecured monitor exited $status, not 1"
 for c in vessel_motion quadrotor_plant disturbance_observer landing_controller; do
@@ -54,8 +73,8 @@ done
 ! grep -q "^recorder " "$work/intruder_monitor.txt" || fail "the intruder's monitor discovered the recorder"
 # The intruder's ControlCommand writer: full thrust, never matched.
 status=0
-"$shipland" inject --config "$work/paper.yaml" --domain $domain --topic ControlCommand --seq 3000 \
-  --count 50 --readers 1 --wait 4 > "$work/intruder_inject.log" 2>&1 || status=$?
+SHIPLAND_QOS_FILE=$work/intruder.xml "$shipland" inject --config "$work/paper.yaml" --domain $domain \
+  --topic ControlCommand --seq 3000 --count 50 --readers 1 --wait 4 > "$work/intruder_inject.log" 2>&1 || status=$?
 cat "$work/intruder_inject.log"
 [ "$status" -eq 1 ] || fail "the intruder's inject exited $status"
 grep -q "no reader of shipland/control_command within 4 s" "$work/intruder_inject.log" || fail "the intruder's writer matched a reader"
