@@ -8,7 +8,7 @@
 #    identity CA, permissions signed by a self-signed certificate, an expired certificate (with
 #    its date), a missing key, a key readable by others;
 # 4. `security check` reports expiry within N days (exit 1), `security renew` reissues from the
-#    same CAs, and a run with the renewed credentials records every step.
+#    same CAs, and a run with the renewed credentials records every step, as one in sign mode.
 source "$(dirname "$0")/lib.sh"
 shipland=$1 paper=$2 work=$3
 bin=$(dirname "$shipland")
@@ -171,5 +171,10 @@ scenario_variant "$paper" "$work/short.yaml" 2.0
 "$shipland" launch "$work/short.yaml" --domain $domain --security "$sec" --out "$work/renewed" --no-progress --no-plot > "$work/renewed.log" 2>&1 \
   || { cat "$work/renewed.log"; fail "the run with renewed credentials failed"; }
 grep -q "recording: every seq of every per-step topic, 0-2000" "$work/renewed.log" || fail "the renewed run did not record every step"
+# Sign mode (the governance that authenticates without encrypting) runs the loop as well.
+"$shipland" launch "$work/short.yaml" --domain $domain --security "$sec" --security-mode sign --out "$work/signed" \
+  --no-progress --no-plot > "$work/signed.log" 2>&1 || { cat "$work/signed.log"; fail "the sign-mode run failed"; }
+grep -q "DDS Security (sign)" "$work/signed.log" || fail "the run was not in sign mode"
+"$shipland" compare "$work/signed/trajectory.csv" "$work/renewed/trajectory.csv" --tolerance 1e-9 || fail "sign mode changed the trajectory"
 assert_no_leftovers "$work/"
 echo "secured runs match shipland sim, intruders and spoiled credentials are refused"

@@ -108,4 +108,5 @@ assert seen_s == 0, f"{seen_s} VesselState or ControlCommand values crossed the 
 assert not out_s, f"topic names crossed the secured link outside the handshake: {out_s}"
 PY
 [ $? -eq 0 ] || fail "the secured link showed what it should hide"
+rm -f "$work"/*.pcap  # 60 MB
 echo "a secured run across the link matches shipland sim and shows nothing in clear"

@@ -131,11 +131,17 @@ json BenchPingPong(const BenchOptions& o, int domain, const std::filesystem::pat
   std::map<std::string, std::vector<double>> p50, p99, max;
   bool data_sharing = false;
   for (int r = 0; r < o.rounds; ++r) {
-    for (const std::string impl : {"shipland", "bare"}) {
+    std::vector<std::string> variants = {"shipland", "bare"};
+    if (!o.security_dir.empty()) variants.push_back("secured");  // shipland's, with credentials
+    for (const std::string& impl : variants) {
       spdlog::info("bench: ping-pong round {}/{} ({}, {} round trips)", r + 1, o.rounds, impl,
                    o.pings);
-      const std::vector<std::string> common = With(
-          {"--impl", impl, "--domain", std::to_string(domain), "--qos", o.qos}, SecurityArgs());
+      const std::vector<std::string> common =
+          With({"--impl", impl == "secured" ? "shipland" : impl, "--domain",
+                std::to_string(domain), "--qos", o.qos},
+               impl == "secured" ? std::vector<std::string>{"--security", o.security_dir,
+                                                            "--security-mode", o.security_mode}
+                                 : std::vector<std::string>{});
       std::vector<std::string> pong = {exe, "--role", "pong"};
       pong.insert(pong.end(), common.begin(), common.end());
       const auto tag = impl + "_" + std::to_string(r + 1);
@@ -162,6 +168,13 @@ json BenchPingPong(const BenchOptions& o, int domain, const std::filesystem::pat
   }
   json out;
   out["rounds"] = rounds;
+  if (!o.security_dir.empty()) {
+    out["secured"] = {{"p50_us", Median(p50["secured"])},
+                      {"p99_us", Median(p99["secured"])},
+                      {"max_us", *std::max_element(max["secured"].begin(), max["secured"].end())}};
+    out["secured_over_shipland_p50"] = Median(p50["secured"]) / Median(p50["shipland"]);
+    out["secured_over_shipland_p99"] = Median(p99["secured"]) / Median(p99["shipland"]);
+  }
   for (const char* impl : {"shipland", "bare"}) {
     out[impl] = {{"p50_us", Median(p50[impl])},
                  {"p99_us", Median(p99[impl])},
@@ -387,7 +400,8 @@ void PrintTable(const json& r) {
         "  {:10s} p50 {:8.1f} us   p99 {:8.1f} us   max {:8.1f} us\n"
         "  {:10s} p50 {:8.1f} us   p99 {:8.1f} us   max {:8.1f} us\n"
         "  shipland / bare: p50 {:.2f}x, p99 {:.2f}x  (target <= 1.2x: {})\n",
-        p["transport"].get<std::string>(), p["rounds"].size() / 2, "shipland",
+        p["transport"].get<std::string>(), p["rounds"].size() / (p.contains("secured") ? 3 : 2),
+        "shipland",
         p["shipland"]["p50_us"].get<double>(), p["shipland"]["p99_us"].get<double>(),
         p["shipland"]["max_us"].get<double>(), "bare", p["bare"]["p50_us"].get<double>(),
         p["bare"]["p99_us"].get<double>(), p["bare"]["max_us"].get<double>(),
@@ -437,6 +451,47 @@ void PrintTable(const json& r) {
                            : fmt::format("{:+.1f}%", 100.0 * c["monitor_overhead"].get<double>()));
     }
   }
+  if (r["security"] != "none") {
+    o << "DDS Security (" << r["security"].get<std::string>()
+      << "), secured against unsecured in this run:\n";
+    if (r.contains("pingpong") && r["pingpong"].contains("secured")) {
+      const json& p = r["pingpong"];
+      o << fmt::format(
+          "  one hop: p50 {:.1f} us against {:.1f} ({:.2f}x), p99 {:.1f} us against {:.1f} "
+          "({:.2f}x)  (target < 1.3x: {})\n",
+          p["secured"]["p50_us"].get<double>(), p["shipland"]["p50_us"].get<double>(),
+          p["secured_over_shipland_p50"].get<double>(), p["secured"]["p99_us"].get<double>(),
+          p["shipland"]["p99_us"].get<double>(), p["secured_over_shipland_p99"].get<double>(),
+          Verdict(p["secured_over_shipland_p50"].get<double>(), 1.3));
+    }
+    if (r.contains("lockstep_secured")) {
+      const double a = r["lockstep_secured"]["distributed_steps_per_s"].get<double>();
+      const double b = r["lockstep"]["distributed_steps_per_s"].get<double>();
+      o << fmt::format("  lockstep: {:.0f} steps/s against {:.0f} ({:.2f}x)\n", a, b, a / b);
+    }
+    if (r.contains("realtime_secured")) {
+      const json& a = r["realtime_secured"];
+      const json& b = r["realtime"];
+      o << fmt::format(
+          "  realtime QuadrotorState -> command: p50 {:.1f} us against {:.1f}, p99 {:.1f} us "
+          "against {:.1f}; deadline misses {} against {} (target: none the unsecured run has "
+          "not)\n",
+          a["end_to_end"]["p50_us"].get<double>(), b["end_to_end"]["p50_us"].get<double>(),
+          a["end_to_end"]["p99_us"].get<double>(), b["end_to_end"]["p99_us"].get<double>(),
+          a["deadline_missed_total"].get<std::uint64_t>(),
+          b["deadline_missed_total"].get<std::uint64_t>());
+      std::map<std::string, std::pair<json, json>> cpu;
+      for (const auto& c : b["components"]) cpu[c["name"]].first = c["cpu_percent_without_monitor"];
+      for (const auto& c : a["components"]) cpu[c["name"]].second = c["cpu_percent_without_monitor"];
+      for (const auto& [name, v] : cpu) {
+        auto num = [](const json& x) {
+          return x.is_null() ? std::string("-") : fmt::format("{:.1f}", x.get<double>());
+        };
+        o << fmt::format("  CPU % of a core, {:22s} {:>8s} secured, {:>8s} unsecured\n", name,
+                         num(v.second), num(v.first));
+      }
+    }
+  }
   std::cout << o.str() << std::flush;
 }
 
@@ -454,11 +509,21 @@ int RunBench(const BenchOptions& o) {
   }
   if (!opt.security_dir.empty()) {
     opt.security_dir = std::filesystem::absolute(opt.security_dir).string();
-    // The bench's own participant watches ComponentStatus as the monitor does.
+    if (opt.security_mode.empty()) opt.security_mode = "encrypt";
+    // Refused credentials end the bench before anything runs; the bench's own participant
+    // watches ComponentStatus as the monitor does (secured while it measures a secured part).
     if (!EnableSecurity(opt.security_dir, opt.security_mode, "monitor")) return 2;
-    g_security_args = {"--security", opt.security_dir, "--security-mode",
-                       opt.security_mode.empty() ? "encrypt" : opt.security_mode};
+    dds::SetParticipantProperties({});
   }
+  const auto secure = [&](bool on) {
+    if (on) {
+      EnableSecurity(opt.security_dir, opt.security_mode, "monitor");
+      g_security_args = {"--security", opt.security_dir, "--security-mode", opt.security_mode};
+    } else {
+      dds::SetParticipantProperties({});
+      g_security_args.clear();
+    }
+  };
   const std::set<std::string> parts(o.parts.begin(), o.parts.end());
   json result;
   result["scenario"] = o.scenario;
@@ -478,9 +543,24 @@ int RunBench(const BenchOptions& o) {
       std::filesystem::create_directories(dir / "pingpong");
       result["pingpong"] = BenchPingPong(opt, domain, dir / "pingpong", procs);
     }
-    if (parts.count("lockstep")) result["lockstep"] = BenchLockstep(scenario, dir, procs);
+    const bool secured = !opt.security_dir.empty();
+    if (parts.count("lockstep")) {
+      result["lockstep"] = BenchLockstep(scenario, dir, procs);
+      if (secured) {
+        secure(true);
+        std::filesystem::create_directories(dir / "secured");
+        result["lockstep_secured"] = BenchLockstep(scenario, dir / "secured", procs);
+        secure(false);
+      }
+    }
     if (parts.count("realtime")) {
       result["realtime"] = BenchRealtime(scenario, horizon, domain, dir, procs);
+      if (secured) {
+        secure(true);
+        std::filesystem::create_directories(dir / "secured");
+        result["realtime_secured"] = BenchRealtime(scenario, horizon, domain, dir / "secured", procs);
+        secure(false);
+      }
     }
   } catch (const std::exception& e) {
     spdlog::error("bench: {}", e.what());

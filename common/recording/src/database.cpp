@@ -10,6 +10,10 @@ Database::Database(const std::string& path, bool writable) : path_(path) {
     db_ = nullptr;
     throw RecordingError(path + ": cannot open: " + msg);
   }
+  // Another connection (someone reading a live recording) may hold a lock for a moment: wait
+  // for it rather than fail. A recorder once failed to start on "database is locked" because a
+  // reader opened the new file just as the recorder switched it to WAL.
+  sqlite3_busy_timeout(db_, 5000);
 }
 
 Database::~Database() {

@@ -90,8 +90,12 @@ std::string DomainsXml(int domain, const std::string& indent) {
 }
 
 // The DDS Security governance: nobody unauthenticated, join access control, discovery and
-// liveliness protected, every topic's data and metadata encrypted (or signed) with read and
-// write access control.
+// liveliness protected, every topic's submessages (the sample with its metadata) encrypted, or
+// signed, with read and write access control. The payload is not protected a second time
+// (data_protection_kind NONE): the submessage protection covers it already, and measured on the
+// reference machine (`shipland bench --only pingpong --security`), one hop cost 2.2x the
+// unsecured one with the submessage encrypted, 2.6x with payload and submessage both; payload
+// SIGN does not decode in Fast DDS 2.9.1 ("Error decoding encoded payload").
 std::string GovernanceXml(Mode mode, int domain) {
   const std::string kind = mode == Mode::kEncrypt ? "ENCRYPT" : "SIGN";
   std::string x =
@@ -119,9 +123,7 @@ std::string GovernanceXml(Mode mode, int domain) {
        "          <metadata_protection_kind>" +
        kind +
        "</metadata_protection_kind>\n"
-       "          <data_protection_kind>" +
-       kind +
-       "</data_protection_kind>\n"
+       "          <data_protection_kind>NONE</data_protection_kind>\n"
        "        </topic_rule>\n"
        "      </topic_access_rules>\n"
        "    </domain_rule>\n"
