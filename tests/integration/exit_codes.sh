@@ -79,5 +79,15 @@ for c in vessel_motion quadrotor_plant disturbance_observer landing_controller; 
   expect 2 "cannot open the scenario file" -- "$bin/$c" --config "$work/none.yaml" --domain "$DOMAIN"
   expect 2 "mass_kg: -1"      -- "$bin/$c" --config "$work/bad.yaml" --domain "$DOMAIN"
 done
+# security
+expect 0 "certificates valid for 30 days" -- "$shipland" security init "$work/sec" --days 30
+expect 2 "bogus"              -- "$shipland" security init "$work/sec2" --bogus
+expect 2 "exists already"     -- "$shipland" security init "$work/sec"
+expect 0 "none expires within 10 days" -- "$shipland" security check "$work/sec" --within 10
+expect 1 "expire within 40 days" -- "$shipland" security check "$work/sec" --within 40
+expect 2 "not a directory"    -- "$shipland" security check "$work/none"
+expect 0 "reissued"           -- "$shipland" security renew "$work/sec" --days 30
+expect 2 "policy.yaml: missing" -- "$shipland" security renew "$work/sec/hosts/local"
+expect 2 "no identity_ca.pem here" -- "$shipland" monitor --domain "$DOMAIN" --once --security "$work"
 [ "$expect_failed" -eq 0 ] && echo "exit codes: 0 done, 1 failed run, 2 bad input or usage, for every command"
 exit "$expect_failed"

@@ -76,6 +76,16 @@ TEST(StatusAggregator, SilentIsMissingUnlessItSaidItStopped) {
   EXPECT_EQ(View(s, "quadrotor_plant").state, "stopped");
 }
 
+// A status received after the snapshot's `now` was taken (the listener ran in between) is
+// heard, age 0: a negative age reads as "never heard" to the launch.
+TEST(StatusAggregator, AStatusNewerThanTheSnapshotTimeIsHeard) {
+  monitor::StatusAggregator a({"quadrotor_plant"}, 5.0, 2.0);
+  a.Add(Status("quadrotor_plant", 2, msg::RUNNING, 0, 0, 0), 2 * kSecond);
+  const monitor::Snapshot s = a.Take(2 * kSecond - 1000);
+  EXPECT_EQ(View(s, "quadrotor_plant").status_age_s, 0.0);
+  EXPECT_EQ(View(s, "quadrotor_plant").state, "running");
+}
+
 TEST(StatusAggregator, ARestartedComponentStartsAFreshHistory) {
   monitor::StatusAggregator a({"disturbance_observer"}, 5.0, 2.0);
   a.Add(Status("disturbance_observer", 10, msg::RUNNING, 0, 5000, 3.0), 0);

@@ -150,7 +150,9 @@ Snapshot StatusAggregator::Take(std::int64_t now, bool consume_new) {
     const msg::ComponentStatus& s = h.back().status;
     c.host = s.host().to_string();
     c.pid = s.pid();
-    c.status_age_s = static_cast<double>(now - h.back().receive_steady_ns) / 1e9;
+    // A status that arrived after `now` was read (the listener thread runs meanwhile) is fresh,
+    // not "never heard" (a negative age): a loaded two-host run once failed on that.
+    c.status_age_s = std::max(0.0, static_cast<double>(now - h.back().receive_steady_ns) / 1e9);
     c.state = dds::ComponentStateName(s.state());
     if (s.state() != msg::STOPPED && c.status_age_s > impl_->missing_after_s) c.state = "missing";
     c.samples_published = s.samples_published();

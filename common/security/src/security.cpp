@@ -46,20 +46,19 @@ void WriteText(const std::string& path, const std::string& text) {
   if (!out.flush()) throw SecurityError(path + ": cannot write");
 }
 
-std::string Date(std::time_t t) {
+std::string UtcTime(std::time_t t, const char* format) {
   std::tm tm{};
   gmtime_r(&t, &tm);
   char buf[32];
-  std::strftime(buf, sizeof buf, "%Y-%m-%d %H:%M:%S UTC", &tm);
+  std::strftime(buf, sizeof buf, format, &tm);
   return buf;
 }
-
+// For people: "2027-12-15 12:00:00 UTC"; for a permissions document (in UTC).
+std::string Date(std::time_t t) {
+  return UtcTime(t, "%Y-%m-%d %H:%M:%S UTC");
+}
 std::string XmlTime(std::time_t t) {
-  std::tm tm{};
-  gmtime_r(&t, &tm);
-  char buf[32];
-  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%S", &tm);
-  return buf;
+  return UtcTime(t, "%Y-%m-%dT%H:%M:%S");
 }
 
 std::string XmlEscape(const std::string& s) {
@@ -254,7 +253,9 @@ void IssueIdentity(const fs::path& host_dir, const std::string& name, const Auth
   pki::WriteKey((d / "key.pem").string(), key.get());
   pki::WriteCert((d / "cert.pem").string(), cert.get());
   const std::string xml =
-      PermissionsXml(name, pki::SubjectOf(cert.get()), pki::NotBefore(cert.get()),
+      // Fast DDS reads the validity as local time (mktime): starting a day early keeps a host
+      // west of UTC from refusing permissions issued minutes ago.
+      PermissionsXml(name, pki::SubjectOf(cert.get()), pki::NotBefore(cert.get()) - 86400,
                      pki::NotAfter(cert.get()), domain);
   WriteText((d / "permissions.p7s").string(),
             pki::SignSmime(xml, perm_ca.cert.get(), perm_ca.key.get()));
