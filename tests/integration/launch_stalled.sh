@@ -1,8 +1,10 @@
 #!/usr/bin/env bash
 # A launch that itself waits for a CPU (stopped 1.2 s, three times, in a 10 s lockstep run)
-# loses datagrams on its socket, among them components' ComponentStatus: it must not take a
-# component that goes on stepping for frozen. The run ends at its horizon with exit 0, every
-# step recorded, and no component reported silent.
+# loses datagrams on its socket, among them components' ComponentStatus, and reads what it did
+# get late: it must not take a component that goes on stepping for frozen. The run ends at its
+# horizon with exit 0, every step recorded, and no component reported silent. (What makes it
+# hold: the status writers' 200 ms heartbeat repairs a lost status, and the launch does not judge
+# silence until it has caught up after a stall of its own.)
 source "$(dirname "$0")/lib.sh"
 shipland=$1 paper=$2 work=$3
 rm -rf "$work"; mkdir -p "$work"

@@ -175,6 +175,9 @@ struct Supervisor::Impl {
     frozen.clear();
   }
 
+  // Until then, a component's silence is not judged: the launch itself was not running.
+  Clock::time_point silence_grace_until{};
+
   Impl(const Plan& p, const Request& r, int d, std::string b)
       : plan(p), request(r), domain(d), bin(std::move(b)) {}
 
@@ -292,7 +295,8 @@ struct Supervisor::Impl {
                         startup.count());
           ++problems;
         }
-      } else if (v->state == "missing" && !SilenceScheduled(c.name, now)) {
+      } else if (v->state == "missing" && !SilenceScheduled(c.name, now) &&
+                 now >= silence_grace_until) {
         if (realtime()) {
           // Realtime: the others go on; it fails the launch at the end, and is said once.
           if (silent.insert(c.name).second) {
@@ -344,6 +348,7 @@ struct Supervisor::Impl {
         if (silent.erase(c)) spdlog::info("{} is heard again", plan.Where(c));
         continue;
       }
+      if (now < silence_grace_until) continue;  // this launch was not running: catching up
       if (silent.insert(c).second) {
         spdlog::warn("no ComponentStatus from {} for {:.1f} s: is the link to {} down?",
                      plan.Where(c), v->status_age_s, plan.deployment.placement.at(c));
@@ -486,6 +491,7 @@ int Supervisor::Run(const std::atomic<bool>& interrupted, bool show_progress) {
   std::size_t components_done = 0;
   int failures = 0;
   auto next_metrics = Clock::now();
+  auto last_turn = Clock::now();
   Progress progress("launch", m.plan.steps, show_progress);
   while (components_done < local_components) {
     std::this_thread::sleep_for(std::chrono::milliseconds(50));
@@ -499,6 +505,13 @@ int Supervisor::Run(const std::atomic<bool>& interrupted, bool show_progress) {
     failures += m.CheckExits(&components_done);
     if (failures > 0) break;
     const auto now = Clock::now();
+    if (now - last_turn > std::chrono::milliseconds(500)) {
+      // The launch itself did not run for a while (stopped, starved of CPU): the statuses it has
+      // not read yet are not the components' silence. It judges silence again once it has had
+      // as long again, and a second, to catch up (tests/integration/launch_stalled.sh).
+      m.silence_grace_until = now + (now - last_turn) + std::chrono::seconds(1);
+    }
+    last_turn = now;
     const monitor::Snapshot s = m.Now();
     failures += m.CheckLocal(s, now) + m.CheckRemote(s, now) + m.CheckScenarios(s);
     if (failures > 0) break;
