@@ -3,7 +3,8 @@
 # figure it promises: both ping-pong implementations completed every round trip, the lockstep
 # loop and the simulator ran the whole scenario, the realtime run has its end-to-end latency,
 # every consumer's input and CPU use with and without the monitor, which saw all four
-# components. No figure is compared with a target: timings are not asserted.
+# components; with --security, the same secured beside it. No figure is compared with a
+# target: timings are not asserted.
 source "$(dirname "$0")/lib.sh"
 shipland=$1 paper=$2 work=$3
 rm -rf "$work"; mkdir -p "$work"
@@ -28,4 +29,26 @@ for c in t["components"]:
     assert c["cpu_percent_without_monitor"] and c["cpu_percent_with_monitor"], c
 assert set(t["monitor_saw_running"]) == names | {"recorder"}, t["monitor_saw_running"]
 print("bench.json complete:", json.dumps({"ratio_p50": p["ratio_p50"], "transport": p["transport"]}))
+PY
+
+# With --security the bench measures every part also secured, in the same run: a third
+# ping-pong variant and a second lockstep and realtime run, whose secured monitor saw everyone.
+"$shipland" security init "$work/sec" > "$work/sec.log" 2>&1 || { cat "$work/sec.log"; fail "security init"; }
+"$shipland" bench "$paper" --out "$work/secured" --horizon 12 --pings 300 --rounds 1 --security "$work/sec" \
+  > "$work/secured_table.txt" 2> "$work/secured.log" || { cat "$work/secured.log"; fail "shipland bench --security failed"; }
+grep -q "DDS Security (encrypt), secured against unsecured in this run" "$work/secured_table.txt" || fail "no secured figures in the table"
+/usr/bin/python3 - "$work/secured/bench.json" <<'PY' || fail "bench.json of the secured bench"
+import json, sys
+r = json.load(open(sys.argv[1]))
+assert r["security"] == "encrypt", r["security"]
+p = r["pingpong"]
+assert len(p["rounds"]) == 3 and all(x["round_trips"] == 300 and x["timeouts"] == 0 for x in p["rounds"]), p["rounds"]
+assert p["secured"]["p50_us"] > 0 and p["secured_over_shipland_p50"] > 0, p
+assert r["lockstep_secured"]["steps"] == 12001 and r["lockstep_secured"]["distributed_steps_per_s"] > 0
+names = {"vessel_motion", "quadrotor_plant", "disturbance_observer", "landing_controller"}
+for part in ("realtime", "realtime_secured"):
+    t = r[part]
+    assert len(t["inputs"]) == 7 and all(i["received"] > 10000 for i in t["inputs"]), (part, t["inputs"])
+    assert set(t["monitor_saw_running"]) == names | {"recorder"}, (part, t["monitor_saw_running"])
+print("secured bench.json complete:", r["pingpong"]["secured_over_shipland_p50"])
 PY

@@ -59,13 +59,6 @@ struct BenchOptions {
   std::string security_dir, security_mode;  // DDS Security for every process of the bench
 };
 
-// --security DIR --security-mode M for every process of the bench, or nothing (set once by
-// RunBench).
-std::vector<std::string> g_security_args;
-std::vector<std::string> SecurityArgs() {
-  return g_security_args;
-}
-
 std::vector<std::string> With(std::vector<std::string> argv, const std::vector<std::string>& more) {
   argv.insert(argv.end(), more.begin(), more.end());
   return argv;
@@ -137,8 +130,8 @@ json BenchPingPong(const BenchOptions& o, int domain, const std::filesystem::pat
       spdlog::info("bench: ping-pong round {}/{} ({}, {} round trips)", r + 1, o.rounds, impl,
                    o.pings);
       const std::vector<std::string> common =
-          With({"--impl", impl == "secured" ? "shipland" : impl, "--domain",
-                std::to_string(domain), "--qos", o.qos},
+          With({"--impl", impl == "secured" ? "shipland" : impl, "--domain", std::to_string(domain),
+                "--qos", o.qos},
                impl == "secured" ? std::vector<std::string>{"--security", o.security_dir,
                                                             "--security-mode", o.security_mode}
                                  : std::vector<std::string>{});
@@ -190,8 +183,9 @@ json BenchPingPong(const BenchOptions& o, int domain, const std::filesystem::pat
 }
 
 // (b) Lockstep: the four-process loop against the single-process simulator.
-json BenchLockstep(const std::string& scenario, const std::filesystem::path& dir,
-                   ProcessSet& procs) {
+// security: --security DIR --security-mode M for the launch, or nothing.
+json BenchLockstep(const std::string& scenario, const std::filesystem::path& dir, ProcessSet& procs,
+                   const std::vector<std::string>& security) {
   const std::string shipland = resources::ExecutableDir() + "/shipland";
   spdlog::info("bench: shipland sim {}", scenario);
   if (!Succeeded(RunToEnd(procs, "sim",
@@ -204,7 +198,7 @@ json BenchLockstep(const std::string& scenario, const std::filesystem::path& dir
   if (!Succeeded(RunToEnd(procs, "launch",
                           With({shipland, "launch", scenario, "--mode", "lockstep", "--out",
                                 (dir / "lockstep").string(), "--no-progress", "--no-plot"},
-                               SecurityArgs()),
+                               security),
                           (dir / "lockstep.log").string(), 1800.0))) {
     throw std::runtime_error("the lockstep launch failed: see " + (dir / "lockstep.log").string());
   }
@@ -264,7 +258,8 @@ json EndToEnd(const std::vector<recording::StatusRow>& statuses) {
 
 // (c) Realtime, with the monitor attached for the second half.
 json BenchRealtime(const std::string& scenario, double horizon_s, int domain,
-                   const std::filesystem::path& dir, ProcessSet& procs) {
+                   const std::filesystem::path& dir, ProcessSet& procs,
+                   const std::vector<std::string>& security) {
   const std::string shipland = resources::ExecutableDir() + "/shipland";
   const auto run = dir / "realtime";
   spdlog::info("bench: shipland launch {} (realtime, {:.0f} s; the monitor joins halfway)",
@@ -273,7 +268,7 @@ json BenchRealtime(const std::string& scenario, double horizon_s, int domain,
       "launch",
       With({shipland, "launch", scenario, "--mode", "realtime", "--domain", std::to_string(domain),
             "--out", run.string(), "--no-progress", "--no-plot"},
-           SecurityArgs()),
+           security),
       (dir / "realtime.log").string());
   // The loop runs once the controller reports running (through its ComponentStatus).
   monitor::Monitor watch(domain, dds::DefaultQosFile(), sim::topology::RoleNames());
@@ -302,7 +297,7 @@ json BenchRealtime(const std::string& scenario, double horizon_s, int domain,
   const std::int64_t attach_ns = dds::SystemNowNs();
   Child& mon = procs.Start(
       "monitor",
-      With({shipland, "monitor", "--domain", std::to_string(domain), "--json"}, SecurityArgs()),
+      With({shipland, "monitor", "--domain", std::to_string(domain), "--json"}, security),
       (dir / "monitor.jsonl").string());
   wait_until([] { return false; }, horizon_s + 60.0);
   procs.Stop(mon, std::chrono::milliseconds(3000));
@@ -401,8 +396,7 @@ void PrintTable(const json& r) {
         "  {:10s} p50 {:8.1f} us   p99 {:8.1f} us   max {:8.1f} us\n"
         "  shipland / bare: p50 {:.2f}x, p99 {:.2f}x  (target <= 1.2x: {})\n",
         p["transport"].get<std::string>(), p["rounds"].size() / (p.contains("secured") ? 3 : 2),
-        "shipland",
-        p["shipland"]["p50_us"].get<double>(), p["shipland"]["p99_us"].get<double>(),
+        "shipland", p["shipland"]["p50_us"].get<double>(), p["shipland"]["p99_us"].get<double>(),
         p["shipland"]["max_us"].get<double>(), "bare", p["bare"]["p50_us"].get<double>(),
         p["bare"]["p99_us"].get<double>(), p["bare"]["max_us"].get<double>(),
         p["ratio_p50"].get<double>(), p["ratio_p99"].get<double>(),
@@ -482,7 +476,8 @@ void PrintTable(const json& r) {
           b["deadline_missed_total"].get<std::uint64_t>());
       std::map<std::string, std::pair<json, json>> cpu;
       for (const auto& c : b["components"]) cpu[c["name"]].first = c["cpu_percent_without_monitor"];
-      for (const auto& c : a["components"]) cpu[c["name"]].second = c["cpu_percent_without_monitor"];
+      for (const auto& c : a["components"])
+        cpu[c["name"]].second = c["cpu_percent_without_monitor"];
       for (const auto& [name, v] : cpu) {
         auto num = [](const json& x) {
           return x.is_null() ? std::string("-") : fmt::format("{:.1f}", x.get<double>());
@@ -515,23 +510,22 @@ int RunBench(const BenchOptions& o) {
     if (!EnableSecurity(opt.security_dir, opt.security_mode, "monitor")) return 2;
     dds::SetParticipantProperties({});
   }
+  // The bench's own participant (the realtime part's monitor) is secured while a secured part
+  // runs; the processes it starts get these arguments.
+  const std::vector<std::string> security = {"--security", opt.security_dir, "--security-mode",
+                                             opt.security_mode};
   const auto secure = [&](bool on) {
     if (on) {
       EnableSecurity(opt.security_dir, opt.security_mode, "monitor");
-      g_security_args = {"--security", opt.security_dir, "--security-mode", opt.security_mode};
     } else {
       dds::SetParticipantProperties({});
-      g_security_args.clear();
     }
   };
   const std::set<std::string> parts(o.parts.begin(), o.parts.end());
   json result;
   result["scenario"] = o.scenario;
   result["qos_file"] = opt.qos;
-  result["security"] =
-      opt.security_dir.empty()
-          ? std::string("none")
-          : (opt.security_mode.empty() ? std::string("encrypt") : opt.security_mode);
+  result["security"] = opt.security_dir.empty() ? std::string("none") : opt.security_mode;
   int lock_fd = -1;
   ProcessSet procs;
   try {
@@ -545,20 +539,21 @@ int RunBench(const BenchOptions& o) {
     }
     const bool secured = !opt.security_dir.empty();
     if (parts.count("lockstep")) {
-      result["lockstep"] = BenchLockstep(scenario, dir, procs);
+      result["lockstep"] = BenchLockstep(scenario, dir, procs, {});
       if (secured) {
         secure(true);
         std::filesystem::create_directories(dir / "secured");
-        result["lockstep_secured"] = BenchLockstep(scenario, dir / "secured", procs);
+        result["lockstep_secured"] = BenchLockstep(scenario, dir / "secured", procs, security);
         secure(false);
       }
     }
     if (parts.count("realtime")) {
-      result["realtime"] = BenchRealtime(scenario, horizon, domain, dir, procs);
+      result["realtime"] = BenchRealtime(scenario, horizon, domain, dir, procs, {});
       if (secured) {
         secure(true);
         std::filesystem::create_directories(dir / "secured");
-        result["realtime_secured"] = BenchRealtime(scenario, horizon, domain, dir / "secured", procs);
+        result["realtime_secured"] =
+            BenchRealtime(scenario, horizon, domain, dir / "secured", procs, security);
         secure(false);
       }
     }
