@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <set>
 #include <sstream>
 #include <thread>
 
@@ -321,6 +322,56 @@ TEST(Export, KeepsTextNanNullAndLargeIntegersCellForCell) {
   const auto vessel = ReadCsv((csv / "vessel_state.csv").string());
   const auto col = std::find(vessel[0].begin(), vessel[0].end(), "z2_m") - vessel[0].begin();
   EXPECT_EQ(vessel[4][static_cast<std::size_t>(col)], "nan");
+}
+
+TEST(Export, LeavesOutAStepWhoseControllerUsedASampleTheRecordingLacks) {
+  const std::string db = RecordRun("0.1", "shipland_export_left_out").recording;
+  const auto csv = std::filesystem::path(db).parent_path() / "csv";
+  // The recorder lost VesselState 40 and DisturbanceEstimate 70 on the way.
+  Sql(db,
+      "DELETE FROM vessel_state WHERE seq = 40; DELETE FROM disturbance_estimate WHERE seq = 70");
+  const recording::RecordingReader rec(db);
+  std::set<std::int64_t> gone;
+  for (const auto& [k, ls] : rec.Samples<msg::LandingStatus>()) {
+    if (ls.vessel_seq() == 40 || ls.estimate_seq() == 70) gone.insert(k);
+  }
+  ASSERT_FALSE(gone.empty());
+  const auto result = recording::Export(db, csv.string(), false);
+  EXPECT_EQ(result.rows, 101 - static_cast<std::int64_t>(gone.size()));
+  EXPECT_EQ(result.left_out_vessel + result.left_out_estimate,
+            static_cast<std::int64_t>(gone.size()));
+  EXPECT_GE(result.left_out_vessel, 1);
+  EXPECT_GE(result.left_out_estimate, 1);
+  // Not paired with a neighbour: the steps are not in the trajectory at all.
+  const auto rows = ReadCsv((csv / "trajectory.csv").string());
+  const auto k_col = std::find(rows[0].begin(), rows[0].end(), "k") - rows[0].begin();
+  for (std::size_t r = 1; r < rows.size(); ++r) {
+    const auto k = static_cast<std::int64_t>(std::stod(rows[r][static_cast<std::size_t>(k_col)]));
+    EXPECT_EQ(gone.count(k), 0u) << "step " << k << " is in the trajectory";
+  }
+  bool warning = false;
+  std::string text;
+  for (const auto& line : recording::ExportReport(result, &warning)) text += line + "\n";
+  EXPECT_TRUE(warning);
+  EXPECT_NE(text.find("trajectory: " + std::to_string(gone.size()) + " steps left out"),
+            std::string::npos)
+      << text;
+  std::ifstream summary(csv / "summary.json");
+  std::stringstream j;
+  j << summary.rdbuf();
+  EXPECT_NE(j.str().find("\"steps_left_out\""), std::string::npos);
+  // The vessel's final status lost too (a recorder killed before it): the gap's cause is not
+  // made up from an older status.
+  Sql(db, "DELETE FROM component_status WHERE component = 'vessel_motion' AND state = 'stopped'");
+  text.clear();
+  for (const auto& line :
+       recording::ExportReport(recording::Export(db, csv.string(), false), &warning)) {
+    text += line + "\n";
+  }
+  EXPECT_NE(text.find("shipland/vessel_state misses 1 of seqs 0-100 (40); its writer's newest "
+                      "recorded ComponentStatus is from before seq 100"),
+            std::string::npos)
+      << text;
 }
 
 TEST(Export, WritesNothingOutsideItsFolderWhateverTheRecordingNames) {

@@ -62,19 +62,32 @@ ExportResult Export(const std::string& recording, const std::string& dir, bool p
   // Each quadrotor step with the samples its command was computed from: the vessel state and
   // the estimate that the controller's LandingStatus names (in realtime the vessel numbers its
   // steps from its own start, so VesselState k is not the deck of QuadrotorState k). A step
-  // the controller did not answer keeps the vessel offset of the last one it did.
+  // the controller did not answer keeps the vessel offset of the last one it did. A step whose
+  // LandingStatus names a sample the recording does not hold (lost on the way to the recorder)
+  // is left out and counted: paired with a neighbour, it would show a deck or an estimate the
+  // controller never used.
   std::int64_t vessel_offset = 0;
   for (const auto& [seq, q] : quad) {
     const msg::LandingStatus* ls = Exactly(status, seq);
+    const msg::VesselState* v = nullptr;
     if (ls != nullptr && ls->vessel_seq() < kSeqLimit) {
       vessel_offset = static_cast<std::int64_t>(ls->vessel_seq()) - seq;
+      v = Exactly(vessel, static_cast<std::int64_t>(ls->vessel_seq()));
+      if (v == nullptr) {
+        ++result.left_out_vessel;
+        continue;
+      }
     }
     const std::int64_t vseq = seq + vessel_offset;
-    const auto* v = AtOrBefore(vessel, vseq);
+    if (v == nullptr) v = AtOrBefore(vessel, vseq);
     const auto* vt = AtOrBefore(vessel_truth, vseq);
     const msg::DisturbanceEstimate* e = nullptr;
     if (ls != nullptr && ls->estimate_seq() < kSeqLimit) {
       e = Exactly(estimate, static_cast<std::int64_t>(ls->estimate_seq()));
+      if (e == nullptr) {
+        ++result.left_out_estimate;
+        continue;
+      }
     }
     if (e == nullptr) e = AtOrBefore(estimate, seq);
     const auto* c = AtOrBefore(command, seq);
@@ -164,7 +177,10 @@ ExportResult Export(const std::string& recording, const std::string& dir, bool p
                     {"complete", result.complete},
                     {"missing", result.missing},
                     {"lost", result.lost},
-                    {"topics", topics}};
+                    {"topics", topics},
+                    {"steps_left_out",
+                     {{"vessel_state", result.left_out_vessel},
+                      {"disturbance_estimate", result.left_out_estimate}}}};
   if (const auto counted = rec.FindMeta("recorder_counts")) {
     j["recording"]["recorder_counted"] = nlohmann::json::parse(*counted, nullptr, false);
   }
@@ -218,7 +234,14 @@ std::vector<std::string> ExportReport(const ExportResult& r, bool* warning) {
       ranges += ", ...";
     }
     std::string why;
-    if (c.published) {
+    if (c.published && *c.writer_last_seq < c.last_seq) {
+      // The writer's newest status the recording holds is older than its newest sample (the
+      // recorder died before the next one): it cannot tell what was lost after it.
+      why = fmt::format(
+          "; its writer's newest recorded ComponentStatus is from before seq {} (it had "
+          "published {} then): lost on the way or never published cannot be told",
+          c.last_seq, *c.published);
+    } else if (c.published) {
       why = fmt::format(
           "; its writer published {} of seqs 0-{}: {} lost on the way, {} never "
           "published (steps passed after a stall)",
@@ -226,6 +249,13 @@ std::vector<std::string> ExportReport(const ExportResult& r, bool* warning) {
     }
     out.push_back(fmt::format("recording: {} misses {} of seqs 0-{} ({}){}", c.topic, c.missing,
                               c.last_seq, ranges, why));
+  }
+  if (r.left_out_vessel > 0 || r.left_out_estimate > 0) {
+    out.push_back(fmt::format(
+        "trajectory: {} steps left out, whose controller used a sample the recording does not "
+        "hold ({} a VesselState, {} a DisturbanceEstimate)",
+        r.left_out_vessel + r.left_out_estimate, r.left_out_vessel, r.left_out_estimate));
+    warn = true;
   }
   if (!warn) {
     out.push_back(fmt::format("recording: every seq of every per-step topic, 0-{}", stored_steps));

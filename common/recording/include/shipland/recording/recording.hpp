@@ -67,6 +67,9 @@ struct ExportResult {
   bool complete = true;      // closed, and every per-step table reaches the horizon's last step
   std::int64_t missing = 0;  // seqs missing inside the recorded range, over every table
   std::int64_t lost = 0;     // of those, published by their writer (lost on the way)
+  // Quadrotor steps not in trajectory.csv because the VesselState, or the DisturbanceEstimate,
+  // that the controller's LandingStatus names is not in the recording.
+  std::int64_t left_out_vessel = 0, left_out_estimate = 0;
   // Where the run first went non-finite: "shipland/quadrotor_state seq 5123 (t = 5.123 s):
   // p_E_m_0, ..." (empty when finite).
   std::string first_non_finite;
