@@ -272,6 +272,7 @@ void Component::PublishStatus(msg::ComponentState state) {
   s.publish_system_ns(dds::SystemNowNs());
   std::uint64_t published = 0;
   std::uint32_t offered = 0;
+  const bool frozen = counts_frozen_.load(std::memory_order_acquire);
   for (const auto& out : outputs_) {
     published += out.counters->published.load();
     offered += out.counters->offered_deadline_missed.load();
@@ -294,17 +295,18 @@ void Component::PublishStatus(msg::ComponentState state) {
   }
   s.clocks_synchronised(clocks_synchronised_);
   s.cpu_time_s(dds::ProcessCpuTimeS());
-  s.offered_deadline_missed(offered);
+  s.offered_deadline_missed(frozen ? frozen_offered_ : offered);
   bool all_heard = true, any_silent = false;
   const std::int64_t now_ns = dds::SteadyNowNs();
-  for (const auto& in : inputs_) {
+  for (std::size_t k = 0; k < inputs_.size(); ++k) {
+    InputBase* in = inputs_[k].get();
     const dds::ReaderCounters& counters = in->counters();
     msg::InputStatus i;
     i.topic(in->topic());
     i.heard(counters.received.load() > 0);
     i.received(counters.received.load());
     i.last_seq(static_cast<std::uint64_t>(std::max<std::int64_t>(in->LatestSeq(), 0)));
-    i.deadline_missed(counters.requested_deadline_missed.load());
+    i.deadline_missed(frozen ? frozen_requested_[k] : counters.requested_deadline_missed.load());
     i.samples_lost(counters.samples_lost.load());
     i.liveliness_changes(counters.liveliness_changes.load());
     const dds::LatencyWindow latency = in->receive_latency().Drain();
@@ -357,6 +359,16 @@ void Component::SetFigure(const std::string& name, double value) {
 }
 
 void Component::Finish() {
+  if (!counts_frozen_.load()) {
+    frozen_offered_ = 0;
+    for (const auto& out : outputs_)
+      frozen_offered_ += out.counters->offered_deadline_missed.load();
+    frozen_requested_.clear();
+    for (const auto& in : inputs_) {
+      frozen_requested_.push_back(in->counters().requested_deadline_missed.load());
+    }
+    counts_frozen_.store(true, std::memory_order_release);
+  }
   // Asked to stop, the peers may be gone: do not wait for them long.
   const double wait_s = StopRequested() ? 0.5 : 5.0;
   for (const auto& out : outputs_) {

@@ -163,7 +163,8 @@ class Component {
   // eight. Set before Finish, it is in the final status the recorder stores.
   void SetFigure(const std::string& name, double value);
 
-  // Waits until the matched readers acknowledged everything written and reports STOPPED.
+  // Waits until the matched readers acknowledged everything written and reports STOPPED. The
+  // deadline misses reported from here on are those counted up to now (the last step).
   void Finish();
 
   static bool StopRequested();
@@ -202,6 +203,11 @@ class Component {
   std::chrono::steady_clock::time_point started_;
   std::atomic<bool> finished_{false};
   std::atomic<bool> status_stop_{false};
+  // The deadline-miss totals as they were at the last step (set once, at the start of Finish):
+  // a writer that has finished misses every deadline after it, which is not a miss of the run.
+  std::atomic<bool> counts_frozen_{false};
+  std::vector<std::uint32_t> frozen_requested_;
+  std::uint32_t frozen_offered_ = 0;
   std::thread status_thread_;
   std::int64_t stalls_ = 0;
   std::int64_t last_step_ = -1;
