@@ -6,7 +6,8 @@
 # 2. an identity without the permission to publish ControlCommand cannot create that writer;
 # 3. refused at start, exit 2, one line naming the file and the reason: permissions signed by the
 #    identity CA, permissions signed by a self-signed certificate, an expired certificate (with
-#    its date), a missing key, a key readable by others;
+#    its date), a missing key, a key readable by others, permissions and governance edited after
+#    signing, a certificate that is not one, a peers file with a name or no address;
 # 4. `security check` reports expiry within N days (exit 1), `security renew` reissues from the
 #    same CAs, and a run with the renewed credentials records every step, as one in sign mode.
 source "$(dirname "$0")/lib.sh"
@@ -151,6 +152,23 @@ expect 2 "$d/monitor/key.pem: readable by other users (mode 0644)" -- \
 d=$(bad other_ca); cp "$work/self.pem" "$d/disturbance_observer/cert.pem"
 expect 2 "$d/disturbance_observer/cert.pem: not issued by the identity CA" -- \
   "$bin/disturbance_observer" --config "$work/paper.yaml" --domain $domain --security "$d"
+# Documents edited after signing (a grant widened, a topic's protection taken off), a
+# certificate that is not one, a peers file that names something else than addresses or none.
+d=$(bad edited_permissions); sed -i 's/<subscribe>/<publish>/' "$d/monitor/permissions.p7s"
+expect 2 "$d/monitor/permissions.p7s: refused: its signature does not verify" -- \
+  "$shipland" monitor --domain $domain --once --security "$d"
+d=$(bad edited_governance); sed -i 's/ENCRYPT/NONE/' "$d/governance_encrypt.p7s"
+expect 2 "$d/governance_encrypt.p7s: refused: its signature does not verify" -- \
+  "$shipland" monitor --domain $domain --once --security "$d"
+d=$(bad garbage_cert); echo "not a certificate" > "$d/recorder/cert.pem"
+expect 2 "$d/recorder/cert.pem: not a PEM certificate" -- \
+  "$shipland" record --config "$work/paper.yaml" --domain $domain --security "$d" --out "$work/r.sqlite"
+d=$(bad peers_name); printf '127.0.0.1\nship.local\n' >> "$d/peers"
+expect 2 "$d/peers:[0-9]*: 'ship.local' is not an IPv4 address" -- \
+  "$shipland" monitor --domain $domain --once --security "$d"
+d=$(bad peers_none); sed -i '/^[0-9]/d' "$d/peers"
+expect 2 "$d/peers: names no address" -- \
+  "$bin/vessel_motion" --config "$work/paper.yaml" --domain $domain --security "$d"
 [ "$expect_failed" -eq 0 ] || fail "a spoiled credential was not refused as it should be"
 ! ls "$work"/refused1/recording.sqlite "$work"/refused2/recording.sqlite 2>/dev/null || fail "a refused launch started a recorder"
 

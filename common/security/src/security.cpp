@@ -1,5 +1,6 @@
 #include "shipland/security/security.hpp"
 
+#include <arpa/inet.h>
 #include <spdlog/spdlog.h>
 #include <sys/stat.h>
 #include <unistd.h>
@@ -199,15 +200,37 @@ void WritePeers(const fs::path& host_dir, const std::vector<std::string>& peers)
   WriteText((host_dir / "peers").string(), text);
 }
 
+// The addresses of DIR/peers. Throws SecurityError naming the file (and the line) when it is
+// missing, when a line is not an IPv4 address, or when it names none: a secured participant
+// finds its peers only through them, and would otherwise wait for nobody.
 std::vector<std::string> ReadPeers(const fs::path& host_dir) {
-  std::ifstream in(host_dir / "peers");
+  const std::string path = (host_dir / "peers").string();
+  std::ifstream in(path);
+  if (!in) {
+    throw SecurityError(path + ": " + (errno == ENOENT ? "missing" : std::strerror(errno)) +
+                        " (the hosts' IPv4 addresses, one per line, as shipland security init "
+                        "writes it)");
+  }
   std::vector<std::string> out;
+  int number = 0;
   for (std::string line; std::getline(in, line);) {
+    ++number;
     const auto hash = line.find('#');
     if (hash != std::string::npos) line.erase(hash);
     line.erase(0, line.find_first_not_of(" \t"));
     line.erase(line.find_last_not_of(" \t\r") + 1);
-    if (!line.empty()) out.push_back(line);
+    if (line.empty()) continue;
+    in_addr a{};
+    if (inet_pton(AF_INET, line.c_str(), &a) != 1) {
+      throw SecurityError(path + ":" + std::to_string(number) + ": '" + line +
+                          "' is not an IPv4 address (one per line, e.g. 10.77.0.2)");
+    }
+    out.push_back(line);
+  }
+  if (out.empty()) {
+    throw SecurityError(path +
+                        ": names no address: a secured participant finds its peers only "
+                        "through these (one IPv4 address per line, 127.0.0.1 on one host)");
   }
   return out;
 }
