@@ -50,6 +50,40 @@ add_custom_command(
 add_custom_target(shipland_changelog ALL DEPENDS ${PROJECT_BINARY_DIR}/debian/changelog.gz)
 install(FILES ${PROJECT_BINARY_DIR}/debian/changelog.gz DESTINATION ${CMAKE_INSTALL_DOCDIR})
 
+# A manual page per installed executable, made from its --help by help2man (man shipland,
+# man vessel_motion, ...; lintian asks for one per executable in /usr/bin).
+option(SHIPLAND_MAN_PAGES "make and install a manual page per executable (needs help2man)" ON)
+if(SHIPLAND_MAN_PAGES)
+  find_program(SHIPLAND_HELP2MAN help2man)
+  if(NOT SHIPLAND_HELP2MAN)
+    message(FATAL_ERROR "help2man not found: tools/setup.sh installs it (apt-get install "
+                        "help2man); or configure with -DSHIPLAND_MAN_PAGES=OFF for no manual pages")
+  endif()
+  set(shipland_man_dir ${PROJECT_BINARY_DIR}/man)
+  set(shipland_man_pages)
+  macro(shipland_man_page exe what)
+    add_custom_command(
+      OUTPUT ${shipland_man_dir}/${exe}.1.gz
+      COMMAND ${CMAKE_COMMAND} -E make_directory ${shipland_man_dir}
+      COMMAND ${SHIPLAND_HELP2MAN} --no-info --no-discard-stderr
+              --version-string=${PROJECT_VERSION} --name=${what}
+              --output=${shipland_man_dir}/${exe}.1 $<TARGET_FILE:${exe}>
+      COMMAND gzip -9nf ${shipland_man_dir}/${exe}.1
+      DEPENDS ${exe}
+      COMMENT "manual page of ${exe}"
+      VERBATIM)
+    list(APPEND shipland_man_pages ${shipland_man_dir}/${exe}.1.gz)
+  endmacro()
+  shipland_man_page(shipland "land a quadrotor on a moving vessel: simulate, launch, record, monitor")
+  shipland_man_page(vessel_motion "shipland's ship side: the vessel's motion, modelled or recorded")
+  shipland_man_page(quadrotor_plant "shipland's air side: the quadrotor, standing in for the vehicle")
+  shipland_man_page(disturbance_observer "shipland's air side: the nonlinear disturbance observer")
+  shipland_man_page(landing_controller "shipland's air side: the saturated backstepping landing law")
+  shipland_man_page(shipland_pingpong "one DDS hop between two processes, for shipland bench")
+  add_custom_target(shipland_man_pages ALL DEPENDS ${shipland_man_pages})
+  install(FILES ${shipland_man_pages} DESTINATION ${CMAKE_INSTALL_MANDIR}/man1)
+endif()
+
 # The Debian package (CPack's DEB generator). dpkg-shlibdeps (dpkg-dev) derives the library
 # dependencies from what the executables link (Fast DDS, yaml-cpp, spdlog, SQLite,
 # prometheus-cpp, ...); the figures need Debian's Python with matplotlib, and a server-mode

@@ -13,7 +13,7 @@ packages=(
   prometheus-cpp-dev curl
   python3-matplotlib python3-numpy
   iproute2 procps
-  lintian dpkg-dev file
+  lintian dpkg-dev file help2man
   libssl-dev openssl tshark
 )
 missing=()
