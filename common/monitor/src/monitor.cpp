@@ -341,6 +341,7 @@ nlohmann::json ToJson(const Snapshot& s) {
         {{"topic", t.topic},
          {"consumer", t.consumer},
          {"rate_hz", t.rate_hz},
+         {"latency_measured", t.latency_measured},  // false: the figures below are not taken
          {"latency_us",
           {{"p50", t.latency_p50_us}, {"p99", t.latency_p99_us}, {"max", t.latency_max_us}}},
          {"latency_clock", ClockName(t.latency_cross_host, t.clocks_synchronised)},
