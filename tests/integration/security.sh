@@ -9,7 +9,8 @@
 #    its date), a missing key, a key readable by others, permissions and governance edited after
 #    signing, a certificate that is not one, a peers file with a name or no address;
 # 4. `security check` reports expiry within N days (exit 1), `security renew` reissues from the
-#    same CAs, and a run with the renewed credentials records every step, as one in sign mode.
+#    same CAs, and a run with the renewed credentials records every step, as one in sign mode;
+#    a launch with a certificate that expires before the run may end flies and says so.
 source "$(dirname "$0")/lib.sh"
 shipland=$1 paper=$2 work=$3
 bin=$(dirname "$shipland")
@@ -131,8 +132,8 @@ new_certs_dir = $work/ca_db
 default_md = sha256
 policy = any
 [ any ]
-commonName = supplied
 organizationName = optional
+commonName = supplied
 EOF
 openssl req -new -key "$d/quadrotor_plant/key.pem" -subj "/O=shipland/CN=quadrotor_plant" -out "$work/plant.csr"
 openssl ca -batch -config "$work/ca_db/ca.cnf" -cert "$sec/ca/identity_ca.pem" -keyfile "$sec/ca/identity_ca.key" \
@@ -189,6 +190,18 @@ scenario_variant "$paper" "$work/short.yaml" 2.0
 "$shipland" launch "$work/short.yaml" --domain $domain --security "$sec" --out "$work/renewed" --no-progress --no-plot > "$work/renewed.log" 2>&1 \
   || { cat "$work/renewed.log"; fail "the run with renewed credentials failed"; }
 grep -q "recording: every seq of every per-step topic, 0-2000" "$work/renewed.log" || fail "the renewed run did not record every step"
+# A certificate that is valid now but expires before the run may end (in 100 s; the launch
+# allows the peer timeout, 60 s, twice the horizon and a minute): the run flies, and says so.
+d=$(bad expiring); : > "$work/ca_db/index.txt"
+openssl req -new -key "$d/quadrotor_plant/key.pem" -subj "/O=shipland/CN=quadrotor_plant" -out "$work/plant2.csr"
+openssl ca -batch -config "$work/ca_db/ca.cnf" -cert "$sec/ca/identity_ca.pem" -keyfile "$sec/ca/identity_ca.key" \
+  -in "$work/plant2.csr" -out "$d/quadrotor_plant/cert.pem" -startdate "$(date -u -d '-1 hour' +%Y%m%d%H%M%SZ)" \
+  -enddate "$(date -u -d '+100 seconds' +%Y%m%d%H%M%SZ)" -notext > "$work/ca.log" 2>&1 || { cat "$work/ca.log"; fail "openssl ca failed"; }
+"$shipland" launch "$work/short.yaml" --domain $domain --security "$d" --out "$work/expiring_run" --no-progress --no-plot \
+  > "$work/expiring.log" 2>&1 || { cat "$work/expiring.log"; fail "the run with a certificate valid for 100 s more failed"; }
+grep -q "$d/quadrotor_plant/cert.pem on .*: the credentials of quadrotor_plant expire before this run may end" "$work/expiring.log" \
+  || { cat "$work/expiring.log"; fail "the launch did not say that a certificate expires during the run"; }
+grep -q "expire before this run may end" "$work/renewed.log" && fail "a warning of expiry for credentials valid 500 days"
 # Sign mode (the governance that authenticates without encrypting) runs the loop as well.
 "$shipland" launch "$work/short.yaml" --domain $domain --security "$sec" --security-mode sign --out "$work/signed" \
   --no-progress --no-plot > "$work/signed.log" 2>&1 || { cat "$work/signed.log"; fail "the sign-mode run failed"; }

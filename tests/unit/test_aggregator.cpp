@@ -157,7 +157,8 @@ TEST(StatusAggregator, NoLatencyMeasuredShowsADash) {
   EXPECT_EQ(recorder_line.find("0/0/0"), std::string::npos) << recorder_line;
   EXPECT_NE(controller_line.find("/1200"), std::string::npos) << controller_line;
   // The JSON says so too, rather than giving zeros that look measured.
-  for (const auto& i : monitor::ToJson(s)["inputs"]) {
+  const nlohmann::json j = monitor::ToJson(s);
+  for (const auto& i : j["inputs"]) {
     EXPECT_EQ(i["latency_measured"].get<bool>(), i["consumer"] != "recorder") << i.dump();
   }
 }

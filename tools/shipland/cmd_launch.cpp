@@ -9,6 +9,7 @@
 
 #include <atomic>
 #include <chrono>
+#include <ctime>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -114,7 +115,23 @@ int RunLaunch(const launch::Request& o, const Display& show) {
     // Every credential this host's processes will use, checked before anything starts.
     try {
       const security::Mode mode = security::ModeFromString(plan.security_mode);
-      for (const auto& p : plan.local) security::Load(plan.security_dir, p, mode);
+      // A credential that expires before the run could end is flown with, and said: the
+      // sessions made at the start go on, but a participant that joins later (a restarted
+      // component, a monitor, a host that comes late) is refused. The bound is generous: the
+      // peer timeout, twice the horizon (a secured lockstep run went at about half real time
+      // on the reference machine) and a minute.
+      const double may_last_s = plan.peer_timeout_s + 2.0 * plan.horizon_s + 60.0;
+      const std::time_t end = std::time(nullptr) + static_cast<std::time_t>(may_last_s);
+      for (const auto& p : plan.local) {
+        const security::Credentials c = security::Load(plan.security_dir, p, mode);
+        if (c.expires < end) {
+          spdlog::warn(
+              "{}: the credentials of {} expire before this run may end (within {:.0f} s): a "
+              "participant that joins after that (a restarted component, a monitor) is refused; "
+              "renew them with `shipland security renew`",
+              c.expiring, p, may_last_s);
+        }
+      }
       security::Enable(plan.security_dir, plan.host, "launch", mode);
     } catch (const security::SecurityError& e) {
       spdlog::error("{}", e.what());

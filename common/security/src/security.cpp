@@ -586,6 +586,16 @@ Credentials Load(const std::string& host_dir_arg, const std::string& identity, M
     }
   }
   c.peers = ReadPeers(dir);
+  c.expires = pki::NotAfter(cert.get());
+  c.expiring = c.certificate;
+  for (const auto& [ca, file] :
+       {std::pair{&id_ca, &c.identity_ca}, {&perm_ca, &c.permissions_ca}}) {
+    if (pki::NotAfter(ca->get()) < c.expires) {
+      c.expires = pki::NotAfter(ca->get());
+      c.expiring = *file;
+    }
+  }
+  c.expiring += " on " + Date(c.expires);
   return c;
 }
 

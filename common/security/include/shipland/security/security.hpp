@@ -14,6 +14,7 @@
 //   DIR/hosts/HOST/COPY.txt                              which files go where
 #pragma once
 
+#include <ctime>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -52,6 +53,11 @@ struct InitOptions {
   // The hosts' IPv4 addresses, written to each host's `peers` (see Credentials::peers);
   // empty: 127.0.0.1.
   std::vector<std::string> peers;
+  // The earliest end of validity among the certificate and the two CAs: after it, a handshake
+  // with this identity fails (Fast DDS checks at the handshake only, so a session made before
+  // goes on). expiring names the file and the date, e.g. ".../cert.pem on 2027-12-15 15:59:02 UTC".
+  std::time_t expires = 0;
+  std::string expiring;
 };
 
 // Creates the CAs and every host's files; refuses (SecurityError) when DIR/ca exists already.
@@ -82,6 +88,11 @@ struct Credentials {
   // per line, # comments), 127.0.0.1 without one. Secured participants discover each other by
   // unicast to these (shipland/dds/participant.hpp says why).
   std::vector<std::string> peers;
+  // The earliest end of validity among the certificate and the two CAs: after it, a handshake
+  // with this identity fails (Fast DDS checks at the handshake only, so a session made before
+  // goes on). expiring names the file and the date, e.g. ".../cert.pem on 2027-12-15 15:59:02 UTC".
+  std::time_t expires = 0;
+  std::string expiring;
 };
 
 // The directory a process of `host` uses under DIR: DIR itself when it holds identity_ca.pem,
