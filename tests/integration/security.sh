@@ -7,7 +7,7 @@
 # 3. refused at start, exit 2, one line naming the file and the reason: permissions signed by the
 #    identity CA, permissions signed by a self-signed certificate, an expired certificate (with
 #    its date), a missing key, a key readable by others, permissions and governance edited after
-#    signing, a certificate that is not one, a peers file with a name or no address;
+#    signing, a certificate that is not one, a peers file missing, with a name or no address;
 # 4. `security check` reports expiry within N days (exit 1), `security renew` reissues from the
 #    same CAs, and a run with the renewed credentials records every step, as one in sign mode;
 #    a launch with a certificate that expires before the run may end flies and says so.
@@ -167,6 +167,8 @@ expect 2 "$d/recorder/cert.pem: not a PEM certificate" -- \
 d=$(bad peers_name); printf '127.0.0.1\nship.local\n' >> "$d/peers"
 expect 2 "$d/peers:[0-9]*: 'ship.local' is not an IPv4 address" -- \
   "$shipland" monitor --domain $domain --once --security "$d"
+d=$(bad peers_missing); rm "$d/peers"
+expect 2 "$d/peers: missing" -- "$shipland" monitor --domain $domain --once --security "$d"
 d=$(bad peers_none); sed -i '/^[0-9]/d' "$d/peers"
 expect 2 "$d/peers: names no address" -- \
   "$bin/vessel_motion" --config "$work/paper.yaml" --domain $domain --security "$d"

@@ -53,11 +53,6 @@ struct InitOptions {
   // The hosts' IPv4 addresses, written to each host's `peers` (see Credentials::peers);
   // empty: 127.0.0.1.
   std::vector<std::string> peers;
-  // The earliest end of validity among the certificate and the two CAs: after it, a handshake
-  // with this identity fails (Fast DDS checks at the handshake only, so a session made before
-  // goes on). expiring names the file and the date, e.g. ".../cert.pem on 2027-12-15 15:59:02 UTC".
-  std::time_t expires = 0;
-  std::string expiring;
 };
 
 // Creates the CAs and every host's files; refuses (SecurityError) when DIR/ca exists already.
