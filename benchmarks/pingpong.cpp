@@ -89,8 +89,13 @@ class ShiplandEndpoint : public Endpoint {
  public:
   ShiplandEndpoint(const Options& o, const char* out_topic, const char* in_topic)
       : participant_(o.domain, o.qos, topics::kParticipantProfile),
-        writer_(participant_, out_topic, topics::StepWriterProfile("realtime")),
-        reader_(participant_, in_topic, topics::StepReaderProfile("realtime"), nullptr, &signal_) {}
+        writer_(participant_, out_topic,
+                topics::StepProfile(topics::StepEndpoint::kWriter,
+                                    shipland::sim::TimingMode::kRealtime)),
+        reader_(participant_, in_topic,
+                topics::StepProfile(topics::StepEndpoint::kReader,
+                                    shipland::sim::TimingMode::kRealtime),
+                nullptr, &signal_) {}
   bool Matched() override {
     return writer_.counters().matched.load() > 0 && reader_.counters().matched.load() > 0;
   }
@@ -143,10 +148,13 @@ class BareEndpoint : public Endpoint, public fdds::DataReaderListener {
     auto* in = participant_->create_topic(in_topic, type_.get_type_name(), fdds::TOPIC_QOS_DEFAULT);
     publisher_ = participant_->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
     subscriber_ = participant_->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
-    writer_ =
-        publisher_->create_datawriter_with_profile(out, topics::StepWriterProfile("realtime"));
-    reader_ = subscriber_->create_datareader_with_profile(in, topics::StepReaderProfile("realtime"),
-                                                          this);
+    writer_ = publisher_->create_datawriter_with_profile(
+        out,
+        topics::StepProfile(topics::StepEndpoint::kWriter, shipland::sim::TimingMode::kRealtime));
+    reader_ = subscriber_->create_datareader_with_profile(
+        in,
+        topics::StepProfile(topics::StepEndpoint::kReader, shipland::sim::TimingMode::kRealtime),
+        this);
     if (out == nullptr || in == nullptr || writer_ == nullptr || reader_ == nullptr) {
       throw std::runtime_error("cannot create the bare endpoints");
     }
@@ -317,7 +325,7 @@ int main(int argc, char** argv) {
   setenv("SKIP_DEFAULT_XML_FILE", "1", 1);
   if (!o.security_dir.empty()) {
     try {
-      shipland::security::Enable(o.security_dir, "local", "bench",
+      shipland::security::Enable(o.security_dir, "local", shipland::sim::topology::kBenchTool,
                                  shipland::security::ModeFromString(o.security_mode));
     } catch (const shipland::security::SecurityError& e) {
       std::fprintf(stderr, "shipland_pingpong: %s\n", e.what());

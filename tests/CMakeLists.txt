@@ -19,7 +19,8 @@ target_compile_definitions(shipland_unit_tests PRIVATE ${SHIPLAND_TEST_DEFS})
 gtest_discover_tests(shipland_unit_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
 
 # The component runtime, the recorder and the monitor without processes (a loopback bus).
-add_executable(shipland_runtime_tests unit/test_runtime.cpp unit/test_aggregator.cpp unit/test_failsafe.cpp
+add_executable(shipland_runtime_tests unit/test_runtime.cpp unit/test_realtime_bindings.cpp
+  unit/test_aggregator.cpp unit/test_failsafe.cpp
   unit/test_recorder.cpp
   unit/test_launch_plan.cpp)
 target_link_libraries(shipland_runtime_tests PRIVATE shipland_component shipland_recording
@@ -33,7 +34,7 @@ gtest_discover_tests(shipland_runtime_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABE
 # with EIGEN_RUNTIME_NO_MALLOC).
 add_executable(shipland_no_alloc_tests unit/test_no_alloc.cpp ${SHIPLAND_CORE_SOURCE_FILES}
   ${PROJECT_SOURCE_DIR}/common/sim/src/simulator.cpp ${PROJECT_SOURCE_DIR}/common/sim/src/roles.cpp
-  ${PROJECT_SOURCE_DIR}/common/sim/src/failsafe.cpp)
+  ${PROJECT_SOURCE_DIR}/common/sim/src/failsafe.cpp ${PROJECT_SOURCE_DIR}/common/sim/src/topology.cpp)
 target_include_directories(shipland_no_alloc_tests PRIVATE
   ${PROJECT_SOURCE_DIR}/common/core/include ${PROJECT_SOURCE_DIR}/common/sim/include)
 target_compile_definitions(shipland_no_alloc_tests PRIVATE EIGEN_RUNTIME_NO_MALLOC)
@@ -52,7 +53,12 @@ add_test(NAME cli.errors
 add_test(NAME cli.topology_readme
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/topology_readme.sh $<TARGET_FILE:shipland>
           ${PROJECT_SOURCE_DIR}/README.md)
-set_tests_properties(cli.sim_repeatable_and_plot cli.errors cli.topology_readme PROPERTIES LABELS cli)
+add_test(NAME cli.sim_reference
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/sim_reference.sh $<TARGET_FILE:shipland>
+          ${PROJECT_SOURCE_DIR}/configs/paper.yaml ${CMAKE_CURRENT_BINARY_DIR}/cli_sim_reference
+          ${CMAKE_CURRENT_SOURCE_DIR}/reference/paper_trajectory_every50.csv)
+set_tests_properties(cli.sim_repeatable_and_plot cli.errors cli.topology_readme cli.sim_reference
+  PROPERTIES LABELS cli)
 
 # DDS glue. Every DDS test process ignores a stray DEFAULT_FASTRTPS_PROFILES.xml in its working
 # directory (SKIP_DEFAULT_XML_FILE is the name Fast DDS 2.9 reads), and a fixture first removes

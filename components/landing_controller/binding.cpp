@@ -1,197 +1,173 @@
 // landing_controller (air side): the controller role bound to DDS. From QuadrotorState,
 // VesselState and DisturbanceEstimate it publishes ControlCommand (U0, U, which inputs
-// saturated, F_total and M) and LandingStatus.
+// saturated, F_total and M) and LandingStatus. Every decision (the ladder, when to answer
+// without an estimate, what is not sent) is the role's (sim/roles.hpp).
 #include <spdlog/spdlog.h>
 
-#include <cmath>
-#include <deque>
 #include <optional>
 
 #include "shipland/components/bindings.hpp"
+#include "shipland/components/join.hpp"
+#include "shipland/dds/clock.hpp"
 #include "shipland/dds/conversions.hpp"
 #include "shipland/sim/roles.hpp"
 
-namespace components = shipland::components;
 namespace core = shipland::core;
 namespace msg = shipland::msg;
 namespace sdds = shipland::dds;
 namespace sim = shipland::sim;
 namespace topics = shipland::dds::topics;
 
-namespace {}  // namespace
-
 namespace shipland::components {
 
-int BindLandingController(components::Component& c) {
-  const sim::Scenario& s = c.scenario();
-  sim::ControllerRole controller(s);
-  auto& quad_in = c.In<msg::QuadrotorStatePubSubType>(topics::kQuadrotorState);
-  auto& vessel_in = c.In<msg::VesselStatePubSubType>(topics::kVesselState);
-  auto& estimate_in = c.In<msg::DisturbanceEstimatePubSubType>(topics::kDisturbanceEstimate);
-  auto& command_out = c.Out<msg::ControlCommandPubSubType>(topics::kControlCommand);
-  auto& status_out = c.Out<msg::LandingStatusPubSubType>(topics::kLandingStatus);
-  if (!c.Start()) return 1;
+namespace {
 
-  std::int64_t last_vessel_seq = -1, last_seq = -1, transitions = 0, not_finite = 0;
-  std::int64_t diverged_at = -1;
-  std::string diverged_why;
-  double time_in_mode[4] = {0, 0, 0, 0};
-  double last_now_s = -1.0;
-  const double t0_s = static_cast<double>(sdds::SteadyNowNs()) * 1e-9;
-  // One command for quadrotor state q, with the newest valid vessel state and estimate e
-  // (none where the estimate did not come), the failsafe ladder seeing views measured now.
-  auto command = [&](const sdds::Received<msg::QuadrotorState>& q,
-                     const sdds::Received<msg::VesselState>& v,
-                     const sdds::Received<msg::DisturbanceEstimate>* e, double now_s,
-                     const sim::FlightModeLadder::Views& views) {
+using QuadIn = Input<msg::QuadrotorStatePubSubType>;
+using VesselIn = Input<msg::VesselStatePubSubType>;
+using EstimateIn = Input<msg::DisturbanceEstimatePubSubType>;
+
+double NowS() {
+  return static_cast<double>(sdds::SteadyNowNs()) * 1e-9;
+}
+
+void LogTransition(const sim::ModeTransition& t, const sim::QuadrotorSample* q, double loop_s) {
+  if (t.diverged && q != nullptr) {
+    spdlog::error("the loop diverged at step {} (t = {:.3f} s): {}; flying ABORT", q->k, q->t_s,
+                  t.cause);
+  }
+  const auto level = t.to > t.from ? spdlog::level::warn : spdlog::level::info;
+  if (q != nullptr) {
+    spdlog::log(level, "{} -> {} at step {} (t = {:.3f} s, {:.3f} s into the loop): {}",
+                sim::ToString(t.from), sim::ToString(t.to), q->k, q->t_s, loop_s, t.cause);
+  } else {
+    spdlog::log(level, "{} -> {} with no new QuadrotorState: {}", sim::ToString(t.from),
+                sim::ToString(t.to), t.cause);
+  }
+}
+
+// The binding: the role, its inputs and outputs, and one step of the controller for a state.
+struct Controller {
+  Component& c;
+  sim::ControllerRole role;
+  QuadIn& quad_in;
+  VesselIn& vessel_in;
+  EstimateIn& estimate_in;
+  sdds::SampleWriter<msg::ControlCommand>& command_out;
+  sdds::SampleWriter<msg::LandingStatus>& status_out;
+  std::int64_t last_vessel_seq = -1, answered = -1;
+  double t0_s = NowS();
+
+  // One command for state q, with the newest valid vessel state and estimate e (none where it
+  // did not come), the ladder seeing views measured at now_s. A command that is not finite is
+  // not sent (the role counts it).
+  void Answer(const QuadIn::Received& q, const VesselIn::Received& v, const EstimateIn::Received* e,
+              double now_s, const sim::FlightModeLadder::Views& views) {
     quad_in.MarkUsed(q);
     vessel_in.MarkUsed(v);
     if (e != nullptr) estimate_in.MarkUsed(*e);
     const sim::QuadrotorSample qs = sdds::QuadrotorSampleFromMsg(q.sample);
     const core::VesselKinematics vk = sdds::VesselKinematicsFromMsg(v.sample);
     const core::Vec4 Dhat = e != nullptr ? sdds::DhatFromMsg(e->sample) : core::Vec4::Zero();
-    sim::ControllerRole::Inputs in;
-    in.now_s = now_s;
-    in.views = views;
-    in.q = &qs;
-    in.vessel = &vk;
     const auto vseq = static_cast<std::int64_t>(v.sample.stamp().seq());
-    in.vessel_new = vseq != last_vessel_seq;
+    sim::ControllerRole::Inputs in{
+        now_s, views, &qs, &vk, vseq != last_vessel_seq, e != nullptr ? &Dhat : nullptr};
     last_vessel_seq = vseq;
-    in.Dhat = e != nullptr ? &Dhat : nullptr;
-    if (last_now_s >= 0) time_in_mode[static_cast<int>(controller.mode())] += now_s - last_now_s;
-    last_now_s = now_s;
     std::optional<sim::ModeTransition> t;
-    const sim::CommandSample out = controller.Step(in, &t);
-    if (t && t->cause.rfind("diverged", 0) == 0 && diverged_at < 0) {
-      diverged_at = qs.k;
-      diverged_why = t->cause;
-      spdlog::error("the loop diverged at step {} (t = {:.3f} s): {}; flying ABORT", qs.k, qs.t_s,
-                    t->cause);
-    }
-    if (t) {
-      ++transitions;
-      spdlog::log(t->to > t->from ? spdlog::level::warn : spdlog::level::info,
-                  "{} -> {} at step {} (t = {:.3f} s, {:.3f} s into the loop): {}",
-                  sim::ToString(t->from), sim::ToString(t->to), qs.k, qs.t_s, now_s - t0_s,
-                  t->cause);
-    }
-    last_seq = qs.k;
-    if (!out.control.U.allFinite() || !out.control.U0.allFinite() ||
-        !std::isfinite(out.input.F_total_N) || !out.input.M_B_Nm.allFinite()) {
-      if (not_finite++ == 0) {
-        spdlog::error("step {}: the law gave a non-finite command: not sent", qs.k);
+    const sim::CommandSample out = role.Step(in, &t);
+    if (t) LogTransition(*t, &qs, now_s - t0_s);
+    answered = qs.k;
+    c.Answered(qs.k);
+    Send(out, q.sample, v.sample.stamp().seq(),
+         e != nullptr ? e->sample.stamp().seq() : sdds::kNoCommandSeq);
+  }
+
+  // ControlCommand and LandingStatus of out, answering state q with the vessel state and
+  // estimate of those seqs; a command that is not finite is not sent (the role counts it).
+  void Send(const sim::CommandSample& out, const msg::QuadrotorState& q, std::uint64_t vessel_seq,
+            std::uint64_t estimate_seq) {
+    if (!out.finite()) {
+      if (role.stats().commands_not_finite == 1) {
+        spdlog::error("step {}: the law gave a non-finite command: not sent", out.k);
       }
       return;
     }
     msg::ControlCommand m = sdds::CommandMsgOf(out);
-    m.state_publish_steady_ns(q.sample.stamp().publish_steady_ns());
+    m.state_publish_steady_ns(q.stamp().publish_steady_ns());
     command_out.Publish(m);
     msg::LandingStatus st = sdds::StatusMsgOf(out);
     st.stamp(m.stamp());
-    st.vessel_seq(v.sample.stamp().seq());
-    st.estimate_seq(e != nullptr ? e->sample.stamp().seq() : sdds::kNoCommandSeq);
+    st.vessel_seq(vessel_seq);
+    st.estimate_seq(estimate_seq);
     status_out.Publish(st);
-  };
+  }
 
-  spdlog::info("{} mode, {} steps", c.mode(), c.steps());
-  bool ok = false;
-  if (c.lockstep()) {
-    // Command n from the states and the estimate of step n: nothing is ever stale.
-    ok = c.RunLockstep([&](std::int64_t n) {
-      const auto e = *estimate_in.Latest();
-      command(*quad_in.Latest(), *vessel_in.Latest(), &e, sim::StepTime(s, n),
-              sim::ControllerRole::FreshViews(n));
-      return true;
-    });
-  } else {
-    // Every estimate in order, with the QuadrotorState it was computed from (same seq) where
-    // that is still at hand; and, woken at least every control period, the newest state
-    // without its estimate once the estimate has gone stale (NO_ESTIMATE and worse).
+  // Realtime: every estimate in order with the state of its step; the newest state without
+  // its estimate where the role answers at once; else the ladder alone.
+  bool Realtime() {
+    StepJoin<msg::DisturbanceEstimatePubSubType, msg::QuadrotorStatePubSubType> join(estimate_in,
+                                                                                     quad_in);
+    std::optional<EstimateIn::Received> last_estimate;
     const double give_up_s = c.config().timing.startup_timeout_s;
-    std::deque<sdds::Received<msg::DisturbanceEstimate>> batch, pending;
-    std::optional<sdds::Received<msg::DisturbanceEstimate>> last_estimate;
-    const double estimate_max_age_s =
-        sim::MaxAgeS(s.failsafe, s.failsafe.estimate_max_age_s, s.sim.control_dt_s);
-    bool armed = false;
-    auto ladder_fresh = [&](const sim::FlightModeLadder::Views& v) {
-      const auto& f = s.failsafe;
-      const double dt = s.sim.control_dt_s;
-      return v.state.age_s <= sim::MaxAgeS(f, f.state_max_age_s, dt) &&
-             v.vessel.age_s <= sim::MaxAgeS(f, f.vessel_max_age_s, dt) &&
-             v.estimate.age_s <= sim::MaxAgeS(f, f.estimate_max_age_s, dt);
-    };
     const auto tick = std::chrono::duration_cast<std::chrono::nanoseconds>(
-        std::chrono::duration<double>(s.sim.control_dt_s));
-    ok = c.RunWoken(
+        std::chrono::duration<double>(c.scenario().sim.control_dt_s));
+    return c.RunWoken(
         [&] {
-          const double now_s = static_cast<double>(sdds::SteadyNowNs()) * 1e-9;
-          sim::FlightModeLadder::Views views{quad_in.View(), vessel_in.View(), estimate_in.View()};
-          // A writer that has published its last step is done, not stale.
-          for (sim::InputView* v : {&views.state, &views.vessel, &views.estimate}) {
-            if (v->newest_seq >= c.steps()) v->age_s = 0.0;
-          }
-          // The ladder is armed once every input has been fresh at once: until then the loop
-          // is still catching up with its start, which the startup timeout watches.
-          if (!armed) {
-            armed = ladder_fresh(views);
-            if (!armed) views.state.age_s = views.vessel.age_s = views.estimate.age_s = 0.0;
-          }
-          estimate_in.TakeBacklog(batch);
-          pending.insert(pending.end(), batch.begin(), batch.end());
-          // An estimate can arrive before the state it was computed from (each reader has its
-          // own delivery): it waits for that state.
-          while (!pending.empty()) {
-            const auto& e = pending.front();
-            const auto seq = static_cast<std::int64_t>(e.sample.stamp().seq());
-            if (seq <= last_seq) {
-              pending.pop_front();
-              continue;
-            }
-            auto q = quad_in.AtSeq(e.sample.stamp().seq());
-            if (!q) q = quad_in.Latest();
-            if (!q || static_cast<std::int64_t>(q->sample.stamp().seq()) < seq) break;
+          const double now_s = NowS();
+          const auto views = role.Judge({quad_in.View(), vessel_in.View(), estimate_in.View()});
+          join.Drain(answered, [&](const EstimateIn::Received& e, const QuadIn::Received& q) {
             last_estimate = e;
-            command(*q, *vessel_in.Latest(), &e, now_s, views);
-            pending.pop_front();
-          }
+            Answer(q, *vessel_in.Latest(), &e, now_s, views);
+          });
           const auto q = quad_in.Latest();
-          if (q && static_cast<std::int64_t>(q->sample.stamp().seq()) > last_seq &&
-              (views.estimate.age_s > estimate_max_age_s ||
-               controller.mode() != sim::FlightMode::kTracking)) {
-            command(*q, *vessel_in.Latest(), last_estimate ? &*last_estimate : nullptr, now_s,
-                    views);
-          } else if (auto t = controller.Watch(now_s, views)) {
-            // Nothing to answer (the plant is silent), but the ladder sees it go stale.
-            ++transitions;
-            spdlog::warn("{} -> {} with no new QuadrotorState since step {}: {}",
-                         sim::ToString(t->from), sim::ToString(t->to), last_seq, t->cause);
+          if (q && static_cast<std::int64_t>(q->sample.stamp().seq()) > answered &&
+              role.AnswersWithoutEstimate(views)) {
+            Answer(*q, *vessel_in.Latest(), last_estimate ? &*last_estimate : nullptr, now_s,
+                   views);
+          } else if (auto t = role.Watch(now_s, views)) {
+            LogTransition(*t, nullptr, now_s - t0_s);
           }
-          if (last_seq >= c.steps()) return components::Component::Loop::kDone;
+          if (answered >= c.steps()) return Component::Loop::kDone;
           if (views.state.age_s > give_up_s) {
             spdlog::error("no QuadrotorState for {:.1f} s (timing.startup_timeout_s): giving up",
                           views.state.age_s);
-            return components::Component::Loop::kFailed;
+            return Component::Loop::kFailed;
           }
-          return components::Component::Loop::kContinue;
+          return Component::Loop::kContinue;
         },
         tick);
   }
-  c.SetFigure("mode_transitions", static_cast<double>(transitions));
-  for (int m = 1; m < 4; ++m) {
-    c.SetFigure(std::string("time_in_") + sim::ToString(static_cast<sim::FlightMode>(m)) + "_s",
-                time_in_mode[m]);
+
+  // Lockstep: the role's step on the states and the estimate of step n; nothing is stale.
+  bool Lockstep() {
+    return c.RunLockstep(role, [&](std::int64_t n, const sim::StepSamples& out) {
+      const auto q = sdds::QuadrotorSampleFromMsg(quad_in.Latest()->sample);
+      if (const auto& t = role.last_transition()) LogTransition(*t, &q, NowS() - t0_s);
+      c.Answered(n);
+      Send(*out.command, quad_in.Latest()->sample, static_cast<std::uint64_t>(n),
+           static_cast<std::uint64_t>(n));
+      return true;
+    });
   }
-  if (not_finite > 0) c.SetFigure("commands_not_finite", static_cast<double>(not_finite));
-  if (diverged_at >= 0) c.SetFigure("diverged_at_step", static_cast<double>(diverged_at));
-  if (!ok) return 1;
-  c.Finish();
-  if (diverged_at >= 0) {
-    spdlog::error("the loop diverged at step {}: {}", diverged_at, diverged_why);
-    return 1;
-  }
-  spdlog::info("done");
-  return 0;
+};
+
+}  // namespace
+
+int BindLandingController(Component& c) {
+  Controller b{c,
+               sim::ControllerRole(c.scenario()),
+               c.In<msg::QuadrotorStatePubSubType>(topics::kQuadrotorState),
+               c.In<msg::VesselStatePubSubType>(topics::kVesselState),
+               c.In<msg::DisturbanceEstimatePubSubType>(topics::kDisturbanceEstimate),
+               c.Out<msg::ControlCommandPubSubType>(topics::kControlCommand),
+               c.Out<msg::LandingStatusPubSubType>(topics::kLandingStatus)};
+  if (!c.Start()) return 1;
+  spdlog::info("{} mode, {} steps", c.mode(), c.steps());
+  const bool ok = c.lockstep() ? b.Lockstep() : b.Realtime();
+  for (const auto& [name, value] : b.role.Figures()) c.SetFigure(name, value);
+  const auto& st = b.role.stats();
+  return c.End(ok, st.diverged_at_step < 0 ? std::string()
+                                           : fmt::format("the loop diverged at step {}: {}",
+                                                         st.diverged_at_step, st.diverged_why));
 }
 
 }  // namespace shipland::components

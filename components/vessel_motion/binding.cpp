@@ -75,22 +75,24 @@ int BindVesselMotion(Component& c, const ReplayOverrides& overrides) {
 
   auto& state_out = c.Out<msg::VesselStatePubSubType>(topics::kVesselState);
   auto& truth_out = c.Out<msg::VesselTruthPubSubType>(topics::kVesselTruth);
-  auto* command =
-      c.lockstep() ? &c.In<msg::ControlCommandPubSubType>(topics::kControlCommand) : nullptr;
+  if (c.lockstep()) c.In<msg::ControlCommandPubSubType>(topics::kControlCommand);  // its clock
   if (!c.Start()) return 1;
 
+  auto send = [&](const sim::VesselSample& v) {
+    msg::VesselState m = sdds::StateMsgOf(v);
+    state_out.Publish(m);
+    msg::VesselTruth truth = sdds::TruthMsgOf(v);
+    truth.stamp(m.stamp());
+    truth_out.Publish(truth);
+  };
   // Publishes step k; false if a replayed stream has nothing for it.
   auto publish = [&](std::int64_t k) {
     const auto v = vessel.Output(k);
     if (!v) {
-      spdlog::error("{}", replay->Gap(sim::StepTime(c.scenario(), k)));
+      spdlog::error("{}", vessel.NoOutput(k));
       return false;
     }
-    msg::VesselState m = sdds::StateMsgOf(*v);
-    state_out.Publish(m);
-    msg::VesselTruth truth = sdds::TruthMsgOf(*v);
-    truth.stamp(m.stamp());
-    truth_out.Publish(truth);
+    send(*v);
     return true;
   };
 
@@ -98,13 +100,10 @@ int BindVesselMotion(Component& c, const ReplayOverrides& overrides) {
                c.scenario().sim.control_dt_s, replay ? "a recorded stream" : "the model");
   bool ok = false;
   if (c.lockstep()) {
-    // State n once the command of step n - 1 exists: the command paces the vessel.
-    ok = c.RunLockstep([&](std::int64_t n) {
-      if (n > 0) {
-        command->MarkUsed(*command->Latest());
-        vessel.Advance(n - 1);
-      }
-      return publish(n);
+    // The command of the step before paces the vessel.
+    ok = c.RunLockstep(vessel, [&](std::int64_t, const sim::StepSamples& out) {
+      send(*out.vessel);
+      return true;
     });
   } else {
     // After a stall the deck has moved on: the steps past are advanced without publishing.
@@ -120,10 +119,7 @@ int BindVesselMotion(Component& c, const ReplayOverrides& overrides) {
           return true;
         });
   }
-  if (!ok) return 1;
-  c.Finish();
-  spdlog::info("{}", c.EndText());
-  return 0;
+  return c.End(ok);
 }
 
 }  // namespace shipland::components

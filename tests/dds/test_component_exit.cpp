@@ -48,7 +48,9 @@ class Flood {
       // Realtime: the components' deadline (sim::StepDeadlineS of the paper's 1 kHz), or the
       // writer would not match them. The steps of the horizon over and over: each reader
       // takes every one through its gate (and refuses most).
-      : writer_(p, topic, shipland::dds::topics::StepWriterProfile(mode),
+      : writer_(p, topic,
+                shipland::dds::topics::StepProfile(shipland::dds::topics::StepEndpoint::kWriter,
+                                                   *shipland::sim::TimingModeFromString(mode)),
                 mode == "realtime" ? 0.05 : 0.0),
         thread_([this] {
           typename PubSubType::type m;

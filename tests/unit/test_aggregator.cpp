@@ -50,7 +50,7 @@ TEST(StatusAggregator, RateCpuAndLatencyOverTheWindow) {
   }
   const monitor::Snapshot s = a.Take(4 * kSecond + kSecond / 2);
   const auto& c = View(s, "landing_controller");
-  EXPECT_EQ(c.state, "running");
+  EXPECT_EQ(c.state, monitor::State::kRunning);
   EXPECT_NEAR(c.status_age_s, 0.5, 1e-9);
   EXPECT_NEAR(c.cpu_percent, 50.0, 1e-9);
   ASSERT_EQ(s.inputs.size(), 1u);
@@ -67,13 +67,13 @@ TEST(StatusAggregator, SilentIsMissingUnlessItSaidItStopped) {
   a.Add(Status("vessel_motion", 1, msg::RUNNING, 0, 0, 0), 0);
   a.Add(Status("quadrotor_plant", 2, msg::STOPPED, 0, 0, 0), 0);
   monitor::Snapshot s = a.Take(kSecond);
-  EXPECT_EQ(View(s, "vessel_motion").state, "running");
-  EXPECT_EQ(View(s, "recorder").state, "missing");  // never heard
+  EXPECT_EQ(View(s, "vessel_motion").state, monitor::State::kRunning);
+  EXPECT_EQ(View(s, "recorder").state, monitor::State::kMissing);  // never heard
   EXPECT_LT(View(s, "recorder").status_age_s, 0.0);
   EXPECT_TRUE(s.any_missing);
   s = a.Take(3 * kSecond);
-  EXPECT_EQ(View(s, "vessel_motion").state, "missing");
-  EXPECT_EQ(View(s, "quadrotor_plant").state, "stopped");
+  EXPECT_EQ(View(s, "vessel_motion").state, monitor::State::kMissing);
+  EXPECT_EQ(View(s, "quadrotor_plant").state, monitor::State::kStopped);
 }
 
 // A status received after the snapshot's `now` was taken (the listener ran in between) is
@@ -83,7 +83,7 @@ TEST(StatusAggregator, AStatusNewerThanTheSnapshotTimeIsHeard) {
   a.Add(Status("quadrotor_plant", 2, msg::RUNNING, 0, 0, 0), 2 * kSecond);
   const monitor::Snapshot s = a.Take(2 * kSecond - 1000);
   EXPECT_EQ(View(s, "quadrotor_plant").status_age_s, 0.0);
-  EXPECT_EQ(View(s, "quadrotor_plant").state, "running");
+  EXPECT_EQ(View(s, "quadrotor_plant").state, monitor::State::kRunning);
 }
 
 TEST(StatusAggregator, ARestartedComponentStartsAFreshHistory) {
@@ -109,7 +109,7 @@ TEST(StatusAggregator, AForgedStatusUnderALiveComponentsNameIsRefusedAndHidesNoF
   const monitor::Snapshot s = a.Take(2 * kSecond + kSecond / 2);
   const auto& v = View(s, "landing_controller");
   EXPECT_EQ(v.pid, 10);
-  EXPECT_EQ(v.state, "missing");  // the freeze is seen
+  EXPECT_EQ(v.state, monitor::State::kMissing);  // the freeze is seen
   EXPECT_TRUE(s.any_missing);
   EXPECT_EQ(v.impostor_statuses, 2u);  // refused while pid 10 counted as alive (up to 2 s)
   EXPECT_EQ(v.impostor, "pid 66 on host air");

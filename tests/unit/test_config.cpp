@@ -4,7 +4,9 @@
 
 #include <algorithm>
 #include <fstream>
+#include <set>
 #include <sstream>
+#include <vector>
 
 #include "shipland/config/scenario_config.hpp"
 #include "text_fixture.hpp"
@@ -183,4 +185,50 @@ TEST(Config, SizesBeyondWhatARunCanHoldAreRefusedWithWhatIsAllowed) {
   const std::string big = PaperText() + "# " + std::string(1u << 20, 'x') + "\n";
   const std::string msg = ErrorOf(big);
   EXPECT_NE(msg.find("bytes is not allowed: at most 1048576 bytes"), std::string::npos) << msg;
+}
+
+// docs/scenario.md lists every key the scenario reader knows, and no other: read the paper's
+// scenario with every optional section and a fault of each kind, collect the keys the readers
+// looked for, and compare them with the reference's table.
+TEST(Config, TheReferenceListsEveryKeyTheReaderKnows) {
+  const std::string src(SHIPLAND_SOURCE_DIR);
+  std::set<std::string> documented;
+  {
+    std::ifstream doc(src + "/docs/scenario.md");
+    std::string line;
+    while (std::getline(doc, line)) {
+      if (line.rfind("| `", 0) != 0) continue;
+      const auto end = line.find('`', 3);
+      documented.insert(line.substr(3, end - 3));
+    }
+  }
+  ASSERT_GT(documented.size(), 50u) << "no key table in docs/scenario.md";
+  const std::string every = shipland::testing::ReadText(src + "/configs/paper.yaml") + R"(
+monitoring: {metrics_port: 9100, metrics_bind: 127.0.0.1}
+failsafe: {envelope: {}, relative_envelope: {}}
+faults:
+  - {kind: freeze, target: vessel_motion, at_s: 1, duration_s: 1}
+  - {kind: kill, target: landing_controller, at_s: 2}
+  - {kind: drop, topic: VesselState, at_s: 1, duration_s: 1}
+  - {kind: delay, topic: VesselState, at_s: 1, duration_s: 1, delay_s: 0.1}
+  - {kind: corrupt, topic: VesselState, field: z2_m, at_s: 1, duration_s: 1}
+  - {kind: second_writer, topic: ControlCommand, at_s: 1, duration_s: 1}
+)";
+  const std::string replay =
+      shipland::testing::Replaced(every, "vessel:\n",
+                                  "vessel:\n  source: {kind: replay, file: " + src +
+                                      "/configs/vessel_jonswap_hs0.2_tp8.csv}\n");
+  shipland::config::KnownKeys known;
+  shipland::config::LoadScenarioText(replay, src + "/configs/every_key.yaml");
+  std::vector<std::string> undocumented, unknown;
+  for (const auto& k : known.keys()) {
+    if (documented.count(k) == 0) undocumented.push_back(k);
+  }
+  for (const auto& k : documented) {
+    if (known.keys().count(k) == 0) unknown.push_back(k);
+  }
+  EXPECT_TRUE(undocumented.empty()) << "keys the reader knows that docs/scenario.md does not list: "
+                                    << ::testing::PrintToString(undocumented);
+  EXPECT_TRUE(unknown.empty()) << "keys docs/scenario.md lists that the reader does not know: "
+                               << ::testing::PrintToString(unknown);
 }

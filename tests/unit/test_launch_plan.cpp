@@ -26,7 +26,7 @@ TEST(LaunchPlan, OneHostRunsTheRecorderFirstAndTheFourComponents) {
   r.scenario = kSource + "/configs/paper.yaml";
   r.out = "/tmp/shipland_plan";
   const launch::Plan p = launch::MakePlan(r);
-  EXPECT_EQ(p.mode, "lockstep");
+  EXPECT_EQ(p.mode, shipland::sim::TimingMode::kLockstep);
   EXPECT_EQ(p.steps, 60000);
   EXPECT_FALSE(p.deployed);
   EXPECT_TRUE(p.record_here);
@@ -59,7 +59,7 @@ TEST(LaunchPlan, ReplayOptionsGoToTheVesselAlone) {
   r.rate = 2.0;
   r.loop = true;
   const launch::Plan p = launch::MakePlan(r);
-  EXPECT_EQ(p.mode, "realtime");
+  EXPECT_EQ(p.mode, shipland::sim::TimingMode::kRealtime);
   for (const auto& proc : launch::Processes(p, r, 3, "/b")) {
     const bool vessel = proc.name == "vessel_motion";
     EXPECT_EQ(Has(proc.argv, "--rate", "2"), vessel) << proc.name;

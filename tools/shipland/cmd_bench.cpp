@@ -274,7 +274,8 @@ json BenchRealtime(const std::string& scenario, double horizon_s, int domain,
   monitor::Monitor watch(domain, dds::DefaultQosFile(), sim::topology::RoleNames());
   auto controller_running = [&] {
     for (const auto& c : watch.Take().components) {
-      if (c.name == sim::topology::kLandingController && c.state == "running") return true;
+      if (c.name == sim::topology::kLandingController && c.state == monitor::State::kRunning)
+        return true;
     }
     return false;
   };
@@ -507,7 +508,7 @@ int RunBench(const BenchOptions& o) {
     if (opt.security_mode.empty()) opt.security_mode = "encrypt";
     // Refused credentials end the bench before anything runs; the bench's own participant
     // watches ComponentStatus as the monitor does (secured while it measures a secured part).
-    if (!EnableSecurity(opt.security_dir, opt.security_mode, "monitor")) return 2;
+    if (!EnableSecurity(opt.security_dir, opt.security_mode, sim::topology::kMonitorTool)) return 2;
     dds::SetParticipantProperties({});
   }
   // The bench's own participant (the realtime part's monitor) is secured while a secured part
@@ -516,7 +517,7 @@ int RunBench(const BenchOptions& o) {
                                              opt.security_mode};
   const auto secure = [&](bool on) {
     if (on) {
-      EnableSecurity(opt.security_dir, opt.security_mode, "monitor");
+      EnableSecurity(opt.security_dir, opt.security_mode, sim::topology::kMonitorTool);
     } else {
       dds::SetParticipantProperties({});
     }

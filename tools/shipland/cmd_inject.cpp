@@ -86,17 +86,19 @@ int Inject(const InjectOptions& o, const config::ScenarioConfig& sc,
       return 2;
     }
   }
-  const std::string mode = o.mode.empty() ? config::ToString(sc.timing.mode) : o.mode;
+  const sim::TimingMode mode = o.mode.empty() ? sc.timing.mode : config::ParseTimingMode(o.mode);
   dds::Participant p(o.domain, dds::DefaultQosFile(), topics::kParticipantProfile);
   // The real writer's newest seq, to follow it.
   const double dt = sc.scenario.sim.control_dt_s;
   // The run's deadline (realtime: from its rate), or the writer would not match its readers.
-  const double deadline_s = mode == "realtime" ? sim::StepDeadlineS(sc.scenario.failsafe, dt) : 0.0;
+  const double deadline_s =
+      mode == sim::TimingMode::kRealtime ? sim::StepDeadlineS(sc.scenario.failsafe, dt) : 0.0;
   // It follows the writer its gate locks onto, never another forger.
   dds::Reader<PubSubType> reader(
-      p, codec.topic, topics::StepReaderProfile(mode), nullptr, nullptr,
+      p, codec.topic, topics::StepProfile(topics::StepEndpoint::kReader, mode), nullptr, nullptr,
       dds::MakeStepGate<Sample>(codec.topic, sc.scenario, dds::StepRule::kAny), deadline_s);
-  dds::Writer<PubSubType> writer(p, codec.topic, topics::StepWriterProfile(mode), deadline_s);
+  dds::Writer<PubSubType> writer(
+      p, codec.topic, topics::StepProfile(topics::StepEndpoint::kWriter, mode), deadline_s);
   const auto period = std::chrono::duration<double>(dt);
   if (!o.seq) {
     const auto by = std::chrono::steady_clock::now() + std::chrono::duration<double>(o.wait_s);
@@ -112,9 +114,7 @@ int Inject(const InjectOptions& o, const config::ScenarioConfig& sc,
   // Published before discovery, a sample reaches nobody: wait until the topic's readers (as
   // the topology declares them for the mode) have matched, or --wait has passed.
   {
-    const int expected = o.readers >= 0 ? o.readers
-                                        : sim::topology::ReaderCount(
-                                              codec.topic, sim::topology::ModeFromString(mode));
+    const int expected = o.readers >= 0 ? o.readers : sim::topology::ReaderCount(codec.topic, mode);
     const auto by = std::chrono::steady_clock::now() + std::chrono::duration<double>(o.wait_s);
     // Its own reader (same participant, same QoS) matches the writer at once: not a reader.
     const auto others = [&] { return std::max(0, writer.counters().matched.load() - 1); };

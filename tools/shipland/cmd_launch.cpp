@@ -132,7 +132,7 @@ int RunLaunch(const launch::Request& o, const Display& show) {
               c.expiring, p, may_last_s);
         }
       }
-      security::Enable(plan.security_dir, plan.host, "launch", mode);
+      security::Enable(plan.security_dir, plan.host, sim::topology::kLaunchTool, mode);
     } catch (const security::SecurityError& e) {
       spdlog::error("{}", e.what());
       return 2;
@@ -180,7 +180,7 @@ int RunLaunch(const launch::Request& o, const Display& show) {
   sigaction(SIGTERM, &sa, nullptr);
 
   spdlog::info("launching {} in {} mode on domain {}: {} s in {} steps; logs in {}", o.scenario,
-               plan.mode, domain, plan.horizon_s, plan.steps, plan.logs);
+               sim::ToString(plan.mode), domain, plan.horizon_s, plan.steps, plan.logs);
   if (plan.deployed) {
     std::string here, there;
     for (const auto& p : plan.local) here += (here.empty() ? "" : ", ") + p;

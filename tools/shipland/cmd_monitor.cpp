@@ -154,7 +154,7 @@ Action AddMonitorCommand(CLI::App& app) {
   AddSecurityOptions(*sub, &sec->first, &sec->second,
                      "it joins as the monitor (may read ComponentStatus, nothing else)");
   return [o, sec] {
-    if (!EnableSecurity(sec->first, sec->second, "monitor")) return 2;
+    if (!EnableSecurity(sec->first, sec->second, sim::topology::kMonitorTool)) return 2;
     return RunMonitor(*o);
   };
 }

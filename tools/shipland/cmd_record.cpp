@@ -9,6 +9,7 @@
 #include "shipland/dds/participant.hpp"
 #include "shipland/dds/teardown.hpp"
 #include "shipland/recording/recording.hpp"
+#include "shipland/sim/topology.hpp"
 
 namespace shipland::tools {
 
@@ -97,7 +98,7 @@ Action AddRecordCommand(CLI::App& app) {
   AddSecurityOptions(*sub, &sec->first, &sec->second,
                      "it joins as the recorder (reads every topic, writes only its status)");
   return [o, sec] {
-    if (!EnableSecurity(sec->first, sec->second, "recorder")) return 2;
+    if (!EnableSecurity(sec->first, sec->second, sim::topology::kRecorder)) return 2;
     return RunRecord(*o);
   };
 }

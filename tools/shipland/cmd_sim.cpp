@@ -87,8 +87,11 @@ int RunSim(const SimOptions& o) {
     const double wall =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     const sim::Summary s = summary.Result();
-    io::WriteJsonFile(summary_path,
-                      io::SummaryToJson(s, sopt, scenario, io::RunInfo{o.config, "sim", wall}));
+    nlohmann::json j = io::SummaryToJson(s, sopt, scenario, io::RunInfo{o.config, "sim", wall});
+    // The controller role's figures, under the names the landing_controller process reports.
+    for (const auto& [name, value] : simulator.controller_figures()) j["controller"][name] = value;
+    io::WriteJsonFile(summary_path, j);
+    const sim::ControllerRole::Stats& cs = simulator.controller_stats();
     spdlog::info("wrote {} and {} ({:.3f} s wall, {:.0f}x real time)", csv_path, summary_path, wall,
                  sopt.horizon_s / wall);
     spdlog::info("final e1 = [{:.4g} m, {:.4g}, {:.4g}, {:.4g} rad]; |z_e| < {} m from t = {}",
@@ -100,6 +103,12 @@ int RunSim(const SimOptions& o) {
           "the simulation diverged: a state, command or estimate became NaN or infinite at step "
           "{} (t = {:.3f} s)",
           s.first_non_finite_step.value_or(-1), s.first_non_finite_t_s);
+      return 1;
+    }
+    // As the landing_controller process: a loop that left the relative envelope flew ABORT
+    // from there on, and the run failed.
+    if (cs.diverged_at_step >= 0) {
+      spdlog::error("the loop diverged at step {}: {}", cs.diverged_at_step, cs.diverged_why);
       return 1;
     }
   } catch (const std::exception& e) {

@@ -74,8 +74,7 @@ void ReadSimulation(MapReader m, sim::SimulationSettings& s) {
 }
 
 void ReadTiming(MapReader m, TimingConfig& t) {
-  const std::string mode = m.OneOf("mode", {"lockstep", "realtime"});
-  t.mode = mode == "realtime" ? TimingMode::kRealtime : TimingMode::kLockstep;
+  t.mode = ParseTimingMode(m.OneOf("mode", {"lockstep", "realtime"}));
   if (m.Has("startup_timeout_s")) t.startup_timeout_s = m.Number("startup_timeout_s", Seconds());
   m.Finish();
 }
@@ -384,6 +383,18 @@ const char* ToString(FaultSpec::Kind k) {
   return kFaultKinds[static_cast<int>(k)];
 }
 
+std::optional<FaultSpec::Kind> FaultKindFromString(const std::string& name) {
+  for (std::size_t k = 0; k < std::size(kFaultKinds); ++k) {
+    if (name == kFaultKinds[k]) return static_cast<FaultSpec::Kind>(k);
+  }
+  return std::nullopt;
+}
+
+bool ActsOnSamples(FaultSpec::Kind k) {
+  return k == FaultSpec::Kind::kDrop || k == FaultSpec::Kind::kDelay ||
+         k == FaultSpec::Kind::kCorrupt;
+}
+
 std::string FaultSpec::Describe() const {
   std::string out = std::string(ToString(kind)) + " " + (target.empty() ? topic : target);
   if (kind == Kind::kCorrupt) out += " field " + field;
@@ -413,13 +424,8 @@ std::vector<FaultSpec> LoadFaultsFile(const std::string& path) {
 }
 
 TimingMode ParseTimingMode(const std::string& text) {
-  if (text == "lockstep") return TimingMode::kLockstep;
-  if (text == "realtime") return TimingMode::kRealtime;
+  if (const auto m = sim::TimingModeFromString(text)) return *m;
   throw ConfigError("timing mode '" + text + "' is not allowed: must be one of lockstep, realtime");
-}
-
-const char* ToString(TimingMode mode) {
-  return mode == TimingMode::kRealtime ? "realtime" : "lockstep";
 }
 
 std::string ScenarioDigest(const std::string& text) {

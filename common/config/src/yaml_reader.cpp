@@ -132,13 +132,37 @@ void MapReader::Fail(const YAML::Node& at, const std::string& key, const std::st
   throw ConfigError(Where(file_, at.IsDefined() ? at : node_) + ": " + KeyPath(key) + ": " + what);
 }
 
-bool MapReader::Has(const std::string& key) {
+namespace {
+thread_local std::set<std::string>* t_known_keys = nullptr;
+}  // namespace
+
+KnownKeys::KnownKeys() : previous_(t_known_keys) {
+  t_known_keys = &keys_;
+}
+KnownKeys::~KnownKeys() {
+  t_known_keys = previous_;
+}
+
+void MapReader::Know(const std::string& key) {
   read_.insert(key);
+  if (t_known_keys == nullptr) return;
+  // A list's items are one key: faults[3].at_s is faults[].at_s.
+  std::string path = KeyPath(key), out;
+  for (std::size_t i = 0; i < path.size(); ++i) {
+    out += path[i];
+    if (path[i] != '[') continue;
+    while (i + 1 < path.size() && path[i + 1] != ']') ++i;
+  }
+  t_known_keys->insert(out);
+}
+
+bool MapReader::Has(const std::string& key) {
+  Know(key);
   return static_cast<bool>(node_[key]);
 }
 
 YAML::Node MapReader::Required(const std::string& key, const std::string& expected) {
-  read_.insert(key);
+  Know(key);
   const YAML::Node n = node_[key];
   if (!n) {
     throw ConfigError(Where(file_, node_) + ": " + (path_.empty() ? "the document" : path_) +

@@ -50,6 +50,8 @@ class MapReader {
 
  private:
   YAML::Node Required(const std::string& key, const std::string& expected);
+  // key is read: remembered for Finish, and for a KnownKeys of this thread.
+  void Know(const std::string& key);
   double ToNumber(const YAML::Node& n, const std::string& key) const;
 
   YAML::Node node_;

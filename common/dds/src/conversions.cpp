@@ -210,5 +210,29 @@ sim::QuadrotorSample QuadrotorSampleFromMsg(const msg::QuadrotorState& m) {
   q.autopilot_hold = m.autopilot_hold();
   return q;
 }
+sim::VesselSample VesselSampleFromMsg(const msg::VesselState& m) {
+  sim::VesselSample v;
+  v.k = static_cast<std::int64_t>(m.stamp().seq());
+  v.t_s = m.stamp().sim_time_s();
+  v.state = VesselStateFromMsg(m);
+  v.kinematics = VesselKinematicsFromMsg(m);
+  return v;
+}
+sim::EstimateSample EstimateSampleFromMsg(const msg::DisturbanceEstimate& m) {
+  sim::EstimateSample e;
+  e.k = static_cast<std::int64_t>(m.stamp().seq());
+  e.t_s = m.stamp().sim_time_s();
+  e.Dhat = V4(m.Dhat());
+  e.z = V4(m.z());
+  return e;
+}
+sim::CommandSample CommandSampleFromMsg(const msg::ControlCommand& m) {
+  sim::CommandSample c;
+  c.k = static_cast<std::int64_t>(m.stamp().seq());
+  c.t_s = m.stamp().sim_time_s();
+  c.control = ControlOutputFromMsg(m);
+  c.input = QuadrotorInputFromMsg(m);
+  return c;
+}
 
 }  // namespace shipland::dds

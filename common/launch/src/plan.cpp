@@ -60,8 +60,8 @@ Plan MakePlan(const Request& r) {
   } catch (const config::ConfigError& e) {
     throw PlanError(e.what());
   }
-  p.mode = config::ToString(p.scenario.timing.mode);
-  if (!p.faults.empty() && p.mode != "realtime") {
+  p.mode = p.scenario.timing.mode;
+  if (!p.faults.empty() && p.mode != sim::TimingMode::kRealtime) {
     throw PlanError(p.faults.front().where +
                     ": faults: a fault schedule applies to realtime runs "
                     "(in lockstep nothing is ever stale, and a lost sample stalls every "
@@ -158,7 +158,7 @@ std::vector<ProcessSpec> Processes(const Plan& p, const Request& r, int domain,
     ProcessSpec rec{
         sim::topology::kRecorder,
         {bin + "/shipland", "--log-level", r.log_level, "record", "--config", r.scenario,
-         "--domain", std::to_string(domain), "--mode", p.mode, "--out", p.recording},
+         "--domain", std::to_string(domain), "--mode", sim::ToString(p.mode), "--out", p.recording},
         log_of(sim::topology::kRecorder)};
     if (p.deployed) rec.argv.insert(rec.argv.end(), {"--host-name", me.name});
     if (!p.security_dir.empty()) {
@@ -167,9 +167,11 @@ std::vector<ProcessSpec> Processes(const Plan& p, const Request& r, int domain,
     }
     out.push_back(rec);
   }
-  std::vector<std::string> common = {
-      "--config", r.scenario,    "--domain",  std::to_string(domain), "--mode",
-      p.mode,     "--log-level", r.log_level, "--with-recorder"};
+  std::vector<std::string> common = {"--config",       r.scenario,
+                                     "--domain",       std::to_string(domain),
+                                     "--mode",         sim::ToString(p.mode),
+                                     "--log-level",    r.log_level,
+                                     "--with-recorder"};
   if (p.deployed) common.insert(common.end(), {"--host-name", me.name});
   if (p.SeveralHosts()) {
     // The components of the other hosts may start later: wait for them as long as for peers.

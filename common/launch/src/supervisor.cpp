@@ -65,7 +65,7 @@ struct Supervisor::Impl {
   std::vector<std::string> deaths;  // unscheduled, realtime: reported at the end
   bool recorder_lost = false;
 
-  bool realtime() const { return plan.mode == "realtime"; }
+  bool realtime() const { return plan.mode == sim::TimingMode::kRealtime; }
 
   double RunTime(Clock::time_point now) const {
     return run_t0 ? std::chrono::duration<double>(now - *run_t0).count() : -1.0;
@@ -133,7 +133,7 @@ struct Supervisor::Impl {
                                            "--domain",        std::to_string(domain),
                                            "--topic",         f.topic,
                                            "--duration",      fmt::format("{}", f.duration_s),
-                                           "--mode",          plan.mode};
+                                           "--mode",          sim::ToString(plan.mode)};
           Child& c = procs.Start(name, argv, plan.logs + "/" + name + ".log");
           Announce(i, f, t, fmt::format("second writer of {} started, pid {}", f.topic, c.pid));
         } else {
@@ -295,7 +295,7 @@ struct Supervisor::Impl {
                         startup.count());
           ++problems;
         }
-      } else if (v->state == "missing" && !SilenceScheduled(c.name, now) &&
+      } else if (v->state == monitor::State::kMissing && !SilenceScheduled(c.name, now) &&
                  now >= silence_grace_until) {
         if (realtime()) {
           // Realtime: the others go on; it fails the launch at the end, and is said once.
@@ -311,7 +311,7 @@ struct Supervisor::Impl {
                         v->status_age_s);
           ++problems;
         }
-      } else if (v->state != "missing" && silent.erase(c.name)) {
+      } else if (v->state != monitor::State::kMissing && silent.erase(c.name)) {
         spdlog::info("{} is heard again", c.name);
       }
     }
@@ -344,7 +344,7 @@ struct Supervisor::Impl {
       if (discovered.insert(c).second) spdlog::info("discovered {}", plan.Where(c));
       // Another host's silence may be the network's: warn, and give up only after the peer
       // timeout (a link that comes back brings the streams back without a restart).
-      if (v->state == "stopped" || v->status_age_s <= request.status_timeout_s) {
+      if (v->state == monitor::State::kStopped || v->status_age_s <= request.status_timeout_s) {
         if (silent.erase(c)) spdlog::info("{} is heard again", plan.Where(c));
         continue;
       }
@@ -412,7 +412,7 @@ struct Supervisor::Impl {
         const monitor::Snapshot s = Now();
         for (const auto& r : plan.remote) {
           const auto* v = Find(s, r);
-          if (v != nullptr && v->status_age_s >= 0 && v->state != "stopped" &&
+          if (v != nullptr && v->status_age_s >= 0 && v->state != monitor::State::kStopped &&
               v->status_age_s < request.status_timeout_s) {
             return false;
           }
@@ -445,13 +445,14 @@ int Supervisor::Run(const std::atomic<bool>& interrupted, bool show_progress) {
   m.participant = std::make_unique<dds::Participant>(m.domain, dds::DefaultQosFile(),
                                                      topics::kParticipantProfile);
   m.landing = std::make_unique<dds::Reader<msg::LandingStatusPubSubType>>(
-      *m.participant, topics::kLandingStatus, topics::StepReaderProfile(m.plan.mode), nullptr,
-      nullptr,
+      *m.participant, topics::kLandingStatus,
+      topics::StepProfile(topics::StepEndpoint::kReader, m.plan.mode), nullptr, nullptr,
       dds::MakeStepGate<msg::LandingStatus>(topics::kLandingStatus, m.plan.scenario.scenario,
                                             dds::StepRule::kAny),
-      m.plan.mode == "lockstep" ? 0.0
-                                : sim::StepDeadlineS(m.plan.scenario.scenario.failsafe,
-                                                     m.plan.scenario.scenario.sim.control_dt_s));
+      m.plan.mode == sim::TimingMode::kLockstep
+          ? 0.0
+          : sim::StepDeadlineS(m.plan.scenario.scenario.failsafe,
+                               m.plan.scenario.scenario.sim.control_dt_s));
   monitor::StatusAggregator* agg = m.statuses.get();
   m.status = std::make_unique<dds::Reader<msg::ComponentStatusPubSubType>>(
       *m.participant, topics::kComponentStatus, topics::kStatusReaderProfile,

@@ -12,12 +12,9 @@
 namespace shipland::monitor {
 
 namespace {
-double StateValue(const std::string& s) {
-  if (s == "starting") return 0;
-  if (s == "running") return 1;
-  if (s == "degraded") return 2;
-  if (s == "stopped") return 3;
-  return -1;  // missing
+// The gauge's values: 0 starting, 1 running, 2 degraded, 3 stopped, -1 missing.
+double StateValue(State s) {
+  return s == State::kMissing ? -1.0 : static_cast<double>(static_cast<int>(s));
 }
 }  // namespace
 
@@ -122,7 +119,7 @@ void MetricsExporter::Update(const Snapshot& s) {
   }();
   for (const auto& c : s.components) {
     const prometheus::Labels l{{"component", c.name}};
-    impl_->up.Add(l).Set(c.state == "missing" ? 0 : 1);
+    impl_->up.Add(l).Set(c.state == State::kMissing ? 0 : 1);
     impl_->state.Add(l).Set(StateValue(c.state));
     impl_->status_age.Add(l).Set(c.status_age_s);
     impl_->offered.Add(l).Set(static_cast<double>(c.offered_deadline_missed));

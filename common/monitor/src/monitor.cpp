@@ -15,6 +15,36 @@
 
 namespace shipland::monitor {
 
+const char* ToString(State s) {
+  switch (s) {
+    case State::kStarting:
+      return "starting";
+    case State::kRunning:
+      return "running";
+    case State::kDegraded:
+      return "degraded";
+    case State::kStopped:
+      return "stopped";
+    case State::kMissing:
+      return "missing";
+  }
+  return "missing";
+}
+
+State StateOf(msg::ComponentState s) {
+  switch (s) {
+    case msg::STARTING:
+      return State::kStarting;
+    case msg::RUNNING:
+      return State::kRunning;
+    case msg::DEGRADED:
+      return State::kDegraded;
+    case msg::STOPPED:
+      return State::kStopped;
+  }
+  return State::kMissing;
+}
+
 namespace {
 nlohmann::json RefusedJson(const InputView& t) {
   nlohmann::json j = nlohmann::json::object();
@@ -139,7 +169,7 @@ Snapshot StatusAggregator::Take(std::int64_t now, bool consume_new) {
     c.name = name;
     const auto it = impl_->history.find(name);
     if (it == impl_->history.end() || it->second.empty()) {
-      c.state = "missing";
+      c.state = State::kMissing;
       snap.any_missing = true;
       snap.components.push_back(c);
       continue;
@@ -153,12 +183,14 @@ Snapshot StatusAggregator::Take(std::int64_t now, bool consume_new) {
     // A status that arrived after `now` was read (the listener thread runs meanwhile) is fresh,
     // not "never heard" (a negative age): a loaded two-host run once failed on that.
     c.status_age_s = std::max(0.0, static_cast<double>(now - h.back().receive_steady_ns) / 1e9);
-    c.state = dds::ComponentStateName(s.state());
-    if (s.state() != msg::STOPPED && c.status_age_s > impl_->missing_after_s) c.state = "missing";
+    c.state = StateOf(s.state());
+    if (s.state() != msg::STOPPED && c.status_age_s > impl_->missing_after_s) {
+      c.state = State::kMissing;
+    }
     c.samples_published = s.samples_published();
     c.offered_deadline_missed = s.offered_deadline_missed();
     if (c.offered_deadline_missed > 0) snap.any_deadline_missed = true;
-    if (c.state == "missing") snap.any_missing = true;
+    if (c.state == State::kMissing) snap.any_missing = true;
     const msg::ComponentStatus& oldest = h.front().status;
     const double span_s =
         static_cast<double>(s.publish_system_ns() - oldest.publish_system_ns()) / 1e9;
@@ -246,7 +278,7 @@ std::string FormatTable(const Snapshot& s, int domain) {
     std::snprintf(line, sizeof(line), "%-22s %-16s %8s  %-9s %10s %12llu %6.1f\n", c.name.c_str(),
                   c.host.empty() ? "-" : c.host.c_str(),
                   c.pid ? std::to_string(c.pid).c_str() : "-",
-                  c.state == "missing" ? "MISSING" : c.state.c_str(), age.c_str(),
+                  c.state == State::kMissing ? "MISSING" : ToString(c.state), age.c_str(),
                   static_cast<unsigned long long>(c.samples_published), c.cpu_percent);
     o << line;
   }
@@ -324,7 +356,7 @@ nlohmann::json ToJson(const Snapshot& s) {
     j["components"].push_back({{"name", c.name},
                                {"host", c.host},
                                {"pid", c.pid},
-                               {"state", c.state},
+                               {"state", ToString(c.state)},
                                {"status_age_s", c.status_age_s},
                                {"samples_published", c.samples_published},
                                {"offered_deadline_missed", c.offered_deadline_missed},

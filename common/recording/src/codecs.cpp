@@ -57,16 +57,6 @@ void AddArray(std::vector<Field<T>>& out, const std::string& name, std::size_t n
 
 }  // namespace
 
-const std::vector<std::string>& StampColumns() {
-  static const std::vector<std::string> c = {"seq",
-                                             "sim_time_s",
-                                             "publish_system_ns",
-                                             "publish_steady_ns",
-                                             "receive_system_ns",
-                                             "receive_steady_ns"};
-  return c;
-}
-
 const Codec<msg::VesselState>& VesselStateCodec() {
   using T = msg::VesselState;
   static const Codec<T> c = [] {

@@ -84,7 +84,7 @@ nlohmann::json FaultReport(const std::string& path) {
   // Each fault's window ends where the next one begins: what follows is the next one's doing.
   auto begin_of = [&](const Span& span) {
     const FaultRow& f = span.first;
-    const bool on_topic = f.kind == "drop" || f.kind == "delay" || f.kind == "corrupt";
+    const bool on_topic = f.Kind() && config::ActsOnSamples(*f.Kind());
     const double shift = on_topic && f.topic == sim::topology::kVesselState ? lead_s : 0.0;
     return on_topic ? f.at_s - shift : span.begin_s;
   };
@@ -96,7 +96,7 @@ nlohmann::json FaultReport(const std::string& path) {
     const FaultRow& f = span.first;
     // A topic fault acts on the samples of its scheduled times (the writer applies it); the
     // launch's announcement of it is on the launch's clock, a few ms off.
-    const bool on_topic = f.kind == "drop" || f.kind == "delay" || f.kind == "corrupt";
+    const bool on_topic = f.Kind() && config::ActsOnSamples(*f.Kind());
     const double shift = on_topic && f.topic == sim::topology::kVesselState ? lead_s : 0.0;
     const double begin = begin_of(span);
     const double end =

@@ -332,7 +332,7 @@ std::vector<NonFinite> RecordingReader::NonFiniteSamples() const {
   // The fields each topic's corrupt faults set to NaN.
   std::map<std::string, std::set<std::string>> corrupted;
   for (const auto& f : FaultEvents()) {
-    if (f.kind == "corrupt") corrupted[f.topic].insert(f.field);
+    if (f.Kind() == config::FaultSpec::Kind::kCorrupt) corrupted[f.topic].insert(f.field);
   }
   std::vector<NonFinite> out;
   for (const auto& t : Topics()) {

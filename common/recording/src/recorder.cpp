@@ -19,6 +19,7 @@
 #include "shipland/dds/conversions.hpp"
 #include "shipland/dds/endpoints.hpp"
 #include "shipland/dds/participant.hpp"
+#include "shipland/dds/status_reporter.hpp"
 #include "shipland/dds/teardown.hpp"
 #include "shipland/dds/topics.hpp"
 #include "shipland/dds/transport.hpp"
@@ -113,7 +114,7 @@ class Recorder {
  public:
   Recorder(const RecorderOptions& o)
       : config_(config::LoadScenarioFile(o.scenario_file)),
-        mode_(o.mode.empty() ? config::ToString(config_.timing.mode) : o.mode),
+        mode_(o.mode.empty() ? config_.timing.mode : config::ParseTimingMode(o.mode)),
         final_seq_(config_.scenario.ControlSteps()),
         host_(o.host_name.empty() ? dds::HostName() : o.host_name),
         teardown_bound_s_(o.teardown_bound_s) {
@@ -136,7 +137,7 @@ class Recorder {
     const std::pair<std::string, std::string> rows[] = {
         {"scenario_file", o.scenario_file},
         {"scenario_yaml", ReadText(o.scenario_file)},
-        {"mode", mode_},
+        {"mode", sim::ToString(mode_)},
         {"domain", std::to_string(o.domain)},
         {"shipland_version", SHIPLAND_VERSION_STRING},
         {"started_system_ns", std::to_string(dds::SystemNowNs())},
@@ -177,10 +178,12 @@ class Recorder {
         topics::kFaultEvent, topics::kFaultReaderProfile, keep_fault);
     // The recorder reports itself too: `shipland launch` starts the components once it is
     // running (its readers exist), and the monitor shows it.
-    status_writer_ = transport_->MakeWriter<msg::ComponentStatusPubSubType>(
-        topics::kComponentStatus, topics::kStatusWriterProfile);
+    status_ = std::make_unique<dds::StatusReporter>(
+        transport_->MakeWriter<msg::ComponentStatusPubSubType>(topics::kComponentStatus,
+                                                               topics::kStatusWriterProfile),
+        sim::topology::kRecorder, host_, config_.digest);
     PublishStatus(msg::RUNNING);
-    spdlog::info("recording domain {} ({} mode) into {}", o.domain, mode_, o.out);
+    spdlog::info("recording domain {} ({} mode) into {}", o.domain, sim::ToString(mode_), o.out);
   }
 
   ~Recorder() { TearDown(); }
@@ -193,21 +196,21 @@ class Recorder {
       std::vector<std::shared_ptr<void>> readers;
       std::unique_ptr<dds::SampleReader<msg::ComponentStatus>> status_reader;
       std::unique_ptr<dds::SampleReader<msg::FaultEvent>> fault_reader;
-      std::unique_ptr<dds::SampleWriter<msg::ComponentStatus>> status_writer;
+      std::unique_ptr<dds::StatusReporter> status;
       std::unique_ptr<dds::Transport> transport;
     };
     auto e = std::make_shared<Entities>();
     e->readers = std::move(readers_);
     e->status_reader = std::move(status_reader_);
     e->fault_reader = std::move(fault_reader_);
-    e->status_writer = std::move(status_writer_);
+    e->status = std::move(status_);
     e->transport = std::move(transport_);
     return dds::TearDownWithin(sim::topology::kRecorder, teardown_bound_s_, [e] {
       // Readers first (their listeners may still be delivering), the participant last.
       e->readers.clear();
       e->status_reader.reset();
       e->fault_reader.reset();
-      e->status_writer.reset();
+      e->status.reset();
       e->transport.reset();
     });
   }
@@ -286,7 +289,7 @@ class Recorder {
     for (auto& t : tables_) t.insert.reset();
     db_.reset();
     PublishStatus(msg::STOPPED);
-    status_writer_->WaitForAcknowledgments(0.5);
+    status_->WaitForAcknowledgments(0.5);
     result.teardown_finished = TearDown();
     return result;
   }
@@ -363,7 +366,7 @@ class Recorder {
     const Codec<Sample>* c = &codec;
     const dds::ValidationLimits limits = dds::ValidationLimits::Of(config_.scenario);
     auto reader = transport_->MakeReader<PubSubType>(
-        codec.topic, dds::topics::RecorderStepReaderProfile(mode_),
+        codec.topic, dds::topics::StepProfile(dds::topics::StepEndpoint::kRecorderReader, mode_),
         [this, index, c, limits](const dds::Received<Sample>& r) {
           PendingRow row;
           row.table = index;
@@ -386,7 +389,7 @@ class Recorder {
             *this, index,
             std::make_unique<dds::StepGate<Sample>>(codec.topic, limits, dds::StepRule::kAny,
                                                     /*check_fields=*/false))),
-        mode_ == "lockstep"
+        mode_ == sim::TimingMode::kLockstep
             ? 0.0
             : sim::StepDeadlineS(config_.scenario.failsafe, config_.scenario.sim.control_dt_s));
     readers_.push_back(std::move(reader));
@@ -515,17 +518,13 @@ class Recorder {
   }
 
   void PublishStatus(msg::ComponentState state) {
-    msg::ComponentStatus s;
-    s.component_name(sim::topology::kRecorder);
-    s.host(host_);
-    s.pid(static_cast<std::int32_t>(getpid()));
-    s.state(state);
-    s.publish_system_ns(dds::SystemNowNs());
+    if (status_) status_->Publish(state, [this](msg::ComponentStatus& s) { FillStatus(s); });
+  }
+
+  void FillStatus(msg::ComponentStatus& s) const {
     std::int64_t rows = 0;
     for (const auto& t : tables_) rows += t.count;
     s.samples_published(static_cast<std::uint64_t>(rows));  // rows stored
-    s.scenario_digest(config_.digest);
-    s.cpu_time_s(dds::ProcessCpuTimeS());
     // One input per recorded topic: what is stored, and as samples_lost the seqs before the
     // newest that are not (a gap: lost on the way, or never published; the writers'
     // OutputStatus tells which).
@@ -540,7 +539,6 @@ class Recorder {
       i.last_refusal(t.last_refusal.substr(0, 120));
       s.inputs().push_back(i);
     }
-    status_writer_->Publish(s);
   }
 
   bool Complete() const {
@@ -551,7 +549,7 @@ class Recorder {
   }
 
   config::ScenarioConfig config_;
-  std::string mode_;
+  sim::TimingMode mode_;
   std::int64_t final_seq_;
   std::unique_ptr<Database> db_;
   std::vector<Table> tables_;
@@ -565,7 +563,7 @@ class Recorder {
   std::vector<PendingRow> queue_;
   std::vector<PendingStatus> status_queue_;
   std::map<std::string, std::chrono::steady_clock::time_point> last_status_;  // under mutex_
-  std::unique_ptr<dds::SampleWriter<msg::ComponentStatus>> status_writer_;
+  std::unique_ptr<dds::StatusReporter> status_;
   std::set<std::string> stopped_;  // components whose STOPPED status is stored
   std::string host_;
   double teardown_bound_s_;

@@ -125,12 +125,11 @@ FlightModeLadder::FlightModeLadder(const FailsafeSettings& f, double dt)
       estimate_(MaxAgeS(f, f.estimate_max_age_s, dt), f.recover_samples) {}
 
 std::optional<ModeTransition> FlightModeLadder::Update(double now_s, const Views& v) {
-  const bool vessel_was = vessel_.healthy(), estimate_was = estimate_.healthy();
+  const bool vessel_was = vessel_.healthy();
   state_.Update(v.state);
   vessel_.Update(v.vessel);
   estimate_.Update(v.estimate);
   if (vessel_was && !vessel_.healthy()) vessel_stale_since_s_ = now_s;
-  if (estimate_was && !estimate_.healthy()) estimate_stale_since_s_ = now_s;
 
   if (diverged_) return std::nullopt;
   FlightMode target = FlightMode::kTracking;
@@ -171,10 +170,19 @@ std::optional<ModeTransition> FlightModeLadder::Update(double now_s, const Views
   return t;
 }
 
+FlightModeLadder::Views FlightModeLadder::Judge(Views v, std::int64_t last_step) {
+  for (InputView* in : {&v.state, &v.vessel, &v.estimate}) {
+    if (in->newest_seq >= last_step) in->age_s = 0.0;
+  }
+  if (!armed_) armed_ = fresh(v);
+  if (!armed_) v.state.age_s = v.vessel.age_s = v.estimate.age_s = 0.0;
+  return v;
+}
+
 std::optional<ModeTransition> FlightModeLadder::Diverged(double now_s, const std::string& why) {
   if (diverged_) return std::nullopt;
   diverged_ = true;
-  ModeTransition t{now_s, mode_, FlightMode::kAbort, "diverged: " + why};
+  ModeTransition t{now_s, mode_, FlightMode::kAbort, "diverged: " + why, true};
   mode_ = FlightMode::kAbort;
   return t;
 }

@@ -2,8 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 
 #include "shipland/core/checks.hpp"
+#include "shipland/sim/topology.hpp"
 
 namespace shipland::sim {
 
@@ -33,6 +35,23 @@ double StepTime(const Scenario& s, std::int64_t k) {
 
 double PlantTime(const Scenario& s, std::int64_t k, int j) {
   return static_cast<double>(k * s.PlantStepsPerControlStep() + j) * s.sim.plant_dt_s;
+}
+
+bool CopyTopic(const char* topic, const StepSamples& from, StepSamples& to) {
+  namespace t = topology;
+  const auto is = [topic](const char* name) { return std::strcmp(topic, name) == 0; };
+  if (is(t::kVesselState) || is(t::kVesselTruth)) {
+    to.vessel = from.vessel;
+  } else if (is(t::kQuadrotorState) || is(t::kQuadrotorTruth)) {
+    to.quadrotor = from.quadrotor;
+  } else if (is(t::kDisturbanceEstimate)) {
+    to.estimate = from.estimate;
+  } else if (is(t::kControlCommand) || is(t::kLandingStatus)) {
+    to.command = from.command;
+  } else {
+    return false;
+  }
+  return true;
 }
 
 // --- vessel_motion ---------------------------------------------------------------------------
@@ -65,6 +84,20 @@ std::optional<VesselSample> VesselMotionRole::Output(std::int64_t k) const {
   return v;
 }
 
+std::string Role::NoOutput(std::int64_t k) const {
+  return "no output for step " + std::to_string(k);
+}
+
+std::string VesselMotionRole::NoOutput(std::int64_t k) const {
+  return stream_ != nullptr ? stream_->Gap(StepTime(s_, k)) : Role::NoOutput(k);
+}
+
+bool VesselMotionRole::Step(std::int64_t k, const StepSamples&, StepSamples& out) {
+  if (k > 0) Advance(k - 1);
+  out.vessel = Output(k);
+  return out.vessel.has_value();
+}
+
 void VesselMotionRole::Advance(std::int64_t k) {
   if (stream_ != nullptr) return;
   const int sub = s_.PlantStepsPerControlStep();
@@ -83,6 +116,44 @@ void QuadrotorPlantRole::Reset() {
   plant_.Reset(s_.quadrotor_initial);
   command_k_ = kNoCommand;
   autopilot_hold_ = false;
+  held_ = HoverInput();
+  held_k_ = kNoCommand;
+  held_at_s_ = 0.0;
+  holding_ = false;
+  hold_altitude_m_ = altitude_m();
+  hold_engagements_ = hold_steps_ = 0;
+}
+
+bool QuadrotorPlantRole::Step(std::int64_t k, const StepSamples& in, StepSamples& out) {
+  if (k > 0) {
+    if (in.command && in.command->finite()) Take(in.command->k, in.command->input, 0.0);
+    Advance(k - 1, held_, held_k_);
+  }
+  out.quadrotor = Output(k);
+  return true;
+}
+
+void QuadrotorPlantRole::Take(std::int64_t command_k, const core::QuadrotorInput& input,
+                              double received_s) {
+  held_k_ = command_k;
+  held_ = input;
+  held_at_s_ = received_s;
+}
+
+QuadrotorPlantRole::Watch QuadrotorPlantRole::AdvanceWatched(std::int64_t k, double now_s) {
+  Watch w;
+  w.command_age_s = now_s - held_at_s_;
+  w.hold = held_k_ == kNoCommand || w.command_age_s > s_.failsafe.plant_command_timeout_s;
+  // Before the first command the plant hovers under its hold; that is no engagement.
+  if (w.hold != holding_ && held_k_ != kNoCommand) {
+    w.change = w.hold ? Watch::Change::kEngaged : Watch::Change::kReleased;
+    if (w.hold) ++hold_engagements_;
+  }
+  if (w.hold && !holding_) hold_altitude_m_ = altitude_m();
+  holding_ = w.hold;
+  if (w.hold) ++hold_steps_;
+  Advance(k, w.hold ? AutopilotHold(hold_altitude_m_) : held_, held_k_, w.hold);
+  return w;
 }
 
 QuadrotorSample QuadrotorPlantRole::Output(std::int64_t k) const {
@@ -157,6 +228,30 @@ EstimateSample ObserverRole::Step(const QuadrotorSample& q, const core::VesselKi
   return Step(q.k, core::ComputeRelative(s_.quadrotor, q.state, v), U0_prev, dt_s);
 }
 
+bool ObserverRole::Step(std::int64_t k, const StepSamples& in, StepSamples& out) {
+  if (in.command && in.command->finite()) last_U0_ = in.command->control.U0;
+  out.estimate = Step(*in.quadrotor, in.vessel->kinematics, k > 0 ? last_U0_ : core::Vec4::Zero(),
+                      s_.sim.control_dt_s);
+  return true;
+}
+
+core::Vec4 ObserverRole::AssumedU0(const QuadrotorSample& q, const core::Vec4* held_U0,
+                                   const core::Vec4* newest_U0) const {
+  if (q.command_k == kNoCommand || q.autopilot_hold) return HoverU(s_);
+  if (held_U0 != nullptr) return *held_U0;
+  if (newest_U0 != nullptr) return *newest_U0;  // not seen yet: the newest
+  return HoverU(s_);
+}
+
+std::optional<EstimateSample> ObserverRole::StepRealtime(const QuadrotorSample& q,
+                                                         const core::VesselKinematics& v,
+                                                         const core::Vec4& U0_prev) {
+  if (started_ && q.t_s - t_prev_s_ <= 0.0) return std::nullopt;
+  const double dt = q.t_s - t_prev_s_;
+  t_prev_s_ = q.t_s;
+  return Step(q, v, U0_prev, dt);
+}
+
 // --- landing_controller ----------------------------------------------------------------------
 
 namespace {
@@ -176,10 +271,19 @@ ControllerRole::ControllerRole(const Scenario& s)
       ladder_(s.failsafe, s.sim.control_dt_s),
       deck_(s.failsafe) {}
 
+void ControllerRole::CountTime(double now_s) {
+  if (last_step_now_s_ >= 0 && now_s > last_step_now_s_) {
+    stats_.time_in_mode_s[static_cast<int>(ladder_.mode())] += now_s - last_step_now_s_;
+  }
+  if (now_s > last_step_now_s_) last_step_now_s_ = now_s;
+}
+
 std::optional<ModeTransition> ControllerRole::Watch(double now_s,
                                                     const FlightModeLadder::Views& views) {
+  CountTime(now_s);
   std::optional<ModeTransition> t = ladder_.Update(now_s, views);
   if (t && t->from == FlightMode::kTracking) degraded_since_s_ = now_s;
+  Count(t, nullptr);
   return t;
 }
 
@@ -188,6 +292,60 @@ void ControllerRole::Reset() {
   deck_ = DeckBound(s_.failsafe);
   last_good_Dhat_ = core::Vec4::Zero();
   degraded_since_s_ = 0.0;
+  stats_ = Stats{};
+  last_step_now_s_ = -1.0;
+  last_transition_.reset();
+}
+
+bool ControllerRole::Step(std::int64_t k, const StepSamples& in, StepSamples& out) {
+  Inputs step;
+  step.now_s = StepTime(s_, k);
+  step.views = FreshViews(k);
+  step.q = &*in.quadrotor;
+  step.vessel = &in.vessel->kinematics;
+  step.vessel_new = true;
+  step.Dhat = &in.estimate->Dhat;
+  out.command = Step(step, &last_transition_);
+  return true;
+}
+
+FlightModeLadder::Views ControllerRole::Judge(const FlightModeLadder::Views& raw) {
+  return ladder_.Judge(raw, s_.ControlSteps());
+}
+
+bool ControllerRole::AnswersWithoutEstimate(const FlightModeLadder::Views& judged) const {
+  return judged.estimate.age_s > ladder_.estimate_health().max_age_s() ||
+         ladder_.mode() != FlightMode::kTracking;
+}
+
+void ControllerRole::Count(const std::optional<ModeTransition>& t, const QuadrotorSample* q) {
+  if (!t) return;
+  ++stats_.transitions;
+  if (t->diverged && q != nullptr && stats_.diverged_at_step < 0) {
+    stats_.diverged_at_step = q->k;
+    stats_.diverged_why = t->cause;
+  }
+}
+
+std::vector<std::pair<std::string, double>> ControllerRole::Figures() const {
+  std::vector<std::pair<std::string, double>> f;
+  f.emplace_back("mode_transitions", static_cast<double>(stats_.transitions));
+  for (int m = 1; m < 4; ++m) {
+    f.emplace_back(std::string("time_in_") + ToString(static_cast<FlightMode>(m)) + "_s",
+                   stats_.time_in_mode_s[m]);
+  }
+  if (stats_.commands_not_finite > 0) {
+    f.emplace_back("commands_not_finite", static_cast<double>(stats_.commands_not_finite));
+  }
+  if (stats_.diverged_at_step >= 0) {
+    f.emplace_back("diverged_at_step", static_cast<double>(stats_.diverged_at_step));
+  }
+  return f;
+}
+
+bool CommandSample::finite() const {
+  return control.U.allFinite() && control.U0.allFinite() && std::isfinite(input.F_total_N) &&
+         input.M_B_Nm.allFinite();
 }
 
 FlightModeLadder::Views ControllerRole::FreshViews(std::int64_t k) {
@@ -198,6 +356,7 @@ FlightModeLadder::Views ControllerRole::FreshViews(std::int64_t k) {
 }
 
 CommandSample ControllerRole::Step(const Inputs& in, std::optional<ModeTransition>* transition) {
+  CountTime(in.now_s);
   std::optional<ModeTransition> t = ladder_.Update(in.now_s, in.views);
   if (t && t->from == FlightMode::kTracking) degraded_since_s_ = in.now_s;
   if (in.vessel_new && ladder_.vessel_health().healthy()) deck_.Add(in.now_s, *in.vessel);
@@ -232,6 +391,8 @@ CommandSample ControllerRole::Step(const Inputs& in, std::optional<ModeTransitio
       c.outside_envelope = why;
     }
   }
+  Count(t, in.q);
+  if (!c.finite()) ++stats_.commands_not_finite;
   if (transition != nullptr) *transition = t;
   return c;
 }

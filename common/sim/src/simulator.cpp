@@ -1,6 +1,9 @@
 #include "shipland/sim/simulator.hpp"
 
 #include <cmath>
+#include <stdexcept>
+
+#include "shipland/sim/topology.hpp"
 
 namespace shipland::sim {
 
@@ -27,47 +30,47 @@ Simulator::Simulator(const Scenario& scenario)
       plant_(scenario_),
       observer_(scenario_),
       controller_(scenario_) {
+  // The diagram: each role of the topology, in the order its step needs (the writers of its
+  // inputs of the same step first), with the inputs the topology declares for it in lockstep.
+  for (const std::string& name : topology::StepOrder()) {
+    Role* role = name == topology::kVesselMotion          ? static_cast<Role*>(&vessel_)
+                 : name == topology::kQuadrotorPlant      ? static_cast<Role*>(&plant_)
+                 : name == topology::kDisturbanceObserver ? static_cast<Role*>(&observer_)
+                                                          : static_cast<Role*>(&controller_);
+    blocks_.push_back(Block{role, topology::InputsOf(name, topology::Mode::kLockstep)});
+  }
   Reset();
 }
 
 void Simulator::Reset() {
-  vessel_.Reset();
-  plant_.Reset();
-  observer_.Reset();
-  controller_.Reset();
+  for (Block& b : blocks_) b.role->Reset();
   record_ = StepRecord{};
-  Close(0, core::Vec4::Zero());
+  now_ = StepSamples{};
+  Close(0);
 }
 
 void Simulator::Advance() {
-  const std::int64_t k = record_.k;
-  plant_.Advance(k, record_.input, k);
-  vessel_.Advance(k);
-  Close(k + 1, record_.control.U0);
+  Close(record_.k + 1);
 }
 
-void Simulator::Close(std::int64_t k, const core::Vec4& U0_prev) {
-  // The model always has a sample (no stream is bound here).
-  const VesselSample v = *vessel_.Output(k);
-  const QuadrotorSample q = plant_.Output(k);
+void Simulator::Close(std::int64_t k) {
+  prev_ = now_;
+  for (Block& b : blocks_) {
+    StepSamples in;
+    for (const auto& spec : b.inputs) CopyTopic(spec.topic, spec.lag == 0 ? now_ : prev_, in);
+    // The model always has a sample (no stream is bound here).
+    if (!b.role->Step(k, in, now_)) throw std::logic_error("a role of the simulator had no output");
+  }
+  const VesselSample& v = *now_.vessel;
+  const QuadrotorSample& q = *now_.quadrotor;
+  const CommandSample& c = *now_.command;
   record_.k = k;
   record_.t_s = q.t_s;
   record_.quadrotor = q.state;
   record_.vessel = v.state;
   record_.vessel_kinematics = v.kinematics;
-  // One relative model for both air-side roles (each computes the same from its inputs).
   record_.rel = core::ComputeRelative(scenario_.quadrotor, q.state, v.kinematics);
-  record_.Dhat = observer_.Step(k, record_.rel, U0_prev, scenario_.sim.control_dt_s).Dhat;
-  // Nothing is ever stale in one process: the ladder stays at TRACKING unless the loop leaves
-  // the relative envelope.
-  ControllerRole::Inputs in;
-  in.now_s = q.t_s;
-  in.views = ControllerRole::FreshViews(k);
-  in.q = &q;
-  in.vessel = &v.kinematics;
-  in.vessel_new = true;
-  in.Dhat = &record_.Dhat;
-  const CommandSample c = controller_.Step(in, nullptr);
+  record_.Dhat = now_.estimate->Dhat;
   record_.control = c.control;
   record_.input = c.input;
   record_.D =

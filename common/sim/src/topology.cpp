@@ -1,12 +1,26 @@
 #include "shipland/sim/topology.hpp"
 
+#include <algorithm>
 #include <stdexcept>
+
+namespace shipland::sim {
+
+const char* ToString(TimingMode mode) {
+  return mode == TimingMode::kRealtime ? "realtime" : "lockstep";
+}
+
+std::optional<TimingMode> TimingModeFromString(const std::string& text) {
+  if (text == "lockstep") return TimingMode::kLockstep;
+  if (text == "realtime") return TimingMode::kRealtime;
+  return std::nullopt;
+}
+
+}  // namespace shipland::sim
 
 namespace shipland::sim::topology {
 
 Mode ModeFromString(const std::string& mode) {
-  if (mode == "lockstep") return Mode::kLockstep;
-  if (mode == "realtime") return Mode::kRealtime;
+  if (const auto m = TimingModeFromString(mode)) return *m;
   throw std::invalid_argument("unknown timing mode '" + mode + "' (lockstep or realtime)");
 }
 
@@ -70,6 +84,30 @@ std::vector<std::string> RoleNames() {
   std::vector<std::string> out;
   for (const auto& r : Roles()) out.emplace_back(r.name);
   return out;
+}
+
+std::vector<std::string> StepOrder() {
+  std::vector<std::string> order, left = RoleNames();
+  while (!left.empty()) {
+    const auto before = left.size();
+    for (auto it = left.begin(); it != left.end();) {
+      bool ready = true;
+      for (const auto& in : InputsOf(*it, Mode::kLockstep)) {
+        const std::string writer = Topic(in.topic).writer;
+        const bool done = std::find(order.begin(), order.end(), writer) != order.end();
+        if (in.lag == 0 && writer != *it && !done) ready = false;
+      }
+      if (ready) {
+        order.push_back(*it);
+        it = left.erase(it);
+      } else {
+        ++it;
+      }
+    }
+    if (left.size() == before)
+      throw std::logic_error("the topology's same-step inputs form a cycle");
+  }
+  return order;
 }
 
 namespace {

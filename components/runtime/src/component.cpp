@@ -1,6 +1,7 @@
 #include "shipland/components/component.hpp"
 
 #include <algorithm>
+#include <cmath>
 
 #include <spdlog/spdlog.h>
 #include <unistd.h>
@@ -33,8 +34,7 @@ bool Component::StopRequested() {
 Component::Component(std::string name, const Options& options, dds::LoopbackBus* loopback)
     : name_(std::move(name)),
       config_(config::LoadScenarioFile(options.config)),
-      mode_(options.mode.empty() ? config::ToString(config_.timing.mode)
-                                 : config::ToString(config::ParseTimingMode(options.mode))),
+      mode_(options.mode.empty() ? config_.timing.mode : config::ParseTimingMode(options.mode)),
       host_(options.host_name.empty() ? dds::HostName() : options.host_name),
       with_recorder_(options.with_recorder),
       clocks_synchronised_(options.clocks_synchronised),
@@ -50,8 +50,10 @@ Component::Component(std::string name, const Options& options, dds::LoopbackBus*
   const std::string qos = options.qos_file.empty() ? dds::DefaultQosFile() : options.qos_file;
   transport_ = loopback != nullptr ? std::make_unique<dds::Transport>(*loopback)
                                    : std::make_unique<dds::Transport>(options.domain, qos);
-  status_writer_ = transport_->MakeWriter<msg::ComponentStatusPubSubType>(
-      dds::topics::kComponentStatus, dds::topics::kStatusWriterProfile);
+  status_ = std::make_unique<dds::StatusReporter>(
+      transport_->MakeWriter<msg::ComponentStatusPubSubType>(dds::topics::kComponentStatus,
+                                                             dds::topics::kStatusWriterProfile),
+      name_, host_, config_.digest);
 }
 
 Component::~Component() {
@@ -59,7 +61,7 @@ Component::~Component() {
   if (status_thread_.joinable()) status_thread_.join();
   inputs_.clear();  // readers first: their listeners may still be delivering
   writers_.clear();
-  status_writer_.reset();  // all before the participant goes
+  status_.reset();  // all before the participant goes
 }
 
 bool Component::Start() {
@@ -196,40 +198,80 @@ bool Component::RunLockstep(const std::function<bool(std::int64_t)>& step) {
   return true;
 }
 
+bool Component::RunLockstep(
+    sim::Role& role,
+    const std::function<bool(std::int64_t n, const sim::StepSamples& out)>& publish) {
+  return RunLockstep([&](std::int64_t n) {
+    sim::StepSamples in, out;
+    std::string why;
+    for (const auto& input : inputs_) {
+      if (!input->GatherForStep(n, in, &why)) {
+        spdlog::error("{}: {}", name_, why);
+        return false;
+      }
+    }
+    if (!role.Step(n, in, out)) {
+      spdlog::error("{}", role.NoOutput(n));
+      return false;
+    }
+    return publish(n, out);
+  });
+}
+
 bool Component::RunPaced(const std::function<bool(std::int64_t)>& step, bool paced,
                          const std::function<bool(std::int64_t)>& skip) {
-  using Clock = std::chrono::steady_clock;
-  const auto period = std::chrono::duration_cast<Clock::duration>(
-      std::chrono::duration<double>(config_.scenario.sim.control_dt_s));
-  const auto t0 = Clock::now();
+  const std::int64_t period = std::llround(config_.scenario.sim.control_dt_s * 1e9);
+  const std::int64_t t0 = dds::SteadyNowNs();
+  // Every paced role reports its stalls, whether or not it had one.
+  auto report = [this, &skip](bool ok) {
+    if (skip) {
+      SetFigure("stalls", static_cast<double>(stalls_));
+      SetFigure("stalled_steps", static_cast<double>(stalled_steps_));
+    }
+    return ok;
+  };
   for (std::int64_t n = 0; n <= steps() && !StopRequested(); ++n) {
     if (paced) {
-      const auto due = t0 + n * period;
-      const auto now = Clock::now();
-      if (now < due) {
-        std::this_thread::sleep_until(due);
-      } else if (skip &&
-                 now - due > std::max<Clock::duration>(2 * period, std::chrono::milliseconds(10))) {
+      const std::int64_t due = t0 + n * period;
+      std::int64_t now = dds::SteadyNowNs();
+      while (now < due && !StopRequested()) {
+        dds::SleepUntilSteadyNs(due);
+        now = dds::SteadyNowNs();
+      }
+      if (StopRequested()) break;
+      // Late (also when the stall came during the sleep, as a SIGSTOP does).
+      if (skip && now - due > std::max<std::int64_t>(2 * period, 10'000'000)) {
         // A stall: the step due now is where the vehicles are; the ones in between pass
         // without being published.
         const std::int64_t now_step = std::min<std::int64_t>((now - t0) / period, steps());
         if (now_step > n) {
           ++stalls_;
           stalled_steps_ += now_step - n;
-          const double late_ms = std::chrono::duration<double, std::milli>(now - due).count();
+          const double late_ms = static_cast<double>(now - due) * 1e-6;
           spdlog::log(late_ms > 100.0 ? spdlog::level::warn : spdlog::level::debug,
                       "{}: stalled for {:.1f} ms: {} step(s) integrated without publishing", name_,
                       late_ms, now_step - n);
           for (; n < now_step; ++n) {
-            if (!skip(n)) return false;
+            if (!skip(n)) return report(false);
           }
         }
       }
     }
-    if (!step(n)) return false;
+    if (!step(n)) return report(false);
     last_step_ = n;
   }
-  return true;
+  return report(true);
+}
+
+int Component::End(bool ok, const std::string& failure) {
+  if (!ok) return 1;
+  Finish();
+  if (!failure.empty()) {
+    spdlog::error("{}", failure);
+    return 1;
+  }
+  spdlog::info("{}", EndText());
+  return 0;
 }
 
 std::string Component::EndText() const {
@@ -265,11 +307,10 @@ bool Component::RunWoken(const std::function<Loop()>& step, std::chrono::nanosec
 }
 
 void Component::PublishStatus(msg::ComponentState state) {
-  msg::ComponentStatus s;
-  s.component_name(name_);
-  s.host(host_);
-  s.pid(static_cast<std::int32_t>(getpid()));
-  s.publish_system_ns(dds::SystemNowNs());
+  status_->Publish(state, [&](msg::ComponentStatus& s) { FillStatus(state, s); });
+}
+
+void Component::FillStatus(msg::ComponentState state, msg::ComponentStatus& s) {
   std::uint64_t published = 0;
   std::uint32_t offered = 0;
   const bool frozen = counts_frozen_.load(std::memory_order_acquire);
@@ -283,7 +324,6 @@ void Component::PublishStatus(msg::ComponentState state) {
     s.outputs().push_back(o);
   }
   s.samples_published(published);
-  s.scenario_digest(config_.digest);
   {
     std::lock_guard<std::mutex> lock(figures_mutex_);
     for (const auto& [n, v] : figures_) {
@@ -294,7 +334,6 @@ void Component::PublishStatus(msg::ComponentState state) {
     }
   }
   s.clocks_synchronised(clocks_synchronised_);
-  s.cpu_time_s(dds::ProcessCpuTimeS());
   s.offered_deadline_missed(frozen ? frozen_offered_ : offered);
   bool all_heard = true, any_silent = false;
   const std::int64_t now_ns = dds::SteadyNowNs();
@@ -331,7 +370,6 @@ void Component::PublishStatus(msg::ComponentState state) {
     if (any_silent) state = msg::DEGRADED;
   }
   s.state(state);
-  status_writer_->Publish(s);
 }
 
 void Component::StatusLoop() {
@@ -380,7 +418,7 @@ void Component::Finish() {
   status_stop_.store(true);
   if (status_thread_.joinable()) status_thread_.join();
   PublishStatus(msg::STOPPED);
-  status_writer_->WaitForAcknowledgments(1.0);
+  status_->WaitForAcknowledgments(1.0);
 }
 
 int RunComponent(int argc, char** argv, const std::string& name,

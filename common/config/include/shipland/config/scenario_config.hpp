@@ -2,11 +2,14 @@
 // the file, the line, the key path, the value and what is allowed.
 #pragma once
 
+#include <optional>
+#include <set>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
 #include "shipland/sim/scenario.hpp"
+#include "shipland/sim/timing_mode.hpp"
 
 namespace shipland::config {
 
@@ -15,8 +18,8 @@ class ConfigError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-enum class TimingMode { kLockstep, kRealtime };
-const char* ToString(TimingMode mode);
+using TimingMode = sim::TimingMode;
+using sim::ToString;
 
 struct TimingConfig {
   TimingMode mode = TimingMode::kLockstep;
@@ -64,6 +67,11 @@ struct FaultSpec {
   std::string Describe() const;  // "freeze vessel_motion at 5 s for 2 s"
 };
 const char* ToString(FaultSpec::Kind k);
+// The kind a name gives ("freeze" ... "second_writer"), or nothing.
+std::optional<FaultSpec::Kind> FaultKindFromString(const std::string& name);
+// drop, delay and corrupt act on a topic's samples of their scheduled times (the writer applies
+// them); the others on a process.
+bool ActsOnSamples(FaultSpec::Kind k);
 
 struct ScenarioConfig {
   std::string source;  // the file it came from
@@ -90,5 +98,21 @@ ScenarioConfig LoadScenarioFile(const std::string& path);
 std::vector<FaultSpec> LoadFaultsFile(const std::string& path);
 // The same from YAML text; `source` names it in messages.
 ScenarioConfig LoadScenarioText(const std::string& yaml, const std::string& source);
+
+// While one lives, every key path the readers of this thread look for (present or not, a
+// list's items as `name[]`) is collected: what a file may hold, for the reference of every
+// scenario key in docs/scenario.md, which a test holds to the reader.
+class KnownKeys {
+ public:
+  KnownKeys();
+  ~KnownKeys();
+  KnownKeys(const KnownKeys&) = delete;
+  KnownKeys& operator=(const KnownKeys&) = delete;
+  const std::set<std::string>& keys() const { return keys_; }
+
+ private:
+  std::set<std::string> keys_;
+  std::set<std::string>* previous_;
+};
 
 }  // namespace shipland::config

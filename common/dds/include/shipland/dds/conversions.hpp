@@ -48,5 +48,22 @@ msg::ControlCommand CommandMsgOf(const sim::CommandSample& c);
 msg::LandingStatus StatusMsgOf(const sim::CommandSample& c);
 // A QuadrotorState as the plant role's sample (truth not carried: zero).
 sim::QuadrotorSample QuadrotorSampleFromMsg(const msg::QuadrotorState& m);
+// What a sample carries of the role's sample (no truth; a command's U0, U, mask and input).
+sim::VesselSample VesselSampleFromMsg(const msg::VesselState& m);
+sim::EstimateSample EstimateSampleFromMsg(const msg::DisturbanceEstimate& m);
+sim::CommandSample CommandSampleFromMsg(const msg::ControlCommand& m);
+// A received sample into its topic's slot of a step (sim::StepSamples).
+inline void PutInto(const msg::VesselState& m, sim::StepSamples& s) {
+  s.vessel = VesselSampleFromMsg(m);
+}
+inline void PutInto(const msg::QuadrotorState& m, sim::StepSamples& s) {
+  s.quadrotor = QuadrotorSampleFromMsg(m);
+}
+inline void PutInto(const msg::DisturbanceEstimate& m, sim::StepSamples& s) {
+  s.estimate = EstimateSampleFromMsg(m);
+}
+inline void PutInto(const msg::ControlCommand& m, sim::StepSamples& s) {
+  s.command = CommandSampleFromMsg(m);
+}
 
 }  // namespace shipland::dds

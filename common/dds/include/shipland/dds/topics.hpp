@@ -22,16 +22,22 @@ inline constexpr const char* kParticipantProfile = "shipland.participant";
 // The recorder's: the same, with 4 MiB socket receive buffers (the QoS file says why).
 inline constexpr const char* kRecorderParticipantProfile = "shipland.recorder.participant";
 
-// Per-step writer and reader profiles for a timing mode ("lockstep" or "realtime").
-inline std::string StepWriterProfile(const std::string& mode) {
-  return "shipland." + mode + ".step.writer";
-}
-inline std::string StepReaderProfile(const std::string& mode) {
-  return "shipland." + mode + ".step.reader";
-}
-// The recorder's per-step readers: realtime ones hold more of what arrives out of order.
-inline std::string RecorderStepReaderProfile(const std::string& mode) {
-  return mode == "realtime" ? "shipland.recorder.realtime.step.reader" : StepReaderProfile(mode);
+// The QoS profile of a per-step endpoint in a timing mode, the one place that names them: a
+// writer, a reader (components, the launch, inject, the bench), or the recorder's reader (in
+// realtime it holds more of what arrives out of order).
+enum class StepEndpoint { kWriter, kReader, kRecorderReader };
+inline std::string StepProfile(StepEndpoint e, sim::TimingMode mode) {
+  const std::string m = sim::ToString(mode);
+  switch (e) {
+    case StepEndpoint::kWriter:
+      return "shipland." + m + ".step.writer";
+    case StepEndpoint::kRecorderReader:
+      if (mode == sim::TimingMode::kRealtime) return "shipland.recorder.realtime.step.reader";
+      break;
+    case StepEndpoint::kReader:
+      break;
+  }
+  return "shipland." + m + ".step.reader";
 }
 // FaultEvent: reliable, every event kept and offered to a late joiner.
 inline constexpr const char* kFaultWriterProfile = "shipland.lockstep.step.writer";

@@ -59,7 +59,7 @@ struct ProcessSpec {
 
 struct Plan {
   config::ScenarioConfig scenario;  // as read (timing.mode set from the request)
-  std::string mode;
+  sim::TimingMode mode = sim::TimingMode::kLockstep;
   std::int64_t steps = 0;
   double horizon_s = 0.0;
 

@@ -26,11 +26,17 @@
 
 namespace shipland::monitor {
 
+// A component's state as the monitor sees it: the one its newest ComponentStatus says, or
+// missing when it has been silent (never heard, or longer than the missing-after time).
+enum class State { kStarting, kRunning, kDegraded, kStopped, kMissing };
+const char* ToString(State s);  // "starting", "running", "degraded", "stopped", "missing"
+State StateOf(msg::ComponentState s);
+
 struct ComponentView {
   std::string name;
   std::string host;
   int pid = 0;
-  std::string state;           // starting, running, degraded, stopped; "missing" when silent
+  State state = State::kMissing;
   double status_age_s = -1.0;  // since the last ComponentStatus; < 0: never seen
   std::uint64_t samples_published = 0;
   std::uint32_t offered_deadline_missed = 0;

@@ -34,7 +34,4 @@ const Codec<msg::DisturbanceEstimate>& DisturbanceEstimateCodec();
 const Codec<msg::ControlCommand>& ControlCommandCodec();
 const Codec<msg::LandingStatus>& LandingStatusCodec();
 
-// The stamp columns that come first in every per-step table.
-const std::vector<std::string>& StampColumns();
-
 }  // namespace shipland::recording

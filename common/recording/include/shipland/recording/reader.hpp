@@ -79,7 +79,9 @@ struct NonFinite {
 struct FaultRow {
   std::int64_t publish_system_ns = 0;
   std::int64_t index = 0;
-  std::string kind, target, topic, field, detail;
+  std::string kind, target, topic, field, detail;  // kind as recorded
+  // The kind as shipland knows it: nothing for a name it does not (a foreign recording).
+  std::optional<config::FaultSpec::Kind> Kind() const { return config::FaultKindFromString(kind); }
   double at_s = 0.0, duration_s = 0.0, run_time_s = 0.0;
 };
 

@@ -139,6 +139,7 @@ struct ModeTransition {
   FlightMode from = FlightMode::kTracking;
   FlightMode to = FlightMode::kTracking;
   std::string cause;
+  bool diverged = false;  // the relative state left the envelope (FlightModeLadder::Diverged)
 };
 
 // The controller's failsafe ladder. Worse modes are entered at once; better ones only after
@@ -151,21 +152,29 @@ class FlightModeLadder {
   };
   // Evaluates at now_s; returns the transition if the mode changed.
   std::optional<ModeTransition> Update(double now_s, const Views& v);
+  // The views of a realtime evaluation as the ladder is to judge them. Until every input has
+  // been fresh at once the loop is still catching up with its start (which the startup timeout
+  // watches, not the ladder): every age counts as 0 until then, and the ladder is armed from
+  // the first evaluation where all three are fresh. An input whose writer has published the
+  // last step (newest_seq >= last_step) is done, not stale: its age counts as 0.
+  Views Judge(Views v, std::int64_t last_step);
+  bool armed() const { return armed_; }
+  bool fresh(const Views& v) const {
+    return state_.fresh(v.state) && vessel_.fresh(v.vessel) && estimate_.fresh(v.estimate);
+  }
   // The relative state left the envelope: ABORT for the rest of the run.
   std::optional<ModeTransition> Diverged(double now_s, const std::string& why);
   FlightMode mode() const { return mode_; }
-  // When the vessel state was last healthy (for the deck bound's age).
-  double vessel_stale_since_s() const { return vessel_stale_since_s_; }
-  double estimate_stale_since_s() const { return estimate_stale_since_s_; }
   const InputHealth& vessel_health() const { return vessel_; }
+  const InputHealth& estimate_health() const { return estimate_; }
 
  private:
   FailsafeSettings f_;
   InputHealth state_, vessel_, estimate_;
   FlightMode mode_ = FlightMode::kTracking;
   bool diverged_ = false;
+  bool armed_ = false;
   double vessel_stale_since_s_ = -1.0;
-  double estimate_stale_since_s_ = -1.0;
 };
 
 // The factor the last good D_hat is multiplied by, stale_for_s after the estimate went stale:

@@ -13,6 +13,8 @@
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "shipland/core/controller.hpp"
 #include "shipland/core/observer.hpp"
@@ -70,9 +72,40 @@ struct CommandSample {
   core::Vec4 e2 = core::Vec4::Zero();
   bool within_touchdown_band = false;       // |z_e| < kTouchdownBand_m
   FlightMode mode = FlightMode::kTracking;  // the failsafe ladder's (sim/failsafe.hpp)
-  std::string outside_envelope;             // where rel left failsafe.relative, or empty
+  std::string outside_envelope;             // where rel left failsafe.relative_envelope, or empty
+  // U, U0, the thrust and the torques are all finite: a command that is not is never applied
+  // (the vehicle keeps what it holds) and is counted (ControllerRole::Stats).
+  bool finite() const;
 };
 inline constexpr double kTouchdownBand_m = 0.05;
+
+// The samples of one step by topic: what the roles write at step k, and what one role's step
+// reads (sim/topology.hpp says which, and at which lag).
+struct StepSamples {
+  std::optional<VesselSample> vessel;        // VesselState, VesselTruth
+  std::optional<QuadrotorSample> quadrotor;  // QuadrotorState, QuadrotorTruth
+  std::optional<EstimateSample> estimate;    // DisturbanceEstimate
+  std::optional<CommandSample> command;      // ControlCommand, LandingStatus
+};
+// Copies the sample of a per-step topic (its slot) from `from` to `to`; false for a topic
+// without a slot.
+bool CopyTopic(const char* topic, const StepSamples& from, StepSamples& to);
+
+// The entry point every role has: step k of a composition where nothing is ever stale (the
+// simulator; a lockstep run). `shipland sim` composes the roles from the topology with it
+// (Simulator), and each lockstep process runs its role's Step on the samples it received, so
+// the two are one computation.
+class Role {
+ public:
+  virtual ~Role() = default;
+  virtual void Reset() = 0;
+  // Step k from in, which holds each input the topology declares for the role, at step
+  // k - lag (the command of step k - 1; none at step 0); writes the role's outputs of step k
+  // into out. False where it has none (a replayed stream without a sample for step k).
+  virtual bool Step(std::int64_t k, const StepSamples& in, StepSamples& out) = 0;
+  // Why Step gave nothing for step k, for the error message.
+  virtual std::string NoOutput(std::int64_t k) const;
+};
 
 // A recorded motion stream in place of the vessel model (a recording or a CSV log).
 class VesselStream {
@@ -85,11 +118,15 @@ class VesselStream {
 };
 
 // vessel_motion: the vessel model (5)-(6) with its Section IV disturbances, or a stream.
-class VesselMotionRole {
+class VesselMotionRole final : public Role {
  public:
   // stream, where given, must outlive the role; the model is then not run.
   explicit VesselMotionRole(const Scenario& s, const VesselStream* stream = nullptr);
-  void Reset();
+  void Reset() override;
+  // Step k: t_k-1 -> t_k, then the vessel at step k.
+  bool Step(std::int64_t k, const StepSamples& in, StepSamples& out) override;
+  // A stream's gap at step k.
+  std::string NoOutput(std::int64_t k) const override;
   // The vessel at step k, or nothing where a stream has no sample for it.
   std::optional<VesselSample> Output(std::int64_t k) const;
   // t_k -> t_k+1 (the model's RK4 sub-steps; nothing for a stream).
@@ -104,10 +141,13 @@ class VesselMotionRole {
 
 // quadrotor_plant: the 6-DOF model (1)-(3) with its disturbances, integrating the command it
 // holds (zero-order hold) over each control period.
-class QuadrotorPlantRole {
+class QuadrotorPlantRole final : public Role {
  public:
   explicit QuadrotorPlantRole(const Scenario& s);
-  void Reset();
+  void Reset() override;
+  // Step k: t_k-1 -> t_k with the command of step k - 1 (where it is finite; else the one held
+  // before, as a vehicle keeps what it holds), then the state of step k.
+  bool Step(std::int64_t k, const StepSamples& in, StepSamples& out) override;
   QuadrotorSample Output(std::int64_t k) const;
   // t_k -> t_k+1 with input held; command_k names it (QuadrotorSample.command_k of step k+1),
   // autopilot_hold says the input is the vehicle's own hold (AutopilotHold).
@@ -122,21 +162,51 @@ class QuadrotorPlantRole {
   double altitude_m() const { return plant_.state().p_E_m[2]; }
   // The state is finite (the plant never integrates on from a non-finite state).
   bool finite() const;
-  const core::QuadrotorPlant& plant() const { return plant_; }
+
+  // Realtime: the vehicle's own failsafe. Take() each new command as it arrives (received_s
+  // on the caller's clock); AdvanceWatched(k, now_s) then integrates t_k -> t_k+1 with the
+  // newest command while it is fresh, and with AutopilotHold at the altitude where the hold
+  // engaged once it is older than failsafe.plant_command_timeout_s at now_s, or before the
+  // first command (hover at the initial altitude). Commands that come back end the hold at
+  // once. What changed is returned, for the log.
+  struct Watch {
+    enum class Change { kNone, kEngaged, kReleased };
+    Change change = Change::kNone;
+    bool hold = false;
+    double command_age_s = 0.0;  // of the newest command at now_s
+  };
+  void Take(std::int64_t command_k, const core::QuadrotorInput& input, double received_s);
+  Watch AdvanceWatched(std::int64_t k, double now_s);
+  std::int64_t held_command() const { return held_k_; }
+  std::int64_t hold_engagements() const { return hold_engagements_; }
+  std::int64_t hold_steps() const { return hold_steps_; }
 
  private:
   const Scenario& s_;
   core::QuadrotorPlant plant_;
   std::int64_t command_k_ = kNoCommand;
   bool autopilot_hold_ = false;
+  // The command watch (realtime).
+  core::QuadrotorInput held_;
+  std::int64_t held_k_ = kNoCommand;
+  double held_at_s_ = 0.0;
+  bool holding_ = false;
+  double hold_altitude_m_ = 0.0;
+  std::int64_t hold_engagements_ = 0, hold_steps_ = 0;
 };
 
 // disturbance_observer: the observer (13) of the lumped disturbance D.
-class ObserverRole {
+class ObserverRole final : public Role {
  public:
   explicit ObserverRole(const Scenario& s);
   // The next Step starts afresh (z(0) = -L e2(0), D_hat(0) = 0).
-  void Reset() { started_ = false; }
+  void Reset() override {
+    started_ = false;
+    last_U0_ = core::Vec4::Zero();
+  }
+  // Step k: the estimate from the states of step k, integrated over a control period with U0
+  // of the command of step k - 1 (the newest finite one; zero before any).
+  bool Step(std::int64_t k, const StepSamples& in, StepSamples& out) override;
   // The estimate at step k from the relative state of step k. The first step after Reset
   // starts the observer there; every later one integrates (13) over dt_s with U0_prev, the
   // unsaturated command held over that interval.
@@ -145,18 +215,35 @@ class ObserverRole {
   // The same from the two vehicles' samples: the relative model (7)-(9) first.
   EstimateSample Step(const QuadrotorSample& q, const core::VesselKinematics& v,
                       const core::Vec4& U0_prev, double dt_s);
+  // The unsaturated command the observer assumes was held over the step that led to q: the
+  // command q names (held, where that sample is at hand; else the newest there is); hover
+  // where q was reached under the vehicle's own hold (the command is not what was applied)
+  // or before any command.
+  core::Vec4 AssumedU0(const QuadrotorSample& q, const core::Vec4* held_U0,
+                       const core::Vec4* newest_U0) const;
+  // Realtime: the estimate of q over the time since the previous state, or nothing for a
+  // state that repeats or precedes it.
+  std::optional<EstimateSample> StepRealtime(const QuadrotorSample& q,
+                                             const core::VesselKinematics& v,
+                                             const core::Vec4& U0_prev);
 
  private:
   const Scenario& s_;
   core::DisturbanceObserver observer_;
   bool started_ = false;
+  double t_prev_s_ = 0.0;  // StepRealtime's previous state
+  core::Vec4 last_U0_ = core::Vec4::Zero();
 };
 
 // landing_controller: the backstepping law (16)-(27) with saturation (10), inside the failsafe
 // ladder (sim/failsafe.hpp).
-class ControllerRole {
+class ControllerRole final : public Role {
  public:
   explicit ControllerRole(const Scenario& s);
+  // Step k: the command from the states and the estimate of step k, every input fresh. The
+  // transition it caused, if any, is last_transition().
+  bool Step(std::int64_t k, const StepSamples& in, StepSamples& out) override;
+  const std::optional<ModeTransition>& last_transition() const { return last_transition_; }
 
   // What one step sees: the state to answer, the newest valid vessel state and estimate, and
   // how fresh each input is at now_s (on the clock the views were measured on).
@@ -170,14 +257,31 @@ class ControllerRole {
   };
   // One step of the controller with its failsafes: the ladder is updated from the views, the
   // law runs in its mode (StepInMode; in NO_ESTIMATE and worse with the last good D_hat
-  // decayed), and a relative state outside failsafe.relative latches ABORT. With every input
-  // fresh it is Step(*q, *vessel, *Dhat) exactly. The transition, if any, is in *transition.
+  // decayed), and a relative state outside failsafe.relative_envelope latches ABORT. With every
+  // input fresh it is Step(*q, *vessel, *Dhat) exactly. The transition, if any, is in *transition.
   CommandSample Step(const Inputs& in, std::optional<ModeTransition>* transition);
   FlightMode mode() const { return ladder_.mode(); }
   // The ladder alone, when there is no state to answer (the plant is silent).
   std::optional<ModeTransition> Watch(double now_s, const FlightModeLadder::Views& views);
+  // Realtime: the views of an evaluation as the ladder judges them (FlightModeLadder::Judge
+  // with the scenario's last step).
+  FlightModeLadder::Views Judge(const FlightModeLadder::Views& raw);
+  // Realtime: whether a new state is answered at once, without waiting for its estimate: the
+  // estimate is older than its largest age, or the ladder is away from TRACKING.
+  bool AnswersWithoutEstimate(const FlightModeLadder::Views& judged) const;
+  // What the role did over a run, for the final ComponentStatus and `shipland sim`'s summary.
+  struct Stats {
+    std::int64_t transitions = 0;
+    double time_in_mode_s[4] = {0, 0, 0, 0};  // by FlightMode, between evaluations' clock times
+    std::int64_t commands_not_finite = 0;     // CommandSample::finite() false
+    std::int64_t diverged_at_step = -1;       // the step that left the envelope, or -1
+    std::string diverged_why;
+  };
+  const Stats& stats() const { return stats_; }
+  // The figures of stats() as the components report them (name with unit, value).
+  std::vector<std::pair<std::string, double>> Figures() const;
   // The ladder back at TRACKING, nothing known of the deck.
-  void Reset();
+  void Reset() override;
   // Fresh views of step k's inputs, for a composition where nothing is ever stale (the
   // simulator, lockstep).
   static FlightModeLadder::Views FreshViews(std::int64_t k);
@@ -204,6 +308,12 @@ class ControllerRole {
   double degraded_since_s_ = 0.0;
   // HOLD_CLEAR and ABORT never descend: the altitude (absolute) at which the hold began.
   double hold_floor_m_ = 0.0;
+  Stats stats_;
+  double last_step_now_s_ = -1.0;
+  std::optional<ModeTransition> last_transition_;
+  void Count(const std::optional<ModeTransition>& t, const QuadrotorSample* q);
+  // Adds the time since the previous evaluation (Step or Watch) to the mode it was in.
+  void CountTime(double now_s);
 };
 
 // The true lumped disturbance (12) of a command, from the two vehicles' truth at t_k, which

@@ -1,8 +1,9 @@
-// The single-process reference simulator: the four roles of sim/roles.hpp bound to each other
-// directly. Per control step k -> k+1: the vessel and the quadrotor advance over the control
-// period with the command of step k held (zero-order hold), then the observer updates from the
-// new relative state, then the controller computes the command of step k+1. The component
-// processes bind the same roles to DDS, in the order sim/topology.hpp declares.
+// The single-process reference simulator: the four roles of sim/roles.hpp composed as the
+// topology (sim/topology.hpp) declares them, each role's step k fed the samples it reads at the
+// lag it reads them. Per control step k -> k+1: the vessel and the quadrotor advance over the
+// control period with the command of step k held (zero-order hold), then the observer updates
+// from the new relative state, then the controller computes the command of step k+1. A
+// lockstep process runs the same Role::Step on the samples DDS brought it.
 #pragma once
 
 #include <cstdint>
@@ -10,6 +11,7 @@
 #include "shipland/core/relative_model.hpp"
 #include "shipland/sim/roles.hpp"
 #include "shipland/sim/scenario.hpp"
+#include "shipland/sim/topology.hpp"
 
 namespace shipland::sim {
 
@@ -43,10 +45,21 @@ class Simulator {
   const StepRecord& record() const { return record_; }
   std::int64_t control_steps() const { return steps_; }
   const Scenario& scenario() const { return scenario_; }
+  // The controller's mode transitions, time per mode, commands not applied and divergence,
+  // as the landing_controller process reports them.
+  const ControllerRole::Stats& controller_stats() const { return controller_.stats(); }
+  std::vector<std::pair<std::string, double>> controller_figures() const {
+    return controller_.Figures();
+  }
 
  private:
-  // Step k from the plants' outputs: relative model, estimate, command, true D.
-  void Close(std::int64_t k, const core::Vec4& U0_prev);
+  // Step k of every role in the diagram's order, then the record: relative model, estimate,
+  // command, true D.
+  void Close(std::int64_t k);
+  struct Block {
+    Role* role;
+    std::vector<topology::InputSpec> inputs;  // in lockstep
+  };
 
   Scenario scenario_;
   std::int64_t steps_;
@@ -54,6 +67,8 @@ class Simulator {
   QuadrotorPlantRole plant_;
   ObserverRole observer_;
   ControllerRole controller_;
+  std::vector<Block> blocks_;
+  StepSamples now_, prev_;  // the samples of step k and of step k - 1
   StepRecord record_;
 };
 

@@ -9,9 +9,11 @@
 #include <string>
 #include <vector>
 
+#include "shipland/sim/timing_mode.hpp"
+
 namespace shipland::sim::topology {
 
-enum class Mode { kLockstep, kRealtime };
+using Mode = TimingMode;
 // "lockstep" or "realtime"; throws std::invalid_argument for anything else.
 Mode ModeFromString(const std::string& mode);
 
@@ -33,6 +35,11 @@ inline constexpr const char* kDisturbanceObserver = "disturbance_observer";
 inline constexpr const char* kLandingController = "landing_controller";
 // Not a role: it reads every per-step topic and writes nothing the loop needs.
 inline constexpr const char* kRecorder = "recorder";
+// The tools that join a domain beside the components, each under an identity of its own (its
+// DDS Security credentials, its permissions): the launch, the monitor, the bench.
+inline constexpr const char* kLaunchTool = "launch";
+inline constexpr const char* kMonitorTool = "monitor";
+inline constexpr const char* kBenchTool = "bench";
 
 struct RoleSpec {
   const char* name;
@@ -75,6 +82,9 @@ const RoleSpec& Role(const std::string& name);
 const TopicSpec& Topic(const std::string& name);
 // The role names, in the order of the loop (vessel_motion first).
 std::vector<std::string> RoleNames();
+// The roles in the order one step runs them: each after the writers of the inputs it reads of
+// the same step (lag 0, in lockstep). Throws std::logic_error for a cycle.
+std::vector<std::string> StepOrder();
 // What a role reads in a mode, in declaration order.
 std::vector<InputSpec> InputsOf(const std::string& role, Mode mode);
 // The topics a role writes.

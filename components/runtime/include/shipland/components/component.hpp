@@ -8,6 +8,7 @@
 // participant; so no middleware thread can reach a destroyed object, however a main returns.
 #pragma once
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cstdint>
@@ -31,9 +32,11 @@
 #include "shipland/dds/endpoints.hpp"
 #include "shipland/dds/loopback.hpp"
 #include "shipland/dds/participant.hpp"
+#include "shipland/dds/status_reporter.hpp"
 #include "shipland/dds/topics.hpp"
 #include "shipland/dds/transport.hpp"
 #include "shipland/dds/validation.hpp"
+#include "shipland/sim/roles.hpp"
 #include "shipland/sim/topology.hpp"
 
 namespace shipland::components {
@@ -66,10 +69,10 @@ class Component {
   const std::string& name() const { return name_; }
   const config::ScenarioConfig& config() const { return config_; }
   const sim::Scenario& scenario() const { return config_.scenario; }
-  const std::string& mode() const { return mode_; }
+  const char* mode() const { return sim::ToString(mode_); }
   // The fault schedule: the scenario's faults: and those of --faults FILE, in time order.
   const std::vector<config::FaultSpec>& faults() const { return faults_; }
-  bool lockstep() const { return mode_ == "lockstep"; }
+  bool lockstep() const { return mode_ == sim::TimingMode::kLockstep; }
   std::int64_t steps() const { return config_.scenario.ControlSteps(); }
 
   // The role's input on topic, as the topology declares it for this mode: its trigger inputs
@@ -79,14 +82,15 @@ class Component {
   Input<PubSubType>& In(const char* topic) {
     const auto* spec = sim::topology::FindInput(name_, topic, topology_mode());
     if (spec == nullptr) {
-      throw std::logic_error(name_ + " does not read " + topic + " in " + mode_ +
+      throw std::logic_error(name_ + " does not read " + topic + " in " + mode() +
                              " (sim/topology.cpp)");
     }
     dds::Signal* signal = lockstep() || spec->trigger ? &signal_ : nullptr;
     using Sample = typename PubSubType::type;
     auto make = [&](typename dds::SampleReader<Sample>::Tap tap) {
       return transport_->MakeReader<PubSubType>(
-          topic, dds::topics::StepReaderProfile(mode_), std::move(tap), signal,
+          topic, dds::topics::StepProfile(dds::topics::StepEndpoint::kReader, mode_),
+          std::move(tap), signal,
           dds::MakeStepGate<Sample>(
               topic, scenario(), lockstep() ? dds::StepRule::kLockstep : dds::StepRule::kRealtime),
           StepDeadlineS());
@@ -106,7 +110,8 @@ class Component {
     }
     using Sample = typename PubSubType::type;
     std::unique_ptr<dds::SampleWriter<Sample>> w = transport_->MakeWriter<PubSubType>(
-        topic, dds::topics::StepWriterProfile(mode_), StepDeadlineS());
+        topic, dds::topics::StepProfile(dds::topics::StepEndpoint::kWriter, mode_),
+        StepDeadlineS());
     // The schedule's faults on this topic are applied here, where it is written.
     std::vector<config::FaultSpec> faults;
     for (const auto& f : faults_) {
@@ -131,22 +136,30 @@ class Component {
   // Lockstep: runs step(n) for n = 0 .. steps(), each once every input holds the sample that
   // step n needs (the topology's lag). False if step returns false or the wait fails.
   bool RunLockstep(const std::function<bool(std::int64_t n)>& step);
+  // Lockstep for a role: step n of role (sim::Role::Step) on the samples the topology says it
+  // reads (each input's sample of step n - lag, checked to be that one), its outputs handed
+  // to publish(n, out), which returns false to stop the run.
+  bool RunLockstep(sim::Role& role,
+                   const std::function<bool(std::int64_t n, const sim::StepSamples& out)>& publish);
   // Realtime, for a paced role: step(n) for n = 0 .. steps() at the control period on the
-  // steady clock, or unpaced. Stops early on SIGINT. After a stall (the loop more than two
-  // periods late), the steps that are past are not run in a burst: skip(n) advances each
-  // without publishing, up to the step due now, and the stall is counted (stalls()).
+  // steady clock (dds::SteadyNowNs, which a test may replace), or unpaced. Stops early on
+  // SIGINT. After a stall (the loop more than two periods late), the steps that are past are
+  // not run in a burst: skip(n) advances each without publishing, up to the step due now, and
+  // the stall is counted: with skip, the figures stalls and stalled_steps.
   bool RunPaced(const std::function<bool(std::int64_t n)>& step, bool paced = true,
                 const std::function<bool(std::int64_t n)>& skip = nullptr);
-  std::int64_t stalls() const { return stalls_; }
-  // The last step RunPaced or RunLockstep ran (-1 before the first).
-  std::int64_t last_step() const { return last_step_; }
-  // "done at t = 60 s", or where the loop was asked to stop: for a paced role's last log line.
+  // "done at t = 60 s", or where the loop was asked to stop: for a role's last log line.
   std::string EndText() const;
-  std::int64_t stalled_steps() const { return stalled_steps_; }
+  // The end of a binding's main: its loop failed (ok false): 1. Else Finish(); then with a
+  // failure (the run completed but failed, as a diverged loop) that line as an error and 1,
+  // without one the end-of-run line and 0.
+  int End(bool ok, const std::string& failure = "");
   // Realtime: step() each time a trigger input has new samples, and at least every tick,
-  // until it returns kDone (true) or kFailed (false), or a stop is asked for (true).
+  // until it returns kDone (true) or kFailed (false), or a stop is asked for (true). The step
+  // says which step it answered last with Answered(n), for the end-of-run line.
   enum class Loop { kContinue, kDone, kFailed };
   bool RunWoken(const std::function<Loop()>& step, std::chrono::nanoseconds tick);
+  void Answered(std::int64_t n) { last_step_ = std::max(last_step_, n); }
   // The QoS deadline of every per-step topic: realtime, from the control period
   // (sim::StepDeadlineS); 0 in lockstep (the XML's).
   double StepDeadlineS() const {
@@ -176,26 +189,27 @@ class Component {
     int readers;
     std::function<bool(double)> wait_for_acks;
   };
-  sim::topology::Mode topology_mode() const {
-    return lockstep() ? sim::topology::Mode::kLockstep : sim::topology::Mode::kRealtime;
-  }
+  sim::topology::Mode topology_mode() const { return mode_; }
   // Waits until ready() holds. False if asked to stop (SIGINT, SIGTERM), if an input was
   // never heard from within timing.startup_timeout_s, or if no progress was made for that
   // long; each failure is logged with what was awaited.
   bool WaitUntil(const std::function<bool()>& ready, const std::string& what);
   void StatusLoop();
   void PublishStatus(msg::ComponentState state);
+  // Its outputs, inputs and figures; the state as the inputs show it (RUNNING: STARTING until
+  // every input was heard, DEGRADED while one is silent).
+  void FillStatus(msg::ComponentState state, msg::ComponentStatus& s);
   std::string NeverHeard() const;
 
   std::string name_;
   config::ScenarioConfig config_;
   std::vector<config::FaultSpec> faults_;
-  std::string mode_;
+  sim::TimingMode mode_;
   std::string host_;
   bool with_recorder_;
   bool clocks_synchronised_;
   std::unique_ptr<dds::Transport> transport_;
-  std::unique_ptr<dds::SampleWriter<msg::ComponentStatus>> status_writer_;
+  std::unique_ptr<dds::StatusReporter> status_;
   dds::Signal signal_;
   std::vector<std::unique_ptr<InputBase>> inputs_;
   std::vector<OutputEntry> outputs_;
@@ -237,6 +251,7 @@ bool Component::RunTriggered(
     trigger.TakeBacklog(batch);
     for (const auto& r : batch) {
       if (!step(r)) return false;
+      Answered(static_cast<std::int64_t>(r.sample.stamp().seq()));
       if (static_cast<std::int64_t>(r.sample.stamp().seq()) < steps()) continue;
       if (trigger.dropped() > 0) {
         spdlog::warn("{}: {} samples of {} dropped: the loop fell more than {} steps behind", name_,

@@ -12,6 +12,7 @@
 #include <optional>
 #include <string>
 
+#include "shipland/dds/conversions.hpp"
 #include "shipland/dds/ports.hpp"
 #include "shipland/sim/failsafe.hpp"
 #include "shipland/sim/topology.hpp"
@@ -32,6 +33,10 @@ class InputBase {
   // The input's freshness now, for the failsafe ladder.
   virtual sim::InputView View() const = 0;
   virtual bool HasBacklog() const = 0;
+  // Lockstep: puts the sample that step n reads (of step n - lag; none while that is before
+  // step 0) into its slot of in, and marks it used. False, with why, when the newest sample is
+  // of another step: the lockstep is broken.
+  virtual bool GatherForStep(std::int64_t n, sim::StepSamples& in, std::string* why) = 0;
   const sim::topology::InputSpec& spec() const { return spec_; }
   bool heard() const { return counters().received.load() > 0; }
 
@@ -91,6 +96,20 @@ class Input final : public InputBase {
     return dropped_;
   }
   void MarkUsed(const Received& r) { reader_->MarkUsed(r); }
+  bool GatherForStep(std::int64_t n, sim::StepSamples& in, std::string* why) override {
+    const std::int64_t want = n - spec().lag;
+    if (want < 0) return true;
+    const auto latest = Latest();
+    const std::int64_t got = latest ? static_cast<std::int64_t>(latest->sample.stamp().seq()) : -1;
+    if (got != want) {
+      *why = "lockstep broken: step " + std::to_string(n) + " expected " + topic() + " " +
+             std::to_string(want) + ", got " + (latest ? std::to_string(got) : "none");
+      return false;
+    }
+    MarkUsed(*latest);
+    dds::PutInto(latest->sample, in);
+    return true;
+  }
   sim::InputView View() const override {
     sim::InputView v;
     v.refused = reader_->counters().RefusedTotal();

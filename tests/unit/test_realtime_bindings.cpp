@@ -1,0 +1,325 @@
+// The realtime rules of the controller and plant bindings, run exactly: each binding in a
+// thread of this test over the loopback bus, on a manual steady clock (dds/manual_clock.hpp)
+// that the test moves, with the test writing the binding's inputs and reading its outputs.
+#include <gtest/gtest.h>
+#include <spdlog/sinks/base_sink.h>
+#include <spdlog/spdlog.h>
+
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <map>
+#include <mutex>
+#include <thread>
+
+#include "ShiplandTypes.h"
+#include "shipland/components/bindings.hpp"
+#include "shipland/config/scenario_config.hpp"
+#include "shipland/dds/conversions.hpp"
+#include "shipland/dds/loopback.hpp"
+#include "shipland/dds/manual_clock.hpp"
+#include "shipland/sim/roles.hpp"
+#include "shipland/sim/topology.hpp"
+#include "text_fixture.hpp"
+
+namespace components = shipland::components;
+namespace config = shipland::config;
+namespace core = shipland::core;
+namespace sdds = shipland::dds;
+namespace msg = shipland::msg;
+namespace sim = shipland::sim;
+namespace topo = shipland::sim::topology;
+
+namespace {
+
+constexpr std::int64_t kT0 = 10'000'000'000;  // the manual clock's start: 10 s
+constexpr std::int64_t kMs = 1'000'000;
+
+// configs/paper.yaml in realtime with a 0.3 s horizon (300 steps of 1 ms).
+std::string ShortRealtimeScenario(const std::string& name) {
+  namespace t = shipland::testing;
+  std::string s = t::ReadText(std::string(SHIPLAND_SOURCE_DIR) + "/configs/paper.yaml");
+  s = t::Replaced(s, "horizon_s: 60.0", "horizon_s: 0.3");
+  s = t::Replaced(s, "mode: lockstep", "mode: realtime");
+  const auto path = std::filesystem::temp_directory_path() / name;
+  std::ofstream(path) << s;
+  return path.string();
+}
+
+// The log lines of the bindings, to wait for what a user reads.
+class LogLines final : public spdlog::sinks::base_sink<std::mutex> {
+ public:
+  bool Has(const std::string& text) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    for (const auto& l : lines_) {
+      if (l.find(text) != std::string::npos) return true;
+    }
+    return false;
+  }
+
+ protected:
+  void sink_it_(const spdlog::details::log_msg& m) override {
+    lines_.emplace_back(m.payload.data(), m.payload.size());
+  }
+  void flush_() override {}
+
+ private:
+  std::vector<std::string> lines_;
+};
+
+// Waits (real time, up to 20 s) until ready() holds.
+bool Eventually(const std::function<bool()>& ready) {
+  const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(20);
+  while (std::chrono::steady_clock::now() < until) {
+    if (ready()) return true;
+    std::this_thread::sleep_for(std::chrono::microseconds(200));
+  }
+  return ready();
+}
+
+// Samples of one topic by seq, as the test's reader received them.
+template <typename Sample>
+struct Collected {
+  std::mutex m;
+  std::map<std::uint64_t, Sample> by_seq;
+  bool Has(std::uint64_t seq) {
+    std::lock_guard<std::mutex> lock(m);
+    return by_seq.count(seq) > 0;
+  }
+  Sample At(std::uint64_t seq) {
+    std::lock_guard<std::mutex> lock(m);
+    return by_seq.at(seq);
+  }
+  std::size_t Size() {
+    std::lock_guard<std::mutex> lock(m);
+    return by_seq.size();
+  }
+};
+
+// The test's end of the bus: the manual clock, the log, and as many readers of each output
+// of `role` as the topology counts (the binding waits for them), collecting them all.
+struct Bench {
+  sdds::LoopbackBus bus;
+  sdds::ManualClock clock{kT0};
+  std::shared_ptr<LogLines> log = std::make_shared<LogLines>();
+  std::vector<std::shared_ptr<void>> readers;
+  Collected<msg::QuadrotorState> states;
+  Collected<msg::LandingStatus> statuses;
+  Collected<msg::ControlCommand> commands;
+  std::vector<msg::ComponentStatus> component_status;
+  std::mutex status_mutex;
+
+  Bench() {
+    sdds::SetSteadyClock(&clock);
+    spdlog::set_default_logger(std::make_shared<spdlog::logger>("realtime_bindings", log));
+    readers.push_back(bus.MakeReader<msg::ComponentStatus>(
+        topo::kComponentStatus,
+        [this](const auto& r) {
+          std::lock_guard<std::mutex> lock(status_mutex);
+          component_status.push_back(r.sample);
+        },
+        nullptr));
+  }
+  ~Bench() { sdds::SetSteadyClock(nullptr); }
+
+  template <typename Sample>
+  void Collect(const char* topic, Collected<Sample>* into) {
+    const int n = std::max(1, topo::ReaderCount(topic, topo::Mode::kRealtime));
+    for (int i = 0; i < n; ++i) {
+      readers.push_back(bus.MakeReader<Sample>(
+          topic,
+          [into, i](const sdds::Received<Sample>& r) {
+            if (into == nullptr || i > 0) return;
+            std::lock_guard<std::mutex> lock(into->m);
+            into->by_seq[r.sample.stamp().seq()] = r.sample;
+          },
+          nullptr));
+    }
+  }
+  void Set(std::int64_t ns) { clock.Set(kT0 + ns); }
+  // The figures of the binding's final (STOPPED) ComponentStatus.
+  std::map<std::string, double> FinalFigures() {
+    std::lock_guard<std::mutex> lock(status_mutex);
+    std::map<std::string, double> out;
+    for (const auto& s : component_status) {
+      if (s.state() != msg::STOPPED) continue;
+      for (const auto& f : s.figures()) out[f.name().to_string()] = f.value();
+    }
+    return out;
+  }
+};
+
+// A binding's thread, ended and joined however the test leaves (an ASSERT returns early): end()
+// makes the binding reach its last step.
+struct Running {
+  std::thread thread;
+  std::function<void()> end;
+  ~Running() {
+    if (thread.joinable()) {
+      end();
+      thread.join();
+    }
+  }
+};
+
+// A vessel and a quadrotor that the test publishes from (the roles' own outputs, not moving).
+struct Vehicles {
+  explicit Vehicles(const sim::Scenario& s) : vessel(s), plant(s) {}
+  sim::VesselMotionRole vessel;
+  sim::QuadrotorPlantRole plant;
+};
+
+}  // namespace
+
+// The plant's own failsafe: commands answer each state until step 20; the newest, received at
+// 20.5 ms, is flown while it is at most failsafe.plant_command_timeout_s (0.1 s) old, so over
+// step 120 (99.5 ms) and not over step 121 (100.5 ms), where the autopilot holds until
+// commands return at step 200; the hold is released on the next step.
+TEST(RealtimeBindings, ThePlantHoldsWhenItsNewestCommandIsOlderThanTheTimeoutAndNotBefore) {
+  Bench b;
+  components::Options o;
+  o.config = ShortRealtimeScenario("shipland_rt_plant.yaml");
+  components::Component plant(topo::kQuadrotorPlant, o, &b.bus);
+  const sim::Scenario& s = plant.scenario();
+  ASSERT_DOUBLE_EQ(s.failsafe.plant_command_timeout_s, 0.1);
+  b.Collect<msg::QuadrotorState>(topo::kQuadrotorState, &b.states);
+  b.Collect<msg::QuadrotorTruth>(topo::kQuadrotorTruth, nullptr);
+  auto command_out = b.bus.MakeWriter<msg::ControlCommand>(topo::kControlCommand);
+  sim::ControllerRole controller(s);
+  Vehicles vehicles(s);
+  int rc = -1;
+  // Ends by the clock: past the horizon, the plant skips to its last step.
+  Running t{std::thread([&] { rc = components::BindQuadrotorPlant(plant); }),
+            [&] { b.Set(1000 * 1000 * kMs); }};
+
+  const std::int64_t steps = s.ControlSteps();
+  for (std::int64_t n = 0; n <= steps; ++n) {
+    ASSERT_TRUE(Eventually([&] { return b.states.Has(n); })) << "no QuadrotorState " << n;
+    if (n == steps) break;
+    // Step n -> n+1 is integrated: the plant sleeps until step n+1 is due.
+    ASSERT_TRUE(b.clock.WaitForSleeper(kT0 + (n + 1) * kMs, std::chrono::seconds(20)));
+    if (n <= 20 || n >= 200) {
+      b.Set(n * kMs + kMs / 2);
+      const auto q = sdds::QuadrotorSampleFromMsg(b.states.At(n));
+      msg::ControlCommand m = sdds::CommandMsgOf(
+          controller.Step(q, vehicles.vessel.Output(n)->kinematics, core::Vec4::Zero()));
+      command_out->Publish(m);
+    }
+    b.Set((n + 1) * kMs);
+  }
+  t.thread.join();
+  EXPECT_EQ(rc, 0);
+  // State k + 1 says whether the hold flew over step k.
+  auto held_over = [&](std::int64_t k) { return b.states.At(k + 1).autopilot_hold(); };
+  EXPECT_TRUE(held_over(0)) << "before the first command the plant hovers under its hold";
+  for (std::int64_t k = 1; k <= 120; ++k) EXPECT_FALSE(held_over(k)) << "step " << k;
+  for (std::int64_t k = 121; k <= 200; ++k) EXPECT_TRUE(held_over(k)) << "step " << k;
+  for (std::int64_t k = 201; k < steps; ++k) EXPECT_FALSE(held_over(k)) << "step " << k;
+  EXPECT_EQ(b.states.At(121).command_seq(), 20u);
+  EXPECT_TRUE(b.log->Has("(failsafe.plant_command_timeout_s) at step 121: the autopilot holds"));
+  EXPECT_TRUE(b.log->Has("commands are back at step 201: following ControlCommand 200"));
+  // The hold keeps the altitude where it engaged.
+  const double engaged_at = b.states.At(121).p_E_m()[2];
+  for (std::int64_t k = 122; k <= 201; ++k) {
+    EXPECT_NEAR(b.states.At(k).p_E_m()[2], engaged_at, 0.01) << "state " << k;
+  }
+  const auto figures = b.FinalFigures();
+  EXPECT_EQ(figures.at("autopilot_hold_engagements"), 1.0);
+  EXPECT_EQ(figures.at("autopilot_hold_steps"), 81.0);  // step 0 and steps 121..200
+  EXPECT_EQ(figures.at("stalls"), 0.0);
+  EXPECT_EQ(figures.at("state_to_command_commands"), 120.0);  // commands 0..20 and 200..298
+}
+
+// The controller's ladder on its realtime inputs: every input fresh, TRACKING; the estimate
+// 49 ms old (within the 50 ms deadline), a new state waits for its estimate; 52 ms old, it is
+// answered at once in NO_ESTIMATE with the last estimate; the state itself 54 ms old, ABORT
+// with no state to answer, and the next state is answered in ABORT.
+TEST(RealtimeBindings, TheControllerAnswersWithoutAStaleEstimateAndAbortsOnAStaleState) {
+  Bench b;
+  components::Options o;
+  o.config = ShortRealtimeScenario("shipland_rt_controller.yaml");
+  components::Component ctrl(topo::kLandingController, o, &b.bus);
+  const sim::Scenario& s = ctrl.scenario();
+  b.Collect<msg::ControlCommand>(topo::kControlCommand, &b.commands);
+  b.Collect<msg::LandingStatus>(topo::kLandingStatus, &b.statuses);
+  auto state_out = b.bus.MakeWriter<msg::QuadrotorState>(topo::kQuadrotorState);
+  auto vessel_out = b.bus.MakeWriter<msg::VesselState>(topo::kVesselState);
+  auto estimate_out = b.bus.MakeWriter<msg::DisturbanceEstimate>(topo::kDisturbanceEstimate);
+  Vehicles vehicles(s);
+  auto publish_vessel = [&](std::int64_t n) {
+    msg::VesselState m = sdds::StateMsgOf(*vehicles.vessel.Output(n));
+    vessel_out->Publish(m);
+  };
+  auto publish_state = [&](std::int64_t n) {
+    msg::QuadrotorState m = sdds::StateMsgOf(vehicles.plant.Output(n));
+    state_out->Publish(m);
+  };
+  auto publish_estimate = [&](std::int64_t n) {
+    sim::EstimateSample e;
+    e.k = n;
+    e.t_s = sim::StepTime(s, n);
+    msg::DisturbanceEstimate m = sdds::EstimateMsgOf(e);
+    estimate_out->Publish(m);
+  };
+  auto mode_of = [&](std::int64_t n) {
+    return static_cast<sim::FlightMode>(b.statuses.At(n).flight_mode());
+  };
+  int rc = -1;
+  auto last_step = [&] {
+    b.Set(400 * kMs);
+    publish_vessel(s.ControlSteps());
+    publish_state(s.ControlSteps());
+  };
+  Running t{std::thread([&] { rc = components::BindLandingController(ctrl); }), last_step};
+  // Nothing is published before the binding's readers exist (the loopback keeps no history).
+  ASSERT_TRUE(Eventually([&] {
+    return state_out->counters().matched.load() > 0 && vessel_out->counters().matched.load() > 0 &&
+           estimate_out->counters().matched.load() > 0;
+  }));
+
+  for (std::int64_t n = 0; n < 100; ++n) {
+    b.Set(n * kMs);
+    publish_vessel(n);
+    publish_state(n);
+    publish_estimate(n);
+    ASSERT_TRUE(Eventually([&] { return b.statuses.Has(n); })) << "no LandingStatus " << n;
+    ASSERT_EQ(mode_of(n), sim::FlightMode::kTracking) << "step " << n;
+    ASSERT_EQ(b.statuses.At(n).estimate_seq(), static_cast<std::uint64_t>(n));
+  }
+  // Step 100 without its estimate, 49 ms after estimate 99: waited for.
+  b.Set(148 * kMs);
+  publish_vessel(100);
+  publish_state(100);
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  EXPECT_FALSE(b.statuses.Has(100)) << "answered without an estimate that was still fresh";
+  // 52 ms: answered at once, NO_ESTIMATE, with the last estimate.
+  b.Set(151 * kMs);
+  ASSERT_TRUE(Eventually([&] { return b.statuses.Has(100); }));
+  EXPECT_EQ(mode_of(100), sim::FlightMode::kNoEstimate);
+  EXPECT_EQ(b.statuses.At(100).estimate_seq(), 99u);
+  EXPECT_TRUE(b.log->Has("TRACKING -> NO_ESTIMATE at step 100"));
+  EXPECT_TRUE(b.log->Has("DisturbanceEstimate stale: age 0.052 s > 0.050 s"));
+  // The state 54 ms old, the vessel fresh: ABORT with nothing to answer.
+  b.Set(202 * kMs);
+  publish_vessel(101);
+  ASSERT_TRUE(
+      Eventually([&] { return b.log->Has("NO_ESTIMATE -> ABORT with no new QuadrotorState"); }));
+  EXPECT_TRUE(b.log->Has("QuadrotorState stale: age 0.054 s > 0.050 s"));
+  b.Set(203 * kMs);
+  publish_state(101);
+  ASSERT_TRUE(Eventually([&] { return b.statuses.Has(101); }));
+  EXPECT_EQ(mode_of(101), sim::FlightMode::kAbort) << "a state after a stale one recovers at once";
+  // To the last step, which ends the binding.
+  last_step();
+  t.thread.join();
+  EXPECT_EQ(rc, 0);
+  const auto figures = b.FinalFigures();
+  EXPECT_EQ(figures.at("mode_transitions"), 2.0);
+  // NO_ESTIMATE from the answer at 151 ms to the ABORT at 202 ms; ABORT from then to 400 ms.
+  EXPECT_NEAR(figures.at("time_in_NO_ESTIMATE_s"), 0.051, 1e-9);
+  EXPECT_NEAR(figures.at("time_in_ABORT_s"), 0.198, 1e-9);
+  for (const auto& [seq, m] : b.commands.by_seq) {
+    EXPECT_TRUE(std::isfinite(m.U()[0])) << "command " << seq;
+  }
+}
