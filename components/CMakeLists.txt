@@ -1,7 +1,8 @@
 # The four component processes. The runtime binds a role to DDS (or to a loopback bus, in
 # tests); each role's binding is a few dozen lines in <role>/binding.cpp; each main hands its
 # command line to the runtime with that binding.
-add_library(shipland_component runtime/src/component.cpp
+add_library(shipland_component runtime/src/component.cpp runtime/src/loops.cpp
+                               runtime/src/process_main.cpp
                                vessel_motion/binding.cpp quadrotor_plant/binding.cpp
                                disturbance_observer/binding.cpp landing_controller/binding.cpp)
 target_include_directories(shipland_component PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/runtime/include)

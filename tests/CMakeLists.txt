@@ -34,6 +34,7 @@ gtest_discover_tests(shipland_runtime_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABE
 # with EIGEN_RUNTIME_NO_MALLOC).
 add_executable(shipland_no_alloc_tests unit/test_no_alloc.cpp ${SHIPLAND_CORE_SOURCE_FILES}
   ${PROJECT_SOURCE_DIR}/common/sim/src/simulator.cpp ${PROJECT_SOURCE_DIR}/common/sim/src/roles.cpp
+  ${PROJECT_SOURCE_DIR}/common/sim/src/controller_role.cpp
   ${PROJECT_SOURCE_DIR}/common/sim/src/failsafe.cpp ${PROJECT_SOURCE_DIR}/common/sim/src/topology.cpp)
 target_include_directories(shipland_no_alloc_tests PRIVATE
   ${PROJECT_SOURCE_DIR}/common/core/include ${PROJECT_SOURCE_DIR}/common/sim/include)

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <limits>
 #include <type_traits>
+#include <utility>
 
 #include "shipland/dds/topics.hpp"
 
@@ -31,22 +32,25 @@ T ToField(double v) {
 }
 
 // One double member: getter and setter through the generated accessors.
-#define SHIPLAND_SCALAR(T, member)                                                 \
-  Field<T> {                                                                       \
-#member, [](const T& m) { return static_cast<double>(m.member()); },             \
-        [](T& m, double v) { m.member(ToField<std::decay_t<decltype(m.member())>>(v)); } \
+#define SHIPLAND_SCALAR(T, member)                                                   \
+  Field<T> {                                                                         \
+#member, [](const T& m) { return static_cast<double>(m.member()); },               \
+        [](T& m, double v) { m.member(ToField<std::decay_t<decltype(m.member())>>(v)); }, \
+        std::is_floating_point_v<std::decay_t<decltype(std::declval<T&>().member())>>      \
   }
 
 template <typename T, typename Get, typename Ref>
 void AddArray(std::vector<Field<T>>& out, const std::string& name, std::size_t n, Get get,
               Ref ref) {
   for (std::size_t i = 0; i < n; ++i) {
+    using Element = std::decay_t<decltype(get(std::declval<const T&>())[0])>;
     out.push_back(Field<T>{name + "_" + std::to_string(i),
                            [get, i](const T& m) { return static_cast<double>(get(m)[i]); },
                            [ref, i](T& m, double v) {
                              auto& a = ref(m);
                              a[i] = ToField<std::decay_t<decltype(a[i])>>(v);
-                           }});
+                           },
+                           std::is_floating_point_v<Element>});
   }
 }
 

@@ -34,17 +34,9 @@ const T* Exactly(const std::map<std::int64_t, T>& m, std::int64_t seq) {
 // Seqs at or above this are not steps (kNoCommandSeq, "none").
 constexpr std::uint64_t kSeqLimit = std::uint64_t{1} << 62;
 
-}  // namespace
-
-ExportResult Export(const std::string& recording, const std::string& dir, bool per_topic,
-                    double wall_time_s) {
-  const RecordingReader rec(recording);
-  const std::string scenario_file = rec.Meta("scenario_file");
-  const std::string mode = rec.Meta("mode");
-  const config::ScenarioConfig cfg = rec.Scenario();
-  const sim::Scenario& s = cfg.scenario;
-
-  std::filesystem::create_directories(dir);
+// The trajectory: each quadrotor step with the samples its command was computed from.
+void WriteTrajectory(const RecordingReader& rec, const sim::Scenario& s, const std::string& path,
+                     sim::SummaryAccumulator& summary, ExportResult& result) {
   const auto quad = rec.Samples<msg::QuadrotorState>();
   const auto vessel = rec.Samples<msg::VesselState>();
   const auto estimate = rec.Samples<msg::DisturbanceEstimate>();
@@ -54,11 +46,7 @@ ExportResult Export(const std::string& recording, const std::string& dir, bool p
 
   const auto status = rec.Samples<msg::LandingStatus>();
 
-  sim::SummaryOptions sopt;
-  sopt.horizon_s = static_cast<double>(s.ControlSteps()) * s.sim.control_dt_s;
-  sim::SummaryAccumulator summary(sopt);
-  io::TrajectoryCsvWriter csv((std::filesystem::path(dir) / "trajectory.csv").string());
-  ExportResult result;
+  io::TrajectoryCsvWriter csv(path);
   // Each quadrotor step with the samples its command was computed from: the vessel state and
   // the estimate that the controller's LandingStatus names (in realtime the vessel numbers its
   // steps from its own start, so VesselState k is not the deck of QuadrotorState k). A step
@@ -118,15 +106,10 @@ ExportResult Export(const std::string& recording, const std::string& dir, bool p
     ++result.rows;
   }
   csv.Close();
-  result.summary = summary.Result();
-  nlohmann::json j =
-      io::SummaryToJson(result.summary, sopt, s, io::RunInfo{scenario_file, mode, wall_time_s});
-  if (!result.summary.finite) {
-    result.first_non_finite =
-        "the trajectory at step " + std::to_string(*result.summary.first_non_finite_step) +
-        " (t = " + fmt::format("{:.3f}", result.summary.first_non_finite_t_s) + " s)";
-  }
-  // Non-finite samples in any table (a NaN state the consumers refused is still the run's).
+}
+
+// Non-finite samples in any table (a NaN state the consumers refused is still the run's).
+void AddNonFinite(const RecordingReader& rec, ExportResult& result, nlohmann::json& j) {
   nlohmann::json non_finite = nlohmann::json::object();
   std::int64_t first_seq = result.summary.first_non_finite_step.value_or(-1);
   for (const auto& nf : rec.NonFiniteSamples()) {
@@ -149,7 +132,11 @@ ExportResult Export(const std::string& recording, const std::string& dir, bool p
   }
   j["finite"] = result.summary.finite;
   j["non_finite"] = non_finite;
-  // What the recording holds.
+}
+
+// What the recording holds: closed, complete, per topic what is stored, missing and lost.
+void AddRecording(const RecordingReader& rec, const sim::Scenario& s, ExportResult& result,
+                  nlohmann::json& j) {
   result.closed = rec.Closed();
   result.complete = result.closed;
   const std::int64_t last_step = s.ControlSteps();
@@ -181,6 +168,35 @@ ExportResult Export(const std::string& recording, const std::string& dir, bool p
                     {"steps_left_out",
                      {{"vessel_state", result.left_out_vessel},
                       {"disturbance_estimate", result.left_out_estimate}}}};
+}
+
+}  // namespace
+
+ExportResult Export(const std::string& recording, const std::string& dir, bool per_topic,
+                    double wall_time_s) {
+  const RecordingReader rec(recording);
+  const std::string scenario_file = rec.Meta("scenario_file");
+  const std::string mode = rec.Meta("mode");
+  const config::ScenarioConfig cfg = rec.Scenario();
+  const sim::Scenario& s = cfg.scenario;
+
+  std::filesystem::create_directories(dir);
+  sim::SummaryOptions sopt;
+  sopt.horizon_s = static_cast<double>(s.ControlSteps()) * s.sim.control_dt_s;
+  sim::SummaryAccumulator summary(sopt);
+  ExportResult result;
+  WriteTrajectory(rec, s, (std::filesystem::path(dir) / "trajectory.csv").string(), summary,
+                  result);
+  result.summary = summary.Result();
+  nlohmann::json j =
+      io::SummaryToJson(result.summary, sopt, s, io::RunInfo{scenario_file, mode, wall_time_s});
+  if (!result.summary.finite) {
+    result.first_non_finite =
+        "the trajectory at step " + std::to_string(*result.summary.first_non_finite_step) +
+        " (t = " + fmt::format("{:.3f}", result.summary.first_non_finite_t_s) + " s)";
+  }
+  AddNonFinite(rec, result, j);
+  AddRecording(rec, s, result, j);
   if (const auto counted = rec.FindMeta("recorder_counts")) {
     j["recording"]["recorder_counted"] = nlohmann::json::parse(*counted, nullptr, false);
   }

@@ -1,4 +1,5 @@
 #include "shipland/recording/reader.hpp"
+#include "shipland/recording/schema.hpp"
 
 #include <algorithm>
 #include <charconv>
@@ -16,27 +17,6 @@ namespace shipland::recording {
 
 namespace {
 
-const Codec<msg::VesselState>& CodecFor(const msg::VesselState*) {
-  return VesselStateCodec();
-}
-const Codec<msg::VesselTruth>& CodecFor(const msg::VesselTruth*) {
-  return VesselTruthCodec();
-}
-const Codec<msg::QuadrotorState>& CodecFor(const msg::QuadrotorState*) {
-  return QuadrotorStateCodec();
-}
-const Codec<msg::QuadrotorTruth>& CodecFor(const msg::QuadrotorTruth*) {
-  return QuadrotorTruthCodec();
-}
-const Codec<msg::DisturbanceEstimate>& CodecFor(const msg::DisturbanceEstimate*) {
-  return DisturbanceEstimateCodec();
-}
-const Codec<msg::ControlCommand>& CodecFor(const msg::ControlCommand*) {
-  return ControlCommandCodec();
-}
-const Codec<msg::LandingStatus>& CodecFor(const msg::LandingStatus*) {
-  return LandingStatusCodec();
-}
 
 // The per-step tables the schema knows, whatever a file's `topics` says.
 const std::vector<std::string>& SchemaTables() {
@@ -112,11 +92,9 @@ template <typename Sample>
 std::map<std::int64_t, Sample> RecordingReader::Samples(
     std::map<std::int64_t, Timing>* timings) const {
   const Codec<Sample>& codec = CodecFor(static_cast<const Sample*>(nullptr));
-  std::string cols =
-      "seq, sim_time_s, publish_system_ns, publish_steady_ns, receive_system_ns, "
-      "receive_steady_ns";
-  for (const auto& f : codec.fields) cols += ", " + f.name;
-  Statement s(*db_, "SELECT " + cols + " FROM " + codec.table + " ORDER BY receive_steady_ns");
+  TableSchema schema = StepTable(codec);
+  schema.columns.pop_back();  // refused_as: the sample as it was received
+  Statement s(*db_, schema.Select(" ORDER BY receive_steady_ns"));
   std::map<std::int64_t, Sample> out;
   while (s.Step()) {
     const std::int64_t seq = s.Int(0);
@@ -127,7 +105,7 @@ std::map<std::int64_t, Sample> RecordingReader::Samples(
     m.stamp().publish_system_ns(s.Int(2));
     m.stamp().publish_steady_ns(s.Int(3));
     for (std::size_t i = 0; i < codec.fields.size(); ++i) {
-      codec.fields[i].set(m, s.Double(static_cast<int>(6 + i)));
+      codec.fields[i].set(m, s.Double(static_cast<int>(kStampColumns + i)));
     }
     if (timings != nullptr) (*timings)[seq] = Timing{s.Int(2), s.Int(3), s.Int(4), s.Int(5)};
     out.emplace(seq, std::move(m));
@@ -151,7 +129,8 @@ template std::map<std::int64_t, msg::LandingStatus> RecordingReader::Samples(
     std::map<std::int64_t, Timing>*) const;
 
 std::vector<StatusRow> RecordingReader::ComponentStatuses() const {
-  Statement s(*db_, "SELECT * FROM component_status ORDER BY publish_system_ns");
+  // Every column there is, by name: a recording of an older shipland may lack some.
+  Statement s(*db_, "SELECT * FROM " + ComponentStatusTable().name + " ORDER BY publish_system_ns");
   std::map<std::string, int> col;
   for (int i = 0; i < s.Columns(); ++i) col[s.ColumnName(i)] = i;
   auto text = [&](const char* name) {
@@ -209,22 +188,24 @@ std::vector<FaultRow> RecordingReader::FaultEvents() const {
   Statement has(*db_,
                 "SELECT name FROM sqlite_master WHERE type = 'table' AND name = 'fault_event'");
   if (!has.Step()) return out;
-  Statement s(*db_,
-              "SELECT publish_system_ns, idx, kind, target, topic, field, at_s, duration_s, "
-              "run_time_s, detail FROM fault_event ORDER BY rowid");
-  auto text = [&](int i) { return s.IsNull(i) ? std::string() : s.Text(i); };
+  const TableSchema& t = FaultEventTable();
+  Statement s(*db_, t.Select(" ORDER BY rowid"));
+  auto text = [&](const char* c) {
+    const int i = t.Index(c);
+    return s.IsNull(i) ? std::string() : s.Text(i);
+  };
   while (s.Step()) {
     FaultRow r;
-    r.publish_system_ns = s.Int(0);
-    r.index = s.Int(1);
-    r.kind = text(2);
-    r.target = text(3);
-    r.topic = text(4);
-    r.field = text(5);
-    r.at_s = s.Double(6);
-    r.duration_s = s.Double(7);
-    r.run_time_s = s.Double(8);
-    r.detail = text(9);
+    r.publish_system_ns = s.Int(t.Index("publish_system_ns"));
+    r.index = s.Int(t.Index("idx"));
+    r.kind = text("kind");
+    r.target = text("target");
+    r.topic = text("topic");
+    r.field = text("field");
+    r.at_s = s.Double(t.Index("at_s"));
+    r.duration_s = s.Double(t.Index("duration_s"));
+    r.run_time_s = s.Double(t.Index("run_time_s"));
+    r.detail = text("detail");
     out.push_back(std::move(r));
   }
   return out;

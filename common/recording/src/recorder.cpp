@@ -28,7 +28,9 @@
 #include "shipland/recording/database.hpp"
 #include "shipland/recording/reader.hpp"
 #include "shipland/recording/recording.hpp"
+#include "shipland/recording/schema.hpp"
 #include "shipland/sim/topology.hpp"
+#include "store.hpp"
 
 namespace shipland::recording {
 
@@ -37,71 +39,6 @@ extern const char* const kIdlText;
 namespace {
 
 namespace topics = shipland::dds::topics;
-
-// Text from the wire (a forged ComponentStatus) may not be UTF-8: replaced, never thrown on.
-constexpr auto kReplaceBadUtf8 = nlohmann::json::error_handler_t::replace;
-
-struct PendingRow {
-  int table = 0;
-  std::int64_t seq = 0, publish_system_ns = 0, publish_steady_ns = 0;
-  double sim_time_s = 0.0;
-  std::int64_t receive_system_ns = 0, receive_steady_ns = 0;
-  std::vector<double> values;
-  std::string refused_as;  // what every consumer refuses it for; empty: valid
-};
-
-// A sample the recorder did not store: from a second writer, a repeated or backward seq.
-struct PendingRefusal {
-  int table = 0;
-  std::int64_t seq = 0, receive_system_ns = 0;
-  dds::Refusal reason = dds::Refusal::kForeignWriter;
-  std::string detail;
-};
-
-struct PendingStatus {
-  msg::ComponentStatus status;
-  std::int64_t receive_system_ns = 0;
-};
-
-std::string InputsJson(const msg::ComponentStatus& s) {
-  nlohmann::json inputs = nlohmann::json::array();
-  for (const auto& in : s.inputs()) {
-    // This status period's histograms (buckets of dds/latency_histogram.hpp) and maxima.
-    inputs.push_back({{"topic", in.topic().to_string()},
-                      {"heard", in.heard()},
-                      {"received", in.received()},
-                      {"last_seq", in.last_seq()},
-                      {"deadline_missed", in.deadline_missed()},
-                      {"samples_lost", in.samples_lost()},
-                      {"liveliness_changes", in.liveliness_changes()},
-                      {"used", in.used()},
-                      {"latency_hist", in.latency_hist()},
-                      {"latency_max_us", in.latency_max_us()},
-                      {"latency_cross_host", in.latency_cross_host()},
-                      {"age_hist", in.age_hist()},
-                      {"age_max_us", in.age_max_us()},
-                      {"age_cross_host", in.age_cross_host()},
-                      {"refused", in.refused()},
-                      {"last_refusal", in.last_refusal().to_string()}});
-  }
-  return inputs.dump(-1, ' ', false, kReplaceBadUtf8);
-}
-
-std::string OutputsJson(const msg::ComponentStatus& s) {
-  nlohmann::json outputs = nlohmann::json::array();
-  for (const auto& o : s.outputs()) {
-    outputs.push_back({{"topic", o.topic().to_string()},
-                       {"published", o.published()},
-                       {"last_seq", o.last_seq()}});
-  }
-  return outputs.dump(-1, ' ', false, kReplaceBadUtf8);
-}
-
-std::string FiguresJson(const msg::ComponentStatus& s) {
-  nlohmann::json figures = nlohmann::json::object();
-  for (const auto& f : s.figures()) figures[f.name().to_string()] = f.value();
-  return figures.dump(-1, ' ', false, kReplaceBadUtf8);
-}
 
 std::string ReadText(const std::string& path) {
   std::ifstream in(path);
@@ -122,18 +59,11 @@ class Recorder {
     std::filesystem::remove(o.out, ec);
     db_ = std::make_unique<Database>(o.out, true);
     db_->Exec("PRAGMA journal_mode=WAL; PRAGMA synchronous=NORMAL;");
-    db_->Exec("CREATE TABLE meta(key TEXT PRIMARY KEY, value TEXT)");
-    db_->Exec(
-        "CREATE TABLE topics(topic TEXT PRIMARY KEY, table_name TEXT, type_name TEXT, idl TEXT)");
-    db_->Exec(
-        "CREATE TABLE component_status(receive_system_ns INTEGER, component TEXT, host TEXT, pid "
-        "INTEGER, state TEXT, publish_system_ns INTEGER, samples_published INTEGER, "
-        "offered_deadline_missed INTEGER, cpu_time_s REAL, inputs TEXT, scenario_digest TEXT, "
-        "figures TEXT, outputs TEXT)");
-    db_->Exec(
-        "CREATE TABLE refused(receive_system_ns INTEGER, table_name TEXT, seq INTEGER, reason "
-        "TEXT, detail TEXT)");
-    Statement meta(*db_, "INSERT INTO meta VALUES(?, ?)");
+    for (const TableSchema* t :
+         {&MetaTable(), &TopicsTable(), &ComponentStatusTable(), &RefusedTable()}) {
+      db_->Exec(t->Create());
+    }
+    Statement meta(*db_, MetaTable().Insert());
     const std::pair<std::string, std::string> rows[] = {
         {"scenario_file", o.scenario_file},
         {"scenario_yaml", ReadText(o.scenario_file)},
@@ -166,10 +96,7 @@ class Recorder {
     };
     status_reader_ = transport_->MakeReader<msg::ComponentStatusPubSubType>(
         topics::kComponentStatus, topics::kStatusReaderProfile, keep_status);
-    db_->Exec(
-        "CREATE TABLE fault_event(receive_system_ns INTEGER, publish_system_ns INTEGER, idx "
-        "INTEGER, kind TEXT, target TEXT, topic TEXT, field TEXT, at_s REAL, duration_s REAL, "
-        "run_time_s REAL, detail TEXT)");
+    db_->Exec(FaultEventTable().Create());
     auto keep_fault = [this](const dds::Received<msg::FaultEvent>& r) {
       std::lock_guard<std::mutex> lock(mutex_);
       fault_queue_.push_back(std::make_pair(r.sample, r.receive_system_ns));
@@ -295,20 +222,6 @@ class Recorder {
   }
 
  private:
-  struct Table {
-    std::string name, topic;
-    std::unique_ptr<Statement> insert;
-    std::int64_t count = 0;     // rows stored
-    std::int64_t max_seq = -1;  // the newest seq stored
-    std::vector<bool> seen;     // by seq, 0 ... the horizon's last step
-    std::int64_t distinct = 0;  // seqs stored at least once
-    std::array<std::uint32_t, dds::kRefusalReasons> refused{};  // not stored, by reason
-    std::uint32_t invalid = 0;  // stored, but refused by every consumer (refused_as)
-    std::string last_refusal;
-    // Seqs before the newest stored that are not in the recording.
-    std::int64_t Missing() const { return max_seq + 1 - distinct; }
-  };
-
   // Refuses what the recorder does not store (a second writer, a repeated or backward seq),
   // queued into table `refused` with its reason.
   template <typename Sample>
@@ -337,30 +250,19 @@ class Recorder {
 
   template <typename PubSubType, typename Sample = typename PubSubType::type>
   void Add(const Codec<Sample>& codec) {
-    std::string cols =
-        "seq INTEGER, sim_time_s REAL, publish_system_ns INTEGER, "
-        "publish_steady_ns INTEGER, receive_system_ns INTEGER, receive_steady_ns "
-        "INTEGER";
-    std::string marks = "?, ?, ?, ?, ?, ?";
-    for (const auto& f : codec.fields) {
-      cols += ", " + f.name + " REAL";
-      marks += ", ?";
-    }
-    cols += ", refused_as TEXT";
-    marks += ", ?";
-    db_->Exec("CREATE TABLE " + codec.table + "(" + cols + ")");
-    Statement t(*db_, "INSERT INTO topics VALUES(?, ?, ?, ?)");
+    const TableSchema schema = StepTable(codec);
+    db_->Exec(schema.Create());
+    Statement t(*db_, TopicsTable().Insert());
     t.Bind(1, codec.topic);
     t.Bind(2, codec.table);
     t.Bind(3, codec.type_name);
     t.Bind(4, std::string(kIdlText));
     t.Step();
     const int index = static_cast<int>(tables_.size());
-    Table table;
+    StoredTable table;
     table.name = codec.table;
     table.topic = codec.topic;
-    table.insert =
-        std::make_unique<Statement>(*db_, "INSERT INTO " + codec.table + " VALUES(" + marks + ")");
+    table.insert = std::make_unique<Statement>(*db_, schema.Insert());
     table.seen.assign(static_cast<std::size_t>(final_seq_ + 1), false);
     tables_.push_back(std::move(table));
     const Codec<Sample>* c = &codec;
@@ -410,91 +312,10 @@ class Recorder {
     }
     if (rows.empty() && statuses.empty() && faults.empty() && refusals.empty()) return 0;
     db_->Exec("BEGIN");
-    if (!refusals.empty()) {
-      Statement s(*db_, "INSERT INTO refused VALUES(?, ?, ?, ?, ?)");
-      for (const auto& r : refusals) {
-        Table& t = tables_[static_cast<std::size_t>(r.table)];
-        ++t.refused[static_cast<int>(r.reason)];
-        t.last_refusal = std::string(dds::ToString(r.reason)) + ": " + r.detail;
-        s.Bind(1, r.receive_system_ns);
-        s.Bind(2, t.name);
-        s.Bind(3, r.seq);
-        s.Bind(4, std::string(dds::ToString(r.reason)));
-        s.Bind(5, r.detail);
-        s.Step();
-        s.Reset();
-      }
-    }
-    if (!faults.empty()) {
-      Statement s(*db_, "INSERT INTO fault_event VALUES(?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
-      for (const auto& [f, received] : faults) {
-        s.Bind(1, received);
-        s.Bind(2, static_cast<std::int64_t>(f.publish_system_ns()));
-        s.Bind(3, static_cast<std::int64_t>(f.index()));
-        s.Bind(4, f.kind().to_string());
-        s.Bind(5, f.target().to_string());
-        s.Bind(6, f.topic().to_string());
-        s.Bind(7, f.field().to_string());
-        s.Bind(8, f.at_s());
-        s.Bind(9, f.duration_s());
-        s.Bind(10, f.run_time_s());
-        s.Bind(11, f.detail().to_string());
-        s.Step();
-        s.Reset();
-        spdlog::info("fault {}: {} {} at run time {:.3f} s: {}", f.index(), f.kind().to_string(),
-                     f.target().to_string() + f.topic().to_string(), f.run_time_s(),
-                     f.detail().to_string());
-      }
-    }
-    for (const auto& r : rows) {
-      Table& t = tables_[static_cast<std::size_t>(r.table)];
-      Statement& s = *t.insert;
-      s.Bind(1, r.seq);
-      s.Bind(2, r.sim_time_s);
-      s.Bind(3, r.publish_system_ns);
-      s.Bind(4, r.publish_steady_ns);
-      s.Bind(5, r.receive_system_ns);
-      s.Bind(6, r.receive_steady_ns);
-      for (std::size_t i = 0; i < r.values.size(); ++i)
-        s.Bind(static_cast<int>(7 + i), r.values[i]);
-      if (!r.refused_as.empty()) {  // else NULL
-        s.Bind(static_cast<int>(7 + r.values.size()), r.refused_as);
-        ++t.invalid;
-      }
-      s.Step();
-      s.Reset();
-      ++t.count;
-      t.max_seq = std::max(t.max_seq, r.seq);
-      // The step gate keeps seqs inside 0 ... the horizon.
-      if (r.seq >= 0 && r.seq < static_cast<std::int64_t>(t.seen.size()) &&
-          !t.seen[static_cast<std::size_t>(r.seq)]) {
-        t.seen[static_cast<std::size_t>(r.seq)] = true;
-        ++t.distinct;
-      }
-    }
-    if (!statuses.empty()) {
-      Statement s(*db_,
-                  "INSERT INTO component_status VALUES(?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
-      for (const auto& p : statuses) {
-        s.Bind(1, p.receive_system_ns);
-        s.Bind(2, p.status.component_name().to_string());
-        s.Bind(3, p.status.host().to_string());
-        s.Bind(4, static_cast<std::int64_t>(p.status.pid()));
-        s.Bind(5, dds::ComponentStateName(p.status.state()));
-        s.Bind(6, p.status.publish_system_ns());
-        s.Bind(7, static_cast<std::int64_t>(p.status.samples_published()));
-        s.Bind(8, static_cast<std::int64_t>(p.status.offered_deadline_missed()));
-        s.Bind(9, p.status.cpu_time_s());
-        s.Bind(10, InputsJson(p.status));
-        s.Bind(11, p.status.scenario_digest().to_string());
-        s.Bind(12, FiguresJson(p.status));
-        s.Bind(13, OutputsJson(p.status));
-        if (p.status.state() == msg::STOPPED)
-          stopped_.insert(p.status.component_name().to_string());
-        s.Step();
-        s.Reset();
-      }
-    }
+    StoreRefusals(*db_, tables_, refusals);
+    StoreFaults(*db_, faults);
+    StoreRows(tables_, rows);
+    StoreStatuses(*db_, statuses, stopped_);
     db_->Exec("COMMIT");
     return rows.size() + statuses.size() + faults.size();
   }
@@ -552,7 +373,7 @@ class Recorder {
   sim::TimingMode mode_;
   std::int64_t final_seq_;
   std::unique_ptr<Database> db_;
-  std::vector<Table> tables_;
+  std::vector<StoredTable> tables_;
   std::unique_ptr<dds::Transport> transport_;
   std::vector<std::shared_ptr<void>> readers_;
   std::unique_ptr<dds::SampleReader<msg::ComponentStatus>> status_reader_;

@@ -1,35 +1,19 @@
+// A component: its scenario, transport, inputs and outputs, the start-up wait, its
+// ComponentStatus (the loops are in loops.cpp, the process main in process_main.cpp).
 #include "shipland/components/component.hpp"
 
-#include <algorithm>
-#include <cmath>
-
 #include <spdlog/spdlog.h>
-#include <unistd.h>
 
-#include <CLI/CLI.hpp>
-#include <csignal>
-#include <cstdlib>
+#include <algorithm>
 
 #include "shipland/dds/clock.hpp"
-#include "shipland/dds/fastdds_log.hpp"
-#include "shipland/dds/teardown.hpp"
-#include "shipland/security/security.hpp"
 #include "shipland/sim/roles.hpp"
 
 namespace shipland::components {
 
 namespace {
 constexpr std::int64_t kSilentAfter_ns = 500'000'000;
-std::atomic<bool> g_stop{false};
-void OnSignal(int) {
-  g_stop.store(true);
-}
-
 }  // namespace
-
-bool Component::StopRequested() {
-  return g_stop.load();
-}
 
 Component::Component(std::string name, const Options& options, dds::LoopbackBus* loopback)
     : name_(std::move(name)),
@@ -100,7 +84,7 @@ bool Component::Start() {
   };
   const auto timeout = std::chrono::duration<double>(config_.timing.startup_timeout_s);
   while (!missing_writers().empty() || !missing_readers().empty()) {
-    if (g_stop.load()) return false;
+    if (StopRequested()) return false;
     if (std::chrono::steady_clock::now() - started_ > timeout) {
       const std::string where = fmt::format("within timing.startup_timeout_s = {} s on {}",
                                             config_.timing.startup_timeout_s, transport_->Name());
@@ -131,8 +115,9 @@ bool Component::WaitUntil(const std::function<bool()>& ready, const std::string&
   const auto timeout = std::chrono::duration<double>(config_.timing.startup_timeout_s);
   const auto begin = std::chrono::steady_clock::now();
   for (;;) {
-    if (signal_.WaitFor([&] { return g_stop.load() || ready(); }, std::chrono::milliseconds(100))) {
-      if (g_stop.load()) {
+    if (signal_.WaitFor([&] { return StopRequested() || ready(); },
+                        std::chrono::milliseconds(100))) {
+      if (StopRequested()) {
         spdlog::info("{}: asked to stop while waiting for {}", name_, what);
         return false;
       }
@@ -159,150 +144,6 @@ bool Component::WaitUntil(const std::function<bool()>& ready, const std::string&
                     config_.timing.startup_timeout_s, what);
     }
     return false;
-  }
-}
-
-bool Component::RunLockstep(const std::function<bool(std::int64_t)>& step) {
-  for (std::int64_t n = 0; n <= steps(); ++n) {
-    // Step n needs sample n - lag of every input (sim/topology.cpp).
-    // A sample refused for what it holds (NaN, outside the envelope) never comes again: in
-    // lockstep the run cannot go on, and says why at once instead of timing out.
-    auto refused = [this]() -> const InputBase* {
-      for (const auto& in : inputs_) {
-        const auto& r = in->counters().refused;
-        if (r[static_cast<int>(dds::Refusal::kNotFinite)].load() > 0 ||
-            r[static_cast<int>(dds::Refusal::kOutOfEnvelope)].load() > 0) {
-          return in.get();
-        }
-      }
-      return nullptr;
-    };
-    auto ready = [this, n, &refused] {
-      if (refused() != nullptr) return true;
-      for (const auto& in : inputs_) {
-        if (in->LatestSeq() < n - in->spec().lag) return false;
-      }
-      return true;
-    };
-    if (!WaitUntil(ready, "the inputs of step " + std::to_string(n))) return false;
-    if (const InputBase* in = refused()) {
-      spdlog::error(
-          "{}: step {}: a {} sample was refused ({}): a lockstep run cannot go on without it "
-          "(the loop diverged, or a component is misconfigured)",
-          name_, n, in->topic(), in->counters().LastRefusal());
-      return false;
-    }
-    if (!step(n)) return false;
-    last_step_ = n;
-  }
-  return true;
-}
-
-bool Component::RunLockstep(
-    sim::Role& role,
-    const std::function<bool(std::int64_t n, const sim::StepSamples& out)>& publish) {
-  return RunLockstep([&](std::int64_t n) {
-    sim::StepSamples in, out;
-    std::string why;
-    for (const auto& input : inputs_) {
-      if (!input->GatherForStep(n, in, &why)) {
-        spdlog::error("{}: {}", name_, why);
-        return false;
-      }
-    }
-    if (!role.Step(n, in, out)) {
-      spdlog::error("{}", role.NoOutput(n));
-      return false;
-    }
-    return publish(n, out);
-  });
-}
-
-bool Component::RunPaced(const std::function<bool(std::int64_t)>& step, bool paced,
-                         const std::function<bool(std::int64_t)>& skip) {
-  const std::int64_t period = std::llround(config_.scenario.sim.control_dt_s * 1e9);
-  const std::int64_t t0 = dds::SteadyNowNs();
-  // Every paced role reports its stalls, whether or not it had one.
-  auto report = [this, &skip](bool ok) {
-    if (skip) {
-      SetFigure("stalls", static_cast<double>(stalls_));
-      SetFigure("stalled_steps", static_cast<double>(stalled_steps_));
-    }
-    return ok;
-  };
-  for (std::int64_t n = 0; n <= steps() && !StopRequested(); ++n) {
-    if (paced) {
-      const std::int64_t due = t0 + n * period;
-      std::int64_t now = dds::SteadyNowNs();
-      while (now < due && !StopRequested()) {
-        dds::SleepUntilSteadyNs(due);
-        now = dds::SteadyNowNs();
-      }
-      if (StopRequested()) break;
-      // Late (also when the stall came during the sleep, as a SIGSTOP does).
-      if (skip && now - due > std::max<std::int64_t>(2 * period, 10'000'000)) {
-        // A stall: the step due now is where the vehicles are; the ones in between pass
-        // without being published.
-        const std::int64_t now_step = std::min<std::int64_t>((now - t0) / period, steps());
-        if (now_step > n) {
-          ++stalls_;
-          stalled_steps_ += now_step - n;
-          const double late_ms = static_cast<double>(now - due) * 1e-6;
-          spdlog::log(late_ms > 100.0 ? spdlog::level::warn : spdlog::level::debug,
-                      "{}: stalled for {:.1f} ms: {} step(s) integrated without publishing", name_,
-                      late_ms, now_step - n);
-          for (; n < now_step; ++n) {
-            if (!skip(n)) return report(false);
-          }
-        }
-      }
-    }
-    if (!step(n)) return report(false);
-    last_step_ = n;
-  }
-  return report(true);
-}
-
-int Component::End(bool ok, const std::string& failure) {
-  if (!ok) return 1;
-  Finish();
-  if (!failure.empty()) {
-    spdlog::error("{}", failure);
-    return 1;
-  }
-  spdlog::info("{}", EndText());
-  return 0;
-}
-
-std::string Component::EndText() const {
-  const double t = sim::StepTime(config_.scenario, std::max<std::int64_t>(last_step_, 0));
-  if (last_step_ >= steps()) return fmt::format("done at t = {} s", t);
-  return fmt::format("stopped at step {} (t = {} s) of {}", last_step_, t, steps());
-}
-
-bool Component::RunWoken(const std::function<Loop()>& step, std::chrono::nanoseconds tick) {
-  // Freshness means something once every input has been heard from; before, the startup
-  // timeout is what applies.
-  if (!WaitUntil([this] { return NeverHeard().empty(); }, "the first sample of every input")) {
-    return StopRequested();
-  }
-  auto backlog = [this] {
-    for (const auto& in : inputs_) {
-      if (in->spec().trigger && in->HasBacklog()) return true;
-    }
-    return false;
-  };
-  for (;;) {
-    signal_.WaitFor([&] { return g_stop.load() || backlog(); }, tick);
-    if (g_stop.load()) return true;
-    switch (step()) {
-      case Loop::kContinue:
-        break;
-      case Loop::kDone:
-        return true;
-      case Loop::kFailed:
-        return false;
-    }
   }
 }
 
@@ -419,90 +260,6 @@ void Component::Finish() {
   if (status_thread_.joinable()) status_thread_.join();
   PublishStatus(msg::STOPPED);
   status_->WaitForAcknowledgments(1.0);
-}
-
-int RunComponent(int argc, char** argv, const std::string& name,
-                 const std::function<int(Component&)>& body,
-                 const std::function<void(CLI::App&)>& add_options) {
-  dds::InstallLastResort(name);
-  const sim::topology::RoleSpec& role = sim::topology::Role(name);
-  CLI::App app{std::string(role.side) == "ship" ? std::string("Ship side: ") + role.summary
-                                                : std::string("Air side: ") + role.summary,
-               name};
-  Options o;
-  app.add_option("--config", o.config, "scenario file, e.g. configs/paper.yaml")->required();
-  app.add_option("--domain", o.domain, "DDS domain id")
-      ->capture_default_str()
-      ->check(CLI::Range(0, 232));
-  app.add_option("--log-level", o.log_level, "trace, debug, info, warn, error or off")
-      ->capture_default_str()
-      ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error", "off"}));
-  app.add_option("--mode", o.mode, "override the scenario's timing.mode")
-      ->check(CLI::IsMember({"lockstep", "realtime"}));
-  app.add_option("--qos", o.qos_file, "Fast DDS XML QoS profile file (default: the project's)");
-  app.add_flag("--with-recorder", o.with_recorder,
-               "a recorder reads every output: wait until it is subscribed before the first step");
-  app.add_option("--startup-timeout", o.startup_timeout_s,
-                 "seconds to wait for every peer before the first step (default: the scenario's "
-                 "timing.startup_timeout_s)")
-      ->check(CLI::Range(1.0e-9, 1.0e9));
-  app.add_option("--host-name", o.host_name,
-                 "the host named in ComponentStatus (default: this machine's host name)");
-  app.add_flag("!--clocks-unsynchronised", o.clocks_synchronised,
-               "this host's clock is not synchronised with the others': ComponentStatus says so "
-               "and the monitor marks cross-host latency as unusable");
-  app.add_option("--faults", o.faults_file,
-                 "a fault schedule (YAML with faults:) to apply beside the scenario's: this "
-                 "component applies the drop, delay and corrupt faults of the topics it writes")
-      ->check(CLI::ExistingFile);
-  app.add_option(
-      "--security", o.security_dir,
-      "DDS Security: a host's directory from `shipland security init` (or the init "
-      "directory); the component joins with its own identity and permissions, and "
-      "refuses to start (exit 2) when a file is missing, expired or not signed by its CA");
-  app.add_option("--security-mode", o.security_mode,
-                 "encrypt (default) or sign: which of the directory's governance documents applies")
-      ->check(CLI::IsMember({"encrypt", "sign"}));
-  if (add_options) add_options(app);
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    return app.exit(e) == 0 ? 0 : 2;
-  }
-  spdlog::set_level(spdlog::level::from_str(o.log_level));
-  spdlog::set_pattern("[%H:%M:%S.%e] [" + name + "] [%^%l%$] %v");
-  std::signal(SIGINT, OnSignal);
-  std::signal(SIGTERM, OnSignal);
-  dds::FastDdsLogGuard log_guard;
-  if (!o.security_dir.empty()) {
-    try {
-      security::Enable(o.security_dir, o.host_name.empty() ? "local" : o.host_name, name,
-                       security::ModeFromString(o.security_mode));
-    } catch (const security::SecurityError& e) {
-      spdlog::error("{}", e.what());
-      return 2;
-    }
-  }
-  try {
-    auto c = std::make_unique<Component>(name, o);
-    for (const auto& w : c->config().warnings) spdlog::debug("{}", w);
-    const int rc = body(*c);
-    // Its samples are out and acknowledged (Finish): a middleware that hangs in its teardown
-    // does not keep the process.
-    if (!dds::TearDownWithin(name, dds::kTeardownBoundS, [&c] { c.reset(); })) {
-      dds::ExitNow(rc);
-    }
-    return rc;
-  } catch (const config::ConfigError& e) {
-    spdlog::error("{}", e.what());
-    return 2;
-  } catch (const std::bad_alloc&) {
-    spdlog::error("out of memory");
-    return 1;
-  } catch (const std::exception& e) {
-    spdlog::error("{}", e.what());
-    return 1;
-  }
 }
 
 }  // namespace shipland::components

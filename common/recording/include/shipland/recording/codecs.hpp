@@ -16,6 +16,7 @@ struct Field {
   std::string name;
   std::function<double(const T&)> get;
   std::function<void(T&, double)> set;
+  bool real = true;  // a floating-point member (else an integer or a boolean, stored as a number)
 };
 
 template <typename T>
@@ -33,5 +34,28 @@ const Codec<msg::QuadrotorTruth>& QuadrotorTruthCodec();
 const Codec<msg::DisturbanceEstimate>& DisturbanceEstimateCodec();
 const Codec<msg::ControlCommand>& ControlCommandCodec();
 const Codec<msg::LandingStatus>& LandingStatusCodec();
+
+// The codec of a sample type, for templates over the types.
+inline const Codec<msg::VesselState>& CodecFor(const msg::VesselState*) {
+  return VesselStateCodec();
+}
+inline const Codec<msg::VesselTruth>& CodecFor(const msg::VesselTruth*) {
+  return VesselTruthCodec();
+}
+inline const Codec<msg::QuadrotorState>& CodecFor(const msg::QuadrotorState*) {
+  return QuadrotorStateCodec();
+}
+inline const Codec<msg::QuadrotorTruth>& CodecFor(const msg::QuadrotorTruth*) {
+  return QuadrotorTruthCodec();
+}
+inline const Codec<msg::DisturbanceEstimate>& CodecFor(const msg::DisturbanceEstimate*) {
+  return DisturbanceEstimateCodec();
+}
+inline const Codec<msg::ControlCommand>& CodecFor(const msg::ControlCommand*) {
+  return ControlCommandCodec();
+}
+inline const Codec<msg::LandingStatus>& CodecFor(const msg::LandingStatus*) {
+  return LandingStatusCodec();
+}
 
 }  // namespace shipland::recording

@@ -25,6 +25,10 @@
 
 namespace shipland::sim {
 
+// s, once its step settings (from which every role derives its times) are checked; throws
+// core::ParameterError (the core checks its own parameters).
+const Scenario& Checked(const Scenario& s);
+
 // Hover: U = [g, 0, 0, 0], what the plant holds before any command (realtime start).
 core::Vec4 HoverU(const Scenario& s);
 

@@ -19,112 +19,23 @@
 #include "ShiplandTypes.h"
 #include "shipland/config/scenario_config.hpp"
 #include "shipland/dds/ports.hpp"
+#include "shipland/recording/codecs.hpp"
 
 namespace shipland::components {
 
-// The fields a corrupt fault can set to NaN, by the recording's column names ("z2_m", "U_0").
+// The fields a corrupt fault can set to NaN, by the recording's column names ("z2_m", "U_0"):
+// the floating-point fields of the type's codec (recording/codecs.hpp), the one field list.
 template <typename Sample>
-const std::map<std::string, std::function<void(Sample&)>>& NaNFields();
-
-namespace detail {
-inline constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-template <typename Sample, typename Ref>
-void AddArrayNaN(std::map<std::string, std::function<void(Sample&)>>& m, const std::string& name,
-                 std::size_t n, Ref ref) {
-  for (std::size_t i = 0; i < n; ++i) {
-    m[name + "_" + std::to_string(i)] = [ref, i](Sample& s) { ref(s)[i] = kNaN; };
-  }
-}
-}  // namespace detail
-
-template <>
-inline const std::map<std::string, std::function<void(msg::VesselState&)>>& NaNFields() {
-  using T = msg::VesselState;
-  static const std::map<std::string, std::function<void(T&)>> m = {
-      {"x2_m", [](T& s) { s.x2_m(detail::kNaN); }},
-      {"y2_m", [](T& s) { s.y2_m(detail::kNaN); }},
-      {"z2_m", [](T& s) { s.z2_m(detail::kNaN); }},
-      {"psi2_rad", [](T& s) { s.psi2_rad(detail::kNaN); }},
-      {"u2_mps", [](T& s) { s.u2_mps(detail::kNaN); }},
-      {"v2_mps", [](T& s) { s.v2_mps(detail::kNaN); }},
-      {"w2_mps", [](T& s) { s.w2_mps(detail::kNaN); }},
-      {"r2_radps", [](T& s) { s.r2_radps(detail::kNaN); }},
-      {"heave_acc_mps2", [](T& s) { s.heave_acc_mps2(detail::kNaN); }},
-      {"yaw_acc_radps2", [](T& s) { s.yaw_acc_radps2(detail::kNaN); }}};
-  return m;
-}
-
-template <>
-inline const std::map<std::string, std::function<void(msg::QuadrotorState&)>>& NaNFields() {
-  using T = msg::QuadrotorState;
+const std::map<std::string, std::function<void(Sample&)>>& NaNFields() {
   static const auto m = [] {
-    std::map<std::string, std::function<void(T&)>> f;
-    detail::AddArrayNaN<T>(
-        f, "p_E_m", 3, [](T & s) -> auto& { return s.p_E_m(); });
-    detail::AddArrayNaN<T>(
-        f, "eta_rad", 3, [](T & s) -> auto& { return s.eta_rad(); });
-    detail::AddArrayNaN<T>(
-        f, "V_B_mps", 3, [](T & s) -> auto& { return s.V_B_mps(); });
-    detail::AddArrayNaN<T>(
-        f, "Omega_B_radps", 3, [](T & s) -> auto& { return s.Omega_B_radps(); });
+    std::map<std::string, std::function<void(Sample&)>> f;
+    for (const auto& field : recording::CodecFor(static_cast<const Sample*>(nullptr)).fields) {
+      if (!field.real) continue;
+      const auto set = field.set;
+      f[field.name] = [set](Sample& s) { set(s, std::numeric_limits<double>::quiet_NaN()); };
+    }
     return f;
   }();
-  return m;
-}
-
-template <>
-inline const std::map<std::string, std::function<void(msg::DisturbanceEstimate&)>>& NaNFields() {
-  using T = msg::DisturbanceEstimate;
-  static const auto m = [] {
-    std::map<std::string, std::function<void(T&)>> f;
-    detail::AddArrayNaN<T>(
-        f, "Dhat", 4, [](T & s) -> auto& { return s.Dhat(); });
-    detail::AddArrayNaN<T>(
-        f, "z", 4, [](T & s) -> auto& { return s.z(); });
-    return f;
-  }();
-  return m;
-}
-
-template <>
-inline const std::map<std::string, std::function<void(msg::ControlCommand&)>>& NaNFields() {
-  using T = msg::ControlCommand;
-  static const auto m = [] {
-    std::map<std::string, std::function<void(T&)>> f;
-    detail::AddArrayNaN<T>(
-        f, "U0", 4, [](T & s) -> auto& { return s.U0(); });
-    detail::AddArrayNaN<T>(
-        f, "U", 4, [](T & s) -> auto& { return s.U(); });
-    detail::AddArrayNaN<T>(
-        f, "M_B_Nm", 3, [](T & s) -> auto& { return s.M_B_Nm(); });
-    f["F_total_N"] = [](T& s) { s.F_total_N(detail::kNaN); };
-    return f;
-  }();
-  return m;
-}
-
-template <>
-inline const std::map<std::string, std::function<void(msg::LandingStatus&)>>& NaNFields() {
-  using T = msg::LandingStatus;
-  static const auto m = [] {
-    std::map<std::string, std::function<void(T&)>> f;
-    detail::AddArrayNaN<T>(
-        f, "e1", 4, [](T & s) -> auto& { return s.e1(); });
-    detail::AddArrayNaN<T>(
-        f, "e2", 4, [](T & s) -> auto& { return s.e2(); });
-    return f;
-  }();
-  return m;
-}
-
-template <>
-inline const std::map<std::string, std::function<void(msg::VesselTruth&)>>& NaNFields() {
-  static const std::map<std::string, std::function<void(msg::VesselTruth&)>> m;
-  return m;
-}
-template <>
-inline const std::map<std::string, std::function<void(msg::QuadrotorTruth&)>>& NaNFields() {
-  static const std::map<std::string, std::function<void(msg::QuadrotorTruth&)>> m;
   return m;
 }
 

@@ -1,0 +1,100 @@
+#include "shipland/recording/schema.hpp"
+
+#include <stdexcept>
+
+namespace shipland::recording {
+
+std::string TableSchema::Create() const {
+  std::string cols;
+  for (const auto& c : columns) cols += (cols.empty() ? "" : ", ") + c.name + " " + c.type;
+  return "CREATE TABLE " + name + "(" + cols + ")";
+}
+
+std::string TableSchema::Insert() const {
+  std::string marks;
+  for (std::size_t i = 0; i < columns.size(); ++i) marks += i == 0 ? "?" : ", ?";
+  return "INSERT INTO " + name + " VALUES(" + marks + ")";
+}
+
+std::string TableSchema::Select(const std::string& tail) const {
+  std::string cols;
+  for (const auto& c : columns) cols += (cols.empty() ? "" : ", ") + c.name;
+  return "SELECT " + cols + " FROM " + name + tail;
+}
+
+int TableSchema::Index(const std::string& column) const {
+  for (std::size_t i = 0; i < columns.size(); ++i) {
+    if (columns[i].name == column) return static_cast<int>(i);
+  }
+  throw std::logic_error("table " + name + " has no column " + column);
+}
+
+const TableSchema& MetaTable() {
+  static const TableSchema t{"meta", {{"key", "TEXT PRIMARY KEY"}, {"value", "TEXT"}}};
+  return t;
+}
+
+const TableSchema& TopicsTable() {
+  static const TableSchema t{"topics",
+                             {{"topic", "TEXT PRIMARY KEY"},
+                              {"table_name", "TEXT"},
+                              {"type_name", "TEXT"},
+                              {"idl", "TEXT"}}};
+  return t;
+}
+
+const TableSchema& ComponentStatusTable() {
+  static const TableSchema t{"component_status",
+                             {{"receive_system_ns", "INTEGER"},
+                              {"component", "TEXT"},
+                              {"host", "TEXT"},
+                              {"pid", "INTEGER"},
+                              {"state", "TEXT"},
+                              {"publish_system_ns", "INTEGER"},
+                              {"samples_published", "INTEGER"},
+                              {"offered_deadline_missed", "INTEGER"},
+                              {"cpu_time_s", "REAL"},
+                              {"inputs", "TEXT"},
+                              {"scenario_digest", "TEXT"},
+                              {"figures", "TEXT"},
+                              {"outputs", "TEXT"}}};
+  return t;
+}
+
+const TableSchema& RefusedTable() {
+  static const TableSchema t{"refused",
+                             {{"receive_system_ns", "INTEGER"},
+                              {"table_name", "TEXT"},
+                              {"seq", "INTEGER"},
+                              {"reason", "TEXT"},
+                              {"detail", "TEXT"}}};
+  return t;
+}
+
+const TableSchema& FaultEventTable() {
+  static const TableSchema t{"fault_event",
+                             {{"receive_system_ns", "INTEGER"},
+                              {"publish_system_ns", "INTEGER"},
+                              {"idx", "INTEGER"},
+                              {"kind", "TEXT"},
+                              {"target", "TEXT"},
+                              {"topic", "TEXT"},
+                              {"field", "TEXT"},
+                              {"at_s", "REAL"},
+                              {"duration_s", "REAL"},
+                              {"run_time_s", "REAL"},
+                              {"detail", "TEXT"}}};
+  return t;
+}
+
+const std::vector<Column>& StampColumns() {
+  static const std::vector<Column> c = {{"seq", "INTEGER"},
+                                        {"sim_time_s", "REAL"},
+                                        {"publish_system_ns", "INTEGER"},
+                                        {"publish_steady_ns", "INTEGER"},
+                                        {"receive_system_ns", "INTEGER"},
+                                        {"receive_steady_ns", "INTEGER"}};
+  return c;
+}
+
+}  // namespace shipland::recording

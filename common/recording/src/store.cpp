@@ -1,0 +1,149 @@
+#include "store.hpp"
+
+#include <spdlog/spdlog.h>
+
+#include <algorithm>
+
+#include "shipland/dds/conversions.hpp"
+#include "shipland/recording/schema.hpp"
+
+namespace shipland::recording {
+
+std::string InputsJson(const msg::ComponentStatus& s) {
+  nlohmann::json inputs = nlohmann::json::array();
+  for (const auto& in : s.inputs()) {
+    // This status period's histograms (buckets of dds/latency_histogram.hpp) and maxima.
+    inputs.push_back({{"topic", in.topic().to_string()},
+                      {"heard", in.heard()},
+                      {"received", in.received()},
+                      {"last_seq", in.last_seq()},
+                      {"deadline_missed", in.deadline_missed()},
+                      {"samples_lost", in.samples_lost()},
+                      {"liveliness_changes", in.liveliness_changes()},
+                      {"used", in.used()},
+                      {"latency_hist", in.latency_hist()},
+                      {"latency_max_us", in.latency_max_us()},
+                      {"latency_cross_host", in.latency_cross_host()},
+                      {"age_hist", in.age_hist()},
+                      {"age_max_us", in.age_max_us()},
+                      {"age_cross_host", in.age_cross_host()},
+                      {"refused", in.refused()},
+                      {"last_refusal", in.last_refusal().to_string()}});
+  }
+  return inputs.dump(-1, ' ', false, kReplaceBadUtf8);
+}
+
+std::string OutputsJson(const msg::ComponentStatus& s) {
+  nlohmann::json outputs = nlohmann::json::array();
+  for (const auto& o : s.outputs()) {
+    outputs.push_back({{"topic", o.topic().to_string()},
+                       {"published", o.published()},
+                       {"last_seq", o.last_seq()}});
+  }
+  return outputs.dump(-1, ' ', false, kReplaceBadUtf8);
+}
+
+std::string FiguresJson(const msg::ComponentStatus& s) {
+  nlohmann::json figures = nlohmann::json::object();
+  for (const auto& f : s.figures()) figures[f.name().to_string()] = f.value();
+  return figures.dump(-1, ' ', false, kReplaceBadUtf8);
+}
+
+void StoreRefusals(Database& db, std::vector<StoredTable>& tables,
+                   const std::vector<PendingRefusal>& refusals) {
+  if (!refusals.empty()) {
+    Statement s(db, RefusedTable().Insert());
+    for (const auto& r : refusals) {
+      StoredTable& t = tables[static_cast<std::size_t>(r.table)];
+      ++t.refused[static_cast<int>(r.reason)];
+      t.last_refusal = std::string(dds::ToString(r.reason)) + ": " + r.detail;
+      s.Bind(1, r.receive_system_ns);
+      s.Bind(2, t.name);
+      s.Bind(3, r.seq);
+      s.Bind(4, std::string(dds::ToString(r.reason)));
+      s.Bind(5, r.detail);
+      s.Step();
+      s.Reset();
+    }
+  }
+}
+
+void StoreFaults(Database& db,
+                 const std::vector<std::pair<msg::FaultEvent, std::int64_t>>& faults) {
+  if (!faults.empty()) {
+    Statement s(db, FaultEventTable().Insert());
+    for (const auto& [f, received] : faults) {
+      s.Bind(1, received);
+      s.Bind(2, static_cast<std::int64_t>(f.publish_system_ns()));
+      s.Bind(3, static_cast<std::int64_t>(f.index()));
+      s.Bind(4, f.kind().to_string());
+      s.Bind(5, f.target().to_string());
+      s.Bind(6, f.topic().to_string());
+      s.Bind(7, f.field().to_string());
+      s.Bind(8, f.at_s());
+      s.Bind(9, f.duration_s());
+      s.Bind(10, f.run_time_s());
+      s.Bind(11, f.detail().to_string());
+      s.Step();
+      s.Reset();
+      spdlog::info("fault {}: {} {} at run time {:.3f} s: {}", f.index(), f.kind().to_string(),
+                   f.target().to_string() + f.topic().to_string(), f.run_time_s(),
+                   f.detail().to_string());
+    }
+  }
+}
+
+void StoreRows(std::vector<StoredTable>& tables, const std::vector<PendingRow>& rows) {
+  for (const auto& r : rows) {
+    StoredTable& t = tables[static_cast<std::size_t>(r.table)];
+    Statement& s = *t.insert;
+    s.Bind(1, r.seq);
+    s.Bind(2, r.sim_time_s);
+    s.Bind(3, r.publish_system_ns);
+    s.Bind(4, r.publish_steady_ns);
+    s.Bind(5, r.receive_system_ns);
+    s.Bind(6, r.receive_steady_ns);
+    for (std::size_t i = 0; i < r.values.size(); ++i) s.Bind(static_cast<int>(7 + i), r.values[i]);
+    if (!r.refused_as.empty()) {  // else NULL
+      s.Bind(static_cast<int>(7 + r.values.size()), r.refused_as);
+      ++t.invalid;
+    }
+    s.Step();
+    s.Reset();
+    ++t.count;
+    t.max_seq = std::max(t.max_seq, r.seq);
+    // The step gate keeps seqs inside 0 ... the horizon.
+    if (r.seq >= 0 && r.seq < static_cast<std::int64_t>(t.seen.size()) &&
+        !t.seen[static_cast<std::size_t>(r.seq)]) {
+      t.seen[static_cast<std::size_t>(r.seq)] = true;
+      ++t.distinct;
+    }
+  }
+}
+
+void StoreStatuses(Database& db, const std::vector<PendingStatus>& statuses,
+                   std::set<std::string>& stopped) {
+  if (!statuses.empty()) {
+    Statement s(db, ComponentStatusTable().Insert());
+    for (const auto& p : statuses) {
+      s.Bind(1, p.receive_system_ns);
+      s.Bind(2, p.status.component_name().to_string());
+      s.Bind(3, p.status.host().to_string());
+      s.Bind(4, static_cast<std::int64_t>(p.status.pid()));
+      s.Bind(5, dds::ComponentStateName(p.status.state()));
+      s.Bind(6, p.status.publish_system_ns());
+      s.Bind(7, static_cast<std::int64_t>(p.status.samples_published()));
+      s.Bind(8, static_cast<std::int64_t>(p.status.offered_deadline_missed()));
+      s.Bind(9, p.status.cpu_time_s());
+      s.Bind(10, InputsJson(p.status));
+      s.Bind(11, p.status.scenario_digest().to_string());
+      s.Bind(12, FiguresJson(p.status));
+      s.Bind(13, OutputsJson(p.status));
+      if (p.status.state() == msg::STOPPED) stopped.insert(p.status.component_name().to_string());
+      s.Step();
+      s.Reset();
+    }
+  }
+}
+
+}  // namespace shipland::recording

@@ -1,0 +1,75 @@
+// What the recorder stores and how: the rows waiting for the next transaction, each per-step
+// table's counts, and the inserts of every table (recording/schema.hpp). The recorder listens
+// (recorder.cpp); this writes.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <memory>
+#include <set>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "ShiplandTypes.h"
+#include "shipland/dds/validation.hpp"
+#include "shipland/recording/database.hpp"
+
+namespace shipland::recording {
+
+// Text from the wire (a forged ComponentStatus) may not be UTF-8: replaced, never thrown on.
+inline constexpr auto kReplaceBadUtf8 = nlohmann::json::error_handler_t::replace;
+
+struct PendingRow {
+  int table = 0;
+  std::int64_t seq = 0, publish_system_ns = 0, publish_steady_ns = 0;
+  double sim_time_s = 0.0;
+  std::int64_t receive_system_ns = 0, receive_steady_ns = 0;
+  std::vector<double> values;
+  std::string refused_as;  // what every consumer refuses it for; empty: valid
+};
+
+// A sample the recorder did not store: from a second writer, a repeated or backward seq.
+struct PendingRefusal {
+  int table = 0;
+  std::int64_t seq = 0, receive_system_ns = 0;
+  dds::Refusal reason = dds::Refusal::kForeignWriter;
+  std::string detail;
+};
+
+struct PendingStatus {
+  msg::ComponentStatus status;
+  std::int64_t receive_system_ns = 0;
+};
+
+// A ComponentStatus's inputs, outputs and figures as the JSON texts of its row.
+std::string InputsJson(const msg::ComponentStatus& s);
+std::string OutputsJson(const msg::ComponentStatus& s);
+std::string FiguresJson(const msg::ComponentStatus& s);
+
+struct StoredTable {
+  std::string name, topic;
+  std::unique_ptr<Statement> insert;
+  std::int64_t count = 0;     // rows stored
+  std::int64_t max_seq = -1;  // the newest seq stored
+  std::vector<bool> seen;     // by seq, 0 ... the horizon's last step
+  std::int64_t distinct = 0;  // seqs stored at least once
+  std::array<std::uint32_t, dds::kRefusalReasons> refused{};  // not stored, by reason
+  std::uint32_t invalid = 0;  // stored, but refused by every consumer (refused_as)
+  std::string last_refusal;
+  // Seqs before the newest stored that are not in the recording.
+  std::int64_t Missing() const { return max_seq + 1 - distinct; }
+};
+
+// Each in one statement of the open transaction.
+void StoreRefusals(Database& db, std::vector<StoredTable>& tables,
+                   const std::vector<PendingRefusal>& refusals);
+void StoreFaults(Database& db, const std::vector<std::pair<msg::FaultEvent, std::int64_t>>& faults);
+void StoreRows(std::vector<StoredTable>& tables, const std::vector<PendingRow>& rows);
+// stopped receives the components whose STOPPED status is stored.
+void StoreStatuses(Database& db, const std::vector<PendingStatus>& statuses,
+                   std::set<std::string>& stopped);
+
+}  // namespace shipland::recording

@@ -1,0 +1,209 @@
+// landing_controller: the controller role (sim/roles.hpp), the law inside the failsafe ladder.
+#include <algorithm>
+#include <cmath>
+
+#include "shipland/core/checks.hpp"
+#include "shipland/sim/roles.hpp"
+
+namespace shipland::sim {
+
+// --- landing_controller ----------------------------------------------------------------------
+
+namespace {
+core::ControllerParams HoldParams(const Scenario& s) {
+  core::RequirePositive("failsafe.hold_gain_per_s", s.failsafe.hold_gain_per_s);
+  core::ControllerParams p = s.controller;
+  p.k1[0] = s.failsafe.hold_gain_per_s;
+  p.k2[0] = std::max(p.k2[0], 2.0 * s.failsafe.hold_gain_per_s);
+  return p;
+}
+}  // namespace
+
+ControllerRole::ControllerRole(const Scenario& s)
+    : s_(Checked(s)),
+      controller_(s.controller),
+      hold_controller_(HoldParams(s)),
+      ladder_(s.failsafe, s.sim.control_dt_s),
+      deck_(s.failsafe) {}
+
+void ControllerRole::CountTime(double now_s) {
+  if (last_step_now_s_ >= 0 && now_s > last_step_now_s_) {
+    stats_.time_in_mode_s[static_cast<int>(ladder_.mode())] += now_s - last_step_now_s_;
+  }
+  if (now_s > last_step_now_s_) last_step_now_s_ = now_s;
+}
+
+std::optional<ModeTransition> ControllerRole::Watch(double now_s,
+                                                    const FlightModeLadder::Views& views) {
+  CountTime(now_s);
+  std::optional<ModeTransition> t = ladder_.Update(now_s, views);
+  if (t && t->from == FlightMode::kTracking) degraded_since_s_ = now_s;
+  Count(t, nullptr);
+  return t;
+}
+
+void ControllerRole::Reset() {
+  ladder_ = FlightModeLadder(s_.failsafe, s_.sim.control_dt_s);
+  deck_ = DeckBound(s_.failsafe);
+  last_good_Dhat_ = core::Vec4::Zero();
+  degraded_since_s_ = 0.0;
+  stats_ = Stats{};
+  last_step_now_s_ = -1.0;
+  last_transition_.reset();
+}
+
+bool ControllerRole::Step(std::int64_t k, const StepSamples& in, StepSamples& out) {
+  Inputs step;
+  step.now_s = StepTime(s_, k);
+  step.views = FreshViews(k);
+  step.q = &*in.quadrotor;
+  step.vessel = &in.vessel->kinematics;
+  step.vessel_new = true;
+  step.Dhat = &in.estimate->Dhat;
+  out.command = Step(step, &last_transition_);
+  return true;
+}
+
+FlightModeLadder::Views ControllerRole::Judge(const FlightModeLadder::Views& raw) {
+  return ladder_.Judge(raw, s_.ControlSteps());
+}
+
+bool ControllerRole::AnswersWithoutEstimate(const FlightModeLadder::Views& judged) const {
+  return judged.estimate.age_s > ladder_.estimate_health().max_age_s() ||
+         ladder_.mode() != FlightMode::kTracking;
+}
+
+void ControllerRole::Count(const std::optional<ModeTransition>& t, const QuadrotorSample* q) {
+  if (!t) return;
+  ++stats_.transitions;
+  if (t->diverged && q != nullptr && stats_.diverged_at_step < 0) {
+    stats_.diverged_at_step = q->k;
+    stats_.diverged_why = t->cause;
+  }
+}
+
+std::vector<std::pair<std::string, double>> ControllerRole::Figures() const {
+  std::vector<std::pair<std::string, double>> f;
+  f.emplace_back("mode_transitions", static_cast<double>(stats_.transitions));
+  for (int m = 1; m < 4; ++m) {
+    f.emplace_back(std::string("time_in_") + ToString(static_cast<FlightMode>(m)) + "_s",
+                   stats_.time_in_mode_s[m]);
+  }
+  if (stats_.commands_not_finite > 0) {
+    f.emplace_back("commands_not_finite", static_cast<double>(stats_.commands_not_finite));
+  }
+  if (stats_.diverged_at_step >= 0) {
+    f.emplace_back("diverged_at_step", static_cast<double>(stats_.diverged_at_step));
+  }
+  return f;
+}
+
+bool CommandSample::finite() const {
+  return control.U.allFinite() && control.U0.allFinite() && std::isfinite(input.F_total_N) &&
+         input.M_B_Nm.allFinite();
+}
+
+FlightModeLadder::Views ControllerRole::FreshViews(std::int64_t k) {
+  InputView v;
+  v.heard = true;
+  v.newest_seq = k;
+  return FlightModeLadder::Views{v, v, v};
+}
+
+CommandSample ControllerRole::Step(const Inputs& in, std::optional<ModeTransition>* transition) {
+  CountTime(in.now_s);
+  std::optional<ModeTransition> t = ladder_.Update(in.now_s, in.views);
+  if (t && t->from == FlightMode::kTracking) degraded_since_s_ = in.now_s;
+  if (in.vessel_new && ladder_.vessel_health().healthy()) deck_.Add(in.now_s, *in.vessel);
+  auto holding = [](FlightMode m) {
+    return m == FlightMode::kHoldClear || m == FlightMode::kAbort;
+  };
+  auto begin_hold = [&] { hold_floor_m_ = in.q->state.p_E_m[2]; };
+  if (t && holding(t->to) && !holding(t->from)) begin_hold();
+  auto run = [&](FlightMode mode) {
+    core::Vec4 Dhat;
+    if (mode == FlightMode::kTracking && in.Dhat != nullptr) {
+      Dhat = *in.Dhat;
+      last_good_Dhat_ = Dhat;
+    } else {
+      Dhat = last_good_Dhat_ * EstimateDecay(s_.failsafe, in.now_s - degraded_since_s_);
+    }
+    if (!holding(mode)) return StepInMode(mode, *in.q, *in.vessel, Dhat);
+    // Clear of the deck bound, and never lower than where the hold began.
+    const core::VesselKinematics deck = deck_.known() ? deck_.HeldDeck(in.now_s) : *in.vessel;
+    const double above =
+        mode == FlightMode::kAbort ? s_.failsafe.abort_height_m : s_.failsafe.hold_clearance_m;
+    return StepInMode(mode, *in.q, deck, Dhat, std::max(above, hold_floor_m_ - deck.z2_m));
+  };
+  CommandSample c = run(ladder_.mode());
+  if (!c.outside_envelope.empty()) {
+    if (auto d = ladder_.Diverged(in.now_s, c.outside_envelope)) {
+      if (d->from == FlightMode::kTracking) degraded_since_s_ = in.now_s;
+      if (!holding(d->from)) begin_hold();
+      t = d;
+      const std::string why = c.outside_envelope;
+      c = run(FlightMode::kAbort);
+      c.outside_envelope = why;
+    }
+  }
+  Count(t, in.q);
+  if (!c.finite()) ++stats_.commands_not_finite;
+  if (transition != nullptr) *transition = t;
+  return c;
+}
+
+CommandSample ControllerRole::Step(std::int64_t k, const core::RelativeState& rel,
+                                   const core::QuadrotorState& x1, const core::Vec4& Dhat) const {
+  CommandSample c;
+  c.k = k;
+  c.t_s = StepTime(s_, k);
+  c.control = controller_.Compute(rel, Dhat, s_.reference);  // (16)-(27), (10)
+  c.input = core::ThrustTorqueFromInput(s_.quadrotor, x1.eta_rad, c.control.U);
+  c.e1 = rel.e1;
+  c.e2 = rel.e2;
+  c.within_touchdown_band = std::abs(rel.e1[0]) < kTouchdownBand_m;
+  c.outside_envelope = OutsideEnvelope(s_.failsafe.relative, rel);
+  return c;
+}
+
+CommandSample ControllerRole::Step(const QuadrotorSample& q, const core::VesselKinematics& v,
+                                   const core::Vec4& Dhat) const {
+  return Step(q.k, core::ComputeRelative(s_.quadrotor, q.state, v), q.state, Dhat);
+}
+
+CommandSample ControllerRole::StepInMode(FlightMode mode, const QuadrotorSample& q,
+                                         const core::VesselKinematics& v, const core::Vec4& Dhat,
+                                         std::optional<double> height_m) const {
+  if (mode == FlightMode::kTracking || mode == FlightMode::kNoEstimate) {
+    CommandSample c = Step(q, v, Dhat);
+    c.mode = mode;
+    return c;
+  }
+  const core::RelativeState rel = core::ComputeRelative(s_.quadrotor, q.state, v);
+  core::Reference ref;
+  ref.e1d[0] = height_m ? *height_m
+                        : (mode == FlightMode::kAbort ? s_.failsafe.abort_height_m
+                                                      : s_.failsafe.hold_clearance_m);
+  CommandSample c;
+  c.k = q.k;
+  c.t_s = StepTime(s_, q.k);
+  c.control = hold_controller_.Compute(rel, Dhat, ref);
+  c.input = core::ThrustTorqueFromInput(s_.quadrotor, q.state.eta_rad, c.control.U);
+  c.e1 = rel.e1;
+  c.e2 = rel.e2;
+  c.mode = mode;
+  c.outside_envelope = OutsideEnvelope(s_.failsafe.relative, rel);
+  return c;
+}
+
+core::Vec4 TrueLumpedDisturbance(const Scenario& s, const core::Vec3& eta1_rad,
+                                 const core::QuadrotorDisturbanceTerms& quad_truth,
+                                 const core::VesselDisturbanceTerms& vessel_truth,
+                                 const core::ControlOutput& control, core::Vec4* d_out) {
+  const core::Vec4 d =
+      core::ModelDisturbance(s.quadrotor, s.vessel, eta1_rad, quad_truth, vessel_truth);  // (8)
+  if (d_out != nullptr) *d_out = d;
+  return control.U - control.U0 + d;  // (12)
+}
+
+}  // namespace shipland::sim

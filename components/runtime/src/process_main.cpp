@@ -1,0 +1,121 @@
+// The whole main of a component process: command line, logging, signals, credentials, the
+// binding, and the bounded teardown.
+#include "shipland/components/component.hpp"
+
+#include <spdlog/spdlog.h>
+
+#include <CLI/CLI.hpp>
+#include <atomic>
+#include <csignal>
+
+#include "shipland/dds/fastdds_log.hpp"
+#include "shipland/dds/teardown.hpp"
+#include "shipland/security/security.hpp"
+
+namespace shipland::components {
+
+namespace {
+std::atomic<bool> g_stop{false};
+void OnSignal(int) {
+  g_stop.store(true);
+}
+}  // namespace
+
+bool Component::StopRequested() {
+  return g_stop.load();
+}
+
+namespace {
+
+// The options every component has.
+void AddOptions(CLI::App& app, Options& o) {
+  app.add_option("--config", o.config, "scenario file, e.g. configs/paper.yaml")->required();
+  app.add_option("--domain", o.domain, "DDS domain id")
+      ->capture_default_str()
+      ->check(CLI::Range(0, 232));
+  app.add_option("--log-level", o.log_level, "trace, debug, info, warn, error or off")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error", "off"}));
+  app.add_option("--mode", o.mode, "override the scenario's timing.mode")
+      ->check(CLI::IsMember({"lockstep", "realtime"}));
+  app.add_option("--qos", o.qos_file, "Fast DDS XML QoS profile file (default: the project's)");
+  app.add_flag("--with-recorder", o.with_recorder,
+               "a recorder reads every output: wait until it is subscribed before the first step");
+  app.add_option("--startup-timeout", o.startup_timeout_s,
+                 "seconds to wait for every peer before the first step (default: the scenario's "
+                 "timing.startup_timeout_s)")
+      ->check(CLI::Range(1.0e-9, 1.0e9));
+  app.add_option("--host-name", o.host_name,
+                 "the host named in ComponentStatus (default: this machine's host name)");
+  app.add_flag("!--clocks-unsynchronised", o.clocks_synchronised,
+               "this host's clock is not synchronised with the others': ComponentStatus says so "
+               "and the monitor marks cross-host latency as unusable");
+  app.add_option("--faults", o.faults_file,
+                 "a fault schedule (YAML with faults:) to apply beside the scenario's: this "
+                 "component applies the drop, delay and corrupt faults of the topics it writes")
+      ->check(CLI::ExistingFile);
+  app.add_option(
+      "--security", o.security_dir,
+      "DDS Security: a host's directory from `shipland security init` (or the init "
+      "directory); the component joins with its own identity and permissions, and "
+      "refuses to start (exit 2) when a file is missing, expired or not signed by its CA");
+  app.add_option("--security-mode", o.security_mode,
+                 "encrypt (default) or sign: which of the directory's governance documents applies")
+      ->check(CLI::IsMember({"encrypt", "sign"}));
+}
+
+}  // namespace
+
+int RunComponent(int argc, char** argv, const std::string& name,
+                 const std::function<int(Component&)>& body,
+                 const std::function<void(CLI::App&)>& add_options) {
+  dds::InstallLastResort(name);
+  const sim::topology::RoleSpec& role = sim::topology::Role(name);
+  CLI::App app{std::string(role.side) == "ship" ? std::string("Ship side: ") + role.summary
+                                                : std::string("Air side: ") + role.summary,
+               name};
+  Options o;
+  AddOptions(app, o);
+  if (add_options) add_options(app);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? 0 : 2;
+  }
+  spdlog::set_level(spdlog::level::from_str(o.log_level));
+  spdlog::set_pattern("[%H:%M:%S.%e] [" + name + "] [%^%l%$] %v");
+  std::signal(SIGINT, OnSignal);
+  std::signal(SIGTERM, OnSignal);
+  dds::FastDdsLogGuard log_guard;
+  if (!o.security_dir.empty()) {
+    try {
+      security::Enable(o.security_dir, o.host_name.empty() ? "local" : o.host_name, name,
+                       security::ModeFromString(o.security_mode));
+    } catch (const security::SecurityError& e) {
+      spdlog::error("{}", e.what());
+      return 2;
+    }
+  }
+  try {
+    auto c = std::make_unique<Component>(name, o);
+    for (const auto& w : c->config().warnings) spdlog::debug("{}", w);
+    const int rc = body(*c);
+    // Its samples are out and acknowledged (Finish): a middleware that hangs in its teardown
+    // does not keep the process.
+    if (!dds::TearDownWithin(name, dds::kTeardownBoundS, [&c] { c.reset(); })) {
+      dds::ExitNow(rc);
+    }
+    return rc;
+  } catch (const config::ConfigError& e) {
+    spdlog::error("{}", e.what());
+    return 2;
+  } catch (const std::bad_alloc&) {
+    spdlog::error("out of memory");
+    return 1;
+  } catch (const std::exception& e) {
+    spdlog::error("{}", e.what());
+    return 1;
+  }
+}
+
+}  // namespace shipland::components
