@@ -10,6 +10,7 @@ add_executable(shipland_unit_tests
   unit/test_controller.cpp
   unit/test_closed_loop.cpp
   unit/test_config.cpp
+  unit/test_ladder.cpp
   unit/test_deployment.cpp
   unit/test_replay.cpp
   unit/test_roles.cpp)
@@ -20,13 +21,20 @@ gtest_discover_tests(shipland_unit_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS 
 
 # The component runtime, the recorder and the monitor without processes (a loopback bus).
 add_executable(shipland_runtime_tests unit/test_runtime.cpp unit/test_realtime_bindings.cpp
-  unit/test_aggregator.cpp unit/test_failsafe.cpp
+  unit/test_aggregator.cpp unit/test_faults.cpp
   unit/test_recorder.cpp
-  unit/test_launch_plan.cpp)
+  unit/test_launch_plan.cpp unit/test_supervision.cpp unit/test_run_figures.cpp)
 target_link_libraries(shipland_runtime_tests PRIVATE shipland_component shipland_recording
                                                      shipland_monitor shipland_launch GTest::gtest_main)
 target_compile_definitions(shipland_runtime_tests PRIVATE ${SHIPLAND_TEST_DEFS})
 gtest_discover_tests(shipland_runtime_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit
+  ENVIRONMENT SKIP_DEFAULT_XML_FILE=1)
+
+# What every reader refuses, with the DDS glue and the scenario reader alone.
+add_executable(shipland_validation_tests unit/test_validation.cpp)
+target_link_libraries(shipland_validation_tests PRIVATE shipland_dds shipland_config GTest::gtest_main)
+target_compile_definitions(shipland_validation_tests PRIVATE ${SHIPLAND_TEST_DEFS})
+gtest_discover_tests(shipland_validation_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit
   ENVIRONMENT SKIP_DEFAULT_XML_FILE=1)
 
 # The core and the simulator compiled again with Eigen's runtime allocation guard, so that a

@@ -8,7 +8,7 @@ set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS
              ${PROJECT_SOURCE_DIR}/idl/ShiplandTypes.idl)
 
 add_library(shipland_recording src/codecs.cpp src/schema.cpp src/database.cpp src/store.cpp
-                               src/recorder.cpp src/export.cpp
+                               src/recorder.cpp src/export.cpp src/reader_coverage.cpp
                                src/vessel_replay.cpp src/reader.cpp src/fault_report.cpp
                                ${CMAKE_CURRENT_BINARY_DIR}/idl_text.cpp)
 target_include_directories(shipland_recording PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include

@@ -11,6 +11,7 @@
 #include <sstream>
 #include <thread>
 
+#include "../unit/text_fixture.hpp"
 #include "ShiplandTypesPubSubTypes.h"
 #include "shipland/components/bindings.hpp"
 #include "shipland/dds/conversions.hpp"
@@ -29,15 +30,8 @@ int TestDomain() {
 }
 
 std::string ShortPaper() {
-  std::ifstream in(std::string(SHIPLAND_SOURCE_DIR) + "/configs/paper.yaml");
-  std::stringstream text;
-  text << in.rdbuf();
-  std::string s = text.str();
-  s.replace(s.find("horizon_s: 60.0"), 15, "horizon_s: 0.5");
-  const auto path = std::filesystem::temp_directory_path() /
-                    ("shipland_exit_" + std::to_string(getpid()) + ".yaml");
-  std::ofstream(path) << s;
-  return path.string();
+  return shipland::testing::PaperWithHorizon("0.5",
+                                             "shipland_exit_" + std::to_string(getpid()) + ".yaml");
 }
 
 // Publishes samples of one topic as fast as it can until stopped.

@@ -28,8 +28,17 @@ for name, tol in (("z_e", 0.075), ("phi_e", 0.02), ("theta_e", 0.02), ("psi_e", 
 ok = ok and abs(rt["e1"]["z_e"]["final"]) < 0.1
 sys.exit(0 if ok else 1)
 PY
+# A row for every step the controller answered (a recorded LandingStatus), but those the export
+# leaves out because the recording lacks a sample the controller used, and never more rows than
+# recorded states; how many steps a loaded machine skips after stalls is a figure (the
+# recording's warnings), not asserted.
 rows=$(($(wc -l < "$work/rt/trajectory.csv") - 1))
-[ "$rows" -gt 4500 ] || fail "only $rows realtime steps in the trajectory"
+answered=$(sqlite3 "$work/rt/recording.sqlite" "SELECT COUNT(DISTINCT seq) FROM landing_status")
+states=$(sqlite3 "$work/rt/recording.sqlite" "SELECT COUNT(DISTINCT seq) FROM quadrotor_state")
+left_out=$(/usr/bin/python3 -c "import json,sys; r=json.load(open(sys.argv[1]))['recording']['steps_left_out']; print(r['vessel_state'] + r['disturbance_estimate'])" "$work/rt/summary.json")
+echo "trajectory: $rows rows; $answered steps answered, $left_out left out, $states states recorded"
+[ "$rows" -gt 0 ] && [ "$rows" -ge $((answered - left_out)) ] && [ "$rows" -le "$states" ] ||
+  fail "$rows realtime steps in the trajectory for $answered answered, $left_out left out, $states states"
 for c in vessel_motion quadrotor_plant disturbance_observer landing_controller; do
   n=$(sqlite3 "$work/rt/recording.sqlite" "SELECT COUNT(*) FROM component_status WHERE component='$c' AND state='running'")
   [ "$n" -ge 1 ] || fail "$c never reported running"

@@ -38,13 +38,7 @@ constexpr std::int64_t kMs = 1'000'000;
 
 // configs/paper.yaml in realtime with a 0.3 s horizon (300 steps of 1 ms).
 std::string ShortRealtimeScenario(const std::string& name) {
-  namespace t = shipland::testing;
-  std::string s = t::ReadText(std::string(SHIPLAND_SOURCE_DIR) + "/configs/paper.yaml");
-  s = t::Replaced(s, "horizon_s: 60.0", "horizon_s: 0.3");
-  s = t::Replaced(s, "mode: lockstep", "mode: realtime");
-  const auto path = std::filesystem::temp_directory_path() / name;
-  std::ofstream(path) << s;
-  return path.string();
+  return shipland::testing::PaperWithHorizon("0.3", name, "realtime");
 }
 
 // The log lines of the bindings, to wait for what a user reads.

@@ -22,6 +22,7 @@
 #include "shipland/recording/reader.hpp"
 #include "shipland/recording/recording.hpp"
 #include "shipland/sim/topology.hpp"
+#include "text_fixture.hpp"
 
 namespace sdds = shipland::dds;
 namespace msg = shipland::msg;
@@ -34,15 +35,7 @@ namespace {
 constexpr int kSteps = 50;  // horizon 0.05 s at 1 ms
 
 std::string Scenario(const std::string& name) {
-  std::ifstream in(std::string(SHIPLAND_SOURCE_DIR) + "/configs/paper.yaml");
-  std::stringstream text;
-  text << in.rdbuf();
-  std::string s = text.str();
-  const std::string key = "horizon_s: 60.0";
-  s.replace(s.find(key), key.size(), "horizon_s: 0.05");
-  const auto path = std::filesystem::temp_directory_path() / name;
-  std::ofstream(path) << s;
-  return path.string();
+  return shipland::testing::PaperWithHorizon("0.05", name);
 }
 
 template <typename Sample>

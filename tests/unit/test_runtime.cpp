@@ -18,6 +18,7 @@
 #include "shipland/recording/recording.hpp"
 #include "shipland/sim/simulator.hpp"
 #include "shipland/sim/topology.hpp"
+#include "text_fixture.hpp"
 
 namespace components = shipland::components;
 namespace config = shipland::config;
@@ -29,20 +30,7 @@ namespace topo = shipland::sim::topology;
 
 namespace {
 
-// configs/paper.yaml with another horizon, in the test's temporary directory.
-std::string PaperWithHorizon(const std::string& horizon, const std::string& name) {
-  std::ifstream in(std::string(SHIPLAND_SOURCE_DIR) + "/configs/paper.yaml");
-  std::stringstream text;
-  text << in.rdbuf();
-  std::string s = text.str();
-  const std::string key = "horizon_s: 60.0";
-  const auto at = s.find(key);
-  EXPECT_NE(at, std::string::npos);
-  s.replace(at, key.size(), "horizon_s: " + horizon);
-  const auto path = std::filesystem::temp_directory_path() / name;
-  std::ofstream(path) << s;
-  return path.string();
-}
+using shipland::testing::PaperWithHorizon;
 
 struct FourRun {
   std::vector<int> exit_codes;

@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
@@ -25,6 +26,18 @@ inline std::string Replaced(std::string text, const std::string& from, const std
   EXPECT_NE(pos, std::string::npos) << from;
   if (pos != std::string::npos) text.replace(pos, from.size(), to);
   return text;
+}
+
+// configs/paper.yaml with another horizon (seconds, as YAML writes them) and, where given,
+// another timing mode, written into the temporary directory as `name`; its path.
+inline std::string PaperWithHorizon(const std::string& horizon_s, const std::string& name,
+                                    const std::string& mode = "") {
+  std::string s = ReadText(std::string(SHIPLAND_SOURCE_DIR) + "/configs/paper.yaml");
+  s = Replaced(s, "horizon_s: 60.0", "horizon_s: " + horizon_s);
+  if (!mode.empty()) s = Replaced(s, "mode: lockstep", "mode: " + mode);
+  const auto path = std::filesystem::temp_directory_path() / name;
+  std::ofstream(path) << s;
+  return path.string();
 }
 
 // The ConfigError message of load(), which must throw one.

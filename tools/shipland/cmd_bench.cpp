@@ -25,6 +25,8 @@
 #include <thread>
 
 #include "ShiplandTypes.h"
+#include "bench_table.hpp"
+#include "bench_util.hpp"
 #include "commands.hpp"
 #include "shipland/dds/clock.hpp"
 #include "shipland/dds/fastdds_log.hpp"
@@ -32,6 +34,7 @@
 #include "shipland/dds/participant.hpp"
 #include "shipland/launch/process.hpp"
 #include "shipland/monitor/monitor.hpp"
+#include "shipland/monitor/run_figures.hpp"
 #include "shipland/recording/reader.hpp"
 #include "shipland/resources/resources.hpp"
 #include "shipland/sim/topology.hpp"
@@ -58,63 +61,6 @@ struct BenchOptions {
   std::string qos;
   std::string security_dir, security_mode;  // DDS Security for every process of the bench
 };
-
-std::vector<std::string> With(std::vector<std::string> argv, const std::vector<std::string>& more) {
-  argv.insert(argv.end(), more.begin(), more.end());
-  return argv;
-}
-
-// Runs a child to its end (or kills it after timeout_s); its exit status as waitpid gives it.
-int RunToEnd(ProcessSet& procs, const std::string& name, const std::vector<std::string>& argv,
-             const std::string& log, double timeout_s) {
-  Child& c = procs.Start(name, argv, log);
-  const auto by = Clock::now() + std::chrono::duration<double>(timeout_s);
-  while (!c.exited) {
-    procs.Poll();
-    if (c.exited) break;
-    if (Clock::now() > by) {
-      spdlog::error("{} still running after {:.0f} s: stopping it (see {})", name, timeout_s, log);
-      procs.Stop(c, std::chrono::milliseconds(3000));
-      return -1;
-    }
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
-  }
-  return c.status;
-}
-
-bool Succeeded(int status) {
-  return status >= 0 && WIFEXITED(status) && WEXITSTATUS(status) == 0;
-}
-
-std::string ReadFile(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-double Median(std::vector<double> v) {
-  if (v.empty()) return 0.0;
-  std::sort(v.begin(), v.end());
-  const std::size_t n = v.size();
-  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
-
-// The scenario with another horizon, written into the bench's directory (file paths in it made
-// absolute, as they were relative to the original).
-std::string ScenarioWithHorizon(const std::string& scenario, double horizon_s,
-                                const std::filesystem::path& dir) {
-  YAML::Node root = YAML::LoadFile(scenario);
-  root["simulation"]["horizon_s"] = horizon_s;
-  const auto base = std::filesystem::absolute(scenario).parent_path();
-  if (root["vessel"] && root["vessel"]["source"] && root["vessel"]["source"]["file"]) {
-    const std::filesystem::path f = root["vessel"]["source"]["file"].as<std::string>();
-    if (f.is_relative()) root["vessel"]["source"]["file"] = (base / f).string();
-  }
-  const auto path = dir / "scenario.yaml";
-  std::ofstream(path) << YAML::Dump(root) << "\n";
-  return path.string();
-}
 
 // (a) Ping-pong, rounds of shipland and bare interleaved so that both see the same machine.
 json BenchPingPong(const BenchOptions& o, int domain, const std::filesystem::path& dir,
@@ -224,36 +170,15 @@ json BenchLockstep(const std::string& scenario, const std::filesystem::path& dir
           {"sim_over_distributed", sim_rate / loop_rate}};
 }
 
-// CPU use of one component over the status rows whose publish time lies in [from, to].
-std::optional<double> CpuPercent(const std::vector<std::pair<std::int64_t, double>>& rows,
-                                 std::int64_t from, std::int64_t to) {
-  const std::pair<std::int64_t, double>* first = nullptr;
-  const std::pair<std::int64_t, double>* last = nullptr;
+// The recording's statuses as the run's figures take them (monitor/run_figures.hpp).
+std::vector<monitor::RecordedStatus> Recorded(const std::vector<recording::StatusRow>& rows) {
+  std::vector<monitor::RecordedStatus> out;
   for (const auto& r : rows) {
-    if (r.first < from || r.first > to) continue;
-    if (first == nullptr) first = &r;
-    last = &r;
+    out.push_back({r.component, r.state == monitor::ToString(monitor::State::kRunning),
+                   r.publish_system_ns, r.cpu_time_s, r.offered_deadline_missed, r.inputs,
+                   r.figures});
   }
-  if (first == nullptr || first == last) return std::nullopt;
-  return 100.0 * (last->second - first->second) /
-         (static_cast<double>(last->first - first->first) / 1e9);
-}
-
-// The plant's state->command latency, from the figures of its final ComponentStatus.
-json EndToEnd(const std::vector<recording::StatusRow>& statuses) {
-  const recording::StatusRow* plant_final = nullptr;
-  for (const auto& s : statuses) {
-    if (s.component == sim::topology::kQuadrotorPlant && s.figures.count("state_to_command_p50_us"))
-      plant_final = &s;
-  }
-  if (plant_final == nullptr) {
-    throw std::runtime_error("the recording has no state->command latency of the plant");
-  }
-  const auto& fig = plant_final->figures;
-  return {{"commands", static_cast<std::int64_t>(fig.at("state_to_command_commands"))},
-          {"p50_us", fig.at("state_to_command_p50_us")},
-          {"p99_us", fig.at("state_to_command_p99_us")},
-          {"max_us", fig.at("state_to_command_max_us")}};
+  return out;
 }
 
 // (c) Realtime, with the monitor attached for the second half.
@@ -311,60 +236,10 @@ json BenchRealtime(const std::string& scenario, double horizon_s, int domain,
     throw std::runtime_error("the realtime launch failed: see " + (dir / "realtime.log").string());
   }
 
-  json out;
   const auto statuses =
-      recording::RecordingReader((run / "recording.sqlite").string()).ComponentStatuses();
-  out["end_to_end"] = EndToEnd(statuses);
-  struct Input {
-    dds::LatencyCounts counts{};
-    double max_us = 0;
-    std::uint64_t deadline_missed = 0, received = 0;
-  };
-  std::map<std::pair<std::string, std::string>, Input> inputs;              // (topic, consumer)
-  std::map<std::string, std::vector<std::pair<std::int64_t, double>>> cpu;  // while running
-  std::map<std::string, std::int64_t> offered;
-  for (const auto& s : statuses) {
-    const std::string& comp = s.component;
-    if (comp == sim::topology::kRecorder) continue;
-    if (s.state == "running") cpu[comp].emplace_back(s.publish_system_ns, s.cpu_time_s);
-    offered[comp] = std::max<std::int64_t>(offered[comp], s.offered_deadline_missed);
-    for (const auto& i : s.inputs) {
-      Input& in = inputs[{i["topic"].get<std::string>(), comp}];
-      const auto& h = i["latency_hist"];
-      for (int b = 0; b < dds::kLatencyBuckets && b < static_cast<int>(h.size()); ++b) {
-        in.counts[b] += h[b].get<std::uint32_t>();
-      }
-      in.max_us = std::max(in.max_us, i["latency_max_us"].get<double>());
-      in.deadline_missed = std::max(in.deadline_missed, i["deadline_missed"].get<std::uint64_t>());
-      in.received = std::max(in.received, i["received"].get<std::uint64_t>());
-    }
-  }
-  out["inputs"] = json::array();
-  std::uint64_t misses = 0;
-  for (const auto& [key, in] : inputs) {
-    misses += in.deadline_missed;
-    out["inputs"].push_back({{"topic", key.first},
-                             {"consumer", key.second},
-                             {"received", in.received},
-                             {"deadline_missed", in.deadline_missed},
-                             {"latency_p50_us", dds::LatencyQuantileUs(in.counts, 0.5, in.max_us)},
-                             {"latency_p99_us", dds::LatencyQuantileUs(in.counts, 0.99, in.max_us)},
-                             {"latency_max_us", in.max_us}});
-  }
-  out["deadline_missed_total"] = misses;
-  out["components"] = json::array();
-  for (const auto& [comp, rows] : cpu) {
-    if (rows.empty()) continue;
-    const std::int64_t second = 1000000000;
-    const auto before = CpuPercent(rows, rows.front().first + second, attach_ns);
-    const auto after = CpuPercent(rows, attach_ns + 2 * second, rows.back().first);
-    json c = {{"name", comp}, {"offered_deadline_missed", offered[comp]}};
-    c["cpu_percent_without_monitor"] = before ? json(*before) : json(nullptr);
-    c["cpu_percent_with_monitor"] = after ? json(*after) : json(nullptr);
-    c["monitor_overhead"] =
-        before && after && *before > 0 ? json(*after / *before - 1.0) : json(nullptr);
-    out["components"].push_back(c);
-  }
+      Recorded(recording::RecordingReader((run / "recording.sqlite").string()).ComponentStatuses());
+  json out = monitor::RunFigures(statuses, attach_ns);
+  out["end_to_end"] = monitor::EndToEnd(statuses);
   // What the monitor saw, as a check that it was attached.
   std::set<std::string> seen;
   std::ifstream mj((dir / "monitor.jsonl").string());
@@ -379,116 +254,6 @@ json BenchRealtime(const std::string& scenario, double horizon_s, int domain,
   out["monitor_saw_running"] = seen;
   out["horizon_s"] = horizon_s;
   return out;
-}
-
-std::string Verdict(double value, double target) {
-  if (value <= target) return "met";
-  return fmt::format("missed by {:.0f}%", 100.0 * (value / target - 1.0));
-}
-
-void PrintTable(const json& r) {
-  std::ostringstream o;
-  o << "\nshipland bench (" << r["scenario"].get<std::string>() << ")\n";
-  if (r.contains("pingpong")) {
-    const json& p = r["pingpong"];
-    o << fmt::format(
-        "one hop, QuadrotorState, {} (median of {} rounds):\n"
-        "  {:10s} p50 {:8.1f} us   p99 {:8.1f} us   max {:8.1f} us\n"
-        "  {:10s} p50 {:8.1f} us   p99 {:8.1f} us   max {:8.1f} us\n"
-        "  shipland / bare: p50 {:.2f}x, p99 {:.2f}x  (target <= 1.2x: {})\n",
-        p["transport"].get<std::string>(), p["rounds"].size() / (p.contains("secured") ? 3 : 2),
-        "shipland", p["shipland"]["p50_us"].get<double>(), p["shipland"]["p99_us"].get<double>(),
-        p["shipland"]["max_us"].get<double>(), "bare", p["bare"]["p50_us"].get<double>(),
-        p["bare"]["p99_us"].get<double>(), p["bare"]["max_us"].get<double>(),
-        p["ratio_p50"].get<double>(), p["ratio_p99"].get<double>(),
-        Verdict(p["ratio_p50"].get<double>(), 1.2));
-  }
-  if (r.contains("lockstep")) {
-    const json& l = r["lockstep"];
-    o << fmt::format(
-        "lockstep, {:.0f} steps: distributed loop {:.0f} steps/s (with start-up {:.0f}); "
-        "shipland sim {:.0f} steps/s; sim / distributed {:.0f}x\n",
-        l["steps"].get<double>(), l["distributed_steps_per_s"].get<double>(),
-        l["distributed_with_startup_steps_per_s"].get<double>(), l["sim_steps_per_s"].get<double>(),
-        l["sim_over_distributed"].get<double>());
-  }
-  if (r.contains("realtime")) {
-    const json& t = r["realtime"];
-    const json& e = t["end_to_end"];
-    o << fmt::format(
-        "realtime, {:.0f} s: QuadrotorState publish -> command at the plant over {} commands:\n"
-        "  p50 {:.1f} us (target < 100: {}), p99 {:.1f} us (target < 500: {}), max {:.1f} us\n",
-        t["horizon_s"].get<double>(), e["commands"].get<std::int64_t>(), e["p50_us"].get<double>(),
-        Verdict(e["p50_us"].get<double>(), 100.0), e["p99_us"].get<double>(),
-        Verdict(e["p99_us"].get<double>(), 500.0), e["max_us"].get<double>());
-    o << fmt::format("  {:30s} {:22s} {:>9s} {:>9s} {:>10s} {:>10s} {:>10s}\n", "TOPIC", "CONSUMER",
-                     "RECEIVED", "DEADLINE", "p50 us", "p99 us", "max us");
-    for (const auto& i : t["inputs"]) {
-      o << fmt::format("  {:30s} {:22s} {:>9} {:>9} {:>10.1f} {:>10.1f} {:>10.1f}\n",
-                       i["topic"].get<std::string>(), i["consumer"].get<std::string>(),
-                       i["received"].get<std::uint64_t>(),
-                       i["deadline_missed"].get<std::uint64_t>(), i["latency_p50_us"].get<double>(),
-                       i["latency_p99_us"].get<double>(), i["latency_max_us"].get<double>());
-    }
-    o << fmt::format("  deadline misses in all: {} (target 0)\n",
-                     t["deadline_missed_total"].get<std::uint64_t>());
-    o << fmt::format("  {:22s} {:>14s} {:>14s} {:>10s}   (target < +5%)\n", "CPU % of a core",
-                     "no monitor", "monitor", "change");
-    for (const auto& c : t["components"]) {
-      auto num = [](const json& v, const char* f) {
-        return v.is_null() ? std::string("-") : fmt::format(f, v.get<double>());
-      };
-      o << fmt::format("  {:22s} {:>14s} {:>14s} {:>10s}\n", c["name"].get<std::string>(),
-                       num(c["cpu_percent_without_monitor"], "{:.1f}"),
-                       num(c["cpu_percent_with_monitor"], "{:.1f}"),
-                       c["monitor_overhead"].is_null()
-                           ? std::string("-")
-                           : fmt::format("{:+.1f}%", 100.0 * c["monitor_overhead"].get<double>()));
-    }
-  }
-  if (r["security"] != "none") {
-    o << "DDS Security (" << r["security"].get<std::string>()
-      << "), secured against unsecured in this run:\n";
-    if (r.contains("pingpong") && r["pingpong"].contains("secured")) {
-      const json& p = r["pingpong"];
-      o << fmt::format(
-          "  one hop: p50 {:.1f} us against {:.1f} ({:.2f}x), p99 {:.1f} us against {:.1f} "
-          "({:.2f}x)  (target < 1.3x: {})\n",
-          p["secured"]["p50_us"].get<double>(), p["shipland"]["p50_us"].get<double>(),
-          p["secured_over_shipland_p50"].get<double>(), p["secured"]["p99_us"].get<double>(),
-          p["shipland"]["p99_us"].get<double>(), p["secured_over_shipland_p99"].get<double>(),
-          Verdict(p["secured_over_shipland_p50"].get<double>(), 1.3));
-    }
-    if (r.contains("lockstep_secured")) {
-      const double a = r["lockstep_secured"]["distributed_steps_per_s"].get<double>();
-      const double b = r["lockstep"]["distributed_steps_per_s"].get<double>();
-      o << fmt::format("  lockstep: {:.0f} steps/s against {:.0f} ({:.2f}x)\n", a, b, a / b);
-    }
-    if (r.contains("realtime_secured")) {
-      const json& a = r["realtime_secured"];
-      const json& b = r["realtime"];
-      o << fmt::format(
-          "  realtime QuadrotorState -> command: p50 {:.1f} us against {:.1f}, p99 {:.1f} us "
-          "against {:.1f}; deadline misses {} against {} (target: none the unsecured run has "
-          "not)\n",
-          a["end_to_end"]["p50_us"].get<double>(), b["end_to_end"]["p50_us"].get<double>(),
-          a["end_to_end"]["p99_us"].get<double>(), b["end_to_end"]["p99_us"].get<double>(),
-          a["deadline_missed_total"].get<std::uint64_t>(),
-          b["deadline_missed_total"].get<std::uint64_t>());
-      std::map<std::string, std::pair<json, json>> cpu;
-      for (const auto& c : b["components"]) cpu[c["name"]].first = c["cpu_percent_without_monitor"];
-      for (const auto& c : a["components"])
-        cpu[c["name"]].second = c["cpu_percent_without_monitor"];
-      for (const auto& [name, v] : cpu) {
-        auto num = [](const json& x) {
-          return x.is_null() ? std::string("-") : fmt::format("{:.1f}", x.get<double>());
-        };
-        o << fmt::format("  CPU % of a core, {:22s} {:>8s} secured, {:>8s} unsecured\n", name,
-                         num(v.second), num(v.first));
-      }
-    }
-  }
-  std::cout << o.str() << std::flush;
 }
 
 int RunBench(const BenchOptions& o) {
@@ -564,7 +329,7 @@ int RunBench(const BenchOptions& o) {
   }
   std::ofstream((dir / "bench.json").string())
       << result.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) << "\n";
-  PrintTable(result);
+  PrintBenchTable(result);
   spdlog::info("wrote {}", (dir / "bench.json").string());
   return 0;
 }

@@ -44,8 +44,10 @@ std::string Plan::Where(const std::string& component) const {
   return component + " on " + h + addr;
 }
 
-Plan MakePlan(const Request& r) {
-  Plan p;
+namespace {
+
+// The scenario (with the request's mode), the deployment and the fault schedule, read.
+void ReadInputs(const Request& r, Plan& p) {
   try {
     p.scenario = config::LoadScenarioFile(r.scenario);
     if (!r.mode.empty()) p.scenario.timing.mode = config::ParseTimingMode(r.mode);
@@ -70,6 +72,10 @@ Plan MakePlan(const Request& r) {
   p.steps = p.scenario.scenario.ControlSteps();
   p.horizon_s = static_cast<double>(p.steps) * p.scenario.scenario.sim.control_dt_s;
   p.deployed = !r.deploy.empty();
+}
+
+// This host: which it is, what it runs, what the others run, its addresses and the domain.
+void PlaceHost(const Request& r, Plan& p) {
   const config::Deployment& d = p.deployment;
   p.host = r.host;
   if (p.host.empty()) {
@@ -107,29 +113,42 @@ Plan MakePlan(const Request& r) {
         "or pass --domain",
         d.file));
   }
+}
+
+// DDS Security: this host's directory of credentials and the mode.
+void PlaceSecurity(const Request& r, Plan& p) {
+  const config::Deployment& d = p.deployment;
+  if (r.security_dir.empty() && !d.security) return;
+  const std::string dir = !r.security_dir.empty() ? r.security_dir : d.security->dir;
+  p.security_mode = !r.security_mode.empty() ? r.security_mode
+                    : d.security             ? d.security->mode
+                                             : "encrypt";
+  if (p.me().discovery.kind == config::DiscoveryConfig::Kind::kServer) {
+    throw PlanError(d.file +
+                    ": DDS Security with discovery.kind server is not supported: Debian's "
+                    "fast-discovery-server joins without credentials; use kind multicast");
+  }
+  try {
+    p.security_dir = security::HostDirectory(dir, p.host);
+  } catch (const security::SecurityError& e) {
+    throw PlanError(std::string("security: ") + e.what());
+  }
+}
+
+}  // namespace
+
+Plan MakePlan(const Request& r) {
+  Plan p;
+  ReadInputs(r, p);
+  PlaceHost(r, p);
   const std::filesystem::path out(r.out);
   const std::filesystem::path log_dir(p.me().log_dir);
   p.out = out.string();
   p.logs = (log_dir.is_absolute() ? log_dir : out / log_dir).string();
   p.recording = (out / "recording.sqlite").string();
   p.record_here = p.IsLocal(sim::topology::kRecorder);
+  PlaceSecurity(r, p);
   // A deployed host always writes its profiles, so that a monitor there joins with the same.
-  if (!r.security_dir.empty() || d.security) {
-    const std::string dir = !r.security_dir.empty() ? r.security_dir : d.security->dir;
-    p.security_mode = !r.security_mode.empty() ? r.security_mode
-                      : d.security             ? d.security->mode
-                                               : "encrypt";
-    if (p.me().discovery.kind == config::DiscoveryConfig::Kind::kServer) {
-      throw PlanError(d.file +
-                      ": DDS Security with discovery.kind server is not supported: Debian's "
-                      "fast-discovery-server joins without credentials; use kind multicast");
-    }
-    try {
-      p.security_dir = security::HostDirectory(dir, p.host);
-    } catch (const security::SecurityError& e) {
-      throw PlanError(std::string("security: ") + e.what());
-    }
-  }
   if (p.deployed || NeedsOwnProfiles(p.me())) {
     p.host_profiles = std::filesystem::absolute(out / ("fastdds_" + p.host + ".xml")).string();
   }

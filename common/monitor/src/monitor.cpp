@@ -1,4 +1,5 @@
 #include "shipland/monitor/monitor.hpp"
+#include "shipland/monitor/run_figures.hpp"
 
 #include <algorithm>
 #include <deque>
@@ -195,7 +196,10 @@ Snapshot StatusAggregator::Take(std::int64_t now, bool consume_new) {
     const double span_s =
         static_cast<double>(s.publish_system_ns() - oldest.publish_system_ns()) / 1e9;
     c.cpu_time_s = s.cpu_time_s();
-    if (span_s > 0) c.cpu_percent = 100.0 * (s.cpu_time_s() - oldest.cpu_time_s()) / span_s;
+    if (span_s > 0) {
+      c.cpu_percent = CpuPercent(oldest.cpu_time_s(), oldest.publish_system_ns(), s.cpu_time_s(),
+                                 s.publish_system_ns());
+    }
     c.scenario_digest = s.scenario_digest().to_string();
     for (const auto& f : s.figures()) c.figures[f.name().to_string()] = f.value();
     if (const auto imp = impl_->impostors.find(c.name); imp != impl_->impostors.end()) {

@@ -36,7 +36,7 @@ T ToField(double v) {
   Field<T> {                                                                         \
 #member, [](const T& m) { return static_cast<double>(m.member()); },               \
         [](T& m, double v) { m.member(ToField<std::decay_t<decltype(m.member())>>(v)); }, \
-        std::is_floating_point_v<std::decay_t<decltype(std::declval<T&>().member())>>      \
+        std::is_floating_point_v<std::decay_t<decltype(std::declval<T&>().member())>> \
   }
 
 template <typename T, typename Get, typename Ref>

@@ -15,35 +15,6 @@
 
 namespace shipland::recording {
 
-namespace {
-
-
-// The per-step tables the schema knows, whatever a file's `topics` says.
-const std::vector<std::string>& SchemaTables() {
-  static const std::vector<std::string> t = {
-      VesselStateCodec().table,    VesselTruthCodec().table,         QuadrotorStateCodec().table,
-      QuadrotorTruthCodec().table, DisturbanceEstimateCodec().table, ControlCommandCodec().table,
-      LandingStatusCodec().table};
-  return t;
-}
-
-// No run has a step beyond this (sim::kMaxControlSteps is far below): a larger seq in a file is
-// not a step, and arithmetic on it cannot overflow.
-constexpr std::int64_t kMaxSeq = std::int64_t{1} << 62;
-
-bool IsStepTable(const std::string& table) {
-  const auto& t = SchemaTables();
-  return std::find(t.begin(), t.end(), table) != t.end();
-}
-
-bool Known(const std::string& table) {
-  const auto& t = SchemaTables();
-  return table == "component_status" || table == "fault_event" || table == "refused" ||
-         std::find(t.begin(), t.end(), table) != t.end();
-}
-
-}  // namespace
-
 RecordingReader::RecordingReader(const std::string& path) : path_(path) {
   if (!std::filesystem::exists(path)) throw RecordingError(path + ": no such file");
   db_ = std::make_unique<Database>(path, false);
@@ -215,165 +186,10 @@ bool RecordingReader::Closed() const {
   return FindMeta("closed_system_ns").has_value();
 }
 
-namespace {
-
-bool HasTable(Database& db, const std::string& name) {
-  Statement has(db, "SELECT name FROM sqlite_master WHERE type = 'table' AND name = ?");
-  has.Bind(1, name);
-  return has.Step();
-}
-
-bool HasColumn(Database& db, const std::string& table, const std::string& column) {
-  Statement s(db, "SELECT 1 FROM pragma_table_info(?) WHERE name = ?");
-  s.Bind(1, table);
-  s.Bind(2, column);
-  return s.Step();
-}
-
-// The field names of a per-step table, by the codec of its type.
-std::vector<std::string> FieldNames(const std::string& table) {
-  auto names = [](const auto& codec) {
-    std::vector<std::string> out;
-    for (const auto& f : codec.fields) out.push_back(f.name);
-    return out;
-  };
-  if (table == VesselStateCodec().table) return names(VesselStateCodec());
-  if (table == VesselTruthCodec().table) return names(VesselTruthCodec());
-  if (table == QuadrotorStateCodec().table) return names(QuadrotorStateCodec());
-  if (table == QuadrotorTruthCodec().table) return names(QuadrotorTruthCodec());
-  if (table == DisturbanceEstimateCodec().table) return names(DisturbanceEstimateCodec());
-  if (table == ControlCommandCodec().table) return names(ControlCommandCodec());
-  return names(LandingStatusCodec());
-}
-
-// "VesselState" for "shipland::msg::VesselState" or "VesselState".
-std::string ShortType(const std::string& type_name) {
-  const auto at = type_name.rfind(':');
-  return at == std::string::npos ? type_name : type_name.substr(at + 1);
-}
-
-}  // namespace
-
-std::vector<TopicCoverage> RecordingReader::Coverage() const {
-  // The writers' latest OutputStatus per topic.
-  std::map<std::string, std::pair<std::int64_t, std::int64_t>> written;
-  for (const auto& st : ComponentStatuses()) {
-    for (const auto& o : st.outputs) {
-      written[o.value("topic", std::string())] = {o.value("published", std::int64_t{0}),
-                                                  o.value("last_seq", std::int64_t{-1})};
-    }
-  }
-  std::map<std::string, std::int64_t> refused;
-  if (HasTable(*db_, "refused")) {
-    Statement r(*db_, "SELECT table_name, COUNT(*) FROM refused GROUP BY table_name");
-    while (r.Step()) refused[r.Text(0)] = r.Int(1);
-  }
-  std::vector<TopicCoverage> out;
-  for (const auto& t : Topics()) {
-    if (!IsStepTable(t.table)) continue;
-    TopicCoverage c;
-    c.table = t.table;
-    c.topic = t.topic;
-    {
-      Statement n(*db_, "SELECT COUNT(*) FROM " + t.table);
-      n.Step();
-      c.stored = n.Int(0);
-    }
-    if (HasColumn(*db_, t.table, "refused_as")) {
-      Statement n(*db_, "SELECT COUNT(*) FROM " + t.table + " WHERE refused_as IS NOT NULL");
-      n.Step();
-      c.invalid = n.Int(0);
-    }
-    Statement seqs(*db_, "SELECT DISTINCT seq FROM " + t.table + " ORDER BY seq");
-    std::int64_t expect = 0;
-    while (seqs.Step()) {
-      const std::int64_t k = seqs.Int(0);
-      if (k < 0 || k > kMaxSeq) continue;  // not a step of any run
-      if (k > expect) {
-        c.missing += k - expect;
-        if (c.ranges.size() < 10) c.ranges.emplace_back(expect, k - 1);
-      }
-      ++c.distinct;
-      c.last_seq = k;
-      expect = k + 1;
-    }
-    const auto w = written.find(t.topic);
-    if (w != written.end()) {
-      c.published = std::clamp<std::int64_t>(w->second.first, 0, kMaxSeq);
-      c.writer_last_seq = std::clamp<std::int64_t>(w->second.second, -1, kMaxSeq);
-    }
-    const auto r = refused.find(t.table);
-    if (r != refused.end()) c.refused = r->second;
-    out.push_back(std::move(c));
-  }
-  return out;
-}
-
-std::vector<NonFinite> RecordingReader::NonFiniteSamples() const {
-  // The fields each topic's corrupt faults set to NaN.
-  std::map<std::string, std::set<std::string>> corrupted;
-  for (const auto& f : FaultEvents()) {
-    if (f.Kind() == config::FaultSpec::Kind::kCorrupt) corrupted[f.topic].insert(f.field);
-  }
-  std::vector<NonFinite> out;
-  for (const auto& t : Topics()) {
-    if (!IsStepTable(t.table)) continue;
-    const std::vector<std::string> fields = FieldNames(t.table);
-    const bool marked = HasColumn(*db_, t.table, "refused_as");
-    std::string cols = "seq, sim_time_s";
-    for (const auto& f : fields) cols += ", " + f;
-    cols += marked ? ", refused_as" : ", NULL";
-    Statement s(*db_, "SELECT " + cols + " FROM " + t.table + " ORDER BY seq, rowid");
-    const int mark_col = static_cast<int>(2 + fields.size());
-    // A fault names its topic by the DDS name (the schedule's file by the type's).
-    std::set<std::string> faulted_fields;
-    for (const auto& name : {t.topic, ShortType(t.type_name)}) {
-      if (const auto it = corrupted.find(name); it != corrupted.end()) {
-        faulted_fields.insert(it->second.begin(), it->second.end());
-      }
-    }
-    const std::set<std::string>* faulted = faulted_fields.empty() ? nullptr : &faulted_fields;
-    NonFinite nf;
-    nf.table = t.table;
-    nf.topic = t.topic;
-    while (s.Step()) {
-      std::string bad;
-      bool explained = true;
-      for (std::size_t i = 0; i < fields.size(); ++i) {
-        const int col = static_cast<int>(2 + i);
-        // SQLite keeps a NaN as NULL.
-        if (!s.IsNull(col) && std::isfinite(s.Double(col))) continue;
-        bad += (bad.empty() ? "" : ", ") + fields[i];
-        if (faulted == nullptr || faulted->count(fields[i]) == 0) explained = false;
-      }
-      // Finite but refused by every consumer for what it holds (outside the envelope).
-      if (bad.empty() && !s.IsNull(mark_col)) {
-        const std::string why = s.Text(mark_col);
-        if (why.rfind(dds::ToString(dds::Refusal::kOutOfEnvelope), 0) == 0 ||
-            why.rfind(dds::ToString(dds::Refusal::kNotFinite), 0) == 0) {
-          bad = why;
-          explained = false;
-        }
-      }
-      if (bad.empty()) continue;
-      ++nf.samples;
-      if (explained) {
-        ++nf.injected;
-      } else if (nf.first_seq < 0) {
-        nf.first_seq = s.Int(0);
-        nf.first_t_s = s.Double(1);
-        nf.first_fields = bad;
-      }
-    }
-    if (nf.samples > 0) out.push_back(std::move(nf));
-  }
-  return out;
-}
-
 std::vector<std::string> RecordingReader::ExportableTables() const {
   std::vector<std::string> out;
   for (const auto& t : Topics()) {
-    if (Known(t.table)) out.push_back(t.table);
+    if (IsKnownTable(t.table)) out.push_back(t.table);
   }
   out.emplace_back("component_status");
   if (HasTable(*db_, "refused")) out.emplace_back("refused");
@@ -382,7 +198,7 @@ std::vector<std::string> RecordingReader::ExportableTables() const {
 }
 
 void RecordingReader::WriteTableCsv(const std::string& table, const std::string& path) const {
-  if (!Known(table)) {
+  if (!IsKnownTable(table)) {
     throw RecordingError(path_ + ": '" + table + "' is not a table of the recording schema");
   }
   std::ofstream out(path);

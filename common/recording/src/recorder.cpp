@@ -40,13 +40,6 @@ namespace {
 
 namespace topics = shipland::dds::topics;
 
-std::string ReadText(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
 class Recorder {
  public:
   Recorder(const RecorderOptions& o)
@@ -63,21 +56,13 @@ class Recorder {
          {&MetaTable(), &TopicsTable(), &ComponentStatusTable(), &RefusedTable()}) {
       db_->Exec(t->Create());
     }
-    Statement meta(*db_, MetaTable().Insert());
-    const std::pair<std::string, std::string> rows[] = {
-        {"scenario_file", o.scenario_file},
-        {"scenario_yaml", ReadText(o.scenario_file)},
-        {"mode", sim::ToString(mode_)},
-        {"domain", std::to_string(o.domain)},
-        {"shipland_version", SHIPLAND_VERSION_STRING},
-        {"started_system_ns", std::to_string(dds::SystemNowNs())},
-        {"final_seq", std::to_string(final_seq_)}};
-    for (const auto& [k, v] : rows) {
-      meta.Bind(1, k);
-      meta.Bind(2, v);
-      meta.Step();
-      meta.Reset();
-    }
+    StoreMeta(*db_, {{"scenario_file", o.scenario_file},
+                     {"scenario_yaml", ReadText(o.scenario_file)},
+                     {"mode", sim::ToString(mode_)},
+                     {"domain", std::to_string(o.domain)},
+                     {"shipland_version", SHIPLAND_VERSION_STRING},
+                     {"started_system_ns", std::to_string(dds::SystemNowNs())},
+                     {"final_seq", std::to_string(final_seq_)}});
     const std::string qos = o.qos_file.empty() ? dds::DefaultQosFile() : o.qos_file;
     transport_ = o.loopback != nullptr ? std::make_unique<dds::Transport>(*o.loopback)
                                        : std::make_unique<dds::Transport>(
@@ -198,19 +183,9 @@ class Recorder {
     }
     // What the recorder counted, and that it closed the file: a recording without
     // closed_system_ns was cut short (the recorder killed) and holds what it had committed.
-    {
-      Statement meta(*db_, "INSERT OR REPLACE INTO meta VALUES(?, ?)");
-      const std::pair<std::string, std::string> rows[] = {
-          {"recorder_counts", counted.dump(-1, ' ', false, kReplaceBadUtf8)},
-          {"reached_end", result.reached_end ? "1" : "0"},
-          {"closed_system_ns", std::to_string(dds::SystemNowNs())}};
-      for (const auto& [k, v] : rows) {
-        meta.Bind(1, k);
-        meta.Bind(2, v);
-        meta.Step();
-        meta.Reset();
-      }
-    }
+    StoreMeta(*db_, {{"recorder_counts", counted.dump(-1, ' ', false, kReplaceBadUtf8)},
+                     {"reached_end", result.reached_end ? "1" : "0"},
+                     {"closed_system_ns", std::to_string(dds::SystemNowNs())}});
     // Back to a single file: no -wal or -shm beside the recording once it is closed.
     db_->Exec("PRAGMA journal_mode=DELETE");
     for (auto& t : tables_) t.insert.reset();

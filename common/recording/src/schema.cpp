@@ -1,5 +1,8 @@
 #include "shipland/recording/schema.hpp"
 
+#include "shipland/recording/database.hpp"
+
+#include <algorithm>
 #include <stdexcept>
 
 namespace shipland::recording {
@@ -95,6 +98,52 @@ const std::vector<Column>& StampColumns() {
                                         {"receive_system_ns", "INTEGER"},
                                         {"receive_steady_ns", "INTEGER"}};
   return c;
+}
+
+const std::vector<std::string>& StepTableNames() {
+  static const std::vector<std::string> t = {
+      VesselStateCodec().table,    VesselTruthCodec().table,         QuadrotorStateCodec().table,
+      QuadrotorTruthCodec().table, DisturbanceEstimateCodec().table, ControlCommandCodec().table,
+      LandingStatusCodec().table};
+  return t;
+}
+
+bool IsStepTable(const std::string& table) {
+  const auto& t = StepTableNames();
+  return std::find(t.begin(), t.end(), table) != t.end();
+}
+
+bool IsKnownTable(const std::string& table) {
+  return table == ComponentStatusTable().name || table == FaultEventTable().name ||
+         table == RefusedTable().name || IsStepTable(table);
+}
+
+std::vector<std::string> StepFieldNames(const std::string& table) {
+  auto names = [](const auto& codec) {
+    std::vector<std::string> out;
+    for (const auto& f : codec.fields) out.push_back(f.name);
+    return out;
+  };
+  if (table == VesselStateCodec().table) return names(VesselStateCodec());
+  if (table == VesselTruthCodec().table) return names(VesselTruthCodec());
+  if (table == QuadrotorStateCodec().table) return names(QuadrotorStateCodec());
+  if (table == QuadrotorTruthCodec().table) return names(QuadrotorTruthCodec());
+  if (table == DisturbanceEstimateCodec().table) return names(DisturbanceEstimateCodec());
+  if (table == ControlCommandCodec().table) return names(ControlCommandCodec());
+  return names(LandingStatusCodec());
+}
+
+bool HasTable(Database& db, const std::string& name) {
+  Statement has(db, "SELECT name FROM sqlite_master WHERE type = 'table' AND name = ?");
+  has.Bind(1, name);
+  return has.Step();
+}
+
+bool HasColumn(Database& db, const std::string& table, const std::string& column) {
+  Statement s(db, "SELECT 1 FROM pragma_table_info(?) WHERE name = ?");
+  s.Bind(1, table);
+  s.Bind(2, column);
+  return s.Step();
 }
 
 }  // namespace shipland::recording

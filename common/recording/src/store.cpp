@@ -3,11 +3,30 @@
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
+#include <fstream>
+#include <sstream>
 
 #include "shipland/dds/conversions.hpp"
 #include "shipland/recording/schema.hpp"
 
 namespace shipland::recording {
+
+void StoreMeta(Database& db, const std::vector<std::pair<std::string, std::string>>& rows) {
+  Statement meta(db, "INSERT OR REPLACE INTO " + MetaTable().name + " VALUES(?, ?)");
+  for (const auto& [k, v] : rows) {
+    meta.Bind(1, k);
+    meta.Bind(2, v);
+    meta.Step();
+    meta.Reset();
+  }
+}
+
+std::string ReadText(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
 
 std::string InputsJson(const msg::ComponentStatus& s) {
   nlohmann::json inputs = nlohmann::json::array();

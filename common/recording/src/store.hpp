@@ -63,6 +63,11 @@ struct StoredTable {
   std::int64_t Missing() const { return max_seq + 1 - distinct; }
 };
 
+// Keys and values into table meta (a key again replaces its value).
+void StoreMeta(Database& db, const std::vector<std::pair<std::string, std::string>>& rows);
+// A file's text (the scenario stored with the recording).
+std::string ReadText(const std::string& path);
+
 // Each in one statement of the open transaction.
 void StoreRefusals(Database& db, std::vector<StoredTable>& tables,
                    const std::vector<PendingRefusal>& refusals);

@@ -129,6 +129,26 @@ std::string Component::EndText() const {
   return fmt::format("stopped at step {} (t = {} s) of {}", last_step_, t, steps());
 }
 
+bool Component::UpstreamEnded() const {
+  if (inputs_.empty()) return false;
+  for (const auto& in : inputs_) {
+    if (!in->heard() || in->counters().matched.load() > 0) return false;
+    if (in->LatestSeq() < steps() - kEndSlackSteps) return false;
+  }
+  if (!said_upstream_ended_) {
+    said_upstream_ended_ = true;
+    std::string newest;
+    for (const auto& in : inputs_) {
+      newest += (newest.empty() ? "" : ", ") + in->topic() + " " + std::to_string(in->LatestSeq());
+    }
+    spdlog::info(
+        "{}: every writer of its inputs has ended (newest: {} of {} steps); not waiting for the "
+        "samples lost on the way",
+        name_, newest, steps());
+  }
+  return true;
+}
+
 bool Component::RunWoken(const std::function<Loop()>& step, std::chrono::nanoseconds tick) {
   // Freshness means something once every input has been heard from; before, the startup
   // timeout is what applies.
@@ -146,6 +166,7 @@ bool Component::RunWoken(const std::function<Loop()>& step, std::chrono::nanosec
     if (StopRequested()) return true;
     switch (step()) {
       case Loop::kContinue:
+        if (UpstreamEnded()) return true;
         break;
       case Loop::kDone:
         return true;

@@ -3,12 +3,15 @@
 // column per field of the type's codec (recording/codecs.hpp), then refused_as.
 #pragma once
 
+#include <cstdint>
 #include <string>
 #include <vector>
 
 #include "shipland/recording/codecs.hpp"
 
 namespace shipland::recording {
+
+class Database;
 
 struct Column {
   std::string name;
@@ -45,5 +48,20 @@ TableSchema StepTable(const Codec<T>& codec) {
   t.columns.push_back({"refused_as", "TEXT"});
   return t;
 }
+
+// The per-step tables the schema knows (whatever a file's `topics` says), and whether a table
+// is one of them, or of the tables every recording has.
+const std::vector<std::string>& StepTableNames();
+bool IsStepTable(const std::string& table);
+bool IsKnownTable(const std::string& table);
+// Whether a recording has a table, a table a column (an older shipland's may lack some).
+bool HasTable(Database& db, const std::string& name);
+bool HasColumn(Database& db, const std::string& table, const std::string& column);
+// No run has a step beyond this (sim::kMaxControlSteps is far below): a larger seq in a file is
+// not a step, and arithmetic on it cannot overflow.
+inline constexpr std::int64_t kMaxSeq = std::int64_t{1} << 62;
+
+// The field columns of a per-step table, by the codec of its type.
+std::vector<std::string> StepFieldNames(const std::string& table);
 
 }  // namespace shipland::recording

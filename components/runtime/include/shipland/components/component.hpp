@@ -160,6 +160,12 @@ class Component {
   enum class Loop { kContinue, kDone, kFailed };
   bool RunWoken(const std::function<Loop()>& step, std::chrono::nanoseconds tick);
   void Answered(std::int64_t n) { last_step_ = std::max(last_step_, n); }
+  // Realtime: every input was heard, has no writer any more, and its newest sample is of one of
+  // the horizon's last steps (kEndSlackSteps): the run upstream has ended, and samples a best
+  // effort link lost at its very end are not waited for (logged once). A writer that leaves
+  // earlier (a process that died) is not an end: its readers find it stale, as before.
+  bool UpstreamEnded() const;
+  static constexpr std::int64_t kEndSlackSteps = 50;
   // The QoS deadline of every per-step topic: realtime, from the control period
   // (sim::StepDeadlineS); 0 in lockstep (the XML's).
   double StepDeadlineS() const {
@@ -226,6 +232,7 @@ class Component {
   std::int64_t stalls_ = 0;
   std::int64_t last_step_ = -1;
   std::int64_t stalled_steps_ = 0;
+  mutable bool said_upstream_ended_ = false;
   std::mutex figures_mutex_;
   std::vector<std::pair<std::string, double>> figures_;
 };
@@ -244,10 +251,11 @@ bool Component::RunTriggered(
   };
   std::deque<typename Input<PubSubType>::Received> batch;
   for (;;) {
-    if (!WaitUntil([&] { return !trigger.BacklogEmpty() && others_heard(); },
+    if (!WaitUntil([&] { return (!trigger.BacklogEmpty() && others_heard()) || UpstreamEnded(); },
                    "a new sample of " + trigger.topic())) {
       return StopRequested();
     }
+    if (trigger.BacklogEmpty() && UpstreamEnded()) return true;
     trigger.TakeBacklog(batch);
     for (const auto& r : batch) {
       if (!step(r)) return false;

@@ -1,189 +1,19 @@
-// The failsafes, rule by rule, with the clock injected: what every reader refuses
-// (dds/validation.hpp), the flight-mode ladder and the deck bound (sim/failsafe.hpp), the
-// controller in its modes and the plant's own hold (sim/roles.hpp), the topic faults a writer
-// applies (components/faults.hpp) and the fault schedule's file format.
+// The flight-mode ladder and the deck bound (sim/failsafe.hpp), the controller in its modes
+// and the plant's own hold (sim/roles.hpp), and the failsafe: section; links the roles alone.
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <fstream>
 #include <limits>
 
-#include "shipland/components/faults.hpp"
-#include "shipland/config/scenario_config.hpp"
-#include "shipland/dds/conversions.hpp"
-#include "shipland/dds/loopback.hpp"
-#include "shipland/dds/validation.hpp"
+#include "failsafe_fixture.hpp"
 #include "shipland/sim/roles.hpp"
 #include "text_fixture.hpp"
 
 namespace {
 
 using namespace shipland;
-namespace sdds = shipland::dds;
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-
-const config::ScenarioConfig& Paper() {
-  static const config::ScenarioConfig c =
-      config::LoadScenarioFile(std::string(SHIPLAND_SOURCE_DIR) + "/configs/paper.yaml");
-  return c;
-}
-const sim::Scenario& S() {
-  return Paper().scenario;
-}
-
-// A received sample of step k from writer w, arrived at steady time now_ns.
-template <typename Sample>
-sdds::Received<Sample> At(Sample m, std::uint64_t k, std::int64_t now_ns, std::uint8_t w = 1) {
-  sdds::StampNow(m.stamp(), k, static_cast<double>(k) * S().sim.control_dt_s);
-  sdds::Received<Sample> r;
-  r.sample = m;
-  r.receive_steady_ns = now_ns;
-  r.writer[15] = w;
-  return r;
-}
-
-template <typename Sample>
-std::optional<sdds::Refusal> Check(sdds::SampleGate<Sample>& gate, const sdds::Received<Sample>& r,
-                                   std::string* field = nullptr) {
-  return gate.Check(r, field);
-}
-
-msg::VesselState Vessel() {
-  msg::VesselState v;
-  v.z2_m(0.1);
-  v.psi2_rad(2.0);
-  return v;
-}
-
-// --- validation at every reader ----------------------------------------------------------------
-
-TEST(Validation, NonFiniteAndOutOfEnvelopeFieldsAreRefusedNamingTheField) {
-  sdds::StepGate<msg::VesselState> gate("VesselState", sdds::ValidationLimits::Of(S()),
-                                        sdds::StepRule::kAny);
-  const std::int64_t t = sdds::SteadyNowNs();
-  std::string field;
-  msg::VesselState v = Vessel();
-  v.z2_m(kNaN);
-  EXPECT_EQ(Check(gate, At(v, 0, t), &field), sdds::Refusal::kNotFinite);
-  EXPECT_NE(field.find("z2_m = nan"), std::string::npos) << field;
-  v.z2_m(1e308);
-  EXPECT_EQ(Check(gate, At(v, 0, t), &field), sdds::Refusal::kOutOfEnvelope);
-  EXPECT_NE(field.find("z2_m = 1e+308 (|z2_m| <= 30)"), std::string::npos) << field;
-  v.z2_m(0.1);
-  v.r2_radps(std::numeric_limits<double>::infinity());
-  EXPECT_EQ(Check(gate, At(v, 0, t)), sdds::Refusal::kNotFinite);
-  v.r2_radps(0.0);
-  EXPECT_EQ(Check(gate, At(v, 0, t)), std::nullopt);  // a good one passes
-}
-
-TEST(Validation, CommandsBeyondTheSaturationBoundsAndStatesAheadOfTheirCommandAreRefused) {
-  sdds::StepGate<msg::ControlCommand> commands("ControlCommand", sdds::ValidationLimits::Of(S()),
-                                               sdds::StepRule::kAny);
-  const std::int64_t t = sdds::SteadyNowNs();
-  msg::ControlCommand c;
-  c.U()[0] = 10.5;  // upper[0] is 10 in the paper
-  c.F_total_N(20.0);
-  std::string field;
-  EXPECT_EQ(Check(commands, At(c, 0, t), &field), sdds::Refusal::kOutOfEnvelope);
-  EXPECT_NE(field.find("U[0]"), std::string::npos) << field;
-  c.U()[0] = 10.0;
-  c.U0()[3] = 1e7;  // beyond max_abs_U0
-  EXPECT_EQ(Check(commands, At(c, 0, t)), sdds::Refusal::kOutOfEnvelope);
-  c.U0()[3] = 1e5;
-  EXPECT_EQ(Check(commands, At(c, 0, t)), std::nullopt);
-
-  sdds::StepGate<msg::QuadrotorState> states("QuadrotorState", sdds::ValidationLimits::Of(S()),
-                                             sdds::StepRule::kAny);
-  msg::QuadrotorState q;
-  q.command_seq(5);  // held a command of step 5 before step 3: impossible
-  EXPECT_EQ(Check(states, At(q, 3, t), &field), sdds::Refusal::kOutOfEnvelope);
-  EXPECT_NE(field.find("command_seq"), std::string::npos);
-  q.command_seq(sdds::kNoCommandSeq);
-  EXPECT_EQ(Check(states, At(q, 3, t)), std::nullopt);
-}
-
-TEST(Validation, SeqRepeatsBackwardsPastTheHorizonAndStampTimeAreRefused) {
-  sdds::StepGate<msg::VesselState> gate("VesselState", sdds::ValidationLimits::Of(S()),
-                                        sdds::StepRule::kAny);
-  const std::int64_t t = sdds::SteadyNowNs();
-  EXPECT_EQ(Check(gate, At(Vessel(), 10, t)), std::nullopt);
-  EXPECT_EQ(Check(gate, At(Vessel(), 10, t)), sdds::Refusal::kSeqRepeated);
-  EXPECT_EQ(Check(gate, At(Vessel(), 9, t)), sdds::Refusal::kSeqBackwards);
-  EXPECT_EQ(Check(gate, At(Vessel(), 12, t)), std::nullopt);  // a lost sample is no fault
-  auto wrong_time = At(Vessel(), 13, t);
-  wrong_time.sample.stamp().sim_time_s(0.5);
-  EXPECT_EQ(Check(gate, wrong_time), sdds::Refusal::kTimeMismatch);
-  // The forged command of the issue: seq 2^62, which no horizon reaches.
-  auto forged = At(Vessel(), std::uint64_t{1} << 62, t);
-  EXPECT_TRUE(Check(gate, forged).has_value());
-  const std::int64_t last = S().ControlSteps();
-  auto past = At(Vessel(), static_cast<std::uint64_t>(last + 1), t);
-  std::string field;
-  EXPECT_EQ(Check(gate, past, &field), sdds::Refusal::kSeqJump);
-  EXPECT_NE(field.find("horizon"), std::string::npos) << field;
-}
-
-TEST(Validation, LockstepTakesEveryStepInOrderAndRealtimeNothingAheadOfItsClock) {
-  const std::int64_t t = sdds::SteadyNowNs();
-  sdds::StepGate<msg::VesselState> lockstep("VesselState", sdds::ValidationLimits::Of(S()),
-                                            sdds::StepRule::kLockstep);
-  EXPECT_EQ(Check(lockstep, At(Vessel(), 0, t)), std::nullopt);
-  EXPECT_EQ(Check(lockstep, At(Vessel(), 1, t)), std::nullopt);
-  EXPECT_EQ(Check(lockstep, At(Vessel(), 3, t)), sdds::Refusal::kSeqJump);
-
-  sdds::StepGate<msg::VesselState> realtime("VesselState", sdds::ValidationLimits::Of(S()),
-                                            sdds::StepRule::kRealtime);
-  const std::int64_t created = sdds::SteadyNowNs();
-  const std::int64_t lead = S().failsafe.envelope.seq_lead_steps;  // 50 steps of 1 ms
-  // One second after the reader was created, step 1000 + lead is the furthest allowed.
-  const std::int64_t one_s = created + 1'000'000'000;
-  EXPECT_EQ(Check(realtime, At(Vessel(), static_cast<std::uint64_t>(1000 + lead - 5), one_s)),
-            std::nullopt);
-  EXPECT_EQ(Check(realtime, At(Vessel(), static_cast<std::uint64_t>(1000 + lead + 50), one_s)),
-            sdds::Refusal::kSeqJump);
-  // A consumer that fell behind may jump to the newest: no bound from the previous sample.
-  EXPECT_EQ(Check(realtime, At(Vessel(), 1900, created + 2'000'000'000)), std::nullopt);
-}
-
-TEST(Validation, OneWriterPerTopicUntilItIsGone) {
-  sdds::StepGate<msg::ControlCommand> gate("ControlCommand", sdds::ValidationLimits::Of(S()),
-                                           sdds::StepRule::kAny);
-  const std::int64_t t = sdds::SteadyNowNs();
-  msg::ControlCommand c;
-  EXPECT_EQ(Check(gate, At(c, 0, t, 1)), std::nullopt);
-  std::string field;
-  EXPECT_EQ(Check(gate, At(c, 1, t, 2), &field), sdds::Refusal::kForeignWriter);
-  EXPECT_NE(field.find("locked onto"), std::string::npos) << field;
-  EXPECT_EQ(Check(gate, At(c, 1, t, 1)), std::nullopt);
-  sdds::WriterId first{};
-  first[15] = 1;
-  gate.WriterGone(first);
-  EXPECT_EQ(Check(gate, At(c, 2, t, 2)), std::nullopt);  // the second takes over
-  EXPECT_EQ(Check(gate, At(c, 3, t, 1)), sdds::Refusal::kForeignWriter);
-}
-
-TEST(Validation, TheLoopbackCountsRefusalsPerReasonAndDeliversNothingRefused) {
-  sdds::LoopbackBus bus;
-  auto reader = bus.MakeReader<msg::VesselState>(
-      "v", nullptr, nullptr,
-      std::make_unique<sdds::StepGate<msg::VesselState>>("v", sdds::ValidationLimits::Of(S()),
-                                                         sdds::StepRule::kAny));
-  auto writer = bus.MakeWriter<msg::VesselState>("v");
-  auto forger = bus.MakeWriter<msg::VesselState>("v");
-  msg::VesselState v = Vessel();
-  sdds::StampNow(v.stamp(), 0, 0.0);
-  writer->Publish(v);
-  v.z2_m(kNaN);
-  sdds::StampNow(v.stamp(), 1, 0.001);
-  writer->Publish(v);
-  v.z2_m(0.3);
-  forger->Publish(v);
-  EXPECT_EQ(reader->counters().received.load(), 1u);
-  EXPECT_EQ(reader->counters().refused[static_cast<int>(sdds::Refusal::kNotFinite)].load(), 1u);
-  EXPECT_EQ(reader->counters().refused[static_cast<int>(sdds::Refusal::kForeignWriter)].load(), 1u);
-  EXPECT_EQ(reader->mailbox().Latest()->sample.z2_m(), 0.1);
-  EXPECT_NE(reader->counters().LastRefusal().find("foreign_writer"), std::string::npos);
-}
+using namespace shipland::testing;
 
 // --- the ladder ----------------------------------------------------------------------------------
 
@@ -416,46 +246,6 @@ TEST(PlantFailsafe, TheAutopilotHoldLevelsTheVehicleAndHoldsItsHeight) {
 
 // --- topic faults and the schedule's format
 // -------------------------------------------------------
-
-TEST(Faults, AWriterDropsDelaysAndCorruptsTheSamplesOfTheScheduledTimes) {
-  sdds::LoopbackBus bus;
-  auto reader = bus.MakeReader<msg::VesselState>("v", nullptr, nullptr);
-  std::vector<config::FaultSpec> faults(3);
-  faults[0].kind = config::FaultSpec::Kind::kDrop;
-  faults[0].at_s = 0.002;
-  faults[0].duration_s = 0.002;  // steps 2, 3
-  faults[1].kind = config::FaultSpec::Kind::kCorrupt;
-  faults[1].at_s = 0.005;
-  faults[1].duration_s = 0.001;  // step 5
-  faults[1].field = "z2_m";
-  faults[2].kind = config::FaultSpec::Kind::kDelay;
-  faults[2].at_s = 0.007;
-  faults[2].duration_s = 0.001;  // step 7, until step 9
-  faults[2].delay_s = 0.002;
-  components::FaultyWriter<msg::VesselState> w(bus.MakeWriter<msg::VesselState>("v"), faults);
-  std::vector<std::pair<std::uint64_t, double>> got;
-  for (std::uint64_t k = 0; k < 11; ++k) {
-    msg::VesselState v = Vessel();
-    sdds::StampNow(v.stamp(), k, 0.001 * static_cast<double>(k));
-    w.Publish(v);
-    const auto l = reader->mailbox().Latest();
-    if (l && (got.empty() || got.back().first != l->sample.stamp().seq())) {
-      got.emplace_back(l->sample.stamp().seq(), l->sample.z2_m());
-    }
-  }
-  std::vector<std::uint64_t> seqs;
-  for (const auto& [k, z] : got) seqs.push_back(k);
-  EXPECT_EQ(seqs, (std::vector<std::uint64_t>{0, 1, 4, 5, 6, 8, 9, 10}));  // 7 behind 8
-  EXPECT_TRUE(std::isnan(got[3].second));
-  EXPECT_EQ(reader->counters().received.load(), 9u);  // 7 arrived late, kept by no mailbox
-  config::FaultSpec no_such_field;
-  no_such_field.kind = config::FaultSpec::Kind::kCorrupt;
-  no_such_field.duration_s = 1.0;
-  no_such_field.field = "nope";
-  EXPECT_THROW(components::FaultyWriter<msg::VesselState>(bus.MakeWriter<msg::VesselState>("v"),
-                                                          {no_such_field}),
-               config::ConfigError);
-}
 
 TEST(Faults, TheScheduleIsReadWithEveryMistakeNamed) {
   using shipland::testing::RefusalOf;

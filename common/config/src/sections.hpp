@@ -1,0 +1,20 @@
+// The readers of the scenario's sections that live in files of their own (failsafe.cpp:
+// `failsafe:` and `faults:`), for the scenario reader and the fault schedule file.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "shipland/config/scenario_config.hpp"
+#include "yaml_reader.hpp"
+
+namespace shipland::config {
+
+// A number as the messages print it (shortest form).
+std::string Format(double v);
+// `failsafe:`: every key optional, an absent one keeps its default (sim/failsafe.hpp).
+void ReadFailsafe(MapReader m, sim::FailsafeSettings& f);
+// `faults:`: a list of faults, in time order.
+std::vector<FaultSpec> ReadFaults(const YAML::Node& list, const std::string& file);
+
+}  // namespace shipland::config
