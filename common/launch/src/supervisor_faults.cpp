@@ -1,6 +1,8 @@
 // The fault schedule as this host applies it: signals, second writers, announcements.
 #include "supervisor_impl.hpp"
 
+#include "shipland/dds/idl_bounds.hpp"
+
 #include <signal.h>
 #include <spdlog/spdlog.h>
 #include <sys/wait.h>
@@ -25,7 +27,7 @@ void Supervisor::Impl::Announce(std::size_t i, const config::FaultSpec& f, doubl
   e.at_s(f.at_s);
   e.duration_s(f.duration_s);
   e.run_time_s(t);
-  e.detail(detail.substr(0, 160));
+  e.detail(detail.substr(0, dds::kFaultDetailChars));
   fault_writer->Publish(e);
 }
 

@@ -18,6 +18,7 @@
 #include "shipland/dds/clock.hpp"
 #include "shipland/dds/conversions.hpp"
 #include "shipland/dds/endpoints.hpp"
+#include "shipland/dds/idl_bounds.hpp"
 #include "shipland/dds/participant.hpp"
 #include "shipland/dds/status_reporter.hpp"
 #include "shipland/dds/teardown.hpp"
@@ -332,7 +333,7 @@ class Recorder {
       i.last_seq(static_cast<std::uint64_t>(std::max<std::int64_t>(t.max_seq, 0)));
       i.samples_lost(static_cast<std::uint32_t>(std::max<std::int64_t>(t.Missing(), 0)));
       for (int k = 0; k < dds::kRefusalReasons; ++k) i.refused()[k] = t.refused[k];
-      i.last_refusal(t.last_refusal.substr(0, 120));
+      i.last_refusal(t.last_refusal.substr(0, dds::kLastRefusalChars));
       s.inputs().push_back(i);
     }
   }

@@ -7,6 +7,7 @@
 #include <algorithm>
 
 #include "shipland/dds/clock.hpp"
+#include "shipland/dds/idl_bounds.hpp"
 #include "shipland/sim/roles.hpp"
 
 namespace shipland::components {
@@ -199,7 +200,7 @@ void Component::FillStatus(msg::ComponentState state, msg::ComponentStatus& s) {
     i.age_max_us(age.max_us);
     i.age_cross_host(age.cross_host);
     for (int k = 0; k < dds::kRefusalReasons; ++k) i.refused()[k] = counters.refused[k].load();
-    i.last_refusal(counters.LastRefusal().substr(0, 120));
+    i.last_refusal(counters.LastRefusal().substr(0, dds::kLastRefusalChars));
     all_heard = all_heard && i.heard();
     if (i.heard() && now_ns - in->LastReceiveSteadyNs() > kSilentAfter_ns) any_silent = true;
     s.inputs().push_back(i);
@@ -233,7 +234,7 @@ void Component::SetFigure(const std::string& name, double value) {
       return;
     }
   }
-  if (figures_.size() >= 8) throw std::logic_error(name_ + ": more than 8 figures");
+  if (figures_.size() >= dds::kMaxFigures) throw std::logic_error(name_ + ": more than 8 figures");
   figures_.emplace_back(name, value);
 }
 
