@@ -22,9 +22,11 @@ l = r["lockstep"]
 assert l["steps"] == 12001 and l["distributed_steps_per_s"] > 0 and l["sim_steps_per_s"] > 0, l
 t = r["realtime"]
 assert t["end_to_end"]["commands"] > 0 and t["end_to_end"]["p50_us"] > 0, t["end_to_end"]
-# Every input received samples of the run, never more than its 12 001 steps: how many is a
-# throughput figure of this machine's load, which the bench reports and no test asserts.
-assert len(t["inputs"]) == 7 and all(0 < i["received"] <= 12001 and i["latency_p50_us"] > 0 for i in t["inputs"]), t["inputs"]
+# Every input flowed (samples received, latency measured), and none received more samples than
+# the run has steps (a count above it is a counting bug); how many arrived is a throughput figure
+# of this machine's load, which the bench reports and no test asserts.
+steps = l["steps"]
+assert len(t["inputs"]) == 7 and all(i["received"] > 0 and i["received"] <= steps and i["latency_p50_us"] > 0 for i in t["inputs"]), t["inputs"]
 names = {"vessel_motion", "quadrotor_plant", "disturbance_observer", "landing_controller"}
 assert {c["name"] for c in t["components"]} == names, t["components"]
 for c in t["components"]:
@@ -50,7 +52,8 @@ assert r["lockstep_secured"]["steps"] == 12001 and r["lockstep_secured"]["distri
 names = {"vessel_motion", "quadrotor_plant", "disturbance_observer", "landing_controller"}
 for part in ("realtime", "realtime_secured"):
     t = r[part]
-    assert len(t["inputs"]) == 7 and all(0 < i["received"] <= 12001 for i in t["inputs"]), (part, t["inputs"])
+    steps = r["lockstep_secured"]["steps"]
+    assert len(t["inputs"]) == 7 and all(i["received"] > 0 and i["received"] <= steps for i in t["inputs"]), (part, t["inputs"])
     assert set(t["monitor_saw_running"]) == names | {"recorder"}, (part, t["monitor_saw_running"])
 print("secured bench.json complete:", r["pingpong"]["secured_over_shipland_p50"])
 PY

@@ -158,7 +158,6 @@ class FlightModeLadder {
   // the first evaluation where all three are fresh. An input whose writer has published the
   // last step (newest_seq >= last_step) is done, not stale: its age counts as 0.
   Views Judge(Views v, std::int64_t last_step);
-  bool armed() const { return armed_; }
   bool fresh(const Views& v) const {
     return state_.fresh(v.state) && vessel_.fresh(v.vessel) && estimate_.fresh(v.estimate);
   }
