@@ -2,7 +2,7 @@
 # tests); each role's binding is a few dozen lines in <role>/binding.cpp; each main hands its
 # command line to the runtime with that binding.
 add_library(shipland_component runtime/src/component.cpp runtime/src/loops.cpp
-                               runtime/src/process_main.cpp
+                               runtime/src/process_main.cpp runtime/src/realtime.cpp
                                vessel_motion/binding.cpp quadrotor_plant/binding.cpp
                                disturbance_observer/binding.cpp landing_controller/binding.cpp)
 target_include_directories(shipland_component PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/runtime/include)

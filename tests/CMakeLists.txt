@@ -106,6 +106,7 @@ shipland_integration_test(deadline_after_last_step $<TARGET_FILE:shipland>)
 shipland_integration_test(component_errors $<TARGET_FILE_DIR:shipland>)
 shipland_integration_test(interrupt_and_freeze $<TARGET_FILE:shipland>)
 shipland_integration_test(replay $<TARGET_FILE:shipland>)
+shipland_integration_test(realtime_sched $<TARGET_FILE:shipland>)
 shipland_integration_test(replay_errors $<TARGET_FILE_DIR:shipland>)
 shipland_integration_test(replay_rate $<TARGET_FILE:shipland>
   ${PROJECT_SOURCE_DIR}/configs/vessel_jonswap_hs0.2_tp8.csv)
@@ -140,7 +141,7 @@ set_tests_properties(integration.monitor_attach PROPERTIES RUN_SERIAL TRUE)
 shipland_integration_test(install_prefix $<TARGET_FILE:shipland> ${CMAKE_BINARY_DIR})
 shipland_integration_test(debian_package $<TARGET_FILE:shipland> ${CMAKE_BINARY_DIR})
 set_tests_properties(integration.debian_package PROPERTIES SKIP_RETURN_CODE 77 RUN_SERIAL TRUE)
-set_tests_properties(integration.launch_priority PROPERTIES SKIP_RETURN_CODE 77)
+set_tests_properties(integration.launch_priority integration.realtime_sched PROPERTIES SKIP_RETURN_CODE 77)
 # Deployment over two hosts: network namespaces (root; reported as skipped, with the reason,
 # where they cannot be made).
 shipland_integration_test(deploy_errors $<TARGET_FILE:shipland> ${PROJECT_SOURCE_DIR}/deploy)

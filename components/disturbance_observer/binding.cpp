@@ -3,7 +3,8 @@
 // estimate of the lumped disturbance D (13) as DisturbanceEstimate.
 #include <spdlog/spdlog.h>
 
-#include <optional>
+#include <chrono>
+#include <deque>
 
 #include "shipland/components/bindings.hpp"
 #include "shipland/dds/conversions.hpp"
@@ -18,6 +19,77 @@ namespace topics = shipland::dds::topics;
 
 namespace shipland::components {
 
+namespace {
+
+using QuadIn = Input<msg::QuadrotorStatePubSubType>;
+using VesselIn = Input<msg::VesselStatePubSubType>;
+using CommandIn = Input<msg::ControlCommandPubSubType>;
+
+// Realtime: on each command as it arrives, the estimate of the state it answers (with the
+// command the role assumes the plant held into that state, ObserverRole::AssumedU0) and the
+// prediction of the next step under it; a command that overtook its state waits for it. Done once
+// the last state is stepped, or once it has waited a failsafe command timeout for a command
+// answering it (the controller is gone).
+bool Realtime(Component& c, sim::ObserverRole& observer, QuadIn& quad_in, VesselIn& vessel_in,
+              CommandIn& command_in, sdds::SampleWriter<msg::DisturbanceEstimate>& estimate_out) {
+  auto U0_of = [&](const CommandIn::Received& r) {
+    return sdds::ControlOutputFromMsg(r.sample).U0;
+  };
+  std::deque<CommandIn::Received> batch, commands;  // commands: in order, not yet stepped
+  std::int64_t stepped = -1;
+  const double give_up_s = c.config().timing.startup_timeout_s;
+  const double last_wait_s = c.scenario().failsafe.plant_command_timeout_s;
+  const auto tick = std::chrono::duration_cast<std::chrono::nanoseconds>(
+      std::chrono::duration<double>(c.scenario().sim.control_dt_s));
+  return c.RunWoken(
+      [&] {
+        command_in.TakeBacklog(batch);
+        commands.insert(commands.end(), batch.begin(), batch.end());
+        for (; !commands.empty(); commands.pop_front()) {
+          const auto& r = commands.front();
+          const auto q = quad_in.AtSeq(r.sample.stamp().seq());
+          if (!q && quad_in.LatestSeq() < static_cast<std::int64_t>(r.sample.stamp().seq())) {
+            break;  // the command came before its state (it wakes this loop when it comes)
+          }
+          command_in.MarkUsed(r);
+          if (!q) continue;  // a state this reader lost: the next one steps over the gap
+          const sim::QuadrotorSample qs = sdds::QuadrotorSampleFromMsg(q->sample);
+          const auto held = command_in.AtSeq(q->sample.command_seq());
+          const auto newest = command_in.Latest();
+          const core::Vec4 held_U0 = held ? U0_of(*held) : core::Vec4::Zero();
+          const core::Vec4 newest_U0 = newest ? U0_of(*newest) : core::Vec4::Zero();
+          const auto v = vessel_in.Latest();
+          const auto e = observer.StepRealtime(
+              qs, sdds::VesselKinematicsFromMsg(v->sample),
+              observer.AssumedU0(qs, held ? &held_U0 : nullptr, newest ? &newest_U0 : nullptr),
+              U0_of(r), static_cast<std::int64_t>(r.sample.stamp().seq()));
+          if (!e) continue;  // a repeated or out-of-order state
+          quad_in.MarkUsed(*q);
+          vessel_in.MarkUsed(*v);
+          msg::DisturbanceEstimate m = sdds::EstimateMsgOf(*e);
+          estimate_out.Publish(m);
+          stepped = e->k;
+          c.Answered(e->k);
+        }
+        const auto state = quad_in.View();
+        if (stepped >= c.steps()) return Component::Loop::kDone;
+        if (state.newest_seq >= c.steps() && state.age_s > last_wait_s) {
+          spdlog::info("no command answered the last QuadrotorState within {} s: done",
+                       last_wait_s);
+          return Component::Loop::kDone;
+        }
+        if (state.age_s > give_up_s) {
+          spdlog::error("no QuadrotorState for {:.1f} s (timing.startup_timeout_s): giving up",
+                        state.age_s);
+          return Component::Loop::kFailed;
+        }
+        return Component::Loop::kContinue;
+      },
+      tick);
+}
+
+}  // namespace
+
 int BindDisturbanceObserver(components::Component& c) {
   const sim::Scenario& s = c.scenario();
   sim::ObserverRole observer(s);
@@ -26,11 +98,6 @@ int BindDisturbanceObserver(components::Component& c) {
   auto& command_in = c.In<msg::ControlCommandPubSubType>(topics::kControlCommand);
   auto& estimate_out = c.Out<msg::DisturbanceEstimatePubSubType>(topics::kDisturbanceEstimate);
   if (!c.Start()) return 1;
-
-  auto U0_of = [&](const sdds::Received<msg::ControlCommand>& r) {
-    command_in.MarkUsed(r);
-    return sdds::ControlOutputFromMsg(r.sample).U0;
-  };
 
   spdlog::info("{} mode, {} steps, L = [{}, {}, {}, {}]", c.mode(), c.steps(), s.observer.L[0],
                s.observer.L[1], s.observer.L[2], s.observer.L[3]);
@@ -42,29 +109,7 @@ int BindDisturbanceObserver(components::Component& c) {
       return true;
     });
   } else {
-    // Every QuadrotorState in order, with the command the role assumes the plant held over
-    // the step that led to it (ObserverRole::AssumedU0).
-    ok = c.RunTriggered(quad_in, [&](const sdds::Received<msg::QuadrotorState>& q) {
-      const sim::QuadrotorSample qs = sdds::QuadrotorSampleFromMsg(q.sample);
-      std::optional<core::Vec4> held, newest;
-      if (qs.command_k != sim::kNoCommand && !qs.autopilot_hold) {
-        if (const auto r = command_in.AtSeq(q.sample.command_seq())) {
-          held = U0_of(*r);
-        } else if (const auto r = command_in.Latest()) {
-          newest = U0_of(*r);
-        }
-      }
-      const auto v = vessel_in.Latest();
-      const auto e = observer.StepRealtime(
-          qs, sdds::VesselKinematicsFromMsg(v->sample),
-          observer.AssumedU0(qs, held ? &*held : nullptr, newest ? &*newest : nullptr));
-      if (!e) return true;  // a repeated or out-of-order state
-      quad_in.MarkUsed(q);
-      vessel_in.MarkUsed(*v);
-      msg::DisturbanceEstimate m = sdds::EstimateMsgOf(*e);
-      estimate_out.Publish(m);
-      return true;
-    });
+    ok = Realtime(c, observer, quad_in, vessel_in, command_in, estimate_out);
   }
   return c.End(ok);
 }

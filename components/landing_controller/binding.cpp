@@ -4,10 +4,10 @@
 // without an estimate, what is not sent) is the role's (sim/roles.hpp).
 #include <spdlog/spdlog.h>
 
+#include <deque>
 #include <optional>
 
 #include "shipland/components/bindings.hpp"
-#include "shipland/components/join.hpp"
 #include "shipland/dds/clock.hpp"
 #include "shipland/dds/conversions.hpp"
 #include "shipland/sim/roles.hpp"
@@ -57,9 +57,9 @@ struct Controller {
   std::int64_t last_vessel_seq = -1, answered = -1;
   double t0_s = NowS();
 
-  // One command for state q, with the newest valid vessel state and estimate e (none where it
-  // did not come), the ladder seeing views measured at now_s. A command that is not finite is
-  // not sent (the role counts it).
+  // One command for state q, with the newest valid vessel state and the estimate e (of the
+  // step before q's where it came, else the newest; none where none came), the ladder seeing
+  // views measured at now_s. A command that is not finite is not sent (the role counts it).
   void Answer(const QuadIn::Received& q, const VesselIn::Received& v, const EstimateIn::Received* e,
               double now_s, const sim::FlightModeLadder::Views& views) {
     quad_in.MarkUsed(q);
@@ -67,24 +67,23 @@ struct Controller {
     if (e != nullptr) estimate_in.MarkUsed(*e);
     const sim::QuadrotorSample qs = sdds::QuadrotorSampleFromMsg(q.sample);
     const core::VesselKinematics vk = sdds::VesselKinematicsFromMsg(v.sample);
-    const core::Vec4 Dhat = e != nullptr ? sdds::DhatFromMsg(e->sample) : core::Vec4::Zero();
+    std::optional<sim::EstimateSample> es;
+    if (e != nullptr) es = sdds::EstimateSampleFromMsg(e->sample);
     const auto vseq = static_cast<std::int64_t>(v.sample.stamp().seq());
     sim::ControllerRole::Inputs in{
-        now_s, views, &qs, &vk, vseq != last_vessel_seq, e != nullptr ? &Dhat : nullptr};
+        now_s, views, &qs, &vk, vseq != last_vessel_seq, es ? &*es : nullptr};
     last_vessel_seq = vseq;
     std::optional<sim::ModeTransition> t;
     const sim::CommandSample out = role.Step(in, &t);
     if (t) LogTransition(*t, &qs, now_s - t0_s);
     answered = qs.k;
     c.Answered(qs.k);
-    Send(out, q.sample, v.sample.stamp().seq(),
-         e != nullptr ? e->sample.stamp().seq() : sdds::kNoCommandSeq);
+    Send(out, q.sample, v.sample.stamp().seq());
   }
 
-  // ControlCommand and LandingStatus of out, answering state q with the vessel state and
-  // estimate of those seqs; a command that is not finite is not sent (the role counts it).
-  void Send(const sim::CommandSample& out, const msg::QuadrotorState& q, std::uint64_t vessel_seq,
-            std::uint64_t estimate_seq) {
+  // ControlCommand and LandingStatus of out, answering state q with the vessel state of that
+  // seq; a command that is not finite is not sent (the role counts it).
+  void Send(const sim::CommandSample& out, const msg::QuadrotorState& q, std::uint64_t vessel_seq) {
     if (!out.finite()) {
       if (role.stats().commands_not_finite == 1) {
         spdlog::error("step {}: the law gave a non-finite command: not sent", out.k);
@@ -97,16 +96,15 @@ struct Controller {
     msg::LandingStatus st = sdds::StatusMsgOf(out);
     st.stamp(m.stamp());
     st.vessel_seq(vessel_seq);
-    st.estimate_seq(estimate_seq);
     status_out.Publish(st);
   }
 
-  // Realtime: every estimate in order with the state of its step; the newest state without
-  // its estimate where the role answers at once; else the ladder alone.
+  // Realtime: the newest state, once, as soon as it arrives, with the estimate of the step
+  // before it (the observer's prediction, completed by the role) or else the newest one; the
+  // older states of a batch are passed over (the plant holds only the newest command). With no
+  // new state, the ladder alone.
   bool Realtime() {
-    StepJoin<msg::DisturbanceEstimatePubSubType, msg::QuadrotorStatePubSubType> join(estimate_in,
-                                                                                     quad_in);
-    std::optional<EstimateIn::Received> last_estimate;
+    std::deque<QuadIn::Received> states;
     const double give_up_s = c.config().timing.startup_timeout_s;
     const auto tick = std::chrono::duration_cast<std::chrono::nanoseconds>(
         std::chrono::duration<double>(c.scenario().sim.control_dt_s));
@@ -114,15 +112,12 @@ struct Controller {
         [&] {
           const double now_s = NowS();
           const auto views = role.Judge({quad_in.View(), vessel_in.View(), estimate_in.View()});
-          join.Drain(answered, [&](const EstimateIn::Received& e, const QuadIn::Received& q) {
-            last_estimate = e;
-            Answer(q, *vessel_in.Latest(), &e, now_s, views);
-          });
-          const auto q = quad_in.Latest();
-          if (q && static_cast<std::int64_t>(q->sample.stamp().seq()) > answered &&
-              role.AnswersWithoutEstimate(views)) {
-            Answer(*q, *vessel_in.Latest(), last_estimate ? &*last_estimate : nullptr, now_s,
-                   views);
+          quad_in.TakeBacklog(states);
+          if (!states.empty() && sdds::SeqOf(states.back().sample) > answered) {
+            const auto& q = states.back();
+            auto e = estimate_in.AtSeq(q.sample.stamp().seq() - 1);
+            if (!e) e = estimate_in.Latest();
+            Answer(q, *vessel_in.Latest(), e ? &*e : nullptr, now_s, views);
           } else if (auto t = role.Watch(now_s, views)) {
             LogTransition(*t, nullptr, now_s - t0_s);
           }
@@ -140,11 +135,14 @@ struct Controller {
   // Lockstep: the role's step on the states and the estimate of step n; nothing is stale.
   bool Lockstep() {
     return c.RunLockstep(role, [&](std::int64_t n, const sim::StepSamples& out) {
-      const auto q = sdds::QuadrotorSampleFromMsg(quad_in.Latest()->sample);
-      if (const auto& t = role.last_transition()) LogTransition(*t, &q, NowS() - t0_s);
+      const auto received = quad_in.AtSeq(static_cast<std::uint64_t>(n));
+      const msg::QuadrotorState& state = received->sample;
+      if (const auto& t = role.last_transition()) {
+        const auto q = sdds::QuadrotorSampleFromMsg(state);
+        LogTransition(*t, &q, NowS() - t0_s);
+      }
       c.Answered(n);
-      Send(*out.command, quad_in.Latest()->sample, static_cast<std::uint64_t>(n),
-           static_cast<std::uint64_t>(n));
+      Send(*out.command, state, static_cast<std::uint64_t>(n));
       return true;
     });
   }

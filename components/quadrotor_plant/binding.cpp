@@ -1,7 +1,7 @@
 // quadrotor_plant (air side, stands in for the vehicle): the plant role bound to DDS. It
-// publishes QuadrotorState and QuadrotorTruth for every step and integrates the ControlCommand
-// it holds over each control period; in realtime the role's command watch decides when the
-// vehicle's own hold flies instead (sim/roles.hpp).
+// publishes QuadrotorState (with its simulation truth) for every step and integrates the
+// ControlCommand it holds over each control period; in realtime the role's command watch decides
+// when the vehicle's own hold flies instead (sim/roles.hpp).
 #include <spdlog/spdlog.h>
 
 #include "shipland/components/bindings.hpp"
@@ -42,17 +42,13 @@ struct Plant {
   Component& c;
   sim::QuadrotorPlantRole role;
   sdds::SampleWriter<msg::QuadrotorState>& state_out;
-  sdds::SampleWriter<msg::QuadrotorTruth>& truth_out;
   CommandIn& command;
   sdds::LatencyHistogram latency;
 
   void Publish(std::int64_t k) { Send(role.Output(k)); }
   void Send(const sim::QuadrotorSample& q) {
-    msg::QuadrotorState m = sdds::StateMsgOf(q);
+    msg::QuadrotorState m = sdds::StateMsgOf(q);  // with the simulation truth
     state_out.Publish(m);
-    msg::QuadrotorTruth truth = sdds::TruthMsgOf(q);
-    truth.stamp(m.stamp());
-    truth_out.Publish(truth);
   }
   core::QuadrotorInput Take(const CommandIn::Received& r) {
     command.MarkUsed(r);
@@ -119,7 +115,6 @@ int BindQuadrotorPlant(Component& c) {
   Plant p{c,
           sim::QuadrotorPlantRole(c.scenario()),
           c.Out<msg::QuadrotorStatePubSubType>(topics::kQuadrotorState),
-          c.Out<msg::QuadrotorTruthPubSubType>(topics::kQuadrotorTruth),
           c.In<msg::ControlCommandPubSubType>(topics::kControlCommand),
           {}};
   if (!c.Start()) return 1;

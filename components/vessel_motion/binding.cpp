@@ -1,8 +1,8 @@
 // vessel_motion (ship side): the vessel role bound to DDS. It publishes VesselState, from the
 // vessel model (5)-(6) with its Section IV disturbances or from a recorded stream (a shipland
 // recording or a CSV motion log): nothing downstream can tell the two apart except through the
-// data. It also publishes, as simulation truth, the disturbance terms behind the motion (zero
-// for a CSV log).
+// data. Each VesselState also carries, as simulation truth, the disturbance terms behind the
+// motion (zero for a CSV log).
 #include <spdlog/spdlog.h>
 
 #include <optional>
@@ -74,16 +74,12 @@ int BindVesselMotion(Component& c, const ReplayOverrides& overrides) {
   sim::VesselMotionRole vessel(c.scenario(), replay ? &*replay : nullptr);
 
   auto& state_out = c.Out<msg::VesselStatePubSubType>(topics::kVesselState);
-  auto& truth_out = c.Out<msg::VesselTruthPubSubType>(topics::kVesselTruth);
   if (c.lockstep()) c.In<msg::ControlCommandPubSubType>(topics::kControlCommand);  // its clock
   if (!c.Start()) return 1;
 
   auto send = [&](const sim::VesselSample& v) {
-    msg::VesselState m = sdds::StateMsgOf(v);
+    msg::VesselState m = sdds::StateMsgOf(v);  // with the simulation truth
     state_out.Publish(m);
-    msg::VesselTruth truth = sdds::TruthMsgOf(v);
-    truth.stamp(m.stamp());
-    truth_out.Publish(truth);
   };
   // Publishes step k; false if a replayed stream has nothing for it.
   auto publish = [&](std::int64_t k) {

@@ -3,7 +3,7 @@
 # `shipland sim` on the same scenario to 1e-9 in every column at every step, and the reference
 # trajectory of the paper's scenario (tests/reference/, made before the roles held every
 # decision) at every 50th step; the recorder lost nothing: every per-step topic has one sample
-# per step.
+# per step (the truth tables from the states' truth); the vessel stays within its lead.
 source "$(dirname "$0")/lib.sh"
 shipland=$1 paper=$2 work=$3
 rm -rf "$work"; mkdir -p "$work"
@@ -19,6 +19,20 @@ for t in vessel_state vessel_truth quadrotor_state quadrotor_truth disturbance_e
   d=$(sqlite3 "$work/launch/recording.sqlite" "SELECT COUNT(DISTINCT seq) FROM $t")
   [ "$d" -eq 10001 ] || fail "$t has $d distinct steps"
 done
+# The vessel runs ahead of the loop, never more than its lead (sim/topology.hpp kVesselLead = 32):
+# VesselState n goes out only after ControlCommand n - 32; and every command answers a state and
+# an estimate published before it (the observer's hop beside the plant's, not before it).
+/usr/bin/python3 - "$work/launch/recording.sqlite" <<'PY' || fail "the loop's order"
+import sqlite3, sys
+db = sqlite3.connect(sys.argv[1])
+def pub(t): return dict(db.execute(f"SELECT seq, publish_steady_ns FROM {t}"))
+v, c, q, e = (pub(t) for t in ("vessel_state", "control_command", "quadrotor_state", "disturbance_estimate"))
+early = [n for n in v if n >= 32 and v[n] < c[n - 32]]
+assert not early, f"VesselState {early[:5]} before ControlCommand n - 32"
+lead = max(sum(1 for m in v if v[m] < c[n]) - n for n in range(0, len(c), 97))
+print(f"the vessel ran up to {lead} steps ahead of the commands (bound 32)")
+assert all(q[n] <= c[n] and (n == 0 or e[n - 1] <= c[n]) for n in c), "a command before its inputs"
+PY
 # The recording explains itself: type names and the IDL text are stored with the samples.
 types=$(sqlite3 "$work/launch/recording.sqlite" "SELECT type_name FROM topics")
 grep -q 'shipland::msg::ControlCommand' <<<"$types" || fail "no type name"

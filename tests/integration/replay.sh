@@ -7,7 +7,8 @@
 # 3. the same log decimated to 10 Hz still lands. Between samples 100 ms apart, cubic Hermite
 #    heave errs by at most h^4/384 max|z''''| (below 1e-9 m for this slow heave), but the
 #    accelerations and the surge/sway are linear in between. Measured: e1 differs from the
-#    1 kHz run by at most 6e-7; the test allows 1e-5, and |z_e| must end under 5 cm.
+#    1 kHz run by at most 6e-7; the test allows 1e-5, and |z_e| must end under 5 cm;
+# 4. the shipped replay scenario equals its reference trajectory (tests/reference/) to 1e-9.
 source "$(dirname "$0")/lib.sh"
 shipland=$1 paper=$2 work=$3
 rm -rf "$work"; mkdir -p "$work"
@@ -36,5 +37,12 @@ quad_cols="t,z_e,phi_e,theta_e,psi_e,dz_e,p_e,q_e,r_e,U0_1,U0_2,U0_3,U0_4,U_1,U_
 /usr/bin/python3 -c "
 import json, sys; s = json.load(open('$work/d/summary.json'))
 z = s['e1']['z_e']['final']; print('10 Hz log: final z_e', z); sys.exit(0 if abs(z) < 0.05 else 1)" || fail "the 10 Hz log did not land"
+# 4. The shipped replay scenario (configs/jonswap.yaml, its first 10 s) in lockstep gives the
+# trajectory the code gave before the observer's split (tests/reference/), to 1e-9.
+scenario_variant "$(dirname "$paper")/jonswap.yaml" "$work/jonswap10.yaml" 10.0
+sed -i "s#file: vessel_jonswap#file: $(cd "$(dirname "$paper")" && pwd)/vessel_jonswap#" "$work/jonswap10.yaml"
+"$shipland" launch "$work/jonswap10.yaml" --out "$work/j" --no-progress --no-plot
+reference=$(dirname "$0")/../reference
+/usr/bin/python3 "$reference/match_reference.py" "$reference/jonswap_trajectory_10s_every50.csv" "$work/j/trajectory.csv" 1e-9
 assert_no_leftovers "$work/"
 echo "replay reproduces the run"

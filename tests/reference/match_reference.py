@@ -5,7 +5,9 @@ of the reference whose step the trajectory has must agree in every column to the
 
 The reference holds every 50th step and the last one of `shipland sim configs/paper.yaml`,
 as the code gave it before the roles held every decision (the commit that added this file):
-whatever changes in the code, the paper's trajectory must not.
+whatever changes in the code, the paper's trajectory must not. jonswap_trajectory_10s_every50.csv
+is the same for the first 10 s of the shipped replay scenario (configs/jonswap.yaml) in a
+lockstep launch, as the code gave it before the observer's split (docs/modelling.md M12).
 """
 import csv
 import math

@@ -96,6 +96,31 @@ std::string LineOf(const std::string& text) {
   return ":" + std::to_string(1 + std::count(t.begin(), t.begin() + pos, '\n')) + ":";
 }
 
+TEST(Config, RealtimeSettingsReadAndRefused) {
+  const auto c =
+      shipland::config::LoadScenarioText(PaperText() +
+                                             "realtime:\n  components:\n    - {name: "
+                                             "landing_controller, priority: 70, cpus: [1, 0]}\n",
+                                         "rt.yaml");
+  ASSERT_NE(c.realtime.For("landing_controller"), nullptr);
+  EXPECT_EQ(c.realtime.For("landing_controller")->priority, 70);
+  EXPECT_EQ(c.realtime.For("landing_controller")->cpus, (std::vector<int>{1, 0}));
+  EXPECT_EQ(c.realtime.For("quadrotor_plant"), nullptr);
+  EXPECT_FALSE(c.realtime.best_effort);
+  auto rt = [](const std::string& item) {
+    return PaperText() + "realtime:\n  components:\n    - " + item + "\n";
+  };
+  ExpectRefused(rt("{name: autopilot, priority: 5}"),
+                {"realtime.components[0].name", "autopilot", "quadrotor_plant"});
+  ExpectRefused(rt("{name: quadrotor_plant, priority: 100}"),
+                {"realtime.components[0].priority", "1 to 99"});
+  ExpectRefused(rt("{name: quadrotor_plant, cpus: [-1]}"),
+                {"realtime.components[0].cpus[0]", "CPU number"});
+  ExpectRefused(rt("{name: quadrotor_plant, nice: 3}"), {"nice", "unknown key"});
+  ExpectRefused(PaperText() + "realtime: {on_refusal: maybe}\n",
+                {"realtime.on_refusal", "fail, continue"});
+}
+
 TEST(Config, NonPositiveMassOrInertiaRefused) {
   ExpectRefused(With("mass_kg: 2.0", "mass_kg: -2.0"),
                 {LineOf("mass_kg: 2.0"), "quadrotor.mass_kg", "-2.0", "> 0"});
@@ -213,6 +238,10 @@ faults:
   - {kind: delay, topic: VesselState, at_s: 1, duration_s: 1, delay_s: 0.1}
   - {kind: corrupt, topic: VesselState, field: z2_m, at_s: 1, duration_s: 1}
   - {kind: second_writer, topic: ControlCommand, at_s: 1, duration_s: 1}
+realtime:
+  on_refusal: continue
+  components:
+    - {name: quadrotor_plant, priority: 80, cpus: [1], lock_memory: true, prefault_kib: 512}
 )";
   const std::string replay =
       shipland::testing::Replaced(every, "vessel:\n",

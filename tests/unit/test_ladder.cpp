@@ -167,7 +167,9 @@ TEST(ControllerModes, FreshInputsAreThePapersLawExactly) {
   in.q = &q;
   in.vessel = &v;
   in.vessel_new = true;
-  in.Dhat = &Dhat;
+  sim::EstimateSample e;  // of step 0, not the step before q's: its own D_hat is used
+  e.Dhat = Dhat;
+  in.estimate = &e;
   std::optional<sim::ModeTransition> t;
   const sim::CommandSample a = stateful.Step(in, &t);
   const sim::CommandSample b = plain.Step(q, v, Dhat);
@@ -216,7 +218,9 @@ TEST(ControllerModes, LeavingTheRelativeEnvelopeLatchesAbortAndClimbs) {
   in.q = &q;
   in.vessel = &v;
   in.vessel_new = true;
-  in.Dhat = &Dhat;
+  sim::EstimateSample e;  // of step 0, not the step before q's: its own D_hat is used
+  e.Dhat = Dhat;
+  in.estimate = &e;
   std::optional<sim::ModeTransition> t;
   const sim::CommandSample c = controller.Step(in, &t);
   ASSERT_TRUE(t);

@@ -66,14 +66,16 @@ TEST(NoAlloc, RoleStepsAllocateNothing) {
   sim::ObserverRole observer(s);
   const sim::ControllerRole controller(s);
   sim::CommandSample command;
+  sim::EstimateSample e;
   command.input = plant.HoverInput();
   const long n = AllocationsIn([&] {
     for (std::int64_t k = 0; k < 100; ++k) {
       const sim::VesselSample v = *vessel.Output(k);
       const sim::QuadrotorSample q = plant.Output(k);
-      const sim::EstimateSample e =
-          observer.Step(q, v.kinematics, command.control.U0, s.sim.control_dt_s);
-      command = controller.Step(q, v.kinematics, e.Dhat);
+      const core::Vec4 Dhat = controller.EstimateFor(q, v.kinematics, k > 0 ? &e : nullptr);
+      const core::Vec4 U0_prev = command.control.U0;
+      command = controller.Step(q, v.kinematics, Dhat);
+      e = observer.Step(q, v.kinematics, U0_prev, s.sim.control_dt_s, command.control.U0, k);
       plant.Advance(k, command.input, k);
       vessel.Advance(k);
     }

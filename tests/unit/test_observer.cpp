@@ -81,3 +81,40 @@ TEST(Observer, SlowlyVaryingDisturbanceStaysInsideBoundOf15) {
   EXPECT_GT(largest_error, 0.8 * eps / l);
   EXPECT_LT(largest_error, 1.01 * eps / l);
 }
+
+// The split (docs/modelling.md M12): the prediction made once step k-1 is known, completed with
+// e2 of step k, equals the one-piece solution of the header's formula to rounding, over a run
+// of random steps; and Update is that prediction completed, bit for bit.
+TEST(Observer, TheSplitEqualsTheOnePieceUpdateToRounding) {
+  ObserverParams p;
+  p.L = Vec4(0.3, 0.5, 1.0, 2.0);
+  DisturbanceObserver split(p), whole(p);
+  std::srand(7);
+  auto noise = [] { return 2.0 * std::rand() / RAND_MAX - 1.0; };
+  const double dt = 0.001;
+  Vec4 e2(0.1, 0.2, -0.3, 0.4), f(-9.8, 0.1, -0.2, 0.3);
+  split.Reset(WithE2(e2, f));
+  whole.Reset(WithE2(e2, f));
+  Vec4 Dhat = Vec4::Zero(), e2_prev = e2, f_prev = f;
+  double worst = 0.0;
+  for (int k = 1; k <= 5000; ++k) {
+    const Vec4 U0(9.8 + noise(), noise(), noise(), noise());
+    const ObserverPrediction pred = split.Predict(U0, dt);
+    e2 += dt * Vec4(noise(), noise(), noise(), noise()) * 5.0;
+    f = Vec4(-9.8 + 0.1 * noise(), 0.1 * noise(), 0.1 * noise(), 0.1 * noise());
+    const Vec4 completed = pred.Complete(e2);
+    split.Complete(WithE2(e2, f), pred);
+    ASSERT_TRUE(completed == split.Dhat()) << "step " << k;
+    ASSERT_TRUE(whole.Update(WithE2(e2, f), U0, dt) == split.Dhat()) << "step " << k;
+    // The header's one-piece formula, written out.
+    const Vec4 a = (-p.L * dt).array().exp().matrix();
+    Dhat =
+        a.cwiseProduct(Dhat) + (Vec4::Ones() - a).cwiseProduct((e2 - e2_prev) / dt - f_prev - U0);
+    e2_prev = e2;
+    f_prev = f;
+    worst = std::max(worst, (split.Dhat() - Dhat).cwiseAbs().maxCoeff() /
+                                std::max(1.0, Dhat.cwiseAbs().maxCoeff()));
+  }
+  EXPECT_LT(worst, 1e-12) << "largest difference, relative to |D_hat| (or 1)";
+  EXPECT_GT(Dhat.cwiseAbs().maxCoeff(), 0.01) << "the run moved the estimate";
+}

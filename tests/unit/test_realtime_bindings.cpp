@@ -77,6 +77,7 @@ template <typename Sample>
 struct Collected {
   std::mutex m;
   std::map<std::uint64_t, Sample> by_seq;
+  std::size_t received = 0;  // every sample, also one of a seq already held
   bool Has(std::uint64_t seq) {
     std::lock_guard<std::mutex> lock(m);
     return by_seq.count(seq) > 0;
@@ -88,6 +89,10 @@ struct Collected {
   std::size_t Size() {
     std::lock_guard<std::mutex> lock(m);
     return by_seq.size();
+  }
+  std::size_t Received() {
+    std::lock_guard<std::mutex> lock(m);
+    return received;
   }
 };
 
@@ -127,6 +132,7 @@ struct Bench {
             if (into == nullptr || i > 0) return;
             std::lock_guard<std::mutex> lock(into->m);
             into->by_seq[r.sample.stamp().seq()] = r.sample;
+            ++into->received;
           },
           nullptr));
     }
@@ -178,7 +184,6 @@ TEST(RealtimeBindings, ThePlantHoldsWhenItsNewestCommandIsOlderThanTheTimeoutAnd
   const sim::Scenario& s = plant.scenario();
   ASSERT_DOUBLE_EQ(s.failsafe.plant_command_timeout_s, 0.1);
   b.Collect<msg::QuadrotorState>(topo::kQuadrotorState, &b.states);
-  b.Collect<msg::QuadrotorTruth>(topo::kQuadrotorTruth, nullptr);
   auto command_out = b.bus.MakeWriter<msg::ControlCommand>(topo::kControlCommand);
   sim::ControllerRole controller(s);
   Vehicles vehicles(s);
@@ -225,11 +230,13 @@ TEST(RealtimeBindings, ThePlantHoldsWhenItsNewestCommandIsOlderThanTheTimeoutAnd
   EXPECT_EQ(figures.at("state_to_command_commands"), 120.0);  // commands 0..20 and 200..298
 }
 
-// The controller's ladder on its realtime inputs: every input fresh, TRACKING; the estimate
-// 49 ms old (within the 50 ms deadline), a new state waits for its estimate; 52 ms old, it is
-// answered at once in NO_ESTIMATE with the last estimate; the state itself 54 ms old, ABORT
-// with no state to answer, and the next state is answered in ABORT.
-TEST(RealtimeBindings, TheControllerAnswersWithoutAStaleEstimateAndAbortsOnAStaleState) {
+// The controller's ladder on its realtime inputs. Every state is answered once, as it arrives,
+// with the observer's prediction from the step before completed with the state's own e2; a
+// state whose estimate has not come is answered at once with the newest estimate while that is
+// fresh (49 ms old, within the 50 ms deadline: TRACKING), in NO_ESTIMATE once it is not
+// (52 ms); the state itself 54 ms old, ABORT with no state to answer, and the next state is
+// answered in ABORT.
+TEST(RealtimeBindings, TheControllerAnswersEachStateOnceWithTheCompletedPrediction) {
   Bench b;
   components::Options o;
   o.config = ShortRealtimeScenario("shipland_rt_controller.yaml");
@@ -249,16 +256,24 @@ TEST(RealtimeBindings, TheControllerAnswersWithoutAStaleEstimateAndAbortsOnAStal
     msg::QuadrotorState m = sdds::StateMsgOf(vehicles.plant.Output(n));
     state_out->Publish(m);
   };
-  auto publish_estimate = [&](std::int64_t n) {
+  // Estimate n with its own D_hat and a prediction of step n + 1 that the test can tell apart.
+  auto estimate_of = [&](std::int64_t n) {
     sim::EstimateSample e;
     e.k = n;
     e.t_s = sim::StepTime(s, n);
-    msg::DisturbanceEstimate m = sdds::EstimateMsgOf(e);
+    e.Dhat = core::Vec4::Constant(-0.001 * static_cast<double>(n));
+    e.next.base = core::Vec4(0.01, -0.02, 0.03, 0.001) * static_cast<double>(n);
+    e.next.gain = core::Vec4(0.3, 0.5, 0.7, 0.9);
+    return e;
+  };
+  auto publish_estimate = [&](std::int64_t n) {
+    msg::DisturbanceEstimate m = sdds::EstimateMsgOf(estimate_of(n));
     estimate_out->Publish(m);
   };
   auto mode_of = [&](std::int64_t n) {
     return static_cast<sim::FlightMode>(b.statuses.At(n).flight_mode());
   };
+  auto Dhat_of = [&](std::int64_t n) { return sdds::DhatFromMsg(b.statuses.At(n)); };
   int rc = -1;
   auto last_step = [&] {
     b.Set(400 * kMs);
@@ -272,48 +287,145 @@ TEST(RealtimeBindings, TheControllerAnswersWithoutAStaleEstimateAndAbortsOnAStal
            estimate_out->counters().matched.load() > 0;
   }));
 
+  // As the observer publishes it: estimate n - 1 after command n - 1, before state n.
   for (std::int64_t n = 0; n < 100; ++n) {
     b.Set(n * kMs);
     publish_vessel(n);
+    if (n > 0) publish_estimate(n - 1);
     publish_state(n);
-    publish_estimate(n);
     ASSERT_TRUE(Eventually([&] { return b.statuses.Has(n); })) << "no LandingStatus " << n;
     ASSERT_EQ(mode_of(n), sim::FlightMode::kTracking) << "step " << n;
-    ASSERT_EQ(b.statuses.At(n).estimate_seq(), static_cast<std::uint64_t>(n));
+    const auto st = b.statuses.At(n);
+    if (n == 0) {
+      // Before any estimate: the observer's start, D_hat(0) = 0.
+      EXPECT_EQ(st.estimate_seq(), sdds::kNoCommandSeq);
+      EXPECT_TRUE(Dhat_of(0) == core::Vec4::Zero());
+      continue;
+    }
+    ASSERT_EQ(st.estimate_seq(), static_cast<std::uint64_t>(n - 1));
+    const core::Vec4 e2(st.e2()[0], st.e2()[1], st.e2()[2], st.e2()[3]);
+    EXPECT_TRUE(Dhat_of(n) == estimate_of(n - 1).next.Complete(e2)) << "step " << n;
   }
-  // Step 100 without its estimate, 49 ms after estimate 99: waited for.
+  // State 100 without estimate 99, the newest (98, published at 99 ms) 49 ms old: answered at
+  // once in TRACKING with estimate 98's own D_hat.
   b.Set(148 * kMs);
   publish_vessel(100);
   publish_state(100);
-  std::this_thread::sleep_for(std::chrono::milliseconds(300));
-  EXPECT_FALSE(b.statuses.Has(100)) << "answered without an estimate that was still fresh";
-  // 52 ms: answered at once, NO_ESTIMATE, with the last estimate.
-  b.Set(151 * kMs);
   ASSERT_TRUE(Eventually([&] { return b.statuses.Has(100); }));
-  EXPECT_EQ(mode_of(100), sim::FlightMode::kNoEstimate);
-  EXPECT_EQ(b.statuses.At(100).estimate_seq(), 99u);
-  EXPECT_TRUE(b.log->Has("TRACKING -> NO_ESTIMATE at step 100"));
+  EXPECT_EQ(mode_of(100), sim::FlightMode::kTracking);
+  EXPECT_EQ(b.statuses.At(100).estimate_seq(), 98u);
+  EXPECT_TRUE(Dhat_of(100) == estimate_of(98).Dhat);
+  // 52 ms: NO_ESTIMATE, the law on the last good estimate decayed (no sample named).
+  b.Set(151 * kMs);
+  publish_vessel(101);
+  publish_state(101);
+  ASSERT_TRUE(Eventually([&] { return b.statuses.Has(101); }));
+  EXPECT_EQ(mode_of(101), sim::FlightMode::kNoEstimate);
+  EXPECT_EQ(b.statuses.At(101).estimate_seq(), sdds::kNoCommandSeq);
+  EXPECT_TRUE(b.log->Has("TRACKING -> NO_ESTIMATE at step 101"));
   EXPECT_TRUE(b.log->Has("DisturbanceEstimate stale: age 0.052 s > 0.050 s"));
   // The state 54 ms old, the vessel fresh: ABORT with nothing to answer.
-  b.Set(202 * kMs);
-  publish_vessel(101);
+  b.Set(205 * kMs);
+  publish_vessel(102);
   ASSERT_TRUE(
       Eventually([&] { return b.log->Has("NO_ESTIMATE -> ABORT with no new QuadrotorState"); }));
   EXPECT_TRUE(b.log->Has("QuadrotorState stale: age 0.054 s > 0.050 s"));
-  b.Set(203 * kMs);
-  publish_state(101);
-  ASSERT_TRUE(Eventually([&] { return b.statuses.Has(101); }));
-  EXPECT_EQ(mode_of(101), sim::FlightMode::kAbort) << "a state after a stale one recovers at once";
+  b.Set(206 * kMs);
+  publish_state(102);
+  ASSERT_TRUE(Eventually([&] { return b.statuses.Has(102); }));
+  EXPECT_EQ(mode_of(102), sim::FlightMode::kAbort) << "a state after a stale one recovers at once";
+  // A state published twice is answered once.
+  const std::size_t answered = b.statuses.Received();
+  EXPECT_EQ(answered, 103u);
+  publish_state(102);
+  std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  EXPECT_EQ(b.statuses.Received(), answered);
   // To the last step, which ends the binding.
   last_step();
   t.thread.join();
   EXPECT_EQ(rc, 0);
   const auto figures = b.FinalFigures();
   EXPECT_EQ(figures.at("mode_transitions"), 2.0);
-  // NO_ESTIMATE from the answer at 151 ms to the ABORT at 202 ms; ABORT from then to 400 ms.
-  EXPECT_NEAR(figures.at("time_in_NO_ESTIMATE_s"), 0.051, 1e-9);
-  EXPECT_NEAR(figures.at("time_in_ABORT_s"), 0.198, 1e-9);
+  // NO_ESTIMATE from the answer at 151 ms to the ABORT at 205 ms; ABORT from then to 400 ms.
+  EXPECT_NEAR(figures.at("time_in_NO_ESTIMATE_s"), 0.054, 1e-9);
+  EXPECT_NEAR(figures.at("time_in_ABORT_s"), 0.195, 1e-9);
   for (const auto& [seq, m] : b.commands.by_seq) {
     EXPECT_TRUE(std::isfinite(m.U()[0])) << "command " << seq;
   }
+}
+
+// The observer on each command as it arrives: the estimate of the state the command answers,
+// and a prediction of the next step that, completed with that step's e2, is exactly the
+// observer's own estimate of it (the split is one computation, docs/modelling.md M12). A
+// command of a state it has stepped is not stepped again.
+TEST(RealtimeBindings, TheObserverStepsOnEachCommandAndItsPredictionIsItsNextEstimate) {
+  Bench b;
+  components::Options o;
+  o.config = ShortRealtimeScenario("shipland_rt_observer.yaml");
+  components::Component observer(topo::kDisturbanceObserver, o, &b.bus);
+  const sim::Scenario& s = observer.scenario();
+  Collected<msg::DisturbanceEstimate> estimates;
+  b.Collect<msg::DisturbanceEstimate>(topo::kDisturbanceEstimate, &estimates);
+  auto state_out = b.bus.MakeWriter<msg::QuadrotorState>(topo::kQuadrotorState);
+  auto vessel_out = b.bus.MakeWriter<msg::VesselState>(topo::kVesselState);
+  auto command_out = b.bus.MakeWriter<msg::ControlCommand>(topo::kControlCommand);
+  Vehicles vehicles(s);
+  const sim::ControllerRole law(s);
+  std::vector<sim::QuadrotorSample> states;
+  std::vector<core::VesselKinematics> decks;
+  auto step = [&](std::int64_t n) {
+    b.Set(n * kMs);
+    const sim::VesselSample v = *vehicles.vessel.Output(n);
+    const sim::QuadrotorSample q = vehicles.plant.Output(n);
+    msg::VesselState vm = sdds::StateMsgOf(v);
+    vessel_out->Publish(vm);
+    msg::QuadrotorState qm = sdds::StateMsgOf(q);
+    state_out->Publish(qm);
+    const sim::CommandSample c = law.Step(q, v.kinematics, core::Vec4::Zero());
+    msg::ControlCommand cm = sdds::CommandMsgOf(c);
+    command_out->Publish(cm);
+    states.push_back(q);
+    decks.push_back(v.kinematics);
+    vehicles.plant.Advance(n, c.input, n);
+    vehicles.vessel.Advance(n);
+  };
+  int rc = -1;
+  auto last_step = [&] {
+    for (std::int64_t n = static_cast<std::int64_t>(states.size()); n <= s.ControlSteps(); ++n) {
+      step(n);
+    }
+  };
+  Running t{std::thread([&] { rc = components::BindDisturbanceObserver(observer); }), last_step};
+  ASSERT_TRUE(Eventually([&] {
+    return state_out->counters().matched.load() > 0 && vessel_out->counters().matched.load() > 0 &&
+           command_out->counters().matched.load() > 0;
+  }));
+  for (std::int64_t n = 0; n < 50; ++n) {
+    step(n);
+    ASSERT_TRUE(Eventually([&] { return estimates.Has(static_cast<std::uint64_t>(n)); }))
+        << "no estimate " << n;
+    const auto e = sdds::EstimateSampleFromMsg(estimates.At(static_cast<std::uint64_t>(n)));
+    EXPECT_EQ(e.next_command_k, n);
+    if (n == 0) {
+      EXPECT_TRUE(e.Dhat == core::Vec4::Zero());
+      continue;
+    }
+    const auto before =
+        sdds::EstimateSampleFromMsg(estimates.At(static_cast<std::uint64_t>(n - 1)));
+    const core::Vec4 e2 =
+        core::ComputeRelative(s.quadrotor, states[static_cast<std::size_t>(n)].state,
+                              decks[static_cast<std::size_t>(n)])
+            .e2;
+    EXPECT_TRUE(before.next.Complete(e2) == e.Dhat) << "step " << n;
+  }
+  // Command 49 again: state 49 is not stepped twice.
+  const std::size_t published = estimates.Received();
+  msg::ControlCommand again =
+      sdds::CommandMsgOf(law.Step(states.back(), decks.back(), core::Vec4::Zero()));
+  command_out->Publish(again);
+  std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  EXPECT_EQ(estimates.Received(), published);
+  last_step();
+  t.thread.join();
+  EXPECT_EQ(rc, 0);
 }

@@ -128,12 +128,10 @@ TEST(Recorder, CountsItsGapsKeepsWhatConsumersRefuseMarkedAndRefusesASecondWrite
     auto m = At<msg::VesselState>(5);
     second->Publish(m);
   }
-  PublishAll<msg::VesselTruth>(bus, topics::kVesselTruth);
   PublishAll<msg::QuadrotorState>(bus, topics::kQuadrotorState, {}, [&](msg::QuadrotorState& m) {
     m.p_E_m()[2] = 5.0;
     if (m.stamp().seq() == 20) m.p_E_m()[0] = nan;
   });
-  PublishAll<msg::QuadrotorTruth>(bus, topics::kQuadrotorTruth);
   PublishAll<msg::DisturbanceEstimate>(bus, topics::kDisturbanceEstimate);
   PublishAll<msg::ControlCommand>(bus, topics::kControlCommand, {30});
   PublishAll<msg::LandingStatus>(bus, topics::kLandingStatus);
@@ -181,7 +179,7 @@ TEST(Recorder, CountsItsGapsKeepsWhatConsumersRefuseMarkedAndRefusesASecondWrite
 
   const auto exported = recording::Export(o.out, dir + "/csv", true);
   EXPECT_FALSE(exported.summary.finite);
-  EXPECT_EQ(exported.missing, 3 + 1);
+  EXPECT_EQ(exported.missing, 3 + 3 + 1);  // vessel_truth comes with VesselState
   EXPECT_EQ(exported.lost, 1);
   bool warning = false;
   const auto lines = recording::ExportReport(exported, &warning);

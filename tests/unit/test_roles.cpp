@@ -34,6 +34,7 @@ TEST(Roles, ComposedAsTheProcessesDoEqualTheSimulatorBitForBit) {
   sim::ObserverRole observer(s);
   const sim::ControllerRole controller(s);
   sim::CommandSample command;
+  sim::EstimateSample e;
   for (std::int64_t k = 0; k <= simulator.control_steps(); ++k) {
     if (k > 0) {
       plant.Advance(k - 1, command.input, command.k);
@@ -43,8 +44,12 @@ TEST(Roles, ComposedAsTheProcessesDoEqualTheSimulatorBitForBit) {
     const sim::VesselSample v = *vessel.Output(k);
     const sim::QuadrotorSample q = plant.Output(k);
     const core::Vec4 U0_prev = k > 0 ? command.control.U0 : core::Vec4::Zero();
-    const sim::EstimateSample e = observer.Step(q, v.kinematics, U0_prev, s.sim.control_dt_s);
-    command = controller.Step(q, v.kinematics, e.Dhat);
+    // The controller completes the observer's prediction of step k with its own e2 of step k;
+    // the observer then steps k with the command of step k.
+    const core::Vec4 Dhat = controller.EstimateFor(q, v.kinematics, k > 0 ? &e : nullptr);
+    command = controller.Step(q, v.kinematics, Dhat);
+    e = observer.Step(q, v.kinematics, U0_prev, s.sim.control_dt_s, command.control.U0, k);
+    ASSERT_TRUE(Dhat == e.Dhat) << "step " << k << ": the completed prediction is the estimate";
     const sim::StepRecord& r = simulator.record();
     ASSERT_EQ(r.k, k);
     ASSERT_EQ(q.command_k, k - 1);
@@ -97,7 +102,8 @@ TEST(Topology, ReaderCountsFollowTheDeclaredInputs) {
   EXPECT_EQ(topo::ReaderCount(topo::kControlCommand, topo::Mode::kRealtime), 2);
   EXPECT_EQ(topo::ReaderCount(topo::kQuadrotorState, topo::Mode::kRealtime), 2);
   EXPECT_EQ(topo::ReaderCount(topo::kDisturbanceEstimate, topo::Mode::kLockstep), 1);
-  EXPECT_EQ(topo::ReaderCount(topo::kVesselTruth, topo::Mode::kLockstep), 0);
+  // The simulation truth rides on the states: not a topic of its own.
+  EXPECT_THROW(topo::Topic(topo::kVesselTruth), std::invalid_argument);
   EXPECT_EQ(topo::FindInput(topo::kVesselMotion, topo::kControlCommand, topo::Mode::kRealtime),
             nullptr);
   EXPECT_THROW(topo::Role("autopilot"), std::invalid_argument);
@@ -112,18 +118,21 @@ TEST(Topology, EveryTopicHasARoleAsWriterAndEveryTriggeredRoleOneTrigger) {
     EXPECT_NO_THROW(topo::Topic(i.topic));
     EXPECT_TRUE(roles.count(i.reader)) << i.reader;
     EXPECT_NE(topo::Topic(i.topic).writer, std::string(i.reader)) << "a role reading itself";
-    EXPECT_TRUE(i.lag == 0 || i.lag == 1) << i.reader << " " << i.topic;
+    // 0 or 1, or a clock only (the vessel's lead on the loop).
+    EXPECT_TRUE(i.lag == 0 || i.lag == 1 ||
+                (i.lag == topo::kVesselLead && std::string(i.reader) == topo::kVesselMotion))
+        << i.reader << " " << i.topic;
   }
   for (const auto& r : topo::Roles()) {
     int triggers = 0;
     for (const auto& i : topo::InputsOf(r.name, topo::Mode::kRealtime)) triggers += i.trigger;
     EXPECT_EQ(triggers, r.paced_in_realtime ? 0 : 1) << r.name;
     // Lockstep: each role's first step needs nothing from a later one (no deadlock at n = 0)
-    // other than samples of step 0 from roles that come before it in the loop.
+    // other than samples of step 0 from roles that come before it in the step order.
     for (const auto& i : topo::InputsOf(r.name, topo::Mode::kLockstep)) {
       if (i.lag > 0) continue;
       const std::string writer = topo::Topic(i.topic).writer;
-      const auto names = topo::RoleNames();
+      const auto names = topo::StepOrder();
       const auto wi = std::find(names.begin(), names.end(), writer) - names.begin();
       const auto ri = std::find(names.begin(), names.end(), std::string(r.name)) - names.begin();
       EXPECT_LT(wi, ri) << r.name << " waits for " << i.topic << " of the same step";
@@ -134,7 +143,7 @@ TEST(Topology, EveryTopicHasARoleAsWriterAndEveryTriggeredRoleOneTrigger) {
 TEST(Topology, ProcessTableHasARowPerRole) {
   const std::string t = topo::ProcessTableMarkdown();
   EXPECT_NE(t.find("| `vessel_motion` | `ControlCommand` (lockstep only, as its clock) | "
-                   "`VesselState`, `VesselTruth` |"),
+                   "`VesselState` |"),
             std::string::npos)
       << t;
   EXPECT_EQ(std::count(t.begin(), t.end(), '\n'), 4);

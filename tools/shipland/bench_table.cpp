@@ -18,6 +18,39 @@ std::string Verdict(double value, double target) {
   return fmt::format("missed by {:.0f}%", 100.0 * (value / target - 1.0));
 }
 
+// The lockstep part: the loop's rate, its critical path and each way of waiting.
+void PrintLockstep(const json& r, std::ostringstream& o) {
+  const json& l = r["lockstep"];
+  o << fmt::format(
+      "lockstep, {:.0f} steps: distributed loop {:.0f} steps/s (with start-up {:.0f}); "
+      "shipland sim {:.0f} steps/s; sim / distributed {:.0f}x\n",
+      l["steps"].get<double>(), l["distributed_steps_per_s"].get<double>(),
+      l["distributed_with_startup_steps_per_s"].get<double>(), l["sim_steps_per_s"].get<double>(),
+      l["sim_over_distributed"].get<double>());
+  auto hop = [](const json& h) {
+    return h["p50_us"].is_null()
+               ? std::string("-")
+               : fmt::format("p50 {:7.1f} us  p99 {:7.1f} us", h["p50_us"].get<double>(),
+                             h["p99_us"].get<double>());
+  };
+  const json& c = l["critical_path"];
+  o << "  critical path per step (publish to publish, one host's steady clock):\n";
+  for (const char* k :
+       {"step", "plant_hop", "controller_hop", "observer_hop_beside", "estimate_ahead_of_state"}) {
+    o << fmt::format("    {:26s} {}\n", k, hop(c[k]));
+  }
+  for (const auto& [name, w] : c["wakeups_per_step"].items()) {
+    o << fmt::format("    {:26s} {:.2f} wake-ups of its loop per step\n", name, w.get<double>());
+  }
+  if (r.contains("lockstep_waits")) {
+    for (const auto& v : r["lockstep_waits"]) {
+      o << fmt::format("  waiting by {:12s} {:6.0f} steps/s; step {}; plant hop {}\n",
+                       v["wait"].get<std::string>(), v["distributed_steps_per_s"].get<double>(),
+                       hop(v["critical_path"]["step"]), hop(v["critical_path"]["plant_hop"]));
+    }
+  }
+}
+
 }  // namespace
 
 void PrintBenchTable(const json& r) {
@@ -37,15 +70,7 @@ void PrintBenchTable(const json& r) {
         p["ratio_p50"].get<double>(), p["ratio_p99"].get<double>(),
         Verdict(p["ratio_p50"].get<double>(), 1.2));
   }
-  if (r.contains("lockstep")) {
-    const json& l = r["lockstep"];
-    o << fmt::format(
-        "lockstep, {:.0f} steps: distributed loop {:.0f} steps/s (with start-up {:.0f}); "
-        "shipland sim {:.0f} steps/s; sim / distributed {:.0f}x\n",
-        l["steps"].get<double>(), l["distributed_steps_per_s"].get<double>(),
-        l["distributed_with_startup_steps_per_s"].get<double>(), l["sim_steps_per_s"].get<double>(),
-        l["sim_over_distributed"].get<double>());
-  }
+  if (r.contains("lockstep")) PrintLockstep(r, o);
   if (r.contains("realtime")) {
     const json& t = r["realtime"];
     const json& e = t["end_to_end"];

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <filesystem>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
@@ -23,5 +24,16 @@ double Median(std::vector<double> v);
 // absolute, as they were relative to the original); its path.
 std::string ScenarioWithHorizon(const std::string& scenario, double horizon_s,
                                 const std::filesystem::path& dir);
+// The same with the lockstep loop's wait (scenario_wait.yaml): loop (timing.step_on), listener,
+// or spin:N (the loop, spinning N us before it blocks: timing.spin_us).
+std::string ScenarioWithWait(const std::string& scenario, const std::string& wait,
+                             const std::filesystem::path& dir);
+// The lockstep loop's critical path from its recording, each as {p50_us, p99_us} over the
+// steps: a step (command n-1 published to command n published), the plant's hop and step
+// (command n-1 to state n), the controller's (state n to command n), the observer's beside them
+// (command n-1 to estimate n-1, which carries the prediction of step n) and how long before
+// state n that estimate was there (negative: the controller waited for it); and each
+// component's wake-ups of its loop thread per step (its final ComponentStatus).
+nlohmann::json LockstepCriticalPath(const std::string& recording);
 
 }  // namespace shipland::tools

@@ -58,6 +58,7 @@ struct BenchOptions {
   int pings = 3000;
   int rounds = 4;
   std::optional<double> horizon_s;
+  std::vector<std::string> waits;  // lockstep again with each: loop, listener, spin:N
   std::string qos;
   std::string security_dir, security_mode;  // DDS Security for every process of the bench
 };
@@ -163,11 +164,31 @@ json BenchLockstep(const std::string& scenario, const std::filesystem::path& dir
   const double span_s = static_cast<double>(last - first) / 1e9;
   const double loop_rate = static_cast<double>(times.size() - 1) / span_s;
   const json whole = json::parse(ReadFile((dir / "lockstep" / "summary.json").string()));
-  return {{"steps", steps},
-          {"distributed_steps_per_s", loop_rate},
-          {"distributed_with_startup_steps_per_s", steps / whole["wall_time_s"].get<double>()},
-          {"sim_steps_per_s", sim_rate},
-          {"sim_over_distributed", sim_rate / loop_rate}};
+  return {
+      {"steps", steps},
+      {"distributed_steps_per_s", loop_rate},
+      {"distributed_with_startup_steps_per_s", steps / whole["wall_time_s"].get<double>()},
+      {"sim_steps_per_s", sim_rate},
+      {"sim_over_distributed", sim_rate / loop_rate},
+      {"critical_path", LockstepCriticalPath((dir / "lockstep" / "recording.sqlite").string())}};
+}
+
+// (b') The lockstep loop again with each way of waiting for an input (timing.step_on,
+// timing.spin_us), the options side by side in one run.
+json BenchWaits(const BenchOptions& o, const std::string& scenario,
+                const std::filesystem::path& dir, ProcessSet& procs) {
+  json out = json::array();
+  for (const std::string& wait : o.waits) {
+    std::string name = wait;
+    std::replace(name.begin(), name.end(), ':', '_');
+    const auto d = dir / ("wait_" + name);
+    std::filesystem::create_directories(d);
+    const json l = BenchLockstep(ScenarioWithWait(scenario, wait, d), d, procs, {});
+    out.push_back({{"wait", wait},
+                   {"distributed_steps_per_s", l["distributed_steps_per_s"]},
+                   {"critical_path", l["critical_path"]}});
+  }
+  return out;
 }
 
 // The recording's statuses as the run's figures take them (monitor/run_figures.hpp).
@@ -306,6 +327,7 @@ int RunBench(const BenchOptions& o) {
     const bool secured = !opt.security_dir.empty();
     if (parts.count("lockstep")) {
       result["lockstep"] = BenchLockstep(scenario, dir, procs, {});
+      if (!o.waits.empty()) result["lockstep_waits"] = BenchWaits(o, scenario, dir, procs);
       if (secured) {
         secure(true);
         std::filesystem::create_directories(dir / "secured");
@@ -361,6 +383,22 @@ Action AddBenchCommand(CLI::App& app) {
                   "run the lockstep and realtime parts over this many seconds instead of the "
                   "scenario's horizon")
       ->check(CLI::PositiveNumber);
+  sub->add_option("--waits", o->waits,
+                  "run the lockstep part again with each way a component waits for its inputs: "
+                  "listener (steps on the middleware's thread), loop (its own thread, woken), "
+                  "spin:N (its own, spinning N us first), e.g. loop,listener,spin:50")
+      ->delimiter(',')
+      ->check([](const std::string& w) {
+        if (w == "loop" || w == "listener") return std::string();
+        if (w.rfind("spin:", 0) == 0) {
+          try {
+            const double us = std::stod(w.substr(5));
+            if (us >= 0 && us <= 10000) return std::string();
+          } catch (const std::exception&) {
+          }
+        }
+        return "'" + w + "' is not loop, listener or spin:N (N from 0 to 10000 us)";
+      });
   sub->add_option("--qos", o->qos,
                   "Fast DDS XML QoS file for every process of the bench (default: the project's)")
       ->check(CLI::ExistingFile);

@@ -29,7 +29,7 @@ int RunTopology(bool full) {
       }
     }
     for (auto& r : readers) {
-      r = t.truth ? "recorder only" : (r.empty() ? "recorder" : r + ", recorder");
+      r = r.empty() ? "recorder" : r + ", recorder";
     }
     std::cout << "| `" << t.name << "` | `" << t.type << "` | " << t.writer << " | " << readers[0]
               << " | " << readers[1] << " |\n";

@@ -109,7 +109,7 @@ std::vector<FaultSpec> ReadFaults(const YAML::Node& list, const std::string& fil
       if (f.topic.empty()) {
         std::string allowed;
         for (const auto& spec : sim::topology::Topics()) {
-          if (!spec.truth) allowed += (allowed.empty() ? "" : ", ") + std::string(spec.type);
+          allowed += (allowed.empty() ? "" : ", ") + std::string(spec.type);
         }
         m.Fail(t, "topic", "'" + topic + "' is not a topic: must be one of " + allowed);
       }

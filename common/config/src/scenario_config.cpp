@@ -71,6 +71,12 @@ void ReadSimulation(MapReader m, sim::SimulationSettings& s) {
 void ReadTiming(MapReader m, TimingConfig& t) {
   t.mode = ParseTimingMode(m.OneOf("mode", {"lockstep", "realtime"}));
   if (m.Has("startup_timeout_s")) t.startup_timeout_s = m.Number("startup_timeout_s", Seconds());
+  if (m.Has("spin_us")) {
+    t.spin_us = m.Number("spin_us", [](double v) {
+      return v >= 0 && v <= 10000 ? std::string() : std::string("must be from 0 to 10000 us");
+    });
+  }
+  if (m.Has("step_on")) t.step_on_listener = m.OneOf("step_on", {"loop", "listener"}) == "listener";
   m.Finish();
 }
 
@@ -240,6 +246,7 @@ ScenarioConfig Parse(const YAML::Node& root, const std::string& source, bool che
   ReadController(top.Map("controller"), s.controller, s.reference);
   if (top.Has("failsafe")) ReadFailsafe(top.Map("failsafe"), s.failsafe);
   if (top.Has("faults")) out.faults = ReadFaults(root["faults"], source);
+  if (top.Has("realtime")) ReadRealtime(top.Map("realtime"), out.realtime);
   MapReader obs = top.Map("observer");
   s.observer.L = obs.Vector<4>("L", Positive());
   obs.Finish();

@@ -1,5 +1,6 @@
 // The readers of the scenario's sections that live in files of their own (failsafe.cpp:
-// `failsafe:` and `faults:`), for the scenario reader and the fault schedule file.
+// `failsafe:` and `faults:`; realtime.cpp: `realtime:`), for the scenario reader and the fault
+// schedule file.
 #pragma once
 
 #include <string>
@@ -16,5 +17,7 @@ std::string Format(double v);
 void ReadFailsafe(MapReader m, sim::FailsafeSettings& f);
 // `faults:`: a list of faults, in time order.
 std::vector<FaultSpec> ReadFaults(const YAML::Node& list, const std::string& file);
+// `realtime:` (realtime.cpp): on_refusal, and per component its scheduling settings.
+void ReadRealtime(MapReader m, RealtimeConfig& r);
 
 }  // namespace shipland::config

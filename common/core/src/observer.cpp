@@ -18,11 +18,22 @@ void DisturbanceObserver::Reset(const RelativeState& rel0) {
 }
 
 const Vec4& DisturbanceObserver::Update(const RelativeState& rel, const Vec4& U0_prev, double dt) {
+  return Complete(rel, Predict(U0_prev, dt));
+}
+
+ObserverPrediction DisturbanceObserver::Predict(const Vec4& U0, double dt) const {
   const Vec4& L = params_.L;
   const Vec4 a = (-L * dt).array().exp().matrix();
-  const Vec4 rate = (rel.e2 - e2_prev_) / dt - f_prev_ - U0_prev;
-  Dhat_ = a.cwiseProduct(Dhat_) + (Vec4::Ones() - a).cwiseProduct(rate);
-  z_ = Dhat_ - L.cwiseProduct(rel.e2);  // (13): D_hat = z + L e2
+  const Vec4 one_minus_a = Vec4::Ones() - a;
+  ObserverPrediction p;
+  p.gain = one_minus_a / dt;
+  p.base = a.cwiseProduct(Dhat_) - one_minus_a.cwiseProduct(e2_prev_ / dt + f_prev_ + U0);
+  return p;
+}
+
+const Vec4& DisturbanceObserver::Complete(const RelativeState& rel, const ObserverPrediction& p) {
+  Dhat_ = p.Complete(rel.e2);
+  z_ = Dhat_ - params_.L.cwiseProduct(rel.e2);  // (13): D_hat = z + L e2
   e2_prev_ = rel.e2;
   f_prev_ = rel.f;
   return Dhat_;

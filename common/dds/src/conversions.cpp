@@ -133,6 +133,9 @@ msg::DisturbanceEstimate ToMsg(const core::Vec4& Dhat, const core::Vec4& z) {
 core::Vec4 DhatFromMsg(const msg::DisturbanceEstimate& m) {
   return V4(m.Dhat());
 }
+core::Vec4 DhatFromMsg(const msg::LandingStatus& m) {
+  return V4(m.Dhat());
+}
 
 msg::VesselTruth ToMsg(const core::VesselDisturbanceTerms& d) {
   msg::VesselTruth m;
@@ -171,23 +174,44 @@ M Stamped(M m, std::int64_t k, double t_s) {
 }  // namespace
 
 msg::VesselState StateMsgOf(const sim::VesselSample& v) {
-  return Stamped(ToMsg(v.state, v.kinematics), v.k, v.t_s);
+  msg::VesselState m = ToMsg(v.state, v.kinematics);
+  const msg::VesselTruth t = ToMsg(v.truth);
+  m.truth_d_tf_N(t.d_tf_N());
+  m.truth_d_t4_Nm(t.d_t4_Nm());
+  return Stamped(m, v.k, v.t_s);
 }
-msg::VesselTruth TruthMsgOf(const sim::VesselSample& v) {
-  return Stamped(ToMsg(v.truth), v.k, v.t_s);
+msg::VesselTruth TruthOf(const msg::VesselState& m) {
+  msg::VesselTruth t;
+  t.stamp(m.stamp());
+  t.d_tf_N(m.truth_d_tf_N());
+  t.d_t4_Nm(m.truth_d_t4_Nm());
+  return t;
 }
 msg::QuadrotorState StateMsgOf(const sim::QuadrotorSample& q) {
   msg::QuadrotorState m = ToMsg(q.state);
   m.command_seq(q.command_k == sim::kNoCommand ? kNoCommandSeq
                                                : static_cast<std::uint64_t>(q.command_k));
   m.autopilot_hold(q.autopilot_hold);
+  const msg::QuadrotorTruth t = ToMsg(q.truth);
+  m.truth_d_f_N(t.d_f_N());
+  m.truth_d_m_Nm(t.d_m_Nm());
   return Stamped(m, q.k, q.t_s);
 }
-msg::QuadrotorTruth TruthMsgOf(const sim::QuadrotorSample& q) {
-  return Stamped(ToMsg(q.truth), q.k, q.t_s);
+msg::QuadrotorTruth TruthOf(const msg::QuadrotorState& m) {
+  msg::QuadrotorTruth t;
+  t.stamp(m.stamp());
+  t.d_f_N(m.truth_d_f_N());
+  t.d_m_Nm(m.truth_d_m_Nm());
+  return t;
 }
 msg::DisturbanceEstimate EstimateMsgOf(const sim::EstimateSample& e) {
-  return Stamped(ToMsg(e.Dhat, e.z), e.k, e.t_s);
+  msg::DisturbanceEstimate m = ToMsg(e.Dhat, e.z);
+  m.next_base(Arr<4>(e.next.base));
+  m.next_gain(Arr<4>(e.next.gain));
+  m.next_command_seq(e.next_command_k == sim::kNoCommand
+                         ? kNoCommandSeq
+                         : static_cast<std::uint64_t>(e.next_command_k));
+  return Stamped(m, e.k, e.t_s);
 }
 msg::ControlCommand CommandMsgOf(const sim::CommandSample& c) {
   return Stamped(ToMsg(c.control, c.input), c.k, c.t_s);
@@ -198,6 +222,9 @@ msg::LandingStatus StatusMsgOf(const sim::CommandSample& c) {
   m.e2(Arr<4>(c.e2));
   m.within_touchdown_band(c.within_touchdown_band);
   m.flight_mode(static_cast<std::uint8_t>(c.mode));
+  m.Dhat(Arr<4>(c.Dhat));
+  m.estimate_seq(c.estimate_k == sim::kNoCommand ? kNoCommandSeq
+                                                 : static_cast<std::uint64_t>(c.estimate_k));
   return Stamped(m, c.k, c.t_s);
 }
 sim::QuadrotorSample QuadrotorSampleFromMsg(const msg::QuadrotorState& m) {
@@ -208,6 +235,7 @@ sim::QuadrotorSample QuadrotorSampleFromMsg(const msg::QuadrotorState& m) {
   q.command_k = m.command_seq() == kNoCommandSeq ? sim::kNoCommand
                                                  : static_cast<std::int64_t>(m.command_seq());
   q.autopilot_hold = m.autopilot_hold();
+  q.truth = QuadrotorTruthFromMsg(TruthOf(m));
   return q;
 }
 sim::VesselSample VesselSampleFromMsg(const msg::VesselState& m) {
@@ -216,6 +244,7 @@ sim::VesselSample VesselSampleFromMsg(const msg::VesselState& m) {
   v.t_s = m.stamp().sim_time_s();
   v.state = VesselStateFromMsg(m);
   v.kinematics = VesselKinematicsFromMsg(m);
+  v.truth = VesselTruthFromMsg(TruthOf(m));
   return v;
 }
 sim::EstimateSample EstimateSampleFromMsg(const msg::DisturbanceEstimate& m) {
@@ -224,6 +253,11 @@ sim::EstimateSample EstimateSampleFromMsg(const msg::DisturbanceEstimate& m) {
   e.t_s = m.stamp().sim_time_s();
   e.Dhat = V4(m.Dhat());
   e.z = V4(m.z());
+  e.next.base = V4(m.next_base());
+  e.next.gain = V4(m.next_gain());
+  e.next_command_k = m.next_command_seq() == kNoCommandSeq
+                         ? sim::kNoCommand
+                         : static_cast<std::int64_t>(m.next_command_seq());
   return e;
 }
 sim::CommandSample CommandSampleFromMsg(const msg::ControlCommand& m) {

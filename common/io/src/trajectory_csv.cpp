@@ -1,7 +1,10 @@
 #include "shipland/io/trajectory_csv.hpp"
 
+#include <fmt/compile.h>
+#include <fmt/format.h>
+
+#include <algorithm>
 #include <cerrno>
-#include <charconv>
 #include <cstring>
 #include <stdexcept>
 
@@ -54,18 +57,28 @@ TrajectoryRow RowFromRecord(const sim::StepRecord& r) {
   return row;
 }
 
-TrajectoryCsvWriter::TrajectoryCsvWriter(const std::string& path) : path_(path) {
+namespace {
+constexpr std::size_t kBufferBytes = 4u << 20;
+// The longest row: every value at most 24 characters (-1.2345678901234567e-308), a separator
+// after each.
+constexpr std::size_t kRowBytes = 25 * TrajectoryRow::kColumns + 1;
+}  // namespace
+
+TrajectoryCsvWriter::TrajectoryCsvWriter(const std::string& path)
+    : path_(path), buffer_(kBufferBytes) {
   file_ = std::fopen(path.c_str(), "wb");
   if (file_ == nullptr) {
     throw std::runtime_error(path + ": cannot create: " + std::strerror(errno));
   }
-  buffer_.reserve(1 << 20);
   const auto& names = TrajectoryColumns();
+  std::string head;
   for (int i = 0; i < TrajectoryRow::kColumns; ++i) {
-    if (i > 0) buffer_ += ',';
-    buffer_ += names[i];
+    if (i > 0) head += ',';
+    head += names[i];
   }
-  buffer_ += '\n';
+  head += '\n';
+  std::copy(head.begin(), head.end(), buffer_.begin());
+  used_ = head.size();
 }
 
 TrajectoryCsvWriter::~TrajectoryCsvWriter() {
@@ -76,24 +89,24 @@ TrajectoryCsvWriter::~TrajectoryCsvWriter() {
 }
 
 void TrajectoryCsvWriter::Write(const TrajectoryRow& row) {
-  char text[32];
+  if (buffer_.size() - used_ < kRowBytes) Flush();
+  char* p = buffer_.data() + used_;
   for (int i = 0; i < TrajectoryRow::kColumns; ++i) {
-    if (i > 0) buffer_ += ',';
-    const auto res = std::to_chars(text, text + sizeof(text), row.v[i]);
-    buffer_.append(text, res.ptr);
+    if (i > 0) *p++ = ',';
+    p = fmt::format_to(p, FMT_COMPILE("{}"), row.v[i]);
   }
-  buffer_ += '\n';
-  if (buffer_.size() > (1u << 20) - 4096) Flush();
+  *p++ = '\n';
+  used_ = static_cast<std::size_t>(p - buffer_.data());
 }
 
 void TrajectoryCsvWriter::Flush() {
-  if (!buffer_.empty() && file_ != nullptr) {
-    if (std::fwrite(buffer_.data(), 1, buffer_.size(), file_) != buffer_.size()) {
-      buffer_.clear();
+  if (used_ > 0 && file_ != nullptr) {
+    if (std::fwrite(buffer_.data(), 1, used_, file_) != used_) {
+      used_ = 0;
       throw std::runtime_error(path_ + ": write failed: " + std::strerror(errno));
     }
   }
-  buffer_.clear();
+  used_ = 0;
 }
 
 void TrajectoryCsvWriter::Close() {

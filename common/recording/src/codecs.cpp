@@ -121,6 +121,9 @@ const Codec<msg::DisturbanceEstimate>& DisturbanceEstimateCodec() {
                {}};
     SHIPLAND_ARRAY(T, k.fields, Dhat, 4);
     SHIPLAND_ARRAY(T, k.fields, z, 4);
+    SHIPLAND_ARRAY(T, k.fields, next_base, 4);
+    SHIPLAND_ARRAY(T, k.fields, next_gain, 4);
+    k.fields.push_back(SHIPLAND_SCALAR(T, next_command_seq));
     return k;
   }();
   return c;
@@ -151,6 +154,7 @@ const Codec<msg::LandingStatus>& LandingStatusCodec() {
     k.fields.push_back(SHIPLAND_SCALAR(T, flight_mode));
     k.fields.push_back(SHIPLAND_SCALAR(T, vessel_seq));
     k.fields.push_back(SHIPLAND_SCALAR(T, estimate_seq));
+    SHIPLAND_ARRAY(T, k.fields, Dhat, 4);
     return k;
   }();
   return c;

@@ -96,7 +96,9 @@ void WriteTrajectory(const RecordingReader& rec, const sim::Scenario& s, const s
         r.rel.e2[i] = ls->e2()[static_cast<std::size_t>(i)];
       }
     }
-    r.Dhat = dds::DhatFromMsg(*e);
+    // The estimate the law used: the controller completes the observer's prediction with its
+    // own e2 (docs/modelling.md M12) and says what it used; without its status, the observer's.
+    r.Dhat = ls != nullptr ? dds::DhatFromMsg(*ls) : dds::DhatFromMsg(*e);
     r.control = dds::ControlOutputFromMsg(*c);
     r.input = dds::QuadrotorInputFromMsg(*c);
     r.D = sim::TrueLumpedDisturbance(s, r.quadrotor.eta_rad, dds::QuadrotorTruthFromMsg(*qt),

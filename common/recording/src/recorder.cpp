@@ -68,10 +68,11 @@ class Recorder {
     transport_ = o.loopback != nullptr ? std::make_unique<dds::Transport>(*o.loopback)
                                        : std::make_unique<dds::Transport>(
                                              o.domain, qos, topics::kRecorderParticipantProfile);
-    Add<msg::VesselStatePubSubType>(VesselStateCodec());
-    Add<msg::VesselTruthPubSubType>(VesselTruthCodec());
-    Add<msg::QuadrotorStatePubSubType>(QuadrotorStateCodec());
-    Add<msg::QuadrotorTruthPubSubType>(QuadrotorTruthCodec());
+    // The simulation truth comes with the states (one sample a step where there were two) and
+    // goes into its tables of old, row for row with its state's.
+    Add<msg::VesselStatePubSubType>(VesselStateCodec(), &VesselTruthCodec(), &VesselTruthOf);
+    Add<msg::QuadrotorStatePubSubType>(QuadrotorStateCodec(), &QuadrotorTruthCodec(),
+                                       &QuadrotorTruthOf);
     Add<msg::DisturbanceEstimatePubSubType>(DisturbanceEstimateCodec());
     Add<msg::ControlCommandPubSubType>(ControlCommandCodec());
     Add<msg::LandingStatusPubSubType>(LandingStatusCodec());
@@ -224,8 +225,14 @@ class Recorder {
     std::unique_ptr<dds::SampleGate<Sample>> inner_;
   };
 
-  template <typename PubSubType, typename Sample = typename PubSubType::type>
-  void Add(const Codec<Sample>& codec) {
+  static msg::VesselTruth VesselTruthOf(const msg::VesselState& m) { return dds::TruthOf(m); }
+  static msg::QuadrotorTruth QuadrotorTruthOf(const msg::QuadrotorState& m) {
+    return dds::TruthOf(m);
+  }
+
+  // A table for the samples of codec's type; its index.
+  template <typename Sample>
+  int AddTable(const Codec<Sample>& codec) {
     const TableSchema schema = StepTable(codec);
     db_->Exec(schema.Create());
     Statement t(*db_, TopicsTable().Insert());
@@ -234,33 +241,56 @@ class Recorder {
     t.Bind(3, codec.type_name);
     t.Bind(4, std::string(kIdlText));
     t.Step();
-    const int index = static_cast<int>(tables_.size());
     StoredTable table;
     table.name = codec.table;
     table.topic = codec.topic;
     table.insert = std::make_unique<Statement>(*db_, schema.Insert());
     table.seen.assign(static_cast<std::size_t>(final_seq_ + 1), false);
     tables_.push_back(std::move(table));
+    return static_cast<int>(tables_.size()) - 1;
+  }
+
+  // The row of a received sample (or of what it carries) for table `index`.
+  template <typename Sample, typename Of>
+  static PendingRow RowOf(int index, const Codec<Of>& codec, const Of& m,
+                          const dds::Received<Sample>& r, const dds::ValidationLimits& limits) {
+    PendingRow row;
+    row.table = index;
+    row.seq = static_cast<std::int64_t>(m.stamp().seq());
+    row.publish_system_ns = m.stamp().publish_system_ns();
+    row.publish_steady_ns = m.stamp().publish_steady_ns();
+    row.sim_time_s = m.stamp().sim_time_s();
+    row.receive_system_ns = r.receive_system_ns;
+    row.receive_steady_ns = r.receive_steady_ns;
+    row.values.reserve(codec.fields.size());
+    for (const auto& f : codec.fields) row.values.push_back(f.get(m));
+    if (const auto p = dds::CheckFields(m, limits)) {
+      row.refused_as = std::string(dds::ToString(p->reason)) + ": " + p->field;
+    }
+    return row;
+  }
+
+  // A per-step topic's table and its reader; with `carried`, each sample also gives a row of
+  // that table (carried_of: what the sample carries of it, the simulation truth of a state).
+  template <typename PubSubType, typename Sample = typename PubSubType::type,
+            typename Carried = Sample>
+  void Add(const Codec<Sample>& codec, const Codec<Carried>* carried = nullptr,
+           Carried (*carried_of)(const Sample&) = nullptr) {
+    const int index = AddTable(codec);
+    const int carried_index = carried != nullptr ? AddTable(*carried) : -1;
     const Codec<Sample>* c = &codec;
     const dds::ValidationLimits limits = dds::ValidationLimits::Of(config_.scenario);
     auto reader = transport_->MakeReader<PubSubType>(
         codec.topic, dds::topics::StepProfile(dds::topics::StepEndpoint::kRecorderReader, mode_),
-        [this, index, c, limits](const dds::Received<Sample>& r) {
-          PendingRow row;
-          row.table = index;
-          row.seq = static_cast<std::int64_t>(r.sample.stamp().seq());
-          row.publish_system_ns = r.sample.stamp().publish_system_ns();
-          row.publish_steady_ns = r.sample.stamp().publish_steady_ns();
-          row.sim_time_s = r.sample.stamp().sim_time_s();
-          row.receive_system_ns = r.receive_system_ns;
-          row.receive_steady_ns = r.receive_steady_ns;
-          row.values.reserve(c->fields.size());
-          for (const auto& f : c->fields) row.values.push_back(f.get(r.sample));
-          if (const auto p = dds::CheckFields(r.sample, limits)) {
-            row.refused_as = std::string(dds::ToString(p->reason)) + ": " + p->field;
-          }
+        [this, index, c, limits, carried, carried_index,
+         carried_of](const dds::Received<Sample>& r) {
+          PendingRow row = RowOf(index, *c, r.sample, r, limits);
+          std::optional<PendingRow> extra;
+          if (carried != nullptr)
+            extra = RowOf(carried_index, *carried, carried_of(r.sample), r, limits);
           std::lock_guard<std::mutex> lock(mutex_);
           queue_.push_back(std::move(row));
+          if (extra) queue_.push_back(std::move(*extra));
         },
         nullptr,
         std::unique_ptr<dds::SampleGate<Sample>>(std::make_unique<RecordGate<Sample>>(

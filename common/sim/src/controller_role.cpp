@@ -59,9 +59,16 @@ bool ControllerRole::Step(std::int64_t k, const StepSamples& in, StepSamples& ou
   step.q = &*in.quadrotor;
   step.vessel = &in.vessel->kinematics;
   step.vessel_new = true;
-  step.Dhat = &in.estimate->Dhat;
+  step.estimate = in.estimate ? &*in.estimate : nullptr;  // of step k - 1; none at step 0
   out.command = Step(step, &last_transition_);
   return true;
+}
+
+core::Vec4 ControllerRole::EstimateFor(const QuadrotorSample& q, const core::VesselKinematics& v,
+                                       const EstimateSample* e) const {
+  if (e == nullptr) return core::Vec4::Zero();
+  if (e->k != q.k - 1) return e->Dhat;
+  return e->next.Complete(core::ComputeRelative(s_.quadrotor, q.state, v).e2);
 }
 
 FlightModeLadder::Views ControllerRole::Judge(const FlightModeLadder::Views& raw) {
@@ -122,18 +129,24 @@ CommandSample ControllerRole::Step(const Inputs& in, std::optional<ModeTransitio
   if (t && holding(t->to) && !holding(t->from)) begin_hold();
   auto run = [&](FlightMode mode) {
     core::Vec4 Dhat;
-    if (mode == FlightMode::kTracking && in.Dhat != nullptr) {
-      Dhat = *in.Dhat;
+    const bool estimated = mode == FlightMode::kTracking && in.estimate != nullptr;
+    if (estimated) {
+      Dhat = EstimateFor(*in.q, *in.vessel, in.estimate);
       last_good_Dhat_ = Dhat;
     } else {
       Dhat = last_good_Dhat_ * EstimateDecay(s_.failsafe, in.now_s - degraded_since_s_);
     }
-    if (!holding(mode)) return StepInMode(mode, *in.q, *in.vessel, Dhat);
+    auto used = [&](CommandSample c) {
+      c.Dhat = Dhat;
+      c.estimate_k = estimated ? in.estimate->k : kNoCommand;
+      return c;
+    };
+    if (!holding(mode)) return used(StepInMode(mode, *in.q, *in.vessel, Dhat));
     // Clear of the deck bound, and never lower than where the hold began.
     const core::VesselKinematics deck = deck_.known() ? deck_.HeldDeck(in.now_s) : *in.vessel;
     const double above =
         mode == FlightMode::kAbort ? s_.failsafe.abort_height_m : s_.failsafe.hold_clearance_m;
-    return StepInMode(mode, *in.q, deck, Dhat, std::max(above, hold_floor_m_ - deck.z2_m));
+    return used(StepInMode(mode, *in.q, deck, Dhat, std::max(above, hold_floor_m_ - deck.z2_m)));
   };
   CommandSample c = run(ladder_.mode());
   if (!c.outside_envelope.empty()) {

@@ -175,7 +175,14 @@ FlightModeLadder::Views FlightModeLadder::Judge(Views v, std::int64_t last_step)
     if (in->newest_seq >= last_step) in->age_s = 0.0;
   }
   if (!armed_) armed_ = fresh(v);
-  if (!armed_) v.state.age_s = v.vessel.age_s = v.estimate.age_s = 0.0;
+  // Not yet armed, nothing is judged: an input not heard yet (the estimate, before the
+  // controller's first command reached the observer) is no more stale than an old one.
+  if (!armed_) {
+    for (InputView* in : {&v.state, &v.vessel, &v.estimate}) {
+      in->age_s = 0.0;
+      in->heard = true;
+    }
+  }
   return v;
 }
 

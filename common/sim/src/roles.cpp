@@ -34,21 +34,38 @@ double PlantTime(const Scenario& s, std::int64_t k, int j) {
   return static_cast<double>(k * s.PlantStepsPerControlStep() + j) * s.sim.plant_dt_s;
 }
 
-bool CopyTopic(const char* topic, const StepSamples& from, StepSamples& to) {
+StepSlot SlotOf(const char* topic) {
   namespace t = topology;
   const auto is = [topic](const char* name) { return std::strcmp(topic, name) == 0; };
-  if (is(t::kVesselState) || is(t::kVesselTruth)) {
-    to.vessel = from.vessel;
-  } else if (is(t::kQuadrotorState) || is(t::kQuadrotorTruth)) {
-    to.quadrotor = from.quadrotor;
-  } else if (is(t::kDisturbanceEstimate)) {
-    to.estimate = from.estimate;
-  } else if (is(t::kControlCommand) || is(t::kLandingStatus)) {
-    to.command = from.command;
-  } else {
-    return false;
+  if (is(t::kVesselState) || is(t::kVesselTruth)) return StepSlot::kVessel;
+  if (is(t::kQuadrotorState) || is(t::kQuadrotorTruth)) return StepSlot::kQuadrotor;
+  if (is(t::kDisturbanceEstimate)) return StepSlot::kEstimate;
+  if (is(t::kControlCommand) || is(t::kLandingStatus)) return StepSlot::kCommand;
+  return StepSlot::kNone;
+}
+
+bool CopySlot(StepSlot slot, const StepSamples& from, StepSamples& to) {
+  switch (slot) {
+    case StepSlot::kVessel:
+      to.vessel = from.vessel;
+      return true;
+    case StepSlot::kQuadrotor:
+      to.quadrotor = from.quadrotor;
+      return true;
+    case StepSlot::kEstimate:
+      to.estimate = from.estimate;
+      return true;
+    case StepSlot::kCommand:
+      to.command = from.command;
+      return true;
+    case StepSlot::kNone:
+      break;
   }
-  return true;
+  return false;
+}
+
+bool CopyTopic(const char* topic, const StepSamples& from, StepSamples& to) {
+  return CopySlot(SlotOf(topic), from, to);
 }
 
 // --- vessel_motion ---------------------------------------------------------------------------
@@ -205,30 +222,43 @@ bool QuadrotorPlantRole::finite() const {
 ObserverRole::ObserverRole(const Scenario& s) : s_(Checked(s)), observer_(s.observer) {}
 
 EstimateSample ObserverRole::Step(std::int64_t k, const core::RelativeState& rel,
-                                  const core::Vec4& U0_prev, double dt_s) {
+                                  const core::Vec4& U0_prev, double dt_s, const core::Vec4& U0_next,
+                                  std::int64_t next_command_k) {
   if (!started_) {
     observer_.Reset(rel);
     started_ = true;
   } else {
     observer_.Update(rel, U0_prev, dt_s);  // (13)
   }
+  last_k_ = k;
   EstimateSample e;
   e.k = k;
   e.t_s = StepTime(s_, k);
   e.Dhat = observer_.Dhat();
   e.z = observer_.z();
+  e.next = observer_.Predict(U0_next, s_.sim.control_dt_s);
+  e.next_command_k = next_command_k;
   return e;
 }
 
 EstimateSample ObserverRole::Step(const QuadrotorSample& q, const core::VesselKinematics& v,
-                                  const core::Vec4& U0_prev, double dt_s) {
-  return Step(q.k, core::ComputeRelative(s_.quadrotor, q.state, v), U0_prev, dt_s);
+                                  const core::Vec4& U0_prev, double dt_s, const core::Vec4& U0_next,
+                                  std::int64_t next_command_k) {
+  return Step(q.k, core::ComputeRelative(s_.quadrotor, q.state, v), U0_prev, dt_s, U0_next,
+              next_command_k);
 }
 
 bool ObserverRole::Step(std::int64_t k, const StepSamples& in, StepSamples& out) {
-  if (in.command && in.command->finite()) last_U0_ = in.command->control.U0;
-  out.estimate = Step(*in.quadrotor, in.vessel->kinematics, k > 0 ? last_U0_ : core::Vec4::Zero(),
-                      s_.sim.control_dt_s);
+  // last_U0_ is the command held into step k (the newest finite one): the plant keeps what it
+  // holds when a command is not finite.
+  const core::Vec4 U0_prev = k > 0 ? last_U0_ : core::Vec4::Zero();
+  std::int64_t next_k = kNoCommand;
+  if (in.command && in.command->finite()) {
+    last_U0_ = in.command->control.U0;
+    next_k = in.command->k;
+  }
+  out.estimate =
+      Step(*in.quadrotor, in.vessel->kinematics, U0_prev, s_.sim.control_dt_s, last_U0_, next_k);
   return true;
 }
 
@@ -242,11 +272,14 @@ core::Vec4 ObserverRole::AssumedU0(const QuadrotorSample& q, const core::Vec4* h
 
 std::optional<EstimateSample> ObserverRole::StepRealtime(const QuadrotorSample& q,
                                                          const core::VesselKinematics& v,
-                                                         const core::Vec4& U0_prev) {
-  if (started_ && q.t_s - t_prev_s_ <= 0.0) return std::nullopt;
-  const double dt = q.t_s - t_prev_s_;
-  t_prev_s_ = q.t_s;
-  return Step(q, v, U0_prev, dt);
+                                                         const core::Vec4& U0_prev,
+                                                         const core::Vec4& U0_next,
+                                                         std::int64_t next_command_k) {
+  if (started_ && q.k <= last_k_) return std::nullopt;
+  // The steps' nominal length, as in lockstep (StepTime(k) - StepTime(k - 1) differs from it
+  // by rounding), so that a prediction made at the step before is the estimate exactly.
+  const double dt = static_cast<double>(q.k - last_k_) * s_.sim.control_dt_s;
+  return Step(q, v, U0_prev, dt, U0_next, next_command_k);
 }
 
 }  // namespace shipland::sim

@@ -37,7 +37,12 @@ Simulator::Simulator(const Scenario& scenario)
                  : name == topology::kQuadrotorPlant      ? static_cast<Role*>(&plant_)
                  : name == topology::kDisturbanceObserver ? static_cast<Role*>(&observer_)
                                                           : static_cast<Role*>(&controller_);
-    blocks_.push_back(Block{role, topology::InputsOf(name, topology::Mode::kLockstep)});
+    Block b{role, {}};
+    for (const auto& spec : topology::InputsOf(name, topology::Mode::kLockstep)) {
+      if (spec.lag > 1) continue;  // a clock only (the vessel's lead): not read
+      b.inputs.emplace_back(SlotOf(spec.topic), spec.lag == 0);
+    }
+    blocks_.push_back(std::move(b));
   }
   Reset();
 }
@@ -57,7 +62,7 @@ void Simulator::Close(std::int64_t k) {
   prev_ = now_;
   for (Block& b : blocks_) {
     StepSamples in;
-    for (const auto& spec : b.inputs) CopyTopic(spec.topic, spec.lag == 0 ? now_ : prev_, in);
+    for (const auto& [slot, this_step] : b.inputs) CopySlot(slot, this_step ? now_ : prev_, in);
     // The model always has a sample (no stream is bound here).
     if (!b.role->Step(k, in, now_)) throw std::logic_error("a role of the simulator had no output");
   }

@@ -36,32 +36,35 @@ const std::vector<RoleSpec>& Roles() {
 
 const std::vector<TopicSpec>& Topics() {
   static const std::vector<TopicSpec> topics = {
-      {kVesselState, "VesselState", kVesselMotion, false},
-      {kVesselTruth, "VesselTruth", kVesselMotion, true},
-      {kQuadrotorState, "QuadrotorState", kQuadrotorPlant, false},
-      {kQuadrotorTruth, "QuadrotorTruth", kQuadrotorPlant, true},
-      {kDisturbanceEstimate, "DisturbanceEstimate", kDisturbanceObserver, false},
-      {kControlCommand, "ControlCommand", kLandingController, false},
-      {kLandingStatus, "LandingStatus", kLandingController, false},
+      {kVesselState, "VesselState", kVesselMotion},
+      {kQuadrotorState, "QuadrotorState", kQuadrotorPlant},
+      {kDisturbanceEstimate, "DisturbanceEstimate", kDisturbanceObserver},
+      {kControlCommand, "ControlCommand", kLandingController},
+      {kLandingStatus, "LandingStatus", kLandingController},
   };
   return topics;
 }
 
-// Step n of each role, in lockstep: the plant and the vessel make state n from the command of
-// step n - 1; the observer makes estimate n from the states of step n and the command held
-// over the step before; the controller makes command n from the states and estimate of n.
-// In realtime the plant and the vessel are paced by their clocks, the observer steps on each
-// QuadrotorState and the controller on each DisturbanceEstimate.
+// Step n of each role, in lockstep: the plant makes state n from the command of step n - 1; the
+// controller makes command n from the states of step n and the estimate of step n - 1, which it
+// completes with its own e2 of step n (the observer's split, docs/modelling.md M12); the
+// observer then makes estimate n, with its prediction of step n + 1, from the states and the
+// command of step n. A step's critical path is two hops (command -> plant -> state ->
+// controller), the observer's hop beside the plant's. The vessel does not depend on the loop:
+// it runs up to kVesselLead steps ahead of the commands.
+// In realtime the plant and the vessel are paced by their clocks, the controller answers each
+// QuadrotorState and the observer steps on each ControlCommand, with the state it answers.
 const std::vector<InputSpec>& Inputs() {
   static const std::vector<InputSpec> inputs = {
-      {kControlCommand, kVesselMotion, true, false, 1, false, 0, "lockstep only, as its clock"},
+      {kControlCommand, kVesselMotion, true, false, kVesselLead, false, 0,
+       "lockstep only, as its clock"},
       {kControlCommand, kQuadrotorPlant, true, true, 1, false, 0, ""},
-      {kQuadrotorState, kDisturbanceObserver, true, true, 0, true, 0, ""},
-      {kVesselState, kDisturbanceObserver, true, true, 0, false, 0, ""},
-      {kControlCommand, kDisturbanceObserver, true, true, 1, false, 4096, ""},
-      {kQuadrotorState, kLandingController, true, true, 0, false, 1000, ""},
+      {kQuadrotorState, kLandingController, true, true, 0, true, 0, ""},
       {kVesselState, kLandingController, true, true, 0, false, 0, ""},
-      {kDisturbanceEstimate, kLandingController, true, true, 0, true, 0, ""},
+      {kDisturbanceEstimate, kLandingController, true, true, 1, false, 1000, ""},
+      {kQuadrotorState, kDisturbanceObserver, true, true, 0, false, 1000, "", true},
+      {kVesselState, kDisturbanceObserver, true, true, 0, false, 0, ""},
+      {kControlCommand, kDisturbanceObserver, true, true, 0, true, 4096, ""},
   };
   return inputs;
 }

@@ -6,6 +6,7 @@
 
 #include <algorithm>
 
+#include "shipland/components/realtime.hpp"
 #include "shipland/dds/clock.hpp"
 #include "shipland/dds/idl_bounds.hpp"
 #include "shipland/sim/roles.hpp"
@@ -32,6 +33,10 @@ Component::Component(std::string name, const Options& options, dds::LoopbackBus*
                      [](const auto& a, const auto& b) { return a.at_s < b.at_s; });
   }
   if (options.startup_timeout_s > 0) config_.timing.startup_timeout_s = options.startup_timeout_s;
+  // Before the participant, so that the middleware's threads inherit it.
+  if (const auto* rt = config_.realtime.For(name_); rt != nullptr && loopback == nullptr) {
+    ApplyRealtimeSettings(*rt);
+  }
   const std::string qos = options.qos_file.empty() ? dds::DefaultQosFile() : options.qos_file;
   transport_ = loopback != nullptr ? std::make_unique<dds::Transport>(*loopback)
                                    : std::make_unique<dds::Transport>(options.domain, qos);
@@ -39,6 +44,23 @@ Component::Component(std::string name, const Options& options, dds::LoopbackBus*
       transport_->MakeWriter<msg::ComponentStatusPubSubType>(dds::topics::kComponentStatus,
                                                              dds::topics::kStatusWriterProfile),
       name_, host_, config_.digest);
+}
+
+void Component::ApplyRealtimeSettings(const config::RealtimeSchedConfig& rt) {
+  std::vector<std::string> applied;
+  const auto refused = ApplyRealtime("realtime.components[" + name_ + "]", rt, &applied);
+  if (!refused.empty() && !config_.realtime.best_effort) {
+    std::string all;
+    for (const auto& r : refused) all += (all.empty() ? "" : "; ") + r;
+    throw std::runtime_error(config_.source + ": " + all +
+                             " (realtime.on_refusal: continue runs on without it)");
+  }
+  for (const auto& r : refused) {
+    spdlog::warn("{}: {}; running on without it (realtime.on_refusal: continue)", name_, r);
+  }
+  std::string text;
+  for (const auto& a : applied) text += (text.empty() ? "" : ", ") + a;
+  if (!text.empty()) spdlog::info("{}: real-time settings: {}", name_, text);
 }
 
 Component::~Component() {
@@ -112,12 +134,35 @@ std::string Component::NeverHeard() const {
   return out;
 }
 
+bool Component::Spin(const std::function<bool()>& done) {
+  if (config_.timing.spin_us <= 0.0) return false;
+  const std::int64_t until =
+      dds::SteadyNowNs() + static_cast<std::int64_t>(config_.timing.spin_us * 1e3);
+  do {
+    if (done()) return true;
+    __builtin_ia32_pause();
+  } while (dds::SteadyNowNs() < until);
+  return false;
+}
+
 bool Component::WaitUntil(const std::function<bool()>& ready, const std::string& what) {
   const auto timeout = std::chrono::duration<double>(config_.timing.startup_timeout_s);
   const auto begin = std::chrono::steady_clock::now();
+  std::int64_t checks = 0;
+  auto done = [&] {
+    ++checks;
+    return StopRequested() || ready();
+  };
   for (;;) {
-    if (signal_.WaitFor([&] { return StopRequested() || ready(); },
-                        std::chrono::milliseconds(100))) {
+    // A bounded spin first where one is configured, then blocking until a sample wakes us.
+    bool got = Spin(done);
+    if (!got) {
+      checks = 0;
+      got = signal_.WaitFor(done, std::chrono::milliseconds(100));
+      // One check before it blocks, then one per wake-up of this thread.
+      wakeups_ += std::max<std::int64_t>(checks - 1, 0);
+    }
+    if (got) {
       if (StopRequested()) {
         spdlog::info("{}: asked to stop while waiting for {}", name_, what);
         return false;
@@ -234,7 +279,8 @@ void Component::SetFigure(const std::string& name, double value) {
       return;
     }
   }
-  if (figures_.size() >= dds::kMaxFigures) throw std::logic_error(name_ + ": more than 8 figures");
+  if (figures_.size() >= dds::kMaxFigures)
+    throw std::logic_error(name_ + ": more than " + std::to_string(dds::kMaxFigures) + " figures");
   figures_.emplace_back(name, value);
 }
 

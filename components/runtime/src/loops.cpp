@@ -5,46 +5,118 @@
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
+#include <mutex>
 
 #include "shipland/dds/clock.hpp"
 
 namespace shipland::components {
 
-bool Component::RunLockstep(const std::function<bool(std::int64_t)>& step) {
-  for (std::int64_t n = 0; n <= steps(); ++n) {
-    // Step n needs sample n - lag of every input (sim/topology.cpp).
-    // A sample refused for what it holds (NaN, outside the envelope) never comes again: in
-    // lockstep the run cannot go on, and says why at once instead of timing out.
-    auto refused = [this]() -> const InputBase* {
-      for (const auto& in : inputs_) {
-        const auto& r = in->counters().refused;
-        if (r[static_cast<int>(dds::Refusal::kNotFinite)].load() > 0 ||
-            r[static_cast<int>(dds::Refusal::kOutOfEnvelope)].load() > 0) {
-          return in.get();
-        }
-      }
-      return nullptr;
-    };
-    auto ready = [this, n, &refused] {
-      if (refused() != nullptr) return true;
-      for (const auto& in : inputs_) {
-        if (in->LatestSeq() < n - in->spec().lag) return false;
-      }
-      return true;
-    };
-    if (!WaitUntil(ready, "the inputs of step " + std::to_string(n))) return false;
-    if (const InputBase* in = refused()) {
-      spdlog::error(
-          "{}: step {}: a {} sample was refused ({}): a lockstep run cannot go on without it "
-          "(the loop diverged, or a component is misconfigured)",
-          name_, n, in->topic(), in->counters().LastRefusal());
-      return false;
+// A sample refused for what it holds (NaN, outside the envelope) never comes again: in
+// lockstep the run cannot go on, and says why at once instead of timing out.
+const InputBase* Component::RefusedInput() const {
+  for (const auto& in : inputs_) {
+    const auto& r = in->counters().refused;
+    if (r[static_cast<int>(dds::Refusal::kNotFinite)].load() > 0 ||
+        r[static_cast<int>(dds::Refusal::kOutOfEnvelope)].load() > 0) {
+      return in.get();
     }
-    if (!step(n)) return false;
-    last_step_ = n;
+  }
+  return nullptr;
+}
+
+// Step n needs sample n - lag of every input (sim/topology.cpp), or an input refused one.
+bool Component::InputsReady(std::int64_t n) const {
+  if (RefusedInput() != nullptr) return true;
+  for (const auto& in : inputs_) {
+    if (in->LatestSeq() < n - in->spec().lag) return false;
   }
   return true;
+}
+
+bool Component::StepOnce(std::int64_t n, const std::function<bool(std::int64_t)>& step) {
+  if (const InputBase* in = RefusedInput()) {
+    spdlog::error(
+        "{}: step {}: a {} sample was refused ({}): a lockstep run cannot go on without it "
+        "(the loop diverged, or a component is misconfigured)",
+        name_, n, in->topic(), in->counters().LastRefusal());
+    return false;
+  }
+  if (!step(n)) return false;
+  last_step_ = n;
+  return true;
+}
+
+bool Component::RunLockstep(const std::function<bool(std::int64_t)>& step) {
+  if (config_.timing.step_on_listener) return RunLockstepOnListener(step);
+  for (std::int64_t n = 0; n <= steps(); ++n) {
+    if (!WaitUntil([this, n] { return InputsReady(n); },
+                   "the inputs of step " + std::to_string(n))) {
+      return false;
+    }
+    if (!StepOnce(n, step)) return false;
+  }
+  return true;
+}
+
+// The same steps on whichever thread delivers the sample that completes a step's inputs (the
+// middleware's receive thread, one wake-up per hop instead of two), never two at once: a
+// delivery that finds another thread stepping leaves it a note (pending) to look again before
+// it lets go. No lock of ours is held while a sample is taken. This thread waits for the end,
+// and after 100 ms without a notification takes what the readers hold.
+bool Component::RunLockstepOnListener(const std::function<bool(std::int64_t)>& step) {
+  std::mutex step_mutex;
+  std::int64_t next = 0;  // under step_mutex
+  std::atomic<bool> pending{false};
+  std::atomic<int> outcome{0};  // 0 running, 1 done, -1 failed
+  std::atomic<std::int64_t> stepped{-1};
+  dds::Signal done;
+  const std::function<void()> pump = [&] {
+    pending.store(true);
+    while (pending.load()) {
+      std::unique_lock<std::mutex> lock(step_mutex, std::try_to_lock);
+      if (!lock.owns_lock()) return;  // the thread stepping looks again before it lets go
+      pending.store(false);
+      while (outcome.load() == 0 && InputsReady(next)) {
+        if (!StepOnce(next, step)) {
+          outcome.store(-1);
+        } else {
+          stepped.store(next);
+          if (++next > steps()) outcome.store(1);
+        }
+      }
+    }
+    if (outcome.load() != 0) done.Notify();
+  };
+  signal_.SetHook(&pump);
+  pump();  // what arrived before the hook, and step 0
+  const auto timeout = std::chrono::duration<double>(config_.timing.startup_timeout_s);
+  auto last_progress = std::chrono::steady_clock::now();
+  std::int64_t seen = -1;
+  while (outcome.load() == 0 && !StopRequested()) {
+    done.WaitFor([&] { return outcome.load() != 0 || StopRequested(); },
+                 std::chrono::milliseconds(100));
+    if (outcome.load() != 0 || StopRequested()) break;
+    for (const auto& in : inputs_) in->Poll();  // a notification missed: its hook runs here
+    pump();
+    const auto now = std::chrono::steady_clock::now();
+    if (stepped.load() != seen) {
+      seen = stepped.load();
+      last_progress = now;
+    } else if (now - last_progress > timeout) {
+      const std::string never = NeverHeard();
+      spdlog::error("{}: {} for {} s while waiting for the inputs of step {}", name_,
+                    never.empty() ? "no progress" : "never heard from " + never,
+                    config_.timing.startup_timeout_s, seen + 1);
+      outcome.store(-1);
+    }
+  }
+  signal_.SetHook(nullptr);
+  if (StopRequested() && outcome.load() == 0) {
+    spdlog::info("{}: asked to stop while waiting for the inputs of step {}", name_, seen + 1);
+  }
+  return outcome.load() == 1;
 }
 
 bool Component::RunLockstep(
@@ -114,6 +186,10 @@ bool Component::RunPaced(const std::function<bool(std::int64_t)>& step, bool pac
 
 int Component::End(bool ok, const std::string& failure) {
   if (!ok) return 1;
+  // How often the loop's thread was woken per step it made (a hop costs the middleware's
+  // receive thread a wake-up as well): the figure `shipland bench` reports per component.
+  SetFigure("wakeups_per_step", static_cast<double>(wakeups_) /
+                                    static_cast<double>(std::max<std::int64_t>(last_step_ + 1, 1)));
   Finish();
   if (!failure.empty()) {
     spdlog::error("{}", failure);
@@ -150,20 +226,32 @@ bool Component::UpstreamEnded() const {
 }
 
 bool Component::RunWoken(const std::function<Loop()>& step, std::chrono::nanoseconds tick) {
-  // Freshness means something once every input has been heard from; before, the startup
-  // timeout is what applies.
-  if (!WaitUntil([this] { return NeverHeard().empty(); }, "the first sample of every input")) {
-    return StopRequested();
-  }
-  auto backlog = [this] {
+  // Freshness means something once every input of the same step has been heard from (one of
+  // the step before, the controller's estimate, has none before the loop closes); before, the
+  // startup timeout is what applies.
+  auto heard = [this] {
     for (const auto& in : inputs_) {
-      if (in->spec().trigger && in->HasBacklog()) return true;
+      if (in->spec().lag == 0 && !in->heard()) return false;
     }
-    return false;
+    return true;
+  };
+  if (!WaitUntil(heard, "the first sample of every input")) return StopRequested();
+  if (config_.timing.step_on_listener) return RunWokenOnListener(step, tick);
+  std::int64_t checks = 0;
+  std::uint64_t generation = signal_.generation();
+  // A trigger's sample, or one of an input that wakes the loop (sim/topology.hpp).
+  auto woken = [&] {
+    ++checks;
+    return StopRequested() || TriggerBacklog() || signal_.generation() != generation;
   };
   for (;;) {
-    signal_.WaitFor([&] { return StopRequested() || backlog(); }, tick);
+    if (!Spin(woken)) {
+      checks = 0;
+      signal_.WaitFor(woken, tick);
+      wakeups_ += std::max<std::int64_t>(checks - 1, 0);  // the first check is before blocking
+    }
     if (StopRequested()) return true;
+    generation = signal_.generation();  // what comes during the step wakes the next wait
     switch (step()) {
       case Loop::kContinue:
         if (UpstreamEnded()) return true;
@@ -174,6 +262,63 @@ bool Component::RunWoken(const std::function<Loop()>& step, std::chrono::nanosec
         return false;
     }
   }
+}
+
+bool Component::TriggerBacklog() const {
+  for (const auto& in : inputs_) {
+    if (in->spec().trigger && in->HasBacklog()) return true;
+  }
+  return false;
+}
+
+// RunWoken's steps on the thread that delivers a trigger sample, and on this one at each tick
+// without one (the ladder's clock), never two at once: as RunLockstepOnListener, a delivery that
+// finds a step running leaves a note for it; a tick waits its turn.
+bool Component::RunWokenOnListener(const std::function<Loop()>& step,
+                                   std::chrono::nanoseconds tick) {
+  std::mutex step_mutex;
+  std::atomic<bool> pending{false};
+  std::atomic<int> outcome{0};  // 0 running, 1 done, -1 failed
+  dds::Signal done;
+  auto once = [&] {
+    switch (step()) {
+      case Loop::kContinue:
+        if (UpstreamEnded()) outcome.store(1);
+        break;
+      case Loop::kDone:
+        outcome.store(1);
+        break;
+      case Loop::kFailed:
+        outcome.store(-1);
+        break;
+    }
+  };
+  // ticked: a tick (this thread, waiting its turn); else a delivery (trying, leaving a note).
+  auto drive = [&](bool ticked) {
+    pending.store(true);
+    while (pending.load()) {
+      std::unique_lock<std::mutex> lock(step_mutex, std::defer_lock);
+      if (ticked) {
+        lock.lock();
+      } else if (!lock.try_lock()) {
+        return;  // the thread stepping looks again before it lets go
+      }
+      pending.store(false);
+      // Every notification is a trigger's sample or one that wakes the loop.
+      if (outcome.load() == 0) once();
+      ticked = false;
+    }
+    if (outcome.load() != 0) done.Notify();
+  };
+  const std::function<void()> pump = [&] { drive(false); };
+  signal_.SetHook(&pump);
+  pump();
+  while (outcome.load() == 0 && !StopRequested()) {
+    if (done.WaitFor([&] { return outcome.load() != 0 || StopRequested(); }, tick)) break;
+    drive(true);
+  }
+  signal_.SetHook(nullptr);
+  return StopRequested() || outcome.load() == 1;
 }
 
 }  // namespace shipland::components

@@ -2,6 +2,7 @@
 // the file, the line, the key path, the value and what is allowed.
 #pragma once
 
+#include <map>
 #include <optional>
 #include <set>
 #include <stdexcept>
@@ -26,6 +27,16 @@ struct TimingConfig {
   // How long a component waits for an input it has never heard from, or for the next step
   // of a stalled lockstep loop, before it gives up with an error.
   double startup_timeout_s = 10.0;
+  // How long a component's loop checks for its next input before it blocks on a wake-up
+  // (0: it blocks at once). A bounded spin saves the second wake-up of a hop where a core is
+  // free for it; `shipland bench --waits spin:N` measures it (docs/monitoring.md, benchmarks).
+  double spin_us = 0.0;
+  // A step runs on the thread that delivers its last input in lockstep, its trigger in realtime
+  // (the middleware's), not on the component's own loop, which a delivery must then wake
+  // (timing.step_on: loop).
+  // Measured on 2 cores (configs/paper.yaml, 20 s, `shipland launch`): 1 652-1 748 steps/s on
+  // the listener, 1 387-1 407 on the loop, 1 167 on the loop with a 50 us spin.
+  bool step_on_listener = true;
 };
 
 TimingMode ParseTimingMode(const std::string& text);  // throws ConfigError
@@ -47,6 +58,27 @@ struct VesselSourceConfig {
 struct MonitoringConfig {
   int metrics_port = 0;                    // Prometheus text format on /metrics; 0 = off
   std::string metrics_bind = "127.0.0.1";  // address to listen on (0.0.0.0: every interface)
+};
+
+// Opt-in real-time scheduling of one component (scenario key realtime.components[], by name),
+// applied by the component before it creates its DDS participant, so that the middleware's
+// threads inherit it (components/runtime/src/realtime.cpp; README, "Real-time settings").
+struct RealtimeSchedConfig {
+  int priority = 0;          // SCHED_FIFO priority 1-99; 0: the default scheduler
+  std::vector<int> cpus;     // CPU affinity; empty: every CPU
+  bool lock_memory = false;  // mlockall(MCL_CURRENT | MCL_FUTURE), with the heap kept mapped
+  int prefault_kib = 0;      // stack and heap touched before the loop (page faults taken now)
+  bool any() const { return priority > 0 || !cpus.empty() || lock_memory || prefault_kib > 0; }
+};
+struct RealtimeConfig {
+  std::map<std::string, RealtimeSchedConfig> components;  // by component name
+  // What a refused setting (no privilege, no such CPU) does: fail (exit 1) or continue with a
+  // warning (best effort).
+  bool best_effort = false;
+  const RealtimeSchedConfig* For(const std::string& component) const {
+    const auto it = components.find(component);
+    return it == components.end() ? nullptr : &it->second;
+  }
 };
 
 // One fault of a declarative schedule (scenario key `faults:`, or `shipland launch --faults
@@ -82,6 +114,7 @@ struct ScenarioConfig {
   TimingConfig timing;
   VesselSourceConfig vessel_source;
   MonitoringConfig monitoring;
+  RealtimeConfig realtime;
   std::vector<FaultSpec> faults;  // in time order
   // Conditions that the paper's theory asks for but its own scenario does not meet
   // (Theorem 1, docs/modelling.md M6): reported, not refused.

@@ -30,6 +30,7 @@ core::QuadrotorInput QuadrotorInputFromMsg(const msg::ControlCommand& m);
 
 msg::DisturbanceEstimate ToMsg(const core::Vec4& Dhat, const core::Vec4& z);
 core::Vec4 DhatFromMsg(const msg::DisturbanceEstimate& m);
+core::Vec4 DhatFromMsg(const msg::LandingStatus& m);  // the estimate the law used
 
 msg::VesselTruth ToMsg(const core::VesselDisturbanceTerms& d);
 core::VesselDisturbanceTerms VesselTruthFromMsg(const msg::VesselTruth& m);
@@ -39,16 +40,18 @@ core::QuadrotorDisturbanceTerms QuadrotorTruthFromMsg(const msg::QuadrotorTruth&
 // A role's outputs as the samples of its topics, stamped now with the step and its time.
 // QuadrotorState.command_seq is all ones while the plant holds no command (kNoCommand).
 inline constexpr std::uint64_t kNoCommandSeq = ~std::uint64_t{0};
+// The state samples carry the simulation truth (the recorder stores it as the truth tables).
 msg::VesselState StateMsgOf(const sim::VesselSample& v);
-msg::VesselTruth TruthMsgOf(const sim::VesselSample& v);
 msg::QuadrotorState StateMsgOf(const sim::QuadrotorSample& q);
-msg::QuadrotorTruth TruthMsgOf(const sim::QuadrotorSample& q);
+// The truth a state sample carries, as the recording's truth table row of the same step.
+msg::VesselTruth TruthOf(const msg::VesselState& m);
+msg::QuadrotorTruth TruthOf(const msg::QuadrotorState& m);
 msg::DisturbanceEstimate EstimateMsgOf(const sim::EstimateSample& e);
 msg::ControlCommand CommandMsgOf(const sim::CommandSample& c);
 msg::LandingStatus StatusMsgOf(const sim::CommandSample& c);
-// A QuadrotorState as the plant role's sample (truth not carried: zero).
+// A QuadrotorState as the plant role's sample (with the truth it carries).
 sim::QuadrotorSample QuadrotorSampleFromMsg(const msg::QuadrotorState& m);
-// What a sample carries of the role's sample (no truth; a command's U0, U, mask and input).
+// What a sample carries of the role's sample (a command's U0, U, mask and input).
 sim::VesselSample VesselSampleFromMsg(const msg::VesselState& m);
 sim::EstimateSample EstimateSampleFromMsg(const msg::DisturbanceEstimate& m);
 sim::CommandSample CommandSampleFromMsg(const msg::ControlCommand& m);

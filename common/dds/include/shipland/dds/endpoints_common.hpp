@@ -9,9 +9,11 @@
 #include <chrono>
 #include <condition_variable>
 #include <cstdint>
+#include <functional>
 #include <mutex>
 #include <optional>
 #include <string>
+#include <thread>
 #include <type_traits>
 #include <utility>
 
@@ -153,14 +155,34 @@ class Mailbox {
   std::uint64_t version_ = 0;
 };
 
-// Wakes a component's loop when any of its inputs has a new sample.
+// Wakes a component's loop when any of its inputs has a new sample; or, with a hook set, runs
+// the hook on the delivering thread instead (the loop's steps on the middleware's thread: one
+// wake-up per hop, not two).
 class Signal {
  public:
   void Notify() {
+    generation_.fetch_add(1);
+    in_hook_.fetch_add(1);
+    if (const auto* hook = hook_.load()) {
+      (*hook)();
+      in_hook_.fetch_sub(1);
+      return;
+    }
+    in_hook_.fetch_sub(1);
     // Taking the lock orders the notification after a waiter's check of its predicate, so
     // no wake-up is lost between the check and the wait.
     { std::lock_guard<std::mutex> lock(mutex_); }
     cv_.notify_all();
+  }
+  // How many notifications there have been (a waiter's predicate can ask for a new one).
+  std::uint64_t generation() const { return generation_.load(); }
+  // Sets (or, with nullptr, clears) the hook; it must outlive its use. Clearing returns once no
+  // delivering thread is inside it any more.
+  void SetHook(const std::function<void()>* hook) {
+    hook_.store(hook);
+    if (hook == nullptr) {
+      while (in_hook_.load() > 0) std::this_thread::yield();
+    }
   }
   // Waits until pred() holds (checked at every notification) or the timeout passes.
   template <typename Pred>
@@ -172,6 +194,9 @@ class Signal {
  private:
   std::mutex mutex_;
   std::condition_variable cv_;
+  std::atomic<const std::function<void()>*> hook_{nullptr};
+  std::atomic<int> in_hook_{0};
+  std::atomic<std::uint64_t> generation_{0};
 };
 
 }  // namespace shipland::dds

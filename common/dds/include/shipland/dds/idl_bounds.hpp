@@ -18,7 +18,7 @@ inline constexpr std::size_t kLastRefusalChars = 120;
 inline constexpr std::size_t kFaultDetailChars = 160;
 // ComponentStatus.figures: sequence<Figure, 8> (a bound the generated std::vector does not
 // carry: Component::SetFigure refuses a ninth).
-inline constexpr std::size_t kMaxFigures = 8;
+inline constexpr std::size_t kMaxFigures = 12;
 
 namespace idl_bounds {
 template <typename T>

@@ -61,12 +61,18 @@ class LoopbackBus {
         if (reader->gate_) reader->gate_->WriterGone(id_);
       }
     }
+    // Delivers under the bus's lock; the readers' loops are woken after it (a loop that steps
+    // on the delivering thread publishes in turn, as over DDS from a listener).
     bool Publish(Sample& sample) override {
-      std::lock_guard<std::mutex> lock(bus_.mutex_);
-      for (void* r : bus_.ChannelOf<Sample>(topic_).readers) {
-        static_cast<Reader<Sample>*>(r)->Deliver(sample, id_);
+      std::vector<Signal*> wake;
+      {
+        std::lock_guard<std::mutex> lock(bus_.mutex_);
+        for (void* r : bus_.ChannelOf<Sample>(topic_).readers) {
+          if (Signal* s = static_cast<Reader<Sample>*>(r)->Deliver(sample, id_)) wake.push_back(s);
+        }
+        counters_.Wrote(SeqOf(sample));
       }
-      counters_.Wrote(SeqOf(sample));
+      for (Signal* s : wake) s->Notify();
       return true;
     }
     bool WaitForAcknowledgments(double) override { return true; }  // delivered in Publish
@@ -124,7 +130,8 @@ class LoopbackBus {
 
    private:
     friend class Writer<Sample>;
-    void Deliver(const Sample& s, const WriterId& writer) {
+    // The signal to notify once the bus's lock is released (null: none, or refused).
+    Signal* Deliver(const Sample& s, const WriterId& writer) {
       Received<Sample> r;
       r.sample = s;
       r.receive_system_ns = SystemNowNs();
@@ -134,7 +141,7 @@ class LoopbackBus {
         std::string field;
         if (const auto why = gate_->Check(r, &field)) {
           counters_.Refused(*why, field);
-          return;
+          return nullptr;
         }
       }
       if constexpr (HasStamp<Sample>::value) {
@@ -143,7 +150,7 @@ class LoopbackBus {
       counters_.received.fetch_add(1, std::memory_order_relaxed);
       if (tap_) tap_(r);
       mailbox_.Put(std::move(r));
-      if (signal_ != nullptr) signal_->Notify();
+      return signal_;
     }
 
     LoopbackBus& bus_;

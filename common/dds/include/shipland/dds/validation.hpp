@@ -111,7 +111,9 @@ inline std::optional<FieldProblem> CheckFields(const msg::VesselState& m,
       .Abs("w2_mps", m.w2_mps(), e.max_abs_speed_mps)
       .Abs("r2_radps", m.r2_radps(), e.max_abs_rate_radps)
       .Abs("heave_acc_mps2", m.heave_acc_mps2(), e.max_abs_accel)
-      .Abs("yaw_acc_radps2", m.yaw_acc_radps2(), e.max_abs_accel);
+      .Abs("yaw_acc_radps2", m.yaw_acc_radps2(), e.max_abs_accel)
+      .AbsAll("truth_d_tf_N", m.truth_d_tf_N(), 1e6)
+      .Abs("truth_d_t4_Nm", m.truth_d_t4_Nm(), 1e6);
   return c.problem();
 }
 
@@ -135,7 +137,9 @@ inline std::optional<FieldProblem> CheckFields(const msg::QuadrotorState& m,
       .Abs("eta_rad[1]", m.eta_rad()[1], e.max_abs_tilt_rad)
       .Abs("eta_rad[2]", m.eta_rad()[2], e.max_abs_heading_rad)
       .AbsAll("V_B_mps", m.V_B_mps(), e.max_abs_speed_mps)
-      .AbsAll("Omega_B_radps", m.Omega_B_radps(), e.max_abs_rate_radps);
+      .AbsAll("Omega_B_radps", m.Omega_B_radps(), e.max_abs_rate_radps)
+      .AbsAll("truth_d_f_N", m.truth_d_f_N(), 1e6)
+      .AbsAll("truth_d_m_Nm", m.truth_d_m_Nm(), 1e6);
   if (!c.problem() && m.command_seq() != ~std::uint64_t{0} && m.command_seq() > m.stamp().seq()) {
     return FieldProblem{Refusal::kOutOfEnvelope,
                         "command_seq = " + std::to_string(m.command_seq()) +

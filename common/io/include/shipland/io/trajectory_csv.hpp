@@ -5,6 +5,7 @@
 #include <array>
 #include <cstdio>
 #include <string>
+#include <vector>
 
 #include "shipland/sim/simulator.hpp"
 
@@ -21,7 +22,8 @@ const std::array<const char*, TrajectoryRow::kColumns>& TrajectoryColumns();
 
 TrajectoryRow RowFromRecord(const sim::StepRecord& r);
 
-// Buffered writer; doubles are written in their shortest form that reads back exactly.
+// Buffered writer; doubles are written in their shortest form that reads back exactly
+// (libfmt's Dragonbox, into a 4 MiB buffer written out when a row might not fit).
 class TrajectoryCsvWriter {
  public:
   explicit TrajectoryCsvWriter(const std::string& path);  // throws std::runtime_error
@@ -36,7 +38,8 @@ class TrajectoryCsvWriter {
   void Flush();
   std::string path_;
   std::FILE* file_ = nullptr;
-  std::string buffer_;
+  std::vector<char> buffer_;
+  std::size_t used_ = 0;
 };
 
 }  // namespace shipland::io

@@ -58,12 +58,16 @@ struct QuadrotorSample {
   bool autopilot_hold = false;            // the vehicle's own failsafe held it over that step
 };
 
-// What the observer role gives for step k (the DisturbanceEstimate sample).
+// What the observer role gives for step k (the DisturbanceEstimate sample): the estimate of
+// step k, and the estimate of step k + 1 less its feedthrough term under the command of step k
+// (core/observer.hpp), which the controller completes with e2 of step k + 1.
 struct EstimateSample {
   std::int64_t k = 0;
   double t_s = 0.0;
   core::Vec4 Dhat = core::Vec4::Zero();
   core::Vec4 z = core::Vec4::Zero();
+  core::ObserverPrediction next;
+  std::int64_t next_command_k = kNoCommand;  // the command next assumes held over k -> k + 1
 };
 
 // What the controller role gives for step k (the ControlCommand and LandingStatus samples).
@@ -74,6 +78,8 @@ struct CommandSample {
   core::QuadrotorInput input;   // the same command as thrust and torques (docs/modelling.md M5)
   core::Vec4 e1 = core::Vec4::Zero();
   core::Vec4 e2 = core::Vec4::Zero();
+  core::Vec4 Dhat = core::Vec4::Zero();     // the estimate the law used
+  std::int64_t estimate_k = kNoCommand;     // the EstimateSample it came from, or none
   bool within_touchdown_band = false;       // |z_e| < kTouchdownBand_m
   FlightMode mode = FlightMode::kTracking;  // the failsafe ladder's (sim/failsafe.hpp)
   std::string outside_envelope;             // where rel left failsafe.relative_envelope, or empty
@@ -94,6 +100,10 @@ struct StepSamples {
 // Copies the sample of a per-step topic (its slot) from `from` to `to`; false for a topic
 // without a slot.
 bool CopyTopic(const char* topic, const StepSamples& from, StepSamples& to);
+// The same by slot, found once (SlotOf), for a loop that copies every step.
+enum class StepSlot { kVessel, kQuadrotor, kEstimate, kCommand, kNone };
+StepSlot SlotOf(const char* topic);
+bool CopySlot(StepSlot slot, const StepSamples& from, StepSamples& to);
 
 // The entry point every role has: step k of a composition where nothing is ever stale (the
 // simulator; a lockstep run). `shipland sim` composes the roles from the topology with it
@@ -199,7 +209,10 @@ class QuadrotorPlantRole final : public Role {
   std::int64_t hold_engagements_ = 0, hold_steps_ = 0;
 };
 
-// disturbance_observer: the observer (13) of the lumped disturbance D.
+// disturbance_observer: the observer (13) of the lumped disturbance D, off the critical path:
+// once step k and its command are known it gives the estimate of step k and the part of the
+// estimate of step k + 1 that they determine (EstimateSample.next), which the controller
+// completes with e2 of step k + 1 (docs/modelling.md M12).
 class ObserverRole final : public Role {
  public:
   explicit ObserverRole(const Scenario& s);
@@ -207,35 +220,42 @@ class ObserverRole final : public Role {
   void Reset() override {
     started_ = false;
     last_U0_ = core::Vec4::Zero();
+    last_k_ = -1;
   }
   // Step k: the estimate from the states of step k, integrated over a control period with U0
-  // of the command of step k - 1 (the newest finite one; zero before any).
+  // of the command of step k - 1 (the newest finite one; zero before any), and the prediction
+  // of step k + 1 under the command of step k (the newest finite one).
   bool Step(std::int64_t k, const StepSamples& in, StepSamples& out) override;
   // The estimate at step k from the relative state of step k. The first step after Reset
   // starts the observer there; every later one integrates (13) over dt_s with U0_prev, the
-  // unsaturated command held over that interval.
+  // unsaturated command held over that interval. next is then predicted over a control period
+  // under U0_next, the command of step k (named next_command_k).
   EstimateSample Step(std::int64_t k, const core::RelativeState& rel, const core::Vec4& U0_prev,
-                      double dt_s);
+                      double dt_s, const core::Vec4& U0_next, std::int64_t next_command_k);
   // The same from the two vehicles' samples: the relative model (7)-(9) first.
   EstimateSample Step(const QuadrotorSample& q, const core::VesselKinematics& v,
-                      const core::Vec4& U0_prev, double dt_s);
+                      const core::Vec4& U0_prev, double dt_s, const core::Vec4& U0_next,
+                      std::int64_t next_command_k);
   // The unsaturated command the observer assumes was held over the step that led to q: the
   // command q names (held, where that sample is at hand; else the newest there is); hover
   // where q was reached under the vehicle's own hold (the command is not what was applied)
   // or before any command.
   core::Vec4 AssumedU0(const QuadrotorSample& q, const core::Vec4* held_U0,
                        const core::Vec4* newest_U0) const;
-  // Realtime: the estimate of q over the time since the previous state, or nothing for a
-  // state that repeats or precedes it.
+  // Realtime, on each command as it arrives (it names the state q it answers): the estimate
+  // of q over the steps since the previous state stepped, with U0_prev the command the plant
+  // held into q (AssumedU0), and the prediction of the next step under the command's U0_next;
+  // nothing for a state that repeats or precedes the last one stepped.
   std::optional<EstimateSample> StepRealtime(const QuadrotorSample& q,
                                              const core::VesselKinematics& v,
-                                             const core::Vec4& U0_prev);
+                                             const core::Vec4& U0_prev, const core::Vec4& U0_next,
+                                             std::int64_t next_command_k);
 
  private:
   const Scenario& s_;
   core::DisturbanceObserver observer_;
   bool started_ = false;
-  double t_prev_s_ = 0.0;  // StepRealtime's previous state
+  std::int64_t last_k_ = -1;  // the last state stepped
   core::Vec4 last_U0_ = core::Vec4::Zero();
 };
 
@@ -257,8 +277,15 @@ class ControllerRole final : public Role {
     const QuadrotorSample* q = nullptr;              // required
     const core::VesselKinematics* vessel = nullptr;  // the newest valid; required
     bool vessel_new = false;                         // a sample not seen by an earlier step
-    const core::Vec4* Dhat = nullptr;                // the newest valid estimate, or none
+    // The estimate of the step before q's (completed with q's e2), else the newest valid one
+    // (its own D_hat, older), or none.
+    const EstimateSample* estimate = nullptr;
   };
+  // The D_hat a state is answered with: the prediction of the estimate of step q.k - 1
+  // completed with q's e2 against vessel v (core/observer.hpp), an older estimate's own D_hat,
+  // or zero (the observer's start, D_hat(0) = 0) where there is none.
+  core::Vec4 EstimateFor(const QuadrotorSample& q, const core::VesselKinematics& v,
+                         const EstimateSample* e) const;
   // One step of the controller with its failsafes: the ladder is updated from the views, the
   // law runs in its mode (StepInMode; in NO_ESTIMATE and worse with the last good D_hat
   // decayed), and a relative state outside failsafe.relative_envelope latches ABORT. With every

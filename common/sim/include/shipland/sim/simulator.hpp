@@ -7,6 +7,8 @@
 #pragma once
 
 #include <cstdint>
+#include <utility>
+#include <vector>
 
 #include "shipland/core/relative_model.hpp"
 #include "shipland/sim/roles.hpp"
@@ -58,7 +60,9 @@ class Simulator {
   void Close(std::int64_t k);
   struct Block {
     Role* role;
-    std::vector<topology::InputSpec> inputs;  // in lockstep
+    // What the role reads in lockstep, as the slot it comes from and whether of this step (lag
+    // 0) or the one before (a clock only, the vessel's lead, is not read).
+    std::vector<std::pair<StepSlot, bool>> inputs;
   };
 
   Scenario scenario_;

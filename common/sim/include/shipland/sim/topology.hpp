@@ -25,7 +25,8 @@ inline constexpr const char* kLandingStatus = "shipland/landing_status";
 inline constexpr const char* kComponentStatus = "shipland/component_status";
 // The launch's record of the faults it applied (FaultEvent): not a role's topic.
 inline constexpr const char* kFaultEvent = "shipland/fault_event";
-// Simulation truth: only the recorder reads these.
+// The recording's tables of simulation truth, which the state samples carry (one sample a step
+// where there were two): not topics on the wire, the names of their tables' sources.
 inline constexpr const char* kVesselTruth = "shipland/truth/vessel";
 inline constexpr const char* kQuadrotorTruth = "shipland/truth/quadrotor";
 
@@ -41,6 +42,11 @@ inline constexpr const char* kLaunchTool = "launch";
 inline constexpr const char* kMonitorTool = "monitor";
 inline constexpr const char* kBenchTool = "bench";
 
+// Lockstep: how many steps the vessel may run ahead of the loop (its motion does not depend
+// on the quadrotor). Every lockstep reader keeps the samples of this many steps and more by
+// step number (components/runtime), and the lockstep writers keep all (configs/qos).
+inline constexpr int kVesselLead = 32;
+
 struct RoleSpec {
   const char* name;
   const char* side;  // "ship" or "air"
@@ -53,7 +59,6 @@ struct TopicSpec {
   const char* name;
   const char* type;  // the IDL type
   const char* writer;
-  bool truth;  // simulation truth, read by the recorder alone
 };
 
 // One role reading one topic.
@@ -63,6 +68,7 @@ struct InputSpec {
   bool lockstep;  // read in lockstep
   bool realtime;  // read in realtime
   // Lockstep: the reader's step n needs this input's sample n - lag (none while n - lag < 0).
+  // A lag above 1 is a clock only (the vessel's lead): the role does not read the sample.
   int lag;
   // Realtime: each sample of the trigger, in order, makes one step of the reader. The other
   // inputs are read alongside it and do not wake the loop.
@@ -71,6 +77,9 @@ struct InputSpec {
   // belongs to its trigger's step (0: the newest only).
   int history;
   const char* note;  // for the README's table, e.g. "lockstep only, as its clock"
+  // Realtime: a sample of this input also wakes the reader's loop, as one of its trigger does
+  // (it may complete a step the trigger began: the observer's command before its state).
+  bool wakes = false;
 };
 
 const std::vector<RoleSpec>& Roles();

@@ -85,7 +85,7 @@ class Component {
       throw std::logic_error(name_ + " does not read " + topic + " in " + mode() +
                              " (sim/topology.cpp)");
     }
-    dds::Signal* signal = lockstep() || spec->trigger ? &signal_ : nullptr;
+    dds::Signal* signal = lockstep() || spec->trigger || spec->wakes ? &signal_ : nullptr;
     using Sample = typename PubSubType::type;
     auto make = [&](typename dds::SampleReader<Sample>::Tap tap) {
       return transport_->MakeReader<PubSubType>(
@@ -179,7 +179,7 @@ class Component {
                     const std::function<bool(const typename Input<PubSubType>::Received&)>& step);
 
   // A summary figure (name with its unit) carried in every ComponentStatus from now on; at most
-  // eight. Set before Finish, it is in the final status the recorder stores.
+  // twelve (dds::kMaxFigures). Set before Finish, it is in the final status the recorder stores.
   void SetFigure(const std::string& name, double value);
 
   // Waits until the matched readers acknowledged everything written and reports STOPPED. The
@@ -196,10 +196,25 @@ class Component {
     std::function<bool(double)> wait_for_acks;
   };
   sim::topology::Mode topology_mode() const { return mode_; }
+  // The scenario's realtime.components.<name> settings; throws for a refusal unless
+  // realtime.on_refusal is continue.
+  void ApplyRealtimeSettings(const config::RealtimeSchedConfig& rt);
   // Waits until ready() holds. False if asked to stop (SIGINT, SIGTERM), if an input was
   // never heard from within timing.startup_timeout_s, or if no progress was made for that
   // long; each failure is logged with what was awaited.
   bool WaitUntil(const std::function<bool()>& ready, const std::string& what);
+  // Lockstep: the input whose writer's sample was refused for what it holds, or null; whether
+  // step n may run (its inputs there, or one refused); step n, false where it cannot run.
+  const InputBase* RefusedInput() const;
+  bool InputsReady(std::int64_t n) const;
+  bool StepOnce(std::int64_t n, const std::function<bool(std::int64_t)>& step);
+  // RunLockstep and RunWoken with timing.step_on: listener.
+  bool RunLockstepOnListener(const std::function<bool(std::int64_t)>& step);
+  bool RunWokenOnListener(const std::function<Loop()>& step, std::chrono::nanoseconds tick);
+  // A trigger input holds samples not yet taken.
+  bool TriggerBacklog() const;
+  // Checks done() for up to timing.spin_us before the caller blocks; true once it holds.
+  bool Spin(const std::function<bool()>& done);
   void StatusLoop();
   void PublishStatus(msg::ComponentState state);
   // Its outputs, inputs and figures; the state as the inputs show it (RUNNING: STARTING until
@@ -230,6 +245,7 @@ class Component {
   std::uint32_t frozen_offered_ = 0;
   std::thread status_thread_;
   std::int64_t stalls_ = 0;
+  std::int64_t wakeups_ = 0;  // of the loop's thread, in WaitUntil and RunWoken
   std::int64_t last_step_ = -1;
   std::int64_t stalled_steps_ = 0;
   mutable bool said_upstream_ended_ = false;

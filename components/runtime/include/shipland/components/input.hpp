@@ -6,11 +6,11 @@
 #include <cstdint>
 #include <deque>
 #include <functional>
-#include <map>
 #include <memory>
 #include <mutex>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "shipland/dds/conversions.hpp"
 #include "shipland/dds/ports.hpp"
@@ -55,6 +55,10 @@ class Input final : public InputBase {
   using Sample = typename PubSubType::type;
   using Received = dds::Received<Sample>;
   static constexpr std::size_t kBacklogCapacity = 1000;
+  // Lockstep: the samples every input keeps by step number, so that a step finds its sample
+  // when the writer has run ahead (the vessel by sim::topology::kVesselLead; a state of the
+  // next step before the observer took this one's).
+  static constexpr std::size_t kLockstepHistory = 2 * sim::topology::kVesselLead + 16;
 
   using MakeReader = std::function<std::unique_ptr<dds::SampleReader<Sample>>(
       typename dds::SampleReader<Sample>::Tap)>;
@@ -62,7 +66,7 @@ class Input final : public InputBase {
   Input(const sim::topology::InputSpec& spec, bool realtime, const MakeReader& make)
       : InputBase(spec),
         keep_backlog_(realtime && spec.trigger),
-        history_capacity_(realtime ? static_cast<std::size_t>(spec.history) : 0) {
+        history_(realtime ? static_cast<std::size_t>(spec.history) : kLockstepHistory) {
     reader_ = make([this](const Received& r) { Keep(r); });
   }
   ~Input() override { reader_.reset(); }  // no listener runs past this line
@@ -74,10 +78,11 @@ class Input final : public InputBase {
   }
   // The sample of step seq among the recent ones (realtime, with a history), if still held.
   std::optional<Received> AtSeq(std::uint64_t seq) const {
+    if (history_.empty()) return std::nullopt;
     std::lock_guard<std::mutex> lock(mutex_);
-    const auto it = history_.find(seq);
-    if (it == history_.end()) return std::nullopt;
-    return it->second;
+    const auto& slot = history_[seq % history_.size()];
+    if (!slot || slot->sample.stamp().seq() != seq) return std::nullopt;
+    return slot;
   }
   bool HasBacklog() const override { return !BacklogEmpty(); }
   bool BacklogEmpty() const {
@@ -98,16 +103,17 @@ class Input final : public InputBase {
   void MarkUsed(const Received& r) { reader_->MarkUsed(r); }
   bool GatherForStep(std::int64_t n, sim::StepSamples& in, std::string* why) override {
     const std::int64_t want = n - spec().lag;
-    if (want < 0) return true;
-    const auto latest = Latest();
-    const std::int64_t got = latest ? static_cast<std::int64_t>(latest->sample.stamp().seq()) : -1;
-    if (got != want) {
+    if (want < 0 || spec().lag > 1) return true;  // none yet; a clock only
+    const auto r = AtSeq(static_cast<std::uint64_t>(want));
+    if (!r) {
+      const std::int64_t got = LatestSeq();
       *why = "lockstep broken: step " + std::to_string(n) + " expected " + topic() + " " +
-             std::to_string(want) + ", got " + (latest ? std::to_string(got) : "none");
+             std::to_string(want) + ", newest " + (got >= 0 ? std::to_string(got) : "none") +
+             " (a step missing, or more than " + std::to_string(history_.size()) + " ahead)";
       return false;
     }
-    MarkUsed(*latest);
-    dds::PutInto(latest->sample, in);
+    MarkUsed(*r);
+    dds::PutInto(r->sample, in);
     return true;
   }
   sim::InputView View() const override {
@@ -134,7 +140,7 @@ class Input final : public InputBase {
  private:
   // On the middleware thread: hand off only.
   void Keep(const Received& r) {
-    if (!keep_backlog_ && history_capacity_ == 0) return;
+    if (!keep_backlog_ && history_.empty()) return;
     std::lock_guard<std::mutex> lock(mutex_);
     if (keep_backlog_) {
       backlog_.push_back(r);
@@ -143,17 +149,15 @@ class Input final : public InputBase {
         ++dropped_;
       }
     }
-    if (history_capacity_ > 0) {
-      history_[r.sample.stamp().seq()] = r;
-      while (history_.size() > history_capacity_) history_.erase(history_.begin());
-    }
+    if (!history_.empty()) history_[r.sample.stamp().seq() % history_.size()] = r;
   }
 
   const bool keep_backlog_;
-  const std::size_t history_capacity_;
   mutable std::mutex mutex_;
   std::deque<Received> backlog_;
-  std::map<std::uint64_t, Received> history_;
+  // The recent samples by step number: a ring, slot seq % size (a slot holds the newest sample
+  // of its residue; AtSeq checks the seq).
+  std::vector<std::optional<Received>> history_;
   std::uint64_t dropped_ = 0;
   // Last, so that it is created after and deleted before what its listener fills.
   std::unique_ptr<dds::SampleReader<Sample>> reader_;
