@@ -9,6 +9,7 @@
 #include "shipland/recording/database.hpp"
 #include "shipland/recording/reader.hpp"
 #include "shipland/recording/schema.hpp"
+#include "shipland/sim/topology.hpp"
 
 namespace shipland::recording {
 
@@ -65,7 +66,9 @@ std::vector<TopicCoverage> RecordingReader::Coverage() const {
       c.last_seq = k;
       expect = k + 1;
     }
-    const auto w = written.find(t.topic);
+    // The truth's rows come with the states (a recording made before counts them apart).
+    auto w = written.find(t.topic);
+    if (w == written.end()) w = written.find(sim::topology::CarrierOf(t.topic));
     if (w != written.end()) {
       c.published = std::clamp<std::int64_t>(w->second.first, 0, kMaxSeq);
       c.writer_last_seq = std::clamp<std::int64_t>(w->second.second, -1, kMaxSeq);

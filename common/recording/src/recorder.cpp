@@ -230,9 +230,10 @@ class Recorder {
     return dds::TruthOf(m);
   }
 
-  // A table for the samples of codec's type; its index.
+  // A table for the samples of codec's type (carried: they come with another table's); its
+  // index.
   template <typename Sample>
-  int AddTable(const Codec<Sample>& codec) {
+  int AddTable(const Codec<Sample>& codec, bool carried) {
     const TableSchema schema = StepTable(codec);
     db_->Exec(schema.Create());
     Statement t(*db_, TopicsTable().Insert());
@@ -246,6 +247,7 @@ class Recorder {
     table.topic = codec.topic;
     table.insert = std::make_unique<Statement>(*db_, schema.Insert());
     table.seen.assign(static_cast<std::size_t>(final_seq_ + 1), false);
+    table.carried = carried;
     tables_.push_back(std::move(table));
     return static_cast<int>(tables_.size()) - 1;
   }
@@ -276,8 +278,8 @@ class Recorder {
             typename Carried = Sample>
   void Add(const Codec<Sample>& codec, const Codec<Carried>* carried = nullptr,
            Carried (*carried_of)(const Sample&) = nullptr) {
-    const int index = AddTable(codec);
-    const int carried_index = carried != nullptr ? AddTable(*carried) : -1;
+    const int index = AddTable(codec, false);
+    const int carried_index = carried != nullptr ? AddTable(*carried, true) : -1;
     const Codec<Sample>* c = &codec;
     const dds::ValidationLimits limits = dds::ValidationLimits::Of(config_.scenario);
     auto reader = transport_->MakeReader<PubSubType>(
@@ -356,6 +358,7 @@ class Recorder {
     // newest that are not (a gap: lost on the way, or never published; the writers'
     // OutputStatus tells which).
     for (const auto& t : tables_) {
+      if (t.carried) continue;  // not a topic: its state's input says it
       msg::InputStatus i;
       i.topic(t.topic);
       i.heard(t.count > 0);

@@ -59,6 +59,8 @@ struct StoredTable {
   std::array<std::uint32_t, dds::kRefusalReasons> refused{};  // not stored, by reason
   std::uint32_t invalid = 0;  // stored, but refused by every consumer (refused_as)
   std::string last_refusal;
+  // Its rows come with another table's samples (the truth with the states): not an input.
+  bool carried = false;
   // Seqs before the newest stored that are not in the recording.
   std::int64_t Missing() const { return max_seq + 1 - distinct; }
 };

@@ -157,6 +157,12 @@ const InputSpec* FindInput(const std::string& role, const std::string& topic, Mo
   return nullptr;
 }
 
+std::string CarrierOf(const std::string& table_topic) {
+  if (table_topic == kVesselTruth) return kVesselState;
+  if (table_topic == kQuadrotorTruth) return kQuadrotorState;
+  return table_topic;
+}
+
 std::string ProcessTableMarkdown() {
   std::string out;
   for (const auto& r : Roles()) {

@@ -103,6 +103,10 @@ int ReaderCount(const std::string& topic, Mode mode);
 // Whether role reads topic in mode (nullptr if not).
 const InputSpec* FindInput(const std::string& role, const std::string& topic, Mode mode);
 
+// The topic whose samples carry the rows of a recording's table of that topic: a truth table's
+// are its state's (kVesselTruth: kVesselState); any other table's, its own.
+std::string CarrierOf(const std::string& table_topic);
+
 // The README's "process | reads | writes" table, rows only, one per role.
 std::string ProcessTableMarkdown();
 

@@ -103,7 +103,11 @@ class Input final : public InputBase {
   void MarkUsed(const Received& r) { reader_->MarkUsed(r); }
   bool GatherForStep(std::int64_t n, sim::StepSamples& in, std::string* why) override {
     const std::int64_t want = n - spec().lag;
-    if (want < 0 || spec().lag > 1) return true;  // none yet; a clock only
+    if (want < 0) return true;  // none yet
+    if (spec().lag > 1) {       // a clock only: used as one, not read
+      if (const auto r = AtSeq(static_cast<std::uint64_t>(want))) MarkUsed(*r);
+      return true;
+    }
     const auto r = AtSeq(static_cast<std::uint64_t>(want));
     if (!r) {
       const std::int64_t got = LatestSeq();
