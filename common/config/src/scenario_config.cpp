@@ -76,7 +76,11 @@ void ReadTiming(MapReader m, TimingConfig& t) {
       return v >= 0 && v <= 10000 ? std::string() : std::string("must be from 0 to 10000 us");
     });
   }
-  if (m.Has("step_on")) t.step_on_listener = m.OneOf("step_on", {"loop", "listener"}) == "listener";
+  if (m.Has("step_on")) {
+    t.step_on = m.OneOf("step_on", {"loop", "listener"}) == "listener"
+                    ? TimingConfig::StepOn::kListener
+                    : TimingConfig::StepOn::kLoop;
+  }
   m.Finish();
 }
 

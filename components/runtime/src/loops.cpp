@@ -49,7 +49,7 @@ bool Component::StepOnce(std::int64_t n, const std::function<bool(std::int64_t)>
 }
 
 bool Component::RunLockstep(const std::function<bool(std::int64_t)>& step) {
-  if (config_.timing.step_on_listener) return RunLockstepOnListener(step);
+  if (StepsOnListener()) return RunLockstepOnListener(step);
   for (std::int64_t n = 0; n <= steps(); ++n) {
     if (!WaitUntil([this, n] { return InputsReady(n); },
                    "the inputs of step " + std::to_string(n))) {
@@ -236,7 +236,7 @@ bool Component::RunWoken(const std::function<Loop()>& step, std::chrono::nanosec
     return true;
   };
   if (!WaitUntil(heard, "the first sample of every input")) return StopRequested();
-  if (config_.timing.step_on_listener) return RunWokenOnListener(step, tick);
+  if (StepsOnListener()) return RunWokenOnListener(step, tick);
   std::int64_t checks = 0;
   std::uint64_t generation = signal_.generation();
   // A trigger's sample, or one of an input that wakes the loop (sim/topology.hpp).

@@ -31,12 +31,16 @@ struct TimingConfig {
   // (0: it blocks at once). A bounded spin saves the second wake-up of a hop where a core is
   // free for it; `shipland bench --waits spin:N` measures it (docs/monitoring.md, benchmarks).
   double spin_us = 0.0;
-  // A step runs on the thread that delivers its last input in lockstep, its trigger in realtime
-  // (the middleware's), not on the component's own loop, which a delivery must then wake
-  // (timing.step_on: loop).
-  // Measured on 2 cores (configs/paper.yaml, 20 s, `shipland launch`): 1 652-1 748 steps/s on
-  // the listener, 1 387-1 407 on the loop, 1 167 on the loop with a 50 us spin.
-  bool step_on_listener = true;
+  // Where a step runs: on the thread that delivers its last input in lockstep, its trigger in
+  // realtime (the middleware's: one wake-up a hop), or on the component's own loop, which a
+  // delivery must then wake (timing.step_on). Unset: the listener in lockstep, the loop in
+  // realtime. Measured on 2 cores (`shipland bench --waits`, configs/paper.yaml, 20 s): lockstep
+  // 1 576-1 748 steps/s on the listener, 1 317-1 407 on the loop, 1 090-1 167 on the loop with a
+  // 50 us spin; realtime state-to-command p50/p99 348/3 071 us on the listener, 353/1 235 on the
+  // loop, and with DDS Security (encrypt) 78.6 ms with 392 deadline misses on the listener (the
+  // receive thread decrypts, steps and encrypts in turn), 4.1 ms with none on the loop.
+  enum class StepOn { kDefault, kLoop, kListener };
+  StepOn step_on = StepOn::kDefault;
 };
 
 TimingMode ParseTimingMode(const std::string& text);  // throws ConfigError

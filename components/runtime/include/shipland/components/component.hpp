@@ -208,6 +208,12 @@ class Component {
   const InputBase* RefusedInput() const;
   bool InputsReady(std::int64_t n) const;
   bool StepOnce(std::int64_t n, const std::function<bool(std::int64_t)>& step);
+  // timing.step_on in the mode this component runs (--mode may differ from the scenario's).
+  bool StepsOnListener() const {
+    using StepOn = config::TimingConfig::StepOn;
+    return config_.timing.step_on == StepOn::kListener ||
+           (config_.timing.step_on == StepOn::kDefault && lockstep());
+  }
   // RunLockstep and RunWoken with timing.step_on: listener.
   bool RunLockstepOnListener(const std::function<bool(std::int64_t)>& step);
   bool RunWokenOnListener(const std::function<Loop()>& step, std::chrono::nanoseconds tick);
