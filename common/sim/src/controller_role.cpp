@@ -75,11 +75,6 @@ FlightModeLadder::Views ControllerRole::Judge(const FlightModeLadder::Views& raw
   return ladder_.Judge(raw, s_.ControlSteps());
 }
 
-bool ControllerRole::AnswersWithoutEstimate(const FlightModeLadder::Views& judged) const {
-  return judged.estimate.age_s > ladder_.estimate_health().max_age_s() ||
-         ladder_.mode() != FlightMode::kTracking;
-}
-
 void ControllerRole::Count(const std::optional<ModeTransition>& t, const QuadrotorSample* q) {
   if (!t) return;
   ++stats_.transitions;

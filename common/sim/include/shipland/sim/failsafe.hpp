@@ -165,7 +165,6 @@ class FlightModeLadder {
   std::optional<ModeTransition> Diverged(double now_s, const std::string& why);
   FlightMode mode() const { return mode_; }
   const InputHealth& vessel_health() const { return vessel_; }
-  const InputHealth& estimate_health() const { return estimate_; }
 
  private:
   FailsafeSettings f_;

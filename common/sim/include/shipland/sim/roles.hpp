@@ -297,9 +297,6 @@ class ControllerRole final : public Role {
   // Realtime: the views of an evaluation as the ladder judges them (FlightModeLadder::Judge
   // with the scenario's last step).
   FlightModeLadder::Views Judge(const FlightModeLadder::Views& raw);
-  // Realtime: whether a new state is answered at once, without waiting for its estimate: the
-  // estimate is older than its largest age, or the ladder is away from TRACKING.
-  bool AnswersWithoutEstimate(const FlightModeLadder::Views& judged) const;
   // What the role did over a run, for the final ComponentStatus and `shipland sim`'s summary.
   struct Stats {
     std::int64_t transitions = 0;
