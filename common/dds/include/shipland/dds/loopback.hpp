@@ -43,7 +43,7 @@ class LoopbackBus {
   class Writer final : public SampleWriter<Sample> {
    public:
     Writer(LoopbackBus& bus, std::string topic) : bus_(bus), topic_(std::move(topic)) {
-      std::lock_guard<std::mutex> lock(bus_.mutex_);
+      std::lock_guard<std::recursive_mutex> lock(bus_.mutex_);
       const std::uint64_t n = ++bus_.writers_made_;
       for (int i = 0; i < 8; ++i) id_[8 + i] = static_cast<std::uint8_t>(n >> (8 * (7 - i)));
       Channel& ch = bus_.ChannelOf<Sample>(topic_);
@@ -52,7 +52,7 @@ class LoopbackBus {
       for (void* r : ch.readers) static_cast<Reader<Sample>*>(r)->counters_.matched.fetch_add(1);
     }
     ~Writer() override {
-      std::lock_guard<std::mutex> lock(bus_.mutex_);
+      std::lock_guard<std::recursive_mutex> lock(bus_.mutex_);
       Channel& ch = bus_.ChannelOf<Sample>(topic_);
       ch.writers.erase(std::find(ch.writers.begin(), ch.writers.end(), &counters_));
       for (void* r : ch.readers) {
@@ -61,18 +61,12 @@ class LoopbackBus {
         if (reader->gate_) reader->gate_->WriterGone(id_);
       }
     }
-    // Delivers under the bus's lock; the readers' loops are woken after it (a loop that steps
-    // on the delivering thread publishes in turn, as over DDS from a listener).
     bool Publish(Sample& sample) override {
-      std::vector<Signal*> wake;
-      {
-        std::lock_guard<std::mutex> lock(bus_.mutex_);
-        for (void* r : bus_.ChannelOf<Sample>(topic_).readers) {
-          if (Signal* s = static_cast<Reader<Sample>*>(r)->Deliver(sample, id_)) wake.push_back(s);
-        }
-        counters_.Wrote(SeqOf(sample));
+      std::lock_guard<std::recursive_mutex> lock(bus_.mutex_);
+      for (void* r : bus_.ChannelOf<Sample>(topic_).readers) {
+        static_cast<Reader<Sample>*>(r)->Deliver(sample, id_);
       }
-      for (Signal* s : wake) s->Notify();
+      counters_.Wrote(SeqOf(sample));
       return true;
     }
     bool WaitForAcknowledgments(double) override { return true; }  // delivered in Publish
@@ -97,14 +91,14 @@ class LoopbackBus {
           tap_(std::move(tap)),
           signal_(signal),
           gate_(std::move(gate)) {
-      std::lock_guard<std::mutex> lock(bus_.mutex_);
+      std::lock_guard<std::recursive_mutex> lock(bus_.mutex_);
       Channel& ch = bus_.ChannelOf<Sample>(topic_);
       ch.readers.push_back(this);
       counters_.matched.store(static_cast<std::int32_t>(ch.writers.size()));
       for (WriterCounters* w : ch.writers) w->matched.fetch_add(1);
     }
     ~Reader() override {
-      std::lock_guard<std::mutex> lock(bus_.mutex_);
+      std::lock_guard<std::recursive_mutex> lock(bus_.mutex_);
       Channel& ch = bus_.ChannelOf<Sample>(topic_);
       ch.readers.erase(std::find(ch.readers.begin(), ch.readers.end(), this));
       for (WriterCounters* w : ch.writers) w->matched.fetch_sub(1);
@@ -130,8 +124,7 @@ class LoopbackBus {
 
    private:
     friend class Writer<Sample>;
-    // The signal to notify once the bus's lock is released (null: none, or refused).
-    Signal* Deliver(const Sample& s, const WriterId& writer) {
+    void Deliver(const Sample& s, const WriterId& writer) {
       Received<Sample> r;
       r.sample = s;
       r.receive_system_ns = SystemNowNs();
@@ -141,7 +134,7 @@ class LoopbackBus {
         std::string field;
         if (const auto why = gate_->Check(r, &field)) {
           counters_.Refused(*why, field);
-          return nullptr;
+          return;
         }
       }
       if constexpr (HasStamp<Sample>::value) {
@@ -150,7 +143,7 @@ class LoopbackBus {
       counters_.received.fetch_add(1, std::memory_order_relaxed);
       if (tap_) tap_(r);
       mailbox_.Put(std::move(r));
-      return signal_;
+      if (signal_ != nullptr) signal_->Notify();
     }
 
     LoopbackBus& bus_;
@@ -181,7 +174,10 @@ class LoopbackBus {
     return it->second;
   }
 
-  std::mutex mutex_;
+  // Recursive: a reader's loop may step on the delivering thread (timing.step_on: listener)
+  // and publish from inside a delivery, as over DDS from a listener; delivery stays under the
+  // lock, so that a reader's component is never reached once it is gone.
+  std::recursive_mutex mutex_;
   std::map<std::string, Channel> channels_;
   std::uint64_t writers_made_ = 0;
 };
