@@ -4,9 +4,9 @@
 #include <spdlog/spdlog.h>
 
 #include <chrono>
-#include <deque>
 
 #include "shipland/components/bindings.hpp"
+#include "shipland/components/seq_join.hpp"
 #include "shipland/dds/conversions.hpp"
 #include "shipland/sim/roles.hpp"
 
@@ -27,63 +27,39 @@ using CommandIn = Input<msg::ControlCommandPubSubType>;
 
 // Realtime: on each command as it arrives, the estimate of the state it answers (with the
 // command the role assumes the plant held into that state, ObserverRole::AssumedU0) and the
-// prediction of the next step under it; a command that overtook its state waits for it. Done once
-// the last state is stepped, or once it has waited a failsafe command timeout for a command
-// answering it (the controller is gone).
+// prediction of the next step under it; a command that overtook its state waits for it
+// (SeqJoin). Done once the last state is stepped, or once the last state has waited a failsafe
+// command timeout for a command answering it (the controller is gone).
 bool Realtime(Component& c, sim::ObserverRole& observer, QuadIn& quad_in, VesselIn& vessel_in,
               CommandIn& command_in, sdds::SampleWriter<msg::DisturbanceEstimate>& estimate_out) {
-  auto U0_of = [&](const CommandIn::Received& r) {
-    return sdds::ControlOutputFromMsg(r.sample).U0;
+  auto U0_of = [](const CommandIn::Received& r) { return sdds::ControlOutputFromMsg(r.sample).U0; };
+  SeqJoin<CommandIn, QuadIn> join(command_in, quad_in);
+  auto answers = [](const msg::ControlCommand& m) { return m.stamp().seq(); };
+  auto step = [&](const CommandIn::Received& r, const QuadIn::Received& q) {
+    const sim::QuadrotorSample qs = sdds::QuadrotorSampleFromMsg(q.sample);
+    const auto held = command_in.AtSeq(q.sample.command_seq());
+    const auto newest = command_in.Latest();
+    const core::Vec4 held_U0 = held ? U0_of(*held) : core::Vec4::Zero();
+    const core::Vec4 newest_U0 = newest ? U0_of(*newest) : core::Vec4::Zero();
+    const auto v = vessel_in.Latest();
+    const auto e = observer.StepRealtime(
+        qs, sdds::VesselKinematicsFromMsg(v->sample),
+        observer.AssumedU0(qs, held ? &held_U0 : nullptr, newest ? &newest_U0 : nullptr), U0_of(r),
+        static_cast<std::int64_t>(r.sample.stamp().seq()));
+    if (!e) return;  // a repeated or out-of-order state
+    quad_in.MarkUsed(q);
+    vessel_in.MarkUsed(*v);
+    msg::DisturbanceEstimate m = sdds::EstimateMsgOf(*e);
+    estimate_out.Publish(m);
+    c.Answered(e->k);
   };
-  std::deque<CommandIn::Received> batch, commands;  // commands: in order, not yet stepped
-  std::int64_t stepped = -1;
-  const double give_up_s = c.config().timing.startup_timeout_s;
   const double last_wait_s = c.scenario().failsafe.plant_command_timeout_s;
   const auto tick = std::chrono::duration_cast<std::chrono::nanoseconds>(
       std::chrono::duration<double>(c.scenario().sim.control_dt_s));
   return c.RunWoken(
       [&] {
-        command_in.TakeBacklog(batch);
-        commands.insert(commands.end(), batch.begin(), batch.end());
-        for (; !commands.empty(); commands.pop_front()) {
-          const auto& r = commands.front();
-          const auto q = quad_in.AtSeq(r.sample.stamp().seq());
-          if (!q && quad_in.LatestSeq() < static_cast<std::int64_t>(r.sample.stamp().seq())) {
-            break;  // the command came before its state (it wakes this loop when it comes)
-          }
-          command_in.MarkUsed(r);
-          if (!q) continue;  // a state this reader lost: the next one steps over the gap
-          const sim::QuadrotorSample qs = sdds::QuadrotorSampleFromMsg(q->sample);
-          const auto held = command_in.AtSeq(q->sample.command_seq());
-          const auto newest = command_in.Latest();
-          const core::Vec4 held_U0 = held ? U0_of(*held) : core::Vec4::Zero();
-          const core::Vec4 newest_U0 = newest ? U0_of(*newest) : core::Vec4::Zero();
-          const auto v = vessel_in.Latest();
-          const auto e = observer.StepRealtime(
-              qs, sdds::VesselKinematicsFromMsg(v->sample),
-              observer.AssumedU0(qs, held ? &held_U0 : nullptr, newest ? &newest_U0 : nullptr),
-              U0_of(r), static_cast<std::int64_t>(r.sample.stamp().seq()));
-          if (!e) continue;  // a repeated or out-of-order state
-          quad_in.MarkUsed(*q);
-          vessel_in.MarkUsed(*v);
-          msg::DisturbanceEstimate m = sdds::EstimateMsgOf(*e);
-          estimate_out.Publish(m);
-          stepped = e->k;
-          c.Answered(e->k);
-        }
-        const auto state = quad_in.View();
-        if (stepped >= c.steps()) return Component::Loop::kDone;
-        if (state.newest_seq >= c.steps() && state.age_s > last_wait_s) {
-          spdlog::info("no command answered the last QuadrotorState within {} s: done",
-                       last_wait_s);
-          return Component::Loop::kDone;
-        }
-        if (state.age_s > give_up_s) {
-          spdlog::error("no QuadrotorState for {:.1f} s (timing.startup_timeout_s): giving up",
-                        state.age_s);
-          return Component::Loop::kFailed;
-        }
-        return Component::Loop::kContinue;
+        join.Drain(answers, step);
+        return c.AnswersEnd(quad_in.View(), quad_in.topic(), last_wait_s);
       },
       tick);
 }

@@ -5,6 +5,7 @@
 #include <spdlog/spdlog.h>
 
 #include <deque>
+#include <limits>
 #include <optional>
 
 #include "shipland/components/bindings.hpp"
@@ -105,7 +106,7 @@ struct Controller {
   // new state, the ladder alone.
   bool Realtime() {
     std::deque<QuadIn::Received> states;
-    const double give_up_s = c.config().timing.startup_timeout_s;
+    constexpr double kNever = std::numeric_limits<double>::infinity();  // it answers itself
     const auto tick = std::chrono::duration_cast<std::chrono::nanoseconds>(
         std::chrono::duration<double>(c.scenario().sim.control_dt_s));
     return c.RunWoken(
@@ -121,13 +122,7 @@ struct Controller {
           } else if (auto t = role.Watch(now_s, views)) {
             LogTransition(*t, nullptr, now_s - t0_s);
           }
-          if (answered >= c.steps()) return Component::Loop::kDone;
-          if (views.state.age_s > give_up_s) {
-            spdlog::error("no QuadrotorState for {:.1f} s (timing.startup_timeout_s): giving up",
-                          views.state.age_s);
-            return Component::Loop::kFailed;
-          }
-          return Component::Loop::kContinue;
+          return c.AnswersEnd(views.state, quad_in.topic(), kNever);
         },
         tick);
   }

@@ -89,8 +89,18 @@
         <historyQos><kind>KEEP_ALL</kind></historyQos>
       </topic>
       <times>
-        <!-- a late-joining reader is served its history within a heartbeat, not 3 s -->
-        <heartbeatPeriod><sec>0</sec><nanosec>50000000</nanosec></heartbeatPeriod>
+        <!-- A late-joining reader is served its history within a heartbeat, not 3 s. A lockstep
+             step waits for its inputs, so a datagram lost on a lossy link is found missing at
+             the writer's next heartbeat and repaired at once (no NACK or heartbeat response
+             delay). Measured with tools/lossy_link.sh (deploy/ship-air.yaml, two namespaces,
+             nftables dropping a share of the UDP datagrams each way, 5 s of configs/paper.yaml,
+             steps/s at 0 / 5 / 20 % loss): 50 ms heartbeat, default delays 898 / 498 / 206;
+             50 ms, delays 0: 912 / 462 / 211; 5 ms, default delays: 787 / 740 / 439;
+             10 ms, delays 0: 693 / 619 / 456; 5 ms, delays 0 (this): 831 / 783 / 646, exact
+             every time. On one host (no loss) 1 300 / 1 239 against 1 287 / 1 327 steps/s with
+             the 50 ms heartbeat (two 10 s launches each): no cost seen within the noise. -->
+        <heartbeatPeriod><sec>0</sec><nanosec>5000000</nanosec></heartbeatPeriod>
+        <nackResponseDelay><sec>0</sec><nanosec>0</nanosec></nackResponseDelay>
       </times>
       <qos>
         <data_sharing><kind>OFF</kind></data_sharing>
@@ -103,6 +113,10 @@
       <topic>
         <historyQos><kind>KEEP_ALL</kind></historyQos>
       </topic>
+      <times>
+        <!-- a heartbeat that finds a gap is answered at once (see the writer) -->
+        <heartbeatResponseDelay><sec>0</sec><nanosec>0</nanosec></heartbeatResponseDelay>
+      </times>
       <qos>
         <data_sharing><kind>OFF</kind></data_sharing>
         <reliability><kind>RELIABLE</kind></reliability>

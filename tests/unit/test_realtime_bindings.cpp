@@ -357,11 +357,19 @@ TEST(RealtimeBindings, TheControllerAnswersEachStateOnceWithTheCompletedPredicti
 // The observer on each command as it arrives: the estimate of the state the command answers,
 // and a prediction of the next step that, completed with that step's e2, is exactly the
 // observer's own estimate of it (the split is one computation, docs/modelling.md M12). A
-// command of a state it has stepped is not stepped again.
-TEST(RealtimeBindings, TheObserverStepsOnEachCommandAndItsPredictionIsItsNextEstimate) {
+// command of a state it has stepped is not stepped again. On its own loop (the realtime
+// default) and on the middleware's delivering thread (timing.step_on: listener).
+class ObserverBinding : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(ObserverBinding, StepsOnEachCommandAndItsPredictionIsItsNextEstimate) {
   Bench b;
   components::Options o;
-  o.config = ShortRealtimeScenario("shipland_rt_observer.yaml");
+  const std::string path = ShortRealtimeScenario("shipland_rt_observer_" + GetParam() + ".yaml");
+  const std::string text =
+      shipland::testing::Replaced(shipland::testing::ReadText(path), "startup_timeout_s: 10.0",
+                                  "startup_timeout_s: 10.0\n  step_on: " + GetParam());
+  std::ofstream(path) << text;
+  o.config = path;
   components::Component observer(topo::kDisturbanceObserver, o, &b.bus);
   const sim::Scenario& s = observer.scenario();
   Collected<msg::DisturbanceEstimate> estimates;
@@ -373,17 +381,26 @@ TEST(RealtimeBindings, TheObserverStepsOnEachCommandAndItsPredictionIsItsNextEst
   const sim::ControllerRole law(s);
   std::vector<sim::QuadrotorSample> states;
   std::vector<core::VesselKinematics> decks;
-  auto step = [&](std::int64_t n) {
+  // Step n as the processes publish it; overtaken: the command comes before its state, and
+  // between the two the test checks that nothing was stepped.
+  std::function<void()> between;
+  auto step = [&](std::int64_t n, bool overtaken = false) {
     b.Set(n * kMs);
     const sim::VesselSample v = *vehicles.vessel.Output(n);
     const sim::QuadrotorSample q = vehicles.plant.Output(n);
     msg::VesselState vm = sdds::StateMsgOf(v);
     vessel_out->Publish(vm);
     msg::QuadrotorState qm = sdds::StateMsgOf(q);
-    state_out->Publish(qm);
     const sim::CommandSample c = law.Step(q, v.kinematics, core::Vec4::Zero());
     msg::ControlCommand cm = sdds::CommandMsgOf(c);
-    command_out->Publish(cm);
+    if (overtaken) {
+      command_out->Publish(cm);
+      between();
+      state_out->Publish(qm);
+    } else {
+      state_out->Publish(qm);
+      command_out->Publish(cm);
+    }
     states.push_back(q);
     decks.push_back(v.kinematics);
     vehicles.plant.Advance(n, c.input, n);
@@ -400,15 +417,14 @@ TEST(RealtimeBindings, TheObserverStepsOnEachCommandAndItsPredictionIsItsNextEst
     return state_out->counters().matched.load() > 0 && vessel_out->counters().matched.load() > 0 &&
            command_out->counters().matched.load() > 0;
   }));
-  for (std::int64_t n = 0; n < 50; ++n) {
-    step(n);
-    ASSERT_TRUE(Eventually([&] { return estimates.Has(static_cast<std::uint64_t>(n)); }))
-        << "no estimate " << n;
+  // Estimate n names command n, and estimate n - 1's prediction, completed with state n's e2,
+  // is estimate n's D_hat.
+  auto expect_chained = [&](std::int64_t n) {
     const auto e = sdds::EstimateSampleFromMsg(estimates.At(static_cast<std::uint64_t>(n)));
     EXPECT_EQ(e.next_command_k, n);
     if (n == 0) {
       EXPECT_TRUE(e.Dhat == core::Vec4::Zero());
-      continue;
+      return;
     }
     const auto before =
         sdds::EstimateSampleFromMsg(estimates.At(static_cast<std::uint64_t>(n - 1)));
@@ -417,6 +433,12 @@ TEST(RealtimeBindings, TheObserverStepsOnEachCommandAndItsPredictionIsItsNextEst
                               decks[static_cast<std::size_t>(n)])
             .e2;
     EXPECT_TRUE(before.next.Complete(e2) == e.Dhat) << "step " << n;
+  };
+  for (std::int64_t n = 0; n < 50; ++n) {
+    step(n);
+    ASSERT_TRUE(Eventually([&] { return estimates.Has(static_cast<std::uint64_t>(n)); }))
+        << "no estimate " << n;
+    expect_chained(n);
   }
   // Command 49 again: state 49 is not stepped twice.
   const std::size_t published = estimates.Received();
@@ -425,7 +447,23 @@ TEST(RealtimeBindings, TheObserverStepsOnEachCommandAndItsPredictionIsItsNextEst
   command_out->Publish(again);
   std::this_thread::sleep_for(std::chrono::milliseconds(100));
   EXPECT_EQ(estimates.Received(), published);
+  // Commands 50..52 before their states (a reordering the network may make): each waits for
+  // its state, then is stepped with it, and the chain of predictions is unbroken.
+  for (std::int64_t n = 50; n < 53; ++n) {
+    between = [&] {
+      std::this_thread::sleep_for(std::chrono::milliseconds(50));
+      EXPECT_EQ(estimates.Received(), published + static_cast<std::size_t>(n - 50))
+          << "command " << n << " stepped before its state came";
+    };
+    step(n, true);
+    ASSERT_TRUE(Eventually([&] { return estimates.Has(static_cast<std::uint64_t>(n)); }))
+        << "command " << n << " was not stepped once its state came";
+    expect_chained(n);
+  }
   last_step();
   t.thread.join();
   EXPECT_EQ(rc, 0);
 }
+
+INSTANTIATE_TEST_SUITE_P(RealtimeBindings, ObserverBinding, ::testing::Values("loop", "listener"),
+                         [](const auto& info) { return info.param; });

@@ -23,7 +23,7 @@ void PrintLockstep(const json& r, std::ostringstream& o) {
   const json& l = r["lockstep"];
   o << fmt::format(
       "lockstep, {:.0f} steps: distributed loop {:.0f} steps/s (with start-up {:.0f}); "
-      "shipland sim {:.0f} steps/s; sim / distributed {:.0f}x\n",
+      "shipland sim {:.0f} steps/s (no CSV); sim / distributed {:.0f}x\n",
       l["steps"].get<double>(), l["distributed_steps_per_s"].get<double>(),
       l["distributed_with_startup_steps_per_s"].get<double>(), l["sim_steps_per_s"].get<double>(),
       l["sim_over_distributed"].get<double>());
@@ -41,6 +41,10 @@ void PrintLockstep(const json& r, std::ostringstream& o) {
   }
   for (const auto& [name, w] : c["wakeups_per_step"].items()) {
     o << fmt::format("    {:26s} {:.2f} wake-ups of its loop per step\n", name, w.get<double>());
+  }
+  if (!c["wakeups_per_step"].empty()) {
+    o << "    (a loop's wake-up is a hand-off from the middleware's receive thread; 0 where the\n"
+         "     role steps on the delivering thread, timing.step_on: listener)\n";
   }
   if (r.contains("lockstep_waits")) {
     for (const auto& v : r["lockstep_waits"]) {

@@ -137,7 +137,7 @@ json BenchLockstep(const std::string& scenario, const std::filesystem::path& dir
   spdlog::info("bench: shipland sim {}", scenario);
   if (!Succeeded(RunToEnd(procs, "sim",
                           {shipland, "--log-level", "warn", "sim", scenario, "--out",
-                           (dir / "sim").string(), "--no-progress"},
+                           (dir / "sim").string(), "--no-progress", "--no-csv"},
                           (dir / "sim.log").string(), 600.0))) {
     throw std::runtime_error("shipland sim failed: see " + (dir / "sim.log").string());
   }

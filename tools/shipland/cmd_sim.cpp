@@ -3,6 +3,7 @@
 
 #include <chrono>
 #include <filesystem>
+#include <optional>
 
 #include "commands.hpp"
 #include "shipland/config/scenario_config.hpp"
@@ -22,6 +23,7 @@ struct SimOptions {
   std::string config;
   std::string out = "out/sim";
   bool progress = true;
+  bool csv = true;
   std::optional<std::uint64_t> seed;
   std::optional<double> horizon_s;
 };
@@ -69,20 +71,21 @@ int RunSim(const SimOptions& o) {
     sim::SummaryOptions sopt;
     sopt.horizon_s = static_cast<double>(simulator.control_steps()) * scenario.sim.control_dt_s;
     sim::SummaryAccumulator summary(sopt);
-    io::TrajectoryCsvWriter csv(csv_path);
+    std::optional<io::TrajectoryCsvWriter> csv;
+    if (o.csv) csv.emplace(csv_path);
     Progress progress("sim", simulator.control_steps(), o.progress);
     spdlog::info("simulating {} s of {} in {} control steps of {} s (plant step {} s, seed {})",
                  sopt.horizon_s, o.config, simulator.control_steps(), scenario.sim.control_dt_s,
                  scenario.sim.plant_dt_s, scenario.sim.seed);
     for (;;) {
       const sim::StepRecord& r = simulator.record();
-      csv.Write(io::RowFromRecord(r));
+      if (csv) csv->Write(io::RowFromRecord(r));
       summary.Add(r);
       if ((r.k & 1023) == 0) progress.Update(r.k);
       if (simulator.Done()) break;
       simulator.Advance();
     }
-    csv.Close();
+    if (csv) csv->Close();
     progress.Finish();
     const double wall =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -92,7 +95,8 @@ int RunSim(const SimOptions& o) {
     for (const auto& [name, value] : simulator.controller_figures()) j["controller"][name] = value;
     io::WriteJsonFile(summary_path, j);
     const sim::ControllerRole::Stats& cs = simulator.controller_stats();
-    spdlog::info("wrote {} and {} ({:.3f} s wall, {:.0f}x real time)", csv_path, summary_path, wall,
+    spdlog::info("wrote {} ({:.3f} s wall, {:.0f}x real time)",
+                 o.csv ? csv_path + " and " + summary_path : summary_path, wall,
                  sopt.horizon_s / wall);
     spdlog::info("final e1 = [{:.4g} m, {:.4g}, {:.4g}, {:.4g} rad]; |z_e| < {} m from t = {}",
                  s.e1_final[0], s.e1_final[1], s.e1_final[2], s.e1_final[3], sopt.settle_band_m,
@@ -134,6 +138,8 @@ Action AddSimCommand(CLI::App& app) {
   sub->add_option("--horizon", o->horizon_s, "override simulation.horizon_s (seconds)")
       ->check(CLI::Range(1.0e-9, 1.0e9));
   sub->add_flag("!--no-progress", o->progress, "do not show progress on stderr");
+  sub->add_flag("!--no-csv", o->csv,
+                "do not write trajectory.csv (summary.json only; for timing the models)");
   return [o] { return RunSim(*o); };
 }
 

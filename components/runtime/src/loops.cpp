@@ -264,6 +264,21 @@ bool Component::RunWoken(const std::function<Loop()>& step, std::chrono::nanosec
   }
 }
 
+Component::Loop Component::AnswersEnd(const sim::InputView& trigger,
+                                      const std::string& trigger_topic, double last_wait_s) const {
+  if (last_step_ >= steps()) return Loop::kDone;
+  if (trigger.newest_seq >= steps() && trigger.age_s > last_wait_s) {
+    spdlog::info("nothing answered the last {} within {} s: done", trigger_topic, last_wait_s);
+    return Loop::kDone;
+  }
+  if (trigger.age_s > config_.timing.startup_timeout_s) {
+    spdlog::error("no {} for {:.1f} s (timing.startup_timeout_s): giving up", trigger_topic,
+                  trigger.age_s);
+    return Loop::kFailed;
+  }
+  return Loop::kContinue;
+}
+
 bool Component::TriggerBacklog() const {
   for (const auto& in : inputs_) {
     if (in->spec().trigger && in->HasBacklog()) return true;

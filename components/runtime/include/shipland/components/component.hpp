@@ -160,6 +160,12 @@ class Component {
   enum class Loop { kContinue, kDone, kFailed };
   bool RunWoken(const std::function<Loop()>& step, std::chrono::nanoseconds tick);
   void Answered(std::int64_t n) { last_step_ = std::max(last_step_, n); }
+  // The end of a RunWoken step of a role that answers the samples of `trigger` (its view):
+  // kDone once the last step is answered, or once the trigger's last step has waited
+  // last_wait_s for what answers it (its peer is gone); kFailed once the trigger has been
+  // silent for timing.startup_timeout_s; else kContinue. Each end is logged.
+  Loop AnswersEnd(const sim::InputView& trigger, const std::string& trigger_topic,
+                  double last_wait_s) const;
   // Realtime: every input was heard, has no writer any more, and its newest sample is of one of
   // the horizon's last steps (kEndSlackSteps): the run upstream has ended, and samples a best
   // effort link lost at its very end are not waited for (logged once). A writer that leaves
