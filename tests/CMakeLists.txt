@@ -7,6 +7,7 @@ add_executable(shipland_unit_tests
   unit/test_kinematics.cpp
   unit/test_relative_model.cpp
   unit/test_observer.cpp
+  unit/test_waves.cpp
   unit/test_controller.cpp
   unit/test_closed_loop.cpp
   unit/test_config.cpp
@@ -106,6 +107,7 @@ shipland_integration_test(deadline_after_last_step $<TARGET_FILE:shipland>)
 shipland_integration_test(component_errors $<TARGET_FILE_DIR:shipland>)
 shipland_integration_test(interrupt_and_freeze $<TARGET_FILE:shipland>)
 shipland_integration_test(replay $<TARGET_FILE:shipland>)
+shipland_integration_test(sea_state $<TARGET_FILE:shipland>)
 shipland_integration_test(realtime_sched $<TARGET_FILE:shipland>)
 shipland_integration_test(replay_errors $<TARGET_FILE_DIR:shipland>)
 shipland_integration_test(replay_rate $<TARGET_FILE:shipland>

@@ -8,7 +8,8 @@ set(SHIPLAND_CORE_SOURCES
   src/observer.cpp
   src/controller.cpp
   src/plant.cpp
-  src/checks.cpp)
+  src/checks.cpp
+  src/waves.cpp)
 
 add_library(shipland_core ${SHIPLAND_CORE_SOURCES})
 target_include_directories(shipland_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

@@ -6,7 +6,10 @@ rm -rf "$work"; mkdir -p "$work"
 sed 's/mass_kg: 2.0/mass_kg: -1/' "$config" > "$work/bad.yaml"
 line=$(grep -n 'mass_kg: 2.0' "$config" | head -1 | cut -d: -f1)
 expect 2 "bad.yaml:$line:.*quadrotor.mass_kg: -1 is not allowed: must be > 0" -- "$shipland" sim "$work/bad.yaml" --out "$work/o"
-expect 2 "shipland sim runs the vessel model only" -- "$shipland" sim "$(dirname "$config")/jonswap.yaml" --out "$work/o"
+# A replay past the end of its stream (the log is 70 s long, vessel.source.end stop).
+expect 1 "the stream has no sample for run time" -- "$shipland" sim "$(dirname "$config")/jonswap.yaml" --horizon 75 --out "$work/o"
+sed 's/hs_m: 2.5/hs_m: -2.5/' "$(dirname "$config")/sea_state_4.yaml" > "$work/bad_sea.yaml"
+expect 2 "bad_sea.yaml:[0-9]*:.*vessel.waves.hs_m: -2.5 is not allowed: must be >= 0" -- "$shipland" sim "$work/bad_sea.yaml" --out "$work/o"
 expect 2 "does not exist" -- "$shipland" sim "$work/none.yaml"
 expect 2 "no trajectory.csv" -- "$shipland" plot "$work"
 expect 0 "Usage" -- "$shipland" --help

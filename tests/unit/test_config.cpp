@@ -66,6 +66,41 @@ TEST(Config, TheoremWarningGoesAwayWithLargeEnoughL) {
   EXPECT_TRUE(c.warnings.empty());
 }
 
+// A vessel in waves: read with its defaults, and refused with a replay source or bad values.
+TEST(Config, WavesReadWithTheirDefaultsAndRefusedWhereTheyCannotApply) {
+  const std::string src = SHIPLAND_SOURCE_DIR;
+  const auto cfg = shipland::config::LoadScenarioFile(src + "/configs/sea_state_4.yaml");
+  const auto& w = cfg.scenario.waves;
+  EXPECT_TRUE(w.on);
+  EXPECT_DOUBLE_EQ(w.sea.Hs_m, 2.5);
+  EXPECT_DOUBLE_EQ(w.sea.Tp_s, 9.0);
+  EXPECT_NEAR(w.sea.heading_rad, 150.0 * 3.14159265358979323846 / 180.0, 1e-15);
+  EXPECT_DOUBLE_EQ(w.sea.ship_speed_mps, 5.0);
+  EXPECT_EQ(w.sea.seed, cfg.scenario.sim.seed) << "the sea's seed defaults to simulation.seed";
+  EXPECT_DOUBLE_EQ(w.response.roll.wn_radps, shipland::core::ShipResponse{}.roll.wn_radps);
+  EXPECT_FALSE(shipland::config::LoadScenarioFile(src + "/configs/paper.yaml").scenario.waves.on);
+  const std::string text = shipland::testing::ReadText(src + "/configs/sea_state_4.yaml");
+  using shipland::testing::RefusalOf;
+  using shipland::testing::Replaced;
+  auto load = [&](const std::string& t) {
+    return [t, src] { shipland::config::LoadScenarioText(t, src + "/configs/s.yaml"); };
+  };
+  auto refused_with = [](const std::string& refusal, const std::string& text) {
+    EXPECT_NE(refusal.find(text), std::string::npos) << refusal;
+  };
+  refused_with(RefusalOf(load(Replaced(text, "  waves:",
+                                       "  source: {kind: replay, file: " + src +
+                                           "/configs/vessel_jonswap_hs0.2_tp8.csv}\n  waves:"))),
+               "vessel.waves: is not allowed with vessel.source kind replay");
+  refused_with(RefusalOf(load(Replaced(text, "tp_s: 9.0", "tp_s: 0"))),
+               "vessel.waves.tp_s: 0 is not allowed: must be > 0");
+  refused_with(RefusalOf(load(Replaced(text, "components: 200", "components: 2.5"))),
+               "vessel.waves.components: 2.5 is not allowed");
+  refused_with(
+      RefusalOf(load(Replaced(text, "heading_deg: 150", "heading_deg: 150\n    swell: 1"))),
+      "swell");
+}
+
 TEST(Config, UnknownKeyRefused) {
   ExpectRefused(With("  mass_kg: 2.0", "  mass_kg: 2.0\n  mas_kg: 2.0"),
                 {"quadrotor.mas_kg", "unknown key", "mass_kg"});
@@ -247,8 +282,24 @@ realtime:
       shipland::testing::Replaced(every, "vessel:\n",
                                   "vessel:\n  source: {kind: replay, file: " + src +
                                       "/configs/vessel_jonswap_hs0.2_tp8.csv}\n");
+  // A vessel in waves is not replayed: its keys in a second text.
+  const std::string waves = shipland::testing::Replaced(every, "vessel:\n", R"(vessel:
+  waves:
+    hs_m: 2.5
+    tp_s: 9
+    peak_enhancement: 3.3
+    heading_deg: 150
+    ship_speed_mps: 5
+    components: 100
+    seed: 3
+    response:
+      heave: {natural_frequency_radps: 0.8, damping_ratio: 0.3, gain: 1}
+      roll: {natural_frequency_radps: 0.5, damping_ratio: 0.1, gain: 0.6}
+      pitch: {natural_frequency_radps: 0.9, damping_ratio: 0.3, gain: 0.5}
+)");
   shipland::config::KnownKeys known;
   shipland::config::LoadScenarioText(replay, src + "/configs/every_key.yaml");
+  shipland::config::LoadScenarioText(waves, src + "/configs/every_key_waves.yaml");
   std::vector<std::string> undocumented, unknown;
   for (const auto& k : known.keys()) {
     if (documented.count(k) == 0) undocumented.push_back(k);

@@ -10,6 +10,7 @@
 #include "shipland/io/summary_json.hpp"
 #include "shipland/io/trajectory_csv.hpp"
 #include "shipland/launch/progress.hpp"
+#include "shipland/recording/vessel_replay.hpp"
 #include "shipland/sim/simulator.hpp"
 #include "shipland/sim/summary.hpp"
 
@@ -37,12 +38,18 @@ int RunSim(const SimOptions& o) {
     return 2;
   }
   for (const auto& w : cfg.warnings) spdlog::warn("{}", w);
+  // A replay scenario's stream, opened and checked as vessel_motion does.
+  std::optional<recording::VesselReplay> replay;
   if (cfg.vessel_source.kind == config::VesselSourceConfig::Kind::kReplay) {
-    spdlog::error(
-        "{}: vessel.source replays {}, but shipland sim runs the vessel model only; "
-        "run it with shipland launch",
-        o.config, cfg.vessel_source.file);
-    return 2;
+    try {
+      replay.emplace(recording::OpenVesselReplay(cfg.vessel_source));
+    } catch (const std::exception& e) {
+      spdlog::error("{}", e.what());
+      return 2;
+    }
+    spdlog::info("replaying {} ({} samples, stream time {} to {} s)", cfg.vessel_source.file,
+                 replay->player.stream().samples.size(), replay->player.stream().start_s(),
+                 replay->player.stream().end_s());
   }
   sim::Scenario& scenario = cfg.scenario;
   if (o.seed) scenario.sim.seed = *o.seed;
@@ -67,7 +74,7 @@ int RunSim(const SimOptions& o) {
 
   try {
     const auto start = std::chrono::steady_clock::now();
-    sim::Simulator simulator(scenario);
+    sim::Simulator simulator(scenario, replay ? &*replay : nullptr);
     sim::SummaryOptions sopt;
     sopt.horizon_s = static_cast<double>(simulator.control_steps()) * scenario.sim.control_dt_s;
     sim::SummaryAccumulator summary(sopt);

@@ -45,6 +45,7 @@ void ReadFailsafe(MapReader m, sim::FailsafeSettings& f) {
     num(e, "max_abs_altitude_m", v.max_abs_altitude_m, Positive());
     num(e, "max_abs_heave_m", v.max_abs_heave_m, Positive());
     num(e, "max_abs_tilt_rad", v.max_abs_tilt_rad, Positive());
+    num(e, "max_abs_deck_tilt_rad", v.max_abs_deck_tilt_rad, Positive());
     num(e, "max_abs_heading_rad", v.max_abs_heading_rad, Positive());
     num(e, "max_abs_speed_mps", v.max_abs_speed_mps, Positive());
     num(e, "max_abs_rate_radps", v.max_abs_rate_radps, Positive());

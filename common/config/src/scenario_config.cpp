@@ -211,6 +211,49 @@ void ReadController(MapReader m, core::ControllerParams& c, core::Reference& ref
   m.Finish();
 }
 
+// vessel.waves (docs/scenario.md): the sea, the ship's speed and heading in it, and optionally
+// the response operators.
+void ReadWaves(MapReader m, std::uint64_t default_seed, sim::WaveVesselSettings& w) {
+  w.on = true;
+  core::SeaParams& p = w.sea;
+  p.Hs_m = m.Number("hs_m", NonNegative());
+  p.Tp_s = m.Number("tp_s", Positive());
+  if (m.Has("peak_enhancement")) {
+    p.gamma = m.Number("peak_enhancement", [](double v) {
+      return v >= 1.0 && v <= 10.0 ? std::string() : std::string("must be within [1, 10]");
+    });
+  }
+  p.heading_rad = m.Number("heading_deg", [](double v) {
+    return v >= -360.0 && v <= 360.0 ? std::string() : std::string("must be within [-360, 360]");
+  }) * kDegToRad;
+  p.ship_speed_mps = m.Has("ship_speed_mps") ? m.Number("ship_speed_mps", NonNegative()) : 0.0;
+  if (m.Has("components")) {
+    const double n = m.Number("components", [](double v) {
+      return v >= 1 && v <= 5000 && v == std::floor(v)
+                 ? std::string()
+                 : std::string("must be a whole number from 1 to 5000");
+    });
+    p.components = static_cast<int>(n);
+  }
+  p.seed = m.Has("seed") ? m.Unsigned("seed") : default_seed;
+  if (m.Has("response")) {
+    MapReader r = m.Map("response");
+    auto axis = [&r](const char* name, core::ResponseOperator& h) {
+      if (!r.Has(name)) return;
+      MapReader a = r.Map(name);
+      h.wn_radps = a.Number("natural_frequency_radps", Positive());
+      h.zeta = a.Number("damping_ratio", NonNegative());
+      if (a.Has("gain")) h.gain = a.Number("gain", NonNegative());
+      a.Finish();
+    };
+    axis("heave", w.response.heave);
+    axis("roll", w.response.roll);
+    axis("pitch", w.response.pitch);
+    r.Finish();
+  }
+  m.Finish();
+}
+
 // check_files: referenced files must exist (not so for a scenario read back from a recording).
 ScenarioConfig Parse(const YAML::Node& root, const std::string& source, bool check_files) {
   ScenarioConfig out;
@@ -243,6 +286,14 @@ ScenarioConfig Parse(const YAML::Node& root, const std::string& source, bool che
     MapReader vessel = top.Map("vessel");
     if (vessel.Has("source")) {
       ReadVesselSource(vessel.Map("source"), source, check_files, out.vessel_source);
+    }
+    if (vessel.Has("waves")) {
+      if (out.vessel_source.kind == VesselSourceConfig::Kind::kReplay) {
+        vessel.Fail(vessel.node()["waves"], "waves",
+                    "is not allowed with vessel.source kind replay: the deck's motion is the "
+                    "stream's (remove one of them)");
+      }
+      ReadWaves(vessel.Map("waves"), s.sim.seed, s.waves);
     }
     ReadVessel(vessel, s.vessel, s.vessel_initial);
   }

@@ -178,6 +178,10 @@ msg::VesselState StateMsgOf(const sim::VesselSample& v) {
   const msg::VesselTruth t = ToMsg(v.truth);
   m.truth_d_tf_N(t.d_tf_N());
   m.truth_d_t4_Nm(t.d_t4_Nm());
+  m.deck_roll_rad(v.deck.roll_rad);
+  m.deck_pitch_rad(v.deck.pitch_rad);
+  m.deck_roll_rate_radps(v.deck.roll_rate_radps);
+  m.deck_pitch_rate_radps(v.deck.pitch_rate_radps);
   return Stamped(m, v.k, v.t_s);
 }
 msg::VesselTruth TruthOf(const msg::VesselState& m) {
@@ -244,6 +248,8 @@ sim::VesselSample VesselSampleFromMsg(const msg::VesselState& m) {
   v.t_s = m.stamp().sim_time_s();
   v.state = VesselStateFromMsg(m);
   v.kinematics = VesselKinematicsFromMsg(m);
+  v.deck = {m.deck_roll_rad(), m.deck_pitch_rad(), m.deck_roll_rate_radps(),
+            m.deck_pitch_rate_radps()};
   v.truth = VesselTruthFromMsg(TruthOf(m));
   return v;
 }

@@ -12,13 +12,13 @@ namespace shipland::io {
 
 const std::array<const char*, TrajectoryRow::kColumns>& TrajectoryColumns() {
   static const std::array<const char*, TrajectoryRow::kColumns> names = {
-      "t",       "z_e",  "phi_e", "theta_e", "psi_e",      "dz_e",     "p_e",
-      "q_e",     "r_e",  "U0_1",  "U0_2",    "U0_3",       "U0_4",     "U_1",
-      "U_2",     "U_3",  "U_4",   "Dhat_1",  "Dhat_2",     "Dhat_3",   "Dhat_4",
-      "D_1",     "D_2",  "D_3",   "D_4",     "z1",         "phi1",     "theta1",
-      "psi1",    "u1",   "v1",    "w1",      "p1",         "q1",       "r1",
-      "z2",      "psi2", "u2",    "v2",      "w2",         "r2",       "sat_mask",
-      "F_total", "M_x",  "M_y",   "M_z",     "heave_acc2", "yaw_acc2", "k"};
+      "t", "z_e", "phi_e", "theta_e", "psi_e", "dz_e", "p_e", "q_e", "r_e", "U0_1", "U0_2", "U0_3",
+      "U0_4", "U_1", "U_2", "U_3", "U_4", "Dhat_1", "Dhat_2", "Dhat_3", "Dhat_4", "D_1", "D_2",
+      "D_3", "D_4", "z1", "phi1", "theta1", "psi1", "u1", "v1", "w1", "p1", "q1", "r1", "z2",
+      "psi2", "u2", "v2", "w2", "r2", "sat_mask", "F_total", "M_x", "M_y", "M_z", "heave_acc2",
+      "yaw_acc2", "k",
+      // After today's columns, as the format promises (docs/recording.md):
+      "phi2", "theta2"};
   return names;
 }
 
@@ -54,6 +54,8 @@ TrajectoryRow RowFromRecord(const sim::StepRecord& r) {
   *p++ = r.vessel_kinematics.heave_acc_mps2;
   *p++ = r.vessel_kinematics.yaw_acc_radps2;
   *p++ = static_cast<double>(r.k);
+  *p++ = r.deck.roll_rad;
+  *p++ = r.deck.pitch_rad;
   return row;
 }
 

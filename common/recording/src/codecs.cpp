@@ -65,11 +65,20 @@ const Codec<msg::VesselState>& VesselStateCodec() {
   using T = msg::VesselState;
   static const Codec<T> c = [] {
     Codec<T> k{"vessel_state", topics::kVesselState, "shipland::msg::VesselState", {}};
-    k.fields = {SHIPLAND_SCALAR(T, x2_m),           SHIPLAND_SCALAR(T, y2_m),
-                SHIPLAND_SCALAR(T, z2_m),           SHIPLAND_SCALAR(T, psi2_rad),
-                SHIPLAND_SCALAR(T, u2_mps),         SHIPLAND_SCALAR(T, v2_mps),
-                SHIPLAND_SCALAR(T, w2_mps),         SHIPLAND_SCALAR(T, r2_radps),
-                SHIPLAND_SCALAR(T, heave_acc_mps2), SHIPLAND_SCALAR(T, yaw_acc_radps2)};
+    k.fields = {SHIPLAND_SCALAR(T, x2_m),
+                SHIPLAND_SCALAR(T, y2_m),
+                SHIPLAND_SCALAR(T, z2_m),
+                SHIPLAND_SCALAR(T, psi2_rad),
+                SHIPLAND_SCALAR(T, u2_mps),
+                SHIPLAND_SCALAR(T, v2_mps),
+                SHIPLAND_SCALAR(T, w2_mps),
+                SHIPLAND_SCALAR(T, r2_radps),
+                SHIPLAND_SCALAR(T, heave_acc_mps2),
+                SHIPLAND_SCALAR(T, yaw_acc_radps2),
+                SHIPLAND_SCALAR(T, deck_roll_rad),
+                SHIPLAND_SCALAR(T, deck_pitch_rad),
+                SHIPLAND_SCALAR(T, deck_roll_rate_radps),
+                SHIPLAND_SCALAR(T, deck_pitch_rate_radps)};
     return k;
   }();
   return c;

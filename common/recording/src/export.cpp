@@ -87,6 +87,7 @@ void WriteTrajectory(const RecordingReader& rec, const sim::Scenario& s, const s
     r.quadrotor = dds::QuadrotorStateFromMsg(q);
     r.vessel = dds::VesselStateFromMsg(*v);
     r.vessel_kinematics = dds::VesselKinematicsFromMsg(*v);
+    r.deck = dds::VesselSampleFromMsg(*v).deck;
     r.rel = core::ComputeRelative(s.quadrotor, r.quadrotor, r.vessel_kinematics);
     // Tracking, the controller's own e1 and e2 (in the holds it flies to a held deck: there
     // the error to the deck it had is the one that matters).

@@ -65,6 +65,15 @@ std::map<std::int64_t, Sample> RecordingReader::Samples(
   const Codec<Sample>& codec = CodecFor(static_cast<const Sample*>(nullptr));
   TableSchema schema = StepTable(codec);
   schema.columns.pop_back();  // refused_as: the sample as it was received
+  {
+    // A field an older shipland did not record (the deck's attitude) reads as 0.
+    std::set<std::string> stored;
+    Statement info(*db_, "PRAGMA table_info(" + schema.name + ")");
+    while (info.Step()) stored.insert(info.Text(1));
+    for (auto& c : schema.columns) {
+      if (!stored.empty() && stored.count(c.name) == 0) c.name = "0.0";
+    }
+  }
   Statement s(*db_, schema.Select(" ORDER BY receive_steady_ns"));
   std::map<std::int64_t, Sample> out;
   while (s.Step()) {

@@ -52,6 +52,10 @@ replay::MotionStream LoadRecordedVesselStream(const std::string& recording) {
     m.r2_radps = v.r2_radps();
     m.heave_acc_mps2 = v.heave_acc_mps2();
     m.yaw_acc_radps2 = v.yaw_acc_radps2();
+    m.roll_rad = v.deck_roll_rad();
+    m.pitch_rad = v.deck_pitch_rad();
+    m.roll_rate_radps = v.deck_roll_rate_radps();
+    m.pitch_rate_radps = v.deck_pitch_rate_radps();
     if (!s.samples.empty() && m.t_s <= s.samples.back().t_s) continue;  // a repeated step
     s.samples.push_back(m);
   }
@@ -85,6 +89,7 @@ std::optional<sim::VesselSample> VesselReplay::At(double t_run) const {
   v.state.w2_mps = sample->w2_mps;
   v.state.r2_radps = sample->r2_radps;
   v.kinematics = core::KinematicsOf(v.state, {sample->heave_acc_mps2, sample->yaw_acc_radps2});
+  v.deck = {sample->roll_rad, sample->pitch_rad, sample->roll_rate_radps, sample->pitch_rate_radps};
   v.truth = TruthAt(ts);
   return v;
 }

@@ -52,6 +52,10 @@ MotionSample MotionPlayer::Between(std::size_t i, double t) const {
   m.r2_radps = lerp(a.r2_radps, b.r2_radps);
   m.heave_acc_mps2 = lerp(a.heave_acc_mps2, b.heave_acc_mps2);
   m.yaw_acc_radps2 = lerp(a.yaw_acc_radps2, b.yaw_acc_radps2);
+  m.roll_rad = lerp(a.roll_rad, b.roll_rad);
+  m.pitch_rad = lerp(a.pitch_rad, b.pitch_rad);
+  m.roll_rate_radps = lerp(a.roll_rate_radps, b.roll_rate_radps);
+  m.pitch_rate_radps = lerp(a.pitch_rate_radps, b.pitch_rate_radps);
   if (interpolation_ == Interpolation::kHermite) {
     // Cubic Hermite basis and its derivative in u.
     const double u2 = u * u, u3 = u2 * u;
@@ -65,6 +69,10 @@ MotionSample MotionPlayer::Between(std::size_t i, double t) const {
     };
     m.z2_m = cubic(a.z2_m, a.w2_mps, b.z2_m, b.w2_mps, &m.w2_mps);
     m.psi2_rad = cubic(a.psi2_rad, a.r2_radps, b.psi2_rad, b.r2_radps, &m.r2_radps);
+    m.roll_rad =
+        cubic(a.roll_rad, a.roll_rate_radps, b.roll_rad, b.roll_rate_radps, &m.roll_rate_radps);
+    m.pitch_rad = cubic(a.pitch_rad, a.pitch_rate_radps, b.pitch_rad, b.pitch_rate_radps,
+                        &m.pitch_rate_radps);
   }
   return m;
 }

@@ -72,6 +72,7 @@ bool CopyTopic(const char* topic, const StepSamples& from, StepSamples& to) {
 
 VesselMotionRole::VesselMotionRole(const Scenario& s, const VesselStream* stream)
     : s_(Checked(s)), stream_(stream), plant_(s.vessel, s.vessel_disturbance) {
+  if (s.waves.on && stream == nullptr) waves_.emplace(s.waves.sea, s.waves.response);
   Reset();
 }
 
@@ -95,6 +96,18 @@ std::optional<VesselSample> VesselMotionRole::Output(std::int64_t k) const {
   v.state = plant_.state();
   v.kinematics = plant_.Kinematics();
   v.truth = plant_.DisturbanceAt(t);
+  if (waves_) {
+    // The waves move the deck in heave, roll and pitch (docs/modelling.md W3); the 4-DOF
+    // model keeps surge, sway and yaw. The heave is known exactly: no heave disturbance term.
+    const core::DeckMotion d = waves_->At(t);
+    v.state.z2_m = s_.vessel_initial.z2_m + d.heave_m;
+    v.state.w2_mps = d.heave_rate_mps;
+    v.kinematics.z2_m = v.state.z2_m;
+    v.kinematics.w2_mps = d.heave_rate_mps;
+    v.kinematics.heave_acc_mps2 = d.heave_acc_mps2;
+    v.deck = {d.roll_rad, d.pitch_rad, d.roll_rate_radps, d.pitch_rate_radps};
+    v.truth.d_tf[2] = 0.0;
+  }
   return v;
 }
 

@@ -23,10 +23,10 @@ int Scenario::PlantStepsPerNoiseDraw() const {
   return static_cast<int>(Ratio(sim.noise_dt_s, sim.plant_dt_s));
 }
 
-Simulator::Simulator(const Scenario& scenario)
+Simulator::Simulator(const Scenario& scenario, const VesselStream* stream)
     : scenario_(scenario),
       steps_(scenario_.ControlSteps()),
-      vessel_(scenario_),
+      vessel_(scenario_, stream),
       plant_(scenario_),
       observer_(scenario_),
       controller_(scenario_) {
@@ -63,8 +63,8 @@ void Simulator::Close(std::int64_t k) {
   for (Block& b : blocks_) {
     StepSamples in;
     for (const auto& [slot, this_step] : b.inputs) CopySlot(slot, this_step ? now_ : prev_, in);
-    // The model always has a sample (no stream is bound here).
-    if (!b.role->Step(k, in, now_)) throw std::logic_error("a role of the simulator had no output");
+    // Only a stream can have no sample (a model always has one).
+    if (!b.role->Step(k, in, now_)) throw std::runtime_error(b.role->NoOutput(k));
   }
   const VesselSample& v = *now_.vessel;
   const QuadrotorSample& q = *now_.quadrotor;
@@ -74,6 +74,7 @@ void Simulator::Close(std::int64_t k) {
   record_.quadrotor = q.state;
   record_.vessel = v.state;
   record_.vessel_kinematics = v.kinematics;
+  record_.deck = v.deck;
   record_.rel = core::ComputeRelative(scenario_.quadrotor, q.state, v.kinematics);
   record_.Dhat = now_.estimate->Dhat;
   record_.control = c.control;

@@ -27,6 +27,13 @@ struct VesselState {
   static VesselState Unpack(const Packed& x);
 };
 
+// The deck's attitude (roll phi2, pitch theta2) and rates: zero for the paper's vessel
+// (docs/modelling.md M1), from the waves for a vessel in waves (core/waves.hpp).
+struct DeckAttitude {
+  double roll_rad = 0.0, pitch_rad = 0.0;
+  double roll_rate_radps = 0.0, pitch_rate_radps = 0.0;
+};
+
 // The disturbance terms of (6): d_tf = [d_t1, d_t2, d_t3], d_tm = [0, 0, d_t4].
 struct VesselDisturbanceTerms {
   Vec3 d_tf = Vec3::Zero();

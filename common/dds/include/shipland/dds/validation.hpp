@@ -112,6 +112,10 @@ inline std::optional<FieldProblem> CheckFields(const msg::VesselState& m,
       .Abs("r2_radps", m.r2_radps(), e.max_abs_rate_radps)
       .Abs("heave_acc_mps2", m.heave_acc_mps2(), e.max_abs_accel)
       .Abs("yaw_acc_radps2", m.yaw_acc_radps2(), e.max_abs_accel)
+      .Abs("deck_roll_rad", m.deck_roll_rad(), e.max_abs_deck_tilt_rad)
+      .Abs("deck_pitch_rad", m.deck_pitch_rad(), e.max_abs_deck_tilt_rad)
+      .Abs("deck_roll_rate_radps", m.deck_roll_rate_radps(), e.max_abs_rate_radps)
+      .Abs("deck_pitch_rate_radps", m.deck_pitch_rate_radps(), e.max_abs_rate_radps)
       .AbsAll("truth_d_tf_N", m.truth_d_tf_N(), 1e6)
       .Abs("truth_d_t4_Nm", m.truth_d_t4_Nm(), 1e6);
   return c.problem();

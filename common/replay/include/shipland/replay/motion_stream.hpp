@@ -42,6 +42,8 @@ struct MotionSample {
   double r2_radps = 0.0;
   double heave_acc_mps2 = 0.0;
   double yaw_acc_radps2 = 0.0;
+  // The deck's attitude: level where the stream has none (a CSV log, an older recording).
+  double roll_rad = 0.0, pitch_rad = 0.0, roll_rate_radps = 0.0, pitch_rate_radps = 0.0;
 };
 
 struct MotionStream {

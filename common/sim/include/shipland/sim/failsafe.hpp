@@ -22,6 +22,7 @@ struct SampleEnvelope {
   double max_abs_altitude_m = 1.0e3;   // z1 of the quadrotor
   double max_abs_heave_m = 30.0;       // z2 of the vessel
   double max_abs_tilt_rad = 3.2;       // roll and pitch of the quadrotor (just over pi)
+  double max_abs_deck_tilt_rad = 0.8;  // roll and pitch of the deck (46 deg: a ship capsizes)
   double max_abs_heading_rad = 1.0e4;  // unwrapped heading of either vehicle
   double max_abs_speed_mps = 100.0;    // every linear velocity
   double max_abs_rate_radps = 50.0;    // every angular rate

@@ -42,6 +42,7 @@ struct VesselSample {
   double t_s = 0.0;
   core::VesselState state;
   core::VesselKinematics kinematics;
+  core::DeckAttitude deck;             // level for the paper's vessel
   core::VesselDisturbanceTerms truth;  // simulation truth: the terms behind the motion
 };
 
@@ -151,6 +152,7 @@ class VesselMotionRole final : public Role {
   const Scenario& s_;
   const VesselStream* stream_;
   core::VesselPlant plant_;
+  std::optional<core::WaveDeck> waves_;  // vessel.waves: the deck's heave and attitude
 };
 
 // quadrotor_plant: the 6-DOF model (1)-(3) with its disturbances, integrating the command it

@@ -8,6 +8,7 @@
 #include "shipland/core/observer.hpp"
 #include "shipland/core/quadrotor.hpp"
 #include "shipland/core/vessel.hpp"
+#include "shipland/core/waves.hpp"
 #include "shipland/sim/failsafe.hpp"
 
 namespace shipland::sim {
@@ -26,6 +27,14 @@ struct SimulationSettings {
   std::uint64_t seed = 1;
 };
 
+// vessel.waves: the deck's heave, roll and pitch from a sea (core/waves.hpp) in place of the
+// paper's heave; surge, sway and yaw stay the paper's 4-DOF model. Off: the paper's vessel.
+struct WaveVesselSettings {
+  bool on = false;
+  core::SeaParams sea;
+  core::ShipResponse response;
+};
+
 struct Scenario {
   SimulationSettings sim;
   core::QuadrotorParams quadrotor;
@@ -34,6 +43,7 @@ struct Scenario {
   core::VesselParams vessel;
   core::VesselState vessel_initial;
   core::VesselDisturbanceParams vessel_disturbance;
+  WaveVesselSettings waves;
   core::ControllerParams controller;
   core::ObserverParams observer;
   core::Reference reference;

@@ -24,6 +24,7 @@ struct StepRecord {
   core::QuadrotorState quadrotor;
   core::VesselState vessel;
   core::VesselKinematics vessel_kinematics;
+  core::DeckAttitude deck;  // level for the paper's vessel
   core::RelativeState rel;
   core::Vec4 Dhat = core::Vec4::Zero();  // observer's estimate at t_k
   core::ControlOutput control;           // command computed at t_k, held until t_{k+1}
@@ -34,7 +35,10 @@ struct StepRecord {
 
 class Simulator {
  public:
-  explicit Simulator(const Scenario& scenario);
+  // stream, where given (a replay scenario's vessel source), drives the vessel role in place
+  // of its model, as in vessel_motion; it must outlive the simulator. A step the stream has no
+  // sample for throws std::runtime_error with the stream's reason.
+  explicit Simulator(const Scenario& scenario, const VesselStream* stream = nullptr);
   Simulator(const Simulator&) = delete;  // the roles refer to scenario_
   Simulator& operator=(const Simulator&) = delete;
 
