@@ -37,12 +37,17 @@ quad_cols="t,z_e,phi_e,theta_e,psi_e,dz_e,p_e,q_e,r_e,U0_1,U0_2,U0_3,U0_4,U_1,U_
 /usr/bin/python3 -c "
 import json, sys; s = json.load(open('$work/d/summary.json'))
 z = s['e1']['z_e']['final']; print('10 Hz log: final z_e', z); sys.exit(0 if abs(z) < 0.05 else 1)" || fail "the 10 Hz log did not land"
-# 4. The shipped replay scenario (configs/jonswap.yaml, its first 10 s) in lockstep gives the
-# trajectory the code gave before the observer's split (tests/reference/), to 1e-9.
+# 4. The shipped replay scenario (configs/jonswap.yaml, its first 10 s) in lockstep and in
+# `shipland sim` gives the trajectory the code gave before the observer's split
+# (tests/reference/), to 1e-9.
 scenario_variant "$(dirname "$paper")/jonswap.yaml" "$work/jonswap10.yaml" 10.0
 sed -i "s#file: vessel_jonswap#file: $(cd "$(dirname "$paper")" && pwd)/vessel_jonswap#" "$work/jonswap10.yaml"
 "$shipland" launch "$work/jonswap10.yaml" --out "$work/j" --no-progress --no-plot
 reference=$(dirname "$0")/../reference
 /usr/bin/python3 "$reference/match_reference.py" "$reference/jonswap_trajectory_10s_every50.csv" "$work/j/trajectory.csv" 1e-9
+# ... and `shipland sim` replays it through the same player: the same trajectory.
+"$shipland" sim "$work/jonswap10.yaml" --out "$work/jsim" --no-progress
+/usr/bin/python3 "$reference/match_reference.py" "$reference/jonswap_trajectory_10s_every50.csv" "$work/jsim/trajectory.csv" 1e-9
+"$shipland" compare "$work/jsim/trajectory.csv" "$work/j/trajectory.csv" --tolerance 1e-9
 assert_no_leftovers "$work/"
 echo "replay reproduces the run"
