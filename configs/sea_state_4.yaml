@@ -2,7 +2,8 @@
 # quadrotor and law over a deck that heaves, rolls and pitches in a JONSWAP sea, met at 5 m/s
 # 30 degrees off the bow (docs/modelling.md W1-W4). The vehicle has a thrust-to-weight ratio
 # of 2 (U1 up to 19.6 m/s^2 against the paper's 10) and holds 3 m above the deck; everything
-# else is configs/paper.yaml. The landing itself (descent, touchdown) is not in this file yet.
+# else is configs/paper.yaml. The air side gets the deck as a motion sensor measures it (50 Hz,
+# 50 ms late, noisy). The landing itself (descent, touchdown) is not in this file yet.
 simulation:
   horizon_s: 60.0          # not given in the paper
   plant_dt_s: 0.001        # RK4 step of both vehicles
@@ -42,6 +43,12 @@ vessel:
     heading_deg: 150                             # waves from 30 deg off the starboard bow
     ship_speed_mps: 5.0                          # for the encounter frequency
     components: 200
+  sensor:                                        # the deck as a motion reference unit gives it
+    rate_hz: 50                                  # (a typical unit's figures: docs/scenario.md)
+    latency_s: 0.05                              # measurement to the air side
+    heave_noise_m: 0.05                          # RMS, or 5 % of the heave RMS where larger
+    heave_noise_fraction: 0.05
+    attitude_noise_deg: 0.05                     # roll and pitch RMS
 
 disturbance:
   vessel:                                        # d_tf, d_tm

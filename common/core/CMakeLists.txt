@@ -9,7 +9,9 @@ set(SHIPLAND_CORE_SOURCES
   src/controller.cpp
   src/plant.cpp
   src/checks.cpp
-  src/waves.cpp)
+  src/waves.cpp
+  src/deck_sensor.cpp
+  src/descent.cpp)
 
 add_library(shipland_core ${SHIPLAND_CORE_SOURCES})
 target_include_directories(shipland_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

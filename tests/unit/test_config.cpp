@@ -99,6 +99,14 @@ TEST(Config, WavesReadWithTheirDefaultsAndRefusedWhereTheyCannotApply) {
   refused_with(
       RefusalOf(load(Replaced(text, "heading_deg: 150", "heading_deg: 150\n    swell: 1"))),
       "swell");
+  refused_with(RefusalOf(load(Replaced(text, "rate_hz: 50", "rate_hz: 300"))),
+               "vessel.sensor.rate_hz: 300 is not allowed: its period must be a whole number");
+  refused_with(RefusalOf(load(Replaced(text, "latency_s: 0.05", "latency_s: 0.0505"))),
+               "vessel.sensor.latency_s: 0.0505 is not allowed");
+  refused_with(RefusalOf(load(Replaced(text, "  waves:",
+                                       "  source: {kind: replay, file: " + src +
+                                           "/configs/vessel_jonswap_hs0.2_tp8.csv}\n  waves_:"))),
+               "vessel.sensor: is not allowed with vessel.source kind replay");
 }
 
 TEST(Config, UnknownKeyRefused) {
@@ -296,6 +304,19 @@ realtime:
       heave: {natural_frequency_radps: 0.8, damping_ratio: 0.3, gain: 1}
       roll: {natural_frequency_radps: 0.5, damping_ratio: 0.1, gain: 0.6}
       pitch: {natural_frequency_radps: 0.9, damping_ratio: 0.3, gain: 0.5}
+  sensor:
+    rate_hz: 50
+    latency_s: 0.05
+    heave_noise_m: 0.05
+    heave_noise_fraction: 0.05
+    heave_rate_noise_mps: 0.02
+    heave_acc_noise_mps2: 0.05
+    attitude_noise_deg: 0.05
+    attitude_rate_noise_degps: 0.1
+    heave_bias_m: 0.01
+    roll_bias_deg: 0.1
+    pitch_bias_deg: -0.1
+    seed: 9
 )");
   shipland::config::KnownKeys known;
   shipland::config::LoadScenarioText(replay, src + "/configs/every_key.yaml");

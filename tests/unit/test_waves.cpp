@@ -4,12 +4,17 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <functional>
 #include <vector>
 
+#include "shipland/config/scenario_config.hpp"
 #include "shipland/core/checks.hpp"
+#include "shipland/core/deck_sensor.hpp"
 #include "shipland/core/waves.hpp"
+#include "shipland/sim/roles.hpp"
 
 namespace core = shipland::core;
+namespace sim = shipland::sim;
 
 namespace {
 
@@ -210,4 +215,88 @@ TEST(Waves, BadParametersAreRefusedByName) {
   p = SeaState4();
   p.components = 0;
   EXPECT_NE(refusal(p).find("waves.components"), std::string::npos);
+}
+
+// The deck as a ship measures it (vessel.sensor, core/deck_sensor.hpp): configs/sea_state_4.yaml
+// with and without its sensor, stepped side by side.
+namespace {
+
+struct SensorBench {
+  shipland::config::ScenarioConfig on, off;
+  explicit SensorBench(const std::function<void(core::DeckSensorParams&)>& edit = nullptr) {
+    on = shipland::config::LoadScenarioFile(std::string(SHIPLAND_SOURCE_DIR) +
+                                            "/configs/sea_state_4.yaml");
+    if (edit) edit(on.scenario.sensor.params);
+    off = on;
+    off.scenario.sensor.on = false;
+  }
+};
+
+}  // namespace
+
+TEST(DeckSensor, TheAirSideGetsTheSampleTakenALatencyBeforeHeldForAPeriodWithItsNoise) {
+  SensorBench b;
+  ASSERT_TRUE(b.on.scenario.sensor.on);
+  const core::DeckSensorParams& p = b.on.scenario.sensor.params;
+  sim::VesselMotionRole measured(b.on.scenario), truth(b.off.scenario);
+  const core::WaveDeck deck(b.on.scenario.waves.sea, b.on.scenario.waves.response);
+  const double heave_sigma = core::HeaveNoiseRms(p, std::sqrt(deck.HeaveVariance()));
+  std::vector<sim::VesselSample> truths;
+  for (std::int64_t k = 0; k <= 3000; ++k) {
+    const sim::VesselSample m = *measured.Output(k), t = *truth.Output(k);
+    truths.push_back(t);
+    // The truth it carries is the vessel as it was.
+    const sim::VesselSample back = sim::TrueVessel(m);
+    ASSERT_NEAR(back.state.z2_m, t.state.z2_m, 1e-12) << "step " << k;
+    ASSERT_NEAR(back.deck.roll_rad, t.deck.roll_rad, 1e-12) << "step " << k;
+    EXPECT_EQ(m.state.x2_m, t.state.x2_m) << "only the deck is measured";
+    EXPECT_EQ(m.state.psi2_rad, t.state.psi2_rad);
+    // 50 Hz and 50 ms: sample j = (k - 50) / 20, taken at step 20 j, plus its error.
+    const std::int64_t j = std::max<std::int64_t>(k - 50, 0) / 20;
+    const auto e = core::SampleError(p, heave_sigma, j);
+    const sim::VesselSample& at = truths[static_cast<std::size_t>(20 * j)];
+    ASSERT_NEAR(m.state.z2_m, at.state.z2_m + e.z2_m, 1e-12) << "step " << k;
+    ASSERT_NEAR(m.kinematics.heave_acc_mps2, at.kinematics.heave_acc_mps2 + e.heave_acc_mps2,
+                1e-12);
+    ASSERT_NEAR(m.deck.pitch_rad, at.deck.pitch_rad + e.pitch_rad, 1e-12) << "step " << k;
+    measured.Advance(k);
+    truth.Advance(k);
+  }
+}
+
+TEST(DeckSensor, ItsNoiseHasTheUnitsFiguresAndItsBiasIsAdded) {
+  SensorBench b([](core::DeckSensorParams& p) {
+    p.heave_bias_m = 0.03;
+    p.roll_bias_rad = 0.002;
+  });
+  const core::DeckSensorParams& p = b.on.scenario.sensor.params;
+  EXPECT_DOUBLE_EQ(p.rate_hz, 50.0);
+  EXPECT_DOUBLE_EQ(p.latency_s, 0.05);
+  EXPECT_NEAR(p.attitude_noise_rad, 0.05 * kPi / 180.0, 1e-15);
+  // "5 cm or 5 % of the heave, whichever is larger": sea state 4's deck heaves 0.7 m RMS here
+  // (5 cm applies), a deck of 2 m RMS gets 10 cm.
+  const core::WaveDeck deck(b.on.scenario.waves.sea, b.on.scenario.waves.response);
+  const double heave_rms = std::sqrt(deck.HeaveVariance());
+  EXPECT_NEAR(heave_rms, 0.72, 0.05);
+  EXPECT_DOUBLE_EQ(core::HeaveNoiseRms(p, heave_rms), 0.05);
+  EXPECT_DOUBLE_EQ(core::HeaveNoiseRms(p, 2.0), 0.1);
+  double sz = 0, szz = 0, sr = 0, srr = 0;
+  const int n = 20000;
+  for (int j = 0; j < n; ++j) {
+    const auto e = core::SampleError(p, 0.1, j);
+    sz += e.z2_m;
+    szz += e.z2_m * e.z2_m;
+    sr += e.roll_rad;
+    srr += e.roll_rad * e.roll_rad;
+  }
+  const double mz = sz / n, mr = sr / n;
+  EXPECT_NEAR(mz, 0.03, 0.003);
+  EXPECT_NEAR(std::sqrt(szz / n - mz * mz), 0.1, 0.005);
+  EXPECT_NEAR(mr, 0.002, 2e-5);
+  EXPECT_NEAR(std::sqrt(srr / n - mr * mr), p.attitude_noise_rad, 0.05 * p.attitude_noise_rad);
+  // A sample's error is a function of its index alone.
+  EXPECT_EQ(core::SampleError(p, 0.1, 777).z2_m, core::SampleError(p, 0.1, 777).z2_m);
+  core::DeckSensorParams q = p;
+  q.seed += 1;
+  EXPECT_NE(core::SampleError(p, 0.1, 777).z2_m, core::SampleError(q, 0.1, 777).z2_m);
 }

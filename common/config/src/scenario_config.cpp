@@ -254,6 +254,45 @@ void ReadWaves(MapReader m, std::uint64_t default_seed, sim::WaveVesselSettings&
   m.Finish();
 }
 
+// vessel.sensor (docs/scenario.md): every key optional, the defaults a typical unit's. Its
+// period and latency are whole numbers of control steps.
+void ReadSensor(MapReader m, const sim::SimulationSettings& sim, sim::DeckSensorSettings& out) {
+  out.on = true;
+  core::DeckSensorParams& p = out.params;
+  p.seed = sim.seed + 1000;  // not the quadrotor's noise
+  auto opt = [&m](const char* key, double& v, const NumberCheck& check, double unit = 1.0) {
+    if (m.Has(key)) v = m.Number(key, check) * unit;
+  };
+  opt("rate_hz", p.rate_hz, Positive());
+  opt("latency_s", p.latency_s, Seconds(true));
+  opt("heave_noise_m", p.heave_noise_m, NonNegative());
+  opt("heave_noise_fraction", p.heave_noise_fraction, NonNegative());
+  opt("heave_rate_noise_mps", p.heave_rate_noise_mps, NonNegative());
+  opt("heave_acc_noise_mps2", p.heave_acc_noise_mps2, NonNegative());
+  opt("attitude_noise_deg", p.attitude_noise_rad, NonNegative(), kDegToRad);
+  opt("attitude_rate_noise_degps", p.attitude_rate_noise_radps, NonNegative(), kDegToRad);
+  opt("heave_bias_m", p.heave_bias_m, Any());
+  opt("roll_bias_deg", p.roll_bias_rad, Any(), kDegToRad);
+  opt("pitch_bias_deg", p.pitch_bias_rad, Any(), kDegToRad);
+  if (m.Has("seed")) p.seed = m.Unsigned("seed");
+  m.Finish();
+  const YAML::Node& n = m.node();
+  if (!IsMultiple(1.0 / p.rate_hz, sim.control_dt_s)) {
+    m.Fail(n["rate_hz"], "rate_hz",
+           Format(p.rate_hz) +
+               " is not allowed: its period must be a whole number of control "
+               "steps (control_dt_s " +
+               Format(sim.control_dt_s) + ")");
+  }
+  if (p.latency_s > 0.0 && !IsMultiple(p.latency_s, sim.control_dt_s)) {
+    m.Fail(n["latency_s"], "latency_s",
+           Format(p.latency_s) +
+               " is not allowed: must be a whole number of control steps "
+               "(control_dt_s " +
+               Format(sim.control_dt_s) + ")");
+  }
+}
+
 // check_files: referenced files must exist (not so for a scenario read back from a recording).
 ScenarioConfig Parse(const YAML::Node& root, const std::string& source, bool check_files) {
   ScenarioConfig out;
@@ -294,6 +333,14 @@ ScenarioConfig Parse(const YAML::Node& root, const std::string& source, bool che
                     "stream's (remove one of them)");
       }
       ReadWaves(vessel.Map("waves"), s.sim.seed, s.waves);
+    }
+    if (vessel.Has("sensor")) {
+      if (out.vessel_source.kind == VesselSourceConfig::Kind::kReplay) {
+        vessel.Fail(vessel.node()["sensor"], "sensor",
+                    "is not allowed with vessel.source kind replay: a recorded stream is what a "
+                    "ship measured already (remove one of them)");
+      }
+      ReadSensor(vessel.Map("sensor"), s.sim, s.sensor);
     }
     ReadVessel(vessel, s.vessel, s.vessel_initial);
   }

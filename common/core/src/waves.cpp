@@ -139,4 +139,10 @@ double WaveDeck::ElevationVariance() const {
   return v;
 }
 
+double WaveDeck::HeaveVariance() const {
+  double v = 0.0;
+  for (const Component& c : components_) v += 0.5 * (c.heave_c * c.heave_c + c.heave_s * c.heave_s);
+  return v;
+}
+
 }  // namespace shipland::core

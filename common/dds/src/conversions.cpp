@@ -178,6 +178,9 @@ msg::VesselState StateMsgOf(const sim::VesselSample& v) {
   const msg::VesselTruth t = ToMsg(v.truth);
   m.truth_d_tf_N(t.d_tf_N());
   m.truth_d_t4_Nm(t.d_t4_Nm());
+  const core::DeckSensorError& e = v.sensor_error;
+  m.truth_sensor_error({e.z2_m, e.w2_mps, e.heave_acc_mps2, e.roll_rad, e.pitch_rad,
+                        e.roll_rate_radps, e.pitch_rate_radps});
   m.deck_roll_rad(v.deck.roll_rad);
   m.deck_pitch_rad(v.deck.pitch_rad);
   m.deck_roll_rate_radps(v.deck.roll_rate_radps);
@@ -189,7 +192,12 @@ msg::VesselTruth TruthOf(const msg::VesselState& m) {
   t.stamp(m.stamp());
   t.d_tf_N(m.truth_d_tf_N());
   t.d_t4_Nm(m.truth_d_t4_Nm());
+  t.sensor_error(m.truth_sensor_error());
   return t;
+}
+core::DeckSensorError SensorErrorFromMsg(const msg::VesselTruth& m) {
+  const auto& a = m.sensor_error();
+  return {a[0], a[1], a[2], a[3], a[4], a[5], a[6]};
 }
 msg::QuadrotorState StateMsgOf(const sim::QuadrotorSample& q) {
   msg::QuadrotorState m = ToMsg(q.state);
@@ -250,7 +258,9 @@ sim::VesselSample VesselSampleFromMsg(const msg::VesselState& m) {
   v.kinematics = VesselKinematicsFromMsg(m);
   v.deck = {m.deck_roll_rad(), m.deck_pitch_rad(), m.deck_roll_rate_radps(),
             m.deck_pitch_rate_radps()};
-  v.truth = VesselTruthFromMsg(TruthOf(m));
+  const msg::VesselTruth t = TruthOf(m);
+  v.truth = VesselTruthFromMsg(t);
+  v.sensor_error = SensorErrorFromMsg(t);
   return v;
 }
 sim::EstimateSample EstimateSampleFromMsg(const msg::DisturbanceEstimate& m) {

@@ -6,19 +6,29 @@
 #include <algorithm>
 #include <cerrno>
 #include <cstring>
+#include <iterator>
 #include <stdexcept>
 
 namespace shipland::io {
 
 const std::array<const char*, TrajectoryRow::kColumns>& TrajectoryColumns() {
-  static const std::array<const char*, TrajectoryRow::kColumns> names = {
+  // A plain array first, so that a name too few or too many does not compile.
+  static constexpr const char* kNames[] = {
       "t", "z_e", "phi_e", "theta_e", "psi_e", "dz_e", "p_e", "q_e", "r_e", "U0_1", "U0_2", "U0_3",
       "U0_4", "U_1", "U_2", "U_3", "U_4", "Dhat_1", "Dhat_2", "Dhat_3", "Dhat_4", "D_1", "D_2",
       "D_3", "D_4", "z1", "phi1", "theta1", "psi1", "u1", "v1", "w1", "p1", "q1", "r1", "z2",
       "psi2", "u2", "v2", "w2", "r2", "sat_mask", "F_total", "M_x", "M_y", "M_z", "heave_acc2",
       "yaw_acc2", "k",
       // After today's columns, as the format promises (docs/recording.md):
-      "phi2", "theta2"};
+      "phi2", "theta2",
+      // What the air side received of the deck (vessel.sensor; without one, the same).
+      "z2_meas", "w2_meas", "phi2_meas", "theta2_meas"};
+  static_assert(std::size(kNames) == TrajectoryRow::kColumns);
+  static const std::array<const char*, TrajectoryRow::kColumns> names = [] {
+    std::array<const char*, TrajectoryRow::kColumns> a{};
+    std::copy(std::begin(kNames), std::end(kNames), a.begin());
+    return a;
+  }();
   return names;
 }
 
@@ -56,6 +66,10 @@ TrajectoryRow RowFromRecord(const sim::StepRecord& r) {
   *p++ = static_cast<double>(r.k);
   *p++ = r.deck.roll_rad;
   *p++ = r.deck.pitch_rad;
+  *p++ = r.vessel.z2_m + r.sensor_error.z2_m;
+  *p++ = r.vessel.w2_mps + r.sensor_error.w2_mps;
+  *p++ = r.deck.roll_rad + r.sensor_error.roll_rad;
+  *p++ = r.deck.pitch_rad + r.sensor_error.pitch_rad;
   return row;
 }
 

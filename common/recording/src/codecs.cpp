@@ -90,6 +90,7 @@ const Codec<msg::VesselTruth>& VesselTruthCodec() {
     Codec<T> k{"vessel_truth", topics::kVesselTruth, "shipland::msg::VesselTruth", {}};
     SHIPLAND_ARRAY(T, k.fields, d_tf_N, 3);
     k.fields.push_back(SHIPLAND_SCALAR(T, d_t4_Nm));
+    SHIPLAND_ARRAY(T, k.fields, sensor_error, 7);
     return k;
   }();
   return c;

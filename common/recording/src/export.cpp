@@ -1,5 +1,6 @@
 #include <fmt/format.h>
 
+#include <array>
 #include <filesystem>
 #include <map>
 #include <vector>
@@ -85,13 +86,20 @@ void WriteTrajectory(const RecordingReader& rec, const sim::Scenario& s, const s
     r.k = seq;
     r.t_s = q.stamp().sim_time_s();
     r.quadrotor = dds::QuadrotorStateFromMsg(q);
-    r.vessel = dds::VesselStateFromMsg(*v);
-    r.vessel_kinematics = dds::VesselKinematicsFromMsg(*v);
-    r.deck = dds::VesselSampleFromMsg(*v).deck;
+    // The vessel as it was: what the air side received less its sensor's error.
+    sim::VesselSample vs = dds::VesselSampleFromMsg(*v);
+    vs.sensor_error = dds::SensorErrorFromMsg(*vt);
+    r.sensor_error = vs.sensor_error;
+    vs = sim::TrueVessel(vs);
+    r.vessel = vs.state;
+    r.vessel_kinematics = vs.kinematics;
+    r.deck = vs.deck;
     r.rel = core::ComputeRelative(s.quadrotor, r.quadrotor, r.vessel_kinematics);
     // Tracking, the controller's own e1 and e2 (in the holds it flies to a held deck: there
-    // the error to the deck it had is the one that matters).
-    if (ls != nullptr && ls->flight_mode() == 0) {
+    // the error to the deck it had is the one that matters); with a deck sensor, the errors as
+    // they were (the controller's are to the deck it measured), as `shipland sim` writes them.
+    const bool measured = vt->sensor_error() != std::array<double, 7>{};
+    if (ls != nullptr && ls->flight_mode() == 0 && !measured) {
       for (int i = 0; i < 4; ++i) {
         r.rel.e1[i] = ls->e1()[static_cast<std::size_t>(i)];
         r.rel.e2[i] = ls->e2()[static_cast<std::size_t>(i)];

@@ -75,6 +75,16 @@ core::VesselDisturbanceTerms VesselReplay::TruthAt(double t) const {
   return std::prev(it)->second;
 }
 
+namespace {
+// The sensor error at stream time t (the sample at or before it), or none.
+core::DeckSensorError ErrorAt(const std::vector<std::pair<double, core::DeckSensorError>>& v,
+                              double t) {
+  auto it =
+      std::upper_bound(v.begin(), v.end(), t, [](double x, const auto& p) { return x < p.first; });
+  return it == v.begin() ? core::DeckSensorError{} : std::prev(it)->second;
+}
+}  // namespace
+
 std::optional<sim::VesselSample> VesselReplay::At(double t_run) const {
   const double ts = StreamTime(t_run);
   const auto sample = player.At(ts);
@@ -91,6 +101,7 @@ std::optional<sim::VesselSample> VesselReplay::At(double t_run) const {
   v.kinematics = core::KinematicsOf(v.state, {sample->heave_acc_mps2, sample->yaw_acc_radps2});
   v.deck = {sample->roll_rad, sample->pitch_rad, sample->roll_rate_radps, sample->pitch_rate_radps};
   v.truth = TruthAt(ts);
+  v.sensor_error = ErrorAt(sensor_error, ts);
   return v;
 }
 
@@ -106,12 +117,14 @@ VesselReplay OpenVesselReplay(const config::VesselSourceConfig& src) {
   const bool is_recording = ext == ".sqlite" || ext == ".db";
   replay::MotionStream stream;
   std::vector<std::pair<double, core::VesselDisturbanceTerms>> truth;
+  std::vector<std::pair<double, core::DeckSensorError>> sensor_error;
   if (is_recording) {
     stream = LoadRecordedVesselStream(src.file);
     for (const auto& [seq, m] : RecordingReader(src.file).Samples<msg::VesselTruth>()) {
       const double t = m.stamp().sim_time_s();
       if (truth.empty() || t > truth.back().first) {
         truth.emplace_back(t, dds::VesselTruthFromMsg(m));
+        sensor_error.emplace_back(t, dds::SensorErrorFromMsg(m));
       }
     }
   } else {
@@ -125,8 +138,10 @@ VesselReplay OpenVesselReplay(const config::VesselSourceConfig& src) {
   const auto end = src.end == "hold"   ? replay::EndPolicy::kHold
                    : src.end == "loop" ? replay::EndPolicy::kLoop
                                        : replay::EndPolicy::kStop;
-  return VesselReplay(replay::MotionPlayer(std::move(stream), interp, end), std::move(truth),
-                      src.start_s, src.rate, src.file);
+  VesselReplay r(replay::MotionPlayer(std::move(stream), interp, end), std::move(truth),
+                 src.start_s, src.rate, src.file);
+  r.sensor_error = std::move(sensor_error);
+  return r;
 }
 
 }  // namespace shipland::recording

@@ -66,7 +66,7 @@ void Simulator::Close(std::int64_t k) {
     // Only a stream can have no sample (a model always has one).
     if (!b.role->Step(k, in, now_)) throw std::runtime_error(b.role->NoOutput(k));
   }
-  const VesselSample& v = *now_.vessel;
+  const VesselSample v = TrueVessel(*now_.vessel);
   const QuadrotorSample& q = *now_.quadrotor;
   const CommandSample& c = *now_.command;
   record_.k = k;
@@ -75,6 +75,7 @@ void Simulator::Close(std::int64_t k) {
   record_.vessel = v.state;
   record_.vessel_kinematics = v.kinematics;
   record_.deck = v.deck;
+  record_.sensor_error = now_.vessel->sensor_error;
   record_.rel = core::ComputeRelative(scenario_.quadrotor, q.state, v.kinematics);
   record_.Dhat = now_.estimate->Dhat;
   record_.control = c.control;

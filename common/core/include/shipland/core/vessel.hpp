@@ -34,6 +34,13 @@ struct DeckAttitude {
   double roll_rate_radps = 0.0, pitch_rate_radps = 0.0;
 };
 
+// What a deck motion sensor got wrong at one instant: measured less true (docs/modelling.md
+// W5). Zero without a sensor.
+struct DeckSensorError {
+  double z2_m = 0.0, w2_mps = 0.0, heave_acc_mps2 = 0.0;
+  double roll_rad = 0.0, pitch_rad = 0.0, roll_rate_radps = 0.0, pitch_rate_radps = 0.0;
+};
+
 // The disturbance terms of (6): d_tf = [d_t1, d_t2, d_t3], d_tm = [0, 0, d_t4].
 struct VesselDisturbanceTerms {
   Vec3 d_tf = Vec3::Zero();

@@ -69,6 +69,8 @@ class WaveDeck {
   const std::vector<Component>& components() const { return components_; }
   // The variance of the elevation the sum holds, sum a^2 / 2 (= (Hs / 4)^2).
   double ElevationVariance() const;
+  // The variance of the deck's heave, sum (c^2 + s^2) / 2 over the components.
+  double HeaveVariance() const;
 
  private:
   std::vector<Component> components_;

@@ -34,6 +34,7 @@ core::Vec4 DhatFromMsg(const msg::LandingStatus& m);  // the estimate the law us
 
 msg::VesselTruth ToMsg(const core::VesselDisturbanceTerms& d);
 core::VesselDisturbanceTerms VesselTruthFromMsg(const msg::VesselTruth& m);
+core::DeckSensorError SensorErrorFromMsg(const msg::VesselTruth& m);
 msg::QuadrotorTruth ToMsg(const core::QuadrotorDisturbanceTerms& d);
 core::QuadrotorDisturbanceTerms QuadrotorTruthFromMsg(const msg::QuadrotorTruth& m);
 

@@ -117,7 +117,8 @@ inline std::optional<FieldProblem> CheckFields(const msg::VesselState& m,
       .Abs("deck_roll_rate_radps", m.deck_roll_rate_radps(), e.max_abs_rate_radps)
       .Abs("deck_pitch_rate_radps", m.deck_pitch_rate_radps(), e.max_abs_rate_radps)
       .AbsAll("truth_d_tf_N", m.truth_d_tf_N(), 1e6)
-      .Abs("truth_d_t4_Nm", m.truth_d_t4_Nm(), 1e6);
+      .Abs("truth_d_t4_Nm", m.truth_d_t4_Nm(), 1e6)
+      .AbsAll("truth_sensor_error", m.truth_sensor_error(), 1e6);
   return c.problem();
 }
 
@@ -125,7 +126,9 @@ inline std::optional<FieldProblem> CheckFields(const msg::VesselTruth& m,
                                                const ValidationLimits& l) {
   detail::FieldCheck c;
   detail::CheckStamp(c, m.stamp(), l);
-  c.AbsAll("d_tf_N", m.d_tf_N(), 1e6).Abs("d_t4_Nm", m.d_t4_Nm(), 1e6);
+  c.AbsAll("d_tf_N", m.d_tf_N(), 1e6)
+      .Abs("d_t4_Nm", m.d_t4_Nm(), 1e6)
+      .AbsAll("sensor_error", m.sensor_error(), 1e6);
   return c.problem();
 }
 

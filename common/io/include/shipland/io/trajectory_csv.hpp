@@ -13,7 +13,7 @@ namespace shipland::io {
 
 // One row, column by column in file order.
 struct TrajectoryRow {
-  static constexpr int kColumns = 51;
+  static constexpr int kColumns = 55;
   std::array<double, kColumns> v{};
 };
 

@@ -27,6 +27,9 @@ struct VesselReplay final : sim::VesselStream {
   // The disturbance terms the recorded vessel applied, by stream time: a recording has them;
   // a CSV log has none, and its motion is taken whole (the vessel part of d is zero).
   std::vector<std::pair<double, core::VesselDisturbanceTerms>> truth;
+  // What the recorded run's deck sensor got wrong, by stream time (vessel.sensor): the
+  // replayed samples are what its air side received, and this keeps their truth.
+  std::vector<std::pair<double, core::DeckSensorError>> sensor_error;
   double start_s = 0.0;  // stream time at run time 0
   double rate = 1.0;     // stream seconds per run second (realtime); 0: unpaced
   std::string file;      // where the stream came from, for messages

@@ -44,7 +44,11 @@ struct VesselSample {
   core::VesselKinematics kinematics;
   core::DeckAttitude deck;             // level for the paper's vessel
   core::VesselDisturbanceTerms truth;  // simulation truth: the terms behind the motion
+  core::DeckSensorError sensor_error;  // simulation truth: measured less true (vessel.sensor)
 };
+
+// The vessel as it was, not as its deck sensor measured it (the sample less its sensor error).
+VesselSample TrueVessel(const VesselSample& measured);
 
 // QuadrotorSample.command_k before the plant has held any command (hover).
 inline constexpr std::int64_t kNoCommand = -1;
@@ -149,10 +153,21 @@ class VesselMotionRole final : public Role {
   bool replaying() const { return stream_ != nullptr; }
 
  private:
+  // The model's vessel at step k (the plant holding step k's state), as it is.
+  VesselSample TrueOutput(std::int64_t k) const;
+  // vessel.sensor: truth at step k as the air side receives it, the deck from the sensor's
+  // newest sample delivered by then (taken at step m, a multiple of its period, latency
+  // steps before), held from history_ (m < k) or truth itself (m == k).
+  VesselSample Measured(const VesselSample& truth) const;
+
   const Scenario& s_;
   const VesselStream* stream_;
   core::VesselPlant plant_;
   std::optional<core::WaveDeck> waves_;  // vessel.waves: the deck's heave and attitude
+  bool sensor_ = false;
+  std::int64_t sensor_period_ = 1, sensor_latency_ = 0;  // in control steps
+  double heave_noise_rms_m_ = 0.0;
+  std::vector<VesselSample> history_;  // the true samples of the last steps, by step
 };
 
 // quadrotor_plant: the 6-DOF model (1)-(3) with its disturbances, integrating the command it

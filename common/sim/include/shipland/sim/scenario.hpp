@@ -4,6 +4,7 @@
 #include <cstdint>
 
 #include "shipland/core/controller.hpp"
+#include "shipland/core/deck_sensor.hpp"
 #include "shipland/core/disturbances.hpp"
 #include "shipland/core/observer.hpp"
 #include "shipland/core/quadrotor.hpp"
@@ -35,6 +36,13 @@ struct WaveVesselSettings {
   core::ShipResponse response;
 };
 
+// vessel.sensor: what the air side receives of the deck is measured (core/deck_sensor.hpp),
+// not the truth. Off: the truth, as the paper has it.
+struct DeckSensorSettings {
+  bool on = false;
+  core::DeckSensorParams params;
+};
+
 struct Scenario {
   SimulationSettings sim;
   core::QuadrotorParams quadrotor;
@@ -44,6 +52,7 @@ struct Scenario {
   core::VesselState vessel_initial;
   core::VesselDisturbanceParams vessel_disturbance;
   WaveVesselSettings waves;
+  DeckSensorSettings sensor;
   core::ControllerParams controller;
   core::ObserverParams observer;
   core::Reference reference;

@@ -22,9 +22,10 @@ struct StepRecord {
   std::int64_t k = 0;
   double t_s = 0.0;
   core::QuadrotorState quadrotor;
-  core::VesselState vessel;
+  core::VesselState vessel;  // as it was (vessel.sensor: not as measured)
   core::VesselKinematics vessel_kinematics;
-  core::DeckAttitude deck;  // level for the paper's vessel
+  core::DeckAttitude deck;             // level for the paper's vessel
+  core::DeckSensorError sensor_error;  // what the air side received less the above
   core::RelativeState rel;
   core::Vec4 Dhat = core::Vec4::Zero();  // observer's estimate at t_k
   core::ControlOutput control;           // command computed at t_k, held until t_{k+1}
