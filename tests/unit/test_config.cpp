@@ -109,6 +109,21 @@ TEST(Config, WavesReadWithTheirDefaultsAndRefusedWhereTheyCannotApply) {
                "vessel.sensor: is not allowed with vessel.source kind replay");
 }
 
+// landing: a hold too low for the descent is refused at its key, with the least height.
+TEST(Config, ALandingWhoseHoldIsTooLowIsRefusedWithTheLeastHeight) {
+  const std::string src = SHIPLAND_SOURCE_DIR;
+  const std::string text = shipland::testing::ReadText(src + "/configs/paper.yaml") +
+                           "landing: {hold_height_m: 0.5, descent_speed_mps: 1.0}\n";
+  const std::string why = shipland::testing::RefusalOf(
+      [&] { shipland::config::LoadScenarioText(text, src + "/configs/low.yaml"); });
+  EXPECT_NE(why.find("landing.hold_height_m: 0.5 is not allowed"), std::string::npos) << why;
+  EXPECT_NE(why.find("the hold must be at least"), std::string::npos) << why;
+  const auto ok = shipland::config::LoadScenarioText(
+      shipland::testing::ReadText(src + "/configs/paper.yaml") + "landing: {}\n", src + "/l.yaml");
+  EXPECT_TRUE(ok.scenario.landing.on);
+  EXPECT_DOUBLE_EQ(ok.scenario.landing.descent.hold_height_m, 3.0);
+}
+
 TEST(Config, UnknownKeyRefused) {
   ExpectRefused(With("  mass_kg: 2.0", "  mass_kg: 2.0\n  mas_kg: 2.0"),
                 {"quadrotor.mas_kg", "unknown key", "mass_kg"});
@@ -281,6 +296,13 @@ faults:
   - {kind: delay, topic: VesselState, at_s: 1, duration_s: 1, delay_s: 0.1}
   - {kind: corrupt, topic: VesselState, field: z2_m, at_s: 1, duration_s: 1}
   - {kind: second_writer, topic: ControlCommand, at_s: 1, duration_s: 1}
+landing:
+  hold_height_m: 3
+  touchdown_height_m: 0.2
+  descent_speed_mps: 0.8
+  touchdown_speed_mps: 0.3
+  max_accel_mps2: 0.5
+  descent_start_s: 5
 realtime:
   on_refusal: continue
   components:

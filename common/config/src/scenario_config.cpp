@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "sections.hpp"
+#include "shipland/core/checks.hpp"
 #include "shipland/sim/topology.hpp"
 #include "yaml_reader.hpp"
 
@@ -293,6 +294,31 @@ void ReadSensor(MapReader m, const sim::SimulationSettings& sim, sim::DeckSensor
   }
 }
 
+// landing (docs/scenario.md): the descent profile, checked whole (DescentProfile).
+void ReadLanding(MapReader m, sim::LandingSettings& out) {
+  out.on = true;
+  core::DescentParams& d = out.descent;
+  auto opt = [&m](const char* key, double& v, const NumberCheck& check) {
+    if (m.Has(key)) v = m.Number(key, check);
+  };
+  opt("hold_height_m", d.hold_height_m, Positive());
+  opt("touchdown_height_m", d.touchdown_height_m, NonNegative());
+  opt("descent_speed_mps", d.descent_speed_mps, Positive());
+  opt("touchdown_speed_mps", d.touchdown_speed_mps, Positive());
+  opt("max_accel_mps2", d.max_accel_mps2, Positive());
+  opt("descent_start_s", out.descent_start_s, Seconds(true));
+  m.Finish();
+  try {
+    core::DescentProfile check(d);
+  } catch (const core::ParameterError& e) {
+    // "landing.<key>: ..." at that key, or at the section.
+    const std::string what = e.what();
+    const std::string key = what.substr(8, what.find(':') - 8);
+    const YAML::Node at = m.node()[key];
+    m.Fail(at.IsDefined() ? at : m.node(), key, what.substr(what.find(':') + 2));
+  }
+}
+
 // check_files: referenced files must exist (not so for a scenario read back from a recording).
 ScenarioConfig Parse(const YAML::Node& root, const std::string& source, bool check_files) {
   ScenarioConfig out;
@@ -346,6 +372,7 @@ ScenarioConfig Parse(const YAML::Node& root, const std::string& source, bool che
   }
   ReadDisturbance(top.Map("disturbance"), s.vessel_disturbance, s.quadrotor_disturbance);
   ReadController(top.Map("controller"), s.controller, s.reference);
+  if (top.Has("landing")) ReadLanding(top.Map("landing"), s.landing);
   if (top.Has("failsafe")) ReadFailsafe(top.Map("failsafe"), s.failsafe);
   if (top.Has("faults")) out.faults = ReadFaults(root["faults"], source);
   if (top.Has("realtime")) ReadRealtime(top.Map("realtime"), out.realtime);

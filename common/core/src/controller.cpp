@@ -37,12 +37,11 @@ ControlOutput BacksteppingController::Compute(const RelativeState& rel, const Ve
   const Vec4 inner = -k1.cwiseProduct(out.z1) + ref.e1d_dot;
   out.alpha = rel.R_inv * inner;  // (22)
   out.z2 = rel.e2 - out.alpha;    // (17)
-  const Vec4 alpha_dot =
-      rel.R_inv_dot * inner +
-      rel.R_inv * (-k1.cwiseProduct(rel.e1_dot - ref.e1d_dot) + ref.e1d_ddot);  // (27)
+  out.alpha_dot = rel.R_inv_dot * inner +
+                  rel.R_inv * (-k1.cwiseProduct(rel.e1_dot - ref.e1d_dot) + ref.e1d_ddot);  // (27)
   out.U0 =
-      -k2.cwiseProduct(out.z2) - rel.R.transpose() * out.z1 + alpha_dot - rel.f - Dhat;  // (26)
-  out.U = Saturate(out.U0, params_.bounds, &out.saturated_mask);                         // (10)
+      -k2.cwiseProduct(out.z2) - rel.R.transpose() * out.z1 + out.alpha_dot - rel.f - Dhat;  // (26)
+  out.U = Saturate(out.U0, params_.bounds, &out.saturated_mask);                             // (10)
   return out;
 }
 

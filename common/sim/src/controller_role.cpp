@@ -24,7 +24,20 @@ ControllerRole::ControllerRole(const Scenario& s)
       controller_(s.controller),
       hold_controller_(HoldParams(s)),
       ladder_(s.failsafe, s.sim.control_dt_s),
-      deck_(s.failsafe) {}
+      deck_(s.failsafe) {
+  if (s.landing.on) descent_.emplace(s.landing.descent);
+}
+
+core::Reference ControllerRole::ReferenceAt(double t_s) const {
+  core::Reference ref = s_.reference;
+  if (descent_) {
+    const core::DescentPoint p = descent_->At(t_s - s_.landing.descent_start_s);
+    ref.e1d[0] = p.z;
+    ref.e1d_dot[0] = p.z_dot;
+    ref.e1d_ddot[0] = p.z_ddot;
+  }
+  return ref;
+}
 
 void ControllerRole::CountTime(double now_s) {
   if (last_step_now_s_ >= 0 && now_s > last_step_now_s_) {
@@ -165,7 +178,7 @@ CommandSample ControllerRole::Step(std::int64_t k, const core::RelativeState& re
   CommandSample c;
   c.k = k;
   c.t_s = StepTime(s_, k);
-  c.control = controller_.Compute(rel, Dhat, s_.reference);  // (16)-(27), (10)
+  c.control = controller_.Compute(rel, Dhat, ReferenceAt(c.t_s));  // (16)-(27), (10)
   c.input = core::ThrustTorqueFromInput(s_.quadrotor, x1.eta_rad, c.control.U);
   c.e1 = rel.e1;
   c.e2 = rel.e2;

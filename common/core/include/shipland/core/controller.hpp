@@ -34,9 +34,10 @@ struct ControlOutput {
   Vec4 U0 = Vec4::Zero();  // (26), before saturation
   Vec4 U = Vec4::Zero();   // (10), what the plant is asked for
   std::uint8_t saturated_mask = 0;
-  Vec4 z1 = Vec4::Zero();     // (16)
-  Vec4 z2 = Vec4::Zero();     // (17)
-  Vec4 alpha = Vec4::Zero();  // (22)
+  Vec4 z1 = Vec4::Zero();         // (16)
+  Vec4 z2 = Vec4::Zero();         // (17)
+  Vec4 alpha = Vec4::Zero();      // (22)
+  Vec4 alpha_dot = Vec4::Zero();  // (27)
 };
 
 class BacksteppingController {

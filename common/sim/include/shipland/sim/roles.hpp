@@ -330,6 +330,9 @@ class ControllerRole final : public Role {
   // Fresh views of step k's inputs, for a composition where nothing is ever stale (the
   // simulator, lockstep).
   static FlightModeLadder::Views FreshViews(std::int64_t k);
+  // The law's reference at t_s: controller.e1d, its relative altitude the landing's descent
+  // (with its derivatives) where the scenario has one (docs/modelling.md L1).
+  core::Reference ReferenceAt(double t_s) const;
   CommandSample Step(std::int64_t k, const core::RelativeState& rel, const core::QuadrotorState& x1,
                      const core::Vec4& Dhat) const;
   // The same from the two vehicles' samples: the relative model (7)-(9) first.
@@ -347,6 +350,7 @@ class ControllerRole final : public Role {
   const Scenario& s_;
   core::BacksteppingController controller_;
   core::BacksteppingController hold_controller_;
+  std::optional<core::DescentProfile> descent_;  // landing: the relative altitude reference
   FlightModeLadder ladder_;
   DeckBound deck_;
   core::Vec4 last_good_Dhat_ = core::Vec4::Zero();

@@ -5,6 +5,7 @@
 
 #include "shipland/core/controller.hpp"
 #include "shipland/core/deck_sensor.hpp"
+#include "shipland/core/descent.hpp"
 #include "shipland/core/disturbances.hpp"
 #include "shipland/core/observer.hpp"
 #include "shipland/core/quadrotor.hpp"
@@ -43,6 +44,15 @@ struct DeckSensorSettings {
   core::DeckSensorParams params;
 };
 
+// landing: the relative altitude reference is a descent (core/descent.hpp) from a hold over the
+// deck, begun at descent_start_s, in place of controller.e1d's constant z_ed. Off: the paper's
+// constant reference.
+struct LandingSettings {
+  bool on = false;
+  core::DescentParams descent;
+  double descent_start_s = 5.0;
+};
+
 struct Scenario {
   SimulationSettings sim;
   core::QuadrotorParams quadrotor;
@@ -53,6 +63,7 @@ struct Scenario {
   core::VesselDisturbanceParams vessel_disturbance;
   WaveVesselSettings waves;
   DeckSensorSettings sensor;
+  LandingSettings landing;
   core::ControllerParams controller;
   core::ObserverParams observer;
   core::Reference reference;
