@@ -9,6 +9,7 @@ add_executable(shipland_unit_tests
   unit/test_observer.cpp
   unit/test_waves.cpp
   unit/test_descent.cpp
+  unit/test_deck_predictor.cpp
   unit/test_controller.cpp
   unit/test_closed_loop.cpp
   unit/test_config.cpp

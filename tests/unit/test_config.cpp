@@ -79,6 +79,17 @@ TEST(Config, WavesReadWithTheirDefaultsAndRefusedWhereTheyCannotApply) {
   EXPECT_EQ(w.sea.seed, cfg.scenario.sim.seed) << "the sea's seed defaults to simulation.seed";
   EXPECT_DOUBLE_EQ(w.response.roll.wn_radps, shipland::core::ShipResponse{}.roll.wn_radps);
   EXPECT_FALSE(shipland::config::LoadScenarioFile(src + "/configs/paper.yaml").scenario.waves.on);
+  // `shipland sim --seed`: the sea and the sensor follow simulation.seed unless the file gives
+  // their own.
+  auto reseeded = cfg.scenario;
+  reseeded.Reseed(7);
+  EXPECT_EQ(reseeded.waves.sea.seed, 7u);
+  EXPECT_EQ(reseeded.sensor.params.seed, 1007u);
+  auto given = cfg.scenario;
+  given.waves.seed_given = given.sensor.seed_given = true;
+  given.Reseed(7);
+  EXPECT_EQ(given.waves.sea.seed, cfg.scenario.waves.sea.seed);
+  EXPECT_EQ(given.sensor.params.seed, cfg.scenario.sensor.params.seed);
   const std::string text = shipland::testing::ReadText(src + "/configs/sea_state_4.yaml");
   using shipland::testing::RefusalOf;
   using shipland::testing::Replaced;

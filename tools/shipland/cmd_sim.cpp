@@ -52,7 +52,7 @@ int RunSim(const SimOptions& o) {
                  replay->player.stream().end_s());
   }
   sim::Scenario& scenario = cfg.scenario;
-  if (o.seed) scenario.sim.seed = *o.seed;
+  if (o.seed) scenario.Reseed(*o.seed);
   if (o.horizon_s) {
     scenario.sim.horizon_s = *o.horizon_s;
     const double steps = *o.horizon_s / scenario.sim.control_dt_s;
@@ -141,7 +141,9 @@ Action AddSimCommand(CLI::App& app) {
       ->required()
       ->check(CLI::ExistingFile);
   sub->add_option("--out", o->out, "output directory")->capture_default_str();
-  sub->add_option("--seed", o->seed, "override simulation.seed");
+  sub->add_option("--seed", o->seed,
+                  "override simulation.seed, and the seeds of vessel.waves and vessel.sensor that "
+                  "follow it (those the file does not give)");
   sub->add_option("--horizon", o->horizon_s, "override simulation.horizon_s (seconds)")
       ->check(CLI::Range(1.0e-9, 1.0e9));
   sub->add_flag("!--no-progress", o->progress, "do not show progress on stderr");

@@ -236,7 +236,8 @@ void ReadWaves(MapReader m, std::uint64_t default_seed, sim::WaveVesselSettings&
     });
     p.components = static_cast<int>(n);
   }
-  p.seed = m.Has("seed") ? m.Unsigned("seed") : default_seed;
+  w.seed_given = m.Has("seed");
+  p.seed = w.seed_given ? m.Unsigned("seed") : default_seed;
   if (m.Has("response")) {
     MapReader r = m.Map("response");
     auto axis = [&r](const char* name, core::ResponseOperator& h) {
@@ -260,7 +261,7 @@ void ReadWaves(MapReader m, std::uint64_t default_seed, sim::WaveVesselSettings&
 void ReadSensor(MapReader m, const sim::SimulationSettings& sim, sim::DeckSensorSettings& out) {
   out.on = true;
   core::DeckSensorParams& p = out.params;
-  p.seed = sim.seed + 1000;  // not the quadrotor's noise
+  p.seed = sim.seed + sim::DeckSensorSettings::kSensorSeedOffset;  // not the quadrotor's noise
   auto opt = [&m](const char* key, double& v, const NumberCheck& check, double unit = 1.0) {
     if (m.Has(key)) v = m.Number(key, check) * unit;
   };
@@ -275,7 +276,8 @@ void ReadSensor(MapReader m, const sim::SimulationSettings& sim, sim::DeckSensor
   opt("heave_bias_m", p.heave_bias_m, Any());
   opt("roll_bias_deg", p.roll_bias_rad, Any(), kDegToRad);
   opt("pitch_bias_deg", p.pitch_bias_rad, Any(), kDegToRad);
-  if (m.Has("seed")) p.seed = m.Unsigned("seed");
+  out.seed_given = m.Has("seed");
+  if (out.seed_given) p.seed = m.Unsigned("seed");
   m.Finish();
   const YAML::Node& n = m.node();
   if (!IsMultiple(1.0 / p.rate_hz, sim.control_dt_s)) {

@@ -88,6 +88,7 @@ VesselMotionRole::VesselMotionRole(const Scenario& s, const VesselStream* stream
 void VesselMotionRole::Reset() {
   plant_.Reset(s_.vessel_initial);
   for (auto& h : history_) h.k = -1;
+  last_truth_.k = -1;
 }
 
 std::optional<VesselSample> VesselMotionRole::Output(std::int64_t k) const {
@@ -105,8 +106,11 @@ std::optional<VesselSample> VesselMotionRole::Output(std::int64_t k) const {
 }
 
 VesselSample VesselMotionRole::TrueOutput(std::int64_t k) const {
+  // Output(k) and Advance(k) both ask for it, with the model at step k: computed once.
+  if (last_truth_.k == k) return last_truth_;
   const double t = StepTime(s_, k);
-  VesselSample v;
+  VesselSample& v = last_truth_;
+  v = VesselSample{};
   v.k = k;
   v.t_s = t;
   v.state = plant_.state();

@@ -168,6 +168,7 @@ class VesselMotionRole final : public Role {
   std::int64_t sensor_period_ = 1, sensor_latency_ = 0;  // in control steps
   double heave_noise_rms_m_ = 0.0;
   std::vector<VesselSample> history_;  // the true samples of the last steps, by step
+  mutable VesselSample last_truth_;    // TrueOutput of step last_truth_.k (-1: none yet)
 };
 
 // quadrotor_plant: the 6-DOF model (1)-(3) with its disturbances, integrating the command it

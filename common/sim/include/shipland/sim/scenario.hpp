@@ -34,6 +34,7 @@ struct SimulationSettings {
 struct WaveVesselSettings {
   bool on = false;
   core::SeaParams sea;
+  bool seed_given = false;  // else sea.seed follows simulation.seed (`shipland sim --seed`)
   core::ShipResponse response;
 };
 
@@ -42,6 +43,8 @@ struct WaveVesselSettings {
 struct DeckSensorSettings {
   bool on = false;
   core::DeckSensorParams params;
+  bool seed_given = false;  // else params.seed is simulation.seed + kSensorSeedOffset
+  static constexpr std::uint64_t kSensorSeedOffset = 1000;
 };
 
 // landing: the relative altitude reference is a descent (core/descent.hpp) from a hold over the
@@ -68,6 +71,13 @@ struct Scenario {
   core::ObserverParams observer;
   core::Reference reference;
   FailsafeSettings failsafe;  // what the components do on stale or refused inputs
+
+  // A new simulation.seed, and the seeds that follow it (those the file does not give).
+  void Reseed(std::uint64_t seed) {
+    sim.seed = seed;
+    if (!waves.seed_given) waves.sea.seed = seed;
+    if (!sensor.seed_given) sensor.params.seed = seed + DeckSensorSettings::kSensorSeedOffset;
+  }
 
   // Derived step counts (the settings are validated to be whole multiples).
   std::int64_t ControlSteps() const;  // number of control steps in the horizon

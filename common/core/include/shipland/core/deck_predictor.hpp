@@ -1,0 +1,56 @@
+// A deck-motion forecast from the vessel stream alone (docs/modelling.md L3): one signal (heave,
+// roll or pitch as the air side receives it) resampled every sample_dt_s, an autoregressive
+// model of order p fitted by ridge-regularised least squares over the last window_s and refitted
+// every refit_every_s, and the forecast by running the model forward from the newest samples.
+#pragma once
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <deque>
+#include <optional>
+#include <vector>
+
+namespace shipland::core {
+
+struct DeckPredictorParams {
+  double sample_dt_s = 0.2;    // the model's step (a deck's motion has little above 2 rad/s)
+  int order = 20;              // p: 4 s of history at 0.2 s
+  double window_s = 60.0;      // the fit's history
+  double refit_every_s = 1.0;  // a new fit this often
+  double ridge = 1e-12;        // times the trace of the normal matrix / p
+};
+
+class DeckPredictor {
+ public:
+  // Throws ParameterError for a step, window or refit period that is not > 0, an order below 1
+  // or a window shorter than 3 orders of samples.
+  explicit DeckPredictor(const DeckPredictorParams& p);
+
+  // The signal's value at t_s (t_s not decreasing): the model samples the newest value at each
+  // multiple of sample_dt_s it passes.
+  void Add(double t_s, double value);
+  // A fit is there (the window has filled once).
+  bool ready() const { return fitted_; }
+  // The forecast at the newest sample's time plus horizon_s (0 <= horizon_s), linear between the
+  // model's steps; nothing before the first fit.
+  std::optional<double> Forecast(double horizon_s) const;
+  // The time of the newest sample the forecast starts from.
+  double last_sample_s() const { return last_sample_s_; }
+  const DeckPredictorParams& params() const { return p_; }
+
+ private:
+  void Refit();
+
+  DeckPredictorParams p_;
+  std::size_t window_samples_;
+  std::deque<double> x_;  // the resampled signal, oldest first (at most the window)
+  double next_sample_s_ = 0.0;
+  double last_sample_s_ = 0.0;
+  bool started_ = false;
+  double since_fit_s_ = 0.0;
+  bool fitted_ = false;
+  double mean_ = 0.0;
+  Eigen::VectorXd coef_;  // x[n] - mean = sum_i coef[i] (x[n - 1 - i] - mean)
+};
+
+}  // namespace shipland::core

@@ -1,0 +1,89 @@
+#include "shipland/core/deck_predictor.hpp"
+
+#include <Eigen/Cholesky>
+#include <cmath>
+#include <string>
+
+#include "shipland/core/checks.hpp"
+
+namespace shipland::core {
+
+DeckPredictor::DeckPredictor(const DeckPredictorParams& p) : p_(p) {
+  RequirePositive("predictor.sample_dt_s", p.sample_dt_s);
+  RequirePositive("predictor.window_s", p.window_s);
+  RequirePositive("predictor.refit_every_s", p.refit_every_s);
+  RequireNonNegative("predictor.ridge", p.ridge);
+  if (p.order < 1 || p.order > 500) {
+    throw ParameterError("predictor.order: " + std::to_string(p.order) +
+                         " is not allowed: must be within [1, 500]");
+  }
+  window_samples_ = static_cast<std::size_t>(std::llround(p.window_s / p.sample_dt_s));
+  if (window_samples_ < 3 * static_cast<std::size_t>(p.order)) {
+    throw ParameterError("predictor.window_s: " + std::to_string(p.window_s) +
+                         " is not allowed: must hold at least 3 x order samples (" +
+                         std::to_string(3.0 * p.order * p.sample_dt_s) + " s)");
+  }
+}
+
+void DeckPredictor::Add(double t_s, double value) {
+  if (!started_) {
+    started_ = true;
+    next_sample_s_ = t_s;
+  }
+  // Half a microsecond of slack: sample times are sums of steps.
+  while (t_s >= next_sample_s_ - 5e-7) {
+    x_.push_back(value);
+    if (x_.size() > window_samples_) x_.pop_front();
+    last_sample_s_ = next_sample_s_;
+    next_sample_s_ += p_.sample_dt_s;
+    since_fit_s_ += p_.sample_dt_s;
+    if (x_.size() == window_samples_ && (!fitted_ || since_fit_s_ >= p_.refit_every_s - 5e-7)) {
+      Refit();
+    }
+  }
+}
+
+void DeckPredictor::Refit() {
+  const int p = p_.order;
+  const int n = static_cast<int>(x_.size());
+  double sum = 0.0;
+  for (double v : x_) sum += v;
+  mean_ = sum / n;
+  const int rows = n - p;
+  Eigen::MatrixXd A(rows, p);
+  Eigen::VectorXd b(rows);
+  for (int r = 0; r < rows; ++r) {
+    for (int i = 0; i < p; ++i) A(r, i) = x_[static_cast<std::size_t>(r + p - 1 - i)] - mean_;
+    b(r) = x_[static_cast<std::size_t>(r + p)] - mean_;
+  }
+  Eigen::MatrixXd N = A.transpose() * A;
+  const double lambda = p_.ridge * N.trace() / p + 1e-300;
+  N.diagonal().array() += lambda;
+  coef_ = N.ldlt().solve(A.transpose() * b);
+  fitted_ = coef_.allFinite();
+  since_fit_s_ = 0.0;
+}
+
+std::optional<double> DeckPredictor::Forecast(double horizon_s) const {
+  if (!fitted_ || !(horizon_s >= 0.0)) return std::nullopt;
+  const int p = p_.order;
+  const int steps = static_cast<int>(std::ceil(horizon_s / p_.sample_dt_s - 1e-9));
+  // The newest p samples less the mean, newest last, then the model run forward.
+  std::vector<double> y(x_.end() - p, x_.end());
+  for (double& v : y) v -= mean_;
+  for (int s = 0; s < steps; ++s) {
+    double next = 0.0;
+    for (int i = 0; i < p; ++i) next += coef_(i) * y[y.size() - 1 - static_cast<std::size_t>(i)];
+    y.push_back(next);
+  }
+  const double u = horizon_s / p_.sample_dt_s;
+  const int lo = std::min(static_cast<int>(std::floor(u)), steps);
+  const int hi = std::min(lo + 1, steps);
+  const double w = u - lo;
+  const std::size_t base = static_cast<std::size_t>(p - 1);
+  const double a = y[base + static_cast<std::size_t>(lo)];
+  const double c = y[base + static_cast<std::size_t>(hi)];
+  return mean_ + a + w * (c - a);
+}
+
+}  // namespace shipland::core
