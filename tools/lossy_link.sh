@@ -7,6 +7,7 @@
 #   tools/lossy_link.sh [LOSS_PERCENT...]      (default 0 5 20; HORIZON=20 QOS=FILE)
 set -euo pipefail
 cd "$(dirname "$0")/.."
+command -v nft > /dev/null || { echo "lossy_link: nft is missing: apt-get install nftables" >&2; exit 1; }
 work=$(mktemp -d /tmp/shipland-lossy.XXXXXX)
 source tests/integration/lib.sh
 shipland=build/bin/shipland
