@@ -57,10 +57,9 @@ void DeckPredictor::Refit() {
     b(r) = x_[static_cast<std::size_t>(r + p)] - mean_;
   }
   Eigen::MatrixXd N = A.transpose() * A;
-  const double lambda = p_.ridge * N.trace() / p + 1e-300;
-  N.diagonal().array() += lambda;
+  N.diagonal().array() += p_.ridge * N.trace() / p;
   coef_ = N.ldlt().solve(A.transpose() * b);
-  fitted_ = coef_.allFinite();
+  fitted_ = coef_.allFinite();  // a fit that is not finite gives no forecast
   since_fit_s_ = 0.0;
 }
 

@@ -1,6 +1,7 @@
 #include "shipland/core/descent.hpp"
 
 #include <cmath>
+#include <cstdio>
 #include <string>
 
 #include "shipland/core/checks.hpp"
@@ -65,10 +66,8 @@ DescentPoint DescentProfile::At(double tau) const {
   if (tau <= 0.0) return {p_.hold_height_m, 0.0, 0.0};
   if (tau < t_accel_) return Blend(p_.hold_height_m, 0.0, -vd, t_accel_, tau);
   if (tau < t_cruise_end_) return {z_cruise_start_ - vd * (tau - t_accel_), -vd, 0.0};
-  if (tau < t_touchdown_) {
-    if (t_decel_ <= 0.0) return {z_decel_start_ - vd * (tau - t_cruise_end_), -vd, 0.0};
-    return Blend(z_decel_start_, -vd, vd - vt, t_decel_, tau - t_cruise_end_);
-  }
+  // No slowing down (touchdown at the descent speed): t_touchdown_ is t_cruise_end_.
+  if (tau < t_touchdown_) return Blend(z_decel_start_, -vd, vd - vt, t_decel_, tau - t_cruise_end_);
   return {p_.touchdown_height_m - vt * (tau - t_touchdown_), -vt, 0.0};
 }
 
