@@ -29,7 +29,10 @@ quadrotor:
 
 vessel:
   inertia: {m11_kg: 200.0, m22_kg: 250.0, m33_kg: 90.0, m44_kgm2: 80.0}
-  damping: {d11: 70.0, d22: 100.0, d33: 60.0, d44: 50.0}
+  # Sway and yaw damping raised from the paper's 100 and 50: under way at 5 m/s the paper's hull
+  # is directionally unstable (it needs d22 d44 > m11 (m22 - m11) u2^2 = 2.5e5; with 100 and 50
+  # it spins at about 1 rad/s and loses its speed), docs/modelling.md W6.
+  damping: {d11: 70.0, d22: 1000.0, d33: 60.0, d44: 500.0}
   inputs: {tau_x_N: 350.0, tau_y_N: 10.0, tau_z_Nm: 5.0}  # surge settles at tau_x / d11 = 5 m/s
   initial:
     heave_m: 0.0                                 # z2(0)

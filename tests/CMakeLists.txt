@@ -9,6 +9,7 @@ add_executable(shipland_unit_tests
   unit/test_observer.cpp
   unit/test_waves.cpp
   unit/test_descent.cpp
+  unit/test_landing.cpp
   unit/test_deck_predictor.cpp
   unit/test_controller.cpp
   unit/test_closed_loop.cpp
@@ -46,7 +47,8 @@ gtest_discover_tests(shipland_validation_tests DISCOVERY_TIMEOUT 60 PROPERTIES L
 add_executable(shipland_no_alloc_tests unit/test_no_alloc.cpp ${SHIPLAND_CORE_SOURCE_FILES}
   ${PROJECT_SOURCE_DIR}/common/sim/src/simulator.cpp ${PROJECT_SOURCE_DIR}/common/sim/src/roles.cpp
   ${PROJECT_SOURCE_DIR}/common/sim/src/controller_role.cpp
-  ${PROJECT_SOURCE_DIR}/common/sim/src/failsafe.cpp ${PROJECT_SOURCE_DIR}/common/sim/src/topology.cpp)
+  ${PROJECT_SOURCE_DIR}/common/sim/src/failsafe.cpp ${PROJECT_SOURCE_DIR}/common/sim/src/topology.cpp
+  ${PROJECT_SOURCE_DIR}/common/sim/src/landing.cpp)
 target_include_directories(shipland_no_alloc_tests PRIVATE
   ${PROJECT_SOURCE_DIR}/common/core/include ${PROJECT_SOURCE_DIR}/common/sim/include)
 target_compile_definitions(shipland_no_alloc_tests PRIVATE EIGEN_RUNTIME_NO_MALLOC)
@@ -110,6 +112,7 @@ shipland_integration_test(component_errors $<TARGET_FILE_DIR:shipland>)
 shipland_integration_test(interrupt_and_freeze $<TARGET_FILE:shipland>)
 shipland_integration_test(replay $<TARGET_FILE:shipland>)
 shipland_integration_test(sea_state $<TARGET_FILE:shipland>)
+shipland_integration_test(landing $<TARGET_FILE:shipland>)
 shipland_integration_test(realtime_sched $<TARGET_FILE:shipland>)
 shipland_integration_test(replay_errors $<TARGET_FILE_DIR:shipland>)
 shipland_integration_test(replay_rate $<TARGET_FILE:shipland>

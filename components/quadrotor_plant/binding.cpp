@@ -21,6 +21,7 @@ namespace shipland::components {
 namespace {
 
 using CommandIn = Input<msg::ControlCommandPubSubType>;
+using VesselIn = Input<msg::VesselStatePubSubType>;
 
 // Latency from a QuadrotorState's publish to this process receiving the command computed from
 // it, both on this host's steady clock, over the whole run (the histogram of
@@ -43,12 +44,33 @@ struct Plant {
   sim::QuadrotorPlantRole role;
   sdds::SampleWriter<msg::QuadrotorState>& state_out;
   CommandIn& command;
+  // quadrotor.gear: the deck the gear meets, and the touchdown once it happens.
+  VesselIn* vessel;
+  sdds::SampleWriter<msg::Touchdown>* touchdown_out;
   sdds::LatencyHistogram latency;
+  std::uint64_t deck_seq = ~std::uint64_t{0};
 
   void Publish(std::int64_t k) { Send(role.Output(k)); }
   void Send(const sim::QuadrotorSample& q) {
     msg::QuadrotorState m = sdds::StateMsgOf(q);  // with the simulation truth
     state_out.Publish(m);
+    if (q.touchdown && touchdown_out != nullptr) {
+      msg::Touchdown t = sdds::TouchdownMsgOf(*q.touchdown);
+      t.publish_system_ns(sdds::SystemNowNs());
+      touchdown_out->Publish(t);
+      spdlog::info("touchdown at t = {:.3f} s: sink {:.3f} m/s, miss {:.3f} m, {}",
+                   q.touchdown->t_s, q.touchdown->sink_speed_mps, q.touchdown->miss_distance_m,
+                   q.touchdown->within_limits() ? "within landing.limits"
+                                                : "outside: " + q.touchdown->outside);
+    }
+  }
+  // Realtime: the newest vessel sample is the deck from now on.
+  void SeeDeck() {
+    const auto v = vessel != nullptr ? vessel->Latest() : std::nullopt;
+    if (!v || v->sample.stamp().seq() == deck_seq) return;
+    vessel->MarkUsed(*v);
+    deck_seq = v->sample.stamp().seq();
+    role.SeeDeck(sdds::VesselSampleFromMsg(v->sample));
   }
   core::QuadrotorInput Take(const CommandIn::Received& r) {
     command.MarkUsed(r);
@@ -79,6 +101,7 @@ struct Plant {
   // stall the steps that are past are integrated without publishing.
   bool Realtime() {
     auto advance = [&](std::int64_t n) {
+      SeeDeck();
       const auto cmd = command.Latest();
       if (cmd && static_cast<std::int64_t>(cmd->sample.stamp().seq()) != role.held_command()) {
         role.Take(static_cast<std::int64_t>(cmd->sample.stamp().seq()), Take(*cmd),
@@ -112,10 +135,15 @@ struct Plant {
 }  // namespace
 
 int BindQuadrotorPlant(Component& c) {
+  const bool gear = c.scenario().gear.on;
   Plant p{c,
           sim::QuadrotorPlantRole(c.scenario()),
           c.Out<msg::QuadrotorStatePubSubType>(topics::kQuadrotorState),
           c.In<msg::ControlCommandPubSubType>(topics::kControlCommand),
+          gear ? &c.In<msg::VesselStatePubSubType>(topics::kVesselState) : nullptr,
+          gear ? &c.EventOut<msg::TouchdownPubSubType>(topics::kTouchdown,
+                                                       topics::kTouchdownWriterProfile)
+               : nullptr,
           {}};
   if (!c.Start()) return 1;
   spdlog::info("{} mode, {} steps of {} s (plant step {} s, seed {})", c.mode(), c.steps(),

@@ -297,7 +297,7 @@ TEST(Config, TheReferenceListsEveryKeyTheReaderKnows) {
     }
   }
   ASSERT_GT(documented.size(), 50u) << "no key table in docs/scenario.md";
-  const std::string every = shipland::testing::ReadText(src + "/configs/paper.yaml") + R"(
+  std::string every = shipland::testing::ReadText(src + "/configs/paper.yaml") + R"(
 monitoring: {metrics_port: 9100, metrics_bind: 127.0.0.1}
 failsafe: {envelope: {}, relative_envelope: {}}
 faults:
@@ -314,11 +314,20 @@ landing:
   touchdown_speed_mps: 0.3
   max_accel_mps2: 0.5
   descent_start_s: 5
+  final_height_m: 1
+  retry_after_s: 5
+  point_m: [0.5, 0]
+  limits: {sink_speed_mps: 0.5, miss_distance_m: 0.5, deck_roll_deg: 2.5, deck_pitch_deg: 1.5,
+           deck_heave_rate_mps: 1}
 realtime:
   on_refusal: continue
   components:
     - {name: quadrotor_plant, priority: 80, cpus: [1], lock_memory: true, prefault_kib: 512}
 )";
+  every = shipland::testing::Replaced(every, "quadrotor:\n", R"(quadrotor:
+  gear: {height_m: 0.2, half_span_m: 0.25, stiffness_N_per_m: 2000, damping_Ns_per_m: 45,
+         friction_Ns_per_m: 20, friction_coefficient: 0.8}
+)");
   const std::string replay =
       shipland::testing::Replaced(every, "vessel:\n",
                                   "vessel:\n  source: {kind: replay, file: " + src +

@@ -74,11 +74,10 @@ TEST(Descent, TheLawsAlphaDotIsTheDerivativeOfItsAlphaAlongADescent) {
   sim::Simulator s(cfg.scenario);
   std::vector<core::Vec4> alpha, alpha_dot;
   std::vector<double> z_ed;
-  const sim::ControllerRole law(cfg.scenario);
   for (;;) {
     alpha.push_back(s.record().control.alpha);
     alpha_dot.push_back(s.record().control.alpha_dot);
-    z_ed.push_back(law.ReferenceAt(s.record().t_s).e1d[0]);
+    z_ed.push_back(s.controller().ReferenceAt(s.record().t_s).e1d[0]);
     if (s.Done()) break;
     s.Advance();
   }

@@ -124,7 +124,7 @@ struct Bench {
 
   template <typename Sample>
   void Collect(const char* topic, Collected<Sample>* into) {
-    const int n = std::max(1, topo::ReaderCount(topic, topo::Mode::kRealtime));
+    const int n = std::max(1, topo::ReaderCount(topic, topo::Mode::kRealtime, nullptr));
     for (int i = 0; i < n; ++i) {
       readers.push_back(bus.MakeReader<Sample>(
           topic,

@@ -98,16 +98,18 @@ TEST(Roles, VesselFromAStreamIsStampedWithTheStepAndEndsWhereTheStreamDoes) {
 }
 
 TEST(Topology, ReaderCountsFollowTheDeclaredInputs) {
-  EXPECT_EQ(topo::ReaderCount(topo::kControlCommand, topo::Mode::kLockstep), 3);
-  EXPECT_EQ(topo::ReaderCount(topo::kControlCommand, topo::Mode::kRealtime), 2);
-  EXPECT_EQ(topo::ReaderCount(topo::kQuadrotorState, topo::Mode::kRealtime), 2);
-  EXPECT_EQ(topo::ReaderCount(topo::kDisturbanceEstimate, topo::Mode::kLockstep), 1);
+  EXPECT_EQ(topo::ReaderCount(topo::kControlCommand, topo::Mode::kLockstep, nullptr), 3);
+  EXPECT_EQ(topo::ReaderCount(topo::kControlCommand, topo::Mode::kRealtime, nullptr), 2);
+  EXPECT_EQ(topo::ReaderCount(topo::kQuadrotorState, topo::Mode::kRealtime, nullptr), 2);
+  EXPECT_EQ(topo::ReaderCount(topo::kDisturbanceEstimate, topo::Mode::kLockstep, nullptr), 1);
   // The simulation truth rides on the states: not a topic of its own.
   EXPECT_THROW(topo::Topic(topo::kVesselTruth), std::invalid_argument);
-  EXPECT_EQ(topo::FindInput(topo::kVesselMotion, topo::kControlCommand, topo::Mode::kRealtime),
-            nullptr);
+  EXPECT_EQ(
+      topo::FindInput(topo::kVesselMotion, topo::kControlCommand, topo::Mode::kRealtime, nullptr),
+      nullptr);
   EXPECT_THROW(topo::Role("autopilot"), std::invalid_argument);
-  EXPECT_THROW(topo::ReaderCount("shipland/none", topo::Mode::kLockstep), std::invalid_argument);
+  EXPECT_THROW(topo::ReaderCount("shipland/none", topo::Mode::kLockstep, nullptr),
+               std::invalid_argument);
 }
 
 TEST(Topology, EveryTopicHasARoleAsWriterAndEveryTriggeredRoleOneTrigger) {
@@ -125,11 +127,12 @@ TEST(Topology, EveryTopicHasARoleAsWriterAndEveryTriggeredRoleOneTrigger) {
   }
   for (const auto& r : topo::Roles()) {
     int triggers = 0;
-    for (const auto& i : topo::InputsOf(r.name, topo::Mode::kRealtime)) triggers += i.trigger;
+    for (const auto& i : topo::InputsOf(r.name, topo::Mode::kRealtime, nullptr))
+      triggers += i.trigger;
     EXPECT_EQ(triggers, r.paced_in_realtime ? 0 : 1) << r.name;
     // Lockstep: each role's first step needs nothing from a later one (no deadlock at n = 0)
     // other than samples of step 0 from roles that come before it in the step order.
-    for (const auto& i : topo::InputsOf(r.name, topo::Mode::kLockstep)) {
+    for (const auto& i : topo::InputsOf(r.name, topo::Mode::kLockstep, nullptr)) {
       if (i.lag > 0) continue;
       const std::string writer = topo::Topic(i.topic).writer;
       const auto names = topo::StepOrder();

@@ -114,7 +114,8 @@ int Inject(const InjectOptions& o, const config::ScenarioConfig& sc,
   // Published before discovery, a sample reaches nobody: wait until the topic's readers (as
   // the topology declares them for the mode) have matched, or --wait has passed.
   {
-    const int expected = o.readers >= 0 ? o.readers : sim::topology::ReaderCount(codec.topic, mode);
+    const int expected =
+        o.readers >= 0 ? o.readers : sim::topology::ReaderCount(codec.topic, mode, &sc.scenario);
     const auto by = std::chrono::steady_clock::now() + std::chrono::duration<double>(o.wait_s);
     // Its own reader (same participant, same QoS) matches the writer at once: not a reader.
     const auto others = [&] { return std::max(0, writer.counters().matched.load() - 1); };

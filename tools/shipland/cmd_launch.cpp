@@ -17,11 +17,13 @@
 #include "commands.hpp"
 #include "shipland/dds/fastdds_log.hpp"
 #include "shipland/dds/participant.hpp"
+#include "shipland/io/summary_json.hpp"
 #include "shipland/launch/deploy_profiles.hpp"
 #include "shipland/launch/plan.hpp"
 #include "shipland/launch/process.hpp"
 #include "shipland/launch/supervisor.hpp"
 #include "shipland/recording/fault_report.hpp"
+#include "shipland/recording/reader.hpp"
 #include "shipland/recording/recording.hpp"
 #include "shipland/resources/resources.hpp"
 #include "shipland/security/security.hpp"
@@ -89,6 +91,10 @@ int ExportRun(const launch::Plan& plan, const Display& show, double wall) {
     summary["faults"] = report["faults"];
     summary["refused"] = report["refused"];
     summary["vessel_lead_s"] = report["vessel_lead_s"];
+    const sim::Scenario& scenario = plan.scenario.scenario;
+    if (scenario.gear.on || scenario.landing.on) {
+      summary["landing"] = io::LandingToJson(scenario, recording::FirstTouchdown(plan.recording));
+    }
     std::ofstream(summary_path) << summary.dump(2, ' ', false,
                                                 nlohmann::json::error_handler_t::replace)
                                 << '\n';

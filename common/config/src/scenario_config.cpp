@@ -85,7 +85,25 @@ void ReadTiming(MapReader m, TimingConfig& t) {
   m.Finish();
 }
 
-void ReadQuadrotor(MapReader m, core::QuadrotorParams& p, core::QuadrotorState& x0) {
+// quadrotor.gear: every key optional; checked against the plant step where the scenario is whole.
+void ReadGear(MapReader m, sim::GearSettings& out) {
+  out.on = true;
+  core::GearParams& g = out.params;
+  auto opt = [&m](const char* key, double& v, const NumberCheck& check) {
+    if (m.Has(key)) v = m.Number(key, check);
+  };
+  opt("height_m", g.height_m, Positive());
+  opt("half_span_m", g.half_span_m, Positive());
+  opt("stiffness_N_per_m", g.stiffness_N_per_m, Positive());
+  opt("damping_Ns_per_m", g.damping_Ns_per_m, Positive());
+  opt("friction_Ns_per_m", g.friction_Ns_per_m, NonNegative());
+  opt("friction_coefficient", g.friction_coefficient, NonNegative());
+  m.Finish();
+}
+
+void ReadQuadrotor(MapReader m, core::QuadrotorParams& p, core::QuadrotorState& x0,
+                   sim::GearSettings& gear) {
+  if (m.Has("gear")) ReadGear(m.Map("gear"), gear);
   p.mass_kg = m.Number("mass_kg", Positive());
   p.inertia_kgm2 = m.Vector<3>("inertia_kgm2", Positive());
   p.Kt_Ns_per_m = m.Vector<3>("translational_friction_Ns_per_m", NonNegative());
@@ -309,6 +327,26 @@ void ReadLanding(MapReader m, sim::LandingSettings& out) {
   opt("touchdown_speed_mps", d.touchdown_speed_mps, Positive());
   opt("max_accel_mps2", d.max_accel_mps2, Positive());
   opt("descent_start_s", out.descent_start_s, Seconds(true));
+  opt("final_height_m", out.final_height_m, NonNegative());
+  opt("retry_after_s", out.retry_after_s, Seconds(true));
+  if (m.Has("point_m")) {
+    const Eigen::Vector2d p = m.Vector<2>("point_m", Any());
+    out.point_x_m = p.x();
+    out.point_y_m = p.y();
+  }
+  if (m.Has("limits")) {
+    MapReader l = m.Map("limits");
+    sim::TouchdownLimits& t = out.limits;
+    auto lim = [&l](const char* key, double& v, double scale) {
+      if (l.Has(key)) v = l.Number(key, Positive()) * scale;
+    };
+    lim("sink_speed_mps", t.sink_speed_mps, 1.0);
+    lim("miss_distance_m", t.miss_distance_m, 1.0);
+    lim("deck_roll_deg", t.deck_roll_rad, kDegToRad);
+    lim("deck_pitch_deg", t.deck_pitch_rad, kDegToRad);
+    lim("deck_heave_rate_mps", t.deck_heave_rate_mps, 1.0);
+    l.Finish();
+  }
   m.Finish();
   try {
     core::DescentProfile check(d);
@@ -348,7 +386,16 @@ ScenarioConfig Parse(const YAML::Node& root, const std::string& source, bool che
     }
     m.Finish();
   }
-  ReadQuadrotor(top.Map("quadrotor"), s.quadrotor, s.quadrotor_initial);
+  ReadQuadrotor(top.Map("quadrotor"), s.quadrotor, s.quadrotor_initial, s.gear);
+  if (s.gear.on) {
+    try {
+      core::GearContact check(s.gear.params, s.quadrotor, s.sim.plant_dt_s);
+    } catch (const core::ParameterError& e) {
+      const std::string what = e.what();
+      throw ConfigError(Where(source, root["quadrotor"]["gear"]) +
+                        ": quadrotor.gear: " + what.substr(what.find(':') + 2));
+    }
+  }
   {
     MapReader vessel = top.Map("vessel");
     if (vessel.Has("source")) {

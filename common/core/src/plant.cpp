@@ -44,6 +44,22 @@ void QuadrotorPlant::Step(double t, double dt, const QuadrotorInput& input) {
     return model_.Derivative(x, input, d.d_f_N, d.d_m_Nm);
   };
   state_ = QuadrotorState::Unpack(Rk4Step(rhs, t, state_.Pack(), dt));
+  DrawNoise();
+}
+
+void QuadrotorPlant::Step(double t, double dt, const QuadrotorInput& input, const GearContact& gear,
+                          const DeckTrack& deck, bool airborne) {
+  const auto rhs = [&](double tau, const QuadrotorState::Packed& x) {
+    QuadrotorDisturbanceTerms d;
+    if (airborne) d = EvalQuadrotorDisturbance(dist_, tau, x.segment<3>(9), zeta1_, zeta2_);
+    const Wrench w = gear.At(x, deck.At(tau));
+    return model_.Derivative(x, input, d.d_f_N + w.F_B_N, d.d_m_Nm + w.M_B_Nm);
+  };
+  state_ = QuadrotorState::Unpack(Rk4Step(rhs, t, state_.Pack(), dt));
+  DrawNoise();
+}
+
+void QuadrotorPlant::DrawNoise() {
   ++steps_;
   if (steps_ % noise_period_steps_ == 0) {
     zeta1_ = noise_.Next3(noise_stddev_);

@@ -204,6 +204,7 @@ msg::QuadrotorState StateMsgOf(const sim::QuadrotorSample& q) {
   m.command_seq(q.command_k == sim::kNoCommand ? kNoCommandSeq
                                                : static_cast<std::uint64_t>(q.command_k));
   m.autopilot_hold(q.autopilot_hold);
+  m.on_deck(q.on_deck);
   const msg::QuadrotorTruth t = ToMsg(q.truth);
   m.truth_d_f_N(t.d_f_N());
   m.truth_d_m_Nm(t.d_m_Nm());
@@ -234,10 +235,26 @@ msg::LandingStatus StatusMsgOf(const sim::CommandSample& c) {
   m.e2(Arr<4>(c.e2));
   m.within_touchdown_band(c.within_touchdown_band);
   m.flight_mode(static_cast<std::uint8_t>(c.mode));
+  m.landing_phase(static_cast<std::uint8_t>(c.phase));
   m.Dhat(Arr<4>(c.Dhat));
   m.estimate_seq(c.estimate_k == sim::kNoCommand ? kNoCommandSeq
                                                  : static_cast<std::uint64_t>(c.estimate_k));
   return Stamped(m, c.k, c.t_s);
+}
+msg::Touchdown TouchdownMsgOf(const sim::TouchdownSample& t) {
+  msg::Touchdown m;
+  m.seq(static_cast<std::uint64_t>(t.k));
+  m.sim_time_s(t.t_s);
+  m.sink_speed_mps(t.sink_speed_mps);
+  m.miss_distance_m(t.miss_distance_m);
+  m.deck_roll_rad(t.deck_roll_rad);
+  m.deck_pitch_rad(t.deck_pitch_rad);
+  m.deck_heave_rate_mps(t.deck_heave_rate_mps);
+  m.roll_rad(t.roll_rad);
+  m.pitch_rad(t.pitch_rad);
+  m.within_limits(t.within_limits());
+  m.outside(t.outside.substr(0, 96));
+  return m;
 }
 sim::QuadrotorSample QuadrotorSampleFromMsg(const msg::QuadrotorState& m) {
   sim::QuadrotorSample q;
@@ -247,6 +264,7 @@ sim::QuadrotorSample QuadrotorSampleFromMsg(const msg::QuadrotorState& m) {
   q.command_k = m.command_seq() == kNoCommandSeq ? sim::kNoCommand
                                                  : static_cast<std::int64_t>(m.command_seq());
   q.autopilot_hold = m.autopilot_hold();
+  q.on_deck = m.on_deck();
   q.truth = QuadrotorTruthFromMsg(TruthOf(m));
   return q;
 }

@@ -11,6 +11,36 @@ nlohmann::json Array4(const core::Vec4& v) {
 }
 }  // namespace
 
+nlohmann::json LandingToJson(const sim::Scenario& scenario,
+                             const std::optional<sim::TouchdownSample>& t) {
+  constexpr double kDeg = 180.0 / 3.14159265358979323846;
+  const sim::TouchdownLimits& l = scenario.landing.limits;
+  nlohmann::json j;
+  j["limits"] = {{"sink_speed_mps", l.sink_speed_mps},
+                 {"miss_distance_m", l.miss_distance_m},
+                 {"deck_roll_deg", l.deck_roll_rad * kDeg},
+                 {"deck_pitch_deg", l.deck_pitch_rad * kDeg},
+                 {"deck_heave_rate_mps", l.deck_heave_rate_mps}};
+  j["landed"] = t.has_value() && t->within_limits();
+  if (!t) {
+    j["touchdown"] = nullptr;
+    j["failure"] = scenario.gear.on ? "no touchdown" : "no gear (quadrotor.gear)";
+    return j;
+  }
+  j["touchdown"] = {{"step", t->k},
+                    {"t_s", t->t_s},
+                    {"sink_speed_mps", t->sink_speed_mps},
+                    {"miss_distance_m", t->miss_distance_m},
+                    {"deck_roll_deg", t->deck_roll_rad * kDeg},
+                    {"deck_pitch_deg", t->deck_pitch_rad * kDeg},
+                    {"deck_heave_rate_mps", t->deck_heave_rate_mps},
+                    {"roll_deg", t->roll_rad * kDeg},
+                    {"pitch_deg", t->pitch_rad * kDeg},
+                    {"within_limits", t->within_limits()}};
+  j["failure"] = t->within_limits() ? nlohmann::json(nullptr) : nlohmann::json(t->outside);
+  return j;
+}
+
 nlohmann::json SummaryToJson(const sim::Summary& s, const sim::SummaryOptions& o,
                              const sim::Scenario& scenario, const RunInfo& info) {
   nlohmann::json j;

@@ -22,7 +22,10 @@ const std::array<const char*, TrajectoryRow::kColumns>& TrajectoryColumns() {
       // After today's columns, as the format promises (docs/recording.md):
       "phi2", "theta2",
       // What the air side received of the deck (vessel.sensor; without one, the same).
-      "z2_meas", "w2_meas", "phi2_meas", "theta2_meas"};
+      "z2_meas", "w2_meas", "phi2_meas", "theta2_meas",
+      // Horizontal positions in E of the quadrotor and of the landing point (landing.point_m);
+      // the landing's phase (LandingStatus.landing_phase) and whether the gear is on the deck.
+      "x1", "y1", "xl", "yl", "phase", "on_deck"};
   static_assert(std::size(kNames) == TrajectoryRow::kColumns);
   static const std::array<const char*, TrajectoryRow::kColumns> names = [] {
     std::array<const char*, TrajectoryRow::kColumns> a{};
@@ -70,6 +73,12 @@ TrajectoryRow RowFromRecord(const sim::StepRecord& r) {
   *p++ = r.vessel.w2_mps + r.sensor_error.w2_mps;
   *p++ = r.deck.roll_rad + r.sensor_error.roll_rad;
   *p++ = r.deck.pitch_rad + r.sensor_error.pitch_rad;
+  *p++ = r.quadrotor.p_E_m.x();
+  *p++ = r.quadrotor.p_E_m.y();
+  *p++ = r.landing_point_E.x();
+  *p++ = r.landing_point_E.y();
+  *p++ = static_cast<double>(r.phase);
+  *p++ = r.on_deck ? 1.0 : 0.0;
   return row;
 }
 

@@ -106,6 +106,7 @@ const Codec<msg::QuadrotorState>& QuadrotorStateCodec() {
     SHIPLAND_ARRAY(T, k.fields, Omega_B_radps, 3);
     k.fields.push_back(SHIPLAND_SCALAR(T, command_seq));
     k.fields.push_back(SHIPLAND_SCALAR(T, autopilot_hold));
+    k.fields.push_back(SHIPLAND_SCALAR(T, on_deck));
     return k;
   }();
   return c;
@@ -162,6 +163,7 @@ const Codec<msg::LandingStatus>& LandingStatusCodec() {
     SHIPLAND_ARRAY(T, k.fields, e2, 4);
     k.fields.push_back(SHIPLAND_SCALAR(T, within_touchdown_band));
     k.fields.push_back(SHIPLAND_SCALAR(T, flight_mode));
+    k.fields.push_back(SHIPLAND_SCALAR(T, landing_phase));
     k.fields.push_back(SHIPLAND_SCALAR(T, vessel_seq));
     k.fields.push_back(SHIPLAND_SCALAR(T, estimate_seq));
     SHIPLAND_ARRAY(T, k.fields, Dhat, 4);

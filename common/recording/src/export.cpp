@@ -35,6 +35,16 @@ const T* Exactly(const std::map<std::int64_t, T>& m, std::int64_t seq) {
 // Seqs at or above this are not steps (kNoCommandSeq, "none").
 constexpr std::uint64_t kSeqLimit = std::uint64_t{1} << 62;
 
+// The landing's columns of a step: the phase its LandingStatus gives (none without one), the
+// gear on the deck, the landing point on the deck as it was.
+void AddLanding(const sim::Scenario& s, const msg::LandingStatus* ls, const msg::QuadrotorState& q,
+                sim::StepRecord& r) {
+  r.phase = ls != nullptr ? static_cast<sim::LandingPhase>(ls->landing_phase())
+                          : sim::LandingPhase::kNone;
+  r.on_deck = q.on_deck();
+  r.landing_point_E = sim::LandingPointOf(s, r.vessel, r.deck);
+}
+
 // The trajectory: each quadrotor step with the samples its command was computed from.
 void WriteTrajectory(const RecordingReader& rec, const sim::Scenario& s, const std::string& path,
                      sim::SummaryAccumulator& summary, ExportResult& result) {
@@ -110,6 +120,7 @@ void WriteTrajectory(const RecordingReader& rec, const sim::Scenario& s, const s
     r.Dhat = ls != nullptr ? dds::DhatFromMsg(*ls) : dds::DhatFromMsg(*e);
     r.control = dds::ControlOutputFromMsg(*c);
     r.input = dds::QuadrotorInputFromMsg(*c);
+    AddLanding(s, ls, q, r);
     r.D = sim::TrueLumpedDisturbance(s, r.quadrotor.eta_rad, dds::QuadrotorTruthFromMsg(*qt),
                                      dds::VesselTruthFromMsg(*vt), r.control, &r.d);
     csv.Write(io::RowFromRecord(r));

@@ -191,6 +191,50 @@ std::vector<FaultRow> RecordingReader::FaultEvents() const {
   return out;
 }
 
+std::optional<sim::TouchdownSample> FirstTouchdown(const std::string& recording) {
+  const auto rows = RecordingReader(recording).Touchdowns();
+  if (rows.empty()) return std::nullopt;
+  const TouchdownRow& r = rows.front();
+  sim::TouchdownSample t;
+  t.k = r.seq;
+  t.t_s = r.sim_time_s;
+  t.sink_speed_mps = r.sink_speed_mps;
+  t.miss_distance_m = r.miss_distance_m;
+  t.deck_roll_rad = r.deck_roll_rad;
+  t.deck_pitch_rad = r.deck_pitch_rad;
+  t.deck_heave_rate_mps = r.deck_heave_rate_mps;
+  t.roll_rad = r.roll_rad;
+  t.pitch_rad = r.pitch_rad;
+  t.outside = r.within_limits ? std::string() : (r.outside.empty() ? "outside" : r.outside);
+  return t;
+}
+
+std::vector<TouchdownRow> RecordingReader::Touchdowns() const {
+  std::vector<TouchdownRow> out;
+  Statement has(*db_, "SELECT name FROM sqlite_master WHERE type = 'table' AND name = 'touchdown'");
+  if (!has.Step()) return out;
+  const TableSchema& t = TouchdownTable();
+  Statement s(*db_, t.Select(" ORDER BY rowid"));
+  while (s.Step()) {
+    TouchdownRow r;
+    const auto real = [&](const char* c) { return s.Double(t.Index(c)); };
+    r.seq = s.Int(t.Index("seq"));
+    r.sim_time_s = real("sim_time_s");
+    r.sink_speed_mps = real("sink_speed_mps");
+    r.miss_distance_m = real("miss_distance_m");
+    r.deck_roll_rad = real("deck_roll_rad");
+    r.deck_pitch_rad = real("deck_pitch_rad");
+    r.deck_heave_rate_mps = real("deck_heave_rate_mps");
+    r.roll_rad = real("roll_rad");
+    r.pitch_rad = real("pitch_rad");
+    r.within_limits = s.Int(t.Index("within_limits")) != 0;
+    const int o = t.Index("outside");
+    r.outside = s.IsNull(o) ? std::string() : s.Text(o);
+    out.push_back(std::move(r));
+  }
+  return out;
+}
+
 bool RecordingReader::Closed() const {
   return FindMeta("closed_system_ns").has_value();
 }

@@ -90,6 +90,13 @@ class Recorder {
     };
     fault_reader_ = transport_->MakeReader<msg::FaultEventPubSubType>(
         topics::kFaultEvent, topics::kFaultReaderProfile, keep_fault);
+    db_->Exec(TouchdownTable().Create());
+    auto keep_touchdown = [this](const dds::Received<msg::Touchdown>& r) {
+      std::lock_guard<std::mutex> lock(mutex_);
+      touchdown_queue_.push_back(std::make_pair(r.sample, r.receive_system_ns));
+    };
+    touchdown_reader_ = transport_->MakeReader<msg::TouchdownPubSubType>(
+        topics::kTouchdown, topics::kTouchdownReaderProfile, keep_touchdown);
     // The recorder reports itself too: `shipland launch` starts the components once it is
     // running (its readers exist), and the monitor shows it.
     status_ = std::make_unique<dds::StatusReporter>(
@@ -110,6 +117,7 @@ class Recorder {
       std::vector<std::shared_ptr<void>> readers;
       std::unique_ptr<dds::SampleReader<msg::ComponentStatus>> status_reader;
       std::unique_ptr<dds::SampleReader<msg::FaultEvent>> fault_reader;
+      std::unique_ptr<dds::SampleReader<msg::Touchdown>> touchdown_reader;
       std::unique_ptr<dds::StatusReporter> status;
       std::unique_ptr<dds::Transport> transport;
     };
@@ -117,6 +125,7 @@ class Recorder {
     e->readers = std::move(readers_);
     e->status_reader = std::move(status_reader_);
     e->fault_reader = std::move(fault_reader_);
+    e->touchdown_reader = std::move(touchdown_reader_);
     e->status = std::move(status_);
     e->transport = std::move(transport_);
     return dds::TearDownWithin(sim::topology::kRecorder, teardown_bound_s_, [e] {
@@ -124,6 +133,7 @@ class Recorder {
       e->readers.clear();
       e->status_reader.reset();
       e->fault_reader.reset();
+      e->touchdown_reader.reset();
       e->status.reset();
       e->transport.reset();
     });
@@ -311,21 +321,27 @@ class Recorder {
     std::vector<PendingStatus> statuses;
     std::vector<std::pair<msg::FaultEvent, std::int64_t>> faults;
     std::vector<PendingRefusal> refusals;
+    std::vector<std::pair<msg::Touchdown, std::int64_t>> touchdowns;
     {
       std::lock_guard<std::mutex> lock(mutex_);
       rows.swap(queue_);
       statuses.swap(status_queue_);
       faults.swap(fault_queue_);
       refusals.swap(refusal_queue_);
+      touchdowns.swap(touchdown_queue_);
     }
-    if (rows.empty() && statuses.empty() && faults.empty() && refusals.empty()) return 0;
+    if (rows.empty() && statuses.empty() && faults.empty() && refusals.empty() &&
+        touchdowns.empty()) {
+      return 0;
+    }
     db_->Exec("BEGIN");
     StoreRefusals(*db_, tables_, refusals);
     StoreFaults(*db_, faults);
+    StoreTouchdowns(*db_, touchdowns);
     StoreRows(tables_, rows);
     StoreStatuses(*db_, statuses, stopped_);
     db_->Exec("COMMIT");
-    return rows.size() + statuses.size() + faults.size();
+    return rows.size() + statuses.size() + faults.size() + touchdowns.size();
   }
 
   bool StoppedOrGone(std::chrono::steady_clock::time_point now) const {
@@ -388,6 +404,8 @@ class Recorder {
   std::unique_ptr<dds::SampleReader<msg::ComponentStatus>> status_reader_;
   std::unique_ptr<dds::SampleReader<msg::FaultEvent>> fault_reader_;
   std::vector<std::pair<msg::FaultEvent, std::int64_t>> fault_queue_;
+  std::unique_ptr<dds::SampleReader<msg::Touchdown>> touchdown_reader_;
+  std::vector<std::pair<msg::Touchdown, std::int64_t>> touchdown_queue_;
   std::vector<PendingRefusal> refusal_queue_;
   mutable std::mutex mutex_;
   std::vector<PendingRow> queue_;

@@ -90,6 +90,24 @@ const TableSchema& FaultEventTable() {
   return t;
 }
 
+const TableSchema& TouchdownTable() {
+  static const TableSchema t{"touchdown",
+                             {{"receive_system_ns", "INTEGER"},
+                              {"publish_system_ns", "INTEGER"},
+                              {"seq", "INTEGER"},
+                              {"sim_time_s", "REAL"},
+                              {"sink_speed_mps", "REAL"},
+                              {"miss_distance_m", "REAL"},
+                              {"deck_roll_rad", "REAL"},
+                              {"deck_pitch_rad", "REAL"},
+                              {"deck_heave_rate_mps", "REAL"},
+                              {"roll_rad", "REAL"},
+                              {"pitch_rad", "REAL"},
+                              {"within_limits", "INTEGER"},
+                              {"outside", "TEXT"}}};
+  return t;
+}
+
 const std::vector<Column>& StampColumns() {
   static const std::vector<Column> c = {{"seq", "INTEGER"},
                                         {"sim_time_s", "REAL"},
@@ -115,7 +133,7 @@ bool IsStepTable(const std::string& table) {
 
 bool IsKnownTable(const std::string& table) {
   return table == ComponentStatusTable().name || table == FaultEventTable().name ||
-         table == RefusedTable().name || IsStepTable(table);
+         table == TouchdownTable().name || table == RefusedTable().name || IsStepTable(table);
 }
 
 std::vector<std::string> StepFieldNames(const std::string& table) {

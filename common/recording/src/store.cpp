@@ -112,6 +112,29 @@ void StoreFaults(Database& db,
   }
 }
 
+void StoreTouchdowns(Database& db,
+                     const std::vector<std::pair<msg::Touchdown, std::int64_t>>& touchdowns) {
+  if (touchdowns.empty()) return;
+  Statement s(db, TouchdownTable().Insert());
+  for (const auto& [t, received] : touchdowns) {
+    int i = 0;
+    s.Bind(++i, received);
+    s.Bind(++i, static_cast<std::int64_t>(t.publish_system_ns()));
+    s.Bind(++i, static_cast<std::int64_t>(t.seq()));
+    for (const double v :
+         {t.sim_time_s(), t.sink_speed_mps(), t.miss_distance_m(), t.deck_roll_rad(),
+          t.deck_pitch_rad(), t.deck_heave_rate_mps(), t.roll_rad(), t.pitch_rad()}) {
+      s.Bind(++i, v);
+    }
+    s.Bind(++i, static_cast<std::int64_t>(t.within_limits() ? 1 : 0));
+    s.Bind(++i, t.outside().to_string());
+    s.Step();
+    s.Reset();
+    spdlog::info("touchdown at t = {:.3f} s: sink {:.3f} m/s, miss {:.3f} m", t.sim_time_s(),
+                 t.sink_speed_mps(), t.miss_distance_m());
+  }
+}
+
 void StoreRows(std::vector<StoredTable>& tables, const std::vector<PendingRow>& rows) {
   for (const auto& r : rows) {
     StoredTable& t = tables[static_cast<std::size_t>(r.table)];

@@ -74,6 +74,8 @@ std::string ReadText(const std::string& path);
 void StoreRefusals(Database& db, std::vector<StoredTable>& tables,
                    const std::vector<PendingRefusal>& refusals);
 void StoreFaults(Database& db, const std::vector<std::pair<msg::FaultEvent, std::int64_t>>& faults);
+void StoreTouchdowns(Database& db,
+                     const std::vector<std::pair<msg::Touchdown, std::int64_t>>& touchdowns);
 void StoreRows(std::vector<StoredTable>& tables, const std::vector<PendingRow>& rows);
 // stopped receives the components whose STOPPED status is stored.
 void StoreStatuses(Database& db, const std::vector<PendingStatus>& statuses,

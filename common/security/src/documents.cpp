@@ -165,9 +165,11 @@ Grant GrantOf(const std::string& identity) {
     for (const auto& t : topo::Topics()) add(g.subscribe, t.name);
     add(g.subscribe, topo::kComponentStatus);
     add(g.subscribe, topo::kFaultEvent);
+    add(g.subscribe, topo::kTouchdown);
     add(g.publish, topo::kComponentStatus);
   } else if (identity == topo::kMonitorTool) {
     add(g.subscribe, topo::kComponentStatus);
+    add(g.subscribe, topo::kTouchdown);
   } else if (identity == topo::kLaunchTool) {
     add(g.subscribe, topo::kComponentStatus);
     add(g.subscribe, topo::kLandingStatus);
@@ -181,8 +183,9 @@ Grant GrantOf(const std::string& identity) {
     topo::Role(identity);  // throws for an unknown name
     for (const auto& t : topo::OutputsOf(identity)) add(g.publish, t.name);
     add(g.publish, topo::kComponentStatus);
+    if (identity == topo::kQuadrotorPlant) add(g.publish, topo::kTouchdown);
     for (const auto mode : {topo::Mode::kLockstep, topo::Mode::kRealtime}) {
-      for (const auto& in : topo::InputsOf(identity, mode)) add(g.subscribe, in.topic);
+      for (const auto& in : topo::InputsOf(identity, mode, nullptr)) add(g.subscribe, in.topic);
     }
   }
   return g;

@@ -25,13 +25,13 @@ ControllerRole::ControllerRole(const Scenario& s)
       hold_controller_(HoldParams(s)),
       ladder_(s.failsafe, s.sim.control_dt_s),
       deck_(s.failsafe) {
-  if (s.landing.on) descent_.emplace(s.landing.descent);
+  if (s.landing.on) guidance_.emplace(s);
 }
 
 core::Reference ControllerRole::ReferenceAt(double t_s) const {
   core::Reference ref = s_.reference;
-  if (descent_) {
-    const core::DescentPoint p = descent_->At(t_s - s_.landing.descent_start_s);
+  if (guidance_) {
+    const core::DescentPoint p = guidance_->ReferenceAt(t_s);
     ref.e1d[0] = p.z;
     ref.e1d_dot[0] = p.z_dot;
     ref.e1d_ddot[0] = p.z_ddot;
@@ -63,6 +63,8 @@ void ControllerRole::Reset() {
   stats_ = Stats{};
   last_step_now_s_ = -1.0;
   last_transition_.reset();
+  last_phase_transition_.reset();
+  if (guidance_) guidance_->Reset();
 }
 
 bool ControllerRole::Step(std::int64_t k, const StepSamples& in, StepSamples& out) {
@@ -110,6 +112,10 @@ std::vector<std::pair<std::string, double>> ControllerRole::Figures() const {
   if (stats_.diverged_at_step >= 0) {
     f.emplace_back("diverged_at_step", static_cast<double>(stats_.diverged_at_step));
   }
+  if (guidance_) {
+    f.emplace_back("descents", static_cast<double>(stats_.descents));
+    f.emplace_back("wave_offs", static_cast<double>(stats_.wave_offs));
+  }
   return f;
 }
 
@@ -130,6 +136,14 @@ CommandSample ControllerRole::Step(const Inputs& in, std::optional<ModeTransitio
   std::optional<ModeTransition> t = ladder_.Update(in.now_s, in.views);
   if (t && t->from == FlightMode::kTracking) degraded_since_s_ = in.now_s;
   if (in.vessel_new && ladder_.vessel_health().healthy()) deck_.Add(in.now_s, *in.vessel);
+  // The landing's phase from the mode the ladder is now in (a failsafe wins over any phase).
+  last_phase_transition_.reset();
+  if (guidance_) {
+    last_phase_transition_ = guidance_->Update(StepTime(s_, in.q->k), ladder_.mode(), in.q->on_deck,
+                                               in.q->state.p_E_m[2] - in.vessel->z2_m);
+    stats_.descents = guidance_->descents();
+    stats_.wave_offs = guidance_->wave_offs();
+  }
   auto holding = [](FlightMode m) {
     return m == FlightMode::kHoldClear || m == FlightMode::kAbort;
   };
@@ -168,6 +182,7 @@ CommandSample ControllerRole::Step(const Inputs& in, std::optional<ModeTransitio
     }
   }
   Count(t, in.q);
+  if (guidance_) c.phase = guidance_->phase();
   if (!c.finite()) ++stats_.commands_not_finite;
   if (transition != nullptr) *transition = t;
   return c;

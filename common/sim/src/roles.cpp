@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 
 #include "shipland/core/checks.hpp"
@@ -204,7 +205,81 @@ void VesselMotionRole::Advance(std::int64_t k) {
 QuadrotorPlantRole::QuadrotorPlantRole(const Scenario& s)
     : s_(Checked(s)),
       plant_(s.quadrotor, s.quadrotor_disturbance, s.PlantStepsPerNoiseDraw(), s.sim.seed) {
+  if (s.gear.on) gear_.emplace(s.gear.params, s.quadrotor, s.sim.plant_dt_s);
   Reset();
+}
+
+core::DeckTrack DeckTrackOf(const VesselSample& v) {
+  core::DeckTrack d;
+  d.t0_s = v.t_s;
+  d.x2_m = v.state.x2_m;
+  d.y2_m = v.state.y2_m;
+  d.z2_m = v.state.z2_m;
+  d.psi2_rad = v.state.psi2_rad;
+  d.u2_mps = v.state.u2_mps;
+  d.v2_mps = v.state.v2_mps;
+  d.w2_mps = v.state.w2_mps;
+  d.r2_radps = v.state.r2_radps;
+  d.heave_acc_mps2 = v.kinematics.heave_acc_mps2;
+  d.roll_rad = v.deck.roll_rad;
+  d.pitch_rad = v.deck.pitch_rad;
+  d.roll_rate_radps = v.deck.roll_rate_radps;
+  d.pitch_rate_radps = v.deck.pitch_rate_radps;
+  return d;
+}
+
+std::string OutsideLimits(const TouchdownLimits& l, const TouchdownSample& t) {
+  const struct {
+    const char* name;
+    double value, limit;
+  } checks[] = {
+      {"sink_speed_mps", t.sink_speed_mps, l.sink_speed_mps},
+      {"miss_distance_m", t.miss_distance_m, l.miss_distance_m},
+      {"deck_roll_deg", std::abs(t.deck_roll_rad) * 180.0 / M_PI, l.deck_roll_rad * 180.0 / M_PI},
+      {"deck_pitch_deg", std::abs(t.deck_pitch_rad) * 180.0 / M_PI,
+       l.deck_pitch_rad * 180.0 / M_PI},
+      {"deck_heave_rate_mps", std::abs(t.deck_heave_rate_mps), l.deck_heave_rate_mps},
+  };
+  for (const auto& c : checks) {
+    if (!(c.value <= c.limit)) {
+      char b[96];
+      std::snprintf(b, sizeof(b), "%s %.3g > %.3g", c.name, c.value, c.limit);
+      return b;
+    }
+  }
+  return "";
+}
+
+core::Vec3 LandingPointOf(const Scenario& s, const core::VesselState& v,
+                          const core::DeckAttitude& deck) {
+  const core::Mat3 R = core::BodyToEarth(core::Vec3(deck.roll_rad, deck.pitch_rad, v.psi2_rad));
+  return core::Vec3(v.x2_m, v.y2_m, v.z2_m) +
+         R * core::Vec3(s.landing.point_x_m, s.landing.point_y_m, 0.0);
+}
+
+void QuadrotorPlantRole::SeeDeck(const VesselSample& v) {
+  if (gear_) deck_ = DeckTrackOf(TrueVessel(v));
+}
+
+TouchdownSample QuadrotorPlantRole::TouchdownAt(std::int64_t k, double t_s,
+                                                const core::QuadrotorState& x) const {
+  const core::DeckPose d = deck_->At(t_s);
+  const double tau = t_s - deck_->t0_s;
+  TouchdownSample td;
+  td.k = k;
+  td.t_s = t_s;
+  const core::Vec3 v_E = core::BodyToEarth(x.eta_rad) * x.V_B_mps;
+  td.sink_speed_mps = d.PointVelocity(x.p_E_m).z() - v_E.z();
+  const core::Vec3 point =
+      d.origin_E + d.R * core::Vec3(s_.landing.point_x_m, s_.landing.point_y_m, 0.0);
+  td.miss_distance_m = std::hypot(x.p_E_m.x() - point.x(), x.p_E_m.y() - point.y());
+  td.deck_roll_rad = deck_->roll_rad + deck_->roll_rate_radps * tau;
+  td.deck_pitch_rad = deck_->pitch_rad + deck_->pitch_rate_radps * tau;
+  td.deck_heave_rate_mps = d.velocity_E.z();
+  td.roll_rad = x.eta_rad.x();
+  td.pitch_rad = x.eta_rad.y();
+  td.outside = OutsideLimits(s_.landing.limits, td);
+  return td;
 }
 
 void QuadrotorPlantRole::Reset() {
@@ -217,10 +292,14 @@ void QuadrotorPlantRole::Reset() {
   holding_ = false;
   hold_altitude_m_ = altitude_m();
   hold_engagements_ = hold_steps_ = 0;
+  deck_.reset();
+  on_deck_ = false;
+  touchdown_.reset();
 }
 
 bool QuadrotorPlantRole::Step(std::int64_t k, const StepSamples& in, StepSamples& out) {
   if (k > 0) {
+    if (in.vessel) SeeDeck(*in.vessel);
     if (in.command && in.command->finite()) Take(in.command->k, in.command->input, 0.0);
     Advance(k - 1, held_, held_k_);
   }
@@ -256,16 +335,34 @@ QuadrotorSample QuadrotorPlantRole::Output(std::int64_t k) const {
   q.k = k;
   q.t_s = StepTime(s_, k);
   q.state = plant_.state();
-  q.truth = plant_.DisturbanceAt(q.t_s);
+  // On the deck, rotors stopped: none of the air's disturbances (core/plant.hpp).
+  if (!on_deck_) q.truth = plant_.DisturbanceAt(q.t_s);
   q.command_k = command_k_;
   q.autopilot_hold = autopilot_hold_;
+  q.on_deck = on_deck_;
+  if (touchdown_ && touchdown_->k == k) q.touchdown = touchdown_;
   return q;
 }
 
 void QuadrotorPlantRole::Advance(std::int64_t k, const core::QuadrotorInput& input,
                                  std::int64_t command_k, bool autopilot_hold) {
   const int sub = s_.PlantStepsPerControlStep();
-  for (int j = 0; j < sub; ++j) plant_.Step(PlantTime(s_, k, j), s_.sim.plant_dt_s, input);
+  const double dt = s_.sim.plant_dt_s;
+  if (!gear_ || !deck_) {
+    for (int j = 0; j < sub; ++j) plant_.Step(PlantTime(s_, k, j), dt, input);
+  } else {
+    // On the deck the motors are off (the vehicle's land detector disarms at contact).
+    const core::QuadrotorInput off;
+    for (int j = 0; j < sub; ++j) {
+      const double t = PlantTime(s_, k, j);
+      const core::QuadrotorState before = plant_.state();
+      plant_.Step(t, dt, on_deck_ ? off : input, *gear_, *deck_, !on_deck_);
+      if (!on_deck_ && gear_->Clearance(plant_.state(), deck_->At(t + dt)) < 0.0) {
+        on_deck_ = true;
+        touchdown_ = TouchdownAt(k + 1, t, before);
+      }
+    }
+  }
   command_k_ = command_k;
   autopilot_hold_ = autopilot_hold;
 }

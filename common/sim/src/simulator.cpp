@@ -38,7 +38,7 @@ Simulator::Simulator(const Scenario& scenario, const VesselStream* stream)
                  : name == topology::kDisturbanceObserver ? static_cast<Role*>(&observer_)
                                                           : static_cast<Role*>(&controller_);
     Block b{role, {}};
-    for (const auto& spec : topology::InputsOf(name, topology::Mode::kLockstep)) {
+    for (const auto& spec : topology::InputsOf(name, topology::Mode::kLockstep, &scenario_)) {
       if (spec.lag > 1) continue;  // a clock only (the vessel's lead): not read
       b.inputs.emplace_back(SlotOf(spec.topic), spec.lag == 0);
     }
@@ -80,6 +80,9 @@ void Simulator::Close(std::int64_t k) {
   record_.Dhat = now_.estimate->Dhat;
   record_.control = c.control;
   record_.input = c.input;
+  record_.phase = c.phase;
+  record_.on_deck = q.on_deck;
+  record_.landing_point_E = LandingPointOf(scenario_, v.state, v.deck);
   record_.D =
       TrueLumpedDisturbance(scenario_, q.state.eta_rad, q.truth, v.truth, c.control, &record_.d);
 }

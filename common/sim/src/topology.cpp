@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <stdexcept>
 
+#include "shipland/sim/scenario.hpp"
+
 namespace shipland::sim {
 
 const char* ToString(TimingMode mode) {
@@ -65,6 +67,9 @@ const std::vector<InputSpec>& Inputs() {
       {kQuadrotorState, kDisturbanceObserver, true, true, 0, false, 1000, "", true},
       {kVesselState, kDisturbanceObserver, true, true, 0, false, 0, ""},
       {kControlCommand, kDisturbanceObserver, true, true, 0, true, 4096, ""},
+      // The gear meets the deck of the step before, extrapolated over the step (in realtime the
+      // newest): off the critical path, as the vessel runs ahead.
+      {kVesselState, kQuadrotorPlant, true, true, 1, false, 0, "with quadrotor.gear", false, true},
   };
   return inputs;
 }
@@ -95,7 +100,7 @@ std::vector<std::string> StepOrder() {
     const auto before = left.size();
     for (auto it = left.begin(); it != left.end();) {
       bool ready = true;
-      for (const auto& in : InputsOf(*it, Mode::kLockstep)) {
+      for (const auto& in : InputsOf(*it, Mode::kLockstep, nullptr)) {
         const std::string writer = Topic(in.topic).writer;
         const bool done = std::find(order.begin(), order.end(), writer) != order.end();
         if (in.lag == 0 && writer != *it && !done) ready = false;
@@ -114,8 +119,8 @@ std::vector<std::string> StepOrder() {
 }
 
 namespace {
-bool In(const InputSpec& i, Mode mode) {
-  return mode == Mode::kLockstep ? i.lockstep : i.realtime;
+bool In(const InputSpec& i, Mode mode, const Scenario* s) {
+  return Reads(i, mode, s);
 }
 // "shipland/vessel_state" -> "VesselState", as the README names topics by type.
 std::string TypeOf(const char* topic) {
@@ -123,11 +128,16 @@ std::string TypeOf(const char* topic) {
 }
 }  // namespace
 
-std::vector<InputSpec> InputsOf(const std::string& role, Mode mode) {
+bool Reads(const InputSpec& i, Mode mode, const Scenario* s) {
+  if (i.gear_only && s != nullptr && !s->gear.on) return false;
+  return mode == Mode::kLockstep ? i.lockstep : i.realtime;
+}
+
+std::vector<InputSpec> InputsOf(const std::string& role, Mode mode, const Scenario* s) {
   Role(role);
   std::vector<InputSpec> out;
   for (const auto& i : Inputs()) {
-    if (role == i.reader && In(i, mode)) out.push_back(i);
+    if (role == i.reader && In(i, mode, s)) out.push_back(i);
   }
   return out;
 }
@@ -141,18 +151,19 @@ std::vector<TopicSpec> OutputsOf(const std::string& role) {
   return out;
 }
 
-int ReaderCount(const std::string& topic, Mode mode) {
+int ReaderCount(const std::string& topic, Mode mode, const Scenario* s) {
   Topic(topic);
   int n = 0;
   for (const auto& i : Inputs()) {
-    if (topic == i.topic && In(i, mode)) ++n;
+    if (topic == i.topic && In(i, mode, s)) ++n;
   }
   return n;
 }
 
-const InputSpec* FindInput(const std::string& role, const std::string& topic, Mode mode) {
+const InputSpec* FindInput(const std::string& role, const std::string& topic, Mode mode,
+                           const Scenario* s) {
   for (const auto& i : Inputs()) {
-    if (role == i.reader && topic == i.topic && In(i, mode)) return &i;
+    if (role == i.reader && topic == i.topic && In(i, mode, s)) return &i;
   }
   return nullptr;
 }

@@ -73,7 +73,7 @@ Component::~Component() {
 
 bool Component::Start() {
   // The binding must be the topology's: every declared input and output bound.
-  for (const auto& spec : sim::topology::InputsOf(name_, topology_mode())) {
+  for (const auto& spec : sim::topology::InputsOf(name_, topology_mode(), &scenario())) {
     const bool bound = std::any_of(inputs_.begin(), inputs_.end(),
                                    [&](const auto& in) { return in->topic() == spec.topic; });
     if (!bound) throw std::logic_error(name_ + " never bound its input " + spec.topic);

@@ -5,6 +5,7 @@
 
 #include <cstdint>
 
+#include "shipland/core/contact.hpp"
 #include "shipland/core/disturbances.hpp"
 #include "shipland/core/quadrotor.hpp"
 #include "shipland/core/relative_model.hpp"
@@ -21,6 +22,11 @@ class QuadrotorPlant {
   void Reset(const QuadrotorState& x0);
   // Advances from t over dt with the input held (zero-order hold).
   void Step(double t_s, double dt_s, const QuadrotorInput& input);
+  // The same with the landing gear pressed against the deck (core/contact.hpp): its wrench
+  // joins d_f, d_m at every stage. airborne false: the vehicle rests on the deck with its rotors
+  // stopped, and the disturbances of (3), the air's on a flying vehicle, are not applied.
+  void Step(double t_s, double dt_s, const QuadrotorInput& input, const GearContact& gear,
+            const DeckTrack& deck, bool airborne);
 
   const QuadrotorState& state() const { return state_; }
   // The disturbance terms at time t for the current state and the noise held from now on.
@@ -38,6 +44,7 @@ class QuadrotorPlant {
   Vec3 zeta1_ = Vec3::Zero();
   Vec3 zeta2_ = Vec3::Zero();
   std::int64_t steps_ = 0;
+  void DrawNoise();
 };
 
 class VesselPlant {

@@ -50,6 +50,8 @@ msg::QuadrotorTruth TruthOf(const msg::QuadrotorState& m);
 msg::DisturbanceEstimate EstimateMsgOf(const sim::EstimateSample& e);
 msg::ControlCommand CommandMsgOf(const sim::CommandSample& c);
 msg::LandingStatus StatusMsgOf(const sim::CommandSample& c);
+// A touchdown as the Touchdown sample (publish_system_ns for the writer to set).
+msg::Touchdown TouchdownMsgOf(const sim::TouchdownSample& t);
 // A QuadrotorState as the plant role's sample (with the truth it carries).
 sim::QuadrotorSample QuadrotorSampleFromMsg(const msg::QuadrotorState& m);
 // What a sample carries of the role's sample (a command's U0, U, mask and input).

@@ -15,6 +15,7 @@ using sim::topology::kFaultEvent;
 using sim::topology::kLandingStatus;
 using sim::topology::kQuadrotorState;
 using sim::topology::kQuadrotorTruth;
+using sim::topology::kTouchdown;
 using sim::topology::kVesselState;
 using sim::topology::kVesselTruth;
 
@@ -42,6 +43,9 @@ inline std::string StepProfile(StepEndpoint e, sim::TimingMode mode) {
 // FaultEvent: reliable, every event kept and offered to a late joiner.
 inline constexpr const char* kFaultWriterProfile = "shipland.lockstep.step.writer";
 inline constexpr const char* kFaultReaderProfile = "shipland.lockstep.step.reader";
+// Touchdown: the same as FaultEvent's.
+inline constexpr const char* kTouchdownWriterProfile = kFaultWriterProfile;
+inline constexpr const char* kTouchdownReaderProfile = kFaultReaderProfile;
 inline constexpr const char* kStatusWriterProfile = "shipland.status.writer";
 inline constexpr const char* kStatusReaderProfile = "shipland.status.reader";
 inline constexpr const char* kMonitorReaderProfile = "shipland.monitor.reader";

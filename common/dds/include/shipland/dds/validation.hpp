@@ -193,7 +193,8 @@ inline std::optional<FieldProblem> CheckFields(const msg::LandingStatus& m,
   detail::CheckStamp(c, m.stamp(), l);
   c.AbsAll("e1", m.e1(), 1e9)
       .AbsAll("e2", m.e2(), 1e9)
-      .Within("flight_mode", m.flight_mode(), 0, 3);
+      .Within("flight_mode", m.flight_mode(), 0, 3)
+      .Within("landing_phase", m.landing_phase(), 0, 5);
   return c.problem();
 }
 

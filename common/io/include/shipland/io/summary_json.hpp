@@ -2,8 +2,10 @@
 #pragma once
 
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 
+#include "shipland/sim/roles.hpp"
 #include "shipland/sim/scenario.hpp"
 #include "shipland/sim/summary.hpp"
 
@@ -17,6 +19,10 @@ struct RunInfo {
 
 nlohmann::json SummaryToJson(const sim::Summary& s, const sim::SummaryOptions& options,
                              const sim::Scenario& scenario, const RunInfo& info);
+// summary.json's "landing" (where the scenario has quadrotor.gear or landing:): whether and how
+// the quadrotor touched down, against landing.limits; touchdown null where it never did.
+nlohmann::json LandingToJson(const sim::Scenario& scenario,
+                             const std::optional<sim::TouchdownSample>& touchdown);
 void WriteJsonFile(const std::string& path, const nlohmann::json& j);  // throws on failure
 nlohmann::json ReadJsonFile(const std::string& path);                  // throws on failure
 

@@ -13,6 +13,7 @@
 
 #include "ShiplandTypes.h"
 #include "shipland/config/scenario_config.hpp"
+#include "shipland/sim/roles.hpp"
 
 namespace shipland::recording {
 
@@ -85,11 +86,25 @@ struct FaultRow {
   double at_s = 0.0, duration_s = 0.0, run_time_s = 0.0;
 };
 
+// One row of `touchdown`: the plant's record of a touchdown.
+struct TouchdownRow {
+  std::int64_t seq = 0;
+  double sim_time_s = 0.0, sink_speed_mps = 0.0, miss_distance_m = 0.0;
+  double deck_roll_rad = 0.0, deck_pitch_rad = 0.0, deck_heave_rate_mps = 0.0;
+  double roll_rad = 0.0, pitch_rad = 0.0;
+  bool within_limits = false;
+  std::string outside;
+};
+
 // Publish and receive times of one recorded sample.
 struct Timing {
   std::int64_t publish_system_ns = 0, publish_steady_ns = 0;
   std::int64_t receive_system_ns = 0, receive_steady_ns = 0;
 };
+
+class RecordingReader;
+// The first touchdown of a recording as the plant role recorded it, or none.
+std::optional<sim::TouchdownSample> FirstTouchdown(const std::string& recording);
 
 class RecordingReader {
  public:
@@ -119,6 +134,8 @@ class RecordingReader {
   std::vector<StatusRow> ComponentStatuses() const;
   // The faults applied, in the order applied (none for a recording made before faults were).
   std::vector<FaultRow> FaultEvents() const;
+  // The touchdowns recorded (none for a run without quadrotor.gear, or one made before).
+  std::vector<TouchdownRow> Touchdowns() const;
 
   // True when the recorder closed the file (meta closed_system_ns); a recording without it was
   // cut short (recorder or launch killed) and holds what had been committed.

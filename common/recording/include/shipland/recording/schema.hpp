@@ -34,6 +34,8 @@ const TableSchema& TopicsTable();
 const TableSchema& ComponentStatusTable();
 const TableSchema& RefusedTable();
 const TableSchema& FaultEventTable();
+// The plant's touchdown (Touchdown samples), one row each.
+const TableSchema& TouchdownTable();
 
 // The columns every per-step table begins with: seq, sim_time_s, publish_system_ns,
 // publish_steady_ns, receive_system_ns, receive_steady_ns.

@@ -21,6 +21,7 @@
 #include "shipland/core/plant.hpp"
 #include "shipland/core/relative_model.hpp"
 #include "shipland/sim/failsafe.hpp"
+#include "shipland/sim/landing.hpp"
 #include "shipland/sim/scenario.hpp"
 
 namespace shipland::sim {
@@ -50,6 +51,28 @@ struct VesselSample {
 // The vessel as it was, not as its deck sensor measured it (the sample less its sensor error).
 VesselSample TrueVessel(const VesselSample& measured);
 
+// A touchdown as the plant records it, once (quadrotor.gear): the quadrotor at the last plant
+// instant before its gear met the deck, and the deck then (docs/modelling.md L4).
+struct TouchdownSample {
+  std::int64_t k = 0;            // the step whose state is the first with the gear on the deck
+  double t_s = 0.0;              // the last plant instant before contact
+  double sink_speed_mps = 0.0;   // vertical closing speed with the deck point under the quadrotor
+  double miss_distance_m = 0.0;  // horizontal, from the landing point (landing.point_m)
+  double deck_roll_rad = 0.0, deck_pitch_rad = 0.0, deck_heave_rate_mps = 0.0;
+  double roll_rad = 0.0, pitch_rad = 0.0;  // the quadrotor's
+  std::string outside;  // the first of landing.limits it exceeds ("sink_speed_mps 0.62 > 0.5")
+  bool within_limits() const { return outside.empty(); }
+};
+// The first of the limits a touchdown exceeds, as "name value > limit", or empty.
+std::string OutsideLimits(const TouchdownLimits& limits, const TouchdownSample& t);
+
+// The landing point (landing.point_m in B2) in E, on the deck of vessel v as it was.
+core::Vec3 LandingPointOf(const Scenario& s, const core::VesselState& v,
+                          const core::DeckAttitude& deck);
+
+// The deck of a vessel sample (as it was, not as measured), for the plant's gear.
+core::DeckTrack DeckTrackOf(const VesselSample& truth);
+
 // QuadrotorSample.command_k before the plant has held any command (hover).
 inline constexpr std::int64_t kNoCommand = -1;
 
@@ -61,6 +84,8 @@ struct QuadrotorSample {
   core::QuadrotorDisturbanceTerms truth;  // at t_k, with the noise held from t_k
   std::int64_t command_k = kNoCommand;    // the command held over the step that led here
   bool autopilot_hold = false;            // the vehicle's own failsafe held it over that step
+  bool on_deck = false;  // the gear has touched the deck: the motors are off (quadrotor.gear)
+  std::optional<TouchdownSample> touchdown;  // in the sample of the step it happened only
 };
 
 // What the observer role gives for step k (the DisturbanceEstimate sample): the estimate of
@@ -83,11 +108,12 @@ struct CommandSample {
   core::QuadrotorInput input;   // the same command as thrust and torques (docs/modelling.md M5)
   core::Vec4 e1 = core::Vec4::Zero();
   core::Vec4 e2 = core::Vec4::Zero();
-  core::Vec4 Dhat = core::Vec4::Zero();     // the estimate the law used
-  std::int64_t estimate_k = kNoCommand;     // the EstimateSample it came from, or none
-  bool within_touchdown_band = false;       // |z_e| < kTouchdownBand_m
-  FlightMode mode = FlightMode::kTracking;  // the failsafe ladder's (sim/failsafe.hpp)
-  std::string outside_envelope;             // where rel left failsafe.relative_envelope, or empty
+  core::Vec4 Dhat = core::Vec4::Zero();      // the estimate the law used
+  std::int64_t estimate_k = kNoCommand;      // the EstimateSample it came from, or none
+  bool within_touchdown_band = false;        // |z_e| < kTouchdownBand_m
+  FlightMode mode = FlightMode::kTracking;   // the failsafe ladder's (sim/failsafe.hpp)
+  LandingPhase phase = LandingPhase::kNone;  // the landing's (sim/landing.hpp)
+  std::string outside_envelope;              // where rel left failsafe.relative_envelope, or empty
   // U, U0, the thrust and the torques are all finite: a command that is not is never applied
   // (the vehicle keeps what it holds) and is counted (ControllerRole::Stats).
   bool finite() const;
@@ -187,6 +213,11 @@ class QuadrotorPlantRole final : public Role {
                bool autopilot_hold = false);
   // What the plant holds before any command: hover thrust at the initial attitude.
   core::QuadrotorInput HoverInput() const;
+  // quadrotor.gear: the deck the gear meets from now on, extrapolated from this vessel sample
+  // (VesselState as received: its truth is taken). Before the first, the gear meets nothing.
+  void SeeDeck(const VesselSample& v);
+  bool on_deck() const { return on_deck_; }
+  const std::optional<TouchdownSample>& touchdown() const { return touchdown_; }
   // The stand-in autopilot's hold, its own failsafe when commands stop: thrust that holds
   // hold_altitude_m (the altitude where the hold engaged), corrected for tilt, and torques
   // that level the attitude and stop the yaw rate.
@@ -225,6 +256,13 @@ class QuadrotorPlantRole final : public Role {
   bool holding_ = false;
   double hold_altitude_m_ = 0.0;
   std::int64_t hold_engagements_ = 0, hold_steps_ = 0;
+  // quadrotor.gear: the contact, the deck it meets, and the touchdown once it happened (the
+  // motors are cut from then on).
+  std::optional<core::GearContact> gear_;
+  std::optional<core::DeckTrack> deck_;
+  bool on_deck_ = false;
+  std::optional<TouchdownSample> touchdown_;
+  TouchdownSample TouchdownAt(std::int64_t k, double t_s, const core::QuadrotorState& x) const;
 };
 
 // disturbance_observer: the observer (13) of the lumped disturbance D, off the critical path:
@@ -286,6 +324,10 @@ class ControllerRole final : public Role {
   // transition it caused, if any, is last_transition().
   bool Step(std::int64_t k, const StepSamples& in, StepSamples& out) override;
   const std::optional<ModeTransition>& last_transition() const { return last_transition_; }
+  // The landing phase's change at the last Step, if any (landing: only).
+  const std::optional<PhaseTransition>& last_phase_transition() const {
+    return last_phase_transition_;
+  }
 
   // What one step sees: the state to answer, the newest valid vessel state and estimate, and
   // how fresh each input is at now_s (on the clock the views were measured on).
@@ -322,6 +364,7 @@ class ControllerRole final : public Role {
     std::int64_t commands_not_finite = 0;     // CommandSample::finite() false
     std::int64_t diverged_at_step = -1;       // the step that left the envelope, or -1
     std::string diverged_why;
+    std::int64_t descents = 0, wave_offs = 0;  // landing:
   };
   const Stats& stats() const { return stats_; }
   // The figures of stats() as the components report them (name with unit, value).
@@ -351,7 +394,8 @@ class ControllerRole final : public Role {
   const Scenario& s_;
   core::BacksteppingController controller_;
   core::BacksteppingController hold_controller_;
-  std::optional<core::DescentProfile> descent_;  // landing: the relative altitude reference
+  std::optional<LandingGuidance> guidance_;  // landing: the phases and their reference
+  std::optional<PhaseTransition> last_phase_transition_;
   FlightModeLadder ladder_;
   DeckBound deck_;
   core::Vec4 last_good_Dhat_ = core::Vec4::Zero();

@@ -3,6 +3,7 @@
 
 #include <cstdint>
 
+#include "shipland/core/contact.hpp"
 #include "shipland/core/controller.hpp"
 #include "shipland/core/deck_sensor.hpp"
 #include "shipland/core/descent.hpp"
@@ -47,6 +48,23 @@ struct DeckSensorSettings {
   static constexpr std::uint64_t kSensorSeedOffset = 1000;
 };
 
+// quadrotor.gear: the vehicle's landing gear touches the deck (core/contact.hpp); the plant then
+// reads the vessel's state. Off: the paper's quadrotor, which has no gear and meets no deck.
+struct GearSettings {
+  bool on = false;
+  core::GearParams params;
+};
+
+// What a touchdown must stay within to count as a landing (landing.limits): NATO STANAG 4154's
+// deck figures, ArduCopter's land speed, the miss distance.
+struct TouchdownLimits {
+  double sink_speed_mps = 0.5;   // vertical closing speed with the deck
+  double miss_distance_m = 0.5;  // horizontal distance from the landing point
+  double deck_roll_rad = 2.5 * 3.14159265358979323846 / 180.0;
+  double deck_pitch_rad = 1.5 * 3.14159265358979323846 / 180.0;
+  double deck_heave_rate_mps = 1.0;
+};
+
 // landing: the relative altitude reference is a descent (core/descent.hpp) from a hold over the
 // deck, begun at descent_start_s, in place of controller.e1d's constant z_ed. Off: the paper's
 // constant reference.
@@ -54,6 +72,13 @@ struct LandingSettings {
   bool on = false;
   core::DescentParams descent;
   double descent_start_s = 5.0;
+  // Below this relative altitude reference the descent is the final one (phase FINAL): a
+  // failsafe there is a wave-off.
+  double final_height_m = 1.0;
+  // After a wave-off has climbed back to the hold, the next descent begins this much later.
+  double retry_after_s = 5.0;
+  double point_x_m = 0.0, point_y_m = 0.0;  // the landing point in B2 (from the vessel's origin)
+  TouchdownLimits limits;
 };
 
 struct Scenario {
@@ -61,6 +86,7 @@ struct Scenario {
   core::QuadrotorParams quadrotor;
   core::QuadrotorState quadrotor_initial;
   core::QuadrotorDisturbanceParams quadrotor_disturbance;
+  GearSettings gear;
   core::VesselParams vessel;
   core::VesselState vessel_initial;
   core::VesselDisturbanceParams vessel_disturbance;

@@ -32,6 +32,9 @@ struct StepRecord {
   core::QuadrotorInput input;            // that command as thrust and torques
   core::Vec4 d = core::Vec4::Zero();     // (8) at t_k with the noise held from t_k
   core::Vec4 D = core::Vec4::Zero();     // (12): U - U0 + d, simulation truth
+  LandingPhase phase = LandingPhase::kNone;
+  bool on_deck = false;
+  core::Vec3 landing_point_E = core::Vec3::Zero();  // LandingPointOf the vessel as it was
 };
 
 class Simulator {
@@ -58,6 +61,9 @@ class Simulator {
   std::vector<std::pair<std::string, double>> controller_figures() const {
     return controller_.Figures();
   }
+  const ControllerRole& controller() const { return controller_; }
+  // quadrotor.gear: the touchdown, once it happened.
+  const std::optional<TouchdownSample>& touchdown() const { return plant_.touchdown(); }
 
  private:
   // Step k of every role in the diagram's order, then the record: relative model, estimate,

@@ -11,6 +11,10 @@
 
 #include "shipland/sim/timing_mode.hpp"
 
+namespace shipland::sim {
+struct Scenario;
+}
+
 namespace shipland::sim::topology {
 
 using Mode = TimingMode;
@@ -25,6 +29,9 @@ inline constexpr const char* kLandingStatus = "shipland/landing_status";
 inline constexpr const char* kComponentStatus = "shipland/component_status";
 // The launch's record of the faults it applied (FaultEvent): not a role's topic.
 inline constexpr const char* kFaultEvent = "shipland/fault_event";
+// The plant's touchdown (Touchdown), once a run where the scenario has quadrotor.gear: an event
+// for the recorder and the monitor, not a per-step topic.
+inline constexpr const char* kTouchdown = "shipland/touchdown";
 // The recording's tables of simulation truth, which the state samples carry (one sample a step
 // where there were two): not topics on the wire, the names of their tables' sources.
 inline constexpr const char* kVesselTruth = "shipland/truth/vessel";
@@ -80,7 +87,13 @@ struct InputSpec {
   // Realtime: a sample of this input also wakes the reader's loop, as one of its trigger does
   // (it may complete a step the trigger began: the observer's command before its state).
   bool wakes = false;
+  // Read only where the scenario has quadrotor.gear (the plant's gear meets the deck): no other
+  // run pays for the samples.
+  bool gear_only = false;
 };
+// Whether a run of scenario s reads input i in mode (s null: any run that may, as the
+// permissions and the README's table count them).
+bool Reads(const InputSpec& i, Mode mode, const Scenario* s);
 
 const std::vector<RoleSpec>& Roles();
 const std::vector<TopicSpec>& Topics();
@@ -94,14 +107,15 @@ std::vector<std::string> RoleNames();
 // The roles in the order one step runs them: each after the writers of the inputs it reads of
 // the same step (lag 0, in lockstep). Throws std::logic_error for a cycle.
 std::vector<std::string> StepOrder();
-// What a role reads in a mode, in declaration order.
-std::vector<InputSpec> InputsOf(const std::string& role, Mode mode);
+// What a role reads in a mode in a run of scenario s (Reads), in declaration order.
+std::vector<InputSpec> InputsOf(const std::string& role, Mode mode, const Scenario* s);
 // The topics a role writes.
 std::vector<TopicSpec> OutputsOf(const std::string& role);
-// The roles that read a topic in a mode (the recorder not counted).
-int ReaderCount(const std::string& topic, Mode mode);
-// Whether role reads topic in mode (nullptr if not).
-const InputSpec* FindInput(const std::string& role, const std::string& topic, Mode mode);
+// The roles that read a topic in a mode in a run of scenario s (the recorder not counted).
+int ReaderCount(const std::string& topic, Mode mode, const Scenario* s);
+// Whether role reads topic in mode in a run of scenario s (nullptr if not).
+const InputSpec* FindInput(const std::string& role, const std::string& topic, Mode mode,
+                           const Scenario* s);
 
 // The topic whose samples carry the rows of a recording's table of that topic: a truth table's
 // are its state's (kVesselTruth: kVesselState); any other table's, its own.

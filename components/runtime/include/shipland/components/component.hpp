@@ -80,7 +80,7 @@ class Component {
   // says the role does not read topic in this mode.
   template <typename PubSubType>
   Input<PubSubType>& In(const char* topic) {
-    const auto* spec = sim::topology::FindInput(name_, topic, topology_mode());
+    const auto* spec = sim::topology::FindInput(name_, topic, topology_mode(), &scenario());
     if (spec == nullptr) {
       throw std::logic_error(name_ + " does not read " + topic + " in " + mode() +
                              " (sim/topology.cpp)");
@@ -120,8 +120,22 @@ class Component {
     if (!faults.empty()) w = std::make_unique<FaultyWriter<Sample>>(std::move(w), faults);
     auto* raw = w.get();
     const int readers =
-        sim::topology::ReaderCount(topic, topology_mode()) + (with_recorder_ ? 1 : 0);
+        sim::topology::ReaderCount(topic, topology_mode(), &scenario()) + (with_recorder_ ? 1 : 0);
     outputs_.push_back(OutputEntry{topic, &raw->counters(), readers,
+                                   [raw](double s) { return raw->WaitForAcknowledgments(s); }});
+    writers_.push_back(std::shared_ptr<void>(std::move(w)));
+    return *raw;
+  }
+
+  // An output that is not a per-step topic (an event, such as the plant's Touchdown): the
+  // component owns its writer as it owns the others; with --with-recorder, Start waits for the
+  // recorder's reader and Finish for its acknowledgement.
+  template <typename PubSubType>
+  dds::SampleWriter<typename PubSubType::type>& EventOut(const char* topic, const char* profile) {
+    std::unique_ptr<dds::SampleWriter<typename PubSubType::type>> w =
+        transport_->MakeWriter<PubSubType>(topic, profile);
+    auto* raw = w.get();
+    outputs_.push_back(OutputEntry{topic, &raw->counters(), with_recorder_ ? 1 : 0,
                                    [raw](double s) { return raw->WaitForAcknowledgments(s); }});
     writers_.push_back(std::shared_ptr<void>(std::move(w)));
     return *raw;

@@ -1,0 +1,66 @@
+// The phases of a landing (docs/modelling.md L5): hold over the deck, descend, the final
+// descent, touchdown, and the wave-off that climbs back to the hold when a failsafe acts during
+// a descent; each phase gives the law its relative altitude reference with its derivatives.
+// Part of the controller role (sim/roles.hpp), for `shipland sim` and the process alike.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+
+#include "shipland/core/descent.hpp"
+#include "shipland/sim/failsafe.hpp"
+#include "shipland/sim/scenario.hpp"
+
+namespace shipland::sim {
+
+// LandingStatus.landing_phase; kNone where the scenario has no landing (the paper's constant
+// reference).
+enum class LandingPhase : std::uint8_t {
+  kNone = 0,
+  kHold = 1,
+  kDescend = 2,
+  kFinal = 3,
+  kTouchdown = 4,
+  kWaveOff = 5,
+};
+const char* ToString(LandingPhase p);
+inline constexpr int kLandingPhases = 6;
+
+struct PhaseTransition {
+  double t_s = 0.0;
+  LandingPhase from = LandingPhase::kNone, to = LandingPhase::kNone;
+  const char* cause = "";
+};
+
+class LandingGuidance {
+ public:
+  // s.landing must be on (its descent is checked by core::DescentProfile).
+  explicit LandingGuidance(const Scenario& s);
+  void Reset();
+  // The phase at step time t_s, from the failsafe's mode, whether the plant reports the gear on
+  // the deck, and the relative altitude z_e now (where a wave-off's climb begins): HOLD until
+  // the descent is due (landing.descent_start_s, later retry_after_s after a wave-off) with the
+  // ladder TRACKING; DESCEND; FINAL once the reference is below landing.final_height_m;
+  // WAVE_OFF when the ladder leaves TRACKING during either, climbing from where the quadrotor
+  // is once TRACKING is back, then HOLD; TOUCHDOWN once on the deck, for good. A failsafe
+  // always wins: its own law flies whatever the phase.
+  std::optional<PhaseTransition> Update(double t_s, FlightMode mode, bool on_deck, double z_e);
+  LandingPhase phase() const { return phase_; }
+  // The relative altitude reference of the phase at t_s.
+  core::DescentPoint ReferenceAt(double t_s) const;
+  std::int64_t wave_offs() const { return wave_offs_; }
+  std::int64_t descents() const { return descents_; }
+
+ private:
+  const LandingSettings& p_;
+  core::DescentProfile descent_;
+  LandingPhase phase_ = LandingPhase::kHold;
+  double descent_t0_s_ = 0.0;    // when the current descent began
+  double next_descent_s_ = 0.0;  // HOLD: when the next may begin
+  // WAVE_OFF: the climb back to the hold, once begun (a raised cosine from z0 over T).
+  bool climbing_ = false;
+  double climb_t0_s_ = 0.0, climb_z0_m_ = 0.0, climb_T_s_ = 0.0;
+  std::int64_t wave_offs_ = 0, descents_ = 0;
+};
+
+}  // namespace shipland::sim

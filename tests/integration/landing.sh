@@ -1,0 +1,60 @@
+#!/usr/bin/env bash
+# A landing on a sea-state-4 deck (configs/sea_state_4.yaml with the gear and a descent from a
+# 3 m hold at t = 2 s, 10 s): the four processes in lockstep equal `shipland sim` to 1e-9,
+# touchdown and rest on the deck included (the plant reads the vessel's state only here); the
+# recording holds the one touchdown the plant published, as sim's summary.json has it; the
+# landing's phases end at TOUCHDOWN; a run without gear does not give the plant the vessel.
+source "$(dirname "$0")/lib.sh"
+shipland=$1 paper=$2 work=$3
+rm -rf "$work"; mkdir -p "$work"
+configs=$(cd "$(dirname "$paper")" && pwd)
+scenario_variant "$configs/sea_state_4.yaml" "$work/land.yaml" 10.0
+sed -i 's/^quadrotor:$/quadrotor:\n  gear: {}/' "$work/land.yaml"
+echo "landing: {hold_height_m: 3.0, descent_start_s: 2.0}" >> "$work/land.yaml"
+grep -q "gear: {}" "$work/land.yaml" || fail "could not give the quadrotor its gear"
+"$shipland" sim "$work/land.yaml" --out "$work/sim" --no-progress
+"$shipland" launch "$work/land.yaml" --out "$work/launch" --no-progress --no-plot \
+  > "$work/launch.log" 2>&1 || { cat "$work/launch.log"; fail "the landing launch failed"; }
+"$shipland" compare "$work/launch/trajectory.csv" "$work/sim/trajectory.csv" --tolerance 1e-9
+rec=$work/launch/recording.sqlite
+rows=$(sqlite3 "$rec" "SELECT COUNT(*) FROM touchdown")
+[ "$rows" -eq 1 ] || fail "the recording holds $rows touchdowns, not one"
+grep -q "touchdown at t = " "$work/launch/logs/quadrotor_plant.log" \
+  || fail "the plant did not log its touchdown"
+/usr/bin/python3 - "$rec" "$work/sim/summary.json" "$work/launch/summary.json" <<'PY' \
+  || fail "the touchdown as recorded"
+import json, sqlite3, sys
+db = sqlite3.connect(sys.argv[1])
+seq, t, sink, miss = db.execute(
+    "SELECT seq, sim_time_s, sink_speed_mps, miss_distance_m FROM touchdown").fetchone()
+sim = json.load(open(sys.argv[2]))["landing"]["touchdown"]
+launch = json.load(open(sys.argv[3]))["landing"]
+print(f"touchdown at {t:.3f} s (step {seq}): sink {sink:.4f} m/s, miss {miss:.2f} m")
+assert seq == sim["step"] and abs(t - sim["t_s"]) < 1e-12, (seq, t, sim)
+assert abs(sink - sim["sink_speed_mps"]) < 1e-9 and abs(miss - sim["miss_distance_m"]) < 1e-9
+assert launch["touchdown"]["step"] == seq, launch
+# On the deck from the touchdown's step on, never before; the phases end at TOUCHDOWN.
+first = db.execute("SELECT MIN(seq) FROM quadrotor_state WHERE on_deck = 1").fetchone()[0]
+off_after = db.execute("SELECT COUNT(*) FROM quadrotor_state WHERE on_deck = 0 AND seq > ?",
+                       (first,)).fetchone()[0]
+assert first == seq and off_after == 0, (first, seq, off_after)
+phases = [p for (p,) in db.execute(
+    "SELECT landing_phase FROM landing_status ORDER BY seq")]
+seen = [phases[0]] + [b for a, b in zip(phases, phases[1:]) if a != b]
+print("phases:", seen)
+assert seen == [1, 2, 3, 4], seen
+# The plant read the vessel's state (its ComponentStatus lists it as an input).
+inputs = db.execute("SELECT inputs FROM component_status WHERE component = "
+                    "'quadrotor_plant' ORDER BY rowid DESC LIMIT 1").fetchone()[0]
+assert "vessel_state" in inputs, inputs
+PY
+# Without gear the plant does not read the vessel.
+scenario_variant "$configs/sea_state_4.yaml" "$work/nogear.yaml" 1.0
+"$shipland" launch "$work/nogear.yaml" --out "$work/nogear" --no-progress --no-plot
+inputs=$(sqlite3 "$work/nogear/recording.sqlite" "SELECT inputs FROM component_status WHERE \
+  component = 'quadrotor_plant' ORDER BY rowid DESC LIMIT 1")
+case $inputs in *vessel_state*) fail "the plant reads the vessel without gear: $inputs" ;; esac
+[ "$(sqlite3 "$work/nogear/recording.sqlite" "SELECT COUNT(*) FROM touchdown")" -eq 0 ] \
+  || fail "a touchdown without gear"
+assert_no_leftovers "$work/"
+echo "a landing is one flight in sim and in lockstep, touchdown included"
