@@ -3,7 +3,8 @@
 # 30 degrees off the bow (docs/modelling.md W1-W4). The vehicle has a thrust-to-weight ratio
 # of 2 (U1 up to 19.6 m/s^2 against the paper's 10) and holds 3 m above the deck; everything
 # else is configs/paper.yaml. The air side gets the deck as a motion sensor measures it (50 Hz,
-# 50 ms late, noisy). The landing itself (descent, touchdown) is not in this file yet.
+# 50 ms late, noisy). It catches the ship, holds 3 m over its landing point and descends at
+# 20 s to touchdown on its gear (docs/modelling.md L1-L6).
 simulation:
   horizon_s: 60.0          # not given in the paper
   plant_dt_s: 0.001        # RK4 step of both vehicles
@@ -16,6 +17,7 @@ timing:
   startup_timeout_s: 10.0  # give up on an input never heard from, or a stalled loop
 
 quadrotor:
+  gear: {}                                       # landing gear: it touches the deck (defaults)
   mass_kg: 2.0                                   # m1
   inertia_kgm2: [1.2416, 1.2416, 2.4832]         # Ix, Iy, Iz
   translational_friction_Ns_per_m: [0.01, 0.01, 0.01]    # K_t1..K_t3
@@ -78,3 +80,8 @@ controller:
 
 observer:
   L: [0.3, 0.3, 0.3, 0.3]                        # diagonal; Theorem 1 asks >= 0.5 (docs/modelling.md M6)
+
+landing:                                         # from the hold over the deck to touchdown
+  hold_height_m: 3.0
+  descent_start_s: 20.0                          # the horizontal loop has caught the ship by then
+  horizontal: {}                                 # held over the landing point (defaults)

@@ -68,11 +68,12 @@ struct Controller {
     if (e != nullptr) estimate_in.MarkUsed(*e);
     const sim::QuadrotorSample qs = sdds::QuadrotorSampleFromMsg(q.sample);
     const core::VesselKinematics vk = sdds::VesselKinematicsFromMsg(v.sample);
+    const core::VesselState vs = sdds::VesselStateFromMsg(v.sample);
     std::optional<sim::EstimateSample> es;
     if (e != nullptr) es = sdds::EstimateSampleFromMsg(e->sample);
     const auto vseq = static_cast<std::int64_t>(v.sample.stamp().seq());
     sim::ControllerRole::Inputs in{
-        now_s, views, &qs, &vk, vseq != last_vessel_seq, es ? &*es : nullptr};
+        now_s, views, &qs, &vk, vseq != last_vessel_seq, es ? &*es : nullptr, &vs};
     last_vessel_seq = vseq;
     std::optional<sim::ModeTransition> t;
     const sim::CommandSample out = role.Step(in, &t);

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
-# A landing on a sea-state-4 deck (configs/sea_state_4.yaml with the gear and a descent from a
-# 3 m hold at t = 2 s, 10 s): the four processes in lockstep equal `shipland sim` to 1e-9,
+# A landing on a sea-state-4 deck (configs/sea_state_4.yaml, its descent from the 3 m hold at
+# t = 4 s while the loop over the deck catches the ship, 12 s): the four processes in lockstep equal `shipland sim` to 1e-9,
 # touchdown and rest on the deck included (the plant reads the vessel's state only here); the
 # recording holds the one touchdown the plant published, as sim's summary.json has it; the
 # landing's phases end at TOUCHDOWN; a run without gear does not give the plant the vessel.
@@ -8,10 +8,9 @@ source "$(dirname "$0")/lib.sh"
 shipland=$1 paper=$2 work=$3
 rm -rf "$work"; mkdir -p "$work"
 configs=$(cd "$(dirname "$paper")" && pwd)
-scenario_variant "$configs/sea_state_4.yaml" "$work/land.yaml" 10.0
-sed -i 's/^quadrotor:$/quadrotor:\n  gear: {}/' "$work/land.yaml"
-echo "landing: {hold_height_m: 3.0, descent_start_s: 2.0}" >> "$work/land.yaml"
-grep -q "gear: {}" "$work/land.yaml" || fail "could not give the quadrotor its gear"
+scenario_variant "$configs/sea_state_4.yaml" "$work/land.yaml" 12.0
+sed -i 's/^  descent_start_s: 20.0 /  descent_start_s: 4.0 /' "$work/land.yaml"
+grep -q "^  descent_start_s: 4.0 " "$work/land.yaml" || fail "could not move the descent"
 "$shipland" sim "$work/land.yaml" --out "$work/sim" --no-progress
 "$shipland" launch "$work/land.yaml" --out "$work/launch" --no-progress --no-plot \
   > "$work/launch.log" 2>&1 || { cat "$work/launch.log"; fail "the landing launch failed"; }
@@ -50,6 +49,8 @@ assert "vessel_state" in inputs, inputs
 PY
 # Without gear the plant does not read the vessel.
 scenario_variant "$configs/sea_state_4.yaml" "$work/nogear.yaml" 1.0
+sed -i '/^  gear: {}/d' "$work/nogear.yaml"
+! grep -q "gear:" "$work/nogear.yaml" || fail "could not take the gear off"
 "$shipland" launch "$work/nogear.yaml" --out "$work/nogear" --no-progress --no-plot
 inputs=$(sqlite3 "$work/nogear/recording.sqlite" "SELECT inputs FROM component_status WHERE \
   component = 'quadrotor_plant' ORDER BY rowid DESC LIMIT 1")

@@ -317,6 +317,7 @@ landing:
   final_height_m: 1
   retry_after_s: 5
   point_m: [0.5, 0]
+  horizontal: {position_gain_per_s2: 1, velocity_gain_per_s: 2, max_tilt_deg: 15, filter_radps: 10}
   limits: {sink_speed_mps: 0.5, miss_distance_m: 0.5, deck_roll_deg: 2.5, deck_pitch_deg: 1.5,
            deck_heave_rate_mps: 1}
 realtime:

@@ -20,13 +20,15 @@ namespace sim = shipland::sim;
 
 namespace {
 
-// configs/sea_state_4.yaml with the gear and a landing from a 3 m hold at t = 2 s, over horizon_s.
+// configs/sea_state_4.yaml (its gear) with a landing from a 3 m hold at t = 2 s and no loop over
+// the deck unless landing_extra asks for one, over horizon_s.
 shipland::config::ScenarioConfig Landing(double horizon_s, const std::string& landing_extra = "") {
   const std::string src = SHIPLAND_SOURCE_DIR;
   std::string text = shipland::testing::ReadText(src + "/configs/sea_state_4.yaml");
   text = shipland::testing::Replaced(text, "horizon_s: 60.0",
                                      "horizon_s: " + std::to_string(horizon_s));
-  text = shipland::testing::Replaced(text, "quadrotor:\n", "quadrotor:\n  gear: {}\n");
+  // The shipped file's gear, its landing replaced: no loop over the deck unless asked for.
+  text = text.substr(0, text.find("\nlanding:") + 1);
   text += "landing: {hold_height_m: 3.0, descent_start_s: 2.0" + landing_extra + "}\n";
   return shipland::config::LoadScenarioText(text, src + "/configs/landing.yaml");
 }
@@ -209,4 +211,41 @@ TEST(Phases, AFailsafeInTheFinalDescentIsAWaveOffAndTheNextAttemptLands) {
   g.Update(t, M::kAbort, true, 0.2);
   EXPECT_EQ(g.phase(), P::kTouchdown) << "on the deck, a failsafe waves nothing off";
   EXPECT_EQ(g.wave_offs(), 1);
+}
+
+// Over the deck (sim/over_deck.hpp, docs/modelling.md L6): the ship under way at 5 m/s and
+// turning, calm water; the quadrotor catches up and then holds over the landing point, an
+// offset one too, and lands on it.
+TEST(OverDeck, HoldsOverTheLandingPointOfAShipUnderWayAndTurning) {
+  for (const double offset_m : {0.0, 2.0}) {
+    auto cfg = Landing(40.0, ", point_m: [" + std::to_string(offset_m) + ", 1.0], horizontal: {}");
+    cfg.scenario.landing.descent_start_s = 30.0;
+    sim::Scenario& s = cfg.scenario;
+    s.waves.on = false;
+    s.sensor.on = false;
+    s.vessel.tau_z_Nm = 50.0;  // a turn at 0.2 rad/s
+    sim::Simulator simulator(s);
+    double worst = 0.0, turn = 0.0, speed = 0.0;
+    for (;;) {
+      const sim::StepRecord& r = simulator.record();
+      if (r.t_s > 15.0 && !r.on_deck) {
+        worst = std::max(worst, std::hypot(r.quadrotor.p_E_m.x() - r.landing_point_E.x(),
+                                           r.quadrotor.p_E_m.y() - r.landing_point_E.y()));
+        turn = std::max(turn, std::abs(r.vessel.r2_radps));
+        speed = std::max(speed, std::hypot(r.vessel.u2_mps, r.vessel.v2_mps));
+      }
+      if (simulator.Done()) break;
+      simulator.Advance();
+    }
+    ASSERT_TRUE(simulator.touchdown().has_value()) << offset_m;
+    std::printf(
+        "point (%.0f, 1) m: ship at %.2f m/s turning at %.3f rad/s; held within %.3f m "
+        "from 15 s; touchdown miss %.3f m at %.3f m/s\n",
+        offset_m, speed, turn, worst, simulator.touchdown()->miss_distance_m,
+        simulator.touchdown()->sink_speed_mps);
+    EXPECT_GT(speed, 4.5);
+    EXPECT_GT(turn, 0.05);
+    EXPECT_LT(worst, 0.1);
+    EXPECT_TRUE(simulator.touchdown()->within_limits()) << simulator.touchdown()->outside;
+  }
 }

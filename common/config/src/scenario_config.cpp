@@ -315,7 +315,7 @@ void ReadSensor(MapReader m, const sim::SimulationSettings& sim, sim::DeckSensor
 }
 
 // landing (docs/scenario.md): the descent profile, checked whole (DescentProfile).
-void ReadLanding(MapReader m, sim::LandingSettings& out) {
+void ReadLanding(MapReader m, const sim::SimulationSettings& sim, sim::LandingSettings& out) {
   out.on = true;
   core::DescentParams& d = out.descent;
   auto opt = [&m](const char* key, double& v, const NumberCheck& check) {
@@ -333,6 +333,27 @@ void ReadLanding(MapReader m, sim::LandingSettings& out) {
     const Eigen::Vector2d p = m.Vector<2>("point_m", Any());
     out.point_x_m = p.x();
     out.point_y_m = p.y();
+  }
+  if (m.Has("horizontal")) {
+    MapReader h = m.Map("horizontal");
+    sim::HorizontalSettings& o = out.horizontal;
+    o.on = true;
+    if (h.Has("position_gain_per_s2"))
+      o.position_gain_per_s2 = h.Number("position_gain_per_s2", Positive());
+    if (h.Has("velocity_gain_per_s"))
+      o.velocity_gain_per_s = h.Number("velocity_gain_per_s", Positive());
+    if (h.Has("max_tilt_deg")) {
+      o.max_tilt_rad = h.Number("max_tilt_deg", OpenInterval(0.0, 60.0, "degrees")) * kDegToRad;
+    }
+    if (h.Has("filter_radps")) o.filter_radps = h.Number("filter_radps", Positive());
+    if (o.filter_radps * sim.control_dt_s > 0.5) {
+      const YAML::Node at = h.node()["filter_radps"];
+      h.Fail(at.IsDefined() ? at : h.node(), "filter_radps",
+             Format(o.filter_radps) + " rad/s is not allowed: the filter steps at " +
+                 "simulation.control_dt_s = " + Format(sim.control_dt_s) +
+                 " s, so it must be at most " + Format(0.5 / sim.control_dt_s));
+    }
+    h.Finish();
   }
   if (m.Has("limits")) {
     MapReader l = m.Map("limits");
@@ -421,7 +442,7 @@ ScenarioConfig Parse(const YAML::Node& root, const std::string& source, bool che
   }
   ReadDisturbance(top.Map("disturbance"), s.vessel_disturbance, s.quadrotor_disturbance);
   ReadController(top.Map("controller"), s.controller, s.reference);
-  if (top.Has("landing")) ReadLanding(top.Map("landing"), s.landing);
+  if (top.Has("landing")) ReadLanding(top.Map("landing"), s.sim, s.landing);
   if (top.Has("failsafe")) ReadFailsafe(top.Map("failsafe"), s.failsafe);
   if (top.Has("faults")) out.faults = ReadFaults(root["faults"], source);
   if (top.Has("realtime")) ReadRealtime(top.Map("realtime"), out.realtime);

@@ -26,6 +26,7 @@ ControllerRole::ControllerRole(const Scenario& s)
       ladder_(s.failsafe, s.sim.control_dt_s),
       deck_(s.failsafe) {
   if (s.landing.on) guidance_.emplace(s);
+  if (s.landing.on && s.landing.horizontal.on) over_deck_.emplace(s);
 }
 
 core::Reference ControllerRole::ReferenceAt(double t_s) const {
@@ -35,6 +36,14 @@ core::Reference ControllerRole::ReferenceAt(double t_s) const {
     ref.e1d[0] = p.z;
     ref.e1d_dot[0] = p.z_dot;
     ref.e1d_ddot[0] = p.z_ddot;
+  }
+  if (over_deck_) {
+    ref.e1d[1] = over_deck_->roll();
+    ref.e1d[2] = over_deck_->pitch();
+    ref.e1d_dot[1] = over_deck_->roll_rate();
+    ref.e1d_dot[2] = over_deck_->pitch_rate();
+    ref.e1d_ddot[1] = over_deck_->roll_acc();
+    ref.e1d_ddot[2] = over_deck_->pitch_acc();
   }
   return ref;
 }
@@ -65,6 +74,7 @@ void ControllerRole::Reset() {
   last_transition_.reset();
   last_phase_transition_.reset();
   if (guidance_) guidance_->Reset();
+  if (over_deck_) over_deck_->Reset();
 }
 
 bool ControllerRole::Step(std::int64_t k, const StepSamples& in, StepSamples& out) {
@@ -75,6 +85,7 @@ bool ControllerRole::Step(std::int64_t k, const StepSamples& in, StepSamples& ou
   step.vessel = &in.vessel->kinematics;
   step.vessel_new = true;
   step.estimate = in.estimate ? &*in.estimate : nullptr;  // of step k - 1; none at step 0
+  step.vessel_state = &in.vessel->state;
   out.command = Step(step, &last_transition_);
   return true;
 }
@@ -143,6 +154,9 @@ CommandSample ControllerRole::Step(const Inputs& in, std::optional<ModeTransitio
                                                in.q->state.p_E_m[2] - in.vessel->z2_m);
     stats_.descents = guidance_->descents();
     stats_.wave_offs = guidance_->wave_offs();
+  }
+  if (over_deck_ && in.vessel_state != nullptr) {
+    over_deck_->Update(StepTime(s_, in.q->k), in.q->state, *in.vessel_state);
   }
   auto holding = [](FlightMode m) {
     return m == FlightMode::kHoldClear || m == FlightMode::kAbort;

@@ -22,6 +22,7 @@
 #include "shipland/core/relative_model.hpp"
 #include "shipland/sim/failsafe.hpp"
 #include "shipland/sim/landing.hpp"
+#include "shipland/sim/over_deck.hpp"
 #include "shipland/sim/scenario.hpp"
 
 namespace shipland::sim {
@@ -340,6 +341,9 @@ class ControllerRole final : public Role {
     // The estimate of the step before q's (completed with q's e2), else the newest valid one
     // (its own D_hat, older), or none.
     const EstimateSample* estimate = nullptr;
+    // The newest valid vessel state whole (its position and velocity), for the loop over the
+    // deck (landing.horizontal); required there.
+    const core::VesselState* vessel_state = nullptr;
   };
   // The D_hat a state is answered with: the prediction of the estimate of step q.k - 1
   // completed with q's e2 against vessel v (core/observer.hpp), an older estimate's own D_hat,
@@ -396,6 +400,7 @@ class ControllerRole final : public Role {
   core::BacksteppingController hold_controller_;
   std::optional<LandingGuidance> guidance_;  // landing: the phases and their reference
   std::optional<PhaseTransition> last_phase_transition_;
+  std::optional<OverDeck> over_deck_;  // landing.horizontal: the roll and pitch references
   FlightModeLadder ladder_;
   DeckBound deck_;
   core::Vec4 last_good_Dhat_ = core::Vec4::Zero();

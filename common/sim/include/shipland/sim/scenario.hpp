@@ -65,6 +65,16 @@ struct TouchdownLimits {
   double deck_heave_rate_mps = 1.0;
 };
 
+// landing.horizontal: the outer loop over the deck (sim/over_deck.hpp). Off: the paper's roll and
+// pitch references (controller.e1d), nothing holds the quadrotor over the deck.
+struct HorizontalSettings {
+  bool on = false;
+  double position_gain_per_s2 = 1.0;  // horizontal acceleration per metre off the landing point
+  double velocity_gain_per_s = 2.0;   // per m/s of velocity relative to it (critically damped)
+  double max_tilt_rad = 15.0 * 3.14159265358979323846 / 180.0;
+  double filter_radps = 10.0;  // of the second-order filter on the roll and pitch references
+};
+
 // landing: the relative altitude reference is a descent (core/descent.hpp) from a hold over the
 // deck, begun at descent_start_s, in place of controller.e1d's constant z_ed. Off: the paper's
 // constant reference.
@@ -79,6 +89,7 @@ struct LandingSettings {
   double retry_after_s = 5.0;
   double point_x_m = 0.0, point_y_m = 0.0;  // the landing point in B2 (from the vessel's origin)
   TouchdownLimits limits;
+  HorizontalSettings horizontal;
 };
 
 struct Scenario {
