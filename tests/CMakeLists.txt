@@ -71,8 +71,11 @@ add_test(NAME cli.sim_reference
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/sim_reference.sh $<TARGET_FILE:shipland>
           ${PROJECT_SOURCE_DIR}/configs/paper.yaml ${CMAKE_CURRENT_BINARY_DIR}/cli_sim_reference
           ${CMAKE_CURRENT_SOURCE_DIR}/reference/paper_trajectory_every50.csv)
+add_test(NAME cli.sweep
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/sweep.sh $<TARGET_FILE:shipland>
+          ${PROJECT_SOURCE_DIR}/configs ${CMAKE_CURRENT_BINARY_DIR}/cli_sweep)
 set_tests_properties(cli.sim_repeatable_and_plot cli.errors cli.topology_readme cli.sim_reference
-  PROPERTIES LABELS cli)
+  cli.sweep PROPERTIES LABELS cli)
 
 # DDS glue. Every DDS test process ignores a stray DEFAULT_FASTRTPS_PROFILES.xml in its working
 # directory (SKIP_DEFAULT_XML_FILE is the name Fast DDS 2.9 reads), and a fixture first removes

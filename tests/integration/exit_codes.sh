@@ -22,6 +22,12 @@ expect 0 "wrote"              -- "$shipland" sim "$work/short.yaml" --out "$work
 expect 2 "bogus"              -- "$shipland" sim "$work/short.yaml" --bogus
 expect 2 "mass_kg: -1"        -- "$shipland" sim "$work/bad.yaml" --out "$work/o"
 expect 1 "not finite\|diverge\|non-finite" -- "$shipland" sim "$work/diverge.yaml" --out "$work/sim_div"
+# sweep (a landing that fails is a row: exit 0)
+expect 0 "wrote"              -- "$shipland" sweep "$work/short.yaml" --seeds 1..2 --out "$work/sweep" --no-plot
+expect 2 "bogus"              -- "$shipland" sweep "$work/short.yaml" --bogus
+expect 2 "mass_kg: -1"        -- "$shipland" sweep "$work/bad.yaml" --out "$work/o"
+touch "$work/a_file"
+expect 1 "cannot create"      -- "$shipland" sweep "$work/short.yaml" --seeds 1 --out "$work/a_file/sub" --no-plot
 # plot
 expect 0 ""                   -- "$shipland" plot "$work/sim"
 expect 2 "bogus"              -- "$shipland" plot "$work/sim" --bogus

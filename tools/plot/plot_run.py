@@ -2,7 +2,9 @@
 """Figures of a shipland run, corresponding to Figs. 2-5 of the paper.
 
 Usage: plot_run.py RUN_DIR  (reads RUN_DIR/trajectory.csv and RUN_DIR/summary.json,
-writes RUN_DIR/fig2_altitude_attitude.png ... fig5_observer_error.png).
+writes RUN_DIR/fig2_altitude_attitude.png ... fig5_observer_error.png; a directory of
+`shipland sweep` instead: RUN_DIR/sweep.json and sweep.csv, writing sweep_success.png and
+sweep_touchdown_speed.png).
 Runs with Debian's /usr/bin/python3, which has python3-matplotlib and python3-numpy.
 """
 import json
@@ -46,10 +48,55 @@ def finish(fig, axes, path):
     print(path)
 
 
+def plot_sweep(run_dir):
+    """Success rate per variant, and the touchdown-speed distribution of each."""
+    import csv
+
+    with open(os.path.join(run_dir, "sweep.json")) as f:
+        sweep = json.load(f)
+    variants = sweep["variants"]
+    labels = [v["label"] for v in variants]
+    fig, ax = plt.subplots(figsize=(8, 1.5 + 0.4 * len(variants)))
+    rates = [100.0 * v["success_rate"] for v in variants]
+    ax.barh(range(len(variants)), rates)
+    ax.set_yticks(range(len(variants)))
+    ax.set_yticklabels(labels, fontsize=7)
+    ax.set_xlabel("landed within landing.limits [%]")
+    ax.set_xlim(0, 100)
+    for i, v in enumerate(variants):
+        ax.text(min(rates[i], 90), i, f" {v['successes']}/{v['runs']}", va="center", fontsize=7)
+    ax.set_title(f"shipland sweep of {os.path.basename(sweep['scenario'])}, seeds {sweep['seeds']}")
+    fig.tight_layout()
+    fig.savefig(os.path.join(run_dir, "sweep_success.png"), dpi=110)
+    plt.close(fig)
+    speeds = {i: [] for i in range(len(variants))}
+    with open(os.path.join(run_dir, "sweep.csv")) as f:
+        for row in csv.DictReader(f):
+            if row["touchdown_speed_mps"]:
+                speeds[int(row["variant"])].append(float(row["touchdown_speed_mps"]))
+    fig, ax = plt.subplots(figsize=(8, 4.5))
+    for i, v in enumerate(variants):
+        if speeds[i]:
+            ax.hist(speeds[i], bins=30, histtype="step", label=v["label"])
+    ax.set_xlabel("touchdown vertical speed relative to the deck [m/s]")
+    ax.set_ylabel("runs")
+    if any(speeds.values()):
+        ax.legend(fontsize=7)
+    ax.set_title("touchdown-speed distribution")
+    fig.tight_layout()
+    fig.savefig(os.path.join(run_dir, "sweep_touchdown_speed.png"), dpi=110)
+    plt.close(fig)
+
+
 def main():
     if len(sys.argv) != 2:
         sys.exit("usage: plot_run.py RUN_DIR")
     run_dir = sys.argv[1]
+    if os.path.exists(os.path.join(run_dir, "sweep.json")) and not os.path.exists(
+        os.path.join(run_dir, "trajectory.csv")
+    ):
+        plot_sweep(run_dir)
+        return
     d, summary = load(run_dir)
     t = d["t"]
     deg = 180.0 / np.pi

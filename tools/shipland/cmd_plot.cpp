@@ -25,10 +25,13 @@ std::string DefaultScript() {
 }
 
 int RunPlot(const PlotOptions& o) {
-  const std::filesystem::path csv = std::filesystem::path(o.dir) / "trajectory.csv";
-  if (!std::filesystem::exists(csv)) {
-    spdlog::error("{}: no trajectory.csv here (run `shipland sim` or `shipland launch` first)",
-                  o.dir);
+  const std::filesystem::path dir(o.dir);
+  if (!std::filesystem::exists(dir / "trajectory.csv") &&
+      !std::filesystem::exists(dir / "sweep.csv")) {
+    spdlog::error(
+        "{}: no trajectory.csv or sweep.csv here (run `shipland sim`, `shipland launch` or "
+        "`shipland sweep` first)",
+        o.dir);
     return 2;
   }
   const std::string script = o.script.empty() ? DefaultScript() : o.script;
@@ -75,8 +78,10 @@ int Plot(const std::string& dir) {
 Action AddPlotCommand(CLI::App& app) {
   auto o = std::make_shared<PlotOptions>();
   CLI::App* sub = app.add_subcommand(
-      "plot", "Write the PNG figures of a run (the paper's Figs. 2-5) into its directory");
-  sub->add_option("dir", o->dir, "run directory holding trajectory.csv and summary.json")
+      "plot",
+      "Write the PNG figures of a run (the paper's Figs. 2-5) or of a sweep into its directory");
+  sub->add_option("dir", o->dir,
+                  "run directory holding trajectory.csv and summary.json, or a sweep's sweep.csv")
       ->required()
       ->check(CLI::ExistingDirectory);
   sub->add_option("--python", o->python, "Python interpreter with matplotlib")

@@ -29,6 +29,20 @@ struct SimOptions {
   std::optional<double> horizon_s;
 };
 
+// summary.json's "landing", and a line for people, where the scenario lands.
+void AddLanding(const sim::Scenario& scenario, const std::optional<sim::TouchdownSample>& t,
+                nlohmann::json& j) {
+  if (!scenario.gear.on && !scenario.landing.on) return;
+  j["landing"] = io::LandingToJson(scenario, t);
+  if (!t) {
+    spdlog::warn("no touchdown within the horizon");
+    return;
+  }
+  spdlog::info("touchdown at t = {:.3f} s: sink {:.3f} m/s, miss {:.3f} m, {}", t->t_s,
+               t->sink_speed_mps, t->miss_distance_m,
+               t->within_limits() ? "within landing.limits" : "outside: " + t->outside);
+}
+
 int RunSim(const SimOptions& o) {
   config::ScenarioConfig cfg;
   try {
@@ -100,16 +114,7 @@ int RunSim(const SimOptions& o) {
     nlohmann::json j = io::SummaryToJson(s, sopt, scenario, io::RunInfo{o.config, "sim", wall});
     // The controller role's figures, under the names the landing_controller process reports.
     for (const auto& [name, value] : simulator.controller_figures()) j["controller"][name] = value;
-    if (scenario.gear.on || scenario.landing.on) {
-      j["landing"] = io::LandingToJson(scenario, simulator.touchdown());
-      if (const auto& t = simulator.touchdown()) {
-        spdlog::info("touchdown at t = {:.3f} s: sink {:.3f} m/s, miss {:.3f} m, {}", t->t_s,
-                     t->sink_speed_mps, t->miss_distance_m,
-                     t->within_limits() ? "within landing.limits" : "outside: " + t->outside);
-      } else {
-        spdlog::warn("no touchdown within the horizon");
-      }
-    }
+    AddLanding(scenario, simulator.touchdown(), j);
     io::WriteJsonFile(summary_path, j);
     const sim::ControllerRole::Stats& cs = simulator.controller_stats();
     spdlog::info("wrote {} ({:.3f} s wall, {:.0f}x real time)",

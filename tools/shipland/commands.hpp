@@ -20,6 +20,7 @@ Action AddBenchCommand(CLI::App& app);
 Action AddTopologyCommand(CLI::App& app);
 Action AddInjectCommand(CLI::App& app);
 Action AddSecurityCommand(CLI::App& app);
+Action AddSweepCommand(CLI::App& app);
 
 // --security DIR and --security-mode encrypt|sign on a command; `what` says what it secures.
 void AddSecurityOptions(CLI::App& sub, std::string* dir, std::string* mode,

@@ -36,6 +36,7 @@ int main(int argc, char** argv) {
     commands.emplace_back(app.get_subcommands({}).at(before), std::move(action));
   };
   add(shipland::tools::AddSimCommand);
+  add(shipland::tools::AddSweepCommand);
   add(shipland::tools::AddPlotCommand);
   add(shipland::tools::AddLaunchCommand);
   add(shipland::tools::AddRecordCommand);

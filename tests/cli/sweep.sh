@@ -1,0 +1,49 @@
+#!/usr/bin/env bash
+# `shipland sweep`: seeds times a grid of scenario values, one row per run, each row the landing
+# `shipland sim --seed` of the same scenario gives (summary.json "landing"); the figures per
+# variant in sweep.json; the PNGs; bad input refused with one line and exit 2.
+source "$(dirname "$0")/../integration/lib.sh"
+shipland=$1 configs=$2 work=$3
+rm -rf "$work"; mkdir -p "$work"
+ss4=$configs/sea_state_4.yaml
+"$shipland" sweep "$ss4" --seeds 3..5 --set vessel.waves.hs_m=1.25,4.0 --horizon 30 \
+  --jobs 2 --out "$work/sweep" --no-progress > "$work/sweep.log" 2>&1 \
+  || { cat "$work/sweep.log"; fail "the sweep failed"; }
+for f in sweep.csv sweep.json sweep_success.png sweep_touchdown_speed.png; do
+  [ -s "$work/sweep/$f" ] || fail "no $f"
+done
+# The run of seed 4 at Hs 4 m, alone.
+sed 's/^    hs_m: 2.5 /    hs_m: 4.0 /' "$ss4" > "$work/hs4.yaml"
+grep -q "hs_m: 4.0 " "$work/hs4.yaml" || fail "could not set hs_m"
+"$shipland" sim "$work/hs4.yaml" --seed 4 --horizon 30 --out "$work/one" --no-progress --no-csv
+/usr/bin/python3 - "$work/sweep" "$work/one/summary.json" <<'PY' || fail "sweep.csv and sweep.json"
+import csv, json, sys
+rows = list(csv.DictReader(open(sys.argv[1] + "/sweep.csv")))
+assert len(rows) == 6, len(rows)
+assert {"success", "touchdown_speed_mps", "failure", "wave_offs", "time_to_land_s"} <= set(rows[0])
+assert sorted((r["vessel.waves.hs_m"], r["seed"]) for r in rows) == sorted(
+    (h, s) for h in ("1.25", "4.0") for s in ("3", "4", "5"))
+one = json.load(open(sys.argv[2]))["landing"]
+row = next(r for r in rows if r["seed"] == "4" and r["vessel.waves.hs_m"] == "4.0")
+print("seed 4, Hs 4 m:", dict(row))
+assert int(row["success"]) == int(one["landed"]), (row, one)
+assert abs(float(row["touchdown_speed_mps"]) - one["touchdown"]["sink_speed_mps"]) < 1e-8
+assert abs(float(row["miss_distance_m"]) - one["touchdown"]["miss_distance_m"]) < 1e-8
+assert (row["failure"] or None) == one["failure"], (row["failure"], one["failure"])
+j = json.load(open(sys.argv[1] + "/sweep.json"))
+assert [v["label"] for v in j["variants"]] == ["vessel.waves.hs_m=1.25", "vessel.waves.hs_m=4.0"]
+for v in j["variants"]:
+    mine = [r for r in rows if r["vessel.waves.hs_m"] == v["set"]["vessel.waves.hs_m"]]
+    ok = sum(int(r["success"]) for r in mine)
+    assert v["runs"] == 3 and v["successes"] == ok and abs(v["success_rate"] - ok / 3) < 1e-12, v
+    speeds = sorted(float(r["touchdown_speed_mps"]) for r in mine if r["touchdown_speed_mps"])
+    assert abs(v["touchdown_speed_mps"]["max"] - speeds[-1]) < 1e-8, v
+PY
+expect 2 "--seeds 5..3: B must be at least A" -- "$shipland" sweep "$ss4" --seeds 5..3 --out "$work/x"
+expect 2 "--seeds x: expected A..B" -- "$shipland" sweep "$ss4" --seeds x --out "$work/x"
+expect 2 "--set vessel.waves.hs_m: expected KEY=V1,V2" -- "$shipland" sweep "$ss4" --set vessel.waves.hs_m --out "$work/x"
+expect 2 "vessel.waves.hs_mm: unknown key" -- "$shipland" sweep "$ss4" --set vessel.waves.hs_mm=1 --out "$work/x"
+expect 2 "vessel.waves.hs_m: -1 is not allowed" -- "$shipland" sweep "$ss4" --set vessel.waves.hs_m=1,-1 --out "$work/x"
+expect 0 "--seeds" -- "$shipland" sweep --help
+[ "$expect_failed" -eq 0 ] || fail "bad input was not refused as it should be"
+echo "a sweep is its runs, each the one sim gives"
