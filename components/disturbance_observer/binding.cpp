@@ -32,7 +32,9 @@ using CommandIn = Input<msg::ControlCommandPubSubType>;
 // command timeout for a command answering it (the controller is gone).
 bool Realtime(Component& c, sim::ObserverRole& observer, QuadIn& quad_in, VesselIn& vessel_in,
               CommandIn& command_in, sdds::SampleWriter<msg::DisturbanceEstimate>& estimate_out) {
-  auto U0_of = [](const CommandIn::Received& r) { return sdds::ControlOutputFromMsg(r.sample).U0; };
+  auto U0_of = [&observer](const CommandIn::Received& r) {
+    return observer.InputOf(sdds::ControlOutputFromMsg(r.sample));
+  };
   SeqJoin<CommandIn, QuadIn> join(command_in, quad_in);
   auto answers = [](const msg::ControlCommand& m) { return m.stamp().seq(); };
   auto step = [&](const CommandIn::Received& r, const QuadIn::Received& q) {

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # A landing on a sea-state-4 deck (configs/sea_state_4.yaml, its descent from the 3 m hold at
-# t = 4 s while the loop over the deck catches the ship, 12 s): the four processes in lockstep equal `shipland sim` to 1e-9,
+# t = 4 s while the loop over the deck catches the ship, 12 s, the observer on the applied
+# command: controller.anti_windup): the four processes in lockstep equal `shipland sim` to 1e-9,
 # touchdown and rest on the deck included (the plant reads the vessel's state only here); the
 # recording holds the one touchdown the plant published, as sim's summary.json has it; the
 # landing's phases end at TOUCHDOWN; a run without gear does not give the plant the vessel.
@@ -10,6 +11,8 @@ rm -rf "$work"; mkdir -p "$work"
 configs=$(cd "$(dirname "$paper")" && pwd)
 scenario_variant "$configs/sea_state_4.yaml" "$work/land.yaml" 12.0
 sed -i 's/^  descent_start_s: 20.0 /  descent_start_s: 4.0 /' "$work/land.yaml"
+sed -i "s/^controller:$/controller:\n  anti_windup: true/" "$work/land.yaml"  # the observer on U in lockstep too
+grep -q "anti_windup: true" "$work/land.yaml" || fail "could not turn the anti-windup on"
 grep -q "^  descent_start_s: 4.0 " "$work/land.yaml" || fail "could not move the descent"
 "$shipland" sim "$work/land.yaml" --out "$work/sim" --no-progress
 "$shipland" launch "$work/land.yaml" --out "$work/launch" --no-progress --no-plot \

@@ -325,6 +325,8 @@ realtime:
   components:
     - {name: quadrotor_plant, priority: 80, cpus: [1], lock_memory: true, prefault_kib: 512}
 )";
+  every =
+      shipland::testing::Replaced(every, "controller:\n", "controller:\n  anti_windup: false\n");
   every = shipland::testing::Replaced(every, "quadrotor:\n", R"(quadrotor:
   gear: {height_m: 0.2, half_span_m: 0.25, stiffness_N_per_m: 2000, damping_Ns_per_m: 45,
          friction_Ns_per_m: 20, friction_coefficient: 0.8}

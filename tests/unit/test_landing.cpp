@@ -249,3 +249,40 @@ TEST(OverDeck, HoldsOverTheLandingPointOfAShipUnderWayAndTurning) {
     EXPECT_TRUE(simulator.touchdown()->within_limits()) << simulator.touchdown()->outside;
   }
 }
+
+// controller.anti_windup (docs/modelling.md L7): a climb of 5 m on the paper's thrust bound
+// (barely above g) saturates U1 for seconds; without the compensation the observer takes the
+// saturation's deficit into D_hat and the quadrotor overshoots by metres when it ends, with it
+// the climb ends on the reference.
+TEST(Saturation, AntiWindupEndsTheOvershootOfASaturatedClimb) {
+  double overshoot[2] = {0, 0}, saturated[2] = {0, 0};
+  for (const bool aw : {false, true}) {
+    auto cfg = Landing(30.0);
+    sim::Scenario& s = cfg.scenario;
+    s.landing = sim::LandingSettings{};  // no landing: the constant reference
+    s.waves.on = false;
+    s.sensor.on = false;
+    s.controller.k1[0] = 1.0;
+    s.controller.k2[0] = 2.0;
+    s.controller.bounds.upper[0] = 10.3;
+    s.reference.e1d[0] = 8.0;  // from 3 m
+    s.anti_windup = aw;
+    sim::Simulator simulator(s);
+    std::int64_t steps = 0, clipped = 0;
+    for (;;) {
+      const sim::StepRecord& r = simulator.record();
+      overshoot[aw] = std::max(overshoot[aw], r.rel.e1[0] - 8.0);
+      clipped += r.control.saturated_mask & 1;
+      ++steps;
+      if (simulator.Done()) break;
+      simulator.Advance();
+    }
+    saturated[aw] = static_cast<double>(clipped) / static_cast<double>(steps);
+    EXPECT_NEAR(simulator.record().rel.e1[0], 8.0, 0.05) << "anti_windup " << aw;
+  }
+  std::printf("overshoot %.3f m without, %.3f m with anti-windup; U1 clipped %.1f %% / %.1f %%\n",
+              overshoot[0], overshoot[1], 100 * saturated[0], 100 * saturated[1]);
+  EXPECT_GT(saturated[1], 0.05) << "the climb saturates";
+  EXPECT_GT(overshoot[0], 1.0) << "the paper's law winds up";
+  EXPECT_LT(overshoot[1], 0.1);
+}

@@ -210,7 +210,8 @@ void ReadDisturbance(MapReader m, core::VesselDisturbanceParams& vd,
   m.Finish();
 }
 
-void ReadController(MapReader m, core::ControllerParams& c, core::Reference& ref) {
+void ReadController(MapReader m, core::ControllerParams& c, core::Reference& ref,
+                    bool& anti_windup) {
   c.k1 = m.Vector<4>("k1", Positive());  // docs/modelling.md M6: "> 0"
   c.k2 = m.Vector<4>("k2", Positive());
   ref = core::Reference{};
@@ -227,6 +228,7 @@ void ReadController(MapReader m, core::ControllerParams& c, core::Reference& ref
     }
   }
   sat.Finish();
+  anti_windup = m.Has("anti_windup") && m.Bool("anti_windup");
   m.Finish();
 }
 
@@ -441,7 +443,7 @@ ScenarioConfig Parse(const YAML::Node& root, const std::string& source, bool che
     ReadVessel(vessel, s.vessel, s.vessel_initial);
   }
   ReadDisturbance(top.Map("disturbance"), s.vessel_disturbance, s.quadrotor_disturbance);
-  ReadController(top.Map("controller"), s.controller, s.reference);
+  ReadController(top.Map("controller"), s.controller, s.reference, s.anti_windup);
   if (top.Has("landing")) ReadLanding(top.Map("landing"), s.sim, s.landing);
   if (top.Has("failsafe")) ReadFailsafe(top.Map("failsafe"), s.failsafe);
   if (top.Has("faults")) out.faults = ReadFaults(root["faults"], source);

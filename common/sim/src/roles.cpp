@@ -432,7 +432,7 @@ bool ObserverRole::Step(std::int64_t k, const StepSamples& in, StepSamples& out)
   const core::Vec4 U0_prev = k > 0 ? last_U0_ : core::Vec4::Zero();
   std::int64_t next_k = kNoCommand;
   if (in.command && in.command->finite()) {
-    last_U0_ = in.command->control.U0;
+    last_U0_ = InputOf(in.command->control);
     next_k = in.command->k;
   }
   out.estimate =

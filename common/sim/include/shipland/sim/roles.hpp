@@ -293,6 +293,8 @@ class ObserverRole final : public Role {
   EstimateSample Step(const QuadrotorSample& q, const core::VesselKinematics& v,
                       const core::Vec4& U0_prev, double dt_s, const core::Vec4& U0_next,
                       std::int64_t next_command_k);
+  // The input of (13) a command gives: its U0, or with controller.anti_windup its U as applied.
+  core::Vec4 InputOf(const core::ControlOutput& c) const { return s_.anti_windup ? c.U : c.U0; }
   // The unsaturated command the observer assumes was held over the step that led to q: the
   // command q names (held, where that sample is at hand; else the newest there is); hover
   // where q was reached under the vehicle's own hold (the command is not what was applied)

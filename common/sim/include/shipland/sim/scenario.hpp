@@ -108,6 +108,10 @@ struct Scenario {
   core::ObserverParams observer;
   core::Reference reference;
   FailsafeSettings failsafe;  // what the components do on stale or refused inputs
+  // controller.anti_windup: the observer integrates the command as applied (U, after (10)), not
+  // as designed (U0), so that D_hat does not take up the saturation's deficit (docs/modelling.md
+  // L7). Off: the paper's (13) with U0.
+  bool anti_windup = false;
 
   // A new simulation.seed, and the seeds that follow it (those the file does not give).
   void Reseed(std::uint64_t seed) {
