@@ -116,6 +116,7 @@ shipland_integration_test(interrupt_and_freeze $<TARGET_FILE:shipland>)
 shipland_integration_test(replay $<TARGET_FILE:shipland>)
 shipland_integration_test(sea_state $<TARGET_FILE:shipland>)
 shipland_integration_test(landing $<TARGET_FILE:shipland>)
+shipland_integration_test(landing_wave_off $<TARGET_FILE:shipland>)
 shipland_integration_test(realtime_sched $<TARGET_FILE:shipland>)
 shipland_integration_test(replay_errors $<TARGET_FILE_DIR:shipland>)
 shipland_integration_test(replay_rate $<TARGET_FILE:shipland>
