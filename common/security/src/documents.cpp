@@ -169,7 +169,6 @@ Grant GrantOf(const std::string& identity) {
     add(g.publish, topo::kComponentStatus);
   } else if (identity == topo::kMonitorTool) {
     add(g.subscribe, topo::kComponentStatus);
-    add(g.subscribe, topo::kTouchdown);
   } else if (identity == topo::kLaunchTool) {
     add(g.subscribe, topo::kComponentStatus);
     add(g.subscribe, topo::kLandingStatus);
