@@ -64,13 +64,13 @@ struct Plant {
                                                 : "outside: " + q.touchdown->outside);
     }
   }
-  // Realtime: the newest vessel sample is the deck from now on.
-  void SeeDeck() {
+  // Realtime: the newest vessel sample is the deck from step n on.
+  void SeeDeck(std::int64_t n) {
     const auto v = vessel != nullptr ? vessel->Latest() : std::nullopt;
     if (!v || v->sample.stamp().seq() == deck_seq) return;
     vessel->MarkUsed(*v);
     deck_seq = v->sample.stamp().seq();
-    role.SeeDeck(sdds::VesselSampleFromMsg(v->sample));
+    role.SeeDeck(sdds::VesselSampleFromMsg(v->sample), sim::StepTime(c.scenario(), n));
   }
   core::QuadrotorInput Take(const CommandIn::Received& r) {
     command.MarkUsed(r);
@@ -101,7 +101,7 @@ struct Plant {
   // stall the steps that are past are integrated without publishing.
   bool Realtime() {
     auto advance = [&](std::int64_t n) {
-      SeeDeck();
+      SeeDeck(n);
       const auto cmd = command.Latest();
       if (cmd && static_cast<std::int64_t>(cmd->sample.stamp().seq()) != role.held_command()) {
         role.Take(static_cast<std::int64_t>(cmd->sample.stamp().seq()), Take(*cmd),

@@ -28,12 +28,16 @@ for name, tol in (("z_e", 0.075), ("phi_e", 0.02), ("theta_e", 0.02), ("psi_e", 
 ok = ok and abs(rt["e1"]["z_e"]["final"]) < 0.1
 sys.exit(0 if ok else 1)
 PY
-# A row for every step the controller answered (a recorded LandingStatus), but those the export
+# A row for every step the controller answered (a recorded LandingStatus) once estimates came, but those the export
 # leaves out because the recording lacks a sample the controller used, and never more rows than
 # recorded states; how many steps a loaded machine skips after stalls is a figure (the
 # recording's warnings), not asserted.
 rows=$(($(wc -l < "$work/rt/trajectory.csv") - 1))
-answered=$(sqlite3 "$work/rt/recording.sqlite" "SELECT COUNT(DISTINCT seq) FROM landing_status")
+# Steps answered before the observer's first estimate are not rows either (the export's "before
+# the loop closed"): how many there are is a matter of which process the machine ran first (the
+# first estimate at seq 89 after the first command at 32 was seen in 2 of 7 runs).
+answered=$(sqlite3 "$work/rt/recording.sqlite" "SELECT COUNT(DISTINCT seq) FROM landing_status \
+  WHERE seq >= (SELECT MIN(seq) FROM disturbance_estimate)")
 states=$(sqlite3 "$work/rt/recording.sqlite" "SELECT COUNT(DISTINCT seq) FROM quadrotor_state")
 left_out=$(/usr/bin/python3 -c "import json,sys; r=json.load(open(sys.argv[1]))['recording']['steps_left_out']; print(r['vessel_state'] + r['disturbance_estimate'])" "$work/rt/summary.json")
 echo "trajectory: $rows rows; $answered steps answered, $left_out left out, $states states recorded"

@@ -286,3 +286,29 @@ TEST(Saturation, AntiWindupEndsTheOvershootOfASaturatedClimb) {
   EXPECT_GT(overshoot[0], 1.0) << "the paper's law winds up";
   EXPECT_LT(overshoot[1], 0.1);
 }
+
+// Realtime: the vessel numbers its steps (and times) from its own start, so the plant takes a
+// sample's deck as of its own step time when it arrives, not as of the sample's time.
+TEST(Contact, ARealtimeDeckSampleIsExtrapolatedFromWhenItArrived) {
+  auto cfg = Landing(10.0);
+  sim::Scenario& s = cfg.scenario;
+  s.quadrotor_initial = core::QuadrotorState{};
+  s.quadrotor_initial.p_E_m.z() = 1.0 + s.gear.params.height_m + 0.05;  // 5 cm above the deck
+  sim::VesselSample v;
+  v.t_s = 0.0;  // the vessel's own time: it started 5 s after the plant
+  v.state.z2_m = 1.0;
+  v.state.w2_mps = 1.0;  // heaving up at 1 m/s
+  v.kinematics.z2_m = 1.0;
+  v.kinematics.w2_mps = 1.0;
+  for (const bool as_of : {true, false}) {
+    sim::QuadrotorPlantRole plant(s);
+    if (as_of) {
+      plant.SeeDeck(v, 5.0);
+    } else {
+      plant.SeeDeck(v);
+    }
+    plant.Advance(5000, plant.HoverInput(), 0);  // t = 5.000 -> 5.001 s
+    // As of its arrival the deck rose 1 mm; as of its own time it would be 5 m higher.
+    EXPECT_EQ(plant.on_deck(), !as_of) << "as_of " << as_of;
+  }
+}

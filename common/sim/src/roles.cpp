@@ -257,8 +257,10 @@ core::Vec3 LandingPointOf(const Scenario& s, const core::VesselState& v,
          R * core::Vec3(s.landing.point_x_m, s.landing.point_y_m, 0.0);
 }
 
-void QuadrotorPlantRole::SeeDeck(const VesselSample& v) {
-  if (gear_) deck_ = DeckTrackOf(TrueVessel(v));
+void QuadrotorPlantRole::SeeDeck(const VesselSample& v, std::optional<double> as_of_s) {
+  if (!gear_) return;
+  deck_ = DeckTrackOf(TrueVessel(v));
+  if (as_of_s) deck_->t0_s = *as_of_s;
 }
 
 TouchdownSample QuadrotorPlantRole::TouchdownAt(std::int64_t k, double t_s,

@@ -216,7 +216,9 @@ class QuadrotorPlantRole final : public Role {
   core::QuadrotorInput HoverInput() const;
   // quadrotor.gear: the deck the gear meets from now on, extrapolated from this vessel sample
   // (VesselState as received: its truth is taken). Before the first, the gear meets nothing.
-  void SeeDeck(const VesselSample& v);
+  // Realtime: as_of_s is the plant's own step time at which the sample arrived (the vessel
+  // numbers its steps, and so its times, from its own start), from which it is extrapolated.
+  void SeeDeck(const VesselSample& v, std::optional<double> as_of_s = std::nullopt);
   bool on_deck() const { return on_deck_; }
   const std::optional<TouchdownSample>& touchdown() const { return touchdown_; }
   // The stand-in autopilot's hold, its own failsafe when commands stop: thrust that holds
