@@ -312,3 +312,19 @@ TEST(Contact, ARealtimeDeckSampleIsExtrapolatedFromWhenItArrived) {
     EXPECT_EQ(plant.on_deck(), !as_of) << "as_of " << as_of;
   }
 }
+
+// A deck sample that stops coming (vessel_motion frozen in realtime) is not extrapolated for
+// ever: past DeckTrack::kHoldAfterS the deck rests where it was then.
+TEST(Contact, AStaleDeckSampleIsHeldNotExtrapolatedForEver) {
+  core::DeckTrack d;
+  d.z2_m = 1.0;
+  d.w2_mps = 1.0;
+  d.heave_acc_mps2 = 2.0;
+  d.u2_mps = 5.0;
+  const double hold = core::DeckTrack::kHoldAfterS;
+  EXPECT_NEAR(d.At(0.05).origin_E.z(), 1.0 + 0.05 + 0.5 * 2.0 * 0.05 * 0.05, 1e-12);
+  const core::DeckPose at_hold = d.At(hold), later = d.At(10.0);
+  EXPECT_NEAR(later.origin_E.z(), at_hold.origin_E.z(), 1e-12) << "not 1 + 10 + 100 m";
+  EXPECT_NEAR(later.origin_E.x(), at_hold.origin_E.x(), 1e-12);
+  EXPECT_EQ(later.velocity_E.norm(), 0.0);
+}

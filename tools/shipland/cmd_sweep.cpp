@@ -121,6 +121,8 @@ config::ScenarioConfig Apply(const std::string& file, const std::vector<Axis>& a
 }
 
 std::vector<Variant> MakeGrid(const SweepOptions& o, const std::vector<Axis>& axes) {
+  // The file as `shipland sim` reads it first (its size bound, its errors), then each point.
+  const config::ScenarioConfig base = config::LoadScenarioFile(o.config);
   std::vector<Variant> out;
   std::vector<std::size_t> at(axes.size(), 0);
   for (;;) {
@@ -130,7 +132,7 @@ std::vector<Variant> MakeGrid(const SweepOptions& o, const std::vector<Axis>& ax
       v.label += (i ? " " : "") + axes[i].key + "=" + v.values[i];
     }
     if (v.label.empty()) v.label = "base";
-    v.config = axes.empty() ? config::LoadScenarioFile(o.config) : Apply(o.config, axes, v.values);
+    v.config = axes.empty() ? base : Apply(o.config, axes, v.values);
     if (o.horizon_s) {
       if (!(*o.horizon_s / v.config.scenario.sim.control_dt_s <=
             static_cast<double>(sim::kMaxControlSteps))) {

@@ -9,6 +9,12 @@
 namespace shipland::core {
 
 DeckPose DeckTrack::At(double t_s) const {
+  if (t_s - t0_s > kHoldAfterS) {
+    DeckPose held = At(t0_s + kHoldAfterS);
+    held.velocity_E.setZero();
+    held.omega_E.setZero();
+    return held;
+  }
   const double tau = t_s - t0_s;
   const double psi = psi2_rad + r2_radps * tau;
   const double phi = roll_rad + roll_rate_radps * tau;

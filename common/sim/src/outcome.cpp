@@ -3,30 +3,30 @@
 #include <cmath>
 
 #include "shipland/sim/simulator.hpp"
+#include "shipland/sim/summary.hpp"
 
 namespace shipland::sim {
 
 LandingOutcome FlyLanding(const Scenario& s, double settle_s) {
   LandingOutcome o;
   Simulator simulator(s);
-  std::int64_t steps = 0, saturated = 0, thrust = 0;
-  bool finite = true;
+  // The figures summary.json has: the saturated fractions, the first step not finite.
+  SummaryAccumulator summary(SummaryOptions{});
   for (;;) {
     const StepRecord& r = simulator.record();
-    ++steps;
-    if (r.control.saturated_mask != 0) ++saturated;
-    if ((r.control.saturated_mask & 1) != 0) ++thrust;
-    if (!r.quadrotor.p_E_m.allFinite() || !r.control.U.allFinite()) finite = false;
+    summary.Add(r);
     o.flown_s = r.t_s;
     const auto& t = simulator.touchdown();
-    if (!finite || simulator.Done() || (t && r.t_s >= t->t_s + settle_s)) break;
+    if (!summary.Result().finite || simulator.Done() || (t && r.t_s >= t->t_s + settle_s)) break;
     simulator.Advance();
   }
+  const Summary sum = summary.Result();
+  const bool finite = sum.finite;
   const ControllerRole::Stats& cs = simulator.controller_stats();
   o.descents = cs.descents;
   o.wave_offs = cs.wave_offs;
-  o.saturated_fraction = static_cast<double>(saturated) / static_cast<double>(steps);
-  o.thrust_saturated_fraction = static_cast<double>(thrust) / static_cast<double>(steps);
+  o.saturated_fraction = sum.saturated_fraction;
+  o.thrust_saturated_fraction = sum.saturated_fraction_per_input[0];
   o.touchdown = simulator.touchdown();
   if (o.touchdown) o.time_to_land_s = o.touchdown->t_s;
   if (!finite) {

@@ -13,7 +13,6 @@ void OverDeck::Reset() {
   started_ = false;
   t_s_ = 0.0;
   for (int i = 0; i < 2; ++i) x_[i] = xd_[i] = xdd_[i] = 0.0;
-  miss_m_ = 0.0;
 }
 
 void OverDeck::Update(double t_s, const core::QuadrotorState& x1, const core::VesselState& v2) {
@@ -30,7 +29,6 @@ void OverDeck::Update(double t_s, const core::QuadrotorState& x1, const core::Ve
   const double ax_l = -v2.r2_radps * vy, ay_l = v2.r2_radps * vx;
   const core::Vec3 v1 = core::BodyToEarth(x1.eta_rad) * x1.V_B_mps;
   const double ex = x1.p_E_m.x() - px, ey = x1.p_E_m.y() - py;
-  miss_m_ = std::hypot(ex, ey);
   // A PD law on the horizontal error, the landing point's acceleration fed forward, bounded to
   // the acceleration the largest tilt gives with the altitude held.
   double ax = ax_l - h.position_gain_per_s2 * ex - h.velocity_gain_per_s * (v1.x() - vx);

@@ -33,8 +33,11 @@ struct DeckPose {
 
 // One vessel sample, from which the deck is extrapolated over the next control step: position
 // and heading at constant rates, heave at constant acceleration, roll and pitch at constant
-// rates (docs/modelling.md L4).
+// rates (docs/modelling.md L4). Past kHoldAfterS (a sample that stopped coming: a frozen or
+// dead vessel_motion in realtime) the deck stays where the extrapolation had it then, at rest:
+// a quadratic carried on for seconds would put it metres away.
 struct DeckTrack {
+  static constexpr double kHoldAfterS = 0.1;
   double t0_s = 0.0;
   double x2_m = 0.0, y2_m = 0.0, z2_m = 0.0, psi2_rad = 0.0;
   double u2_mps = 0.0, v2_mps = 0.0, w2_mps = 0.0, r2_radps = 0.0;  // u2, v2 in B2

@@ -25,15 +25,12 @@ class OverDeck {
   double pitch_rate() const { return xd_[1]; }
   double roll_acc() const { return xdd_[0]; }
   double pitch_acc() const { return xdd_[1]; }
-  // The horizontal distance from the landing point at the last Update.
-  double miss_m() const { return miss_m_; }
 
  private:
   const Scenario& s_;
   bool started_ = false;
   double t_s_ = 0.0;
   double x_[2] = {0, 0}, xd_[2] = {0, 0}, xdd_[2] = {0, 0};
-  double miss_m_ = 0.0;
 };
 
 }  // namespace shipland::sim
