@@ -10,6 +10,7 @@ add_executable(shipland_unit_tests
   unit/test_waves.cpp
   unit/test_descent.cpp
   unit/test_landing.cpp
+  unit/test_landing_window.cpp
   unit/test_deck_predictor.cpp
   unit/test_controller.cpp
   unit/test_closed_loop.cpp
@@ -48,7 +49,8 @@ add_executable(shipland_no_alloc_tests unit/test_no_alloc.cpp ${SHIPLAND_CORE_SO
   ${PROJECT_SOURCE_DIR}/common/sim/src/simulator.cpp ${PROJECT_SOURCE_DIR}/common/sim/src/roles.cpp
   ${PROJECT_SOURCE_DIR}/common/sim/src/controller_role.cpp
   ${PROJECT_SOURCE_DIR}/common/sim/src/failsafe.cpp ${PROJECT_SOURCE_DIR}/common/sim/src/topology.cpp
-  ${PROJECT_SOURCE_DIR}/common/sim/src/landing.cpp ${PROJECT_SOURCE_DIR}/common/sim/src/over_deck.cpp)
+  ${PROJECT_SOURCE_DIR}/common/sim/src/landing.cpp ${PROJECT_SOURCE_DIR}/common/sim/src/over_deck.cpp
+  ${PROJECT_SOURCE_DIR}/common/sim/src/deck_window.cpp)
 target_include_directories(shipland_no_alloc_tests PRIVATE
   ${PROJECT_SOURCE_DIR}/common/core/include ${PROJECT_SOURCE_DIR}/common/sim/include)
 target_compile_definitions(shipland_no_alloc_tests PRIVATE EIGEN_RUNTIME_NO_MALLOC)

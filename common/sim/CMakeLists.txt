@@ -2,7 +2,7 @@
 # composes them. Pure like the core (Eigen alone).
 add_library(shipland_sim src/failsafe.cpp src/roles.cpp src/controller_role.cpp src/simulator.cpp
                          src/summary.cpp src/topology.cpp src/landing.cpp
-                         src/over_deck.cpp src/outcome.cpp)
+                         src/over_deck.cpp src/outcome.cpp src/deck_window.cpp)
 target_include_directories(shipland_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(shipland_sim PUBLIC shipland_core)
 set_target_properties(shipland_sim PROPERTIES POSITION_INDEPENDENT_CODE ON)

@@ -46,6 +46,13 @@ void LogTransition(const sim::ModeTransition& t, const sim::QuadrotorSample* q, 
   }
 }
 
+void LogPhase(const std::optional<sim::PhaseTransition>& t) {
+  if (t) {
+    spdlog::info("landing {} -> {} at t = {:.3f} s: {}", sim::ToString(t->from),
+                 sim::ToString(t->to), t->t_s, t->cause);
+  }
+}
+
 // The binding: the role, its inputs and outputs, and one step of the controller for a state.
 struct Controller {
   Component& c;
@@ -68,16 +75,18 @@ struct Controller {
     if (e != nullptr) estimate_in.MarkUsed(*e);
     const sim::QuadrotorSample qs = sdds::QuadrotorSampleFromMsg(q.sample);
     const core::VesselKinematics vk = sdds::VesselKinematicsFromMsg(v.sample);
-    const core::VesselState vs = sdds::VesselStateFromMsg(v.sample);
+    const sim::VesselSample vs = sdds::VesselSampleFromMsg(v.sample);
     std::optional<sim::EstimateSample> es;
     if (e != nullptr) es = sdds::EstimateSampleFromMsg(e->sample);
     const auto vseq = static_cast<std::int64_t>(v.sample.stamp().seq());
     sim::ControllerRole::Inputs in{
-        now_s, views, &qs, &vk, vseq != last_vessel_seq, es ? &*es : nullptr, &vs};
+        now_s, views, &qs, &vk, vseq != last_vessel_seq, es ? &*es : nullptr, &vs.state,
+        &vs.deck};
     last_vessel_seq = vseq;
     std::optional<sim::ModeTransition> t;
     const sim::CommandSample out = role.Step(in, &t);
     if (t) LogTransition(*t, &qs, now_s - t0_s);
+    LogPhase(role.last_phase_transition());
     answered = qs.k;
     c.Answered(qs.k);
     Send(out, q.sample, v.sample.stamp().seq());
@@ -137,6 +146,7 @@ struct Controller {
         const auto q = sdds::QuadrotorSampleFromMsg(state);
         LogTransition(*t, &q, NowS() - t0_s);
       }
+      LogPhase(role.last_phase_transition());
       c.Answered(n);
       Send(*out.command, state, static_cast<std::uint64_t>(n));
       return true;

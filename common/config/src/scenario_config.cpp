@@ -9,6 +9,7 @@
 
 #include "sections.hpp"
 #include "shipland/core/checks.hpp"
+#include "shipland/sim/landing.hpp"
 #include "shipland/sim/topology.hpp"
 #include "yaml_reader.hpp"
 
@@ -316,6 +317,46 @@ void ReadSensor(MapReader m, const sim::SimulationSettings& sim, sim::DeckSensor
   }
 }
 
+// landing.window (docs/scenario.md): the deck forecast the final descent waits for, its
+// predictor checked whole (DeckPredictor); ReadLanding checks the final descent it implies.
+void ReadWindow(MapReader w, sim::LandingWindowSettings& out) {
+  out.on = true;
+  auto opt = [](MapReader& m, const char* key, double& v, const NumberCheck& check) {
+    if (m.Has(key)) v = m.Number(key, check);
+  };
+  opt(w, "margin", out.margin, [](double v) {
+    return v > 0.0 && v <= 1.0 ? std::string() : std::string("must be within (0, 1]");
+  });
+  opt(w, "spread_s", out.spread_s, Seconds(true));
+  opt(w, "commit_s", out.commit_s, Seconds(true));
+  if (w.Has("predictor")) {
+    MapReader m = w.Map("predictor");
+    core::DeckPredictorParams& p = out.predictor;
+    opt(m, "sample_dt_s", p.sample_dt_s, Seconds());
+    if (m.Has("order")) {
+      p.order = static_cast<int>(m.Number("order", [](double v) {
+        return v >= 1 && v <= 500 && v == std::floor(v) ? std::string()
+                                                        : std::string(
+                                                              "must be a whole number "
+                                                              "from 1 to 500");
+      }));
+    }
+    opt(m, "window_s", p.window_s, Seconds());
+    opt(m, "refit_every_s", p.refit_every_s, Seconds());
+    opt(m, "first_fit_s", p.first_fit_s, Seconds(true));
+    m.Finish();
+    try {
+      core::DeckPredictor check(p);
+    } catch (const core::ParameterError& e) {
+      const std::string what = e.what();  // "predictor.<key>: ..."
+      const std::string key = what.substr(10, what.find(':') - 10);
+      const YAML::Node at = m.node()[key];
+      m.Fail(at.IsDefined() ? at : m.node(), key, what.substr(what.find(':') + 2));
+    }
+  }
+  w.Finish();
+}
+
 // landing (docs/scenario.md): the descent profile, checked whole (DescentProfile).
 void ReadLanding(MapReader m, const sim::SimulationSettings& sim, sim::LandingSettings& out) {
   out.on = true;
@@ -370,9 +411,11 @@ void ReadLanding(MapReader m, const sim::SimulationSettings& sim, sim::LandingSe
     lim("deck_heave_rate_mps", t.deck_heave_rate_mps, 1.0);
     l.Finish();
   }
+  if (m.Has("window")) ReadWindow(m.Map("window"), out.window);
   m.Finish();
   try {
     core::DescentProfile check(d);
+    if (out.window.on) sim::FinalDescentParams(out);
   } catch (const core::ParameterError& e) {
     // "landing.<key>: ..." at that key, or at the section.
     const std::string what = e.what();

@@ -1,6 +1,7 @@
 #include "shipland/core/deck_predictor.hpp"
 
 #include <Eigen/Cholesky>
+#include <algorithm>
 #include <cmath>
 #include <string>
 
@@ -23,6 +24,17 @@ DeckPredictor::DeckPredictor(const DeckPredictorParams& p) : p_(p) {
                          " is not allowed: must hold at least 3 x order samples (" +
                          std::to_string(3.0 * p.order * p.sample_dt_s) + " s)");
   }
+  RequireNonNegative("predictor.first_fit_s", p.first_fit_s);
+  first_fit_samples_ = p.first_fit_s > 0.0
+                           ? static_cast<std::size_t>(std::llround(p.first_fit_s / p.sample_dt_s))
+                           : window_samples_;
+  if (first_fit_samples_ < 3 * static_cast<std::size_t>(p.order) ||
+      first_fit_samples_ > window_samples_) {
+    throw ParameterError("predictor.first_fit_s: " + std::to_string(p.first_fit_s) +
+                         " is not allowed: must be within [" +
+                         std::to_string(3.0 * p.order * p.sample_dt_s) + ", window_s " +
+                         std::to_string(p.window_s) + "] s (0: window_s)");
+  }
 }
 
 void DeckPredictor::Add(double t_s, double value) {
@@ -33,11 +45,14 @@ void DeckPredictor::Add(double t_s, double value) {
   // Half a microsecond of slack: sample times are sums of steps.
   while (t_s >= next_sample_s_ - 5e-7) {
     x_.push_back(value);
+    ++samples_;
     if (x_.size() > window_samples_) x_.pop_front();
     last_sample_s_ = next_sample_s_;
     next_sample_s_ += p_.sample_dt_s;
     since_fit_s_ += p_.sample_dt_s;
-    if (x_.size() == window_samples_ && (!fitted_ || since_fit_s_ >= p_.refit_every_s - 5e-7)) {
+    const bool due =
+        fitted_ ? since_fit_s_ >= p_.refit_every_s - 5e-7 : x_.size() >= first_fit_samples_;
+    if (due) {
       Refit();
     }
   }
@@ -63,26 +78,34 @@ void DeckPredictor::Refit() {
   since_fit_s_ = 0.0;
 }
 
-std::optional<double> DeckPredictor::Forecast(double horizon_s) const {
-  if (!fitted_ || !(horizon_s >= 0.0)) return std::nullopt;
+std::vector<double> DeckPredictor::Path(int steps) const {
+  if (!fitted_ || steps < 0) return {};
   const int p = p_.order;
-  const int steps = static_cast<int>(std::ceil(horizon_s / p_.sample_dt_s - 1e-9));
   // The newest p samples less the mean, newest last, then the model run forward.
   std::vector<double> y(x_.end() - p, x_.end());
+  y.reserve(y.size() + static_cast<std::size_t>(steps));
   for (double& v : y) v -= mean_;
   for (int s = 0; s < steps; ++s) {
     double next = 0.0;
     for (int i = 0; i < p; ++i) next += coef_(i) * y[y.size() - 1 - static_cast<std::size_t>(i)];
     y.push_back(next);
   }
+  std::vector<double> path(y.begin() + (p - 1), y.end());
+  for (double& v : path) v += mean_;
+  return path;
+}
+
+std::optional<double> DeckPredictor::Forecast(double horizon_s) const {
+  if (!fitted_ || !(horizon_s >= 0.0)) return std::nullopt;
+  const int steps = static_cast<int>(std::ceil(horizon_s / p_.sample_dt_s - 1e-9));
+  const std::vector<double> y = Path(steps);
   const double u = horizon_s / p_.sample_dt_s;
   const int lo = std::min(static_cast<int>(std::floor(u)), steps);
   const int hi = std::min(lo + 1, steps);
   const double w = u - lo;
-  const std::size_t base = static_cast<std::size_t>(p - 1);
-  const double a = y[base + static_cast<std::size_t>(lo)];
-  const double c = y[base + static_cast<std::size_t>(hi)];
-  return mean_ + a + w * (c - a);
+  const double a = y[static_cast<std::size_t>(lo)];
+  const double c = y[static_cast<std::size_t>(hi)];
+  return a + w * (c - a);
 }
 
 }  // namespace shipland::core

@@ -237,6 +237,12 @@ msg::LandingStatus StatusMsgOf(const sim::CommandSample& c) {
   m.flight_mode(static_cast<std::uint8_t>(c.mode));
   m.landing_phase(static_cast<std::uint8_t>(c.phase));
   m.Dhat(Arr<4>(c.Dhat));
+  m.forecast_valid(c.forecast.valid);
+  m.forecast_horizon_s(c.forecast.horizon_s);
+  m.forecast_heave_m(c.forecast.heave_m);
+  m.forecast_heave_rate_mps(c.forecast.heave_rate_mps);
+  m.forecast_deck_roll_rad(c.forecast.roll_rad);
+  m.forecast_deck_pitch_rad(c.forecast.pitch_rad);
   m.estimate_seq(c.estimate_k == sim::kNoCommand ? kNoCommandSeq
                                                  : static_cast<std::uint64_t>(c.estimate_k));
   return Stamped(m, c.k, c.t_s);

@@ -73,6 +73,17 @@ nlohmann::json SummaryToJson(const sim::Summary& s, const sim::SummaryOptions& o
   j["observer_error_max_after_transient"] = Array4(s.observer_error_max_after_transient);
   j["bounds"] = {{"lower", Array4(scenario.controller.bounds.lower)},
                  {"upper", Array4(scenario.controller.bounds.upper)}};
+  constexpr double kDeg = 180.0 / 3.14159265358979323846;
+  if (const auto& f = s.forecast_error) {
+    j["deck_forecast_error"] = {{"forecasts", f->count},
+                                {"horizon_s", f->horizon_s},
+                                {"heave_rms_m", f->heave_rms_m},
+                                {"heave_rate_rms_mps", f->heave_rate_rms_mps},
+                                {"deck_roll_rms_deg", f->roll_rms_rad * kDeg},
+                                {"deck_pitch_rms_deg", f->pitch_rms_rad * kDeg}};
+  } else {
+    j["deck_forecast_error"] = nullptr;
+  }
   j["wall_time_s"] = info.wall_time_s;
   j["real_time_factor"] = info.wall_time_s > 0 ? o.horizon_s / info.wall_time_s : 0.0;
   return j;

@@ -7,6 +7,7 @@
 #include <cerrno>
 #include <cstring>
 #include <iterator>
+#include <limits>
 #include <stdexcept>
 
 namespace shipland::io {
@@ -25,7 +26,10 @@ const std::array<const char*, TrajectoryRow::kColumns>& TrajectoryColumns() {
       "z2_meas", "w2_meas", "phi2_meas", "theta2_meas",
       // Horizontal positions in E of the quadrotor and of the landing point (landing.point_m);
       // the landing's phase (LandingStatus.landing_phase) and whether the gear is on the deck.
-      "x1", "y1", "xl", "yl", "phase", "on_deck"};
+      "x1", "y1", "xl", "yl", "phase", "on_deck",
+      // landing.window: the deck forecast at t + fc_horizon (the final descent's touchdown
+      // time), as the step made it; nan without one.
+      "fc_horizon", "fc_z2", "fc_w2", "fc_phi2", "fc_theta2"};
   static_assert(std::size(kNames) == TrajectoryRow::kColumns);
   static const std::array<const char*, TrajectoryRow::kColumns> names = [] {
     std::array<const char*, TrajectoryRow::kColumns> a{};
@@ -79,6 +83,13 @@ TrajectoryRow RowFromRecord(const sim::StepRecord& r) {
   *p++ = r.landing_point_E.y();
   *p++ = static_cast<double>(r.phase);
   *p++ = r.on_deck ? 1.0 : 0.0;
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const sim::DeckForecast& f = r.forecast;
+  *p++ = f.valid ? f.horizon_s : nan;
+  *p++ = f.valid ? f.heave_m : nan;
+  *p++ = f.valid ? f.heave_rate_mps : nan;
+  *p++ = f.valid ? f.roll_rad : nan;
+  *p++ = f.valid ? f.pitch_rad : nan;
   return row;
 }
 

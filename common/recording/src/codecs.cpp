@@ -167,6 +167,12 @@ const Codec<msg::LandingStatus>& LandingStatusCodec() {
     k.fields.push_back(SHIPLAND_SCALAR(T, vessel_seq));
     k.fields.push_back(SHIPLAND_SCALAR(T, estimate_seq));
     SHIPLAND_ARRAY(T, k.fields, Dhat, 4);
+    k.fields.push_back(SHIPLAND_SCALAR(T, forecast_valid));
+    k.fields.push_back(SHIPLAND_SCALAR(T, forecast_horizon_s));
+    k.fields.push_back(SHIPLAND_SCALAR(T, forecast_heave_m));
+    k.fields.push_back(SHIPLAND_SCALAR(T, forecast_heave_rate_mps));
+    k.fields.push_back(SHIPLAND_SCALAR(T, forecast_deck_roll_rad));
+    k.fields.push_back(SHIPLAND_SCALAR(T, forecast_deck_pitch_rad));
     return k;
   }();
   return c;

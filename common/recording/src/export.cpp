@@ -42,6 +42,15 @@ void AddLanding(const sim::Scenario& s, const msg::LandingStatus* ls, const msg:
   r.phase = ls != nullptr ? static_cast<sim::LandingPhase>(ls->landing_phase())
                           : sim::LandingPhase::kNone;
   r.on_deck = q.on_deck();
+  r.forecast = {};
+  if (ls != nullptr && ls->forecast_valid()) {
+    r.forecast = {true,
+                  ls->forecast_horizon_s(),
+                  ls->forecast_heave_m(),
+                  ls->forecast_heave_rate_mps(),
+                  ls->forecast_deck_roll_rad(),
+                  ls->forecast_deck_pitch_rad()};
+  }
   r.landing_point_E = sim::LandingPointOf(s, r.vessel, r.deck);
 }
 

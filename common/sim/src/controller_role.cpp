@@ -86,6 +86,7 @@ bool ControllerRole::Step(std::int64_t k, const StepSamples& in, StepSamples& ou
   step.vessel_new = true;
   step.estimate = in.estimate ? &*in.estimate : nullptr;  // of step k - 1; none at step 0
   step.vessel_state = &in.vessel->state;
+  step.deck = &in.vessel->deck;
   out.command = Step(step, &last_transition_);
   return true;
 }
@@ -150,7 +151,11 @@ CommandSample ControllerRole::Step(const Inputs& in, std::optional<ModeTransitio
   // The landing's phase from the mode the ladder is now in (a failsafe wins over any phase).
   last_phase_transition_.reset();
   if (guidance_) {
-    last_phase_transition_ = guidance_->Update(StepTime(s_, in.q->k), ladder_.mode(), in.q->on_deck,
+    const double t_s = StepTime(s_, in.q->k);
+    if (in.vessel_new && ladder_.vessel_health().healthy() && in.deck != nullptr) {
+      guidance_->AddDeck(t_s, *in.vessel, *in.deck);
+    }
+    last_phase_transition_ = guidance_->Update(t_s, ladder_.mode(), in.q->on_deck,
                                                in.q->state.p_E_m[2] - in.vessel->z2_m);
     stats_.descents = guidance_->descents();
     stats_.wave_offs = guidance_->wave_offs();
@@ -196,7 +201,10 @@ CommandSample ControllerRole::Step(const Inputs& in, std::optional<ModeTransitio
     }
   }
   Count(t, in.q);
-  if (guidance_) c.phase = guidance_->phase();
+  if (guidance_) {
+    c.phase = guidance_->phase();
+    c.forecast = guidance_->TouchdownForecast(StepTime(s_, in.q->k));
+  }
   if (!c.finite()) ++stats_.commands_not_finite;
   if (transition != nullptr) *transition = t;
   return c;

@@ -2,6 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+
+#include "shipland/core/checks.hpp"
 
 namespace shipland::sim {
 
@@ -27,8 +30,88 @@ const char* ToString(LandingPhase p) {
   return "?";
 }
 
+core::DescentParams FinalDescentParams(const LandingSettings& p) {
+  const core::DescentParams& d = p.descent;
+  const double span = p.final_height_m - d.touchdown_height_m;
+  const double vt = d.touchdown_speed_mps, a = d.max_accel_mps2;
+  // Reaching v from rest and slowing to vt takes pi (2 v^2 - vt^2) / (4 a) of height.
+  const double least = kPi * vt * vt / (4.0 * a);
+  auto num = [](double v) {
+    char b[32];
+    std::snprintf(b, sizeof(b), "%.4g", v);
+    return std::string(b);
+  };
+  if (!(p.final_height_m < d.hold_height_m)) {
+    throw core::ParameterError("landing.final_height_m: " + num(p.final_height_m) +
+                               " is not allowed: with landing.window it must be below "
+                               "hold_height_m (" +
+                               num(d.hold_height_m) + ")");
+  }
+  if (!(span >= least)) {
+    throw core::ParameterError(
+        "landing.final_height_m: " + num(p.final_height_m) +
+        " is not allowed: with landing.window the final descent starts at rest there and "
+        "reaches touchdown_speed_mps at max_accel_mps2, so it must be at least " +
+        num(d.touchdown_height_m + least) + " m");
+  }
+  core::DescentParams f = d;
+  f.hold_height_m = p.final_height_m;
+  const double fastest = std::sqrt((4.0 * a * span / kPi + vt * vt) / 2.0);
+  f.descent_speed_mps = std::max(vt, std::min(d.descent_speed_mps, 0.999 * fastest));
+  return f;
+}
+
 LandingGuidance::LandingGuidance(const Scenario& s) : p_(s.landing), descent_(s.landing.descent) {
+  if (p_.window.on) {
+    final_.emplace(FinalDescentParams(p_));
+    // To the final height along a raised cosine within the descent's speed and acceleration.
+    const double dz = p_.descent.hold_height_m - p_.final_height_m;
+    approach_s_ = std::max(kPi * dz / (2.0 * p_.descent.descent_speed_mps),
+                           kPi * std::sqrt(dz / (2.0 * p_.descent.max_accel_mps2)));
+    window_.emplace(s, final_->TouchdownTime());
+    // The recorded forecast's horizon: the touchdown time to a whole step, so that the run has
+    // a step at the time each forecast is for.
+    const double dt = s.sim.control_dt_s;
+    record_horizon_s_ = std::round(final_->TouchdownTime() / dt) * dt;
+  }
   Reset();
+}
+
+void LandingGuidance::AddDeck(double t_s, const core::VesselKinematics& v,
+                              const core::DeckAttitude& deck) {
+  if (window_) window_->Add(t_s, v, deck);
+}
+
+DeckForecast LandingGuidance::TouchdownForecast(double now_s) const {
+  if (!window_) return {};
+  return window_->At(now_s + record_horizon_s_, now_s);
+}
+
+std::optional<PhaseTransition> LandingGuidance::WindowUpdate(double t_s, bool tracking) {
+  if (!tracking) return std::nullopt;
+  const LandingPhase from = phase_;
+  std::string cause;
+  if (phase_ == LandingPhase::kDescend && t_s >= descent_t0_s_ + approach_s_) {
+    const double touchdown_s = t_s + final_->TouchdownTime();
+    if (window_->Outside(touchdown_s, t_s, p_.window.margin).empty()) {
+      phase_ = LandingPhase::kFinal;
+      final_t0_s_ = t_s;
+      cause = "landing.window: the forecast deck is within the limits at touchdown";
+    }
+  } else if (phase_ == LandingPhase::kFinal) {
+    const double touchdown_s = final_t0_s_ + final_->TouchdownTime();
+    if (touchdown_s - t_s > p_.window.commit_s) {
+      cause = window_->Outside(touchdown_s, t_s, 1.0);
+      if (!cause.empty()) {
+        phase_ = LandingPhase::kWaveOff;
+        climbing_ = false;
+        ++wave_offs_;
+        cause = "landing.window: " + cause;
+      }
+    }
+  }
+  if (phase_ == from) return std::nullopt;
+  return PhaseTransition{t_s, from, phase_, cause};
 }
 
 void LandingGuidance::Reset() {
@@ -38,12 +121,14 @@ void LandingGuidance::Reset() {
   next_descent_s_ = p_.descent_start_s;
   climbing_ = false;
   wave_offs_ = descents_ = 0;
+  final_t0_s_ = 0.0;
+  if (window_) window_->Reset();
 }
 
 std::optional<PhaseTransition> LandingGuidance::Update(double t_s, FlightMode mode, bool on_deck,
                                                        double z_e) {
   const LandingPhase from = phase_;
-  const char* cause = "";
+  std::string cause;
   const bool tracking = mode == FlightMode::kTracking;
   if (phase_ != LandingPhase::kTouchdown && on_deck) {
     phase_ = LandingPhase::kTouchdown;
@@ -61,6 +146,8 @@ std::optional<PhaseTransition> LandingGuidance::Update(double t_s, FlightMode mo
       climbing_ = false;
       ++wave_offs_;
       cause = ToString(mode);
+    } else if (window_) {
+      if (auto w = WindowUpdate(t_s, tracking)) cause = w->cause;
     } else if (phase_ == LandingPhase::kDescend &&
                descent_.At(t_s - descent_t0_s_).z < p_.final_height_m) {
       phase_ = LandingPhase::kFinal;
@@ -88,6 +175,18 @@ std::optional<PhaseTransition> LandingGuidance::Update(double t_s, FlightMode mo
   return PhaseTransition{t_s, from, phase_, cause};
 }
 
+core::DescentPoint LandingGuidance::Approach(double tau_s) const {
+  // A raised cosine from the hold down to final_height_m, then resting there.
+  const double dz = p_.final_height_m - p_.descent.hold_height_m;
+  const double w = kPi / approach_s_;
+  const double s = std::clamp(tau_s, 0.0, approach_s_);
+  core::DescentPoint p;
+  p.z = p_.descent.hold_height_m + 0.5 * dz * (1.0 - std::cos(w * s));
+  p.z_dot = 0.5 * dz * w * std::sin(w * s);
+  p.z_ddot = tau_s < approach_s_ ? 0.5 * dz * w * w * std::cos(w * s) : 0.0;
+  return p;
+}
+
 core::DescentPoint LandingGuidance::ReferenceAt(double t_s) const {
   switch (phase_) {
     case LandingPhase::kWaveOff: {
@@ -106,6 +205,13 @@ core::DescentPoint LandingGuidance::ReferenceAt(double t_s) const {
     }
     case LandingPhase::kHold:
       return descent_.At(-1.0);  // before the descent: the hold
+    case LandingPhase::kDescend:
+      if (!window_) return descent_.At(t_s - descent_t0_s_);
+      return Approach(t_s - descent_t0_s_);
+    case LandingPhase::kFinal:
+    case LandingPhase::kTouchdown:
+      if (!window_) return descent_.At(t_s - descent_t0_s_);
+      return final_->At(t_s - final_t0_s_);
     default:
       return descent_.At(t_s - descent_t0_s_);
   }

@@ -4,7 +4,28 @@
 
 namespace shipland::sim {
 
+void SummaryAccumulator::AddForecast(const StepRecord& r) {
+  // A forecast's time is a later step's within round-off; one that falls between steps (it
+  // cannot here: horizons are whole steps) is dropped.
+  while (!forecasts_.empty() && forecasts_.front().t_s <= r.t_s + 1e-7) {
+    const Pending p = forecasts_.front();
+    forecasts_.pop_front();
+    if (std::abs(p.t_s - r.t_s) > 1e-7) continue;
+    Summary::ForecastError& e = fc_sum_sq_;
+    ++e.count;
+    e.heave_rms_m += std::pow(p.f.heave_m - r.vessel.z2_m, 2);
+    e.heave_rate_rms_mps += std::pow(p.f.heave_rate_mps - r.vessel.w2_mps, 2);
+    e.roll_rms_rad += std::pow(p.f.roll_rad - r.deck.roll_rad, 2);
+    e.pitch_rms_rad += std::pow(p.f.pitch_rad - r.deck.pitch_rad, 2);
+  }
+  if (r.forecast.valid) {
+    forecasts_.push_back({r.t_s + r.forecast.horizon_s, r.forecast});
+    fc_sum_sq_.horizon_s = r.forecast.horizon_s;
+  }
+}
+
 void SummaryAccumulator::Add(const StepRecord& r) {
+  AddForecast(r);
   const core::Vec4& e1 = r.rel.e1;
   s_.e1_final = e1;
   s_.e1_max_abs = s_.e1_max_abs.cwiseMax(e1.cwiseAbs());
@@ -42,6 +63,14 @@ Summary SummaryAccumulator::Result() const {
     out.e1_rms_window = (sum_sq_ / static_cast<double>(window_count_)).cwiseSqrt();
   }
   if (inside_band_) out.z_settle_time_s = entered_band_s_;
+  if (fc_sum_sq_.count > 0) {
+    Summary::ForecastError e = fc_sum_sq_;
+    const double n = static_cast<double>(e.count);
+    for (double* v : {&e.heave_rms_m, &e.heave_rate_rms_mps, &e.roll_rms_rad, &e.pitch_rms_rad}) {
+      *v = std::sqrt(*v / n);
+    }
+    out.forecast_error = e;
+  }
   if (s_.steps > 0) {
     const double n = static_cast<double>(s_.steps);
     out.saturated_fraction = static_cast<double>(saturated_steps_) / n;

@@ -18,6 +18,7 @@ struct DeckPredictorParams {
   double window_s = 60.0;      // the fit's history
   double refit_every_s = 1.0;  // a new fit this often
   double ridge = 1e-12;        // times the trace of the normal matrix / p
+  double first_fit_s = 0.0;    // the first fit once this much is there (0: the whole window)
 };
 
 class DeckPredictor {
@@ -29,11 +30,16 @@ class DeckPredictor {
   // The signal's value at t_s (t_s not decreasing): the model samples the newest value at each
   // multiple of sample_dt_s it passes.
   void Add(double t_s, double value);
-  // A fit is there (the window has filled once).
+  // A fit is there (first_fit_s of the signal, or the window, has come once).
   bool ready() const { return fitted_; }
   // The forecast at the newest sample's time plus horizon_s (0 <= horizon_s), linear between the
   // model's steps; nothing before the first fit.
   std::optional<double> Forecast(double horizon_s) const;
+  // The forecast at the newest sample's time plus j sample_dt_s, for j = 0 .. steps (j = 0: the
+  // newest sample itself); empty before the first fit.
+  std::vector<double> Path(int steps) const;
+  // How many samples the model has taken (a new forecast follows each).
+  std::int64_t samples() const { return samples_; }
   // The time of the newest sample the forecast starts from.
   double last_sample_s() const { return last_sample_s_; }
   const DeckPredictorParams& params() const { return p_; }
@@ -43,6 +49,8 @@ class DeckPredictor {
 
   DeckPredictorParams p_;
   std::size_t window_samples_;
+  std::size_t first_fit_samples_;
+  std::int64_t samples_ = 0;
   std::deque<double> x_;  // the resampled signal, oldest first (at most the window)
   double next_sample_s_ = 0.0;
   double last_sample_s_ = 0.0;

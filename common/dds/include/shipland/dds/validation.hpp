@@ -194,7 +194,12 @@ inline std::optional<FieldProblem> CheckFields(const msg::LandingStatus& m,
   c.AbsAll("e1", m.e1(), 1e9)
       .AbsAll("e2", m.e2(), 1e9)
       .Within("flight_mode", m.flight_mode(), 0, 3)
-      .Within("landing_phase", m.landing_phase(), 0, 5);
+      .Within("landing_phase", m.landing_phase(), 0, 5)
+      .Within("forecast_horizon_s", m.forecast_horizon_s(), 0.0, 1e6)
+      .Within("forecast_heave_m", m.forecast_heave_m(), -1e6, 1e6)
+      .Within("forecast_heave_rate_mps", m.forecast_heave_rate_mps(), -1e6, 1e6)
+      .Within("forecast_deck_roll_rad", m.forecast_deck_roll_rad(), -1e3, 1e3)
+      .Within("forecast_deck_pitch_rad", m.forecast_deck_pitch_rad(), -1e3, 1e3);
   return c.problem();
 }
 

@@ -13,7 +13,7 @@ namespace shipland::io {
 
 // One row, column by column in file order.
 struct TrajectoryRow {
-  static constexpr int kColumns = 61;
+  static constexpr int kColumns = 66;
   std::array<double, kColumns> v{};
 };
 

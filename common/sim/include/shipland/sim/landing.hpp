@@ -6,8 +6,10 @@
 
 #include <cstdint>
 #include <optional>
+#include <string>
 
 #include "shipland/core/descent.hpp"
+#include "shipland/sim/deck_window.hpp"
 #include "shipland/sim/failsafe.hpp"
 #include "shipland/sim/scenario.hpp"
 
@@ -29,8 +31,14 @@ inline constexpr int kLandingPhases = 6;
 struct PhaseTransition {
   double t_s = 0.0;
   LandingPhase from = LandingPhase::kNone, to = LandingPhase::kNone;
-  const char* cause = "";
+  std::string cause;
 };
+
+// landing.window: the final descent, from final_height_m at rest down through the touchdown
+// height (descent speed lowered where the height is too short to reach it; ParameterError
+// "landing.final_height_m: ..." where it is not above the touchdown height by enough, or not
+// below the hold).
+core::DescentParams FinalDescentParams(const LandingSettings& p);
 
 class LandingGuidance {
  public:
@@ -44,7 +52,18 @@ class LandingGuidance {
   // WAVE_OFF when the ladder leaves TRACKING during either, climbing from where the quadrotor
   // is once TRACKING is back, then HOLD; TOUCHDOWN once on the deck, for good. A failsafe
   // always wins: its own law flies whatever the phase.
+  // With landing.window the descent stops at final_height_m and waits there until the deck
+  // forecast is within landing.window.margin of every limit over the final descent's touchdown
+  // time (+- spread_s), then FINAL follows the final descent from there; a forecast that leaves
+  // the limits before touchdown (more than commit_s before it) is a wave-off.
   std::optional<PhaseTransition> Update(double t_s, FlightMode mode, bool on_deck, double z_e);
+  // landing.window: the deck as the air side receives it, at t_s on the step clock.
+  void AddDeck(double t_s, const core::VesselKinematics& v, const core::DeckAttitude& deck);
+  // landing.window: the forecast deck a final descent begun at now_s would touch down on (its
+  // duration to a whole control step).
+  DeckForecast TouchdownForecast(double now_s) const;
+  // The final descent's duration, from final_height_m (at rest) to the touchdown height.
+  double final_duration_s() const { return final_ ? final_->TouchdownTime() : 0.0; }
   LandingPhase phase() const { return phase_; }
   // The relative altitude reference of the phase at t_s.
   core::DescentPoint ReferenceAt(double t_s) const;
@@ -54,6 +73,15 @@ class LandingGuidance {
  private:
   const LandingSettings& p_;
   core::DescentProfile descent_;
+  // landing.window: the descent to final_height_m (a raised cosine over approach_s_), the final
+  // descent from there, and the forecast.
+  std::optional<core::DescentProfile> final_;
+  double approach_s_ = 0.0;
+  std::optional<DeckWindow> window_;
+  double final_t0_s_ = 0.0;  // when the final descent began
+  double record_horizon_s_ = 0.0;
+  std::optional<PhaseTransition> WindowUpdate(double t_s, bool tracking);
+  core::DescentPoint Approach(double tau_s) const;
   LandingPhase phase_ = LandingPhase::kHold;
   double descent_t0_s_ = 0.0;    // when the current descent began
   double next_descent_s_ = 0.0;  // HOLD: when the next may begin

@@ -114,6 +114,8 @@ struct CommandSample {
   bool within_touchdown_band = false;        // |z_e| < kTouchdownBand_m
   FlightMode mode = FlightMode::kTracking;   // the failsafe ladder's (sim/failsafe.hpp)
   LandingPhase phase = LandingPhase::kNone;  // the landing's (sim/landing.hpp)
+  // landing.window: the forecast deck a final descent begun at t_s would touch down on.
+  DeckForecast forecast;
   std::string outside_envelope;              // where rel left failsafe.relative_envelope, or empty
   // U, U0, the thrust and the torques are all finite: a command that is not is never applied
   // (the vehicle keeps what it holds) and is counted (ControllerRole::Stats).
@@ -348,6 +350,9 @@ class ControllerRole final : public Role {
     // The newest valid vessel state whole (its position and velocity), for the loop over the
     // deck (landing.horizontal); required there.
     const core::VesselState* vessel_state = nullptr;
+    // The newest valid vessel sample's deck attitude, for the deck forecast (landing.window);
+    // required there.
+    const core::DeckAttitude* deck = nullptr;
   };
   // The D_hat a state is answered with: the prediction of the estimate of step q.k - 1
   // completed with q's e2 against vessel v (core/observer.hpp), an older estimate's own D_hat,

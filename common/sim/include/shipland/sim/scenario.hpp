@@ -4,6 +4,7 @@
 #include <cstdint>
 
 #include "shipland/core/contact.hpp"
+#include "shipland/core/deck_predictor.hpp"
 #include "shipland/core/controller.hpp"
 #include "shipland/core/deck_sensor.hpp"
 #include "shipland/core/descent.hpp"
@@ -75,6 +76,16 @@ struct HorizontalSettings {
   double filter_radps = 10.0;  // of the second-order filter on the roll and pitch references
 };
 
+// landing.window: the final descent waits for a forecast calm deck (sim/deck_window.hpp,
+// docs/modelling.md L8). Off: the final descent follows the descent whatever the deck does.
+struct LandingWindowSettings {
+  bool on = false;
+  core::DeckPredictorParams predictor{0.2, 20, 60.0, 1.0, 1e-12, 30.0};  // per channel
+  double margin = 0.8;          // the final descent begins with the forecast within this share
+  double spread_s = 0.5;        // ... of every limit over the touchdown time +- spread_s
+  double commit_s = 0.5;        // no wave-off on the forecast this close to the touchdown time
+};
+
 // landing: the relative altitude reference is a descent (core/descent.hpp) from a hold over the
 // deck, begun at descent_start_s, in place of controller.e1d's constant z_ed. Off: the paper's
 // constant reference.
@@ -90,6 +101,7 @@ struct LandingSettings {
   double point_x_m = 0.0, point_y_m = 0.0;  // the landing point in B2 (from the vessel's origin)
   TouchdownLimits limits;
   HorizontalSettings horizontal;
+  LandingWindowSettings window;
 };
 
 struct Scenario {

@@ -34,6 +34,7 @@ struct StepRecord {
   core::Vec4 D = core::Vec4::Zero();     // (12): U - U0 + d, simulation truth
   LandingPhase phase = LandingPhase::kNone;
   bool on_deck = false;
+  DeckForecast forecast;  // landing.window: the command's (CommandSample::forecast)
   core::Vec3 landing_point_E = core::Vec3::Zero();  // LandingPointOf the vessel as it was
 };
 

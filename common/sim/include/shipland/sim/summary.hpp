@@ -3,6 +3,7 @@
 
 #include <array>
 #include <cstdint>
+#include <deque>
 #include <optional>
 
 #include "shipland/core/types.hpp"
@@ -30,6 +31,14 @@ struct Summary {
   // The first step with a NaN or infinite state, command or estimate (when finite is false).
   std::optional<std::int64_t> first_non_finite_step;
   double first_non_finite_t_s = 0.0;
+  // landing.window: the deck forecast against the true deck at the time it was made for (RMS
+  // over every forecast whose time came within the run); none without forecasts.
+  struct ForecastError {
+    std::int64_t count = 0;
+    double horizon_s = 0.0;  // the newest forecast's
+    double heave_rms_m = 0.0, heave_rate_rms_mps = 0.0, roll_rms_rad = 0.0, pitch_rms_rad = 0.0;
+  };
+  std::optional<ForecastError> forecast_error;
 };
 
 class SummaryAccumulator {
@@ -45,6 +54,13 @@ class SummaryAccumulator {
   std::int64_t window_count_ = 0;
   std::int64_t saturated_steps_ = 0;
   std::array<std::int64_t, 4> saturated_per_input_{};
+  struct Pending {
+    double t_s;
+    DeckForecast f;
+  };
+  std::deque<Pending> forecasts_;  // made, their time not yet come
+  Summary::ForecastError fc_sum_sq_;
+  void AddForecast(const StepRecord& r);
   bool inside_band_ = false;
   double entered_band_s_ = 0.0;
 };

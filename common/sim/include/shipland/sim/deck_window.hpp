@@ -1,0 +1,58 @@
+// The deck forecast a landing window is judged on (landing.window, docs/modelling.md L8): the
+// deck's heave, heave rate, roll and pitch as the air side receives them, each forecast by its
+// own core::DeckPredictor, and whether the forecast deck stays within landing.limits around a
+// touchdown time. Part of the landing guidance (sim/landing.hpp), for `shipland sim` and the
+// process alike.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "shipland/core/deck_predictor.hpp"
+#include "shipland/core/vessel.hpp"
+#include "shipland/sim/scenario.hpp"
+
+namespace shipland::sim {
+
+// The deck forecast for one instant (LandingStatus.forecast_*, trajectory.csv fc_*).
+struct DeckForecast {
+  bool valid = false;      // none before the predictors' first fit
+  double horizon_s = 0.0;  // how far ahead of the step it was made at
+  double heave_m = 0.0, heave_rate_mps = 0.0, roll_rad = 0.0, pitch_rad = 0.0;
+};
+
+class DeckWindow {
+ public:
+  // The scenario's landing.window, judged against its landing.limits; a deck sample is
+  // vessel.sensor.latency_s old when it arrives (none without a sensor). Forecasts reach
+  // max_horizon_s past the newest sample's arrival.
+  DeckWindow(const Scenario& s, double max_horizon_s);
+  void Reset();
+  // The deck as received at t_s (t_s not decreasing).
+  void Add(double t_s, const core::VesselKinematics& v, const core::DeckAttitude& deck);
+  bool ready() const { return !paths_[0].empty(); }
+  // The forecast deck at t_s, made at now_s.
+  DeckForecast At(double t_s, double now_s) const;
+  // The first limit the forecast deck exceeds, each limit times `share`, anywhere within
+  // landing.window.spread_s of t_s, as "forecast deck_pitch_deg 1.62 > 1.2 at +2.5 s"; "no
+  // forecast yet" before the first fit; empty where the forecast is within them all.
+  std::string Outside(double t_s, double now_s, double share) const;
+
+ private:
+  enum Channel { kHeave = 0, kHeaveRate = 1, kRoll = 2, kPitch = 3, kChannels = 4 };
+  double ValueAt(int channel, double t_s) const;
+  void Refresh();
+
+  const LandingWindowSettings& w_;
+  const TouchdownLimits& limits_;
+  double latency_s_ = 0.0;
+  int path_steps_ = 0;
+  std::vector<core::DeckPredictor> predictors_;
+  std::array<std::vector<double>, kChannels> paths_;  // each channel's forecast from ...
+  double path_start_s_ = 0.0;                         // ... the newest sample's time
+  std::int64_t samples_seen_ = 0;
+};
+
+}  // namespace shipland::sim

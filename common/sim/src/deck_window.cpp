@@ -1,0 +1,105 @@
+#include "shipland/sim/deck_window.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+namespace shipland::sim {
+
+namespace {
+constexpr double kRadToDeg = 180.0 / 3.14159265358979323846;
+}
+
+DeckWindow::DeckWindow(const Scenario& s, double max_horizon_s)
+    : w_(s.landing.window), limits_(s.landing.limits) {
+  if (s.sensor.on) latency_s_ = s.sensor.params.latency_s;
+  const double dt = w_.predictor.sample_dt_s;
+  // From the newest sample to the end of the furthest spread, a sample period late at most.
+  path_steps_ =
+      static_cast<int>(std::ceil((max_horizon_s + latency_s_ + w_.spread_s + dt) / dt)) + 1;
+  Reset();
+}
+
+void DeckWindow::Reset() {
+  predictors_.assign(kChannels, core::DeckPredictor(w_.predictor));
+  for (auto& p : paths_) p.clear();
+  path_start_s_ = 0.0;
+  samples_seen_ = 0;
+}
+
+void DeckWindow::Add(double t_s, const core::VesselKinematics& v, const core::DeckAttitude& deck) {
+  predictors_[kHeave].Add(t_s, v.z2_m);
+  predictors_[kHeaveRate].Add(t_s, v.w2_mps);
+  predictors_[kRoll].Add(t_s, deck.roll_rad);
+  predictors_[kPitch].Add(t_s, deck.pitch_rad);
+  if (predictors_[0].samples() != samples_seen_) Refresh();
+}
+
+void DeckWindow::Refresh() {
+  samples_seen_ = predictors_[0].samples();
+  path_start_s_ = predictors_[0].last_sample_s();
+  for (int c = 0; c < kChannels; ++c) paths_[c] = predictors_[c].Path(path_steps_);
+  // A channel without a fit (not finite) leaves the window without a forecast.
+  for (const auto& p : paths_) {
+    if (p.empty()) {
+      for (auto& q : paths_) q.clear();
+      return;
+    }
+  }
+}
+
+double DeckWindow::ValueAt(int channel, double t_s) const {
+  const std::vector<double>& y = paths_[channel];
+  // The deck at t_s is the stream at t_s + latency; the past is the newest sample.
+  const double u = std::clamp((t_s + latency_s_ - path_start_s_) / w_.predictor.sample_dt_s, 0.0,
+                              static_cast<double>(y.size() - 1));
+  const auto lo = static_cast<std::size_t>(std::floor(u));
+  const std::size_t hi = std::min(lo + 1, y.size() - 1);
+  return y[lo] + (u - static_cast<double>(lo)) * (y[hi] - y[lo]);
+}
+
+DeckForecast DeckWindow::At(double t_s, double now_s) const {
+  DeckForecast f;
+  if (!ready()) return f;
+  f.valid = true;
+  f.horizon_s = t_s - now_s;
+  f.heave_m = ValueAt(kHeave, t_s);
+  f.heave_rate_mps = ValueAt(kHeaveRate, t_s);
+  f.roll_rad = ValueAt(kRoll, t_s);
+  f.pitch_rad = ValueAt(kPitch, t_s);
+  return f;
+}
+
+std::string DeckWindow::Outside(double t_s, double now_s, double share) const {
+  if (!ready()) return "no forecast yet";
+  struct Limit {
+    int channel;
+    const char* name;
+    double limit, unit;
+  };
+  const Limit checks[] = {{kHeaveRate, "deck_heave_rate_mps", limits_.deck_heave_rate_mps, 1.0},
+                          {kRoll, "deck_roll_deg", limits_.deck_roll_rad, kRadToDeg},
+                          {kPitch, "deck_pitch_deg", limits_.deck_pitch_rad, kRadToDeg}};
+  // The spread's ends and every model step between them.
+  const double dt = w_.predictor.sample_dt_s;
+  std::vector<double> times{t_s - w_.spread_s, t_s + w_.spread_s};
+  for (double t = path_start_s_ - latency_s_ +
+                  dt * std::ceil((t_s - w_.spread_s + latency_s_ - path_start_s_) / dt);
+       t < t_s + w_.spread_s; t += dt) {
+    times.push_back(t);
+  }
+  for (const Limit& l : checks) {
+    for (double t : times) {
+      const double v = ValueAt(l.channel, t);
+      if (!(std::abs(v) <= share * l.limit)) {
+        char b[160];
+        std::snprintf(b, sizeof(b), "forecast %s %.3g > %.3g at %+.2f s", l.name,
+                      std::abs(v) * l.unit, share * l.limit * l.unit, t - now_s);
+        return b;
+      }
+    }
+  }
+  return "";
+}
+
+}  // namespace shipland::sim
