@@ -3,10 +3,11 @@
 # 30 degrees off the bow (docs/modelling.md W1-W4). The vehicle has a thrust-to-weight ratio
 # of 2 (U1 up to 19.6 m/s^2 against the paper's 10) and holds 3 m above the deck; everything
 # else is configs/paper.yaml. The air side gets the deck as a motion sensor measures it (50 Hz,
-# 50 ms late, noisy). It catches the ship, holds 3 m over its landing point and descends at
-# 20 s to touchdown on its gear (docs/modelling.md L1-L6).
+# 50 ms late, noisy). It catches the ship, holds 3 m over its landing point, descends at 20 s to
+# 1 m and waits there for a deck the forecast says will be within the touchdown limits, then
+# touches down on its gear (docs/modelling.md L1-L8).
 simulation:
-  horizon_s: 60.0          # not given in the paper
+  horizon_s: 180.0         # time for a few landing windows at sea state 5
   plant_dt_s: 0.001        # RK4 step of both vehicles
   control_dt_s: 0.001      # observer and controller period, a multiple of plant_dt_s
   noise_dt_s: 0.001        # zeta is drawn once per plant step and held (docs/modelling.md M8)
@@ -85,3 +86,4 @@ landing:                                         # from the hold over the deck t
   hold_height_m: 3.0
   descent_start_s: 20.0                          # the horizontal loop has caught the ship by then
   horizontal: {}                                 # held over the landing point (defaults)
+  window: {}                                     # the final descent waits for a calm deck (defaults)

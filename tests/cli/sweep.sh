@@ -6,7 +6,7 @@ source "$(dirname "$0")/../integration/lib.sh"
 shipland=$1 configs=$2 work=$3
 rm -rf "$work"; mkdir -p "$work"
 ss4=$configs/sea_state_4.yaml
-"$shipland" sweep "$ss4" --seeds 3..5 --set vessel.waves.hs_m=1.25,4.0 --horizon 30 \
+"$shipland" sweep "$ss4" --seeds 3..5 --set vessel.waves.hs_m=1.25,4.0 --horizon 45 \
   --jobs 2 --out "$work/sweep" --no-progress > "$work/sweep.log" 2>&1 \
   || { cat "$work/sweep.log"; fail "the sweep failed"; }
 for f in sweep.csv sweep.json sweep_success.png sweep_touchdown_speed.png; do
@@ -15,7 +15,7 @@ done
 # The run of seed 4 at Hs 4 m, alone.
 sed 's/^    hs_m: 2.5 /    hs_m: 4.0 /' "$ss4" > "$work/hs4.yaml"
 grep -q "hs_m: 4.0 " "$work/hs4.yaml" || fail "could not set hs_m"
-"$shipland" sim "$work/hs4.yaml" --seed 4 --horizon 30 --out "$work/one" --no-progress --no-csv
+"$shipland" sim "$work/hs4.yaml" --seed 4 --horizon 45 --out "$work/one" --no-progress --no-csv
 /usr/bin/python3 - "$work/sweep" "$work/one/summary.json" <<'PY' || fail "sweep.csv and sweep.json"
 import csv, json, sys
 rows = list(csv.DictReader(open(sys.argv[1] + "/sweep.csv")))

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # A landing on a sea-state-4 deck (configs/sea_state_4.yaml, its descent from the 3 m hold at
-# t = 4 s while the loop over the deck catches the ship, 12 s, the observer on the applied
-# command: controller.anti_windup): the four processes in lockstep equal `shipland sim` to 1e-9,
+# t = 4 s while the loop over the deck catches the ship, its landing window on 8 s of history,
+# 16 s, the observer on the applied command: controller.anti_windup): the four processes in
+# lockstep equal `shipland sim` to 1e-9 (the deck forecast included: trajectory.csv fc_*),
 # touchdown and rest on the deck included (the plant reads the vessel's state only here); the
 # recording holds the one touchdown the plant published, as sim's summary.json has it; the
 # landing's phases end at TOUCHDOWN; a run without gear does not give the plant the vessel.
@@ -9,8 +10,12 @@ source "$(dirname "$0")/lib.sh"
 shipland=$1 paper=$2 work=$3
 rm -rf "$work"; mkdir -p "$work"
 configs=$(cd "$(dirname "$paper")" && pwd)
-scenario_variant "$configs/sea_state_4.yaml" "$work/land.yaml" 12.0
+scenario_variant "$configs/sea_state_4.yaml" "$work/land.yaml" 16.0
 sed -i 's/^  descent_start_s: 20.0 /  descent_start_s: 4.0 /' "$work/land.yaml"
+# The landing window on a short history (its first fit at 8 s, the final height reached at 8.4 s)
+sed -i 's/^  window: {} .*/  window: {predictor: {order: 10, window_s: 8.0, first_fit_s: 8.0}}/' \
+  "$work/land.yaml"
+grep -q "first_fit_s: 8.0" "$work/land.yaml" || fail "could not shorten the window's history"
 sed -i "s/^controller:$/controller:\n  anti_windup: true/" "$work/land.yaml"  # the observer on U in lockstep too
 grep -q "anti_windup: true" "$work/land.yaml" || fail "could not turn the anti-windup on"
 grep -q "^  descent_start_s: 4.0 " "$work/land.yaml" || fail "could not move the descent"

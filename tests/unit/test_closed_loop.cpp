@@ -96,5 +96,7 @@ TEST(ClosedLoop, ResetRestartsTheSameRun) {
   simulator.Reset();
   EXPECT_EQ(simulator.record().k, 0);
   while (!simulator.Done()) simulator.Advance();
-  EXPECT_EQ(io::RowFromRecord(simulator.record()).v, first_end.v);
+  const io::TrajectoryRow again = io::RowFromRecord(simulator.record());
+  // Bit for bit, the columns without a value (nan: no deck forecast) included.
+  EXPECT_EQ(std::memcmp(again.v.data(), first_end.v.data(), sizeof(again.v)), 0);
 }

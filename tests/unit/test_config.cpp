@@ -320,6 +320,12 @@ landing:
   horizontal: {position_gain_per_s2: 1, velocity_gain_per_s: 2, max_tilt_deg: 15, filter_radps: 10}
   limits: {sink_speed_mps: 0.5, miss_distance_m: 0.5, deck_roll_deg: 2.5, deck_pitch_deg: 1.5,
            deck_heave_rate_mps: 1}
+  window:
+    margin: 0.8
+    sigmas: 1
+    spread_s: 0.5
+    commit_s: 0.5
+    predictor: {sample_dt_s: 0.2, order: 20, window_s: 60, refit_every_s: 1, first_fit_s: 30}
 realtime:
   on_refusal: continue
   components:

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <random>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -132,4 +133,60 @@ TEST(DeckPredictor, BadParametersAreRefusedByName) {
   }
   const core::DeckPredictor d{core::DeckPredictorParams{}};
   EXPECT_FALSE(d.Forecast(1.0)) << "no forecast before a fit";
+}
+
+// A deck in calm water (a constant) is forecast as that constant, with no error, and the
+// first fit comes at first_fit_s rather than when the whole window has filled.
+TEST(DeckPredictor, ACalmDeckIsForecastConstantFromTheFirstFit) {
+  core::DeckPredictorParams p;
+  p.first_fit_s = 20.0;
+  core::DeckPredictor pred(p);
+  double t = 0.0;
+  for (; t < 19.5; t += 0.02) pred.Add(t, 0.25);
+  EXPECT_FALSE(pred.ready()) << "at " << t << " s";
+  for (; t < 20.1; t += 0.02) pred.Add(t, 0.25);
+  ASSERT_TRUE(pred.ready());
+  EXPECT_DOUBLE_EQ(*pred.Forecast(3.0), 0.25);
+  const std::vector<double> err = pred.PathError(10);
+  ASSERT_EQ(err.size(), 11u);
+  EXPECT_DOUBLE_EQ(err.back(), 0.0);
+}
+
+// The forecast's standard error (PathError) is what the forecast errs by: on a noisy sea-state-4
+// heave, the RMS of the error over many forecasts is within a third of the mean predicted
+// standard error at 1, 2.5 and 4 s, and both grow with the horizon.
+TEST(DeckPredictor, ItsStandardErrorIsTheErrorItMakes) {
+  core::SeaParams sea;
+  sea.Hs_m = 2.5;
+  sea.Tp_s = 9.0;
+  const core::WaveDeck deck(sea, core::ShipResponse{});
+  std::mt19937_64 rng(5);
+  std::normal_distribution<double> noise(0.0, 0.05);
+  const double dt = 0.02;
+  std::vector<double> x;
+  for (int i = 0; i < 400 * 50; ++i) x.push_back(deck.At(i * dt).heave_m + noise(rng));
+  const core::DeckPredictorParams p;
+  double last_rms = 0.0;
+  for (const double h : {1.0, 2.5, 4.0}) {
+    core::DeckPredictor pred(p);
+    const auto ahead = static_cast<std::size_t>(std::llround(h / dt));
+    double sq = 0.0, se = 0.0;
+    int n = 0;
+    for (std::size_t i = 0; i + ahead < x.size(); ++i) {
+      pred.Add(static_cast<double>(i) * dt, x[i]);
+      if (i < 70 * 50 || i % 53 != 0) continue;
+      const double u = h + static_cast<double>(i) * dt - pred.last_sample_s();
+      const int steps = static_cast<int>(std::ceil(u / p.sample_dt_s));
+      const double err = *pred.Forecast(u) - deck.At(static_cast<double>(i + ahead) * dt).heave_m;
+      sq += err * err;
+      se += pred.PathError(steps).back();
+      ++n;
+    }
+    const double rms = std::sqrt(sq / n), predicted = se / n;
+    std::printf("sea state 4 heave, %.1f s ahead: error RMS %.3f m, predicted standard error %.3f m\n",
+                h, rms, predicted);
+    EXPECT_NEAR(predicted, rms, rms / 3.0) << h << " s ahead";
+    EXPECT_GT(rms, last_rms);
+    last_rms = rms;
+  }
 }

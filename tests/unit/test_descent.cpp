@@ -66,7 +66,7 @@ TEST(Descent, AHoldTooLowForTheBoundsIsRefusedWithTheLeastHeight) {
 TEST(Descent, TheLawsAlphaDotIsTheDerivativeOfItsAlphaAlongADescent) {
   const std::string src = SHIPLAND_SOURCE_DIR;
   std::string text = shipland::testing::ReadText(src + "/configs/sea_state_4.yaml");
-  text = shipland::testing::Replaced(text, "horizon_s: 60.0", "horizon_s: 8.0");
+  text = shipland::testing::Replaced(text, "horizon_s: 180.0", "horizon_s: 8.0");
   text = text.substr(0, text.find("\nlanding:") + 1);  // the file's landing, replaced
   text += "landing: {hold_height_m: 3.0, descent_start_s: 1.0}\n";
   auto cfg = shipland::config::LoadScenarioText(text, src + "/configs/descent.yaml");

@@ -25,7 +25,7 @@ namespace {
 shipland::config::ScenarioConfig Landing(double horizon_s, const std::string& landing_extra = "") {
   const std::string src = SHIPLAND_SOURCE_DIR;
   std::string text = shipland::testing::ReadText(src + "/configs/sea_state_4.yaml");
-  text = shipland::testing::Replaced(text, "horizon_s: 60.0",
+  text = shipland::testing::Replaced(text, "horizon_s: 180.0",
                                      "horizon_s: " + std::to_string(horizon_s));
   // The shipped file's gear, its landing replaced: no loop over the deck unless asked for.
   text = text.substr(0, text.find("\nlanding:") + 1);
@@ -292,6 +292,7 @@ TEST(Saturation, AntiWindupEndsTheOvershootOfASaturatedClimb) {
 TEST(Contact, ARealtimeDeckSampleIsExtrapolatedFromWhenItArrived) {
   auto cfg = Landing(10.0);
   sim::Scenario& s = cfg.scenario;
+  s.waves.on = false;  // the deck is the one sample below
   s.quadrotor_initial = core::QuadrotorState{};
   s.quadrotor_initial.p_E_m.z() = 1.0 + s.gear.params.height_m + 0.05;  // 5 cm above the deck
   sim::VesselSample v;

@@ -2,7 +2,8 @@
 """Figures of a shipland run, corresponding to Figs. 2-5 of the paper.
 
 Usage: plot_run.py RUN_DIR  (reads RUN_DIR/trajectory.csv and RUN_DIR/summary.json,
-writes RUN_DIR/fig2_altitude_attitude.png ... fig5_observer_error.png; a directory of
+writes RUN_DIR/fig2_altitude_attitude.png ... fig5_observer_error.png, and deck_forecast.png
+where the run has a landing window's forecast; a directory of
 `shipland sweep` instead: RUN_DIR/sweep.json and sweep.csv, writing sweep_success.png and
 sweep_touchdown_speed.png).
 Runs with Debian's /usr/bin/python3, which has python3-matplotlib and python3-numpy.
@@ -158,6 +159,44 @@ def main():
         ax[i].plot(t, err, label=rf"$\tilde D_{i + 1}$")
         ax[i].set_ylabel(rf"$\tilde D_{i + 1}$ [{units[i]}]")
     finish(fig, ax, os.path.join(run_dir, "fig5_observer_error.png"))
+
+    plot_forecast(run_dir, d)
+
+
+def plot_forecast(run_dir, d):
+    """The landing window's deck forecast (trajectory.csv fc_*) against the deck as it was at
+    the time each forecast was made for, with the limits and the final descents shaded."""
+    names = d.dtype.names
+    if "fc_horizon" not in names or not np.isfinite(d["fc_horizon"]).any():
+        return
+    t = d["t"]
+    deg = 180.0 / np.pi
+    ok = np.isfinite(d["fc_horizon"])
+    horizon = float(np.median(d["fc_horizon"][ok]))
+    target = t[ok] + d["fc_horizon"][ok]
+    # The truth at each forecast's time (steps are evenly spaced: the nearest one).
+    at = np.clip(np.searchsorted(t, target - 1e-9), 0, len(t) - 1)
+    inside = target <= t[-1] + 1e-9
+    channels = (
+        ("fc_w2", "w2", 1.0, "heave rate [m/s]", 1.0),
+        ("fc_phi2", "phi2", deg, "deck roll [deg]", 2.5),
+        ("fc_theta2", "theta2", deg, "deck pitch [deg]", 1.5),
+    )
+    fig, ax = figure(4, f"Deck forecast {horizon:.2f} s ahead (the final descent's touchdown time)")
+    final = d["phase"] == 3
+    for i, (fc, truth, scale, label, limit) in enumerate(channels):
+        ax[i].plot(t, d[truth] * scale, color="0.4", label="deck (true)")
+        ax[i].plot(target, d[fc][ok] * scale, "--", label=f"forecast made {horizon:.2f} s before")
+        ax[i].axhline(limit, color="r", ls=":", label="limit")
+        ax[i].axhline(-limit, color="r", ls=":")
+        ax[i].fill_between(t, 0, 1, where=final, color="g", alpha=0.15,
+                           transform=ax[i].get_xaxis_transform(), label="FINAL")
+        ax[i].set_ylabel(label)
+        err = (d[fc][ok] - d[truth][at]) * scale
+        rms = float(np.sqrt(np.mean(err[inside] ** 2))) if inside.any() else float("nan")
+        ax[3].plot(target[inside], err[inside], label=f"{label.split(' [')[0]} (RMS {rms:.3g})")
+    ax[3].set_ylabel("forecast - deck")
+    finish(fig, ax, os.path.join(run_dir, "deck_forecast.png"))
 
 
 if __name__ == "__main__":

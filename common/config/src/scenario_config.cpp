@@ -327,6 +327,7 @@ void ReadWindow(MapReader w, sim::LandingWindowSettings& out) {
   opt(w, "margin", out.margin, [](double v) {
     return v > 0.0 && v <= 1.0 ? std::string() : std::string("must be within (0, 1]");
   });
+  opt(w, "sigmas", out.sigmas, NonNegative());
   opt(w, "spread_s", out.spread_s, Seconds(true));
   opt(w, "commit_s", out.commit_s, Seconds(true));
   if (w.Has("predictor")) {
@@ -411,7 +412,10 @@ void ReadLanding(MapReader m, const sim::SimulationSettings& sim, sim::LandingSe
     lim("deck_heave_rate_mps", t.deck_heave_rate_mps, 1.0);
     l.Finish();
   }
-  if (m.Has("window")) ReadWindow(m.Map("window"), out.window);
+  // `window: false` (for a sweep of a shipped file without it) is no window.
+  if (m.Has("window") && !(m.node()["window"].IsScalar() && m.Bool("window") == false)) {
+    ReadWindow(m.Map("window"), out.window);
+  }
   m.Finish();
   try {
     core::DescentProfile check(d);

@@ -73,7 +73,10 @@ void DeckPredictor::Refit() {
   }
   Eigen::MatrixXd N = A.transpose() * A;
   N.diagonal().array() += p_.ridge * N.trace() / p;
-  coef_ = N.ldlt().solve(A.transpose() * b);
+  // A constant signal (a deck in calm water) has nothing to fit: it is forecast constant.
+  coef_ = N.trace() > 0.0 ? Eigen::VectorXd(N.ldlt().solve(A.transpose() * b))
+                          : Eigen::VectorXd::Zero(p);
+  residual_var_ = (b - A * coef_).squaredNorm() / std::max(1, rows - p);
   fitted_ = coef_.allFinite();  // a fit that is not finite gives no forecast
   since_fit_s_ = 0.0;
 }
@@ -93,6 +96,23 @@ std::vector<double> DeckPredictor::Path(int steps) const {
   std::vector<double> path(y.begin() + (p - 1), y.end());
   for (double& v : path) v += mean_;
   return path;
+}
+
+std::vector<double> DeckPredictor::PathError(int steps) const {
+  if (!fitted_ || steps < 0) return {};
+  const int p = p_.order;
+  std::vector<double> psi{1.0}, out{0.0};
+  double sum = 0.0;
+  for (int j = 1; j <= steps; ++j) {
+    sum += psi.back() * psi.back();
+    out.push_back(std::sqrt(residual_var_ * sum));
+    double next = 0.0;
+    for (int i = 1; i <= std::min(j, p); ++i) {
+      next += coef_(i - 1) * psi[static_cast<std::size_t>(j - i)];
+    }
+    psi.push_back(next);
+  }
+  return out;
 }
 
 std::optional<double> DeckPredictor::Forecast(double horizon_s) const {

@@ -23,6 +23,7 @@ DeckWindow::DeckWindow(const Scenario& s, double max_horizon_s)
 void DeckWindow::Reset() {
   predictors_.assign(kChannels, core::DeckPredictor(w_.predictor));
   for (auto& p : paths_) p.clear();
+  for (auto& p : errors_) p.clear();
   path_start_s_ = 0.0;
   samples_seen_ = 0;
 }
@@ -38,7 +39,10 @@ void DeckWindow::Add(double t_s, const core::VesselKinematics& v, const core::De
 void DeckWindow::Refresh() {
   samples_seen_ = predictors_[0].samples();
   path_start_s_ = predictors_[0].last_sample_s();
-  for (int c = 0; c < kChannels; ++c) paths_[c] = predictors_[c].Path(path_steps_);
+  for (int c = 0; c < kChannels; ++c) {
+    paths_[c] = predictors_[c].Path(path_steps_);
+    errors_[c] = predictors_[c].PathError(path_steps_);
+  }
   // A channel without a fit (not finite) leaves the window without a forecast.
   for (const auto& p : paths_) {
     if (p.empty()) {
@@ -48,8 +52,7 @@ void DeckWindow::Refresh() {
   }
 }
 
-double DeckWindow::ValueAt(int channel, double t_s) const {
-  const std::vector<double>& y = paths_[channel];
+double DeckWindow::ValueAt(const std::vector<double>& y, double t_s) const {
   // The deck at t_s is the stream at t_s + latency; the past is the newest sample.
   const double u = std::clamp((t_s + latency_s_ - path_start_s_) / w_.predictor.sample_dt_s, 0.0,
                               static_cast<double>(y.size() - 1));
@@ -63,14 +66,14 @@ DeckForecast DeckWindow::At(double t_s, double now_s) const {
   if (!ready()) return f;
   f.valid = true;
   f.horizon_s = t_s - now_s;
-  f.heave_m = ValueAt(kHeave, t_s);
-  f.heave_rate_mps = ValueAt(kHeaveRate, t_s);
-  f.roll_rad = ValueAt(kRoll, t_s);
-  f.pitch_rad = ValueAt(kPitch, t_s);
+  f.heave_m = ValueAt(paths_[kHeave], t_s);
+  f.heave_rate_mps = ValueAt(paths_[kHeaveRate], t_s);
+  f.roll_rad = ValueAt(paths_[kRoll], t_s);
+  f.pitch_rad = ValueAt(paths_[kPitch], t_s);
   return f;
 }
 
-std::string DeckWindow::Outside(double t_s, double now_s, double share) const {
+std::string DeckWindow::Outside(double t_s, double now_s, double share, double sigmas) const {
   if (!ready()) return "no forecast yet";
   struct Limit {
     int channel;
@@ -90,11 +93,12 @@ std::string DeckWindow::Outside(double t_s, double now_s, double share) const {
   }
   for (const Limit& l : checks) {
     for (double t : times) {
-      const double v = ValueAt(l.channel, t);
-      if (!(std::abs(v) <= share * l.limit)) {
+      double v = std::abs(ValueAt(paths_[l.channel], t));
+      if (sigmas > 0.0) v += sigmas * ValueAt(errors_[l.channel], t);
+      if (!(v <= share * l.limit)) {
         char b[160];
         std::snprintf(b, sizeof(b), "forecast %s %.3g > %.3g at %+.2f s", l.name,
-                      std::abs(v) * l.unit, share * l.limit * l.unit, t - now_s);
+                      v * l.unit, share * l.limit * l.unit, t - now_s);
         return b;
       }
     }

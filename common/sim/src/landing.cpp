@@ -93,7 +93,7 @@ std::optional<PhaseTransition> LandingGuidance::WindowUpdate(double t_s, bool tr
   std::string cause;
   if (phase_ == LandingPhase::kDescend && t_s >= descent_t0_s_ + approach_s_) {
     const double touchdown_s = t_s + final_->TouchdownTime();
-    if (window_->Outside(touchdown_s, t_s, p_.window.margin).empty()) {
+    if (window_->Outside(touchdown_s, t_s, p_.window.margin, p_.window.sigmas).empty()) {
       phase_ = LandingPhase::kFinal;
       final_t0_s_ = t_s;
       cause = "landing.window: the forecast deck is within the limits at touchdown";

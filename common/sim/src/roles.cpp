@@ -243,7 +243,7 @@ std::string OutsideLimits(const TouchdownLimits& l, const TouchdownSample& t) {
   for (const auto& c : checks) {
     if (!(c.value <= c.limit)) {
       char b[96];
-      std::snprintf(b, sizeof(b), "%s %.3g > %.3g", c.name, c.value, c.limit);
+      std::snprintf(b, sizeof(b), "%s %.5g > %.5g", c.name, c.value, c.limit);
       return b;
     }
   }
@@ -284,8 +284,21 @@ TouchdownSample QuadrotorPlantRole::TouchdownAt(std::int64_t k, double t_s,
   return td;
 }
 
+namespace {
+core::QuadrotorState InitialQuadrotorState(const Scenario& s) {
+  core::QuadrotorState x = s.quadrotor_initial;
+  // Over a deck in waves, z1(0) is above the deck's heave at t = 0: the sea's random phase
+  // would otherwise start the quadrotor inside a deck that happens to be high.
+  if (s.waves.on) {
+    x.p_E_m.z() +=
+        s.vessel_initial.z2_m + core::WaveDeck(s.waves.sea, s.waves.response).At(0.0).heave_m;
+  }
+  return x;
+}
+}  // namespace
+
 void QuadrotorPlantRole::Reset() {
-  plant_.Reset(s_.quadrotor_initial);
+  plant_.Reset(InitialQuadrotorState(s_));
   command_k_ = kNoCommand;
   autopilot_hold_ = false;
   held_ = HoverInput();

@@ -38,6 +38,10 @@ class DeckPredictor {
   // The forecast at the newest sample's time plus j sample_dt_s, for j = 0 .. steps (j = 0: the
   // newest sample itself); empty before the first fit.
   std::vector<double> Path(int steps) const;
+  // The standard error of Path(steps)'s forecasts, from the fit's residual variance s^2 and the
+  // model's impulse response psi: s sqrt(sum_{i<j} psi_i^2) at step j (0 at j = 0); empty before
+  // the first fit.
+  std::vector<double> PathError(int steps) const;
   // How many samples the model has taken (a new forecast follows each).
   std::int64_t samples() const { return samples_; }
   // The time of the newest sample the forecast starts from.
@@ -58,6 +62,7 @@ class DeckPredictor {
   double since_fit_s_ = 0.0;
   bool fitted_ = false;
   double mean_ = 0.0;
+  double residual_var_ = 0.0;  // of the fit's one-step errors
   Eigen::VectorXd coef_;  // x[n] - mean = sum_i coef[i] (x[n - 1 - i] - mean)
 };
 

@@ -37,12 +37,14 @@ class DeckWindow {
   DeckForecast At(double t_s, double now_s) const;
   // The first limit the forecast deck exceeds, each limit times `share`, anywhere within
   // landing.window.spread_s of t_s, as "forecast deck_pitch_deg 1.62 > 1.2 at +2.5 s"; "no
-  // forecast yet" before the first fit; empty where the forecast is within them all.
-  std::string Outside(double t_s, double now_s, double share) const;
+  // forecast yet" before the first fit; empty where the forecast is within them all. With
+  // `sigmas` the forecast's magnitude is taken that many standard errors larger.
+  std::string Outside(double t_s, double now_s, double share, double sigmas = 0.0) const;
 
  private:
   enum Channel { kHeave = 0, kHeaveRate = 1, kRoll = 2, kPitch = 3, kChannels = 4 };
-  double ValueAt(int channel, double t_s) const;
+  // The forecast of a channel at t_s (of `path`: paths_ or errors_).
+  double ValueAt(const std::vector<double>& path, double t_s) const;
   void Refresh();
 
   const LandingWindowSettings& w_;
@@ -51,6 +53,7 @@ class DeckWindow {
   int path_steps_ = 0;
   std::vector<core::DeckPredictor> predictors_;
   std::array<std::vector<double>, kChannels> paths_;  // each channel's forecast from ...
+  std::array<std::vector<double>, kChannels> errors_;  // ... and its standard error, ...
   double path_start_s_ = 0.0;                         // ... the newest sample's time
   std::int64_t samples_seen_ = 0;
 };
