@@ -25,7 +25,7 @@ quadrotor:
   rotational_friction_Nms_per_rad: [0.001, 0.001, 0.001] # K_r1..K_r3
   gravity_mps2: 9.8                              # g_s
   initial:
-    altitude_m: 3.0                              # z1(0): 3 m above the deck at rest
+    altitude_m: 3.0                              # z1(0): 3 m above the deck's heave at t = 0
     attitude_deg: [-9.7, 9.7, 0.0]               # eta1(0) = [phi, theta, psi]
     body_velocity_mps: [0.1, 0.1, 0.1]           # V1(0)
     body_rate_degps: [5.73, 5.73, 5.73]          # Omega1(0)

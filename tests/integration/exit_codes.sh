@@ -48,6 +48,12 @@ expect 0 ""                   -- "$shipland" compare "$work/sim/trajectory.csv" 
 expect 2 "bogus"              -- "$shipland" compare "$work/sim/trajectory.csv" "$work/sim/trajectory.csv" --bogus
 expect 2 "does not exist"     -- "$shipland" compare "$work/none.csv" "$work/sim/trajectory.csv"
 expect 1 "differ"             -- "$shipland" compare "$work/sim/trajectory.csv" "$work/sim_div/trajectory.csv"
+# nan (a column without a value) agrees with nan, and with nothing else
+printf 't,fc_z2\n0,nan\n1,0.5\n' > "$work/nan_a.csv"
+printf 't,fc_z2\n0,nan\n1,0.5\n' > "$work/nan_b.csv"
+printf 't,fc_z2\n0,0.0\n1,0.5\n' > "$work/nan_c.csv"
+expect 0 ""                   -- "$shipland" compare "$work/nan_a.csv" "$work/nan_b.csv"
+expect 1 "fc_z2: max |difference| inf at row 1" -- "$shipland" compare "$work/nan_a.csv" "$work/nan_c.csv"
 # record (its success: every launch runs one; here its own run on a domain of this test)
 claim_domain
 expect 2 "bogus"              -- "$shipland" record --config "$work/short.yaml" --domain "$DOMAIN" --bogus

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # A landing on a sea-state-4 deck (configs/sea_state_4.yaml, its descent from the 3 m hold at
 # t = 4 s while the loop over the deck catches the ship, its landing window on 8 s of history,
-# 16 s, the observer on the applied command: controller.anti_windup): the four processes in
+# 14 s, the observer on the applied command: controller.anti_windup): the four processes in
 # lockstep equal `shipland sim` to 1e-9 (the deck forecast included: trajectory.csv fc_*),
 # touchdown and rest on the deck included (the plant reads the vessel's state only here); the
 # recording holds the one touchdown the plant published, as sim's summary.json has it; the
@@ -10,7 +10,11 @@ source "$(dirname "$0")/lib.sh"
 shipland=$1 paper=$2 work=$3
 rm -rf "$work"; mkdir -p "$work"
 configs=$(cd "$(dirname "$paper")" && pwd)
-scenario_variant "$configs/sea_state_4.yaml" "$work/land.yaml" 16.0
+scenario_variant "$configs/sea_state_4.yaml" "$work/land.yaml" 14.0
+# Seed 4: a sea whose deck the window lets the final descent begin at 8.6 s (at seed 1 the deck
+# heaves at about 1 m/s through 16 s and the descent waits at the final height)
+sed -i 's/^  seed: 1$/  seed: 4/' "$work/land.yaml"
+grep -q "^  seed: 4" "$work/land.yaml" || fail "could not set the seed"
 sed -i 's/^  descent_start_s: 20.0 /  descent_start_s: 4.0 /' "$work/land.yaml"
 # The landing window on a short history (its first fit at 8 s, the final height reached at 8.4 s)
 sed -i 's/^  window: {} .*/  window: {predictor: {order: 10, window_s: 8.0, first_fit_s: 8.0}}/' \

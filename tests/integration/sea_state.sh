@@ -21,9 +21,14 @@ echo "over 5 s: heave range $heave m, roll up to $roll rad, pitch up to $pitch r
 awk -v h="$heave" -v r="$roll" -v p="$pitch" 'BEGIN { exit !(h > 0.1 && r > 1e-3 && p > 1e-3) }' \
   || fail "the deck does not move (heave range $heave m, roll $roll, pitch $pitch rad)"
 # The run's recording as the vessel source: the same deck, the same flight.
+# Over waves the quadrotor starts above the deck's initial heave; over a replay at altitude_m:
+# the replay starts it where the run's quadrotor started.
+z1_0=$(awk -F, 'NR == 1 { for (i = 1; i <= NF; ++i) if ($i == "z1") c = i } NR == 2 { print $c }' \
+  "$work/sim/trajectory.csv")
 replay_of() {  # replay_of RECORDING OUT.yaml: the scenario with the recording for its sea and sensor
   sed -e "s#^  waves:#  source: {kind: replay, file: $1, interpolation: linear}\n  unused:#" \
-      -e "s#^  sensor:#  unused:#" "$work/sea5.yaml" |
+      -e "s#^  sensor:#  unused:#" \
+      -e "s#^    altitude_m: 3.0 #    altitude_m: $z1_0 #" "$work/sea5.yaml" |
     awk '/^  unused:/ { skip = 1; next } skip && /^    / { next } { skip = 0; print }' > "$2"
   grep -q "kind: replay" "$2" || fail "could not make $2"
 }

@@ -43,7 +43,11 @@ int RunCompare(const CompareOptions& o) {
     double worst = 0.0;
     std::size_t at = 0;
     for (std::size_t r = 0; r < a.rows.size(); ++r) {
-      const double d = std::abs(a.rows[r][ia] - b.rows[r][ib]);
+      const double x = a.rows[r][ia], y = b.rows[r][ib];
+      // Both without a value (nan: trajectory.csv's fc_* before a forecast) agree; one alone
+      // differs without bound.
+      const bool both_nan = std::isnan(x) && std::isnan(y);
+      const double d = both_nan ? 0.0 : std::isnan(x) || std::isnan(y) ? HUGE_VAL : std::abs(x - y);
       if (!(d <= worst)) {  // also catches NaN
         worst = d;
         at = r;
