@@ -46,11 +46,14 @@ void LogTransition(const sim::ModeTransition& t, const sim::QuadrotorSample* q, 
   }
 }
 
-void LogPhase(const std::optional<sim::PhaseTransition>& t) {
-  if (t) {
-    spdlog::info("landing {} -> {} at t = {:.3f} s: {}", sim::ToString(t->from),
-                 sim::ToString(t->to), t->t_s, t->cause);
-  }
+// A change of the landing's phase: logged, and in the status the monitor reads.
+void LogPhase(Component& c, const sim::ControllerRole& role) {
+  const auto& t = role.last_phase_transition();
+  if (!t) return;
+  spdlog::info("landing {} -> {} at t = {:.3f} s: {}", sim::ToString(t->from), sim::ToString(t->to),
+               t->t_s, t->cause);
+  c.SetFigure("landing_phase", static_cast<double>(t->to));
+  c.SetFigure("wave_offs", static_cast<double>(role.stats().wave_offs));
 }
 
 // The binding: the role, its inputs and outputs, and one step of the controller for a state.
@@ -80,13 +83,12 @@ struct Controller {
     if (e != nullptr) es = sdds::EstimateSampleFromMsg(e->sample);
     const auto vseq = static_cast<std::int64_t>(v.sample.stamp().seq());
     sim::ControllerRole::Inputs in{
-        now_s, views, &qs, &vk, vseq != last_vessel_seq, es ? &*es : nullptr, &vs.state,
-        &vs.deck};
+        now_s, views, &qs, &vk, vseq != last_vessel_seq, es ? &*es : nullptr, &vs.state, &vs.deck};
     last_vessel_seq = vseq;
     std::optional<sim::ModeTransition> t;
     const sim::CommandSample out = role.Step(in, &t);
     if (t) LogTransition(*t, &qs, now_s - t0_s);
-    LogPhase(role.last_phase_transition());
+    LogPhase(c, role);
     answered = qs.k;
     c.Answered(qs.k);
     Send(out, q.sample, v.sample.stamp().seq());
@@ -146,7 +148,7 @@ struct Controller {
         const auto q = sdds::QuadrotorSampleFromMsg(state);
         LogTransition(*t, &q, NowS() - t0_s);
       }
-      LogPhase(role.last_phase_transition());
+      LogPhase(c, role);
       c.Answered(n);
       Send(*out.command, state, static_cast<std::uint64_t>(n));
       return true;
@@ -166,6 +168,7 @@ int BindLandingController(Component& c) {
                c.Out<msg::LandingStatusPubSubType>(topics::kLandingStatus)};
   if (!c.Start()) return 1;
   spdlog::info("{} mode, {} steps", c.mode(), c.steps());
+  if (c.scenario().landing.on) c.SetFigure("landing_phase", 1.0);  // HOLD, for the monitor
   const bool ok = c.lockstep() ? b.Lockstep() : b.Realtime();
   for (const auto& [name, value] : b.role.Figures()) c.SetFigure(name, value);
   const auto& st = b.role.stats();

@@ -58,6 +58,10 @@ struct Plant {
       msg::Touchdown t = sdds::TouchdownMsgOf(*q.touchdown);
       t.publish_system_ns(sdds::SystemNowNs());
       touchdown_out->Publish(t);
+      // For the monitor, which reads ComponentStatus alone.
+      c.SetFigure("touchdown_t_s", q.touchdown->t_s);
+      c.SetFigure("touchdown_sink_mps", q.touchdown->sink_speed_mps);
+      c.SetFigure("touchdown_within_limits", q.touchdown->within_limits() ? 1.0 : 0.0);
       spdlog::info("touchdown at t = {:.3f} s: sink {:.3f} m/s, miss {:.3f} m, {}",
                    q.touchdown->t_s, q.touchdown->sink_speed_mps, q.touchdown->miss_distance_m,
                    q.touchdown->within_limits() ? "within landing.limits"

@@ -58,6 +58,18 @@ assert seen == [1, 2, 3, 4], seen
 inputs = db.execute("SELECT inputs FROM component_status WHERE component = "
                     "'quadrotor_plant' ORDER BY rowid DESC LIMIT 1").fetchone()[0]
 assert "vessel_state" in inputs, inputs
+# The statuses the monitor reads carry the landing: the phase, and the touchdown.
+def figures(component):
+    return json.loads(db.execute("SELECT figures FROM component_status WHERE component = ? "
+                                 "ORDER BY rowid DESC LIMIT 1", (component,)).fetchone()[0])
+plant, controller = figures("quadrotor_plant"), figures("landing_controller")
+assert abs(plant["touchdown_t_s"] - t) < 1e-12 and plant["touchdown_within_limits"] == 1, plant
+assert controller["landing_phase"] == 4, controller
+# The deck forecast of the landing window went with each LandingStatus, once fitted.
+n, first_fc = db.execute("SELECT COUNT(*), MIN(sim_time_s) FROM landing_status "
+                         "WHERE forecast_valid = 1").fetchone()
+print(f"{n} LandingStatus with a deck forecast, from t = {first_fc:.3f} s")
+assert n > 1000 and 7.7 < first_fc < 8.3, (n, first_fc)  # 40 samples at 0.2 s: 7.8 s
 PY
 # Without gear the plant does not read the vessel.
 scenario_variant "$configs/sea_state_4.yaml" "$work/nogear.yaml" 1.0

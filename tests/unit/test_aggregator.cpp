@@ -162,3 +162,33 @@ TEST(StatusAggregator, NoLatencyMeasuredShowsADash) {
     EXPECT_EQ(i["latency_measured"].get<bool>(), i["consumer"] != "recorder") << i.dump();
   }
 }
+
+// The landing as the monitor shows it, from the figures the controller and the plant put in
+// their statuses: the phase and the wave-offs, then the touchdown once there is one.
+TEST(StatusAggregator, TheMonitorShowsTheLandingPhaseAndTheTouchdown) {
+  monitor::StatusAggregator a({}, 5.0, 2.0);
+  auto figure = [](msg::ComponentStatus& s, const std::string& name, double value) {
+    msg::Figure f;
+    f.name(name);
+    f.value(value);
+    s.figures().push_back(f);
+  };
+  msg::ComponentStatus controller = Status("landing_controller", 7, msg::RUNNING, 0, 10, 0);
+  figure(controller, "landing_phase", 3.0);
+  figure(controller, "wave_offs", 1.0);
+  a.Add(controller, 0);
+  std::string table = monitor::FormatTable(a.Take(0), 3);
+  EXPECT_NE(table.find("landing: FINAL, 1 wave-off(s) (landing_controller)"), std::string::npos)
+      << table;
+  EXPECT_EQ(table.find("touchdown at"), std::string::npos) << table;
+  msg::ComponentStatus plant = Status("quadrotor_plant", 8, msg::RUNNING, 0, 10, 0);
+  figure(plant, "touchdown_t_s", 32.424);
+  figure(plant, "touchdown_sink_mps", 0.31);
+  figure(plant, "touchdown_within_limits", 0.0);
+  a.Add(plant, 0);
+  table = monitor::FormatTable(a.Take(0), 3);
+  EXPECT_NE(table.find("touchdown at t = 32.424 s: sink 0.310 m/s, OUTSIDE landing.limits "
+                       "(quadrotor_plant)"),
+            std::string::npos)
+      << table;
+}

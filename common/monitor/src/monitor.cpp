@@ -269,6 +269,41 @@ Snapshot StatusAggregator::Take(std::int64_t now, bool consume_new) {
   return snap;
 }
 
+namespace {
+// The landing as the controller's and the plant's statuses report it (their figures
+// landing_phase, wave_offs, touchdown_*): "landing: FINAL, 1 wave-off" and the touchdown once
+// there is one; empty without a landing.
+std::string LandingLine(const Snapshot& s) {
+  static const char* kPhases[] = {"NONE", "HOLD", "DESCEND", "FINAL", "TOUCHDOWN", "WAVE_OFF"};
+  std::string out;
+  for (const auto& c : s.components) {
+    const auto phase = c.figures.find("landing_phase");
+    if (phase == c.figures.end()) continue;
+    const int p = static_cast<int>(phase->second);
+    const auto w = c.figures.find("wave_offs");
+    char b[160];
+    std::snprintf(b, sizeof(b), "landing: %s, %.0f wave-off(s) (%s)\n",
+                  p >= 0 && p < 6 ? kPhases[p] : "?", w != c.figures.end() ? w->second : 0.0,
+                  c.name.c_str());
+    out += b;
+  }
+  for (const auto& c : s.components) {
+    const auto t = c.figures.find("touchdown_t_s");
+    if (t == c.figures.end()) continue;
+    const auto sink = c.figures.find("touchdown_sink_mps");
+    const auto ok = c.figures.find("touchdown_within_limits");
+    char b[160];
+    std::snprintf(b, sizeof(b), "touchdown at t = %.3f s: sink %.3f m/s, %s (%s)\n", t->second,
+                  sink != c.figures.end() ? sink->second : 0.0,
+                  ok != c.figures.end() && ok->second > 0.5 ? "within landing.limits"
+                                                            : "OUTSIDE landing.limits",
+                  c.name.c_str());
+    out += b;
+  }
+  return out;
+}
+}  // namespace
+
 std::string FormatTable(const Snapshot& s, int domain) {
   std::ostringstream o;
   char line[256];
@@ -315,6 +350,7 @@ std::string FormatTable(const Snapshot& s, int domain) {
                   static_cast<unsigned long long>(t.refused_total));
     o << line;
   }
+  o << LandingLine(s);
   for (const auto& t : s.inputs) {
     if (t.refused_total > 0) {
       o << "! " << t.consumer << " refused " << t.refused_total << " sample(s) of " << t.topic
