@@ -241,3 +241,60 @@ TEST(Teardown, FinishesOrIsLeftBehindAtItsBound) {
   EXPECT_TRUE(sdds::TearDownWithin("not_named", 5.0, [] {}));
   unsetenv("SHIPLAND_TEST_HANG_TEARDOWN");
 }
+
+// A Touchdown event is taken only where the plant's states bear it out: a second writer's
+// Touchdown before the gear is on the deck (a forgery) is recorded but not taken, the plant's
+// at the first state on the deck is.
+TEST(Recorder, ATouchdownTheStatesDoNotBearOutIsNotTaken) {
+  const std::string dir =
+      (std::filesystem::temp_directory_path() / "shipland_recorder_touchdown").string();
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  sdds::LoopbackBus bus;
+  recording::RecorderOptions o;
+  o.out = dir + "/recording.sqlite";
+  o.scenario_file = Scenario("shipland_recorder_touchdown.yaml");
+  o.mode = "lockstep";
+  o.loopback = &bus;
+  RecorderThread rec(bus, o);
+  const auto vessel = PublishAll<msg::VesselState>(bus, topics::kVesselState);
+  const auto quad =
+      PublishAll<msg::QuadrotorState>(bus, topics::kQuadrotorState, {}, [](msg::QuadrotorState& m) {
+        m.p_E_m()[2] = 0.2;
+        m.on_deck(m.stamp().seq() >= 30);
+      });
+  PublishAll<msg::DisturbanceEstimate>(bus, topics::kDisturbanceEstimate);
+  PublishAll<msg::ControlCommand>(bus, topics::kControlCommand);
+  PublishAll<msg::LandingStatus>(bus, topics::kLandingStatus);
+  auto touchdown = [](std::uint64_t seq) {
+    msg::Touchdown t;
+    t.seq(seq);
+    t.sim_time_s(static_cast<double>(seq) * 0.001 - 0.001);
+    t.sink_speed_mps(0.3);
+    t.within_limits(true);
+    return t;
+  };
+  msg::Touchdown forged = touchdown(10), genuine = touchdown(30);
+  bus.MakeWriter<msg::Touchdown>(topics::kTouchdown)->Publish(forged);
+  bus.MakeWriter<msg::Touchdown>(topics::kTouchdown)->Publish(genuine);  // the plant's
+  {
+    auto status = bus.MakeWriter<msg::ComponentStatus>(topics::kComponentStatus);
+    for (auto s : {Stopped(topo::kVesselMotion, topics::kVesselState, kSteps + 1),
+                   Stopped(topo::kQuadrotorPlant, topics::kQuadrotorState, kSteps + 1),
+                   Stopped(topo::kDisturbanceObserver, topics::kDisturbanceEstimate, kSteps + 1),
+                   Stopped(topo::kLandingController, topics::kControlCommand, kSteps + 1)}) {
+      status->Publish(s);
+    }
+  }
+  EXPECT_TRUE(rec.Join().reached_end);
+  EXPECT_EQ(recording::RecordingReader(o.out).Touchdowns().size(), 2u) << "both are recorded";
+  std::vector<std::string> unmatched;
+  const auto t = recording::FirstTouchdown(o.out, &unmatched);
+  ASSERT_TRUE(t.has_value());
+  EXPECT_EQ(t->k, 30);
+  ASSERT_EQ(unmatched.size(), 1u);
+  EXPECT_NE(unmatched[0].find("a Touchdown at seq 10 (t = 0.009 s) that the plant's states do not "
+                              "bear out (on the deck from seq 30): not taken"),
+            std::string::npos)
+      << unmatched[0];
+}

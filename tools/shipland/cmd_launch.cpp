@@ -93,7 +93,11 @@ int ExportRun(const launch::Plan& plan, const Display& show, double wall) {
     summary["vessel_lead_s"] = report["vessel_lead_s"];
     const sim::Scenario& scenario = plan.scenario.scenario;
     if (scenario.gear.on || scenario.landing.on) {
-      summary["landing"] = io::LandingToJson(scenario, recording::FirstTouchdown(plan.recording));
+      std::vector<std::string> unmatched;
+      summary["landing"] =
+          io::LandingToJson(scenario, recording::FirstTouchdown(plan.recording, &unmatched));
+      for (const auto& u : unmatched) spdlog::warn("recording: {}", u);
+      if (!unmatched.empty()) summary["landing"]["unmatched_touchdowns"] = unmatched;
     }
     std::ofstream(summary_path) << summary.dump(2, ' ', false,
                                                 nlohmann::json::error_handler_t::replace)

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <set>
@@ -191,10 +192,34 @@ std::vector<FaultRow> RecordingReader::FaultEvents() const {
   return out;
 }
 
-std::optional<sim::TouchdownSample> FirstTouchdown(const std::string& recording) {
-  const auto rows = RecordingReader(recording).Touchdowns();
-  if (rows.empty()) return std::nullopt;
-  const TouchdownRow& r = rows.front();
+namespace {
+std::string FormatTime(double t_s) {
+  char b[32];
+  std::snprintf(b, sizeof(b), "%.3f", t_s);
+  return b;
+}
+}  // namespace
+
+std::optional<sim::TouchdownSample> FirstTouchdown(const std::string& recording,
+                                                   std::vector<std::string>* unmatched) {
+  const RecordingReader reader(recording);
+  const auto rows = reader.Touchdowns();
+  const std::optional<std::int64_t> on_deck = reader.FirstOnDeckSeq();
+  const TouchdownRow* found = nullptr;
+  for (const TouchdownRow& r : rows) {
+    if (found == nullptr && on_deck && r.seq == *on_deck) {
+      found = &r;
+    } else if (unmatched != nullptr) {
+      unmatched->push_back("a Touchdown at seq " + std::to_string(r.seq) +
+                           " (t = " + FormatTime(r.sim_time_s) +
+                           " s) that the plant's states do not bear out (" +
+                           (on_deck ? "on the deck from seq " + std::to_string(*on_deck)
+                                    : std::string("never on the deck")) +
+                           "): not taken");
+    }
+  }
+  if (found == nullptr) return std::nullopt;
+  const TouchdownRow& r = *found;
   sim::TouchdownSample t;
   t.k = r.seq;
   t.t_s = r.sim_time_s;
@@ -207,6 +232,15 @@ std::optional<sim::TouchdownSample> FirstTouchdown(const std::string& recording)
   t.pitch_rad = r.pitch_rad;
   t.outside = r.within_limits ? std::string() : (r.outside.empty() ? "outside" : r.outside);
   return t;
+}
+
+std::optional<std::int64_t> RecordingReader::FirstOnDeckSeq() const {
+  if (!HasColumn(*db_, "quadrotor_state", "on_deck")) return std::nullopt;
+  const bool marked = HasColumn(*db_, "quadrotor_state", "refused_as");
+  Statement s(*db_, std::string("SELECT MIN(seq) FROM quadrotor_state WHERE on_deck = 1") +
+                        (marked ? " AND refused_as IS NULL" : ""));
+  if (!s.Step() || s.IsNull(0)) return std::nullopt;
+  return s.Int(0);
 }
 
 std::vector<TouchdownRow> RecordingReader::Touchdowns() const {

@@ -103,8 +103,12 @@ struct Timing {
 };
 
 class RecordingReader;
-// The first touchdown of a recording as the plant role recorded it, or none.
-std::optional<sim::TouchdownSample> FirstTouchdown(const std::string& recording);
+// The first touchdown of a recording as the plant role recorded it, or none: the Touchdown
+// event whose seq is the first of the plant's valid QuadrotorState samples with the gear on the
+// deck. An event the states do not bear out (a forged one, or one of another run) is not taken;
+// each is described in *unmatched where given.
+std::optional<sim::TouchdownSample> FirstTouchdown(const std::string& recording,
+                                                   std::vector<std::string>* unmatched = nullptr);
 
 class RecordingReader {
  public:
@@ -136,6 +140,8 @@ class RecordingReader {
   std::vector<FaultRow> FaultEvents() const;
   // The touchdowns recorded (none for a run without quadrotor.gear, or one made before).
   std::vector<TouchdownRow> Touchdowns() const;
+  // The first seq of a valid QuadrotorState sample with the gear on the deck, or none.
+  std::optional<std::int64_t> FirstOnDeckSeq() const;
 
   // True when the recorder closed the file (meta closed_system_ns); a recording without it was
   // cut short (recorder or launch killed) and holds what had been committed.
