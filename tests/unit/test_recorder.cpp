@@ -106,19 +106,27 @@ struct RecorderThread {
   recording::RecordResult result;
 };
 
+// A fresh directory /tmp/shipland_recorder_<name> and lockstep recorder options on the bus
+// writing its recording.sqlite.
+recording::RecorderOptions LockstepOn(sdds::LoopbackBus& bus, const std::string& name,
+                                      std::string* dir) {
+  *dir = (std::filesystem::temp_directory_path() / ("shipland_recorder_" + name)).string();
+  std::filesystem::remove_all(*dir);
+  std::filesystem::create_directories(*dir);
+  recording::RecorderOptions o;
+  o.out = *dir + "/recording.sqlite";
+  o.scenario_file = Scenario("shipland_recorder_" + name + ".yaml");
+  o.mode = "lockstep";
+  o.loopback = &bus;
+  return o;
+}
+
 }  // namespace
 
 TEST(Recorder, CountsItsGapsKeepsWhatConsumersRefuseMarkedAndRefusesASecondWriter) {
-  const std::string dir =
-      (std::filesystem::temp_directory_path() / "shipland_recorder_gaps").string();
-  std::filesystem::remove_all(dir);
-  std::filesystem::create_directories(dir);
   sdds::LoopbackBus bus;
-  recording::RecorderOptions o;
-  o.out = dir + "/recording.sqlite";
-  o.scenario_file = Scenario("shipland_recorder_gaps.yaml");
-  o.mode = "lockstep";
-  o.loopback = &bus;
+  std::string dir;
+  const recording::RecorderOptions o = LockstepOn(bus, "gaps", &dir);
   RecorderThread rec(bus, o);
 
   const double nan = std::numeric_limits<double>::quiet_NaN();
@@ -246,16 +254,9 @@ TEST(Teardown, FinishesOrIsLeftBehindAtItsBound) {
 // Touchdown before the gear is on the deck (a forgery) is recorded but not taken, the plant's
 // at the first state on the deck is.
 TEST(Recorder, ATouchdownTheStatesDoNotBearOutIsNotTaken) {
-  const std::string dir =
-      (std::filesystem::temp_directory_path() / "shipland_recorder_touchdown").string();
-  std::filesystem::remove_all(dir);
-  std::filesystem::create_directories(dir);
   sdds::LoopbackBus bus;
-  recording::RecorderOptions o;
-  o.out = dir + "/recording.sqlite";
-  o.scenario_file = Scenario("shipland_recorder_touchdown.yaml");
-  o.mode = "lockstep";
-  o.loopback = &bus;
+  std::string dir;
+  const recording::RecorderOptions o = LockstepOn(bus, "touchdown", &dir);
   RecorderThread rec(bus, o);
   const auto vessel = PublishAll<msg::VesselState>(bus, topics::kVesselState);
   const auto quad =
