@@ -86,4 +86,6 @@ landing:                                         # from the hold over the deck t
   hold_height_m: 3.0
   descent_start_s: 20.0                          # the horizontal loop has caught the ship by then
   horizontal: {}                                 # held over the landing point (defaults)
-  window: {}                                     # the final descent waits for a calm deck (defaults)
+  window:                                        # the final descent waits for a calm deck
+    predictor: {first_fit_s: 60}                 # a whole window of history before the first
+                                                 # fit: on 30 s, SS4 lands 98.9 % of 1000 seeds, on 60 s 99.7 %

@@ -5,7 +5,11 @@
 source "$(dirname "$0")/../integration/lib.sh"
 shipland=$1 configs=$2 work=$3
 rm -rf "$work"; mkdir -p "$work"
-ss4=$configs/sea_state_4.yaml
+# The shipped sea state 4 with its window's first fit at 30 s, so that 45 s see landings.
+ss4=$work/sea_state_4.yaml
+sed 's/^    predictor: {first_fit_s: 60} /    predictor: {first_fit_s: 30} /' \
+  "$configs/sea_state_4.yaml" > "$ss4"
+grep -q "first_fit_s: 30" "$ss4" || fail "could not move the first fit"
 "$shipland" sweep "$ss4" --seeds 3..5 --set vessel.waves.hs_m=1.25,4.0 --horizon 45 \
   --jobs 2 --out "$work/sweep" --no-progress > "$work/sweep.log" 2>&1 \
   || { cat "$work/sweep.log"; fail "the sweep failed"; }
