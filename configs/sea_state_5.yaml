@@ -87,5 +87,5 @@ landing:                                         # from the hold over the deck t
   descent_start_s: 20.0                          # the horizontal loop has caught the ship by then
   horizontal: {}                                 # held over the landing point (defaults)
   window:                                        # the final descent waits for a calm deck
-    predictor: {first_fit_s: 60}                 # a whole window of history before the first
-                                                 # fit: on 30 s, SS4 lands 98.9 % of 1000 seeds, on 60 s 99.7 %
+    predictor: {first_fit_s: 30}                 # the first fit on 30 s of stream: 96.6 % of 1000
+                                                 # seeds land (60 s: 94.6 %, 33 find no window in 180 s)

@@ -18,7 +18,7 @@ grep -q "^  seed: 4" "$work/land.yaml" || fail "could not set the seed"
 sed -i 's/^  descent_start_s: 20.0 /  descent_start_s: 4.0 /' "$work/land.yaml"
 # The landing window on a short history (its first fit at 8 s, the final height reached at 8.4 s)
 sed -i -e 's/^  window: .*/  window: {predictor: {order: 10, window_s: 8.0, first_fit_s: 8.0}}/' \
-  -e '/^    predictor: {first_fit_s: 60}/d' "$work/land.yaml"
+  -e '/^    predictor: {first_fit_s: [0-9]*}/d' "$work/land.yaml"
 grep -q "first_fit_s: 8.0" "$work/land.yaml" || fail "could not shorten the window's history"
 sed -i "s/^controller:$/controller:\n  anti_windup: true/" "$work/land.yaml"  # the observer on U in lockstep too
 grep -q "anti_windup: true" "$work/land.yaml" || fail "could not turn the anti-windup on"

@@ -15,7 +15,7 @@ awk '/^  (waves|sensor):/ { skip = 1; next } skip && /^    / { next } { skip = 0
 realtime_variant "$work/calm_src.yaml" "$work/calm.yaml" 24.0
 sed -i 's/^  descent_start_s: 20.0 .*/  descent_start_s: 2.0\n  retry_after_s: 1.0/' "$work/calm.yaml"
 # No landing window: this is the failsafe's wave-off (a calm deck is always within the limits)
-sed -i -e 's/^  window: .*/  window: false/' -e '/^    predictor: {first_fit_s: 60}/d' "$work/calm.yaml"
+sed -i -e 's/^  window: .*/  window: false/' -e '/^    predictor: {first_fit_s: [0-9]*}/d' "$work/calm.yaml"
 grep -q "^  window: false" "$work/calm.yaml" || fail "could not drop the window"
 grep -q "^  retry_after_s: 1.0" "$work/calm.yaml" || fail "could not move the descent"
 ! grep -q "^  waves:" "$work/calm.yaml" || fail "could not calm the sea"
