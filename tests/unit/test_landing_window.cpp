@@ -167,6 +167,10 @@ TEST(Window, AWindowTheFileGetsWrongIsRefusedByName) {
   EXPECT_NE(e.find("landing.window.predictor.order"), std::string::npos) << e;
   e = Refusal("window: {predictor: {window_s: 20, first_fit_s: 30}}");
   EXPECT_NE(e.find("landing.window.predictor.first_fit_s"), std::string::npos) << e;
+  e = Refusal("window: {predictor: {sample_dt_s: 1.0e-6}}");
+  EXPECT_NE(e.find("landing.window.predictor.sample_dt_s"), std::string::npos) << e;
+  e = Refusal("window: {predictor: {sample_dt_s: 0.001, window_s: 1000}}");
+  EXPECT_NE(e.find("at most 100000 samples"), std::string::npos) << e;
   e = Refusal("window: {predictorr: {}}");
   EXPECT_NE(e.find("predictorr"), std::string::npos) << e;
 }

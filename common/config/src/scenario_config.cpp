@@ -319,7 +319,7 @@ void ReadSensor(MapReader m, const sim::SimulationSettings& sim, sim::DeckSensor
 
 // landing.window (docs/scenario.md): the deck forecast the final descent waits for, its
 // predictor checked whole (DeckPredictor); ReadLanding checks the final descent it implies.
-void ReadWindow(MapReader w, sim::LandingWindowSettings& out) {
+void ReadWindow(MapReader w, const sim::SimulationSettings& sim, sim::LandingWindowSettings& out) {
   out.on = true;
   auto opt = [](MapReader& m, const char* key, double& v, const NumberCheck& check) {
     if (m.Has(key)) v = m.Number(key, check);
@@ -333,7 +333,11 @@ void ReadWindow(MapReader w, sim::LandingWindowSettings& out) {
   if (w.Has("predictor")) {
     MapReader m = w.Map("predictor");
     core::DeckPredictorParams& p = out.predictor;
-    opt(m, "sample_dt_s", p.sample_dt_s, Seconds());
+    opt(m, "sample_dt_s", p.sample_dt_s, [&sim](double v) {
+      return v >= sim.control_dt_s && v <= 10.0 ? std::string()
+                                                : "must be within [simulation.control_dt_s " +
+                                                      Format(sim.control_dt_s) + ", 10] s";
+    });
     if (m.Has("order")) {
       p.order = static_cast<int>(m.Number("order", [](double v) {
         return v >= 1 && v <= 500 && v == std::floor(v) ? std::string()
@@ -414,7 +418,7 @@ void ReadLanding(MapReader m, const sim::SimulationSettings& sim, sim::LandingSe
   }
   // `window: false` (for a sweep of a shipped file without it) is no window.
   if (m.Has("window") && !(m.node()["window"].IsScalar() && m.Bool("window") == false)) {
-    ReadWindow(m.Map("window"), out.window);
+    ReadWindow(m.Map("window"), sim, out.window);
   }
   m.Finish();
   try {

@@ -18,6 +18,11 @@ DeckPredictor::DeckPredictor(const DeckPredictorParams& p) : p_(p) {
     throw ParameterError("predictor.order: " + std::to_string(p.order) +
                          " is not allowed: must be within [1, 500]");
   }
+  if (!(p.window_s / p.sample_dt_s <= 100000.0)) {
+    throw ParameterError("predictor.window_s: " + std::to_string(p.window_s) +
+                         " is not allowed: at most 100000 samples of sample_dt_s " +
+                         std::to_string(p.sample_dt_s) + " s");
+  }
   window_samples_ = static_cast<std::size_t>(std::llround(p.window_s / p.sample_dt_s));
   if (window_samples_ < 3 * static_cast<std::size_t>(p.order)) {
     throw ParameterError("predictor.window_s: " + std::to_string(p.window_s) +
