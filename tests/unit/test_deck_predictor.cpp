@@ -183,8 +183,9 @@ TEST(DeckPredictor, ItsStandardErrorIsTheErrorItMakes) {
       ++n;
     }
     const double rms = std::sqrt(sq / n), predicted = se / n;
-    std::printf("sea state 4 heave, %.1f s ahead: error RMS %.3f m, predicted standard error %.3f m\n",
-                h, rms, predicted);
+    std::printf(
+        "sea state 4 heave, %.1f s ahead: error RMS %.3f m, predicted standard error %.3f m\n", h,
+        rms, predicted);
     EXPECT_NEAR(predicted, rms, rms / 3.0) << h << " s ahead";
     EXPECT_GT(rms, last_rms);
     last_rms = rms;

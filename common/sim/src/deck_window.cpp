@@ -97,8 +97,8 @@ std::string DeckWindow::Outside(double t_s, double now_s, double share, double s
       if (sigmas > 0.0) v += sigmas * ValueAt(errors_[l.channel], t);
       if (!(v <= share * l.limit)) {
         char b[160];
-        std::snprintf(b, sizeof(b), "forecast %s %.3g > %.3g at %+.2f s", l.name,
-                      v * l.unit, share * l.limit * l.unit, t - now_s);
+        std::snprintf(b, sizeof(b), "forecast %s %.3g > %.3g at %+.2f s", l.name, v * l.unit,
+                      share * l.limit * l.unit, t - now_s);
         return b;
       }
     }

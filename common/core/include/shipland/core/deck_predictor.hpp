@@ -63,7 +63,7 @@ class DeckPredictor {
   bool fitted_ = false;
   double mean_ = 0.0;
   double residual_var_ = 0.0;  // of the fit's one-step errors
-  Eigen::VectorXd coef_;  // x[n] - mean = sum_i coef[i] (x[n - 1 - i] - mean)
+  Eigen::VectorXd coef_;       // x[n] - mean = sum_i coef[i] (x[n - 1 - i] - mean)
 };
 
 }  // namespace shipland::core

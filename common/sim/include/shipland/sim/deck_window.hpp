@@ -52,9 +52,9 @@ class DeckWindow {
   double latency_s_ = 0.0;
   int path_steps_ = 0;
   std::vector<core::DeckPredictor> predictors_;
-  std::array<std::vector<double>, kChannels> paths_;  // each channel's forecast from ...
+  std::array<std::vector<double>, kChannels> paths_;   // each channel's forecast from ...
   std::array<std::vector<double>, kChannels> errors_;  // ... and its standard error, ...
-  double path_start_s_ = 0.0;                         // ... the newest sample's time
+  double path_start_s_ = 0.0;                          // ... the newest sample's time
   std::int64_t samples_seen_ = 0;
 };
 

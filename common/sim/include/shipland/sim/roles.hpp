@@ -116,7 +116,7 @@ struct CommandSample {
   LandingPhase phase = LandingPhase::kNone;  // the landing's (sim/landing.hpp)
   // landing.window: the forecast deck a final descent begun at t_s would touch down on.
   DeckForecast forecast;
-  std::string outside_envelope;              // where rel left failsafe.relative_envelope, or empty
+  std::string outside_envelope;  // where rel left failsafe.relative_envelope, or empty
   // U, U0, the thrust and the torques are all finite: a command that is not is never applied
   // (the vehicle keeps what it holds) and is counted (ControllerRole::Stats).
   bool finite() const;

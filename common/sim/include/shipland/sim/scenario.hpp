@@ -4,8 +4,8 @@
 #include <cstdint>
 
 #include "shipland/core/contact.hpp"
-#include "shipland/core/deck_predictor.hpp"
 #include "shipland/core/controller.hpp"
+#include "shipland/core/deck_predictor.hpp"
 #include "shipland/core/deck_sensor.hpp"
 #include "shipland/core/descent.hpp"
 #include "shipland/core/disturbances.hpp"
@@ -81,10 +81,10 @@ struct HorizontalSettings {
 struct LandingWindowSettings {
   bool on = false;
   core::DeckPredictorParams predictor{0.2, 20, 60.0, 1.0, 1e-12, 30.0};  // per channel
-  double margin = 0.8;          // the final descent begins with the forecast, `sigmas` of its
-  double sigmas = 1.0;          // standard errors larger, within this share of every limit
-  double spread_s = 0.5;        // ... over the touchdown time +- spread_s
-  double commit_s = 0.5;        // no wave-off on the forecast this close to the touchdown time
+  double margin = 0.8;    // the final descent begins with the forecast, `sigmas` of its
+  double sigmas = 1.0;    // standard errors larger, within this share of every limit
+  double spread_s = 0.5;  // ... over the touchdown time +- spread_s
+  double commit_s = 0.5;  // no wave-off on the forecast this close to the touchdown time
 };
 
 // landing: the relative altitude reference is a descent (core/descent.hpp) from a hold over the
