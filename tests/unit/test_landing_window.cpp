@@ -155,22 +155,24 @@ TEST(Window, EveryWindowedTouchdownOnASeaState4DeckIsWithinTheDeckLimits) {
 }
 
 TEST(Window, AWindowTheFileGetsWrongIsRefusedByName) {
-  std::string e = Refusal("hold_height_m: 3.0, final_height_m: 0.25, window: {}");
-  EXPECT_NE(e.find("window.yaml:"), std::string::npos) << e;
-  EXPECT_NE(e.find("landing.final_height_m"), std::string::npos) << e;
-  EXPECT_NE(e.find("at least"), std::string::npos) << e;
-  e = Refusal("hold_height_m: 3.0, final_height_m: 3.5, window: {}");
-  EXPECT_NE(e.find("below hold_height_m"), std::string::npos) << e;
-  e = Refusal("window: {margin: 1.5}");
-  EXPECT_NE(e.find("landing.window.margin"), std::string::npos) << e;
-  e = Refusal("window: {predictor: {order: 2.5}}");
-  EXPECT_NE(e.find("landing.window.predictor.order"), std::string::npos) << e;
-  e = Refusal("window: {predictor: {window_s: 20, first_fit_s: 30}}");
-  EXPECT_NE(e.find("landing.window.predictor.first_fit_s"), std::string::npos) << e;
-  e = Refusal("window: {predictor: {sample_dt_s: 1.0e-6}}");
-  EXPECT_NE(e.find("landing.window.predictor.sample_dt_s"), std::string::npos) << e;
-  e = Refusal("window: {predictor: {sample_dt_s: 0.001, window_s: 1000}}");
-  EXPECT_NE(e.find("at most 100000 samples"), std::string::npos) << e;
-  e = Refusal("window: {predictorr: {}}");
-  EXPECT_NE(e.find("predictorr"), std::string::npos) << e;
+  const struct {
+    const char* landing;
+    const char* says;
+  } cases[] = {
+      {"hold_height_m: 3.0, final_height_m: 0.25, window: {}", "landing.final_height_m"},
+      {"hold_height_m: 3.0, final_height_m: 0.25, window: {}", "at least"},
+      {"hold_height_m: 3.0, final_height_m: 3.5, window: {}", "below hold_height_m"},
+      {"window: {margin: 1.5}", "landing.window.margin"},
+      {"window: {predictor: {order: 2.5}}", "landing.window.predictor.order"},
+      {"window: {predictor: {window_s: 20, first_fit_s: 30}}",
+       "landing.window.predictor.first_fit_s"},
+      {"window: {predictor: {sample_dt_s: 1.0e-6}}", "landing.window.predictor.sample_dt_s"},
+      {"window: {predictor: {sample_dt_s: 0.001, window_s: 1000}}", "at most 100000 samples"},
+      {"window: {predictorr: {}}", "predictorr"},
+  };
+  for (const auto& c : cases) {
+    const std::string e = Refusal(c.landing);
+    EXPECT_NE(e.find("window.yaml:"), std::string::npos) << c.landing << ": " << e;
+    EXPECT_NE(e.find(c.says), std::string::npos) << c.landing << ": " << e;
+  }
 }

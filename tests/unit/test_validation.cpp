@@ -171,3 +171,24 @@ TEST(Validation, TheLoopbackCountsRefusalsPerReasonAndDeliversNothingRefused) {
 }
 
 }  // namespace
+
+// The landing window's deck forecast in LandingStatus: a nan or an absurd value is refused,
+// naming the field, as every other field is.
+TEST(Validation, AForgedDeckForecastInLandingStatusIsRefused) {
+  sdds::StepGate<msg::LandingStatus> gate("LandingStatus", sdds::ValidationLimits::Of(S()),
+                                          sdds::StepRule::kAny);
+  const std::int64_t t = sdds::SteadyNowNs();
+  std::string field;
+  msg::LandingStatus m;
+  m.forecast_valid(true);
+  m.forecast_horizon_s(2.5);
+  m.forecast_deck_pitch_rad(0.01);
+  EXPECT_EQ(Check(gate, At(m, 0, t)), std::nullopt);  // a good one passes
+  m.forecast_deck_pitch_rad(kNaN);
+  EXPECT_EQ(Check(gate, At(m, 0, t), &field), sdds::Refusal::kNotFinite);
+  EXPECT_NE(field.find("forecast_deck_pitch_rad"), std::string::npos) << field;
+  m.forecast_deck_pitch_rad(0.01);
+  m.forecast_horizon_s(-1.0);
+  EXPECT_NE(Check(gate, At(m, 0, t), &field), std::nullopt);
+  EXPECT_NE(field.find("forecast_horizon_s"), std::string::npos) << field;
+}

@@ -1,5 +1,6 @@
 #include "shipland/monitor/monitor.hpp"
 #include "shipland/monitor/run_figures.hpp"
+#include "shipland/sim/landing.hpp"
 
 #include <algorithm>
 #include <deque>
@@ -274,7 +275,6 @@ namespace {
 // landing_phase, wave_offs, touchdown_*): "landing: FINAL, 1 wave-off" and the touchdown once
 // there is one; empty without a landing.
 std::string LandingLine(const Snapshot& s) {
-  static const char* kPhases[] = {"NONE", "HOLD", "DESCEND", "FINAL", "TOUCHDOWN", "WAVE_OFF"};
   std::string out;
   for (const auto& c : s.components) {
     const auto phase = c.figures.find("landing_phase");
@@ -282,9 +282,10 @@ std::string LandingLine(const Snapshot& s) {
     const int p = static_cast<int>(phase->second);
     const auto w = c.figures.find("wave_offs");
     char b[160];
-    std::snprintf(b, sizeof(b), "landing: %s, %.0f wave-off(s) (%s)\n",
-                  p >= 0 && p < 6 ? kPhases[p] : "?", w != c.figures.end() ? w->second : 0.0,
-                  c.name.c_str());
+    std::snprintf(
+        b, sizeof(b), "landing: %s, %.0f wave-off(s) (%s)\n",
+        p >= 0 && p < sim::kLandingPhases ? sim::ToString(static_cast<sim::LandingPhase>(p)) : "?",
+        w != c.figures.end() ? w->second : 0.0, c.name.c_str());
     out += b;
   }
   for (const auto& c : s.components) {

@@ -73,8 +73,9 @@ DeckForecast DeckWindow::At(double t_s, double now_s) const {
   return f;
 }
 
-std::string DeckWindow::Outside(double t_s, double now_s, double share, double sigmas) const {
-  if (!ready()) return "no forecast yet";
+std::optional<DeckWindow::Exceedance> DeckWindow::Exceeded(double t_s, double share,
+                                                           double sigmas) const {
+  if (!ready()) return Exceedance{"no forecast yet", 0.0, 0.0, t_s};
   struct Limit {
     int channel;
     const char* name;
@@ -83,27 +84,32 @@ std::string DeckWindow::Outside(double t_s, double now_s, double share, double s
   const Limit checks[] = {{kHeaveRate, "deck_heave_rate_mps", limits_.deck_heave_rate_mps, 1.0},
                           {kRoll, "deck_roll_deg", limits_.deck_roll_rad, kRadToDeg},
                           {kPitch, "deck_pitch_deg", limits_.deck_pitch_rad, kRadToDeg}};
-  // The spread's ends and every model step between them.
-  const double dt = w_.predictor.sample_dt_s;
-  std::vector<double> times{t_s - w_.spread_s, t_s + w_.spread_s};
-  for (double t = path_start_s_ - latency_s_ +
-                  dt * std::ceil((t_s - w_.spread_s + latency_s_ - path_start_s_) / dt);
-       t < t_s + w_.spread_s; t += dt) {
-    times.push_back(t);
-  }
+  // The spread's two ends, then every model step between them.
+  const double dt = w_.predictor.sample_dt_s, lo = t_s - w_.spread_s, hi = t_s + w_.spread_s;
+  const double first_step =
+      path_start_s_ - latency_s_ + dt * std::ceil((lo + latency_s_ - path_start_s_) / dt);
   for (const Limit& l : checks) {
-    for (double t : times) {
+    auto exceeds = [&](double t) -> std::optional<Exceedance> {
       double v = std::abs(ValueAt(paths_[l.channel], t));
       if (sigmas > 0.0) v += sigmas * ValueAt(errors_[l.channel], t);
-      if (!(v <= share * l.limit)) {
-        char b[160];
-        std::snprintf(b, sizeof(b), "forecast %s %.3g > %.3g at %+.2f s", l.name, v * l.unit,
-                      share * l.limit * l.unit, t - now_s);
-        return b;
-      }
+      if (v <= share * l.limit) return std::nullopt;
+      return Exceedance{l.name, v * l.unit, share * l.limit * l.unit, t};
+    };
+    if (auto e = exceeds(lo)) return e;
+    if (auto e = exceeds(hi)) return e;
+    for (double t = first_step; t < hi; t += dt) {
+      if (auto e = exceeds(t)) return e;
     }
   }
-  return "";
+  return std::nullopt;
+}
+
+std::string DeckWindow::Describe(const Exceedance& e, double now_s) {
+  if (e.limit == 0.0) return e.name;
+  char b[160];
+  std::snprintf(b, sizeof(b), "forecast %s %.3g > %.3g at %+.2f s", e.name, e.value, e.limit,
+                e.at_s - now_s);
+  return b;
 }
 
 }  // namespace shipland::sim

@@ -10,7 +10,29 @@ namespace shipland::sim {
 
 namespace {
 constexpr double kPi = 3.14159265358979323846;
+
+// How long a raised cosine z0 + dz (1 - cos(pi s / T)) / 2 takes to stay within speed v and
+// acceleration a: its speed peaks at pi dz / (2 T), its acceleration at pi^2 dz / (2 T^2).
+double RaisedCosineTime(double dz, double v, double a) {
+  dz = std::abs(dz);
+  return std::max(kPi * dz / (2.0 * v), kPi * std::sqrt(dz / (2.0 * a)));
 }
+
+// That raised cosine s seconds in, resting at z0 + dz from T on.
+core::DescentPoint RaisedCosine(double z0, double dz, double T, double s) {
+  core::DescentPoint p;
+  if (T <= 0.0) {
+    p.z = z0 + dz;
+    return p;
+  }
+  const double w = kPi / T;
+  const double u = std::clamp(s, 0.0, T);
+  p.z = z0 + 0.5 * dz * (1.0 - std::cos(w * u));
+  p.z_dot = 0.5 * dz * w * std::sin(w * u);
+  p.z_ddot = s < T ? 0.5 * dz * w * w * std::cos(w * u) : 0.0;
+  return p;
+}
+}  // namespace
 
 const char* ToString(LandingPhase p) {
   switch (p) {
@@ -65,9 +87,8 @@ LandingGuidance::LandingGuidance(const Scenario& s) : p_(s.landing), descent_(s.
   if (p_.window.on) {
     final_.emplace(FinalDescentParams(p_));
     // To the final height along a raised cosine within the descent's speed and acceleration.
-    const double dz = p_.descent.hold_height_m - p_.final_height_m;
-    approach_s_ = std::max(kPi * dz / (2.0 * p_.descent.descent_speed_mps),
-                           kPi * std::sqrt(dz / (2.0 * p_.descent.max_accel_mps2)));
+    approach_s_ = RaisedCosineTime(p_.descent.hold_height_m - p_.final_height_m,
+                                   p_.descent.descent_speed_mps, p_.descent.max_accel_mps2);
     window_.emplace(s, final_->TouchdownTime());
     // The recorded forecast's horizon: the touchdown time to a whole step, so that the run has
     // a step at the time each forecast is for.
@@ -87,13 +108,12 @@ DeckForecast LandingGuidance::TouchdownForecast(double now_s) const {
   return window_->At(now_s + record_horizon_s_, now_s);
 }
 
-std::optional<PhaseTransition> LandingGuidance::WindowUpdate(double t_s, bool tracking) {
-  if (!tracking) return std::nullopt;
+std::optional<PhaseTransition> LandingGuidance::WindowUpdate(double t_s) {
   const LandingPhase from = phase_;
   std::string cause;
   if (phase_ == LandingPhase::kDescend && t_s >= descent_t0_s_ + approach_s_) {
     const double touchdown_s = t_s + final_->TouchdownTime();
-    if (window_->Outside(touchdown_s, t_s, p_.window.margin, p_.window.sigmas).empty()) {
+    if (!window_->Exceeded(touchdown_s, p_.window.margin, p_.window.sigmas)) {
       phase_ = LandingPhase::kFinal;
       final_t0_s_ = t_s;
       cause = "landing.window: the forecast deck is within the limits at touchdown";
@@ -101,12 +121,11 @@ std::optional<PhaseTransition> LandingGuidance::WindowUpdate(double t_s, bool tr
   } else if (phase_ == LandingPhase::kFinal) {
     const double touchdown_s = final_t0_s_ + final_->TouchdownTime();
     if (touchdown_s - t_s > p_.window.commit_s) {
-      cause = window_->Outside(touchdown_s, t_s, 1.0);
-      if (!cause.empty()) {
+      if (const auto e = window_->Exceeded(touchdown_s, 1.0)) {
         phase_ = LandingPhase::kWaveOff;
         climbing_ = false;
         ++wave_offs_;
-        cause = "landing.window: " + cause;
+        cause = "landing.window: " + DeckWindow::Describe(*e, t_s);
       }
     }
   }
@@ -147,7 +166,7 @@ std::optional<PhaseTransition> LandingGuidance::Update(double t_s, FlightMode mo
       ++wave_offs_;
       cause = ToString(mode);
     } else if (window_) {
-      if (auto w = WindowUpdate(t_s, tracking)) cause = w->cause;
+      if (auto w = WindowUpdate(t_s)) cause = w->cause;
     } else if (phase_ == LandingPhase::kDescend &&
                descent_.At(t_s - descent_t0_s_).z < p_.final_height_m) {
       phase_ = LandingPhase::kFinal;
@@ -162,8 +181,7 @@ std::optional<PhaseTransition> LandingGuidance::Update(double t_s, FlightMode mo
       climbing_ = true;
       climb_t0_s_ = t_s;
       climb_z0_m_ = z_e;
-      climb_T_s_ = std::max(kPi * dz / (2.0 * p_.descent.descent_speed_mps),
-                            kPi * std::sqrt(dz / (2.0 * p_.descent.max_accel_mps2)));
+      climb_T_s_ = RaisedCosineTime(dz, p_.descent.descent_speed_mps, p_.descent.max_accel_mps2);
     }
     if (climbing_ && t_s >= climb_t0_s_ + climb_T_s_) {
       phase_ = LandingPhase::kHold;
@@ -176,33 +194,17 @@ std::optional<PhaseTransition> LandingGuidance::Update(double t_s, FlightMode mo
 }
 
 core::DescentPoint LandingGuidance::Approach(double tau_s) const {
-  // A raised cosine from the hold down to final_height_m, then resting there.
-  const double dz = p_.final_height_m - p_.descent.hold_height_m;
-  const double w = kPi / approach_s_;
-  const double s = std::clamp(tau_s, 0.0, approach_s_);
-  core::DescentPoint p;
-  p.z = p_.descent.hold_height_m + 0.5 * dz * (1.0 - std::cos(w * s));
-  p.z_dot = 0.5 * dz * w * std::sin(w * s);
-  p.z_ddot = tau_s < approach_s_ ? 0.5 * dz * w * w * std::cos(w * s) : 0.0;
-  return p;
+  // From the hold down to final_height_m, then resting there.
+  return RaisedCosine(p_.descent.hold_height_m, p_.final_height_m - p_.descent.hold_height_m,
+                      approach_s_, tau_s);
 }
 
 core::DescentPoint LandingGuidance::ReferenceAt(double t_s) const {
   switch (phase_) {
-    case LandingPhase::kWaveOff: {
-      core::DescentPoint p;
-      if (!climbing_ || climb_T_s_ <= 0.0) {
-        p.z = p_.descent.hold_height_m;
-        return p;
-      }
-      const double dz = p_.descent.hold_height_m - climb_z0_m_;
-      const double w = kPi / climb_T_s_;
-      const double s = std::clamp(t_s - climb_t0_s_, 0.0, climb_T_s_);
-      p.z = climb_z0_m_ + 0.5 * dz * (1.0 - std::cos(w * s));
-      p.z_dot = 0.5 * dz * w * std::sin(w * s);
-      p.z_ddot = 0.5 * dz * w * w * std::cos(w * s);
-      return p;
-    }
+    case LandingPhase::kWaveOff:
+      if (!climbing_) return RaisedCosine(p_.descent.hold_height_m, 0.0, 0.0, 0.0);
+      return RaisedCosine(climb_z0_m_, p_.descent.hold_height_m - climb_z0_m_, climb_T_s_,
+                          t_s - climb_t0_s_);
     case LandingPhase::kHold:
       return descent_.At(-1.0);  // before the descent: the hold
     case LandingPhase::kDescend:

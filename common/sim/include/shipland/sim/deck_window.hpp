@@ -7,6 +7,7 @@
 
 #include <array>
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -35,11 +36,17 @@ class DeckWindow {
   bool ready() const { return !paths_[0].empty(); }
   // The forecast deck at t_s, made at now_s.
   DeckForecast At(double t_s, double now_s) const;
-  // The first limit the forecast deck exceeds, each limit times `share`, anywhere within
-  // landing.window.spread_s of t_s, as "forecast deck_pitch_deg 1.62 > 1.2 at +2.5 s"; "no
-  // forecast yet" before the first fit; empty where the forecast is within them all. With
-  // `sigmas` the forecast's magnitude is taken that many standard errors larger.
-  std::string Outside(double t_s, double now_s, double share, double sigmas = 0.0) const;
+  // Where the forecast deck exceeds a limit times `share` within landing.window.spread_s of
+  // t_s (the first such limit and instant), its magnitude taken `sigmas` standard errors
+  // larger; none where it is within them all. Without a forecast yet, every limit is exceeded.
+  struct Exceedance {
+    const char* name = "";            // "deck_pitch_deg", or "no forecast yet"
+    double value = 0.0, limit = 0.0;  // in the name's unit
+    double at_s = 0.0;                // the instant
+  };
+  std::optional<Exceedance> Exceeded(double t_s, double share, double sigmas = 0.0) const;
+  // "forecast deck_pitch_deg 1.62 > 1.2 at +2.5 s" (relative to now_s).
+  static std::string Describe(const Exceedance& e, double now_s);
 
  private:
   enum Channel { kHeave = 0, kHeaveRate = 1, kRoll = 2, kPitch = 3, kChannels = 4 };

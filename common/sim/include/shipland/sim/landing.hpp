@@ -80,7 +80,7 @@ class LandingGuidance {
   std::optional<DeckWindow> window_;
   double final_t0_s_ = 0.0;  // when the final descent began
   double record_horizon_s_ = 0.0;
-  std::optional<PhaseTransition> WindowUpdate(double t_s, bool tracking);
+  std::optional<PhaseTransition> WindowUpdate(double t_s);  // TRACKING, DESCEND or FINAL
   core::DescentPoint Approach(double tau_s) const;
   LandingPhase phase_ = LandingPhase::kHold;
   double descent_t0_s_ = 0.0;    // when the current descent began
