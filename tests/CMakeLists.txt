@@ -135,6 +135,9 @@ shipland_integration_test(failsafe_chaos $<TARGET_FILE_DIR:shipland>)
 set_tests_properties(integration.failsafe_freeze integration.failsafe_forged PROPERTIES RUN_SERIAL TRUE)
 shipland_integration_test(failsafe_recorder_divergence $<TARGET_FILE:shipland>)
 shipland_integration_test(recording_truth $<TARGET_FILE:shipland>)
+# MCAP: read back by the libraries Foxglove uses (tools/setup.sh installs them into build/npm).
+shipland_integration_test(mcap_export $<TARGET_FILE:shipland> ${CMAKE_BINARY_DIR}/npm)
+shipland_integration_test(mcap_record $<TARGET_FILE:shipland> ${CMAKE_BINARY_DIR}/npm)
 # Loads the machine's two cores itself: alone, so that the load is the one it sets.
 shipland_integration_test(recorder_load $<TARGET_FILE:shipland>)
 set_tests_properties(integration.recorder_load PROPERTIES RUN_SERIAL TRUE)

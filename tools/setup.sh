@@ -9,13 +9,16 @@ packages=(
   libeigen3-dev libspdlog-dev libyaml-cpp-dev libcli11-dev nlohmann-json3-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   libfastrtps-dev fastddsgen fastdds-tools libtinyxml2-dev
-  libsqlite3-dev sqlite3
+  libsqlite3-dev sqlite3 libzstd-dev liblz4-dev zstd
   prometheus-cpp-dev curl
   python3-matplotlib python3-numpy
   iproute2 procps
   lintian dpkg-dev file help2man
   libssl-dev openssl tshark
 )
+# Node.js and npm run the MCAP tests' independent readers (tests/mcap): Debian's, unless the
+# machine has a Node.js already (its own npm comes with it).
+command -v node >/dev/null 2>&1 && command -v npm >/dev/null 2>&1 || packages+=(nodejs npm)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
@@ -48,3 +51,13 @@ done
 build_type=${SHIPLAND_BUILD_TYPE:-Release}
 cmake -S . -B build -DCMAKE_BUILD_TYPE="$build_type"
 cmake --build build -j "$(nproc)"
+
+# The readers Foxglove itself uses (@mcap/core, the OMG IDL parser and CDR reader, the ROS 2
+# message libraries), pinned in tests/mcap/package-lock.json, into build/npm for the tests.
+if ! cmp -s tests/mcap/package-lock.json build/npm/package-lock.json 2>/dev/null \
+    || [ ! -d build/npm/node_modules/@mcap/core ]; then
+  mkdir -p build/npm
+  cp tests/mcap/package.json tests/mcap/package-lock.json build/npm/
+  (cd build/npm && npm ci --no-audit --no-fund --ignore-scripts --loglevel=error)
+  echo "setup: npm packages of tests/mcap installed into build/npm"
+fi

@@ -52,10 +52,29 @@ int RunRecord(const recording::RecorderOptions& o) {
 struct ExportOptions {
   std::string recording;
   std::string csv_dir;
+  std::string mcap_file;
+  recording::McapExportOptions mcap;
 };
+
+int RunMcapExport(const ExportOptions& o) {
+  const auto r = recording::ExportMcap(o.recording, o.mcap_file, o.mcap);
+  std::uint64_t total = 0;
+  std::string line;
+  for (const auto& [topic, n] : r.messages) {
+    total += n;
+    if (n > 0) line += fmt::format(" {}={}", topic, n);
+  }
+  spdlog::info("wrote {} messages in {} {} chunk(s), {} bytes, into {}:{}", total, r.chunks,
+               o.mcap.compression, r.bytes, o.mcap_file, line);
+  return 0;
+}
 
 int RunExport(const ExportOptions& o) {
   try {
+    if (!o.mcap_file.empty()) {
+      RunMcapExport(o);
+      if (o.csv_dir.empty()) return 0;
+    }
     const auto r = recording::Export(o.recording, o.csv_dir, true);
     spdlog::info("wrote {} trajectory rows and one CSV per topic into {}", r.rows, o.csv_dir);
     bool warning = false;
@@ -83,12 +102,20 @@ Action AddRecordCommand(CLI::App& app) {
   auto o = std::make_shared<recording::RecorderOptions>();
   o->out = "recording.sqlite";
   CLI::App* sub = app.add_subcommand(
-      "record", "Store every sample of every shipland topic on a domain in a SQLite file");
+      "record",
+      "Store every sample of every shipland topic on a domain in a SQLite (or MCAP) file");
   sub->add_option("--config", o->scenario_file, "scenario file of the run (stored with it)")
       ->required()
       ->check(CLI::ExistingFile);
   sub->add_option("--domain", o->domain, "DDS domain id")->required()->check(CLI::Range(0, 232));
-  sub->add_option("--out", o->out, "SQLite file to write (replaced)")->capture_default_str();
+  sub->add_option("--out", o->out,
+                  "file to write (replaced); default recording.sqlite, with --format mcap "
+                  "recording.mcap");
+  sub->add_option("--format", o->format,
+                  "sqlite: the recording every shipland tool reads; mcap: one MCAP file for "
+                  "Foxglove and PlotJuggler (export --mcap's channels), chunks at most 1 s old")
+      ->check(CLI::IsMember({"sqlite", "mcap"}))
+      ->capture_default_str();
   sub->add_option("--mode", o->mode, "override the scenario's timing.mode")
       ->check(CLI::IsMember({"lockstep", "realtime"}));
   sub->add_option("--qos", o->qos_file, "Fast DDS XML QoS profile file");
@@ -97,7 +124,8 @@ Action AddRecordCommand(CLI::App& app) {
   auto sec = std::make_shared<std::pair<std::string, std::string>>();
   AddSecurityOptions(*sub, &sec->first, &sec->second,
                      "it joins as the recorder (reads every topic, writes only its status)");
-  return [o, sec] {
+  return [o, sec, sub] {
+    if (sub->count("--out") == 0 && o->format == "mcap") o->out = "recording.mcap";
     if (!EnableSecurity(sec->first, sec->second, sim::topology::kRecorder)) return 2;
     return RunRecord(*o);
   };
@@ -106,11 +134,26 @@ Action AddRecordCommand(CLI::App& app) {
 Action AddExportCommand(CLI::App& app) {
   auto o = std::make_shared<ExportOptions>();
   CLI::App* sub = app.add_subcommand(
-      "export", "Write a recording as CSV: one file per topic, and trajectory.csv + summary.json");
+      "export",
+      "Write a recording as CSV (trajectory.csv, summary.json, one file per table) or MCAP");
   sub->add_option("recording", o->recording, "a recording.sqlite")
       ->required()
       ->check(CLI::ExistingFile);
-  sub->add_option("--csv", o->csv_dir, "output directory")->required();
+  auto* csv = sub->add_option("--csv", o->csv_dir,
+                              "directory for trajectory.csv, summary.json and one CSV per table");
+  auto* mcap = sub->add_option("--mcap", o->mcap_file,
+                               "MCAP file to write (replaced): every topic with its IDL schema, "
+                               "for Foxglove, Lichtblick, PlotJuggler");
+  sub->add_option("--compression", o->mcap.compression, "MCAP chunk compression")
+      ->check(CLI::IsMember({"zstd", "lz4", "none"}))
+      ->capture_default_str();
+  sub->add_option("--chunk-bytes", o->mcap.chunk_bytes, "MCAP uncompressed bytes per chunk")
+      ->check(CLI::Range(std::size_t{4096}, std::size_t{1} << 30))
+      ->capture_default_str();
+  auto* group = sub->add_option_group("output", "what to write");
+  group->add_option(csv);
+  group->add_option(mcap);
+  group->require_option(1, 2);
   return [o] { return RunExport(*o); };
 }
 

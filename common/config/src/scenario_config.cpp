@@ -138,7 +138,9 @@ void ReadVesselSource(MapReader m, const std::string& scenario_file, bool check_
   if (v.kind == VesselSourceConfig::Kind::kReplay || m.Has("file")) {
     const YAML::Node f = m.node()["file"];
     if (!f || !f.IsScalar() || f.Scalar().empty()) {
-      m.Fail(f, "file", "replay needs a file: a shipland recording (.sqlite) or a CSV motion log");
+      m.Fail(f, "file",
+             "replay needs a file: a shipland recording (.sqlite), an MCAP file (.mcap) or a "
+             "CSV motion log");
     }
     m.Has("file");
     std::filesystem::path path(f.Scalar());
@@ -157,6 +159,12 @@ void ReadVesselSource(MapReader m, const std::string& scenario_file, bool check_
   if (m.Has("start_s")) v.start_s = m.Number("start_s", within);
   if (m.Has("end_s")) v.end_s = m.Number("end_s", within);
   if (m.Has("max_gap_s")) v.max_gap_s = m.Number("max_gap_s", Seconds());
+  if (m.Has("topic")) {
+    const YAML::Node t = m.node()["topic"];
+    if (!t.IsScalar() || t.Scalar().empty())
+      m.Fail(t, "topic", "must be a topic name of the MCAP file");
+    v.topic = t.Scalar();
+  }
   m.Finish();
 }
 

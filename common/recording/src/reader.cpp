@@ -273,6 +273,41 @@ bool RecordingReader::Closed() const {
   return FindMeta("closed_system_ns").has_value();
 }
 
+std::vector<nlohmann::json> RecordingReader::EventRows(const std::string& table) const {
+  const TableSchema* schema = nullptr;
+  for (const TableSchema* t :
+       {&ComponentStatusTable(), &FaultEventTable(), &TouchdownTable(), &RefusedTable()}) {
+    if (t->name == table) schema = t;
+  }
+  if (schema == nullptr) {
+    throw RecordingError(path_ + ": '" + table + "' is not an event table of the recording");
+  }
+  std::vector<nlohmann::json> out;
+  if (!HasTable(*db_, table)) return out;
+  Statement s(*db_, "SELECT * FROM " + table + " ORDER BY receive_system_ns");
+  while (s.Step()) {
+    nlohmann::json row = nlohmann::json::object();
+    for (int i = 0; i < s.Columns(); ++i) {
+      const std::string name = s.ColumnName(i);
+      if (s.IsNull(i)) {
+        row[name] = nullptr;
+      } else if (s.IsInteger(i)) {
+        row[name] = s.Int(i);
+      } else if (!s.IsText(i)) {
+        row[name] = s.Double(i);
+      } else if (table == ComponentStatusTable().name &&
+                 (name == "inputs" || name == "outputs" || name == "figures")) {
+        row[name] = nlohmann::json::parse(s.Text(i), nullptr, false);  // discarded if not JSON
+        if (row[name].is_discarded()) row[name] = s.Text(i);
+      } else {
+        row[name] = s.Text(i);
+      }
+    }
+    out.push_back(std::move(row));
+  }
+  return out;
+}
+
 std::vector<std::string> RecordingReader::ExportableTables() const {
   std::vector<std::string> out;
   for (const auto& t : Topics()) {

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "ShiplandTypesPubSubTypes.h"
+#include "mcap_run.hpp"
 #include "shipland/config/scenario_config.hpp"
 #include "shipland/dds/clock.hpp"
 #include "shipland/dds/conversions.hpp"
@@ -51,19 +52,30 @@ class Recorder {
         teardown_bound_s_(o.teardown_bound_s) {
     std::error_code ec;
     std::filesystem::remove(o.out, ec);
-    db_ = std::make_unique<Database>(o.out, true);
-    db_->Exec("PRAGMA journal_mode=WAL; PRAGMA synchronous=NORMAL;");
-    for (const TableSchema* t :
-         {&MetaTable(), &TopicsTable(), &ComponentStatusTable(), &RefusedTable()}) {
-      db_->Exec(t->Create());
+    const std::vector<std::pair<std::string, std::string>> meta = {
+        {"scenario_file", o.scenario_file},
+        {"scenario_yaml", ReadText(o.scenario_file)},
+        {"mode", sim::ToString(mode_)},
+        {"domain", std::to_string(o.domain)},
+        {"shipland_version", SHIPLAND_VERSION_STRING},
+        {"started_system_ns", std::to_string(dds::SystemNowNs())},
+        {"final_seq", std::to_string(final_seq_)}};
+    if (o.format == "mcap") {
+      mcap::WriterOptions w;
+      w.library = std::string("shipland ") + SHIPLAND_VERSION_STRING;
+      mcap_ = std::make_unique<McapRun>(
+          o.out, w, std::map<std::string, std::string>(meta.begin(), meta.end()));
+    } else if (o.format == "sqlite") {
+      db_ = std::make_unique<Database>(o.out, true);
+      db_->Exec("PRAGMA journal_mode=WAL; PRAGMA synchronous=NORMAL;");
+      for (const TableSchema* t : {&MetaTable(), &TopicsTable(), &ComponentStatusTable(),
+                                   &RefusedTable(), &FaultEventTable(), &TouchdownTable()}) {
+        db_->Exec(t->Create());
+      }
+      StoreMeta(*db_, meta);
+    } else {
+      throw RecordingError("recorder format '" + o.format + "': allowed are sqlite, mcap");
     }
-    StoreMeta(*db_, {{"scenario_file", o.scenario_file},
-                     {"scenario_yaml", ReadText(o.scenario_file)},
-                     {"mode", sim::ToString(mode_)},
-                     {"domain", std::to_string(o.domain)},
-                     {"shipland_version", SHIPLAND_VERSION_STRING},
-                     {"started_system_ns", std::to_string(dds::SystemNowNs())},
-                     {"final_seq", std::to_string(final_seq_)}});
     const std::string qos = o.qos_file.empty() ? dds::DefaultQosFile() : o.qos_file;
     transport_ = o.loopback != nullptr ? std::make_unique<dds::Transport>(*o.loopback)
                                        : std::make_unique<dds::Transport>(
@@ -83,14 +95,12 @@ class Recorder {
     };
     status_reader_ = transport_->MakeReader<msg::ComponentStatusPubSubType>(
         topics::kComponentStatus, topics::kStatusReaderProfile, keep_status);
-    db_->Exec(FaultEventTable().Create());
     auto keep_fault = [this](const dds::Received<msg::FaultEvent>& r) {
       std::lock_guard<std::mutex> lock(mutex_);
       fault_queue_.push_back(std::make_pair(r.sample, r.receive_system_ns));
     };
     fault_reader_ = transport_->MakeReader<msg::FaultEventPubSubType>(
         topics::kFaultEvent, topics::kFaultReaderProfile, keep_fault);
-    db_->Exec(TouchdownTable().Create());
     auto keep_touchdown = [this](const dds::Received<msg::Touchdown>& r) {
       std::lock_guard<std::mutex> lock(mutex_);
       touchdown_queue_.push_back(std::make_pair(r.sample, r.receive_system_ns));
@@ -142,6 +152,7 @@ class Recorder {
   RecordResult Run(const std::atomic<bool>& stop) {
     const auto idle_limit = std::chrono::duration<double>(config_.timing.startup_timeout_s);
     auto last_data = std::chrono::steady_clock::now();
+    auto last_chunk = last_data;
     bool any = false;
     auto next_status = std::chrono::steady_clock::now() + std::chrono::seconds(1);
     std::optional<std::chrono::steady_clock::time_point> complete_at;
@@ -149,6 +160,10 @@ class Recorder {
       std::this_thread::sleep_for(std::chrono::milliseconds(50));
       const std::size_t n = Flush();
       const auto now = std::chrono::steady_clock::now();
+      if (mcap_ && now - last_chunk >= std::chrono::duration<double>(kMcapChunkSeconds)) {
+        mcap_->writer().FlushChunk();  // a whole chunk on disk, at most a second old
+        last_chunk = now;
+      }
       if (n > 0) {
         last_data = now;
         any = true;
@@ -195,13 +210,21 @@ class Recorder {
     }
     // What the recorder counted, and that it closed the file: a recording without
     // closed_system_ns was cut short (the recorder killed) and holds what it had committed.
-    StoreMeta(*db_, {{"recorder_counts", counted.dump(-1, ' ', false, kReplaceBadUtf8)},
-                     {"reached_end", result.reached_end ? "1" : "0"},
-                     {"closed_system_ns", std::to_string(dds::SystemNowNs())}});
-    // Back to a single file: no -wal or -shm beside the recording once it is closed.
-    db_->Exec("PRAGMA journal_mode=DELETE");
-    for (auto& t : tables_) t.insert.reset();
-    db_.reset();
+    const std::vector<std::pair<std::string, std::string>> closing = {
+        {"recorder_counts", counted.dump(-1, ' ', false, kReplaceBadUtf8)},
+        {"reached_end", result.reached_end ? "1" : "0"},
+        {"closed_system_ns", std::to_string(dds::SystemNowNs())}};
+    if (mcap_) {
+      mcap_->writer().AddMetadata("shipland.closed", {closing.begin(), closing.end()});
+      mcap_->writer().Close();
+      mcap_.reset();
+    } else {
+      StoreMeta(*db_, closing);
+      // Back to a single file: no -wal or -shm beside the recording once it is closed.
+      db_->Exec("PRAGMA journal_mode=DELETE");
+      for (auto& t : tables_) t.insert.reset();
+      db_.reset();
+    }
     PublishStatus(msg::STOPPED);
     status_->WaitForAcknowledgments(0.5);
     result.teardown_finished = TearDown();
@@ -235,6 +258,13 @@ class Recorder {
     std::unique_ptr<dds::SampleGate<Sample>> inner_;
   };
 
+  static std::vector<std::uint8_t> Cdr(const msg::VesselTruth& m) {
+    return CdrOf<msg::VesselTruthPubSubType>(m);
+  }
+  static std::vector<std::uint8_t> Cdr(const msg::QuadrotorTruth& m) {
+    return CdrOf<msg::QuadrotorTruthPubSubType>(m);
+  }
+
   static msg::VesselTruth VesselTruthOf(const msg::VesselState& m) { return dds::TruthOf(m); }
   static msg::QuadrotorTruth QuadrotorTruthOf(const msg::QuadrotorState& m) {
     return dds::TruthOf(m);
@@ -244,18 +274,20 @@ class Recorder {
   // index.
   template <typename Sample>
   int AddTable(const Codec<Sample>& codec, bool carried) {
-    const TableSchema schema = StepTable(codec);
-    db_->Exec(schema.Create());
-    Statement t(*db_, TopicsTable().Insert());
-    t.Bind(1, codec.topic);
-    t.Bind(2, codec.table);
-    t.Bind(3, codec.type_name);
-    t.Bind(4, std::string(kIdlText));
-    t.Step();
     StoredTable table;
+    if (db_) {
+      const TableSchema schema = StepTable(codec);
+      db_->Exec(schema.Create());
+      Statement t(*db_, TopicsTable().Insert());
+      t.Bind(1, codec.topic);
+      t.Bind(2, codec.table);
+      t.Bind(3, codec.type_name);
+      t.Bind(4, std::string(kIdlText));
+      t.Step();
+      table.insert = std::make_unique<Statement>(*db_, schema.Insert());
+    }
     table.name = codec.table;
     table.topic = codec.topic;
-    table.insert = std::make_unique<Statement>(*db_, schema.Insert());
     table.seen.assign(static_cast<std::size_t>(final_seq_ + 1), false);
     table.carried = carried;
     tables_.push_back(std::move(table));
@@ -297,9 +329,15 @@ class Recorder {
         [this, index, c, limits, carried, carried_index,
          carried_of](const dds::Received<Sample>& r) {
           PendingRow row = RowOf(index, *c, r.sample, r, limits);
+          if (mcap_) row.cdr = CdrOf<PubSubType>(r.sample);
           std::optional<PendingRow> extra;
-          if (carried != nullptr)
-            extra = RowOf(carried_index, *carried, carried_of(r.sample), r, limits);
+          if (carried != nullptr) {
+            const Carried truth = carried_of(r.sample);
+            extra = RowOf(carried_index, *carried, truth, r, limits);
+            if constexpr (!std::is_same_v<Carried, Sample>) {
+              if (mcap_) extra->cdr = Cdr(truth);
+            }
+          }
           std::lock_guard<std::mutex> lock(mutex_);
           queue_.push_back(std::move(row));
           if (extra) queue_.push_back(std::move(*extra));
@@ -334,13 +372,20 @@ class Recorder {
         touchdowns.empty()) {
       return 0;
     }
-    db_->Exec("BEGIN");
-    StoreRefusals(*db_, tables_, refusals);
-    StoreFaults(*db_, faults);
-    StoreTouchdowns(*db_, touchdowns);
-    StoreRows(tables_, rows);
-    StoreStatuses(*db_, statuses, stopped_);
-    db_->Exec("COMMIT");
+    if (db_) {
+      db_->Exec("BEGIN");
+      StoreRefusals(*db_, tables_, refusals);
+      StoreFaults(*db_, faults);
+      StoreTouchdowns(*db_, touchdowns);
+      StoreRows(tables_, rows);
+      StoreStatuses(*db_, statuses);
+      db_->Exec("COMMIT");
+    } else {
+      WriteTaken(*mcap_, tables_, rows, statuses, faults, refusals, touchdowns);
+    }
+    CountRefusals(tables_, refusals);
+    CountRows(tables_, rows);
+    LogEvents(faults, touchdowns, statuses, stopped_);
     return rows.size() + statuses.size() + faults.size() + touchdowns.size();
   }
 
@@ -398,6 +443,7 @@ class Recorder {
   sim::TimingMode mode_;
   std::int64_t final_seq_;
   std::unique_ptr<Database> db_;
+  std::unique_ptr<McapRun> mcap_;  // format mcap: instead of db_
   std::vector<StoredTable> tables_;
   std::unique_ptr<dds::Transport> transport_;
   std::vector<std::shared_ptr<void>> readers_;

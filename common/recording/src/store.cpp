@@ -68,14 +68,20 @@ std::string FiguresJson(const msg::ComponentStatus& s) {
   return figures.dump(-1, ' ', false, kReplaceBadUtf8);
 }
 
-void StoreRefusals(Database& db, std::vector<StoredTable>& tables,
+void CountRefusals(std::vector<StoredTable>& tables, const std::vector<PendingRefusal>& refusals) {
+  for (const auto& r : refusals) {
+    StoredTable& t = tables[static_cast<std::size_t>(r.table)];
+    ++t.refused[static_cast<int>(r.reason)];
+    t.last_refusal = std::string(dds::ToString(r.reason)) + ": " + r.detail;
+  }
+}
+
+void StoreRefusals(Database& db, const std::vector<StoredTable>& tables,
                    const std::vector<PendingRefusal>& refusals) {
   if (!refusals.empty()) {
     Statement s(db, RefusedTable().Insert());
     for (const auto& r : refusals) {
-      StoredTable& t = tables[static_cast<std::size_t>(r.table)];
-      ++t.refused[static_cast<int>(r.reason)];
-      t.last_refusal = std::string(dds::ToString(r.reason)) + ": " + r.detail;
+      const StoredTable& t = tables[static_cast<std::size_t>(r.table)];
       s.Bind(1, r.receive_system_ns);
       s.Bind(2, t.name);
       s.Bind(3, r.seq);
@@ -105,9 +111,6 @@ void StoreFaults(Database& db,
       s.Bind(11, f.detail().to_string());
       s.Step();
       s.Reset();
-      spdlog::info("fault {}: {} {} at run time {:.3f} s: {}", f.index(), f.kind().to_string(),
-                   f.target().to_string() + f.topic().to_string(), f.run_time_s(),
-                   f.detail().to_string());
     }
   }
 }
@@ -130,8 +133,6 @@ void StoreTouchdowns(Database& db,
     s.Bind(++i, t.outside().to_string());
     s.Step();
     s.Reset();
-    spdlog::info("touchdown at t = {:.3f} s: sink {:.3f} m/s, miss {:.3f} m", t.sim_time_s(),
-                 t.sink_speed_mps(), t.miss_distance_m());
   }
 }
 
@@ -146,12 +147,16 @@ void StoreRows(std::vector<StoredTable>& tables, const std::vector<PendingRow>& 
     s.Bind(5, r.receive_system_ns);
     s.Bind(6, r.receive_steady_ns);
     for (std::size_t i = 0; i < r.values.size(); ++i) s.Bind(static_cast<int>(7 + i), r.values[i]);
-    if (!r.refused_as.empty()) {  // else NULL
-      s.Bind(static_cast<int>(7 + r.values.size()), r.refused_as);
-      ++t.invalid;
-    }
-    s.Step();
+    if (!r.refused_as.empty()) s.Bind(static_cast<int>(7 + r.values.size()), r.refused_as);
+    s.Step();  // else NULL
     s.Reset();
+  }
+}
+
+void CountRows(std::vector<StoredTable>& tables, const std::vector<PendingRow>& rows) {
+  for (const auto& r : rows) {
+    StoredTable& t = tables[static_cast<std::size_t>(r.table)];
+    if (!r.refused_as.empty()) ++t.invalid;
     ++t.count;
     t.max_seq = std::max(t.max_seq, r.seq);
     // The step gate keeps seqs inside 0 ... the horizon.
@@ -163,8 +168,80 @@ void StoreRows(std::vector<StoredTable>& tables, const std::vector<PendingRow>& 
   }
 }
 
-void StoreStatuses(Database& db, const std::vector<PendingStatus>& statuses,
-                   std::set<std::string>& stopped) {
+void LogEvents(const std::vector<std::pair<msg::FaultEvent, std::int64_t>>& faults,
+               const std::vector<std::pair<msg::Touchdown, std::int64_t>>& touchdowns,
+               const std::vector<PendingStatus>& statuses, std::set<std::string>& stopped) {
+  for (const auto& [f, received] : faults) {
+    spdlog::info("fault {}: {} {} at run time {:.3f} s: {}", f.index(), f.kind().to_string(),
+                 f.target().to_string() + f.topic().to_string(), f.run_time_s(),
+                 f.detail().to_string());
+  }
+  for (const auto& [t, received] : touchdowns) {
+    spdlog::info("touchdown at t = {:.3f} s: sink {:.3f} m/s, miss {:.3f} m", t.sim_time_s(),
+                 t.sink_speed_mps(), t.miss_distance_m());
+  }
+  for (const auto& p : statuses) {
+    if (p.status.state() == msg::STOPPED) stopped.insert(p.status.component_name().to_string());
+  }
+}
+
+nlohmann::json StatusJson(const PendingStatus& p) {
+  auto parsed = [](const std::string& text) { return nlohmann::json::parse(text); };
+  const auto& s = p.status;
+  return {{"receive_system_ns", p.receive_system_ns},
+          {"component", s.component_name().to_string()},
+          {"host", s.host().to_string()},
+          {"pid", static_cast<std::int64_t>(s.pid())},
+          {"state", dds::ComponentStateName(s.state())},
+          {"publish_system_ns", s.publish_system_ns()},
+          {"samples_published", static_cast<std::int64_t>(s.samples_published())},
+          {"offered_deadline_missed", static_cast<std::int64_t>(s.offered_deadline_missed())},
+          {"cpu_time_s", s.cpu_time_s()},
+          {"inputs", parsed(InputsJson(s))},
+          {"scenario_digest", s.scenario_digest().to_string()},
+          {"figures", parsed(FiguresJson(s))},
+          {"outputs", parsed(OutputsJson(s))}};
+}
+
+nlohmann::json FaultJson(const msg::FaultEvent& f, std::int64_t received) {
+  return {{"receive_system_ns", received},
+          {"publish_system_ns", static_cast<std::int64_t>(f.publish_system_ns())},
+          {"idx", static_cast<std::int64_t>(f.index())},
+          {"kind", f.kind().to_string()},
+          {"target", f.target().to_string()},
+          {"topic", f.topic().to_string()},
+          {"field", f.field().to_string()},
+          {"at_s", f.at_s()},
+          {"duration_s", f.duration_s()},
+          {"run_time_s", f.run_time_s()},
+          {"detail", f.detail().to_string()}};
+}
+
+nlohmann::json TouchdownJson(const msg::Touchdown& t, std::int64_t received) {
+  return {{"receive_system_ns", received},
+          {"publish_system_ns", static_cast<std::int64_t>(t.publish_system_ns())},
+          {"seq", static_cast<std::int64_t>(t.seq())},
+          {"sim_time_s", t.sim_time_s()},
+          {"sink_speed_mps", t.sink_speed_mps()},
+          {"miss_distance_m", t.miss_distance_m()},
+          {"deck_roll_rad", t.deck_roll_rad()},
+          {"deck_pitch_rad", t.deck_pitch_rad()},
+          {"deck_heave_rate_mps", t.deck_heave_rate_mps()},
+          {"roll_rad", t.roll_rad()},
+          {"pitch_rad", t.pitch_rad()},
+          {"within_limits", t.within_limits() ? 1 : 0},
+          {"outside", t.outside().to_string()}};
+}
+
+nlohmann::json RefusalJson(const StoredTable& t, const PendingRefusal& r) {
+  return {{"receive_system_ns", r.receive_system_ns},
+          {"table_name", t.name},
+          {"seq", r.seq},
+          {"reason", std::string(dds::ToString(r.reason))},
+          {"detail", r.detail}};
+}
+
+void StoreStatuses(Database& db, const std::vector<PendingStatus>& statuses) {
   if (!statuses.empty()) {
     Statement s(db, ComponentStatusTable().Insert());
     for (const auto& p : statuses) {
@@ -181,7 +258,6 @@ void StoreStatuses(Database& db, const std::vector<PendingStatus>& statuses,
       s.Bind(11, p.status.scenario_digest().to_string());
       s.Bind(12, FiguresJson(p.status));
       s.Bind(13, OutputsJson(p.status));
-      if (p.status.state() == msg::STOPPED) stopped.insert(p.status.component_name().to_string());
       s.Step();
       s.Reset();
     }

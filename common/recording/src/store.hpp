@@ -28,7 +28,8 @@ struct PendingRow {
   double sim_time_s = 0.0;
   std::int64_t receive_system_ns = 0, receive_steady_ns = 0;
   std::vector<double> values;
-  std::string refused_as;  // what every consumer refuses it for; empty: valid
+  std::string refused_as;         // what every consumer refuses it for; empty: valid
+  std::vector<std::uint8_t> cdr;  // MCAP: the sample as its readers received it
 };
 
 // A sample the recorder did not store: from a second writer, a repeated or backward seq.
@@ -70,15 +71,27 @@ void StoreMeta(Database& db, const std::vector<std::pair<std::string, std::strin
 // A file's text (the scenario stored with the recording).
 std::string ReadText(const std::string& path);
 
-// Each in one statement of the open transaction.
-void StoreRefusals(Database& db, std::vector<StoredTable>& tables,
+// What the recorder counts of the rows and refusals it takes, whatever the file's format.
+void CountRows(std::vector<StoredTable>& tables, const std::vector<PendingRow>& rows);
+void CountRefusals(std::vector<StoredTable>& tables, const std::vector<PendingRefusal>& refusals);
+// Logs the faults and touchdowns; stopped receives the components whose STOPPED status came.
+void LogEvents(const std::vector<std::pair<msg::FaultEvent, std::int64_t>>& faults,
+               const std::vector<std::pair<msg::Touchdown, std::int64_t>>& touchdowns,
+               const std::vector<PendingStatus>& statuses, std::set<std::string>& stopped);
+
+// SQLite: each in one statement of the open transaction.
+void StoreRefusals(Database& db, const std::vector<StoredTable>& tables,
                    const std::vector<PendingRefusal>& refusals);
 void StoreFaults(Database& db, const std::vector<std::pair<msg::FaultEvent, std::int64_t>>& faults);
 void StoreTouchdowns(Database& db,
                      const std::vector<std::pair<msg::Touchdown, std::int64_t>>& touchdowns);
 void StoreRows(std::vector<StoredTable>& tables, const std::vector<PendingRow>& rows);
-// stopped receives the components whose STOPPED status is stored.
-void StoreStatuses(Database& db, const std::vector<PendingStatus>& statuses,
-                   std::set<std::string>& stopped);
+void StoreStatuses(Database& db, const std::vector<PendingStatus>& statuses);
+
+// MCAP: the event rows as the columns of their SQLite tables (RecordingReader::EventRows).
+nlohmann::json StatusJson(const PendingStatus& p);
+nlohmann::json FaultJson(const msg::FaultEvent& f, std::int64_t received);
+nlohmann::json TouchdownJson(const msg::Touchdown& t, std::int64_t received);
+nlohmann::json RefusalJson(const StoredTable& t, const PendingRefusal& r);
 
 }  // namespace shipland::recording

@@ -35,27 +35,32 @@ void Trim(replay::MotionStream& s, double start, double end) {
 
 }  // namespace
 
+replay::MotionSample MotionOf(const msg::VesselState& v) {
+  replay::MotionSample m;
+  m.t_s = v.stamp().sim_time_s();
+  m.x2_m = v.x2_m();
+  m.y2_m = v.y2_m();
+  m.z2_m = v.z2_m();
+  m.psi2_rad = v.psi2_rad();
+  m.u2_mps = v.u2_mps();
+  m.v2_mps = v.v2_mps();
+  m.w2_mps = v.w2_mps();
+  m.r2_radps = v.r2_radps();
+  m.heave_acc_mps2 = v.heave_acc_mps2();
+  m.yaw_acc_radps2 = v.yaw_acc_radps2();
+  m.roll_rad = v.deck_roll_rad();
+  m.pitch_rad = v.deck_pitch_rad();
+  m.roll_rate_radps = v.deck_roll_rate_radps();
+  m.pitch_rate_radps = v.deck_pitch_rate_radps();
+  return m;
+}
+
 replay::MotionStream LoadRecordedVesselStream(const std::string& recording) {
   const RecordingReader rec(recording);
   replay::MotionStream s;
   s.source = recording;
   for (const auto& [seq, v] : rec.Samples<msg::VesselState>()) {
-    replay::MotionSample m;
-    m.t_s = v.stamp().sim_time_s();
-    m.x2_m = v.x2_m();
-    m.y2_m = v.y2_m();
-    m.z2_m = v.z2_m();
-    m.psi2_rad = v.psi2_rad();
-    m.u2_mps = v.u2_mps();
-    m.v2_mps = v.v2_mps();
-    m.w2_mps = v.w2_mps();
-    m.r2_radps = v.r2_radps();
-    m.heave_acc_mps2 = v.heave_acc_mps2();
-    m.yaw_acc_radps2 = v.yaw_acc_radps2();
-    m.roll_rad = v.deck_roll_rad();
-    m.pitch_rad = v.deck_pitch_rad();
-    m.roll_rate_radps = v.deck_roll_rate_radps();
-    m.pitch_rate_radps = v.deck_pitch_rate_radps();
+    const replay::MotionSample m = MotionOf(v);
     if (!s.samples.empty() && m.t_s <= s.samples.back().t_s) continue;  // a repeated step
     s.samples.push_back(m);
   }
@@ -127,6 +132,11 @@ VesselReplay OpenVesselReplay(const config::VesselSourceConfig& src) {
         sensor_error.emplace_back(t, dds::SensorErrorFromMsg(m));
       }
     }
+  } else if (ext == ".mcap") {
+    McapVessel m = LoadMcapVessel(src.file, src.topic);
+    stream = std::move(m.stream);
+    truth = std::move(m.truth);
+    sensor_error = std::move(m.sensor_error);
   } else {
     replay::CsvOptions o;
     o.max_gap_s = src.max_gap_s;

@@ -49,13 +49,14 @@ TimingMode ParseTimingMode(const std::string& text);  // throws ConfigError
 struct VesselSourceConfig {
   enum class Kind { kSim, kReplay };
   Kind kind = Kind::kSim;
-  std::string file;  // replay: a shipland recording (.sqlite) or a CSV motion log
+  std::string file;  // replay: a shipland recording (.sqlite), an MCAP file or a CSV motion log
   std::string interpolation = "hermite";  // linear | hermite
   std::string end = "stop";               // stop | hold | loop, past the end of the stream
   double rate = 1.0;                      // realtime: stream seconds per run second; 0 = unpaced
   double start_s = 0.0;                   // stream time at run time 0
   double end_s = -1.0;     // stream time where the stream ends (< 0: its last sample)
   double max_gap_s = 1.0;  // CSV: a longer step between rows is refused
+  std::string topic;       // MCAP: the topic to replay (empty: its only replayable one)
 };
 
 // Metrics for existing dashboards (scenario key monitoring; off unless a port is given).

@@ -140,6 +140,11 @@ class RecordingReader {
   std::vector<FaultRow> FaultEvents() const;
   // The touchdowns recorded (none for a run without quadrotor.gear, or one made before).
   std::vector<TouchdownRow> Touchdowns() const;
+  // Every row of an event table (component_status, fault_event, touchdown, refused) as a JSON
+  // object of its columns, in receive order; the JSON columns of component_status (inputs,
+  // outputs, figures) as JSON. None for a table the recording lacks; throws RecordingError for
+  // a table that is not one of those.
+  std::vector<nlohmann::json> EventRows(const std::string& table) const;
   // The first seq of a valid QuadrotorState sample with the gear on the deck, or none.
   std::optional<std::int64_t> FirstOnDeckSeq() const;
 

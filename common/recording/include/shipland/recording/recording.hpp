@@ -34,7 +34,11 @@ class RecordingError : public std::runtime_error {
 
 struct RecorderOptions {
   int domain = 0;
-  std::string out;            // the SQLite file; replaced if it exists
+  std::string out;            // the SQLite (or MCAP) file; replaced if it exists
+  // "sqlite" (the recording every shipland tool reads) or "mcap": the run as one MCAP file
+  // (export --mcap's channels), written chunk by chunk, each whole chunk at most
+  // kMcapChunkSeconds old: a SIGKILLed recorder leaves every chunk before that readable.
+  std::string format = "sqlite";
   std::string scenario_file;  // stored with its text, so that export can rebuild the run
   std::string mode;           // "lockstep" or "realtime"; empty: the scenario's
   std::string qos_file;       // empty: the project's
@@ -43,6 +47,8 @@ struct RecorderOptions {
   dds::LoopbackBus* loopback = nullptr;
   double teardown_bound_s = 5.0;  // dds::kTeardownBoundS
 };
+
+inline constexpr double kMcapChunkSeconds = 1.0;
 
 struct RecordResult {
   std::map<std::string, std::int64_t> counts;   // rows stored per table
@@ -88,5 +94,21 @@ std::vector<std::string> ExportReport(const ExportResult& r, bool* warning);
 // topic stored / missing / lost) and where the run first went non-finite.
 ExportResult Export(const std::string& recording, const std::string& dir, bool per_topic,
                     double wall_time_s = 0.0);
+
+struct McapExportOptions {
+  std::string compression = "zstd";  // zstd, lz4 or none
+  std::size_t chunk_bytes = 1 << 20;  // uncompressed records per chunk
+};
+struct McapExportResult {
+  std::map<std::string, std::uint64_t> messages;  // per channel topic
+  std::uint64_t chunks = 0, bytes = 0;
+};
+// Writes the recording as an MCAP file (recording/mcap.hpp): every per-step table as a cdr
+// channel in the bytes its DDS readers received (a state with the simulation truth it
+// carried), log time the receive time and publish time the publish time (system clock), and
+// the events as json channels; messages in log-time order. Throws RecordingError (not a
+// recording) or mcap::McapError (the file cannot be written, an unknown compression).
+McapExportResult ExportMcap(const std::string& recording, const std::string& out,
+                            const McapExportOptions& options);
 
 }  // namespace shipland::recording

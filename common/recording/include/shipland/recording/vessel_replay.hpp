@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "ShiplandTypes.h"
 #include "shipland/config/scenario_config.hpp"
 #include "shipland/core/vessel.hpp"
 #include "shipland/replay/motion_stream.hpp"
@@ -13,6 +14,8 @@
 
 namespace shipland::recording {
 
+// A VesselState as a motion sample (t_s its sim_time_s).
+replay::MotionSample MotionOf(const msg::VesselState& v);
 // The VesselState stream of a recording, in step order.
 replay::MotionStream LoadRecordedVesselStream(const std::string& recording);
 
@@ -43,8 +46,23 @@ struct VesselReplay final : sim::VesselStream {
   std::string Gap(double t_run_s) const override;
 };
 
+// The motion stream of one topic of an MCAP file: nav_msgs/msg/Odometry of a ROS 2 bag (time
+// from header.stamp, from the first message on; heave and yaw accelerations by central
+// differences) or shipland's own export (shipland::msg::VesselState, with the truth it
+// carried). topic empty: the file's only topic of those types. Throws replay::StreamError
+// naming the file, the topic and what is wrong (not MCAP, cut short, a topic of another type:
+// the file's topics and types listed; a message that does not decode, time going back).
+struct McapVessel {
+  replay::MotionStream stream;
+  std::string topic, type;
+  std::vector<std::pair<double, core::VesselDisturbanceTerms>> truth;
+  std::vector<std::pair<double, core::DeckSensorError>> sensor_error;
+};
+McapVessel LoadMcapVessel(const std::string& file, const std::string& topic);
+
 // Opens the replay a scenario's vessel.source names (by extension: .sqlite or .db is a
-// recording, anything else a CSV log). Throws replay::StreamError or RecordingError.
+// recording, .mcap an MCAP file (vessel.source.topic), anything else a CSV log). Throws
+// replay::StreamError or RecordingError.
 VesselReplay OpenVesselReplay(const config::VesselSourceConfig& source);
 
 }  // namespace shipland::recording

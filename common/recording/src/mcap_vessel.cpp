@@ -1,0 +1,257 @@
+// The vessel's motion from an MCAP file: a ROS 2 bag's nav_msgs/msg/Odometry (the ship's INS
+// or motion reference unit) or shipland's own export (shipland::msg::VesselState). Frames
+// (docs/interfaces.md, "The vessel from ROS 2"): ROS's ENU world and FLU body (REP 103/105)
+// are shipland's E (z up) and B2, so position and attitude map one to one; the body twist is
+// turned into shipland's level-frame surge and sway, the earth-frame heave rate and the Euler
+// rates of heading, deck roll and pitch.
+#include <fastcdr/Cdr.h>
+#include <fastcdr/FastBuffer.h>
+#include <fmt/format.h>
+
+#include <Eigen/Geometry>
+#include <cmath>
+#include <cstring>
+
+#include "ShiplandTypesPubSubTypes.h"
+#include "shipland/dds/conversions.hpp"
+#include "shipland/recording/mcap.hpp"
+#include "shipland/recording/vessel_replay.hpp"
+
+namespace shipland::recording {
+
+namespace {
+
+constexpr const char* kOdometry = "nav_msgs/msg/Odometry";
+constexpr const char* kVesselState = "shipland::msg::VesselState";
+
+// XCDR1 little-endian reading of a ROS 2 message body (after the 4-byte encapsulation header):
+// each primitive aligned to its size from the body's start.
+class CdrIn {
+ public:
+  CdrIn(const std::vector<std::uint8_t>& d, std::string where) : d_(d), where_(std::move(where)) {
+    if (d_.size() < 4 || d_[0] != 0x00 || d_[1] != 0x01) {
+      throw replay::StreamError(
+          where_ + ": not a little-endian CDR message (encapsulation " +
+          (d_.size() < 2 ? std::string("missing") : fmt::format("{:02x}{:02x}", d_[0], d_[1])) +
+          ")");
+    }
+  }
+  template <typename T>
+  T Get() {
+    at_ = (at_ + sizeof(T) - 1) / sizeof(T) * sizeof(T);
+    Need(sizeof(T));
+    T v;
+    std::memcpy(&v, d_.data() + 4 + at_, sizeof(T));
+    at_ += sizeof(T);
+    return v;
+  }
+  void String() {
+    const auto n = Get<std::uint32_t>();
+    Need(n);
+    at_ += n;
+  }
+  void Doubles(double* out, int n) {
+    for (int i = 0; i < n; ++i) out[i] = Get<double>();
+  }
+
+ private:
+  void Need(std::size_t n) const {
+    if (n > d_.size() - 4 - at_) {
+      throw replay::StreamError(
+          fmt::format("{}: the message ends at byte {} of a field of {} (it does not decode as {})",
+                      where_, d_.size(), n, kOdometry));
+    }
+  }
+  const std::vector<std::uint8_t>& d_;
+  std::string where_;
+  std::size_t at_ = 0;
+};
+
+struct Odometry {
+  double stamp_s = 0.0;
+  double position[3], orientation[4], linear[3], angular[3];
+};
+
+Odometry DecodeOdometry(const mcap::Message& m, const std::string& where) {
+  CdrIn in(m.data, where);
+  Odometry o;
+  const auto sec = in.Get<std::int32_t>();
+  const auto nanosec = in.Get<std::uint32_t>();
+  o.stamp_s = sec + nanosec * 1e-9;
+  in.String();  // header.frame_id
+  in.String();  // child_frame_id
+  double covariance[36];
+  in.Doubles(o.position, 3);
+  in.Doubles(o.orientation, 4);  // x, y, z, w
+  in.Doubles(covariance, 36);
+  in.Doubles(o.linear, 3);
+  in.Doubles(o.angular, 3);
+  in.Doubles(covariance, 36);
+  return o;
+}
+
+// An Odometry as shipland's motion sample (t_s set by the caller).
+replay::MotionSample MotionOf(const Odometry& o, const std::string& where) {
+  Eigen::Quaterniond q(o.orientation[3], o.orientation[0], o.orientation[1], o.orientation[2]);
+  if (!(std::abs(q.norm() - 1.0) < 1e-3)) {
+    throw replay::StreamError(
+        fmt::format("{}: pose.orientation is not a unit quaternion (norm {})", where, q.norm()));
+  }
+  q.normalize();
+  const Eigen::Matrix3d R = q.toRotationMatrix();  // FLU body to ENU
+  replay::MotionSample s;
+  // Z-Y-X Euler angles: R = Rz(psi) Ry(theta) Rx(phi), as shipland's deck attitude (L4).
+  s.psi2_rad = std::atan2(R(1, 0), R(0, 0));
+  s.pitch_rad = std::asin(std::clamp(-R(2, 0), -1.0, 1.0));
+  s.roll_rad = std::atan2(R(2, 1), R(2, 2));
+  s.x2_m = o.position[0];
+  s.y2_m = o.position[1];
+  s.z2_m = o.position[2];
+  const Eigen::Vector3d v_e = R * Eigen::Vector3d(o.linear[0], o.linear[1], o.linear[2]);
+  const double c = std::cos(s.psi2_rad), sn = std::sin(s.psi2_rad);
+  s.u2_mps = c * v_e.x() + sn * v_e.y();  // along the heading, level
+  s.v2_mps = -sn * v_e.x() + c * v_e.y();
+  s.w2_mps = v_e.z();  // heave rate, up
+  const double p = o.angular[0], qb = o.angular[1], r = o.angular[2];
+  const double cp = std::cos(s.roll_rad), sp = std::sin(s.roll_rad);
+  const double ct = std::cos(s.pitch_rad), tt = std::tan(s.pitch_rad);
+  s.roll_rate_radps = p + (qb * sp + r * cp) * tt;
+  s.pitch_rate_radps = qb * cp - r * sp;
+  s.r2_radps = (qb * sp + r * cp) / ct;
+  return s;
+}
+
+// Odometry carries no accelerations: the heave's and the yaw's by central differences of
+// the rates (one-sided at the ends).
+void DifferentiateRates(std::vector<replay::MotionSample>& v) {
+  const std::size_t n = v.size();
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::size_t a = i == 0 ? 0 : i - 1, b = i + 1 == n ? i : i + 1;
+    const double dt = v[b].t_s - v[a].t_s;
+    v[i].heave_acc_mps2 = (v[b].w2_mps - v[a].w2_mps) / dt;
+    v[i].yaw_acc_radps2 = (v[b].r2_radps - v[a].r2_radps) / dt;
+  }
+}
+
+std::string Listing(const mcap::ReadResult& r) {
+  std::string out;
+  for (const auto& [id, c] : r.channels) {
+    const auto s = r.schemas.find(c.schema_id);
+    out += fmt::format("\n  {} ({}, {} message(s))", c.topic,
+                       s == r.schemas.end() ? "no schema" : s->second.name,
+                       r.counts.count(id) ? r.counts.at(id) : 0);
+  }
+  return out.empty() ? " none" : out;
+}
+
+bool Replayable(const mcap::ReadResult& r, const mcap::Channel& c, std::string* type) {
+  const auto s = r.schemas.find(c.schema_id);
+  *type = s == r.schemas.end() ? "" : s->second.name;
+  return c.message_encoding == "cdr" && (*type == kOdometry || *type == kVesselState);
+}
+
+// The channel to replay: the one named, or the only one of a type shipland replays.
+const mcap::Channel& ChooseChannel(const std::string& file, const mcap::ReadResult& r,
+                                   const std::string& topic, std::string* type) {
+  const std::string kinds = fmt::format("{} or {} (cdr)", kOdometry, kVesselState);
+  const mcap::Channel* chosen = nullptr;
+  for (const auto& [id, c] : r.channels) {
+    std::string t;
+    if (!topic.empty() && c.topic == topic) {
+      if (!Replayable(r, c, &t)) {
+        throw replay::StreamError(fmt::format(
+            "{}: topic {} is {} ({}); shipland replays {}. The file's topics:{}", file, topic,
+            t.empty() ? "without a schema" : t, c.message_encoding, kinds, Listing(r)));
+      }
+      chosen = &c;
+    } else if (topic.empty() && Replayable(r, c, &t)) {
+      if (chosen != nullptr) {
+        throw replay::StreamError(fmt::format(
+            "{}: more than one topic is {}; name one (vessel.source.topic, --replay-topic). "
+            "The file's topics:{}",
+            file, kinds, Listing(r)));
+      }
+      chosen = &c;
+    }
+  }
+  if (chosen == nullptr) {
+    throw replay::StreamError(
+        topic.empty()
+            ? fmt::format("{}: no topic is {}. The file's topics:{}", file, kinds, Listing(r))
+            : fmt::format("{}: no topic {}. The file's topics:{}", file, topic, Listing(r)));
+  }
+  Replayable(r, *chosen, type);
+  return *chosen;
+}
+
+}  // namespace
+
+McapVessel LoadMcapVessel(const std::string& file, const std::string& topic) {
+  mcap::ReadResult r;
+  try {
+    r = mcap::Read(file);
+  } catch (const mcap::McapError& e) {
+    throw replay::StreamError(e.what());
+  }
+  if (!r.complete) {
+    throw replay::StreamError(file +
+                              ": the MCAP file is cut short (no data end and footer: a "
+                              "writer that did not close it, or a truncated copy)");
+  }
+  std::string type;
+  const mcap::Channel& channel = ChooseChannel(file, r, topic, &type);
+  McapVessel out;
+  out.stream.source = file + " " + channel.topic;
+  out.topic = channel.topic;
+  out.type = type;
+  std::optional<double> t0;
+  std::size_t index = 0;
+  for (const auto& m : r.messages) {
+    if (m.channel != channel.id) continue;
+    const std::string where = fmt::format("{}: {} message {}", file, channel.topic, index++);
+    replay::MotionSample s;
+    if (type == kOdometry) {
+      const Odometry o = DecodeOdometry(m, where);
+      // The measurement's time (header.stamp); a bag without stamps, the log time.
+      const double t = o.stamp_s != 0.0 ? o.stamp_s : static_cast<double>(m.log_time) * 1e-9;
+      if (!t0) t0 = t;
+      s = MotionOf(o, where);
+      s.t_s = t - *t0;
+    } else {
+      msg::VesselStatePubSubType pst;
+      msg::VesselState v;
+      eprosima::fastrtps::rtps::SerializedPayload_t payload(
+          static_cast<std::uint32_t>(m.data.size()));
+      std::memcpy(payload.data, m.data.data(), m.data.size());
+      payload.length = static_cast<std::uint32_t>(m.data.size());
+      bool ok = false;
+      try {
+        ok = pst.deserialize(&payload, &v);
+      } catch (const std::exception&) {
+      }
+      if (!ok) throw replay::StreamError(where + ": does not decode as " + kVesselState);
+      s = MotionOf(v);
+      out.truth.emplace_back(s.t_s, dds::VesselTruthFromMsg(dds::TruthOf(v)));
+      out.sensor_error.emplace_back(s.t_s, dds::SensorErrorFromMsg(dds::TruthOf(v)));
+    }
+    for (const double x : {s.t_s, s.x2_m, s.y2_m, s.z2_m, s.psi2_rad, s.u2_mps, s.v2_mps, s.w2_mps,
+                           s.r2_radps, s.heave_acc_mps2, s.yaw_acc_radps2, s.roll_rad, s.pitch_rad,
+                           s.roll_rate_radps, s.pitch_rate_radps}) {
+      if (!std::isfinite(x)) throw replay::StreamError(where + ": a value is not finite");
+    }
+    if (!out.stream.samples.empty() && s.t_s <= out.stream.samples.back().t_s) {
+      if (s.t_s == out.stream.samples.back().t_s) continue;  // a repeated sample
+      throw replay::StreamError(fmt::format("{}: time {} s goes back from {} s", where, s.t_s,
+                                            out.stream.samples.back().t_s));
+    }
+    out.stream.samples.push_back(s);
+  }
+  if (out.stream.samples.size() < 2) {
+    throw replay::StreamError(fmt::format("{}: topic {} has {} message(s); a replay needs two",
+                                          file, channel.topic, out.stream.samples.size()));
+  }
+  if (type == kOdometry) DifferentiateRates(out.stream.samples);
+  return out;
+}
+
+}  // namespace shipland::recording
