@@ -138,6 +138,7 @@ shipland_integration_test(recording_truth $<TARGET_FILE:shipland>)
 # MCAP: read back by the libraries Foxglove uses (tools/setup.sh installs them into build/npm).
 shipland_integration_test(mcap_export $<TARGET_FILE:shipland> ${CMAKE_BINARY_DIR}/npm)
 shipland_integration_test(mcap_record $<TARGET_FILE:shipland> ${CMAKE_BINARY_DIR}/npm)
+shipland_integration_test(mcap_replay $<TARGET_FILE:shipland> ${CMAKE_BINARY_DIR}/npm)
 # Loads the machine's two cores itself: alone, so that the load is the one it sets.
 shipland_integration_test(recorder_load $<TARGET_FILE:shipland>)
 set_tests_properties(integration.recorder_load PROPERTIES RUN_SERIAL TRUE)

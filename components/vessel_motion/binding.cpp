@@ -24,8 +24,11 @@ namespace shipland::components {
 
 void AddReplayOptions(CLI::App& app, ReplayOverrides& o) {
   app.add_option("--replay", o.file,
-                 "replay this shipland recording (.sqlite) or CSV motion log instead of the model")
+                 "replay this shipland recording (.sqlite), MCAP file (a ROS 2 bag's "
+                 "nav_msgs/msg/Odometry, shipland's export) or CSV motion log instead of the model")
       ->check(CLI::ExistingFile);
+  app.add_option("--replay-topic", o.topic,
+                 "MCAP replay: the topic (default: the file's only Odometry or VesselState topic)");
   app.add_option("--rate", o.rate,
                  "realtime replay: stream seconds per run second (0.5, 2, ...; 0 = unpaced)")
       ->check(CLI::Range(0.0, 1.0e9));
@@ -52,6 +55,7 @@ config::VesselSourceConfig SourceOf(const components::Component& c, const Replay
   if (o.end_s) src.end_s = *o.end_s;
   if (!o.interpolation.empty()) src.interpolation = o.interpolation;
   if (!o.end.empty()) src.end = o.end;
+  if (!o.topic.empty()) src.topic = o.topic;
   return src;
 }
 

@@ -261,9 +261,13 @@ Action AddLaunchCommand(CLI::App& app) {
       ->capture_default_str()
       ->check(CLI::Range(1.0e-9, 1.0e9));
   sub->add_option("--vessel-replay", o->vessel_replay,
-                  "replay this shipland recording (.sqlite) or CSV motion log as the vessel's "
+                  "replay this shipland recording (.sqlite), MCAP file (a ROS 2 bag's "
+                  "nav_msgs/msg/Odometry, shipland's export) or CSV motion log as the vessel's "
                   "motion (overrides vessel.source)")
       ->check(CLI::ExistingFile);
+  sub->add_option("--replay-topic", o->replay_topic,
+                  "MCAP replay: the topic (default: the file's only Odometry or VesselState "
+                  "topic)");
   sub->add_option("--rate", o->rate,
                   "realtime replay: stream seconds per run second (0.5, 2, ...; 0 = as fast as "
                   "possible)")

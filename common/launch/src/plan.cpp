@@ -214,6 +214,7 @@ std::vector<ProcessSpec> Processes(const Plan& p, const Request& r, int domain,
         c.argv.insert(c.argv.end(),
                       {"--replay", std::filesystem::absolute(r.vessel_replay).string()});
       }
+      if (!r.replay_topic.empty()) c.argv.insert(c.argv.end(), {"--replay-topic", r.replay_topic});
       if (r.rate) c.argv.insert(c.argv.end(), {"--rate", fmt::format("{}", *r.rate)});
       if (r.start_s) c.argv.insert(c.argv.end(), {"--start", fmt::format("{}", *r.start_s)});
       if (r.end_s) c.argv.insert(c.argv.end(), {"--end", fmt::format("{}", *r.end_s)});

@@ -56,7 +56,7 @@ class CdrIn {
 
  private:
   void Need(std::size_t n) const {
-    if (n > d_.size() - 4 - at_) {
+    if (4 + at_ + n > d_.size()) {
       throw replay::StreamError(
           fmt::format("{}: the message ends at byte {} of a field of {} (it does not decode as {})",
                       where_, d_.size(), n, kOdometry));
@@ -68,16 +68,15 @@ class CdrIn {
 };
 
 struct Odometry {
-  double stamp_s = 0.0;
+  std::int64_t sec = 0, nanosec = 0;  // header.stamp
   double position[3], orientation[4], linear[3], angular[3];
 };
 
 Odometry DecodeOdometry(const mcap::Message& m, const std::string& where) {
   CdrIn in(m.data, where);
   Odometry o;
-  const auto sec = in.Get<std::int32_t>();
-  const auto nanosec = in.Get<std::uint32_t>();
-  o.stamp_s = sec + nanosec * 1e-9;
+  o.sec = in.Get<std::int32_t>();
+  o.nanosec = in.Get<std::uint32_t>();
   in.String();  // header.frame_id
   in.String();  // child_frame_id
   double covariance[36];
@@ -204,7 +203,7 @@ McapVessel LoadMcapVessel(const std::string& file, const std::string& topic) {
   out.stream.source = file + " " + channel.topic;
   out.topic = channel.topic;
   out.type = type;
-  std::optional<double> t0;
+  std::optional<std::pair<std::int64_t, std::int64_t>> t0;  // s and ns of the first message
   std::size_t index = 0;
   for (const auto& m : r.messages) {
     if (m.channel != channel.id) continue;
@@ -212,11 +211,16 @@ McapVessel LoadMcapVessel(const std::string& file, const std::string& topic) {
     replay::MotionSample s;
     if (type == kOdometry) {
       const Odometry o = DecodeOdometry(m, where);
-      // The measurement's time (header.stamp); a bag without stamps, the log time.
-      const double t = o.stamp_s != 0.0 ? o.stamp_s : static_cast<double>(m.log_time) * 1e-9;
-      if (!t0) t0 = t;
+      // The measurement's time (header.stamp); a bag without stamps, the log time. From the
+      // first message on, in integers first (a 1.7e9 s stamp as a double is 0.2 us coarse).
+      const bool stamped = o.sec != 0 || o.nanosec != 0;
+      const std::int64_t sec =
+          stamped ? o.sec : static_cast<std::int64_t>(m.log_time / 1000000000U);
+      const std::int64_t ns =
+          stamped ? o.nanosec : static_cast<std::int64_t>(m.log_time % 1000000000U);
+      if (!t0) t0 = {sec, ns};
       s = MotionOf(o, where);
-      s.t_s = t - *t0;
+      s.t_s = static_cast<double>(sec - t0->first) + static_cast<double>(ns - t0->second) * 1e-9;
     } else {
       msg::VesselStatePubSubType pst;
       msg::VesselState v;

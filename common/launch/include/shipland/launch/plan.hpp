@@ -29,6 +29,7 @@ struct Request {
   double status_timeout_s = 3.0;
   // Vessel replay (vessel_motion only).
   std::string vessel_replay;
+  std::string replay_topic;  // MCAP replay: its topic
   std::optional<double> rate, start_s, end_s;
   bool loop = false;
   // Deployment over hosts.

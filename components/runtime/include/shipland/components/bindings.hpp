@@ -18,6 +18,7 @@ struct ReplayOverrides {
   std::string file;
   std::optional<double> rate, start_s, end_s;
   std::string interpolation, end;
+  std::string topic;  // MCAP: the topic to replay
 };
 void AddReplayOptions(CLI::App& app, ReplayOverrides& o);
 
