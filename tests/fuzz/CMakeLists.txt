@@ -1,9 +1,9 @@
 # Fuzz targets of every parser of what users and other machines hand shipland: scenario and
-# deployment YAML, CSV motion logs, recordings, and samples off the wire through the readers'
-# validation. In every build each target's code runs once over its seed corpus (corpus/NAME) and
-# the crash inputs kept from earlier runs (regressions/NAME), as a unit test. With SHIPLAND_FUZZ
-# (clang: tools/fuzz.sh) each is also a libFuzzer binary with AddressSanitizer and UBSan, run for
-# SHIPLAND_FUZZ_SECONDS by a test of label fuzz.
+# deployment YAML, CSV motion logs, MCAP motion streams, recordings, and samples off the wire
+# through the readers' validation. In every build each target's code runs once over its seed
+# corpus (corpus/NAME) and the crash inputs kept from earlier runs (regressions/NAME), as a unit
+# test. With SHIPLAND_FUZZ (clang: tools/fuzz.sh) each is also a libFuzzer binary with
+# AddressSanitizer and UBSan, run for SHIPLAND_FUZZ_SECONDS by a test of label fuzz.
 set(SHIPLAND_FUZZ_SECONDS 60 CACHE STRING "seconds each fuzz target runs (label fuzz)")
 
 function(shipland_fuzz_target name)
@@ -28,5 +28,6 @@ endfunction()
 shipland_fuzz_target(scenario shipland_config)
 shipland_fuzz_target(deployment shipland_config)
 shipland_fuzz_target(motion_csv shipland_replay)
+shipland_fuzz_target(motion_mcap shipland_recording)
 shipland_fuzz_target(recording shipland_recording)
 shipland_fuzz_target(samples shipland_recording shipland_dds)

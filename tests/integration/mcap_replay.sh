@@ -2,7 +2,8 @@
 # The vessel from a ROS 2 bag: a bag written by the libraries Foxglove uses (tests/mcap/
 # write_ros2_bag.cjs: nav_msgs/msg/Odometry of a ship on /ship/odom at 20 Hz, lz4 chunks,
 # beside a std_msgs/msg/String topic) flown in lockstep by the four processes: the deck's heave,
-# heading, roll and pitch in trajectory.csv equal the bag's at its sample times, and equal
+# heading, roll, pitch, surge, sway and heave rate in trajectory.csv equal the bag's at its
+# sample times (ENU/FLU to shipland's frames: docs/recording.md), and equal
 # `shipland sim`'s run to 1e-9. shipland's own MCAP export replays as its recording does. A
 # topic of another type is refused with the file's topics and types; a file that is not MCAP,
 # one cut short and a message that does not decode are refused with exit 2.
@@ -41,12 +42,13 @@ for s in truth:
     if k not in by_step:
         continue
     r = by_step[k]
-    for ours, theirs in (("z2", "z"), ("psi2", "psi"), ("phi2", "roll"), ("theta2", "pitch")):
+    for ours, theirs in (("z2", "z"), ("psi2", "psi"), ("phi2", "roll"), ("theta2", "pitch"),
+                         ("u2", "u"), ("v2", "v"), ("w2", "w"), ("r2", "r")):
         a, b = float(r[ours]), float(s[theirs])
         assert abs(a - b) < 1e-9, f"t = {s['t']}: {ours} {a} against the bag's {theirs} {b}"
     checked += 1
 assert checked >= 200, checked
-print(f"deck heave, heading, roll and pitch equal the bag's at {checked} sample times")
+print(f"deck heave, heading, roll, pitch, surge, sway and heave rate equal the bag's at {checked} sample times")
 PY
 # shipland's own export as the stream: the replayed deck equals the run it came from.
 "$shipland" export "$work/launch/recording.sqlite" --mcap "$work/run.mcap" > /dev/null 2>&1 \

@@ -3,7 +3,8 @@
 // .msg parser and CDR writer): a ship's nav_msgs/msg/Odometry on /ship/odom at 20 Hz for
 // DURATION seconds (ENU world, FLU body; heave, heading, surge, sway, roll and pitch moving),
 // beside an unrelated std_msgs/msg/String on /ship/status. The ship's motion at each message
-// goes to OUT.csv (t, x, y, z, psi, roll, pitch: what the replay must reproduce).
+// goes to OUT.csv (t, x, y, z, psi, roll, pitch, level-frame surge u and sway v, heave rate w:
+// heading rate r: what the replay must reproduce).
 //
 //   node write_ros2_bag.cjs OUT.mcap [DURATION] [--bad-message]
 // --bad-message: the 10th Odometry message is cut to 40 bytes (it does not decode).
@@ -111,7 +112,7 @@ async function main() {
   const odomWriter = new MessageWriter(parse(kOdometry, { ros2: true }));
   const stringWriter = new MessageWriter(parse(kString, { ros2: true }));
   const t0 = 1766000000;  // header.stamp of the first message, s
-  const truth = ["t,x,y,z,psi,roll,pitch"];
+  const truth = ["t,x,y,z,psi,roll,pitch,u,v,w,r"];
   let x = 0, y = 0;
   const dt = 0.05;
   for (let k = 0; k * dt <= duration + 1e-9; ++k) {
@@ -143,7 +144,7 @@ async function main() {
     if (k % 20 === 0) {
       await writer.addMessage({ channelId: status, sequence: k / 20, logTime, publishTime: logTime, data: stringWriter.writeMessage({ data: `ok at ${t.toFixed(1)} s` }) });
     }
-    truth.push([t, x, y, s.z, s.psi, s.roll, s.pitch].map((v) => String(v)).join(","));
+    truth.push([t, x, y, s.z, s.psi, s.roll, s.pitch, s.u, s.v, s.dz, s.dpsi].map((v) => String(v)).join(","));
   }
   await writer.end();
   fs.writeFileSync(out, Buffer.concat(chunks));

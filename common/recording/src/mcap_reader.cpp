@@ -121,11 +121,7 @@ class FileReader {
   FileReader(const std::string& path, const std::function<bool(const Channel&)>& keep)
       : path_(path), keep_(keep) {}
 
-  ReadResult Run() {
-    std::ifstream f(path_, std::ios::binary);
-    if (!f) throw McapError(fmt::format("{}: cannot be read", path_));
-    const std::vector<std::uint8_t> bytes((std::istreambuf_iterator<char>(f)),
-                                          std::istreambuf_iterator<char>());
+  ReadResult Run(const std::vector<std::uint8_t>& bytes) {
     if (bytes.size() < 8 || !std::equal(kMagic, kMagic + 8, bytes.begin())) {
       throw McapError(fmt::format("{}: not an MCAP file (no MCAP magic at its start)", path_));
     }
@@ -230,7 +226,16 @@ class FileReader {
 }  // namespace
 
 ReadResult Read(const std::string& path, const std::function<bool(const Channel&)>& keep) {
-  return FileReader(path, keep).Run();
+  std::ifstream f(path, std::ios::binary);
+  if (!f) throw McapError(fmt::format("{}: cannot be read", path));
+  const std::vector<std::uint8_t> bytes((std::istreambuf_iterator<char>(f)),
+                                        std::istreambuf_iterator<char>());
+  return FileReader(path, keep).Run(bytes);
+}
+
+ReadResult ReadBytes(const std::vector<std::uint8_t>& bytes, const std::string& name,
+                     const std::function<bool(const Channel&)>& keep) {
+  return FileReader(name, keep).Run(bytes);
 }
 
 }  // namespace shipland::recording::mcap

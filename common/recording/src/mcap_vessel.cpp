@@ -192,6 +192,11 @@ McapVessel LoadMcapVessel(const std::string& file, const std::string& topic) {
   } catch (const mcap::McapError& e) {
     throw replay::StreamError(e.what());
   }
+  return McapVesselOf(r, file, topic);
+}
+
+McapVessel McapVesselOf(const mcap::ReadResult& r, const std::string& file,
+                        const std::string& topic) {
   if (!r.complete) {
     throw replay::StreamError(file +
                               ": the MCAP file is cut short (no data end and footer: a "
@@ -254,7 +259,21 @@ McapVessel LoadMcapVessel(const std::string& file, const std::string& topic) {
     throw replay::StreamError(fmt::format("{}: topic {} has {} message(s); a replay needs two",
                                           file, channel.topic, out.stream.samples.size()));
   }
-  if (type == kOdometry) DifferentiateRates(out.stream.samples);
+  if (type == kOdometry) {
+    // atan2's heading jumps at +-pi; the ship's does not.
+    if (const int wraps = replay::UnwrapHeading(out.stream.samples, out.stream.source)) {
+      out.stream.notes.push_back(
+          fmt::format("heading unwrapped across +-pi at {} sample(s)", wraps));
+    }
+    DifferentiateRates(out.stream.samples);
+  }
+  for (std::size_t i = 0; i < out.stream.samples.size(); ++i) {
+    const std::string outside = replay::OutsideEnvelope(out.stream.samples[i]);
+    if (!outside.empty()) {
+      throw replay::StreamError(
+          fmt::format("{}: {} sample {}: {}", file, channel.topic, i, outside));
+    }
+  }
   return out;
 }
 

@@ -304,4 +304,58 @@ MotionStream LoadMotionCsv(const std::string& path, const CsvOptions& options) {
   return ParseMotionCsv(text.str(), path, options);
 }
 
+std::string OutsideEnvelope(const MotionSample& m) {
+  const auto& specs = Specs();
+  const std::pair<Quantity, double> values[] = {{kT, m.t_s},
+                                                {kX, m.x2_m},
+                                                {kY, m.y2_m},
+                                                {kHeave, m.z2_m},
+                                                {kHeading, m.psi2_rad},
+                                                {kSurge, m.u2_mps},
+                                                {kSway, m.v2_mps},
+                                                {kHeaveRate, m.w2_mps},
+                                                {kYawRate, m.r2_radps},
+                                                {kHeaveAcc, m.heave_acc_mps2},
+                                                {kYawAcc, m.yaw_acc_radps2}};
+  for (const auto& [q, x] : values) {
+    if (!(std::abs(x) <= specs[q].max_abs)) {
+      std::ostringstream msg;
+      msg << specs[q].name << " " << x << " " << specs[q].units[0].name << "; at most "
+          << specs[q].max_abs << " " << specs[q].units[0].name << " is allowed (failsafe.envelope)";
+      return msg.str();
+    }
+  }
+  for (const auto& [name, x] : {std::pair<const char*, double>{"deck roll", m.roll_rad},
+                                {"deck pitch", m.pitch_rad},
+                                {"deck roll rate", m.roll_rate_radps},
+                                {"deck pitch rate", m.pitch_rate_radps}}) {
+    const double limit = std::string(name).find("rate") == std::string::npos ? kPi / 2 : 50.0;
+    if (!(std::abs(x) <= limit)) {
+      std::ostringstream msg;
+      msg << name << " " << x << "; at most " << limit << " is allowed";
+      return msg.str();
+    }
+  }
+  return {};
+}
+
+int UnwrapHeading(std::vector<MotionSample>& v, const std::string& source) {
+  int wraps = 0;
+  double turns = 0.0, previous = v.empty() ? 0.0 : v.front().psi2_rad;
+  for (std::size_t i = 1; i < v.size(); ++i) {
+    const double raw = v[i].psi2_rad;
+    const double k = -2 * kPi * std::round((raw - previous) / (2 * kPi));
+    if (k != 0.0) ++wraps;
+    turns += k;
+    previous = raw;
+    v[i].psi2_rad = raw + turns;
+    if (!(std::abs(v[i].psi2_rad) <= Specs()[kHeading].max_abs)) {
+      throw StreamError(source + ": sample " + std::to_string(i) +
+                        ": the heading unwrapped across +-pi reaches " +
+                        std::to_string(v[i].psi2_rad) + " rad; at most 10000 rad is allowed");
+    }
+  }
+  return wraps;
+}
+
 }  // namespace shipland::replay

@@ -131,5 +131,8 @@ struct ReadResult {
 // McapError naming the file and the offset of what is malformed: not MCAP, a record that
 // overruns the file in its middle, a chunk whose CRC or decompression fails.
 ReadResult Read(const std::string& path, const std::function<bool(const Channel&)>& keep = nullptr);
+// The same of a file's bytes (name in messages).
+ReadResult ReadBytes(const std::vector<std::uint8_t>& bytes, const std::string& name,
+                     const std::function<bool(const Channel&)>& keep = nullptr);
 
 }  // namespace shipland::recording::mcap

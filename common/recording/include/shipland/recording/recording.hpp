@@ -34,7 +34,7 @@ class RecordingError : public std::runtime_error {
 
 struct RecorderOptions {
   int domain = 0;
-  std::string out;            // the SQLite (or MCAP) file; replaced if it exists
+  std::string out;  // the SQLite (or MCAP) file; replaced if it exists
   // "sqlite" (the recording every shipland tool reads) or "mcap": the run as one MCAP file
   // (export --mcap's channels), written chunk by chunk, each whole chunk at most
   // kMcapChunkSeconds old: a SIGKILLed recorder leaves every chunk before that readable.
@@ -96,7 +96,7 @@ ExportResult Export(const std::string& recording, const std::string& dir, bool p
                     double wall_time_s = 0.0);
 
 struct McapExportOptions {
-  std::string compression = "zstd";  // zstd, lz4 or none
+  std::string compression = "zstd";   // zstd, lz4 or none
   std::size_t chunk_bytes = 1 << 20;  // uncompressed records per chunk
 };
 struct McapExportResult {

@@ -9,6 +9,7 @@
 #include "ShiplandTypes.h"
 #include "shipland/config/scenario_config.hpp"
 #include "shipland/core/vessel.hpp"
+#include "shipland/recording/mcap.hpp"
 #include "shipland/replay/motion_stream.hpp"
 #include "shipland/sim/roles.hpp"
 
@@ -59,6 +60,9 @@ struct McapVessel {
   std::vector<std::pair<double, core::DeckSensorError>> sensor_error;
 };
 McapVessel LoadMcapVessel(const std::string& file, const std::string& topic);
+// The same of a file already read (mcap::ReadBytes: the fuzz target).
+McapVessel McapVesselOf(const mcap::ReadResult& r, const std::string& file,
+                        const std::string& topic);
 
 // Opens the replay a scenario's vessel.source names (by extension: .sqlite or .db is a
 // recording, .mcap an MCAP file (vessel.source.topic), anything else a CSV log). Throws

@@ -63,6 +63,15 @@ struct CsvOptions {
   double derive_window_s = 0.05;  // moving-average window after differencing
 };
 
+// For streams from elsewhere (MCAP): the envelope the CSV reader holds each column to (the
+// defaults of failsafe.envelope, deck roll and pitch at most pi/2): empty, or the first value
+// outside it ("heave 31 m; at most 30 m is allowed").
+std::string OutsideEnvelope(const MotionSample& m);
+// Unwraps psi2_rad across +-pi in place (each step between samples taken within +-pi, as the
+// CSV reader does); returns the number of wraps. Throws StreamError (naming source) where the
+// unwrapped heading leaves the envelope.
+int UnwrapHeading(std::vector<MotionSample>& v, const std::string& source);
+
 MotionStream LoadMotionCsv(const std::string& path, const CsvOptions& options = {});
 MotionStream ParseMotionCsv(const std::string& text, const std::string& source,
                             const CsvOptions& options = {});

@@ -1,0 +1,40 @@
+// MCAP motion streams (a ROS 2 bag's Odometry, shipland's export): whatever the bytes, the
+// reader returns or throws McapError, the vessel loader returns a stream or throws StreamError,
+// and a stream it returns plays (MotionPlayer) to finite values, also past its end (looped).
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+#include <cstdlib>
+#include <vector>
+
+#include "shipland/recording/mcap.hpp"
+#include "shipland/recording/vessel_replay.hpp"
+
+namespace mcap = shipland::recording::mcap;
+namespace recording = shipland::recording;
+namespace replay = shipland::replay;
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  const std::vector<std::uint8_t> bytes(data, data + size);
+  recording::McapVessel v;
+  try {
+    v = recording::McapVesselOf(mcap::ReadBytes(bytes, "fuzz.mcap"), "fuzz.mcap", "");
+  } catch (const mcap::McapError&) {
+    return 0;
+  } catch (const replay::StreamError&) {
+    return 0;
+  }
+  const auto& s = v.stream;
+  if (s.samples.size() < 2) std::abort();  // a replay of fewer must have been refused
+  const replay::MotionPlayer player(s, replay::Interpolation::kHermite, replay::EndPolicy::kLoop);
+  const double t0 = s.samples.front().t_s, t1 = s.samples.back().t_s;
+  for (int i = 0; i <= 16; ++i) {
+    const auto m = player.At(t0 + (t1 - t0) * 1.25 * i / 16.0);
+    if (!m) continue;
+    for (const double x : {m->z2_m, m->psi2_rad, m->u2_mps, m->v2_mps, m->w2_mps, m->r2_radps,
+                           m->roll_rad, m->pitch_rad}) {
+      if (!std::isfinite(x)) std::abort();
+    }
+  }
+  return 0;
+}
