@@ -139,6 +139,16 @@ shipland_integration_test(recording_truth $<TARGET_FILE:shipland>)
 shipland_integration_test(mcap_export $<TARGET_FILE:shipland> ${CMAKE_BINARY_DIR}/npm)
 shipland_integration_test(mcap_record $<TARGET_FILE:shipland> ${CMAKE_BINARY_DIR}/npm)
 shipland_integration_test(mcap_replay $<TARGET_FILE:shipland> ${CMAKE_BINARY_DIR}/npm)
+# The ROS 2 interface package: its messages are the IDL's (tools/ros2_msgs.py --check), and
+# bytes written from them decode in shipland and back (the ROS 2 libraries Foxglove uses).
+add_executable(shipland_cdr_echo mcap/cdr_echo.cpp)
+target_link_libraries(shipland_cdr_echo PRIVATE shipland_dds)
+add_test(NAME ros2.messages_are_the_idl COMMAND python3 ${PROJECT_SOURCE_DIR}/tools/ros2_msgs.py --check)
+add_test(NAME ros2.messages_round_trip
+  COMMAND bash -c "mkdir -p ros2_msgs && node ${CMAKE_CURRENT_SOURCE_DIR}/mcap/check_ros2_msgs.cjs ${PROJECT_SOURCE_DIR}/ros2/shipland_msgs/msg $<TARGET_FILE:shipland_cdr_echo> ros2_msgs"
+  WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+set_tests_properties(ros2.messages_are_the_idl ros2.messages_round_trip PROPERTIES LABELS unit
+  ENVIRONMENT SHIPLAND_NPM=${CMAKE_BINARY_DIR}/npm)
 # Loads the machine's two cores itself: alone, so that the load is the one it sets.
 shipland_integration_test(recorder_load $<TARGET_FILE:shipland>)
 set_tests_properties(integration.recorder_load PROPERTIES RUN_SERIAL TRUE)

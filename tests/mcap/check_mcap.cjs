@@ -14,7 +14,7 @@
 const path = require("path");
 const fs = require("fs");
 const npm = require("module").createRequire(
-  path.join(process.env.SHIPLAND_NPM || path.join(__dirname, "../../build/npm"), "noop.js"));
+  path.join(path.resolve(process.env.SHIPLAND_NPM || path.join(__dirname, "../../build/npm")), "noop.js"));
 const { McapIndexedReader, McapStreamReader } = npm("@mcap/core");
 const { parseIDL } = npm("@foxglove/omgidl-parser");
 const { MessageReader } = npm("@foxglove/omgidl-serialization");

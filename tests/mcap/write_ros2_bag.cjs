@@ -12,7 +12,7 @@
 const path = require("path");
 const fs = require("fs");
 const npm = require("module").createRequire(
-  path.join(process.env.SHIPLAND_NPM || path.join(__dirname, "../../build/npm"), "noop.js"));
+  path.join(path.resolve(process.env.SHIPLAND_NPM || path.join(__dirname, "../../build/npm")), "noop.js"));
 const { McapWriter } = npm("@mcap/core");
 const { parse } = npm("@foxglove/rosmsg");
 const { MessageWriter } = npm("@foxglove/rosmsg2-serialization");
