@@ -1,1 +1,2 @@
 shipland_add_idl_library(shipland_idl ShiplandTypes.idl)
+shipland_add_idl_library(shipland_idl_ros2 Ros2Odometry.idl)

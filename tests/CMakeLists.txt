@@ -139,9 +139,12 @@ shipland_integration_test(recording_truth $<TARGET_FILE:shipland>)
 shipland_integration_test(mcap_export $<TARGET_FILE:shipland> ${CMAKE_BINARY_DIR}/npm)
 shipland_integration_test(mcap_record $<TARGET_FILE:shipland> ${CMAKE_BINARY_DIR}/npm)
 shipland_integration_test(mcap_replay $<TARGET_FILE:shipland> ${CMAKE_BINARY_DIR}/npm)
+shipland_integration_test(ros2_live $<TARGET_FILE:shipland>)
 # The ROS 2 interface package: its messages are the IDL's (tools/ros2_msgs.py --check), and
 # bytes written from them decode in shipland and back (the ROS 2 libraries Foxglove uses).
 add_executable(shipland_cdr_echo mcap/cdr_echo.cpp)
+add_executable(shipland_ros2_peer mcap/ros2_peer.cpp)
+target_link_libraries(shipland_ros2_peer PRIVATE shipland_idl shipland_idl_ros2)
 target_link_libraries(shipland_cdr_echo PRIVATE shipland_dds)
 add_test(NAME ros2.messages_are_the_idl COMMAND python3 ${PROJECT_SOURCE_DIR}/tools/ros2_msgs.py --check)
 add_test(NAME ros2.messages_round_trip

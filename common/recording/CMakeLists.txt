@@ -15,7 +15,7 @@ add_library(shipland_recording src/codecs.cpp src/schema.cpp src/database.cpp sr
                                src/recorder.cpp src/export.cpp src/reader_coverage.cpp
                                src/vessel_replay.cpp src/reader.cpp src/fault_report.cpp
                                src/mcap.cpp src/mcap_reader.cpp src/mcap_run.cpp src/mcap_export.cpp
-                               src/mcap_vessel.cpp
+                               src/mcap_vessel.cpp src/live_vessel.cpp
                                ${CMAKE_CURRENT_BINARY_DIR}/idl_text.cpp)
 target_include_directories(shipland_recording PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
                                               PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
@@ -23,4 +23,4 @@ target_compile_definitions(shipland_recording PRIVATE SHIPLAND_VERSION_STRING="$
 target_link_libraries(shipland_recording PUBLIC shipland_dds shipland_config shipland_io shipland_replay
                                                 shipland_sim SQLite::SQLite3 spdlog::spdlog
                                                 nlohmann_json::nlohmann_json
-                                         PRIVATE PkgConfig::ZSTD PkgConfig::LZ4)
+                                         PRIVATE PkgConfig::ZSTD PkgConfig::LZ4 shipland_idl_ros2)

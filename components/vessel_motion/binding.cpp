@@ -9,6 +9,7 @@
 
 #include "shipland/components/bindings.hpp"
 #include "shipland/dds/conversions.hpp"
+#include "shipland/recording/live_vessel.hpp"
 #include "shipland/recording/vessel_replay.hpp"
 #include "shipland/sim/roles.hpp"
 
@@ -59,6 +60,33 @@ config::VesselSourceConfig SourceOf(const components::Component& c, const Replay
   return src;
 }
 
+// The live ROS 2 source, subscribed and with its first sample in; nullptr (logged) when it
+// cannot be: in lockstep (a live topic has no steps), or no valid sample within the startup time.
+std::unique_ptr<recording::LiveVessel> OpenLive(Component& c,
+                                                const config::VesselSourceConfig& src) {
+  if (c.lockstep()) {
+    spdlog::error(
+        "vessel.source kind ros2_topic is live: it runs in realtime only (the run is "
+        "in lockstep)");
+    return nullptr;
+  }
+  auto live = std::make_unique<recording::LiveVessel>(*c.transport().participant(), src);
+  const double wait_s = c.config().timing.startup_timeout_s;
+  spdlog::info(
+      "live from ROS 2 topic {} ({}, nav_msgs::msg::dds_::Odometry_): waiting up to {} s "
+      "for its first sample",
+      src.topic, live->wire_topic(), wait_s);
+  if (!live->WaitForFirst(wait_s)) {
+    const std::string refused = live->last_refusal();
+    spdlog::error(
+        "no valid nav_msgs/msg/Odometry on {} ({}) within {} s (timing.startup_timeout_s){}",
+        src.topic, live->wire_topic(), wait_s,
+        refused.empty() ? "" : fmt::format("; {} refused, the last: {}", live->refused(), refused));
+    return nullptr;
+  }
+  return live;
+}
+
 }  // namespace
 
 int BindVesselMotion(Component& c, const ReplayOverrides& overrides) {
@@ -75,7 +103,14 @@ int BindVesselMotion(Component& c, const ReplayOverrides& overrides) {
         src.interpolation, src.end);
     for (const auto& n : st.notes) spdlog::info("{}: {}", src.file, n);
   }
-  sim::VesselMotionRole vessel(c.scenario(), replay ? &*replay : nullptr);
+  std::unique_ptr<recording::LiveVessel> live;
+  if (src.kind == config::VesselSourceConfig::Kind::kRos2Topic) {
+    live = OpenLive(c, src);
+    if (!live) return c.lockstep() ? 2 : 1;
+  }
+  const sim::VesselStream* stream =
+      replay ? static_cast<const sim::VesselStream*>(&*replay) : live.get();
+  sim::VesselMotionRole vessel(c.scenario(), stream);
 
   auto& state_out = c.Out<msg::VesselStatePubSubType>(topics::kVesselState);
   if (c.lockstep()) c.In<msg::ControlCommandPubSubType>(topics::kControlCommand);  // its clock
@@ -97,7 +132,10 @@ int BindVesselMotion(Component& c, const ReplayOverrides& overrides) {
   };
 
   spdlog::info("{} mode, {} steps of {} s, vessel from {}", c.mode(), c.steps(),
-               c.scenario().sim.control_dt_s, replay ? "a recorded stream" : "the model");
+               c.scenario().sim.control_dt_s,
+               replay ? "a recorded stream"
+               : live ? "a live ROS 2 topic"
+                      : "the model");
   bool ok = false;
   if (c.lockstep()) {
     // The command of the step before paces the vessel.

@@ -372,6 +372,12 @@ realtime:
   shipland::config::KnownKeys known;
   shipland::config::LoadScenarioText(replay, src + "/configs/every_key.yaml");
   shipland::config::LoadScenarioText(waves, src + "/configs/every_key_waves.yaml");
+  // A live source is realtime: its keys in a third text.
+  std::string live = shipland::testing::Replaced(
+      every, "vessel:\n",
+      "vessel:\n  source: {kind: ros2_topic, topic: /ship/odom, max_age_s: 0.25}\n");
+  live = shipland::testing::Replaced(live, "  mode: lockstep", "  mode: realtime");
+  shipland::config::LoadScenarioText(live, src + "/configs/every_key_live.yaml");
   std::vector<std::string> undocumented, unknown;
   for (const auto& k : known.keys()) {
     if (documented.count(k) == 0) undocumented.push_back(k);

@@ -52,6 +52,13 @@ int RunSim(const SimOptions& o) {
     return 2;
   }
   for (const auto& w : cfg.warnings) spdlog::warn("{}", w);
+  if (cfg.vessel_source.kind == config::VesselSourceConfig::Kind::kRos2Topic) {
+    spdlog::error(
+        "{}: vessel.source kind ros2_topic is a live topic: run the processes in "
+        "realtime (shipland launch); shipland sim has no live source",
+        o.config);
+    return 2;
+  }
   // A replay scenario's stream, opened and checked as vessel_motion does.
   std::optional<recording::VesselReplay> replay;
   if (cfg.vessel_source.kind == config::VesselSourceConfig::Kind::kReplay) {

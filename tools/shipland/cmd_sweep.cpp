@@ -276,8 +276,9 @@ int RunSweep(const SweepOptions& o) {
     return 2;
   }
   for (const auto& v : grid) {
-    if (v.config.vessel_source.kind == config::VesselSourceConfig::Kind::kReplay) {
-      spdlog::error("{}: a replay scenario has one sea; sweep runs the vessel model", o.config);
+    if (v.config.vessel_source.kind != config::VesselSourceConfig::Kind::kSim) {
+      spdlog::error("{}: a replay or live scenario has one sea; sweep runs the vessel model",
+                    o.config);
       return 2;
     }
   }

@@ -7,6 +7,7 @@
 #include <new>
 
 #include "commands.hpp"
+#include "shipland/dds/participant.hpp"
 #include "shipland/dds/teardown.hpp"
 #include "shipland/resources/resources.hpp"
 
@@ -28,6 +29,13 @@ int main(int argc, char** argv) {
   std::string level = "info";
   app.add_option("--log-level", level, "trace, debug, info, warn, error or off")
       ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error", "off"}));
+
+  bool ros2_names = false;
+  app.add_flag("--ros2-names", ros2_names,
+               "ROS 2 names on the wire for every DDS command (launch, record, monitor, inject): "
+               "topic shipland/x as rt/shipland/x, type shipland::msg::T as "
+               "shipland_msgs::msg::dds_::T_ (ros2/shipland_msgs), so that ROS 2 tools see the "
+               "run; launch passes it to every process it starts");
 
   std::vector<std::pair<CLI::App*, shipland::tools::Action>> commands;
   auto add = [&](auto adder) {
@@ -55,6 +63,7 @@ int main(int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     return app.exit(e) == 0 ? 0 : 2;
   }
+  shipland::dds::UseRos2Names(ros2_names);
   // Log lines go to stderr: stdout carries what a command outputs (tables, --json lines).
   spdlog::set_default_logger(spdlog::stderr_color_mt("shipland"));
   spdlog::set_level(spdlog::level::from_str(level));

@@ -133,8 +133,23 @@ void ReadQuadrotor(MapReader m, core::QuadrotorParams& p, core::QuadrotorState& 
 // vessel.source: a relative file name is taken from the scenario file's directory.
 void ReadVesselSource(MapReader m, const std::string& scenario_file, bool check_files,
                       VesselSourceConfig& v) {
-  const std::string kind = m.OneOf("kind", {"sim", "replay"});
-  v.kind = kind == "replay" ? VesselSourceConfig::Kind::kReplay : VesselSourceConfig::Kind::kSim;
+  const std::string kind = m.OneOf("kind", {"sim", "replay", "ros2_topic"});
+  v.kind = kind == "replay"       ? VesselSourceConfig::Kind::kReplay
+           : kind == "ros2_topic" ? VesselSourceConfig::Kind::kRos2Topic
+                                  : VesselSourceConfig::Kind::kSim;
+  if (v.kind == VesselSourceConfig::Kind::kRos2Topic) {
+    const YAML::Node t = m.node()["topic"];
+    if (!t || !t.IsScalar() || t.Scalar().size() < 2 || t.Scalar()[0] != '/') {
+      m.Fail(t, "topic",
+             "ros2_topic needs the ROS 2 topic of its nav_msgs/msg/Odometry, "
+             "such as /ship/odom (a name from /)");
+    }
+    m.Has("topic");
+    v.topic = t.Scalar();
+    if (m.Has("max_age_s")) v.max_age_s = m.Number("max_age_s", Seconds());
+    m.Finish();
+    return;
+  }
   if (v.kind == VesselSourceConfig::Kind::kReplay || m.Has("file")) {
     const YAML::Node f = m.node()["file"];
     if (!f || !f.IsScalar() || f.Scalar().empty()) {
@@ -482,20 +497,26 @@ ScenarioConfig Parse(const YAML::Node& root, const std::string& source, bool che
     MapReader vessel = top.Map("vessel");
     if (vessel.Has("source")) {
       ReadVesselSource(vessel.Map("source"), source, check_files, out.vessel_source);
+      if (out.vessel_source.kind == VesselSourceConfig::Kind::kRos2Topic &&
+          out.timing.mode == sim::TimingMode::kLockstep) {
+        vessel.Fail(vessel.node()["source"], "source",
+                    "kind ros2_topic is a live topic: it needs timing.mode realtime (a live ship "
+                    "has no steps to keep lockstep with)");
+      }
     }
     if (vessel.Has("waves")) {
-      if (out.vessel_source.kind == VesselSourceConfig::Kind::kReplay) {
+      if (out.vessel_source.kind != VesselSourceConfig::Kind::kSim) {
         vessel.Fail(vessel.node()["waves"], "waves",
-                    "is not allowed with vessel.source kind replay: the deck's motion is the "
-                    "stream's (remove one of them)");
+                    "is not allowed with vessel.source kind replay or ros2_topic: the deck's "
+                    "motion is the stream's (remove one of them)");
       }
       ReadWaves(vessel.Map("waves"), s.sim.seed, s.waves);
     }
     if (vessel.Has("sensor")) {
-      if (out.vessel_source.kind == VesselSourceConfig::Kind::kReplay) {
+      if (out.vessel_source.kind != VesselSourceConfig::Kind::kSim) {
         vessel.Fail(vessel.node()["sensor"], "sensor",
-                    "is not allowed with vessel.source kind replay: a recorded stream is what a "
-                    "ship measured already (remove one of them)");
+                    "is not allowed with vessel.source kind replay or ros2_topic: a recorded or "
+                    "live stream is what a ship measured already (remove one of them)");
       }
       ReadSensor(vessel.Map("sensor"), s.sim, s.sensor);
     }

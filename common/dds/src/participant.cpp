@@ -3,6 +3,7 @@
 #include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
 #include <fastrtps/types/TypesBase.h>
 #include <fastrtps/utils/IPLocator.h>
+#include <atomic>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <set>
 
@@ -95,6 +96,31 @@ bool ParticipantsSecured() {
   return !Properties().empty();
 }
 
+namespace {
+std::atomic<bool>& Ros2NamesFlag() {
+  static std::atomic<bool> on{false};
+  return on;
+}
+}  // namespace
+
+void UseRos2Names(bool on) {
+  Ros2NamesFlag().store(on);
+}
+bool Ros2Names() {
+  return Ros2NamesFlag().load();
+}
+
+std::string WireTopicName(const std::string& topic) {
+  // A ROS 2 topic (rt/...) is named so already.
+  return Ros2Names() && topic.rfind("rt/", 0) != 0 ? "rt/" + topic : topic;
+}
+
+std::string WireTypeName(const std::string& type) {
+  const std::string prefix = "shipland::msg::";
+  if (!Ros2Names() || type.rfind(prefix, 0) != 0) return type;
+  return "shipland_msgs::msg::dds_::" + type.substr(prefix.size()) + "_";
+}
+
 eprosima::fastdds::dds::DomainParticipant* CreateParticipant(int domain_id,
                                                              const std::string& profile) {
   auto* factory = DomainParticipantFactory::get_instance();
@@ -148,13 +174,15 @@ eprosima::fastdds::dds::Topic* Participant::CreateTopic(const std::string& name,
   // shipland process needs them (recordings carry the IDL text).
   type->auto_fill_type_object(false);
   type->auto_fill_type_information(false);
+  const std::string wire_type = WireTypeName(type.get_type_name());
+  if (wire_type != type.get_type_name()) type->setName(wire_type.c_str());
   if (type.register_type(participant_) != ReturnCode_t::RETCODE_OK) {
     // Already registered by another topic of the same type is fine; anything else is not.
     if (participant_->find_type(type.get_type_name()).empty()) {
       throw DdsError("cannot register type " + type.get_type_name());
     }
   }
-  auto* topic = participant_->create_topic(name, type.get_type_name(),
+  auto* topic = participant_->create_topic(WireTopicName(name), type.get_type_name(),
                                            eprosima::fastdds::dds::TOPIC_QOS_DEFAULT);
   if (topic == nullptr) throw DdsError("cannot create topic " + name);
   topics_[name] = topic;

@@ -7,6 +7,7 @@
 #include <cstdlib>
 #include <filesystem>
 
+#include "shipland/dds/participant.hpp"
 #include "shipland/launch/deploy_profiles.hpp"
 #include "shipland/security/security.hpp"
 #include "shipland/sim/topology.hpp"
@@ -180,6 +181,7 @@ std::vector<ProcessSpec> Processes(const Plan& p, const Request& r, int domain,
          "--domain", std::to_string(domain), "--mode", sim::ToString(p.mode), "--out", p.recording},
         log_of(sim::topology::kRecorder)};
     if (p.deployed) rec.argv.insert(rec.argv.end(), {"--host-name", me.name});
+    if (dds::Ros2Names()) rec.argv.insert(rec.argv.begin() + 1, "--ros2-names");
     if (!p.security_dir.empty()) {
       rec.argv.insert(rec.argv.end(),
                       {"--security", p.security_dir, "--security-mode", p.security_mode});
@@ -192,6 +194,7 @@ std::vector<ProcessSpec> Processes(const Plan& p, const Request& r, int domain,
                                      "--log-level",    r.log_level,
                                      "--with-recorder"};
   if (p.deployed) common.insert(common.end(), {"--host-name", me.name});
+  if (dds::Ros2Names()) common.push_back("--ros2-names");
   if (p.SeveralHosts()) {
     // The components of the other hosts may start later: wait for them as long as for peers.
     common.insert(common.end(),

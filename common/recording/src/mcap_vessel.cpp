@@ -67,9 +67,8 @@ class CdrIn {
   std::size_t at_ = 0;
 };
 
-struct Odometry {
+struct Odometry : OdometryFields {
   std::int64_t sec = 0, nanosec = 0;  // header.stamp
-  double position[3], orientation[4], linear[3], angular[3];
 };
 
 Odometry DecodeOdometry(const mcap::Message& m, const std::string& where) {
@@ -89,8 +88,9 @@ Odometry DecodeOdometry(const mcap::Message& m, const std::string& where) {
   return o;
 }
 
-// An Odometry as shipland's motion sample (t_s set by the caller).
-replay::MotionSample MotionOf(const Odometry& o, const std::string& where) {
+}  // namespace
+
+replay::MotionSample MotionOfOdometry(const OdometryFields& o, const std::string& where) {
   Eigen::Quaterniond q(o.orientation[3], o.orientation[0], o.orientation[1], o.orientation[2]);
   if (!(std::abs(q.norm() - 1.0) < 1e-3)) {
     throw replay::StreamError(
@@ -119,6 +119,8 @@ replay::MotionSample MotionOf(const Odometry& o, const std::string& where) {
   s.r2_radps = (qb * sp + r * cp) / ct;
   return s;
 }
+
+namespace {
 
 // Odometry carries no accelerations: the heave's and the yaw's by central differences of
 // the rates (one-sided at the ends).
@@ -224,7 +226,7 @@ McapVessel McapVesselOf(const mcap::ReadResult& r, const std::string& file,
       const std::int64_t ns =
           stamped ? o.nanosec : static_cast<std::int64_t>(m.log_time % 1000000000U);
       if (!t0) t0 = {sec, ns};
-      s = MotionOf(o, where);
+      s = MotionOfOdometry(o, where);
       s.t_s = static_cast<double>(sec - t0->first) + static_cast<double>(ns - t0->second) * 1e-9;
     } else {
       msg::VesselStatePubSubType pst;

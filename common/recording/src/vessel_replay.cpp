@@ -94,6 +94,14 @@ std::optional<sim::VesselSample> VesselReplay::At(double t_run) const {
   const double ts = StreamTime(t_run);
   const auto sample = player.At(ts);
   if (!sample) return std::nullopt;
+  sim::VesselSample v = VesselSampleOf(*sample);
+  v.truth = TruthAt(ts);
+  v.sensor_error = ErrorAt(sensor_error, ts);
+  return v;
+}
+
+sim::VesselSample VesselSampleOf(const replay::MotionSample& m) {
+  const replay::MotionSample* sample = &m;
   sim::VesselSample v;
   v.state.x2_m = sample->x2_m;
   v.state.y2_m = sample->y2_m;
@@ -105,8 +113,6 @@ std::optional<sim::VesselSample> VesselReplay::At(double t_run) const {
   v.state.r2_radps = sample->r2_radps;
   v.kinematics = core::KinematicsOf(v.state, {sample->heave_acc_mps2, sample->yaw_acc_radps2});
   v.deck = {sample->roll_rad, sample->pitch_rad, sample->roll_rate_radps, sample->pitch_rate_radps};
-  v.truth = TruthAt(ts);
-  v.sensor_error = ErrorAt(sensor_error, ts);
   return v;
 }
 

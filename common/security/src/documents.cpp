@@ -108,7 +108,11 @@ std::string GovernanceXml(Mode mode, int domain) {
 std::string TopicsXml(const char* what, const std::vector<std::string>& topics) {
   if (topics.empty()) return "";
   std::string x = "        <" + std::string(what) + ">\n          <topics>\n";
-  for (const auto& t : topics) x += "            <topic>" + XmlEscape(t) + "</topic>\n";
+  // Each under its ROS 2 wire name too (--ros2-names: rt/shipland/...).
+  for (const auto& t : topics) {
+    x += "            <topic>" + XmlEscape(t) + "</topic>\n";
+    x += "            <topic>rt/" + XmlEscape(t) + "</topic>\n";
+  }
   return x + "          </topics>\n        </" + what + ">\n";
 }
 

@@ -76,12 +76,17 @@ int RunComponent(int argc, char** argv, const std::string& name,
                name};
   Options o;
   AddOptions(app, o);
+  bool ros2_names = false;
+  app.add_flag("--ros2-names", ros2_names,
+               "ROS 2 names on the wire (rt/shipland/..., shipland_msgs::msg::dds_::..._), as "
+               "every process of the run must have: `shipland launch --ros2-names` passes it on");
   if (add_options) add_options(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     return app.exit(e) == 0 ? 0 : 2;
   }
+  dds::UseRos2Names(ros2_names);
   spdlog::set_level(spdlog::level::from_str(o.log_level));
   spdlog::set_pattern("[%H:%M:%S.%e] [" + name + "] [%^%l%$] %v");
   std::signal(SIGINT, OnSignal);

@@ -47,7 +47,8 @@ TimingMode ParseTimingMode(const std::string& text);  // throws ConfigError
 
 // Where the ship side's motion comes from (scenario key vessel.source; absent: the model).
 struct VesselSourceConfig {
-  enum class Kind { kSim, kReplay };
+  // kRos2Topic: live, a ROS 2 topic of nav_msgs/msg/Odometry (realtime only).
+  enum class Kind { kSim, kReplay, kRos2Topic };
   Kind kind = Kind::kSim;
   std::string file;  // replay: a shipland recording (.sqlite), an MCAP file or a CSV motion log
   std::string interpolation = "hermite";  // linear | hermite
@@ -56,7 +57,9 @@ struct VesselSourceConfig {
   double start_s = 0.0;                   // stream time at run time 0
   double end_s = -1.0;     // stream time where the stream ends (< 0: its last sample)
   double max_gap_s = 1.0;  // CSV: a longer step between rows is refused
-  std::string topic;       // MCAP: the topic to replay (empty: its only replayable one)
+  std::string topic;       // MCAP: the topic to replay (empty: its only replayable one);
+                           // ros2_topic: the ROS 2 topic ("/ship/odom", on the wire rt/ship/odom)
+  double max_age_s = 0.5;  // ros2_topic: older than this, the stream has no sample (ends the run)
 };
 
 // Metrics for existing dashboards (scenario key monitoring; off unless a port is given).

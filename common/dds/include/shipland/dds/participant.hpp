@@ -48,6 +48,15 @@ void SetParticipantProperties(std::vector<std::pair<std::string, std::string>> p
                               std::vector<std::string> peers = {});
 bool ParticipantsSecured();
 
+// ROS 2 names on the wire (--ros2-names), as rmw_fastrtps names them, so that `ros2 topic echo`
+// finds a run (with ros2/shipland_msgs built): topic shipland/x as rt/shipland/x, type
+// shipland::msg::T as shipland_msgs::msg::dds_::T_. Set once per process before its first
+// participant; every process of a run must agree (the launch passes it on).
+void UseRos2Names(bool on);
+bool Ros2Names();
+std::string WireTopicName(const std::string& topic);
+std::string WireTypeName(const std::string& type);
+
 // A participant from a loaded profile, with the properties above; nullptr when Fast DDS refuses
 // it (its log says why).
 eprosima::fastdds::dds::DomainParticipant* CreateParticipant(int domain_id,

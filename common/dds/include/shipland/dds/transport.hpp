@@ -41,6 +41,8 @@ class Transport {
     if (bus_ != nullptr) return bus_->MakeWriter<Sample>(topic);
     return std::make_unique<Writer<PubSubType>>(*participant_, topic, profile, deadline_s);
   }
+  // The DDS participant, or nullptr on the loopback bus (for a reader of a foreign type).
+  Participant* participant() const { return participant_.get(); }
   // "domain 42" or "the loopback bus", for messages.
   std::string Name() const {
     return participant_ ? "domain " + std::to_string(participant_->domain_id())

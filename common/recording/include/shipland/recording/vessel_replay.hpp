@@ -15,6 +15,18 @@
 
 namespace shipland::recording {
 
+// A motion sample as the vessel role's sample (no truth: zero disturbance, no sensor error).
+sim::VesselSample VesselSampleOf(const replay::MotionSample& m);
+
+// An odometry (nav_msgs/msg/Odometry's pose and body twist, ENU world and FLU body) as a
+// motion sample (t_s left 0): docs/recording.md, "Frames". Throws replay::StreamError naming
+// where for an orientation that is not a unit quaternion.
+struct OdometryFields {
+  double position[3] = {0, 0, 0}, orientation[4] = {0, 0, 0, 1};  // orientation x, y, z, w
+  double linear[3] = {0, 0, 0}, angular[3] = {0, 0, 0};           // in the body frame
+};
+replay::MotionSample MotionOfOdometry(const OdometryFields& o, const std::string& where);
+
 // A VesselState as a motion sample (t_s its sim_time_s).
 replay::MotionSample MotionOf(const msg::VesselState& v);
 // The VesselState stream of a recording, in step order.

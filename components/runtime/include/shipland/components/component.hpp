@@ -67,6 +67,8 @@ class Component {
   Component& operator=(const Component&) = delete;
 
   const std::string& name() const { return name_; }
+  // Where its readers and writers live (vessel_motion's live ROS 2 source reads there too).
+  dds::Transport& transport() { return *transport_; }
   const config::ScenarioConfig& config() const { return config_; }
   const sim::Scenario& scenario() const { return config_.scenario; }
   const char* mode() const { return sim::ToString(mode_); }
