@@ -2,11 +2,13 @@
 # The vessel from a ROS 2 bag: a bag written by the libraries Foxglove uses (tests/mcap/
 # write_ros2_bag.cjs: nav_msgs/msg/Odometry of a ship on /ship/odom at 20 Hz, lz4 chunks,
 # beside a std_msgs/msg/String topic) flown in lockstep by the four processes: the deck's heave,
-# heading, roll, pitch, surge, sway and heave rate in trajectory.csv equal the bag's at its
-# sample times (ENU/FLU to shipland's frames: docs/recording.md), and equal
-# `shipland sim`'s run to 1e-9. shipland's own MCAP export replays as its recording does. A
-# topic of another type is refused with the file's topics and types; a file that is not MCAP,
-# one cut short and a message that does not decode are refused with exit 2.
+# heading, roll, pitch, surge, sway, heave and yaw rates in trajectory.csv equal the bag's at
+# its sample times (ENU/FLU to shipland's frames: docs/recording.md), and equal `shipland
+# sim`'s run to 1e-9. The same from PoseStamped with TwistStamped (`shipland sim`; the twist
+# topic found beside the pose's, the bag's other twist topic left alone). shipland's own MCAP
+# export replays as its recording does. A topic of another type is refused with the file's
+# topics and types; a file that is not MCAP, one cut short and a message that does not decode
+# are refused with exit 2.
 source "$(dirname "$0")/lib.sh"
 shipland=$1 paper=$2 work=$3 npm=$4
 bin=$(dirname "$shipland")
@@ -17,6 +19,7 @@ mcap_dir=$(cd "$(dirname "$0")/../mcap" && pwd)
 export SHIPLAND_NPM=$npm
 node "$mcap_dir/write_ros2_bag.cjs" "$work/bag.mcap" 12
 node "$mcap_dir/write_ros2_bag.cjs" "$work/bad.mcap" 12 --bad-message
+node "$mcap_dir/write_ros2_bag.cjs" "$work/posetwist.mcap" 12 --pose-twist
 # with_source SRC DST SOURCE: a scenario variant with vessel.source SOURCE (YAML flow map).
 with_source() {
   scenario_variant "$paper" "$2" 10.0
@@ -31,7 +34,11 @@ grep -q "replaying $work/bag.mcap" "$work/launch/logs/vessel_motion.log" \
 "$shipland" sim "$work/bag.yaml" --out "$work/sim" --no-progress > "$work/sim.log" 2>&1 \
   || { cat "$work/sim.log"; fail "sim on the bag"; }
 "$shipland" compare "$work/launch/trajectory.csv" "$work/sim/trajectory.csv" --tolerance 1e-9
-/usr/bin/python3 - "$work/launch/trajectory.csv" "$work/bag.csv" <<'PY' || fail "the deck is not the bag's"
+with_source "$paper" "$work/posetwist.yaml" "{kind: replay, file: $work/posetwist.mcap, topic: /ship/pose}"
+"$shipland" sim "$work/posetwist.yaml" --out "$work/posetwist" --no-progress > "$work/posetwist.log" 2>&1 \
+  || { cat "$work/posetwist.log"; fail "sim on PoseStamped with TwistStamped"; }
+for run in launch posetwist; do
+/usr/bin/python3 - "$work/$run/trajectory.csv" "$work/bag.csv" <<'PY' || fail "the deck ($run) is not the bag's"
 import csv, sys
 rows = list(csv.DictReader(open(sys.argv[1])))
 truth = list(csv.DictReader(open(sys.argv[2])))
@@ -50,6 +57,7 @@ for s in truth:
 assert checked >= 200, checked
 print(f"deck heave, heading, roll, pitch, surge, sway and heave rate equal the bag's at {checked} sample times")
 PY
+done
 # shipland's own export as the stream: the replayed deck equals the run it came from.
 "$shipland" export "$work/launch/recording.sqlite" --mcap "$work/run.mcap" > /dev/null 2>&1 \
   || fail "export --mcap of the bag run"

@@ -6,8 +6,11 @@
 // goes to OUT.csv (t, x, y, z, psi, roll, pitch, level-frame surge u and sway v, heave rate w:
 // heading rate r: what the replay must reproduce).
 //
-//   node write_ros2_bag.cjs OUT.mcap [DURATION] [--bad-message]
+//   node write_ros2_bag.cjs OUT.mcap [DURATION] [--bad-message] [--pose-twist]
 // --bad-message: the 10th Odometry message is cut to 40 bytes (it does not decode).
+// --pose-twist: the motion as geometry_msgs/msg/PoseStamped on /ship/pose with
+//               geometry_msgs/msg/TwistStamped on /ship/twist instead (the twist in the body
+//               frame, 2 ms before each pose; a second, unrelated twist topic /other/twist).
 "use strict";
 const path = require("path");
 const fs = require("fs");
@@ -65,6 +68,9 @@ float64 y
 float64 z
 `;
 const kString = "string data\n";
+const kDeps = kOdometry.slice(kOdometry.indexOf("=".repeat(80)));
+const kPoseStamped = "std_msgs/Header header\ngeometry_msgs/Pose pose\n" + kDeps;
+const kTwistStamped = "std_msgs/Header header\ngeometry_msgs/Twist twist\n" + kDeps;
 
 // The ship: heading, heave, roll and pitch as sines; 4 m/s surge, 0.3 m/s sway (level frame).
 function ship(t) {
@@ -92,6 +98,7 @@ function quaternion(psi, th, ph) {
 async function main() {
   const args = process.argv.slice(2);
   const bad = args.includes("--bad-message");
+  const poseTwist = args.includes("--pose-twist");
   const [out, durationText] = args.filter((a) => !a.startsWith("--"));
   const duration = Number(durationText || 20);
   const chunks = [];
@@ -110,6 +117,16 @@ async function main() {
   const odom = await writer.registerChannel({ topic: "/ship/odom", schemaId: odomSchema, messageEncoding: "cdr", metadata: new Map() });
   const status = await writer.registerChannel({ topic: "/ship/status", schemaId: stringSchema, messageEncoding: "cdr", metadata: new Map() });
   const odomWriter = new MessageWriter(parse(kOdometry, { ros2: true }));
+  let pose, twist, other, poseWriter, twistWriter;
+  if (poseTwist) {
+    const ps = await writer.registerSchema({ name: "geometry_msgs/msg/PoseStamped", encoding: "ros2msg", data: Buffer.from(kPoseStamped) });
+    const ts = await writer.registerSchema({ name: "geometry_msgs/msg/TwistStamped", encoding: "ros2msg", data: Buffer.from(kTwistStamped) });
+    pose = await writer.registerChannel({ topic: "/ship/pose", schemaId: ps, messageEncoding: "cdr", metadata: new Map() });
+    twist = await writer.registerChannel({ topic: "/ship/twist", schemaId: ts, messageEncoding: "cdr", metadata: new Map() });
+    other = await writer.registerChannel({ topic: "/other/twist", schemaId: ts, messageEncoding: "cdr", metadata: new Map() });
+    poseWriter = new MessageWriter(parse(kPoseStamped, { ros2: true }));
+    twistWriter = new MessageWriter(parse(kTwistStamped, { ros2: true }));
+  }
   const stringWriter = new MessageWriter(parse(kString, { ros2: true }));
   const t0 = 1766000000;  // header.stamp of the first message, s
   const truth = ["t,x,y,z,psi,roll,pitch,u,v,w,r"];
@@ -137,10 +154,19 @@ async function main() {
       pose: { pose: { position: { x, y, z: s.z }, orientation: quaternion(s.psi, s.pitch, s.roll) }, covariance: new Array(36).fill(0) },
       twist: { twist: { linear: { x: vB[0], y: vB[1], z: vB[2] }, angular: { x: p, y: q, z: r } }, covariance: new Array(36).fill(0) },
     };
-    let data = odomWriter.writeMessage(message);
-    if (bad && k === 9) data = data.slice(0, 40);
     const logTime = stampNs + 2000000n;  // received 2 ms after the measurement
-    await writer.addMessage({ channelId: odom, sequence: k, logTime, publishTime: logTime, data });
+    if (poseTwist) {
+      const twistStamp = stampNs - 2000000n;  // the twist 2 ms before its pose
+      const tw = { header: { stamp: { sec: Number(twistStamp / 1000000000n), nanosec: Number(twistStamp % 1000000000n) }, frame_id: "base_link" }, twist: message.twist.twist };
+      const noise = { header: tw.header, twist: { linear: { x: 99, y: 99, z: 99 }, angular: { x: 9, y: 9, z: 9 } } };
+      await writer.addMessage({ channelId: twist, sequence: k, logTime: logTime - 4000000n, publishTime: logTime - 4000000n, data: twistWriter.writeMessage(tw) });
+      await writer.addMessage({ channelId: other, sequence: k, logTime: logTime - 3000000n, publishTime: logTime - 3000000n, data: twistWriter.writeMessage(noise) });
+      await writer.addMessage({ channelId: pose, sequence: k, logTime, publishTime: logTime, data: poseWriter.writeMessage({ header: message.header, pose: message.pose.pose }) });
+    } else {
+      let data = odomWriter.writeMessage(message);
+      if (bad && k === 9) data = data.slice(0, 40);
+      await writer.addMessage({ channelId: odom, sequence: k, logTime, publishTime: logTime, data });
+    }
     if (k % 20 === 0) {
       await writer.addMessage({ channelId: status, sequence: k / 20, logTime, publishTime: logTime, data: stringWriter.writeMessage({ data: `ok at ${t.toFixed(1)} s` }) });
     }

@@ -23,12 +23,15 @@ namespace {
 
 constexpr const char* kOdometry = "nav_msgs/msg/Odometry";
 constexpr const char* kVesselState = "shipland::msg::VesselState";
+constexpr const char* kPoseStamped = "geometry_msgs/msg/PoseStamped";
+constexpr const char* kTwistStamped = "geometry_msgs/msg/TwistStamped";
 
 // XCDR1 little-endian reading of a ROS 2 message body (after the 4-byte encapsulation header):
 // each primitive aligned to its size from the body's start.
 class CdrIn {
  public:
-  CdrIn(const std::vector<std::uint8_t>& d, std::string where) : d_(d), where_(std::move(where)) {
+  CdrIn(const std::vector<std::uint8_t>& d, std::string where, const char* type)
+      : d_(d), where_(std::move(where)), type_(type) {
     if (d_.size() < 4 || d_[0] != 0x00 || d_[1] != 0x01) {
       throw replay::StreamError(
           where_ + ": not a little-endian CDR message (encapsulation " +
@@ -59,11 +62,12 @@ class CdrIn {
     if (4 + at_ + n > d_.size()) {
       throw replay::StreamError(
           fmt::format("{}: the message ends at byte {} of a field of {} (it does not decode as {})",
-                      where_, d_.size(), n, kOdometry));
+                      where_, d_.size(), n, type_));
     }
   }
   const std::vector<std::uint8_t>& d_;
   std::string where_;
+  const char* type_;
   std::size_t at_ = 0;
 };
 
@@ -72,7 +76,7 @@ struct Odometry : OdometryFields {
 };
 
 Odometry DecodeOdometry(const mcap::Message& m, const std::string& where) {
-  CdrIn in(m.data, where);
+  CdrIn in(m.data, where, kOdometry);
   Odometry o;
   o.sec = in.Get<std::int32_t>();
   o.nanosec = in.Get<std::uint32_t>();
@@ -86,6 +90,21 @@ Odometry DecodeOdometry(const mcap::Message& m, const std::string& where) {
   in.Doubles(o.angular, 3);
   in.Doubles(covariance, 36);
   return o;
+}
+
+// geometry_msgs/msg/PoseStamped (pose into o) or TwistStamped (twist into o), with the stamp.
+void DecodeStamped(const mcap::Message& m, const std::string& where, bool pose, Odometry& o) {
+  CdrIn in(m.data, where, pose ? kPoseStamped : kTwistStamped);
+  o.sec = in.Get<std::int32_t>();
+  o.nanosec = in.Get<std::uint32_t>();
+  in.String();  // header.frame_id
+  if (pose) {
+    in.Doubles(o.position, 3);
+    in.Doubles(o.orientation, 4);
+  } else {
+    in.Doubles(o.linear, 3);
+    in.Doubles(o.angular, 3);
+  }
 }
 
 }  // namespace
@@ -148,13 +167,15 @@ std::string Listing(const mcap::ReadResult& r) {
 bool Replayable(const mcap::ReadResult& r, const mcap::Channel& c, std::string* type) {
   const auto s = r.schemas.find(c.schema_id);
   *type = s == r.schemas.end() ? "" : s->second.name;
-  return c.message_encoding == "cdr" && (*type == kOdometry || *type == kVesselState);
+  return c.message_encoding == "cdr" &&
+         (*type == kOdometry || *type == kVesselState || *type == kPoseStamped);
 }
 
 // The channel to replay: the one named, or the only one of a type shipland replays.
 const mcap::Channel& ChooseChannel(const std::string& file, const mcap::ReadResult& r,
                                    const std::string& topic, std::string* type) {
-  const std::string kinds = fmt::format("{} or {} (cdr)", kOdometry, kVesselState);
+  const std::string kinds = fmt::format("{}, {} (with {}) or {} (cdr)", kOdometry, kPoseStamped,
+                                        kTwistStamped, kVesselState);
   const mcap::Channel* chosen = nullptr;
   for (const auto& [id, c] : r.channels) {
     std::string t;
@@ -185,6 +206,119 @@ const mcap::Channel& ChooseChannel(const std::string& file, const mcap::ReadResu
   return *chosen;
 }
 
+// The messages of a channel in log-time order, each with where it is for messages.
+std::vector<std::pair<const mcap::Message*, std::string>> MessagesOf(const mcap::ReadResult& r,
+                                                                     const mcap::Channel& c,
+                                                                     const std::string& file) {
+  std::vector<std::pair<const mcap::Message*, std::string>> out;
+  for (const auto& m : r.messages) {
+    if (m.channel == c.id) {
+      out.emplace_back(&m, fmt::format("{}: {} message {}", file, c.topic, out.size()));
+    }
+  }
+  return out;
+}
+
+// The TwistStamped topic beside a PoseStamped one: the file's only one, or the one in the
+// pose's namespace (/ship/pose with /ship/twist).
+const mcap::Channel& TwistBeside(const mcap::ReadResult& r, const mcap::Channel& pose,
+                                 const std::string& file) {
+  std::vector<const mcap::Channel*> twists;
+  for (const auto& [id, c] : r.channels) {
+    const auto s = r.schemas.find(c.schema_id);
+    if (s != r.schemas.end() && s->second.name == kTwistStamped && c.message_encoding == "cdr")
+      twists.push_back(&c);
+  }
+  const std::string ns = pose.topic.substr(0, pose.topic.rfind('/') + 1);
+  if (twists.size() > 1) {
+    std::vector<const mcap::Channel*> near;
+    for (const auto* c : twists) {
+      if (c->topic.rfind(ns, 0) == 0 && c->topic.find('/', ns.size()) == std::string::npos)
+        near.push_back(c);
+    }
+    twists = near;
+  }
+  if (twists.size() != 1) {
+    throw replay::StreamError(fmt::format(
+        "{}: {} is {}: its motion needs the one {} topic beside it ({} found{}). The file's "
+        "topics:{}",
+        file, pose.topic, kPoseStamped, kTwistStamped, twists.size(),
+        twists.empty() ? "" : fmt::format(" in {}", ns), Listing(r)));
+  }
+  return *twists.front();
+}
+
+// Odometry, or PoseStamped with the TwistStamped at or before each pose: motion samples by
+// header.stamp (a bag without stamps: the log time), in seconds from the first.
+std::vector<std::pair<double, replay::MotionSample>> RosMotion(const mcap::ReadResult& r,
+                                                               const mcap::Channel& channel,
+                                                               const std::string& file,
+                                                               const std::string& type) {
+  std::vector<std::pair<Odometry, std::string>> decoded;
+  for (const auto& [m, where] : MessagesOf(r, channel, file)) {
+    Odometry o = type == kOdometry ? DecodeOdometry(*m, where) : Odometry{};
+    if (type == kPoseStamped) DecodeStamped(*m, where, true, o);
+    if (o.sec == 0 && o.nanosec == 0) {
+      o.sec = static_cast<std::int64_t>(m->log_time / 1000000000U);
+      o.nanosec = static_cast<std::int64_t>(m->log_time % 1000000000U);
+    }
+    decoded.emplace_back(o, where);
+  }
+  if (type == kPoseStamped) {
+    std::vector<Odometry> twists;
+    for (const auto& [m, where] : MessagesOf(r, TwistBeside(r, channel, file), file)) {
+      twists.emplace_back();
+      DecodeStamped(*m, where, false, twists.back());
+    }
+    std::size_t k = 0;
+    for (auto& [o, where] : decoded) {
+      auto before = [&](const Odometry& t) {
+        return t.sec < o.sec || (t.sec == o.sec && t.nanosec <= o.nanosec);
+      };
+      while (k + 1 < twists.size() && before(twists[k + 1])) ++k;
+      if (twists.empty()) throw replay::StreamError(file + ": the twist topic has no message");
+      std::copy(twists[k].linear, twists[k].linear + 3, o.linear);
+      std::copy(twists[k].angular, twists[k].angular + 3, o.angular);
+    }
+  }
+  std::vector<std::pair<double, replay::MotionSample>> out;
+  for (const auto& [o, where] : decoded) {
+    // In integers first: a 1.7e9 s stamp as a double is 0.2 us coarse.
+    const Odometry& first = decoded.front().first;
+    const double t = static_cast<double>(o.sec - first.sec) +
+                     static_cast<double>(o.nanosec - first.nanosec) * 1e-9;
+    out.emplace_back(t, MotionOfOdometry(o, where));
+  }
+  return out;
+}
+
+// shipland's own export: VesselState with the truth it carried (into out).
+std::vector<std::pair<double, replay::MotionSample>> VesselStates(const mcap::ReadResult& r,
+                                                                  const mcap::Channel& channel,
+                                                                  const std::string& file,
+                                                                  McapVessel& out) {
+  std::vector<std::pair<double, replay::MotionSample>> samples;
+  for (const auto& [m, where] : MessagesOf(r, channel, file)) {
+    msg::VesselStatePubSubType pst;
+    msg::VesselState v;
+    eprosima::fastrtps::rtps::SerializedPayload_t payload(
+        static_cast<std::uint32_t>(m->data.size()));
+    std::memcpy(payload.data, m->data.data(), m->data.size());
+    payload.length = static_cast<std::uint32_t>(m->data.size());
+    bool ok = false;
+    try {
+      ok = pst.deserialize(&payload, &v);
+    } catch (const std::exception&) {
+    }
+    if (!ok) throw replay::StreamError(where + ": does not decode as " + kVesselState);
+    const replay::MotionSample s = MotionOf(v);
+    out.truth.emplace_back(s.t_s, dds::VesselTruthFromMsg(dds::TruthOf(v)));
+    out.sensor_error.emplace_back(s.t_s, dds::SensorErrorFromMsg(dds::TruthOf(v)));
+    samples.emplace_back(s.t_s, s);
+  }
+  return samples;
+}
+
 }  // namespace
 
 McapVessel LoadMcapVessel(const std::string& file, const std::string& topic) {
@@ -210,41 +344,13 @@ McapVessel McapVesselOf(const mcap::ReadResult& r, const std::string& file,
   out.stream.source = file + " " + channel.topic;
   out.topic = channel.topic;
   out.type = type;
-  std::optional<std::pair<std::int64_t, std::int64_t>> t0;  // s and ns of the first message
-  std::size_t index = 0;
-  for (const auto& m : r.messages) {
-    if (m.channel != channel.id) continue;
-    const std::string where = fmt::format("{}: {} message {}", file, channel.topic, index++);
-    replay::MotionSample s;
-    if (type == kOdometry) {
-      const Odometry o = DecodeOdometry(m, where);
-      // The measurement's time (header.stamp); a bag without stamps, the log time. From the
-      // first message on, in integers first (a 1.7e9 s stamp as a double is 0.2 us coarse).
-      const bool stamped = o.sec != 0 || o.nanosec != 0;
-      const std::int64_t sec =
-          stamped ? o.sec : static_cast<std::int64_t>(m.log_time / 1000000000U);
-      const std::int64_t ns =
-          stamped ? o.nanosec : static_cast<std::int64_t>(m.log_time % 1000000000U);
-      if (!t0) t0 = {sec, ns};
-      s = MotionOfOdometry(o, where);
-      s.t_s = static_cast<double>(sec - t0->first) + static_cast<double>(ns - t0->second) * 1e-9;
-    } else {
-      msg::VesselStatePubSubType pst;
-      msg::VesselState v;
-      eprosima::fastrtps::rtps::SerializedPayload_t payload(
-          static_cast<std::uint32_t>(m.data.size()));
-      std::memcpy(payload.data, m.data.data(), m.data.size());
-      payload.length = static_cast<std::uint32_t>(m.data.size());
-      bool ok = false;
-      try {
-        ok = pst.deserialize(&payload, &v);
-      } catch (const std::exception&) {
-      }
-      if (!ok) throw replay::StreamError(where + ": does not decode as " + kVesselState);
-      s = MotionOf(v);
-      out.truth.emplace_back(s.t_s, dds::VesselTruthFromMsg(dds::TruthOf(v)));
-      out.sensor_error.emplace_back(s.t_s, dds::SensorErrorFromMsg(dds::TruthOf(v)));
-    }
+  const std::vector<std::pair<double, replay::MotionSample>> samples =
+      type == kVesselState ? VesselStates(r, channel, file, out)
+                           : RosMotion(r, channel, file, type);
+  for (std::size_t i = 0; i < samples.size(); ++i) {
+    replay::MotionSample s = samples[i].second;
+    s.t_s = samples[i].first;
+    const std::string where = fmt::format("{}: {} message {}", file, channel.topic, i);
     for (const double x : {s.t_s, s.x2_m, s.y2_m, s.z2_m, s.psi2_rad, s.u2_mps, s.v2_mps, s.w2_mps,
                            s.r2_radps, s.heave_acc_mps2, s.yaw_acc_radps2, s.roll_rad, s.pitch_rad,
                            s.roll_rate_radps, s.pitch_rate_radps}) {
@@ -261,7 +367,7 @@ McapVessel McapVesselOf(const mcap::ReadResult& r, const std::string& file,
     throw replay::StreamError(fmt::format("{}: topic {} has {} message(s); a replay needs two",
                                           file, channel.topic, out.stream.samples.size()));
   }
-  if (type == kOdometry) {
+  if (type != kVesselState) {
     // atan2's heading jumps at +-pi; the ship's does not.
     if (const int wraps = replay::UnwrapHeading(out.stream.samples, out.stream.source)) {
       out.stream.notes.push_back(
