@@ -59,7 +59,7 @@ expect 1 "no valid nav_msgs/msg/Odometry on /ship/odom (rt/ship/odom) within 2 s
   env SKIP_DEFAULT_XML_FILE=1 "$bin/vessel_motion" --config "$work/none.yaml" --domain "$DOMAIN"
 # Live is realtime only, and not for sim.
 sed 's/^  mode: realtime/  mode: lockstep/' "$work/live.yaml" > "$work/lockstep.yaml"
-expect 2 "kind ros2_topic is a live topic: it needs timing.mode realtime" -- "$shipland" sim "$work/lockstep.yaml" --out "$work/x"
+expect 2 "vessel.source.kind: ros2_topic is a live topic: it needs timing.mode realtime" -- "$shipland" sim "$work/lockstep.yaml" --out "$work/x"
 expect 2 "shipland sim has no live source" -- "$shipland" sim "$work/live.yaml" --out "$work/x"
 [ "$expect_failed" -eq 0 ] || fail "a live source was not refused as it should be"
 

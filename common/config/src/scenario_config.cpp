@@ -132,7 +132,7 @@ void ReadQuadrotor(MapReader m, core::QuadrotorParams& p, core::QuadrotorState& 
 
 // vessel.source: a relative file name is taken from the scenario file's directory.
 void ReadVesselSource(MapReader m, const std::string& scenario_file, bool check_files,
-                      VesselSourceConfig& v) {
+                      sim::TimingMode mode, VesselSourceConfig& v) {
   const std::string kind = m.OneOf("kind", {"sim", "replay", "ros2_topic"});
   v.kind = kind == "replay"       ? VesselSourceConfig::Kind::kReplay
            : kind == "ros2_topic" ? VesselSourceConfig::Kind::kRos2Topic
@@ -147,6 +147,11 @@ void ReadVesselSource(MapReader m, const std::string& scenario_file, bool check_
     m.Has("topic");
     v.topic = t.Scalar();
     if (m.Has("max_age_s")) v.max_age_s = m.Number("max_age_s", Seconds());
+    if (mode == sim::TimingMode::kLockstep) {
+      m.Fail(m.node()["kind"], "kind",
+             "ros2_topic is a live topic: it needs timing.mode realtime (a live ship has no "
+             "steps to keep lockstep with)");
+    }
     m.Finish();
     return;
   }
@@ -496,13 +501,8 @@ ScenarioConfig Parse(const YAML::Node& root, const std::string& source, bool che
   {
     MapReader vessel = top.Map("vessel");
     if (vessel.Has("source")) {
-      ReadVesselSource(vessel.Map("source"), source, check_files, out.vessel_source);
-      if (out.vessel_source.kind == VesselSourceConfig::Kind::kRos2Topic &&
-          out.timing.mode == sim::TimingMode::kLockstep) {
-        vessel.Fail(vessel.node()["source"], "source",
-                    "kind ros2_topic is a live topic: it needs timing.mode realtime (a live ship "
-                    "has no steps to keep lockstep with)");
-      }
+      ReadVesselSource(vessel.Map("source"), source, check_files, out.timing.mode,
+                       out.vessel_source);
     }
     if (vessel.Has("waves")) {
       if (out.vessel_source.kind != VesselSourceConfig::Kind::kSim) {

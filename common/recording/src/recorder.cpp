@@ -208,8 +208,17 @@ class Recorder {
                          {"last_seq", t.max_seq}, {"missing", result.missing[t.name]},
                          {"invalid", t.invalid},  {"refused", refused}};
     }
-    // What the recorder counted, and that it closed the file: a recording without
-    // closed_system_ns was cut short (the recorder killed) and holds what it had committed.
+    CloseFile(result, counted);
+    PublishStatus(msg::STOPPED);
+    status_->WaitForAcknowledgments(0.5);
+    result.teardown_finished = TearDown();
+    return result;
+  }
+
+ private:
+  // What the recorder counted, and that it closed the file: a recording without
+  // closed_system_ns was cut short (the recorder killed) and holds what it had committed.
+  void CloseFile(const RecordResult& result, const nlohmann::json& counted) {
     const std::vector<std::pair<std::string, std::string>> closing = {
         {"recorder_counts", counted.dump(-1, ' ', false, kReplaceBadUtf8)},
         {"reached_end", result.reached_end ? "1" : "0"},
@@ -225,13 +234,8 @@ class Recorder {
       for (auto& t : tables_) t.insert.reset();
       db_.reset();
     }
-    PublishStatus(msg::STOPPED);
-    status_->WaitForAcknowledgments(0.5);
-    result.teardown_finished = TearDown();
-    return result;
   }
 
- private:
   // Refuses what the recorder does not store (a second writer, a repeated or backward seq),
   // queued into table `refused` with its reason.
   template <typename Sample>
