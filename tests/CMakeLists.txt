@@ -150,7 +150,9 @@ add_test(NAME ros2.messages_are_the_idl COMMAND python3 ${PROJECT_SOURCE_DIR}/to
 add_test(NAME ros2.messages_round_trip
   COMMAND bash -c "mkdir -p ros2_msgs && node ${CMAKE_CURRENT_SOURCE_DIR}/mcap/check_ros2_msgs.cjs ${PROJECT_SOURCE_DIR}/ros2/shipland_msgs/msg $<TARGET_FILE:shipland_cdr_echo> ros2_msgs"
   WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
-set_tests_properties(ros2.messages_are_the_idl ros2.messages_round_trip PROPERTIES LABELS unit
+set_tests_properties(ros2.messages_are_the_idl PROPERTIES LABELS unit)
+# Label npm: it needs the packages tools/setup.sh installs into build/npm (not the sanitizer builds').
+set_tests_properties(ros2.messages_round_trip PROPERTIES LABELS npm
   ENVIRONMENT SHIPLAND_NPM=${CMAKE_BINARY_DIR}/npm)
 # Loads the machine's two cores itself: alone, so that the load is the one it sets.
 shipland_integration_test(recorder_load $<TARGET_FILE:shipland>)

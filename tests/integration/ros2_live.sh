@@ -65,7 +65,8 @@ expect 2 "shipland sim has no live source" -- "$shipland" sim "$work/live.yaml" 
 
 # ROS 2 names: a lockstep launch seen by a ROS 2 reader.
 claim_domain
-scenario_variant "$paper" "$work/names.yaml" 3.0
+# Long enough for the peer to discover every writer before the run ends, also on a loaded machine
+scenario_variant "$paper" "$work/names.yaml" 12.0
 "$peer" listen "$DOMAIN" 60 > "$work/listen.log" 2>&1 & peers+=($!)
 sleep 1
 "$shipland" --ros2-names launch "$work/names.yaml" --domain "$DOMAIN" --out "$work/names" \

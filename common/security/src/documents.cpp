@@ -18,6 +18,7 @@
 #include <sstream>
 
 #include "pki.hpp"
+#include "shipland/dds/participant.hpp"
 #include "shipland/sim/topology.hpp"
 
 #include "security_internal.hpp"
@@ -108,10 +109,10 @@ std::string GovernanceXml(Mode mode, int domain) {
 std::string TopicsXml(const char* what, const std::vector<std::string>& topics) {
   if (topics.empty()) return "";
   std::string x = "        <" + std::string(what) + ">\n          <topics>\n";
-  // Each under its ROS 2 wire name too (--ros2-names: rt/shipland/...).
+  // As the run names them on the wire: `shipland --ros2-names security init` for a run with
+  // ROS 2 names (rt/shipland/...).
   for (const auto& t : topics) {
-    x += "            <topic>" + XmlEscape(t) + "</topic>\n";
-    x += "            <topic>rt/" + XmlEscape(t) + "</topic>\n";
+    x += "            <topic>" + XmlEscape(dds::WireTopicName(t)) + "</topic>\n";
   }
   return x + "          </topics>\n        </" + what + ">\n";
 }
