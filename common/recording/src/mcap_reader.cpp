@@ -76,6 +76,21 @@ std::vector<std::uint8_t> Decompress(const std::string& how, const std::uint8_t*
     throw McapError(fmt::format("{}: a chunk of {} bytes uncompressed (at most {} are read)", where,
                                 size, kMaxChunkBytes));
   }
+  // A size the compressed bytes cannot hold is refused before its memory is taken (a hostile
+  // chunk claiming a gigabyte): lz4 expands at most about 255-fold, and a zstd frame says its size.
+  if (how == "lz4" && size > 255 * std::uint64_t{n} + 1024) {
+    throw McapError(fmt::format("{}: an lz4 chunk of {} bytes cannot hold {}", where, n, size));
+  }
+  if (how == "zstd") {
+    const unsigned long long said = ZSTD_getFrameContentSize(p, n);
+    if (said == ZSTD_CONTENTSIZE_ERROR) {
+      throw McapError(fmt::format("{}: a chunk said to be zstd is not a zstd frame", where));
+    }
+    if (said != ZSTD_CONTENTSIZE_UNKNOWN && said != size) {
+      throw McapError(
+          fmt::format("{}: the zstd chunk says {} bytes, its record {}", where, said, size));
+    }
+  }
   std::vector<std::uint8_t> out(static_cast<std::size_t>(size));
   if (how.empty()) {
     if (n != size) throw McapError(fmt::format("{}: chunk size {} != {}", where, n, size));

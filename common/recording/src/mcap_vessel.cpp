@@ -271,7 +271,8 @@ std::vector<std::pair<double, replay::MotionSample>> RosMotion(const mcap::ReadR
       DecodeStamped(*m, where, false, twists.back());
     }
     std::size_t k = 0;
-    for (auto& [o, where] : decoded) {
+    for (auto& entry : decoded) {
+      Odometry& o = entry.first;  // not a structured binding: the lambda captures it
       auto before = [&](const Odometry& t) {
         return t.sec < o.sec || (t.sec == o.sec && t.nanosec <= o.nanosec);
       };
