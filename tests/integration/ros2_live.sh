@@ -2,8 +2,9 @@
 # ROS 2 on the wire, against a peer that is what rmw_fastrtps puts there (shipland_ros2_peer):
 # the vessel live from a ROS 2 topic (vessel.source kind ros2_topic: nav_msgs/msg/Odometry on
 # /ship/odom at 50 Hz) in a realtime run of the four processes, the deck following it; the same
-# source gone stale ends vessel_motion saying so, none at all is refused within the startup
-# time, lockstep and `shipland sim` refuse a live source; and `launch --ros2-names` puts every
+# source gone stale ends vessel_motion saying so, none at all and only forged samples (a zero
+# quaternion) are refused within the startup time, lockstep and `shipland sim` refuse a live
+# source; and `launch --ros2-names` puts every
 # topic on the wire as rt/shipland/... with shipland_msgs::msg::dds_::..._ types, where a ROS 2
 # reader takes the samples, the run still equal to `shipland sim`.
 source "$(dirname "$0")/lib.sh"
@@ -57,6 +58,12 @@ claim_domain
 live_variant "$work/none.yaml" 2.0 2.0
 expect 1 "no valid nav_msgs/msg/Odometry on /ship/odom (rt/ship/odom) within 2 s" -- \
   env SKIP_DEFAULT_XML_FILE=1 "$bin/vessel_motion" --config "$work/none.yaml" --domain "$DOMAIN"
+# Forged: every orientation a zero quaternion: each sample refused, none used, and it says why.
+claim_domain
+"$peer" odom "$DOMAIN" 10 50 bad > "$work/peer_bad.log" 2>&1 & peers+=($!)
+expect 1 "refused, the last: /ship/odom: pose.orientation is not a unit quaternion (norm 0)" -- \
+  env SKIP_DEFAULT_XML_FILE=1 "$bin/vessel_motion" --config "$work/none.yaml" --domain "$DOMAIN"
+kill "${peers[@]}" 2>/dev/null || true; peers=()
 # Live is realtime only, and not for sim.
 sed 's/^  mode: realtime/  mode: lockstep/' "$work/live.yaml" > "$work/lockstep.yaml"
 expect 2 "vessel.source.kind: ros2_topic is a live topic: it needs timing.mode realtime" -- "$shipland" sim "$work/lockstep.yaml" --out "$work/x"

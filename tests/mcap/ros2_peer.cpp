@@ -1,8 +1,10 @@
 // shipland_ros2_peer: a DDS peer that behaves as ROS 2 over rmw_fastrtps does, for the tests of
 // shipland's ROS 2 interop (no ROS 2 installation needed).
-//   odom DOMAIN SECONDS RATE_HZ   publishes nav_msgs/msg/Odometry on /ship/odom (rt/ship/odom,
+//   odom DOMAIN SECONDS RATE_HZ [bad]
+//                                 publishes nav_msgs/msg/Odometry on /ship/odom (rt/ship/odom,
 //                                 nav_msgs::msg::dds_::Odometry_): a ship heaving 0.4 sin(t) m,
-//                                 heading 0.7 rad, 3 m/s ahead; one line per second
+//                                 heading 0.7 rad, 3 m/s ahead; one line per second. bad: every
+//                                 orientation a zero quaternion (no rotation at all)
 //   listen DOMAIN SECONDS         prints every writer discovered ("writer TOPIC TYPE"), reads
 //                                 /shipland/vessel_state as a ROS 2 node would (rt/shipland/
 //                                 vessel_state, shipland_msgs::msg::dds_::VesselState_) and
@@ -57,7 +59,7 @@ struct Discovery final : fdds::DomainParticipantListener {
   }
 };
 
-int Odom(fdds::DomainParticipant* p, double seconds, double rate) {
+int Odom(fdds::DomainParticipant* p, double seconds, double rate, bool bad) {
   fdds::TypeSupport type(new nav_msgs::msg::dds_::Odometry_PubSubType());
   type.register_type(p);
   auto* topic = p->create_topic("rt/ship/odom", type.get_type_name(), fdds::TOPIC_QOS_DEFAULT);
@@ -86,8 +88,8 @@ int Odom(fdds::DomainParticipant* p, double seconds, double rate) {
     o.pose().pose().position().x(3.0 * std::cos(psi) * t);
     o.pose().pose().position().y(3.0 * std::sin(psi) * t);
     o.pose().pose().position().z(0.4 * std::sin(t));
-    o.pose().pose().orientation().z(std::sin(psi / 2));
-    o.pose().pose().orientation().w(std::cos(psi / 2));
+    o.pose().pose().orientation().z(bad ? 0.0 : std::sin(psi / 2));
+    o.pose().pose().orientation().w(bad ? 0.0 : std::cos(psi / 2));
     o.twist().twist().linear().x(3.0);
     o.twist().twist().linear().z(0.4 * std::cos(t));
     w->write(&o);
@@ -135,7 +137,9 @@ int main(int argc, char** argv) {
       domain, fdds::PARTICIPANT_QOS_DEFAULT, &d, fdds::StatusMask::none());
   if (p == nullptr) return 1;
   int rc = 2;
-  if (mode == "odom" && argc == 5) rc = Odom(p, seconds, std::stod(argv[4]));
+  if (mode == "odom" && (argc == 5 || argc == 6)) {
+    rc = Odom(p, seconds, std::stod(argv[4]), argc == 6 && std::string(argv[5]) == "bad");
+  }
   if (mode == "listen") rc = Listen(p, d, seconds);
   p->delete_contained_entities();
   fdds::DomainParticipantFactory::get_instance()->delete_participant(p);

@@ -19,8 +19,8 @@ struct Pending {
   nlohmann::json event;
 };
 
-// The samples of a per-step table as the DDS reader received them; carried_into completes a
-// state with the truth it carried (a state's table without truth is as the recorder stored it).
+// The samples of a per-step table as the DDS reader received them; complete(seq, sample,
+// timing) sees each first (and completes a state with the truth it carried).
 template <typename PubSubType, typename Complete>
 void StepSamples(const RecordingReader& reader, std::vector<Pending>& out, Complete complete) {
   using Sample = typename PubSubType::type;
@@ -28,8 +28,8 @@ void StepSamples(const RecordingReader& reader, std::vector<Pending>& out, Compl
   auto samples = reader.Samples<Sample>(&timings);
   const auto& codec = CodecFor(static_cast<const Sample*>(nullptr));
   for (auto& [seq, m] : samples) {
-    complete(seq, m);
     const Timing& t = timings.at(seq);
+    complete(seq, m, t);
     Pending p;
     p.log_ns = t.receive_system_ns;
     p.publish_ns = t.publish_system_ns;
@@ -42,42 +42,42 @@ void StepSamples(const RecordingReader& reader, std::vector<Pending>& out, Compl
 
 void AllSteps(const RecordingReader& reader, std::vector<Pending>& out,
               std::vector<std::pair<msg::LandingStatus, std::int64_t>>& statuses) {
-  const auto none = [](std::int64_t, auto&) {};
+  const auto none = [](std::int64_t, auto&, const Timing&) {};
   const std::map<std::string, std::int64_t> stored = reader.CountSamples();
   auto has = [&](const auto& codec) { return stored.count(codec.table) > 0; };
   if (has(VesselStateCodec())) {
     const auto truth = has(VesselTruthCodec()) ? reader.Samples<msg::VesselTruth>()
                                                : std::map<std::int64_t, msg::VesselTruth>{};
-    StepSamples<msg::VesselStatePubSubType>(reader, out, [&](std::int64_t seq, auto& m) {
-      const auto it = truth.find(seq);
-      if (it == truth.end()) return;
-      m.truth_d_tf_N(it->second.d_tf_N());
-      m.truth_d_t4_Nm(it->second.d_t4_Nm());
-      m.truth_sensor_error(it->second.sensor_error());
-    });
+    StepSamples<msg::VesselStatePubSubType>(reader, out,
+                                            [&](std::int64_t seq, auto& m, const Timing&) {
+                                              const auto it = truth.find(seq);
+                                              if (it == truth.end()) return;
+                                              m.truth_d_tf_N(it->second.d_tf_N());
+                                              m.truth_d_t4_Nm(it->second.d_t4_Nm());
+                                              m.truth_sensor_error(it->second.sensor_error());
+                                            });
   }
   if (has(VesselTruthCodec())) StepSamples<msg::VesselTruthPubSubType>(reader, out, none);
   if (has(QuadrotorStateCodec())) {
     const auto truth = has(QuadrotorTruthCodec()) ? reader.Samples<msg::QuadrotorTruth>()
                                                   : std::map<std::int64_t, msg::QuadrotorTruth>{};
-    StepSamples<msg::QuadrotorStatePubSubType>(reader, out, [&](std::int64_t seq, auto& m) {
-      const auto it = truth.find(seq);
-      if (it == truth.end()) return;
-      m.truth_d_f_N(it->second.d_f_N());
-      m.truth_d_m_Nm(it->second.d_m_Nm());
-    });
+    StepSamples<msg::QuadrotorStatePubSubType>(reader, out,
+                                               [&](std::int64_t seq, auto& m, const Timing&) {
+                                                 const auto it = truth.find(seq);
+                                                 if (it == truth.end()) return;
+                                                 m.truth_d_f_N(it->second.d_f_N());
+                                                 m.truth_d_m_Nm(it->second.d_m_Nm());
+                                               });
   }
   if (has(QuadrotorTruthCodec())) StepSamples<msg::QuadrotorTruthPubSubType>(reader, out, none);
   if (has(DisturbanceEstimateCodec()))
     StepSamples<msg::DisturbanceEstimatePubSubType>(reader, out, none);
   if (has(ControlCommandCodec())) StepSamples<msg::ControlCommandPubSubType>(reader, out, none);
   if (has(LandingStatusCodec())) {
-    StepSamples<msg::LandingStatusPubSubType>(
-        reader, out, [&](std::int64_t, const auto& m) { statuses.emplace_back(m, 0); });
-    std::size_t i = 0;  // their receive times, in the same (seq) order
-    for (const auto& p : out) {
-      if (p.channel == LandingStatusCodec().table) statuses.at(i++).second = p.log_ns;
-    }
+    StepSamples<msg::LandingStatusPubSubType>(reader, out,
+                                              [&](std::int64_t, const auto& m, const Timing& t) {
+                                                statuses.emplace_back(m, t.receive_system_ns);
+                                              });
   }
 }
 

@@ -142,14 +142,18 @@ replay::MotionSample MotionOfOdometry(const OdometryFields& o, const std::string
 namespace {
 
 // Odometry carries no accelerations: the heave's and the yaw's by central differences of
-// the rates (one-sided at the ends).
+// the rates (one-sided at the ends), as the CSV reader derives them (without its average).
 void DifferentiateRates(std::vector<replay::MotionSample>& v) {
-  const std::size_t n = v.size();
-  for (std::size_t i = 0; i < n; ++i) {
-    const std::size_t a = i == 0 ? 0 : i - 1, b = i + 1 == n ? i : i + 1;
-    const double dt = v[b].t_s - v[a].t_s;
-    v[i].heave_acc_mps2 = (v[b].w2_mps - v[a].w2_mps) / dt;
-    v[i].yaw_acc_radps2 = (v[b].r2_radps - v[a].r2_radps) / dt;
+  std::vector<double> t, w, r;
+  for (const auto& m : v) {
+    t.push_back(m.t_s);
+    w.push_back(m.w2_mps);
+    r.push_back(m.r2_radps);
+  }
+  const auto heave_acc = replay::Derivative(t, w, 0.0), yaw_acc = replay::Derivative(t, r, 0.0);
+  for (std::size_t i = 0; i < v.size(); ++i) {
+    v[i].heave_acc_mps2 = heave_acc[i];
+    v[i].yaw_acc_radps2 = yaw_acc[i];
   }
 }
 

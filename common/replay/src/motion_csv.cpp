@@ -86,6 +86,8 @@ std::vector<std::string> Split(const std::string& line) {
 
 // Centred differences of y over t (one-sided at the ends), then a centred moving average over
 // a window of w seconds.
+}  // namespace
+
 std::vector<double> Derivative(const std::vector<double>& t, const std::vector<double>& y,
                                double w) {
   const std::size_t n = t.size();
@@ -105,6 +107,29 @@ std::vector<double> Derivative(const std::vector<double>& t, const std::vector<d
     out[i] = sum / static_cast<double>(hi - lo);
   }
   return out;
+}
+
+namespace {
+
+// Unwraps angles in place (each step taken within +-pi, the whole turns carried on); stops at
+// the first beyond limit, whose index goes to *beyond (else v.size()). Returns the wraps.
+int UnwrapAngles(std::vector<double>& v, double limit, std::size_t* beyond) {
+  int wraps = 0;
+  double turns = 0.0, previous = v.empty() ? 0.0 : v.front();
+  *beyond = v.size();
+  for (std::size_t i = 1; i < v.size(); ++i) {
+    const double raw = v[i];
+    const double k = -2 * kPi * std::round((raw - previous) / (2 * kPi));
+    if (k != 0.0) ++wraps;
+    turns += k;
+    previous = raw;
+    v[i] = raw + turns;
+    if (!(std::abs(v[i]) <= limit)) {
+      *beyond = i;
+      break;
+    }
+  }
+  return wraps;
 }
 
 }  // namespace
@@ -226,23 +251,15 @@ MotionStream ParseMotionCsv(const std::string& text, const std::string& source,
   s.source = source;
   const auto& t = v[kT];
   const std::size_t n = t.size();
-  // Unwrap the heading across +-pi: each step between rows taken as the one within +-pi, the
-  // whole turns carried on (one pass; the values are bounded, so the turns are few).
+  // Unwrap the heading across +-pi (one pass; the values are bounded, so the turns are few).
   std::vector<double> psi = v[kHeading];
-  int wraps = 0;
-  double turns = 0.0;
-  for (std::size_t i = 1; i < n; ++i) {
-    const double d = v[kHeading][i] - v[kHeading][i - 1];
-    const double k = -2 * kPi * std::round(d / (2 * kPi));
-    if (k != 0.0) ++wraps;
-    turns += k;
-    psi[i] = v[kHeading][i] + turns;
-    if (!(std::abs(psi[i]) <= specs[kHeading].max_abs)) {
-      throw StreamError(source + ":" + std::to_string(row_line[i]) + ": column " +
-                        std::to_string(column_of[kHeading] + 1) +
-                        ": the heading unwrapped across +-pi reaches " + std::to_string(psi[i]) +
-                        " rad; at most 10000 rad is allowed (failsafe.envelope)");
-    }
+  std::size_t beyond = 0;
+  const int wraps = UnwrapAngles(psi, specs[kHeading].max_abs, &beyond);
+  if (beyond < n) {
+    throw StreamError(source + ":" + std::to_string(row_line[beyond]) + ": column " +
+                      std::to_string(column_of[kHeading] + 1) +
+                      ": the heading unwrapped across +-pi reaches " + std::to_string(psi[beyond]) +
+                      " rad; at most 10000 rad is allowed (failsafe.envelope)");
   }
   if (wraps > 0)
     s.notes.push_back("heading unwrapped across +-pi at " + std::to_string(wraps) + " row(s)");
@@ -340,21 +357,16 @@ std::string OutsideEnvelope(const MotionSample& m) {
 }
 
 int UnwrapHeading(std::vector<MotionSample>& v, const std::string& source) {
-  int wraps = 0;
-  double turns = 0.0, previous = v.empty() ? 0.0 : v.front().psi2_rad;
-  for (std::size_t i = 1; i < v.size(); ++i) {
-    const double raw = v[i].psi2_rad;
-    const double k = -2 * kPi * std::round((raw - previous) / (2 * kPi));
-    if (k != 0.0) ++wraps;
-    turns += k;
-    previous = raw;
-    v[i].psi2_rad = raw + turns;
-    if (!(std::abs(v[i].psi2_rad) <= Specs()[kHeading].max_abs)) {
-      throw StreamError(source + ": sample " + std::to_string(i) +
-                        ": the heading unwrapped across +-pi reaches " +
-                        std::to_string(v[i].psi2_rad) + " rad; at most 10000 rad is allowed");
-    }
+  std::vector<double> psi(v.size());
+  for (std::size_t i = 0; i < v.size(); ++i) psi[i] = v[i].psi2_rad;
+  std::size_t beyond = 0;
+  const int wraps = UnwrapAngles(psi, Specs()[kHeading].max_abs, &beyond);
+  if (beyond < v.size()) {
+    throw StreamError(source + ": sample " + std::to_string(beyond) +
+                      ": the heading unwrapped across +-pi reaches " + std::to_string(psi[beyond]) +
+                      " rad; at most 10000 rad is allowed");
   }
+  for (std::size_t i = 0; i < v.size(); ++i) v[i].psi2_rad = psi[i];
   return wraps;
 }
 

@@ -71,6 +71,10 @@ std::string OutsideEnvelope(const MotionSample& m);
 // CSV reader does); returns the number of wraps. Throws StreamError (naming source) where the
 // unwrapped heading leaves the envelope.
 int UnwrapHeading(std::vector<MotionSample>& v, const std::string& source);
+// Centred finite differences of y over t (one-sided at the two ends), then a centred moving
+// average over window_s (0: none): how the CSV reader derives a column it lacks.
+std::vector<double> Derivative(const std::vector<double>& t, const std::vector<double>& y,
+                               double window_s);
 
 MotionStream LoadMotionCsv(const std::string& path, const CsvOptions& options = {});
 MotionStream ParseMotionCsv(const std::string& text, const std::string& source,
