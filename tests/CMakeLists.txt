@@ -110,6 +110,7 @@ function(shipland_integration_test name binary)
 endfunction()
 shipland_integration_test(lockstep_matches_sim $<TARGET_FILE:shipland>)
 shipland_integration_test(realtime_closes_loop $<TARGET_FILE:shipland>)
+shipland_integration_test(status_rate $<TARGET_FILE:shipland>)
 shipland_integration_test(kill_component $<TARGET_FILE:shipland>)
 shipland_integration_test(launch_stalled $<TARGET_FILE:shipland>)
 shipland_integration_test(deadline_after_last_step $<TARGET_FILE:shipland>)
@@ -188,6 +189,6 @@ set_tests_properties(integration.security_two_hosts PROPERTIES SKIP_RETURN_CODE 
 # The realtime tests measure behaviour on the steady clock: they run alone, so that the other
 # multi-process tests do not take their CPU.
 set_tests_properties(integration.realtime_closes_loop integration.replay_rate
-  integration.monitor_realtime integration.bench_runs integration.link_cut
+  integration.status_rate integration.monitor_realtime integration.bench_runs integration.link_cut
   PROPERTIES RUN_SERIAL TRUE)
 add_subdirectory(fuzz)

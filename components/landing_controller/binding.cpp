@@ -94,8 +94,9 @@ struct Controller {
     Send(out, q.sample, v.sample.stamp().seq());
   }
 
-  // ControlCommand and LandingStatus of out, answering state q with the vessel state of that
-  // seq; a command that is not finite is not sent (the role counts it).
+  // ControlCommand and LandingStatus of out (the status where the role says it is due),
+  // answering state q with the vessel state of that seq; a command that is not finite is not
+  // sent (the role counts it).
   void Send(const sim::CommandSample& out, const msg::QuadrotorState& q, std::uint64_t vessel_seq) {
     if (!out.finite()) {
       if (role.stats().commands_not_finite == 1) {
@@ -106,6 +107,7 @@ struct Controller {
     msg::ControlCommand m = sdds::CommandMsgOf(out);
     m.state_publish_steady_ns(q.stamp().publish_steady_ns());
     command_out.Publish(m);
+    if (!role.StatusDue(out)) return;  // timing.status_rate_hz
     msg::LandingStatus st = sdds::StatusMsgOf(out);
     st.stamp(m.stamp());
     st.vessel_seq(vessel_seq);

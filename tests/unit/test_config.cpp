@@ -190,6 +190,26 @@ TEST(Config, RealtimeSettingsReadAndRefused) {
                 {"realtime.on_refusal", "fail, continue"});
 }
 
+// timing.status_rate_hz: read in realtime (into the scenario the roles see), refused above the
+// control rate, for a period of no whole number of steps, and in lockstep.
+TEST(Config, StatusRateReadAndRefused) {
+  const std::string lockstep =
+      "  mode: lockstep           # lockstep | realtime (`shipland launch --mode` overrides)";
+  auto rt = [&](const std::string& rate) {
+    return With(lockstep, "  mode: realtime\n  status_rate_hz: " + rate);
+  };
+  EXPECT_DOUBLE_EQ(shipland::config::LoadScenarioText(rt("50"), "s.yaml").scenario.status_rate_hz,
+                   50.0);
+  EXPECT_DOUBLE_EQ(
+      shipland::config::LoadScenarioText(PaperText(), "s.yaml").scenario.status_rate_hz, 0.0);
+  ExpectRefused(rt("2000"),
+                {"timing.status_rate_hz", "2000", "at most the control rate (1000 Hz)"});
+  ExpectRefused(rt("0"), {"timing.status_rate_hz", "above 0"});
+  ExpectRefused(rt("300"), {"timing.status_rate_hz", "whole control steps"});
+  ExpectRefused(With(lockstep, "  mode: lockstep\n  status_rate_hz: 50"),
+                {"timing.status_rate_hz", "is for timing.mode realtime"});
+}
+
 TEST(Config, NonPositiveMassOrInertiaRefused) {
   ExpectRefused(With("mass_kg: 2.0", "mass_kg: -2.0"),
                 {LineOf("mass_kg: 2.0"), "quadrotor.mass_kg", "-2.0", "> 0"});

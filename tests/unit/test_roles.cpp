@@ -205,3 +205,41 @@ TEST(Parameters, CheckedWhereTheyAreUsed) {
 }
 
 }  // namespace
+
+// timing.status_rate_hz: the controller's status with the first command of each period, with
+// every command whose flight mode or landing phase differs from the last status's, and with the
+// last step's; without a rate, with every command. The deadline of LandingStatus follows the
+// rate, that of every other topic the control period.
+TEST(Roles, TheStatusIsDueAtItsRateAtEveryTransitionAndAtTheLastStep) {
+  sim::Scenario s = Short();
+  s.sim.horizon_s = 2.005;  // a last step that starts no period
+  const std::int64_t last = s.ControlSteps();
+  sim::ControllerRole every(s);
+  sim::CommandSample out;
+  for (std::int64_t k = 0; k <= 30; ++k) {
+    out.k = k;
+    out.t_s = static_cast<double>(k) * s.sim.control_dt_s;
+    EXPECT_TRUE(every.StatusDue(out)) << k;
+  }
+  const double step_deadline = topo::DeadlineS(s, topo::kLandingStatus);
+  s.status_rate_hz = 100.0;  // every 10 steps at 1 kHz
+  sim::ControllerRole role(s);
+  std::vector<std::int64_t> due;
+  for (std::int64_t k = 0; k <= last; ++k) {
+    out.k = k;
+    out.t_s = static_cast<double>(k) * s.sim.control_dt_s;
+    out.mode = k >= 15 && k < 33 ? sim::FlightMode::kNoEstimate : sim::FlightMode::kTracking;
+    out.phase = k >= 47 ? sim::LandingPhase::kDescend : sim::LandingPhase::kHold;
+    if (k == 62) continue;  // a state the controller passed over: the period still starts
+    if (role.StatusDue(out)) due.push_back(k);
+  }
+  const std::vector<std::int64_t> head(due.begin(), due.begin() + 10);
+  EXPECT_EQ(head, (std::vector<std::int64_t>{0, 10, 15, 20, 30, 33, 40, 47, 50, 60}));
+  EXPECT_EQ(due[10], 70);  // the period of 60 had its status: 62 passed over, 63 is not due
+  EXPECT_EQ(due[due.size() - 2], 2000);
+  EXPECT_EQ(due.back(), last);
+  EXPECT_EQ(due.size(), 201u + 3u + 1u);  // 201 periods, 3 transitions, the last step
+  EXPECT_DOUBLE_EQ(topo::DeadlineS(s, topo::kLandingStatus),
+                   std::max(step_deadline, sim::StepDeadlineS(s.failsafe, 0.01)));
+  EXPECT_DOUBLE_EQ(topo::DeadlineS(s, topo::kControlCommand), step_deadline);
+}

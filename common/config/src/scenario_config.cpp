@@ -70,8 +70,26 @@ void ReadSimulation(MapReader m, sim::SimulationSettings& s) {
   }
 }
 
-void ReadTiming(MapReader m, TimingConfig& t) {
+void ReadTiming(MapReader m, sim::Scenario& s, TimingConfig& t) {
   t.mode = ParseTimingMode(m.OneOf("mode", {"lockstep", "realtime"}));
+  if (m.Has("status_rate_hz")) {
+    // A period of whole control steps, so that each status falls on a step.
+    const double control_hz = 1.0 / s.sim.control_dt_s;
+    s.status_rate_hz = m.Number("status_rate_hz", [&](double v) {
+      if (!(v > 0.0) || v > control_hz * (1.0 + 1e-12)) {
+        return "must be above 0 and at most the control rate (" + Format(control_hz) + " Hz)";
+      }
+      return IsMultiple(1.0 / v, s.sim.control_dt_s)
+                 ? std::string()
+                 : "must give a period of whole control steps (control_dt_s " +
+                       Format(s.sim.control_dt_s) + ")";
+    });
+    if (t.mode == sim::TimingMode::kLockstep) {
+      m.Fail(m.node()["status_rate_hz"], "status_rate_hz",
+             "is for timing.mode realtime: a lockstep run publishes a LandingStatus with every "
+             "command (its trajectory pairs each step through it)");
+    }
+  }
   if (m.Has("startup_timeout_s")) t.startup_timeout_s = m.Number("startup_timeout_s", Seconds());
   if (m.Has("spin_us")) {
     t.spin_us = m.Number("spin_us", [](double v) {
@@ -469,7 +487,7 @@ ScenarioConfig Parse(const YAML::Node& root, const std::string& source, bool che
   MapReader top(root, "", source);
   sim::Scenario& s = out.scenario;
   ReadSimulation(top.Map("simulation"), s.sim);
-  if (top.Has("timing")) ReadTiming(top.Map("timing"), out.timing);
+  if (top.Has("timing")) ReadTiming(top.Map("timing"), s, out.timing);
   if (top.Has("monitoring")) {
     MapReader m = top.Map("monitoring");
     if (m.Has("metrics_port")) {

@@ -46,7 +46,7 @@ void Supervisor::Impl::Join() {
       dds::MakeStepGate<msg::LandingStatus>(topics::kLandingStatus, sc, dds::StepRule::kAny),
       plan.mode == sim::TimingMode::kLockstep
           ? 0.0
-          : sim::StepDeadlineS(sc.failsafe, sc.sim.control_dt_s));
+          : sim::topology::DeadlineS(sc, topics::kLandingStatus));
   monitor::StatusAggregator* agg = statuses.get();
   status = std::make_unique<dds::Reader<msg::ComponentStatusPubSubType>>(
       *participant, topics::kComponentStatus, topics::kStatusReaderProfile,

@@ -12,6 +12,7 @@
 #include "shipland/recording/reader.hpp"
 #include "shipland/recording/recording.hpp"
 #include "shipland/sim/simulator.hpp"
+#include "shipland/sim/topology.hpp"
 
 namespace shipland::recording {
 
@@ -37,10 +38,15 @@ constexpr std::uint64_t kSeqLimit = std::uint64_t{1} << 62;
 
 // The landing's columns of a step: the phase its LandingStatus gives (none without one), the
 // gear on the deck, the landing point on the deck as it was.
-void AddLanding(const sim::Scenario& s, const msg::LandingStatus* ls, const msg::QuadrotorState& q,
+// The landing of step r: its phase from the controller's status of that step, else from the
+// newest status before it (a state the controller passed over, or a step between two statuses
+// of timing.status_rate_hz: each change of phase has a status of its own).
+void AddLanding(const sim::Scenario& s, const msg::LandingStatus* ls,
+                const msg::LandingStatus* before, const msg::QuadrotorState& q,
                 sim::StepRecord& r) {
-  r.phase = ls != nullptr ? static_cast<sim::LandingPhase>(ls->landing_phase())
-                          : sim::LandingPhase::kNone;
+  const msg::LandingStatus* phase_of = ls != nullptr ? ls : before;
+  r.phase = phase_of != nullptr ? static_cast<sim::LandingPhase>(phase_of->landing_phase())
+                                : sim::LandingPhase::kNone;
   r.on_deck = q.on_deck();
   r.forecast = {};
   if (ls != nullptr && ls->forecast_valid()) {
@@ -77,6 +83,7 @@ void WriteTrajectory(const RecordingReader& rec, const sim::Scenario& s, const s
   std::int64_t vessel_offset = 0;
   for (const auto& [seq, q] : quad) {
     const msg::LandingStatus* ls = Exactly(status, seq);
+    const msg::LandingStatus* before = ls != nullptr ? nullptr : AtOrBefore(status, seq);
     const msg::VesselState* v = nullptr;
     if (ls != nullptr && ls->vessel_seq() < kSeqLimit) {
       vessel_offset = static_cast<std::int64_t>(ls->vessel_seq()) - seq;
@@ -129,7 +136,7 @@ void WriteTrajectory(const RecordingReader& rec, const sim::Scenario& s, const s
     r.Dhat = ls != nullptr ? dds::DhatFromMsg(*ls) : dds::DhatFromMsg(*e);
     r.control = dds::ControlOutputFromMsg(*c);
     r.input = dds::QuadrotorInputFromMsg(*c);
-    AddLanding(s, ls, q, r);
+    AddLanding(s, ls, before, q, r);
     r.D = sim::TrueLumpedDisturbance(s, r.quadrotor.eta_rad, dds::QuadrotorTruthFromMsg(*qt),
                                      dds::VesselTruthFromMsg(*vt), r.control, &r.d);
     csv.Write(io::RowFromRecord(r));
@@ -172,7 +179,13 @@ void AddRecording(const RecordingReader& rec, const sim::Scenario& s, ExportResu
   result.complete = result.closed;
   const std::int64_t last_step = s.ControlSteps();
   nlohmann::json topics = nlohmann::json::object();
-  for (const auto& c : rec.Coverage()) {
+  for (auto c : rec.Coverage()) {
+    // timing.status_rate_hz: the statuses between two of its periods were never to be
+    // published; of those published, the ones not stored are missing.
+    if (s.status_rate_hz > 0.0 && c.topic == sim::topology::kLandingStatus) {
+      c.missing = c.Lost();
+      c.ranges.clear();
+    }
     nlohmann::json ranges = nlohmann::json::array();
     for (const auto& [a, b] : c.ranges) ranges.push_back({a, b});
     nlohmann::json t = {{"topic", c.topic},     {"stored", c.stored},

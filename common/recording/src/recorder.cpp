@@ -353,7 +353,7 @@ class Recorder {
                                                     /*check_fields=*/false))),
         mode_ == sim::TimingMode::kLockstep
             ? 0.0
-            : sim::StepDeadlineS(config_.scenario.failsafe, config_.scenario.sim.control_dt_s));
+            : sim::topology::DeadlineS(config_.scenario, codec.topic));
     readers_.push_back(std::move(reader));
   }
 

@@ -75,6 +75,23 @@ void ControllerRole::Reset() {
   last_phase_transition_.reset();
   if (guidance_) guidance_->Reset();
   if (over_deck_) over_deck_->Reset();
+  next_status_t_s_ = 0.0;
+  last_status_.reset();
+}
+
+bool ControllerRole::StatusDue(const CommandSample& out) {
+  if (s_.status_rate_hz <= 0.0) return true;
+  const std::pair<FlightMode, LandingPhase> said{out.mode, out.phase};
+  // Half a control period's tolerance: a period that is a whole number of steps falls on a
+  // step whatever the rounding of t_s.
+  const double slack_s = 0.5 * s_.sim.control_dt_s;
+  const bool due = !last_status_ || *last_status_ != said ||
+                   out.t_s + slack_s >= next_status_t_s_ || out.k >= s_.ControlSteps();
+  if (!due) return false;
+  const double period_s = 1.0 / s_.status_rate_hz;
+  next_status_t_s_ = (std::floor((out.t_s + slack_s) / period_s) + 1.0) * period_s;
+  last_status_ = said;
+  return true;
 }
 
 bool ControllerRole::Step(std::int64_t k, const StepSamples& in, StepSamples& out) {

@@ -174,6 +174,12 @@ std::string CarrierOf(const std::string& table_topic) {
   return table_topic;
 }
 
+double DeadlineS(const Scenario& s, const std::string& topic) {
+  const double step_s = StepDeadlineS(s.failsafe, s.sim.control_dt_s);
+  if (topic != kLandingStatus || s.status_rate_hz <= 0.0) return step_s;
+  return std::max(step_s, StepDeadlineS(s.failsafe, 1.0 / s.status_rate_hz));
+}
+
 std::string ProcessTableMarkdown() {
   std::string out;
   for (const auto& r : Roles()) {

@@ -365,6 +365,12 @@ class ControllerRole final : public Role {
   // input fresh it is Step(*q, *vessel, *Dhat) exactly. The transition, if any, is in *transition.
   CommandSample Step(const Inputs& in, std::optional<ModeTransition>* transition);
   FlightMode mode() const { return ladder_.mode(); }
+  // Realtime: whether the LandingStatus of out, the command just made by Step, is published
+  // (timing.status_rate_hz): always without a rate; with one, the first command at or after
+  // each period's start, every command whose flight mode or landing phase differs from the
+  // last status's, and the command of the last step, so that the recording holds every
+  // transition at its step and ends at the horizon.
+  bool StatusDue(const CommandSample& out);
   // The ladder alone, when there is no state to answer (the plant is silent).
   std::optional<ModeTransition> Watch(double now_s, const FlightModeLadder::Views& views);
   // Realtime: the views of an evaluation as the ladder judges them (FlightModeLadder::Judge
@@ -419,6 +425,9 @@ class ControllerRole final : public Role {
   Stats stats_;
   double last_step_now_s_ = -1.0;
   std::optional<ModeTransition> last_transition_;
+  // StatusDue: the next period's start, and what the last published status said.
+  double next_status_t_s_ = 0.0;
+  std::optional<std::pair<FlightMode, LandingPhase>> last_status_;
   void Count(const std::optional<ModeTransition>& t, const QuadrotorSample* q);
   // Adds the time since the previous evaluation (Step or Watch) to the mode it was in.
   void CountTime(double now_s);

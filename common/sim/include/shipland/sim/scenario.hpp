@@ -125,6 +125,10 @@ struct Scenario {
   // as designed (U0), so that D_hat does not take up the saturation's deficit (docs/modelling.md
   // L7). Off: the paper's (13) with U0.
   bool anti_windup = false;
+  // timing.status_rate_hz: in realtime the controller's LandingStatus at this rate on the
+  // states' time (and at every change of flight mode or landing phase, and at the last step);
+  // 0: with every command. Lockstep publishes one with every command.
+  double status_rate_hz = 0.0;
 
   // A new simulation.seed, and the seeds that follow it (those the file does not give).
   void Reseed(std::uint64_t seed) {

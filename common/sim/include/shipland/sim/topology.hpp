@@ -121,6 +121,11 @@ const InputSpec* FindInput(const std::string& role, const std::string& topic, Mo
 // are its state's (kVesselTruth: kVesselState); any other table's, its own.
 std::string CarrierOf(const std::string& table_topic);
 
+// The deadline of a per-step topic in a realtime run of scenario s: the control period's
+// (StepDeadlineS, sim/failsafe.hpp), and for LandingStatus at timing.status_rate_hz the same
+// number of its own periods where that is longer.
+double DeadlineS(const Scenario& s, const std::string& topic);
+
 // The README's "process | reads | writes" table, rows only, one per role.
 std::string ProcessTableMarkdown();
 

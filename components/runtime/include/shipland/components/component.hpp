@@ -95,7 +95,7 @@ class Component {
           std::move(tap), signal,
           dds::MakeStepGate<Sample>(
               topic, scenario(), lockstep() ? dds::StepRule::kLockstep : dds::StepRule::kRealtime),
-          StepDeadlineS());
+          StepDeadlineS(topic));
     };
     auto in = std::make_unique<Input<PubSubType>>(*spec, !lockstep(), make);
     auto* raw = in.get();
@@ -113,7 +113,7 @@ class Component {
     using Sample = typename PubSubType::type;
     std::unique_ptr<dds::SampleWriter<Sample>> w = transport_->MakeWriter<PubSubType>(
         topic, dds::topics::StepProfile(dds::topics::StepEndpoint::kWriter, mode_),
-        StepDeadlineS());
+        StepDeadlineS(topic));
     // The schedule's faults on this topic are applied here, where it is written.
     std::vector<config::FaultSpec> faults;
     for (const auto& f : faults_) {
@@ -188,10 +188,10 @@ class Component {
   // earlier (a process that died) is not an end: its readers find it stale, as before.
   bool UpstreamEnded() const;
   static constexpr std::int64_t kEndSlackSteps = 50;
-  // The QoS deadline of every per-step topic: realtime, from the control period
-  // (sim::StepDeadlineS); 0 in lockstep (the XML's).
-  double StepDeadlineS() const {
-    return lockstep() ? 0.0 : sim::StepDeadlineS(scenario().failsafe, scenario().sim.control_dt_s);
+  // The QoS deadline of a per-step topic: realtime, from the control period (or the status
+  // rate: sim::topology::DeadlineS); 0 in lockstep (the XML's).
+  double StepDeadlineS(const std::string& topic) const {
+    return lockstep() ? 0.0 : sim::topology::DeadlineS(scenario(), topic);
   }
   // Realtime, for a triggered role: step(r) for every sample of the trigger input in order,
   // once every other input of the same step has been heard, until the trigger's step reaches

@@ -1,0 +1,73 @@
+#!/usr/bin/env bash
+# timing.status_rate_hz: a realtime run whose controller publishes LandingStatus at 50 Hz (one
+# in 20 commands) and at every change of flight mode. Every command is still published and
+# recorded, every state has its trajectory row, each mode change (the observer frozen for
+# 0.4 s: TRACKING -> NO_ESTIMATE -> TRACKING) has its status at the step it happened, the last
+# status is the horizon's, and the recording's report does not take the statuses left out by
+# the rate for missing ones. A lockstep scenario with the key is refused.
+source "$(dirname "$0")/lib.sh"
+shipland=$1 paper=$2 work=$3
+rm -rf "$work"; mkdir -p "$work"
+realtime_variant "$paper" "$work/s.yaml" 4.0
+sed -i 's/^  mode: realtime/  mode: realtime\n  status_rate_hz: 50/' "$work/s.yaml"
+grep -q "status_rate_hz: 50" "$work/s.yaml" || fail "could not set the status rate"
+cat > "$work/faults.yaml" <<'YAML'
+faults:
+  - {kind: freeze, target: disturbance_observer, at_s: 2.0, duration_s: 0.4}
+YAML
+status=0
+"$shipland" launch "$work/s.yaml" --faults "$work/faults.yaml" --out "$work/run" --no-progress \
+  --no-plot > "$work/launch.log" 2>&1 || status=$?
+cat "$work/launch.log"
+[ "$status" -eq 0 ] || fail "launch exited $status"
+grep -q "landing_status misses" "$work/launch.log" &&
+  fail "the statuses the rate leaves out were reported missing"
+/usr/bin/python3 - "$work/run/recording.sqlite" "$work/run/summary.json" "$work/run/trajectory.csv" \
+  "$work/run/logs/landing_controller.log" <<'PY'
+import csv, json, re, sqlite3, sys
+db = sqlite3.connect(sys.argv[1])
+summary = json.load(open(sys.argv[2]))
+rows = list(csv.DictReader(open(sys.argv[3])))
+status = db.execute("SELECT seq, flight_mode FROM landing_status ORDER BY seq").fetchall()
+commands = [s for (s,) in db.execute("SELECT seq FROM control_command ORDER BY seq")]
+states = db.execute("SELECT COUNT(*) FROM quadrotor_state").fetchone()[0]
+print(f"{len(status)} statuses, {len(commands)} commands, {states} states, {len(rows)} rows")
+# 50 Hz over 4 s: 200 periods, plus the mode changes and the last step.
+modes = [m for _, m in status]
+changes = sum(1 for a, b in zip(modes, modes[1:]) if a != b)
+assert 190 <= len(status) <= 202 + 2 * changes + 5, (len(status), changes)
+assert len(commands) > 10 * len(status), "commands are no longer published with every state"
+assert status[-1][0] == 4000, f"the last status is of step {status[-1][0]}, not the horizon's"
+# The periods: no two statuses of the same mode more than a period and a few passed-over
+# states apart.
+for (a, ma), (b, mb) in zip(status, status[1:]):
+    assert b - a <= 20 + 10 or ma != mb, (a, b)
+# Each mode change the controller logged ("TRACKING -> NO_ESTIMATE at step N") has its status
+# at that step, in the new mode, and the status before it is in the old one.
+names = ["TRACKING", "NO_ESTIMATE", "HOLD_CLEAR", "ABORT"]
+logged = re.findall(r"([A-Z_]+) -> ([A-Z_]+) at step (\d+)", open(sys.argv[4]).read())
+print("transitions logged:", logged)
+assert len(logged) >= 2 and changes == len(logged), (changes, logged)
+by_seq = dict(status)
+for a, b, k in logged:
+    k = int(k)
+    assert by_seq.get(k) == names.index(b), f"no {b} status at step {k}"
+    before = max(s for s, _ in status if s < k)
+    assert by_seq[before] == names.index(a), f"the status before step {k} is not {a}"
+# The trajectory has a row for each answered state once the estimates came (the export's pairing
+# carries the vessel offset and the phase from the status before).
+assert len(rows) >= len(commands) - 200, (len(rows), len(commands))
+rec = summary["recording"]["topics"]["landing_status"]
+assert rec["missing"] == 0 and rec["lost"] == 0, rec
+PY
+# The key belongs to realtime.
+scenario_variant "$paper" "$work/lockstep.yaml" 1.0
+sed -i 's/^  mode: lockstep/  mode: lockstep\n  status_rate_hz: 50/' "$work/lockstep.yaml"
+status=0
+"$shipland" sim "$work/lockstep.yaml" --out "$work/sim" --no-progress > "$work/refused.log" 2>&1 || status=$?
+cat "$work/refused.log"
+[ "$status" -eq 2 ] || fail "a lockstep status_rate_hz: exit $status, not 2"
+grep -q "timing.status_rate_hz.*is for timing.mode realtime" "$work/refused.log" ||
+  fail "the refusal does not name the key and the reason"
+assert_no_leftovers "$work/"
+echo "LandingStatus at its rate"
