@@ -319,8 +319,9 @@ int main(int argc, char** argv) {
   app.add_option("--out", o.out, "ping: write the JSON result here (default: stdout)");
   app.add_option("--security", o.security_dir,
                  "DDS Security: credentials from `shipland security init`; joins as bench");
-  app.add_option("--security-mode", o.security_mode, "encrypt or sign")
-      ->check(CLI::IsMember({"encrypt", "sign"}));
+  app.add_option("--security-mode", o.security_mode,
+                 "encrypt, sign, message-encrypt, message-sign or clear-steps")
+      ->check(CLI::IsMember(shipland::security::ModeNames()));
   CLI11_PARSE(app, argc, argv);
   setenv("SKIP_DEFAULT_XML_FILE", "1", 1);
   if (!o.security_dir.empty()) {

@@ -9,7 +9,9 @@
 #    its date), a missing key, a key readable by others, permissions and governance edited after
 #    signing, a certificate that is not one, a peers file missing, with a name or no address;
 # 4. `security check` reports expiry within N days (exit 1), `security renew` reissues from the
-#    same CAs, and a run with the renewed credentials records every step, as one in sign mode;
+#    same CAs, and a run with the renewed credentials records every step, as one in each other
+#    protection mode; clear-steps keeps an intruder out; a directory without a mode's
+#    governance is refused with the remedy, which renew writes;
 #    a launch with a certificate that expires before the run may end flies and says so.
 source "$(dirname "$0")/lib.sh"
 shipland=$1 paper=$2 work=$3
@@ -73,13 +75,16 @@ for c in vessel_motion quadrotor_plant disturbance_observer landing_controller; 
   grep -Eq "^$c +- +- +MISSING +never" "$work/intruder_monitor.txt" || fail "the intruder's monitor discovered $c"
 done
 ! grep -q "^recorder " "$work/intruder_monitor.txt" || fail "the intruder's monitor discovered the recorder"
-# The intruder's ControlCommand writer: full thrust, never matched.
-status=0
-SHIPLAND_QOS_FILE=$work/intruder.xml "$shipland" inject --config "$work/paper.yaml" --domain $domain \
-  --topic ControlCommand --seq 3000 --count 50 --readers 1 --wait 4 > "$work/intruder_inject.log" 2>&1 || status=$?
-cat "$work/intruder_inject.log"
-[ "$status" -eq 1 ] || fail "the intruder's inject exited $status"
-grep -q "no reader of shipland/control_command within 4 s" "$work/intruder_inject.log" || fail "the intruder's writer matched a reader"
+# The intruder's ControlCommand writer: full thrust, never matched (intruder_inject NAME).
+intruder_inject() {
+  local status=0
+  SHIPLAND_QOS_FILE=$work/intruder.xml "$shipland" inject --config "$work/paper.yaml" --domain $domain \
+    --topic ControlCommand --seq 3000 --count 50 --readers 1 --wait 4 > "$work/$1_inject.log" 2>&1 || status=$?
+  cat "$work/$1_inject.log"
+  [ "$status" -eq 1 ] || fail "the intruder's inject ($1) exited $status"
+  grep -q "no reader of shipland/control_command within 4 s" "$work/$1_inject.log" || fail "the intruder's writer matched a reader ($1)"
+}
+intruder_inject intruder
 # 2. A valid identity that may not publish ControlCommand (the vessel's): its writer is refused.
 status=0
 "$shipland" inject --config "$work/paper.yaml" --domain $domain --topic ControlCommand --seq 3000 \
@@ -209,5 +214,34 @@ grep -q "expire before this run may end" "$work/renewed.log" && fail "a warning 
   --no-progress --no-plot > "$work/signed.log" 2>&1 || { cat "$work/signed.log"; fail "the sign-mode run failed"; }
 grep -q "DDS Security (sign)" "$work/signed.log" || fail "the run was not in sign mode"
 "$shipland" compare "$work/signed/trajectory.csv" "$work/renewed/trajectory.csv" --tolerance 1e-9 || fail "sign mode changed the trajectory"
+# The cheaper modes (docs/security.md, "Protection modes") run the loop to the same trajectory
+# and record every step.
+for m in message-encrypt message-sign clear-steps; do
+  "$shipland" launch "$work/short.yaml" --domain $domain --security "$sec" --security-mode $m --out "$work/$m" \
+    --no-progress --no-plot > "$work/$m.log" 2>&1 || { cat "$work/$m.log"; fail "the $m run failed"; }
+  grep -q "DDS Security ($m)" "$work/$m.log" || fail "the run was not in $m mode"
+  grep -q "recording: every seq of every per-step topic, 0-2000" "$work/$m.log" || fail "the $m run did not record every step"
+  "$shipland" compare "$work/$m/trajectory.csv" "$work/renewed/trajectory.csv" --tolerance 1e-9 || fail "$m changed the trajectory"
+done
+# clear-steps leaves the per-step samples unprotected on the wire, not the access control: an
+# intruder without credentials still matches no reader with its ControlCommand writer.
+"$shipland" launch "$work/paper.yaml" --domain $domain --security "$sec" --security-mode clear-steps \
+  --out "$work/clear_steps_long" --no-progress --no-plot > "$work/clear_steps_long.log" 2>&1 &
+launcher=$!
+wait_loop_started "$work/clear_steps_long/logs"
+intruder_inject clear_steps
+wait $launcher || { cat "$work/clear_steps_long.log"; fail "the long clear-steps run failed"; }
+"$shipland" compare "$work/clear_steps_long/trajectory.csv" "$work/sim/trajectory.csv" --tolerance 1e-9 || fail "the clear-steps run differs from shipland sim"
+# A directory made before a mode existed (its governance document absent) is refused with the
+# remedy; `security renew` writes every mode's document again.
+rm "$host/governance_clear-steps.p7s"
+expect_failed=0
+expect 2 "governance_clear-steps.p7s: missing: the directory was made before the clear-steps mode existed" -- \
+  "$shipland" monitor --domain $domain --once --security "$sec" --security-mode clear-steps
+[ "$expect_failed" -eq 0 ] || fail "a directory without the mode's governance was not refused so"
+"$shipland" security renew "$sec" --days 500 > "$work/renew2.log" 2>&1 || { cat "$work/renew2.log"; fail "the second renew failed"; }
+openssl smime -verify -in "$host/governance_clear-steps.p7s" -CAfile "$host/permissions_ca.pem" > "$work/clear_steps_gov.xml" 2>/dev/null \
+  || fail "renew did not write the clear-steps governance"
+grep -q "<topic_expression>shipland/control_command</topic_expression>" "$work/clear_steps_gov.xml" || fail "clear-steps has no rule for ControlCommand"
 assert_no_leftovers "$work/"
 echo "secured runs match shipland sim, intruders and spoiled credentials are refused"

@@ -107,8 +107,10 @@ void AddSecurityOptions(CLI::App& sub, std::string* dir, std::string* mode,
                  "or the init directory): " +
                      what + "; a missing, expired or wrongly signed file is refused (exit 2)");
   sub.add_option("--security-mode", *mode,
-                 "with --security: encrypt (default) or sign, which governance document applies")
-      ->check(CLI::IsMember({"encrypt", "sign"}));
+                 "with --security: which governance document applies: encrypt (default), sign, "
+                 "message-encrypt, message-sign or clear-steps (docs/security.md, \"Protection "
+                 "modes\")")
+      ->check(CLI::IsMember(security::ModeNames()));
 }
 
 bool EnableSecurity(const std::string& dir, const std::string& mode, const std::string& identity) {

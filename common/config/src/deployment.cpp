@@ -68,7 +68,10 @@ Deployment Parse(const YAML::Node& root, const std::string& file) {
     if (root["security"].IsMap()) {
       MapReader r = top.Map("security");
       sec.dir = r.Text("dir");
-      if (r.Has("mode")) sec.mode = r.OneOf("mode", {"encrypt", "sign"});
+      if (r.Has("mode")) {
+        sec.mode =
+            r.OneOf("mode", {"encrypt", "sign", "message-encrypt", "message-sign", "clear-steps"});
+      }
       r.Finish();
     } else {
       sec.dir = top.Text("security");

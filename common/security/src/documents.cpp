@@ -63,15 +63,57 @@ std::string DomainsXml(int domain, const std::string& indent) {
   return indent + "<domains><id>" + std::to_string(domain) + "</id></domains>\n";
 }
 
-// The DDS Security governance: nobody unauthenticated, join access control, discovery and
-// liveliness protected, every topic's submessages (the sample with its metadata) encrypted, or
-// signed, with read and write access control. The payload is not protected a second time
-// (data_protection_kind NONE): the submessage protection covers it already, and measured on the
-// reference machine (`shipland bench --only pingpong --security`), one hop cost 2.2x the
-// unsecured one with the submessage encrypted, 2.6x with payload and submessage both; payload
-// SIGN does not decode in Fast DDS 2.9.1 ("Error decoding encoded payload").
+// One topic rule: who may read and write is always controlled, discovery and liveliness always
+// protected; the sample's submessage as `metadata` says. The payload is not protected a second
+// time (data_protection_kind NONE): the submessage or the message protection covers it, and
+// payload SIGN does not decode in Fast DDS 2.9.1 ("Error decoding encoded payload").
+std::string TopicRuleXml(const std::string& expression, const std::string& metadata) {
+  return "        <topic_rule>\n"
+         "          <topic_expression>" +
+         XmlEscape(expression) +
+         "</topic_expression>\n"
+         "          <enable_discovery_protection>true</enable_discovery_protection>\n"
+         "          <enable_liveliness_protection>true</enable_liveliness_protection>\n"
+         "          <enable_read_access_control>true</enable_read_access_control>\n"
+         "          <enable_write_access_control>true</enable_write_access_control>\n"
+         "          <metadata_protection_kind>" +
+         metadata +
+         "</metadata_protection_kind>\n"
+         "          <data_protection_kind>NONE</data_protection_kind>\n"
+         "        </topic_rule>\n";
+}
+
+// The DDS Security governance of a mode (security.hpp): nobody unauthenticated, join access
+// control, discovery and liveliness protected (signed in the sign modes, else encrypted), read and
+// write access control on every topic; what protects the samples is the mode's. Measured on the
+// reference machine (`shipland bench configs/paper.yaml --only realtime,pingpong --horizon 20
+// --rounds 2 --security DIR
+// --security-mode MODE`, one run a mode, each against the unsecured run of the same bench): the
+// realtime QuadrotorState -> command latency p50 / p99 at 1 kHz and one hop's p50,
+//   encrypt          654 / 2116 us against 314 / 826 (2.08x / 2.56x), hop 1.85x, 0 misses
+//   sign             679 / 2108 us against 272 / 971 (2.50x / 2.17x), hop 2.03x, 0 misses
+//   message-encrypt  483 / 1176 us against 266 / 770 (1.81x / 1.53x), hop 1.75x, 2 (2 unsecured)
+//   message-sign     470 / 1424 us against 371 / 995 (1.27x / 1.43x), hop 1.21x, 0 misses
+//   clear-steps      298 /  799 us against 265 / 690 (1.13x / 1.16x), 0 misses
+// (the components' CPU: 1.5x unsecured with encrypt, 1.3x message-*, 1.0x clear-steps). The
+// message modes pay one protection per RTPS message (a sample with its heartbeat and
+// acknowledgements) instead of one per submessage.
 std::string GovernanceXml(Mode mode, int domain) {
-  const std::string kind = mode == Mode::kEncrypt ? "ENCRYPT" : "SIGN";
+  const bool message = mode == Mode::kMessageEncrypt || mode == Mode::kMessageSign;
+  const std::string rtps =
+      mode == Mode::kMessageEncrypt ? "ENCRYPT" : (mode == Mode::kMessageSign ? "SIGN" : "NONE");
+  std::string rules;
+  if (mode == Mode::kClearSteps) {
+    for (const auto& t : topo::Topics()) rules += TopicRuleXml(dds::WireTopicName(t.name), "NONE");
+    for (const char* t : {kBenchPing, kBenchPong}) {
+      rules += TopicRuleXml(dds::WireTopicName(t), "NONE");
+    }
+  }
+  const std::string metadata = message ? "NONE" : (mode == Mode::kSign ? "SIGN" : "ENCRYPT");
+  rules += TopicRuleXml("*", metadata);
+  // The sign modes encrypt nothing: what crosses the link can be read, and nothing forged.
+  const std::string discovery =
+      mode == Mode::kSign || mode == Mode::kMessageSign ? "SIGN" : "ENCRYPT";
   std::string x =
       "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"
       "<dds xmlns:xsi=\"http://www.w3.org/2001/XMLSchema-instance\">\n"
@@ -81,24 +123,16 @@ std::string GovernanceXml(Mode mode, int domain) {
   x += "      <allow_unauthenticated_participants>false</allow_unauthenticated_participants>\n"
        "      <enable_join_access_control>true</enable_join_access_control>\n"
        "      <discovery_protection_kind>" +
-       kind +
+       discovery +
        "</discovery_protection_kind>\n"
        "      <liveliness_protection_kind>" +
-       kind +
+       discovery +
        "</liveliness_protection_kind>\n"
-       "      <rtps_protection_kind>NONE</rtps_protection_kind>\n"
-       "      <topic_access_rules>\n"
-       "        <topic_rule>\n"
-       "          <topic_expression>*</topic_expression>\n"
-       "          <enable_discovery_protection>true</enable_discovery_protection>\n"
-       "          <enable_liveliness_protection>true</enable_liveliness_protection>\n"
-       "          <enable_read_access_control>true</enable_read_access_control>\n"
-       "          <enable_write_access_control>true</enable_write_access_control>\n"
-       "          <metadata_protection_kind>" +
-       kind +
-       "</metadata_protection_kind>\n"
-       "          <data_protection_kind>NONE</data_protection_kind>\n"
-       "        </topic_rule>\n"
+       "      <rtps_protection_kind>" +
+       rtps +
+       "</rtps_protection_kind>\n"
+       "      <topic_access_rules>\n" +
+       rules +
        "      </topic_access_rules>\n"
        "    </domain_rule>\n"
        "  </domain_access_rules>\n"
@@ -195,14 +229,41 @@ Grant GrantOf(const std::string& identity) {
   return g;
 }
 
+const std::vector<Mode>& Modes() {
+  static const std::vector<Mode> modes = {Mode::kEncrypt, Mode::kSign, Mode::kMessageEncrypt,
+                                          Mode::kMessageSign, Mode::kClearSteps};
+  return modes;
+}
+
+std::vector<std::string> ModeNames() {
+  std::vector<std::string> names;
+  for (const Mode m : Modes()) names.emplace_back(ToString(m));
+  return names;
+}
+
 Mode ModeFromString(const std::string& mode) {
-  if (mode == "encrypt") return Mode::kEncrypt;
-  if (mode == "sign") return Mode::kSign;
-  throw SecurityError("security mode '" + mode + "': expected encrypt or sign");
+  std::string names;
+  for (const Mode m : Modes()) {
+    if (mode == ToString(m)) return m;
+    names += (names.empty() ? "" : ", ") + std::string(ToString(m));
+  }
+  throw SecurityError("security mode '" + mode + "': expected one of " + names);
 }
 
 const char* ToString(Mode mode) {
-  return mode == Mode::kEncrypt ? "encrypt" : "sign";
+  switch (mode) {
+    case Mode::kEncrypt:
+      return "encrypt";
+    case Mode::kSign:
+      return "sign";
+    case Mode::kMessageEncrypt:
+      return "message-encrypt";
+    case Mode::kMessageSign:
+      return "message-sign";
+    case Mode::kClearSteps:
+      return "clear-steps";
+  }
+  return "encrypt";
 }
 
 }  // namespace shipland::security

@@ -72,6 +72,15 @@ Authority LoadAuthority(const fs::path& ca_dir, const std::string& stem) {
 
 }  // namespace detail
 
+// The governance document of every mode, signed by the permissions CA.
+std::map<Mode, std::string> SignedGovernance(int domain, const Authority& perm_ca) {
+  std::map<Mode, std::string> out;
+  for (const Mode m : Modes()) {
+    out[m] = pki::SignSmime(GovernanceXml(m, domain), perm_ca.cert.get(), perm_ca.key.get());
+  }
+  return out;
+}
+
 void Init(const InitOptions& o) {
   if (o.days < 1) throw SecurityError("--days " + std::to_string(o.days) + ": at least 1");
   const fs::path dir = fs::absolute(o.dir);
@@ -99,11 +108,7 @@ void Init(const InitOptions& o) {
   pki::WriteKey((ca_dir / "permissions_ca.key").string(), perm_ca.key.get());
   pki::WriteCert((ca_dir / kPermissionsCa).string(), perm_ca.cert.get());
   WritePolicy(ca_dir / "policy.yaml", policy, o.days);
-  std::map<Mode, std::string> governance;
-  for (const Mode m : {Mode::kEncrypt, Mode::kSign}) {
-    governance[m] =
-        pki::SignSmime(GovernanceXml(m, policy.domain), perm_ca.cert.get(), perm_ca.key.get());
-  }
+  const std::map<Mode, std::string> governance = SignedGovernance(policy.domain, perm_ca);
   for (const auto& [host, ids] : policy.hosts) {
     const fs::path h = dir / "hosts" / host;
     MakeDir(h, fs::perms::owner_all | fs::perms::group_read | fs::perms::group_exec);
@@ -143,8 +148,11 @@ void Renew(const std::string& dir_arg, int days) {
     }
   }
   int issued = 0;
+  // The governance again too: a directory made before a protection mode existed gains it.
+  const std::map<Mode, std::string> governance = SignedGovernance(policy.domain, perm_ca);
   for (const auto& [host, ids] : policy.hosts) {
     const fs::path h = dir / "hosts" / host;
+    for (const auto& [m, doc] : governance) WriteText((h / GovernanceFile(m)).string(), doc);
     for (const auto& id : ids) {
       IssueIdentity(h, id, id_ca, perm_ca, days, policy.domain);
       ++issued;

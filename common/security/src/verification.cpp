@@ -85,6 +85,18 @@ std::vector<CertificateInfo> Check(const std::string& dir) {
   return out;
 }
 
+namespace {
+// A host directory with the default mode's governance but not this mode's was made before
+// the mode existed: refused with the remedy.
+void CheckModeKnown(const fs::path& dir, const std::string& governance, Mode mode) {
+  if (fs::exists(governance) || !fs::exists(dir / GovernanceFile(Mode::kEncrypt))) return;
+  throw SecurityError(governance + ": missing: the directory was made before the " +
+                      std::string(ToString(mode)) +
+                      " mode existed; `shipland security renew` on its init directory writes "
+                      "every mode's governance (then copy the host's directory again)");
+}
+}  // namespace
+
 Credentials Load(const std::string& host_dir_arg, const std::string& identity, Mode mode) {
   const fs::path dir = fs::absolute(host_dir_arg).lexically_normal();
   Credentials c;
@@ -139,6 +151,7 @@ Credentials Load(const std::string& host_dir_arg, const std::string& identity, M
     throw SecurityError(c.private_key + ": not the key of " + c.certificate);
   }
 
+  CheckModeKnown(dir, c.governance, mode);
   for (const std::string* doc : {&c.governance, &c.permissions}) {
     CheckReadable(*doc);
     std::string content;

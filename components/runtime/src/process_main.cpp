@@ -60,8 +60,9 @@ void AddOptions(CLI::App& app, Options& o) {
       "directory); the component joins with its own identity and permissions, and "
       "refuses to start (exit 2) when a file is missing, expired or not signed by its CA");
   app.add_option("--security-mode", o.security_mode,
-                 "encrypt (default) or sign: which of the directory's governance documents applies")
-      ->check(CLI::IsMember({"encrypt", "sign"}));
+                 "which of the directory's governance documents applies: encrypt (default), "
+                 "sign, message-encrypt, message-sign or clear-steps (docs/security.md)")
+      ->check(CLI::IsMember(security::ModeNames()));
 }
 
 }  // namespace

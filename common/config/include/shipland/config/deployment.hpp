@@ -41,7 +41,9 @@ struct HostConfig {
 // DDS Security for every process of the deployment (`security:` in the manifest).
 struct SecurityConfig {
   std::string dir;  // from `shipland security init`, relative to the manifest's directory
-  std::string mode = "encrypt";  // or "sign": which governance document applies
+  // Which governance document applies: encrypt, sign, message-encrypt, message-sign or
+  // clear-steps (shipland::security::Mode).
+  std::string mode = "encrypt";
 };
 
 struct Deployment {

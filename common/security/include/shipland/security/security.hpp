@@ -8,7 +8,7 @@
 //   DIR/ca/identity_ca.key, DIR/ca/permissions_ca.key   the CA keys: never copied to a host
 //   DIR/ca/policy.yaml                                   what init was asked (renew reads it)
 //   DIR/hosts/HOST/                                      what HOST receives, whole:
-//     identity_ca.pem, permissions_ca.pem, governance_encrypt.p7s, governance_sign.p7s
+//     identity_ca.pem, permissions_ca.pem, governance_MODE.p7s for every mode (below)
 //     NAME/cert.pem, NAME/key.pem, NAME/permissions.p7s  one per process placed on HOST
 //   DIR/hosts/HOST/peers                                 every host's address, for discovery
 //   DIR/hosts/HOST/COPY.txt                              which files go where
@@ -38,10 +38,25 @@ struct Grant {
 };
 Grant GrantOf(const std::string& identity);
 
-enum class Mode { kEncrypt, kSign };
-// "encrypt" or "sign"; throws SecurityError for anything else.
+// How the governance protects what travels (docs/security.md, "Protection modes"; every mode
+// authenticates each participant, controls who may join, read and write each topic, and
+// protects discovery and liveliness):
+//   kEncrypt         each sample's submessage encrypted and authenticated (the default)
+//   kSign            each sample's submessage authenticated (GMAC), not encrypted
+//   kMessageEncrypt  each RTPS message encrypted and authenticated once, whatever it carries
+//   kMessageSign     each RTPS message authenticated once, not encrypted
+//   kClearSteps      the per-step topics with access control only (their samples in clear and
+//                    not authenticated on the wire), every other topic encrypted: for a link
+//                    no one else can reach
+enum class Mode { kEncrypt, kSign, kMessageEncrypt, kMessageSign, kClearSteps };
+// Every mode, in the order above.
+const std::vector<Mode>& Modes();
+// "encrypt", "sign", "message-encrypt", "message-sign", "clear-steps"; throws SecurityError for
+// anything else, listing them.
 Mode ModeFromString(const std::string& mode);
 const char* ToString(Mode mode);
+// The names of Modes(), for a command line's check.
+std::vector<std::string> ModeNames();
 
 struct InitOptions {
   std::string dir;
