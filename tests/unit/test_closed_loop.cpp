@@ -2,8 +2,11 @@
 #include <gtest/gtest.h>
 
 #include <cstring>
+#include <stdexcept>
+#include <vector>
 
 #include "shipland/config/scenario_config.hpp"
+#include "shipland/io/csv_table.hpp"
 #include "shipland/io/trajectory_csv.hpp"
 #include "shipland/sim/simulator.hpp"
 #include "shipland/sim/summary.hpp"
@@ -99,4 +102,57 @@ TEST(ClosedLoop, ResetRestartsTheSameRun) {
   const io::TrajectoryRow again = io::RowFromRecord(simulator.record());
   // Bit for bit, the columns without a value (nan: no deck forecast) included.
   EXPECT_EQ(std::memcmp(again.v.data(), first_end.v.data(), sizeof(again.v)), 0);
+}
+
+// trajectory.csv is formatted on a thread of the writer's own, in batches: every row comes back
+// in the order written, each value bit for bit (shortest round-trip form), over several batches
+// and a part batch at the end.
+TEST(TrajectoryCsv, RowsComeBackInOrderAndExactAcrossBatches) {
+  const std::string path = ::testing::TempDir() + "/trajectory_csv_rows.csv";
+  std::vector<io::TrajectoryRow> rows(5000 + 123);
+  std::uint64_t bits = 0x9e3779b97f4a7c15ull;
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    for (int c = 0; c < io::TrajectoryRow::kColumns; ++c) {
+      bits ^= bits << 13, bits ^= bits >> 7, bits ^= bits << 17;
+      double v = 0.0;
+      std::uint64_t b =
+          (bits & 0x800fffffffffffffull) | (std::uint64_t{0x3f0 + (bits >> 56) % 32} << 52);
+      std::memcpy(&v, &b, sizeof v);
+      rows[i].v[static_cast<std::size_t>(c)] = c == 0 ? static_cast<double>(i) : v;
+    }
+  }
+  rows[7].v[3] = 5e-324;  // the smallest subnormal
+  rows[8].v[4] = -1.7976931348623157e308;
+  {
+    io::TrajectoryCsvWriter w(path);
+    for (const auto& r : rows) w.Write(r);
+    w.Close();
+  }
+  const io::CsvTable t = io::ReadCsvTable(path);
+  ASSERT_EQ(t.rows.size(), rows.size());
+  ASSERT_EQ(t.header.size(), static_cast<std::size_t>(io::TrajectoryRow::kColumns));
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    for (int c = 0; c < io::TrajectoryRow::kColumns; ++c) {
+      const double want = rows[i].v[static_cast<std::size_t>(c)];
+      ASSERT_EQ(std::memcmp(&t.rows[i][static_cast<std::size_t>(c)], &want, sizeof want), 0)
+          << "row " << i << " column " << c;
+    }
+  }
+}
+
+// A write that fails (a full device) is not lost on the formatting thread: Close() throws,
+// naming the file.
+TEST(TrajectoryCsv, AFailedWriteIsThrownByClose) {
+  io::TrajectoryCsvWriter w("/dev/full");
+  io::TrajectoryRow r;
+  r.v.fill(1.0 / 3.0);
+  bool thrown = false;
+  try {
+    for (int i = 0; i < 20000; ++i) w.Write(r);  // past the 4 MiB buffer
+    w.Close();
+  } catch (const std::runtime_error& e) {
+    thrown = true;
+    EXPECT_NE(std::string(e.what()).find("/dev/full: write failed"), std::string::npos) << e.what();
+  }
+  EXPECT_TRUE(thrown);
 }

@@ -5,10 +5,14 @@
 
 #include <algorithm>
 #include <cerrno>
+#include <condition_variable>
 #include <cstring>
+#include <deque>
 #include <iterator>
 #include <limits>
+#include <mutex>
 #include <stdexcept>
+#include <thread>
 
 namespace shipland::io {
 
@@ -95,17 +99,95 @@ TrajectoryRow RowFromRecord(const sim::StepRecord& r) {
 
 namespace {
 constexpr std::size_t kBufferBytes = 4u << 20;
-// The longest row: every value at most 24 characters (-1.2345678901234567e-308), a separator
-// after each.
+// The longest a row can be: 24 characters a double ("-2.2250738585072014e-308") and a comma.
 constexpr std::size_t kRowBytes = 25 * TrajectoryRow::kColumns + 1;
+// Rows handed to the formatting thread at once; two batches in flight at most.
+constexpr std::size_t kBatchRows = 2048;
 }  // namespace
 
+// The formatting thread: takes batches in order, formats them into its buffer, writes the
+// buffer out whenever a row might not fit. The first failure ends it and is kept.
+struct TrajectoryCsvWriter::Worker {
+  std::FILE* file = nullptr;
+  std::string path;
+  std::vector<char> buffer = std::vector<char>(kBufferBytes);
+  std::size_t used = 0;
+  std::mutex mutex;
+  std::condition_variable changed;
+  std::deque<std::vector<TrajectoryRow>> queue;
+  bool closing = false;
+  std::string error;  // under mutex
+  std::thread thread;
+
+  void Flush() {
+    if (used > 0 && std::fwrite(buffer.data(), 1, used, file) != used) {
+      used = 0;
+      throw std::runtime_error(path + ": write failed: " + std::strerror(errno));
+    }
+    used = 0;
+  }
+  void Format(const std::vector<TrajectoryRow>& rows) {
+    for (const auto& row : rows) {
+      if (buffer.size() - used < kRowBytes) Flush();
+      char* p = buffer.data() + used;
+      for (int i = 0; i < TrajectoryRow::kColumns; ++i) {
+        if (i > 0) *p++ = ',';
+        p = fmt::format_to(p, FMT_COMPILE("{}"), row.v[i]);
+      }
+      *p++ = '\n';
+      used = static_cast<std::size_t>(p - buffer.data());
+    }
+  }
+  void Run() {
+    try {
+      for (;;) {
+        std::vector<TrajectoryRow> rows;
+        {
+          std::unique_lock<std::mutex> lock(mutex);
+          changed.wait(lock, [&] { return !queue.empty() || closing; });
+          if (queue.empty()) break;
+          rows = std::move(queue.front());
+          queue.pop_front();
+        }
+        changed.notify_all();  // room for the next batch
+        Format(rows);
+      }
+      Flush();
+    } catch (const std::exception& e) {
+      std::lock_guard<std::mutex> lock(mutex);
+      error = e.what();
+      queue.clear();
+      changed.notify_all();
+    }
+  }
+  // Queues a batch, waiting while two are queued; false once the thread has failed.
+  bool Push(std::vector<TrajectoryRow>&& rows) {
+    std::unique_lock<std::mutex> lock(mutex);
+    changed.wait(lock, [&] { return queue.size() < 2 || !error.empty(); });
+    if (!error.empty()) return false;
+    queue.push_back(std::move(rows));
+    changed.notify_all();
+    return true;
+  }
+  // Ends the thread after the queued batches; the failure, if any.
+  std::string Join() {
+    {
+      std::lock_guard<std::mutex> lock(mutex);
+      closing = true;
+    }
+    changed.notify_all();
+    if (thread.joinable()) thread.join();
+    return error;
+  }
+};
+
 TrajectoryCsvWriter::TrajectoryCsvWriter(const std::string& path)
-    : path_(path), buffer_(kBufferBytes) {
-  file_ = std::fopen(path.c_str(), "wb");
-  if (file_ == nullptr) {
+    : path_(path), worker_(std::make_unique<Worker>()) {
+  worker_->file = std::fopen(path.c_str(), "wb");
+  if (worker_->file == nullptr) {
     throw std::runtime_error(path + ": cannot create: " + std::strerror(errno));
   }
+  worker_->path = path;
   const auto& names = TrajectoryColumns();
   std::string head;
   for (int i = 0; i < TrajectoryRow::kColumns; ++i) {
@@ -113,44 +195,48 @@ TrajectoryCsvWriter::TrajectoryCsvWriter(const std::string& path)
     head += names[i];
   }
   head += '\n';
-  std::copy(head.begin(), head.end(), buffer_.begin());
-  used_ = head.size();
+  std::copy(head.begin(), head.end(), worker_->buffer.begin());
+  worker_->used = head.size();
+  batch_.reserve(kBatchRows);
+  Worker* w = worker_.get();
+  w->thread = std::thread([w] { w->Run(); });
 }
 
 TrajectoryCsvWriter::~TrajectoryCsvWriter() {
-  if (file_ != nullptr) {
-    Flush();
-    std::fclose(file_);
+  if (worker_ == nullptr || worker_->file == nullptr) return;
+  try {
+    Close();
+  } catch (const std::exception&) {
+    // a destructor does not throw: Close() is where a caller learns of the failure
   }
 }
 
 void TrajectoryCsvWriter::Write(const TrajectoryRow& row) {
-  if (buffer_.size() - used_ < kRowBytes) Flush();
-  char* p = buffer_.data() + used_;
-  for (int i = 0; i < TrajectoryRow::kColumns; ++i) {
-    if (i > 0) *p++ = ',';
-    p = fmt::format_to(p, FMT_COMPILE("{}"), row.v[i]);
-  }
-  *p++ = '\n';
-  used_ = static_cast<std::size_t>(p - buffer_.data());
+  batch_.push_back(row);
+  if (batch_.size() >= kBatchRows) Hand();
 }
 
-void TrajectoryCsvWriter::Flush() {
-  if (used_ > 0 && file_ != nullptr) {
-    if (std::fwrite(buffer_.data(), 1, used_, file_) != used_) {
-      used_ = 0;
-      throw std::runtime_error(path_ + ": write failed: " + std::strerror(errno));
-    }
+void TrajectoryCsvWriter::Hand() {
+  if (batch_.empty()) return;
+  std::vector<TrajectoryRow> rows;
+  rows.reserve(kBatchRows);
+  rows.swap(batch_);
+  if (!worker_->Push(std::move(rows))) {
+    std::lock_guard<std::mutex> lock(worker_->mutex);
+    throw std::runtime_error(worker_->error);
   }
-  used_ = 0;
 }
 
 void TrajectoryCsvWriter::Close() {
-  if (file_ == nullptr) return;
-  Flush();
-  const bool ok = std::fclose(file_) == 0;
-  file_ = nullptr;
-  if (!ok) throw std::runtime_error(path_ + ": close failed: " + std::strerror(errno));
+  if (worker_->file == nullptr) return;
+  std::vector<TrajectoryRow> rest;
+  rest.swap(batch_);
+  worker_->Push(std::move(rest));  // false once the thread failed: Join says why
+  const std::string error = worker_->Join();
+  const bool closed = std::fclose(worker_->file) == 0;
+  worker_->file = nullptr;
+  if (!error.empty()) throw std::runtime_error(error);
+  if (!closed) throw std::runtime_error(path_ + ": close failed: " + std::strerror(errno));
 }
 
 }  // namespace shipland::io

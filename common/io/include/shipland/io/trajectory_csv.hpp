@@ -4,6 +4,7 @@
 
 #include <array>
 #include <cstdio>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -23,7 +24,10 @@ const std::array<const char*, TrajectoryRow::kColumns>& TrajectoryColumns();
 TrajectoryRow RowFromRecord(const sim::StepRecord& r);
 
 // Buffered writer; doubles are written in their shortest form that reads back exactly
-// (libfmt's Dragonbox, into a 4 MiB buffer written out when a row might not fit).
+// (libfmt's Dragonbox). Rows are formatted and written on a thread of the writer's own, in
+// batches, so that a caller producing rows (the simulator) runs beside the formatting; the
+// file holds the rows in the order given. A failure to write is thrown by the next Write or by
+// Close.
 class TrajectoryCsvWriter {
  public:
   explicit TrajectoryCsvWriter(const std::string& path);  // throws std::runtime_error
@@ -35,11 +39,11 @@ class TrajectoryCsvWriter {
   void Close();  // throws if the data could not all be written
 
  private:
-  void Flush();
+  struct Worker;
+  void Hand();  // the batch to the worker
   std::string path_;
-  std::FILE* file_ = nullptr;
-  std::vector<char> buffer_;
-  std::size_t used_ = 0;
+  std::vector<TrajectoryRow> batch_;
+  std::unique_ptr<Worker> worker_;
 };
 
 }  // namespace shipland::io
