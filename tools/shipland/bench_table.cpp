@@ -17,14 +17,25 @@ std::string Verdict(double value, double target) {
   if (value <= target) return "met";
   return fmt::format("missed by {:.0f}%", 100.0 * (value / target - 1.0));
 }
+// For a figure where more is better (a rate).
+std::string VerdictAtLeast(double value, double target) {
+  if (value >= target) return "met";
+  return fmt::format("{:.0f}% of it", 100.0 * value / target);
+}
+// The targets the loop is measured against: a lockstep rate, and the realtime state -> command
+// latency with the real-time settings (README, "Real-time settings").
+constexpr double kLockstepTargetStepsPerS = 5000.0;
+constexpr double kRealtimeTargetP50Us = 150.0, kRealtimeTargetP99Us = 400.0;
 
 // The lockstep part: the loop's rate, its critical path and each way of waiting.
 void PrintLockstep(const json& r, std::ostringstream& o) {
   const json& l = r["lockstep"];
   o << fmt::format(
-      "lockstep, {:.0f} steps: distributed loop {:.0f} steps/s (with start-up {:.0f}); "
-      "shipland sim {:.0f} steps/s (no CSV); sim / distributed {:.0f}x\n",
+      "lockstep, {:.0f} steps: distributed loop {:.0f} steps/s (target >= {:.0f}: {}; with "
+      "start-up {:.0f}); shipland sim {:.0f} steps/s (no CSV); sim / distributed {:.0f}x\n",
       l["steps"].get<double>(), l["distributed_steps_per_s"].get<double>(),
+      kLockstepTargetStepsPerS,
+      VerdictAtLeast(l["distributed_steps_per_s"].get<double>(), kLockstepTargetStepsPerS),
       l["distributed_with_startup_steps_per_s"].get<double>(), l["sim_steps_per_s"].get<double>(),
       l["sim_over_distributed"].get<double>());
   auto hop = [](const json& h) {
@@ -80,10 +91,12 @@ void PrintBenchTable(const json& r) {
     const json& e = t["end_to_end"];
     o << fmt::format(
         "realtime, {:.0f} s: QuadrotorState publish -> command at the plant over {} commands:\n"
-        "  p50 {:.1f} us (target < 100: {}), p99 {:.1f} us (target < 500: {}), max {:.1f} us\n",
+        "  p50 {:.1f} us (target < {:.0f}: {}), p99 {:.1f} us (target < {:.0f}: {}), max {:.1f} "
+        "us\n",
         t["horizon_s"].get<double>(), e["commands"].get<std::int64_t>(), e["p50_us"].get<double>(),
-        Verdict(e["p50_us"].get<double>(), 100.0), e["p99_us"].get<double>(),
-        Verdict(e["p99_us"].get<double>(), 500.0), e["max_us"].get<double>());
+        kRealtimeTargetP50Us, Verdict(e["p50_us"].get<double>(), kRealtimeTargetP50Us),
+        e["p99_us"].get<double>(), kRealtimeTargetP99Us,
+        Verdict(e["p99_us"].get<double>(), kRealtimeTargetP99Us), e["max_us"].get<double>());
     o << fmt::format("  {:30s} {:22s} {:>9s} {:>9s} {:>10s} {:>10s} {:>10s}\n", "TOPIC", "CONSUMER",
                      "RECEIVED", "DEADLINE", "p50 us", "p99 us", "max us");
     for (const auto& i : t["inputs"]) {
