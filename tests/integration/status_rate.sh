@@ -28,7 +28,7 @@ import csv, json, re, sqlite3, sys
 db = sqlite3.connect(sys.argv[1])
 summary = json.load(open(sys.argv[2]))
 rows = list(csv.DictReader(open(sys.argv[3])))
-status = db.execute("SELECT seq, flight_mode FROM landing_status ORDER BY seq").fetchall()
+status = [(int(s), int(m)) for s, m in db.execute("SELECT seq, flight_mode FROM landing_status ORDER BY seq")]
 commands = [s for (s,) in db.execute("SELECT seq FROM control_command ORDER BY seq")]
 states = db.execute("SELECT COUNT(*) FROM quadrotor_state").fetchone()[0]
 print(f"{len(status)} statuses, {len(commands)} commands, {states} states, {len(rows)} rows")
@@ -42,14 +42,20 @@ assert status[-1][0] == 4000, f"the last status is of step {status[-1][0]}, not 
 # states apart.
 for (a, ma), (b, mb) in zip(status, status[1:]):
     assert b - a <= 20 + 10 or ma != mb, (a, b)
-# Each mode change the controller logged ("TRACKING -> NO_ESTIMATE at step N") has its status
-# at that step, in the new mode, and the status before it is in the old one.
+# Each mode change the controller logged has its status: the statuses change mode as the log
+# says, in order; one logged at a step ("TRACKING -> NO_ESTIMATE at step N") has its status at
+# that step, in the new mode, after one in the old. (One logged "with no new QuadrotorState",
+# the ladder alone, has its status with the next command.)
 names = ["TRACKING", "NO_ESTIMATE", "HOLD_CLEAR", "ABORT"]
-logged = re.findall(r"([A-Z_]+) -> ([A-Z_]+) at step (\d+)", open(sys.argv[4]).read())
+log = open(sys.argv[4]).read()
+logged = re.findall(r"([A-Z_]+) -> ([A-Z_]+) (?:at step (\d+)|with no new QuadrotorState)", log)
 print("transitions logged:", logged)
-assert len(logged) >= 2 and changes == len(logged), (changes, logged)
+said = [(names[a], names[b]) for a, b in zip(modes, modes[1:]) if a != b]
+assert len(logged) >= 2 and said == [(a, b) for a, b, _ in logged], (said, logged)
 by_seq = dict(status)
 for a, b, k in logged:
+    if not k:
+        continue
     k = int(k)
     assert by_seq.get(k) == names.index(b), f"no {b} status at step {k}"
     before = max(s for s, _ in status if s < k)
