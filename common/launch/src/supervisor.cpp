@@ -40,9 +40,14 @@ void Supervisor::Impl::Join() {
   participant = std::make_unique<dds::Participant>(domain, dds::DefaultQosFile(),
                                                    topics::kParticipantProfile);
   const sim::Scenario& sc = plan.scenario.scenario;
+  // The launch wants the newest status only (progress, the run's time 0): best effort in both
+  // modes (the realtime reader profile). A reliable reader of every lockstep status made the
+  // controller keep and repair a backlog for a launch that had stalled, whose socket then lost
+  // the ComponentStatus it needed (tests/integration/launch_stalled.sh under load).
   landing = std::make_unique<dds::Reader<msg::LandingStatusPubSubType>>(
       *participant, topics::kLandingStatus,
-      topics::StepProfile(topics::StepEndpoint::kReader, plan.mode), nullptr, nullptr,
+      topics::StepProfile(topics::StepEndpoint::kReader, sim::TimingMode::kRealtime), nullptr,
+      nullptr,
       dds::MakeStepGate<msg::LandingStatus>(topics::kLandingStatus, sc, dds::StepRule::kAny),
       plan.mode == sim::TimingMode::kLockstep
           ? 0.0
