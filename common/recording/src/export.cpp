@@ -36,11 +36,11 @@ const T* Exactly(const std::map<std::int64_t, T>& m, std::int64_t seq) {
 // Seqs at or above this are not steps (kNoCommandSeq, "none").
 constexpr std::uint64_t kSeqLimit = std::uint64_t{1} << 62;
 
-// The landing's columns of a step: the phase its LandingStatus gives (none without one), the
-// gear on the deck, the landing point on the deck as it was.
-// The landing of step r: its phase from the controller's status of that step, else from the
-// newest status before it (a state the controller passed over, or a step between two statuses
-// of timing.status_rate_hz: each change of phase has a status of its own).
+// The landing's columns of a step: the phase its LandingStatus gives, else the newest status's
+// before it (a state the controller passed over, or a step between two statuses of
+// timing.status_rate_hz: each change of phase has a status of its own; none before the first),
+// the deck forecast of its own status only, the gear on the deck, the landing point on the deck
+// as it was.
 void AddLanding(const sim::Scenario& s, const msg::LandingStatus* ls,
                 const msg::LandingStatus* before, const msg::QuadrotorState& q,
                 sim::StepRecord& r) {
