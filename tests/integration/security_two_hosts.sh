@@ -7,7 +7,8 @@
 # 3. a capture of the link (tshark on air's end) holds no sample payload in clear, and no topic
 #    name outside the permissions documents the authentication handshake carries (those are
 #    sent in clear by design of DDS Security: README "Security"). The same capture of an
-#    unsecured run finds both, which shows the search can see them.
+#    unsecured run finds both, which shows the search can see them; message-encrypt hides both
+#    as well, clear-steps shows the per-step payload (as it says) but no topic name.
 source "$(dirname "$0")/lib.sh"
 shipland=$1 paper=$2 work=$3 manifest=$4
 rm -rf "$work"; mkdir -p "$work"
@@ -32,6 +33,9 @@ grep -q "domain: 42" "$sec/ca/policy.yaml" || fail "the permissions are not for 
 # Each host gets its own copy, as an operator would scp it.
 for h in ship air; do cp -a "$sec/hosts/$h" "$work/$h-security"; done
 sed -e '/^transport: udp/a security: SECURITY_DIR' "$manifest" > "$work/secured.yaml"
+for m in message-encrypt clear-steps; do
+  sed -e "/^transport: udp/a security: {dir: SECURITY_DIR, mode: $m}" "$manifest" > "$work/$m.yaml"
+done
 
 # run NAME MANIFEST [security]: ship then air, with a capture of air's end of the link.
 run() {
@@ -62,6 +66,12 @@ run secured "$work/secured.yaml" security
 grep -q "DDS Security (encrypt): every process joins with its identity from $work/ship-security" "$work/secured.ship.log" || fail "ship was not secured"
 grep -q "DDS Security (encrypt): every process joins with its identity from $work/air-security" "$work/secured.air.log" || fail "air was not secured"
 run clear "$manifest"
+# The cheaper modes over the link (docs/security.md, "Protection modes"): message-encrypt hides
+# as much as encrypt; clear-steps shows the per-step samples, as it says, and nothing else.
+for m in message-encrypt clear-steps; do
+  run $m "$work/$m.yaml" security
+  grep -q "DDS Security ($m): every process joins" "$work/$m.air.log" || fail "air was not in $m mode"
+done
 
 # What crossed the link: topic names (and where), and the bytes of recorded VesselState heave
 # and ControlCommand thrust values, which every step carries from ship to air and back.
@@ -106,6 +116,12 @@ assert seen_c > n_c // 2, "the unsecured capture does not show the payload: the 
 assert out_c, "the unsecured capture does not show topic names: the search is blind"
 assert seen_s == 0, f"{seen_s} VesselState or ControlCommand values crossed the secured link in clear"
 assert not out_s, f"topic names crossed the secured link outside the handshake: {out_s}"
+out_m, seen_m, n_m = scan("message-encrypt")
+assert n_m > 50 and seen_m == 0, f"{seen_m} values crossed the message-encrypt link in clear"
+assert not out_m, f"topic names crossed the message-encrypt link outside the handshake: {out_m}"
+out_o, seen_o, n_o = scan("clear-steps")
+assert seen_o > n_o // 2, f"clear-steps hid the per-step payload ({seen_o} of {n_o} seen): not what it says"
+assert not out_o, f"topic names crossed the clear-steps link outside the handshake: {out_o}"
 PY
 [ $? -eq 0 ] || fail "the secured link showed what it should hide"
 rm -f "$work"/*.pcap  # 60 MB
