@@ -7,7 +7,15 @@
 // listener counters, latency histogram and mailbox, a loop woken by its Signal, the sample
 // stamped as the components stamp it); --impl bare uses Fast DDS's DataWriter and DataReader
 // directly with a listener that takes the sample and wakes the waiting thread. The ratio of the
-// two is what shipland adds to a hop.
+// two is what shipland adds to a hop. Two more ways of waiting, for comparing them (timing.step_on
+// and the issue of a hop's wake-ups): --impl bare-waitset, whose thread blocks in a Fast DDS
+// WaitSet on the reader's DATA_AVAILABLE condition and takes the sample itself, and
+// --impl bare-listener, whose pong answers on the middleware's thread inside the listener (no
+// hand-off; the ping waits as bare's does). Measured on the 2-core reference machine, three
+// interleaved rounds of 3 000 round trips over UDP, medians of the rounds, one hop p50 / p99:
+// bare 46.7 / 88.5 us, bare-waitset 46.6 / 103.1 us, bare-listener 35.7 / 74.0 us. A WaitSet
+// hands the sample to the waiting thread as the listener's wake-up does (no faster, a longer
+// tail); answering on the listener saves a quarter of the hop: timing.step_on's listener.
 #include <signal.h>
 
 #include <algorithm>
@@ -15,6 +23,8 @@
 #include <chrono>
 #include <condition_variable>
 #include <cstdio>
+#include <fastdds/dds/core/condition/StatusCondition.hpp>
+#include <fastdds/dds/core/condition/WaitSet.hpp>
 #include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/dds/publisher/DataWriter.hpp>
@@ -133,7 +143,11 @@ class ShiplandEndpoint : public Endpoint {
 
 class BareEndpoint : public Endpoint, public fdds::DataReaderListener {
  public:
-  BareEndpoint(const Options& o, const char* out_topic, const char* in_topic) {
+  // How the sample reaches the waiting thread (--impl): the listener wakes it, the thread waits
+  // in a WaitSet, or (the pong) the listener answers itself.
+  enum class Waiting { kListenerWakes, kWaitSet, kAnswerInListener };
+  BareEndpoint(const Options& o, const char* out_topic, const char* in_topic, Waiting wait)
+      : wait_(wait) {
     auto* factory = fdds::DomainParticipantFactory::get_instance();
     if (factory->load_XML_profiles_file(o.qos) != ReturnCode_t::RETCODE_OK) {
       throw std::runtime_error(o.qos + ": cannot load the XML profiles");
@@ -154,13 +168,22 @@ class BareEndpoint : public Endpoint, public fdds::DataReaderListener {
     reader_ = subscriber_->create_datareader_with_profile(
         in,
         topics::StepProfile(topics::StepEndpoint::kReader, shipland::sim::TimingMode::kRealtime),
-        this);
+        wait_ == Waiting::kWaitSet ? nullptr : this,
+        wait_ == Waiting::kWaitSet ? fdds::StatusMask::none() : fdds::StatusMask::all());
     if (out == nullptr || in == nullptr || writer_ == nullptr || reader_ == nullptr) {
       throw std::runtime_error("cannot create the bare endpoints");
+    }
+    if (wait_ == Waiting::kWaitSet) {
+      fdds::StatusCondition& c = reader_->get_statuscondition();
+      c.set_enabled_statuses(fdds::StatusMask::data_available());
+      if (waitset_.attach_condition(c) != ReturnCode_t::RETCODE_OK) {
+        throw std::runtime_error("cannot attach the reader's condition to a WaitSet");
+      }
     }
   }
   ~BareEndpoint() override {
     reader_->set_listener(nullptr);
+    if (wait_ == Waiting::kWaitSet) waitset_.detach_condition(reader_->get_statuscondition());
     participant_->delete_contained_entities();
     fdds::DomainParticipantFactory::get_instance()->delete_participant(participant_);
   }
@@ -176,6 +199,7 @@ class BareEndpoint : public Endpoint, public fdds::DataReaderListener {
     writer_->write(&sample_);
   }
   std::optional<std::uint64_t> Wait(std::uint64_t seq, std::chrono::nanoseconds t) override {
+    if (wait_ == Waiting::kWaitSet) return WaitInWaitSet(seq, t);
     std::unique_lock<std::mutex> lock(mutex_);
     std::optional<std::uint64_t> got;
     cv_.wait_for(lock, t, [&] {
@@ -198,6 +222,10 @@ class BareEndpoint : public Endpoint, public fdds::DataReaderListener {
     fdds::SampleInfo info;
     while (r->take_next_sample(&in, &info) == ReturnCode_t::RETCODE_OK) {
       if (!info.valid_data) continue;
+      if (wait_ == Waiting::kAnswerInListener && in.stamp().seq() != kStopSeq) {
+        Write(in.stamp().seq());  // the pong's answer, on this thread
+        continue;
+      }
       {
         std::lock_guard<std::mutex> lock(mutex_);
         arrived_.push_back(in.stamp().seq());
@@ -217,6 +245,29 @@ class BareEndpoint : public Endpoint, public fdds::DataReaderListener {
   std::mutex mutex_;
   std::condition_variable cv_;
   std::vector<std::uint64_t> arrived_;
+  Waiting wait_;
+  fdds::WaitSet waitset_;
+
+  // The WaitSet's way: block until the reader has data, take it on this thread.
+  std::optional<std::uint64_t> WaitInWaitSet(std::uint64_t seq, std::chrono::nanoseconds t) {
+    const auto by = std::chrono::steady_clock::now() + t;
+    msg::QuadrotorState in;
+    fdds::SampleInfo info;
+    for (;;) {
+      while (reader_->take_next_sample(&in, &info) == ReturnCode_t::RETCODE_OK) {
+        if (info.valid_data && (seq == kStopSeq || in.stamp().seq() == seq)) {
+          return in.stamp().seq();
+        }
+      }
+      const auto left = by - std::chrono::steady_clock::now();
+      if (left <= std::chrono::nanoseconds(0)) return std::nullopt;
+      const auto ns = std::chrono::duration_cast<std::chrono::nanoseconds>(left).count();
+      fdds::ConditionSeq active;
+      waitset_.wait(active,
+                    eprosima::fastrtps::Duration_t(static_cast<std::int32_t>(ns / 1000000000),
+                                                   static_cast<std::uint32_t>(ns % 1000000000)));
+    }
+  }
 };
 
 bool WaitMatched(Endpoint& e, double timeout_s) {
@@ -302,9 +353,11 @@ int main(int argc, char** argv) {
   app.add_option("--role", o.role, "ping (measures) or pong (answers)")
       ->required()
       ->check(CLI::IsMember({"ping", "pong"}));
-  app.add_option("--impl", o.impl, "shipland or bare")
+  app.add_option("--impl", o.impl,
+                 "shipland, bare (a listener wakes the waiting thread), bare-waitset (the thread "
+                 "waits in a Fast DDS WaitSet) or bare-listener (the pong answers in the listener)")
       ->required()
-      ->check(CLI::IsMember({"shipland", "bare"}));
+      ->check(CLI::IsMember({"shipland", "bare", "bare-waitset", "bare-listener"}));
   app.add_option("--domain", o.domain, "DDS domain id")->required()->check(CLI::Range(0, 232));
   app.add_option("--count", o.count, "round trips measured")
       ->capture_default_str()
@@ -343,7 +396,11 @@ int main(int argc, char** argv) {
     if (o.impl == "shipland") {
       e = std::make_unique<ShiplandEndpoint>(o, out, in);
     } else {
-      e = std::make_unique<BareEndpoint>(o, out, in);
+      using W = BareEndpoint::Waiting;
+      const W w = o.impl == "bare-waitset"    ? W::kWaitSet
+                  : o.impl == "bare-listener" ? (ping ? W::kListenerWakes : W::kAnswerInListener)
+                                              : W::kListenerWakes;
+      e = std::make_unique<BareEndpoint>(o, out, in, w);
     }
     return ping ? RunPing(*e, o) : RunPong(*e, o);
   } catch (const std::exception& ex) {
