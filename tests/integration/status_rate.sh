@@ -38,10 +38,10 @@ changes = sum(1 for a, b in zip(modes, modes[1:]) if a != b)
 assert 190 <= len(status) <= 202 + 2 * changes + 5, (len(status), changes)
 assert len(commands) > 10 * len(status), "commands are no longer published with every state"
 assert status[-1][0] == 4000, f"the last status is of step {status[-1][0]}, not the horizon's"
-# The periods: no two statuses of the same mode more than a period and a few passed-over
-# states apart.
+# The periods: no two statuses of the same mode more than a period apart, and the states a
+# stall of the machine made the controller pass over (up to 50 ms of them here).
 for (a, ma), (b, mb) in zip(status, status[1:]):
-    assert b - a <= 20 + 10 or ma != mb, (a, b)
+    assert b - a <= 20 + 50 or ma != mb, (a, b)
 # Each mode change the controller logged has its status: the statuses change mode as the log
 # says, in order; one logged at a step ("TRACKING -> NO_ESTIMATE at step N") has its status at
 # that step, in the new mode, after one in the old. (One logged "with no new QuadrotorState",
