@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
-# timing.status_rate_hz: a realtime run whose controller publishes LandingStatus at 50 Hz (one
-# in 20 commands) and at every change of flight mode. Every command is still published and
+# timing.status_rate_hz: a realtime run whose controller publishes LandingStatus at 10 Hz (one
+# in 100 commands, a period longer than the control period's 50 ms deadline) and at every change
+# of flight mode. Every command is still published and
 # recorded, every state has its trajectory row, each mode change (the observer frozen for
 # 0.4 s: TRACKING -> NO_ESTIMATE -> TRACKING) has its status at the step it happened, the last
 # status is the horizon's, and the recording's report does not take the statuses left out by
@@ -9,8 +10,8 @@ source "$(dirname "$0")/lib.sh"
 shipland=$1 paper=$2 work=$3
 rm -rf "$work"; mkdir -p "$work"
 realtime_variant "$paper" "$work/s.yaml" 4.0
-sed -i 's/^  mode: realtime/  mode: realtime\n  status_rate_hz: 50/' "$work/s.yaml"
-grep -q "status_rate_hz: 50" "$work/s.yaml" || fail "could not set the status rate"
+sed -i 's/^  mode: realtime/  mode: realtime\n  status_rate_hz: 10/' "$work/s.yaml"
+grep -q "status_rate_hz: 10" "$work/s.yaml" || fail "could not set the status rate"
 cat > "$work/faults.yaml" <<'YAML'
 faults:
   - {kind: freeze, target: disturbance_observer, at_s: 2.0, duration_s: 0.4}
@@ -32,16 +33,16 @@ status = [(int(s), int(m)) for s, m in db.execute("SELECT seq, flight_mode FROM 
 commands = [s for (s,) in db.execute("SELECT seq FROM control_command ORDER BY seq")]
 states = db.execute("SELECT COUNT(*) FROM quadrotor_state").fetchone()[0]
 print(f"{len(status)} statuses, {len(commands)} commands, {states} states, {len(rows)} rows")
-# 50 Hz over 4 s: 200 periods, plus the mode changes and the last step.
+# 10 Hz over 4 s: 40 periods, plus the mode changes and the last step.
 modes = [m for _, m in status]
 changes = sum(1 for a, b in zip(modes, modes[1:]) if a != b)
-assert 190 <= len(status) <= 202 + 2 * changes + 5, (len(status), changes)
+assert 38 <= len(status) <= 42 + 2 * changes + 5, (len(status), changes)
 assert len(commands) > 10 * len(status), "commands are no longer published with every state"
 assert status[-1][0] == 4000, f"the last status is of step {status[-1][0]}, not the horizon's"
 # The periods: no two statuses of the same mode more than a period apart, and the states a
 # stall of the machine made the controller pass over (up to 50 ms of them here).
 for (a, ma), (b, mb) in zip(status, status[1:]):
-    assert b - a <= 20 + 50 or ma != mb, (a, b)
+    assert b - a <= 100 + 50 or ma != mb, (a, b)
 # Each mode change the controller logged has its status: the statuses change mode as the log
 # says, in order; one logged at a step ("TRACKING -> NO_ESTIMATE at step N") has its status at
 # that step, in the new mode, after one in the old. (One logged "with no new QuadrotorState",
@@ -63,6 +64,11 @@ for a, b, k in logged:
 # The trajectory has a row for each answered state once the estimates came (the export's pairing
 # carries the vessel offset and the phase from the status before).
 assert len(rows) >= len(commands) - 200, (len(rows), len(commands))
+# The status topic's deadline follows its rate (sim::topology::DeadlineS): at the control
+# period's (50 ms) the controller's writer would miss one every 100 ms period.
+missed = db.execute("SELECT MAX(offered_deadline_missed) FROM component_status "
+                    "WHERE component = 'landing_controller'").fetchone()[0]
+assert missed == 0, f"the controller's writers missed {missed} offered deadlines"
 rec = summary["recording"]["topics"]["landing_status"]
 assert rec["missing"] == 0 and rec["lost"] == 0, rec
 PY
