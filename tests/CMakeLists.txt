@@ -36,7 +36,7 @@ gtest_discover_tests(shipland_runtime_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABE
   ENVIRONMENT SKIP_DEFAULT_XML_FILE=1)
 
 # What every reader refuses, with the DDS glue and the scenario reader alone.
-add_executable(shipland_validation_tests unit/test_validation.cpp)
+add_executable(shipland_validation_tests unit/test_validation.cpp unit/test_standby.cpp)
 target_link_libraries(shipland_validation_tests PRIVATE shipland_dds shipland_config GTest::gtest_main)
 target_compile_definitions(shipland_validation_tests PRIVATE ${SHIPLAND_TEST_DEFS})
 gtest_discover_tests(shipland_validation_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit
@@ -112,6 +112,7 @@ shipland_integration_test(lockstep_matches_sim $<TARGET_FILE:shipland>)
 shipland_integration_test(realtime_closes_loop $<TARGET_FILE:shipland>)
 shipland_integration_test(status_rate $<TARGET_FILE:shipland>)
 shipland_integration_test(kill_component $<TARGET_FILE:shipland>)
+shipland_integration_test(standby $<TARGET_FILE:shipland>)
 shipland_integration_test(launch_stalled $<TARGET_FILE:shipland>)
 shipland_integration_test(deadline_after_last_step $<TARGET_FILE:shipland>)
 shipland_integration_test(component_errors $<TARGET_FILE_DIR:shipland>)

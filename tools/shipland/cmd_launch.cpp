@@ -91,6 +91,7 @@ int ExportRun(const launch::Plan& plan, const Display& show, double wall) {
     summary["faults"] = report["faults"];
     summary["refused"] = report["refused"];
     summary["vessel_lead_s"] = report["vessel_lead_s"];
+    summary["failovers"] = report["failovers"];
     const sim::Scenario& scenario = plan.scenario.scenario;
     if (scenario.gear.on || scenario.landing.on) {
       std::vector<std::string> unmatched;
@@ -291,8 +292,14 @@ Action AddLaunchCommand(CLI::App& app) {
       ->check(CLI::Range(1.0e-9, 1.0e9));
   sub->add_option("--faults", o->faults_file,
                   "a fault schedule to apply (YAML with faults:, see docs/failsafe.md), beside "
-                  "the scenario's faults:; realtime only")
+                  "the scenario's faults:; realtime only, but for a kill of a component that has "
+                  "a standby (at the step of its at_s in lockstep)")
       ->check(CLI::ExistingFile);
+  sub->add_option("--standby", o->standby,
+                  "a second instance of each of these components (vessel_motion, "
+                  "disturbance_observer, landing_controller), on the same inputs: every reader "
+                  "changes over to it when the first sends nothing valid for one deadline "
+                  "(docs/standby.md); replaces the scenario's standby.components");
   sub->add_flag("--stop-on-recorder-loss", o->stop_on_recorder_loss,
                 "realtime: end the run when the recorder dies (by default the flight goes on "
                 "and the launch fails at its end)");

@@ -121,6 +121,9 @@ Action AddRecordCommand(CLI::App& app) {
   sub->add_option("--qos", o->qos_file, "Fast DDS XML QoS profile file");
   sub->add_option("--host-name", o->host_name,
                   "the host named in the recorder's ComponentStatus (default: this machine's)");
+  sub->add_option("--standby", o->standby,
+                  "the components of the run that have a standby (replaces the scenario's "
+                  "standby.components): the recorder stores the instance its consumers use");
   auto sec = std::make_shared<std::pair<std::string, std::string>>();
   AddSecurityOptions(*sub, &sec->first, &sec->second,
                      "it joins as the recorder (reads every topic, writes only its status)");

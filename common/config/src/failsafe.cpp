@@ -79,7 +79,10 @@ std::vector<FaultSpec> ReadFaults(const YAML::Node& list, const std::string& fil
     throw ConfigError(Where(file, list) + ": faults: expected a list of faults, got '" +
                       YAML::Dump(list) + "'");
   }
+  // A component names its active instance (the first, where it runs no standby); "<name>#standby"
+  // its standby (docs/standby.md).
   std::vector<std::string> roles = sim::topology::RoleNames();
+  for (const auto& c : StandbyCapable()) roles.push_back(sim::topology::InstanceName(c, 1));
   for (std::size_t i = 0; i < list.size(); ++i) {
     const YAML::Node n = list[i];
     if (!n.IsMap()) {

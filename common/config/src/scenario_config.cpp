@@ -546,6 +546,7 @@ ScenarioConfig Parse(const YAML::Node& root, const std::string& source, bool che
   if (top.Has("failsafe")) ReadFailsafe(top.Map("failsafe"), s.failsafe);
   if (top.Has("faults")) out.faults = ReadFaults(root["faults"], source);
   if (top.Has("realtime")) ReadRealtime(top.Map("realtime"), out.realtime);
+  if (top.Has("standby")) ReadStandby(top.Map("standby"), s.standby);
   MapReader obs = top.Map("observer");
   s.observer.L = obs.Vector<4>("L", Positive());
   obs.Finish();

@@ -17,6 +17,8 @@ std::string Format(double v);
 void ReadFailsafe(MapReader m, sim::FailsafeSettings& f);
 // `faults:`: a list of faults, in time order.
 std::vector<FaultSpec> ReadFaults(const YAML::Node& list, const std::string& file);
+// `standby:` (standby.cpp): components, failover_s, startup_grace_s.
+void ReadStandby(MapReader m, sim::StandbySettings& s);
 // `realtime:` (realtime.cpp): on_refusal, and per component its scheduling settings.
 void ReadRealtime(MapReader m, RealtimeConfig& r);
 

@@ -8,17 +8,20 @@
 namespace shipland::dds {
 
 StatusReporter::StatusReporter(std::unique_ptr<SampleWriter<msg::ComponentStatus>> writer,
-                               std::string name, std::string host, std::string scenario_digest)
+                               std::string name, std::string host, std::string scenario_digest,
+                               std::uint16_t instance)
     : writer_(std::move(writer)),
       name_(std::move(name)),
       host_(std::move(host)),
-      digest_(std::move(scenario_digest)) {}
+      digest_(std::move(scenario_digest)),
+      instance_(instance) {}
 
 void StatusReporter::Publish(msg::ComponentState state,
                              const std::function<void(msg::ComponentStatus&)>& fill) {
   if (!writer_) return;
   msg::ComponentStatus s;
   s.component_name(name_);
+  s.instance(instance_);
   s.host(host_);
   s.pid(static_cast<std::int32_t>(getpid()));
   s.publish_system_ns(SystemNowNs());

@@ -34,7 +34,9 @@ std::string FindOnPath(const std::string& name) {
 }  // namespace
 
 bool Plan::IsLocal(const std::string& process) const {
-  return std::find(local.begin(), local.end(), process) != local.end();
+  // A standby runs where its component does.
+  const std::string component = sim::topology::SplitInstanceName(process).first;
+  return std::find(local.begin(), local.end(), component) != local.end();
 }
 
 std::string Plan::Where(const std::string& component) const {
@@ -46,6 +48,32 @@ std::string Plan::Where(const std::string& component) const {
 }
 
 namespace {
+
+// The schedule against the run: in lockstep only kills (at the step of their time), and a
+// standby's fault only where the component runs one.
+void CheckFaults(const Plan& p) {
+  const sim::StandbySettings& standby = p.scenario.scenario.standby;
+  for (const auto& f : p.faults) {
+    const auto [component, instance] = sim::topology::SplitInstanceName(f.target);
+    if (instance == 1 && !standby.Has(component)) {
+      throw PlanError(f.where + ": faults: target " + f.target + ": " + component +
+                      " runs no standby in this run (--standby " + component +
+                      ", or standby.components)");
+    }
+    if (p.mode != sim::TimingMode::kRealtime && f.kind != config::FaultSpec::Kind::kKill) {
+      throw PlanError(f.where + ": faults: " + config::ToString(f.kind) +
+                      " applies to realtime runs (in lockstep nothing is ever stale, and a lost "
+                      "sample stalls every process; a kill applies at the step of its at_s, for "
+                      "a standby to take over): run with --mode realtime");
+    }
+    if (p.mode != sim::TimingMode::kRealtime && !standby.Has(component)) {
+      throw PlanError(f.where + ": faults: kill " + f.target +
+                      ": in lockstep a killed component stalls the run unless it has a standby "
+                      "(--standby " +
+                      component + "), or run with --mode realtime");
+    }
+  }
+}
 
 // The scenario (with the request's mode), the deployment and the fault schedule, read.
 void ReadInputs(const Request& r, Plan& p) {
@@ -60,16 +88,15 @@ void ReadInputs(const Request& r, Plan& p) {
       std::stable_sort(p.faults.begin(), p.faults.end(),
                        [](const auto& a, const auto& b) { return a.at_s < b.at_s; });
     }
+    if (!r.standby.empty()) {
+      p.scenario.scenario.standby.components = config::ParseStandbyList(r.standby, "--standby");
+    }
+    config::CheckStandby(p.scenario, r.standby.empty() ? r.scenario : "--standby");
   } catch (const config::ConfigError& e) {
     throw PlanError(e.what());
   }
   p.mode = p.scenario.timing.mode;
-  if (!p.faults.empty() && p.mode != sim::TimingMode::kRealtime) {
-    throw PlanError(p.faults.front().where +
-                    ": faults: a fault schedule applies to realtime runs "
-                    "(in lockstep nothing is ever stale, and a lost sample stalls every "
-                    "process): run with --mode realtime");
-  }
+  CheckFaults(p);
   p.steps = p.scenario.scenario.ControlSteps();
   p.horizon_s = static_cast<double>(p.steps) * p.scenario.scenario.sim.control_dt_s;
   p.deployed = !r.deploy.empty();
@@ -156,6 +183,29 @@ Plan MakePlan(const Request& r) {
   return p;
 }
 
+namespace {
+
+std::string StandbyArgument(const Plan& p) {
+  std::string out;
+  for (const auto& c : p.scenario.scenario.standby.components) out += (out.empty() ? "" : ",") + c;
+  return out;
+}
+
+// vessel_motion's replay options of the request.
+void AddVesselOptions(const Request& r, const std::string& name, ProcessSpec& c) {
+  if (name != sim::topology::kVesselMotion) return;
+  if (!r.vessel_replay.empty()) {
+    c.argv.insert(c.argv.end(), {"--replay", std::filesystem::absolute(r.vessel_replay).string()});
+  }
+  if (!r.replay_topic.empty()) c.argv.insert(c.argv.end(), {"--replay-topic", r.replay_topic});
+  if (r.rate) c.argv.insert(c.argv.end(), {"--rate", fmt::format("{}", *r.rate)});
+  if (r.start_s) c.argv.insert(c.argv.end(), {"--start", fmt::format("{}", *r.start_s)});
+  if (r.end_s) c.argv.insert(c.argv.end(), {"--end", fmt::format("{}", *r.end_s)});
+  if (r.loop) c.argv.insert(c.argv.end(), {"--at-end", "loop"});
+}
+
+}  // namespace
+
 std::vector<ProcessSpec> Processes(const Plan& p, const Request& r, int domain,
                                    const std::string& bin) {
   const config::HostConfig& me = p.me();
@@ -186,6 +236,9 @@ std::vector<ProcessSpec> Processes(const Plan& p, const Request& r, int domain,
       rec.argv.insert(rec.argv.end(),
                       {"--security", p.security_dir, "--security-mode", p.security_mode});
     }
+    if (const std::string s = StandbyArgument(p); !s.empty()) {
+      rec.argv.insert(rec.argv.end(), {"--standby", s});
+    }
     out.push_back(rec);
   }
   std::vector<std::string> common = {"--config",       r.scenario,
@@ -208,22 +261,20 @@ std::vector<ProcessSpec> Processes(const Plan& p, const Request& r, int domain,
   if (!r.faults_file.empty()) {
     common.insert(common.end(), {"--faults", std::filesystem::absolute(r.faults_file).string()});
   }
+  const std::string standby = StandbyArgument(p);
+  if (!standby.empty()) common.insert(common.end(), {"--standby", standby});
   for (const auto& name : sim::topology::RoleNames()) {
     if (!p.IsLocal(name)) continue;
     ProcessSpec c{name, {bin + "/" + name}, log_of(name)};
     c.argv.insert(c.argv.end(), common.begin(), common.end());
-    if (name == sim::topology::kVesselMotion) {
-      if (!r.vessel_replay.empty()) {
-        c.argv.insert(c.argv.end(),
-                      {"--replay", std::filesystem::absolute(r.vessel_replay).string()});
-      }
-      if (!r.replay_topic.empty()) c.argv.insert(c.argv.end(), {"--replay-topic", r.replay_topic});
-      if (r.rate) c.argv.insert(c.argv.end(), {"--rate", fmt::format("{}", *r.rate)});
-      if (r.start_s) c.argv.insert(c.argv.end(), {"--start", fmt::format("{}", *r.start_s)});
-      if (r.end_s) c.argv.insert(c.argv.end(), {"--end", fmt::format("{}", *r.end_s)});
-      if (r.loop) c.argv.insert(c.argv.end(), {"--at-end", "loop"});
-    }
+    AddVesselOptions(r, name, c);
     out.push_back(c);
+    if (!p.scenario.scenario.standby.Has(name)) continue;
+    // Its standby: the same process as instance 1 (docs/standby.md).
+    const std::string standby_name = sim::topology::InstanceName(name, 1);
+    ProcessSpec s{standby_name, c.argv, log_of(name + ".standby")};
+    s.argv.insert(s.argv.end(), {"--instance", "1"});
+    out.push_back(s);
   }
   return out;
 }

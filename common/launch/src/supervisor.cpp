@@ -35,8 +35,11 @@ Supervisor::~Supervisor() {
 // The launch's own participant: the controller's LandingStatus (run time, progress), every
 // ComponentStatus into the aggregation, the metrics, the fault events.
 void Supervisor::Impl::Join() {
-  statuses = std::make_unique<monitor::StatusAggregator>(sim::topology::RoleNames(), 5.0,
-                                                         request.status_timeout_s);
+  std::vector<std::string> expected = sim::topology::RoleNames();
+  for (const auto& c : plan.scenario.scenario.standby.components) {
+    expected.push_back(sim::topology::InstanceName(c, 1));
+  }
+  statuses = std::make_unique<monitor::StatusAggregator>(expected, 5.0, request.status_timeout_s);
   participant = std::make_unique<dds::Participant>(domain, dds::DefaultQosFile(),
                                                    topics::kParticipantProfile);
   const sim::Scenario& sc = plan.scenario.scenario;
@@ -96,8 +99,10 @@ void Supervisor::Impl::Prepare() {
 // Until the local components are done: faults, exits, liveness, scenarios, metrics, progress.
 // The problems found (0: the components are done), or -1 when interrupted.
 int Supervisor::Impl::Watch(const std::atomic<bool>& interrupted, bool show_progress) {
-  const std::size_t local_components =
-      plan.local.size() - (plan.record_here ? std::size_t{1} : std::size_t{0});
+  std::size_t local_components = 0;  // the components' processes (their standbys too)
+  for (const auto& c : procs.children()) {
+    if (c.name != sim::topology::kRecorder && c.name != "discovery_server") ++local_components;
+  }
   std::size_t components_done = 0;
   int failures = 0;
   auto next_metrics = Clock::now();

@@ -31,12 +31,31 @@ void Supervisor::Impl::Announce(std::size_t i, const config::FaultSpec& f, doubl
   fault_writer->Publish(e);
 }
 
-void Supervisor::Impl::ApplyFaults(Clock::time_point now) {
-  if (const auto l = landing->mailbox().Latest(); l && !run_t0) {
+double Supervisor::Impl::ScheduleTime(Clock::time_point now) {
+  const auto l = landing->mailbox().Latest();
+  if (!realtime()) return l ? l->sample.stamp().sim_time_s() : -1.0;
+  if (l && !run_t0) {
     run_t0 = now - std::chrono::duration_cast<Clock::duration>(
                        std::chrono::duration<double>(l->sample.stamp().sim_time_s()));
   }
-  const double t = RunTime(now);
+  return RunTime(now);
+}
+
+std::string Supervisor::Impl::ProcessOfTarget(const std::string& target) {
+  const auto [component, instance] = sim::topology::SplitInstanceName(target);
+  if (!plan.scenario.scenario.standby.Has(component)) return target;
+  int active = 0;
+  for (const auto& c : Now().components) {
+    if (c.role == "active") {
+      const auto [name, i] = sim::topology::SplitInstanceName(c.name);
+      if (name == component) active = i;
+    }
+  }
+  return sim::topology::InstanceName(component, instance == 0 ? active : 1 - active);
+}
+
+void Supervisor::Impl::ApplyFaults(Clock::time_point now) {
+  const double t = ScheduleTime(now);
   for (const FaultClock::Due& d : fault_clock->Advance(t)) {
     const config::FaultSpec& f = fault_clock->fault(d.index);
     if (d.begins) {
@@ -50,17 +69,20 @@ void Supervisor::Impl::ApplyFaults(Clock::time_point now) {
 void Supervisor::Impl::Begin(std::size_t i, const config::FaultSpec& f, double t) {
   using K = config::FaultSpec::Kind;
   if (f.kind == K::kFreeze || f.kind == K::kKill) {
-    Child* c = LocalChild(f.target);
+    const std::string process = ProcessOfTarget(f.target);
+    const std::string which = process == f.target ? "" : " (" + process + ")";
+    Child* c = LocalChild(process);
     if (c == nullptr) {
-      Announce(i, f, t, "not applied: " + f.target + " is not running");
+      Announce(i, f, t, "not applied: " + process + " is not running");
     } else if (f.kind == K::kKill) {
-      killed_by_schedule.insert(f.target);
+      killed_by_schedule.insert(process);
       ::kill(c->pid, SIGKILL);
-      Announce(i, f, t, fmt::format("SIGKILL pid {}", c->pid));
+      Announce(i, f, t, fmt::format("SIGKILL pid {}{}", c->pid, which));
     } else {
-      frozen.insert(f.target);
+      frozen.insert(process);
+      frozen_as[i] = process;
       ::kill(c->pid, SIGSTOP);
-      Announce(i, f, t, fmt::format("SIGSTOP pid {}", c->pid));
+      Announce(i, f, t, fmt::format("SIGSTOP pid {}{}", c->pid, which));
     }
   } else if (f.kind == K::kSecondWriter) {
     const std::string name = fmt::format("second_writer_{}", i);
@@ -85,12 +107,15 @@ void Supervisor::Impl::End(std::size_t i, const config::FaultSpec& f, double t,
     Announce(i, f, t, "ends");
     return;
   }
-  if (Child* c = LocalChild(f.target)) {
+  // The process the freeze stopped (the active instance then, which may be the standby now).
+  const auto it = frozen_as.find(i);
+  const std::string process = it != frozen_as.end() ? it->second : f.target;
+  if (Child* c = LocalChild(process)) {
     ::kill(c->pid, SIGCONT);
     Announce(i, f, t, fmt::format("SIGCONT pid {}", c->pid));
   }
-  frozen.erase(f.target);
-  thawed_at[f.target] = now;
+  frozen.erase(process);
+  thawed_at[process] = now;
 }
 
 void Supervisor::Impl::ThawAll() {

@@ -52,7 +52,8 @@ struct Supervisor::Impl {
   std::optional<Clock::time_point> run_t0;  // run time 0, from the controller's LandingStatus
   std::unique_ptr<FaultClock> fault_clock;
   std::unique_ptr<LivenessJudge> judge;
-  std::set<std::string> killed_by_schedule, frozen;
+  std::set<std::string> killed_by_schedule, frozen;  // processes
+  std::map<std::size_t, std::string> frozen_as;      // a freeze of the schedule: its process
   std::map<std::string, Clock::time_point> thawed_at;
   std::vector<std::string> deaths;  // unscheduled, realtime: reported at the end
   bool recorder_lost = false;
@@ -102,6 +103,12 @@ struct Supervisor::Impl {
     return 0;
   }
 
+  // The process a fault's target names now: a component with a standby names its active
+  // instance (the one its consumers use), "<name>#standby" the other (docs/standby.md).
+  std::string ProcessOfTarget(const std::string& target);
+  // The run's time for the schedule: realtime since the run's time 0, lockstep the simulated
+  // time of the newest step; < 0 before the first LandingStatus.
+  double ScheduleTime(Clock::time_point now);
   void Announce(std::size_t i, const config::FaultSpec& f, double t, const std::string& detail);
   // Applies what is due of the schedule (the fault clock): this host's freezes and kills, the
   // second writers it starts, and the announcement of the topic faults its components apply.

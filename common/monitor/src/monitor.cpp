@@ -1,9 +1,11 @@
 #include "shipland/monitor/monitor.hpp"
 #include "shipland/monitor/run_figures.hpp"
 #include "shipland/sim/landing.hpp"
+#include "shipland/sim/topology.hpp"
 
 #include <algorithm>
 #include <deque>
+#include <map>
 #include <set>
 #include <sstream>
 #include <tuple>
@@ -103,7 +105,8 @@ StatusAggregator::~StatusAggregator() = default;
 
 void StatusAggregator::Add(const msg::ComponentStatus& status, std::int64_t receive_steady_ns) {
   std::lock_guard<std::mutex> lock(impl_->mutex);
-  const std::string name = status.component_name().to_string();
+  const std::string name =
+      sim::topology::InstanceName(status.component_name().to_string(), status.instance());
   auto& h = impl_->history[name];
   const auto same = [&](const msg::ComponentStatus& a) {
     return a.pid() == status.pid() && a.host() == status.host();
@@ -155,6 +158,33 @@ Snapshot Monitor::Take() {
   return impl_->aggregator.Take(dds::SteadyNowNs());
 }
 
+void AssignRoles(Snapshot& snap) {
+  // Only consumers that are running count: a dead one's last status says what it used then.
+  std::set<std::string> live;
+  for (const auto& c : snap.components) {
+    if (c.state != State::kMissing && c.state != State::kStopped) live.insert(c.name);
+  }
+  std::map<std::string, std::map<int, int>> votes;  // component: instance used -> consumers
+  for (const auto& in : snap.inputs) {
+    if (in.source_instance < 0 || live.count(in.consumer) == 0) continue;
+    const std::string writer = sim::topology::WriterOf(in.topic);
+    if (!writer.empty()) ++votes[writer][in.source_instance];
+  }
+  std::set<std::string> with_standby;
+  for (const auto& c : snap.components) {
+    if (c.instance == 1) with_standby.insert(sim::topology::SplitInstanceName(c.name).first);
+  }
+  for (auto& c : snap.components) {
+    const std::string component = sim::topology::SplitInstanceName(c.name).first;
+    if (with_standby.count(component) == 0) continue;
+    int active = 0, most = 0;
+    for (const auto& [instance, n] : votes[component]) {
+      if (n > most) active = instance, most = n;
+    }
+    c.role = c.instance == active ? "active" : "standby";
+  }
+}
+
 Snapshot StatusAggregator::Take(std::int64_t now, bool consume_new) {
   Snapshot snap;
   snap.window_s = impl_->window_s;
@@ -169,6 +199,7 @@ Snapshot StatusAggregator::Take(std::int64_t now, bool consume_new) {
   for (const auto& name : names) {
     ComponentView c;
     c.name = name;
+    c.instance = sim::topology::SplitInstanceName(name).second;
     const auto it = impl_->history.find(name);
     if (it == impl_->history.end() || it->second.empty()) {
       c.state = State::kMissing;
@@ -224,6 +255,10 @@ Snapshot StatusAggregator::Take(std::int64_t now, bool consume_new) {
         v.refused_total += in.refused()[r];
       }
       v.last_refusal = in.last_refusal().to_string();
+      v.source_instance = in.source_instance();
+      v.failovers = in.failovers();
+      v.last_failover_seq = in.last_failover_seq();
+      v.last_failover_from_seq = in.last_failover_from_seq();
       v.clocks_synchronised = s.clocks_synchronised();
       if (in.deadline_missed() > 0) snap.any_deadline_missed = true;
       // Each status's histograms cover the period before it: the oldest one's lies before
@@ -259,6 +294,7 @@ Snapshot StatusAggregator::Take(std::int64_t now, bool consume_new) {
       snap.inputs.push_back(v);
     }
   }
+  AssignRoles(snap);
   std::set<std::string> digests;
   for (const auto& c : snap.components) {
     if (!c.scenario_digest.empty()) digests.insert(c.scenario_digest);
@@ -309,13 +345,14 @@ std::string FormatTable(const Snapshot& s, int domain) {
   std::ostringstream o;
   char line[256];
   o << "shipland monitor: domain " << domain << ", window " << s.window_s << " s\n";
-  std::snprintf(line, sizeof(line), "%-22s %-16s %8s  %-9s %10s %12s %6s\n", "COMPONENT", "HOST",
+  std::snprintf(line, sizeof(line), "%-34s %-16s %8s  %-9s %10s %12s %6s\n", "COMPONENT", "HOST",
                 "PID", "STATE", "STATUS AGE", "PUBLISHED", "CPU %");
   o << line;
   for (const auto& c : s.components) {
     std::string age =
         c.status_age_s < 0 ? "never" : std::to_string(c.status_age_s).substr(0, 4) + " s";
-    std::snprintf(line, sizeof(line), "%-22s %-16s %8s  %-9s %10s %12llu %6.1f\n", c.name.c_str(),
+    const std::string shown = c.role.empty() ? c.name : c.name + " (" + c.role + ")";
+    std::snprintf(line, sizeof(line), "%-34s %-16s %8s  %-9s %10s %12llu %6.1f\n", shown.c_str(),
                   c.host.empty() ? "-" : c.host.c_str(),
                   c.pid ? std::to_string(c.pid).c_str() : "-",
                   c.state == State::kMissing ? "MISSING" : ToString(c.state), age.c_str(),
@@ -352,6 +389,13 @@ std::string FormatTable(const Snapshot& s, int domain) {
     o << line;
   }
   o << LandingLine(s);
+  for (const auto& t : s.inputs) {
+    if (t.failovers > 0) {
+      o << "~ " << t.consumer << " uses instance " << t.source_instance << " of " << t.topic
+        << " after " << t.failovers << " failover(s), the latest from step " << t.last_failover_seq
+        << "\n";
+    }
+  }
   for (const auto& t : s.inputs) {
     if (t.refused_total > 0) {
       o << "! " << t.consumer << " refused " << t.refused_total << " sample(s) of " << t.topic
@@ -395,6 +439,8 @@ nlohmann::json ToJson(const Snapshot& s) {
   j["scenarios_differ"] = s.scenarios_differ;
   for (const auto& c : s.components) {
     j["components"].push_back({{"name", c.name},
+                               {"instance", c.instance},
+                               {"role", c.role},
                                {"host", c.host},
                                {"pid", c.pid},
                                {"state", ToString(c.state)},
@@ -428,7 +474,10 @@ nlohmann::json ToJson(const Snapshot& s) {
          {"samples_lost", t.samples_lost},
          {"liveliness_changes", t.liveliness_changes},
          {"refused", RefusedJson(t)},
-         {"last_refusal", t.last_refusal}});
+         {"last_refusal", t.last_refusal},
+         {"source_instance", t.source_instance},
+         {"failovers", t.failovers},
+         {"last_failover_seq", t.last_failover_seq}});
   }
   return j;
 }

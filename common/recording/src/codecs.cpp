@@ -59,6 +59,14 @@ void AddArray(std::vector<Field<T>>& out, const std::string& name, std::size_t n
       out, #member, n, [](const T& m) -> const auto& { return m.member(); }, \
       [](T & m) -> auto& { return m.member(); })
 
+// The stamp's instance (which instance of its component wrote the sample, docs/standby.md),
+// last among the fields: a recording made before it reads as instance 0.
+template <typename T>
+Field<T> InstanceField() {
+  return Field<T>{"instance", [](const T& m) { return static_cast<double>(m.stamp().instance()); },
+                  [](T& m, double v) { m.stamp().instance(ToField<std::uint16_t>(v)); }, false};
+}
+
 }  // namespace
 
 const Codec<msg::VesselState>& VesselStateCodec() {
@@ -79,6 +87,7 @@ const Codec<msg::VesselState>& VesselStateCodec() {
                 SHIPLAND_SCALAR(T, deck_pitch_rad),
                 SHIPLAND_SCALAR(T, deck_roll_rate_radps),
                 SHIPLAND_SCALAR(T, deck_pitch_rate_radps)};
+    k.fields.push_back(InstanceField<T>());
     return k;
   }();
   return c;
@@ -91,6 +100,7 @@ const Codec<msg::VesselTruth>& VesselTruthCodec() {
     SHIPLAND_ARRAY(T, k.fields, d_tf_N, 3);
     k.fields.push_back(SHIPLAND_SCALAR(T, d_t4_Nm));
     SHIPLAND_ARRAY(T, k.fields, sensor_error, 7);
+    k.fields.push_back(InstanceField<T>());
     return k;
   }();
   return c;
@@ -107,6 +117,7 @@ const Codec<msg::QuadrotorState>& QuadrotorStateCodec() {
     k.fields.push_back(SHIPLAND_SCALAR(T, command_seq));
     k.fields.push_back(SHIPLAND_SCALAR(T, autopilot_hold));
     k.fields.push_back(SHIPLAND_SCALAR(T, on_deck));
+    k.fields.push_back(InstanceField<T>());
     return k;
   }();
   return c;
@@ -118,6 +129,7 @@ const Codec<msg::QuadrotorTruth>& QuadrotorTruthCodec() {
     Codec<T> k{"quadrotor_truth", topics::kQuadrotorTruth, "shipland::msg::QuadrotorTruth", {}};
     SHIPLAND_ARRAY(T, k.fields, d_f_N, 3);
     SHIPLAND_ARRAY(T, k.fields, d_m_Nm, 3);
+    k.fields.push_back(InstanceField<T>());
     return k;
   }();
   return c;
@@ -135,6 +147,7 @@ const Codec<msg::DisturbanceEstimate>& DisturbanceEstimateCodec() {
     SHIPLAND_ARRAY(T, k.fields, next_base, 4);
     SHIPLAND_ARRAY(T, k.fields, next_gain, 4);
     k.fields.push_back(SHIPLAND_SCALAR(T, next_command_seq));
+    k.fields.push_back(InstanceField<T>());
     return k;
   }();
   return c;
@@ -150,6 +163,7 @@ const Codec<msg::ControlCommand>& ControlCommandCodec() {
     k.fields.push_back(SHIPLAND_SCALAR(T, F_total_N));
     SHIPLAND_ARRAY(T, k.fields, M_B_Nm, 3);
     k.fields.push_back(SHIPLAND_SCALAR(T, state_publish_steady_ns));
+    k.fields.push_back(InstanceField<T>());
     return k;
   }();
   return c;
@@ -173,6 +187,7 @@ const Codec<msg::LandingStatus>& LandingStatusCodec() {
     k.fields.push_back(SHIPLAND_SCALAR(T, forecast_heave_rate_mps));
     k.fields.push_back(SHIPLAND_SCALAR(T, forecast_deck_roll_rad));
     k.fields.push_back(SHIPLAND_SCALAR(T, forecast_deck_pitch_rad));
+    k.fields.push_back(InstanceField<T>());
     return k;
   }();
   return c;

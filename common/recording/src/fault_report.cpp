@@ -42,12 +42,14 @@ struct Run {
   double lead_s = 0.0;  // how far the vessel's steps run ahead of the plant's (median)
   std::map<double, double> z2;
   double run_end = 0.0;
+  double dt_s = 0.001;  // the control period
 };
 
 Run ReadRun(const RecordingReader& rec, const std::map<std::int64_t, msg::QuadrotorState>& states) {
   Run run;
   std::vector<double> vessel_lead;
   const double dt = rec.Scenario().scenario.sim.control_dt_s;
+  run.dt_s = dt;
   for (const auto& [k, s] : rec.Samples<msg::LandingStatus>()) {
     run.modes.push_back({s.stamp().sim_time_s(), s.flight_mode()});
     if (s.flight_mode() == 0 && s.vessel_seq() < (std::uint64_t{1} << 62)) {
@@ -153,6 +155,77 @@ nlohmann::json Refused(const RecordingReader& rec) {
   return refused;
 }
 
+// One reader's change of instance, as its statuses show it (each status carries the latest).
+struct ReaderSwitch {
+  std::string consumer, topic, component;
+  int from = 0, to = 0;
+  std::int64_t first_seq = 0, last_seq = -1;
+};
+
+std::vector<ReaderSwitch> ReaderSwitches(const RecordingReader& rec) {
+  std::vector<ReaderSwitch> out;
+  std::map<std::pair<std::string, std::string>, std::pair<std::uint64_t, int>> seen;
+  for (const auto& s : rec.ComponentStatuses()) {
+    for (const auto& in : s.inputs) {
+      if (!in.contains("failovers")) continue;
+      const std::string topic = in.value("topic", "");
+      auto& [count, source] = seen[{s.component, topic}];
+      const auto n = in["failovers"].get<std::uint64_t>();
+      const int now = in.value("source_instance", -1);
+      if (n > count) {
+        // Several failovers between two statuses show as the latest alone.
+        out.push_back({s.component, topic, sim::topology::WriterOf(topic), now == 0 ? 1 : 0, now,
+                       in.value("last_failover_seq", std::int64_t{0}),
+                       in.value("last_failover_from_seq", std::int64_t{-1})});
+      }
+      count = n;
+      source = now;
+    }
+  }
+  return out;
+}
+
+// Every failover: the readers' switches of one component's topics from one instance to the
+// other within a second of steps of each other, as one event.
+nlohmann::json Failovers(const RecordingReader& rec, double dt_s) {
+  std::vector<ReaderSwitch> all = ReaderSwitches(rec);
+  std::stable_sort(all.begin(), all.end(), [](const ReaderSwitch& a, const ReaderSwitch& b) {
+    return a.first_seq < b.first_seq;
+  });
+  const auto window = static_cast<std::int64_t>(std::llround(1.0 / dt_s));
+  nlohmann::json events = nlohmann::json::array();
+  std::vector<bool> taken(all.size(), false);
+  for (std::size_t i = 0; i < all.size(); ++i) {
+    if (taken[i]) continue;
+    const ReaderSwitch& a = all[i];
+    std::int64_t gap = 0, last_switch = a.first_seq;
+    nlohmann::json readers = nlohmann::json::array();
+    for (std::size_t k = i; k < all.size(); ++k) {
+      const ReaderSwitch& b = all[k];
+      if (taken[k] || b.component != a.component || b.to != a.to ||
+          b.first_seq - a.first_seq > window) {
+        continue;
+      }
+      taken[k] = true;
+      gap = std::max(gap, b.first_seq - b.last_seq - 1);
+      last_switch = std::max(last_switch, b.first_seq);
+      readers.push_back({{"consumer", b.consumer},
+                         {"topic", b.topic},
+                         {"switched_at_step", b.first_seq},
+                         {"last_step_of_from", b.last_seq}});
+    }
+    events.push_back({{"t_s", static_cast<double>(a.first_seq) * dt_s},
+                      {"component", a.component},
+                      {"from", sim::topology::InstanceName(a.component, a.from)},
+                      {"to", sim::topology::InstanceName(a.component, a.to)},
+                      {"steps_without_valid_sample", gap},
+                      {"switched_at_step", a.first_seq},
+                      {"last_reader_switched_at_step", last_switch},
+                      {"readers", readers}});
+  }
+  return events;
+}
+
 }  // namespace
 
 nlohmann::json FaultReport(const std::string& path) {
@@ -211,7 +284,10 @@ nlohmann::json FaultReport(const std::string& path) {
     AddEffects(run, states, begin, end, limit, j);
     faults.push_back(j);
   }
-  return {{"faults", faults}, {"refused", Refused(rec)}, {"vessel_lead_s", run.lead_s}};
+  return {{"faults", faults},
+          {"refused", Refused(rec)},
+          {"failovers", Failovers(rec, run.dt_s)},
+          {"vessel_lead_s", run.lead_s}};
 }
 
 std::string FaultReportText(const nlohmann::json& report) {
@@ -232,6 +308,15 @@ std::string FaultReportText(const nlohmann::json& report) {
         num(f["detect_s"], "s"), num(f["recover_s"], "s"), modes.empty() ? " none" : modes,
         num(f["lowest_clearance_m"], "m"), num(f["autopilot_hold_after_s"], "s"),
         f["autopilot_hold_steps"].get<std::int64_t>());
+  }
+  for (const auto& f : report.value("failovers", nlohmann::json::array())) {
+    out += fmt::format(
+        "failover of {} at t = {:.3f} s: {} -> {}, readers switched at steps {} .. {}, {} step(s) "
+        "without a valid sample\n",
+        f["component"].get<std::string>(), f["t_s"].get<double>(), f["from"].get<std::string>(),
+        f["to"].get<std::string>(), f["switched_at_step"].get<std::int64_t>(),
+        f["last_reader_switched_at_step"].get<std::int64_t>(),
+        f["steps_without_valid_sample"].get<std::int64_t>());
   }
   for (const auto& [component, topics] : report["refused"].items()) {
     for (const auto& [topic, per] : topics.items()) {

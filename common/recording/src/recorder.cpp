@@ -42,6 +42,13 @@ namespace {
 
 namespace topics = shipland::dds::topics;
 
+// The standby components as the recording's meta keeps them: "a,b", or empty.
+std::string StandbyText(const sim::StandbySettings& s) {
+  std::string out;
+  for (const auto& c : s.components) out += (out.empty() ? "" : ",") + c;
+  return out;
+}
+
 class Recorder {
  public:
   Recorder(const RecorderOptions& o)
@@ -50,6 +57,9 @@ class Recorder {
         final_seq_(config_.scenario.ControlSteps()),
         host_(o.host_name.empty() ? dds::HostName() : o.host_name),
         teardown_bound_s_(o.teardown_bound_s) {
+    if (!o.standby.empty()) {
+      config_.scenario.standby.components = config::ParseStandbyList(o.standby, "--standby");
+    }
     std::error_code ec;
     std::filesystem::remove(o.out, ec);
     const std::vector<std::pair<std::string, std::string>> meta = {
@@ -59,7 +69,8 @@ class Recorder {
         {"domain", std::to_string(o.domain)},
         {"shipland_version", SHIPLAND_VERSION_STRING},
         {"started_system_ns", std::to_string(dds::SystemNowNs())},
-        {"final_seq", std::to_string(final_seq_)}};
+        {"final_seq", std::to_string(final_seq_)},
+        {"standby", StandbyText(config_.scenario.standby)}};
     if (o.format == "mcap") {
       mcap::WriterOptions w;
       w.library = std::string("shipland ") + SHIPLAND_VERSION_STRING;
@@ -91,7 +102,7 @@ class Recorder {
     auto keep_status = [this](const dds::Received<msg::ComponentStatus>& r) {
       std::lock_guard<std::mutex> lock(mutex_);
       status_queue_.push_back(PendingStatus{r.sample, r.receive_system_ns});
-      last_status_[r.sample.component_name().to_string()] = std::chrono::steady_clock::now();
+      last_status_[ProcessName(r.sample)] = std::chrono::steady_clock::now();
     };
     status_reader_ = transport_->MakeReader<msg::ComponentStatusPubSubType>(
         topics::kComponentStatus, topics::kStatusReaderProfile, keep_status);
@@ -255,6 +266,13 @@ class Recorder {
       return why;
     }
     void WriterGone(const dds::WriterId& w) override { inner_->WriterGone(w); }
+    // A standby's samples: the recorder stores the instance its consumers would use (the same
+    // rule), each row with the instance that wrote it.
+    bool Use(const dds::Received<Sample>& s) override { return inner_->Use(s); }
+    std::optional<dds::Failover> TakeOver(std::int64_t now_ns,
+                                          std::vector<dds::Received<Sample>>& out) override {
+      return inner_->TakeOver(now_ns, out);
+    }
 
    private:
     Recorder& r_;
@@ -349,8 +367,9 @@ class Recorder {
         nullptr,
         std::unique_ptr<dds::SampleGate<Sample>>(std::make_unique<RecordGate<Sample>>(
             *this, index,
-            std::make_unique<dds::StepGate<Sample>>(codec.topic, limits, dds::StepRule::kAny,
-                                                    /*check_fields=*/false))),
+            std::make_unique<dds::StepGate<Sample>>(
+                codec.topic, limits, dds::StepRule::kAny, /*check_fields=*/false,
+                dds::StandbyRule::Of(config_.scenario, codec.topic)))),
         mode_ == sim::TimingMode::kLockstep
             ? 0.0
             : sim::topology::DeadlineS(config_.scenario, codec.topic));

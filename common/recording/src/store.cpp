@@ -28,6 +28,10 @@ std::string ReadText(const std::string& path) {
   return s.str();
 }
 
+std::string ProcessName(const msg::ComponentStatus& s) {
+  return sim::topology::InstanceName(s.component_name().to_string(), s.instance());
+}
+
 std::string InputsJson(const msg::ComponentStatus& s) {
   nlohmann::json inputs = nlohmann::json::array();
   for (const auto& in : s.inputs()) {
@@ -47,7 +51,11 @@ std::string InputsJson(const msg::ComponentStatus& s) {
                       {"age_max_us", in.age_max_us()},
                       {"age_cross_host", in.age_cross_host()},
                       {"refused", in.refused()},
-                      {"last_refusal", in.last_refusal().to_string()}});
+                      {"last_refusal", in.last_refusal().to_string()},
+                      {"source_instance", in.source_instance()},
+                      {"failovers", in.failovers()},
+                      {"last_failover_seq", in.last_failover_seq()},
+                      {"last_failover_from_seq", in.last_failover_from_seq()}});
   }
   return inputs.dump(-1, ' ', false, kReplaceBadUtf8);
 }
@@ -181,7 +189,7 @@ void LogEvents(const std::vector<std::pair<msg::FaultEvent, std::int64_t>>& faul
                  t.sink_speed_mps(), t.miss_distance_m());
   }
   for (const auto& p : statuses) {
-    if (p.status.state() == msg::STOPPED) stopped.insert(p.status.component_name().to_string());
+    if (p.status.state() == msg::STOPPED) stopped.insert(ProcessName(p.status));
   }
 }
 
@@ -189,7 +197,7 @@ nlohmann::json StatusJson(const PendingStatus& p) {
   auto parsed = [](const std::string& text) { return nlohmann::json::parse(text); };
   const auto& s = p.status;
   return {{"receive_system_ns", p.receive_system_ns},
-          {"component", s.component_name().to_string()},
+          {"component", ProcessName(s)},
           {"host", s.host().to_string()},
           {"pid", static_cast<std::int64_t>(s.pid())},
           {"state", dds::ComponentStateName(s.state())},
@@ -246,7 +254,7 @@ void StoreStatuses(Database& db, const std::vector<PendingStatus>& statuses) {
     Statement s(db, ComponentStatusTable().Insert());
     for (const auto& p : statuses) {
       s.Bind(1, p.receive_system_ns);
-      s.Bind(2, p.status.component_name().to_string());
+      s.Bind(2, ProcessName(p.status));
       s.Bind(3, p.status.host().to_string());
       s.Bind(4, static_cast<std::int64_t>(p.status.pid()));
       s.Bind(5, dds::ComponentStateName(p.status.state()));

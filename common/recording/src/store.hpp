@@ -45,6 +45,8 @@ struct PendingStatus {
   std::int64_t receive_system_ns = 0;
 };
 
+// A status's process as the launch and the monitor name it ("landing_controller#standby").
+std::string ProcessName(const msg::ComponentStatus& s);
 // A ComponentStatus's inputs, outputs and figures as the JSON texts of its row.
 std::string InputsJson(const msg::ComponentStatus& s);
 std::string OutputsJson(const msg::ComponentStatus& s);

@@ -155,7 +155,8 @@ int ReaderCount(const std::string& topic, Mode mode, const Scenario* s) {
   Topic(topic);
   int n = 0;
   for (const auto& i : Inputs()) {
-    if (topic == i.topic && In(i, mode, s)) ++n;
+    // A reader with a standby (standby.components) reads it twice.
+    if (topic == i.topic && In(i, mode, s)) n += s != nullptr && s->standby.Has(i.reader) ? 2 : 1;
   }
   return n;
 }
@@ -172,6 +173,30 @@ std::string CarrierOf(const std::string& table_topic) {
   if (table_topic == kVesselTruth) return kVesselState;
   if (table_topic == kQuadrotorTruth) return kQuadrotorState;
   return table_topic;
+}
+
+std::string WriterOf(const std::string& topic) {
+  for (const auto& t : Topics()) {
+    const std::string name = t.name;
+    if (topic.size() >= name.size() &&
+        topic.compare(topic.size() - name.size(), name.size(), name) == 0) {
+      return t.writer;
+    }
+  }
+  return "";
+}
+
+std::string InstanceName(const std::string& component, int instance) {
+  return instance == 0 ? component : component + kStandbySuffix;
+}
+
+std::pair<std::string, int> SplitInstanceName(const std::string& name) {
+  const std::string suffix = kStandbySuffix;
+  if (name.size() > suffix.size() &&
+      name.compare(name.size() - suffix.size(), suffix.size(), suffix) == 0) {
+    return {name.substr(0, name.size() - suffix.size()), 1};
+  }
+  return {name, 0};
 }
 
 double DeadlineS(const Scenario& s, const std::string& topic) {

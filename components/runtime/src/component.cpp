@@ -33,6 +33,15 @@ Component::Component(std::string name, const Options& options, dds::LoopbackBus*
                      [](const auto& a, const auto& b) { return a.at_s < b.at_s; });
   }
   if (options.startup_timeout_s > 0) config_.timing.startup_timeout_s = options.startup_timeout_s;
+  if (!options.standby.empty()) {
+    config_.scenario.standby.components = config::ParseStandbyList(options.standby, "--standby");
+  }
+  config_.timing.mode = mode_;
+  config::CheckStandby(config_, options.config);
+  if (options.instance > 0 && !config_.scenario.standby.Has(name_)) {
+    throw config::ConfigError("--instance " + std::to_string(options.instance) + ": " + name_ +
+                              " runs no standby in this run (standby.components or --standby)");
+  }
   // Before the participant, so that the middleware's threads inherit it.
   if (const auto* rt = config_.realtime.For(name_); rt != nullptr && loopback == nullptr) {
     ApplyRealtimeSettings(*rt);
@@ -40,10 +49,11 @@ Component::Component(std::string name, const Options& options, dds::LoopbackBus*
   const std::string qos = options.qos_file.empty() ? dds::DefaultQosFile() : options.qos_file;
   transport_ = loopback != nullptr ? std::make_unique<dds::Transport>(*loopback)
                                    : std::make_unique<dds::Transport>(options.domain, qos);
+  transport_->set_instance(static_cast<std::uint16_t>(options.instance));
   status_ = std::make_unique<dds::StatusReporter>(
       transport_->MakeWriter<msg::ComponentStatusPubSubType>(dds::topics::kComponentStatus,
                                                              dds::topics::kStatusWriterProfile),
-      name_, host_, config_.digest);
+      name_, host_, config_.digest, static_cast<std::uint16_t>(options.instance));
 }
 
 void Component::ApplyRealtimeSettings(const config::RealtimeSchedConfig& rt) {
@@ -158,7 +168,7 @@ bool Component::WaitUntil(const std::function<bool()>& ready, const std::string&
     bool got = Spin(done);
     if (!got) {
       checks = 0;
-      got = signal_.WaitFor(done, std::chrono::milliseconds(100));
+      got = signal_.WaitFor(done, PollPeriod());
       // One check before it blocks, then one per wake-up of this thread.
       wakeups_ += std::max<std::int64_t>(checks - 1, 0);
     }
@@ -169,8 +179,8 @@ bool Component::WaitUntil(const std::function<bool()>& ready, const std::string&
       }
       return true;
     }
-    // 100 ms without the awaited sample: take what the readers hold, in case a data-available
-    // notification was missed.
+    // A poll period without the awaited sample: take what the readers hold, in case a
+    // data-available notification was missed (and a failover is due).
     std::size_t polled = 0;
     for (const auto& in : inputs_) polled += in->Poll();
     if (polled > 0) {
@@ -246,6 +256,10 @@ void Component::FillStatus(msg::ComponentState state, msg::ComponentStatus& s) {
     i.age_cross_host(age.cross_host);
     for (int k = 0; k < dds::kRefusalReasons; ++k) i.refused()[k] = counters.refused[k].load();
     i.last_refusal(counters.LastRefusal().substr(0, dds::kLastRefusalChars));
+    i.source_instance(static_cast<std::int16_t>(counters.source_instance.load()));
+    i.failovers(counters.failovers.load());
+    i.last_failover_seq(counters.last_failover_seq.load());
+    i.last_failover_from_seq(counters.last_failover_from_seq.load());
     all_heard = all_heard && i.heard();
     if (i.heard() && now_ns - in->LastReceiveSteadyNs() > kSilentAfter_ns) any_silent = true;
     s.inputs().push_back(i);

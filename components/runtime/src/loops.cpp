@@ -64,7 +64,7 @@ bool Component::RunLockstep(const std::function<bool(std::int64_t)>& step) {
 // middleware's receive thread, one wake-up per hop instead of two), never two at once: a
 // delivery that finds another thread stepping leaves it a note (pending) to look again before
 // it lets go. No lock of ours is held while a sample is taken. This thread waits for the end,
-// and after 100 ms without a notification takes what the readers hold.
+// and after a poll period without a notification takes what the readers hold.
 bool Component::RunLockstepOnListener(const std::function<bool(std::int64_t)>& step) {
   std::mutex step_mutex;
   std::int64_t next = 0;  // under step_mutex
@@ -95,8 +95,7 @@ bool Component::RunLockstepOnListener(const std::function<bool(std::int64_t)>& s
   auto last_progress = std::chrono::steady_clock::now();
   std::int64_t seen = -1;
   while (outcome.load() == 0 && !StopRequested()) {
-    done.WaitFor([&] { return outcome.load() != 0 || StopRequested(); },
-                 std::chrono::milliseconds(100));
+    done.WaitFor([&] { return outcome.load() != 0 || StopRequested(); }, PollPeriod());
     if (outcome.load() != 0 || StopRequested()) break;
     for (const auto& in : inputs_) in->Poll();  // a notification missed: its hook runs here
     pump();

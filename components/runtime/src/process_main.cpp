@@ -63,6 +63,14 @@ void AddOptions(CLI::App& app, Options& o) {
                  "which of the directory's governance documents applies: encrypt (default), "
                  "sign, message-encrypt, message-sign or clear-steps (docs/security.md)")
       ->check(CLI::IsMember(security::ModeNames()));
+  app.add_option("--instance", o.instance,
+                 "which instance of this component the process is: 0 (default) or 1, its "
+                 "standby (docs/standby.md)")
+      ->check(CLI::Range(0, 1));
+  app.add_option("--standby", o.standby,
+                 "the components of the run that have a standby, e.g. "
+                 "landing_controller,disturbance_observer (replaces the scenario's "
+                 "standby.components; every process of the run must be given the same)");
 }
 
 }  // namespace

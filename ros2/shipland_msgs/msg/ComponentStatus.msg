@@ -7,6 +7,7 @@ uint32 COMPONENT_STATE_RUNNING=1
 uint32 COMPONENT_STATE_DEGRADED=2
 uint32 COMPONENT_STATE_STOPPED=3
 string<=32 component_name
+uint16 instance
 string<=64 host
 int32 pid
 uint32 state

@@ -17,3 +17,7 @@ float64 age_max_us
 bool age_cross_host
 uint32[7] refused
 string<=120 last_refusal
+int16 source_instance
+uint32 failovers
+int64 last_failover_seq
+int64 last_failover_from_seq

@@ -5,3 +5,4 @@ uint64 seq
 float64 sim_time_s
 int64 publish_system_ns
 int64 publish_steady_ns
+uint16 instance

@@ -129,6 +129,15 @@ struct ScenarioConfig {
   std::vector<std::string> warnings;
 };
 
+// The components that may run a standby (standby.components, launch --standby).
+const std::vector<std::string>& StandbyCapable();
+// "landing_controller,disturbance_observer" as a list of components that may run a standby;
+// throws ConfigError naming an unknown or repeated one and what is allowed (where: "--standby").
+std::vector<std::string> ParseStandbyList(const std::string& text, const std::string& where);
+// Checks a scenario's standby: against its timing mode and vessel source; throws ConfigError
+// (where: the file or option that asked for it).
+void CheckStandby(const ScenarioConfig& c, const std::string& where);
+
 // The digest of ScenarioConfig::digest for a text: 16 hex digits.
 std::string ScenarioDigest(const std::string& text);
 

@@ -40,10 +40,11 @@ class Writer : public eprosima::fastdds::dds::DataWriterListener,
  public:
   using Sample = typename PubSubType::type;
 
-  // deadline_s > 0 replaces the profile's deadline (the scenario's rate decides it).
+  // deadline_s > 0 replaces the profile's deadline (the scenario's rate decides it); instance
+  // goes into the stamp of every per-step sample written (0, or 1 for a standby).
   Writer(Participant& p, const std::string& topic, const std::string& profile,
-         double deadline_s = 0.0)
-      : topic_(topic) {
+         double deadline_s = 0.0, std::uint16_t instance = 0)
+      : topic_(topic), instance_(instance) {
     eprosima::fastdds::dds::DataWriterQos qos;
     if (p.publisher()->get_datawriter_qos_from_profile(profile, qos) !=
         eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
@@ -65,8 +66,10 @@ class Writer : public eprosima::fastdds::dds::DataWriterListener,
   Writer(const Writer&) = delete;
   Writer& operator=(const Writer&) = delete;
 
-  // Writes the sample as it is (the caller stamps it, see StampNow).
+  // Writes the sample as it is (the caller stamps it, see StampNow), with this writer's
+  // instance in its stamp.
   bool Publish(Sample& sample) override {
+    if constexpr (HasStamp<Sample>::value) sample.stamp().instance(instance_);
     if (!writer_->write(&sample)) return false;
     counters_.Wrote(SeqOf(sample));
     return true;
@@ -97,6 +100,7 @@ class Writer : public eprosima::fastdds::dds::DataWriterListener,
 
  private:
   std::string topic_;
+  std::uint16_t instance_;
   eprosima::fastdds::dds::Publisher* publisher_ = nullptr;
   eprosima::fastdds::dds::DataWriter* writer_ = nullptr;
   WriterCounters counters_;
@@ -260,19 +264,28 @@ class Reader : public eprosima::fastdds::dds::DataReaderListener,
           continue;
         }
       }
-      if constexpr (HasStamp<Sample>::value) {
-        const bool here = r.writer_host == own_host_;
-        receive_latency_.Record(here ? r.receive_steady_ns - r.sample.stamp().publish_steady_ns()
-                                     : r.receive_system_ns - r.sample.stamp().publish_system_ns(),
-                                !here);
-      }
-      counters_.received.fetch_add(1, std::memory_order_relaxed);
-      if (tap_) tap_(r);
-      mailbox_.Put(Received<Sample>(r));
-      if (signal_ != nullptr) signal_->Notify();
+      Route(gate_.get(), counters_, r, [this](const Received<Sample>& x) { Deliver(x); });
       ++n;
     }
+    if (gate_) {
+      TakeOverIfDue(*gate_, counters_, SteadyNowNs(),
+                    [this](const Received<Sample>& x) { Deliver(x); });
+    }
     return n;
+  }
+
+  // A sample the reader uses: timed, counted, tapped, put into the mailbox, signalled.
+  void Deliver(const Received<Sample>& r) {
+    if constexpr (HasStamp<Sample>::value) {
+      const bool here = r.writer_host == own_host_;
+      receive_latency_.Record(here ? r.receive_steady_ns - r.sample.stamp().publish_steady_ns()
+                                   : r.receive_system_ns - r.sample.stamp().publish_system_ns(),
+                              !here);
+    }
+    counters_.received.fetch_add(1, std::memory_order_relaxed);
+    if (tap_) tap_(r);
+    mailbox_.Put(Received<Sample>(r));
+    if (signal_ != nullptr) signal_->Notify();
   }
 
   static eprosima::fastrtps::types::ReturnCode_t ReturnCode_OK() {

@@ -16,6 +16,7 @@
 #include <thread>
 #include <type_traits>
 #include <utility>
+#include <vector>
 
 #include "shipland/dds/clock.hpp"
 #include "shipland/dds/latency_histogram.hpp"
@@ -55,6 +56,16 @@ inline const char* ToString(Refusal r) {
 // A writer as the reader sees it: its GUID (16 bytes; the loopback numbers its writers).
 using WriterId = std::array<std::uint8_t, 16>;
 
+// A reader's change from one instance of a topic's writer to another (a standby, launch
+// --standby): the last step it used of the one, the first of the other, and how long the one
+// had been silent.
+struct Failover {
+  int from = 0, to = 0;
+  std::int64_t last_seq = -1;  // -1: none used of `from`
+  std::int64_t first_seq = 0;
+  double silent_s = 0.0;
+};
+
 struct ReaderCounters {
   std::array<std::atomic<std::uint32_t>, kRefusalReasons> refused{};
   // Counts a refusal and keeps its text ("seq_jump: seq = ... ").
@@ -77,6 +88,12 @@ struct ReaderCounters {
   std::atomic<std::uint32_t> samples_lost{0};
   std::atomic<std::uint32_t> liveliness_changes{0};
   std::atomic<std::int32_t> matched{0};
+  // Where the topic's writer has a standby: the instance whose samples this reader delivers
+  // (-1 before the first), its failovers and the first step of the latest one.
+  std::atomic<std::int32_t> source_instance{-1};
+  std::atomic<std::uint32_t> failovers{0};
+  std::atomic<std::int64_t> last_failover_seq{-1};
+  std::atomic<std::int64_t> last_failover_from_seq{-1};
 
  private:
   mutable std::mutex refusal_mutex_;
@@ -104,6 +121,22 @@ class SampleGate {
   virtual std::optional<Refusal> Check(const Received<Sample>& r, std::string* field) = 0;
   // The writer is gone (unmatched): the reader may lock onto another.
   virtual void WriterGone(const WriterId& writer) = 0;
+  // Where the topic's writer runs a standby: whether r, which Check accepted, is of the
+  // instance this reader uses (it is delivered) or of another (the gate keeps it for a
+  // failover, see TakeOver).
+  virtual bool Use(const Received<Sample>& r) {
+    (void)r;
+    return true;
+  }
+  // Whether the reader changes over now (steady clock now_ns) to another instance, the one in
+  // use having sent nothing valid for the failover time: the change, with the kept samples it
+  // delivers now appended to out, oldest first.
+  virtual std::optional<Failover> TakeOver(std::int64_t now_ns,
+                                           std::vector<Received<Sample>>& out) {
+    (void)now_ns;
+    (void)out;
+    return std::nullopt;
+  }
 };
 
 // True for sample types with a step stamp (every per-step type).
@@ -122,6 +155,37 @@ std::int64_t SeqOf(const Sample& s) {
   } else {
     return -1;
   }
+}
+
+// A failover that is due now (the reader's poll, with no sample of the standby's to prompt it).
+template <typename Sample, typename Deliver>
+void TakeOverIfDue(SampleGate<Sample>& gate, ReaderCounters& c, std::int64_t now_ns,
+                   Deliver&& deliver) {
+  std::vector<Received<Sample>> released;
+  const auto f = gate.TakeOver(now_ns, released);
+  if (!f) return;
+  c.failovers.fetch_add(1);
+  c.last_failover_from_seq.store(f->last_seq);
+  c.last_failover_seq.store(f->first_seq);
+  for (const auto& x : released) {
+    c.source_instance.store(f->to, std::memory_order_relaxed);
+    deliver(x);
+  }
+}
+
+// What a reader does with a sample its gate accepted (gate null: none): delivers it where it is
+// of the instance in use, else lets the gate keep it and delivers what a failover releases.
+template <typename Sample, typename Deliver>
+void Route(SampleGate<Sample>* gate, ReaderCounters& c, const Received<Sample>& r,
+           Deliver&& deliver) {
+  if (gate == nullptr || gate->Use(r)) {
+    if constexpr (HasStamp<Sample>::value) {
+      c.source_instance.store(r.sample.stamp().instance(), std::memory_order_relaxed);
+    }
+    deliver(r);
+    return;
+  }
+  TakeOverIfDue(*gate, c, r.receive_steady_ns, deliver);
 }
 
 // The newest sample. A consumer that waits for one waits on the reader's Signal.

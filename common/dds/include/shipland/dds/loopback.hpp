@@ -118,7 +118,14 @@ class LoopbackBus {
         return SteadyNowNs() - r.receive_steady_ns;
       }
     }
-    std::size_t Poll() override { return 0; }  // nothing is ever held back
+    // Nothing is held back but a standby's samples, which a failover due now releases.
+    std::size_t Poll() override {
+      if (!gate_) return 0;
+      std::lock_guard<std::recursive_mutex> lock(bus_.mutex_);
+      TakeOverIfDue(*gate_, counters_, SteadyNowNs(),
+                    [this](const Received<Sample>& x) { Use(x); });
+      return 0;
+    }
     LatencyHistogram& receive_latency() override { return receive_latency_; }
     LatencyHistogram& use_age() override { return use_age_; }
 
@@ -137,12 +144,15 @@ class LoopbackBus {
           return;
         }
       }
+      Route(gate_.get(), counters_, r, [this](const Received<Sample>& x) { Use(x); });
+    }
+    void Use(const Received<Sample>& r) {
       if constexpr (HasStamp<Sample>::value) {
-        receive_latency_.Record(r.receive_steady_ns - s.stamp().publish_steady_ns(), false);
+        receive_latency_.Record(r.receive_steady_ns - r.sample.stamp().publish_steady_ns(), false);
       }
       counters_.received.fetch_add(1, std::memory_order_relaxed);
       if (tap_) tap_(r);
-      mailbox_.Put(std::move(r));
+      mailbox_.Put(Received<Sample>(r));
       if (signal_ != nullptr) signal_->Notify();
     }
 

@@ -15,7 +15,7 @@ namespace shipland::dds {
 class StatusReporter {
  public:
   StatusReporter(std::unique_ptr<SampleWriter<msg::ComponentStatus>> writer, std::string name,
-                 std::string host, std::string scenario_digest);
+                 std::string host, std::string scenario_digest, std::uint16_t instance = 0);
   // One ComponentStatus in state: the common fields, then fill(s) for the rest.
   void Publish(msg::ComponentState state, const std::function<void(msg::ComponentStatus&)>& fill);
   bool WaitForAcknowledgments(double timeout_s) {
@@ -28,6 +28,7 @@ class StatusReporter {
  private:
   std::unique_ptr<SampleWriter<msg::ComponentStatus>> writer_;
   std::string name_, host_, digest_;
+  std::uint16_t instance_;
 };
 
 }  // namespace shipland::dds

@@ -39,8 +39,13 @@ class Transport {
                                                    const std::string& profile,
                                                    double deadline_s = 0.0) {
     if (bus_ != nullptr) return bus_->MakeWriter<Sample>(topic);
-    return std::make_unique<Writer<PubSubType>>(*participant_, topic, profile, deadline_s);
+    return std::make_unique<Writer<PubSubType>>(*participant_, topic, profile, deadline_s,
+                                                instance_);
   }
+  // Which instance of its component this process is (0, or 1 for a standby): in the stamp of
+  // every per-step sample its writers write from now on.
+  void set_instance(std::uint16_t instance) { instance_ = instance; }
+  std::uint16_t instance() const { return instance_; }
   // The DDS participant, or nullptr on the loopback bus (for a reader of a foreign type).
   Participant* participant() const { return participant_.get(); }
   // "domain 42" or "the loopback bus", for messages.
@@ -52,6 +57,7 @@ class Transport {
  private:
   std::unique_ptr<Participant> participant_;
   LoopbackBus* bus_ = nullptr;
+  std::uint16_t instance_ = 0;
 };
 
 // What a process says of itself in its ComponentStatus.

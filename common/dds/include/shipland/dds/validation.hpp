@@ -2,24 +2,30 @@
 // transport: dds::Reader and the loopback call the gate): fields finite and inside the physical
 // envelope of their type (scenario key failsafe.envelope), the stamp's time that of its step,
 // seq strictly increasing and never further ahead than the time since the previous sample
-// allows, and one writer per topic: the reader locks onto the first writer it accepts and
-// refuses every other until that one is gone. A refused sample is counted per reason
+// allows, and one writer per topic and instance: the reader locks onto the first writer it
+// accepts and refuses every other until that one is gone (where the topic's writer runs a
+// standby, StepGate also chooses whose samples are used). A refused sample is counted per reason
 // (InputStatus.refused) and logged at most once a second per input with the reason and field.
 #pragma once
 
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
+#include <deque>
 #include <memory>
 #include <mutex>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "ShiplandTypes.h"
 #include "shipland/dds/clock.hpp"
 #include "shipland/dds/endpoints_common.hpp"
 #include "shipland/sim/scenario.hpp"
+#include "shipland/sim/topology.hpp"
 
 namespace shipland::dds {
 
@@ -214,29 +220,73 @@ enum class StepRule {
   kAny,  // a reader that may join a run late (a recorder, a launch): no bound from time
 };
 
-// The gate of one per-step input: CheckFields, the step rules and the writer lock.
+// Where a topic's writer runs a standby (sim::StandbySettings): how many instances write it and
+// when a reader changes over.
+struct StandbyRule {
+  int instances = 1;                      // 1: no standby
+  std::int64_t failover_ns = 10'000'000;  // one deadline
+  std::int64_t grace_ns = 2'000'000'000;  // the first instance never heard: the others' wait
+  // The rule of topic's writer in scenario s (1 instance for a topic the topology lacks).
+  static StandbyRule Of(const sim::Scenario& s, const std::string& topic) {
+    StandbyRule r;
+    for (const auto& t : sim::topology::Topics()) {
+      if (t.name == topic && s.standby.Has(t.writer)) r.instances = 2;
+    }
+    r.failover_ns = static_cast<std::int64_t>(s.FailoverS() * 1e9);
+    r.grace_ns = static_cast<std::int64_t>(s.standby.startup_grace_s * 1e9);
+    return r;
+  }
+};
+
+// The gate of one per-step input: CheckFields, the step rules and the writer lock, per
+// instance of the topic's writer (the stamp's instance; one writer locked onto for each). Where
+// the writer runs a standby, the reader delivers one instance's samples (the first's, from the
+// start) and keeps the other's recent ones; once a step the other sent has waited the failover
+// time without a valid sample of it from the instance in use (killed, frozen, or sending only
+// refused samples), it changes over to the other and delivers its kept samples of the steps
+// after the last it delivered, then its new ones. It does not change back by itself: a former
+// instance that recovers is the standby from then on (docs/standby.md).
 template <typename Sample>
 class StepGate final : public SampleGate<Sample> {
  public:
+  static constexpr int kMaxInstances = 2;
+  // A standby's samples kept for a failover: more than the vessel's lead (its writer runs
+  // furthest ahead) with room for jitter.
+  static constexpr std::size_t kKept = 4 * sim::topology::kVesselLead;
+
   // check_fields false: only the step rules and the writer lock (a recorder, which keeps what
   // the topic's writer sent whatever it holds, and marks what the consumers refuse).
   StepGate(std::string topic, const ValidationLimits& limits, StepRule rule,
-           bool check_fields = true)
+           bool check_fields = true, StandbyRule standby = {})
       : topic_(std::move(topic)),
         limits_(limits),
         rule_(rule),
         check_fields_(check_fields),
-        created_ns_(SteadyNowNs()) {}
+        standby_(standby),
+        created_ns_(SteadyNowNs()) {
+    standby_.instances = std::clamp(standby_.instances, 1, kMaxInstances);
+  }
 
   std::optional<Refusal> Check(const Received<Sample>& r, std::string* field) override {
     std::optional<FieldProblem> p;
     if (check_fields_) p = CheckFields(r.sample, limits_);
     std::lock_guard<std::mutex> lock(mutex_);
-    if (!p) p = CheckStep(r);
+    const int i = r.sample.stamp().instance();
+    if (!p && i >= standby_.instances) {
+      p = FieldProblem{Refusal::kForeignWriter,
+                       "stamp.instance = " + std::to_string(i) +
+                           (standby_.instances == 1
+                                ? " (this topic's writer runs no standby: standby.components)"
+                                : " (its writer runs instances 0 and 1)")};
+    }
+    if (!p) p = CheckStep(r, writers_[static_cast<std::size_t>(std::min(i, kMaxInstances - 1))]);
     if (!p) {
-      locked_ = r.writer;
-      has_lock_ = true;
-      last_seq_ = static_cast<std::int64_t>(r.sample.stamp().seq());
+      Writer& w = writers_[static_cast<std::size_t>(i)];
+      w.locked = r.writer;
+      w.has_lock = true;
+      w.last_seq = static_cast<std::int64_t>(r.sample.stamp().seq());
+      w.last_valid_ns = r.receive_steady_ns;
+      if (w.first_ns < 0) w.first_ns = r.receive_steady_ns;
       return std::nullopt;
     }
     if (field != nullptr) *field = p->field;
@@ -244,22 +294,99 @@ class StepGate final : public SampleGate<Sample> {
     return p->reason;
   }
 
-  void WriterGone(const WriterId& w) override {
+  void WriterGone(const WriterId& gone) override {
     std::lock_guard<std::mutex> lock(mutex_);
-    if (has_lock_ && w == locked_) {
-      spdlog::info("{}: the writer this reader locked onto is gone: another may take over", topic_);
-      has_lock_ = false;
+    for (int i = 0; i < standby_.instances; ++i) {
+      Writer& w = writers_[static_cast<std::size_t>(i)];
+      if (!w.has_lock || gone != w.locked) continue;
+      spdlog::info("{}: the writer this reader locked onto{} is gone: another may take over",
+                   topic_, standby_.instances > 1 ? " for instance " + std::to_string(i) : "");
+      w.has_lock = false;
     }
   }
 
+  bool Use(const Received<Sample>& r) override {
+    if (standby_.instances == 1) return true;
+    std::lock_guard<std::mutex> lock(mutex_);
+    const auto seq = static_cast<std::int64_t>(r.sample.stamp().seq());
+    if (r.sample.stamp().instance() == active_) {
+      delivered_seq_ = std::max(delivered_seq_, seq);
+      while (!kept_.empty() &&
+             kept_.front().sample.stamp().seq() <= static_cast<std::uint64_t>(delivered_seq_)) {
+        kept_.pop_front();
+      }
+      return true;
+    }
+    if (seq > delivered_seq_) {
+      kept_.push_back(r);
+      if (kept_.size() > kKept) kept_.pop_front();
+    }
+    return false;
+  }
+
+  std::optional<Failover> TakeOver(std::int64_t now_ns,
+                                   std::vector<Received<Sample>>& out) override {
+    if (standby_.instances == 1) return std::nullopt;
+    std::lock_guard<std::mutex> lock(mutex_);
+    const Writer& a = writers_[static_cast<std::size_t>(active_)];
+    const int to = 1 - active_;
+    // The other's oldest kept step after the last delivered: the instance in use has not sent
+    // that step for as long as it has waited. Per step, not since the last sample: a stall of
+    // both (upstream, or the machine) is no reason to change over.
+    const Received<Sample>* oldest = nullptr;
+    for (const auto& k : kept_) {
+      if (k.sample.stamp().instance() == to) {
+        oldest = &k;
+        break;
+      }
+    }
+    if (oldest == nullptr) return std::nullopt;
+    const std::int64_t waited_ns = now_ns - oldest->receive_steady_ns;
+    if (waited_ns <= (a.last_valid_ns >= 0 ? standby_.failover_ns : standby_.grace_ns)) {
+      return std::nullopt;
+    }
+    const std::int64_t silent_ns = a.last_valid_ns >= 0 ? now_ns - a.last_valid_ns : waited_ns;
+    std::size_t first = out.size();
+    for (const auto& k : kept_) {
+      const auto seq = static_cast<std::int64_t>(k.sample.stamp().seq());
+      if (k.sample.stamp().instance() == to && seq > delivered_seq_) out.push_back(k);
+    }
+    if (out.size() == first) return std::nullopt;  // nothing newer than what was used
+    Failover f;
+    f.from = active_;
+    f.to = to;
+    f.last_seq = delivered_seq_;
+    f.first_seq = static_cast<std::int64_t>(out[first].sample.stamp().seq());
+    f.silent_s = static_cast<double>(silent_ns) * 1e-9;
+    active_ = to;
+    delivered_seq_ = static_cast<std::int64_t>(out.back().sample.stamp().seq());
+    kept_.clear();
+    spdlog::warn(
+        "{}: instance {} sent nothing valid for {:.1f} ms: using instance {} from step {} (the "
+        "last used of {} was {}; {} step(s) without a valid sample)",
+        topic_, f.from, f.silent_s * 1e3, f.to, f.first_seq, f.from,
+        f.last_seq < 0 ? std::string("none") : std::to_string(f.last_seq),
+        f.first_seq - f.last_seq - 1);
+    return f;
+  }
+
  private:
-  std::optional<FieldProblem> CheckStep(const Received<Sample>& r) {
+  // What the gate knows of one instance's writer.
+  struct Writer {
+    bool has_lock = false;
+    WriterId locked{};
+    std::int64_t last_seq = -1;
+    std::int64_t last_valid_ns = -1;  // steady time of its latest accepted sample
+    std::int64_t first_ns = -1;       // of its first
+  };
+
+  std::optional<FieldProblem> CheckStep(const Received<Sample>& r, const Writer& w) {
     const std::int64_t seq = static_cast<std::int64_t>(
         std::min<std::uint64_t>(r.sample.stamp().seq(), std::uint64_t{1} << 62));
-    if (has_lock_ && r.writer != locked_) {
+    if (w.has_lock && r.writer != w.locked) {
       return FieldProblem{Refusal::kForeignWriter, "writer " + GuidText(r.writer) + " on host " +
                                                        std::to_string(r.writer_host) +
-                                                       " (locked onto " + GuidText(locked_) + ")"};
+                                                       " (locked onto " + GuidText(w.locked) + ")"};
     }
     const double t = r.sample.stamp().sim_time_s();
     const double expected = static_cast<double>(seq) * limits_.control_dt_s;
@@ -287,16 +414,16 @@ class StepGate final : public SampleGate<Sample> {
         return FieldProblem{Refusal::kSeqJump, buf};
       }
     }
-    if (last_seq_ < 0 || !has_lock_) return std::nullopt;  // the first of a writer
-    if (seq == last_seq_)
+    if (w.last_seq < 0 || !w.has_lock) return std::nullopt;  // the first of a writer
+    if (seq == w.last_seq)
       return FieldProblem{Refusal::kSeqRepeated, "seq = " + std::to_string(seq)};
-    if (seq < last_seq_) {
+    if (seq < w.last_seq) {
       return FieldProblem{Refusal::kSeqBackwards,
-                          "seq = " + std::to_string(seq) + " after " + std::to_string(last_seq_)};
+                          "seq = " + std::to_string(seq) + " after " + std::to_string(w.last_seq)};
     }
-    if (rule_ == StepRule::kLockstep && seq != last_seq_ + 1) {
+    if (rule_ == StepRule::kLockstep && seq != w.last_seq + 1) {
       return FieldProblem{Refusal::kSeqJump, "seq = " + std::to_string(seq) + " after " +
-                                                 std::to_string(last_seq_) +
+                                                 std::to_string(w.last_seq) +
                                                  " (lockstep: every step in order)"};
     }
     return std::nullopt;
@@ -327,11 +454,13 @@ class StepGate final : public SampleGate<Sample> {
   ValidationLimits limits_;
   StepRule rule_;
   bool check_fields_;
+  StandbyRule standby_;
   std::int64_t created_ns_;
   std::mutex mutex_;
-  bool has_lock_ = false;
-  WriterId locked_{};
-  std::int64_t last_seq_ = -1;
+  std::array<Writer, kMaxInstances> writers_{};
+  int active_ = 0;                     // the instance whose samples are delivered
+  std::int64_t delivered_seq_ = -1;    // the latest step delivered
+  std::deque<Received<Sample>> kept_;  // the others' samples after it, in arrival order
   std::int64_t last_log_ns_ = 0;
   std::uint64_t since_log_ = 0;
 };
@@ -339,7 +468,8 @@ class StepGate final : public SampleGate<Sample> {
 template <typename Sample>
 std::unique_ptr<SampleGate<Sample>> MakeStepGate(const std::string& topic, const sim::Scenario& s,
                                                  StepRule rule) {
-  return std::make_unique<StepGate<Sample>>(topic, ValidationLimits::Of(s), rule);
+  return std::make_unique<StepGate<Sample>>(topic, ValidationLimits::Of(s), rule, true,
+                                            StandbyRule::Of(s, topic));
 }
 
 }  // namespace shipland::dds

@@ -49,6 +49,9 @@ struct Request {
   // DDS Security (shipland security init): overrides the manifest's security:.
   std::string security_dir;
   std::string security_mode;  // empty: the manifest's, else encrypt
+  // --standby: the components that run a second instance (replaces the scenario's
+  // standby.components, docs/standby.md).
+  std::string standby;
 };
 
 // One process to start: its name, its command line and where its output goes.

@@ -33,7 +33,11 @@ const char* ToString(State s);  // "starting", "running", "degraded", "stopped",
 State StateOf(msg::ComponentState s);
 
 struct ComponentView {
-  std::string name;
+  std::string name;  // sim::topology::InstanceName: "landing_controller#standby" for a standby
+  int instance = 0;
+  // Where the component runs a standby: "active" for the instance its consumers use (most of
+  // them, where they differ for a moment), "standby" for the other; empty otherwise.
+  std::string role;
   std::string host;
   int pid = 0;
   State state = State::kMissing;
@@ -69,6 +73,12 @@ struct InputView {
   std::array<std::uint64_t, dds::kRefusalReasons> refused{};
   std::uint64_t refused_total = 0;
   std::string last_refusal;
+  // Where the topic's writer runs a standby: the instance the consumer uses (-1: none yet), its
+  // failovers since start and the first step of the latest.
+  int source_instance = -1;
+  std::uint64_t failovers = 0;
+  std::int64_t last_failover_seq = -1;
+  std::int64_t last_failover_from_seq = -1;
   // Publish -> receive histogram of the statuses that arrived since the previous Take() (for
   // the Prometheus histogram), in the buckets of dds/latency_histogram.hpp.
   std::array<std::uint64_t, dds::kLatencyBuckets> new_latency_counts{};
@@ -84,6 +94,10 @@ struct Snapshot {
   // of this run read different scenario files.
   bool scenarios_differ = false;
 };
+
+// Each component's role where it runs a standby (ComponentView::role), from which instance its
+// consumers use (InputView::source_instance).
+void AssignRoles(Snapshot& snap);
 
 // What the monitor and the launch know of the components: every ComponentStatus kept over a
 // sliding window, per component, and a Snapshot of them at a time. No middleware: the monitor

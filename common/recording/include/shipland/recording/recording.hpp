@@ -43,6 +43,7 @@ struct RecorderOptions {
   std::string mode;           // "lockstep" or "realtime"; empty: the scenario's
   std::string qos_file;       // empty: the project's
   std::string host_name;      // named in its ComponentStatus; empty: gethostname()
+  std::string standby;        // --standby: replaces the scenario's standby.components
   // Tests: record from this in-process bus instead of a DDS domain.
   dds::LoopbackBus* loopback = nullptr;
   double teardown_bound_s = 5.0;  // dds::kTeardownBoundS

@@ -1,7 +1,10 @@
 // Everything one run needs, as plain structs of the core's parameter types.
 #pragma once
 
+#include <algorithm>
 #include <cstdint>
+#include <string>
+#include <vector>
 
 #include "shipland/core/contact.hpp"
 #include "shipland/core/controller.hpp"
@@ -105,6 +108,23 @@ struct LandingSettings {
   LandingWindowSettings window;
 };
 
+// standby: (launch --standby, docs/standby.md): the components that run a second instance on
+// the same inputs, whose samples every reader keeps and takes in place of the first's when that
+// one falls silent.
+struct StandbySettings {
+  std::vector<std::string> components;  // of vessel_motion, disturbance_observer,
+                                        // landing_controller
+  // How long a reader goes without a valid sample of the instance it uses before it takes the
+  // other's (one deadline); 0: failsafe.deadline_periods control periods.
+  double failover_s = 0.0;
+  // Before the first sample of the first instance has come, how long the other's must have
+  // been coming before a reader takes it (a first instance that never started).
+  double startup_grace_s = 2.0;
+  bool Has(const std::string& component) const {
+    return std::find(components.begin(), components.end(), component) != components.end();
+  }
+};
+
 struct Scenario {
   SimulationSettings sim;
   core::QuadrotorParams quadrotor;
@@ -129,6 +149,12 @@ struct Scenario {
   // states' time (and at every change of flight mode or landing phase, and at the last step);
   // 0: with every command. Lockstep publishes one with every command.
   double status_rate_hz = 0.0;
+  StandbySettings standby;
+  // The failover time of standby:, resolved (its failover_s, or its default).
+  double FailoverS() const {
+    return standby.failover_s > 0.0 ? standby.failover_s
+                                    : failsafe.deadline_periods * sim.control_dt_s;
+  }
 
   // A new simulation.seed, and the seeds that follow it (those the file does not give).
   void Reseed(std::uint64_t seed) {

@@ -7,6 +7,7 @@
 
 #include <cstdint>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "shipland/sim/timing_mode.hpp"
@@ -125,6 +126,19 @@ std::string CarrierOf(const std::string& table_topic);
 // (StepDeadlineS, sim/failsafe.hpp), and for LandingStatus at timing.status_rate_hz the same
 // number of its own periods where that is longer.
 double DeadlineS(const Scenario& s, const std::string& topic);
+
+// The role that writes a topic as a reader names it (with or without the ROS 2 prefix), or
+// empty for a name that is none of the topology's topics.
+std::string WriterOf(const std::string& topic);
+
+// A process of a run as the launch, the monitor and the fault schedule name it: a component's
+// first instance by the component's name, its standby (instance 1, launch --standby) as
+// "<name>#standby".
+inline constexpr const char* kStandbySuffix = "#standby";
+std::string InstanceName(const std::string& component, int instance);
+// The component and the instance of such a name ("landing_controller#standby":
+// landing_controller, 1).
+std::pair<std::string, int> SplitInstanceName(const std::string& name);
 
 // The README's "process | reads | writes" table, rows only, one per role.
 std::string ProcessTableMarkdown();

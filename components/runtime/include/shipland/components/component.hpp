@@ -54,6 +54,8 @@ struct Options {
   std::string faults_file;          // a fault schedule beside the scenario's faults:
   std::string security_dir;  // DDS Security credentials (shipland security init); empty: none
   std::string security_mode = "encrypt";
+  int instance = 0;     // 1: this process is its component's standby (launch --standby)
+  std::string standby;  // --standby: replaces the scenario's standby.components
 };
 
 class Component {
@@ -239,6 +241,14 @@ class Component {
   // RunLockstep and RunWoken with timing.step_on: listener.
   bool RunLockstepOnListener(const std::function<bool(std::int64_t)>& step);
   bool RunWokenOnListener(const std::function<Loop()>& step, std::chrono::nanoseconds tick);
+  // How long a wait goes before the readers are polled: 100 ms, or half the failover time where
+  // a component of the run has a standby (a lockstep failover is decided at a poll: no sample
+  // of the standby's comes to prompt it while the run waits for the step).
+  std::chrono::nanoseconds PollPeriod() const {
+    const auto& s = config_.scenario;
+    const double period_s = s.standby.components.empty() ? 0.1 : std::min(0.1, s.FailoverS() / 2);
+    return std::chrono::nanoseconds(static_cast<std::int64_t>(period_s * 1e9));
+  }
   // A trigger input holds samples not yet taken.
   bool TriggerBacklog() const;
   // Checks done() for up to timing.spin_us before the caller blocks; true once it holds.

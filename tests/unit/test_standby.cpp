@@ -1,0 +1,235 @@
+// The readers' side of a standby (dds/validation.hpp StepGate, docs/standby.md): which instance's
+// samples a reader delivers, when it changes over, what it delivers then, and what it refuses;
+// with the clock injected. Links the DDS glue and the scenario reader alone.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <vector>
+
+#include "failsafe_fixture.hpp"
+#include "shipland/config/scenario_config.hpp"
+#include "shipland/dds/conversions.hpp"
+#include "shipland/dds/loopback.hpp"
+#include "shipland/dds/validation.hpp"
+
+namespace {
+
+using namespace shipland;
+using namespace shipland::testing;
+namespace sdds = shipland::dds;
+using Rx = sdds::Received<msg::ControlCommand>;
+
+constexpr std::int64_t kMs = 1'000'000;
+
+// A command of step k from instance i (writer GUID byte 15 = w), arrived at t_ms.
+Rx Command(std::uint64_t k, int i, double t_ms, std::uint8_t w = 0) {
+  msg::ControlCommand m;
+  m.U()[0] = 5.0;  // within the saturation bounds
+  sdds::StampNow(m.stamp(), k, static_cast<double>(k) * S().sim.control_dt_s);
+  m.stamp().instance(static_cast<std::uint16_t>(i));
+  Rx r;
+  r.sample = m;
+  r.receive_steady_ns = static_cast<std::int64_t>(t_ms * 1e6);
+  r.writer[15] = w != 0 ? w : static_cast<std::uint8_t>(i + 1);
+  return r;
+}
+
+sdds::StandbyRule TwoInstances() {
+  sdds::StandbyRule r;
+  r.instances = 2;
+  r.failover_ns = 10 * kMs;
+  r.grace_ns = 200 * kMs;
+  return r;
+}
+
+// A gate and what its reader delivers (Route, as both transports call it).
+struct Reader {
+  sdds::StepGate<msg::ControlCommand> gate{"ControlCommand", sdds::ValidationLimits::Of(S()),
+                                           sdds::StepRule::kLockstep, true, TwoInstances()};
+  sdds::ReaderCounters counters;
+  std::vector<Rx> delivered;
+  std::optional<sdds::Refusal> Offer(const Rx& r) {
+    std::string field;
+    if (const auto why = gate.Check(r, &field)) {
+      counters.Refused(*why, field);
+      return why;
+    }
+    sdds::Route<msg::ControlCommand>(&gate, counters, r,
+                                     [this](const Rx& x) { delivered.push_back(x); });
+    return std::nullopt;
+  }
+  void Poll(double t_ms) {
+    sdds::TakeOverIfDue(gate, counters, static_cast<std::int64_t>(t_ms * 1e6),
+                        [this](const Rx& x) { delivered.push_back(x); });
+  }
+  std::vector<std::pair<std::uint64_t, int>> Steps() const {
+    std::vector<std::pair<std::uint64_t, int>> out;
+    for (const auto& r : delivered)
+      out.emplace_back(r.sample.stamp().seq(), r.sample.stamp().instance());
+    return out;
+  }
+};
+
+using Steps = std::vector<std::pair<std::uint64_t, int>>;
+
+TEST(Standby, TheFirstInstanceIsUsedAndTheStandbysSamplesAreKeptNotDelivered) {
+  Reader r;
+  for (std::uint64_t k = 0; k < 5; ++k) {
+    EXPECT_FALSE(r.Offer(Command(k, 1, static_cast<double>(k))));  // the standby first
+    EXPECT_FALSE(r.Offer(Command(k, 0, static_cast<double>(k) + 0.2)));
+  }
+  r.Poll(5.0);
+  EXPECT_EQ(r.Steps(), (Steps{{0, 0}, {1, 0}, {2, 0}, {3, 0}, {4, 0}}));
+  EXPECT_EQ(r.counters.source_instance.load(), 0);
+  EXPECT_EQ(r.counters.failovers.load(), 0u);
+}
+
+TEST(Standby, AfterOneSilentDeadlineTheStandbysNextStepsAreDeliveredAndNoStepTwice) {
+  Reader r;
+  for (std::uint64_t k = 0; k <= 4; ++k) r.Offer(Command(k, 0, static_cast<double>(k)));
+  // The standby is two steps ahead when the first falls silent after step 4.
+  for (std::uint64_t k = 0; k <= 6; ++k) r.Offer(Command(k, 1, static_cast<double>(k)));
+  r.Poll(14.9);  // the standby's step 5 has waited 9.9 ms for the first's: not yet
+  EXPECT_EQ(r.delivered.size(), 5u);
+  r.Poll(15.1);  // one deadline (10 ms)
+  EXPECT_EQ(r.Steps(), (Steps{{0, 0}, {1, 0}, {2, 0}, {3, 0}, {4, 0}, {5, 1}, {6, 1}}));
+  EXPECT_EQ(r.counters.failovers.load(), 1u);
+  EXPECT_EQ(r.counters.last_failover_seq.load(), 5);
+  EXPECT_EQ(r.counters.last_failover_from_seq.load(), 4);
+  EXPECT_EQ(r.counters.source_instance.load(), 1);
+  // From now on the standby's new samples are delivered as they come.
+  r.Offer(Command(7, 1, 15.0));
+  EXPECT_EQ(r.Steps().back(), (std::pair<std::uint64_t, int>{7, 1}));
+}
+
+TEST(Standby, AFormerInstanceThatComesBackDoesNotTakeBackOver) {
+  Reader r;
+  r.Offer(Command(0, 0, 0.0));
+  r.Offer(Command(0, 1, 0.1));
+  r.Offer(Command(1, 1, 1.0));
+  r.Offer(Command(2, 1, 11.5));  // its step 1 waited 10.5 ms: the standby's 1 and 2 delivered
+  EXPECT_EQ(r.Steps(), (Steps{{0, 0}, {1, 1}, {2, 1}}));
+  // The first thaws with its steps 1 .. 4 (a frozen process catching up): none is used, and
+  // while the standby keeps sending nothing changes back.
+  for (std::uint64_t k = 1; k <= 4; ++k) EXPECT_FALSE(r.Offer(Command(k, 0, 12.0)));
+  r.Offer(Command(3, 1, 12.5));
+  r.Offer(Command(4, 1, 13.0));
+  r.Poll(20.0);
+  EXPECT_EQ(r.Steps(), (Steps{{0, 0}, {1, 1}, {2, 1}, {3, 1}, {4, 1}}));
+  EXPECT_EQ(r.counters.failovers.load(), 1u);
+  // Only once the standby (now in use) falls silent does the reader go back to the first.
+  r.Offer(Command(5, 0, 14.0));
+  r.Offer(Command(6, 0, 24.5));
+  EXPECT_EQ(r.Steps().back(), (std::pair<std::uint64_t, int>{6, 0}));
+  EXPECT_EQ(r.counters.failovers.load(), 2u);
+}
+
+TEST(Standby, RefusedSamplesOfTheInstanceInUseCountAsSilence) {
+  Reader r;
+  r.Offer(Command(0, 0, 0.0));
+  r.Offer(Command(0, 1, 0.0));
+  for (std::uint64_t k = 1; k <= 12; ++k) {
+    Rx bad = Command(k, 0, static_cast<double>(k));
+    bad.sample.U0()[0] = std::nan("");  // corrupt: refused for what it holds
+    EXPECT_EQ(r.Offer(bad), sdds::Refusal::kNotFinite);
+    r.Offer(Command(k, 1, static_cast<double>(k) + 0.1));
+  }
+  // 11.1 ms after its last valid sample the standby's steps from 1 on are used.
+  ASSERT_GE(r.delivered.size(), 2u);
+  EXPECT_EQ(r.Steps()[1], (std::pair<std::uint64_t, int>{1, 1}));
+  EXPECT_EQ(r.Steps().back(), (std::pair<std::uint64_t, int>{12, 1}));
+  EXPECT_EQ(r.counters.failovers.load(), 1u);
+}
+
+TEST(Standby, AFirstInstanceLateByLessThanTheDeadlineOnEveryStepIsKept) {
+  Reader r;
+  for (std::uint64_t k = 0; k < 100; ++k) {
+    r.Offer(Command(k, 1, static_cast<double>(k)));
+    r.Offer(Command(k, 0, static_cast<double>(k) + 9.5));  // 9.5 ms behind, every step
+  }
+  r.Poll(109.0);
+  EXPECT_EQ(r.delivered.size(), 100u);
+  EXPECT_EQ(r.counters.failovers.load(), 0u);
+  EXPECT_EQ(r.counters.source_instance.load(), 0);
+}
+
+TEST(Standby, AStallOfBothIsNoReasonToChangeOver) {
+  // Both wait 50 ms for an input of theirs (the failover upstream, a stalled machine), then
+  // the standby comes back 1 ms before the first: its steps waited 1 ms, not 51.
+  Reader r;
+  r.Offer(Command(0, 0, 0.0));
+  r.Offer(Command(0, 1, 0.0));
+  r.Offer(Command(1, 1, 50.0));
+  r.Offer(Command(1, 0, 51.0));
+  r.Offer(Command(2, 1, 51.5));
+  r.Offer(Command(2, 0, 52.0));
+  r.Poll(55.0);
+  EXPECT_EQ(r.Steps(), (Steps{{0, 0}, {1, 0}, {2, 0}}));
+  EXPECT_EQ(r.counters.failovers.load(), 0u);
+}
+
+TEST(Standby, AFirstInstanceNeverHeardIsWaitedForTheStartupGrace) {
+  Reader r;
+  for (int t = 0; t <= 150; t += 5) r.Offer(Command(static_cast<std::uint64_t>(t / 5), 1, t));
+  EXPECT_TRUE(r.delivered.empty());  // 150 ms: within the 200 ms grace
+  for (int t = 155; t <= 205; t += 5) r.Offer(Command(static_cast<std::uint64_t>(t / 5), 1, t));
+  ASSERT_FALSE(r.delivered.empty());
+  EXPECT_EQ(r.Steps().front(), (std::pair<std::uint64_t, int>{0, 1}));
+  EXPECT_EQ(r.counters.last_failover_from_seq.load(), -1);
+}
+
+TEST(Standby, ASecondWriterClaimingAnInstanceIsRefusedAsForeign) {
+  Reader r;
+  r.Offer(Command(0, 0, 0.0));
+  r.Offer(Command(0, 1, 0.0));
+  std::string field;
+  EXPECT_EQ(r.gate.Check(Command(1, 1, 1.0, /*w=*/9), &field), sdds::Refusal::kForeignWriter);
+  EXPECT_NE(field.find("locked onto"), std::string::npos) << field;
+  EXPECT_EQ(r.gate.Check(Command(1, 2, 1.0, /*w=*/9), &field), sdds::Refusal::kForeignWriter);
+  EXPECT_NE(field.find("stamp.instance = 2"), std::string::npos) << field;
+}
+
+TEST(Standby, WithoutAStandbyAnInstanceOneSampleIsRefused) {
+  sdds::StepGate<msg::ControlCommand> gate("ControlCommand", sdds::ValidationLimits::Of(S()),
+                                           sdds::StepRule::kLockstep);
+  std::string field;
+  EXPECT_EQ(gate.Check(Command(0, 1, 0.0), &field), sdds::Refusal::kForeignWriter);
+  EXPECT_NE(field.find("runs no standby"), std::string::npos) << field;
+  EXPECT_FALSE(gate.Check(Command(0, 0, 0.0), &field));
+}
+
+TEST(Standby, TheRuleOfATopicFollowsItsWritersStandby) {
+  sim::Scenario s = S();
+  s.standby.components = {"landing_controller"};
+  EXPECT_EQ(sdds::StandbyRule::Of(s, sim::topology::kControlCommand).instances, 2);
+  EXPECT_EQ(sdds::StandbyRule::Of(s, sim::topology::kLandingStatus).instances, 2);
+  EXPECT_EQ(sdds::StandbyRule::Of(s, sim::topology::kQuadrotorState).instances, 1);
+  EXPECT_EQ(sdds::StandbyRule::Of(s, sim::topology::kDisturbanceEstimate).instances, 1);
+  // One deadline: failsafe.deadline_periods control periods (10 ms at 1 kHz).
+  EXPECT_EQ(sdds::StandbyRule::Of(s, sim::topology::kControlCommand).failover_ns, 10 * kMs);
+  s.standby.failover_s = 0.025;
+  EXPECT_EQ(sdds::StandbyRule::Of(s, sim::topology::kControlCommand).failover_ns, 25 * kMs);
+}
+
+TEST(Standby, TheListsAreCheckedNamingWhatIsAllowed) {
+  EXPECT_EQ(config::ParseStandbyList("landing_controller,disturbance_observer", "--standby"),
+            (std::vector<std::string>{"landing_controller", "disturbance_observer"}));
+  auto message = [](const std::string& text) {
+    try {
+      config::ParseStandbyList(text, "--standby");
+    } catch (const config::ConfigError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  EXPECT_NE(message("quadrotor_plant").find("the plant is the vehicle itself"), std::string::npos);
+  EXPECT_NE(message("landing_controller,landing_controller").find("named twice"),
+            std::string::npos);
+  EXPECT_NE(message("observer")
+                .find("'observer' is not allowed: a standby runs for vessel_motion, "
+                      "disturbance_observer, landing_controller"),
+            std::string::npos);
+  EXPECT_NE(message("").find("expected a list"), std::string::npos);
+}
+
+}  // namespace
