@@ -87,6 +87,19 @@
     <data_writer profile_name="shipland.lockstep.step.writer">
       <topic>
         <historyQos><kind>KEEP_ALL</kind></historyQos>
+        <!-- A reader whose process was killed (a standby then takes over, docs/standby.md)
+             stays matched until its participant's lease ends (10 s) and never acknowledges:
+             with the default 5 000 samples the writer's history was full 5 000 steps after
+             the kill, its write timed out and the run stalled there (a 12 s run of
+             configs/paper.yaml with the controller killed at 4 s stopped at step 9 044).
+             100 000 is 53 s of steps at 1 870 steps/s, 20 s at 5 000; the history grows to it
+             only while a reader is dead. -->
+        <resourceLimitsQos>
+          <max_samples>100000</max_samples>
+          <max_instances>1</max_instances>
+          <max_samples_per_instance>100000</max_samples_per_instance>
+          <allocated_samples>100</allocated_samples>
+        </resourceLimitsQos>
       </topic>
       <times>
         <!-- A late-joining reader is served its history within a heartbeat, not 3 s. A lockstep

@@ -153,6 +153,18 @@ TEST(Standby, AFirstInstanceLateByLessThanTheDeadlineOnEveryStepIsKept) {
   EXPECT_EQ(r.counters.source_instance.load(), 0);
 }
 
+TEST(Standby, ALateJoinerServedTheStandbysHistoryFirstStaysOnTheFirst) {
+  // TRANSIENT_LOCAL: each writer's history comes in a burst of its own, the standby's 20 ms
+  // before the first's.
+  Reader r;
+  for (std::uint64_t k = 0; k < 50; ++k) r.Offer(Command(k, 1, 0.01 * static_cast<double>(k)));
+  for (std::uint64_t k = 0; k < 50; ++k) r.Offer(Command(k, 0, 20.0 + 0.01 * static_cast<double>(k)));
+  r.Poll(21.0);
+  EXPECT_EQ(r.delivered.size(), 50u);
+  EXPECT_EQ(r.counters.failovers.load(), 0u);
+  EXPECT_EQ(r.counters.source_instance.load(), 0);
+}
+
 TEST(Standby, AStallOfBothIsNoReasonToChangeOver) {
   // Both wait 50 ms for an input of theirs (the failover upstream, a stalled machine), then
   // the standby comes back 1 ms before the first: its steps waited 1 ms, not 51.

@@ -242,8 +242,8 @@ struct StandbyRule {
 // instance of the topic's writer (the stamp's instance; one writer locked onto for each). Where
 // the writer runs a standby, the reader delivers one instance's samples (the first's, from the
 // start) and keeps the other's recent ones; once a step the other sent has waited the failover
-// time without a valid sample of it from the instance in use (killed, frozen, or sending only
-// refused samples), it changes over to the other and delivers its kept samples of the steps
+// time without a valid sample of it from the instance in use, and that one has sent nothing
+// valid for as long (killed, frozen, or sending only refused samples), it changes over to the other and delivers its kept samples of the steps
 // after the last it delivered, then its new ones. It does not change back by itself: a former
 // instance that recovers is the standby from then on (docs/standby.md).
 template <typename Sample>
@@ -343,6 +343,11 @@ class StepGate final : public SampleGate<Sample> {
     if (oldest == nullptr) return std::nullopt;
     const std::int64_t waited_ns = now_ns - oldest->receive_steady_ns;
     if (waited_ns <= (a.last_valid_ns >= 0 ? standby_.failover_ns : standby_.grace_ns)) {
+      return std::nullopt;
+    }
+    // And the instance in use has sent nothing valid for as long (a late joiner is served
+    // each writer's history in a burst of its own: the other's may come first).
+    if (a.last_valid_ns >= 0 && now_ns - a.last_valid_ns <= standby_.failover_ns) {
       return std::nullopt;
     }
     const std::int64_t silent_ns = a.last_valid_ns >= 0 ? now_ns - a.last_valid_ns : waited_ns;

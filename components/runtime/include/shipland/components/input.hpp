@@ -59,14 +59,21 @@ class Input final : public InputBase {
   // when the writer has run ahead (the vessel by sim::topology::kVesselLead; a state of the
   // next step before the observer took this one's).
   static constexpr std::size_t kLockstepHistory = 2 * sim::topology::kVesselLead + 16;
+  // A standby's (launch --standby): the loop does not wait for it, so it may start, or fall,
+  // behind by more than that (seen: 119 steps at its start) and catches up on what it holds.
+  static constexpr std::size_t kStandbyLockstepHistory = 16384;
 
   using MakeReader = std::function<std::unique_ptr<dds::SampleReader<Sample>>(
       typename dds::SampleReader<Sample>::Tap)>;
-  // make creates the reader on the component's transport, with the tap it is given.
-  Input(const sim::topology::InputSpec& spec, bool realtime, const MakeReader& make)
+  // make creates the reader on the component's transport, with the tap it is given; standby:
+  // this process is its component's standby.
+  Input(const sim::topology::InputSpec& spec, bool realtime, const MakeReader& make,
+        bool standby = false)
       : InputBase(spec),
         keep_backlog_(realtime && spec.trigger),
-        history_(realtime ? static_cast<std::size_t>(spec.history) : kLockstepHistory) {
+        history_(realtime    ? static_cast<std::size_t>(spec.history)
+                 : standby ? kStandbyLockstepHistory
+                           : kLockstepHistory) {
     reader_ = make([this](const Received& r) { Keep(r); });
   }
   ~Input() override { reader_.reset(); }  // no listener runs past this line
