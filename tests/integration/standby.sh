@@ -67,7 +67,7 @@ PY
 "$shipland" launch "$work/paper12.yaml" --mode realtime --standby "$standby" \
   --faults "$work/kills.yaml" --out "$work/rt" --no-progress --no-plot > "$work/rt.log" 2>&1 ||
   { cat "$work/rt.log"; fail "realtime: the launch with standbys failed"; }
-grep -q "SIGKILL pid [0-9]* (landing_controller)" "$work/rt.log" || fail "the controller was not killed as the active instance"
+grep -q "SIGKILL pid [0-9]* (landing_controller, the active instance)" "$work/rt.log" || fail "the controller was not killed as the active instance"
 grep -q "using instance 1 from step" "$work/rt/logs/quadrotor_plant.log" || fail "the plant does not say it changed over"
 check_run "$work/rt" realtime
 

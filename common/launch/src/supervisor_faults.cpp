@@ -70,7 +70,12 @@ void Supervisor::Impl::Begin(std::size_t i, const config::FaultSpec& f, double t
   using K = config::FaultSpec::Kind;
   if (f.kind == K::kFreeze || f.kind == K::kKill) {
     const std::string process = ProcessOfTarget(f.target);
-    const std::string which = process == f.target ? "" : " (" + process + ")";
+    const auto [component, instance] = sim::topology::SplitInstanceName(f.target);
+    const std::string which =
+        !plan.scenario.scenario.standby.Has(component)
+            ? std::string()
+            : fmt::format(" ({}, {})", process,
+                          instance == 0 ? "the active instance" : "the standby");
     Child* c = LocalChild(process);
     if (c == nullptr) {
       Announce(i, f, t, "not applied: " + process + " is not running");
