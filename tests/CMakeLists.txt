@@ -187,6 +187,8 @@ shipland_integration_test(security $<TARGET_FILE:shipland>)
 shipland_integration_test(security_two_hosts $<TARGET_FILE:shipland>
   ${PROJECT_SOURCE_DIR}/deploy/ship-air.yaml)
 set_tests_properties(integration.security_two_hosts PROPERTIES SKIP_RETURN_CODE 77)
+shipland_integration_test(standby_two_hosts $<TARGET_FILE:shipland>)
+set_tests_properties(integration.standby_two_hosts PROPERTIES SKIP_RETURN_CODE 77)
 # The realtime tests measure behaviour on the steady clock: they run alone, so that the other
 # multi-process tests do not take their CPU.
 set_tests_properties(integration.realtime_closes_loop integration.replay_rate

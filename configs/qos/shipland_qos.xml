@@ -87,19 +87,6 @@
     <data_writer profile_name="shipland.lockstep.step.writer">
       <topic>
         <historyQos><kind>KEEP_ALL</kind></historyQos>
-        <!-- A reader whose process was killed (a standby then takes over, docs/standby.md)
-             stays matched until its participant's lease ends (10 s) and never acknowledges:
-             with the default 5 000 samples the writer's history was full 5 000 steps after
-             the kill, its write timed out and the run stalled there (a 12 s run of
-             configs/paper.yaml with the controller killed at 4 s stopped at step 9 044).
-             100 000 is 53 s of steps at 1 870 steps/s, 20 s at 5 000; the history grows to it
-             only while a reader is dead. -->
-        <resourceLimitsQos>
-          <max_samples>100000</max_samples>
-          <max_instances>1</max_instances>
-          <max_samples_per_instance>100000</max_samples_per_instance>
-          <allocated_samples>100</allocated_samples>
-        </resourceLimitsQos>
       </topic>
       <times>
         <!-- A late-joining reader is served its history within a heartbeat, not 3 s. A lockstep
@@ -112,6 +99,39 @@
              10 ms, delays 0: 693 / 619 / 456; 5 ms, delays 0 (this): 831 / 783 / 646, exact
              every time. On one host (no loss) 1 300 / 1 239 against 1 287 / 1 327 steps/s with
              the 50 ms heartbeat (two 10 s launches each): no cost seen within the noise. -->
+        <heartbeatPeriod><sec>0</sec><nanosec>5000000</nanosec></heartbeatPeriod>
+        <nackResponseDelay><sec>0</sec><nanosec>0</nanosec></nackResponseDelay>
+      </times>
+      <qos>
+        <data_sharing><kind>OFF</kind></data_sharing>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>TRANSIENT_LOCAL</kind></durability>
+        <deadline><period><sec>1</sec><nanosec>0</nanosec></period></deadline>
+      </qos>
+    </data_writer>
+
+    <!-- lockstep, in a run with a standby (docs/standby.md): the same, with room in the history
+         for the steps a killed process's readers never acknowledge. Not the default: a late
+         joiner is served the whole history, and a writer that outruns its readers (tests of a
+         flood) fills 100 000 samples before it waits. -->
+    <data_writer profile_name="shipland.lockstep.standby.step.writer">
+      <topic>
+        <historyQos><kind>KEEP_ALL</kind></historyQos>
+        <!-- A reader whose process was killed stays matched until its participant's lease
+             ends (10 s) and never acknowledges: with the default 5 000 samples the writer's history was full 5 000 steps after
+             the kill, its write timed out and the run stalled there (a 12 s run of
+             configs/paper.yaml with the controller killed at 4 s stopped at step 9 044).
+             100 000 is 53 s of steps at 1 870 steps/s, 20 s at 5 000 (at 100 000 as the
+             default, a test flooding a reader slowed so that it timed out). -->
+        <resourceLimitsQos>
+          <max_samples>100000</max_samples>
+          <max_instances>1</max_instances>
+          <max_samples_per_instance>100000</max_samples_per_instance>
+          <allocated_samples>100</allocated_samples>
+        </resourceLimitsQos>
+      </topic>
+      <times>
+        <!-- as shipland.lockstep.step.writer -->
         <heartbeatPeriod><sec>0</sec><nanosec>5000000</nanosec></heartbeatPeriod>
         <nackResponseDelay><sec>0</sec><nanosec>0</nanosec></nackResponseDelay>
       </times>

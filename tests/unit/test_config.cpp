@@ -210,6 +210,36 @@ TEST(Config, StatusRateReadAndRefused) {
                 {"timing.status_rate_hz", "is for timing.mode realtime"});
 }
 
+// standby: read into the scenario the roles and the gates see; a component that cannot run one,
+// one named twice, a failover time out of range and an unknown key refused naming what is
+// allowed; a realtime standby vessel source refused where the run is checked.
+TEST(Config, StandbyReadAndRefused) {
+  auto sb = [](const std::string& body) { return PaperText() + "standby: " + body + "\n"; };
+  const auto c = shipland::config::LoadScenarioText(
+      sb("{components: [landing_controller, disturbance_observer], failover_s: 0.02}"), "s.yaml");
+  EXPECT_TRUE(c.scenario.standby.Has("landing_controller"));
+  EXPECT_TRUE(c.scenario.standby.Has("disturbance_observer"));
+  EXPECT_FALSE(c.scenario.standby.Has("vessel_motion"));
+  EXPECT_DOUBLE_EQ(c.scenario.FailoverS(), 0.02);
+  EXPECT_DOUBLE_EQ(shipland::config::LoadScenarioText(PaperText(), "s.yaml").scenario.FailoverS(),
+                   0.01);  // ten control periods
+  ExpectRefused(sb("{components: [quadrotor_plant]}"),
+                {"standby.components[0]", "the plant is the vehicle itself"});
+  ExpectRefused(sb("{components: [landing_controller, landing_controller]}"),
+                {"standby.components[1]", "named twice"});
+  ExpectRefused(sb("{components: landing_controller}"), {"standby.components", "a list"});
+  ExpectRefused(sb("{failover_s: 0}"), {"standby.failover_s", "> 0"});
+  ExpectRefused(sb("{restart: always}"), {"restart", "unknown key"});
+  auto realtime = shipland::config::LoadScenarioText(sb("{components: [vessel_motion]}"), "s.yaml");
+  realtime.timing.mode = shipland::sim::TimingMode::kRealtime;
+  try {
+    shipland::config::CheckStandby(realtime, "--standby");
+    ADD_FAILURE() << "a realtime standby vessel source was not refused";
+  } catch (const shipland::config::ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("runs in lockstep only"), std::string::npos) << e.what();
+  }
+}
+
 TEST(Config, NonPositiveMassOrInertiaRefused) {
   ExpectRefused(With("mass_kg: 2.0", "mass_kg: -2.0"),
                 {LineOf("mass_kg: 2.0"), "quadrotor.mass_kg", "-2.0", "> 0"});
@@ -350,6 +380,7 @@ realtime:
   on_refusal: continue
   components:
     - {name: quadrotor_plant, priority: 80, cpus: [1], lock_memory: true, prefault_kib: 512}
+standby: {components: [landing_controller], failover_s: 0.02, startup_grace_s: 1}
 )";
   every =
       shipland::testing::Replaced(every, "controller:\n", "controller:\n  anti_windup: false\n");

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <set>
 
+#include "shipland/config/scenario_config.hpp"
 #include "shipland/sim/topology.hpp"
 #include "yaml_reader.hpp"
 
@@ -127,9 +128,15 @@ Deployment Parse(const YAML::Node& root, const std::string& file) {
   for (auto it = placed.node().begin(); it != placed.node().end(); ++it) {
     const std::string process = it->first.as<std::string>();
     placed.Has(process);
-    if (std::find(known.begin(), known.end(), process) == known.end()) {
+    // A standby (NAME#standby) may be placed on a host of its own (docs/standby.md).
+    const auto [component, instance] = sim::topology::SplitInstanceName(process);
+    const auto& capable = StandbyCapable();
+    const bool standby = instance == 1 && std::find(capable.begin(), capable.end(), component) !=
+                                              capable.end();
+    if (!standby && std::find(known.begin(), known.end(), process) == known.end()) {
       std::string list;
       for (const auto& k : known) list += (list.empty() ? "" : ", ") + k;
+      for (const auto& c : capable) list += ", " + sim::topology::InstanceName(c, 1);
       placed.Fail(it->first, process, "unknown component; allowed: " + list);
     }
     if (d.placement.count(process)) {
@@ -202,6 +209,18 @@ std::vector<std::string> Deployment::On(const std::string& host) const {
   for (const auto& p : DeployableProcesses()) {
     const auto it = placement.find(p);
     if (it != placement.end() && it->second == host) out.push_back(p);
+  }
+  for (const auto& c : StandbyCapable()) {
+    const auto it = placement.find(sim::topology::InstanceName(c, 1));
+    if (it != placement.end() && it->second == host) out.push_back(it->first);
+  }
+  return out;
+}
+
+std::vector<std::string> Deployment::PlacedStandbys() const {
+  std::vector<std::string> out;
+  for (const auto& c : StandbyCapable()) {
+    if (placement.count(sim::topology::InstanceName(c, 1))) out.push_back(c);
   }
   return out;
 }

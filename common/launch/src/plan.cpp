@@ -34,8 +34,9 @@ std::string FindOnPath(const std::string& name) {
 }  // namespace
 
 bool Plan::IsLocal(const std::string& process) const {
-  // A standby runs where its component does.
-  const std::string component = sim::topology::SplitInstanceName(process).first;
+  // A standby runs where the manifest places it, else where its component does.
+  const std::string component =
+      deployment.placement.count(process) ? process : sim::topology::SplitInstanceName(process).first;
   return std::find(local.begin(), local.end(), component) != local.end();
 }
 
@@ -91,6 +92,10 @@ void ReadInputs(const Request& r, Plan& p) {
     if (!r.standby.empty()) {
       p.scenario.scenario.standby.components = config::ParseStandbyList(r.standby, "--standby");
     }
+    // A standby the manifest places runs, so that every host agrees on the list.
+    for (const auto& c : p.deployment.PlacedStandbys()) {
+      if (!p.scenario.scenario.standby.Has(c)) p.scenario.scenario.standby.components.push_back(c);
+    }
     config::CheckStandby(p.scenario, r.standby.empty() ? r.scenario : "--standby");
   } catch (const config::ConfigError& e) {
     throw PlanError(e.what());
@@ -124,6 +129,8 @@ void PlaceHost(const Request& r, Plan& p) {
   }
   for (const auto& c : sim::topology::RoleNames()) {
     if (d.placement.at(c) != p.host) p.remote.push_back(c);
+    const std::string standby = sim::topology::InstanceName(c, 1);
+    if (p.scenario.scenario.standby.Has(c) && !p.IsLocal(standby)) p.remote.push_back(standby);
   }
   p.peer_timeout_s = r.peer_timeout_s.value_or(d.peer_timeout_s);
   try {
@@ -264,14 +271,13 @@ std::vector<ProcessSpec> Processes(const Plan& p, const Request& r, int domain,
   const std::string standby = StandbyArgument(p);
   if (!standby.empty()) common.insert(common.end(), {"--standby", standby});
   for (const auto& name : sim::topology::RoleNames()) {
-    if (!p.IsLocal(name)) continue;
     ProcessSpec c{name, {bin + "/" + name}, log_of(name)};
     c.argv.insert(c.argv.end(), common.begin(), common.end());
     AddVesselOptions(r, name, c);
-    out.push_back(c);
-    if (!p.scenario.scenario.standby.Has(name)) continue;
+    if (p.IsLocal(name)) out.push_back(c);
     // Its standby: the same process as instance 1 (docs/standby.md).
     const std::string standby_name = sim::topology::InstanceName(name, 1);
+    if (!p.scenario.scenario.standby.Has(name) || !p.IsLocal(standby_name)) continue;
     ProcessSpec s{standby_name, c.argv, log_of(name + ".standby")};
     s.argv.insert(s.argv.end(), {"--instance", "1"});
     out.push_back(s);

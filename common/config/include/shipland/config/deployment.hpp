@@ -53,11 +53,15 @@ struct Deployment {
   bool clocks_synchronised = true;
   double peer_timeout_s = 60.0;
   std::vector<HostConfig> hosts;
-  std::map<std::string, std::string> placement;  // process -> host name
+  // process -> host name; a standby (NAME#standby) only where the manifest places it
+  std::map<std::string, std::string> placement;
 
   const HostConfig* FindHost(const std::string& name) const;
-  // The processes placed on a host, in DeployableProcesses() order.
+  // The processes placed on a host, in DeployableProcesses() order, then the standbys placed
+  // there.
   std::vector<std::string> On(const std::string& host) const;
+  // The components whose standby the manifest places (each then runs a standby).
+  std::vector<std::string> PlacedStandbys() const;
   std::string HostNames() const;  // "ship, air"
 };
 

@@ -26,11 +26,15 @@ inline constexpr const char* kRecorderParticipantProfile = "shipland.recorder.pa
 // The QoS profile of a per-step endpoint in a timing mode, the one place that names them: a
 // writer, a reader (components, the launch, inject, the bench), or the recorder's reader (in
 // realtime it holds more of what arrives out of order).
+// standby_run: the run has a standby (a lockstep writer keeps more for a killed reader).
 enum class StepEndpoint { kWriter, kReader, kRecorderReader };
-inline std::string StepProfile(StepEndpoint e, sim::TimingMode mode) {
+inline std::string StepProfile(StepEndpoint e, sim::TimingMode mode, bool standby_run = false) {
   const std::string m = sim::ToString(mode);
   switch (e) {
     case StepEndpoint::kWriter:
+      if (standby_run && mode == sim::TimingMode::kLockstep) {
+        return "shipland.lockstep.standby.step.writer";
+      }
       return "shipland." + m + ".step.writer";
     case StepEndpoint::kRecorderReader:
       if (mode == sim::TimingMode::kRealtime) return "shipland.recorder.realtime.step.reader";

@@ -115,7 +115,9 @@ class Component {
     }
     using Sample = typename PubSubType::type;
     std::unique_ptr<dds::SampleWriter<Sample>> w = transport_->MakeWriter<PubSubType>(
-        topic, dds::topics::StepProfile(dds::topics::StepEndpoint::kWriter, mode_),
+        topic,
+        dds::topics::StepProfile(dds::topics::StepEndpoint::kWriter, mode_,
+                                 !scenario().standby.components.empty()),
         StepDeadlineS(topic));
     // The schedule's faults on this topic are applied here, where it is written.
     std::vector<config::FaultSpec> faults;
