@@ -20,6 +20,7 @@ install(FILES ${PROJECT_SOURCE_DIR}/configs/qos/shipland_qos.xml DESTINATION ${S
 install(PROGRAMS ${PROJECT_SOURCE_DIR}/tools/plot/plot_run.py DESTINATION ${SHIPLAND_DATADIR}/plot)
 install(FILES ${PROJECT_SOURCE_DIR}/configs/paper.yaml ${PROJECT_SOURCE_DIR}/configs/jonswap.yaml
               ${PROJECT_SOURCE_DIR}/configs/faults_example.yaml
+              ${PROJECT_SOURCE_DIR}/configs/faults_standby.yaml
               ${PROJECT_SOURCE_DIR}/configs/vessel_jonswap_hs0.2_tp8.csv
               ${PROJECT_SOURCE_DIR}/configs/sea_state_3.yaml
               ${PROJECT_SOURCE_DIR}/configs/sea_state_4.yaml

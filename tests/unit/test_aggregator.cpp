@@ -192,3 +192,63 @@ TEST(StatusAggregator, TheMonitorShowsTheLandingPhaseAndTheTouchdown) {
             std::string::npos)
       << table;
 }
+
+namespace {
+
+// A status of instance `instance` of component, with one input on topic using instance source.
+msg::ComponentStatus WithInput(const std::string& component, int instance, int pid,
+                               const std::string& topic, int source, std::uint32_t failovers) {
+  msg::ComponentStatus s = Status(component, pid, msg::RUNNING, 0, 100, 0.0);
+  s.instance(static_cast<std::uint16_t>(instance));
+  s.inputs()[0].topic(topic);
+  s.inputs()[0].source_instance(static_cast<std::int16_t>(source));
+  s.inputs()[0].failovers(failovers);
+  s.inputs()[0].last_failover_seq(failovers > 0 ? 4042 : -1);
+  return s;
+}
+
+}  // namespace
+
+// A standby reports under its own name (not an impostor of its component); the active instance
+// is the one the running consumers use, and it follows them after a failover; a dead
+// consumer's last word does not count.
+TEST(StatusAggregator, BothInstancesAreShownAndTheActiveIsTheOneTheConsumersUse) {
+  monitor::StatusAggregator a({"landing_controller", "landing_controller#standby",
+                               "quadrotor_plant", "disturbance_observer"},
+                              5.0, 2.0);
+  const std::string commands = "shipland/control_command";
+  a.Add(WithInput("landing_controller", 0, 10, "shipland/quadrotor_state", 0, 0), 0);
+  a.Add(WithInput("landing_controller", 1, 11, "shipland/quadrotor_state", 0, 0), 0);
+  a.Add(WithInput("quadrotor_plant", 0, 12, commands, 0, 0), 0);
+  a.Add(WithInput("disturbance_observer", 0, 13, commands, 0, 0), 0);
+  monitor::Snapshot s = a.Take(kSecond / 2);
+  EXPECT_EQ(View(s, "landing_controller").role, "active");
+  EXPECT_EQ(View(s, "landing_controller#standby").role, "standby");
+  EXPECT_EQ(View(s, "landing_controller#standby").instance, 1);
+  EXPECT_EQ(View(s, "landing_controller#standby").pid, 11);
+  EXPECT_EQ(View(s, "landing_controller").impostor_statuses, 0u);
+  EXPECT_EQ(View(s, "quadrotor_plant").role, "");  // it runs no standby
+  // The consumers changed over.
+  a.Add(WithInput("quadrotor_plant", 0, 12, commands, 1, 1), kSecond);
+  a.Add(WithInput("disturbance_observer", 0, 13, commands, 1, 1), kSecond);
+  s = a.Take(kSecond + kSecond / 2);
+  EXPECT_EQ(View(s, "landing_controller").role, "standby");
+  EXPECT_EQ(View(s, "landing_controller#standby").role, "active");
+  const std::string table = monitor::FormatTable(s, 7);
+  EXPECT_NE(table.find("landing_controller#standby (active)"), std::string::npos) << table;
+  EXPECT_NE(table.find("~ quadrotor_plant uses instance 1 of shipland/control_command after 1 "
+                       "failover(s), the latest from step 4042"),
+            std::string::npos)
+      << table;
+  const auto j = monitor::ToJson(s);
+  bool seen = false;
+  for (const auto& c : j["components"]) {
+    if (c["name"] == "landing_controller#standby")
+      seen = c["role"] == "active" && c["instance"] == 1;
+  }
+  EXPECT_TRUE(seen) << j.dump();
+  // Only the observer still runs (the plant's status is 3 s old: missing); it went back to 0.
+  a.Add(WithInput("disturbance_observer", 0, 13, commands, 0, 2), 4 * kSecond);
+  s = a.Take(4 * kSecond);
+  EXPECT_EQ(View(s, "landing_controller").role, "active");
+}

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 
 #include "shipland/launch/plan.hpp"
 #include "shipland/launch/process.hpp"
@@ -149,3 +150,101 @@ TEST(LastErrorOf, TheChildsLastErrorLineOrItsUncaughtException) {
 }
 
 }  // namespace
+
+namespace {
+
+// A fault schedule file of its own for one test.
+std::string FaultsFile(const std::string& name, const std::string& yaml) {
+  const auto path = std::filesystem::temp_directory_path() / name;
+  std::ofstream(path) << yaml;
+  return path.string();
+}
+
+std::string PlanErrorOf(const launch::Request& r) {
+  try {
+    launch::MakePlan(r);
+  } catch (const launch::PlanError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+}  // namespace
+
+// --standby: each named component twice, the second as instance 1 under NAME#standby with its
+// own log; every process (the recorder too) told the list; a kill in lockstep allowed only for a
+// component that has a standby, a #standby target only where there is one.
+TEST(LaunchPlan, AStandbyIsItsComponentAgainAsInstanceOne) {
+  launch::Request r;
+  r.scenario = kSource + "/configs/paper.yaml";
+  r.out = "/tmp/shipland_plan";
+  r.standby = "landing_controller,disturbance_observer";
+  const launch::Plan p = launch::MakePlan(r);
+  const auto procs = launch::Processes(p, r, 17, "/opt/bin");
+  std::vector<std::string> names;
+  for (const auto& s : procs) names.push_back(s.name);
+  EXPECT_EQ(names, (std::vector<std::string>{"recorder", "vessel_motion", "quadrotor_plant",
+                                             "disturbance_observer", "disturbance_observer#standby",
+                                             "landing_controller", "landing_controller#standby"}));
+  for (const auto& s : procs) {
+    EXPECT_TRUE(Has(s.argv, "--standby", "landing_controller,disturbance_observer")) << s.name;
+    EXPECT_EQ(Has(s.argv, "--instance", "1"), s.name.find("#standby") != std::string::npos)
+        << s.name;
+  }
+  EXPECT_EQ(procs[6].log_path, "/tmp/shipland_plan/logs/landing_controller.standby.log");
+  EXPECT_EQ(procs[6].argv[0], "/opt/bin/landing_controller");
+  EXPECT_TRUE(p.IsLocal("landing_controller#standby"));
+
+  r.faults_file = FaultsFile("shipland_kill.yaml",
+                             "faults:\n  - {kind: kill, target: landing_controller, at_s: 1}\n");
+  EXPECT_EQ(PlanErrorOf(r), "");  // lockstep, with a standby
+  r.standby = "disturbance_observer";
+  EXPECT_NE(PlanErrorOf(r).find("in lockstep a killed component stalls the run unless it has a "
+                                "standby (--standby landing_controller)"),
+            std::string::npos)
+      << PlanErrorOf(r);
+  r.faults_file = FaultsFile(
+      "shipland_freeze.yaml",
+      "faults:\n  - {kind: freeze, target: disturbance_observer, at_s: 1, duration_s: 1}\n");
+  EXPECT_NE(PlanErrorOf(r).find("freeze applies to realtime runs"), std::string::npos);
+  r.mode = "realtime";
+  EXPECT_EQ(PlanErrorOf(r), "");
+  r.faults_file =
+      FaultsFile("shipland_kill_standby.yaml",
+                 "faults:\n  - {kind: kill, target: landing_controller#standby, at_s: 1}\n");
+  EXPECT_NE(PlanErrorOf(r).find("landing_controller runs no standby in this run"),
+            std::string::npos);
+  r.faults_file.clear();
+  r.standby = "vessel_motion";
+  EXPECT_NE(PlanErrorOf(r).find("a standby vessel_motion runs in lockstep only"),
+            std::string::npos);
+}
+
+// A manifest may place a standby on a host of its own: that host runs it alone and the
+// component's host watches it as another host's; the standby runs without --standby.
+TEST(LaunchPlan, AManifestPlacesAStandbyOnAHostOfItsOwn) {
+  std::ifstream in(kSource + "/deploy/ship-air.yaml");
+  std::stringstream text;
+  text << in.rdbuf();
+  const auto path = std::filesystem::temp_directory_path() / "shipland_standby_host.yaml";
+  std::ofstream(path) << text.str() << "  landing_controller#standby: ship\n";
+  launch::Request r;
+  r.scenario = kSource + "/configs/paper.yaml";
+  r.deploy = path.string();
+  r.host = "ship";
+  const launch::Plan ship = launch::MakePlan(r);
+  EXPECT_TRUE(ship.scenario.scenario.standby.Has("landing_controller"));
+  std::vector<std::string> names;
+  for (const auto& s : launch::Processes(ship, r, 42, "/opt/bin")) names.push_back(s.name);
+  EXPECT_EQ(names, (std::vector<std::string>{"vessel_motion", "landing_controller#standby"}));
+  r.host = "air";
+  const launch::Plan air = launch::MakePlan(r);
+  names.clear();
+  for (const auto& s : launch::Processes(air, r, 42, "/opt/bin")) names.push_back(s.name);
+  EXPECT_EQ(std::count(names.begin(), names.end(), "landing_controller#standby"), 0);
+  EXPECT_NE(std::find(air.remote.begin(), air.remote.end(), "landing_controller#standby"),
+            air.remote.end());
+  std::ofstream(path) << text.str() << "  quadrotor_plant#standby: ship\n";
+  EXPECT_NE(PlanErrorOf(r).find("unknown component; allowed:"), std::string::npos)
+      << PlanErrorOf(r);
+}

@@ -341,6 +341,20 @@ std::string LandingLine(const Snapshot& s) {
 }
 }  // namespace
 
+namespace {
+// A line per input whose reader changed over to another instance of its writer.
+std::string FailoverLines(const Snapshot& s) {
+  std::ostringstream o;
+  for (const auto& t : s.inputs) {
+    if (t.failovers == 0) continue;
+    o << "~ " << t.consumer << " uses instance " << t.source_instance << " of " << t.topic
+      << " after " << t.failovers << " failover(s), the latest from step " << t.last_failover_seq
+      << "\n";
+  }
+  return o.str();
+}
+}  // namespace
+
 std::string FormatTable(const Snapshot& s, int domain) {
   std::ostringstream o;
   char line[256];
@@ -388,14 +402,7 @@ std::string FormatTable(const Snapshot& s, int domain) {
                   static_cast<unsigned long long>(t.refused_total));
     o << line;
   }
-  o << LandingLine(s);
-  for (const auto& t : s.inputs) {
-    if (t.failovers > 0) {
-      o << "~ " << t.consumer << " uses instance " << t.source_instance << " of " << t.topic
-        << " after " << t.failovers << " failover(s), the latest from step " << t.last_failover_seq
-        << "\n";
-    }
-  }
+  o << LandingLine(s) << FailoverLines(s);
   for (const auto& t : s.inputs) {
     if (t.refused_total > 0) {
       o << "! " << t.consumer << " refused " << t.refused_total << " sample(s) of " << t.topic
