@@ -6,8 +6,8 @@
 # engages, z_e over the last 2 s stays within 5 cm, every reader switched once per kill, and
 # summary.json, the monitor's view and the recording say so. In lockstep the same kills leave
 # the trajectory equal to `shipland sim` to 1e-9. A frozen active controller (1 s) is taken over
-# the same way, and once thawed is not used again. Bad requests are refused naming what is
-# allowed.
+# the same way, and once thawed is not used again; a forger claiming to be the standby is
+# refused by every reader. Bad requests are refused naming what is allowed.
 source "$(dirname "$0")/lib.sh"
 shipland=$1 paper=$2 work=$3
 rm -rf "$work"; mkdir -p "$work"
@@ -85,9 +85,22 @@ cat > "$work/freeze.yaml" <<'EOF'
 faults:
   - {kind: freeze, target: landing_controller, at_s: 4.0, duration_s: 1.0}
 EOF
+# Meanwhile a forger claims to be the standby (`shipland inject --set instance=1`, full thrust):
+# every reader is locked onto the real one and refuses it as a foreign writer.
 "$shipland" launch "$work/paper12.yaml" --mode realtime --standby landing_controller \
-  --faults "$work/freeze.yaml" --out "$work/fz" --no-progress --no-plot > "$work/fz.log" 2>&1 ||
-  { cat "$work/fz.log"; fail "the launch with a frozen active controller failed"; }
+  --faults "$work/freeze.yaml" --out "$work/fz" --no-progress --no-plot > "$work/fz.log" 2>&1 &
+launcher=$!
+wait_loop_started "$work/fz/logs"
+domain=$(grep -o "on domain [0-9]*" "$work/fz.log" | head -1 | awk '{print $3}')
+[ -n "$domain" ] || fail "no domain in the launch's output"
+"$shipland" inject --config "$work/paper12.yaml" --domain "$domain" --mode realtime \
+  --topic ControlCommand --set instance=1 --duration 1 --readers 3 > "$work/forged.txt" 2> "$work/forged.log" ||
+  { cat "$work/forged.log"; fail "the forger could not publish"; }
+status=0
+wait $launcher || status=$?
+[ "$status" -eq 0 ] || { cat "$work/fz.log"; fail "the launch with a frozen active controller failed"; }
+grep -q "quadrotor_plant refused on shipland/control_command:.*foreign_writer=" "$work/fz.log" ||
+  { cat "$work/fz.log"; fail "the plant did not refuse the forged standby"; }
 /usr/bin/python3 - "$work/fz" <<'PY' || fail "freeze: the former active was used again"
 import json, sqlite3, sys
 db = sqlite3.connect(f"{sys.argv[1]}/recording.sqlite")
@@ -101,6 +114,9 @@ assert cmd["failovers"] == 1 and cmd["source_instance"] == 1, cmd
 # The thawed controller went on publishing: its own status says so.
 pub = db.execute("SELECT MAX(samples_published) FROM component_status WHERE component = 'landing_controller'").fetchone()[0]
 assert pub > 4500, f"the former active published {pub} samples"
+forged = db.execute("SELECT COUNT(*) FROM refused WHERE table_name = 'control_command' AND reason = 'foreign_writer'").fetchone()[0]
+assert forged > 0, "the recorder stored the forged standby's commands"
+assert cmd["refused"][6] > 0, f"the plant refused no foreign writer: {cmd['refused']}"
 modes = [m for (m,) in db.execute("SELECT flight_mode FROM landing_status")]
 assert all(m == 0 for m in modes), "a flight mode other than TRACKING in the used statuses"
 print(f"freeze: the plant switched once, to instance 1, and stayed; the former active published {pub}")

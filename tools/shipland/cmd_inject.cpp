@@ -97,8 +97,14 @@ int Inject(const InjectOptions& o, const config::ScenarioConfig& sc,
   dds::Reader<PubSubType> reader(
       p, codec.topic, topics::StepProfile(topics::StepEndpoint::kReader, mode), nullptr, nullptr,
       dds::MakeStepGate<Sample>(codec.topic, sc.scenario, dds::StepRule::kAny), deadline_s);
-  dds::Writer<PubSubType> writer(
-      p, codec.topic, topics::StepProfile(topics::StepEndpoint::kWriter, mode), deadline_s);
+  // --set instance=1 claims to be the writer's standby (the writer stamps its instance).
+  std::uint16_t instance = 0;
+  for (const auto& [field, value] : sets) {
+    if (field->name == "instance") instance = static_cast<std::uint16_t>(value);
+  }
+  dds::Writer<PubSubType> writer(p, codec.topic,
+                                 topics::StepProfile(topics::StepEndpoint::kWriter, mode),
+                                 deadline_s, instance);
   const auto period = std::chrono::duration<double>(dt);
   if (!o.seq) {
     const auto by = std::chrono::steady_clock::now() + std::chrono::duration<double>(o.wait_s);
