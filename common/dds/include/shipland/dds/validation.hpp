@@ -14,7 +14,6 @@
 #include <array>
 #include <cmath>
 #include <cstdio>
-#include <deque>
 #include <memory>
 #include <mutex>
 #include <optional>
@@ -243,9 +242,10 @@ struct StandbyRule {
 // the writer runs a standby, the reader delivers one instance's samples (the first's, from the
 // start) and keeps the other's recent ones; once a step the other sent has waited the failover
 // time without a valid sample of it from the instance in use, and that one has sent nothing
-// valid for as long (killed, frozen, or sending only refused samples), it changes over to the other and delivers its kept samples of the steps
-// after the last it delivered, then its new ones. It does not change back by itself: a former
-// instance that recovers is the standby from then on (docs/standby.md).
+// valid for as long (killed, frozen, or sending only refused samples), it changes over to the other
+// and delivers its kept samples of the steps after the last it delivered, then its new ones. It
+// does not change back by itself: a former instance that recovers is the standby from then on
+// (docs/standby.md).
 template <typename Sample>
 class StepGate final : public SampleGate<Sample> {
  public:
@@ -265,6 +265,7 @@ class StepGate final : public SampleGate<Sample> {
         standby_(standby),
         created_ns_(SteadyNowNs()) {
     standby_.instances = std::clamp(standby_.instances, 1, kMaxInstances);
+    if (standby_.instances > 1) kept_.Allocate();
   }
 
   std::optional<Refusal> Check(const Received<Sample>& r, std::string* field) override {
@@ -318,8 +319,7 @@ class StepGate final : public SampleGate<Sample> {
       return true;
     }
     if (seq > delivered_seq_) {
-      kept_.push_back(r);
-      if (kept_.size() > kKept) kept_.pop_front();
+      kept_.push_back(r);  // the oldest goes when it is full
     }
     return false;
   }
@@ -334,12 +334,10 @@ class StepGate final : public SampleGate<Sample> {
     // that step for as long as it has waited. Per step, not since the last sample: a stall of
     // both (upstream, or the machine) is no reason to change over.
     const Received<Sample>* oldest = nullptr;
-    for (const auto& k : kept_) {
-      if (k.sample.stamp().instance() == to) {
-        oldest = &k;
-        break;
-      }
-    }
+    kept_.ForEach([&](const Received<Sample>& k) {
+      if (k.sample.stamp().instance() == to) oldest = &k;
+      return oldest == nullptr;
+    });
     if (oldest == nullptr) return std::nullopt;
     const std::int64_t waited_ns = now_ns - oldest->receive_steady_ns;
     if (waited_ns <= (a.last_valid_ns >= 0 ? standby_.failover_ns : standby_.grace_ns)) {
@@ -352,10 +350,11 @@ class StepGate final : public SampleGate<Sample> {
     }
     const std::int64_t silent_ns = a.last_valid_ns >= 0 ? now_ns - a.last_valid_ns : waited_ns;
     std::size_t first = out.size();
-    for (const auto& k : kept_) {
+    kept_.ForEach([&](const Received<Sample>& k) {
       const auto seq = static_cast<std::int64_t>(k.sample.stamp().seq());
       if (k.sample.stamp().instance() == to && seq > delivered_seq_) out.push_back(k);
-    }
+      return true;
+    });
     if (out.size() == first) return std::nullopt;  // nothing newer than what was used
     Failover f;
     f.from = active_;
@@ -463,9 +462,37 @@ class StepGate final : public SampleGate<Sample> {
   std::int64_t created_ns_;
   std::mutex mutex_;
   std::array<Writer, kMaxInstances> writers_{};
-  int active_ = 0;                     // the instance whose samples are delivered
-  std::int64_t delivered_seq_ = -1;    // the latest step delivered
-  std::deque<Received<Sample>> kept_;  // the others' samples after it, in arrival order
+  int active_ = 0;                   // the instance whose samples are delivered
+  std::int64_t delivered_seq_ = -1;  // the latest step delivered
+  // The others' samples after it, in arrival order: a ring allocated once (a per-step sample
+  // holds fixed-size arrays only, so keeping one allocates nothing on the delivering thread).
+  class Kept {
+   public:
+    bool empty() const { return size_ == 0; }
+    const Received<Sample>& front() const { return slots_[head_]; }
+    void pop_front() {
+      head_ = (head_ + 1) % kKept;
+      --size_;
+    }
+    void Allocate() { slots_.resize(kKept); }
+    void push_back(const Received<Sample>& r) {
+      if (size_ == kKept) pop_front();
+      slots_[(head_ + size_) % kKept] = r;
+      ++size_;
+    }
+    void clear() { head_ = size_ = 0; }
+    template <typename F>
+    void ForEach(F&& f) const {
+      for (std::size_t i = 0; i < size_; ++i) {
+        if (!f(slots_[(head_ + i) % kKept])) return;
+      }
+    }
+
+   private:
+    std::vector<Received<Sample>> slots_;
+    std::size_t head_ = 0, size_ = 0;
+  };
+  Kept kept_;
   std::int64_t last_log_ns_ = 0;
   std::uint64_t since_log_ = 0;
 };
