@@ -34,24 +34,30 @@ first = db.execute("SELECT MIN(seq) FROM quadrotor_state WHERE command_seq < 1e1
 held = db.execute("SELECT COUNT(*) FROM quadrotor_state WHERE autopilot_hold != 0 AND seq > ?",
                   (first,)).fetchone()[0]
 assert held == 0, f"the plant's own hold engaged in {held} states after the first command"
-# Which instance wrote what the readers used: the first before the kill, the standby after.
-for table, t_kill in (("control_command", 4.0), ("disturbance_estimate", 7.0)):
+# The instance each kill hit (the active one then: on a loaded machine a reader may have changed
+# over before, when its instance in use was a deadline late), and the other after it.
+killed = {}
+for target, detail in db.execute("SELECT target, detail FROM fault_event WHERE kind = 'kill'"):
+    killed[target] = 1 if f"({target}#standby," in detail else 0
+assert set(killed) == {"landing_controller", "disturbance_observer"}, killed
+for table, component, t_kill in (("control_command", "landing_controller", 4.0),
+                                 ("disturbance_estimate", "disturbance_observer", 7.0)):
     rows = db.execute(f"SELECT seq, instance FROM {table} ORDER BY seq").fetchall()
-    before = {i for s, i in rows if s * 0.001 < t_kill - 0.5}
     after = {i for s, i in rows if s * 0.001 > t_kill + 0.5}
-    assert before == {0} and after == {1}, f"{table}: instances {before} before, {after} after"
+    assert after == {1 - killed[component]}, f"{table}: instances {after} after the kill of {killed[component]}"
 with open(f"{run}/trajectory.csv") as f:
     rows = list(csv.DictReader(f))
 last = [abs(float(r["z_e"])) for r in rows if float(r["t"]) >= 10.0]
 assert last and max(last) <= 0.05, f"|z_e| over the last 2 s up to {max(last):.4f} m"
 summary = json.load(open(f"{run}/summary.json"))
 events = summary["failovers"]
-by = {e["component"]: e for e in events}
-assert set(by) == {"landing_controller", "disturbance_observer"}, f"failovers: {events}"
+name = lambda component, i: component + ("#standby" if i == 1 else "")
 for component, t_kill in (("landing_controller", 4.0), ("disturbance_observer", 7.0)):
-    e = by[component]
-    assert e["from"] == component and e["to"] == component + "#standby", e
-    assert t_kill <= e["t_s"] <= t_kill + 0.5, e
+    at_kill = [e for e in events if e["component"] == component and t_kill <= e["t_s"] <= t_kill + 0.5]
+    assert at_kill, f"no failover of {component} after its kill: {events}"
+    e = at_kill[-1]
+    assert e["from"] == name(component, killed[component]), e
+    assert e["to"] == name(component, 1 - killed[component]), e
     consumers = {r["consumer"] for r in e["readers"]}
     # The consumers of its topic changed over (the plant, the observers: of the commands; the
     # controller that flies: of the estimates).
@@ -67,8 +73,8 @@ PY
 "$shipland" launch "$work/paper12.yaml" --mode realtime --standby "$standby" \
   --faults "$work/kills.yaml" --out "$work/rt" --no-progress --no-plot > "$work/rt.log" 2>&1 ||
   { cat "$work/rt.log"; fail "realtime: the launch with standbys failed"; }
-grep -q "SIGKILL pid [0-9]* (landing_controller, the active instance)" "$work/rt.log" || fail "the controller was not killed as the active instance"
-grep -q "using instance 1 from step" "$work/rt/logs/quadrotor_plant.log" || fail "the plant does not say it changed over"
+grep -q "SIGKILL pid [0-9]* (landing_controller\(#standby\)\?, the active instance)" "$work/rt.log" || fail "the controller was not killed as the active instance"
+grep -q "using instance [01] from step" "$work/rt/logs/quadrotor_plant.log" || fail "the plant does not say it changed over"
 check_run "$work/rt" realtime
 
 # Lockstep: the same kills at the steps of their times; the trajectory is sim's.

@@ -159,29 +159,58 @@ Snapshot Monitor::Take() {
 }
 
 void AssignRoles(Snapshot& snap) {
+  namespace topo = sim::topology;
   // Only consumers that are running count: a dead one's last status says what it used then.
+  // The recorder is no consumer here: it chooses on a rule of its own (dds::StandbyRule).
   std::set<std::string> live;
   for (const auto& c : snap.components) {
     if (c.state != State::kMissing && c.state != State::kStopped) live.insert(c.name);
   }
+  auto counts = [&](const InputView& in) {
+    return in.source_instance >= 0 && live.count(in.consumer) != 0 &&
+           in.consumer != topo::kRecorder;
+  };
+  // What the running consumer uses of the writer's topics, or -1.
+  auto used_by = [&](const std::string& consumer, const std::string& writer) {
+    for (const auto& in : snap.inputs) {
+      if (counts(in) && in.consumer == consumer && topo::WriterOf(in.topic) == writer) {
+        return in.source_instance;
+      }
+    }
+    return -1;
+  };
   std::map<std::string, std::map<int, int>> votes;  // component: instance used -> consumers
   for (const auto& in : snap.inputs) {
-    if (in.source_instance < 0 || live.count(in.consumer) == 0) continue;
-    const std::string writer = sim::topology::WriterOf(in.topic);
-    if (!writer.empty()) ++votes[writer][in.source_instance];
+    const std::string writer = topo::WriterOf(in.topic);
+    if (counts(in) && !writer.empty()) ++votes[writer][in.source_instance];
   }
-  std::set<std::string> with_standby;
-  for (const auto& c : snap.components) {
-    if (c.instance == 1) with_standby.insert(sim::topology::SplitInstanceName(c.name).first);
-  }
-  for (auto& c : snap.components) {
-    const std::string component = sim::topology::SplitInstanceName(c.name).first;
-    if (with_standby.count(component) == 0) continue;
+  auto majority = [&](const std::string& component) {
     int active = 0, most = 0;
     for (const auto& [instance, n] : votes[component]) {
       if (n > most) active = instance, most = n;
     }
-    c.role = c.instance == active ? "active" : "standby";
+    return active;
+  };
+  // The instance that flies: the commands the plant uses; of the others' topics, what the
+  // controller that flies uses; else what most running consumers use.
+  std::map<std::string, int> active;
+  const int controller = used_by(topo::kQuadrotorPlant, topo::kLandingController);
+  active[topo::kLandingController] =
+      controller >= 0 ? controller : majority(topo::kLandingController);
+  const std::string flying =
+      topo::InstanceName(topo::kLandingController, active[topo::kLandingController]);
+  for (const char* c : {topo::kDisturbanceObserver, topo::kVesselMotion}) {
+    const int used = used_by(flying, c);
+    active[c] = used >= 0 ? used : majority(c);
+  }
+  std::set<std::string> with_standby;
+  for (const auto& c : snap.components) {
+    if (c.instance == 1) with_standby.insert(topo::SplitInstanceName(c.name).first);
+  }
+  for (auto& c : snap.components) {
+    const std::string component = topo::SplitInstanceName(c.name).first;
+    if (with_standby.count(component) == 0) continue;
+    c.role = c.instance == active[component] ? "active" : "standby";
   }
 }
 

@@ -233,8 +233,27 @@ struct StandbyRule {
     }
     r.failover_ns = static_cast<std::int64_t>(s.FailoverS() * 1e9);
     r.grace_ns = static_cast<std::int64_t>(s.standby.startup_grace_s * 1e9);
+    r.kept = std::max<std::size_t>(
+        kMinKept, static_cast<std::size_t>(2.0 * s.FailoverS() / s.sim.control_dt_s) + 1);
     return r;
   }
+  // The recorder's: its reader is reliable and receives every sample of both instances, a
+  // writer's repaired ones late under load (a 10 ms rule had it change over and back several
+  // times a second in a loaded run while no consumer did): it changes over after 20 failover
+  // times, at least 0.25 s, and keeps as many steps.
+  static StandbyRule ForRecorder(const sim::Scenario& s, const std::string& topic) {
+    StandbyRule r = Of(s, topic);
+    r.failover_ns = std::max<std::int64_t>(20 * r.failover_ns, 250'000'000);
+    r.kept = std::max<std::size_t>(
+        r.kept, static_cast<std::size_t>(2.0 * static_cast<double>(r.failover_ns) * 1e-9 /
+                                         s.sim.control_dt_s) +
+                    1);
+    return r;
+  }
+  // How many of the other instance's steps a reader keeps for a failover: two failover times
+  // of steps, and more than the vessel's lead (its writer runs furthest ahead).
+  static constexpr std::size_t kMinKept = 4 * sim::topology::kVesselLead;
+  std::size_t kept = kMinKept;
 };
 
 // The gate of one per-step input: CheckFields, the step rules and the writer lock, per
@@ -250,9 +269,6 @@ template <typename Sample>
 class StepGate final : public SampleGate<Sample> {
  public:
   static constexpr int kMaxInstances = 2;
-  // A standby's samples kept for a failover: more than the vessel's lead (its writer runs
-  // furthest ahead) with room for jitter.
-  static constexpr std::size_t kKept = 4 * sim::topology::kVesselLead;
 
   // check_fields false: only the step rules and the writer lock (a recorder, which keeps what
   // the topic's writer sent whatever it holds, and marks what the consumers refuse).
@@ -265,7 +281,7 @@ class StepGate final : public SampleGate<Sample> {
         standby_(standby),
         created_ns_(SteadyNowNs()) {
     standby_.instances = std::clamp(standby_.instances, 1, kMaxInstances);
-    if (standby_.instances > 1) kept_.Allocate();
+    if (standby_.instances > 1) kept_.Allocate(std::max<std::size_t>(standby_.kept, 1));
   }
 
   std::optional<Refusal> Check(const Received<Sample>& r, std::string* field) override {
@@ -471,20 +487,20 @@ class StepGate final : public SampleGate<Sample> {
     bool empty() const { return size_ == 0; }
     const Received<Sample>& front() const { return slots_[head_]; }
     void pop_front() {
-      head_ = (head_ + 1) % kKept;
+      head_ = (head_ + 1) % slots_.size();
       --size_;
     }
-    void Allocate() { slots_.resize(kKept); }
+    void Allocate(std::size_t n) { slots_.resize(n); }
     void push_back(const Received<Sample>& r) {
-      if (size_ == kKept) pop_front();
-      slots_[(head_ + size_) % kKept] = r;
+      if (size_ == slots_.size()) pop_front();
+      slots_[(head_ + size_) % slots_.size()] = r;
       ++size_;
     }
     void clear() { head_ = size_ = 0; }
     template <typename F>
     void ForEach(F&& f) const {
       for (std::size_t i = 0; i < size_; ++i) {
-        if (!f(slots_[(head_ + i) % kKept])) return;
+        if (!f(slots_[(head_ + i) % slots_.size()])) return;
       }
     }
 
