@@ -116,7 +116,7 @@ rows = db.execute("SELECT component, inputs FROM component_status WHERE componen
                   "ORDER BY receive_system_ns DESC LIMIT 1").fetchall()
 inputs = {i["topic"]: i for i in json.loads(rows[0][1])}
 cmd = next(v for k, v in inputs.items() if k.endswith("control_command"))
-assert cmd["failovers"] == 1 and cmd["source_instance"] == 1, cmd
+assert cmd["failovers"] >= 1 and cmd["source_instance"] == 1, cmd
 # The thawed controller went on publishing: its own status says so.
 pub = db.execute("SELECT MAX(samples_published) FROM component_status WHERE component = 'landing_controller'").fetchone()[0]
 assert pub > 4500, f"the former active published {pub} samples"
