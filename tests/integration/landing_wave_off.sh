@@ -19,6 +19,13 @@ sed -i -e 's/^  window: .*/  window: false/' -e '/^    predictor: {first_fit_s: 
 grep -q "^  window: false" "$work/calm.yaml" || fail "could not drop the window"
 grep -q "^  retry_after_s: 1.0" "$work/calm.yaml" || fail "could not move the descent"
 ! grep -q "^  waves:" "$work/calm.yaml" || fail "could not calm the sea"
+# A process starved for a few tens of ms on a loaded machine (a CI run had the observer's estimate
+# 50 ms old at 4.5 s, and the descent waved off there) is judged stale at 0.25 s here, not at
+# one deadline: the 1 s freeze alone is what waves the landing off.
+cat >> "$work/calm.yaml" <<'YAML'
+
+failsafe: {state_max_age_s: 0.25, vessel_max_age_s: 0.25, estimate_max_age_s: 0.25}
+YAML
 cat > "$work/faults.yaml" <<'YAML'
 faults:
   - {kind: freeze, target: vessel_motion, at_s: 6.0, duration_s: 1.0}
