@@ -158,7 +158,8 @@ TEST(Standby, ALateJoinerServedTheStandbysHistoryFirstStaysOnTheFirst) {
   // before the first's.
   Reader r;
   for (std::uint64_t k = 0; k < 50; ++k) r.Offer(Command(k, 1, 0.01 * static_cast<double>(k)));
-  for (std::uint64_t k = 0; k < 50; ++k) r.Offer(Command(k, 0, 20.0 + 0.01 * static_cast<double>(k)));
+  for (std::uint64_t k = 0; k < 50; ++k)
+    r.Offer(Command(k, 0, 20.0 + 0.01 * static_cast<double>(k)));
   r.Poll(21.0);
   EXPECT_EQ(r.delivered.size(), 50u);
   EXPECT_EQ(r.counters.failovers.load(), 0u);

@@ -131,8 +131,8 @@ Deployment Parse(const YAML::Node& root, const std::string& file) {
     // A standby (NAME#standby) may be placed on a host of its own (docs/standby.md).
     const auto [component, instance] = sim::topology::SplitInstanceName(process);
     const auto& capable = StandbyCapable();
-    const bool standby = instance == 1 && std::find(capable.begin(), capable.end(), component) !=
-                                              capable.end();
+    const bool standby =
+        instance == 1 && std::find(capable.begin(), capable.end(), component) != capable.end();
     if (!standby && std::find(known.begin(), known.end(), process) == known.end()) {
       std::string list;
       for (const auto& k : known) list += (list.empty() ? "" : ", ") + k;

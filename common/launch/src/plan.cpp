@@ -35,8 +35,9 @@ std::string FindOnPath(const std::string& name) {
 
 bool Plan::IsLocal(const std::string& process) const {
   // A standby runs where the manifest places it, else where its component does.
-  const std::string component =
-      deployment.placement.count(process) ? process : sim::topology::SplitInstanceName(process).first;
+  const std::string component = deployment.placement.count(process)
+                                    ? process
+                                    : sim::topology::SplitInstanceName(process).first;
   return std::find(local.begin(), local.end(), component) != local.end();
 }
 

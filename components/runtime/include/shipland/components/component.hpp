@@ -99,8 +99,8 @@ class Component {
               topic, scenario(), lockstep() ? dds::StepRule::kLockstep : dds::StepRule::kRealtime),
           StepDeadlineS(topic));
     };
-    auto in = std::make_unique<Input<PubSubType>>(*spec, !lockstep(), make,
-                                                  transport_->instance() > 0);
+    auto in =
+        std::make_unique<Input<PubSubType>>(*spec, !lockstep(), make, transport_->instance() > 0);
     auto* raw = in.get();
     inputs_.push_back(std::move(in));
     return *raw;

@@ -71,7 +71,7 @@ class Input final : public InputBase {
         bool standby = false)
       : InputBase(spec),
         keep_backlog_(realtime && spec.trigger),
-        history_(realtime    ? static_cast<std::size_t>(spec.history)
+        history_(realtime  ? static_cast<std::size_t>(spec.history)
                  : standby ? kStandbyLockstepHistory
                            : kLockstepHistory) {
     reader_ = make([this](const Received& r) { Keep(r); });
