@@ -18,7 +18,8 @@ add_executable(shipland_unit_tests
   unit/test_ladder.cpp
   unit/test_deployment.cpp
   unit/test_replay.cpp
-  unit/test_roles.cpp)
+  unit/test_roles.cpp
+  unit/test_role_state.cpp)
 target_link_libraries(shipland_unit_tests PRIVATE shipland_config shipland_io shipland_sim shipland_replay
                                                   GTest::gtest_main)
 target_compile_definitions(shipland_unit_tests PRIVATE ${SHIPLAND_TEST_DEFS})
@@ -47,6 +48,7 @@ gtest_discover_tests(shipland_validation_tests DISCOVERY_TIMEOUT 60 PROPERTIES L
 # with EIGEN_RUNTIME_NO_MALLOC).
 add_executable(shipland_no_alloc_tests unit/test_no_alloc.cpp ${SHIPLAND_CORE_SOURCE_FILES}
   ${PROJECT_SOURCE_DIR}/common/sim/src/simulator.cpp ${PROJECT_SOURCE_DIR}/common/sim/src/roles.cpp
+  ${PROJECT_SOURCE_DIR}/common/sim/src/role_state.cpp
   ${PROJECT_SOURCE_DIR}/common/sim/src/controller_role.cpp
   ${PROJECT_SOURCE_DIR}/common/sim/src/failsafe.cpp ${PROJECT_SOURCE_DIR}/common/sim/src/topology.cpp
   ${PROJECT_SOURCE_DIR}/common/sim/src/landing.cpp ${PROJECT_SOURCE_DIR}/common/sim/src/over_deck.cpp

@@ -13,7 +13,8 @@ set(SHIPLAND_CORE_SOURCES
   src/deck_sensor.cpp
   src/descent.cpp
   src/deck_predictor.cpp
-  src/contact.cpp)
+  src/contact.cpp
+  src/state_io.cpp)
 
 add_library(shipland_core ${SHIPLAND_CORE_SOURCES})
 target_include_directories(shipland_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

@@ -1,6 +1,6 @@
 # The single-process simulator: the core objects composed exactly as the distributed system
 # composes them. Pure like the core (Eigen alone).
-add_library(shipland_sim src/failsafe.cpp src/roles.cpp src/controller_role.cpp src/simulator.cpp
+add_library(shipland_sim src/failsafe.cpp src/roles.cpp src/role_state.cpp src/controller_role.cpp src/simulator.cpp
                          src/summary.cpp src/topology.cpp src/landing.cpp
                          src/over_deck.cpp src/outcome.cpp src/deck_window.cpp)
 target_include_directories(shipland_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

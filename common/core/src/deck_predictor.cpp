@@ -133,4 +133,40 @@ std::optional<double> DeckPredictor::Forecast(double horizon_s) const {
   return a + w * (c - a);
 }
 
+void DeckPredictor::Save(StateWriter& w) const {
+  w.Tag("deck_predictor");
+  w.Put(samples_);
+  w.Put(x_);
+  w.Put(next_sample_s_);
+  w.Put(last_sample_s_);
+  w.Put(started_);
+  w.Put(since_fit_s_);
+  w.Put(fitted_);
+  w.Put(mean_);
+  w.Put(residual_var_);
+  w.Put(coef_);
+}
+
+void DeckPredictor::Restore(StateReader& r) {
+  r.Expect("deck_predictor");
+  r.Get(samples_, "deck_predictor samples");
+  r.Get(x_, "deck_predictor history");
+  if (x_.size() > window_samples_) {
+    throw StateError("deck_predictor history: " + std::to_string(x_.size()) +
+                     " samples, more than its window of " + std::to_string(window_samples_));
+  }
+  r.Get(next_sample_s_, "deck_predictor next_sample_s");
+  r.Get(last_sample_s_, "deck_predictor last_sample_s");
+  r.Get(started_, "deck_predictor started");
+  r.Get(since_fit_s_, "deck_predictor since_fit_s");
+  r.Get(fitted_, "deck_predictor fitted");
+  r.Get(mean_, "deck_predictor mean");
+  r.Get(residual_var_, "deck_predictor residual_var");
+  r.Get(coef_, "deck_predictor coef");
+  if (fitted_ && coef_.size() != p_.order) {
+    throw StateError("deck_predictor coef: " + std::to_string(coef_.size()) +
+                     " coefficients, the order is " + std::to_string(p_.order));
+  }
+}
+
 }  // namespace shipland::core

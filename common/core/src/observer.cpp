@@ -39,4 +39,20 @@ const Vec4& DisturbanceObserver::Complete(const RelativeState& rel, const Observ
   return Dhat_;
 }
 
+void DisturbanceObserver::Save(StateWriter& w) const {
+  w.Tag("observer");
+  w.Put(z_);
+  w.Put(Dhat_);
+  w.Put(e2_prev_);
+  w.Put(f_prev_);
+}
+
+void DisturbanceObserver::Restore(StateReader& r) {
+  r.Expect("observer");
+  r.Get(z_, "observer z");
+  r.Get(Dhat_, "observer D_hat");
+  r.Get(e2_prev_, "observer e2_prev");
+  r.Get(f_prev_, "observer f_prev");
+}
+
 }  // namespace shipland::core

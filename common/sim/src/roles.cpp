@@ -90,6 +90,7 @@ void VesselMotionRole::Reset() {
   plant_.Reset(s_.vessel_initial);
   for (auto& h : history_) h.k = -1;
   last_truth_.k = -1;
+  last_k_ = -1;
 }
 
 std::optional<VesselSample> VesselMotionRole::Output(std::int64_t k) const {
@@ -142,6 +143,7 @@ std::string VesselMotionRole::NoOutput(std::int64_t k) const {
 
 bool VesselMotionRole::Step(std::int64_t k, const StepSamples&, StepSamples& out) {
   if (k > 0) Advance(k - 1);
+  last_k_ = k;
   out.vessel = Output(k);
   return out.vessel.has_value();
 }
@@ -194,6 +196,7 @@ VesselSample TrueVessel(const VesselSample& measured) {
 }
 
 void VesselMotionRole::Advance(std::int64_t k) {
+  last_k_ = std::max(last_k_, k + 1);
   if (stream_ != nullptr) return;
   if (sensor_) history_[static_cast<std::size_t>(k) % history_.size()] = TrueOutput(k);
   const int sub = s_.PlantStepsPerControlStep();

@@ -10,6 +10,8 @@
 #include <optional>
 #include <vector>
 
+#include "shipland/core/state_io.hpp"
+
 namespace shipland::core {
 
 struct DeckPredictorParams {
@@ -47,6 +49,9 @@ class DeckPredictor {
   // The time of the newest sample the forecast starts from.
   double last_sample_s() const { return last_sample_s_; }
   const DeckPredictorParams& params() const { return p_; }
+  // The history and the fit (core/state_io.hpp); the parameters are the constructor's.
+  void Save(StateWriter& w) const;
+  void Restore(StateReader& r);
 
  private:
   void Refit();

@@ -18,6 +18,7 @@
 #pragma once
 
 #include "shipland/core/relative_model.hpp"
+#include "shipland/core/state_io.hpp"
 #include "shipland/core/types.hpp"
 
 namespace shipland::core {
@@ -53,6 +54,9 @@ class DisturbanceObserver {
   const Vec4& Dhat() const { return Dhat_; }
   const Vec4& z() const { return z_; }
   const ObserverParams& params() const { return params_; }
+  // z, D_hat and what the next step remembers of this one (core/state_io.hpp).
+  void Save(StateWriter& w) const;
+  void Restore(StateReader& r);
 
  private:
   ObserverParams params_;

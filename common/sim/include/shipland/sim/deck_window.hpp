@@ -47,6 +47,9 @@ class DeckWindow {
   std::optional<Exceedance> Exceeded(double t_s, double share, double sigmas = 0.0) const;
   // "forecast deck_pitch_deg 1.62 > 1.2 at +2.5 s" (relative to now_s).
   static std::string Describe(const Exceedance& e, double now_s);
+  // The predictors and the forecast (sim/role_state.cpp); the settings are the constructor's.
+  void Save(core::StateWriter& w) const;
+  void Restore(core::StateReader& r);
 
  private:
   enum Channel { kHeave = 0, kHeaveRate = 1, kRoll = 2, kPitch = 3, kChannels = 4 };

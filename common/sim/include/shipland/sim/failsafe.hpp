@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "shipland/core/relative_model.hpp"
+#include "shipland/core/state_io.hpp"
 #include "shipland/core/types.hpp"
 
 namespace shipland::sim {
@@ -88,6 +89,10 @@ class DeckBound {
   // The deck the law holds clear of: heave at the bound, no heave or yaw motion, the last
   // heading (the heading is held).
   core::VesselKinematics HeldDeck(double t_s) const;
+  // The recent heave (sim/role_state.cpp); clock_shift_s moves its times (the caller's clock)
+  // to the restoring process's, by whole buckets.
+  void Save(core::StateWriter& w) const;
+  void Restore(core::StateReader& r, double clock_shift_s);
 
  private:
   // The recent heave in kBuckets buckets of heave_window_s / kBuckets: fixed storage, so a
@@ -125,6 +130,9 @@ class InputHealth {
   bool healthy() const { return healthy_; }
   bool fresh(const InputView& v) const { return v.heard && v.age_s <= max_age_s_; }
   double max_age_s() const { return max_age_s_; }
+  // What it counted (sim/role_state.cpp).
+  void Save(core::StateWriter& w) const;
+  void Restore(core::StateReader& r);
 
  private:
   double max_age_s_;
@@ -166,6 +174,10 @@ class FlightModeLadder {
   std::optional<ModeTransition> Diverged(double now_s, const std::string& why);
   FlightMode mode() const { return mode_; }
   const InputHealth& vessel_health() const { return vessel_; }
+  // The mode and the inputs' health (sim/role_state.cpp); clock_shift_s moves the time the
+  // vessel state went stale (on the caller's clock) to the restoring process's.
+  void Save(core::StateWriter& w) const;
+  void Restore(core::StateReader& r, double clock_shift_s);
 
  private:
   FailsafeSettings f_;

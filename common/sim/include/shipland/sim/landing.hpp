@@ -69,6 +69,9 @@ class LandingGuidance {
   core::DescentPoint ReferenceAt(double t_s) const;
   std::int64_t wave_offs() const { return wave_offs_; }
   std::int64_t descents() const { return descents_; }
+  // The phase machine and the deck window (sim/role_state.cpp); times are simulated.
+  void Save(core::StateWriter& w) const;
+  void Restore(core::StateReader& r);
 
  private:
   const LandingSettings& p_;

@@ -5,6 +5,7 @@
 #pragma once
 
 #include "shipland/core/quadrotor.hpp"
+#include "shipland/core/state_io.hpp"
 #include "shipland/core/vessel.hpp"
 #include "shipland/sim/scenario.hpp"
 
@@ -25,6 +26,9 @@ class OverDeck {
   double pitch_rate() const { return xd_[1]; }
   double roll_acc() const { return xdd_[0]; }
   double pitch_acc() const { return xdd_[1]; }
+  // The filter (sim/role_state.cpp).
+  void Save(core::StateWriter& w) const;
+  void Restore(core::StateReader& r);
 
  private:
   const Scenario& s_;

@@ -153,6 +153,14 @@ class Role {
   virtual bool Step(std::int64_t k, const StepSamples& in, StepSamples& out) = 0;
   // Why Step gave nothing for step k, for the error message.
   virtual std::string NoOutput(std::int64_t k) const;
+  // The role's state after its last Step, for a restarted process that rejoins as the standby
+  // (docs/standby.md): Restore of the state saved after step n makes Step(n + 1, ...) give
+  // what the saved role's would (bit for bit: values keep their bytes). clock_shift_s is the
+  // restoring process's steady clock less the saving one's: realtime times kept on that clock
+  // move by it (0 in lockstep, where every time is simulated). Throws core::StateError for a
+  // state that does not parse; std::logic_error for a role without a standby (the plant).
+  virtual void Save(core::StateWriter& w) const;
+  virtual void Restore(core::StateReader& r, double clock_shift_s);
 };
 
 // A recorded motion stream in place of the vessel model (a recording or a CSV log).
@@ -180,6 +188,10 @@ class VesselMotionRole final : public Role {
   // t_k -> t_k+1 (the model's RK4 sub-steps; nothing for a stream).
   void Advance(std::int64_t k);
   bool replaying() const { return stream_ != nullptr; }
+  // A vessel has no inputs: its state is the step it is at (the stream's position, the
+  // model's step); Restore runs the steps up to it again.
+  void Save(core::StateWriter& w) const override;
+  void Restore(core::StateReader& r, double clock_shift_s) override;
 
  private:
   // The model's vessel at step k (the plant holding step k's state), as it is.
@@ -197,6 +209,7 @@ class VesselMotionRole final : public Role {
   std::int64_t sensor_period_ = 1, sensor_latency_ = 0;  // in control steps
   double heave_noise_rms_m_ = 0.0;
   std::vector<VesselSample> history_;  // the true samples of the last steps, by step
+  std::int64_t last_k_ = -1;           // the last Step
   mutable VesselSample last_truth_;    // TrueOutput of step last_truth_.k (-1: none yet)
 };
 
@@ -313,6 +326,8 @@ class ObserverRole final : public Role {
                                              const core::VesselKinematics& v,
                                              const core::Vec4& U0_prev, const core::Vec4& U0_next,
                                              std::int64_t next_command_k);
+  void Save(core::StateWriter& w) const override;
+  void Restore(core::StateReader& r, double clock_shift_s) override;
 
  private:
   const Scenario& s_;
@@ -408,6 +423,10 @@ class ControllerRole final : public Role {
   CommandSample StepInMode(FlightMode mode, const QuadrotorSample& q,
                            const core::VesselKinematics& v, const core::Vec4& Dhat,
                            std::optional<double> height_m = std::nullopt) const;
+  // The ladder, the landing's phase machine and deck window, the loop over the deck, the deck
+  // bound, the held estimate and the stats (the law itself has no state).
+  void Save(core::StateWriter& w) const override;
+  void Restore(core::StateReader& r, double clock_shift_s) override;
 
  private:
   const Scenario& s_;
