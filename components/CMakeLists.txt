@@ -3,12 +3,14 @@
 # command line to the runtime with that binding.
 add_library(shipland_component runtime/src/component.cpp runtime/src/loops.cpp
                                runtime/src/process_main.cpp runtime/src/realtime.cpp
+                               runtime/src/state_transfer.cpp
                                vessel_motion/binding.cpp quadrotor_plant/binding.cpp
                                disturbance_observer/binding.cpp landing_controller/binding.cpp)
 target_include_directories(shipland_component PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/runtime/include)
 target_link_libraries(shipland_component PUBLIC shipland_dds shipland_config shipland_sim
                                                 shipland_recording CLI11::CLI11 spdlog::spdlog
                                          PRIVATE shipland_security)
+target_compile_definitions(shipland_component PRIVATE SHIPLAND_VERSION_STRING="${PROJECT_VERSION}")
 
 foreach(name vessel_motion quadrotor_plant disturbance_observer landing_controller)
   add_executable(${name} ${name}/main.cpp)

@@ -75,6 +75,7 @@ int BindDisturbanceObserver(components::Component& c) {
   auto& vessel_in = c.In<msg::VesselStatePubSubType>(topics::kVesselState);
   auto& command_in = c.In<msg::ControlCommandPubSubType>(topics::kControlCommand);
   auto& estimate_out = c.Out<msg::DisturbanceEstimatePubSubType>(topics::kDisturbanceEstimate);
+  c.TransfersStateOf(observer);
   if (!c.Start()) return 1;
 
   spdlog::info("{} mode, {} steps, L = [{}, {}, {}, {}]", c.mode(), c.steps(), s.observer.L[0],

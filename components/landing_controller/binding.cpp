@@ -168,6 +168,7 @@ int BindLandingController(Component& c) {
                c.In<msg::DisturbanceEstimatePubSubType>(topics::kDisturbanceEstimate),
                c.Out<msg::ControlCommandPubSubType>(topics::kControlCommand),
                c.Out<msg::LandingStatusPubSubType>(topics::kLandingStatus)};
+  c.TransfersStateOf(b.role);
   if (!c.Start()) return 1;
   spdlog::info("{} mode, {} steps", c.mode(), c.steps());
   if (c.scenario().landing.on) c.SetFigure("landing_phase", 1.0);  // HOLD, for the monitor

@@ -158,6 +158,26 @@
       </qos>
     </data_reader>
 
+    <!-- A restarted process rejoining a lockstep run (docs/standby.md): the same, volatile. As
+         transient local it was served each writer's history from step 1 first, thousands of
+         steps that it does not need (it goes on from the state it takes), and in a 12 s run
+         that history stopped coming at step 3 866 of 4 200 for good; volatile, it waits for a
+         state whose next step every input has received live. -->
+    <data_reader profile_name="shipland.lockstep.rejoin.step.reader">
+      <topic>
+        <historyQos><kind>KEEP_ALL</kind></historyQos>
+      </topic>
+      <times>
+        <heartbeatResponseDelay><sec>0</sec><nanosec>0</nanosec></heartbeatResponseDelay>
+      </times>
+      <qos>
+        <data_sharing><kind>OFF</kind></data_sharing>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+        <deadline><period><sec>1</sec><nanosec>0</nanosec></period></deadline>
+      </qos>
+    </data_reader>
+
     <!-- realtime: the writer is reliable and keeps the last second (1000 samples at 1 kHz) for
          a reader that asks for it again, announcing what it has every 50 ms; the components
          read best effort (for them the newest sample is what counts: a lost one is never
@@ -256,6 +276,35 @@
         <reliability><kind>RELIABLE</kind></reliability>
         <durability><kind>TRANSIENT_LOCAL</kind></durability>
         <deadline><period><sec>2</sec><nanosec>0</nanosec></period></deadline>
+      </qos>
+    </data_reader>
+
+    <!-- RoleState (a role's state for a restarted process that rejoins as the standby,
+         docs/standby.md): reliable and transient local, so that the rejoining reader is served
+         each instance's newest state at once; no deadline (it comes every
+         standby.state_period_s). A state of sea state 4's controller is about 20 KB: fragments,
+         which the reliable protocol repairs. -->
+    <data_writer profile_name="shipland.role_state.writer">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos>
+      </topic>
+      <times>
+        <heartbeatPeriod><sec>0</sec><nanosec>50000000</nanosec></heartbeatPeriod>
+      </times>
+      <qos>
+        <data_sharing><kind>OFF</kind></data_sharing>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>TRANSIENT_LOCAL</kind></durability>
+      </qos>
+    </data_writer>
+    <data_reader profile_name="shipland.role_state.reader">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>8</depth></historyQos>
+      </topic>
+      <qos>
+        <data_sharing><kind>OFF</kind></data_sharing>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>TRANSIENT_LOCAL</kind></durability>
       </qos>
     </data_reader>
 

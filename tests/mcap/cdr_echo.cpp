@@ -50,6 +50,7 @@ int main(int argc, char** argv) {
       {"Figure", Echo<msg::FigurePubSubType>},
       {"FaultEvent", Echo<msg::FaultEventPubSubType>},
       {"OutputStatus", Echo<msg::OutputStatusPubSubType>},
+      {"RoleState", Echo<msg::RoleStatePubSubType>},
       {"ComponentStatus", Echo<msg::ComponentStatusPubSubType>},
   };
   if (argc != 4 || types.count(argv[1]) == 0) {

@@ -229,7 +229,31 @@ TEST(Config, StandbyReadAndRefused) {
                 {"standby.components[1]", "named twice"});
   ExpectRefused(sb("{components: landing_controller}"), {"standby.components", "a list"});
   ExpectRefused(sb("{failover_s: 0}"), {"standby.failover_s", "> 0"});
-  ExpectRefused(sb("{restart: always}"), {"restart", "unknown key"});
+  ExpectRefused(sb("{restart: always}"), {"standby.restart", "mapping"});
+  ExpectRefused(sb("{restart: {landing_controller: always}}"),
+                {"standby.restart.landing_controller", "on-failure"});
+  ExpectRefused(sb("{restart: {quadrotor_plant: on-failure}}"),
+                {"standby.restart.quadrotor_plant", "the plant is the vehicle itself"});
+  ExpectRefused(sb("{state_period_s: -1}"), {"standby.state_period_s", "> 0"});
+  const auto r = shipland::config::LoadScenarioText(
+      sb("{components: [landing_controller], restart: {landing_controller: on-failure, "
+         "disturbance_observer: never}, state_period_s: 0.05}"),
+      "s.yaml");
+  EXPECT_TRUE(r.scenario.standby.Restarts("landing_controller"));
+  EXPECT_FALSE(r.scenario.standby.Restarts("disturbance_observer"));
+  EXPECT_DOUBLE_EQ(r.scenario.standby.state_period_s, 0.05);
+  auto no_standby = shipland::config::LoadScenarioText(
+      sb("{components: [landing_controller], restart: {disturbance_observer: on-failure}}"),
+      "s.yaml");
+  try {
+    shipland::config::CheckStandby(no_standby, "s.yaml");
+    ADD_FAILURE() << "a restart without a standby was not refused";
+  } catch (const shipland::config::ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("standby.restart: disturbance_observer"),
+              std::string::npos)
+        << e.what();
+    EXPECT_NE(std::string(e.what()).find("add it to standby.components"), std::string::npos);
+  }
   auto realtime = shipland::config::LoadScenarioText(sb("{components: [vessel_motion]}"), "s.yaml");
   realtime.timing.mode = shipland::sim::TimingMode::kRealtime;
   try {
@@ -380,7 +404,9 @@ realtime:
   on_refusal: continue
   components:
     - {name: quadrotor_plant, priority: 80, cpus: [1], lock_memory: true, prefault_kib: 512}
-standby: {components: [landing_controller], failover_s: 0.02, startup_grace_s: 1}
+standby: {components: [landing_controller, disturbance_observer, vessel_motion], failover_s: 0.02, startup_grace_s: 1,
+          restart: {landing_controller: on-failure, disturbance_observer: never, vessel_motion: never},
+          state_period_s: 0.2, rejoin_timeout_s: 5}
 )";
   every =
       shipland::testing::Replaced(every, "controller:\n", "controller:\n  anti_windup: false\n");

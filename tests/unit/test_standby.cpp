@@ -202,6 +202,90 @@ TEST(Standby, ASecondWriterClaimingAnInstanceIsRefusedAsForeign) {
   EXPECT_NE(field.find("stamp.instance = 2"), std::string::npos) << field;
 }
 
+// A restarted process rejoins with a new writer: it takes the instance of a writer silent for
+// longer than the failover time, as the standby, from its own first step (a lockstep rejoiner
+// starts behind); a live instance's lock is never taken.
+TEST(Standby, ANewWriterTakesASilentInstanceAsTheStandbyAndNeverALiveOne) {
+  Reader r;
+  for (std::uint64_t k = 0; k < 10; ++k) {
+    r.Offer(Command(k, 0, static_cast<double>(k)));
+    r.Offer(Command(k, 1, static_cast<double>(k) + 0.3));
+  }
+  // Instance 0 dies after step 9; instance 1 takes over 10 ms later.
+  for (std::uint64_t k = 10; k < 40; ++k) r.Offer(Command(k, 1, static_cast<double>(k)));
+  r.Poll(40.0);
+  ASSERT_EQ(r.counters.source_instance.load(), 1);
+  const std::size_t before = r.delivered.size();
+  // Its restart: a new writer claiming instance 0, from step 30 (behind: not delivered, no
+  // refusal), then on with the steps.
+  for (std::uint64_t k = 30; k < 45; ++k) {
+    EXPECT_FALSE(r.Offer(Command(k, 0, 40.0 + static_cast<double>(k - 30) * 0.1, /*w=*/7)))
+        << "step " << k;
+  }
+  for (std::uint64_t k = 40; k < 45; ++k)
+    r.Offer(Command(k, 1, 41.0 + static_cast<double>(k - 40)));
+  for (std::size_t i = before; i < r.delivered.size(); ++i) {
+    EXPECT_EQ(r.delivered[i].sample.stamp().instance(), 1)
+        << "step " << r.delivered[i].sample.stamp().seq();
+  }
+  // A third writer on instance 0 while the rejoined one is live: foreign.
+  std::string field;
+  EXPECT_EQ(r.gate.Check(Command(45, 0, 45.5, /*w=*/9), &field), sdds::Refusal::kForeignWriter);
+  // Nor on the live instance 1.
+  EXPECT_EQ(r.gate.Check(Command(45, 1, 45.5, /*w=*/9), &field), sdds::Refusal::kForeignWriter);
+  // The rejoined instance is the standby: when instance 1 dies it takes over.
+  for (std::uint64_t k = 45; k < 80; ++k) {
+    r.Offer(Command(k, 0, 46.0 + static_cast<double>(k - 45), /*w=*/7));
+  }
+  r.Poll(82.0);
+  EXPECT_EQ(r.counters.source_instance.load(), 0);
+  EXPECT_EQ(r.counters.failovers.load(), 2u);
+  EXPECT_EQ(r.delivered.back().sample.stamp().instance(), 0);
+  EXPECT_EQ(r.delivered.back().writer[15], 7);
+}
+
+// A reader on a longer rule (the recorder) that had not changed over when the new writer came:
+// it changes over then, delivering the other's kept steps before any later one, none twice.
+TEST(Standby, ARejoinBeforeAReaderChangedOverChangesItOverWithNoStepLost) {
+  sdds::StandbyRule rule = TwoInstances();
+  rule.failover_ns = 250 * kMs;  // the recorder's (StandbyRule::ForRecorder); rejoin_ns 10 ms
+  sdds::StepGate<msg::ControlCommand> gate("ControlCommand", sdds::ValidationLimits::Of(S()),
+                                           sdds::StepRule::kLockstep, false, rule);
+  std::vector<std::pair<std::uint64_t, int>> got;
+  sdds::ReaderCounters counters;
+  auto offer = [&](const Rx& r) {
+    std::string field;
+    if (gate.Check(r, &field)) return;
+    sdds::Route<msg::ControlCommand>(&gate, counters, r, [&](const Rx& x) {
+      got.emplace_back(x.sample.stamp().seq(), x.sample.stamp().instance());
+    });
+  };
+  for (std::uint64_t k = 0; k < 5; ++k) offer(Command(k, 0, static_cast<double>(k)));
+  // Instance 0 dies after step 4; the standby's steps come late, in a burst at 25 ms, none
+  // waiting the failover time before the new writer comes at 30 ms.
+  for (std::uint64_t k = 0; k < 30; ++k) offer(Command(k, 1, 25.0 + 0.1 * static_cast<double>(k)));
+  offer(Command(28, 0, 30.0, /*w=*/7));  // the rejoined writer, behind
+  offer(Command(30, 1, 30.5));
+  sdds::TakeOverIfDue(gate, counters, 31 * kMs, [&](const Rx& x) {
+    got.emplace_back(x.sample.stamp().seq(), x.sample.stamp().instance());
+  });
+  offer(Command(31, 1, 31.0));
+  ASSERT_EQ(got.size(), 32u);
+  for (std::size_t k = 0; k < got.size(); ++k) {
+    EXPECT_EQ(got[k].first, k);
+    EXPECT_EQ(got[k].second, k < 5 ? 0 : 1) << "step " << k;
+  }
+  EXPECT_EQ(counters.source_instance.load(), 1);
+}
+
+TEST(Standby, WithoutAStandbyASilentWritersLockIsKept) {
+  sdds::StepGate<msg::ControlCommand> gate("ControlCommand", sdds::ValidationLimits::Of(S()),
+                                           sdds::StepRule::kLockstep);
+  std::string field;
+  EXPECT_FALSE(gate.Check(Command(0, 0, 0.0), &field));
+  EXPECT_EQ(gate.Check(Command(1, 0, 500.0, /*w=*/7), &field), sdds::Refusal::kForeignWriter);
+}
+
 TEST(Standby, WithoutAStandbyAnInstanceOneSampleIsRefused) {
   sdds::StepGate<msg::ControlCommand> gate("ControlCommand", sdds::ValidationLimits::Of(S()),
                                            sdds::StepRule::kLockstep);

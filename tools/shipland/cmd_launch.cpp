@@ -61,6 +61,19 @@ void WarnSmallSocketBuffers() {
   }
 }
 
+// The rejoins of the report with the bound they are held to: a rejoining process takes no state
+// more than two standby.state_period_s behind its inputs, and answers within a deadline after.
+nlohmann::json RejoinsWithBound(const sim::Scenario& s, nlohmann::json rejoins) {
+  const double dt = s.sim.control_dt_s;
+  const auto bound = 2 * std::max<std::int64_t>(1, std::llround(s.standby.state_period_s / dt)) +
+                     std::llround(s.FailoverS() / dt);
+  for (auto& r : rejoins) {
+    r["bound_steps"] = bound;
+    r["within_bound"] = r["rejoin_steps"].get<std::int64_t>() <= bound;
+  }
+  return rejoins;
+}
+
 // After the run, on the host with the recorder: trajectory.csv, summary.json and the figures.
 int ExportRun(const launch::Plan& plan, const Display& show, double wall) {
   bool failed = false;  // the run went non-finite: figures still written, exit 1
@@ -92,6 +105,7 @@ int ExportRun(const launch::Plan& plan, const Display& show, double wall) {
     summary["refused"] = report["refused"];
     summary["vessel_lead_s"] = report["vessel_lead_s"];
     summary["failovers"] = report["failovers"];
+    summary["rejoins"] = RejoinsWithBound(plan.scenario.scenario, report["rejoins"]);
     const sim::Scenario& scenario = plan.scenario.scenario;
     if (scenario.gear.on || scenario.landing.on) {
       std::vector<std::string> unmatched;
@@ -300,6 +314,11 @@ Action AddLaunchCommand(CLI::App& app) {
                   "disturbance_observer, landing_controller), on the same inputs: every reader "
                   "changes over to it when the first sends nothing valid for one deadline "
                   "(docs/standby.md); replaces the scenario's standby.components");
+  sub->add_option("--restart", o->restart,
+                  "start the process of each of these components again when it dies (each has "
+                  "a --standby): it rejoins as the standby from the other instance's state and "
+                  "takes over at the next failover (docs/standby.md); replaces the scenario's "
+                  "standby.restart");
   sub->add_flag("--stop-on-recorder-loss", o->stop_on_recorder_loss,
                 "realtime: end the run when the recorder dies (by default the flight goes on "
                 "and the launch fails at its end)");

@@ -33,6 +33,19 @@ std::string Problem(const std::string& name, const std::set<std::string>& seen) 
   return "";
 }
 
+// restart: {NAME: on-failure | never, ...}
+void ReadRestart(MapReader m, sim::StandbySettings& s) {
+  std::set<std::string> seen;
+  for (const auto& item : m.node()) {
+    const std::string name = item.first.Scalar();
+    const std::string problem = Problem(name, seen);
+    if (!problem.empty()) m.Fail(item.first, name, problem);
+    seen.insert(name);
+    if (m.OneOf(name, {"on-failure", "never"}) == "on-failure") s.restart.push_back(name);
+  }
+  m.Finish();
+}
+
 }  // namespace
 
 std::vector<std::string> ParseStandbyList(const std::string& text, const std::string& where) {
@@ -75,6 +88,9 @@ void ReadStandby(MapReader m, sim::StandbySettings& s) {
   };
   if (m.Has("failover_s")) s.failover_s = m.Number("failover_s", positive);
   if (m.Has("startup_grace_s")) s.startup_grace_s = m.Number("startup_grace_s", positive);
+  if (m.Has("restart")) ReadRestart(m.Map("restart"), s);
+  if (m.Has("state_period_s")) s.state_period_s = m.Number("state_period_s", positive);
+  if (m.Has("rejoin_timeout_s")) s.rejoin_timeout_s = m.Number("rejoin_timeout_s", positive);
   m.Finish();
 }
 
@@ -88,6 +104,13 @@ void CheckStandby(const ScenarioConfig& c, const std::string& where) {
                       "paced sources started apart are not on one clock); choose "
                       "landing_controller or disturbance_observer, or timing.mode "
                       "lockstep");
+  }
+  for (const std::string& name : s.restart) {
+    if (!s.Has(name)) {
+      throw ConfigError(where + ": standby.restart: " + name +
+                        " restarts as the standby of the instance that took over, so it needs "
+                        "one: add it to standby.components (or --standby)");
+    }
   }
   if (s.Has("vessel_motion") && c.vessel_source.kind == VesselSourceConfig::Kind::kRos2Topic) {
     throw ConfigError(where + ": a standby vessel_motion cannot read a live ros2_topic source " +

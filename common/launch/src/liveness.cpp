@@ -24,6 +24,8 @@ std::vector<Finding> LivenessJudge::JudgeLocal(const monitor::Snapshot& s,
     // A status under this name from another process of this host is not the child's.
     const bool here = heard && std::find(s_.host_names.begin(), s_.host_names.end(), v->host) !=
                                    s_.host_names.end();
+    // A restarted child: the dead one's statuses until its own come.
+    if (here && c.previous_pid != 0 && v->pid == c.previous_pid) continue;
     if (here && v->pid != c.pid && silent_.insert(c.name + "@pid").second) {
       out.push_back({K::kImpersonated, c.name, v->status_age_s, v->pid, v->host});
     }

@@ -93,6 +93,9 @@ void ReadInputs(const Request& r, Plan& p) {
     if (!r.standby.empty()) {
       p.scenario.scenario.standby.components = config::ParseStandbyList(r.standby, "--standby");
     }
+    if (!r.restart.empty()) {
+      p.scenario.scenario.standby.restart = config::ParseStandbyList(r.restart, "--restart");
+    }
     // A standby the manifest places runs, so that every host agrees on the list.
     for (const auto& c : p.deployment.PlacedStandbys()) {
       if (!p.scenario.scenario.standby.Has(c)) p.scenario.scenario.standby.components.push_back(c);
@@ -193,10 +196,14 @@ Plan MakePlan(const Request& r) {
 
 namespace {
 
-std::string StandbyArgument(const Plan& p) {
+std::string Joined(const std::vector<std::string>& names) {
   std::string out;
-  for (const auto& c : p.scenario.scenario.standby.components) out += (out.empty() ? "" : ",") + c;
+  for (const auto& c : names) out += (out.empty() ? "" : ",") + c;
   return out;
+}
+
+std::string StandbyArgument(const Plan& p) {
+  return Joined(p.scenario.scenario.standby.components);
 }
 
 // vessel_motion's replay options of the request.
@@ -271,6 +278,8 @@ std::vector<ProcessSpec> Processes(const Plan& p, const Request& r, int domain,
   }
   const std::string standby = StandbyArgument(p);
   if (!standby.empty()) common.insert(common.end(), {"--standby", standby});
+  const std::string restart = Joined(p.scenario.scenario.standby.restart);
+  if (!restart.empty()) common.insert(common.end(), {"--restart", restart});
   for (const auto& name : sim::topology::RoleNames()) {
     ProcessSpec c{name, {bin + "/" + name}, log_of(name)};
     c.argv.insert(c.argv.end(), common.begin(), common.end());

@@ -37,6 +37,8 @@ int Supervisor::Impl::CheckExits(std::size_t* components_done) {
       ++problems;
     } else if (ok) {
       ++*components_done;
+    } else if (Restart(*c, what)) {
+      continue;  // the new process is counted when it ends
     } else if (killed_by_schedule.count(c->name)) {
       spdlog::warn("{}, as the fault schedule asked; the flight goes on", what);
       ++*components_done;
@@ -52,6 +54,48 @@ int Supervisor::Impl::CheckExits(std::size_t* components_done) {
   return problems;
 }
 
+// standby.restart: a component's dead process started again with --rejoin (it takes the other
+// instance's state and is its standby); false where the component does not restart, or this
+// process has been restarted kMaxRestarts times.
+bool Supervisor::Impl::Restart(const Child& dead, const std::string& what) {
+  const auto [component, instance] = sim::topology::SplitInstanceName(dead.name);
+  const auto spec = specs.find(dead.name);
+  if (!plan.scenario.scenario.standby.Restarts(component) || spec == specs.end()) return false;
+  const Clock::time_point now = Clock::now();
+  const double at_s = ScheduleTime(now);
+  if (at_s >= plan.scenario.scenario.sim.horizon_s - 0.5) {
+    spdlog::warn("{}; not restarted: the run ends in {:.2f} s", what,
+                 plan.scenario.scenario.sim.horizon_s - at_s);
+    return false;
+  }
+  int& n = restarts_of[dead.name];
+  if (n >= kMaxRestarts) {
+    spdlog::error("{}: restarted {} times already: not again", what, n);
+    return false;
+  }
+  ++n;
+  std::vector<std::string> argv = spec->second.argv;
+  if (std::find(argv.begin(), argv.end(), "--rejoin") == argv.end()) argv.push_back("--rejoin");
+  // The run's start (a second early: run_t0 is when step 0 was seen), for its readers' lead.
+  const Clock::time_point t0 = (run_t0 ? *run_t0 : start) - std::chrono::seconds(1);
+  argv.insert(
+      argv.end(),
+      {"--run-start",
+       std::to_string(
+           std::chrono::duration_cast<std::chrono::nanoseconds>(t0.time_since_epoch()).count())});
+  std::string log = spec->second.log_path;
+  log.insert(log.size() - 4, ".restart" + std::to_string(n));  // NAME.restart1.log
+  const int old_pid = dead.pid;
+  const Child& c = procs.Start(dead.name, argv, log);
+  previous_pid[dead.name] = old_pid;
+  frozen.erase(dead.name);
+  spdlog::warn(
+      "{}; restarted (standby.restart, {} of at most {}) as pid {}, to rejoin as the "
+      "standby (see {})",
+      what, n, kMaxRestarts, c.pid, log);
+  return true;
+}
+
 int Supervisor::Impl::CheckLocal(const monitor::Snapshot& s, Clock::time_point now) {
   std::vector<LivenessJudge::Local> children;
   for (const auto& c : procs.children()) {
@@ -59,7 +103,12 @@ int Supervisor::Impl::CheckLocal(const monitor::Snapshot& s, Clock::time_point n
         c.name.rfind("second_writer_", 0) == 0) {
       continue;
     }
-    children.push_back({c.name, c.pid, SilenceScheduled(c.name, now)});
+    const auto prev = previous_pid.find(c.name);
+    const int previous = prev == previous_pid.end() ? 0 : prev->second;
+    // A restarted process is not silent before its first status comes.
+    const monitor::ComponentView* v = Find(s, c.name);
+    const bool waiting = previous != 0 && v != nullptr && v->pid == previous;
+    children.push_back({c.name, c.pid, SilenceScheduled(c.name, now) || waiting, previous});
   }
   int problems = 0;
   for (const Finding& f : judge->JudgeLocal(s, children, SinceStart(now), Judging(now))) {

@@ -13,6 +13,7 @@ namespace topics = shipland::dds::topics;
 
 bool Supervisor::Impl::StartAll() {
   for (const ProcessSpec& spec : Processes(plan, request, domain, bin)) {
+    specs[spec.name] = spec;
     Child& c = procs.Start(spec.name, spec.argv, spec.log_path);
     if (spec.name == "discovery_server") {
       std::this_thread::sleep_for(std::chrono::milliseconds(500));

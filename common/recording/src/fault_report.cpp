@@ -6,6 +6,7 @@
 #include <cmath>
 #include <limits>
 #include <map>
+#include <set>
 #include <vector>
 
 #include "shipland/dds/endpoints_common.hpp"
@@ -226,6 +227,25 @@ nlohmann::json Failovers(const RecordingReader& rec, double dt_s) {
   return events;
 }
 
+// Every restarted process that rejoined (standby.restart): its statuses' figures rejoin_steps
+// (from the state it took to its first output) and rejoin_ms (from its start), once per process.
+nlohmann::json Rejoins(const RecordingReader& rec) {
+  nlohmann::json out = nlohmann::json::array();
+  std::set<std::pair<std::string, std::int64_t>> seen;
+  for (const auto& s : rec.ComponentStatuses()) {
+    const auto steps = s.figures.find("rejoin_steps");
+    const auto ms = s.figures.find("rejoin_ms");
+    if (steps == s.figures.end() || ms == s.figures.end()) continue;
+    if (!seen.insert({s.component, s.pid}).second) continue;
+    out.push_back({{"process", s.component},
+                   {"pid", s.pid},
+                   {"host", s.host},
+                   {"rejoin_steps", std::llround(steps->second)},
+                   {"rejoin_ms", ms->second}});
+  }
+  return out;
+}
+
 }  // namespace
 
 nlohmann::json FaultReport(const std::string& path) {
@@ -287,6 +307,7 @@ nlohmann::json FaultReport(const std::string& path) {
   return {{"faults", faults},
           {"refused", Refused(rec)},
           {"failovers", Failovers(rec, run.dt_s)},
+          {"rejoins", Rejoins(rec)},
           {"vessel_lead_s", run.lead_s}};
 }
 
@@ -317,6 +338,13 @@ std::string FaultReportText(const nlohmann::json& report) {
         f["to"].get<std::string>(), f["switched_at_step"].get<std::int64_t>(),
         f["last_reader_switched_at_step"].get<std::int64_t>(),
         f["steps_without_valid_sample"].get<std::int64_t>());
+  }
+  for (const auto& r : report.value("rejoins", nlohmann::json::array())) {
+    out += fmt::format(
+        "{} (pid {}) rejoined as the standby: hot {} step(s) after the state it took, "
+        "{:.0f} ms after it started\n",
+        r["process"].get<std::string>(), r["pid"].get<std::int64_t>(),
+        r["rejoin_steps"].get<std::int64_t>(), r["rejoin_ms"].get<double>());
   }
   for (const auto& [component, topics] : report["refused"].items()) {
     for (const auto& [topic, per] : topics.items()) {

@@ -36,8 +36,17 @@ Component::Component(std::string name, const Options& options, dds::LoopbackBus*
   if (!options.standby.empty()) {
     config_.scenario.standby.components = config::ParseStandbyList(options.standby, "--standby");
   }
+  if (!options.restart.empty()) {
+    config_.scenario.standby.restart = config::ParseStandbyList(options.restart, "--restart");
+  }
   config_.timing.mode = mode_;
   config::CheckStandby(config_, options.config);
+  if (options.run_start_steady_ns > 0) dds::RunStartSteadyNs().store(options.run_start_steady_ns);
+  rejoin_ = options.rejoin;
+  if (options.rejoin && !config_.scenario.standby.Restarts(name_)) {
+    throw config::ConfigError("--rejoin: " + name_ +
+                              " does not restart in this run (standby.restart or --restart)");
+  }
   if (options.instance > 0 && !config_.scenario.standby.Has(name_)) {
     throw config::ConfigError("--instance " + std::to_string(options.instance) + ": " + name_ +
                               " runs no standby in this run (standby.components or --standby)");
@@ -54,6 +63,40 @@ Component::Component(std::string name, const Options& options, dds::LoopbackBus*
       transport_->MakeWriter<msg::ComponentStatusPubSubType>(dds::topics::kComponentStatus,
                                                              dds::topics::kStatusWriterProfile),
       name_, host_, config_.digest, static_cast<std::uint16_t>(options.instance));
+  transfer_ = std::make_unique<StateTransfer>(
+      *transport_, name_, options.instance, config_.digest, config_.scenario, lockstep(),
+      config_.scenario.standby.Restarts(name_), options.rejoin);
+}
+
+void Component::Answered(std::int64_t n) {
+  last_step_ = std::max(last_step_, n);
+  if (auto hot = transfer_->Hot(n)) {
+    SetFigure("rejoin_steps", static_cast<double>(hot->first));
+    SetFigure("rejoin_ms", hot->second);
+  }
+  transfer_->Offer(n);
+}
+
+bool Component::RejoinIfAsked() {
+  if (!transfer_->rejoining()) return true;
+  if (!transfer_->bound()) throw std::logic_error(name_ + ": --rejoin with no role bound");
+  // Realtime: a state no more than two periods behind the newest input (a newer one is coming).
+  // Lockstep: one whose next step every input has received (its readers are volatile: no
+  // history from step 1).
+  auto usable = [this](std::int64_t step) {
+    std::int64_t newest = -1;
+    for (const auto& in : inputs_) {
+      newest = std::max(newest, in->LatestSeq());
+      if (!lockstep() || in->spec().lag > 1) continue;
+      const std::int64_t first = in->FirstSeq();
+      if (first < 0 || first > step + 1 - in->spec().lag) return false;
+    }
+    return lockstep() || step + 2 * transfer_->period_steps() >= newest;
+  };
+  const auto step = transfer_->Rejoin(usable, [] { return StopRequested(); });
+  if (!step) return false;
+  first_step_ = *step + 1;
+  return true;
 }
 
 void Component::ApplyRealtimeSettings(const config::RealtimeSchedConfig& rt) {

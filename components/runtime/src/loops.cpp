@@ -50,7 +50,7 @@ bool Component::StepOnce(std::int64_t n, const std::function<bool(std::int64_t)>
 
 bool Component::RunLockstep(const std::function<bool(std::int64_t)>& step) {
   if (StepsOnListener()) return RunLockstepOnListener(step);
-  for (std::int64_t n = 0; n <= steps(); ++n) {
+  for (std::int64_t n = first_step_; n <= steps(); ++n) {
     if (!WaitUntil([this, n] { return InputsReady(n); },
                    "the inputs of step " + std::to_string(n))) {
       return false;
@@ -67,10 +67,10 @@ bool Component::RunLockstep(const std::function<bool(std::int64_t)>& step) {
 // and after a poll period without a notification takes what the readers hold.
 bool Component::RunLockstepOnListener(const std::function<bool(std::int64_t)>& step) {
   std::mutex step_mutex;
-  std::int64_t next = 0;  // under step_mutex
+  std::int64_t next = first_step_;  // under step_mutex
   std::atomic<bool> pending{false};
   std::atomic<int> outcome{0};  // 0 running, 1 done, -1 failed
-  std::atomic<std::int64_t> stepped{-1};
+  std::atomic<std::int64_t> stepped{first_step_ - 1};
   dds::Signal done;
   const std::function<void()> pump = [&] {
     pending.store(true);
@@ -93,7 +93,7 @@ bool Component::RunLockstepOnListener(const std::function<bool(std::int64_t)>& s
   pump();  // what arrived before the hook, and step 0
   const auto timeout = std::chrono::duration<double>(config_.timing.startup_timeout_s);
   auto last_progress = std::chrono::steady_clock::now();
-  std::int64_t seen = -1;
+  std::int64_t seen = first_step_ - 1;
   while (outcome.load() == 0 && !StopRequested()) {
     done.WaitFor([&] { return outcome.load() != 0 || StopRequested(); }, PollPeriod());
     if (outcome.load() != 0 || StopRequested()) break;
@@ -105,9 +105,16 @@ bool Component::RunLockstepOnListener(const std::function<bool(std::int64_t)>& s
       last_progress = now;
     } else if (now - last_progress > timeout) {
       const std::string never = NeverHeard();
-      spdlog::error("{}: {} for {} s while waiting for the inputs of step {}", name_,
+      std::string behind;  // the inputs the step waits for, with the newest step each holds
+      for (const auto& in : inputs_) {
+        if (in->LatestSeq() >= seen + 1 - in->spec().lag) continue;
+        behind += fmt::format("{}{} (newest {})", behind.empty() ? "" : ", ", in->topic(),
+                              in->LatestSeq());
+      }
+      spdlog::error("{}: {} for {} s while waiting for the inputs of step {}{}", name_,
                     never.empty() ? "no progress" : "never heard from " + never,
-                    config_.timing.startup_timeout_s, seen + 1);
+                    config_.timing.startup_timeout_s, seen + 1,
+                    behind.empty() ? "" : ": " + behind);
       outcome.store(-1);
     }
   }
@@ -121,6 +128,8 @@ bool Component::RunLockstepOnListener(const std::function<bool(std::int64_t)>& s
 bool Component::RunLockstep(
     sim::Role& role,
     const std::function<bool(std::int64_t n, const sim::StepSamples& out)>& publish) {
+  transfer_->Bind(role);
+  if (!RejoinIfAsked()) return false;
   return RunLockstep([&](std::int64_t n) {
     sim::StepSamples in, out;
     std::string why;
@@ -134,7 +143,9 @@ bool Component::RunLockstep(
       spdlog::error("{}", role.NoOutput(n));
       return false;
     }
-    return publish(n, out);
+    if (!publish(n, out)) return false;
+    Answered(n);
+    return true;
   });
 }
 
@@ -235,6 +246,7 @@ bool Component::RunWoken(const std::function<Loop()>& step, std::chrono::nanosec
     return true;
   };
   if (!WaitUntil(heard, "the first sample of every input")) return StopRequested();
+  if (!RejoinIfAsked()) return false;
   if (StepsOnListener()) return RunWokenOnListener(step, tick);
   std::int64_t checks = 0;
   std::uint64_t generation = signal_.generation();

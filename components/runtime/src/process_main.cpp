@@ -71,6 +71,17 @@ void AddOptions(CLI::App& app, Options& o) {
                  "the components of the run that have a standby, e.g. "
                  "landing_controller,disturbance_observer (replaces the scenario's "
                  "standby.components; every process of the run must be given the same)");
+  app.add_option("--restart", o.restart,
+                 "the components of the run that the launch starts again when they die, e.g. "
+                 "landing_controller (replaces the scenario's standby.restart; each has a "
+                 "standby; every process of the run must be given the same)");
+  app.add_flag("--rejoin", o.rejoin,
+               "this process was started again after its component's process died: it takes "
+               "the other instance's state (RoleState) before its first step and publishes "
+               "nothing until then (docs/standby.md)");
+  app.add_option("--run-start", o.run_start_steady_ns,
+                 "when the run began on this machine's steady clock (ns; the launch gives it to "
+                 "a restarted process, whose readers then judge a step's lead from it)");
 }
 
 }  // namespace

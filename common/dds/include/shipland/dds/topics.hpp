@@ -15,6 +15,7 @@ using sim::topology::kFaultEvent;
 using sim::topology::kLandingStatus;
 using sim::topology::kQuadrotorState;
 using sim::topology::kQuadrotorTruth;
+using sim::topology::kRoleState;
 using sim::topology::kTouchdown;
 using sim::topology::kVesselState;
 using sim::topology::kVesselTruth;
@@ -27,7 +28,8 @@ inline constexpr const char* kRecorderParticipantProfile = "shipland.recorder.pa
 // writer, a reader (components, the launch, inject, the bench), or the recorder's reader (in
 // realtime it holds more of what arrives out of order).
 // standby_run: the run has a standby (a lockstep writer keeps more for a killed reader).
-enum class StepEndpoint { kWriter, kReader, kRecorderReader };
+// rejoin: a restarted process's reader (volatile in lockstep).
+enum class StepEndpoint { kWriter, kReader, kRecorderReader, kRejoinReader };
 inline std::string StepProfile(StepEndpoint e, sim::TimingMode mode, bool standby_run = false) {
   const std::string m = sim::ToString(mode);
   switch (e) {
@@ -38,6 +40,9 @@ inline std::string StepProfile(StepEndpoint e, sim::TimingMode mode, bool standb
       return "shipland." + m + ".step.writer";
     case StepEndpoint::kRecorderReader:
       if (mode == sim::TimingMode::kRealtime) return "shipland.recorder.realtime.step.reader";
+      break;
+    case StepEndpoint::kRejoinReader:
+      if (mode == sim::TimingMode::kLockstep) return "shipland.lockstep.rejoin.step.reader";
       break;
     case StepEndpoint::kReader:
       break;
@@ -50,6 +55,9 @@ inline constexpr const char* kFaultReaderProfile = "shipland.lockstep.step.reade
 // Touchdown: the same as FaultEvent's.
 inline constexpr const char* kTouchdownWriterProfile = kFaultWriterProfile;
 inline constexpr const char* kTouchdownReaderProfile = kFaultReaderProfile;
+// RoleState: reliable, each writer's newest kept for a late joiner (a rejoining process).
+inline constexpr const char* kRoleStateWriterProfile = "shipland.role_state.writer";
+inline constexpr const char* kRoleStateReaderProfile = "shipland.role_state.reader";
 inline constexpr const char* kStatusWriterProfile = "shipland.status.writer";
 inline constexpr const char* kStatusReaderProfile = "shipland.status.reader";
 inline constexpr const char* kMonitorReaderProfile = "shipland.monitor.reader";

@@ -12,6 +12,7 @@
 
 #include <algorithm>
 #include <array>
+#include <atomic>
 #include <cmath>
 #include <cstdio>
 #include <memory>
@@ -225,6 +226,9 @@ struct StandbyRule {
   int instances = 1;                      // 1: no standby
   std::int64_t failover_ns = 10'000'000;  // one deadline
   std::int64_t grace_ns = 2'000'000'000;  // the first instance never heard: the others' wait
+  // How long an instance's writer is silent before a new writer may take it (a restarted
+  // process rejoining): one failover time of the consumers, whatever this reader's own rule.
+  std::int64_t rejoin_ns = 10'000'000;
   // The rule of topic's writer in scenario s (1 instance for a topic the topology lacks).
   static StandbyRule Of(const sim::Scenario& s, const std::string& topic) {
     StandbyRule r;
@@ -232,6 +236,7 @@ struct StandbyRule {
       if (t.name == topic && s.standby.Has(t.writer)) r.instances = 2;
     }
     r.failover_ns = static_cast<std::int64_t>(s.FailoverS() * 1e9);
+    r.rejoin_ns = r.failover_ns;
     r.grace_ns = static_cast<std::int64_t>(s.standby.startup_grace_s * 1e9);
     r.kept = std::max<std::size_t>(
         kMinKept, static_cast<std::size_t>(2.0 * s.FailoverS() / s.sim.control_dt_s) + 1);
@@ -265,6 +270,14 @@ struct StandbyRule {
 // and delivers its kept samples of the steps after the last it delivered, then its new ones. It
 // does not change back by itself: a former instance that recovers is the standby from then on
 // (docs/standby.md).
+// Realtime: when this process's run began on the steady clock, for the step rule's lead (a
+// step far ahead of the time the reader has run is refused); 0: when each gate was made. A
+// restarted process joins a run under way: the launch gives it the run's start (--run-start).
+inline std::atomic<std::int64_t>& RunStartSteadyNs() {
+  static std::atomic<std::int64_t> ns{0};
+  return ns;
+}
+
 template <typename Sample>
 class StepGate final : public SampleGate<Sample> {
  public:
@@ -279,7 +292,7 @@ class StepGate final : public SampleGate<Sample> {
         rule_(rule),
         check_fields_(check_fields),
         standby_(standby),
-        created_ns_(SteadyNowNs()) {
+        created_ns_(RunStartSteadyNs().load() > 0 ? RunStartSteadyNs().load() : SteadyNowNs()) {
     standby_.instances = std::clamp(standby_.instances, 1, kMaxInstances);
     if (standby_.instances > 1) kept_.Allocate(std::max<std::size_t>(standby_.kept, 1));
   }
@@ -296,6 +309,7 @@ class StepGate final : public SampleGate<Sample> {
                                 ? " (this topic's writer runs no standby: standby.components)"
                                 : " (its writer runs instances 0 and 1)")};
     }
+    if (!p) Rejoined(r, i);
     if (!p) p = CheckStep(r, writers_[static_cast<std::size_t>(std::min(i, kMaxInstances - 1))]);
     if (!p) {
       Writer& w = writers_[static_cast<std::size_t>(i)];
@@ -326,6 +340,14 @@ class StepGate final : public SampleGate<Sample> {
     if (standby_.instances == 1) return true;
     std::lock_guard<std::mutex> lock(mutex_);
     const auto seq = static_cast<std::int64_t>(r.sample.stamp().seq());
+    if (r.sample.stamp().instance() == active_ && changed_over_) {
+      // Changed over at a rejoin: delivered after the kept steps, in order (TakeOver).
+      if (seq > delivered_seq_) {
+        pending_.push_back(r);
+        delivered_seq_ = seq;
+      }
+      return false;
+    }
     if (r.sample.stamp().instance() == active_) {
       delivered_seq_ = std::max(delivered_seq_, seq);
       while (!kept_.empty() &&
@@ -344,6 +366,14 @@ class StepGate final : public SampleGate<Sample> {
                                    std::vector<Received<Sample>>& out) override {
     if (standby_.instances == 1) return std::nullopt;
     std::lock_guard<std::mutex> lock(mutex_);
+    if (changed_over_) {
+      out.insert(out.end(), pending_.begin(), pending_.end());
+      pending_.clear();
+      const Failover f = *changed_over_;
+      changed_over_.reset();
+      if (f.first_seq < 0) return std::nullopt;  // nothing kept of the other: no step used
+      return f;
+    }
     const Writer& a = writers_[static_cast<std::size_t>(active_)];
     const int to = 1 - active_;
     // The other's oldest kept step after the last delivered: the instance in use has not sent
@@ -399,6 +429,55 @@ class StepGate final : public SampleGate<Sample> {
     std::int64_t last_valid_ns = -1;  // steady time of its latest accepted sample
     std::int64_t first_ns = -1;       // of its first
   };
+
+  // A run with a standby: a new writer may take an instance whose locked writer has sent
+  // nothing valid for longer than the failover time (its process died, and the launch started
+  // it again: it rejoins, docs/standby.md). It is then checked as a writer's first sample. A
+  // live instance's lock is never taken.
+  void Rejoined(const Received<Sample>& r, int i) {
+    Writer& w = writers_[static_cast<std::size_t>(i)];
+    if (standby_.instances < 2 || !w.has_lock || r.writer == w.locked || w.last_valid_ns < 0) {
+      return;
+    }
+    const std::int64_t silent_ns = r.receive_steady_ns - w.last_valid_ns;
+    if (silent_ns <= standby_.rejoin_ns) return;
+    spdlog::warn(
+        "{}: instance {}'s writer has sent nothing valid for {:.0f} ms: a new writer {} takes "
+        "instance {} (a restarted process rejoining) as the standby",
+        topic_, i, static_cast<double>(silent_ns) * 1e-6, GuidText(r.writer), i);
+    w.has_lock = false;
+    w.last_seq = -1;
+    // The instance in use (a reader on a longer rule, the recorder, had not changed over yet):
+    // the other's kept steps now, so that the rejoined one is the standby.
+    if (i == active_) ChangeOverNow(silent_ns);
+  }
+
+  // The change-over of TakeOver without its wait: the kept steps of the other after the last
+  // delivered go out at the next TakeOver, before any later one.
+  void ChangeOverNow(std::int64_t silent_ns) {
+    const int to = 1 - active_;
+    Failover f;
+    f.from = active_;
+    f.to = to;
+    f.last_seq = delivered_seq_;
+    f.first_seq = -1;
+    f.silent_s = static_cast<double>(silent_ns) * 1e-9;
+    pending_.clear();
+    kept_.ForEach([&](const Received<Sample>& k) {
+      const auto seq = static_cast<std::int64_t>(k.sample.stamp().seq());
+      if (k.sample.stamp().instance() == to && seq > delivered_seq_) pending_.push_back(k);
+      return true;
+    });
+    if (!pending_.empty()) {
+      f.first_seq = static_cast<std::int64_t>(pending_.front().sample.stamp().seq());
+      delivered_seq_ = static_cast<std::int64_t>(pending_.back().sample.stamp().seq());
+    }
+    active_ = to;
+    kept_.clear();
+    changed_over_ = f;
+    spdlog::warn("{}: using instance {} from step {} (instance {} was taken by a new writer)",
+                 topic_, to, f.first_seq, f.from);
+  }
 
   std::optional<FieldProblem> CheckStep(const Received<Sample>& r, const Writer& w) {
     const std::int64_t seq = static_cast<std::int64_t>(
@@ -509,6 +588,8 @@ class StepGate final : public SampleGate<Sample> {
     std::size_t head_ = 0, size_ = 0;
   };
   Kept kept_;
+  std::optional<Failover> changed_over_;   // ChangeOverNow, until the next TakeOver
+  std::vector<Received<Sample>> pending_;  // its steps, and those after them
   std::int64_t last_log_ns_ = 0;
   std::uint64_t since_log_ = 0;
 };

@@ -45,6 +45,7 @@ class LivenessJudge {
     std::string name;
     int pid = 0;
     bool silence_excused = false;  // frozen by the schedule, or just thawed
+    int previous_pid = 0;          // restarted: the dead process's statuses are not impostors
   };
   // since_start_s: since the processes were started; judge_silence false while the launch
   // catches up after a stall of its own (its unread statuses are not the components' silence).

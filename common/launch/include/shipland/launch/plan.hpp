@@ -52,6 +52,9 @@ struct Request {
   // --standby: the components that run a second instance (replaces the scenario's
   // standby.components, docs/standby.md).
   std::string standby;
+  // --restart: the components whose dead process the launch starts again, to rejoin as the
+  // standby (replaces the scenario's standby.restart; each needs a standby).
+  std::string restart;
 };
 
 // One process to start: its name, its command line and where its output goes.

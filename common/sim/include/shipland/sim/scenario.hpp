@@ -120,8 +120,19 @@ struct StandbySettings {
   // Before the first sample of the first instance has come, how long the other's must have
   // been coming before a reader takes it (a first instance that never started).
   double startup_grace_s = 2.0;
+  // restart: the components whose process the launch starts again when it dies (on-failure;
+  // each runs a standby): it rejoins as the standby from the other instance's RoleState.
+  std::vector<std::string> restart;
+  // How often every instance of a component in restart offers its role's state (RoleState);
+  // a rejoining process takes none older than two periods behind its inputs.
+  double state_period_s = 0.1;
+  // How long a rejoining process waits for a state before it gives up (exit 1, with why).
+  double rejoin_timeout_s = 10.0;
   bool Has(const std::string& component) const {
     return std::find(components.begin(), components.end(), component) != components.end();
+  }
+  bool Restarts(const std::string& component) const {
+    return std::find(restart.begin(), restart.end(), component) != restart.end();
   }
 };
 

@@ -33,6 +33,9 @@ inline constexpr const char* kFaultEvent = "shipland/fault_event";
 // The plant's touchdown (Touchdown), once a run where the scenario has quadrotor.gear: an event
 // for the recorder and the monitor, not a per-step topic.
 inline constexpr const char* kTouchdown = "shipland/touchdown";
+// The roles' state for a restarted process rejoining as the standby (RoleState): not a
+// per-step topic, not recorded.
+inline constexpr const char* kRoleState = "shipland/role_state";
 // The recording's tables of simulation truth, which the state samples carry (one sample a step
 // where there were two): not topics on the wire, the names of their tables' sources.
 inline constexpr const char* kVesselTruth = "shipland/truth/vessel";

@@ -28,6 +28,7 @@
 #include "ShiplandTypesPubSubTypes.h"
 #include "shipland/components/faults.hpp"
 #include "shipland/components/input.hpp"
+#include "shipland/components/state_transfer.hpp"
 #include "shipland/config/scenario_config.hpp"
 #include "shipland/dds/endpoints.hpp"
 #include "shipland/dds/loopback.hpp"
@@ -56,6 +57,9 @@ struct Options {
   std::string security_mode = "encrypt";
   int instance = 0;     // 1: this process is its component's standby (launch --standby)
   std::string standby;  // --standby: replaces the scenario's standby.components
+  std::string restart;  // --restart: replaces the scenario's standby.restart (on-failure)
+  bool rejoin = false;  // --rejoin: a restarted process, which takes the other instance's state
+  std::int64_t run_start_steady_ns = 0;  // --run-start: a restarted process joins a run under way
 };
 
 class Component {
@@ -93,14 +97,17 @@ class Component {
     using Sample = typename PubSubType::type;
     auto make = [&](typename dds::SampleReader<Sample>::Tap tap) {
       return transport_->MakeReader<PubSubType>(
-          topic, dds::topics::StepProfile(dds::topics::StepEndpoint::kReader, mode_),
+          topic,
+          dds::topics::StepProfile(rejoin_ ? dds::topics::StepEndpoint::kRejoinReader
+                                           : dds::topics::StepEndpoint::kReader,
+                                   mode_),
           std::move(tap), signal,
           dds::MakeStepGate<Sample>(
               topic, scenario(), lockstep() ? dds::StepRule::kLockstep : dds::StepRule::kRealtime),
           StepDeadlineS(topic));
     };
-    auto in =
-        std::make_unique<Input<PubSubType>>(*spec, !lockstep(), make, transport_->instance() > 0);
+    auto in = std::make_unique<Input<PubSubType>>(*spec, !lockstep(), make,
+                                                  transport_->instance() > 0 || rejoin_);
     auto* raw = in.get();
     inputs_.push_back(std::move(in));
     return *raw;
@@ -180,7 +187,12 @@ class Component {
   // says which step it answered last with Answered(n), for the end-of-run line.
   enum class Loop { kContinue, kDone, kFailed };
   bool RunWoken(const std::function<Loop()>& step, std::chrono::nanoseconds tick);
-  void Answered(std::int64_t n) { last_step_ = std::max(last_step_, n); }
+  // Step n is done and its outputs published: the loop's progress, and (a component that
+  // restarts) its role's state offered every standby.state_period_s (StateTransfer).
+  void Answered(std::int64_t n);
+  // The role whose state a restarting component hands over and a rejoining process restores
+  // (a realtime binding names it; RunLockstep is given it).
+  void TransfersStateOf(sim::Role& role) { transfer_->Bind(role); }
   // The end of a RunWoken step of a role that answers the samples of `trigger` (its view):
   // kDone once the last step is answered, or once the trigger's last step has waited
   // last_wait_s for what answers it (its peer is gone); kFailed once the trigger has been
@@ -254,6 +266,9 @@ class Component {
   }
   // A trigger input holds samples not yet taken.
   bool TriggerBacklog() const;
+  // --rejoin: the role restored from the other instance's state before the first step (which
+  // is then the step after the state's); false where none could be taken.
+  bool RejoinIfAsked();
   // Checks done() for up to timing.spin_us before the caller blocks; true once it holds.
   bool Spin(const std::function<bool()>& done);
   void StatusLoop();
@@ -288,6 +303,9 @@ class Component {
   std::int64_t stalls_ = 0;
   std::int64_t wakeups_ = 0;  // of the loop's thread, in WaitUntil and RunWoken
   std::int64_t last_step_ = -1;
+  std::int64_t first_step_ = 0;  // a rejoined process: the step after its restored state's
+  bool rejoin_ = false;          // --rejoin
+  std::unique_ptr<StateTransfer> transfer_;
   std::int64_t stalled_steps_ = 0;
   mutable bool said_upstream_ended_ = false;
   std::mutex figures_mutex_;

@@ -26,6 +26,7 @@ class InputBase {
   virtual const std::string& topic() const = 0;
   virtual const dds::ReaderCounters& counters() const = 0;
   virtual std::int64_t LatestSeq() const = 0;  // -1 before the first sample
+  virtual std::int64_t FirstSeq() const = 0;   // of the first sample received; -1: none
   virtual std::int64_t LastReceiveSteadyNs() const = 0;
   virtual std::size_t Poll() = 0;
   virtual dds::LatencyHistogram& receive_latency() = 0;
@@ -79,6 +80,10 @@ class Input final : public InputBase {
   ~Input() override { reader_.reset(); }  // no listener runs past this line
 
   std::optional<Received> Latest() const { return reader_->mailbox().Latest(); }
+  std::int64_t FirstSeq() const override {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return first_seq_;
+  }
   std::int64_t LatestSeq() const override {
     const auto latest = Latest();
     return latest ? static_cast<std::int64_t>(latest->sample.stamp().seq()) : -1;
@@ -161,6 +166,7 @@ class Input final : public InputBase {
       }
     }
     if (!history_.empty()) history_[r.sample.stamp().seq() % history_.size()] = r;
+    if (first_seq_ < 0) first_seq_ = static_cast<std::int64_t>(r.sample.stamp().seq());
   }
 
   const bool keep_backlog_;
@@ -169,6 +175,7 @@ class Input final : public InputBase {
   // The recent samples by step number: a ring, slot seq % size (a slot holds the newest sample
   // of its residue; AtSeq checks the seq).
   std::vector<std::optional<Received>> history_;
+  std::int64_t first_seq_ = -1;
   std::uint64_t dropped_ = 0;
   // Last, so that it is created after and deleted before what its listener fills.
   std::unique_ptr<dds::SampleReader<Sample>> reader_;

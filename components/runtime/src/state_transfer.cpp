@@ -1,0 +1,195 @@
+#include "shipland/components/state_transfer.hpp"
+
+#include <spdlog/spdlog.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <thread>
+
+#include "shipland/core/state_io.hpp"
+#include "shipland/dds/clock.hpp"
+#include "shipland/dds/topics.hpp"
+
+namespace shipland::components {
+
+namespace {
+constexpr std::size_t kMaxStateBytes = 262144;  // RoleState.state's bound (the IDL)
+}  // namespace
+
+const char* BuildVersion() {
+  return SHIPLAND_VERSION_STRING;
+}
+
+std::uint32_t StateDigest(const std::vector<std::uint8_t>& bytes) {
+  std::uint32_t h = 2166136261u;
+  for (std::uint8_t b : bytes) {
+    h ^= b;
+    h *= 16777619u;
+  }
+  return h;
+}
+
+std::string CheckRoleState(const msg::RoleState& m, const std::string& component, int own,
+                           const std::string& scenario_digest, std::int64_t steps) {
+  if (m.component_name().to_string() != component)
+    return "";  // another component's: not for this process
+  if (m.instance() == own) return "instance = " + std::to_string(m.instance()) + " (its own)";
+  if (m.instance() > 1) {
+    return "instance = " + std::to_string(m.instance()) + " (the run has instances 0 and 1)";
+  }
+  if (m.version().to_string() != BuildVersion()) {
+    return "version = " + m.version().to_string() + " (this build is " + BuildVersion() +
+           ": another build's layout differs)";
+  }
+  if (m.scenario_digest().to_string() != scenario_digest) {
+    return "scenario_digest = " + m.scenario_digest().to_string() + " (this process runs " +
+           scenario_digest + ")";
+  }
+  if (m.seq() > static_cast<std::uint64_t>(steps)) {
+    return "seq = " + std::to_string(m.seq()) + " (the horizon ends at step " +
+           std::to_string(steps) + ")";
+  }
+  if (StateDigest(m.state()) != m.digest()) {
+    return "digest = " + std::to_string(m.digest()) + " (the " + std::to_string(m.state().size()) +
+           " bytes of state give " + std::to_string(StateDigest(m.state())) + ")";
+  }
+  return "";
+}
+
+StateTransfer::StateTransfer(dds::Transport& t, std::string component, int instance,
+                             std::string digest, const sim::Scenario& s, bool lockstep, bool offers,
+                             bool rejoin)
+    : component_(std::move(component)),
+      instance_(instance),
+      digest_(std::move(digest)),
+      s_(s),
+      period_steps_(
+          std::max<std::int64_t>(1, std::llround(s.standby.state_period_s / s.sim.control_dt_s))),
+      lockstep_(lockstep),
+      rejoin_(rejoin),
+      started_ns_(dds::SteadyNowNs()) {
+  if (offers) {
+    writer_ = t.MakeWriter<msg::RoleStatePubSubType>(dds::topics::kRoleState,
+                                                     dds::topics::kRoleStateWriterProfile);
+  }
+  if (rejoin) {
+    reader_ = t.MakeReader<msg::RoleStatePubSubType>(
+        dds::topics::kRoleState, dds::topics::kRoleStateReaderProfile,
+        [this](const dds::Received<msg::RoleState>& r) { Take(r.sample, r.receive_steady_ns); });
+  }
+}
+
+void StateTransfer::Take(const msg::RoleState& m, std::int64_t receive_steady_ns) {
+  if (m.component_name().to_string() != component_) return;
+  const std::string why = CheckRoleState(m, component_, instance_, digest_, s_.ControlSteps());
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (!why.empty()) {
+    if (refusals_++ == 0) spdlog::warn("{}: a RoleState refused: {}", component_, why);
+    refused_ = why;
+    return;
+  }
+  if (!newest_ || m.seq() > newest_->seq()) {
+    newest_ = m;
+    newest_receive_ns_ = receive_steady_ns;
+  }
+}
+
+void StateTransfer::Offer(std::int64_t n) {
+  if (writer_ == nullptr || role_ == nullptr || rejoining()) return;
+  if (last_offer_ >= 0 && n - last_offer_ < period_steps_) return;
+  last_offer_ = n;
+  core::StateWriter w;
+  role_->Save(w);
+  if (w.bytes().size() > kMaxStateBytes) {
+    spdlog::error("{}: the role's state is {} bytes, more than RoleState holds ({}): not offered",
+                  component_, w.bytes().size(), kMaxStateBytes);
+    writer_.reset();
+    return;
+  }
+  msg::RoleState m;
+  m.component_name(component_);
+  m.instance(static_cast<std::uint16_t>(instance_));
+  m.version(BuildVersion());
+  m.scenario_digest(digest_);
+  m.seq(static_cast<std::uint64_t>(n));
+  m.sim_time_s(sim::StepTime(s_, n));
+  m.saved_steady_ns(dds::SteadyNowNs());
+  m.state(w.bytes());
+  m.digest(StateDigest(m.state()));
+  writer_->Publish(m);
+}
+
+std::optional<std::int64_t> StateTransfer::Rejoin(const std::function<bool(std::int64_t)>& usable,
+                                                  const std::function<bool()>& stop) {
+  const auto give_up = std::chrono::steady_clock::now() +
+                       std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                           std::chrono::duration<double>(s_.standby.rejoin_timeout_s));
+  spdlog::info("{}: rejoining as the standby: waiting for the state of instance {}", component_,
+               1 - instance_);
+  std::int64_t passed_over = -1;
+  while (!stop()) {
+    std::optional<msg::RoleState> m;
+    std::int64_t received_ns = 0;
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      if (newest_ && static_cast<std::int64_t>(newest_->seq()) > passed_over) {
+        m = newest_;
+        received_ns = newest_receive_ns_;
+      }
+    }
+    if (m && !usable(static_cast<std::int64_t>(m->seq()))) {
+      passed_over = static_cast<std::int64_t>(m->seq());  // a newer one is coming
+      m.reset();
+    }
+    if (m) {
+      // Realtime: times on the saver's steady clock move to this process's. The clocks are
+      // one where the state arrived within 50 ms of its saving by the clock of both (one host);
+      // else the difference at its arrival (the transit is not counted).
+      double shift_s = 0.0;
+      if (!lockstep_) {
+        const std::int64_t d = received_ns - m->saved_steady_ns();
+        shift_s = d >= 0 && d < 50'000'000 ? 0.0 : static_cast<double>(d) * 1e-9;
+      }
+      try {
+        core::StateReader r(m->state().data(), m->state().size());
+        role_->Restore(r, shift_s);
+        r.End();
+        restored_ = true;
+        restored_step_ = static_cast<std::int64_t>(m->seq());
+        spdlog::info("{}: the state of instance {} after step {} ({} bytes) restored", component_,
+                     m->instance(), restored_step_, m->state().size());
+        return restored_step_;
+      } catch (const core::StateError& e) {
+        spdlog::warn("{}: the state of step {} does not parse: {}", component_, m->seq(), e.what());
+        passed_over = static_cast<std::int64_t>(m->seq());
+      }
+    }
+    if (std::chrono::steady_clock::now() > give_up) {
+      std::lock_guard<std::mutex> lock(mutex_);
+      spdlog::error(
+          "{}: no state of instance {} could be taken within standby.rejoin_timeout_s = {} s{}",
+          component_, 1 - instance_, s_.standby.rejoin_timeout_s,
+          refused_.empty()
+              ? std::string(" (none came: is instance " + std::to_string(1 - instance_) +
+                            " running, with the same standby.restart?)")
+              : " (" + std::to_string(refusals_) + " refused, the last: " + refused_ + ")");
+      return std::nullopt;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  }
+  return std::nullopt;
+}
+
+std::optional<std::pair<std::int64_t, double>> StateTransfer::Hot(std::int64_t n) {
+  if (!restored_ || hot_) return std::nullopt;
+  hot_ = true;
+  const double ms = static_cast<double>(dds::SteadyNowNs() - started_ns_) * 1e-6;
+  spdlog::info(
+      "{}: hot again: first output at step {}, {} step(s) after the state taken, {:.0f} ms "
+      "after this process started",
+      component_, n, n - restored_step_, ms);
+  return std::make_pair(n - restored_step_, ms);
+}
+
+}  // namespace shipland::components
