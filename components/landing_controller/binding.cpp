@@ -4,6 +4,7 @@
 // without an estimate, what is not sent) is the role's (sim/roles.hpp).
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <deque>
 #include <limits>
 #include <optional>
@@ -126,6 +127,7 @@ struct Controller {
     return c.RunWoken(
         [&] {
           const double now_s = NowS();
+          answered = std::max(answered, c.first_step() - 1);  // a rejoin: its state's step
           const auto views = role.Judge({quad_in.View(), vessel_in.View(), estimate_in.View()});
           quad_in.TakeBacklog(states);
           if (!states.empty() && sdds::SeqOf(states.back().sample) > answered) {

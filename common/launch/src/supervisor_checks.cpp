@@ -87,7 +87,8 @@ bool Supervisor::Impl::Restart(const Child& dead, const std::string& what) {
   log.insert(log.size() - 4, ".restart" + std::to_string(n));  // NAME.restart1.log
   const int old_pid = dead.pid;
   const Child& c = procs.Start(dead.name, argv, log);
-  previous_pid[dead.name] = old_pid;
+  dead_pids[dead.name].insert(old_pid);
+  killed_by_schedule.erase(dead.name);  // the schedule's kill was of the one that died
   frozen.erase(dead.name);
   spdlog::warn(
       "{}; restarted (standby.restart, {} of at most {}) as pid {}, to rejoin as the "
@@ -103,12 +104,13 @@ int Supervisor::Impl::CheckLocal(const monitor::Snapshot& s, Clock::time_point n
         c.name.rfind("second_writer_", 0) == 0) {
       continue;
     }
-    const auto prev = previous_pid.find(c.name);
-    const int previous = prev == previous_pid.end() ? 0 : prev->second;
-    // A restarted process is not silent before its first status comes.
+    // A restarted process: the dead ones' statuses until its own come (not impostors, and
+    // their age is not its silence).
     const monitor::ComponentView* v = Find(s, c.name);
-    const bool waiting = previous != 0 && v != nullptr && v->pid == previous;
-    children.push_back({c.name, c.pid, SilenceScheduled(c.name, now) || waiting, previous});
+    const auto dead = dead_pids.find(c.name);
+    const bool waiting = v != nullptr && dead != dead_pids.end() && dead->second.count(v->pid) > 0;
+    children.push_back(
+        {c.name, c.pid, SilenceScheduled(c.name, now) || waiting, waiting ? v->pid : 0});
   }
   int problems = 0;
   for (const Finding& f : judge->JudgeLocal(s, children, SinceStart(now), Judging(now))) {

@@ -58,9 +58,9 @@ struct Supervisor::Impl {
   std::vector<std::string> deaths;  // unscheduled, realtime: reported at the end
   // standby.restart: each process as started, to start it again; the restarts so far.
   std::map<std::string, ProcessSpec> specs;
-  std::map<std::string, int> restarts_of;   // by process name
-  std::map<std::string, int> previous_pid;  // a restarted process: the dead one's pid
-  static constexpr int kMaxRestarts = 5;    // of one process: then it is a death as without
+  std::map<std::string, int> restarts_of;          // by process name
+  std::map<std::string, std::set<int>> dead_pids;  // a restarted process: its dead ones
+  static constexpr int kMaxRestarts = 5;           // of one process: then it is a death as without
   bool Restart(const Child& dead, const std::string& what);
   bool recorder_lost = false;
 

@@ -193,6 +193,8 @@ class Component {
   // The role whose state a restarting component hands over and a rejoining process restores
   // (a realtime binding names it; RunLockstep is given it).
   void TransfersStateOf(sim::Role& role) { transfer_->Bind(role); }
+  // The first step this process computes: 0, or after a rejoin the step after its state's.
+  std::int64_t first_step() const { return first_step_; }
   // The end of a RunWoken step of a role that answers the samples of `trigger` (its view):
   // kDone once the last step is answered, or once the trigger's last step has waited
   // last_wait_s for what answers it (its peer is gone); kFailed once the trigger has been
