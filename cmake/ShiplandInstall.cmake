@@ -21,6 +21,7 @@ install(PROGRAMS ${PROJECT_SOURCE_DIR}/tools/plot/plot_run.py DESTINATION ${SHIP
 install(FILES ${PROJECT_SOURCE_DIR}/configs/paper.yaml ${PROJECT_SOURCE_DIR}/configs/jonswap.yaml
               ${PROJECT_SOURCE_DIR}/configs/faults_example.yaml
               ${PROJECT_SOURCE_DIR}/configs/faults_standby.yaml
+              ${PROJECT_SOURCE_DIR}/configs/faults_restart.yaml
               ${PROJECT_SOURCE_DIR}/configs/vessel_jonswap_hs0.2_tp8.csv
               ${PROJECT_SOURCE_DIR}/configs/sea_state_3.yaml
               ${PROJECT_SOURCE_DIR}/configs/sea_state_4.yaml

@@ -243,5 +243,26 @@ expect 2 "governance_clear-steps.p7s: missing: the directory was made before the
 openssl smime -verify -in "$host/governance_clear-steps.p7s" -CAfile "$host/permissions_ca.pem" > "$work/clear_steps_gov.xml" 2>/dev/null \
   || fail "renew did not write the clear-steps governance"
 grep -q "<topic_expression>shipland/control_command</topic_expression>" "$work/clear_steps_gov.xml" || fail "clear-steps has no rule for ControlCommand"
+# A standby joins with an identity of its own (NAME#standby, the component's grants and the
+# role state of a rejoin): a secured lockstep run with a standby controller that restarts, the
+# active one killed at 1 s, rejoins and equals shipland sim; without the standby's identity the
+# standby is refused at start naming its file.
+openssl x509 -in "$host/landing_controller#standby/cert.pem" -noout -subject | grep -q "CN *= *landing_controller#standby" ||
+  fail "the standby controller has no identity of its own"
+openssl smime -verify -in "$host/landing_controller#standby/permissions.p7s" -CAfile "$host/permissions_ca.pem" 2>/dev/null \
+  | grep -q "shipland/role_state" || fail "the standby may not hand over its state"
+printf 'faults:\n  - {kind: kill, target: landing_controller, at_s: 1.0}\n' > "$work/kill1.yaml"
+"$shipland" sim "$work/short.yaml" --out "$work/short_sim" --no-progress 2> /dev/null
+"$shipland" launch "$work/short.yaml" --domain $domain --security "$sec" --mode lockstep --standby landing_controller \
+  --restart landing_controller --faults "$work/kill1.yaml" --out "$work/standby" --no-progress --no-plot > "$work/standby.log" 2>&1 ||
+  { cat "$work/standby.log"; fail "the secured run with a standby that restarts failed"; }
+grep -q "landing_controller (pid [0-9]*) rejoined as the standby" "$work/standby.log" || { cat "$work/standby.log"; fail "no rejoin under DDS Security"; }
+"$shipland" compare "$work/standby/trajectory.csv" "$work/short_sim/trajectory.csv" --tolerance 1e-9 || fail "the secured failover and rejoin differ from shipland sim"
+d=$work/no_standby_identity; rm -rf "$d"; cp -r "$sec" "$d"; rm -rf "$d/hosts/local/landing_controller#standby"
+status=0
+"$shipland" launch "$work/short.yaml" --domain $domain --security "$d" --standby landing_controller \
+  --out "$work/no_standby" --no-progress --no-plot > "$work/no_standby.log" 2>&1 || status=$?
+[ "$status" -ne 0 ] || fail "a standby without its identity was let in"
+grep -q "landing_controller#standby/cert.pem" "$work/no_standby.log" || { cat "$work/no_standby.log"; fail "the refusal does not name the standby's certificate"; }
 assert_no_leftovers "$work/"
 echo "secured runs match shipland sim, intruders and spoiled credentials are refused"

@@ -2,12 +2,14 @@
 // --security options the other commands share.
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <memory>
 
 #include "commands.hpp"
 #include "shipland/config/deployment.hpp"
 #include "shipland/security/security.hpp"
+#include "shipland/sim/topology.hpp"
 
 namespace shipland::tools {
 namespace {
@@ -38,6 +40,16 @@ int RunInit(const InitOptions& o) {
               o.deploy, h.name);
         }
         std::vector<std::string> ids = d.On(h.name);
+        // A component that may run a standby: the standby's identity beside it (it runs where
+        // its component does unless the manifest places it elsewhere).
+        const std::vector<std::string> known = security::IdentityNames();
+        for (std::size_t i = 0, n = ids.size(); i < n; ++i) {
+          const std::string standby = sim::topology::InstanceName(ids[i], 1);
+          if (std::find(known.begin(), known.end(), standby) != known.end() &&
+              std::find(ids.begin(), ids.end(), standby) == ids.end()) {
+            ids.push_back(standby);
+          }
+        }
         // Every host may run a launch, a monitor and a bench.
         for (const char* n : {"monitor", "launch", "bench"}) ids.emplace_back(n);
         init.hosts.emplace_back(h.name, ids);

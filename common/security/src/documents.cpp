@@ -186,8 +186,17 @@ std::string PermissionsXml(const std::string& identity, const std::string& subje
 
 }  // namespace detail
 
+// The roles that may run a standby (docs/standby.md): each has an identity for it of its own.
+bool HasStandbyIdentity(const std::string& role) {
+  return role == topo::kVesselMotion || role == topo::kDisturbanceObserver ||
+         role == topo::kLandingController;
+}
+
 std::vector<std::string> IdentityNames() {
   std::vector<std::string> names = topo::RoleNames();
+  for (const auto& r : topo::RoleNames()) {
+    if (HasStandbyIdentity(r)) names.push_back(topo::InstanceName(r, 1));
+  }
   for (const char* n : {topo::kRecorder, topo::kMonitorTool, topo::kLaunchTool, topo::kBenchTool}) {
     names.emplace_back(n);
   }
@@ -218,12 +227,22 @@ Grant GrantOf(const std::string& identity) {
     add(g.subscribe, kBenchPing);
     add(g.subscribe, kBenchPong);
   } else {
-    topo::Role(identity);  // throws for an unknown name
-    for (const auto& t : topo::OutputsOf(identity)) add(g.publish, t.name);
+    // A standby (NAME#standby) may do what its component does, under an identity of its own.
+    const auto [role, instance] = topo::SplitInstanceName(identity);
+    topo::Role(role);  // throws for an unknown name
+    if (instance > 0 && !HasStandbyIdentity(role)) {
+      throw std::invalid_argument(identity + ": " + role + " runs no standby");
+    }
+    for (const auto& t : topo::OutputsOf(role)) add(g.publish, t.name);
     add(g.publish, topo::kComponentStatus);
-    if (identity == topo::kQuadrotorPlant) add(g.publish, topo::kTouchdown);
+    if (role == topo::kQuadrotorPlant) add(g.publish, topo::kTouchdown);
     for (const auto mode : {topo::Mode::kLockstep, topo::Mode::kRealtime}) {
-      for (const auto& in : topo::InputsOf(identity, mode, nullptr)) add(g.subscribe, in.topic);
+      for (const auto& in : topo::InputsOf(role, mode, nullptr)) add(g.subscribe, in.topic);
+    }
+    // Restart and rejoin: every instance offers its role's state, a restarted one takes it.
+    if (HasStandbyIdentity(role)) {
+      add(g.publish, topo::kRoleState);
+      add(g.subscribe, topo::kRoleState);
     }
   }
   return g;

@@ -114,7 +114,9 @@ int RunComponent(int argc, char** argv, const std::string& name,
   dds::FastDdsLogGuard log_guard;
   if (!o.security_dir.empty()) {
     try {
-      security::Enable(o.security_dir, o.host_name.empty() ? "local" : o.host_name, name,
+      // A standby joins with an identity of its own (NAME#standby).
+      security::Enable(o.security_dir, o.host_name.empty() ? "local" : o.host_name,
+                       sim::topology::InstanceName(name, o.instance),
                        security::ModeFromString(o.security_mode));
     } catch (const security::SecurityError& e) {
       spdlog::error("{}", e.what());
