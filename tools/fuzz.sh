@@ -17,7 +17,8 @@ dir=build-fuzz
 CC=clang CXX=clang++ cmake -S . -B "$dir" -DSHIPLAND_FUZZ=ON -DSHIPLAND_FUZZ_SECONDS="$seconds" \
   -DSHIPLAND_BUILD_BENCHMARKS=OFF -DCMAKE_BUILD_TYPE=RelWithDebInfo > "$dir.configure.log" 2>&1 ||
   { cat "$dir.configure.log"; exit 1; }
-targets=(fuzz_scenario fuzz_deployment fuzz_motion_csv fuzz_motion_mcap fuzz_recording fuzz_samples)
+targets=(fuzz_scenario fuzz_deployment fuzz_motion_csv fuzz_motion_mcap fuzz_recording fuzz_samples
+  fuzz_role_state)
 echo "fuzz: building ${targets[*]} in $dir"
 cmake --build "$dir" -j "$(nproc)" --target "${targets[@]}"
 echo "fuzz: each target for $seconds s"
