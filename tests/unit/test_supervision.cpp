@@ -105,6 +105,21 @@ TEST(Liveness, LocalComponentsNeverStartedSilentExcusedHeardAgainAndImpersonated
   EXPECT_TRUE(fresh.JudgeLocal(s, children, 23.0, true).empty());
 }
 
+// A restarted process (standby.restart): the dead one's statuses, under its name and pid, are
+// neither an impostor nor its silence until its own come; another pid still is an impostor.
+TEST(Liveness, ARestartedProcessIsNotTakenForAnImpostorOfItsDeadOne) {
+  launch::LivenessJudge judge({15.0, 3.0, 30.0, {"air"}});
+  monitor::Snapshot s;
+  s.components = {View("landing_controller", monitor::State::kMissing, 4.0, 101, "air")};
+  EXPECT_TRUE(judge.JudgeLocal(s, {{"landing_controller", 202, true, 101}}, 20.0, true).empty());
+  s.components[0] = View("landing_controller", monitor::State::kRunning, 0.1, 202, "air");
+  EXPECT_TRUE(judge.JudgeLocal(s, {{"landing_controller", 202, false, 101}}, 21.0, true).empty());
+  s.components[0] = View("landing_controller", monitor::State::kRunning, 0.1, 303, "air");
+  const auto f = judge.JudgeLocal(s, {{"landing_controller", 202, false, 101}}, 22.0, true);
+  ASSERT_EQ(f.size(), 1u);
+  EXPECT_EQ(f[0].kind, F::kImpersonated);
+}
+
 TEST(Liveness, AnotherHostsComponentIsDiscoveredQuietThenLostAndHeardAgain) {
   launch::LivenessJudge judge({15.0, 3.0, 30.0, {"air"}});
   const std::vector<std::string> remote = {"vessel_motion"};
