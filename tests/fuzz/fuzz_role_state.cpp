@@ -59,7 +59,8 @@ void Run(const sim::Scenario& s, const std::string& name, std::unique_ptr<sim::R
     for (Block& b : blocks) {
       if (k == 1 && b.name == name) b.role = std::move(restored);
       sim::StepSamples in;
-      for (const auto& [slot, this_step] : b.inputs) sim::CopySlot(slot, this_step ? now : prev, in);
+      for (const auto& [slot, this_step] : b.inputs)
+        sim::CopySlot(slot, this_step ? now : prev, in);
       if (!b.role->Step(k, in, now)) return;
     }
   }

@@ -163,6 +163,13 @@ void DeckPredictor::Restore(StateReader& r) {
   r.Get(mean_, "deck_predictor mean");
   r.Get(residual_var_, "deck_predictor residual_var");
   r.Get(coef_, "deck_predictor coef");
+  for (const double v : {next_sample_s_, last_sample_s_, since_fit_s_, mean_, residual_var_}) {
+    if (!std::isfinite(v)) throw StateError("deck_predictor: a time or fit that is not finite");
+  }
+  if (samples_ < 0 || since_fit_s_ < 0.0 || next_sample_s_ < last_sample_s_ ||
+      (samples_ > 0 && next_sample_s_ - last_sample_s_ > 1.5 * p_.sample_dt_s)) {
+    throw StateError("deck_predictor: its sample times are not one step apart");
+  }
   if (fitted_ && coef_.size() != p_.order) {
     throw StateError("deck_predictor coef: " + std::to_string(coef_.size()) +
                      " coefficients, the order is " + std::to_string(p_.order));

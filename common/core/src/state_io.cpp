@@ -38,6 +38,16 @@ std::string StateReader::String(const char* what) {
   return std::string(reinterpret_cast<const char*>(p), n);
 }
 
+bool StateReader::Bool(const char* what) {
+  const std::size_t at = at_;
+  const std::uint8_t b = *Take(1, what);
+  if (b > 1) {
+    throw StateError(std::string(what) + " = " + std::to_string(b) + " at byte " +
+                     std::to_string(at) + " (a flag is 0 or 1)");
+  }
+  return b == 1;
+}
+
 void StateReader::Get(Eigen::VectorXd& v, const char* what) {
   v.resize(static_cast<Eigen::Index>(Count(what, sizeof(double))));
   for (Eigen::Index i = 0; i < v.size(); ++i) v[i] = Get<double>(what);

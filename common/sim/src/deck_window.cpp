@@ -11,7 +11,7 @@ constexpr double kRadToDeg = 180.0 / 3.14159265358979323846;
 }
 
 DeckWindow::DeckWindow(const Scenario& s, double max_horizon_s)
-    : w_(s.landing.window), limits_(s.landing.limits) {
+    : w_(s.landing.window), limits_(s.landing.limits), horizon_s_(s.sim.horizon_s) {
   if (s.sensor.on) latency_s_ = s.sensor.params.latency_s;
   const double dt = w_.predictor.sample_dt_s;
   // From the newest sample to the end of the furthest spread, a sample period late at most.

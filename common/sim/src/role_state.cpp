@@ -97,7 +97,15 @@ void DeckBound::Restore(StateReader& r, double clock_shift_s) {
   r.Get(known_, "deck_bound known");
   r.Get(last_t_s_, "deck_bound last_t_s");
   r.Get(last_, "deck_bound last");
-  // Whole buckets, each to the slot of its new index.
+  // Times on a steady clock or the run's (a year is 3.2e7 s), heaves of a deck.
+  if (!std::isfinite(last_t_s_) || std::abs(last_t_s_) > 1e10) {
+    throw StateError("deck_bound last_t_s = " + std::to_string(last_t_s_) + " (not a time)");
+  }
+  for (const Bucket& b : read) {
+    if (!std::isfinite(b.lo) || !std::isfinite(b.hi) || !std::isfinite(b.w_max)) {
+      throw StateError("deck_bound: a bucket's heave is not finite");
+    }
+  }  // Whole buckets, each to the slot of its new index.
   const auto shift = static_cast<std::int64_t>(std::llround(clock_shift_s / width_s_));
   for (Bucket& b : buckets_) b = Bucket{};
   for (const Bucket& b : read) {
@@ -128,7 +136,16 @@ void DeckWindow::Restore(StateReader& r) {
     throw StateError("deck_window: " + std::to_string(n) + " predictors, this scenario has " +
                      std::to_string(predictors_.size()));
   }
-  for (auto& p : predictors_) p.Restore(r);
+  for (auto& p : predictors_) {
+    p.Restore(r);
+    // Its next sample within the run (a time far before it would be sampled up to now).
+    if (p.next_sample_s() < -horizon_s_ - p.params().sample_dt_s ||
+        p.next_sample_s() > 2.0 * horizon_s_ + p.params().sample_dt_s) {
+      throw StateError("deck_window: a predictor samples next at " +
+                       std::to_string(p.next_sample_s()) + " s, outside the run's 0-" +
+                       std::to_string(horizon_s_) + " s");
+    }
+  }
   for (auto& p : paths_) r.Get(p, "deck_window path");
   for (auto& e : errors_) r.Get(e, "deck_window error");
   r.Get(path_start_s_, "deck_window path_start_s");

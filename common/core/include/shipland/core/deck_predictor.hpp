@@ -49,6 +49,8 @@ class DeckPredictor {
   // The time of the newest sample the forecast starts from.
   double last_sample_s() const { return last_sample_s_; }
   const DeckPredictorParams& params() const { return p_; }
+  // The time the model samples next (Add samples every step it passes up to its t_s).
+  double next_sample_s() const { return next_sample_s_; }
   // The history and the fit (core/state_io.hpp); the parameters are the constructor's.
   void Save(StateWriter& w) const;
   void Restore(StateReader& r);

@@ -67,6 +67,7 @@ class StateReader {
   template <typename T>
   T Get(const char* what) {
     static_assert(std::is_trivially_copyable_v<T>, "Get: bytes only");
+    if constexpr (std::is_same_v<T, bool>) return Bool(what);  // a byte other than 0, 1 is no bool
     T v;
     std::memcpy(&v, Take(sizeof(T), what), sizeof(T));
     return v;
@@ -91,6 +92,7 @@ class StateReader {
   void Get(Eigen::Matrix<double, R, C>& m, const char* what) {
     for (Eigen::Index i = 0; i < m.size(); ++i) m.data()[i] = Get<double>(what);
   }
+  bool Bool(const char* what);
   // The tag Tag wrote, or StateError.
   void Expect(const char* part);
   // The whole state was read, or StateError.

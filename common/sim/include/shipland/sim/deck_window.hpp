@@ -59,6 +59,7 @@ class DeckWindow {
 
   const LandingWindowSettings& w_;
   const TouchdownLimits& limits_;
+  double horizon_s_;  // the run's (a restored predictor's times are within it)
   double latency_s_ = 0.0;
   int path_steps_ = 0;
   std::vector<core::DeckPredictor> predictors_;
