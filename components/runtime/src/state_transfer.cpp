@@ -81,7 +81,8 @@ StateTransfer::StateTransfer(dds::Transport& t, std::string component, int insta
 }
 
 void StateTransfer::Take(const msg::RoleState& m, std::int64_t receive_steady_ns) {
-  if (m.component_name().to_string() != component_) return;
+  // Another component's, or this instance's own (its writer offers what its reader hears).
+  if (m.component_name().to_string() != component_ || m.instance() == instance_) return;
   const std::string why = CheckRoleState(m, component_, instance_, digest_, s_.ControlSteps());
   std::lock_guard<std::mutex> lock(mutex_);
   if (!why.empty()) {
