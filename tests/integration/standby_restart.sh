@@ -40,8 +40,10 @@ assert len(kills) == 2, f"kills: {kills}"
 # rejoined standby before the second kill: that one is then the one killed).
 rows = db.execute("SELECT seq, instance FROM control_command ORDER BY seq").fetchall()
 between = {i for s, i in rows if 4.5 < s * 0.001 < 7.9}
-after = {i for s, i in rows if s * 0.001 > 8.5}
+after = {i for s, i in rows if 8.5 < s * 0.001 < 9.5}
 assert 1 - kills[0] in between, f"commands of instances {between} between the kills"
+# In the second after the second kill: the other alone (later, under load, a reader may change
+# over to the one restarted again, once it is the standby: the rule is symmetric).
 assert after == {1 - kills[1]}, f"commands of instances {after} after the second kill"
 with open(f"{run}/trajectory.csv") as f:
     last = [abs(float(r["z_e"])) for r in csv.DictReader(f) if float(r["t"]) >= 10.0]
@@ -49,8 +51,10 @@ assert last and max(last) <= 0.05, f"|z_e| over the last 2 s up to {max(last):.4
 summary = json.load(open(f"{run}/summary.json"))
 name = lambda i: "landing_controller" + ("#standby" if i == 1 else "")
 for t, k in ((4.0, kills[0]), (8.0, kills[1])):
+    # The event of the kill: its last reader switched within 0.5 s after it (a reader that
+    # changed over a little before, under load, joins the event with its earlier step).
     e = [e for e in summary["failovers"] if e["component"] == "landing_controller"
-         and t <= e["t_s"] <= t + 0.5]
+         and t <= e["last_reader_switched_at_step"] * 0.001 <= t + 0.5]
     assert e and e[-1]["from"] == name(k) and e[-1]["to"] == name(1 - k), (t, summary["failovers"])
 rejoins = summary["rejoins"]
 assert sorted(r["process"] for r in rejoins) == sorted(name(k) for k in kills), (kills, rejoins)
