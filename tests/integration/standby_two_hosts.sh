@@ -37,18 +37,27 @@ cat > "$work/kill.yaml" <<'YAML'
 faults:
   - {kind: kill, target: landing_controller, at_s: 4.0}
 YAML
-rx0=$(packets "$AIR" "$AIR_IF" rx)
-ip netns exec "$SHIP" "$shipland" launch "$work/paper8.yaml" --deploy "$work/air-air2.yaml" \
-  --host air2 --out "$work/air2" --no-progress --no-plot > "$work/air2.log" 2>&1 &
-air2=$!
-sleep 2
-ip netns exec "$AIR" "$shipland" launch "$work/paper8.yaml" --deploy "$work/air-air2.yaml" \
-  --host air --faults "$work/kill.yaml" --out "$work/air" --no-progress --no-plot > "$work/air.log" 2>&1 &
-air=$!
-st=0; wait $air || st=$?
-[ "$st" -eq 0 ] || { tail -n 30 "$work/air.log" "$work/air2.log"; fail "air's launch exited $st"; }
-st=0; wait $air2 || st=$?
-[ "$st" -eq 0 ] || { tail -n 30 "$work/air2.log"; fail "air2's launch exited $st"; }
+# The test needs air's controller to be the active one at the kill. Under load the plant may
+# change over to air2's before it (a command a deadline late across the link: the rule allows
+# it), and the kill of "the active instance" then names air2's, which air does not run ("not
+# applied"): that run shows nothing of what this test is about, and is run again (3 at most).
+for attempt in 1 2 3; do
+  rm -rf "$work/air" "$work/air2"
+  rx0=$(packets "$AIR" "$AIR_IF" rx)
+  ip netns exec "$SHIP" "$shipland" launch "$work/paper8.yaml" --deploy "$work/air-air2.yaml" \
+    --host air2 --out "$work/air2" --no-progress --no-plot > "$work/air2.log" 2>&1 &
+  air2=$!
+  sleep 2
+  ip netns exec "$AIR" "$shipland" launch "$work/paper8.yaml" --deploy "$work/air-air2.yaml" \
+    --host air --faults "$work/kill.yaml" --out "$work/air" --no-progress --no-plot > "$work/air.log" 2>&1 &
+  air=$!
+  st=0; wait $air || st=$?
+  [ "$st" -eq 0 ] || { tail -n 30 "$work/air.log" "$work/air2.log"; fail "air's launch exited $st"; }
+  st=0; wait $air2 || st=$?
+  [ "$st" -eq 0 ] || { tail -n 30 "$work/air2.log"; fail "air2's launch exited $st"; }
+  grep -q "not applied: landing_controller#standby is not running" "$work/air.log" || break
+  echo "attempt $attempt: the plant used air2's controller before the kill; once more"
+done
 rx=$(( $(packets "$AIR" "$AIR_IF" rx) - rx0 ))
 echo "air received $rx packets over the link"
 grep -q "discovered landing_controller#standby on air2 (10.77.0.1)" "$work/air.log" || fail "air never named the standby's host"

@@ -81,14 +81,14 @@ bool Component::RejoinIfAsked() {
   if (!transfer_->rejoining()) return true;
   if (!transfer_->bound()) throw std::logic_error(name_ + ": --rejoin with no role bound");
   // Realtime: a state no more than two periods behind the newest input (a newer one is coming).
-  // Lockstep: one whose next step every input has received (its readers are volatile: no
-  // history from step 1).
+  // Lockstep: one whose next step every input has received, and every one since (its readers
+  // are volatile: no history from step 1; their first live samples may skip steps).
   auto usable = [this](std::int64_t step) {
     std::int64_t newest = -1;
     for (const auto& in : inputs_) {
       newest = std::max(newest, in->LatestSeq());
       if (!lockstep() || in->spec().lag > 1) continue;
-      const std::int64_t first = in->FirstSeq();
+      const std::int64_t first = in->ContiguousFrom();
       if (first < 0 || first > step + 1 - in->spec().lag) return false;
     }
     return lockstep() || step + 2 * transfer_->period_steps() >= newest;

@@ -102,8 +102,12 @@ class Component {
                                            : dds::topics::StepEndpoint::kReader,
                                    mode_),
           std::move(tap), signal,
-          dds::MakeStepGate<Sample>(
-              topic, scenario(), lockstep() ? dds::StepRule::kLockstep : dds::StepRule::kRealtime),
+          // A rejoiner joins a lockstep run late: its first live samples may skip steps (kAny);
+          // it goes on from a state after them (RejoinIfAsked).
+          dds::MakeStepGate<Sample>(topic, scenario(),
+                                    !lockstep() ? dds::StepRule::kRealtime
+                                    : rejoin_   ? dds::StepRule::kAny
+                                                : dds::StepRule::kLockstep),
           StepDeadlineS(topic));
     };
     auto in = std::make_unique<Input<PubSubType>>(*spec, !lockstep(), make,

@@ -26,7 +26,8 @@ class InputBase {
   virtual const std::string& topic() const = 0;
   virtual const dds::ReaderCounters& counters() const = 0;
   virtual std::int64_t LatestSeq() const = 0;  // -1 before the first sample
-  virtual std::int64_t FirstSeq() const = 0;   // of the first sample received; -1: none
+  // The first step of the newest unbroken run of steps received (every one since); -1: none.
+  virtual std::int64_t ContiguousFrom() const = 0;
   virtual std::int64_t LastReceiveSteadyNs() const = 0;
   virtual std::size_t Poll() = 0;
   virtual dds::LatencyHistogram& receive_latency() = 0;
@@ -80,9 +81,9 @@ class Input final : public InputBase {
   ~Input() override { reader_.reset(); }  // no listener runs past this line
 
   std::optional<Received> Latest() const { return reader_->mailbox().Latest(); }
-  std::int64_t FirstSeq() const override {
+  std::int64_t ContiguousFrom() const override {
     std::lock_guard<std::mutex> lock(mutex_);
-    return first_seq_;
+    return contiguous_from_;
   }
   std::int64_t LatestSeq() const override {
     const auto latest = Latest();
@@ -166,7 +167,9 @@ class Input final : public InputBase {
       }
     }
     if (!history_.empty()) history_[r.sample.stamp().seq() % history_.size()] = r;
-    if (first_seq_ < 0) first_seq_ = static_cast<std::int64_t>(r.sample.stamp().seq());
+    const auto seq = static_cast<std::int64_t>(r.sample.stamp().seq());
+    if (last_kept_ < 0 || seq > last_kept_ + 1) contiguous_from_ = seq;  // a run begins
+    last_kept_ = std::max(last_kept_, seq);
   }
 
   const bool keep_backlog_;
@@ -175,7 +178,7 @@ class Input final : public InputBase {
   // The recent samples by step number: a ring, slot seq % size (a slot holds the newest sample
   // of its residue; AtSeq checks the seq).
   std::vector<std::optional<Received>> history_;
-  std::int64_t first_seq_ = -1;
+  std::int64_t contiguous_from_ = -1, last_kept_ = -1;
   std::uint64_t dropped_ = 0;
   // Last, so that it is created after and deleted before what its listener fills.
   std::unique_ptr<dds::SampleReader<Sample>> reader_;
