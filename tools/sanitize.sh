@@ -14,7 +14,7 @@ echo "sanitize ($kind): building the unit and DDS tests in $dir"
 cmake --build "$dir" -j "$(nproc)" --target shipland_unit_tests shipland_no_alloc_tests \
   shipland_dds_tests shipland_runtime_tests shipland_component_exit_tests shipland_validation_tests \
   fuzz_regress_scenario fuzz_regress_deployment fuzz_regress_motion_csv fuzz_regress_motion_mcap \
-  fuzz_regress_recording fuzz_regress_samples
+  fuzz_regress_recording fuzz_regress_samples fuzz_regress_role_state
 export TSAN_OPTIONS="suppressions=$PWD/tests/sanitizers/tsan.supp second_deadlock_stack=1"
 export ASAN_OPTIONS="detect_leaks=0"  # Fast DDS keeps its singletons to the end of the process
 export UBSAN_OPTIONS="print_stacktrace=1 halt_on_error=1"
