@@ -86,14 +86,15 @@ set_tests_properties(cli.sim_repeatable_and_plot cli.errors cli.topology_readme 
 # directory (SKIP_DEFAULT_XML_FILE is the name Fast DDS 2.9 reads), and a fixture first removes
 # shared-memory files that crashed runs left in /dev/shm.
 add_executable(shipland_dds_tests dds/test_dds.cpp)
-target_link_libraries(shipland_dds_tests PRIVATE shipland_dds GTest::gtest_main)
+target_link_libraries(shipland_dds_tests PRIVATE shipland_dds shipland_launch GTest::gtest_main)
 add_test(NAME dds.shm_clean COMMAND fastdds shm clean)
 set_tests_properties(dds.shm_clean PROPERTIES FIXTURES_SETUP dds_shm LABELS dds)
 gtest_discover_tests(shipland_dds_tests DISCOVERY_TIMEOUT 60
   PROPERTIES LABELS dds FIXTURES_REQUIRED dds_shm ENVIRONMENT SKIP_DEFAULT_XML_FILE=1)
 # Each component's binding exiting early on real DDS while its inputs are still published.
 add_executable(shipland_component_exit_tests dds/test_component_exit.cpp)
-target_link_libraries(shipland_component_exit_tests PRIVATE shipland_component GTest::gtest_main)
+target_link_libraries(shipland_component_exit_tests PRIVATE shipland_component shipland_launch
+  GTest::gtest_main)
 target_compile_definitions(shipland_component_exit_tests PRIVATE ${SHIPLAND_TEST_DEFS})
 gtest_discover_tests(shipland_component_exit_tests DISCOVERY_TIMEOUT 60
   PROPERTIES LABELS dds FIXTURES_REQUIRED dds_shm ENVIRONMENT SKIP_DEFAULT_XML_FILE=1)

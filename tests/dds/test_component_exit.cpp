@@ -17,6 +17,7 @@
 #include "shipland/dds/conversions.hpp"
 #include "shipland/dds/fastdds_log.hpp"
 #include "shipland/dds/participant.hpp"
+#include "shipland/launch/process.hpp"
 
 namespace components = shipland::components;
 namespace msg = shipland::msg;
@@ -25,8 +26,14 @@ namespace topo = shipland::sim::topology;
 
 namespace {
 
+// Each test process on a domain of its own (CTest runs tests in parallel), claimed as a launch
+// claims one and held until the process exits.
 int TestDomain() {
-  return 10 + static_cast<int>(getpid() % 200);
+  static const int domain = [] {
+    int fd = -1;
+    return shipland::launch::ClaimFreeDomain(&fd);
+  }();
+  return domain;
 }
 
 std::string ShortPaper() {

@@ -13,15 +13,21 @@
 #include "shipland/dds/endpoints.hpp"
 #include "shipland/dds/fastdds_log.hpp"
 #include "shipland/dds/participant.hpp"
+#include "shipland/launch/process.hpp"
 
 namespace core = shipland::core;
 namespace msg = shipland::msg;
 using namespace std::chrono_literals;
 
 namespace {
-// Each test process on its own domain (CTest runs tests in parallel).
+// Each test process on a domain of its own (CTest runs tests in parallel), claimed as a launch
+// claims one and held until the process exits.
 int TestDomain() {
-  return 10 + static_cast<int>(getpid() % 200);
+  static const int domain = [] {
+    int fd = -1;
+    return shipland::launch::ClaimFreeDomain(&fd);
+  }();
+  return domain;
 }
 
 template <typename Pred>

@@ -19,18 +19,18 @@ realtime_variant() {
 fail() { echo "FAIL: $*"; exit 1; }
 
 # claim_domain: sets DOMAIN to a DDS domain no `shipland launch` or other test of this machine
-# holds, by the launch's own locks (/tmp/shipland-domains/N.lock, flock), taken from 200
+# holds, by the launch's own locks (/tmp/shipland-domains/N.lock, flock), taken from 100
 # downwards (launches claim upwards) and held on a descriptor of its own until the test exits
 # (so a test can claim several).
 claim_domain() {
   mkdir -p /tmp/shipland-domains
   local d fd
-  for d in $(seq 200 -1 1); do
+  for d in $(seq 100 -1 1); do
     exec {fd}> "/tmp/shipland-domains/$d.lock"
     if flock -n "$fd"; then DOMAIN=$d; return 0; fi
     exec {fd}>&-
   done
-  fail "no free DDS domain among 1..200"
+  fail "no free DDS domain among 1..100"
 }
 
 # The number of rows of a table in a recording.

@@ -34,6 +34,15 @@ class SpdlogConsumer : public eprosima::fastdds::dds::LogConsumer {
            message.rfind("No key material yet", 0) == 0;
   }
 
+  // The discovery multicast port of domain d is 7400 + 250 d. Above domain 101 it lies in
+  // Linux's default ephemeral range (32768..60999), where any process's outgoing socket may
+  // hold it without address reuse; the participant then hears no multicast discovery (a CI
+  // run lost a whole launch on domain 200 so).
+  static bool IsMulticastPortTaken(const std::string& message) {
+    return message.rfind("Metatraffic multicast port", 0) == 0 &&
+           message.find("cannot be opened") != std::string::npos;
+  }
+
   void Consume(const eprosima::fastdds::dds::Log::Entry& entry) override {
     using Kind = eprosima::fastdds::dds::Log::Kind;
     const char* category = entry.context.category ? entry.context.category : "";
@@ -49,6 +58,12 @@ class SpdlogConsumer : public eprosima::fastdds::dds::LogConsumer {
           spdlog::debug(
               "[fastdds {}] {} (the segment Fast DDS 2.9.1 filled itself at start to map it; "
               "not a lack of space)",
+              category, entry.message);
+        } else if (IsMulticastPortTaken(entry.message)) {
+          spdlog::warn(
+              "[fastdds {}] {} (multicast discovery on this domain will not reach this "
+              "process; if the port is in the ephemeral range, another socket took it: use a "
+              "domain of 1..100, whose ports lie below it)",
               category, entry.message);
         } else {
           spdlog::warn("[fastdds {}] {}", category, entry.message);

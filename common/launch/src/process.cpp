@@ -142,7 +142,11 @@ void ProcessSet::StopAll(std::chrono::milliseconds grace) {
 
 int ClaimFreeDomain(int* fd_out) {
   std::filesystem::create_directories("/tmp/shipland-domains");
-  for (int d = 1; d <= 200; ++d) {
+  // Domains 1..100 only: domain d's discovery ports start at 7400 + 250 d, which for d <= 100
+  // stays below 32768, where Linux's default ephemeral range (32768..60999) starts. A domain
+  // above can find its multicast port held by some outgoing socket, and then discovers
+  // nothing (a fresh-clone CI run lost a launch on domain 200 so).
+  for (int d = 1; d <= 100; ++d) {
     const std::string path = "/tmp/shipland-domains/" + std::to_string(d) + ".lock";
     const int fd = open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0666);
     if (fd < 0) continue;
@@ -152,7 +156,7 @@ int ClaimFreeDomain(int* fd_out) {
     }
     close(fd);
   }
-  throw std::runtime_error("no free DDS domain among 1..200 (/tmp/shipland-domains)");
+  throw std::runtime_error("no free DDS domain among 1..100 (/tmp/shipland-domains)");
 }
 
 namespace {

@@ -52,9 +52,10 @@ class ProcessSet {
 // apart, so the caller's priority stays as it was. "" when it may, else the reason.
 std::string CheckNiceIncrement(int increment);
 
-// A DDS domain no other shipland launch or bench on this machine holds: the first of 1..200
-// whose lock file (/tmp/shipland-domains/N.lock) can be taken. The lock lasts as long as the
-// descriptor stored in *fd_out. Throws std::runtime_error when all are taken.
+// A DDS domain no other shipland launch or bench on this machine holds: the first of 1..100
+// (their ports lie below the ephemeral range) whose lock file (/tmp/shipland-domains/N.lock)
+// can be taken. The lock lasts as long as the descriptor stored in *fd_out. Throws
+// std::runtime_error when all are taken.
 int ClaimFreeDomain(int* fd_out);
 
 // What a running launch tells the other shipland commands of this machine (`shipland monitor`
