@@ -72,6 +72,10 @@ StateTransfer::StateTransfer(dds::Transport& t, std::string component, int insta
   if (offers) {
     writer_ = t.MakeWriter<msg::RoleStatePubSubType>(dds::topics::kRoleState,
                                                      dds::topics::kRoleStateWriterProfile);
+    offered_.component_name(component_);
+    offered_.instance(static_cast<std::uint16_t>(instance_));
+    offered_.version(BuildVersion());
+    offered_.scenario_digest(digest_);
   }
   if (rejoin) {
     reader_ = t.MakeReader<msg::RoleStatePubSubType>(
@@ -100,25 +104,20 @@ void StateTransfer::Offer(std::int64_t n) {
   if (writer_ == nullptr || role_ == nullptr || rejoining()) return;
   if (last_offer_ >= 0 && n - last_offer_ < period_steps_) return;
   last_offer_ = n;
-  core::StateWriter w;
-  role_->Save(w);
-  if (w.bytes().size() > kMaxStateBytes) {
+  saved_.Clear();
+  role_->Save(saved_);
+  if (saved_.bytes().size() > kMaxStateBytes) {
     spdlog::error("{}: the role's state is {} bytes, more than RoleState holds ({}): not offered",
-                  component_, w.bytes().size(), kMaxStateBytes);
+                  component_, saved_.bytes().size(), kMaxStateBytes);
     writer_.reset();
     return;
   }
-  msg::RoleState m;
-  m.component_name(component_);
-  m.instance(static_cast<std::uint16_t>(instance_));
-  m.version(BuildVersion());
-  m.scenario_digest(digest_);
-  m.seq(static_cast<std::uint64_t>(n));
-  m.sim_time_s(sim::StepTime(s_, n));
-  m.saved_steady_ns(dds::SteadyNowNs());
-  m.state(w.bytes());
-  m.digest(StateDigest(m.state()));
-  writer_->Publish(m);
+  offered_.seq(static_cast<std::uint64_t>(n));
+  offered_.sim_time_s(sim::StepTime(s_, n));
+  offered_.saved_steady_ns(dds::SteadyNowNs());
+  offered_.state() = saved_.bytes();  // a copy into the capacity it has
+  offered_.digest(StateDigest(offered_.state()));
+  writer_->Publish(offered_);
 }
 
 std::optional<std::int64_t> StateTransfer::Rejoin(const std::function<bool(std::int64_t)>& usable,

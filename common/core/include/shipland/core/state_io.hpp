@@ -54,6 +54,9 @@ class StateWriter {
   // A tag before each part, so that a state of another layout fails where it differs.
   void Tag(const char* part) { Put(std::string(part)); }
   const std::vector<std::uint8_t>& bytes() const { return bytes_; }
+  // Empty again, keeping the capacity: a writer used for every save allocates nothing once it
+  // has held the largest.
+  void Clear() { bytes_.clear(); }
 
  private:
   std::vector<std::uint8_t> bytes_;

@@ -15,6 +15,7 @@
 #include <string>
 
 #include "ShiplandTypesPubSubTypes.h"
+#include "shipland/core/state_io.hpp"
 #include "shipland/dds/transport.hpp"
 #include "shipland/sim/roles.hpp"
 #include "shipland/sim/scenario.hpp"
@@ -71,6 +72,8 @@ class StateTransfer {
   std::int64_t started_ns_;
   sim::Role* role_ = nullptr;
   std::int64_t last_offer_ = -1;
+  core::StateWriter saved_;  // reused: an offer in the step allocates nothing after the first
+  msg::RoleState offered_;
   std::unique_ptr<dds::SampleWriter<msg::RoleState>> writer_;
   std::unique_ptr<dds::SampleReader<msg::RoleState>> reader_;
   std::mutex mutex_;  // the newest acceptable state and the last refusal, from the tap
