@@ -10,6 +10,7 @@
 #include "shipland/config/scenario_config.hpp"
 #include "shipland/dds/conversions.hpp"
 #include "shipland/dds/loopback.hpp"
+#include "shipland/dds/topics.hpp"
 #include "shipland/dds/validation.hpp"
 
 namespace {
@@ -276,6 +277,40 @@ TEST(Standby, ARejoinBeforeAReaderChangedOverChangesItOverWithNoStepLost) {
     EXPECT_EQ(got[k].second, k < 5 ? 0 : 1) << "step " << k;
   }
   EXPECT_EQ(counters.source_instance.load(), 1);
+}
+
+// The recorder's rule in lockstep, where the steps go as fast as the processes can (here
+// 4 kHz): the standby's steps after a kill are kept until it changes over 0.25 s later, none
+// lost (with the steps kept for realtime, 501, the oldest 500 were).
+TEST(Standby, TheRecordersRuleInAFastLockstepRunKeepsEveryStepUntilItChangesOver) {
+  sim::Scenario s = S();
+  s.standby.components = {"landing_controller"};
+  const sdds::StandbyRule rule =
+      sdds::StandbyRule::ForRecorder(s, sdds::topics::kControlCommand, /*lockstep=*/true);
+  ASSERT_EQ(rule.instances, 2);
+  sdds::StepGate<msg::ControlCommand> gate("ControlCommand", sdds::ValidationLimits::Of(S()),
+                                           sdds::StepRule::kAny, false, rule);
+  sdds::ReaderCounters counters;
+  Steps got;
+  auto deliver = [&](const Rx& x) {
+    got.emplace_back(x.sample.stamp().seq(), x.sample.stamp().instance());
+  };
+  auto offer = [&](const Rx& r) {
+    std::string field;
+    if (!gate.Check(r, &field)) sdds::Route<msg::ControlCommand>(&gate, counters, r, deliver);
+  };
+  for (std::uint64_t k = 0; k <= 1200; ++k) {
+    const double t_ms = 0.25 * static_cast<double>(k);
+    if (k <= 4) offer(Command(k, 0, t_ms));  // instance 0 dies after step 4
+    offer(Command(k, 1, t_ms + 0.1));
+    sdds::TakeOverIfDue(gate, counters, static_cast<std::int64_t>((t_ms + 0.2) * 1e6), deliver);
+  }
+  ASSERT_EQ(got.size(), 1201u);
+  for (std::size_t k = 0; k < got.size(); ++k) {
+    ASSERT_EQ(got[k].first, k);
+    EXPECT_EQ(got[k].second, k <= 4 ? 0 : 1) << "step " << k;
+  }
+  EXPECT_EQ(counters.failovers.load(), 1u);
 }
 
 TEST(Standby, WithoutAStandbyASilentWritersLockIsKept) {

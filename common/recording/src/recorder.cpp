@@ -369,7 +369,8 @@ class Recorder {
             *this, index,
             std::make_unique<dds::StepGate<Sample>>(
                 codec.topic, limits, dds::StepRule::kAny, /*check_fields=*/false,
-                dds::StandbyRule::ForRecorder(config_.scenario, codec.topic)))),
+                dds::StandbyRule::ForRecorder(config_.scenario, codec.topic,
+                                              mode_ == sim::TimingMode::kLockstep)))),
         mode_ == sim::TimingMode::kLockstep
             ? 0.0
             : sim::topology::DeadlineS(config_.scenario, codec.topic));

@@ -55,6 +55,17 @@ inline const char* ToString(Refusal r) {
 
 // A writer as the reader sees it: its GUID (16 bytes; the loopback numbers its writers).
 using WriterId = std::array<std::uint8_t, 16>;
+// Its GUID in hex, "|" between the participant's prefix and the entity.
+inline std::string WriterText(const WriterId& w) {
+  static const char* digits = "0123456789abcdef";
+  std::string out;
+  for (std::size_t i = 0; i < w.size(); ++i) {
+    out += digits[w[i] >> 4];
+    out += digits[w[i] & 0xf];
+    if (i == 11) out += '|';
+  }
+  return out;
+}
 
 // A reader's change from one instance of a topic's writer to another (a standby, launch
 // --standby): the last step it used of the one, the first of the other, and how long the one

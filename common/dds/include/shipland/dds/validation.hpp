@@ -245,16 +245,22 @@ struct StandbyRule {
   // The recorder's: its reader is reliable and receives every sample of both instances, a
   // writer's repaired ones late under load (a 10 ms rule had it change over and back several
   // times a second in a loaded run while no consumer did): it changes over after 20 failover
-  // times, at least 0.25 s, and keeps as many steps.
-  static StandbyRule ForRecorder(const sim::Scenario& s, const std::string& topic) {
+  // times, at least 0.25 s, and keeps the steps of twice that at the control rate; in lockstep,
+  // where steps go as fast as the processes can, kLockstepKept of them.
+  static StandbyRule ForRecorder(const sim::Scenario& s, const std::string& topic, bool lockstep) {
     StandbyRule r = Of(s, topic);
     r.failover_ns = std::max<std::int64_t>(20 * r.failover_ns, 250'000'000);
     r.kept = std::max<std::size_t>(
         r.kept, static_cast<std::size_t>(2.0 * static_cast<double>(r.failover_ns) * 1e-9 /
                                          s.sim.control_dt_s) +
                     1);
+    if (lockstep) r.kept = std::max(r.kept, kLockstepKept);
     return r;
   }
+  // A distributed lockstep run here steps at about 2 kHz (configs/paper.yaml's 12 s with two
+  // standbys in about 6 s): 534 steps came in the 0.25 s after a kill, and with the 501 kept
+  // for realtime the recorder lost them. 8 192 serve a run of up to 32 kHz.
+  static constexpr std::size_t kLockstepKept = 8192;
   // How many of the other instance's steps a reader keeps for a failover: two failover times
   // of steps, and more than the vessel's lead (its writer runs furthest ahead).
   static constexpr std::size_t kMinKept = 4 * sim::topology::kVesselLead;
@@ -444,7 +450,7 @@ class StepGate final : public SampleGate<Sample> {
     spdlog::warn(
         "{}: instance {}'s writer has sent nothing valid for {:.0f} ms: a new writer {} takes "
         "instance {} (a restarted process rejoining) as the standby",
-        topic_, i, static_cast<double>(silent_ns) * 1e-6, GuidText(r.writer), i);
+        topic_, i, static_cast<double>(silent_ns) * 1e-6, WriterText(r.writer), i);
     w.has_lock = false;
     w.last_seq = -1;
     // The instance in use (a reader on a longer rule, the recorder, had not changed over yet):
@@ -483,9 +489,10 @@ class StepGate final : public SampleGate<Sample> {
     const std::int64_t seq = static_cast<std::int64_t>(
         std::min<std::uint64_t>(r.sample.stamp().seq(), std::uint64_t{1} << 62));
     if (w.has_lock && r.writer != w.locked) {
-      return FieldProblem{Refusal::kForeignWriter, "writer " + GuidText(r.writer) + " on host " +
+      return FieldProblem{Refusal::kForeignWriter, "writer " + WriterText(r.writer) + " on host " +
                                                        std::to_string(r.writer_host) +
-                                                       " (locked onto " + GuidText(w.locked) + ")"};
+                                                       " (locked onto " + WriterText(w.locked) +
+                                                       ")"};
     }
     const double t = r.sample.stamp().sim_time_s();
     const double expected = static_cast<double>(seq) * limits_.control_dt_s;
@@ -526,17 +533,6 @@ class StepGate final : public SampleGate<Sample> {
                                                  " (lockstep: every step in order)"};
     }
     return std::nullopt;
-  }
-
-  static std::string GuidText(const WriterId& w) {
-    std::string out;
-    char b[4];
-    for (std::size_t i = 0; i < w.size(); ++i) {
-      std::snprintf(b, sizeof(b), "%02x", w[i]);
-      out += b;
-      if (i == 11) out += '|';
-    }
-    return out;
   }
 
   // At most one line a second per input, with how many were refused since the last.
