@@ -1,8 +1,9 @@
 // The state transfer of a rejoining process (components/state_transfer.hpp) over the loopback
 // bus: an instance offers its role's state every period of steps, a rejoining one takes the
 // newest it may and restores its role from it; a state of its own instance, another build or
-// scenario, beyond the horizon or whose bytes do not match its digest is refused, and a
-// rejoin that finds no state it can take gives up after standby.rejoin_timeout_s.
+// scenario, beyond the horizon or whose bytes do not match its digest is refused, as is one of
+// a second writer of an instance while its first offers; and a rejoin that finds no state it
+// can take gives up after standby.rejoin_timeout_s.
 #include <gtest/gtest.h>
 
 #include <cstring>
@@ -126,6 +127,63 @@ TEST(StateTransfer, ARejoinWithOnlyRefusedStatesGivesUpAfterItsTimeout) {
   forger->Publish(m);
   EXPECT_FALSE(rejoin.Rejoin([](std::int64_t) { return true; }, [] { return false; }));
   EXPECT_TRUE(rejoin.rejoining());
+}
+
+TEST(StateTransfer, ASecondWriterOfAnInstanceIsRefusedWhileItsOwnerOffers) {
+  const sim::Scenario s = Paper();
+  sdds::LoopbackBus bus;
+  sdds::Transport active_t(bus), forger_t(bus), rejoin_t(bus);
+  active_t.set_instance(1);
+  components::StateTransfer offer(active_t, "vessel_motion", 1, "d1", s, true, true, false);
+  components::StateTransfer rejoin(rejoin_t, "vessel_motion", 0, "d1", s, true, true, true);
+  sim::VesselMotionRole active(s), fresh(s);
+  offer.Bind(active);
+  rejoin.Bind(fresh);
+  auto forger = forger_t.MakeWriter<msg::RoleStatePubSubType>(
+      sdds::topics::kRoleState, sdds::topics::kRoleStateWriterProfile);
+  sim::StepSamples none, out;
+  for (std::int64_t k = 0; k <= 550; ++k) {
+    active.Step(k, none, out);
+    offer.Offer(k);
+    if (k == 50) {
+      msg::RoleState m = StateOf(s, 1, 1900);  // well formed, its digest right, far ahead
+      forger->Publish(m);
+    }
+  }
+  const auto step = rejoin.Rejoin([](std::int64_t n) { return n >= 400; }, [] { return false; });
+  ASSERT_TRUE(step.has_value());
+  EXPECT_EQ(*step, 500);  // the owner's newest, not the forger's
+}
+
+TEST(StateTransfer, OnceTheOwnerIsGoneAnotherWriterOffersTheInstancesStates) {
+  const sim::Scenario s = Paper();
+  sdds::LoopbackBus bus;
+  sdds::Transport first_t(bus), second_t(bus), rejoin_t(bus);
+  first_t.set_instance(1);
+  second_t.set_instance(1);
+  components::StateTransfer rejoin(rejoin_t, "vessel_motion", 0, "d1", s, true, true, true);
+  sim::VesselMotionRole fresh(s);
+  rejoin.Bind(fresh);
+  sim::StepSamples none, out;
+  {
+    components::StateTransfer first(first_t, "vessel_motion", 1, "d1", s, true, true, false);
+    sim::VesselMotionRole role(s);
+    first.Bind(role);
+    for (std::int64_t k = 0; k <= 100; ++k) {
+      role.Step(k, none, out);
+      first.Offer(k);
+    }
+  }  // its writer unmatched (a process that died and whose lease ended)
+  components::StateTransfer second(second_t, "vessel_motion", 1, "d1", s, true, true, false);
+  sim::VesselMotionRole role(s);
+  second.Bind(role);
+  for (std::int64_t k = 0; k <= 300; ++k) {
+    role.Step(k, none, out);
+    if (k >= 200) second.Offer(k);
+  }
+  const auto step = rejoin.Rejoin([](std::int64_t n) { return n >= 200; }, [] { return false; });
+  ASSERT_TRUE(step.has_value());
+  EXPECT_EQ(*step, 300);
 }
 
 }  // namespace

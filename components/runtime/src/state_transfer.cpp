@@ -57,6 +57,36 @@ std::string CheckRoleState(const msg::RoleState& m, const std::string& component
   return "";
 }
 
+// The reader's checks: CheckRoleState, then the rule of the owner per instance (Claim). What
+// passes reaches Take; another component's states and this instance's own pass unchecked, and
+// Take drops them.
+class StateTransfer::Gate final : public dds::SampleGate<msg::RoleState> {
+ public:
+  explicit Gate(StateTransfer& t) : t_(t) {}
+  std::optional<dds::Refusal> Check(const dds::Received<msg::RoleState>& r,
+                                    std::string* field) override {
+    const msg::RoleState& m = r.sample;
+    if (m.component_name().to_string() != t_.component_ || m.instance() == t_.instance_) {
+      return std::nullopt;
+    }
+    std::string why =
+        CheckRoleState(m, t_.component_, t_.instance_, t_.digest_, t_.s_.ControlSteps());
+    dds::Refusal reason = dds::Refusal::kOutOfEnvelope;
+    if (why.empty()) {
+      why = t_.Claim(r);
+      reason = dds::Refusal::kForeignWriter;
+    }
+    if (why.empty()) return std::nullopt;
+    t_.Refuse(why);
+    if (field != nullptr) *field = why;
+    return reason;
+  }
+  void WriterGone(const dds::WriterId& w) override { t_.Gone(w); }
+
+ private:
+  StateTransfer& t_;
+};
+
 StateTransfer::StateTransfer(dds::Transport& t, std::string component, int instance,
                              std::string digest, const sim::Scenario& s, bool lockstep, bool offers,
                              bool rejoin)
@@ -80,24 +110,56 @@ StateTransfer::StateTransfer(dds::Transport& t, std::string component, int insta
   if (rejoin) {
     reader_ = t.MakeReader<msg::RoleStatePubSubType>(
         dds::topics::kRoleState, dds::topics::kRoleStateReaderProfile,
-        [this](const dds::Received<msg::RoleState>& r) { Take(r.sample, r.receive_steady_ns); });
+        [this](const dds::Received<msg::RoleState>& r) { Take(r.sample, r.receive_steady_ns); },
+        nullptr, std::unique_ptr<dds::SampleGate<msg::RoleState>>(std::make_unique<Gate>(*this)));
   }
 }
 
 void StateTransfer::Take(const msg::RoleState& m, std::int64_t receive_steady_ns) {
-  // Another component's, or this instance's own (its writer offers what its reader hears).
+  // Another component's, or this instance's own (its writer offers what its reader hears); the
+  // rest passed the gate.
   if (m.component_name().to_string() != component_ || m.instance() == instance_) return;
-  const std::string why = CheckRoleState(m, component_, instance_, digest_, s_.ControlSteps());
   std::lock_guard<std::mutex> lock(mutex_);
-  if (!why.empty()) {
-    if (refusals_++ == 0) spdlog::warn("{}: a RoleState refused: {}", component_, why);
-    refused_ = why;
-    return;
-  }
   if (!newest_ || m.seq() > newest_->seq()) {
     newest_ = m;
     newest_receive_ns_ = receive_steady_ns;
   }
+}
+
+std::string StateTransfer::Claim(const dds::Received<msg::RoleState>& r) {
+  const int i = r.sample.instance();  // 0 or 1: checked
+  std::lock_guard<std::mutex> lock(mutex_);
+  Owner& o = owners_[static_cast<std::size_t>(i)];
+  if (o.held && r.writer != o.writer) {
+    const double silent_s = static_cast<double>(r.receive_steady_ns - o.last_ns) * 1e-9;
+    if (silent_s <= kOwnerSilentS) {
+      return "writer " + dds::WriterText(r.writer) + " on host " + std::to_string(r.writer_host) +
+             " (instance " + std::to_string(i) + "'s states come from " +
+             dds::WriterText(o.writer) + ")";
+    }
+    spdlog::warn(
+        "{}: instance {}'s states now come from writer {} (the one before offered none "
+        "for {:.1f} s)",
+        component_, i, dds::WriterText(r.writer), silent_s);
+    if (newest_ && newest_->instance() == i) newest_.reset();  // the former owner's
+  }
+  o.held = true;
+  o.writer = r.writer;
+  o.last_ns = r.receive_steady_ns;
+  return "";
+}
+
+void StateTransfer::Gone(const dds::WriterId& w) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  for (Owner& o : owners_) {
+    if (o.held && o.writer == w) o.held = false;
+  }
+}
+
+void StateTransfer::Refuse(const std::string& why) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (refusals_++ == 0) spdlog::warn("{}: a RoleState refused: {}", component_, why);
+  refused_ = why;
 }
 
 void StateTransfer::Offer(std::int64_t n) {

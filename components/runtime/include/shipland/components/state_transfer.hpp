@@ -5,8 +5,16 @@
 // passes CheckRoleState and restores its role from it before its first step, and publishes
 // nothing until then. A state more than two periods behind the newest input the process holds
 // is not taken (a newer one is coming), so the rejoined role is hot within that bound.
+//
+// The rejoiner's reader keeps the foreign-writer rule of every reader (docs/failsafe.md) per
+// instance: the first writer of a state of an instance that passes the checks owns that
+// instance's states until Fast DDS reports it gone, or until it has offered none for
+// kOwnerSilentS; a state of another writer meanwhile is refused, naming both, so that a second
+// process claiming the instance cannot hand the rejoiner a state (DDS Security, with an identity
+// per instance, keeps out a process without the credentials).
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <functional>
 #include <memory>
@@ -33,6 +41,9 @@ const char* BuildVersion();
 
 class StateTransfer {
  public:
+  // How long the writer that owns an instance's states may offer none before another takes it.
+  static constexpr double kOwnerSilentS = 2.0;
+
   // lockstep: every time of a role is simulated (no clock shift). offers: this component restarts
   // (every instance offers its state); rejoin: this process waits for the other's before its first
   // step.
@@ -57,7 +68,17 @@ class StateTransfer {
   std::optional<std::pair<std::int64_t, double>> Hot(std::int64_t n);
 
  private:
+  class Gate;
   void Take(const msg::RoleState& m, std::int64_t receive_steady_ns);
+  // The rule above for a state that passed the checks: why it is refused, or "" (it owns).
+  std::string Claim(const dds::Received<msg::RoleState>& r);
+  void Gone(const dds::WriterId& w);
+  void Refuse(const std::string& why);
+  struct Owner {
+    bool held = false;
+    dds::WriterId writer{};
+    std::int64_t last_ns = 0;
+  };
 
   std::string component_;
   int instance_;
@@ -81,6 +102,7 @@ class StateTransfer {
   std::int64_t newest_receive_ns_ = 0;
   std::string refused_;
   std::uint64_t refusals_ = 0;
+  std::array<Owner, 2> owners_{};  // by instance
 };
 
 }  // namespace shipland::components
