@@ -56,7 +56,8 @@ TEST(StateTransfer, TheRejoinerTakesTheNewestStateItMayAndGoesOnFromIt) {
     offer.Offer(k);  // every 100 steps: 0, 100, ..., 500
   }
   ASSERT_TRUE(rejoin.rejoining());
-  const auto step = rejoin.Rejoin([](std::int64_t n) { return n >= 400; }, [] { return false; });
+  const auto step =
+      rejoin.Rejoin([](std::int64_t n) { return n >= 400 ? "" : "old"; }, [] { return false; });
   ASSERT_TRUE(step.has_value());
   EXPECT_EQ(*step, 500);
   EXPECT_FALSE(rejoin.rejoining());
@@ -125,7 +126,7 @@ TEST(StateTransfer, ARejoinWithOnlyRefusedStatesGivesUpAfterItsTimeout) {
   msg::RoleState m = StateOf(s, 1, 100);
   m.digest(m.digest() + 1);
   forger->Publish(m);
-  EXPECT_FALSE(rejoin.Rejoin([](std::int64_t) { return true; }, [] { return false; }));
+  EXPECT_FALSE(rejoin.Rejoin([](std::int64_t) { return ""; }, [] { return false; }));
   EXPECT_TRUE(rejoin.rejoining());
 }
 
@@ -150,7 +151,8 @@ TEST(StateTransfer, ASecondWriterOfAnInstanceIsRefusedWhileItsOwnerOffers) {
       forger->Publish(m);
     }
   }
-  const auto step = rejoin.Rejoin([](std::int64_t n) { return n >= 400; }, [] { return false; });
+  const auto step =
+      rejoin.Rejoin([](std::int64_t n) { return n >= 400 ? "" : "old"; }, [] { return false; });
   ASSERT_TRUE(step.has_value());
   EXPECT_EQ(*step, 500);  // the owner's newest, not the forger's
 }
@@ -181,7 +183,8 @@ TEST(StateTransfer, OnceTheOwnerIsGoneAnotherWriterOffersTheInstancesStates) {
     role.Step(k, none, out);
     if (k >= 200) second.Offer(k);
   }
-  const auto step = rejoin.Rejoin([](std::int64_t n) { return n >= 200; }, [] { return false; });
+  const auto step =
+      rejoin.Rejoin([](std::int64_t n) { return n >= 200 ? "" : "old"; }, [] { return false; });
   ASSERT_TRUE(step.has_value());
   EXPECT_EQ(*step, 300);
 }

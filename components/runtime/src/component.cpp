@@ -83,15 +83,20 @@ bool Component::RejoinIfAsked() {
   // Realtime: a state no more than two periods behind the newest input (a newer one is coming).
   // Lockstep: one whose next step every input has received, and every one since (its readers
   // are volatile: no history from step 1; their first live samples may skip steps).
-  auto usable = [this](std::int64_t step) {
+  auto usable = [this](std::int64_t step) -> std::string {
     std::int64_t newest = -1;
     for (const auto& in : inputs_) {
       newest = std::max(newest, in->LatestSeq());
       if (!lockstep() || in->spec().lag > 1) continue;
       const std::int64_t first = in->ContiguousFrom();
-      if (first < 0 || first > step + 1 - in->spec().lag) return false;
+      if (first < 0 || first > step + 1 - in->spec().lag) {
+        return std::string(in->spec().topic) +
+               (first < 0 ? " has no sample yet"
+                          : " has every step only from " + std::to_string(first));
+      }
     }
-    return lockstep() || step + 2 * transfer_->period_steps() >= newest;
+    if (lockstep() || step + 2 * transfer_->period_steps() >= newest) return "";
+    return "more than two state periods behind the newest input, of step " + std::to_string(newest);
   };
   const auto step = transfer_->Rejoin(usable, [] { return StopRequested(); });
   if (!step) return false;

@@ -182,14 +182,15 @@ void StateTransfer::Offer(std::int64_t n) {
   writer_->Publish(offered_);
 }
 
-std::optional<std::int64_t> StateTransfer::Rejoin(const std::function<bool(std::int64_t)>& usable,
+std::optional<std::int64_t> StateTransfer::Rejoin(const Usable& usable,
                                                   const std::function<bool()>& stop) {
   const auto give_up = std::chrono::steady_clock::now() +
                        std::chrono::duration_cast<std::chrono::steady_clock::duration>(
                            std::chrono::duration<double>(s_.standby.rejoin_timeout_s));
   spdlog::info("{}: rejoining as the standby: waiting for the state of instance {}", component_,
                1 - instance_);
-  std::int64_t passed_over = -1;
+  std::int64_t passed_over = -1, passed = 0;
+  std::string passed_why;  // of the last passed over
   while (!stop()) {
     std::optional<msg::RoleState> m;
     std::int64_t received_ns = 0;
@@ -200,9 +201,17 @@ std::optional<std::int64_t> StateTransfer::Rejoin(const std::function<bool(std::
         received_ns = newest_receive_ns_;
       }
     }
-    if (m && !usable(static_cast<std::int64_t>(m->seq()))) {
-      passed_over = static_cast<std::int64_t>(m->seq());  // a newer one is coming
-      m.reset();
+    if (m) {
+      const std::string why = usable(static_cast<std::int64_t>(m->seq()));
+      if (!why.empty()) {
+        if (passed++ == 0) {
+          spdlog::info("{}: the state of step {} passed over: {} (a newer one is coming)",
+                       component_, m->seq(), why);
+        }
+        passed_why = "step " + std::to_string(m->seq()) + ": " + why;
+        passed_over = static_cast<std::int64_t>(m->seq());
+        m.reset();
+      }
     }
     if (m) {
       // Realtime: times on the saver's steady clock move to this process's. The clocks are
@@ -219,8 +228,9 @@ std::optional<std::int64_t> StateTransfer::Rejoin(const std::function<bool(std::
         r.End();
         restored_ = true;
         restored_step_ = static_cast<std::int64_t>(m->seq());
-        spdlog::info("{}: the state of instance {} after step {} ({} bytes) restored", component_,
-                     m->instance(), restored_step_, m->state().size());
+        spdlog::info("{}: the state of instance {} after step {} ({} bytes) restored{}", component_,
+                     m->instance(), restored_step_, m->state().size(),
+                     passed > 0 ? " (" + std::to_string(passed) + " passed over before it)" : "");
         return restored_step_;
       } catch (const core::StateError& e) {
         spdlog::warn("{}: the state of step {} does not parse: {}", component_, m->seq(), e.what());
@@ -232,7 +242,8 @@ std::optional<std::int64_t> StateTransfer::Rejoin(const std::function<bool(std::
       spdlog::error(
           "{}: no state of instance {} could be taken within standby.rejoin_timeout_s = {} s{}",
           component_, 1 - instance_, s_.standby.rejoin_timeout_s,
-          refused_.empty()
+          passed > 0 ? " (" + std::to_string(passed) + " passed over, the last " + passed_why + ")"
+          : refused_.empty()
               ? std::string(" (none came: is instance " + std::to_string(1 - instance_) +
                             " running, with the same standby.restart?)")
               : " (" + std::to_string(refusals_) + " refused, the last: " + refused_ + ")");

@@ -56,12 +56,14 @@ class StateTransfer {
   bool bound() const { return role_ != nullptr; }
   // After step n: the role's state, where a period of steps has passed since the last.
   void Offer(std::int64_t n);
-  // Waits until a state of the other instance can be taken (usable(its step): the process's
-  // inputs go on from there), restores the role from it and returns its step; the first step
-  // of the process is the next. Nothing after rejoin_timeout_s or once stop() is true (logged,
-  // with the last refusal).
-  std::optional<std::int64_t> Rejoin(const std::function<bool(std::int64_t)>& usable,
-                                     const std::function<bool()>& stop);
+  // Why a state of that step cannot be taken yet (the process's inputs do not go on from
+  // there), or "".
+  using Usable = std::function<std::string(std::int64_t)>;
+  // Waits until a state of the other instance can be taken (usable), restores the role from it
+  // and returns its step; the first step of the process is the next. Nothing after
+  // rejoin_timeout_s or once stop() is true (logged, with the last state passed over or
+  // refused).
+  std::optional<std::int64_t> Rejoin(const Usable& usable, const std::function<bool()>& stop);
   std::int64_t period_steps() const { return period_steps_; }
   // The first step published after Rejoin: logged once with the figures it returns
   // (rejoin_steps, rejoin_ms), or nothing.
