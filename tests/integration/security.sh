@@ -252,12 +252,15 @@ openssl x509 -in "$host/landing_controller#standby/cert.pem" -noout -subject | g
 openssl smime -verify -in "$host/landing_controller#standby/permissions.p7s" -CAfile "$host/permissions_ca.pem" 2>/dev/null \
   | grep -q "shipland/role_state" || fail "the standby may not hand over its state"
 printf 'faults:\n  - {kind: kill, target: landing_controller, at_s: 1.0}\n' > "$work/kill1.yaml"
-"$shipland" sim "$work/short.yaml" --out "$work/short_sim" --no-progress 2> /dev/null
-"$shipland" launch "$work/short.yaml" --domain $domain --security "$sec" --mode lockstep --standby landing_controller \
+# 5 s: the restarted process's handshakes took longer than the 1 s left of a 2 s run in a loaded
+# fresh-clone CI run, and it found the run ended.
+scenario_variant "$paper" "$work/five.yaml" 5.0
+"$shipland" sim "$work/five.yaml" --out "$work/five_sim" --no-progress 2> /dev/null
+"$shipland" launch "$work/five.yaml" --domain $domain --security "$sec" --mode lockstep --standby landing_controller \
   --restart landing_controller --faults "$work/kill1.yaml" --out "$work/standby" --no-progress --no-plot > "$work/standby.log" 2>&1 ||
   { cat "$work/standby.log"; fail "the secured run with a standby that restarts failed"; }
 grep -q "landing_controller (pid [0-9]*) rejoined as the standby" "$work/standby.log" || { cat "$work/standby.log"; fail "no rejoin under DDS Security"; }
-"$shipland" compare "$work/standby/trajectory.csv" "$work/short_sim/trajectory.csv" --tolerance 1e-9 || fail "the secured failover and rejoin differ from shipland sim"
+"$shipland" compare "$work/standby/trajectory.csv" "$work/five_sim/trajectory.csv" --tolerance 1e-9 || fail "the secured failover and rejoin differ from shipland sim"
 d=$work/no_standby_identity; rm -rf "$d"; cp -r "$sec" "$d"; rm -rf "$d/hosts/local/landing_controller#standby"
 status=0
 "$shipland" launch "$work/short.yaml" --domain $domain --security "$d" --standby landing_controller \

@@ -11,6 +11,7 @@
 
 #include "ShiplandTypes.h"
 #include "shipland/components/bindings.hpp"
+#include "shipland/components/state_transfer.hpp"
 #include "shipland/dds/conversions.hpp"
 #include "shipland/dds/loopback.hpp"
 #include "shipland/recording/database.hpp"
@@ -194,6 +195,47 @@ TEST(Runtime, AComponentWhosePeersNeverComeGivesUpNamingThem) {
   sdds::LoopbackBus bus;
   components::Component c(topo::kLandingController, o, &bus);
   EXPECT_EQ(components::BindLandingController(c), 1);
+}
+
+// A restarted controller whose rejoin comes after the run's last step (its handshakes took
+// longer than the run had left): it takes the state of that step, says nothing is left to
+// compute, publishes nothing and ends with exit 0, not as a failed rejoin.
+TEST(Runtime, ARejoinerThatFindsTheRunAtItsLastStepEndsWithNothingToCompute) {
+  const std::string scenario = PaperWithHorizon("0.1", "shipland_runtime_rejoin_end.yaml");
+  components::Options o;
+  o.config = scenario;
+  o.mode = "lockstep";
+  o.standby = topo::kLandingController;
+  o.restart = topo::kLandingController;
+  o.rejoin = true;
+  o.startup_timeout_s = 2.0;
+  sdds::LoopbackBus bus;
+  // Its peers: a writer of each input, readers of each output; none of them publishes.
+  auto q = bus.MakeWriter<msg::QuadrotorState>(topo::kQuadrotorState);
+  auto v = bus.MakeWriter<msg::VesselState>(topo::kVesselState);
+  auto e = bus.MakeWriter<msg::DisturbanceEstimate>(topo::kDisturbanceEstimate);
+  std::atomic<int> published{0};
+  std::vector<std::unique_ptr<sdds::SampleReader<msg::ControlCommand>>> commands;
+  std::vector<std::unique_ptr<sdds::SampleReader<msg::LandingStatus>>> statuses;
+  for (int i = 0; i < 4; ++i) {
+    commands.push_back(bus.MakeReader<msg::ControlCommand>(
+        topo::kControlCommand, [&](const sdds::Received<msg::ControlCommand>&) { ++published; },
+        nullptr));
+    statuses.push_back(bus.MakeReader<msg::LandingStatus>(
+        topo::kLandingStatus, [&](const sdds::Received<msg::LandingStatus>&) { ++published; },
+        nullptr));
+  }
+  components::Component c(topo::kLandingController, o, &bus);
+  // The other instance offers the state of the last step (100).
+  sdds::Transport other_t(bus);
+  other_t.set_instance(1);
+  components::StateTransfer other(other_t, topo::kLandingController, 1, c.config().digest,
+                                  c.scenario(), true, true, false);
+  sim::ControllerRole role(c.scenario());
+  other.Bind(role);
+  other.Offer(c.steps());
+  EXPECT_EQ(components::BindLandingController(c), 0);
+  EXPECT_EQ(published.load(), 0);
 }
 
 TEST(Runtime, ABindingThatReadsATopicTheTopologyDoesNotDeclareIsRefused) {

@@ -84,6 +84,7 @@ bool Component::RejoinIfAsked() {
   // Lockstep: one whose next step every input has received, and every one since (its readers
   // are volatile: no history from step 1; their first live samples may skip steps).
   auto usable = [this](std::int64_t step) -> std::string {
+    if (lockstep() && step >= steps()) return "";  // the run's last step: nothing follows
     std::int64_t newest = -1;
     for (const auto& in : inputs_) {
       newest = std::max(newest, in->LatestSeq());
@@ -101,6 +102,12 @@ bool Component::RejoinIfAsked() {
   const auto step = transfer_->Rejoin(usable, [] { return StopRequested(); });
   if (!step) return false;
   first_step_ = *step + 1;
+  if (first_step_ > steps()) {
+    spdlog::warn(
+        "{}: the run had reached its last step, {}, before this process could rejoin: nothing "
+        "is left to compute",
+        name_, *step);
+  }
   return true;
 }
 

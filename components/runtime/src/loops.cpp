@@ -66,6 +66,7 @@ bool Component::RunLockstep(const std::function<bool(std::int64_t)>& step) {
 // it lets go. No lock of ours is held while a sample is taken. This thread waits for the end,
 // and after a poll period without a notification takes what the readers hold.
 bool Component::RunLockstepOnListener(const std::function<bool(std::int64_t)>& step) {
+  if (first_step_ > steps()) return true;  // rejoined after the last step
   std::mutex step_mutex;
   std::int64_t next = first_step_;  // under step_mutex
   std::atomic<bool> pending{false};
