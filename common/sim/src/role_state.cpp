@@ -150,6 +150,19 @@ void DeckWindow::Restore(StateReader& r) {
   for (auto& e : errors_) r.Get(e, "deck_window error");
   r.Get(path_start_s_, "deck_window path_start_s");
   r.Get(samples_seen_, "deck_window samples_seen");
+  // With a forecast, every channel's path and error run over the same steps (Refresh); the
+  // forecast reads them all where the first has one.
+  if (ready()) {
+    const std::size_t n = static_cast<std::size_t>(path_steps_) + 1;
+    for (int c = 0; c < kChannels; ++c) {
+      if (paths_[c].size() != n || errors_[c].size() != n) {
+        throw StateError("deck_window: channel " + std::to_string(c) + " has a path of " +
+                         std::to_string(paths_[c].size()) + " and an error of " +
+                         std::to_string(errors_[c].size()) + " values, this scenario's window " +
+                         std::to_string(n));
+      }
+    }
+  }
 }
 
 void LandingGuidance::Save(StateWriter& w) const {
