@@ -6,7 +6,9 @@
 // can take gives up after standby.rejoin_timeout_s.
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <cstring>
+#include <thread>
 
 #include "ShiplandTypes.h"
 #include "shipland/components/state_transfer.hpp"
@@ -185,6 +187,38 @@ TEST(StateTransfer, OnceTheOwnerIsGoneAnotherWriterOffersTheInstancesStates) {
   }
   const auto step =
       rejoin.Rejoin([](std::int64_t n) { return n >= 200 ? "" : "old"; }, [] { return false; });
+  ASSERT_TRUE(step.has_value());
+  EXPECT_EQ(*step, 300);
+}
+
+// An owner that offers nothing for kOwnerSilentS (a writer stalled, its participant not yet
+// gone) gives the instance up: another writer's states are taken, and the silent one's newest,
+// far ahead, no longer holds the rejoin back.
+TEST(StateTransfer, AnOwnerSilentForItsBoundGivesTheInstanceToAnotherWriter) {
+  const sim::Scenario s = Paper();
+  sdds::LoopbackBus bus;
+  sdds::Transport stalled_t(bus), second_t(bus), rejoin_t(bus);
+  second_t.set_instance(1);
+  components::StateTransfer rejoin(rejoin_t, "vessel_motion", 0, "d1", s, true, true, true);
+  sim::VesselMotionRole fresh(s);
+  rejoin.Bind(fresh);
+  auto stalled = stalled_t.MakeWriter<msg::RoleStatePubSubType>(
+      sdds::topics::kRoleState, sdds::topics::kRoleStateWriterProfile);
+  msg::RoleState far = StateOf(s, 1, 1900);
+  stalled->Publish(far);  // owns instance 1, then says nothing
+  std::this_thread::sleep_for(
+      std::chrono::duration<double>(components::StateTransfer::kOwnerSilentS + 0.1));
+  components::StateTransfer second(second_t, "vessel_motion", 1, "d1", s, true, true, false);
+  sim::VesselMotionRole role(s);
+  second.Bind(role);
+  sim::StepSamples none, out;
+  for (std::int64_t k = 0; k <= 300; ++k) {
+    role.Step(k, none, out);
+    second.Offer(k);
+  }
+  const auto step = rejoin.Rejoin(
+      [](std::int64_t n) { return n >= 200 && n <= 1000 ? "" : "not a step this run can use"; },
+      [] { return false; });
   ASSERT_TRUE(step.has_value());
   EXPECT_EQ(*step, 300);
 }

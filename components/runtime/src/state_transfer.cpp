@@ -242,11 +242,16 @@ std::optional<std::int64_t> StateTransfer::Rejoin(const Usable& usable,
       spdlog::error(
           "{}: no state of instance {} could be taken within standby.rejoin_timeout_s = {} s{}",
           component_, 1 - instance_, s_.standby.rejoin_timeout_s,
-          passed > 0 ? " (" + std::to_string(passed) + " passed over, the last " + passed_why + ")"
-          : refused_.empty()
+          passed == 0 && refused_.empty()
               ? std::string(" (none came: is instance " + std::to_string(1 - instance_) +
                             " running, with the same standby.restart?)")
-              : " (" + std::to_string(refusals_) + " refused, the last: " + refused_ + ")");
+              : " (" +
+                    (passed > 0 ? std::to_string(passed) + " passed over, the last " + passed_why
+                                : std::string()) +
+                    (passed > 0 && refusals_ > 0 ? "; " : "") +
+                    (refusals_ > 0 ? std::to_string(refusals_) + " refused, the last: " + refused_
+                                   : std::string()) +
+                    ")");
       return std::nullopt;
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(1));

@@ -257,9 +257,9 @@ struct StandbyRule {
     if (lockstep) r.kept = std::max(r.kept, kLockstepKept);
     return r;
   }
-  // A distributed lockstep run here steps at about 2 kHz (configs/paper.yaml's 12 s with two
-  // standbys in about 6 s): 534 steps came in the 0.25 s after a kill, and with the 501 kept
-  // for realtime the recorder lost them. 8 192 serve a run of up to 32 kHz.
+  // A distributed lockstep run here steps at 2-4 kHz (configs/paper.yaml's 12 s with two
+  // standbys in about 6 s with the suite beside it): 534 steps came in the 0.25 s after a kill,
+  // and with the 501 kept for realtime the recorder lost them. 8 192 serve up to 32 kHz.
   static constexpr std::size_t kLockstepKept = 8192;
   // How many of the other instance's steps a reader keeps for a failover: two failover times
   // of steps, and more than the vessel's lead (its writer runs furthest ahead).
