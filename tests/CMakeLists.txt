@@ -82,6 +82,10 @@ add_test(NAME cli.sweep
 set_tests_properties(cli.sim_repeatable_and_plot cli.errors cli.topology_readme cli.sim_reference
   cli.sweep PROPERTIES LABELS cli)
 
+# The code is as .clang-format says (the house style, enforced here rather than by habit).
+add_test(NAME style.clang_format COMMAND bash ${PROJECT_SOURCE_DIR}/tools/format_check.sh)
+set_tests_properties(style.clang_format PROPERTIES LABELS style)
+
 # DDS glue. Every DDS test process ignores a stray DEFAULT_FASTRTPS_PROFILES.xml in its working
 # directory (SKIP_DEFAULT_XML_FILE is the name Fast DDS 2.9 reads), and a fixture first removes
 # shared-memory files that crashed runs left in /dev/shm.

@@ -15,6 +15,7 @@ packages=(
   iproute2 procps
   lintian dpkg-dev file help2man
   libssl-dev openssl tshark
+  clang-format
 )
 # Node.js and npm run the MCAP tests' independent readers (tests/mcap): Debian's, unless the
 # machine has a Node.js already (its own npm comes with it).

@@ -53,9 +53,14 @@ summary = json.load(open(f"{run}/summary.json"))
 events = summary["failovers"]
 name = lambda component, i: component + ("#standby" if i == 1 else "")
 for component, t_kill in (("landing_controller", 4.0), ("disturbance_observer", 7.0)):
-    at_kill = [e for e in events if e["component"] == component and t_kill <= e["t_s"] <= t_kill + 0.5]
-    assert at_kill, f"no failover of {component} after its kill: {events}"
-    e = at_kill[-1]
+    # The kill's failover: its readers' switches, each after the kill and caused by it (a reader
+    # that changed over earlier under load, its instance a deadline late, is an event of its own).
+    at_kill = [e for e in events if e["component"] == component and e["cause"].startswith("kill")]
+    assert len(at_kill) == 1, f"not one failover of {component} caused by its kill: {events}"
+    e = at_kill[0]
+    assert t_kill <= e["t_s"] <= t_kill + 0.5, f"the kill's failover at {e['t_s']} s: {e}"
+    assert all(r["cause"] == e["cause"] and r["switched_at_step"] >= round(t_kill * 1000)
+               for r in e["readers"]), e
     assert e["from"] == name(component, killed[component]), e
     assert e["to"] == name(component, 1 - killed[component]), e
     consumers = {r["consumer"] for r in e["readers"]}

@@ -51,11 +51,13 @@ assert last and max(last) <= 0.05, f"|z_e| over the last 2 s up to {max(last):.4
 summary = json.load(open(f"{run}/summary.json"))
 name = lambda i: "landing_controller" + ("#standby" if i == 1 else "")
 for t, k in ((4.0, kills[0]), (8.0, kills[1])):
-    # The event of the kill: its last reader switched within 0.5 s after it (a reader that
-    # changed over a little before, under load, joins the event with its earlier step).
+    # The event the kill caused (a reader that changed over before it, under load, its
+    # instance a deadline late, is an event of its own): every reader after the kill, within
+    # 0.5 s, from the instance it hit to the other.
     e = [e for e in summary["failovers"] if e["component"] == "landing_controller"
-         and t <= e["last_reader_switched_at_step"] * 0.001 <= t + 0.5]
-    assert e and e[-1]["from"] == name(k) and e[-1]["to"] == name(1 - k), (t, summary["failovers"])
+         and e["cause"].startswith("kill") and e["cause"].endswith(f"at {t:.3f} s")]
+    assert len(e) == 1 and e[0]["from"] == name(k) and e[0]["to"] == name(1 - k), (t, summary["failovers"])
+    assert all(t <= r["switched_at_step"] * 0.001 <= t + 0.5 for r in e[0]["readers"]), e[0]
 rejoins = summary["rejoins"]
 assert sorted(r["process"] for r in rejoins) == sorted(name(k) for k in kills), (kills, rejoins)
 for r in rejoins:

@@ -76,9 +76,11 @@ assert after == {1}, f"instances {after} after the kill"
 hosts = {c: h for c, h in db.execute("SELECT component, host FROM component_status")}
 assert hosts.get("landing_controller#standby") == "air2", hosts
 # (A reader may have changed over before, where a command of the first came a deadline late:
-# under load, across the link; the plant's change at the kill is the one that counts.)
+# under load, across the link; that is an event of its own, its cause "late". The plant's change
+# at the kill is the one that counts.)
 events = json.load(open(f"{run}/summary.json"))["failovers"]
-at_kill = [e for e in events if 4.0 <= e["t_s"] <= 4.5 and e["to"] == "landing_controller#standby"]
+at_kill = [e for e in events if e["cause"].startswith("kill") and 4.0 <= e["t_s"] <= 4.5
+           and e["to"] == "landing_controller#standby"]
 assert at_kill, events
 plant = [r for e in at_kill for r in e["readers"] if r["consumer"] == "quadrotor_plant"]
 assert plant, f"the plant did not change over at the kill: {events}"

@@ -186,14 +186,66 @@ std::vector<ReaderSwitch> ReaderSwitches(const RecordingReader& rec) {
   return out;
 }
 
-// Every failover: the readers' switches of one component's topics from one instance to the
-// other within a second of steps of each other, as one event.
+// A scheduled kill or freeze of a component with a standby: the instance it hit (the launch
+// names the process in its detail: "SIGKILL pid N (NAME#standby, the active instance)").
+struct InstanceFault {
+  std::int64_t index = 0;
+  std::string kind, component;
+  int instance = 0;
+  std::int64_t step = 0;  // the step of its scheduled time
+};
+
+std::vector<InstanceFault> InstanceFaults(const RecordingReader& rec, double dt_s) {
+  std::vector<InstanceFault> out;
+  for (const auto& e : rec.FaultEvents()) {
+    const auto kind = e.Kind();
+    if (!kind ||
+        (*kind != config::FaultSpec::Kind::kKill && *kind != config::FaultSpec::Kind::kFreeze)) {
+      continue;
+    }
+    if (e.detail.rfind("SIGKILL", 0) != 0 && e.detail.rfind("SIGSTOP", 0) != 0) continue;
+    const std::string component = sim::topology::SplitInstanceName(e.target).first;
+    const bool standby = e.detail.find("(" + component + "#standby,") != std::string::npos;
+    out.push_back({e.index, e.kind, component, standby ? 1 : 0,
+                   static_cast<std::int64_t>(std::llround(e.at_s / dt_s))});
+  }
+  return out;
+}
+
+// Why a reader switched: the scheduled kill or freeze of the instance it left, where one came
+// within a second of steps before the switch; else the instance it left was alive but sent
+// nothing valid for the failover time (a late sample under load: docs/standby.md).
+const InstanceFault* CauseOf(const ReaderSwitch& s, const std::vector<InstanceFault>& faults,
+                             std::int64_t window) {
+  const InstanceFault* cause = nullptr;
+  for (const auto& f : faults) {
+    if (f.component == s.component && f.instance == s.from && f.step <= s.first_seq &&
+        s.first_seq - f.step <= window && (cause == nullptr || f.step > cause->step)) {
+      cause = &f;
+    }
+  }
+  return cause;
+}
+
+std::string CauseText(const InstanceFault* f, double dt_s) {
+  if (f == nullptr) return "late: its instance sent nothing valid for the failover time";
+  return fmt::format("{} of fault {} at {:.3f} s", f->kind, f->index,
+                     static_cast<double>(f->step) * dt_s);
+}
+
+// Every failover: the readers' switches of one component's topics to one instance for one
+// cause (a scheduled kill or freeze of the instance they left, or none: it was late), within a
+// second of steps of each other, as one event. A reader that changed over early because its
+// instance was late is its own event and does not hide the failover a kill causes.
 nlohmann::json Failovers(const RecordingReader& rec, double dt_s) {
   std::vector<ReaderSwitch> all = ReaderSwitches(rec);
   std::stable_sort(all.begin(), all.end(), [](const ReaderSwitch& a, const ReaderSwitch& b) {
     return a.first_seq < b.first_seq;
   });
   const auto window = static_cast<std::int64_t>(std::llround(1.0 / dt_s));
+  const std::vector<InstanceFault> faults = InstanceFaults(rec, dt_s);
+  std::vector<const InstanceFault*> causes;
+  for (const auto& s : all) causes.push_back(CauseOf(s, faults, window));
   nlohmann::json events = nlohmann::json::array();
   std::vector<bool> taken(all.size(), false);
   for (std::size_t i = 0; i < all.size(); ++i) {
@@ -203,7 +255,7 @@ nlohmann::json Failovers(const RecordingReader& rec, double dt_s) {
     nlohmann::json readers = nlohmann::json::array();
     for (std::size_t k = i; k < all.size(); ++k) {
       const ReaderSwitch& b = all[k];
-      if (taken[k] || b.component != a.component || b.to != a.to ||
+      if (taken[k] || b.component != a.component || b.to != a.to || causes[k] != causes[i] ||
           b.first_seq - a.first_seq > window) {
         continue;
       }
@@ -213,16 +265,21 @@ nlohmann::json Failovers(const RecordingReader& rec, double dt_s) {
       readers.push_back({{"consumer", b.consumer},
                          {"topic", b.topic},
                          {"switched_at_step", b.first_seq},
-                         {"last_step_of_from", b.last_seq}});
+                         {"last_step_of_from", b.last_seq},
+                         {"cause", CauseText(causes[k], dt_s)}});
     }
-    events.push_back({{"t_s", static_cast<double>(a.first_seq) * dt_s},
-                      {"component", a.component},
-                      {"from", sim::topology::InstanceName(a.component, a.from)},
-                      {"to", sim::topology::InstanceName(a.component, a.to)},
-                      {"steps_without_valid_sample", gap},
-                      {"switched_at_step", a.first_seq},
-                      {"last_reader_switched_at_step", last_switch},
-                      {"readers", readers}});
+    nlohmann::json e = {
+        {"t_s", static_cast<double>(a.first_seq) * dt_s},
+        {"component", a.component},
+        {"from", sim::topology::InstanceName(a.component, a.from)},
+        {"to", sim::topology::InstanceName(a.component, a.to)},
+        {"cause", CauseText(causes[i], dt_s)},
+        {"fault_index", causes[i] != nullptr ? nlohmann::json(causes[i]->index) : nlohmann::json()},
+        {"steps_without_valid_sample", gap},
+        {"switched_at_step", a.first_seq},
+        {"last_reader_switched_at_step", last_switch},
+        {"readers", readers}};
+    events.push_back(e);
   }
   return events;
 }
@@ -332,9 +389,10 @@ std::string FaultReportText(const nlohmann::json& report) {
   }
   for (const auto& f : report.value("failovers", nlohmann::json::array())) {
     out += fmt::format(
-        "failover of {} at t = {:.3f} s: {} -> {}, readers switched at steps {} .. {}, {} step(s) "
-        "without a valid sample\n",
-        f["component"].get<std::string>(), f["t_s"].get<double>(), f["from"].get<std::string>(),
+        "failover of {} at t = {:.3f} s ({}): {} -> {}, readers switched at steps {} .. {}, {} "
+        "step(s) without a valid sample\n",
+        f["component"].get<std::string>(), f["t_s"].get<double>(),
+        f.value("cause", std::string("cause not recorded")), f["from"].get<std::string>(),
         f["to"].get<std::string>(), f["switched_at_step"].get<std::int64_t>(),
         f["last_reader_switched_at_step"].get<std::int64_t>(),
         f["steps_without_valid_sample"].get<std::int64_t>());

@@ -24,7 +24,7 @@ Component::Component(std::string name, const Options& options, dds::LoopbackBus*
       host_(options.host_name.empty() ? dds::HostName() : options.host_name),
       with_recorder_(options.with_recorder),
       clocks_synchronised_(options.clocks_synchronised),
-      started_(std::chrono::steady_clock::now()) {
+      started_ns_(dds::SteadyNowNs()) {
   sim::topology::Role(name_);  // throws for a name that is not a role
   faults_ = config_.faults;
   if (!options.faults_file.empty()) {
@@ -148,7 +148,7 @@ bool Component::Start() {
                                    [&](const auto& o) { return o.topic == t.name; });
     if (!bound) throw std::logic_error(name_ + " never bound its output " + t.name);
   }
-  started_ = std::chrono::steady_clock::now();
+  started_ns_ = dds::SteadyNowNs();
   PublishStatus(msg::STARTING);
   status_thread_ = std::thread([this] { StatusLoop(); });
   // Inputs without a writer, and outputs short of readers, as text (empty when all is there).
@@ -170,10 +170,10 @@ bool Component::Start() {
     }
     return out;
   };
-  const auto timeout = std::chrono::duration<double>(config_.timing.startup_timeout_s);
+  const std::int64_t timeout_ns = dds::SecondsToNs(config_.timing.startup_timeout_s);
   while (!missing_writers().empty() || !missing_readers().empty()) {
     if (StopRequested()) return false;
-    if (std::chrono::steady_clock::now() - started_ > timeout) {
+    if (dds::SteadyNowNs() - started_ns_ > timeout_ns) {
       const std::string where = fmt::format("within timing.startup_timeout_s = {} s on {}",
                                             config_.timing.startup_timeout_s, transport_->Name());
       if (!missing_writers().empty()) {
@@ -185,7 +185,7 @@ bool Component::Start() {
       }
       return false;
     }
-    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    dds::SleepUntilSteadyNs(dds::SteadyNowNs() + 5'000'000);
   }
   spdlog::debug("{}: every peer discovered", name_);
   return true;
@@ -211,8 +211,8 @@ bool Component::Spin(const std::function<bool()>& done) {
 }
 
 bool Component::WaitUntil(const std::function<bool()>& ready, const std::string& what) {
-  const auto timeout = std::chrono::duration<double>(config_.timing.startup_timeout_s);
-  const auto begin = std::chrono::steady_clock::now();
+  const std::int64_t timeout_ns = dds::SecondsToNs(config_.timing.startup_timeout_s);
+  const std::int64_t begin_ns = dds::SteadyNowNs();
   std::int64_t checks = 0;
   auto done = [&] {
     ++checks;
@@ -242,8 +242,7 @@ bool Component::WaitUntil(const std::function<bool()>& ready, const std::string&
       spdlog::warn("{}: {} sample(s) found by polling while waiting for {}", name_, polled, what);
       continue;
     }
-    const auto now = std::chrono::steady_clock::now();
-    if (now - begin < timeout) continue;
+    if (dds::SteadyNowNs() - begin_ns < timeout_ns) continue;
     const std::string never = NeverHeard();
     if (!never.empty()) {
       spdlog::error(
@@ -329,11 +328,12 @@ void Component::FillStatus(msg::ComponentState state, msg::ComponentStatus& s) {
 }
 
 void Component::StatusLoop() {
-  auto next = std::chrono::steady_clock::now();
+  std::int64_t next_ns = dds::SteadyNowNs();
   while (!status_stop_.load()) {
-    next += std::chrono::seconds(1);
-    while (!status_stop_.load() && std::chrono::steady_clock::now() < next) {
-      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    next_ns += 1'000'000'000;
+    // Short sleeps: a stop is seen within one.
+    while (!status_stop_.load() && dds::SteadyNowNs() < next_ns) {
+      dds::SleepUntilSteadyNs(std::min(next_ns, dds::SteadyNowNs() + 20'000'000));
     }
     if (status_stop_.load() || finished_.load()) break;
     PublishStatus(msg::RUNNING);

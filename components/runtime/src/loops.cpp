@@ -92,19 +92,19 @@ bool Component::RunLockstepOnListener(const std::function<bool(std::int64_t)>& s
   };
   signal_.SetHook(&pump);
   pump();  // what arrived before the hook, and step 0
-  const auto timeout = std::chrono::duration<double>(config_.timing.startup_timeout_s);
-  auto last_progress = std::chrono::steady_clock::now();
+  const std::int64_t timeout_ns = dds::SecondsToNs(config_.timing.startup_timeout_s);
+  std::int64_t last_progress_ns = dds::SteadyNowNs();
   std::int64_t seen = first_step_ - 1;
   while (outcome.load() == 0 && !StopRequested()) {
     done.WaitFor([&] { return outcome.load() != 0 || StopRequested(); }, PollPeriod());
     if (outcome.load() != 0 || StopRequested()) break;
     for (const auto& in : inputs_) in->Poll();  // a notification missed: its hook runs here
     pump();
-    const auto now = std::chrono::steady_clock::now();
+    const std::int64_t now_ns = dds::SteadyNowNs();
     if (stepped.load() != seen) {
       seen = stepped.load();
-      last_progress = now;
-    } else if (now - last_progress > timeout) {
+      last_progress_ns = now_ns;
+    } else if (now_ns - last_progress_ns > timeout_ns) {
       const std::string never = NeverHeard();
       std::string behind;  // the inputs the step waits for, with the newest step each holds
       for (const auto& in : inputs_) {

@@ -184,9 +184,8 @@ void StateTransfer::Offer(std::int64_t n) {
 
 std::optional<std::int64_t> StateTransfer::Rejoin(const Usable& usable,
                                                   const std::function<bool()>& stop) {
-  const auto give_up = std::chrono::steady_clock::now() +
-                       std::chrono::duration_cast<std::chrono::steady_clock::duration>(
-                           std::chrono::duration<double>(s_.standby.rejoin_timeout_s));
+  const std::int64_t give_up_ns =
+      dds::SteadyNowNs() + static_cast<std::int64_t>(s_.standby.rejoin_timeout_s * 1e9);
   spdlog::info("{}: rejoining as the standby: waiting for the state of instance {}", component_,
                1 - instance_);
   std::int64_t passed_over = -1, passed = 0;
@@ -237,7 +236,7 @@ std::optional<std::int64_t> StateTransfer::Rejoin(const Usable& usable,
         passed_over = static_cast<std::int64_t>(m->seq());
       }
     }
-    if (std::chrono::steady_clock::now() > give_up) {
+    if (dds::SteadyNowNs() > give_up_ns) {
       std::lock_guard<std::mutex> lock(mutex_);
       spdlog::error(
           "{}: no state of instance {} could be taken within standby.rejoin_timeout_s = {} s{}",

@@ -25,5 +25,9 @@ class SteadyClock {
 void SetSteadyClock(SteadyClock* clock);
 // Sleeps until SteadyNowNs() >= t_ns.
 void SleepUntilSteadyNs(std::int64_t t_ns);
+// A duration in seconds (a scenario's timeouts) as steady-clock nanoseconds.
+inline std::int64_t SecondsToNs(double s) {
+  return static_cast<std::int64_t>(s * 1e9);
+}
 
 }  // namespace shipland::dds

@@ -297,7 +297,7 @@ class Component {
   std::vector<std::unique_ptr<InputBase>> inputs_;
   std::vector<OutputEntry> outputs_;
   std::vector<std::shared_ptr<void>> writers_;
-  std::chrono::steady_clock::time_point started_;
+  std::int64_t started_ns_ = 0;  // dds::SteadyNowNs() at the start-up wait's start
   std::atomic<bool> finished_{false};
   std::atomic<bool> status_stop_{false};
   // The deadline-miss totals as they were at the last step (set once, at the start of Finish):
