@@ -1,21 +1,26 @@
 """A trajectory.csv against the reference of configs/paper.yaml (tests/reference/): every row
 of the reference whose step the trajectory has must agree in every column to the tolerance.
 
-    /usr/bin/python3 match_reference.py REFERENCE.csv TRAJECTORY.csv [TOLERANCE]
+    /usr/bin/python3 match_reference.py REFERENCE.csv[.gz] TRAJECTORY.csv [TOLERANCE]
 
 The reference holds every 50th step and the last one of `shipland sim configs/paper.yaml`,
 as the code gave it before the roles held every decision (the commit that added this file):
 whatever changes in the code, the paper's trajectory must not. jonswap_trajectory_10s_every50.csv
 is the same for the first 10 s of the shipped replay scenario (configs/jonswap.yaml) in a
 lockstep launch, as the code gave it before the observer's split (docs/modelling.md M12).
+sea_state_4_trajectory_every100.csv.gz holds every 100th step and the last one of `shipland sim
+configs/sea_state_4.yaml` (the deck window, its refits, the descent, the touchdown and the rest
+on the deck), as the code gave it before the roles' structure was redone (issue 36).
 """
 import csv
+import gzip
 import math
 import sys
 
 
 def rows_by_step(path):
-    with open(path, newline="") as f:
+    opener = gzip.open if path.endswith(".gz") else open
+    with opener(path, "rt", newline="") as f:
         reader = csv.DictReader(f)
         return reader.fieldnames, {int(r["k"]): r for r in reader}
 
