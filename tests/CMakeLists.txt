@@ -44,22 +44,13 @@ target_compile_definitions(shipland_validation_tests PRIVATE ${SHIPLAND_TEST_DEF
 gtest_discover_tests(shipland_validation_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit
   ENVIRONMENT SKIP_DEFAULT_XML_FILE=1)
 
-# The core and the simulator compiled again with Eigen's runtime allocation guard, so that a
-# test can assert a step allocates nothing (the guard only exists where Eigen code is compiled
-# with EIGEN_RUNTIME_NO_MALLOC).
-add_executable(shipland_no_alloc_tests unit/test_no_alloc.cpp ${SHIPLAND_CORE_SOURCE_FILES}
-  ${PROJECT_SOURCE_DIR}/common/sim/src/simulator.cpp ${PROJECT_SOURCE_DIR}/common/sim/src/roles.cpp
-  ${PROJECT_SOURCE_DIR}/common/sim/src/role_state.cpp
-  ${PROJECT_SOURCE_DIR}/common/sim/src/controller_role.cpp
-  ${PROJECT_SOURCE_DIR}/common/sim/src/failsafe.cpp ${PROJECT_SOURCE_DIR}/common/sim/src/topology.cpp
-  ${PROJECT_SOURCE_DIR}/common/sim/src/landing.cpp ${PROJECT_SOURCE_DIR}/common/sim/src/over_deck.cpp
-  ${PROJECT_SOURCE_DIR}/common/sim/src/deck_window.cpp)
-target_include_directories(shipland_no_alloc_tests PRIVATE
-  ${PROJECT_SOURCE_DIR}/common/core/include ${PROJECT_SOURCE_DIR}/common/sim/include)
-target_compile_definitions(shipland_no_alloc_tests PRIVATE EIGEN_RUNTIME_NO_MALLOC)
-# eigen_assert, which the guard reports through, is compiled out under NDEBUG.
-target_compile_options(shipland_no_alloc_tests PRIVATE -UNDEBUG)
-target_link_libraries(shipland_no_alloc_tests PRIVATE Eigen3::Eigen GTest::gtest_main)
+# A step allocates nothing: the libraries every process links, with the C library's malloc
+# family replaced in this program so that every heap allocation is counted.
+add_executable(shipland_no_alloc_tests unit/test_no_alloc.cpp)
+target_link_libraries(shipland_no_alloc_tests PRIVATE shipland_config shipland_sim GTest::gtest_main)
+target_compile_definitions(shipland_no_alloc_tests PRIVATE ${SHIPLAND_TEST_DEFS})
+# Names in the call stacks SHIPLAND_NO_ALLOC_TRACE prints.
+set_target_properties(shipland_no_alloc_tests PROPERTIES ENABLE_EXPORTS ON)
 gtest_discover_tests(shipland_no_alloc_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
 
 # The command line as a user runs it.
@@ -76,11 +67,15 @@ add_test(NAME cli.sim_reference
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/sim_reference.sh $<TARGET_FILE:shipland>
           ${PROJECT_SOURCE_DIR}/configs/paper.yaml ${CMAKE_CURRENT_BINARY_DIR}/cli_sim_reference
           ${CMAKE_CURRENT_SOURCE_DIR}/reference/paper_trajectory_every50.csv)
+add_test(NAME cli.sim_reference_sea_state_4
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/sim_reference.sh $<TARGET_FILE:shipland>
+          ${PROJECT_SOURCE_DIR}/configs/sea_state_4.yaml ${CMAKE_CURRENT_BINARY_DIR}/cli_sim_reference_ss4
+          ${CMAKE_CURRENT_SOURCE_DIR}/reference/sea_state_4_trajectory_every100.csv.gz)
 add_test(NAME cli.sweep
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/sweep.sh $<TARGET_FILE:shipland>
           ${PROJECT_SOURCE_DIR}/configs ${CMAKE_CURRENT_BINARY_DIR}/cli_sweep)
 set_tests_properties(cli.sim_repeatable_and_plot cli.errors cli.topology_readme cli.sim_reference
-  cli.sweep PROPERTIES LABELS cli)
+  cli.sim_reference_sea_state_4 cli.sweep PROPERTIES LABELS cli)
 
 # The code is as .clang-format says (the house style, enforced here rather than by habit).
 add_test(NAME style.clang_format COMMAND bash ${PROJECT_SOURCE_DIR}/tools/format_check.sh)
@@ -117,6 +112,7 @@ function(shipland_integration_test name binary)
     FIXTURES_REQUIRED dds_shm TIMEOUT 600 ENVIRONMENT SKIP_DEFAULT_XML_FILE=1)
 endfunction()
 shipland_integration_test(lockstep_matches_sim $<TARGET_FILE:shipland>)
+shipland_integration_test(lockstep_reference $<TARGET_FILE:shipland>)
 shipland_integration_test(realtime_closes_loop $<TARGET_FILE:shipland>)
 shipland_integration_test(status_rate $<TARGET_FILE:shipland>)
 shipland_integration_test(kill_component $<TARGET_FILE:shipland>)

@@ -20,11 +20,3 @@ add_library(shipland_core ${SHIPLAND_CORE_SOURCES})
 target_include_directories(shipland_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(shipland_core PUBLIC Eigen3::Eigen)
 set_target_properties(shipland_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
-
-# The core's sources again, for tests that check with Eigen's runtime guard that a step
-# allocates nothing (EIGEN_RUNTIME_NO_MALLOC must be defined where the Eigen code is compiled).
-set(SHIPLAND_CORE_SOURCE_FILES "" CACHE INTERNAL "")
-foreach(src ${SHIPLAND_CORE_SOURCES})
-  list(APPEND SHIPLAND_CORE_SOURCE_FILES ${CMAKE_CURRENT_SOURCE_DIR}/${src})
-endforeach()
-set(SHIPLAND_CORE_SOURCE_FILES ${SHIPLAND_CORE_SOURCE_FILES} CACHE INTERNAL "")

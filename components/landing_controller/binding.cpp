@@ -5,7 +5,6 @@
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
-#include <deque>
 #include <limits>
 #include <optional>
 
@@ -35,15 +34,15 @@ double NowS() {
 void LogTransition(const sim::ModeTransition& t, const sim::QuadrotorSample* q, double loop_s) {
   if (t.diverged && q != nullptr) {
     spdlog::error("the loop diverged at step {} (t = {:.3f} s): {}; flying ABORT", q->k, q->t_s,
-                  t.cause);
+                  t.cause.c_str());
   }
   const auto level = t.to > t.from ? spdlog::level::warn : spdlog::level::info;
   if (q != nullptr) {
     spdlog::log(level, "{} -> {} at step {} (t = {:.3f} s, {:.3f} s into the loop): {}",
-                sim::ToString(t.from), sim::ToString(t.to), q->k, q->t_s, loop_s, t.cause);
+                sim::ToString(t.from), sim::ToString(t.to), q->k, q->t_s, loop_s, t.cause.c_str());
   } else {
     spdlog::log(level, "{} -> {} with no new QuadrotorState: {}", sim::ToString(t.from),
-                sim::ToString(t.to), t.cause);
+                sim::ToString(t.to), t.cause.c_str());
   }
 }
 
@@ -52,7 +51,7 @@ void LogPhase(Component& c, const sim::ControllerRole& role) {
   const auto& t = role.last_phase_transition();
   if (!t) return;
   spdlog::info("landing {} -> {} at t = {:.3f} s: {}", sim::ToString(t->from), sim::ToString(t->to),
-               t->t_s, t->cause);
+               t->t_s, t->cause.c_str());
   c.SetFigure("landing_phase", static_cast<double>(t->to));
   c.SetFigure("wave_offs", static_cast<double>(role.stats().wave_offs));
 }
@@ -120,7 +119,7 @@ struct Controller {
   // older states of a batch are passed over (the plant holds only the newest command). With no
   // new state, the ladder alone.
   bool Realtime() {
-    std::deque<QuadIn::Received> states;
+    auto states = QuadIn::BacklogRing();
     constexpr double kNever = std::numeric_limits<double>::infinity();  // it answers itself
     const auto tick = std::chrono::duration_cast<std::chrono::nanoseconds>(
         std::chrono::duration<double>(c.scenario().sim.control_dt_s));

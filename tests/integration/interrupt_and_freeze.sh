@@ -4,7 +4,7 @@
 source "$(dirname "$0")/lib.sh"
 shipland=$1 paper=$2 work=$3
 rm -rf "$work"; mkdir -p "$work"
-scenario_variant "$paper" "$work/paper.yaml" 60.0
+paced_variant "$paper" "$work/paper.yaml" 60.0 1000  # the signals come by the wall clock
 
 # 1. SIGINT, as Ctrl-C sends it.
 "$shipland" launch "$work/paper.yaml" --out "$work/int" --no-progress --no-plot > "$work/int.log" 2>&1 &

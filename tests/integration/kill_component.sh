@@ -4,7 +4,7 @@
 source "$(dirname "$0")/lib.sh"
 shipland=$1 paper=$2 work=$3
 rm -rf "$work"; mkdir -p "$work"
-scenario_variant "$paper" "$work/paper.yaml" 60.0
+paced_variant "$paper" "$work/paper.yaml" 60.0 1000  # the kill comes by the wall clock
 "$shipland" launch "$work/paper.yaml" --out "$work/run" --no-progress --no-plot > "$work/launch.log" 2>&1 &
 launcher=$!
 # Wait until the loop runs (the controller has published commands), then kill the controller.

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# A launch that itself waits for a CPU (stopped 1.2 s, three times, in an 80 s lockstep run)
+# A launch that itself waits for a CPU (stopped 1.2 s, three times, in a 12 s lockstep run)
 # loses datagrams on its socket, among them components' ComponentStatus, and reads what it did
 # get late: it must not take a component that goes on stepping for frozen. The run ends at its
 # horizon with exit 0, every step recorded, and no component reported silent. (What makes it
@@ -8,9 +8,9 @@
 source "$(dirname "$0")/lib.sh"
 shipland=$1 paper=$2 work=$3
 rm -rf "$work"; mkdir -p "$work"
-# 80 s: a quiet machine here steps a lockstep run at 2-4 kHz, and a 10 s one had ended
-# before the third stall.
-scenario_variant "$paper" "$work/paper.yaml" 80.0
+# Paced at 1 kHz (a quiet machine steps an unpaced run at 2-4 kHz, and one had ended before the
+# third stall): 12 s of run against about 7 s of stalls and the waits between them.
+paced_variant "$paper" "$work/paper.yaml" 12.0 1000
 "$shipland" launch "$work/paper.yaml" --out "$work/run" --no-progress --no-plot > "$work/launch.log" 2>&1 &
 launcher=$!
 wait_loop_started "$work/run/logs"
@@ -25,6 +25,6 @@ wait $launcher || status=$?
 cat "$work/launch.log"
 [ "$status" -eq 0 ] || fail "the stalled launch exited $status"
 ! grep -q "stopped publishing ComponentStatus" "$work/launch.log" || fail "a stepping component was taken for silent"
-grep -q "recording: every seq of every per-step topic, 0-80000" "$work/launch.log" || fail "not every step was recorded"
+grep -q "recording: every seq of every per-step topic, 0-12000" "$work/launch.log" || fail "not every step was recorded"
 assert_no_leftovers "$work/"
 echo "a stalled launch does not take a working component for frozen"

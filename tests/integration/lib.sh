@@ -9,6 +9,15 @@ scenario_variant() {
   grep -q "horizon_s: $3" "$2" || { echo "could not set the horizon in $2"; exit 1; }
 }
 
+# paced_variant SRC DST HORIZON RATE: scenario_variant of a lockstep run paced at RATE steps a
+# second (timing.lockstep_max_rate_hz), for a test that acts on the running launch by the wall
+# clock: how far the run has got then no longer depends on the machine's speed.
+paced_variant() {
+  scenario_variant "$1" "$2" "$3"
+  sed -i "s/^timing:/timing:\n  lockstep_max_rate_hz: $4/" "$2"
+  grep -q "^  lockstep_max_rate_hz: $4" "$2" || { echo "could not set the pace in $2"; exit 1; }
+}
+
 # realtime_variant SRC DST HORIZON [STARTUP_TIMEOUT]: scenario_variant in realtime mode.
 realtime_variant() {
   scenario_variant "$@"

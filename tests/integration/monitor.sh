@@ -7,9 +7,9 @@
 source "$(dirname "$0")/lib.sh"
 shipland=$1 paper=$2 work=$3
 rm -rf "$work"; mkdir -p "$work"
-# 120 s: the checks need the run going for about 10 s of its own, and a quiet machine steps
-# lockstep at up to 4 kHz (the trap ends it with the test).
-scenario_variant "$paper" "$work/paper.yaml" 120.0
+# Paced at 1 kHz: the checks need the run going for about 10 s of its own (the trap ends it with
+# the test), whatever the machine's speed.
+paced_variant "$paper" "$work/paper.yaml" 120.0 1000
 claim_domain; domain=$DOMAIN  # held as a launch holds its own
 udp_only_manifest "$paper" "$work/udp.yaml"  # the observer is frozen below
 "$shipland" launch "$work/paper.yaml" --deploy "$work/udp.yaml" --domain $domain --out "$work/run" --no-progress --no-plot --status-timeout 30 > "$work/launch.log" 2>&1 &

@@ -1,97 +1,266 @@
-// A control step allocates nothing. Two guards watch it: Eigen's own (this target compiles the
-// core with EIGEN_RUNTIME_NO_MALLOC), and a count of every global operator new in the process.
+// A control step allocates nothing: the roles as shipland's libraries build them (the ones every
+// process and `shipland sim` link), stepped as the lockstep processes and the simulator step them
+// (Role::Step) and through the entry points the realtime bindings call, over the paper and over
+// configs/sea_state_4.yaml (the deck window and its predictors' refits, the gear, the loop over
+// the deck, the sensor, the landing's phase changes, a touchdown). This program replaces the C
+// library's malloc family, so that every heap allocation is counted: operator new's and Eigen's
+// (which calls malloc) alike.
+#include <execinfo.h>
 #include <gtest/gtest.h>
+#include <unistd.h>
 
-#include <atomic>
+#include <cerrno>
+#include <cmath>
+#include <cstdint>
 #include <cstdlib>
-#include <new>
+#include <string>
 #include <vector>
 
-#include "shipland/core/controller.hpp"
-#include "shipland/core/observer.hpp"
-#include "shipland/core/plant.hpp"
+#include "shipland/config/scenario_config.hpp"
+#include "shipland/core/deck_predictor.hpp"
+#include "shipland/sim/roles.hpp"
 #include "shipland/sim/simulator.hpp"
 
-namespace {
-std::atomic<long> g_allocations{0};
-}
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+#define SHIPLAND_SANITIZED 1
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer) || __has_feature(thread_sanitizer)
+#define SHIPLAND_SANITIZED 1
+#endif
+#endif
 
-void* operator new(std::size_t n) {
-  ++g_allocations;
-  if (void* p = std::malloc(n == 0 ? 1 : n)) return p;
-  throw std::bad_alloc();
+namespace {
+// Allocations made by a thread while it counts (a sanitizer's runtime owns malloc: there the
+// counter is not installed and the tests say so).
+thread_local bool t_counting = false;
+thread_local long t_allocations = 0;
+// SHIPLAND_NO_ALLOC_TRACE=1: the call stack of each allocation counted, on stderr (for finding
+// what allocates; `c++filt` reads the names).
+const bool g_trace = std::getenv("SHIPLAND_NO_ALLOC_TRACE") != nullptr;
+void Count() {
+  if (!t_counting) return;
+  ++t_allocations;
+  if (g_trace) {
+    t_counting = false;  // backtrace itself may allocate once
+    void* frames[24];
+    const int n = backtrace(frames, 24);
+    (void)!write(2, "allocation:\n", 12);
+    backtrace_symbols_fd(frames, n, 2);
+    t_counting = true;
+  }
 }
-void operator delete(void* p) noexcept {
-  std::free(p);
+}  // namespace
+
+#ifndef SHIPLAND_SANITIZED
+extern "C" {
+void* __libc_malloc(std::size_t n);
+void* __libc_calloc(std::size_t n, std::size_t size);
+void* __libc_realloc(void* p, std::size_t n);
+void* __libc_memalign(std::size_t alignment, std::size_t n);
+void __libc_free(void* p);
+
+void* malloc(std::size_t n) {
+  Count();
+  return __libc_malloc(n);
 }
-void operator delete(void* p, std::size_t) noexcept {
-  std::free(p);
+void* calloc(std::size_t n, std::size_t size) {
+  Count();
+  return __libc_calloc(n, size);
 }
+void* realloc(void* p, std::size_t n) {
+  Count();
+  return __libc_realloc(p, n);
+}
+void* memalign(std::size_t alignment, std::size_t n) {
+  Count();
+  return __libc_memalign(alignment, n);
+}
+void* aligned_alloc(std::size_t alignment, std::size_t n) {
+  Count();
+  return __libc_memalign(alignment, n);
+}
+int posix_memalign(void** out, std::size_t alignment, std::size_t n) {
+  Count();
+  void* p = __libc_memalign(alignment, n);
+  if (p == nullptr) return ENOMEM;
+  *out = p;
+  return 0;
+}
+void free(void* p) {
+  __libc_free(p);
+}
+}
+#endif
 
 using namespace shipland;
 
 namespace {
-// Runs fn with both guards armed and returns how many allocations it made.
+
+#ifdef SHIPLAND_SANITIZED
+#define SKIP_WHERE_SANITIZED() \
+  GTEST_SKIP() << "a sanitizer's runtime owns malloc here: allocations cannot be counted"
+#else
+#define SKIP_WHERE_SANITIZED() (void)0
+#endif
+
+// Runs fn while counting and returns how many allocations it made.
 template <typename Fn>
 long AllocationsIn(Fn&& fn) {
-  const long before = g_allocations.load();
-  Eigen::internal::set_is_malloc_allowed(false);
+  t_allocations = 0;
+  t_counting = true;
   fn();
-  Eigen::internal::set_is_malloc_allowed(true);
-  return g_allocations.load() - before;
+  t_counting = false;
+  return t_allocations;
 }
+
+sim::Scenario Shipped(const std::string& name) {
+  return config::LoadScenarioFile(std::string(SHIPLAND_SOURCE_DIR) + "/configs/" + name).scenario;
+}
+
 }  // namespace
 
-TEST(NoAlloc, GuardsCatchAnAllocation) {
-  // The counter sees a heap allocation (so a zero below means something) ...
+TEST(NoAlloc, TheCounterSeesOperatorNewAndEigen) {
+  SKIP_WHERE_SANITIZED();
   EXPECT_GT(AllocationsIn([] {
               std::vector<int> v(100);
               EXPECT_EQ(v.size(), 100u);
             }),
             0);
-  // ... and Eigen's guard aborts on a dynamic-size Eigen allocation.
-  EXPECT_DEATH(AllocationsIn([] {
-                 Eigen::VectorXd v(50);
-                 v.setZero();
-               }),
-               "");
+  EXPECT_GT(AllocationsIn([] {
+              Eigen::VectorXd v(50);
+              v.setZero();
+              EXPECT_EQ(v.sum(), 0.0);
+            }),
+            0);
+  EXPECT_EQ(AllocationsIn([] {
+              Eigen::Matrix<double, 4, 4> m = Eigen::Matrix<double, 4, 4>::Identity();
+              EXPECT_EQ(m.trace(), 4.0);
+            }),
+            0);
 }
 
-// The four roles as a component process runs them, one step each, from their samples.
-TEST(NoAlloc, RoleStepsAllocateNothing) {
-  sim::Scenario s;  // the paper's numbers are the structs' defaults
-  s.quadrotor_initial.eta_rad = core::Vec3(-0.17, 0.17, 0.0);
-  sim::VesselMotionRole vessel(s);
-  sim::QuadrotorPlantRole plant(s);
-  sim::ObserverRole observer(s);
-  const sim::ControllerRole controller(s);
-  sim::CommandSample command;
-  sim::EstimateSample e;
-  command.input = plant.HoverInput();
+// The deck predictor's samples, refits and forecasts, once it is constructed and reserved.
+TEST(NoAlloc, DeckPredictorRefitsAndForecastsAllocateNothing) {
+  SKIP_WHERE_SANITIZED();
+  core::DeckPredictorParams p;
+  p.window_s = 30.0;
+  p.first_fit_s = 12.0;  // refits while the history still grows, then over a full window
+  core::DeckPredictor predictor(p);
+  predictor.Reserve(60);
+  std::vector<double> path, error;
+  path.reserve(61);
+  error.reserve(61);
+  std::int64_t fits = 0;
   const long n = AllocationsIn([&] {
-    for (std::int64_t k = 0; k < 100; ++k) {
-      const sim::VesselSample v = *vessel.Output(k);
-      const sim::QuadrotorSample q = plant.Output(k);
-      const core::Vec4 Dhat = controller.EstimateFor(q, v.kinematics, k > 0 ? &e : nullptr);
-      const core::Vec4 U0_prev = command.control.U0;
-      command = controller.Step(q, v.kinematics, Dhat);
-      e = observer.Step(q, v.kinematics, U0_prev, s.sim.control_dt_s, command.control.U0, k);
-      plant.Advance(k, command.input, k);
-      vessel.Advance(k);
+    double last_mean_forecast = 0.0;
+    for (int i = 0; i < 60000; ++i) {  // 60 s at 1 kHz
+      const double t = i * 1e-3;
+      predictor.Add(t, std::sin(0.7 * t) + 0.3 * std::sin(1.9 * t + 0.4));
+      if (predictor.ready() && i % 200 == 0) {
+        predictor.Path(60, path);
+        predictor.PathError(60, error);
+        last_mean_forecast += path.back();
+        ++fits;
+      }
     }
+    EXPECT_TRUE(std::isfinite(last_mean_forecast));
   });
   EXPECT_EQ(n, 0);
-  EXPECT_TRUE(command.control.U.allFinite());
+  EXPECT_GT(fits, 200);
+  ASSERT_EQ(path.size(), 61u);
+  EXPECT_EQ(error.size(), 61u);
 }
 
-TEST(NoAlloc, SimulatorAdvanceAllocatesNothing) {
-  sim::Scenario s;
-  s.quadrotor_initial.eta_rad = core::Vec3(-0.17, 0.17, 0.0);
-  s.sim.horizon_s = 1.0;
+// The four roles' Role::Step, as `shipland sim` and the lockstep processes step them.
+TEST(NoAlloc, ThePapersStepsAllocateNothing) {
+  SKIP_WHERE_SANITIZED();
+  sim::Scenario s = Shipped("paper.yaml");
+  s.sim.horizon_s = 5.0;
   sim::Simulator simulator(s);
   const long n = AllocationsIn([&] {
     while (!simulator.Done()) simulator.Advance();
   });
   EXPECT_EQ(n, 0);
-  EXPECT_EQ(simulator.record().k, 1000);
+  EXPECT_EQ(simulator.record().k, 5000);
+}
+
+// Sea state 4 over its whole horizon: from step 1 on (step 0 sizes what it keeps), no step of
+// any role allocates, through the deck window's first fit and refits, the final descent, the
+// touchdown and the rest on the deck.
+TEST(NoAlloc, SeaState4StepsAllocateNothingFromStepOne) {
+  SKIP_WHERE_SANITIZED();
+  const sim::Scenario s = Shipped("sea_state_4.yaml");
+  ASSERT_TRUE(s.landing.window.on);
+  sim::Simulator simulator(s);
+  simulator.Advance();  // step 1
+  long allocations = 0;
+  std::int64_t first_allocating_step = -1;
+  bool final_phase = false, forecast = false;
+  while (!simulator.Done()) {
+    const long n = AllocationsIn([&] { simulator.Advance(); });
+    if (n > 0 && first_allocating_step < 0) first_allocating_step = simulator.record().k;
+    allocations += n;
+    final_phase = final_phase || simulator.record().phase == sim::LandingPhase::kFinal;
+    forecast = forecast || simulator.record().forecast.valid;
+  }
+  EXPECT_EQ(allocations, 0) << "first at step " << first_allocating_step;
+  // What the run went through: a forecast (the predictors fitted), the final descent, a
+  // touchdown within the limits and the rest of the run on the deck.
+  EXPECT_TRUE(forecast);
+  EXPECT_TRUE(final_phase);
+  ASSERT_TRUE(simulator.touchdown().has_value());
+  EXPECT_TRUE(simulator.touchdown()->within_limits());
+  EXPECT_TRUE(simulator.record().on_deck);
+}
+
+// The entry points the realtime bindings call, composed as they call them (every input fresh,
+// each state answered once): the vessel's step, the plant's command watch and its deck, the
+// observer's step on each command, the controller's step with the ladder's views and the
+// status rate.
+TEST(NoAlloc, SeaState4RealtimeEntryPointsAllocateNothingFromStepOne) {
+  SKIP_WHERE_SANITIZED();
+  const sim::Scenario s = Shipped("sea_state_4.yaml");
+  sim::VesselMotionRole vessel(s);
+  sim::QuadrotorPlantRole plant(s);
+  sim::ObserverRole observer(s);
+  sim::ControllerRole controller(s);
+  const double dt = s.sim.control_dt_s;
+  sim::StepSamples in, out;
+  std::optional<sim::EstimateSample> estimate;
+  core::Vec4 held_U0 = core::Vec4::Zero();
+  std::int64_t first_allocating_step = -1, statuses = 0, transitions = 0;
+  long allocations = 0;
+  bool touchdown = false;
+  const auto steps = static_cast<std::int64_t>(std::llround(s.sim.horizon_s / dt));
+  for (std::int64_t k = 0; k <= steps; ++k) {
+    const long n = AllocationsIn([&] {
+      const double now_s = k * dt;
+      vessel.Step(k, in, out);
+      const sim::VesselSample& v = *out.vessel;
+      plant.SeeDeck(v, now_s);
+      if (k > 0) plant.AdvanceWatched(k - 1, now_s);
+      const sim::QuadrotorSample q = plant.Output(k);
+      touchdown = touchdown || q.touchdown.has_value();
+      sim::ControllerRole::Inputs ci{now_s,    controller.Judge(sim::ControllerRole::FreshViews(k)),
+                                     &q,       &v.kinematics,
+                                     true,     estimate ? &*estimate : nullptr,
+                                     &v.state, &v.deck};
+      std::optional<sim::ModeTransition> t;
+      const sim::CommandSample c = controller.Step(ci, &t);
+      if (t) ++transitions;
+      if (controller.StatusDue(c)) ++statuses;
+      plant.Take(c.k, c.input, now_s);
+      const core::Vec4 U0 = observer.InputOf(c.control);
+      const core::Vec4 assumed = observer.AssumedU0(q, k > 0 ? &held_U0 : nullptr, &held_U0);
+      estimate = observer.StepRealtime(q, v.kinematics, assumed, U0, c.k);
+      held_U0 = U0;
+    });
+    if (k == 0) continue;  // step 0 sizes what the roles keep
+    if (n > 0 && first_allocating_step < 0) first_allocating_step = k;
+    allocations += n;
+  }
+  EXPECT_EQ(allocations, 0) << "first at step " << first_allocating_step;
+  EXPECT_TRUE(touchdown);
+  EXPECT_GT(statuses, 0);
+  EXPECT_EQ(controller.mode(), sim::FlightMode::kTracking) << transitions << " transitions";
 }

@@ -101,6 +101,12 @@ void ReadTiming(MapReader m, sim::Scenario& s, TimingConfig& t) {
                     ? TimingConfig::StepOn::kListener
                     : TimingConfig::StepOn::kLoop;
   }
+  if (m.Has("lockstep_max_rate_hz")) {
+    t.lockstep_max_rate_hz = m.Number("lockstep_max_rate_hz", [](double v) {
+      return v >= 0 && v <= 1e6 ? std::string()
+                                : std::string("must be from 0 (unpaced) to 1000000 steps/s");
+    });
+  }
   m.Finish();
 }
 

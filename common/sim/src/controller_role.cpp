@@ -124,7 +124,7 @@ void ControllerRole::Count(const std::optional<ModeTransition>& t, const Quadrot
   ++stats_.transitions;
   if (t->diverged && q != nullptr && stats_.diverged_at_step < 0) {
     stats_.diverged_at_step = q->k;
-    stats_.diverged_why = t->cause;
+    stats_.diverged_why = t->cause.str();
   }
 }
 

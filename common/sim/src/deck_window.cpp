@@ -22,8 +22,16 @@ DeckWindow::DeckWindow(const Scenario& s, double max_horizon_s)
 
 void DeckWindow::Reset() {
   predictors_.assign(kChannels, core::DeckPredictor(w_.predictor));
-  for (auto& p : paths_) p.clear();
-  for (auto& p : errors_) p.clear();
+  // Room for every forecast, so that a refresh in the step allocates nothing.
+  for (auto& p : predictors_) p.Reserve(path_steps_);
+  for (auto& p : paths_) {
+    p.clear();
+    p.reserve(static_cast<std::size_t>(path_steps_) + 1);
+  }
+  for (auto& p : errors_) {
+    p.clear();
+    p.reserve(static_cast<std::size_t>(path_steps_) + 1);
+  }
   path_start_s_ = 0.0;
   samples_seen_ = 0;
 }
@@ -40,8 +48,8 @@ void DeckWindow::Refresh() {
   samples_seen_ = predictors_[0].samples();
   path_start_s_ = predictors_[0].last_sample_s();
   for (int c = 0; c < kChannels; ++c) {
-    paths_[c] = predictors_[c].Path(path_steps_);
-    errors_[c] = predictors_[c].PathError(path_steps_);
+    predictors_[c].Path(path_steps_, paths_[c]);
+    predictors_[c].PathError(path_steps_, errors_[c]);
   }
   // A channel without a fit (not finite) leaves the window without a forecast.
   for (const auto& p : paths_) {
@@ -104,7 +112,7 @@ std::optional<DeckWindow::Exceedance> DeckWindow::Exceeded(double t_s, double sh
   return std::nullopt;
 }
 
-std::string DeckWindow::Describe(const Exceedance& e, double now_s) {
+InlineText DeckWindow::Describe(const Exceedance& e, double now_s) {
   if (e.limit == 0.0) return e.name;
   char b[160];
   std::snprintf(b, sizeof(b), "forecast %s %.3g > %.3g at %+.2f s", e.name, e.value, e.limit,

@@ -151,9 +151,9 @@ std::optional<ModeTransition> FlightModeLadder::Update(double now_s, const Views
       std::snprintf(buf, sizeof(buf), "%s not yet %d consecutive fresh samples", topic,
                     f_.recover_samples);
     }
-    return std::string(buf);
+    return InlineText(buf);
   };
-  std::string cause = "every input fresh again";
+  InlineText cause = "every input fresh again";
   if (!state_.healthy()) {
     cause = stale("QuadrotorState", v.state, state_);
   } else if (vessel_long) {
@@ -189,7 +189,8 @@ FlightModeLadder::Views FlightModeLadder::Judge(Views v, std::int64_t last_step)
 std::optional<ModeTransition> FlightModeLadder::Diverged(double now_s, const std::string& why) {
   if (diverged_) return std::nullopt;
   diverged_ = true;
-  ModeTransition t{now_s, mode_, FlightMode::kAbort, "diverged: " + why, true};
+  ModeTransition t{now_s, mode_, FlightMode::kAbort, "diverged: ", true};
+  t.cause += why;
   mode_ = FlightMode::kAbort;
   return t;
 }

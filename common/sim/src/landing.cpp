@@ -110,7 +110,7 @@ DeckForecast LandingGuidance::TouchdownForecast(double now_s) const {
 
 std::optional<PhaseTransition> LandingGuidance::WindowUpdate(double t_s) {
   const LandingPhase from = phase_;
-  std::string cause;
+  InlineText cause;
   if (phase_ == LandingPhase::kDescend && t_s >= descent_t0_s_ + approach_s_) {
     const double touchdown_s = t_s + final_->TouchdownTime();
     if (!window_->Exceeded(touchdown_s, p_.window.margin, p_.window.sigmas)) {
@@ -125,7 +125,8 @@ std::optional<PhaseTransition> LandingGuidance::WindowUpdate(double t_s) {
         phase_ = LandingPhase::kWaveOff;
         climbing_ = false;
         ++wave_offs_;
-        cause = "landing.window: " + DeckWindow::Describe(*e, t_s);
+        cause = "landing.window: ";
+        cause += DeckWindow::Describe(*e, t_s).view();
       }
     }
   }
@@ -147,7 +148,7 @@ void LandingGuidance::Reset() {
 std::optional<PhaseTransition> LandingGuidance::Update(double t_s, FlightMode mode, bool on_deck,
                                                        double z_e) {
   const LandingPhase from = phase_;
-  std::string cause;
+  InlineText cause;
   const bool tracking = mode == FlightMode::kTracking;
   if (phase_ != LandingPhase::kTouchdown && on_deck) {
     phase_ = LandingPhase::kTouchdown;

@@ -49,11 +49,19 @@ bool Component::StepOnce(std::int64_t n, const std::function<bool(std::int64_t)>
 }
 
 bool Component::RunLockstep(const std::function<bool(std::int64_t)>& step) {
-  if (StepsOnListener()) return RunLockstepOnListener(step);
+  const double rate_hz = config_.timing.lockstep_max_rate_hz;
+  if (StepsOnListener() && rate_hz <= 0.0) return RunLockstepOnListener(step);
+  const std::int64_t t0_ns = dds::SteadyNowNs();
   for (std::int64_t n = first_step_; n <= steps(); ++n) {
     if (!WaitUntil([this, n] { return InputsReady(n); },
                    "the inputs of step " + std::to_string(n))) {
       return false;
+    }
+    if (rate_hz > 0.0) {  // timing.lockstep_max_rate_hz: not before its time on the pace
+      const auto due_ns =
+          t0_ns + static_cast<std::int64_t>(static_cast<double>(n - first_step_) * 1e9 / rate_hz);
+      while (dds::SteadyNowNs() < due_ns && !StopRequested()) dds::SleepUntilSteadyNs(due_ns);
+      if (StopRequested()) return false;
     }
     if (!StepOnce(n, step)) return false;
   }

@@ -41,6 +41,12 @@ struct TimingConfig {
   // receive thread decrypts, steps and encrypts in turn), 4.1 ms with none on the loop.
   enum class StepOn { kDefault, kLoop, kListener };
   StepOn step_on = StepOn::kDefault;
+  // Lockstep: at most this many steps a second of wall time (0: as fast as the loop goes, 2 000
+  // to 4 000 steps/s on 2 cores), each process starting step n no earlier than n steps of the
+  // pace after its first. For a run that something beside it acts on by the wall clock (a test's
+  // stall or kill, a person watching), so that how far the run has got does not depend on the
+  // machine's speed. A paced process steps on its own loop (timing.step_on is not used).
+  double lockstep_max_rate_hz = 0.0;
 };
 
 TimingMode ParseTimingMode(const std::string& text);  // throws ConfigError

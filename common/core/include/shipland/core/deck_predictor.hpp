@@ -2,11 +2,13 @@
 // roll or pitch as the air side receives it) resampled every sample_dt_s, an autoregressive
 // model of order p fitted by ridge-regularised least squares over the last window_s and refitted
 // every refit_every_s, and the forecast by running the model forward from the newest samples.
+// Everything a sample, a fit and a forecast need is allocated at construction (and by Reserve),
+// so that the control step that feeds it allocates nothing.
 #pragma once
 
+#include <Eigen/Cholesky>
 #include <Eigen/Core>
 #include <cstdint>
-#include <deque>
 #include <optional>
 #include <vector>
 
@@ -34,15 +36,20 @@ class DeckPredictor {
   void Add(double t_s, double value);
   // A fit is there (first_fit_s of the signal, or the window, has come once).
   bool ready() const { return fitted_; }
+  // Room for forecasts of up to `steps` model steps: Path and PathError of as many steps then
+  // allocate nothing (into vectors that hold steps + 1 values).
+  void Reserve(int steps);
   // The forecast at the newest sample's time plus horizon_s (0 <= horizon_s), linear between the
   // model's steps; nothing before the first fit.
   std::optional<double> Forecast(double horizon_s) const;
   // The forecast at the newest sample's time plus j sample_dt_s, for j = 0 .. steps (j = 0: the
-  // newest sample itself); empty before the first fit.
+  // newest sample itself), into path; empty before the first fit.
+  void Path(int steps, std::vector<double>& path) const;
   std::vector<double> Path(int steps) const;
   // The standard error of Path(steps)'s forecasts, from the fit's residual variance s^2 and the
-  // model's impulse response psi: s sqrt(sum_{i<j} psi_i^2) at step j (0 at j = 0); empty before
-  // the first fit.
+  // model's impulse response psi: s sqrt(sum_{i<j} psi_i^2) at step j (0 at j = 0), into error;
+  // empty before the first fit.
+  void PathError(int steps, std::vector<double>& error) const;
   std::vector<double> PathError(int steps) const;
   // How many samples the model has taken (a new forecast follows each).
   std::int64_t samples() const { return samples_; }
@@ -57,12 +64,16 @@ class DeckPredictor {
 
  private:
   void Refit();
+  // The i-th sample of the history, oldest first (i < count_).
+  double X(std::size_t i) const { return ring_[(head_ + i) % window_samples_]; }
 
   DeckPredictorParams p_;
   std::size_t window_samples_;
   std::size_t first_fit_samples_;
   std::int64_t samples_ = 0;
-  std::deque<double> x_;  // the resampled signal, oldest first (at most the window)
+  // The resampled signal, at most the window: a ring of window_samples_ whose oldest is at head_.
+  std::vector<double> ring_;
+  std::size_t head_ = 0, count_ = 0;
   double next_sample_s_ = 0.0;
   double last_sample_s_ = 0.0;
   bool started_ = false;
@@ -70,7 +81,17 @@ class DeckPredictor {
   bool fitted_ = false;
   double mean_ = 0.0;
   double residual_var_ = 0.0;  // of the fit's one-step errors
-  Eigen::VectorXd coef_;       // x[n] - mean = sum_i coef[i] (x[n - 1 - i] - mean)
+  // x[n] - mean = sum_i coef[i] (x[n - 1 - i] - mean), its first coef_size_ (0 before any fit,
+  // else the order) held.
+  Eigen::VectorXd coef_;
+  Eigen::Index coef_size_ = 0;
+  // The fit's workspace: the regression's rows and targets (as many as the window gives), the
+  // normal matrix and its factorisation, A^T b and the fitted one-step forecasts.
+  Eigen::VectorXd rows_buffer_, targets_buffer_, fitted_buffer_;
+  Eigen::MatrixXd normal_;
+  Eigen::VectorXd normal_rhs_;
+  Eigen::LDLT<Eigen::MatrixXd> ldlt_;
+  mutable std::vector<double> psi_;  // PathError's impulse response
 };
 
 }  // namespace shipland::core

@@ -13,6 +13,7 @@
 
 #include "shipland/core/deck_predictor.hpp"
 #include "shipland/core/vessel.hpp"
+#include "shipland/sim/inline_text.hpp"
 #include "shipland/sim/scenario.hpp"
 
 namespace shipland::sim {
@@ -46,7 +47,7 @@ class DeckWindow {
   };
   std::optional<Exceedance> Exceeded(double t_s, double share, double sigmas = 0.0) const;
   // "forecast deck_pitch_deg 1.62 > 1.2 at +2.5 s" (relative to now_s).
-  static std::string Describe(const Exceedance& e, double now_s);
+  static InlineText Describe(const Exceedance& e, double now_s);
   // The predictors and the forecast (sim/role_state.cpp); the settings are the constructor's.
   void Save(core::StateWriter& w) const;
   void Restore(core::StateReader& r);

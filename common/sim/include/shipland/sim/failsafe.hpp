@@ -13,6 +13,7 @@
 #include "shipland/core/relative_model.hpp"
 #include "shipland/core/state_io.hpp"
 #include "shipland/core/types.hpp"
+#include "shipland/sim/inline_text.hpp"
 
 namespace shipland::sim {
 
@@ -147,7 +148,7 @@ struct ModeTransition {
   double t_s = 0.0;
   FlightMode from = FlightMode::kTracking;
   FlightMode to = FlightMode::kTracking;
-  std::string cause;
+  InlineText cause;       // held inline: a transition in the step allocates nothing
   bool diverged = false;  // the relative state left the envelope (FlightModeLadder::Diverged)
 };
 

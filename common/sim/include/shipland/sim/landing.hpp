@@ -11,6 +11,7 @@
 #include "shipland/core/descent.hpp"
 #include "shipland/sim/deck_window.hpp"
 #include "shipland/sim/failsafe.hpp"
+#include "shipland/sim/inline_text.hpp"
 #include "shipland/sim/scenario.hpp"
 
 namespace shipland::sim {
@@ -31,7 +32,7 @@ inline constexpr int kLandingPhases = 6;
 struct PhaseTransition {
   double t_s = 0.0;
   LandingPhase from = LandingPhase::kNone, to = LandingPhase::kNone;
-  std::string cause;
+  InlineText cause;  // held inline: a transition in the step allocates nothing
 };
 
 // landing.window: the final descent, from final_height_m at rest down through the touchdown

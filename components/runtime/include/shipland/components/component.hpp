@@ -12,7 +12,6 @@
 #include <atomic>
 #include <chrono>
 #include <cstdint>
-#include <deque>
 #include <functional>
 #include <map>
 #include <memory>
@@ -216,13 +215,6 @@ class Component {
   double StepDeadlineS(const std::string& topic) const {
     return lockstep() ? 0.0 : sim::topology::DeadlineS(scenario(), topic);
   }
-  // Realtime, for a triggered role: step(r) for every sample of the trigger input in order,
-  // once every other input of the same step has been heard, until the trigger's step reaches
-  // steps(). True when asked to stop as well.
-  template <typename PubSubType>
-  bool RunTriggered(Input<PubSubType>& trigger,
-                    const std::function<bool(const typename Input<PubSubType>::Received&)>& step);
-
   // A summary figure (name with its unit) carried in every ComponentStatus from now on; at most
   // twelve (dds::kMaxFigures). Set before Finish, it is in the final status the recorder stores.
   void SetFigure(const std::string& name, double value);
@@ -317,39 +309,6 @@ class Component {
   std::mutex figures_mutex_;
   std::vector<std::pair<std::string, double>> figures_;
 };
-
-template <typename PubSubType>
-bool Component::RunTriggered(
-    Input<PubSubType>& trigger,
-    const std::function<bool(const typename Input<PubSubType>::Received&)>& step) {
-  // Inputs of the same step (lag 0) must have been heard; one of the step before (the
-  // observer's command) has none before the loop closes.
-  auto others_heard = [this, &trigger] {
-    for (const auto& in : inputs_) {
-      if (in.get() != &trigger && in->spec().lag == 0 && !in->heard()) return false;
-    }
-    return true;
-  };
-  std::deque<typename Input<PubSubType>::Received> batch;
-  for (;;) {
-    if (!WaitUntil([&] { return (!trigger.BacklogEmpty() && others_heard()) || UpstreamEnded(); },
-                   "a new sample of " + trigger.topic())) {
-      return StopRequested();
-    }
-    if (trigger.BacklogEmpty() && UpstreamEnded()) return true;
-    trigger.TakeBacklog(batch);
-    for (const auto& r : batch) {
-      if (!step(r)) return false;
-      Answered(static_cast<std::int64_t>(r.sample.stamp().seq()));
-      if (static_cast<std::int64_t>(r.sample.stamp().seq()) < steps()) continue;
-      if (trigger.dropped() > 0) {
-        spdlog::warn("{}: {} samples of {} dropped: the loop fell more than {} steps behind", name_,
-                     trigger.dropped(), trigger.topic(), Input<PubSubType>::kBacklogCapacity);
-      }
-      return true;
-    }
-  }
-}
 
 // The whole main of a component: parses the command line (with --help), sets up logging,
 // loads the scenario, runs body, and maps failures to one log line and a non-zero exit

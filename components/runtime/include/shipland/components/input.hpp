@@ -4,7 +4,6 @@
 #pragma once
 
 #include <cstdint>
-#include <deque>
 #include <functional>
 #include <memory>
 #include <mutex>
@@ -12,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "shipland/components/ring.hpp"
 #include "shipland/dds/conversions.hpp"
 #include "shipland/dds/ports.hpp"
 #include "shipland/sim/failsafe.hpp"
@@ -73,6 +73,7 @@ class Input final : public InputBase {
         bool standby = false)
       : InputBase(spec),
         keep_backlog_(realtime && spec.trigger),
+        backlog_(keep_backlog_ ? kBacklogCapacity : 1),
         history_(realtime  ? static_cast<std::size_t>(spec.history)
                  : standby ? kStandbyLockstepHistory
                            : kLockstepHistory) {
@@ -102,12 +103,15 @@ class Input final : public InputBase {
     std::lock_guard<std::mutex> lock(mutex_);
     return backlog_.empty();
   }
-  // Moves every queued trigger sample into out (cleared first), oldest first.
-  void TakeBacklog(std::deque<Received>& out) {
+  // Moves every queued trigger sample into out (cleared first), oldest first: the two rings
+  // exchange their storage, so out must hold kBacklogCapacity (a BacklogRing).
+  void TakeBacklog(Ring<Received>& out) {
     out.clear();
     std::lock_guard<std::mutex> lock(mutex_);
     out.swap(backlog_);
   }
+  // A ring to take the backlog into.
+  static Ring<Received> BacklogRing() { return Ring<Received>(kBacklogCapacity); }
   // Trigger samples dropped because the loop fell kBacklogCapacity steps behind.
   std::uint64_t dropped() const {
     std::lock_guard<std::mutex> lock(mutex_);
@@ -159,13 +163,7 @@ class Input final : public InputBase {
   void Keep(const Received& r) {
     if (!keep_backlog_ && history_.empty()) return;
     std::lock_guard<std::mutex> lock(mutex_);
-    if (keep_backlog_) {
-      backlog_.push_back(r);
-      if (backlog_.size() > kBacklogCapacity) {
-        backlog_.pop_front();
-        ++dropped_;
-      }
-    }
+    if (keep_backlog_ && !backlog_.push_back(r)) ++dropped_;
     if (!history_.empty()) history_[r.sample.stamp().seq() % history_.size()] = r;
     const auto seq = static_cast<std::int64_t>(r.sample.stamp().seq());
     if (last_kept_ < 0 || seq > last_kept_ + 1) contiguous_from_ = seq;  // a run begins
@@ -174,7 +172,7 @@ class Input final : public InputBase {
 
   const bool keep_backlog_;
   mutable std::mutex mutex_;
-  std::deque<Received> backlog_;
+  Ring<Received> backlog_;  // a trigger's, realtime (kBacklogCapacity)
   // The recent samples by step number: a ring, slot seq % size (a slot holds the newest sample
   // of its residue; AtSeq checks the seq).
   std::vector<std::optional<Received>> history_;

@@ -5,7 +5,6 @@
 #pragma once
 
 #include <cstdint>
-#include <deque>
 
 #include "shipland/components/input.hpp"
 
@@ -18,15 +17,22 @@ class SeqJoin {
   using PartnerRx = typename PartnerIn::Received;
 
   // partner_seq(trigger sample) is the seq of the partner the trigger names.
-  SeqJoin(TriggerIn& trigger, PartnerIn& partner) : trigger_(trigger), partner_(partner) {}
+  SeqJoin(TriggerIn& trigger, PartnerIn& partner)
+      : trigger_(trigger),
+        partner_(partner),
+        batch_(TriggerIn::BacklogRing()),
+        pending_(2 * TriggerIn::kBacklogCapacity) {}
 
   // Takes the trigger's backlog and calls on(trigger, partner) for every trigger whose partner
   // has come, oldest first; stops at the first trigger still waiting (it is kept for the next
   // call). Triggers passed over and paired are marked used; the partner is on()'s to mark.
+  // Over two backlogs waiting, the oldest is passed over.
   template <typename PartnerSeqOf, typename On>
   void Drain(PartnerSeqOf&& partner_seq, On&& on) {
     trigger_.TakeBacklog(batch_);
-    pending_.insert(pending_.end(), batch_.begin(), batch_.end());
+    for (std::size_t i = 0; i < batch_.size(); ++i) {
+      if (!pending_.push_back(batch_[i])) ++passed_over_;
+    }
     for (; !pending_.empty(); pending_.pop_front()) {
       const TriggerRx& t = pending_.front();
       const std::uint64_t want = partner_seq(t.sample);
@@ -52,7 +58,7 @@ class SeqJoin {
  private:
   TriggerIn& trigger_;
   PartnerIn& partner_;
-  std::deque<TriggerRx> batch_, pending_;
+  Ring<TriggerRx> batch_, pending_;
   std::uint64_t waited_ = 0, passed_over_ = 0;
 };
 
