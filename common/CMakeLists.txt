@@ -1,4 +1,5 @@
 add_subdirectory(core)
+add_subdirectory(mcap)
 add_subdirectory(sim)
 add_subdirectory(config)
 add_subdirectory(resources)

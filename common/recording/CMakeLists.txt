@@ -1,10 +1,6 @@
 # Recordings: every sample of every shipland topic in one SQLite file that explains itself
 # (type names and the IDL text stored alongside), and their export to CSV.
 find_package(SQLite3 REQUIRED)
-# MCAP chunks: zstd and lz4 (Debian's libzstd-dev, liblz4-dev).
-find_package(PkgConfig REQUIRED)
-pkg_check_modules(ZSTD REQUIRED IMPORTED_TARGET libzstd)
-pkg_check_modules(LZ4 REQUIRED IMPORTED_TARGET liblz4)
 
 file(READ ${PROJECT_SOURCE_DIR}/idl/ShiplandTypes.idl SHIPLAND_IDL_TEXT)
 configure_file(src/idl_text.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/idl_text.cpp @ONLY)
@@ -14,7 +10,7 @@ set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS
 add_library(shipland_recording src/codecs.cpp src/schema.cpp src/database.cpp src/store.cpp
                                src/recorder.cpp src/export.cpp src/reader_coverage.cpp
                                src/vessel_replay.cpp src/reader.cpp src/fault_report.cpp
-                               src/mcap.cpp src/mcap_reader.cpp src/mcap_run.cpp src/mcap_export.cpp
+                               src/mcap_run.cpp src/mcap_export.cpp
                                src/mcap_vessel.cpp src/live_vessel.cpp
                                ${CMAKE_CURRENT_BINARY_DIR}/idl_text.cpp)
 target_include_directories(shipland_recording PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
@@ -22,5 +18,5 @@ target_include_directories(shipland_recording PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
 target_compile_definitions(shipland_recording PRIVATE SHIPLAND_VERSION_STRING="${PROJECT_VERSION}")
 target_link_libraries(shipland_recording PUBLIC shipland_dds shipland_config shipland_io shipland_replay
                                                 shipland_sim SQLite::SQLite3 spdlog::spdlog
-                                                nlohmann_json::nlohmann_json
-                                         PRIVATE PkgConfig::ZSTD PkgConfig::LZ4 shipland_idl_ros2)
+                                                nlohmann_json::nlohmann_json shipland_mcap
+                                         PRIVATE shipland_idl_ros2)

@@ -7,10 +7,10 @@
 #include <cstdlib>
 #include <vector>
 
-#include "shipland/recording/mcap.hpp"
+#include "shipland/mcap/mcap.hpp"
 #include "shipland/recording/vessel_replay.hpp"
 
-namespace mcap = shipland::recording::mcap;
+namespace mcap = shipland::mcap;
 namespace recording = shipland::recording;
 namespace replay = shipland::replay;
 

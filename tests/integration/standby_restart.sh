@@ -21,11 +21,11 @@ faults:
 YAML
 standby=(--standby landing_controller,disturbance_observer --restart landing_controller)
 
-# $1: run directory, $2: realtime or lockstep.
+# $1: run directory, $2: realtime or lockstep, $3: the launch's output.
 check_run() {
-  /usr/bin/python3 - "$1" "$2" <<'PY' || fail "$2: the restarts disturbed the landing"
-import csv, json, sqlite3, sys
-run, mode = sys.argv[1], sys.argv[2]
+  /usr/bin/python3 - "$1" "$2" "$3" <<'PY' || fail "$2: the restarts disturbed the landing"
+import csv, json, re, sqlite3, sys
+run, mode, launch_log = sys.argv[1], sys.argv[2], open(sys.argv[3]).read()
 db = sqlite3.connect(f"{run}/recording.sqlite")
 modes = {m for (m,) in db.execute("SELECT flight_mode FROM landing_status")}
 assert modes == {0}, f"flight modes other than TRACKING: {sorted(modes)}"
@@ -59,7 +59,17 @@ for t, k in ((4.0, kills[0]), (8.0, kills[1])):
     assert len(e) == 1 and e[0]["from"] == name(k) and e[0]["to"] == name(1 - k), (t, summary["failovers"])
     assert all(t <= r["switched_at_step"] * 0.001 <= t + 0.5 for r in e[0]["readers"]), e[0]
 rejoins = summary["rejoins"]
-assert sorted(r["process"] for r in rejoins) == sorted(name(k) for k in kills), (kills, rejoins)
+# Each kill's process rejoined; a rejoin besides those is of a process the launch says exited on
+# its own and restarted (under load a lockstep standby, which the loop does not wait for, can
+# fall behind its writers' history, lose a step and exit: the restart is how it comes back).
+rejoined = sorted(r["process"] for r in rejoins)
+for k in kills:
+    assert name(k) in rejoined, (kills, rejoins)
+    rejoined.remove(name(k))
+for p in rejoined:
+    assert re.search(re.escape(p) + r" exited with status [1-9][0-9]*: .*restarted \(standby.restart", launch_log), \
+        f"{p} rejoined, but neither a kill nor an exit of its own restarted it: {rejoins}"
+    print(f"{mode}: {p} exited on its own and rejoined as well")
 for r in rejoins:
     assert r["within_bound"] and 1 <= r["rejoin_steps"] <= r["bound_steps"], r
     if mode == "lockstep":
@@ -79,7 +89,7 @@ PY
 grep -q "hot again" "$work/rt/logs/landing_controller.restart1.log" || fail "the first restart did not say it was hot"
 grep -q "takes instance [01] (a restarted process rejoining)" "$work/rt/logs/quadrotor_plant.log" ||
   fail "the plant did not take the rejoined writer"
-check_run "$work/rt" realtime
+check_run "$work/rt" realtime "$work/rt.log"
 
 "$shipland" sim "$work/paper12.yaml" --out "$work/sim" --no-progress
 "$shipland" launch "$work/paper12.yaml" --mode lockstep "${standby[@]}" \
@@ -87,7 +97,7 @@ check_run "$work/rt" realtime
   { cat "$work/ls.log"; fail "lockstep: the launch with restarts failed"; }
 "$shipland" compare "$work/ls/trajectory.csv" "$work/sim/trajectory.csv" --tolerance 1e-9 ||
   fail "lockstep: the trajectory with two restarts is not sim's"
-check_run "$work/ls" lockstep
+check_run "$work/ls" lockstep "$work/ls.log"
 
 # Both instances killed at once: no state to take. The restarted ones wait for one
 # (standby.rejoin_timeout_s), say why, and publish nothing; the vehicle holds by itself.

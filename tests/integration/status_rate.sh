@@ -35,14 +35,28 @@ states = db.execute("SELECT COUNT(*) FROM quadrotor_state").fetchone()[0]
 print(f"{len(status)} statuses, {len(commands)} commands, {states} states, {len(rows)} rows")
 # 10 Hz over 4 s: 40 periods, plus the mode changes and the last step.
 modes = [m for _, m in status]
-changes = sum(1 for a, b in zip(modes, modes[1:]) if a != b)
-assert 38 <= len(status) <= 42 + 2 * changes + 5, (len(status), changes)
 assert len(commands) > 10 * len(status), "commands are no longer published with every state"
 assert status[-1][0] == 4000, f"the last status is of step {status[-1][0]}, not the horizon's"
-# The periods: no two statuses of the same mode more than a period apart, and the states a
-# stall of the machine made the controller pass over (up to 50 ms of them here).
-for (a, ma), (b, mb) in zip(status, status[1:]):
-    assert b - a <= 100 + 50 or ma != mb, (a, b)
+# The rule (ControllerRole::StatusDue), replayed over the commands as published, whatever states
+# a loaded machine made the controller pass over: the first command at or after each 100-step
+# period's start has a status, and so has the horizon's; any other status is a change of mode
+# (a command between two statuses has the mode of the one before, or it would have one).
+by_seq = dict(status)
+assert set(by_seq) <= set(commands), "a status without its command"
+next_due, last_mode, by_period, by_change = 0, None, 0, 0
+for c in commands:
+    period_due = c >= next_due or c == 4000
+    if c in by_seq:
+        if period_due:
+            by_period += 1
+        else:
+            assert by_seq[c] != last_mode, f"the status of step {c} is neither due nor a change of mode"
+            by_change += 1
+        next_due = (c // 100 + 1) * 100
+        last_mode = by_seq[c]
+    else:
+        assert not period_due, f"command {c} was due a status (the period from {next_due}) and has none"
+print(f"{by_period} statuses of the period, {by_change} of a change of mode alone")
 # Each mode change the controller logged has its status: the statuses change mode as the log
 # says, in order; one logged at a step ("TRACKING -> NO_ESTIMATE at step N") has its status at
 # that step, in the new mode, after one in the old. (One logged "with no new QuadrotorState",
@@ -53,7 +67,6 @@ logged = re.findall(r"([A-Z_]+) -> ([A-Z_]+) (?:at step (\d+)|with no new Quadro
 print("transitions logged:", logged)
 said = [(names[a], names[b]) for a, b in zip(modes, modes[1:]) if a != b]
 assert len(logged) >= 2 and said == [(a, b) for a, b, _ in logged], (said, logged)
-by_seq = dict(status)
 for a, b, k in logged:
     if not k:
         continue

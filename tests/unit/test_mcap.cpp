@@ -1,4 +1,4 @@
-// shipland's MCAP writer and reader (recording/mcap.hpp): what one writes the other reads back
+// shipland's MCAP writer and reader (mcap/mcap.hpp): what one writes the other reads back
 // in every compression, a file cut anywhere reads up to its last whole record, and a malformed
 // one is refused naming where. (Independent readers check the same files in tests/mcap.)
 #include <gtest/gtest.h>
@@ -9,9 +9,9 @@
 #include <string>
 #include <vector>
 
-#include "shipland/recording/mcap.hpp"
+#include "shipland/mcap/mcap.hpp"
 
-namespace mcap = shipland::recording::mcap;
+namespace mcap = shipland::mcap;
 
 namespace {
 

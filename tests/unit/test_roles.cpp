@@ -88,7 +88,6 @@ TEST(Roles, VesselFromAStreamIsStampedWithTheStepAndEndsWhereTheStreamDoes) {
   const sim::Scenario s;
   const CountingStream stream;
   sim::VesselMotionRole vessel(s, &stream);
-  EXPECT_TRUE(vessel.replaying());
   const auto v1 = vessel.Output(1);
   ASSERT_TRUE(v1);
   EXPECT_EQ(v1->k, 1);

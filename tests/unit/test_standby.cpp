@@ -1,6 +1,7 @@
-// The readers' side of a standby (dds/validation.hpp StepGate, docs/standby.md): which instance's
-// samples a reader delivers, when it changes over, what it delivers then, and what it refuses;
-// with the clock injected. Links the DDS glue and the scenario reader alone.
+// The readers' side of a standby (dds/step_gate.hpp, its rule dds/standby_rule.hpp;
+// docs/standby.md): which instance's samples a reader delivers, when it changes over, what it
+// delivers then, and what it refuses; with the clock injected. Links the DDS glue and the
+// scenario reader alone.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -365,3 +366,39 @@ TEST(Standby, TheListsAreCheckedNamingWhatIsAllowed) {
 }
 
 }  // namespace
+
+// The change-over rule on times alone (dds/standby_rule.hpp), on constructed timelines: 10 ms
+// failover, 200 ms startup grace.
+TEST(FailoverRule, DueOnlyWhenAStepOfTheOtherWaitedAndTheInstanceInUseWasSilentAsLong) {
+  const sdds::StandbyRule rule = TwoInstances();
+  ASSERT_EQ(rule.failover_ns, 10 * kMs);
+  // Nothing of the other kept: never due, however long the instance in use is silent.
+  EXPECT_FALSE(sdds::FailoverDue(rule, {1000 * kMs, -1, 0}));
+  // The instance in use silent since 0, the other's step waiting since 5 ms: due once that step
+  // waited more than 10 ms (at 15 ms: not yet; 15.001: due, the silence 15.001 ms).
+  EXPECT_FALSE(sdds::FailoverDue(rule, {15 * kMs, 5 * kMs, 0}));
+  const auto due = sdds::FailoverDue(rule, {15 * kMs + 1000, 5 * kMs, 0});
+  ASSERT_TRUE(due);
+  EXPECT_EQ(*due, 15 * kMs + 1000);
+  // A stall of both: the other's step waited 50 ms, but the instance in use sent a valid sample
+  // 4 ms ago (it is late, not gone): not due.
+  EXPECT_FALSE(sdds::FailoverDue(rule, {60 * kMs, 10 * kMs, 56 * kMs}));
+  // The instance in use never heard: the other waits the startup grace, not the failover time.
+  EXPECT_FALSE(sdds::FailoverDue(rule, {150 * kMs, 0, -1}));
+  const auto grace = sdds::FailoverDue(rule, {201 * kMs, 0, -1});
+  ASSERT_TRUE(grace);
+  EXPECT_EQ(*grace, 201 * kMs);
+}
+
+TEST(FailoverRule, ANewWriterTakesAnInstanceOnlyAfterItsWriterWasSilentForTheRejoinTime) {
+  sdds::StandbyRule rule = TwoInstances();
+  rule.rejoin_ns = 10 * kMs;
+  EXPECT_FALSE(sdds::RejoinTakes(rule, 109 * kMs, 100 * kMs));  // live: 9 ms since its last
+  EXPECT_FALSE(sdds::RejoinTakes(rule, 110 * kMs, 100 * kMs));  // exactly the rejoin time
+  const auto taken = sdds::RejoinTakes(rule, 111 * kMs, 100 * kMs);
+  ASSERT_TRUE(taken);
+  EXPECT_EQ(*taken, 11 * kMs);
+  EXPECT_FALSE(sdds::RejoinTakes(rule, 500 * kMs, -1));  // never heard: nothing to take over
+  sdds::StandbyRule single;
+  EXPECT_FALSE(sdds::RejoinTakes(single, 500 * kMs, 100 * kMs));  // no standby: one writer
+}

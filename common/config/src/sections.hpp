@@ -1,6 +1,6 @@
 // The readers of the scenario's sections that live in files of their own (failsafe.cpp:
-// `failsafe:` and `faults:`; realtime.cpp: `realtime:`), for the scenario reader and the fault
-// schedule file.
+// `failsafe:` and `faults:`; realtime.cpp: `realtime:`; standby.cpp; vessel_sections.cpp;
+// landing_sections.cpp), for the scenario reader and the fault schedule file.
 #pragma once
 
 #include <string>
@@ -21,5 +21,20 @@ std::vector<FaultSpec> ReadFaults(const YAML::Node& list, const std::string& fil
 void ReadStandby(MapReader m, sim::StandbySettings& s);
 // `realtime:` (realtime.cpp): on_refusal, and per component its scheduling settings.
 void ReadRealtime(MapReader m, RealtimeConfig& r);
+
+// pi / 180.
+inline constexpr double kDegToRad = 3.14159265358979323846 / 180.0;
+// True if a is a whole multiple of b, to round-off.
+bool IsMultiple(double a, double b);
+// `vessel:` (vessel_sections.cpp): its source, the hull and its start, its waves, its sensor.
+void ReadVesselSource(MapReader m, const std::string& scenario_file, bool check_files,
+                      sim::TimingMode mode, VesselSourceConfig& v);
+void ReadVessel(MapReader m, core::VesselParams& p, core::VesselState& x0);
+void ReadWaves(MapReader m, std::uint64_t default_seed, sim::WaveVesselSettings& w);
+void ReadSensor(MapReader m, const sim::SimulationSettings& sim, sim::DeckSensorSettings& out);
+// The landing (landing_sections.cpp): `quadrotor.gear:`, `landing.window:`, `landing:`.
+void ReadGear(MapReader m, sim::GearSettings& out);
+void ReadWindow(MapReader w, const sim::SimulationSettings& sim, sim::LandingWindowSettings& out);
+void ReadLanding(MapReader m, const sim::SimulationSettings& sim, sim::LandingSettings& out);
 
 }  // namespace shipland::config

@@ -15,7 +15,7 @@
 #include <vector>
 
 #include "ShiplandTypes.h"
-#include "shipland/recording/mcap.hpp"
+#include "shipland/mcap/mcap.hpp"
 #include "store.hpp"
 
 namespace shipland::recording {

@@ -14,7 +14,7 @@
 
 #include "ShiplandTypesPubSubTypes.h"
 #include "shipland/dds/conversions.hpp"
-#include "shipland/recording/mcap.hpp"
+#include "shipland/mcap/mcap.hpp"
 #include "shipland/recording/vessel_replay.hpp"
 
 namespace shipland::recording {

@@ -3,7 +3,7 @@
 #include <cmath>
 
 #include "shipland/core/checks.hpp"
-#include "shipland/sim/roles.hpp"
+#include "shipland/sim/controller_role.hpp"
 
 namespace shipland::sim {
 

@@ -21,11 +21,6 @@ std::optional<TimingMode> TimingModeFromString(const std::string& text) {
 
 namespace shipland::sim::topology {
 
-Mode ModeFromString(const std::string& mode) {
-  if (const auto m = TimingModeFromString(mode)) return *m;
-  throw std::invalid_argument("unknown timing mode '" + mode + "' (lockstep or realtime)");
-}
-
 const std::vector<RoleSpec>& Roles() {
   static const std::vector<RoleSpec> roles = {
       {kVesselMotion, "ship", "the vessel's motion: model (5)-(6) or a recorded stream", true},

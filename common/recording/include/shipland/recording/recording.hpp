@@ -104,7 +104,7 @@ struct McapExportResult {
   std::map<std::string, std::uint64_t> messages;  // per channel topic
   std::uint64_t chunks = 0, bytes = 0;
 };
-// Writes the recording as an MCAP file (recording/mcap.hpp): every per-step table as a cdr
+// Writes the recording as an MCAP file (mcap/mcap.hpp): every per-step table as a cdr
 // channel in the bytes its DDS readers received (a state with the simulation truth it
 // carried), log time the receive time and publish time the publish time (system clock), and
 // the events as json channels; messages in log-time order. Throws RecordingError (not a

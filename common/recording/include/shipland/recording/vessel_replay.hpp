@@ -9,7 +9,7 @@
 #include "ShiplandTypes.h"
 #include "shipland/config/scenario_config.hpp"
 #include "shipland/core/vessel.hpp"
-#include "shipland/recording/mcap.hpp"
+#include "shipland/mcap/mcap.hpp"
 #include "shipland/replay/motion_stream.hpp"
 #include "shipland/sim/roles.hpp"
 

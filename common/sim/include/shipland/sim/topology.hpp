@@ -19,8 +19,6 @@ struct Scenario;
 namespace shipland::sim::topology {
 
 using Mode = TimingMode;
-// "lockstep" or "realtime"; throws std::invalid_argument for anything else.
-Mode ModeFromString(const std::string& mode);
 
 inline constexpr const char* kVesselState = "shipland/vessel_state";
 inline constexpr const char* kQuadrotorState = "shipland/quadrotor_state";

@@ -11,7 +11,7 @@
 #include <string>
 #include <vector>
 
-#include "shipland/components/ring.hpp"
+#include "shipland/core/ring.hpp"
 #include "shipland/dds/conversions.hpp"
 #include "shipland/dds/ports.hpp"
 #include "shipland/sim/failsafe.hpp"
@@ -105,13 +105,13 @@ class Input final : public InputBase {
   }
   // Moves every queued trigger sample into out (cleared first), oldest first: the two rings
   // exchange their storage, so out must hold kBacklogCapacity (a BacklogRing).
-  void TakeBacklog(Ring<Received>& out) {
+  void TakeBacklog(core::Ring<Received>& out) {
     out.clear();
     std::lock_guard<std::mutex> lock(mutex_);
     out.swap(backlog_);
   }
   // A ring to take the backlog into.
-  static Ring<Received> BacklogRing() { return Ring<Received>(kBacklogCapacity); }
+  static core::Ring<Received> BacklogRing() { return core::Ring<Received>(kBacklogCapacity); }
   // Trigger samples dropped because the loop fell kBacklogCapacity steps behind.
   std::uint64_t dropped() const {
     std::lock_guard<std::mutex> lock(mutex_);
@@ -172,7 +172,7 @@ class Input final : public InputBase {
 
   const bool keep_backlog_;
   mutable std::mutex mutex_;
-  Ring<Received> backlog_;  // a trigger's, realtime (kBacklogCapacity)
+  core::Ring<Received> backlog_;  // a trigger's, realtime (kBacklogCapacity)
   // The recent samples by step number: a ring, slot seq % size (a slot holds the newest sample
   // of its residue; AtSeq checks the seq).
   std::vector<std::optional<Received>> history_;

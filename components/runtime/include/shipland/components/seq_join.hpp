@@ -58,7 +58,7 @@ class SeqJoin {
  private:
   TriggerIn& trigger_;
   PartnerIn& partner_;
-  Ring<TriggerRx> batch_, pending_;
+  core::Ring<TriggerRx> batch_, pending_;
   std::uint64_t waited_ = 0, passed_over_ = 0;
 };
 

@@ -15,7 +15,7 @@
 #include <string>
 #include <vector>
 
-namespace shipland::recording::mcap {
+namespace shipland::mcap {
 
 class McapError : public std::runtime_error {
  public:
@@ -135,4 +135,4 @@ ReadResult Read(const std::string& path, const std::function<bool(const Channel&
 ReadResult ReadBytes(const std::vector<std::uint8_t>& bytes, const std::string& name,
                      const std::function<bool(const Channel&)>& keep = nullptr);
 
-}  // namespace shipland::recording::mcap
+}  // namespace shipland::mcap

@@ -1,4 +1,4 @@
-#include "shipland/recording/mcap.hpp"
+#include "shipland/mcap/mcap.hpp"
 
 #include <fmt/format.h>
 #include <lz4frame.h>
@@ -10,7 +10,7 @@
 #include <cstring>
 #include <iterator>
 
-namespace shipland::recording::mcap {
+namespace shipland::mcap {
 
 namespace {
 
@@ -362,4 +362,4 @@ void Writer::Close() {
   if (rc != 0) throw McapError(fmt::format("{}: close failed: {}", path_, std::strerror(errno)));
 }
 
-}  // namespace shipland::recording::mcap
+}  // namespace shipland::mcap

@@ -1,18 +1,18 @@
-// A queue of fixed capacity, its storage allocated once at construction: what the delivering
-// thread hands the stepping thread (a trigger's backlog) without allocating in the step. Full,
-// a push gives the oldest up.
+// A queue of fixed capacity, its storage allocated once at construction: what a delivering
+// thread keeps and hands the stepping thread (a trigger's backlog, a standby's kept steps)
+// without allocating in the step. Full, a push gives the oldest up.
 #pragma once
 
 #include <cstddef>
 #include <utility>
 #include <vector>
 
-namespace shipland::components {
+namespace shipland::core {
 
 template <typename T>
 class Ring {
  public:
-  explicit Ring(std::size_t capacity) : slots_(capacity > 0 ? capacity : 1) {}
+  explicit Ring(std::size_t capacity = 1) : slots_(capacity > 0 ? capacity : 1) {}
 
   std::size_t capacity() const { return slots_.size(); }
   std::size_t size() const { return size_; }
@@ -54,4 +54,4 @@ class Ring {
   std::size_t head_ = 0, size_ = 0;
 };
 
-}  // namespace shipland::components
+}  // namespace shipland::core

@@ -10,9 +10,9 @@
 #include <iterator>
 #include <memory>
 
-#include "shipland/recording/mcap.hpp"
+#include "shipland/mcap/mcap.hpp"
 
-namespace shipland::recording::mcap {
+namespace shipland::mcap {
 
 namespace {
 
@@ -253,4 +253,4 @@ ReadResult ReadBytes(const std::vector<std::uint8_t>& bytes, const std::string& 
   return FileReader(name, keep).Run(bytes);
 }
 
-}  // namespace shipland::recording::mcap
+}  // namespace shipland::mcap

@@ -1,0 +1,76 @@
+#include "shipland/sim/observer_role.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+
+#include "shipland/core/checks.hpp"
+#include "shipland/sim/topology.hpp"
+
+namespace shipland::sim {
+
+ObserverRole::ObserverRole(const Scenario& s) : s_(Checked(s)), observer_(s.observer) {}
+
+EstimateSample ObserverRole::Step(std::int64_t k, const core::RelativeState& rel,
+                                  const core::Vec4& U0_prev, double dt_s, const core::Vec4& U0_next,
+                                  std::int64_t next_command_k) {
+  if (!started_) {
+    observer_.Reset(rel);
+    started_ = true;
+  } else {
+    observer_.Update(rel, U0_prev, dt_s);  // (13)
+  }
+  last_k_ = k;
+  EstimateSample e;
+  e.k = k;
+  e.t_s = StepTime(s_, k);
+  e.Dhat = observer_.Dhat();
+  e.z = observer_.z();
+  e.next = observer_.Predict(U0_next, s_.sim.control_dt_s);
+  e.next_command_k = next_command_k;
+  return e;
+}
+
+EstimateSample ObserverRole::Step(const QuadrotorSample& q, const core::VesselKinematics& v,
+                                  const core::Vec4& U0_prev, double dt_s, const core::Vec4& U0_next,
+                                  std::int64_t next_command_k) {
+  return Step(q.k, core::ComputeRelative(s_.quadrotor, q.state, v), U0_prev, dt_s, U0_next,
+              next_command_k);
+}
+
+bool ObserverRole::Step(std::int64_t k, const StepSamples& in, StepSamples& out) {
+  // last_U0_ is the command held into step k (the newest finite one): the plant keeps what it
+  // holds when a command is not finite.
+  const core::Vec4 U0_prev = k > 0 ? last_U0_ : core::Vec4::Zero();
+  std::int64_t next_k = kNoCommand;
+  if (in.command && in.command->finite()) {
+    last_U0_ = InputOf(in.command->control);
+    next_k = in.command->k;
+  }
+  out.estimate =
+      Step(*in.quadrotor, in.vessel->kinematics, U0_prev, s_.sim.control_dt_s, last_U0_, next_k);
+  return true;
+}
+
+core::Vec4 ObserverRole::AssumedU0(const QuadrotorSample& q, const core::Vec4* held_U0,
+                                   const core::Vec4* newest_U0) const {
+  if (q.command_k == kNoCommand || q.autopilot_hold) return HoverU(s_);
+  if (held_U0 != nullptr) return *held_U0;
+  if (newest_U0 != nullptr) return *newest_U0;  // not seen yet: the newest
+  return HoverU(s_);
+}
+
+std::optional<EstimateSample> ObserverRole::StepRealtime(const QuadrotorSample& q,
+                                                         const core::VesselKinematics& v,
+                                                         const core::Vec4& U0_prev,
+                                                         const core::Vec4& U0_next,
+                                                         std::int64_t next_command_k) {
+  if (started_ && q.k <= last_k_) return std::nullopt;
+  // The steps' nominal length, as in lockstep (StepTime(k) - StepTime(k - 1) differs from it
+  // by rounding), so that a prediction made at the step before is the estimate exactly.
+  const double dt = static_cast<double>(q.k - last_k_) * s_.sim.control_dt_s;
+  return Step(q, v, U0_prev, dt, U0_next, next_command_k);
+}
+
+}  // namespace shipland::sim

@@ -1,0 +1,221 @@
+#include "shipland/sim/plant_role.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+
+#include "shipland/core/checks.hpp"
+#include "shipland/sim/topology.hpp"
+
+namespace shipland::sim {
+
+QuadrotorPlantRole::QuadrotorPlantRole(const Scenario& s)
+    : s_(Checked(s)),
+      plant_(s.quadrotor, s.quadrotor_disturbance, s.PlantStepsPerNoiseDraw(), s.sim.seed) {
+  if (s.gear.on) gear_.emplace(s.gear.params, s.quadrotor, s.sim.plant_dt_s);
+  Reset();
+}
+
+core::DeckTrack DeckTrackOf(const VesselSample& v) {
+  core::DeckTrack d;
+  d.t0_s = v.t_s;
+  d.x2_m = v.state.x2_m;
+  d.y2_m = v.state.y2_m;
+  d.z2_m = v.state.z2_m;
+  d.psi2_rad = v.state.psi2_rad;
+  d.u2_mps = v.state.u2_mps;
+  d.v2_mps = v.state.v2_mps;
+  d.w2_mps = v.state.w2_mps;
+  d.r2_radps = v.state.r2_radps;
+  d.heave_acc_mps2 = v.kinematics.heave_acc_mps2;
+  d.roll_rad = v.deck.roll_rad;
+  d.pitch_rad = v.deck.pitch_rad;
+  d.roll_rate_radps = v.deck.roll_rate_radps;
+  d.pitch_rate_radps = v.deck.pitch_rate_radps;
+  return d;
+}
+
+std::string OutsideLimits(const TouchdownLimits& l, const TouchdownSample& t) {
+  const struct {
+    const char* name;
+    double value, limit;
+  } checks[] = {
+      {"sink_speed_mps", t.sink_speed_mps, l.sink_speed_mps},
+      {"miss_distance_m", t.miss_distance_m, l.miss_distance_m},
+      {"deck_roll_deg", std::abs(t.deck_roll_rad) * 180.0 / M_PI, l.deck_roll_rad * 180.0 / M_PI},
+      {"deck_pitch_deg", std::abs(t.deck_pitch_rad) * 180.0 / M_PI,
+       l.deck_pitch_rad * 180.0 / M_PI},
+      {"deck_heave_rate_mps", std::abs(t.deck_heave_rate_mps), l.deck_heave_rate_mps},
+  };
+  for (const auto& c : checks) {
+    if (!(c.value <= c.limit)) {
+      char b[96];
+      std::snprintf(b, sizeof(b), "%s %.5g > %.5g", c.name, c.value, c.limit);
+      return b;
+    }
+  }
+  return "";
+}
+
+core::Vec3 LandingPointOf(const Scenario& s, const core::VesselState& v,
+                          const core::DeckAttitude& deck) {
+  const core::Mat3 R = core::BodyToEarth(core::Vec3(deck.roll_rad, deck.pitch_rad, v.psi2_rad));
+  return core::Vec3(v.x2_m, v.y2_m, v.z2_m) +
+         R * core::Vec3(s.landing.point_x_m, s.landing.point_y_m, 0.0);
+}
+
+void QuadrotorPlantRole::SeeDeck(const VesselSample& v, std::optional<double> as_of_s) {
+  if (!gear_) return;
+  deck_ = DeckTrackOf(TrueVessel(v));
+  if (as_of_s) deck_->t0_s = *as_of_s;
+}
+
+TouchdownSample QuadrotorPlantRole::TouchdownAt(std::int64_t k, double t_s,
+                                                const core::QuadrotorState& x) const {
+  const core::DeckPose d = deck_->At(t_s);
+  const double tau = t_s - deck_->t0_s;
+  TouchdownSample td;
+  td.k = k;
+  td.t_s = t_s;
+  const core::Vec3 v_E = core::BodyToEarth(x.eta_rad) * x.V_B_mps;
+  td.sink_speed_mps = d.PointVelocity(x.p_E_m).z() - v_E.z();
+  const core::Vec3 point =
+      d.origin_E + d.R * core::Vec3(s_.landing.point_x_m, s_.landing.point_y_m, 0.0);
+  td.miss_distance_m = std::hypot(x.p_E_m.x() - point.x(), x.p_E_m.y() - point.y());
+  td.deck_roll_rad = deck_->roll_rad + deck_->roll_rate_radps * tau;
+  td.deck_pitch_rad = deck_->pitch_rad + deck_->pitch_rate_radps * tau;
+  td.deck_heave_rate_mps = d.velocity_E.z();
+  td.roll_rad = x.eta_rad.x();
+  td.pitch_rad = x.eta_rad.y();
+  td.outside = OutsideLimits(s_.landing.limits, td);
+  return td;
+}
+
+namespace {
+core::QuadrotorState InitialQuadrotorState(const Scenario& s) {
+  core::QuadrotorState x = s.quadrotor_initial;
+  // Over a deck in waves, z1(0) is above the deck's heave at t = 0: the sea's random phase
+  // would otherwise start the quadrotor inside a deck that happens to be high.
+  if (s.waves.on) {
+    x.p_E_m.z() +=
+        s.vessel_initial.z2_m + core::WaveDeck(s.waves.sea, s.waves.response).At(0.0).heave_m;
+  }
+  return x;
+}
+}  // namespace
+
+void QuadrotorPlantRole::Reset() {
+  plant_.Reset(InitialQuadrotorState(s_));
+  command_k_ = kNoCommand;
+  autopilot_hold_ = false;
+  held_ = HoverInput();
+  held_k_ = kNoCommand;
+  held_at_s_ = 0.0;
+  holding_ = false;
+  hold_altitude_m_ = altitude_m();
+  hold_engagements_ = hold_steps_ = 0;
+  deck_.reset();
+  on_deck_ = false;
+  touchdown_.reset();
+}
+
+bool QuadrotorPlantRole::Step(std::int64_t k, const StepSamples& in, StepSamples& out) {
+  if (k > 0) {
+    if (in.vessel) SeeDeck(*in.vessel);
+    if (in.command && in.command->finite()) Take(in.command->k, in.command->input, 0.0);
+    Advance(k - 1, held_, held_k_);
+  }
+  out.quadrotor = Output(k);
+  return true;
+}
+
+void QuadrotorPlantRole::Take(std::int64_t command_k, const core::QuadrotorInput& input,
+                              double received_s) {
+  held_k_ = command_k;
+  held_ = input;
+  held_at_s_ = received_s;
+}
+
+QuadrotorPlantRole::Watch QuadrotorPlantRole::AdvanceWatched(std::int64_t k, double now_s) {
+  Watch w;
+  w.command_age_s = now_s - held_at_s_;
+  w.hold = held_k_ == kNoCommand || w.command_age_s > s_.failsafe.plant_command_timeout_s;
+  // Before the first command the plant hovers under its hold; that is no engagement.
+  if (w.hold != holding_ && held_k_ != kNoCommand) {
+    w.change = w.hold ? Watch::Change::kEngaged : Watch::Change::kReleased;
+    if (w.hold) ++hold_engagements_;
+  }
+  if (w.hold && !holding_) hold_altitude_m_ = altitude_m();
+  holding_ = w.hold;
+  if (w.hold) ++hold_steps_;
+  Advance(k, w.hold ? AutopilotHold(hold_altitude_m_) : held_, held_k_, w.hold);
+  return w;
+}
+
+QuadrotorSample QuadrotorPlantRole::Output(std::int64_t k) const {
+  QuadrotorSample q;
+  q.k = k;
+  q.t_s = StepTime(s_, k);
+  q.state = plant_.state();
+  // On the deck, rotors stopped: none of the air's disturbances (core/plant.hpp).
+  if (!on_deck_) q.truth = plant_.DisturbanceAt(q.t_s);
+  q.command_k = command_k_;
+  q.autopilot_hold = autopilot_hold_;
+  q.on_deck = on_deck_;
+  if (touchdown_ && touchdown_->k == k) q.touchdown = touchdown_;
+  return q;
+}
+
+void QuadrotorPlantRole::Advance(std::int64_t k, const core::QuadrotorInput& input,
+                                 std::int64_t command_k, bool autopilot_hold) {
+  const int sub = s_.PlantStepsPerControlStep();
+  const double dt = s_.sim.plant_dt_s;
+  if (!gear_ || !deck_) {
+    for (int j = 0; j < sub; ++j) plant_.Step(PlantTime(s_, k, j), dt, input);
+  } else {
+    // On the deck the motors are off (the vehicle's land detector disarms at contact).
+    const core::QuadrotorInput off;
+    for (int j = 0; j < sub; ++j) {
+      const double t = PlantTime(s_, k, j);
+      const core::QuadrotorState before = plant_.state();
+      plant_.Step(t, dt, on_deck_ ? off : input, *gear_, *deck_, !on_deck_);
+      if (!on_deck_ && gear_->Clearance(plant_.state(), deck_->At(t + dt)) < 0.0) {
+        on_deck_ = true;
+        touchdown_ = TouchdownAt(k + 1, t, before);
+      }
+    }
+  }
+  command_k_ = command_k;
+  autopilot_hold_ = autopilot_hold;
+}
+
+core::QuadrotorInput QuadrotorPlantRole::HoverInput() const {
+  return core::ThrustTorqueFromInput(s_.quadrotor, s_.quadrotor_initial.eta_rad, HoverU(s_));
+}
+
+core::QuadrotorInput QuadrotorPlantRole::AutopilotHold(double hold_altitude_m) const {
+  // Gains of the stand-in autopilot: attitude 4 /s^2 and 3 /s; altitude 1 /s^2 and 2 /s
+  // (critically damped).
+  constexpr double kAttitude = 4.0, kRate = 3.0, kAltitude = 1.0, kClimb = 2.0;
+  const core::QuadrotorState& x = plant_.state();
+  const core::Vec3 v_E = core::BodyToEarth(x.eta_rad) * x.V_B_mps;
+  const double n = std::max(std::cos(x.eta_rad[0]) * std::cos(x.eta_rad[1]), 0.3);
+  const double g = s_.quadrotor.gravity_mps2;
+  core::Vec4 U;
+  U[0] = std::clamp(g - kClimb * v_E[2] - kAltitude * (x.p_E_m[2] - hold_altitude_m), 0.0, 2.0 * g);
+  U[1] = -kAttitude * x.eta_rad[0] - kRate * x.Omega_B_radps[0];
+  U[2] = -kAttitude * x.eta_rad[1] - kRate * x.Omega_B_radps[1];
+  U[3] = -kRate * x.Omega_B_radps[2];
+  core::QuadrotorInput in = core::ThrustTorqueFromInput(s_.quadrotor, x.eta_rad, U);
+  in.F_total_N = s_.quadrotor.mass_kg * U[0] / n;
+  return in;
+}
+
+bool QuadrotorPlantRole::finite() const {
+  const core::QuadrotorState& x = plant_.state();
+  return x.p_E_m.allFinite() && x.eta_rad.allFinite() && x.V_B_mps.allFinite() &&
+         x.Omega_B_radps.allFinite();
+}
+
+}  // namespace shipland::sim
