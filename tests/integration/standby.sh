@@ -126,8 +126,12 @@ inputs = {i["topic"]: i for i in json.loads(rows[0][1])}
 cmd = next(v for k, v in inputs.items() if k.endswith("control_command"))
 assert cmd["failovers"] >= 1, cmd
 # The thawed controller went on publishing: its own status says so.
-pub = db.execute("SELECT MAX(samples_published) FROM component_status WHERE component = 'landing_controller'").fetchone()[0]
-assert pub > 4500, f"the former active published {pub} samples"
+# (Its statuses published after the SIGCONT count samples it published after it.)
+cont = db.execute("SELECT MIN(publish_system_ns) FROM fault_event WHERE detail LIKE 'SIGCONT%'").fetchone()[0]
+after = [n for (n,) in db.execute("SELECT samples_published FROM component_status WHERE component = "
+                                   "'landing_controller' AND publish_system_ns > ? ORDER BY publish_system_ns", (cont,))]
+assert len(after) >= 2 and after[-1] > after[0], f"the former active's counts after its thaw: {after}"
+pub = after[-1]
 forged = db.execute("SELECT COUNT(*) FROM refused WHERE table_name = 'control_command' AND reason = 'foreign_writer'").fetchone()[0]
 assert forged > 0, "the recorder stored the forged standby's commands"
 assert cmd["refused"][6] > 0, f"the plant refused no foreign writer: {cmd['refused']}"

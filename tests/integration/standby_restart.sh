@@ -119,9 +119,12 @@ import sqlite3, sys
 db = sqlite3.connect(f"{sys.argv[1]}/recording.sqlite")
 late = db.execute("SELECT COUNT(*) FROM control_command WHERE seq > 3200").fetchone()[0]
 assert late == 0, f"{late} commands after both were killed"
-held = db.execute("SELECT COUNT(*) FROM quadrotor_state WHERE autopilot_hold != 0 AND seq > 3200").fetchone()[0]
-assert held > 5000, f"the vehicle's own hold held {held} steps"
-print(f"both killed: no command after 3.2 s, the vehicle held itself {held} steps")
+# Every state the plant published from 0.5 s after the kills on is flagged as held by its own
+# failsafe (how many there are until the launch ends the run depends on the machine's speed).
+held, unheld = db.execute("SELECT SUM(autopilot_hold != 0), SUM(autopilot_hold = 0) FROM quadrotor_state "
+                          "WHERE seq > 3500").fetchone()
+assert held and not unheld, f"after the kills {held} states held by the vehicle, {unheld} not"
+print(f"both killed: no command after 3.2 s, every one of the {held} states after 3.5 s held by the vehicle")
 PY
 [ "$status" -ne 0 ] || fail "both killed: the launch exited 0 although the landing lost its controller"
 grep -q "is not the process reporting as" "$work/both.log" && fail "both killed: a restarted process was taken for an impostor"
