@@ -24,4 +24,6 @@ export SKIP_DEFAULT_XML_FILE=1
 # the same process floods it ("pure virtual method called", 2 of about 6 CI runs), although the
 # reader detaches, deletes and waits for callbacks already inside it. A fix needs Fast DDS to wait
 # for its own callbacks; until then this run would fail on the library, not on shipland.
+# The allocation tests report themselves skipped here, saying why: they count allocations by
+# replacing malloc, which a sanitizer's runtime owns (the release suite runs them).
 ctest --test-dir "$dir" -L 'unit|dds' -E 'EarlyExit.*lockstep' -j 2 --output-on-failure

@@ -9,7 +9,7 @@ set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS
 
 add_library(shipland_recording src/codecs.cpp src/schema.cpp src/database.cpp src/store.cpp
                                src/recorder.cpp src/export.cpp src/reader_coverage.cpp
-                               src/vessel_replay.cpp src/reader.cpp src/fault_report.cpp
+                               src/vessel_replay.cpp src/reader.cpp src/fault_report.cpp src/failovers.cpp
                                src/mcap_run.cpp src/mcap_export.cpp
                                src/mcap_vessel.cpp src/live_vessel.cpp
                                ${CMAKE_CURRENT_BINARY_DIR}/idl_text.cpp)

@@ -61,6 +61,35 @@ TEST(Config, PaperLoadsWithEverySectionIvNumber) {
   EXPECT_NE(c.warnings[0].find("Theorem 1"), std::string::npos);
 }
 
+// The command line's overrides, resolved once into typed values (every process and command
+// reads them through ApplyOverrides); a bad one names its option and what it allows.
+TEST(Config, CommandLineOverridesAreResolvedOnceIntoTypedValues) {
+  ScenarioConfig c = LoadScenarioFile(kPaperPath, {"realtime", 2.5, "landing_controller", ""});
+  EXPECT_EQ(c.timing.mode, shipland::sim::TimingMode::kRealtime);
+  EXPECT_EQ(c.timing.startup_timeout_s, 2.5);
+  EXPECT_EQ(c.scenario.standby.components, std::vector<std::string>{"landing_controller"});
+  EXPECT_TRUE(c.scenario.standby.restart.empty());
+  const ScenarioConfig unchanged = LoadScenarioFile(kPaperPath, {});
+  EXPECT_EQ(unchanged.timing.mode, LoadScenarioFile(kPaperPath).timing.mode);
+  EXPECT_EQ(unchanged.timing.startup_timeout_s, 10.0);
+  try {
+    ApplyOverrides(c, {"fast", 0.0, "", ""});
+    FAIL() << "a timing mode that is not one was taken";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(
+        std::string(e.what()).find("--mode: timing mode 'fast' is not allowed: must be one of "
+                                   "lockstep, realtime"),
+        std::string::npos)
+        << e.what();
+  }
+  try {
+    ApplyOverrides(c, {"", 0.0, "", "quadrotor_plant"});
+    FAIL() << "a plant that restarts was taken";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("--restart"), std::string::npos) << e.what();
+  }
+}
+
 TEST(Config, TheoremWarningGoesAwayWithLargeEnoughL) {
   const auto c = LoadScenarioText(With("L: [0.3, 0.3, 0.3, 0.3]", "L: [0.5, 0.6, 0.7, 0.8]"), "x");
   EXPECT_TRUE(c.warnings.empty());

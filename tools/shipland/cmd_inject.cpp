@@ -86,7 +86,7 @@ int Inject(const InjectOptions& o, const config::ScenarioConfig& sc,
       return 2;
     }
   }
-  const sim::TimingMode mode = o.mode.empty() ? sc.timing.mode : config::ParseTimingMode(o.mode);
+  const sim::TimingMode mode = sc.timing.mode;
   dds::Participant p(o.domain, dds::DefaultQosFile(), topics::kParticipantProfile);
   // The real writer's newest seq, to follow it.
   const double dt = sc.scenario.sim.control_dt_s;
@@ -176,7 +176,7 @@ int Inject(const InjectOptions& o, const config::ScenarioConfig& sc,
 int RunInject(const InjectOptions& o) {
   dds::FastDdsLogGuard log_guard;
   try {
-    const config::ScenarioConfig sc = config::LoadScenarioFile(o.config);
+    const config::ScenarioConfig sc = config::LoadScenarioFile(o.config, {o.mode, 0.0, "", ""});
     const auto& b = sc.scenario.controller.bounds;
     const double mass = sc.scenario.quadrotor.mass_kg;
     std::string t = o.topic;

@@ -270,6 +270,25 @@ std::string Format(double v) {
   return s.str();
 }
 
+void ApplyOverrides(ScenarioConfig& c, const Overrides& o) {
+  if (!o.mode.empty()) {
+    try {
+      c.timing.mode = ParseTimingMode(o.mode);
+    } catch (const ConfigError& e) {
+      throw ConfigError(std::string("--mode: ") + e.what());
+    }
+  }
+  if (o.startup_timeout_s > 0.0) c.timing.startup_timeout_s = o.startup_timeout_s;
+  if (!o.standby.empty()) c.scenario.standby.components = ParseStandbyList(o.standby, "--standby");
+  if (!o.restart.empty()) c.scenario.standby.restart = ParseStandbyList(o.restart, "--restart");
+}
+
+ScenarioConfig LoadScenarioFile(const std::string& path, const Overrides& o) {
+  ScenarioConfig c = LoadScenarioFile(path);
+  ApplyOverrides(c, o);
+  return c;
+}
+
 TimingMode ParseTimingMode(const std::string& text) {
   if (const auto m = sim::TimingModeFromString(text)) return *m;
   throw ConfigError("timing mode '" + text + "' is not allowed: must be one of lockstep, realtime");

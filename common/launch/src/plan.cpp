@@ -80,8 +80,7 @@ void CheckFaults(const Plan& p) {
 // The scenario (with the request's mode), the deployment and the fault schedule, read.
 void ReadInputs(const Request& r, Plan& p) {
   try {
-    p.scenario = config::LoadScenarioFile(r.scenario);
-    if (!r.mode.empty()) p.scenario.timing.mode = config::ParseTimingMode(r.mode);
+    p.scenario = config::LoadScenarioFile(r.scenario, {r.mode, 0.0, r.standby, r.restart});
     p.deployment =
         r.deploy.empty() ? config::LocalDeployment() : config::LoadDeploymentFile(r.deploy);
     p.faults = p.scenario.faults;
@@ -89,12 +88,6 @@ void ReadInputs(const Request& r, Plan& p) {
       for (const auto& f : config::LoadFaultsFile(r.faults_file)) p.faults.push_back(f);
       std::stable_sort(p.faults.begin(), p.faults.end(),
                        [](const auto& a, const auto& b) { return a.at_s < b.at_s; });
-    }
-    if (!r.standby.empty()) {
-      p.scenario.scenario.standby.components = config::ParseStandbyList(r.standby, "--standby");
-    }
-    if (!r.restart.empty()) {
-      p.scenario.scenario.standby.restart = config::ParseStandbyList(r.restart, "--restart");
     }
     // A standby the manifest places runs, so that every host agrees on the list.
     for (const auto& c : p.deployment.PlacedStandbys()) {

@@ -52,14 +52,11 @@ std::string StandbyText(const sim::StandbySettings& s) {
 class Recorder {
  public:
   Recorder(const RecorderOptions& o)
-      : config_(config::LoadScenarioFile(o.scenario_file)),
-        mode_(o.mode.empty() ? config_.timing.mode : config::ParseTimingMode(o.mode)),
+      : config_(config::LoadScenarioFile(o.scenario_file, {o.mode, 0.0, o.standby, ""})),
+        mode_(config_.timing.mode),
         final_seq_(config_.scenario.ControlSteps()),
         host_(o.host_name.empty() ? dds::HostName() : o.host_name),
         teardown_bound_s_(o.teardown_bound_s) {
-    if (!o.standby.empty()) {
-      config_.scenario.standby.components = config::ParseStandbyList(o.standby, "--standby");
-    }
     std::error_code ec;
     std::filesystem::remove(o.out, ec);
     const std::vector<std::pair<std::string, std::string>> meta = {

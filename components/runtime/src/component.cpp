@@ -19,8 +19,9 @@ constexpr std::int64_t kSilentAfter_ns = 500'000'000;
 
 Component::Component(std::string name, const Options& options, dds::LoopbackBus* loopback)
     : name_(std::move(name)),
-      config_(config::LoadScenarioFile(options.config)),
-      mode_(options.mode.empty() ? config_.timing.mode : config::ParseTimingMode(options.mode)),
+      config_(config::LoadScenarioFile(options.config, {options.mode, options.startup_timeout_s,
+                                                        options.standby, options.restart})),
+      mode_(config_.timing.mode),
       host_(options.host_name.empty() ? dds::HostName() : options.host_name),
       with_recorder_(options.with_recorder),
       clocks_synchronised_(options.clocks_synchronised),
@@ -32,14 +33,6 @@ Component::Component(std::string name, const Options& options, dds::LoopbackBus*
     std::stable_sort(faults_.begin(), faults_.end(),
                      [](const auto& a, const auto& b) { return a.at_s < b.at_s; });
   }
-  if (options.startup_timeout_s > 0) config_.timing.startup_timeout_s = options.startup_timeout_s;
-  if (!options.standby.empty()) {
-    config_.scenario.standby.components = config::ParseStandbyList(options.standby, "--standby");
-  }
-  if (!options.restart.empty()) {
-    config_.scenario.standby.restart = config::ParseStandbyList(options.restart, "--restart");
-  }
-  config_.timing.mode = mode_;
   config::CheckStandby(config_, options.config);
   if (options.run_start_steady_ns > 0) dds::RunStartSteadyNs().store(options.run_start_steady_ns);
   rejoin_ = options.rejoin;

@@ -149,6 +149,21 @@ std::string ScenarioDigest(const std::string& text);
 
 // Reads and validates a scenario file. Throws ConfigError.
 ScenarioConfig LoadScenarioFile(const std::string& path);
+
+// What a command line puts in place of a scenario's keys, as its options give it (empty or 0:
+// not given): --mode for timing.mode, --startup-timeout for timing.startup_timeout_s, --standby
+// for standby.components, --restart for standby.restart.
+struct Overrides {
+  std::string mode;
+  double startup_timeout_s = 0.0;
+  std::string standby, restart;
+};
+// The overrides into c as typed values, resolved once here for every command and process;
+// throws ConfigError naming the option and what it allows. The standby is checked afterwards
+// (CheckStandby), against the mode the run has.
+void ApplyOverrides(ScenarioConfig& c, const Overrides& o);
+// LoadScenarioFile, then ApplyOverrides.
+ScenarioConfig LoadScenarioFile(const std::string& path, const Overrides& o);
 // A fault schedule file: a mapping with one key, `faults:`, a list as in a scenario. Throws
 // ConfigError with file:line for anything that is not a fault shipland can apply.
 std::vector<FaultSpec> LoadFaultsFile(const std::string& path);
