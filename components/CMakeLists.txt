@@ -1,5 +1,5 @@
 # The four component processes. The runtime binds a role to DDS (or to a loopback bus, in
-# tests); each role's binding is a few dozen lines in <role>/binding.cpp; each main hands its
+# tests); each role's binding is in <role>/binding.cpp; each main hands its
 # command line to the runtime with that binding.
 add_library(shipland_component runtime/src/component.cpp runtime/src/loops.cpp
                                runtime/src/process_main.cpp runtime/src/realtime.cpp

@@ -1,5 +1,5 @@
 // Each role (sim/roles.hpp) bound to its inputs and outputs through a Component, on DDS or on
-// a loopback bus: the whole of what a component process does, in a few dozen lines each
+// a loopback bus: the whole of what a component process does, 100 to 185 lines each
 // (components/<role>/binding.cpp). A process's main only hands its command line to
 // RunComponent with its binding; a test can run the four bindings in one process.
 #pragma once
