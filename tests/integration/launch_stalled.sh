@@ -26,5 +26,9 @@ cat "$work/launch.log"
 [ "$status" -eq 0 ] || fail "the stalled launch exited $status"
 ! grep -q "stopped publishing ComponentStatus" "$work/launch.log" || fail "a stepping component was taken for silent"
 grep -q "recording: every seq of every per-step topic, 0-12000" "$work/launch.log" || fail "not every step was recorded"
+# The pace held: 12 000 steps at 1 000 a second take 12 s at least (unpaced, this machine
+# steps them in 3-6 s), whatever the load.
+took=$(grep -o "run took [0-9.]* s" "$work/launch.log" | awk '{print $3}')
+awk -v t="$took" 'BEGIN { exit !(t >= 11.9) }' || fail "the paced run took ${took:-?} s, under its 12 s of pace"
 assert_no_leftovers "$work/"
 echo "a stalled launch does not take a working component for frozen"

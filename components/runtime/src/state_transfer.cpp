@@ -185,7 +185,7 @@ void StateTransfer::Offer(std::int64_t n) {
 std::optional<std::int64_t> StateTransfer::Rejoin(const Usable& usable,
                                                   const std::function<bool()>& stop) {
   const std::int64_t give_up_ns =
-      dds::SteadyNowNs() + static_cast<std::int64_t>(s_.standby.rejoin_timeout_s * 1e9);
+      dds::SteadyNowNs() + dds::SecondsToNs(s_.standby.rejoin_timeout_s);
   spdlog::info("{}: rejoining as the standby: waiting for the state of instance {}", component_,
                1 - instance_);
   std::int64_t passed_over = -1, passed = 0;

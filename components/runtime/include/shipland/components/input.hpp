@@ -104,8 +104,9 @@ class Input final : public InputBase {
     return backlog_.empty();
   }
   // Moves every queued trigger sample into out (cleared first), oldest first: the two rings
-  // exchange their storage, so out must hold kBacklogCapacity (a BacklogRing).
+  // exchange their storage (a ring of another capacity is given the backlog's first, once).
   void TakeBacklog(core::Ring<Received>& out) {
+    if (out.capacity() != kBacklogCapacity) out = BacklogRing();
     out.clear();
     std::lock_guard<std::mutex> lock(mutex_);
     out.swap(backlog_);
