@@ -3,7 +3,9 @@
 # command line to the runtime with that binding.
 add_library(shipland_component runtime/src/component.cpp runtime/src/loops.cpp
                                runtime/src/process_main.cpp runtime/src/realtime.cpp
-                               runtime/src/state_transfer.cpp
+                               runtime/src/state_transfer.cpp runtime/src/run.cpp
+                               runtime/src/ports.cpp runtime/src/status_board.cpp
+                               runtime/src/replay_options.cpp
                                vessel_motion/binding.cpp quadrotor_plant/binding.cpp
                                disturbance_observer/binding.cpp landing_controller/binding.cpp)
 target_include_directories(shipland_component PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/runtime/include)

@@ -11,7 +11,7 @@ add_library(shipland_recording src/codecs.cpp src/schema.cpp src/database.cpp sr
                                src/recorder.cpp src/export.cpp src/reader_coverage.cpp
                                src/vessel_replay.cpp src/reader.cpp src/fault_report.cpp src/failovers.cpp
                                src/mcap_run.cpp src/mcap_export.cpp
-                               src/mcap_vessel.cpp src/live_vessel.cpp
+                               src/mcap_vessel.cpp src/live_vessel.cpp src/vessel_source.cpp
                                ${CMAKE_CURRENT_BINARY_DIR}/idl_text.cpp)
 target_include_directories(shipland_recording PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
                                               PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)

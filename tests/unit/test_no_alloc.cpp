@@ -1,8 +1,8 @@
 // A control step allocates nothing: the roles as shipland's libraries build them (the ones every
 // process and `shipland sim` link), stepped as the lockstep processes and the simulator step them
-// (Role::Step) and through the entry points the realtime bindings call, over the paper and over
-// configs/sea_state_4.yaml (the deck window and its predictors' refits, the gear, the loop over
-// the deck, the sensor, the landing's phase changes, a touchdown). This program replaces the C
+// (Role::Step) and through the realtime face the processes run (Role::StepLive), over the paper and
+// over configs/sea_state_4.yaml (the deck window and its predictors' refits, the gear, the loop
+// over the deck, the sensor, the landing's phase changes, a touchdown). This program replaces the C
 // library's malloc family, so that every heap allocation is counted: operator new's and Eigen's
 // (which calls malloc) alike.
 #include <execinfo.h>
@@ -13,6 +13,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdlib>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -213,54 +214,111 @@ TEST(NoAlloc, SeaState4StepsAllocateNothingFromStepOne) {
   EXPECT_TRUE(simulator.record().on_deck);
 }
 
-// The entry points the realtime bindings call, composed as they call them (every input fresh,
-// each state answered once): the vessel's step, the plant's command watch and its deck, the
-// observer's step on each command, the controller's step with the ladder's views and the
-// status rate.
-TEST(NoAlloc, SeaState4RealtimeEntryPointsAllocateNothingFromStepOne) {
+// The realtime face (Role::StepLive) as the runtime drives it, with its inputs' samples and
+// views as the runtime gives them: what a live step publishes is kept in storage sized before
+// the run, the observer's command history is a ring, the reports go to a sink that keeps
+// nothing. Nothing here allocates unless a role does.
+class LiveBench final : public sim::LiveHistory, public sim::LiveOut, public sim::RoleReport {
+ public:
+  LiveBench() : commands_(4096) {}
+  bool At(sim::StepSlot slot, std::int64_t k, sim::StepSamples& into) const override {
+    if (slot != sim::StepSlot::kCommand || k < 0) return false;
+    const auto& c = commands_[static_cast<std::size_t>(k) % commands_.size()];
+    if (!c || c->k != k) return false;
+    into.command = c;
+    return true;
+  }
+  void Publish(const sim::StepSamples& out) override {
+    if (out.vessel) last.vessel = out.vessel;
+    if (out.quadrotor) last.quadrotor = out.quadrotor;
+    if (out.estimate) last.estimate = out.estimate;
+    if (out.command) {
+      last.command = out.command;
+      commands_[static_cast<std::size_t>(out.command->k) % commands_.size()] = out.command;
+      statuses += out.status_due;
+    }
+  }
+  void Used(sim::StepSlot) override { ++used; }
+  void Note(sim::NoteLevel, const char*) override { ++notes; }
+  void Figure(const char*, double) override { ++figures; }
+  double loop_s() const override { return 0.0; }
+
+  // A step's inputs: each given sample fresh, new, of step newest_seq.
+  sim::LiveSamples Live(std::int64_t k, double now_s, const sim::StepSamples& in) const {
+    sim::LiveSamples l;
+    l.k = k;
+    l.now_s = now_s;
+    l.in = &in;
+    l.history = this;
+    for (auto& input : l.inputs) {
+      input.view.heard = true;
+      input.view.newest_seq = k;
+      input.is_new = true;
+      input.received_s = now_s;
+    }
+    return l;
+  }
+
+  sim::StepSamples last;
+  long statuses = 0, used = 0, notes = 0, figures = 0;
+
+ private:
+  std::vector<std::optional<sim::CommandSample>> commands_;
+};
+
+// The four roles' realtime face over sea state 4 as the processes step it on a quiet loop:
+// the vessel and the plant paced at each step, the controller on each state (with the vessel
+// state of its step and the estimate of the step before), the observer on each command (with
+// the state it answers and the command history); each role's Report after its step. From step
+// 1 (step 0 sizes what the roles keep) nothing allocates, through the window's refits, the
+// final descent, the touchdown and the status rate.
+TEST(NoAlloc, SeaState4LiveStepsAllocateNothingFromStepOne) {
   SKIP_WHERE_SANITIZED();
   const sim::Scenario s = Shipped("sea_state_4.yaml");
   sim::VesselMotionRole vessel(s);
   sim::QuadrotorPlantRole plant(s);
   sim::ObserverRole observer(s);
   sim::ControllerRole controller(s);
+  LiveBench bench;
   const double dt = s.sim.control_dt_s;
-  sim::StepSamples in, out;
-  std::optional<sim::EstimateSample> estimate;
-  core::Vec4 held_U0 = core::Vec4::Zero();
-  std::int64_t first_allocating_step = -1, statuses = 0, transitions = 0;
+  sim::StepSamples paced, for_plant, for_controller, for_observer;
+  std::int64_t first_allocating_step = -1;
   long allocations = 0;
-  bool touchdown = false;
-  const auto steps = static_cast<std::int64_t>(std::llround(s.sim.horizon_s / dt));
+  bool touchdown = false, final_phase = false;
+  const std::int64_t steps = s.ControlSteps();
   for (std::int64_t k = 0; k <= steps; ++k) {
     const long n = AllocationsIn([&] {
-      const double now_s = k * dt;
-      vessel.Step(k, in, out);
-      const sim::VesselSample& v = *out.vessel;
-      plant.SeeDeck(v, now_s);
-      if (k > 0) plant.AdvanceWatched(k - 1, now_s);
-      const sim::QuadrotorSample q = plant.Output(k);
-      touchdown = touchdown || q.touchdown.has_value();
-      sim::ControllerRole::Inputs ci{now_s,    controller.Judge(sim::ControllerRole::FreshViews(k)),
-                                     &q,       &v.kinematics,
-                                     true,     estimate ? &*estimate : nullptr,
-                                     &v.state, &v.deck};
-      std::optional<sim::ModeTransition> t;
-      const sim::CommandSample c = controller.Step(ci, &t);
-      if (t) ++transitions;
-      if (controller.StatusDue(c)) ++statuses;
-      plant.Take(c.k, c.input, now_s);
-      const core::Vec4 U0 = observer.InputOf(c.control);
-      const core::Vec4 assumed = observer.AssumedU0(q, k > 0 ? &held_U0 : nullptr, &held_U0);
-      estimate = observer.StepRealtime(q, v.kinematics, assumed, U0, c.k);
-      held_U0 = U0;
+      const double now_s = static_cast<double>(k) * dt;
+      ASSERT_TRUE(vessel.StepLive(bench.Live(k, now_s, paced), bench));
+      vessel.Report(bench);
+      // The plant flies the newest command (of the step before) and meets the newest deck.
+      for_plant.vessel = bench.last.vessel;
+      for_plant.command = bench.last.command;
+      ASSERT_TRUE(plant.StepLive(bench.Live(k, now_s, for_plant), bench));
+      plant.Report(bench);
+      touchdown = touchdown || bench.last.quadrotor->touchdown.has_value();
+      for_controller.quadrotor = bench.last.quadrotor;
+      for_controller.vessel = bench.last.vessel;
+      for_controller.estimate = bench.last.estimate;
+      ASSERT_TRUE(controller.StepLive(bench.Live(k, now_s, for_controller), bench));
+      controller.Report(bench);
+      final_phase = final_phase || bench.last.command->phase == sim::LandingPhase::kFinal;
+      for_observer.quadrotor = bench.last.quadrotor;
+      for_observer.vessel = bench.last.vessel;
+      for_observer.command = bench.last.command;
+      ASSERT_TRUE(observer.StepLive(bench.Live(k, now_s, for_observer), bench));
+      observer.Report(bench);
+      ASSERT_TRUE(plant.Fault().empty());
     });
     if (k == 0) continue;  // step 0 sizes what the roles keep
     if (n > 0 && first_allocating_step < 0) first_allocating_step = k;
     allocations += n;
   }
   EXPECT_EQ(allocations, 0) << "first at step " << first_allocating_step;
+  EXPECT_TRUE(final_phase);
   EXPECT_TRUE(touchdown);
-  EXPECT_GT(statuses, 0);
-  EXPECT_EQ(controller.mode(), sim::FlightMode::kTracking) << transitions << " transitions";
+  EXPECT_EQ(bench.last.estimate->k, steps) << "every command was answered with an estimate";
+  EXPECT_GT(bench.statuses, 0);
+  EXPECT_GT(bench.notes, 0) << "the landing's phase changes and the touchdown are reported";
+  EXPECT_EQ(controller.mode(), sim::FlightMode::kTracking);
 }

@@ -127,7 +127,7 @@ TEST(Topology, EveryTopicHasARoleAsWriterAndEveryTriggeredRoleOneTrigger) {
   for (const auto& r : topo::Roles()) {
     int triggers = 0;
     for (const auto& i : topo::InputsOf(r.name, topo::Mode::kRealtime, nullptr))
-      triggers += i.trigger;
+      triggers += i.trigger();
     EXPECT_EQ(triggers, r.paced_in_realtime ? 0 : 1) << r.name;
     // Lockstep: each role's first step needs nothing from a later one (no deadlock at n = 0)
     // other than samples of step 0 from roles that come before it in the step order.

@@ -25,7 +25,7 @@ int RunTopology(bool full) {
       if (i.lockstep) readers[0] += std::string(readers[0].empty() ? "" : ", ") + i.reader + lag;
       if (i.realtime) {
         readers[1] += std::string(readers[1].empty() ? "" : ", ") + i.reader +
-                      (i.trigger ? " (trigger)" : "");
+                      (i.trigger() ? " (trigger)" : "");
       }
     }
     for (auto& r : readers) {

@@ -309,4 +309,36 @@ sim::CommandSample CommandSampleFromMsg(const msg::ControlCommand& m) {
   return c;
 }
 
+bool FromStep(const sim::StepSamples& s, msg::VesselState& m) {
+  if (!s.vessel) return false;
+  m = StateMsgOf(*s.vessel);
+  return true;
+}
+bool FromStep(const sim::StepSamples& s, msg::QuadrotorState& m) {
+  if (!s.quadrotor) return false;
+  m = StateMsgOf(*s.quadrotor);
+  return true;
+}
+bool FromStep(const sim::StepSamples& s, msg::DisturbanceEstimate& m) {
+  if (!s.estimate) return false;
+  m = EstimateMsgOf(*s.estimate);
+  return true;
+}
+bool FromStep(const sim::StepSamples& s, msg::ControlCommand& m) {
+  if (!s.command || !s.command->finite()) return false;
+  m = CommandMsgOf(*s.command);
+  return true;
+}
+bool FromStep(const sim::StepSamples& s, msg::LandingStatus& m) {
+  if (!s.command || !s.command->finite() || !s.status_due) return false;
+  m = StatusMsgOf(*s.command);
+  return true;
+}
+bool FromStep(const sim::StepSamples& s, msg::Touchdown& m) {
+  if (!s.quadrotor || !s.quadrotor->touchdown) return false;
+  m = TouchdownMsgOf(*s.quadrotor->touchdown);
+  m.publish_system_ns(SystemNowNs());
+  return true;
+}
+
 }  // namespace shipland::dds

@@ -1,6 +1,7 @@
 // landing_controller: the controller role (sim/roles.hpp), the law inside the failsafe ladder.
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 #include "shipland/core/checks.hpp"
 #include "shipland/sim/controller_role.hpp"
@@ -77,6 +78,9 @@ void ControllerRole::Reset() {
   if (over_deck_) over_deck_->Reset();
   next_status_t_s_ = 0.0;
   last_status_.reset();
+  last_vessel_k_ = -1;
+  told_transition_ = told_phase_ = true;
+  told_not_finite_ = false;
 }
 
 bool ControllerRole::StatusDue(const CommandSample& out) {
@@ -105,7 +109,95 @@ bool ControllerRole::Step(std::int64_t k, const StepSamples& in, StepSamples& ou
   step.vessel_state = &in.vessel->state;
   step.deck = &in.vessel->deck;
   out.command = Step(step, &last_transition_);
+  out.status_due = out.command->finite() && StatusDue(*out.command);
+  Stepped(&*in.quadrotor);
   return true;
+}
+
+// Realtime: the newest state once (the trigger), with the newest valid vessel state and the
+// estimate of the step before (else the newest), the ladder judging the inputs' views; with no
+// new state, the ladder alone. A command that is not finite is not published (it is counted).
+bool ControllerRole::StepLive(const LiveSamples& in, LiveOut& out) {
+  const FlightModeLadder::Views views =
+      Judge({in.of(StepSlot::kQuadrotor).view, in.of(StepSlot::kVessel).view,
+             in.of(StepSlot::kEstimate).view});
+  if (in.k < 0 || !in.in->quadrotor || !in.in->vessel) {
+    last_transition_ = Watch(in.now_s, views);
+    Stepped(nullptr);
+    return true;
+  }
+  const QuadrotorSample& q = *in.in->quadrotor;
+  const VesselSample& v = *in.in->vessel;
+  const Inputs step{in.now_s,
+                    views,
+                    &q,
+                    &v.kinematics,
+                    v.k != last_vessel_k_,
+                    in.in->estimate ? &*in.in->estimate : nullptr,
+                    &v.state,
+                    &v.deck};
+  last_vessel_k_ = v.k;
+  StepSamples s;
+  s.command = Step(step, &last_transition_);
+  s.status_due = s.command->finite() && StatusDue(*s.command);
+  Stepped(&q);
+  out.Used(StepSlot::kQuadrotor);
+  out.Used(StepSlot::kVessel);
+  if (in.in->estimate) out.Used(StepSlot::kEstimate);
+  out.Publish(s);
+  return true;
+}
+
+void ControllerRole::Stepped(const QuadrotorSample* q) {
+  told_transition_ = !last_transition_.has_value();
+  told_phase_ = q == nullptr || !last_phase_transition_.has_value();
+  told_k_ = q != nullptr ? q->k : -1;
+  told_t_s_ = q != nullptr ? q->t_s : 0.0;
+}
+
+void ControllerRole::Report(RoleReport& report) {
+  char line[400];
+  if (!told_transition_ && last_transition_) {
+    told_transition_ = true;
+    const ModeTransition& t = *last_transition_;
+    const long long k = told_k_;
+    if (t.diverged && k >= 0) {
+      std::snprintf(line, sizeof line,
+                    "the loop diverged at step %lld (t = %.3f s): %s; flying ABORT", k, told_t_s_,
+                    t.cause.c_str());
+      report.Note(NoteLevel::kError, line);
+    }
+    if (k >= 0) {
+      std::snprintf(
+          line, sizeof line, "%s -> %s at step %lld (t = %.3f s, %.3f s into the loop): %s",
+          ToString(t.from), ToString(t.to), k, told_t_s_, report.loop_s(), t.cause.c_str());
+    } else {
+      std::snprintf(line, sizeof line, "%s -> %s with no new QuadrotorState: %s", ToString(t.from),
+                    ToString(t.to), t.cause.c_str());
+    }
+    report.Note(t.to > t.from ? NoteLevel::kWarn : NoteLevel::kInfo, line);
+  }
+  if (!told_phase_ && last_phase_transition_) {
+    told_phase_ = true;
+    const PhaseTransition& t = *last_phase_transition_;
+    std::snprintf(line, sizeof line, "landing %s -> %s at t = %.3f s: %s", ToString(t.from),
+                  ToString(t.to), t.t_s, t.cause.c_str());
+    report.Note(NoteLevel::kInfo, line);
+    report.Figure("landing_phase", static_cast<double>(t.to));
+    report.Figure("wave_offs", static_cast<double>(stats_.wave_offs));
+  }
+  if (stats_.commands_not_finite > 0 && !told_not_finite_) {
+    told_not_finite_ = true;
+    std::snprintf(line, sizeof line, "step %lld: the law gave a non-finite command: not sent",
+                  static_cast<long long>(told_k_));
+    report.Note(NoteLevel::kError, line);
+  }
+}
+
+std::string ControllerRole::Failure() const {
+  if (stats_.diverged_at_step < 0) return {};
+  return "the loop diverged at step " + std::to_string(stats_.diverged_at_step) + ": " +
+         stats_.diverged_why;
 }
 
 core::Vec4 ControllerRole::EstimateFor(const QuadrotorSample& q, const core::VesselKinematics& v,
@@ -144,6 +236,7 @@ std::vector<std::pair<std::string, double>> ControllerRole::Figures() const {
   if (guidance_) {
     f.emplace_back("descents", static_cast<double>(stats_.descents));
     f.emplace_back("wave_offs", static_cast<double>(stats_.wave_offs));
+    f.emplace_back("landing_phase", static_cast<double>(guidance_->phase()));
   }
   return f;
 }

@@ -73,4 +73,44 @@ std::optional<EstimateSample> ObserverRole::StepRealtime(const QuadrotorSample& 
   return Step(q, v, U0_prev, dt, U0_next, next_command_k);
 }
 
+// Realtime, on each command as it arrives with the state it answers (the trigger waits for it):
+// the estimate of that state, with the command the plant held into it, and the prediction of
+// the next step under the command.
+bool ObserverRole::StepLive(const LiveSamples& in, LiveOut& out) {
+  if (in.k < 0 || !in.in->command || !in.in->quadrotor || !in.in->vessel) return true;
+  const QuadrotorSample& q = *in.in->quadrotor;
+  const CommandSample& command = *in.in->command;
+  StepSamples held, newest;
+  const bool have_held = in.history != nullptr && q.command_k != kNoCommand &&
+                         in.history->At(StepSlot::kCommand, q.command_k, held);
+  const bool have_newest =
+      in.history != nullptr &&
+      in.history->At(StepSlot::kCommand, in.of(StepSlot::kCommand).view.newest_seq, newest);
+  const core::Vec4 held_U0 = have_held ? InputOf(held.command->control) : core::Vec4::Zero();
+  const core::Vec4 newest_U0 = have_newest ? InputOf(newest.command->control) : core::Vec4::Zero();
+  const auto e =
+      StepRealtime(q, in.in->vessel->kinematics,
+                   AssumedU0(q, have_held ? &held_U0 : nullptr, have_newest ? &newest_U0 : nullptr),
+                   InputOf(command.control), command.k);
+  out.Used(StepSlot::kCommand);
+  if (!e) return true;  // a repeated or out-of-order state
+  out.Used(StepSlot::kQuadrotor);
+  out.Used(StepSlot::kVessel);
+  StepSamples s;
+  s.estimate = *e;
+  out.Publish(s);
+  return true;
+}
+
+double ObserverRole::EndWaitS() const {
+  return s_.failsafe.plant_command_timeout_s;
+}
+
+std::string ObserverRole::Describe() const {
+  const auto& L = s_.observer.L;
+  char line[160];
+  std::snprintf(line, sizeof line, ", L = [%g, %g, %g, %g]", L[0], L[1], L[2], L[3]);
+  return line;
+}
+
 }  // namespace shipland::sim

@@ -118,6 +118,10 @@ void QuadrotorPlantRole::Reset() {
   deck_.reset();
   on_deck_ = false;
   touchdown_.reset();
+  told_touchdown_ = false;
+  watched_ = false;
+  watch_ = Watch{};
+  advanced_k_ = -1;
 }
 
 bool QuadrotorPlantRole::Step(std::int64_t k, const StepSamples& in, StepSamples& out) {
@@ -188,6 +192,83 @@ void QuadrotorPlantRole::Advance(std::int64_t k, const core::QuadrotorInput& inp
   }
   command_k_ = command_k;
   autopilot_hold_ = autopilot_hold;
+  advanced_k_ = k;
+}
+
+// Realtime: state k published, then t_k -> t_k+1 with what the command watch chooses (the
+// newest command, taken once as it arrives; the vehicle's own hold once it is stale), the gear
+// meeting the newest deck.
+bool QuadrotorPlantRole::StepLive(const LiveSamples& in, LiveOut& out) {
+  const std::int64_t k = in.k;
+  watch_ = Watch{};
+  if (in.publish) {
+    StepSamples s;
+    s.quadrotor = Output(k);
+    out.Publish(s);
+  }
+  if (k >= s_.ControlSteps()) return true;
+  if (in.in->vessel && in.of(StepSlot::kVessel).is_new) {
+    SeeDeck(*in.in->vessel, StepTime(s_, k));
+    out.Used(StepSlot::kVessel);
+  }
+  if (in.in->command && in.in->command->k != held_k_) {
+    Take(in.in->command->k, in.in->command->input, in.of(StepSlot::kCommand).received_s);
+    out.Used(StepSlot::kCommand);
+  }
+  watch_ = AdvanceWatched(k, in.now_s);
+  watched_ = true;
+  return true;
+}
+
+void QuadrotorPlantRole::Report(RoleReport& report) {
+  char line[256];
+  if (touchdown_ && !told_touchdown_) {
+    told_touchdown_ = true;
+    const TouchdownSample& t = *touchdown_;
+    // For the monitor, which reads ComponentStatus alone.
+    report.Figure("touchdown_t_s", t.t_s);
+    report.Figure("touchdown_sink_mps", t.sink_speed_mps);
+    report.Figure("touchdown_within_limits", t.within_limits() ? 1.0 : 0.0);
+    std::snprintf(line, sizeof line, "touchdown at t = %.3f s: sink %.3f m/s, miss %.3f m, %s%s",
+                  t.t_s, t.sink_speed_mps, t.miss_distance_m,
+                  t.within_limits() ? "within landing.limits" : "outside: ", t.outside.c_str());
+    report.Note(NoteLevel::kInfo, line);
+  }
+  if (watch_.change == Watch::Change::kEngaged) {
+    std::snprintf(line, sizeof line,
+                  "no fresh command for %.3f s (failsafe.plant_command_timeout_s) at step %lld: "
+                  "the autopilot holds",
+                  watch_.command_age_s, static_cast<long long>(advanced_k_));
+    report.Note(NoteLevel::kWarn, line);
+  } else if (watch_.change == Watch::Change::kReleased) {
+    std::snprintf(line, sizeof line,
+                  "commands are back at step %lld: following ControlCommand %lld",
+                  static_cast<long long>(advanced_k_), static_cast<long long>(held_k_));
+    report.Note(NoteLevel::kInfo, line);
+  }
+  watch_.change = Watch::Change::kNone;
+}
+
+std::vector<std::pair<std::string, double>> QuadrotorPlantRole::Figures() const {
+  if (!watched_) return {};
+  return {{"autopilot_hold_engagements", static_cast<double>(hold_engagements_)},
+          {"autopilot_hold_steps", static_cast<double>(hold_steps_)}};
+}
+
+std::string QuadrotorPlantRole::Fault() const {
+  if (finite()) return {};
+  char line[160];
+  std::snprintf(line, sizeof line,
+                "the plant's state is not finite after step %lld (t = %g s): stopping",
+                static_cast<long long>(advanced_k_), StepTime(s_, advanced_k_ + 1));
+  return line;
+}
+
+std::string QuadrotorPlantRole::Describe() const {
+  char line[160];
+  std::snprintf(line, sizeof line, " (plant step %g s, seed %llu)", s_.sim.plant_dt_s,
+                static_cast<unsigned long long>(s_.sim.seed));
+  return line;
 }
 
 core::QuadrotorInput QuadrotorPlantRole::HoverInput() const {

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <limits>
 
 #include "shipland/core/checks.hpp"
 #include "shipland/sim/topology.hpp"
@@ -63,6 +64,14 @@ bool CopySlot(StepSlot slot, const StepSamples& from, StepSamples& to) {
       break;
   }
   return false;
+}
+
+}  // namespace shipland::sim
+
+namespace shipland::sim {
+
+double Role::EndWaitS() const {
+  return std::numeric_limits<double>::infinity();
 }
 
 }  // namespace shipland::sim

@@ -25,8 +25,9 @@ const std::vector<RoleSpec>& Roles() {
   static const std::vector<RoleSpec> roles = {
       {kVesselMotion, "ship", "the vessel's motion: model (5)-(6) or a recorded stream", true},
       {kQuadrotorPlant, "air", "the quadrotor (1)-(3), standing in for the vehicle", true},
-      {kDisturbanceObserver, "air", "the disturbance observer (13)", false},
-      {kLandingController, "air", "the backstepping law (16)-(27) with saturation (10)", false},
+      {kDisturbanceObserver, "air", "the disturbance observer (13)", false, kQuadrotorState},
+      {kLandingController, "air", "the backstepping law (16)-(27) with saturation (10)", false,
+       kQuadrotorState},
   };
   return roles;
 }
@@ -52,19 +53,21 @@ const std::vector<TopicSpec>& Topics() {
 // In realtime the plant and the vessel are paced by their clocks, the controller answers each
 // QuadrotorState and the observer steps on each ControlCommand, with the state it answers.
 const std::vector<InputSpec>& Inputs() {
+  using P = Pick;
   static const std::vector<InputSpec> inputs = {
-      {kControlCommand, kVesselMotion, true, false, kVesselLead, false, 0,
+      {kControlCommand, kVesselMotion, true, false, kVesselLead, P::kNewest, 0,
        "lockstep only, as its clock"},
-      {kControlCommand, kQuadrotorPlant, true, true, 1, false, 0, ""},
-      {kQuadrotorState, kLandingController, true, true, 0, true, 0, ""},
-      {kVesselState, kLandingController, true, true, 0, false, 0, ""},
-      {kDisturbanceEstimate, kLandingController, true, true, 1, false, 1000, ""},
-      {kQuadrotorState, kDisturbanceObserver, true, true, 0, false, 1000, "", true},
-      {kVesselState, kDisturbanceObserver, true, true, 0, false, 0, ""},
-      {kControlCommand, kDisturbanceObserver, true, true, 0, true, 4096, ""},
+      {kControlCommand, kQuadrotorPlant, true, true, 1, P::kNewest, 0, "", false, true},
+      {kQuadrotorState, kLandingController, true, true, 0, P::kNewestOfBatch, 0, ""},
+      {kVesselState, kLandingController, true, true, 0, P::kNewest, 0, ""},
+      {kDisturbanceEstimate, kLandingController, true, true, 1, P::kStepBefore, 1000, ""},
+      {kQuadrotorState, kDisturbanceObserver, true, true, 0, P::kSameStep, 1000, ""},
+      {kVesselState, kDisturbanceObserver, true, true, 0, P::kNewest, 0, ""},
+      // The command held over the step a state names is looked up in the history.
+      {kControlCommand, kDisturbanceObserver, true, true, 0, P::kEach, 4096, ""},
       // The gear meets the deck of the step before, extrapolated over the step (in realtime the
       // newest): off the critical path, as the vessel runs ahead.
-      {kVesselState, kQuadrotorPlant, true, true, 1, false, 0, "with quadrotor.gear", false, true},
+      {kVesselState, kQuadrotorPlant, true, true, 1, P::kNewest, 0, "with quadrotor.gear", true},
   };
   return inputs;
 }

@@ -87,6 +87,27 @@ bool VesselMotionRole::Step(std::int64_t k, const StepSamples&, StepSamples& out
   return out.vessel.has_value();
 }
 
+// Realtime: the vessel of step k published, then t_k -> t_k+1 (a stall's past steps advance
+// without publishing: the deck has moved on).
+bool VesselMotionRole::StepLive(const LiveSamples& in, LiveOut& out) {
+  if (in.publish) {
+    StepSamples s;
+    s.vessel = Output(in.k);
+    if (!s.vessel) return false;
+    out.Publish(s);
+  }
+  if (in.k < s_.ControlSteps()) Advance(in.k);
+  return true;
+}
+
+bool VesselMotionRole::Paced() const {
+  return stream_ == nullptr || stream_->paced();
+}
+
+std::string VesselMotionRole::Describe() const {
+  return ", vessel from " + (stream_ != nullptr ? stream_->Describe() : std::string("the model"));
+}
+
 VesselSample VesselMotionRole::Measured(const VesselSample& truth) const {
   // The sensor's newest sample delivered at step k: taken at step m (before the run, step 0).
   const std::int64_t taken = std::max<std::int64_t>(truth.k - sensor_latency_, 0);

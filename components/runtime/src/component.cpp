@@ -1,5 +1,6 @@
-// A component: its scenario, transport, inputs and outputs, the start-up wait, its
-// ComponentStatus (the loops are in loops.cpp, the process main in process_main.cpp).
+// A component: its scenario, transport, endpoints (ports.cpp) and status (status_board.cpp),
+// the start-up wait and the rejoin (the loops are in loops.cpp and run.cpp, the process main in
+// process_main.cpp).
 #include "shipland/components/component.hpp"
 
 #include <spdlog/spdlog.h>
@@ -13,18 +14,12 @@
 
 namespace shipland::components {
 
-namespace {
-constexpr std::int64_t kSilentAfter_ns = 500'000'000;
-}  // namespace
-
 Component::Component(std::string name, const Options& options, dds::LoopbackBus* loopback)
     : name_(std::move(name)),
       config_(config::LoadScenarioFile(options.config, {options.mode, options.startup_timeout_s,
                                                         options.standby, options.restart})),
       mode_(config_.timing.mode),
       host_(options.host_name.empty() ? dds::HostName() : options.host_name),
-      with_recorder_(options.with_recorder),
-      clocks_synchronised_(options.clocks_synchronised),
       started_ns_(dds::SteadyNowNs()) {
   sim::topology::Role(name_);  // throws for a name that is not a role
   faults_ = config_.faults;
@@ -52,10 +47,11 @@ Component::Component(std::string name, const Options& options, dds::LoopbackBus*
   transport_ = loopback != nullptr ? std::make_unique<dds::Transport>(*loopback)
                                    : std::make_unique<dds::Transport>(options.domain, qos);
   transport_->set_instance(static_cast<std::uint16_t>(options.instance));
-  status_ = std::make_unique<dds::StatusReporter>(
-      transport_->MakeWriter<msg::ComponentStatusPubSubType>(dds::topics::kComponentStatus,
-                                                             dds::topics::kStatusWriterProfile),
-      name_, host_, config_.digest, static_cast<std::uint16_t>(options.instance));
+  ports_ = std::make_unique<Ports>(name_, mode_, config_, faults_, *transport_, signal_,
+                                   options.with_recorder, options.rejoin);
+  board_ = std::make_unique<StatusBoard>(name_, *ports_, *transport_, host_, config_.digest,
+                                         static_cast<std::uint16_t>(options.instance),
+                                         options.clocks_synchronised);
   transfer_ = std::make_unique<StateTransfer>(
       *transport_, name_, options.instance, config_.digest, config_.scenario, lockstep(),
       config_.scenario.standby.Restarts(name_), options.rejoin);
@@ -79,7 +75,7 @@ bool Component::RejoinIfAsked() {
   auto usable = [this](std::int64_t step) -> std::string {
     if (lockstep() && step >= steps()) return "";  // the run's last step: nothing follows
     std::int64_t newest = -1;
-    for (const auto& in : inputs_) {
+    for (const auto& in : ports_->inputs()) {
       newest = std::max(newest, in->LatestSeq());
       if (!lockstep() || in->spec().lag > 1) continue;
       const std::int64_t first = in->ContiguousFrom();
@@ -122,74 +118,16 @@ void Component::ApplyRealtimeSettings(const config::RealtimeSchedConfig& rt) {
 }
 
 Component::~Component() {
-  status_stop_.store(true);
-  if (status_thread_.joinable()) status_thread_.join();
-  inputs_.clear();  // readers first: their listeners may still be delivering
-  writers_.clear();
-  status_.reset();  // all before the participant goes
+  board_.reset();  // its thread reads the endpoints
+  ports_.reset();  // readers first: their listeners may still be delivering
+  transfer_.reset();
 }
 
 bool Component::Start() {
-  // The binding must be the topology's: every declared input and output bound.
-  for (const auto& spec : sim::topology::InputsOf(name_, topology_mode(), &scenario())) {
-    const bool bound = std::any_of(inputs_.begin(), inputs_.end(),
-                                   [&](const auto& in) { return in->topic() == spec.topic; });
-    if (!bound) throw std::logic_error(name_ + " never bound its input " + spec.topic);
-  }
-  for (const auto& t : sim::topology::OutputsOf(name_)) {
-    const bool bound = std::any_of(outputs_.begin(), outputs_.end(),
-                                   [&](const auto& o) { return o.topic == t.name; });
-    if (!bound) throw std::logic_error(name_ + " never bound its output " + t.name);
-  }
+  ports_->CheckBound();  // the binding must be the topology's
   started_ns_ = dds::SteadyNowNs();
-  PublishStatus(msg::STARTING);
-  status_thread_ = std::thread([this] { StatusLoop(); });
-  // Inputs without a writer, and outputs short of readers, as text (empty when all is there).
-  auto missing_writers = [this] {
-    std::string out;
-    for (const auto& in : inputs_) {
-      if (in->counters().matched.load() < 1) out += (out.empty() ? "" : ", ") + in->topic();
-    }
-    return out;
-  };
-  auto missing_readers = [this] {
-    std::string out;
-    for (const auto& o : outputs_) {
-      const int n = o.counters->matched.load();
-      if (n < o.readers) {
-        out += (out.empty() ? "" : ", ") + o.topic + " (" + std::to_string(n) + " of " +
-               std::to_string(o.readers) + ")";
-      }
-    }
-    return out;
-  };
-  const std::int64_t timeout_ns = dds::SecondsToNs(config_.timing.startup_timeout_s);
-  while (!missing_writers().empty() || !missing_readers().empty()) {
-    if (StopRequested()) return false;
-    if (dds::SteadyNowNs() - started_ns_ > timeout_ns) {
-      const std::string where = fmt::format("within timing.startup_timeout_s = {} s on {}",
-                                            config_.timing.startup_timeout_s, transport_->Name());
-      if (!missing_writers().empty()) {
-        spdlog::error("{}: never heard from {} (no writer discovered {})", name_, missing_writers(),
-                      where);
-      }
-      if (!missing_readers().empty()) {
-        spdlog::error("{}: too few readers of {} discovered {}", name_, missing_readers(), where);
-      }
-      return false;
-    }
-    dds::SleepUntilSteadyNs(dds::SteadyNowNs() + 5'000'000);
-  }
-  spdlog::debug("{}: every peer discovered", name_);
-  return true;
-}
-
-std::string Component::NeverHeard() const {
-  std::string out;
-  for (const auto& in : inputs_) {
-    if (!in->heard()) out += (out.empty() ? "" : ", ") + in->topic();
-  }
-  return out;
+  board_->Start();
+  return ports_->WaitForPeers(started_ns_, &Component::StopRequested);
 }
 
 bool Component::Spin(const std::function<bool()>& done) {
@@ -230,13 +168,13 @@ bool Component::WaitUntil(const std::function<bool()>& ready, const std::string&
     // A poll period without the awaited sample: take what the readers hold, in case a
     // data-available notification was missed (and a failover is due).
     std::size_t polled = 0;
-    for (const auto& in : inputs_) polled += in->Poll();
+    for (const auto& in : ports_->inputs()) polled += in->Poll();
     if (polled > 0) {
       spdlog::warn("{}: {} sample(s) found by polling while waiting for {}", name_, polled, what);
       continue;
     }
     if (dds::SteadyNowNs() - begin_ns < timeout_ns) continue;
-    const std::string never = NeverHeard();
+    const std::string never = ports_->NeverHeard();
     if (!never.empty()) {
       spdlog::error(
           "{}: never heard from {} (no sample within timing.startup_timeout_s = {} s "
@@ -250,125 +188,15 @@ bool Component::WaitUntil(const std::function<bool()>& ready, const std::string&
   }
 }
 
-void Component::PublishStatus(msg::ComponentState state) {
-  status_->Publish(state, [&](msg::ComponentStatus& s) { FillStatus(state, s); });
-}
-
-void Component::FillStatus(msg::ComponentState state, msg::ComponentStatus& s) {
-  std::uint64_t published = 0;
-  std::uint32_t offered = 0;
-  const bool frozen = counts_frozen_.load(std::memory_order_acquire);
-  for (const auto& out : outputs_) {
-    published += out.counters->published.load();
-    offered += out.counters->offered_deadline_missed.load();
-    msg::OutputStatus o;
-    o.topic(out.topic);
-    o.published(out.counters->published.load());
-    o.last_seq(out.counters->last_seq.load());
-    s.outputs().push_back(o);
-  }
-  s.samples_published(published);
-  {
-    std::lock_guard<std::mutex> lock(figures_mutex_);
-    for (const auto& [n, v] : figures_) {
-      msg::Figure f;
-      f.name(n);
-      f.value(v);
-      s.figures().push_back(f);
-    }
-  }
-  s.clocks_synchronised(clocks_synchronised_);
-  s.offered_deadline_missed(frozen ? frozen_offered_ : offered);
-  bool all_heard = true, any_silent = false;
-  const std::int64_t now_ns = dds::SteadyNowNs();
-  for (std::size_t k = 0; k < inputs_.size(); ++k) {
-    InputBase* in = inputs_[k].get();
-    const dds::ReaderCounters& counters = in->counters();
-    msg::InputStatus i;
-    i.topic(in->topic());
-    i.heard(counters.received.load() > 0);
-    i.received(counters.received.load());
-    i.last_seq(static_cast<std::uint64_t>(std::max<std::int64_t>(in->LatestSeq(), 0)));
-    i.deadline_missed(frozen ? frozen_requested_[k] : counters.requested_deadline_missed.load());
-    i.samples_lost(counters.samples_lost.load());
-    i.liveliness_changes(counters.liveliness_changes.load());
-    const dds::LatencyWindow latency = in->receive_latency().Drain();
-    std::copy(latency.counts.begin(), latency.counts.end(), i.latency_hist().begin());
-    i.latency_max_us(latency.max_us);
-    i.latency_cross_host(latency.cross_host);
-    const dds::LatencyWindow age = in->use_age().Drain();
-    i.used(age.total);
-    std::copy(age.counts.begin(), age.counts.end(), i.age_hist().begin());
-    i.age_max_us(age.max_us);
-    i.age_cross_host(age.cross_host);
-    for (int k = 0; k < dds::kRefusalReasons; ++k) i.refused()[k] = counters.refused[k].load();
-    i.last_refusal(counters.LastRefusal().substr(0, dds::kLastRefusalChars));
-    i.source_instance(static_cast<std::int16_t>(counters.source_instance.load()));
-    i.failovers(counters.failovers.load());
-    i.last_failover_seq(counters.last_failover_seq.load());
-    i.last_failover_from_seq(counters.last_failover_from_seq.load());
-    all_heard = all_heard && i.heard();
-    if (i.heard() && now_ns - in->LastReceiveSteadyNs() > kSilentAfter_ns) any_silent = true;
-    s.inputs().push_back(i);
-  }
-  // Running: every input heard and none silent for over half a second. Deadline misses are
-  // counted (per input and offered) but a late sample alone does not degrade the state.
-  if (state == msg::RUNNING) {
-    if (!all_heard) state = msg::STARTING;
-    if (any_silent) state = msg::DEGRADED;
-  }
-  s.state(state);
-}
-
-void Component::StatusLoop() {
-  std::int64_t next_ns = dds::SteadyNowNs();
-  while (!status_stop_.load()) {
-    next_ns += 1'000'000'000;
-    // Short sleeps: a stop is seen within one.
-    while (!status_stop_.load() && dds::SteadyNowNs() < next_ns) {
-      dds::SleepUntilSteadyNs(std::min(next_ns, dds::SteadyNowNs() + 20'000'000));
-    }
-    if (status_stop_.load() || finished_.load()) break;
-    PublishStatus(msg::RUNNING);
-  }
-}
-
 void Component::SetFigure(const std::string& name, double value) {
-  std::lock_guard<std::mutex> lock(figures_mutex_);
-  for (auto& f : figures_) {
-    if (f.first == name) {
-      f.second = value;
-      return;
-    }
-  }
-  if (figures_.size() >= dds::kMaxFigures)
-    throw std::logic_error(name_ + ": more than " + std::to_string(dds::kMaxFigures) + " figures");
-  figures_.emplace_back(name, value);
+  board_->SetFigure(name, value);
 }
 
 void Component::Finish() {
-  if (!counts_frozen_.load()) {
-    frozen_offered_ = 0;
-    for (const auto& out : outputs_)
-      frozen_offered_ += out.counters->offered_deadline_missed.load();
-    frozen_requested_.clear();
-    for (const auto& in : inputs_) {
-      frozen_requested_.push_back(in->counters().requested_deadline_missed.load());
-    }
-    counts_frozen_.store(true, std::memory_order_release);
-  }
+  board_->FreezeCounts();
   // Asked to stop, the peers may be gone: do not wait for them long.
-  const double wait_s = StopRequested() ? 0.5 : 5.0;
-  for (const auto& out : outputs_) {
-    if (!out.wait_for_acks(wait_s)) {
-      spdlog::warn("{}: not every reader acknowledged the last samples within {} s", name_, wait_s);
-    }
-  }
-  finished_.store(true);
-  status_stop_.store(true);
-  if (status_thread_.joinable()) status_thread_.join();
-  PublishStatus(msg::STOPPED);
-  status_->WaitForAcknowledgments(1.0);
+  ports_->WaitForAcknowledgments(StopRequested() ? 0.5 : 5.0);
+  board_->Stop();
 }
 
 }  // namespace shipland::components

@@ -9,34 +9,13 @@
 #include <cmath>
 #include <mutex>
 
+#include "delivery_pump.hpp"
 #include "shipland/dds/clock.hpp"
 
 namespace shipland::components {
 
-// A sample refused for what it holds (NaN, outside the envelope) never comes again: in
-// lockstep the run cannot go on, and says why at once instead of timing out.
-const InputBase* Component::RefusedInput() const {
-  for (const auto& in : inputs_) {
-    const auto& r = in->counters().refused;
-    if (r[static_cast<int>(dds::Refusal::kNotFinite)].load() > 0 ||
-        r[static_cast<int>(dds::Refusal::kOutOfEnvelope)].load() > 0) {
-      return in.get();
-    }
-  }
-  return nullptr;
-}
-
-// Step n needs sample n - lag of every input (sim/topology.cpp), or an input refused one.
-bool Component::InputsReady(std::int64_t n) const {
-  if (RefusedInput() != nullptr) return true;
-  for (const auto& in : inputs_) {
-    if (in->LatestSeq() < n - in->spec().lag) return false;
-  }
-  return true;
-}
-
 bool Component::StepOnce(std::int64_t n, const std::function<bool(std::int64_t)>& step) {
-  if (const InputBase* in = RefusedInput()) {
+  if (const InputBase* in = ports_->RefusedInput()) {
     spdlog::error(
         "{}: step {}: a {} sample was refused ({}): a lockstep run cannot go on without it "
         "(the loop diverged, or a component is misconfigured)",
@@ -53,7 +32,7 @@ bool Component::RunLockstep(const std::function<bool(std::int64_t)>& step) {
   if (StepsOnListener() && rate_hz <= 0.0) return RunLockstepOnListener(step);
   const std::int64_t t0_ns = dds::SteadyNowNs();
   for (std::int64_t n = first_step_; n <= steps(); ++n) {
-    if (!WaitUntil([this, n] { return InputsReady(n); },
+    if (!WaitUntil([this, n] { return ports_->InputsReady(n); },
                    "the inputs of step " + std::to_string(n))) {
       return false;
     }
@@ -68,54 +47,40 @@ bool Component::RunLockstep(const std::function<bool(std::int64_t)>& step) {
   return true;
 }
 
-// The same steps on whichever thread delivers the sample that completes a step's inputs (the
-// middleware's receive thread, one wake-up per hop instead of two), never two at once: a
-// delivery that finds another thread stepping leaves it a note (pending) to look again before
-// it lets go. No lock of ours is held while a sample is taken. This thread waits for the end,
-// and after a poll period without a notification takes what the readers hold.
+// The same steps on whichever thread delivers the sample that completes a step's inputs
+// (DeliveryPump). This thread waits for the end, and after a poll period without a
+// notification takes what the readers hold.
 bool Component::RunLockstepOnListener(const std::function<bool(std::int64_t)>& step) {
   if (first_step_ > steps()) return true;  // rejoined after the last step
-  std::mutex step_mutex;
-  std::int64_t next = first_step_;  // under step_mutex
-  std::atomic<bool> pending{false};
-  std::atomic<int> outcome{0};  // 0 running, 1 done, -1 failed
+  std::int64_t next = first_step_;         // in a round only
   std::atomic<std::int64_t> stepped{first_step_ - 1};
-  dds::Signal done;
-  const std::function<void()> pump = [&] {
-    pending.store(true);
-    while (pending.load()) {
-      std::unique_lock<std::mutex> lock(step_mutex, std::try_to_lock);
-      if (!lock.owns_lock()) return;  // the thread stepping looks again before it lets go
-      pending.store(false);
-      while (outcome.load() == 0 && InputsReady(next)) {
-        if (!StepOnce(next, step)) {
-          outcome.store(-1);
-        } else {
-          stepped.store(next);
-          if (++next > steps()) outcome.store(1);
-        }
-      }
+  DeliveryPump pump([&] {
+    while (ports_->InputsReady(next)) {
+      if (!StepOnce(next, step)) return DeliveryPump::kFailed;
+      stepped.store(next);
+      if (++next > steps()) return DeliveryPump::kDone;
     }
-    if (outcome.load() != 0) done.Notify();
-  };
-  signal_.SetHook(&pump);
-  pump();  // what arrived before the hook, and step 0
+    return DeliveryPump::kRunning;
+  });
+  pump.HookOnto(signal_);
+  pump.Tick();  // what arrived before the hook, and step 0
   const std::int64_t timeout_ns = dds::SecondsToNs(config_.timing.startup_timeout_s);
   std::int64_t last_progress_ns = dds::SteadyNowNs();
   std::int64_t seen = first_step_ - 1;
-  while (outcome.load() == 0 && !StopRequested()) {
-    done.WaitFor([&] { return outcome.load() != 0 || StopRequested(); }, PollPeriod());
-    if (outcome.load() != 0 || StopRequested()) break;
-    for (const auto& in : inputs_) in->Poll();  // a notification missed: its hook runs here
-    pump();
+  bool timed_out = false;
+  while (pump.outcome() == DeliveryPump::kRunning && !StopRequested() && !timed_out) {
+    if (pump.WaitFor(PollPeriod(), &Component::StopRequested) || StopRequested()) break;
+    for (const auto& in : ports_->inputs())
+      in->Poll();  // a notification missed: its hook runs here
+    pump.Tick();
     const std::int64_t now_ns = dds::SteadyNowNs();
     if (stepped.load() != seen) {
       seen = stepped.load();
       last_progress_ns = now_ns;
     } else if (now_ns - last_progress_ns > timeout_ns) {
-      const std::string never = NeverHeard();
+      const std::string never = ports_->NeverHeard();
       std::string behind;  // the inputs the step waits for, with the newest step each holds
-      for (const auto& in : inputs_) {
+      for (const auto& in : ports_->inputs()) {
         if (in->LatestSeq() >= seen + 1 - in->spec().lag) continue;
         behind += fmt::format("{}{} (newest {})", behind.empty() ? "" : ", ", in->topic(),
                               in->LatestSeq());
@@ -124,38 +89,14 @@ bool Component::RunLockstepOnListener(const std::function<bool(std::int64_t)>& s
                     never.empty() ? "no progress" : "never heard from " + never,
                     config_.timing.startup_timeout_s, seen + 1,
                     behind.empty() ? "" : ": " + behind);
-      outcome.store(-1);
+      timed_out = true;
     }
   }
   signal_.SetHook(nullptr);
-  if (StopRequested() && outcome.load() == 0) {
+  if (StopRequested() && pump.outcome() == DeliveryPump::kRunning) {
     spdlog::info("{}: asked to stop while waiting for the inputs of step {}", name_, seen + 1);
   }
-  return outcome.load() == 1;
-}
-
-bool Component::RunLockstep(
-    sim::Role& role,
-    const std::function<bool(std::int64_t n, const sim::StepSamples& out)>& publish) {
-  transfer_->Bind(role);
-  if (!RejoinIfAsked()) return false;
-  return RunLockstep([&](std::int64_t n) {
-    sim::StepSamples in, out;
-    std::string why;
-    for (const auto& input : inputs_) {
-      if (!input->GatherForStep(n, in, &why)) {
-        spdlog::error("{}: {}", name_, why);
-        return false;
-      }
-    }
-    if (!role.Step(n, in, out)) {
-      spdlog::error("{}", role.NoOutput(n));
-      return false;
-    }
-    if (!publish(n, out)) return false;
-    Answered(n);
-    return true;
-  });
+  return !timed_out && pump.outcome() == DeliveryPump::kDone;
 }
 
 bool Component::RunPaced(const std::function<bool(std::int64_t)>& step, bool paced,
@@ -224,32 +165,12 @@ std::string Component::EndText() const {
   return fmt::format("stopped at step {} (t = {} s) of {}", last_step_, t, steps());
 }
 
-bool Component::UpstreamEnded() const {
-  if (inputs_.empty()) return false;
-  for (const auto& in : inputs_) {
-    if (!in->heard() || in->counters().matched.load() > 0) return false;
-    if (in->LatestSeq() < steps() - kEndSlackSteps) return false;
-  }
-  if (!said_upstream_ended_) {
-    said_upstream_ended_ = true;
-    std::string newest;
-    for (const auto& in : inputs_) {
-      newest += (newest.empty() ? "" : ", ") + in->topic() + " " + std::to_string(in->LatestSeq());
-    }
-    spdlog::info(
-        "{}: every writer of its inputs has ended (newest: {} of {} steps); not waiting for the "
-        "samples lost on the way",
-        name_, newest, steps());
-  }
-  return true;
-}
-
 bool Component::RunWoken(const std::function<Loop()>& step, std::chrono::nanoseconds tick) {
   // Freshness means something once every input of the same step has been heard from (one of
   // the step before, the controller's estimate, has none before the loop closes); before, the
   // startup timeout is what applies.
   auto heard = [this] {
-    for (const auto& in : inputs_) {
+    for (const auto& in : ports_->inputs()) {
       if (in->spec().lag == 0 && !in->heard()) return false;
     }
     return true;
@@ -262,7 +183,7 @@ bool Component::RunWoken(const std::function<Loop()>& step, std::chrono::nanosec
   // A trigger's sample, or one of an input that wakes the loop (sim/topology.hpp).
   auto woken = [&] {
     ++checks;
-    return StopRequested() || TriggerBacklog() || signal_.generation() != generation;
+    return StopRequested() || ports_->TriggerBacklog() || signal_.generation() != generation;
   };
   for (;;) {
     if (!Spin(woken)) {
@@ -274,7 +195,7 @@ bool Component::RunWoken(const std::function<Loop()>& step, std::chrono::nanosec
     generation = signal_.generation();  // what comes during the step wakes the next wait
     switch (step()) {
       case Loop::kContinue:
-        if (UpstreamEnded()) return true;
+        if (ports_->UpstreamEnded()) return true;
         break;
       case Loop::kDone:
         return true;
@@ -299,61 +220,29 @@ Component::Loop Component::AnswersEnd(const sim::InputView& trigger,
   return Loop::kContinue;
 }
 
-bool Component::TriggerBacklog() const {
-  for (const auto& in : inputs_) {
-    if (in->spec().trigger && in->HasBacklog()) return true;
-  }
-  return false;
-}
-
 // RunWoken's steps on the thread that delivers a trigger sample, and on this one at each tick
-// without one (the ladder's clock), never two at once: as RunLockstepOnListener, a delivery that
-// finds a step running leaves a note for it; a tick waits its turn.
+// without one (the ladder's clock), never two at once (DeliveryPump).
 bool Component::RunWokenOnListener(const std::function<Loop()>& step,
                                    std::chrono::nanoseconds tick) {
-  std::mutex step_mutex;
-  std::atomic<bool> pending{false};
-  std::atomic<int> outcome{0};  // 0 running, 1 done, -1 failed
-  dds::Signal done;
-  auto once = [&] {
+  DeliveryPump pump([&] {
     switch (step()) {
       case Loop::kContinue:
-        if (UpstreamEnded()) outcome.store(1);
-        break;
+        return ports_->UpstreamEnded() ? DeliveryPump::kDone : DeliveryPump::kRunning;
       case Loop::kDone:
-        outcome.store(1);
-        break;
+        return DeliveryPump::kDone;
       case Loop::kFailed:
-        outcome.store(-1);
         break;
     }
-  };
-  // ticked: a tick (this thread, waiting its turn); else a delivery (trying, leaving a note).
-  auto drive = [&](bool ticked) {
-    pending.store(true);
-    while (pending.load()) {
-      std::unique_lock<std::mutex> lock(step_mutex, std::defer_lock);
-      if (ticked) {
-        lock.lock();
-      } else if (!lock.try_lock()) {
-        return;  // the thread stepping looks again before it lets go
-      }
-      pending.store(false);
-      // Every notification is a trigger's sample or one that wakes the loop.
-      if (outcome.load() == 0) once();
-      ticked = false;
-    }
-    if (outcome.load() != 0) done.Notify();
-  };
-  const std::function<void()> pump = [&] { drive(false); };
-  signal_.SetHook(&pump);
-  pump();
-  while (outcome.load() == 0 && !StopRequested()) {
-    if (done.WaitFor([&] { return outcome.load() != 0 || StopRequested(); }, tick)) break;
-    drive(true);
+    return DeliveryPump::kFailed;
+  });
+  pump.HookOnto(signal_);
+  pump.Deliver();
+  while (pump.outcome() == DeliveryPump::kRunning && !StopRequested()) {
+    if (pump.WaitFor(tick, &Component::StopRequested)) break;
+    pump.Tick();
   }
   signal_.SetHook(nullptr);
-  return StopRequested() || outcome.load() == 1;
+  return StopRequested() || pump.outcome() == DeliveryPump::kDone;
 }
 
 }  // namespace shipland::components

@@ -72,4 +72,14 @@ inline void PutInto(const msg::ControlCommand& m, sim::StepSamples& s) {
   s.command = CommandSampleFromMsg(m);
 }
 
+// A step's outputs as the sample of a topic: false where the step has none for it (no sample
+// in its slot; a command that is not finite, which is never published; a LandingStatus that is
+// not due; a state without a touchdown).
+bool FromStep(const sim::StepSamples& s, msg::VesselState& m);
+bool FromStep(const sim::StepSamples& s, msg::QuadrotorState& m);
+bool FromStep(const sim::StepSamples& s, msg::DisturbanceEstimate& m);
+bool FromStep(const sim::StepSamples& s, msg::ControlCommand& m);
+bool FromStep(const sim::StepSamples& s, msg::LandingStatus& m);
+bool FromStep(const sim::StepSamples& s, msg::Touchdown& m);  // publish_system_ns now
+
 }  // namespace shipland::dds

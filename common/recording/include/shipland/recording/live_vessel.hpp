@@ -32,6 +32,7 @@ class LiveVessel final : public sim::VesselStream {
   bool WaitForFirst(double timeout_s) const;
   std::optional<sim::VesselSample> At(double t_run_s) const override;
   std::string Gap(double t_run_s) const override;
+  std::string Describe() const override { return "a live ROS 2 topic"; }
 
   const std::string& wire_topic() const { return wire_topic_; }
   std::uint64_t received() const { return received_.load(); }

@@ -57,6 +57,7 @@ struct VesselReplay final : sim::VesselStream {
 
   std::optional<sim::VesselSample> At(double t_run_s) const override;
   std::string Gap(double t_run_s) const override;
+  bool paced() const override { return rate > 0.0; }
 };
 
 // The motion stream of one topic of an MCAP file: nav_msgs/msg/Odometry of a ROS 2 bag (time

@@ -25,6 +25,15 @@ class ControllerRole final : public Role {
   // transition it caused, if any, is last_transition().
   bool Step(std::int64_t k, const StepSamples& in, StepSamples& out) override;
   const std::optional<ModeTransition>& last_transition() const { return last_transition_; }
+  // Realtime: on the newest state (the trigger) with the newest vessel state and the estimate
+  // of the step before it (else the newest); with none (in.k < 0), the ladder alone (Watch).
+  // The command and, where StatusDue, its LandingStatus; none that is not finite.
+  bool StepLive(const LiveSamples& in, LiveOut& out) override;
+  // The last step's mode and landing-phase transitions (the figures landing_phase and
+  // wave_offs), and the first command that was not finite.
+  void Report(RoleReport& report) override;
+  // "the loop diverged at step N: why", or empty.
+  std::string Failure() const override;
   // The landing phase's change at the last Step, if any (landing: only).
   const std::optional<PhaseTransition>& last_phase_transition() const {
     return last_phase_transition_;
@@ -65,11 +74,6 @@ class ControllerRole final : public Role {
   // last status's, and the command of the last step, so that the recording holds every
   // transition at its step and ends at the horizon.
   bool StatusDue(const CommandSample& out);
-  // The ladder alone, when there is no state to answer (the plant is silent).
-  std::optional<ModeTransition> Watch(double now_s, const FlightModeLadder::Views& views);
-  // Realtime: the views of an evaluation as the ladder judges them (FlightModeLadder::Judge
-  // with the scenario's last step).
-  FlightModeLadder::Views Judge(const FlightModeLadder::Views& raw);
   // What the role did over a run, for the final ComponentStatus and `shipland sim`'s summary.
   struct Stats {
     std::int64_t transitions = 0;
@@ -81,7 +85,7 @@ class ControllerRole final : public Role {
   };
   const Stats& stats() const { return stats_; }
   // The figures of stats() as the components report them (name with unit, value).
-  std::vector<std::pair<std::string, double>> Figures() const;
+  std::vector<std::pair<std::string, double>> Figures() const override;
   // The ladder back at TRACKING, nothing known of the deck.
   void Reset() override;
   // Fresh views of step k's inputs, for a composition where nothing is ever stale (the
@@ -108,6 +112,11 @@ class ControllerRole final : public Role {
   void Restore(core::StateReader& r, double clock_shift_s) override;
 
  private:
+  // The ladder alone, when there is no state to answer (the plant is silent).
+  std::optional<ModeTransition> Watch(double now_s, const FlightModeLadder::Views& views);
+  // Realtime: the views of an evaluation as the ladder judges them (FlightModeLadder::Judge
+  // with the scenario's last step).
+  FlightModeLadder::Views Judge(const FlightModeLadder::Views& raw);
   const Scenario& s_;
   core::BacksteppingController controller_;
   core::BacksteppingController hold_controller_;
@@ -126,6 +135,12 @@ class ControllerRole final : public Role {
   // StatusDue: the next period's start, and what the last published status said.
   double next_status_t_s_ = 0.0;
   std::optional<std::pair<FlightMode, LandingPhase>> last_status_;
+  // Report's bookkeeping: what the last step did that is not told yet, and its state.
+  std::int64_t last_vessel_k_ = -1;  // StepLive: the vessel sample of the last state answered
+  bool told_transition_ = true, told_phase_ = true, told_not_finite_ = false;
+  std::int64_t told_k_ = -1;  // the last step's state, or -1 for a Watch
+  double told_t_s_ = 0.0;
+  void Stepped(const QuadrotorSample* q);
   void Count(const std::optional<ModeTransition>& t, const QuadrotorSample* q);
   // Adds the time since the previous evaluation (Step or Watch) to the mode it was in.
   void CountTime(double now_s);

@@ -3,6 +3,7 @@
 
 #include <cstdint>
 #include <optional>
+#include <string>
 
 #include "shipland/core/observer.hpp"
 #include "shipland/sim/role.hpp"
@@ -36,6 +37,17 @@ class ObserverRole final : public Role {
   EstimateSample Step(const QuadrotorSample& q, const core::VesselKinematics& v,
                       const core::Vec4& U0_prev, double dt_s, const core::Vec4& U0_next,
                       std::int64_t next_command_k);
+  // Realtime, on a command (the trigger) with the state of its step: StepRealtime of that state
+  // with the command it names as held (the history's, else the newest) and the command's U0.
+  bool StepLive(const LiveSamples& in, LiveOut& out) override;
+  // The last state waits a failsafe.plant_command_timeout_s for its command (then the
+  // controller is gone).
+  double EndWaitS() const override;
+  std::string Describe() const override;
+  void Save(core::StateWriter& w) const override;
+  void Restore(core::StateReader& r, double clock_shift_s) override;
+
+ private:
   // The input of (13) a command gives: its U0, or with controller.anti_windup its U as applied.
   core::Vec4 InputOf(const core::ControlOutput& c) const { return s_.anti_windup ? c.U : c.U0; }
   // The unsaturated command the observer assumes was held over the step that led to q: the
@@ -52,10 +64,6 @@ class ObserverRole final : public Role {
                                              const core::VesselKinematics& v,
                                              const core::Vec4& U0_prev, const core::Vec4& U0_next,
                                              std::int64_t next_command_k);
-  void Save(core::StateWriter& w) const override;
-  void Restore(core::StateReader& r, double clock_shift_s) override;
-
- private:
   const Scenario& s_;
   core::DisturbanceObserver observer_;
   bool started_ = false;

@@ -4,6 +4,9 @@
 
 #include <cstdint>
 #include <optional>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include "shipland/core/contact.hpp"
 #include "shipland/core/plant.hpp"
@@ -20,6 +23,17 @@ class QuadrotorPlantRole final : public Role {
   // Step k: t_k-1 -> t_k with the command of step k - 1 (where it is finite; else the one held
   // before, as a vehicle keeps what it holds), then the state of step k.
   bool Step(std::int64_t k, const StepSamples& in, StepSamples& out) override;
+  // Realtime: state in.k published (where in.publish), then t_k -> t_k+1 with the newest
+  // command while it is fresh, the vehicle's own hold once it is not (AdvanceWatched), the
+  // gear meeting the newest deck.
+  bool StepLive(const LiveSamples& in, LiveOut& out) override;
+  // The touchdown (its figures and line, once), the hold engaging and releasing.
+  void Report(RoleReport& report) override;
+  // Realtime: autopilot_hold_engagements and autopilot_hold_steps.
+  std::vector<std::pair<std::string, double>> Figures() const override;
+  // The state is not finite: nothing is integrated on from it.
+  std::string Fault() const override;
+  std::string Describe() const override;
   QuadrotorSample Output(std::int64_t k) const;
   // t_k -> t_k+1 with input held; command_k names it (QuadrotorSample.command_k of step k+1),
   // autopilot_hold says the input is the vehicle's own hold (AutopilotHold).
@@ -42,6 +56,7 @@ class QuadrotorPlantRole final : public Role {
   // The state is finite (the plant never integrates on from a non-finite state).
   bool finite() const;
 
+ private:
   // Realtime: the vehicle's own failsafe. Take() each new command as it arrives (received_s
   // on the caller's clock); AdvanceWatched(k, now_s) then integrates t_k -> t_k+1 with the
   // newest command while it is fresh, and with AutopilotHold at the altitude where the hold
@@ -60,7 +75,6 @@ class QuadrotorPlantRole final : public Role {
   std::int64_t hold_engagements() const { return hold_engagements_; }
   std::int64_t hold_steps() const { return hold_steps_; }
 
- private:
   const Scenario& s_;
   core::QuadrotorPlant plant_;
   std::int64_t command_k_ = kNoCommand;
@@ -78,6 +92,11 @@ class QuadrotorPlantRole final : public Role {
   std::optional<core::DeckTrack> deck_;
   bool on_deck_ = false;
   std::optional<TouchdownSample> touchdown_;
+  bool told_touchdown_ = false;
+  // Realtime: the watch ran (StepLive), and what it did at the last step.
+  bool watched_ = false;
+  Watch watch_;
+  std::int64_t advanced_k_ = -1;  // the last step integrated from (Advance)
   TouchdownSample TouchdownAt(std::int64_t k, double t_s, const core::QuadrotorState& x) const;
 };
 

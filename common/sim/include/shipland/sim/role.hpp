@@ -15,6 +15,8 @@
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "shipland/core/controller.hpp"
 #include "shipland/core/observer.hpp"
@@ -23,6 +25,7 @@
 #include "shipland/core/state_io.hpp"
 #include "shipland/sim/failsafe.hpp"
 #include "shipland/sim/landing.hpp"
+#include "shipland/sim/live.hpp"
 #include "shipland/sim/scenario.hpp"
 
 namespace shipland::sim {
@@ -130,6 +133,9 @@ struct StepSamples {
   std::optional<QuadrotorSample> quadrotor;  // QuadrotorState, QuadrotorTruth
   std::optional<EstimateSample> estimate;    // DisturbanceEstimate
   std::optional<CommandSample> command;      // ControlCommand, LandingStatus
+  // The LandingStatus of command is published with it (timing.status_rate_hz, the
+  // controller's StatusDue); a command that is not finite is never published.
+  bool status_due = true;
 };
 // The slot of a per-step topic in StepSamples (kNone for a topic without one), and the copy of
 // that slot's sample from `from` to `to` (false for kNone): found once, copied every step.
@@ -137,10 +143,11 @@ enum class StepSlot { kVessel, kQuadrotor, kEstimate, kCommand, kNone };
 StepSlot SlotOf(const char* topic);
 bool CopySlot(StepSlot slot, const StepSamples& from, StepSamples& to);
 
-// The entry point every role has: step k of a composition where nothing is ever stale (the
-// simulator; a lockstep run). `shipland sim` composes the roles from the topology with it
+// The entry points every role has. Step k of a composition where nothing is ever stale (the
+// simulator; a lockstep run): `shipland sim` composes the roles from the topology with it
 // (Simulator), and each lockstep process runs its role's Step on the samples it received, so
-// the two are one computation.
+// the two are one computation. StepLive, one realtime step on what has come (sim/live.hpp):
+// each process runs it in realtime, paced by its clock (a paced role) or on its trigger.
 class Role {
  public:
   virtual ~Role() = default;
@@ -149,6 +156,28 @@ class Role {
   // k - lag (the command of step k - 1; none at step 0); writes the role's outputs of step k
   // into out. False where it has none (a replayed stream without a sample for step k).
   virtual bool Step(std::int64_t k, const StepSamples& in, StepSamples& out) = 0;
+  // Realtime: one step on in (its inputs picked as the topology declares), its outputs handed
+  // to out as they are made. False where the role cannot go on (NoOutput(in.k) says why).
+  virtual bool StepLive(const LiveSamples& in, LiveOut& out) = 0;
+  // What the last Step or StepLive has to tell (a mode transition, a touchdown, the vehicle's
+  // own hold): called after each, in both modes.
+  virtual void Report(RoleReport& report) { (void)report; }
+  // The role's figures of the run so far (name with unit, value), for its ComponentStatus at
+  // the start and the end of a run.
+  virtual std::vector<std::pair<std::string, double>> Figures() const { return {}; }
+  // Why the role cannot step on after its last step (a plant whose state is not finite), or
+  // empty; checked after each step, before its outputs are published in lockstep.
+  virtual std::string Fault() const { return {}; }
+  // Why a run that went to its end failed (the loop diverged), or empty.
+  virtual std::string Failure() const { return {}; }
+  // Realtime, a role that answers states (RoleSpec::answers): how long the last state waits
+  // for the sample that answers it before the run is done without it.
+  virtual double EndWaitS() const;
+  // Realtime, a paced role: whether it keeps the control period (a stream replayed unpaced
+  // does not).
+  virtual bool Paced() const { return true; }
+  // What the role's first log line says of it beyond the steps (", vessel from the model").
+  virtual std::string Describe() const { return {}; }
   // Why Step gave nothing for step k, for the error message.
   virtual std::string NoOutput(std::int64_t k) const;
   // The role's state after its last Step, for a restarted process that rejoins as the standby
@@ -169,6 +198,10 @@ class VesselStream {
   virtual std::optional<VesselSample> At(double t_run_s) const = 0;
   // Why At(t_run_s) gave nothing, for the error message.
   virtual std::string Gap(double t_run_s) const = 0;
+  // Realtime: whether the stream is played at the control period (false: as fast as it goes).
+  virtual bool paced() const { return true; }
+  // Where it comes from, for the log ("a recorded stream", "a live ROS 2 topic").
+  virtual std::string Describe() const { return "a recorded stream"; }
 };
 
 }  // namespace shipland::sim

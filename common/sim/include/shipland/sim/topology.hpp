@@ -62,12 +62,27 @@ struct RoleSpec {
   const char* summary;
   // Realtime: a paced role steps on its own steady clock; the others step on their trigger.
   bool paced_in_realtime;
+  // Realtime, a role that is not paced: the topic of the states its steps answer, whose last
+  // sample ends its run.
+  const char* answers = nullptr;
 };
 
 struct TopicSpec {
   const char* name;
   const char* type;  // the IDL type
   const char* writer;
+};
+
+// Realtime: which sample of an input a step of its reader is given.
+enum class Pick : std::uint8_t {
+  kNewest,         // the newest valid one
+  kEach,           // the trigger: each sample, in order, makes one step
+  kNewestOfBatch,  // the trigger: the newest of those come since the last step (the older
+                   // ones are passed over: the plant holds only the newest command)
+  kSameStep,       // the sample of the trigger's step: the trigger waits for it, and its
+                   // arrival wakes the loop as the trigger's does (the observer's state)
+  kStepBefore,     // the sample of the step before the trigger's, else the newest (the
+                   // controller's estimate: the observer's prediction of this step)
 };
 
 // One role reading one topic.
@@ -79,19 +94,24 @@ struct InputSpec {
   // Lockstep: the reader's step n needs this input's sample n - lag (none while n - lag < 0).
   // A lag above 1 is a clock only (the vessel's lead): the role does not read the sample.
   int lag;
-  // Realtime: each sample of the trigger, in order, makes one step of the reader. The other
-  // inputs are read alongside it and do not wake the loop.
-  bool trigger;
+  // Realtime: which sample a step is given. A role that is not paced has one trigger (kEach or
+  // kNewestOfBatch), whose samples make its steps; the other inputs are read alongside it.
+  Pick pick;
   // Realtime: how many recent samples the reader keeps by step number, to find the one that
   // belongs to its trigger's step (0: the newest only).
   int history;
   const char* note;  // for the README's table, e.g. "lockstep only, as its clock"
-  // Realtime: a sample of this input also wakes the reader's loop, as one of its trigger does
-  // (it may complete a step the trigger began: the observer's command before its state).
-  bool wakes = false;
   // Read only where the scenario has quadrotor.gear (the plant's gear meets the deck): no other
   // run pays for the samples.
   bool gear_only = false;
+  // The input's samples answer a state of the reader's (ControlCommand): the latency from that
+  // state's publish to the sample's receipt is a figure of the reader (state_to_command_*).
+  bool round_trip = false;
+
+  bool trigger() const { return pick == Pick::kEach || pick == Pick::kNewestOfBatch; }
+  // Realtime: a sample of this input wakes the reader's loop (its trigger's, and one that may
+  // complete a step the trigger began).
+  bool wakes() const { return trigger() || pick == Pick::kSameStep; }
 };
 // Whether a run of scenario s reads input i in mode (s null: any run that may, as the
 // permissions and the README's table count them).

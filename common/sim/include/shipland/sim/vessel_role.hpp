@@ -21,6 +21,10 @@ class VesselMotionRole final : public Role {
   void Reset() override;
   // Step k: t_k-1 -> t_k, then the vessel at step k.
   bool Step(std::int64_t k, const StepSamples& in, StepSamples& out) override;
+  // Realtime: the vessel of step in.k published (where in.publish), then t_k -> t_k+1.
+  bool StepLive(const LiveSamples& in, LiveOut& out) override;
+  bool Paced() const override;
+  std::string Describe() const override;
   // A stream's gap at step k.
   std::string NoOutput(std::int64_t k) const override;
   // The vessel at step k, or nothing where a stream has no sample for it.

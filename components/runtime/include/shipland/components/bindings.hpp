@@ -1,7 +1,8 @@
 // Each role (sim/roles.hpp) bound to its inputs and outputs through a Component, on DDS or on
-// a loopback bus: the whole of what a component process does, 100 to 185 lines each
-// (components/<role>/binding.cpp). A process's main only hands its command line to
-// RunComponent with its binding; a test can run the four bindings in one process.
+// a loopback bus: each binding (components/<role>/binding.cpp) declares its role, inputs and
+// outputs and hands the role to Component::Run, which drives it in either timing mode. A process's
+// main only hands its command line to RunComponent with its binding; a test can run the four
+// bindings in one process.
 #pragma once
 
 #include <optional>
@@ -21,6 +22,9 @@ struct ReplayOverrides {
   std::string topic;  // MCAP: the topic to replay
 };
 void AddReplayOptions(CLI::App& app, ReplayOverrides& o);
+// src with the overrides given applied.
+config::VesselSourceConfig WithReplayOverrides(config::VesselSourceConfig src,
+                                               const ReplayOverrides& o);
 
 // Each returns the process's exit status: 0 when the run is complete or was asked to stop,
 // 1 when a wait failed (each failure logged).

@@ -1,11 +1,11 @@
-// What binds a role (sim/roles.hpp) to DDS: its command line, its scenario, its participant,
-// its inputs and outputs as the topology (sim/topology.hpp) declares them, a ComponentStatus
-// once a second, and the loops of the two timing modes. A component's main creates its role,
-// binds its inputs and outputs here and hands each step to the loop; it does nothing else.
+// What binds a role (sim/role.hpp) to DDS: its command line, its scenario, its participant,
+// its endpoints (Ports: inputs and outputs as the topology declares them, and their
+// discovery), its ComponentStatus (StatusBoard), and the loops that drive the role in the two
+// timing modes (loops.cpp, run.cpp). A binding creates its role, declares its inputs and
+// outputs here and hands the role to Run; it does nothing else.
 //
-// Lifetimes: every input owns what its reader's listener fills (mailbox, backlog, history),
-// and the component owns the inputs and outputs and deletes them, readers first, before its
-// participant; so no middleware thread can reach a destroyed object, however a main returns.
+// Lifetimes: the endpoints are deleted, readers first, before the participant; so no
+// middleware thread can reach a destroyed object, however a main returns.
 #pragma once
 
 #include <algorithm>
@@ -19,6 +19,7 @@
 #include <optional>
 #include <string>
 #include <thread>
+#include <type_traits>
 #include <vector>
 
 #include <spdlog/spdlog.h>
@@ -27,7 +28,9 @@
 #include "ShiplandTypesPubSubTypes.h"
 #include "shipland/components/faults.hpp"
 #include "shipland/components/input.hpp"
+#include "shipland/components/ports.hpp"
 #include "shipland/components/state_transfer.hpp"
+#include "shipland/components/status_board.hpp"
 #include "shipland/config/scenario_config.hpp"
 #include "shipland/dds/endpoints.hpp"
 #include "shipland/dds/loopback.hpp"
@@ -84,78 +87,28 @@ class Component {
 
   // The role's input on topic, as the topology declares it for this mode: its trigger inputs
   // (and in lockstep every input) wake the loop. Throws std::logic_error where the topology
-  // says the role does not read topic in this mode.
+  // says the role does not read topic in this mode (Ports).
   template <typename PubSubType>
   Input<PubSubType>& In(const char* topic) {
-    const auto* spec = sim::topology::FindInput(name_, topic, topology_mode(), &scenario());
-    if (spec == nullptr) {
-      throw std::logic_error(name_ + " does not read " + topic + " in " + mode() +
-                             " (sim/topology.cpp)");
-    }
-    dds::Signal* signal = lockstep() || spec->trigger || spec->wakes ? &signal_ : nullptr;
-    using Sample = typename PubSubType::type;
-    auto make = [&](typename dds::SampleReader<Sample>::Tap tap) {
-      return transport_->MakeReader<PubSubType>(
-          topic,
-          dds::topics::StepProfile(rejoin_ ? dds::topics::StepEndpoint::kRejoinReader
-                                           : dds::topics::StepEndpoint::kReader,
-                                   mode_),
-          std::move(tap), signal,
-          // A rejoiner joins a lockstep run late: its first live samples may skip steps (kAny);
-          // it goes on from a state after them (RejoinIfAsked).
-          dds::MakeStepGate<Sample>(topic, scenario(),
-                                    !lockstep() ? dds::StepRule::kRealtime
-                                    : rejoin_   ? dds::StepRule::kAny
-                                                : dds::StepRule::kLockstep),
-          StepDeadlineS(topic));
-    };
-    auto in = std::make_unique<Input<PubSubType>>(*spec, !lockstep(), make,
-                                                  transport_->instance() > 0 || rejoin_);
-    auto* raw = in.get();
-    inputs_.push_back(std::move(in));
-    return *raw;
+    return ports_->In<PubSubType>(topic);
   }
-
+  // The role's input on topic where the topology has the role read it in this run (the mode,
+  // the scenario), else nothing (vessel_motion's clock in lockstep, the plant's deck with
+  // quadrotor.gear).
+  template <typename PubSubType>
+  void InWhereRead(const char* topic) {
+    ports_->InWhereRead<PubSubType>(topic);
+  }
   // The role's output on topic; its readers are counted from the topology (plus the recorder
   // with --with-recorder). Throws std::logic_error if the role does not write topic.
   template <typename PubSubType>
   dds::SampleWriter<typename PubSubType::type>& Out(const char* topic) {
-    if (sim::topology::Topic(topic).writer != name_) {
-      throw std::logic_error(name_ + " does not write " + topic + " (sim/topology.cpp)");
-    }
-    using Sample = typename PubSubType::type;
-    std::unique_ptr<dds::SampleWriter<Sample>> w = transport_->MakeWriter<PubSubType>(
-        topic,
-        dds::topics::StepProfile(dds::topics::StepEndpoint::kWriter, mode_,
-                                 !scenario().standby.components.empty()),
-        StepDeadlineS(topic));
-    // The schedule's faults on this topic are applied here, where it is written.
-    std::vector<config::FaultSpec> faults;
-    for (const auto& f : faults_) {
-      if (f.topic == topic && f.kind != config::FaultSpec::Kind::kSecondWriter) faults.push_back(f);
-    }
-    if (!faults.empty()) w = std::make_unique<FaultyWriter<Sample>>(std::move(w), faults);
-    auto* raw = w.get();
-    const int readers =
-        sim::topology::ReaderCount(topic, topology_mode(), &scenario()) + (with_recorder_ ? 1 : 0);
-    outputs_.push_back(OutputEntry{topic, &raw->counters(), readers,
-                                   [raw](double s) { return raw->WaitForAcknowledgments(s); }});
-    writers_.push_back(std::shared_ptr<void>(std::move(w)));
-    return *raw;
+    return ports_->Out<PubSubType>(topic);
   }
-
-  // An output that is not a per-step topic (an event, such as the plant's Touchdown): the
-  // component owns its writer as it owns the others; with --with-recorder, Start waits for the
-  // recorder's reader and Finish for its acknowledgement.
+  // An output that is not a per-step topic (an event, such as the plant's Touchdown).
   template <typename PubSubType>
   dds::SampleWriter<typename PubSubType::type>& EventOut(const char* topic, const char* profile) {
-    std::unique_ptr<dds::SampleWriter<typename PubSubType::type>> w =
-        transport_->MakeWriter<PubSubType>(topic, profile);
-    auto* raw = w.get();
-    outputs_.push_back(OutputEntry{topic, &raw->counters(), with_recorder_ ? 1 : 0,
-                                   [raw](double s) { return raw->WaitForAcknowledgments(s); }});
-    writers_.push_back(std::shared_ptr<void>(std::move(w)));
-    return *raw;
+    return ports_->EventOut<PubSubType>(topic, profile);
   }
 
   // Checks that every input and output the topology declares is bound, starts the status
@@ -164,14 +117,28 @@ class Component {
   // timeout or stop.
   bool Start();
 
+  // The whole run of role in this component's timing mode, once its inputs and outputs are
+  // bound: Start, then in lockstep Role::Step on the samples of each step (the topology's lag),
+  // in realtime Role::StepLive paced on the steady clock (a paced role) or on its trigger's
+  // samples (each input given as its InputSpec::pick says); every output of a step published
+  // on its topic, the role's reports logged and its figures in the status; then End. The
+  // process's exit status.
+  int Run(sim::Role& role);
+
+  // A summary figure (name with its unit) carried in every ComponentStatus from now on; at most
+  // twelve (dds::kMaxFigures). Set before Finish, it is in the final status the recorder stores.
+  void SetFigure(const std::string& name, double value);
+
+  // Waits until the matched readers acknowledged everything written and reports STOPPED. The
+  // deadline misses reported from here on are those counted up to now (the last step).
+  void Finish();
+
+  static bool StopRequested();
+
+ private:
   // Lockstep: runs step(n) for n = 0 .. steps(), each once every input holds the sample that
   // step n needs (the topology's lag). False if step returns false or the wait fails.
   bool RunLockstep(const std::function<bool(std::int64_t n)>& step);
-  // Lockstep for a role: step n of role (sim::Role::Step) on the samples the topology says it
-  // reads (each input's sample of step n - lag, checked to be that one), its outputs handed
-  // to publish(n, out), which returns false to stop the run.
-  bool RunLockstep(sim::Role& role,
-                   const std::function<bool(std::int64_t n, const sim::StepSamples& out)>& publish);
   // Realtime, for a paced role: step(n) for n = 0 .. steps() at the control period on the
   // steady clock (dds::SteadyNowNs, which a test may replace), or unpaced. Stops early on
   // SIGINT. After a stall (the loop more than two periods late), the steps that are past are
@@ -193,9 +160,6 @@ class Component {
   // Step n is done and its outputs published: the loop's progress, and (a component that
   // restarts) its role's state offered every standby.state_period_s (StateTransfer).
   void Answered(std::int64_t n);
-  // The role whose state a restarting component hands over and a rejoining process restores
-  // (a realtime binding names it; RunLockstep is given it).
-  void TransfersStateOf(sim::Role& role) { transfer_->Bind(role); }
   // The first step this process computes: 0, or after a rejoin the step after its state's.
   std::int64_t first_step() const { return first_step_; }
   // The end of a RunWoken step of a role that answers the samples of `trigger` (its view):
@@ -204,34 +168,13 @@ class Component {
   // silent for timing.startup_timeout_s; else kContinue. Each end is logged.
   Loop AnswersEnd(const sim::InputView& trigger, const std::string& trigger_topic,
                   double last_wait_s) const;
-  // Realtime: every input was heard, has no writer any more, and its newest sample is of one of
-  // the horizon's last steps (kEndSlackSteps): the run upstream has ended, and samples a best
-  // effort link lost at its very end are not waited for (logged once). A writer that leaves
-  // earlier (a process that died) is not an end: its readers find it stale, as before.
-  bool UpstreamEnded() const;
-  static constexpr std::int64_t kEndSlackSteps = 50;
-  // The QoS deadline of a per-step topic: realtime, from the control period (or the status
-  // rate: sim::topology::DeadlineS); 0 in lockstep (the XML's).
-  double StepDeadlineS(const std::string& topic) const {
-    return lockstep() ? 0.0 : sim::topology::DeadlineS(scenario(), topic);
-  }
-  // A summary figure (name with its unit) carried in every ComponentStatus from now on; at most
-  // twelve (dds::kMaxFigures). Set before Finish, it is in the final status the recorder stores.
-  void SetFigure(const std::string& name, double value);
-
-  // Waits until the matched readers acknowledged everything written and reports STOPPED. The
-  // deadline misses reported from here on are those counted up to now (the last step).
-  void Finish();
-
-  static bool StopRequested();
-
- private:
-  struct OutputEntry {
-    std::string topic;
-    const dds::WriterCounters* counters;
-    int readers;
-    std::function<bool(double)> wait_for_acks;
-  };
+  class Reporter;
+  class LiveStepper;
+  bool RunLockstepRole(sim::Role& role, sim::RoleReport& report);
+  bool RunPacedRole(sim::Role& role, sim::RoleReport& report);
+  bool RunTriggeredRole(sim::Role& role, sim::RoleReport& report);
+  // InputSpec::round_trip: state_to_command_* figures and a log line.
+  void ReportRoundTrip();
   sim::topology::Mode topology_mode() const { return mode_; }
   // The scenario's realtime.components.<name> settings; throws for a refusal unless
   // realtime.on_refusal is continue.
@@ -244,6 +187,7 @@ class Component {
   // step n may run (its inputs there, or one refused); step n, false where it cannot run.
   const InputBase* RefusedInput() const;
   bool InputsReady(std::int64_t n) const;
+  // Lockstep: step n, false where it cannot run (an input refused a sample).
   bool StepOnce(std::int64_t n, const std::function<bool(std::int64_t)>& step);
   // timing.step_on in the mode this component runs (--mode may differ from the scenario's).
   bool StepsOnListener() const {
@@ -269,45 +213,26 @@ class Component {
   bool RejoinIfAsked();
   // Checks done() for up to timing.spin_us before the caller blocks; true once it holds.
   bool Spin(const std::function<bool()>& done);
-  void StatusLoop();
-  void PublishStatus(msg::ComponentState state);
-  // Its outputs, inputs and figures; the state as the inputs show it (RUNNING: STARTING until
-  // every input was heard, DEGRADED while one is silent).
-  void FillStatus(msg::ComponentState state, msg::ComponentStatus& s);
-  std::string NeverHeard() const;
 
   std::string name_;
   config::ScenarioConfig config_;
   std::vector<config::FaultSpec> faults_;
   sim::TimingMode mode_;
   std::string host_;
-  bool with_recorder_;
-  bool clocks_synchronised_;
+  bool rejoin_ = false;  // --rejoin
   std::unique_ptr<dds::Transport> transport_;
-  std::unique_ptr<dds::StatusReporter> status_;
-  dds::Signal signal_;
-  std::vector<std::unique_ptr<InputBase>> inputs_;
-  std::vector<OutputEntry> outputs_;
-  std::vector<std::shared_ptr<void>> writers_;
+  dds::Signal signal_;  // what the inputs that wake the loop notify
+  // The endpoints and the status, deleted before the transport (the status first: its thread
+  // reads the endpoints' counters).
+  std::unique_ptr<Ports> ports_;
+  std::unique_ptr<StatusBoard> board_;
+  std::unique_ptr<StateTransfer> transfer_;
+  // The loops' progress.
   std::int64_t started_ns_ = 0;  // dds::SteadyNowNs() at the start-up wait's start
-  std::atomic<bool> finished_{false};
-  std::atomic<bool> status_stop_{false};
-  // The deadline-miss totals as they were at the last step (set once, at the start of Finish):
-  // a writer that has finished misses every deadline after it, which is not a miss of the run.
-  std::atomic<bool> counts_frozen_{false};
-  std::vector<std::uint32_t> frozen_requested_;
-  std::uint32_t frozen_offered_ = 0;
-  std::thread status_thread_;
-  std::int64_t stalls_ = 0;
+  std::int64_t stalls_ = 0, stalled_steps_ = 0;
   std::int64_t wakeups_ = 0;  // of the loop's thread, in WaitUntil and RunWoken
   std::int64_t last_step_ = -1;
   std::int64_t first_step_ = 0;  // a rejoined process: the step after its restored state's
-  bool rejoin_ = false;          // --rejoin
-  std::unique_ptr<StateTransfer> transfer_;
-  std::int64_t stalled_steps_ = 0;
-  mutable bool said_upstream_ended_ = false;
-  std::mutex figures_mutex_;
-  std::vector<std::pair<std::string, double>> figures_;
 };
 
 // The whole main of a component: parses the command line (with --help), sets up logging,

@@ -9,12 +9,16 @@
 #include <mutex>
 #include <optional>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include "shipland/core/ring.hpp"
 #include "shipland/dds/conversions.hpp"
+#include "shipland/dds/latency_histogram.hpp"
 #include "shipland/dds/ports.hpp"
 #include "shipland/sim/failsafe.hpp"
+#include "shipland/sim/live.hpp"
+#include "shipland/sim/role.hpp"
 #include "shipland/sim/topology.hpp"
 
 namespace shipland::components {
@@ -39,14 +43,48 @@ class InputBase {
   // step 0) into its slot of in, and marks it used. False, with why, when the newest sample is
   // of another step: the lockstep is broken.
   virtual bool GatherForStep(std::int64_t n, sim::StepSamples& in, std::string* why) = 0;
+
+  // Realtime, what a live step is given (sim/live.hpp): the newest sample, the one of step seq,
+  // or the trigger's oldest pending sample, into its slot of in, with its freshness; false
+  // where there is none (the view is filled all the same).
+  virtual bool GiveNewest(sim::StepSamples& in, sim::LiveInput& live) = 0;
+  virtual bool GiveAt(std::int64_t seq, sim::StepSamples& in, sim::LiveInput& live) = 0;
+  virtual bool GivePending(sim::StepSamples& in, sim::LiveInput& live) = 0;
+  // The sample given last is marked used, the first time only (its age at use; a command's
+  // state-to-command latency, InputSpec::round_trip).
+  virtual void MarkGiven() = 0;
+  // The sample of step seq among the recent ones into in (not given: a lookup); false where
+  // it is not held.
+  virtual bool PutAt(std::int64_t seq, sim::StepSamples& in) const = 0;
+  virtual bool Holds(std::int64_t seq) const = 0;
+  // The seq and the publish time (steady clock) of the sample given last; -1 and 0 before any.
+  virtual std::int64_t GivenSeq() const = 0;
+  virtual std::int64_t GivenPublishSteadyNs() const = 0;
+  // A trigger's samples not yet stepped: the backlog is appended in order (with newest_only,
+  // all but the newest are passed over); the oldest is the front.
+  virtual void TakePending(bool newest_only) = 0;
+  virtual std::size_t Pending() const = 0;
+  virtual std::int64_t PendingSeq() const = 0;
+  virtual void PopPending() = 0;
+  // Pending samples passed over (a newer one came first, or the partner was lost).
+  std::uint64_t passed_over() const { return passed_over_; }
+  // InputSpec::round_trip: the latency from the answered state's publish to each sample's
+  // receipt, over the samples used.
+  dds::LatencyHistogram& round_trip() { return round_trip_; }
+
   const sim::topology::InputSpec& spec() const { return spec_; }
+  sim::StepSlot slot() const { return slot_; }
   bool heard() const { return counters().received.load() > 0; }
 
  protected:
-  explicit InputBase(const sim::topology::InputSpec& spec) : spec_(spec) {}
+  explicit InputBase(const sim::topology::InputSpec& spec)
+      : spec_(spec), slot_(sim::SlotOf(spec.topic)) {}
+  std::uint64_t passed_over_ = 0;
+  dds::LatencyHistogram round_trip_;
 
  private:
   sim::topology::InputSpec spec_;
+  sim::StepSlot slot_;
 };
 
 // One input of a role: the newest sample, and as the topology declares, in realtime every
@@ -72,11 +110,13 @@ class Input final : public InputBase {
   Input(const sim::topology::InputSpec& spec, bool realtime, const MakeReader& make,
         bool standby = false)
       : InputBase(spec),
-        keep_backlog_(realtime && spec.trigger),
+        keep_backlog_(realtime && spec.trigger()),
         backlog_(keep_backlog_ ? kBacklogCapacity : 1),
         history_(realtime  ? static_cast<std::size_t>(spec.history)
                  : standby ? kStandbyLockstepHistory
-                           : kLockstepHistory) {
+                           : kLockstepHistory),
+        batch_(keep_backlog_ ? kBacklogCapacity : 1),
+        pending_(keep_backlog_ ? 2 * kBacklogCapacity : 1) {
     reader_ = make([this](const Received& r) { Keep(r); });
   }
   ~Input() override { reader_.reset(); }  // no listener runs past this line
@@ -127,6 +167,7 @@ class Input final : public InputBase {
       return true;
     }
     const auto r = AtSeq(static_cast<std::uint64_t>(want));
+    given_ = r;
     if (!r) {
       const std::int64_t got = LatestSeq();
       *why = "lockstep broken: step " + std::to_string(n) + " expected " + topic() + " " +
@@ -134,9 +175,57 @@ class Input final : public InputBase {
              " (a step missing, or more than " + std::to_string(history_.size()) + " ahead)";
       return false;
     }
-    MarkUsed(*r);
+    Use(*r);
     dds::PutInto(r->sample, in);
     return true;
+  }
+
+  bool GiveNewest(sim::StepSamples& in, sim::LiveInput& live) override {
+    return Give(Latest(), in, live);
+  }
+  bool GiveAt(std::int64_t seq, sim::StepSamples& in, sim::LiveInput& live) override {
+    return Give(seq >= 0 ? AtSeq(static_cast<std::uint64_t>(seq)) : std::nullopt, in, live);
+  }
+  bool GivePending(sim::StepSamples& in, sim::LiveInput& live) override {
+    return Give(pending_.empty() ? std::nullopt : std::optional<Received>(pending_.front()), in,
+                live);
+  }
+  void MarkGiven() override {
+    if (!given_ || !given_new_) return;
+    given_new_ = false;
+    Use(*given_);
+  }
+  bool PutAt(std::int64_t seq, sim::StepSamples& in) const override {
+    const auto r = seq >= 0 ? AtSeq(static_cast<std::uint64_t>(seq)) : std::nullopt;
+    if (!r) return false;
+    dds::PutInto(r->sample, in);
+    return true;
+  }
+  bool Holds(std::int64_t seq) const override {
+    return seq >= 0 && AtSeq(static_cast<std::uint64_t>(seq)).has_value();
+  }
+  std::int64_t GivenSeq() const override {
+    return given_ ? static_cast<std::int64_t>(given_->sample.stamp().seq()) : -1;
+  }
+  std::int64_t GivenPublishSteadyNs() const override {
+    return given_ ? given_->sample.stamp().publish_steady_ns() : 0;
+  }
+  void TakePending(bool newest_only) override {
+    TakeBacklog(batch_);
+    for (std::size_t i = 0; i < batch_.size(); ++i) {
+      if (!pending_.push_back(batch_[i])) ++passed_over_;  // two backlogs behind: the oldest
+    }
+    while (newest_only && pending_.size() > 1) {
+      pending_.pop_front();
+      ++passed_over_;
+    }
+  }
+  std::size_t Pending() const override { return pending_.size(); }
+  std::int64_t PendingSeq() const override {
+    return pending_.empty() ? -1 : static_cast<std::int64_t>(pending_.front().sample.stamp().seq());
+  }
+  void PopPending() override {
+    if (!pending_.empty()) pending_.pop_front();
   }
   sim::InputView View() const override {
     sim::InputView v;
@@ -160,6 +249,32 @@ class Input final : public InputBase {
   dds::LatencyHistogram& use_age() override { return reader_->use_age(); }
 
  private:
+  // A sample given to a live step: into its slot, with its freshness; new where it is not the
+  // one given last.
+  bool Give(const std::optional<Received>& r, sim::StepSamples& in, sim::LiveInput& live) {
+    live.view = View();
+    if (!r) {
+      live.is_new = false;
+      return false;
+    }
+    live.is_new = !given_ || given_->sample.stamp().seq() != r->sample.stamp().seq();
+    live.received_s = static_cast<double>(r->receive_steady_ns) * 1e-9;
+    if (live.is_new) {
+      given_ = r;
+      given_new_ = true;
+    }
+    dds::PutInto(r->sample, in);
+    return true;
+  }
+  void Use(const Received& r) {
+    MarkUsed(r);
+    if constexpr (std::is_same_v<Sample, msg::ControlCommand>) {
+      if (spec().round_trip) {
+        round_trip_.Record(r.receive_steady_ns - r.sample.state_publish_steady_ns(), false);
+      }
+    }
+  }
+
   // On the middleware thread: hand off only.
   void Keep(const Received& r) {
     if (!keep_backlog_ && history_.empty()) return;
@@ -179,6 +294,10 @@ class Input final : public InputBase {
   std::vector<std::optional<Received>> history_;
   std::int64_t contiguous_from_ = -1, last_kept_ = -1;
   std::uint64_t dropped_ = 0;
+  // Realtime, a trigger's: the backlog taken, and the samples not yet stepped (the loop's thread).
+  core::Ring<Received> batch_, pending_;
+  std::optional<Received> given_;  // the sample given last (the loop's thread)
+  bool given_new_ = false;         // and not yet marked used
   // Last, so that it is created after and deleted before what its listener fills.
   std::unique_ptr<dds::SampleReader<Sample>> reader_;
 };
