@@ -328,4 +328,11 @@ TEST(Contact, AStaleDeckSampleIsHeldNotExtrapolatedForEver) {
   EXPECT_NEAR(later.origin_E.z(), at_hold.origin_E.z(), 1e-12) << "not 1 + 10 + 100 m";
   EXPECT_NEAR(later.origin_E.x(), at_hold.origin_E.x(), 1e-12);
   EXPECT_EQ(later.velocity_E.norm(), 0.0);
+  // A sample taken where t0 + kHoldAfterS less t0 rounds above kHoldAfterS (found by a realtime
+  // plant whose vessel had stopped: the hold called itself until the stack ran out).
+  core::DeckTrack late = d;
+  late.t0_s = 18.3;
+  ASSERT_GT((late.t0_s + hold) - late.t0_s, hold);
+  EXPECT_EQ(late.At(late.t0_s + 1.0).velocity_E.norm(), 0.0);
+  EXPECT_NEAR(late.At(late.t0_s + 1.0).origin_E.z(), at_hold.origin_E.z(), 1e-12);
 }

@@ -9,13 +9,10 @@
 namespace shipland::core {
 
 DeckPose DeckTrack::At(double t_s) const {
-  if (t_s - t0_s > kHoldAfterS) {
-    DeckPose held = At(t0_s + kHoldAfterS);
-    held.velocity_E.setZero();
-    held.omega_E.setZero();
-    return held;
-  }
-  const double tau = t_s - t0_s;
+  // Past kHoldAfterS the pose there is held, at rest. (Not At(t0_s + kHoldAfterS): for some t0_s
+  // that sum less t0_s rounds to more than kHoldAfterS, and the call never ended.)
+  const bool held = t_s - t0_s > kHoldAfterS;
+  const double tau = held ? kHoldAfterS : t_s - t0_s;
   const double psi = psi2_rad + r2_radps * tau;
   const double phi = roll_rad + roll_rate_radps * tau;
   const double theta = pitch_rad + pitch_rate_radps * tau;
@@ -43,6 +40,10 @@ DeckPose DeckTrack::At(double t_s) const {
   const double ct = std::cos(theta), st = std::sin(theta);
   d.omega_E = Vec3(0.0, 0.0, r2_radps) + pitch_rate_radps * Vec3(-sp, cp, 0.0) +
               roll_rate_radps * Vec3(cp * ct, sp * ct, -st);
+  if (held) {
+    d.velocity_E.setZero();
+    d.omega_E.setZero();
+  }
   return d;
 }
 

@@ -38,7 +38,8 @@ std::unique_ptr<sim::VesselStream> OpenLive(const config::VesselSourceConfig& sr
     throw std::runtime_error(fmt::format(
         "no valid nav_msgs/msg/Odometry on {} ({}) within {} s (timing.startup_timeout_s){}",
         src.topic, live->wire_topic(), wait_s,
-        refused.empty() ? "" : fmt::format("; {} refused, the last: {}", live->refused(), refused)));
+        refused.empty() ? ""
+                        : fmt::format("; {} refused, the last: {}", live->refused(), refused)));
   }
   return live;
 }

@@ -21,9 +21,7 @@ class Component::Reporter final : public sim::RoleReport {
     spdlog::log(kLevels[static_cast<int>(level)], "{}", text);
   }
   void Figure(const char* name, double value) override { c_.SetFigure(name, value); }
-  double loop_s() const override {
-    return static_cast<double>(dds::SteadyNowNs() - t0_ns_) * 1e-9;
-  }
+  double loop_s() const override { return static_cast<double>(dds::SteadyNowNs() - t0_ns_) * 1e-9; }
 
  private:
   Component& c_;
@@ -174,8 +172,9 @@ bool Component::RunTriggeredRole(sim::Role& role, sim::RoleReport& report) {
     if (answers_topic != nullptr && in->topic() == answers_topic) answers = in.get();
   }
   if (trigger == nullptr || answers == nullptr) {
-    throw std::logic_error(name_ + ": a triggered role needs its trigger and the states it answers "
-                                   "bound (sim/topology.cpp)");
+    throw std::logic_error(name_ +
+                           ": a triggered role needs its trigger and the states it answers "
+                           "bound (sim/topology.cpp)");
   }
   const bool newest_only = trigger->spec().pick == Pick::kNewestOfBatch;
   const double end_wait_s = role.EndWaitS();

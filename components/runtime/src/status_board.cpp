@@ -14,8 +14,8 @@ constexpr std::int64_t kSilentAfter_ns = 500'000'000;
 }  // namespace
 
 StatusBoard::StatusBoard(const std::string& name, const Ports& ports, dds::Transport& transport,
-                         const std::string& host, const std::string& digest,
-                         std::uint16_t instance, bool clocks_synchronised)
+                         const std::string& host, const std::string& digest, std::uint16_t instance,
+                         bool clocks_synchronised)
     : name_(name),
       ports_(ports),
       clocks_synchronised_(clocks_synchronised),

@@ -36,9 +36,9 @@ struct LiveSamples {
   // A paced role: the step due. A triggered role: the step of the trigger's sample, or -1 for
   // a tick with none (the ladder's clock alone).
   std::int64_t k = -1;
-  double now_s = 0.0;    // the steady clock, on which the views' ages are measured
-  bool publish = true;   // a paced role: false for the steps a stall passes over
-  const StepSamples* in = nullptr;  // each input's sample for the step, where one came
+  double now_s = 0.0;                 // the steady clock, on which the views' ages are measured
+  bool publish = true;                // a paced role: false for the steps a stall passes over
+  const StepSamples* in = nullptr;    // each input's sample for the step, where one came
   std::array<LiveInput, 4> inputs{};  // by StepSlot (vessel, quadrotor, estimate, command)
   const LiveHistory* history = nullptr;
   const LiveInput& of(StepSlot slot) const { return inputs[static_cast<int>(slot)]; }
