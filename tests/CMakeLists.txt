@@ -30,7 +30,7 @@ add_executable(shipland_runtime_tests unit/test_runtime.cpp unit/test_realtime_b
   unit/test_aggregator.cpp unit/test_faults.cpp
   unit/test_recorder.cpp unit/test_mcap.cpp
   unit/test_launch_plan.cpp unit/test_supervision.cpp unit/test_run_figures.cpp
-  unit/test_state_transfer.cpp)
+  unit/test_state_transfer.cpp unit/test_failovers.cpp)
 target_link_libraries(shipland_runtime_tests PRIVATE shipland_component shipland_recording
                                                      shipland_monitor shipland_launch GTest::gtest_main)
 target_compile_definitions(shipland_runtime_tests PRIVATE ${SHIPLAND_TEST_DEFS})
@@ -194,9 +194,9 @@ shipland_integration_test(security_two_hosts $<TARGET_FILE:shipland>
 set_tests_properties(integration.security_two_hosts PROPERTIES SKIP_RETURN_CODE 77)
 shipland_integration_test(standby_two_hosts $<TARGET_FILE:shipland>)
 set_tests_properties(integration.standby_two_hosts PROPERTIES SKIP_RETURN_CODE 77)
-# The realtime tests measure behaviour on the steady clock: they run alone, so that the other
-# multi-process tests do not take their CPU.
+# The realtime tests that measure the flight or the pace on the steady clock run alone, so that
+# the other multi-process tests do not take their CPU (status_rate and monitor_realtime assert
+# properties of what was recorded and seen, whatever the load: they need not).
 set_tests_properties(integration.realtime_closes_loop integration.replay_rate
-  integration.status_rate integration.monitor_realtime integration.bench_runs integration.link_cut
-  PROPERTIES RUN_SERIAL TRUE)
+  integration.bench_runs integration.link_cut PROPERTIES RUN_SERIAL TRUE)
 add_subdirectory(fuzz)

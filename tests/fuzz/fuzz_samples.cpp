@@ -34,7 +34,8 @@ void Check(const std::uint8_t* data, std::size_t size, const recording::Codec<Sa
   Sample sample;
   if (!type.deserialize(&payload, &sample)) return;
   if constexpr (sdds::HasStamp<Sample>::value) {
-    static auto gate = sdds::MakeStepGate<Sample>("fuzz", Scenario(), sdds::StepRule::kRealtime);
+    static auto gate = sdds::MakeStepGate<Sample>(
+        "fuzz", Scenario(), shipland::sim::StandbySettings{}, sdds::StepRule::kRealtime);
     sdds::Received<Sample> r;
     r.sample = sample;
     r.receive_steady_ns = sdds::SteadyNowNs();

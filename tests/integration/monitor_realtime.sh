@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # A realtime launch at the scenario's 1 kHz seen by `shipland monitor --json`: all four
-# components running, and every input of every consumer flowing over a window of 4 s of the run,
-# at a rate above zero and never above what its writer publishes at the configured period (a
-# loaded machine only lowers a rate; how far is the benchmarks' business); every consumer
+# components running, and every input of every consumer flowing over a window of 4 s of the run
+# (a rate above zero: how the rate is computed from the statuses is StatusAggregator's unit test,
+# on constructed times; how high it is on a machine is the benchmarks' business); every consumer
 # reports the age of what it used, and every component its CPU use.
 source "$(dirname "$0")/lib.sh"
 shipland=$1 paper=$2 work=$3
@@ -38,11 +38,10 @@ for key in sorted(expected):
     i = seen[key]
     print(f"{key[0]:30s} -> {key[1]:22s} {i['rate_hz']:7.1f} Hz  latency p50 {i['latency_us']['p50']:7.0f} us  "
           f"age p50 {i['age_at_use_us']['p50']:7.0f} us  deadline misses {i['deadline_missed']}")
-    # Over 4 s a window edge may hold one sample more; 5 % covers it at any rate.
-    if not 0 < i["rate_hz"] <= 1.05 * rate:
-        bad.append(f"{key}: {i['rate_hz']:.1f} Hz, configured {rate:.0f} Hz")
+    if not i["rate_hz"] > 0:
+        bad.append(f"{key}: not flowing ({i['rate_hz']:.1f} Hz, configured {rate:.0f} Hz)")
     if i["used"] == 0 or i["age_at_use_us"]["max"] <= 0:
         bad.append(f"{key}: no age at use")
 assert not bad, bad
-print(f"all {len(expected)} inputs flowing, none above {rate:.0f} Hz")
+print(f"all {len(expected)} inputs flowing (configured {rate:.0f} Hz)")
 PY

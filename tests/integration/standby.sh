@@ -115,11 +115,16 @@ grep -q "quadrotor_plant refused on shipland/control_command:.*foreign_writer=" 
 /usr/bin/python3 - "$work/fz" <<'PY' || fail "freeze: the former active was used again"
 import json, sqlite3, sys
 db = sqlite3.connect(f"{sys.argv[1]}/recording.sqlite")
-# In the second after the thaw (5.0 s) the standby is in use and the thawed one's commands are
-# not; later, under load, a reader may change over again when the standby is a deadline late
-# (the rule is symmetric: docs/standby.md), which is no use of the thawed one in its own step.
-late = db.execute("SELECT COUNT(*) FROM control_command WHERE seq > 5100 AND seq <= 6000 AND instance = 0").fetchone()[0]
-assert late == 0, f"{late} commands of the former active stored in the second after its thaw"
+# The instance the freeze hit: the one active then, which the launch names (an early change-over
+# under load may have made the standby the active one before it: docs/standby.md).
+detail = db.execute("SELECT detail FROM fault_event WHERE detail LIKE 'SIGSTOP%'").fetchone()[0]
+frozen = 1 if "(landing_controller#standby," in detail else 0
+# In the second after the thaw (5.0 s) the other instance is in use and the thawed one's commands
+# are not; later, under load, a reader may change over again when the one in use is a deadline
+# late (the rule is symmetric), which is no use of the thawed one in its own step.
+late = db.execute("SELECT COUNT(*) FROM control_command WHERE seq > 5100 AND seq <= 6000 AND instance = ?",
+                  (frozen,)).fetchone()[0]
+assert late == 0, f"{late} commands of the former active (instance {frozen}) stored in the second after its thaw"
 rows = db.execute("SELECT component, inputs FROM component_status WHERE component = 'quadrotor_plant' "
                   "ORDER BY receive_system_ns DESC LIMIT 1").fetchall()
 inputs = {i["topic"]: i for i in json.loads(rows[0][1])}

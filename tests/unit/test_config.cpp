@@ -67,8 +67,8 @@ TEST(Config, CommandLineOverridesAreResolvedOnceIntoTypedValues) {
   ScenarioConfig c = LoadScenarioFile(kPaperPath, {"realtime", 2.5, "landing_controller", ""});
   EXPECT_EQ(c.timing.mode, shipland::sim::TimingMode::kRealtime);
   EXPECT_EQ(c.timing.startup_timeout_s, 2.5);
-  EXPECT_EQ(c.scenario.standby.components, std::vector<std::string>{"landing_controller"});
-  EXPECT_TRUE(c.scenario.standby.restart.empty());
+  EXPECT_EQ(c.standby.components, std::vector<std::string>{"landing_controller"});
+  EXPECT_TRUE(c.standby.restart.empty());
   const ScenarioConfig unchanged = LoadScenarioFile(kPaperPath, {});
   EXPECT_EQ(unchanged.timing.mode, LoadScenarioFile(kPaperPath).timing.mode);
   EXPECT_EQ(unchanged.timing.startup_timeout_s, 10.0);
@@ -246,11 +246,11 @@ TEST(Config, StandbyReadAndRefused) {
   auto sb = [](const std::string& body) { return PaperText() + "standby: " + body + "\n"; };
   const auto c = shipland::config::LoadScenarioText(
       sb("{components: [landing_controller, disturbance_observer], failover_s: 0.02}"), "s.yaml");
-  EXPECT_TRUE(c.scenario.standby.Has("landing_controller"));
-  EXPECT_TRUE(c.scenario.standby.Has("disturbance_observer"));
-  EXPECT_FALSE(c.scenario.standby.Has("vessel_motion"));
-  EXPECT_DOUBLE_EQ(c.scenario.FailoverS(), 0.02);
-  EXPECT_DOUBLE_EQ(shipland::config::LoadScenarioText(PaperText(), "s.yaml").scenario.FailoverS(),
+  EXPECT_TRUE(c.standby.Has("landing_controller"));
+  EXPECT_TRUE(c.standby.Has("disturbance_observer"));
+  EXPECT_FALSE(c.standby.Has("vessel_motion"));
+  EXPECT_DOUBLE_EQ(c.FailoverS(), 0.02);
+  EXPECT_DOUBLE_EQ(shipland::config::LoadScenarioText(PaperText(), "s.yaml").FailoverS(),
                    0.01);  // ten control periods
   ExpectRefused(sb("{components: [quadrotor_plant]}"),
                 {"standby.components[0]", "the plant is the vehicle itself"});
@@ -268,9 +268,9 @@ TEST(Config, StandbyReadAndRefused) {
       sb("{components: [landing_controller], restart: {landing_controller: on-failure, "
          "disturbance_observer: never}, state_period_s: 0.05}"),
       "s.yaml");
-  EXPECT_TRUE(r.scenario.standby.Restarts("landing_controller"));
-  EXPECT_FALSE(r.scenario.standby.Restarts("disturbance_observer"));
-  EXPECT_DOUBLE_EQ(r.scenario.standby.state_period_s, 0.05);
+  EXPECT_TRUE(r.standby.Restarts("landing_controller"));
+  EXPECT_FALSE(r.standby.Restarts("disturbance_observer"));
+  EXPECT_DOUBLE_EQ(r.standby.state_period_s, 0.05);
   auto no_standby = shipland::config::LoadScenarioText(
       sb("{components: [landing_controller], restart: {disturbance_observer: on-failure}}"),
       "s.yaml");

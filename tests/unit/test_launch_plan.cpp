@@ -233,7 +233,7 @@ TEST(LaunchPlan, AManifestPlacesAStandbyOnAHostOfItsOwn) {
   r.deploy = path.string();
   r.host = "ship";
   const launch::Plan ship = launch::MakePlan(r);
-  EXPECT_TRUE(ship.scenario.scenario.standby.Has("landing_controller"));
+  EXPECT_TRUE(ship.scenario.standby.Has("landing_controller"));
   std::vector<std::string> names;
   for (const auto& s : launch::Processes(ship, r, 42, "/opt/bin")) names.push_back(s.name);
   EXPECT_EQ(names, (std::vector<std::string>{"vessel_motion", "landing_controller#standby"}));

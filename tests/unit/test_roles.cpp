@@ -7,6 +7,7 @@
 
 #include <cmath>
 
+#include "shipland/config/scenario_config.hpp"
 #include "shipland/core/checks.hpp"
 #include "shipland/sim/roles.hpp"
 #include "shipland/sim/simulator.hpp"
@@ -63,6 +64,28 @@ TEST(Roles, ComposedAsTheProcessesDoEqualTheSimulatorBitForBit) {
         sim::TrueLumpedDisturbance(s, q.state.eta_rad, q.truth, v.truth, command.control, nullptr);
     ASSERT_TRUE(r.D == D) << "step " << k;
   }
+}
+
+// Each role holds its own parameters (sim/role_params.hpp): a simulator copied in the middle of
+// a sea-state landing (the deck window fitted, the descent under way) goes on as the original
+// does, bit for bit, and the original is untouched by the copy's steps.
+TEST(Roles, ASimulatorCopiedMidRunGoesOnAsTheOriginalBitForBit) {
+  sim::Scenario s = shipland::config::LoadScenarioFile(std::string(SHIPLAND_SOURCE_DIR) +
+                                                       "/configs/sea_state_4.yaml")
+                        .scenario;
+  s.sim.horizon_s = 70.0;
+  sim::Simulator original(s);
+  while (original.record().k < 61000) original.Advance();  // past the first fit at 60 s
+  sim::Simulator copy = original;
+  for (int n = 0; n < 3000; ++n) copy.Advance();
+  ASSERT_EQ(original.record().k, 61000) << "the copy's steps are its own";
+  for (int n = 0; n < 3000; ++n) original.Advance();
+  EXPECT_EQ(copy.record().k, original.record().k);
+  EXPECT_TRUE(copy.record().quadrotor.Pack() == original.record().quadrotor.Pack());
+  EXPECT_TRUE(copy.record().control.U == original.record().control.U);
+  EXPECT_EQ(copy.record().phase, original.record().phase);
+  EXPECT_EQ(copy.record().forecast.heave_m, original.record().forecast.heave_m);
+  EXPECT_TRUE(original.record().forecast.valid);
 }
 
 TEST(Roles, PlantTimeIsTheControlStepsPlantSubStep) {

@@ -230,7 +230,7 @@ TEST(Runtime, ARejoinerThatFindsTheRunAtItsLastStepEndsWithNothingToCompute) {
   sdds::Transport other_t(bus);
   other_t.set_instance(1);
   components::StateTransfer other(other_t, topo::kLandingController, 1, c.config().digest,
-                                  c.scenario(), true, true, false);
+                                  c.scenario(), c.config().standby, true, true, false);
   sim::ControllerRole role(c.scenario());
   other.Bind(role);
   other.Offer(c.steps());

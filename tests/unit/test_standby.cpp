@@ -284,10 +284,11 @@ TEST(Standby, ARejoinBeforeAReaderChangedOverChangesItOverWithNoStepLost) {
 // 4 kHz): the standby's steps after a kill are kept until it changes over 0.25 s later, none
 // lost (with the steps kept for realtime, 501, the oldest 500 were).
 TEST(Standby, TheRecordersRuleInAFastLockstepRunKeepsEveryStepUntilItChangesOver) {
-  sim::Scenario s = S();
-  s.standby.components = {"landing_controller"};
+  const sim::Scenario s = S();
+  sim::StandbySettings standby;
+  standby.components = {"landing_controller"};
   const sdds::StandbyRule rule =
-      sdds::StandbyRule::ForRecorder(s, sdds::topics::kControlCommand, /*lockstep=*/true);
+      sdds::StandbyRule::ForRecorder(s, standby, sdds::topics::kControlCommand, /*lockstep=*/true);
   ASSERT_EQ(rule.instances, 2);
   sdds::StepGate<msg::ControlCommand> gate("ControlCommand", sdds::ValidationLimits::Of(S()),
                                            sdds::StepRule::kAny, false, rule);
@@ -332,16 +333,17 @@ TEST(Standby, WithoutAStandbyAnInstanceOneSampleIsRefused) {
 }
 
 TEST(Standby, TheRuleOfATopicFollowsItsWritersStandby) {
-  sim::Scenario s = S();
-  s.standby.components = {"landing_controller"};
-  EXPECT_EQ(sdds::StandbyRule::Of(s, sim::topology::kControlCommand).instances, 2);
-  EXPECT_EQ(sdds::StandbyRule::Of(s, sim::topology::kLandingStatus).instances, 2);
-  EXPECT_EQ(sdds::StandbyRule::Of(s, sim::topology::kQuadrotorState).instances, 1);
-  EXPECT_EQ(sdds::StandbyRule::Of(s, sim::topology::kDisturbanceEstimate).instances, 1);
+  const sim::Scenario s = S();
+  sim::StandbySettings st;
+  st.components = {"landing_controller"};
+  EXPECT_EQ(sdds::StandbyRule::Of(s, st, sim::topology::kControlCommand).instances, 2);
+  EXPECT_EQ(sdds::StandbyRule::Of(s, st, sim::topology::kLandingStatus).instances, 2);
+  EXPECT_EQ(sdds::StandbyRule::Of(s, st, sim::topology::kQuadrotorState).instances, 1);
+  EXPECT_EQ(sdds::StandbyRule::Of(s, st, sim::topology::kDisturbanceEstimate).instances, 1);
   // One deadline: failsafe.deadline_periods control periods (10 ms at 1 kHz).
-  EXPECT_EQ(sdds::StandbyRule::Of(s, sim::topology::kControlCommand).failover_ns, 10 * kMs);
-  s.standby.failover_s = 0.025;
-  EXPECT_EQ(sdds::StandbyRule::Of(s, sim::topology::kControlCommand).failover_ns, 25 * kMs);
+  EXPECT_EQ(sdds::StandbyRule::Of(s, st, sim::topology::kControlCommand).failover_ns, 10 * kMs);
+  st.failover_s = 0.025;
+  EXPECT_EQ(sdds::StandbyRule::Of(s, st, sim::topology::kControlCommand).failover_ns, 25 * kMs);
 }
 
 TEST(Standby, TheListsAreCheckedNamingWhatIsAllowed) {

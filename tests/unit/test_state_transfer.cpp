@@ -29,10 +29,16 @@ sim::Scenario Paper() {
   auto c =
       shipland::config::LoadScenarioFile(std::string(SHIPLAND_SOURCE_DIR) + "/configs/paper.yaml");
   c.scenario.sim.horizon_s = 2.0;
-  c.scenario.standby.components = {"vessel_motion"};
-  c.scenario.standby.restart = {"vessel_motion"};
-  c.scenario.standby.rejoin_timeout_s = 0.2;
   return c.scenario;
+}
+
+// vessel_motion runs a standby and restarts; a rejoin gives up after 0.2 s.
+sim::StandbySettings Standby() {
+  sim::StandbySettings s;
+  s.components = {"vessel_motion"};
+  s.restart = {"vessel_motion"};
+  s.rejoin_timeout_s = 0.2;
+  return s;
 }
 
 std::vector<std::uint8_t> Bytes(const sim::VesselSample& v) {
@@ -47,8 +53,10 @@ TEST(StateTransfer, TheRejoinerTakesTheNewestStateItMayAndGoesOnFromIt) {
   sdds::LoopbackBus bus;
   sdds::Transport active_t(bus), rejoin_t(bus);
   active_t.set_instance(1);
-  components::StateTransfer offer(active_t, "vessel_motion", 1, "d1", s, true, true, false);
-  components::StateTransfer rejoin(rejoin_t, "vessel_motion", 0, "d1", s, true, true, true);
+  components::StateTransfer offer(active_t, "vessel_motion", 1, "d1", s, Standby(), true, true,
+                                  false);
+  components::StateTransfer rejoin(rejoin_t, "vessel_motion", 0, "d1", s, Standby(), true, true,
+                                   true);
   sim::VesselMotionRole active(s), fresh(s);
   offer.Bind(active);
   rejoin.Bind(fresh);
@@ -120,7 +128,8 @@ TEST(StateTransfer, ARejoinWithOnlyRefusedStatesGivesUpAfterItsTimeout) {
   const sim::Scenario s = Paper();
   sdds::LoopbackBus bus;
   sdds::Transport forger_t(bus), rejoin_t(bus);
-  components::StateTransfer rejoin(rejoin_t, "vessel_motion", 0, "d1", s, true, true, true);
+  components::StateTransfer rejoin(rejoin_t, "vessel_motion", 0, "d1", s, Standby(), true, true,
+                                   true);
   sim::VesselMotionRole fresh(s);
   rejoin.Bind(fresh);
   auto forger = forger_t.MakeWriter<msg::RoleStatePubSubType>(
@@ -137,8 +146,10 @@ TEST(StateTransfer, ASecondWriterOfAnInstanceIsRefusedWhileItsOwnerOffers) {
   sdds::LoopbackBus bus;
   sdds::Transport active_t(bus), forger_t(bus), rejoin_t(bus);
   active_t.set_instance(1);
-  components::StateTransfer offer(active_t, "vessel_motion", 1, "d1", s, true, true, false);
-  components::StateTransfer rejoin(rejoin_t, "vessel_motion", 0, "d1", s, true, true, true);
+  components::StateTransfer offer(active_t, "vessel_motion", 1, "d1", s, Standby(), true, true,
+                                  false);
+  components::StateTransfer rejoin(rejoin_t, "vessel_motion", 0, "d1", s, Standby(), true, true,
+                                   true);
   sim::VesselMotionRole active(s), fresh(s);
   offer.Bind(active);
   rejoin.Bind(fresh);
@@ -165,12 +176,14 @@ TEST(StateTransfer, OnceTheOwnerIsGoneAnotherWriterOffersTheInstancesStates) {
   sdds::Transport first_t(bus), second_t(bus), rejoin_t(bus);
   first_t.set_instance(1);
   second_t.set_instance(1);
-  components::StateTransfer rejoin(rejoin_t, "vessel_motion", 0, "d1", s, true, true, true);
+  components::StateTransfer rejoin(rejoin_t, "vessel_motion", 0, "d1", s, Standby(), true, true,
+                                   true);
   sim::VesselMotionRole fresh(s);
   rejoin.Bind(fresh);
   sim::StepSamples none, out;
   {
-    components::StateTransfer first(first_t, "vessel_motion", 1, "d1", s, true, true, false);
+    components::StateTransfer first(first_t, "vessel_motion", 1, "d1", s, Standby(), true, true,
+                                    false);
     sim::VesselMotionRole role(s);
     first.Bind(role);
     for (std::int64_t k = 0; k <= 100; ++k) {
@@ -178,7 +191,8 @@ TEST(StateTransfer, OnceTheOwnerIsGoneAnotherWriterOffersTheInstancesStates) {
       first.Offer(k);
     }
   }  // its writer unmatched (a process that died and whose lease ended)
-  components::StateTransfer second(second_t, "vessel_motion", 1, "d1", s, true, true, false);
+  components::StateTransfer second(second_t, "vessel_motion", 1, "d1", s, Standby(), true, true,
+                                   false);
   sim::VesselMotionRole role(s);
   second.Bind(role);
   for (std::int64_t k = 0; k <= 300; ++k) {
@@ -199,7 +213,8 @@ TEST(StateTransfer, AnOwnerSilentForItsBoundGivesTheInstanceToAnotherWriter) {
   sdds::LoopbackBus bus;
   sdds::Transport stalled_t(bus), second_t(bus), rejoin_t(bus);
   second_t.set_instance(1);
-  components::StateTransfer rejoin(rejoin_t, "vessel_motion", 0, "d1", s, true, true, true);
+  components::StateTransfer rejoin(rejoin_t, "vessel_motion", 0, "d1", s, Standby(), true, true,
+                                   true);
   sim::VesselMotionRole fresh(s);
   rejoin.Bind(fresh);
   auto stalled = stalled_t.MakeWriter<msg::RoleStatePubSubType>(
@@ -208,7 +223,8 @@ TEST(StateTransfer, AnOwnerSilentForItsBoundGivesTheInstanceToAnotherWriter) {
   stalled->Publish(far);  // owns instance 1, then says nothing
   std::this_thread::sleep_for(
       std::chrono::duration<double>(components::StateTransfer::kOwnerSilentS + 0.1));
-  components::StateTransfer second(second_t, "vessel_motion", 1, "d1", s, true, true, false);
+  components::StateTransfer second(second_t, "vessel_motion", 1, "d1", s, Standby(), true, true,
+                                   false);
   sim::VesselMotionRole role(s);
   second.Bind(role);
   sim::StepSamples none, out;

@@ -96,7 +96,8 @@ int Inject(const InjectOptions& o, const config::ScenarioConfig& sc,
   // It follows the writer its gate locks onto, never another forger.
   dds::Reader<PubSubType> reader(
       p, codec.topic, topics::StepProfile(topics::StepEndpoint::kReader, mode), nullptr, nullptr,
-      dds::MakeStepGate<Sample>(codec.topic, sc.scenario, dds::StepRule::kAny), deadline_s);
+      dds::MakeStepGate<Sample>(codec.topic, sc.scenario, sc.standby, dds::StepRule::kAny),
+      deadline_s);
   // --set instance=1 claims to be the writer's standby (the writer stamps its instance).
   std::uint16_t instance = 0;
   for (const auto& [field, value] : sets) {
@@ -121,7 +122,8 @@ int Inject(const InjectOptions& o, const config::ScenarioConfig& sc,
   // the topology declares them for the mode) have matched, or --wait has passed.
   {
     const int expected =
-        o.readers >= 0 ? o.readers : sim::topology::ReaderCount(codec.topic, mode, &sc.scenario);
+        o.readers >= 0 ? o.readers
+                       : sim::topology::ReaderCount(codec.topic, mode, &sc.scenario, &sc.standby);
     const auto by = std::chrono::steady_clock::now() + std::chrono::duration<double>(o.wait_s);
     // Its own reader (same participant, same QoS) matches the writer at once: not a reader.
     const auto others = [&] { return std::max(0, writer.counters().matched.load() - 1); };

@@ -63,10 +63,10 @@ void WarnSmallSocketBuffers() {
 
 // The rejoins of the report with the bound they are held to: a rejoining process takes no state
 // more than two standby.state_period_s behind its inputs, and answers within a deadline after.
-nlohmann::json RejoinsWithBound(const sim::Scenario& s, nlohmann::json rejoins) {
-  const double dt = s.sim.control_dt_s;
-  const auto bound = 2 * std::max<std::int64_t>(1, std::llround(s.standby.state_period_s / dt)) +
-                     std::llround(s.FailoverS() / dt);
+nlohmann::json RejoinsWithBound(const config::ScenarioConfig& c, nlohmann::json rejoins) {
+  const double dt = c.scenario.sim.control_dt_s;
+  const auto bound = 2 * std::max<std::int64_t>(1, std::llround(c.standby.state_period_s / dt)) +
+                     std::llround(c.FailoverS() / dt);
   for (auto& r : rejoins) {
     r["bound_steps"] = bound;
     r["within_bound"] = r["rejoin_steps"].get<std::int64_t>() <= bound;
@@ -105,7 +105,7 @@ int ExportRun(const launch::Plan& plan, const Display& show, double wall) {
     summary["refused"] = report["refused"];
     summary["vessel_lead_s"] = report["vessel_lead_s"];
     summary["failovers"] = report["failovers"];
-    summary["rejoins"] = RejoinsWithBound(plan.scenario.scenario, report["rejoins"]);
+    summary["rejoins"] = RejoinsWithBound(plan.scenario, report["rejoins"]);
     const sim::Scenario& scenario = plan.scenario.scenario;
     if (scenario.gear.on || scenario.landing.on) {
       std::vector<std::string> unmatched;

@@ -239,7 +239,7 @@ ScenarioConfig Parse(const YAML::Node& root, const std::string& source, bool che
   if (top.Has("failsafe")) ReadFailsafe(top.Map("failsafe"), s.failsafe);
   if (top.Has("faults")) out.faults = ReadFaults(root["faults"], source);
   if (top.Has("realtime")) ReadRealtime(top.Map("realtime"), out.realtime);
-  if (top.Has("standby")) ReadStandby(top.Map("standby"), s.standby);
+  if (top.Has("standby")) ReadStandby(top.Map("standby"), out.standby);
   MapReader obs = top.Map("observer");
   s.observer.L = obs.Vector<4>("L", Positive());
   obs.Finish();
@@ -279,8 +279,8 @@ void ApplyOverrides(ScenarioConfig& c, const Overrides& o) {
     }
   }
   if (o.startup_timeout_s > 0.0) c.timing.startup_timeout_s = o.startup_timeout_s;
-  if (!o.standby.empty()) c.scenario.standby.components = ParseStandbyList(o.standby, "--standby");
-  if (!o.restart.empty()) c.scenario.standby.restart = ParseStandbyList(o.restart, "--restart");
+  if (!o.standby.empty()) c.standby.components = ParseStandbyList(o.standby, "--standby");
+  if (!o.restart.empty()) c.standby.restart = ParseStandbyList(o.restart, "--restart");
 }
 
 ScenarioConfig LoadScenarioFile(const std::string& path, const Overrides& o) {

@@ -95,7 +95,7 @@ void ReadStandby(MapReader m, sim::StandbySettings& s) {
 }
 
 void CheckStandby(const ScenarioConfig& c, const std::string& where) {
-  const sim::StandbySettings& s = c.scenario.standby;
+  const sim::StandbySettings& s = c.standby;
   if (s.Has("vessel_motion") && c.timing.mode == sim::TimingMode::kRealtime) {
     // Two paced sources started apart publish the same step at different times: a reader
     // that changed over would find the stream's time jump (docs/standby.md).

@@ -54,7 +54,7 @@ namespace {
 // The schedule against the run: in lockstep only kills (at the step of their time), and a
 // standby's fault only where the component runs one.
 void CheckFaults(const Plan& p) {
-  const sim::StandbySettings& standby = p.scenario.scenario.standby;
+  const sim::StandbySettings& standby = p.scenario.standby;
   for (const auto& f : p.faults) {
     const auto [component, instance] = sim::topology::SplitInstanceName(f.target);
     if (instance == 1 && !standby.Has(component)) {
@@ -91,7 +91,7 @@ void ReadInputs(const Request& r, Plan& p) {
     }
     // A standby the manifest places runs, so that every host agrees on the list.
     for (const auto& c : p.deployment.PlacedStandbys()) {
-      if (!p.scenario.scenario.standby.Has(c)) p.scenario.scenario.standby.components.push_back(c);
+      if (!p.scenario.standby.Has(c)) p.scenario.standby.components.push_back(c);
     }
     config::CheckStandby(p.scenario, r.standby.empty() ? r.scenario : "--standby");
   } catch (const config::ConfigError& e) {
@@ -127,7 +127,7 @@ void PlaceHost(const Request& r, Plan& p) {
   for (const auto& c : sim::topology::RoleNames()) {
     if (d.placement.at(c) != p.host) p.remote.push_back(c);
     const std::string standby = sim::topology::InstanceName(c, 1);
-    if (p.scenario.scenario.standby.Has(c) && !p.IsLocal(standby)) p.remote.push_back(standby);
+    if (p.scenario.standby.Has(c) && !p.IsLocal(standby)) p.remote.push_back(standby);
   }
   p.peer_timeout_s = r.peer_timeout_s.value_or(d.peer_timeout_s);
   try {
@@ -196,7 +196,7 @@ std::string Joined(const std::vector<std::string>& names) {
 }
 
 std::string StandbyArgument(const Plan& p) {
-  return Joined(p.scenario.scenario.standby.components);
+  return Joined(p.scenario.standby.components);
 }
 
 // vessel_motion's replay options of the request.
@@ -271,7 +271,7 @@ std::vector<ProcessSpec> Processes(const Plan& p, const Request& r, int domain,
   }
   const std::string standby = StandbyArgument(p);
   if (!standby.empty()) common.insert(common.end(), {"--standby", standby});
-  const std::string restart = Joined(p.scenario.scenario.standby.restart);
+  const std::string restart = Joined(p.scenario.standby.restart);
   if (!restart.empty()) common.insert(common.end(), {"--restart", restart});
   for (const auto& name : sim::topology::RoleNames()) {
     ProcessSpec c{name, {bin + "/" + name}, log_of(name)};
@@ -280,7 +280,7 @@ std::vector<ProcessSpec> Processes(const Plan& p, const Request& r, int domain,
     if (p.IsLocal(name)) out.push_back(c);
     // Its standby: the same process as instance 1 (docs/standby.md).
     const std::string standby_name = sim::topology::InstanceName(name, 1);
-    if (!p.scenario.scenario.standby.Has(name) || !p.IsLocal(standby_name)) continue;
+    if (!p.scenario.standby.Has(name) || !p.IsLocal(standby_name)) continue;
     ProcessSpec s{standby_name, c.argv, log_of(name + ".standby")};
     s.argv.insert(s.argv.end(), {"--instance", "1"});
     out.push_back(s);

@@ -36,7 +36,7 @@ Supervisor::~Supervisor() {
 // ComponentStatus into the aggregation, the metrics, the fault events.
 void Supervisor::Impl::Join() {
   std::vector<std::string> expected = sim::topology::RoleNames();
-  for (const auto& c : plan.scenario.scenario.standby.components) {
+  for (const auto& c : plan.scenario.standby.components) {
     expected.push_back(sim::topology::InstanceName(c, 1));
   }
   statuses = std::make_unique<monitor::StatusAggregator>(expected, 5.0, request.status_timeout_s);
@@ -51,7 +51,8 @@ void Supervisor::Impl::Join() {
       *participant, topics::kLandingStatus,
       topics::StepProfile(topics::StepEndpoint::kReader, sim::TimingMode::kRealtime), nullptr,
       nullptr,
-      dds::MakeStepGate<msg::LandingStatus>(topics::kLandingStatus, sc, dds::StepRule::kAny),
+      dds::MakeStepGate<msg::LandingStatus>(topics::kLandingStatus, sc, plan.scenario.standby,
+                                            dds::StepRule::kAny),
       plan.mode == sim::TimingMode::kLockstep
           ? 0.0
           : sim::topology::DeadlineS(sc, topics::kLandingStatus));

@@ -60,7 +60,7 @@ int Supervisor::Impl::CheckExits(std::size_t* components_done) {
 bool Supervisor::Impl::Restart(const Child& dead, const std::string& what) {
   const auto [component, instance] = sim::topology::SplitInstanceName(dead.name);
   const auto spec = specs.find(dead.name);
-  if (!plan.scenario.scenario.standby.Restarts(component) || spec == specs.end()) return false;
+  if (!plan.scenario.standby.Restarts(component) || spec == specs.end()) return false;
   const Clock::time_point now = Clock::now();
   const double at_s = ScheduleTime(now);
   if (at_s >= plan.scenario.scenario.sim.horizon_s - 0.5) {

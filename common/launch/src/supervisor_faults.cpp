@@ -43,7 +43,7 @@ double Supervisor::Impl::ScheduleTime(Clock::time_point now) {
 
 std::string Supervisor::Impl::ProcessOfTarget(const std::string& target) {
   const auto [component, instance] = sim::topology::SplitInstanceName(target);
-  if (!plan.scenario.scenario.standby.Has(component)) return target;
+  if (!plan.scenario.standby.Has(component)) return target;
   int active = 0;
   for (const auto& c : Now().components) {
     if (c.role == "active") {
@@ -72,7 +72,7 @@ void Supervisor::Impl::Begin(std::size_t i, const config::FaultSpec& f, double t
     const std::string process = ProcessOfTarget(f.target);
     const auto [component, instance] = sim::topology::SplitInstanceName(f.target);
     const std::string which =
-        !plan.scenario.scenario.standby.Has(component)
+        !plan.scenario.standby.Has(component)
             ? std::string()
             : fmt::format(" ({}, {})", process,
                           instance == 0 ? "the active instance" : "the standby");

@@ -1,6 +1,6 @@
 // The failovers of a recording (fault_report.cpp's `failovers`): each reader's change of
 // instance from its statuses, its cause, and the changes of one cause grouped as one event.
-#include "failovers.hpp"
+#include "shipland/recording/failovers.hpp"
 
 #include <fmt/format.h>
 
@@ -13,15 +13,6 @@
 #include "shipland/sim/topology.hpp"
 
 namespace shipland::recording {
-
-namespace {
-
-// One reader's change of instance, as its statuses show it (each status carries the latest).
-struct ReaderSwitch {
-  std::string consumer, topic, component;
-  int from = 0, to = 0;
-  std::int64_t first_seq = 0, last_seq = -1;
-};
 
 std::vector<ReaderSwitch> ReaderSwitches(const RecordingReader& rec) {
   std::vector<ReaderSwitch> out;
@@ -46,15 +37,8 @@ std::vector<ReaderSwitch> ReaderSwitches(const RecordingReader& rec) {
   return out;
 }
 
-// A scheduled kill or freeze of a component with a standby: the instance it hit (the launch
-// names the process in its detail: "SIGKILL pid N (NAME#standby, the active instance)").
-struct InstanceFault {
-  std::int64_t index = 0;
-  std::string kind, component;
-  int instance = 0;
-  std::int64_t step = 0;  // the step of its scheduled time
-};
-
+// The launch names the process in its detail: "SIGKILL pid N (NAME#standby, the active
+// instance)".
 std::vector<InstanceFault> InstanceFaults(const RecordingReader& rec, double dt_s) {
   std::vector<InstanceFault> out;
   for (const auto& e : rec.FaultEvents()) {
@@ -71,6 +55,8 @@ std::vector<InstanceFault> InstanceFaults(const RecordingReader& rec, double dt_
   }
   return out;
 }
+
+namespace {
 
 // Why a reader switched: the scheduled kill or freeze of the instance it left, where one came
 // within a second of steps before the switch; else the instance it left was alive but sent
@@ -93,19 +79,18 @@ std::string CauseText(const InstanceFault* f, double dt_s) {
                      static_cast<double>(f->step) * dt_s);
 }
 
-// Every failover: the readers' switches of one component's topics to one instance for one
-// cause (a scheduled kill or freeze of the instance they left, or none: it was late), within a
-// second of steps of each other, as one event. A reader that changed over early because its
-// instance was late is its own event and does not hide the failover a kill causes.
 }  // namespace
 
 nlohmann::json Failovers(const RecordingReader& rec, double dt_s) {
-  std::vector<ReaderSwitch> all = ReaderSwitches(rec);
+  return GroupFailovers(ReaderSwitches(rec), InstanceFaults(rec, dt_s), dt_s);
+}
+
+nlohmann::json GroupFailovers(std::vector<ReaderSwitch> all,
+                              const std::vector<InstanceFault>& faults, double dt_s) {
   std::stable_sort(all.begin(), all.end(), [](const ReaderSwitch& a, const ReaderSwitch& b) {
     return a.first_seq < b.first_seq;
   });
   const auto window = static_cast<std::int64_t>(std::llround(1.0 / dt_s));
-  const std::vector<InstanceFault> faults = InstanceFaults(rec, dt_s);
   std::vector<const InstanceFault*> causes;
   for (const auto& s : all) causes.push_back(CauseOf(s, faults, window));
   nlohmann::json events = nlohmann::json::array();

@@ -1,6 +1,6 @@
 #include "shipland/recording/fault_report.hpp"
 
-#include "failovers.hpp"
+#include "shipland/recording/failovers.hpp"
 
 #include <fmt/format.h>
 

@@ -67,7 +67,7 @@ class Recorder {
         {"shipland_version", SHIPLAND_VERSION_STRING},
         {"started_system_ns", std::to_string(dds::SystemNowNs())},
         {"final_seq", std::to_string(final_seq_)},
-        {"standby", StandbyText(config_.scenario.standby)}};
+        {"standby", StandbyText(config_.standby)}};
     if (o.format == "mcap") {
       mcap::WriterOptions w;
       w.library = std::string("shipland ") + SHIPLAND_VERSION_STRING;
@@ -366,7 +366,7 @@ class Recorder {
             *this, index,
             std::make_unique<dds::StepGate<Sample>>(
                 codec.topic, limits, dds::StepRule::kAny, /*check_fields=*/false,
-                dds::StandbyRule::ForRecorder(config_.scenario, codec.topic,
+                dds::StandbyRule::ForRecorder(config_.scenario, config_.standby, codec.topic,
                                               mode_ == sim::TimingMode::kLockstep)))),
         mode_ == sim::TimingMode::kLockstep
             ? 0.0

@@ -2,6 +2,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <utility>
 
 #include "shipland/core/checks.hpp"
 #include "shipland/sim/controller_role.hpp"
@@ -11,7 +12,7 @@ namespace shipland::sim {
 // --- landing_controller ----------------------------------------------------------------------
 
 namespace {
-core::ControllerParams HoldParams(const Scenario& s) {
+core::ControllerParams HoldParams(const ControllerRoleParams& s) {
   core::RequirePositive("failsafe.hold_gain_per_s", s.failsafe.hold_gain_per_s);
   core::ControllerParams p = s.controller;
   p.k1[0] = s.failsafe.hold_gain_per_s;
@@ -20,18 +21,22 @@ core::ControllerParams HoldParams(const Scenario& s) {
 }
 }  // namespace
 
-ControllerRole::ControllerRole(const Scenario& s)
-    : s_(Checked(s)),
-      controller_(s.controller),
-      hold_controller_(HoldParams(s)),
-      ladder_(s.failsafe, s.sim.control_dt_s),
-      deck_(s.failsafe) {
-  if (s.landing.on) guidance_.emplace(s);
-  if (s.landing.on && s.landing.horizontal.on) over_deck_.emplace(s);
+ControllerRole::ControllerRole(const Scenario& s) : ControllerRole(ControllerRoleParams::Of(s)) {}
+
+ControllerRole::ControllerRole(ControllerRoleParams params)
+    : p_(std::move(params)),
+      controller_(p_.controller),
+      hold_controller_(HoldParams(p_)),
+      ladder_(p_.failsafe, p_.sim.control_dt_s),
+      deck_(p_.failsafe) {
+  if (p_.landing.on) guidance_.emplace(p_);
+  if (p_.landing.on && p_.landing.horizontal.on) {
+    over_deck_.emplace(p_.landing, p_.quadrotor.gravity_mps2);
+  }
 }
 
 core::Reference ControllerRole::ReferenceAt(double t_s) const {
-  core::Reference ref = s_.reference;
+  core::Reference ref = p_.reference;
   if (guidance_) {
     const core::DescentPoint p = guidance_->ReferenceAt(t_s);
     ref.e1d[0] = p.z;
@@ -66,8 +71,8 @@ std::optional<ModeTransition> ControllerRole::Watch(double now_s,
 }
 
 void ControllerRole::Reset() {
-  ladder_ = FlightModeLadder(s_.failsafe, s_.sim.control_dt_s);
-  deck_ = DeckBound(s_.failsafe);
+  ladder_ = FlightModeLadder(p_.failsafe, p_.sim.control_dt_s);
+  deck_ = DeckBound(p_.failsafe);
   last_good_Dhat_ = core::Vec4::Zero();
   degraded_since_s_ = 0.0;
   stats_ = Stats{};
@@ -84,15 +89,15 @@ void ControllerRole::Reset() {
 }
 
 bool ControllerRole::StatusDue(const CommandSample& out) {
-  if (s_.status_rate_hz <= 0.0) return true;
+  if (p_.status_rate_hz <= 0.0) return true;
   const std::pair<FlightMode, LandingPhase> said{out.mode, out.phase};
   // Half a control period's tolerance: a period that is a whole number of steps falls on a
   // step whatever the rounding of t_s.
-  const double slack_s = 0.5 * s_.sim.control_dt_s;
+  const double slack_s = 0.5 * p_.sim.control_dt_s;
   const bool due = !last_status_ || *last_status_ != said ||
-                   out.t_s + slack_s >= next_status_t_s_ || out.k >= s_.ControlSteps();
+                   out.t_s + slack_s >= next_status_t_s_ || out.k >= ControlSteps(p_.sim);
   if (!due) return false;
-  const double period_s = 1.0 / s_.status_rate_hz;
+  const double period_s = 1.0 / p_.status_rate_hz;
   next_status_t_s_ = (std::floor((out.t_s + slack_s) / period_s) + 1.0) * period_s;
   last_status_ = said;
   return true;
@@ -100,7 +105,7 @@ bool ControllerRole::StatusDue(const CommandSample& out) {
 
 bool ControllerRole::Step(std::int64_t k, const StepSamples& in, StepSamples& out) {
   Inputs step;
-  step.now_s = StepTime(s_, k);
+  step.now_s = StepTime(p_.sim, k);
   step.views = FreshViews(k);
   step.q = &*in.quadrotor;
   step.vessel = &in.vessel->kinematics;
@@ -204,11 +209,11 @@ core::Vec4 ControllerRole::EstimateFor(const QuadrotorSample& q, const core::Ves
                                        const EstimateSample* e) const {
   if (e == nullptr) return core::Vec4::Zero();
   if (e->k != q.k - 1) return e->Dhat;
-  return e->next.Complete(core::ComputeRelative(s_.quadrotor, q.state, v).e2);
+  return e->next.Complete(core::ComputeRelative(p_.quadrotor, q.state, v).e2);
 }
 
 FlightModeLadder::Views ControllerRole::Judge(const FlightModeLadder::Views& raw) {
-  return ladder_.Judge(raw, s_.ControlSteps());
+  return ladder_.Judge(raw, ControlSteps(p_.sim));
 }
 
 void ControllerRole::Count(const std::optional<ModeTransition>& t, const QuadrotorSample* q) {
@@ -261,7 +266,7 @@ CommandSample ControllerRole::Step(const Inputs& in, std::optional<ModeTransitio
   // The landing's phase from the mode the ladder is now in (a failsafe wins over any phase).
   last_phase_transition_.reset();
   if (guidance_) {
-    const double t_s = StepTime(s_, in.q->k);
+    const double t_s = StepTime(p_.sim, in.q->k);
     if (in.vessel_new && ladder_.vessel_health().healthy() && in.deck != nullptr) {
       guidance_->AddDeck(t_s, *in.vessel, *in.deck);
     }
@@ -271,7 +276,7 @@ CommandSample ControllerRole::Step(const Inputs& in, std::optional<ModeTransitio
     stats_.wave_offs = guidance_->wave_offs();
   }
   if (over_deck_ && in.vessel_state != nullptr) {
-    over_deck_->Update(StepTime(s_, in.q->k), in.q->state, *in.vessel_state);
+    over_deck_->Update(StepTime(p_.sim, in.q->k), in.q->state, *in.vessel_state);
   }
   auto holding = [](FlightMode m) {
     return m == FlightMode::kHoldClear || m == FlightMode::kAbort;
@@ -285,7 +290,7 @@ CommandSample ControllerRole::Step(const Inputs& in, std::optional<ModeTransitio
       Dhat = EstimateFor(*in.q, *in.vessel, in.estimate);
       last_good_Dhat_ = Dhat;
     } else {
-      Dhat = last_good_Dhat_ * EstimateDecay(s_.failsafe, in.now_s - degraded_since_s_);
+      Dhat = last_good_Dhat_ * EstimateDecay(p_.failsafe, in.now_s - degraded_since_s_);
     }
     auto used = [&](CommandSample c) {
       c.Dhat = Dhat;
@@ -296,7 +301,7 @@ CommandSample ControllerRole::Step(const Inputs& in, std::optional<ModeTransitio
     // Clear of the deck bound, and never lower than where the hold began.
     const core::VesselKinematics deck = deck_.known() ? deck_.HeldDeck(in.now_s) : *in.vessel;
     const double above =
-        mode == FlightMode::kAbort ? s_.failsafe.abort_height_m : s_.failsafe.hold_clearance_m;
+        mode == FlightMode::kAbort ? p_.failsafe.abort_height_m : p_.failsafe.hold_clearance_m;
     return used(StepInMode(mode, *in.q, deck, Dhat, std::max(above, hold_floor_m_ - deck.z2_m)));
   };
   CommandSample c = run(ladder_.mode());
@@ -313,7 +318,7 @@ CommandSample ControllerRole::Step(const Inputs& in, std::optional<ModeTransitio
   Count(t, in.q);
   if (guidance_) {
     c.phase = guidance_->phase();
-    c.forecast = guidance_->TouchdownForecast(StepTime(s_, in.q->k));
+    c.forecast = guidance_->TouchdownForecast(StepTime(p_.sim, in.q->k));
   }
   if (!c.finite()) ++stats_.commands_not_finite;
   if (transition != nullptr) *transition = t;
@@ -324,19 +329,19 @@ CommandSample ControllerRole::Step(std::int64_t k, const core::RelativeState& re
                                    const core::QuadrotorState& x1, const core::Vec4& Dhat) const {
   CommandSample c;
   c.k = k;
-  c.t_s = StepTime(s_, k);
+  c.t_s = StepTime(p_.sim, k);
   c.control = controller_.Compute(rel, Dhat, ReferenceAt(c.t_s));  // (16)-(27), (10)
-  c.input = core::ThrustTorqueFromInput(s_.quadrotor, x1.eta_rad, c.control.U);
+  c.input = core::ThrustTorqueFromInput(p_.quadrotor, x1.eta_rad, c.control.U);
   c.e1 = rel.e1;
   c.e2 = rel.e2;
   c.within_touchdown_band = std::abs(rel.e1[0]) < kTouchdownBand_m;
-  c.outside_envelope = OutsideEnvelope(s_.failsafe.relative, rel);
+  c.outside_envelope = OutsideEnvelope(p_.failsafe.relative, rel);
   return c;
 }
 
 CommandSample ControllerRole::Step(const QuadrotorSample& q, const core::VesselKinematics& v,
                                    const core::Vec4& Dhat) const {
-  return Step(q.k, core::ComputeRelative(s_.quadrotor, q.state, v), q.state, Dhat);
+  return Step(q.k, core::ComputeRelative(p_.quadrotor, q.state, v), q.state, Dhat);
 }
 
 CommandSample ControllerRole::StepInMode(FlightMode mode, const QuadrotorSample& q,
@@ -347,20 +352,20 @@ CommandSample ControllerRole::StepInMode(FlightMode mode, const QuadrotorSample&
     c.mode = mode;
     return c;
   }
-  const core::RelativeState rel = core::ComputeRelative(s_.quadrotor, q.state, v);
+  const core::RelativeState rel = core::ComputeRelative(p_.quadrotor, q.state, v);
   core::Reference ref;
   ref.e1d[0] = height_m ? *height_m
-                        : (mode == FlightMode::kAbort ? s_.failsafe.abort_height_m
-                                                      : s_.failsafe.hold_clearance_m);
+                        : (mode == FlightMode::kAbort ? p_.failsafe.abort_height_m
+                                                      : p_.failsafe.hold_clearance_m);
   CommandSample c;
   c.k = q.k;
-  c.t_s = StepTime(s_, q.k);
+  c.t_s = StepTime(p_.sim, q.k);
   c.control = hold_controller_.Compute(rel, Dhat, ref);
-  c.input = core::ThrustTorqueFromInput(s_.quadrotor, q.state.eta_rad, c.control.U);
+  c.input = core::ThrustTorqueFromInput(p_.quadrotor, q.state.eta_rad, c.control.U);
   c.e1 = rel.e1;
   c.e2 = rel.e2;
   c.mode = mode;
-  c.outside_envelope = OutsideEnvelope(s_.failsafe.relative, rel);
+  c.outside_envelope = OutsideEnvelope(p_.failsafe.relative, rel);
   return c;
 }
 

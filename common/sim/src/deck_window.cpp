@@ -11,8 +11,15 @@ constexpr double kRadToDeg = 180.0 / 3.14159265358979323846;
 }
 
 DeckWindow::DeckWindow(const Scenario& s, double max_horizon_s)
-    : w_(s.landing.window), limits_(s.landing.limits), horizon_s_(s.sim.horizon_s) {
-  if (s.sensor.on) latency_s_ = s.sensor.params.latency_s;
+    : DeckWindow(s.landing, s.sim.horizon_s, s.sensor.on ? s.sensor.params.latency_s : 0.0,
+                 max_horizon_s) {}
+
+DeckWindow::DeckWindow(const LandingSettings& landing, double run_horizon_s, double latency_s,
+                       double max_horizon_s)
+    : w_(landing.window),
+      limits_(landing.limits),
+      horizon_s_(run_horizon_s),
+      latency_s_(latency_s) {
   const double dt = w_.predictor.sample_dt_s;
   // From the newest sample to the end of the furthest spread, a sample period late at most.
   path_steps_ =

@@ -83,13 +83,17 @@ core::DescentParams FinalDescentParams(const LandingSettings& p) {
   return f;
 }
 
-LandingGuidance::LandingGuidance(const Scenario& s) : p_(s.landing), descent_(s.landing.descent) {
+LandingGuidance::LandingGuidance(const Scenario& s)
+    : LandingGuidance(ControllerRoleParams::Of(s)) {}
+
+LandingGuidance::LandingGuidance(const ControllerRoleParams& s)
+    : p_(s.landing), descent_(s.landing.descent) {
   if (p_.window.on) {
     final_.emplace(FinalDescentParams(p_));
     // To the final height along a raised cosine within the descent's speed and acceleration.
     approach_s_ = RaisedCosineTime(p_.descent.hold_height_m - p_.final_height_m,
                                    p_.descent.descent_speed_mps, p_.descent.max_accel_mps2);
-    window_.emplace(s, final_->TouchdownTime());
+    window_.emplace(s.landing, s.sim.horizon_s, s.sensor_latency_s, final_->TouchdownTime());
     // The recorded forecast's horizon: the touchdown time to a whole step, so that the run has
     // a step at the time each forecast is for.
     const double dt = s.sim.control_dt_s;

@@ -4,13 +4,17 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <utility>
 
 #include "shipland/core/checks.hpp"
 #include "shipland/sim/topology.hpp"
 
 namespace shipland::sim {
 
-ObserverRole::ObserverRole(const Scenario& s) : s_(Checked(s)), observer_(s.observer) {}
+ObserverRole::ObserverRole(const Scenario& s) : ObserverRole(ObserverRoleParams::Of(s)) {}
+
+ObserverRole::ObserverRole(ObserverRoleParams params)
+    : p_(std::move(params)), observer_(p_.observer) {}
 
 EstimateSample ObserverRole::Step(std::int64_t k, const core::RelativeState& rel,
                                   const core::Vec4& U0_prev, double dt_s, const core::Vec4& U0_next,
@@ -24,10 +28,10 @@ EstimateSample ObserverRole::Step(std::int64_t k, const core::RelativeState& rel
   last_k_ = k;
   EstimateSample e;
   e.k = k;
-  e.t_s = StepTime(s_, k);
+  e.t_s = StepTime(p_.sim, k);
   e.Dhat = observer_.Dhat();
   e.z = observer_.z();
-  e.next = observer_.Predict(U0_next, s_.sim.control_dt_s);
+  e.next = observer_.Predict(U0_next, p_.sim.control_dt_s);
   e.next_command_k = next_command_k;
   return e;
 }
@@ -35,7 +39,7 @@ EstimateSample ObserverRole::Step(std::int64_t k, const core::RelativeState& rel
 EstimateSample ObserverRole::Step(const QuadrotorSample& q, const core::VesselKinematics& v,
                                   const core::Vec4& U0_prev, double dt_s, const core::Vec4& U0_next,
                                   std::int64_t next_command_k) {
-  return Step(q.k, core::ComputeRelative(s_.quadrotor, q.state, v), U0_prev, dt_s, U0_next,
+  return Step(q.k, core::ComputeRelative(p_.quadrotor, q.state, v), U0_prev, dt_s, U0_next,
               next_command_k);
 }
 
@@ -49,16 +53,16 @@ bool ObserverRole::Step(std::int64_t k, const StepSamples& in, StepSamples& out)
     next_k = in.command->k;
   }
   out.estimate =
-      Step(*in.quadrotor, in.vessel->kinematics, U0_prev, s_.sim.control_dt_s, last_U0_, next_k);
+      Step(*in.quadrotor, in.vessel->kinematics, U0_prev, p_.sim.control_dt_s, last_U0_, next_k);
   return true;
 }
 
 core::Vec4 ObserverRole::AssumedU0(const QuadrotorSample& q, const core::Vec4* held_U0,
                                    const core::Vec4* newest_U0) const {
-  if (q.command_k == kNoCommand || q.autopilot_hold) return HoverU(s_);
+  if (q.command_k == kNoCommand || q.autopilot_hold) return HoverU(p_.quadrotor);
   if (held_U0 != nullptr) return *held_U0;
   if (newest_U0 != nullptr) return *newest_U0;  // not seen yet: the newest
-  return HoverU(s_);
+  return HoverU(p_.quadrotor);
 }
 
 std::optional<EstimateSample> ObserverRole::StepRealtime(const QuadrotorSample& q,
@@ -69,7 +73,7 @@ std::optional<EstimateSample> ObserverRole::StepRealtime(const QuadrotorSample& 
   if (started_ && q.k <= last_k_) return std::nullopt;
   // The steps' nominal length, as in lockstep (StepTime(k) - StepTime(k - 1) differs from it
   // by rounding), so that a prediction made at the step before is the estimate exactly.
-  const double dt = static_cast<double>(q.k - last_k_) * s_.sim.control_dt_s;
+  const double dt = static_cast<double>(q.k - last_k_) * p_.sim.control_dt_s;
   return Step(q, v, U0_prev, dt, U0_next, next_command_k);
 }
 
@@ -103,11 +107,11 @@ bool ObserverRole::StepLive(const LiveSamples& in, LiveOut& out) {
 }
 
 double ObserverRole::EndWaitS() const {
-  return s_.failsafe.plant_command_timeout_s;
+  return p_.command_timeout_s;
 }
 
 std::string ObserverRole::Describe() const {
-  const auto& L = s_.observer.L;
+  const auto& L = p_.observer.L;
   char line[160];
   std::snprintf(line, sizeof line, ", L = [%g, %g, %g, %g]", L[0], L[1], L[2], L[3]);
   return line;

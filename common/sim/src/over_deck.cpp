@@ -5,7 +5,10 @@
 
 namespace shipland::sim {
 
-OverDeck::OverDeck(const Scenario& s) : s_(s) {
+OverDeck::OverDeck(const Scenario& s) : OverDeck(s.landing, s.quadrotor.gravity_mps2) {}
+
+OverDeck::OverDeck(const LandingSettings& landing, double gravity_mps2)
+    : landing_(landing), gravity_mps2_(gravity_mps2) {
   Reset();
 }
 
@@ -16,13 +19,13 @@ void OverDeck::Reset() {
 }
 
 void OverDeck::Update(double t_s, const core::QuadrotorState& x1, const core::VesselState& v2) {
-  const HorizontalSettings& h = s_.landing.horizontal;
-  const double g = s_.quadrotor.gravity_mps2;
+  const HorizontalSettings& h = landing_.horizontal;
+  const double g = gravity_mps2_;
   // The landing point and its velocity in E (the deck's roll and pitch move it by millimetres:
   // left out here), and its acceleration on a steady turn (centripetal).
   const double c = std::cos(v2.psi2_rad), sn = std::sin(v2.psi2_rad);
-  const double ox = c * s_.landing.point_x_m - sn * s_.landing.point_y_m;
-  const double oy = sn * s_.landing.point_x_m + c * s_.landing.point_y_m;
+  const double ox = c * landing_.point_x_m - sn * landing_.point_y_m;
+  const double oy = sn * landing_.point_x_m + c * landing_.point_y_m;
   const double px = v2.x2_m + ox, py = v2.y2_m + oy;
   const double vx = c * v2.u2_mps - sn * v2.v2_mps - v2.r2_radps * oy;
   const double vy = sn * v2.u2_mps + c * v2.v2_mps + v2.r2_radps * ox;

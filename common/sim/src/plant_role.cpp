@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <utility>
 
 #include "shipland/core/checks.hpp"
 #include "shipland/sim/topology.hpp"
@@ -11,9 +12,12 @@
 namespace shipland::sim {
 
 QuadrotorPlantRole::QuadrotorPlantRole(const Scenario& s)
-    : s_(Checked(s)),
-      plant_(s.quadrotor, s.quadrotor_disturbance, s.PlantStepsPerNoiseDraw(), s.sim.seed) {
-  if (s.gear.on) gear_.emplace(s.gear.params, s.quadrotor, s.sim.plant_dt_s);
+    : QuadrotorPlantRole(PlantRoleParams::Of(s)) {}
+
+QuadrotorPlantRole::QuadrotorPlantRole(PlantRoleParams params)
+    : p_(std::move(params)),
+      plant_(p_.quadrotor, p_.quadrotor_disturbance, PlantStepsPerNoiseDraw(p_.sim), p_.sim.seed) {
+  if (p_.gear.on) gear_.emplace(p_.gear.params, p_.quadrotor, p_.sim.plant_dt_s);
   Reset();
 }
 
@@ -80,33 +84,21 @@ TouchdownSample QuadrotorPlantRole::TouchdownAt(std::int64_t k, double t_s,
   td.t_s = t_s;
   const core::Vec3 v_E = core::BodyToEarth(x.eta_rad) * x.V_B_mps;
   td.sink_speed_mps = d.PointVelocity(x.p_E_m).z() - v_E.z();
-  const core::Vec3 point =
-      d.origin_E + d.R * core::Vec3(s_.landing.point_x_m, s_.landing.point_y_m, 0.0);
+  const core::Vec3 point = d.origin_E + d.R * core::Vec3(p_.point_x_m, p_.point_y_m, 0.0);
   td.miss_distance_m = std::hypot(x.p_E_m.x() - point.x(), x.p_E_m.y() - point.y());
   td.deck_roll_rad = deck_->roll_rad + deck_->roll_rate_radps * tau;
   td.deck_pitch_rad = deck_->pitch_rad + deck_->pitch_rate_radps * tau;
   td.deck_heave_rate_mps = d.velocity_E.z();
   td.roll_rad = x.eta_rad.x();
   td.pitch_rad = x.eta_rad.y();
-  td.outside = OutsideLimits(s_.landing.limits, td);
+  td.outside = OutsideLimits(p_.limits, td);
   return td;
 }
 
-namespace {
-core::QuadrotorState InitialQuadrotorState(const Scenario& s) {
-  core::QuadrotorState x = s.quadrotor_initial;
-  // Over a deck in waves, z1(0) is above the deck's heave at t = 0: the sea's random phase
-  // would otherwise start the quadrotor inside a deck that happens to be high.
-  if (s.waves.on) {
-    x.p_E_m.z() +=
-        s.vessel_initial.z2_m + core::WaveDeck(s.waves.sea, s.waves.response).At(0.0).heave_m;
-  }
-  return x;
-}
-}  // namespace
-
 void QuadrotorPlantRole::Reset() {
-  plant_.Reset(InitialQuadrotorState(s_));
+  core::QuadrotorState x = p_.quadrotor_initial;
+  if (p_.above_waves) x.p_E_m.z() += p_.initial_deck_offset_m;
+  plant_.Reset(x);
   command_k_ = kNoCommand;
   autopilot_hold_ = false;
   held_ = HoverInput();
@@ -144,7 +136,7 @@ void QuadrotorPlantRole::Take(std::int64_t command_k, const core::QuadrotorInput
 QuadrotorPlantRole::Watch QuadrotorPlantRole::AdvanceWatched(std::int64_t k, double now_s) {
   Watch w;
   w.command_age_s = now_s - held_at_s_;
-  w.hold = held_k_ == kNoCommand || w.command_age_s > s_.failsafe.plant_command_timeout_s;
+  w.hold = held_k_ == kNoCommand || w.command_age_s > p_.command_timeout_s;
   // Before the first command the plant hovers under its hold; that is no engagement.
   if (w.hold != holding_ && held_k_ != kNoCommand) {
     w.change = w.hold ? Watch::Change::kEngaged : Watch::Change::kReleased;
@@ -160,7 +152,7 @@ QuadrotorPlantRole::Watch QuadrotorPlantRole::AdvanceWatched(std::int64_t k, dou
 QuadrotorSample QuadrotorPlantRole::Output(std::int64_t k) const {
   QuadrotorSample q;
   q.k = k;
-  q.t_s = StepTime(s_, k);
+  q.t_s = StepTime(p_.sim, k);
   q.state = plant_.state();
   // On the deck, rotors stopped: none of the air's disturbances (core/plant.hpp).
   if (!on_deck_) q.truth = plant_.DisturbanceAt(q.t_s);
@@ -173,15 +165,15 @@ QuadrotorSample QuadrotorPlantRole::Output(std::int64_t k) const {
 
 void QuadrotorPlantRole::Advance(std::int64_t k, const core::QuadrotorInput& input,
                                  std::int64_t command_k, bool autopilot_hold) {
-  const int sub = s_.PlantStepsPerControlStep();
-  const double dt = s_.sim.plant_dt_s;
+  const int sub = PlantStepsPerControlStep(p_.sim);
+  const double dt = p_.sim.plant_dt_s;
   if (!gear_ || !deck_) {
-    for (int j = 0; j < sub; ++j) plant_.Step(PlantTime(s_, k, j), dt, input);
+    for (int j = 0; j < sub; ++j) plant_.Step(PlantTime(p_.sim, k, j), dt, input);
   } else {
     // On the deck the motors are off (the vehicle's land detector disarms at contact).
     const core::QuadrotorInput off;
     for (int j = 0; j < sub; ++j) {
-      const double t = PlantTime(s_, k, j);
+      const double t = PlantTime(p_.sim, k, j);
       const core::QuadrotorState before = plant_.state();
       plant_.Step(t, dt, on_deck_ ? off : input, *gear_, *deck_, !on_deck_);
       if (!on_deck_ && gear_->Clearance(plant_.state(), deck_->At(t + dt)) < 0.0) {
@@ -206,9 +198,9 @@ bool QuadrotorPlantRole::StepLive(const LiveSamples& in, LiveOut& out) {
     s.quadrotor = Output(k);
     out.Publish(s);
   }
-  if (k >= s_.ControlSteps()) return true;
+  if (k >= ControlSteps(p_.sim)) return true;
   if (in.in->vessel && in.of(StepSlot::kVessel).is_new) {
-    SeeDeck(*in.in->vessel, StepTime(s_, k));
+    SeeDeck(*in.in->vessel, StepTime(p_.sim, k));
     out.Used(StepSlot::kVessel);
   }
   if (in.in->command && in.in->command->k != held_k_) {
@@ -260,19 +252,20 @@ std::string QuadrotorPlantRole::Fault() const {
   char line[160];
   std::snprintf(line, sizeof line,
                 "the plant's state is not finite after step %lld (t = %g s): stopping",
-                static_cast<long long>(advanced_k_), StepTime(s_, advanced_k_ + 1));
+                static_cast<long long>(advanced_k_), StepTime(p_.sim, advanced_k_ + 1));
   return line;
 }
 
 std::string QuadrotorPlantRole::Describe() const {
   char line[160];
-  std::snprintf(line, sizeof line, " (plant step %g s, seed %llu)", s_.sim.plant_dt_s,
-                static_cast<unsigned long long>(s_.sim.seed));
+  std::snprintf(line, sizeof line, " (plant step %g s, seed %llu)", p_.sim.plant_dt_s,
+                static_cast<unsigned long long>(p_.sim.seed));
   return line;
 }
 
 core::QuadrotorInput QuadrotorPlantRole::HoverInput() const {
-  return core::ThrustTorqueFromInput(s_.quadrotor, s_.quadrotor_initial.eta_rad, HoverU(s_));
+  return core::ThrustTorqueFromInput(p_.quadrotor, p_.quadrotor_initial.eta_rad,
+                                     HoverU(p_.quadrotor));
 }
 
 core::QuadrotorInput QuadrotorPlantRole::AutopilotHold(double hold_altitude_m) const {
@@ -282,14 +275,14 @@ core::QuadrotorInput QuadrotorPlantRole::AutopilotHold(double hold_altitude_m) c
   const core::QuadrotorState& x = plant_.state();
   const core::Vec3 v_E = core::BodyToEarth(x.eta_rad) * x.V_B_mps;
   const double n = std::max(std::cos(x.eta_rad[0]) * std::cos(x.eta_rad[1]), 0.3);
-  const double g = s_.quadrotor.gravity_mps2;
+  const double g = p_.quadrotor.gravity_mps2;
   core::Vec4 U;
   U[0] = std::clamp(g - kClimb * v_E[2] - kAltitude * (x.p_E_m[2] - hold_altitude_m), 0.0, 2.0 * g);
   U[1] = -kAttitude * x.eta_rad[0] - kRate * x.Omega_B_radps[0];
   U[2] = -kAttitude * x.eta_rad[1] - kRate * x.Omega_B_radps[1];
   U[3] = -kRate * x.Omega_B_radps[2];
-  core::QuadrotorInput in = core::ThrustTorqueFromInput(s_.quadrotor, x.eta_rad, U);
-  in.F_total_N = s_.quadrotor.mass_kg * U[0] / n;
+  core::QuadrotorInput in = core::ThrustTorqueFromInput(p_.quadrotor, x.eta_rad, U);
+  in.F_total_N = p_.quadrotor.mass_kg * U[0] / n;
   return in;
 }
 

@@ -7,33 +7,30 @@
 #include <limits>
 
 #include "shipland/core/checks.hpp"
+#include "shipland/sim/role_params.hpp"
 #include "shipland/sim/topology.hpp"
 
 namespace shipland::sim {
 
-const Scenario& Checked(const Scenario& s) {
-  core::RequirePositive("sim.horizon_s", s.sim.horizon_s);
-  core::RequirePositive("sim.plant_dt_s", s.sim.plant_dt_s);
-  core::RequirePositive("sim.control_dt_s", s.sim.control_dt_s);
-  core::RequirePositive("sim.noise_dt_s", s.sim.noise_dt_s);
-  if (s.PlantStepsPerControlStep() < 1 || s.PlantStepsPerNoiseDraw() < 1 || s.ControlSteps() < 1) {
-    throw core::ParameterError(
-        "sim: control_dt_s and noise_dt_s must be whole multiples of plant_dt_s, and horizon_s "
-        "at least one control step");
-  }
-  return s;
+core::Vec4 HoverU(const core::QuadrotorParams& q) {
+  return core::Vec4(q.gravity_mps2, 0.0, 0.0, 0.0);
 }
-
 core::Vec4 HoverU(const Scenario& s) {
-  return core::Vec4(s.quadrotor.gravity_mps2, 0.0, 0.0, 0.0);
+  return HoverU(s.quadrotor);
 }
 
+double StepTime(const SimulationSettings& s, std::int64_t k) {
+  return static_cast<double>(k) * s.control_dt_s;
+}
 double StepTime(const Scenario& s, std::int64_t k) {
-  return static_cast<double>(k) * s.sim.control_dt_s;
+  return StepTime(s.sim, k);
 }
 
+double PlantTime(const SimulationSettings& s, std::int64_t k, int j) {
+  return static_cast<double>(k * PlantStepsPerControlStep(s) + j) * s.plant_dt_s;
+}
 double PlantTime(const Scenario& s, std::int64_t k, int j) {
-  return static_cast<double>(k * s.PlantStepsPerControlStep() + j) * s.sim.plant_dt_s;
+  return PlantTime(s.sim, k, j);
 }
 
 StepSlot SlotOf(const char* topic) {

@@ -231,9 +231,9 @@ void VesselMotionRole::Save(StateWriter& w) const {
 void VesselMotionRole::Restore(StateReader& r, double) {
   r.Expect("vessel_motion");
   const auto k = r.Get<std::int64_t>("vessel_motion step");
-  if (k < -1 || k > s_.ControlSteps()) {
+  if (k < -1 || k > ControlSteps(p_.sim)) {
     throw StateError("vessel_motion step = " + std::to_string(k) + " (the horizon is step " +
-                     std::to_string(s_.ControlSteps()) + ")");
+                     std::to_string(ControlSteps(p_.sim)) + ")");
   }
   Reset();
   StepSamples none, out;

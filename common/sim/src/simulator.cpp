@@ -7,22 +7,6 @@
 
 namespace shipland::sim {
 
-namespace {
-std::int64_t Ratio(double a, double b) {
-  return static_cast<std::int64_t>(std::llround(a / b));
-}
-}  // namespace
-
-std::int64_t Scenario::ControlSteps() const {
-  return Ratio(sim.horizon_s, sim.control_dt_s);
-}
-int Scenario::PlantStepsPerControlStep() const {
-  return static_cast<int>(Ratio(sim.control_dt_s, sim.plant_dt_s));
-}
-int Scenario::PlantStepsPerNoiseDraw() const {
-  return static_cast<int>(Ratio(sim.noise_dt_s, sim.plant_dt_s));
-}
-
 Simulator::Simulator(const Scenario& scenario, const VesselStream* stream)
     : scenario_(scenario),
       steps_(scenario_.ControlSteps()),
@@ -33,10 +17,10 @@ Simulator::Simulator(const Scenario& scenario, const VesselStream* stream)
   // The diagram: each role of the topology, in the order its step needs (the writers of its
   // inputs of the same step first), with the inputs the topology declares for it in lockstep.
   for (const std::string& name : topology::StepOrder()) {
-    Role* role = name == topology::kVesselMotion          ? static_cast<Role*>(&vessel_)
-                 : name == topology::kQuadrotorPlant      ? static_cast<Role*>(&plant_)
-                 : name == topology::kDisturbanceObserver ? static_cast<Role*>(&observer_)
-                                                          : static_cast<Role*>(&controller_);
+    const Which role = name == topology::kVesselMotion          ? Which::kVessel
+                       : name == topology::kQuadrotorPlant      ? Which::kPlant
+                       : name == topology::kDisturbanceObserver ? Which::kObserver
+                                                                : Which::kController;
     Block b{role, {}};
     for (const auto& spec : topology::InputsOf(name, topology::Mode::kLockstep, &scenario_)) {
       if (spec.lag > 1) continue;  // a clock only (the vessel's lead): not read
@@ -47,8 +31,22 @@ Simulator::Simulator(const Scenario& scenario, const VesselStream* stream)
   Reset();
 }
 
+Role& Simulator::RoleOf(Which w) {
+  switch (w) {
+    case Which::kVessel:
+      return vessel_;
+    case Which::kPlant:
+      return plant_;
+    case Which::kObserver:
+      return observer_;
+    case Which::kController:
+      break;
+  }
+  return controller_;
+}
+
 void Simulator::Reset() {
-  for (Block& b : blocks_) b.role->Reset();
+  for (Block& b : blocks_) RoleOf(b.role).Reset();
   record_ = StepRecord{};
   now_ = StepSamples{};
   Close(0);
@@ -64,7 +62,8 @@ void Simulator::Close(std::int64_t k) {
     StepSamples in;
     for (const auto& [slot, this_step] : b.inputs) CopySlot(slot, this_step ? now_ : prev_, in);
     // Only a stream can have no sample (a model always has one).
-    if (!b.role->Step(k, in, now_)) throw std::runtime_error(b.role->NoOutput(k));
+    Role& role = RoleOf(b.role);
+    if (!role.Step(k, in, now_)) throw std::runtime_error(role.NoOutput(k));
   }
   const VesselSample v = TrueVessel(*now_.vessel);
   const QuadrotorSample& q = *now_.quadrotor;

@@ -4,6 +4,7 @@
 #include <stdexcept>
 
 #include "shipland/sim/scenario.hpp"
+#include "shipland/sim/standby.hpp"
 
 namespace shipland::sim {
 
@@ -149,12 +150,13 @@ std::vector<TopicSpec> OutputsOf(const std::string& role) {
   return out;
 }
 
-int ReaderCount(const std::string& topic, Mode mode, const Scenario* s) {
+int ReaderCount(const std::string& topic, Mode mode, const Scenario* s,
+                const StandbySettings* standby) {
   Topic(topic);
   int n = 0;
   for (const auto& i : Inputs()) {
-    // A reader with a standby (standby.components) reads it twice.
-    if (topic == i.topic && In(i, mode, s)) n += s != nullptr && s->standby.Has(i.reader) ? 2 : 1;
+    if (topic == i.topic && In(i, mode, s))
+      n += standby != nullptr && standby->Has(i.reader) ? 2 : 1;
   }
   return n;
 }

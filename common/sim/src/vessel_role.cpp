@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <utility>
 
 #include "shipland/core/checks.hpp"
 #include "shipland/sim/topology.hpp"
@@ -11,7 +12,11 @@
 namespace shipland::sim {
 
 VesselMotionRole::VesselMotionRole(const Scenario& s, const VesselStream* stream)
-    : s_(Checked(s)), stream_(stream), plant_(s.vessel, s.vessel_disturbance) {
+    : VesselMotionRole(VesselRoleParams::Of(s), stream) {}
+
+VesselMotionRole::VesselMotionRole(VesselRoleParams params, const VesselStream* stream)
+    : p_(std::move(params)), stream_(stream), plant_(p_.vessel, p_.vessel_disturbance) {
+  const VesselRoleParams& s = p_;
   if (s.waves.on && stream == nullptr) waves_.emplace(s.waves.sea, s.waves.response);
   if (s.sensor.on && stream == nullptr) {
     const core::DeckSensorParams& p = s.sensor.params;
@@ -26,14 +31,14 @@ VesselMotionRole::VesselMotionRole(const Scenario& s, const VesselStream* stream
 }
 
 void VesselMotionRole::Reset() {
-  plant_.Reset(s_.vessel_initial);
+  plant_.Reset(p_.vessel_initial);
   for (auto& h : history_) h.k = -1;
   last_truth_.k = -1;
   last_k_ = -1;
 }
 
 std::optional<VesselSample> VesselMotionRole::Output(std::int64_t k) const {
-  const double t = StepTime(s_, k);
+  const double t = StepTime(p_.sim, k);
   if (stream_ != nullptr) {
     std::optional<VesselSample> v = stream_->At(t);
     if (v) {
@@ -49,7 +54,7 @@ std::optional<VesselSample> VesselMotionRole::Output(std::int64_t k) const {
 VesselSample VesselMotionRole::TrueOutput(std::int64_t k) const {
   // Output(k) and Advance(k) both ask for it, with the model at step k: computed once.
   if (last_truth_.k == k) return last_truth_;
-  const double t = StepTime(s_, k);
+  const double t = StepTime(p_.sim, k);
   VesselSample& v = last_truth_;
   v = VesselSample{};
   v.k = k;
@@ -61,7 +66,7 @@ VesselSample VesselMotionRole::TrueOutput(std::int64_t k) const {
     // The waves move the deck in heave, roll and pitch (docs/modelling.md W3); the 4-DOF
     // model keeps surge, sway and yaw. The heave is known exactly: no heave disturbance term.
     const core::DeckMotion d = waves_->At(t);
-    v.state.z2_m = s_.vessel_initial.z2_m + d.heave_m;
+    v.state.z2_m = p_.vessel_initial.z2_m + d.heave_m;
     v.state.w2_mps = d.heave_rate_mps;
     v.kinematics.z2_m = v.state.z2_m;
     v.kinematics.w2_mps = d.heave_rate_mps;
@@ -77,7 +82,7 @@ std::string Role::NoOutput(std::int64_t k) const {
 }
 
 std::string VesselMotionRole::NoOutput(std::int64_t k) const {
-  return stream_ != nullptr ? stream_->Gap(StepTime(s_, k)) : Role::NoOutput(k);
+  return stream_ != nullptr ? stream_->Gap(StepTime(p_.sim, k)) : Role::NoOutput(k);
 }
 
 bool VesselMotionRole::Step(std::int64_t k, const StepSamples&, StepSamples& out) {
@@ -96,7 +101,7 @@ bool VesselMotionRole::StepLive(const LiveSamples& in, LiveOut& out) {
     if (!s.vessel) return false;
     out.Publish(s);
   }
-  if (in.k < s_.ControlSteps()) Advance(in.k);
+  if (in.k < ControlSteps(p_.sim)) Advance(in.k);
   return true;
 }
 
@@ -117,7 +122,7 @@ VesselSample VesselMotionRole::Measured(const VesselSample& truth) const {
     const VesselSample& h = history_[static_cast<std::size_t>(m) % history_.size()];
     if (h.k == m) at = &h;  // else (steps advanced without a sample kept): the truth of now
   }
-  const core::DeckSensorError e = core::SampleError(s_.sensor.params, heave_noise_rms_m_, j);
+  const core::DeckSensorError e = core::SampleError(p_.sensor.params, heave_noise_rms_m_, j);
   VesselSample v = truth;
   v.state.z2_m = at->state.z2_m + e.z2_m;
   v.state.w2_mps = at->state.w2_mps + e.w2_mps;
@@ -159,8 +164,8 @@ void VesselMotionRole::Advance(std::int64_t k) {
   last_k_ = std::max(last_k_, k + 1);
   if (stream_ != nullptr) return;
   if (sensor_) history_[static_cast<std::size_t>(k) % history_.size()] = TrueOutput(k);
-  const int sub = s_.PlantStepsPerControlStep();
-  for (int j = 0; j < sub; ++j) plant_.Step(PlantTime(s_, k, j), s_.sim.plant_dt_s);
+  const int sub = PlantStepsPerControlStep(p_.sim);
+  for (int j = 0; j < sub; ++j) plant_.Step(PlantTime(p_.sim, k, j), p_.sim.plant_dt_s);
 }
 
 }  // namespace shipland::sim

@@ -31,11 +31,11 @@ Component::Component(std::string name, const Options& options, dds::LoopbackBus*
   config::CheckStandby(config_, options.config);
   if (options.run_start_steady_ns > 0) dds::RunStartSteadyNs().store(options.run_start_steady_ns);
   rejoin_ = options.rejoin;
-  if (options.rejoin && !config_.scenario.standby.Restarts(name_)) {
+  if (options.rejoin && !config_.standby.Restarts(name_)) {
     throw config::ConfigError("--rejoin: " + name_ +
                               " does not restart in this run (standby.restart or --restart)");
   }
-  if (options.instance > 0 && !config_.scenario.standby.Has(name_)) {
+  if (options.instance > 0 && !config_.standby.Has(name_)) {
     throw config::ConfigError("--instance " + std::to_string(options.instance) + ": " + name_ +
                               " runs no standby in this run (standby.components or --standby)");
   }
@@ -52,9 +52,9 @@ Component::Component(std::string name, const Options& options, dds::LoopbackBus*
   board_ = std::make_unique<StatusBoard>(name_, *ports_, *transport_, host_, config_.digest,
                                          static_cast<std::uint16_t>(options.instance),
                                          options.clocks_synchronised);
-  transfer_ = std::make_unique<StateTransfer>(
-      *transport_, name_, options.instance, config_.digest, config_.scenario, lockstep(),
-      config_.scenario.standby.Restarts(name_), options.rejoin);
+  transfer_ = std::make_unique<StateTransfer>(*transport_, name_, options.instance, config_.digest,
+                                              config_.scenario, config_.standby, lockstep(),
+                                              config_.standby.Restarts(name_), options.rejoin);
 }
 
 void Component::Answered(std::int64_t n) {

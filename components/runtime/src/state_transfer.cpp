@@ -88,14 +88,16 @@ class StateTransfer::Gate final : public dds::SampleGate<msg::RoleState> {
 };
 
 StateTransfer::StateTransfer(dds::Transport& t, std::string component, int instance,
-                             std::string digest, const sim::Scenario& s, bool lockstep, bool offers,
+                             std::string digest, const sim::Scenario& s,
+                             const sim::StandbySettings& standby, bool lockstep, bool offers,
                              bool rejoin)
     : component_(std::move(component)),
       instance_(instance),
       digest_(std::move(digest)),
       s_(s),
       period_steps_(
-          std::max<std::int64_t>(1, std::llround(s.standby.state_period_s / s.sim.control_dt_s))),
+          std::max<std::int64_t>(1, std::llround(standby.state_period_s / s.sim.control_dt_s))),
+      rejoin_timeout_s_(standby.rejoin_timeout_s),
       lockstep_(lockstep),
       rejoin_(rejoin),
       started_ns_(dds::SteadyNowNs()) {
@@ -184,8 +186,7 @@ void StateTransfer::Offer(std::int64_t n) {
 
 std::optional<std::int64_t> StateTransfer::Rejoin(const Usable& usable,
                                                   const std::function<bool()>& stop) {
-  const std::int64_t give_up_ns =
-      dds::SteadyNowNs() + dds::SecondsToNs(s_.standby.rejoin_timeout_s);
+  const std::int64_t give_up_ns = dds::SteadyNowNs() + dds::SecondsToNs(rejoin_timeout_s_);
   spdlog::info("{}: rejoining as the standby: waiting for the state of instance {}", component_,
                1 - instance_);
   std::int64_t passed_over = -1, passed = 0;
@@ -240,7 +241,7 @@ std::optional<std::int64_t> StateTransfer::Rejoin(const Usable& usable,
       std::lock_guard<std::mutex> lock(mutex_);
       spdlog::error(
           "{}: no state of instance {} could be taken within standby.rejoin_timeout_s = {} s{}",
-          component_, 1 - instance_, s_.standby.rejoin_timeout_s,
+          component_, 1 - instance_, rejoin_timeout_s_,
           passed == 0 && refused_.empty()
               ? std::string(" (none came: is instance " + std::to_string(1 - instance_) +
                             " running, with the same standby.restart?)")

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "shipland/sim/scenario.hpp"
+#include "shipland/sim/standby.hpp"
 #include "shipland/sim/timing_mode.hpp"
 
 namespace shipland::config {
@@ -125,6 +126,12 @@ struct ScenarioConfig {
   // ComponentStatus, so that a run whose hosts read different files is caught.
   std::string digest;
   sim::Scenario scenario;
+  // standby: a run setting, which no role sees (sim/standby.hpp).
+  sim::StandbySettings standby;
+  // The failover time of standby:, resolved (its failover_s, or its default).
+  double FailoverS() const {
+    return standby.FailoverS(scenario.failsafe, scenario.sim.control_dt_s);
+  }
   TimingConfig timing;
   VesselSourceConfig vessel_source;
   MonitoringConfig monitoring;

@@ -11,6 +11,7 @@
 #include <string>
 
 #include "shipland/sim/scenario.hpp"
+#include "shipland/sim/standby.hpp"
 #include "shipland/sim/topology.hpp"
 
 namespace shipland::dds {
@@ -35,17 +36,20 @@ struct StandbyRule {
   // How long an instance's writer is silent before a new writer may take it (a restarted
   // process rejoining): one failover time of the consumers, whatever this reader's own rule.
   std::int64_t rejoin_ns = 10'000'000;
-  // The rule of topic's writer in scenario s (1 instance for a topic the topology lacks).
-  static StandbyRule Of(const sim::Scenario& s, const std::string& topic) {
+  // The rule of topic's writer in a run of scenario s with standby settings st (1 instance for
+  // a topic the topology lacks).
+  static StandbyRule Of(const sim::Scenario& s, const sim::StandbySettings& st,
+                        const std::string& topic) {
     StandbyRule r;
     for (const auto& t : sim::topology::Topics()) {
-      if (t.name == topic && s.standby.Has(t.writer)) r.instances = 2;
+      if (t.name == topic && st.Has(t.writer)) r.instances = 2;
     }
-    r.failover_ns = static_cast<std::int64_t>(s.FailoverS() * 1e9);
+    const double failover_s = st.FailoverS(s.failsafe, s.sim.control_dt_s);
+    r.failover_ns = static_cast<std::int64_t>(failover_s * 1e9);
     r.rejoin_ns = r.failover_ns;
-    r.grace_ns = static_cast<std::int64_t>(s.standby.startup_grace_s * 1e9);
+    r.grace_ns = static_cast<std::int64_t>(st.startup_grace_s * 1e9);
     r.kept = std::max<std::size_t>(
-        kMinKept, static_cast<std::size_t>(2.0 * s.FailoverS() / s.sim.control_dt_s) + 1);
+        kMinKept, static_cast<std::size_t>(2.0 * failover_s / s.sim.control_dt_s) + 1);
     return r;
   }
   // The recorder's: its reader is reliable and receives every sample of both instances, a
@@ -53,8 +57,9 @@ struct StandbyRule {
   // times a second in a loaded run while no consumer did): it changes over after 20 failover
   // times, at least 0.25 s, and keeps the steps of twice that at the control rate; in lockstep,
   // where steps go as fast as the processes can, kLockstepKept of them.
-  static StandbyRule ForRecorder(const sim::Scenario& s, const std::string& topic, bool lockstep) {
-    StandbyRule r = Of(s, topic);
+  static StandbyRule ForRecorder(const sim::Scenario& s, const sim::StandbySettings& st,
+                                 const std::string& topic, bool lockstep) {
+    StandbyRule r = Of(s, st, topic);
     r.failover_ns = std::max<std::int64_t>(20 * r.failover_ns, 250'000'000);
     r.kept = std::max<std::size_t>(
         r.kept, static_cast<std::size_t>(2.0 * static_cast<double>(r.failover_ns) * 1e-9 /

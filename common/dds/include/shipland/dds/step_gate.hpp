@@ -317,9 +317,10 @@ class StepGate final : public SampleGate<Sample> {
 
 template <typename Sample>
 std::unique_ptr<SampleGate<Sample>> MakeStepGate(const std::string& topic, const sim::Scenario& s,
+                                                 const sim::StandbySettings& standby,
                                                  StepRule rule) {
   return std::make_unique<StepGate<Sample>>(topic, ValidationLimits::Of(s), rule, true,
-                                            StandbyRule::Of(s, topic));
+                                            StandbyRule::Of(s, standby, topic));
 }
 
 }  // namespace shipland::dds

@@ -21,6 +21,7 @@ namespace shipland::sim {
 class ControllerRole final : public Role {
  public:
   explicit ControllerRole(const Scenario& s);
+  explicit ControllerRole(ControllerRoleParams params);
   // Step k: the command from the states and the estimate of step k, every input fresh. The
   // transition it caused, if any, is last_transition().
   bool Step(std::int64_t k, const StepSamples& in, StepSamples& out) override;
@@ -117,7 +118,7 @@ class ControllerRole final : public Role {
   // Realtime: the views of an evaluation as the ladder judges them (FlightModeLadder::Judge
   // with the scenario's last step).
   FlightModeLadder::Views Judge(const FlightModeLadder::Views& raw);
-  const Scenario& s_;
+  ControllerRoleParams p_;
   core::BacksteppingController controller_;
   core::BacksteppingController hold_controller_;
   std::optional<LandingGuidance> guidance_;  // landing: the phases and their reference

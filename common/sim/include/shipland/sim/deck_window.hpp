@@ -31,6 +31,9 @@ class DeckWindow {
   // vessel.sensor.latency_s old when it arrives (none without a sensor). Forecasts reach
   // max_horizon_s past the newest sample's arrival.
   DeckWindow(const Scenario& s, double max_horizon_s);
+  // The same from the landing settings, the run's horizon and the sensor's latency (0: none).
+  DeckWindow(const LandingSettings& landing, double run_horizon_s, double latency_s,
+             double max_horizon_s);
   void Reset();
   // The deck as received at t_s (t_s not decreasing).
   void Add(double t_s, const core::VesselKinematics& v, const core::DeckAttitude& deck);
@@ -58,8 +61,8 @@ class DeckWindow {
   double ValueAt(const std::vector<double>& path, double t_s) const;
   void Refresh();
 
-  const LandingWindowSettings& w_;
-  const TouchdownLimits& limits_;
+  LandingWindowSettings w_;
+  TouchdownLimits limits_;
   double horizon_s_;  // the run's (a restored predictor's times are within it)
   double latency_s_ = 0.0;
   int path_steps_ = 0;

@@ -12,6 +12,7 @@
 #include "shipland/sim/deck_window.hpp"
 #include "shipland/sim/failsafe.hpp"
 #include "shipland/sim/inline_text.hpp"
+#include "shipland/sim/role_params.hpp"
 #include "shipland/sim/scenario.hpp"
 
 namespace shipland::sim {
@@ -45,6 +46,8 @@ class LandingGuidance {
  public:
   // s.landing must be on (its descent is checked by core::DescentProfile).
   explicit LandingGuidance(const Scenario& s);
+  // The same from the controller's parameters (its landing, steps and sensor latency).
+  explicit LandingGuidance(const ControllerRoleParams& p);
   void Reset();
   // The phase at step time t_s, from the failsafe's mode, whether the plant reports the gear on
   // the deck, and the relative altitude z_e now (where a wave-off's climb begins): HOLD until
@@ -75,7 +78,7 @@ class LandingGuidance {
   void Restore(core::StateReader& r);
 
  private:
-  const LandingSettings& p_;
+  LandingSettings p_;
   core::DescentProfile descent_;
   // landing.window: the descent to final_height_m (a raised cosine over approach_s_), the final
   // descent from there, and the forecast.

@@ -17,6 +17,7 @@ namespace shipland::sim {
 class ObserverRole final : public Role {
  public:
   explicit ObserverRole(const Scenario& s);
+  explicit ObserverRole(ObserverRoleParams params);
   // The next Step starts afresh (z(0) = -L e2(0), D_hat(0) = 0).
   void Reset() override {
     started_ = false;
@@ -49,7 +50,7 @@ class ObserverRole final : public Role {
 
  private:
   // The input of (13) a command gives: its U0, or with controller.anti_windup its U as applied.
-  core::Vec4 InputOf(const core::ControlOutput& c) const { return s_.anti_windup ? c.U : c.U0; }
+  core::Vec4 InputOf(const core::ControlOutput& c) const { return p_.anti_windup ? c.U : c.U0; }
   // The unsaturated command the observer assumes was held over the step that led to q: the
   // command q names (held, where that sample is at hand; else the newest there is); hover
   // where q was reached under the vehicle's own hold (the command is not what was applied)
@@ -64,7 +65,7 @@ class ObserverRole final : public Role {
                                              const core::VesselKinematics& v,
                                              const core::Vec4& U0_prev, const core::Vec4& U0_next,
                                              std::int64_t next_command_k);
-  const Scenario& s_;
+  ObserverRoleParams p_;
   core::DisturbanceObserver observer_;
   bool started_ = false;
   std::int64_t last_k_ = -1;  // the last state stepped

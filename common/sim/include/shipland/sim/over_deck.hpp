@@ -15,6 +15,8 @@ class OverDeck {
  public:
   // s.landing.horizontal must be on.
   explicit OverDeck(const Scenario& s);
+  // The same from landing: (its point and horizontal) and gravity.
+  OverDeck(const LandingSettings& landing, double gravity_mps2);
   void Reset();
   // One control step at t_s: the quadrotor's state and the vessel's (as the air side received
   // it). The first call sets the filter at its input (no jump at the start).
@@ -31,7 +33,8 @@ class OverDeck {
   void Restore(core::StateReader& r);
 
  private:
-  const Scenario& s_;
+  LandingSettings landing_;
+  double gravity_mps2_;
   bool started_ = false;
   double t_s_ = 0.0;
   double x_[2] = {0, 0}, xd_[2] = {0, 0}, xdd_[2] = {0, 0};

@@ -19,6 +19,7 @@ namespace shipland::sim {
 class QuadrotorPlantRole final : public Role {
  public:
   explicit QuadrotorPlantRole(const Scenario& s);
+  explicit QuadrotorPlantRole(PlantRoleParams params);
   void Reset() override;
   // Step k: t_k-1 -> t_k with the command of step k - 1 (where it is finite; else the one held
   // before, as a vehicle keeps what it holds), then the state of step k.
@@ -75,7 +76,7 @@ class QuadrotorPlantRole final : public Role {
   std::int64_t hold_engagements() const { return hold_engagements_; }
   std::int64_t hold_steps() const { return hold_steps_; }
 
-  const Scenario& s_;
+  PlantRoleParams p_;
   core::QuadrotorPlant plant_;
   std::int64_t command_k_ = kNoCommand;
   bool autopilot_hold_ = false;

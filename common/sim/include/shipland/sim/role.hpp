@@ -26,6 +26,7 @@
 #include "shipland/sim/failsafe.hpp"
 #include "shipland/sim/landing.hpp"
 #include "shipland/sim/live.hpp"
+#include "shipland/sim/role_params.hpp"
 #include "shipland/sim/scenario.hpp"
 
 namespace shipland::sim {
@@ -35,10 +36,13 @@ namespace shipland::sim {
 const Scenario& Checked(const Scenario& s);
 
 // Hover: U = [g, 0, 0, 0], what the plant holds before any command (realtime start).
+core::Vec4 HoverU(const core::QuadrotorParams& q);
 core::Vec4 HoverU(const Scenario& s);
 
 // Simulated time of control step k, and of plant sub-step j of control step k.
+double StepTime(const SimulationSettings& s, std::int64_t k);
 double StepTime(const Scenario& s, std::int64_t k);
+double PlantTime(const SimulationSettings& s, std::int64_t k, int j);
 double PlantTime(const Scenario& s, std::int64_t k, int j);
 
 // What the vessel role gives for step k (the VesselState and VesselTruth samples).

@@ -44,8 +44,10 @@ class Simulator {
   // of its model, as in vessel_motion; it must outlive the simulator. A step the stream has no
   // sample for throws std::runtime_error with the stream's reason.
   explicit Simulator(const Scenario& scenario, const VesselStream* stream = nullptr);
-  Simulator(const Simulator&) = delete;  // the roles refer to scenario_
-  Simulator& operator=(const Simulator&) = delete;
+  // A copy goes on from where the original is, as it would (each role holds its own
+  // parameters and state): the same steps, bit for bit.
+  Simulator(const Simulator&) = default;
+  Simulator& operator=(const Simulator&) = default;
 
   // Back to t = 0; record() then holds step 0.
   void Reset();
@@ -70,8 +72,10 @@ class Simulator {
   // Step k of every role in the diagram's order, then the record: relative model, estimate,
   // command, true D.
   void Close(std::int64_t k);
+  enum class Which { kVessel, kPlant, kObserver, kController };
+  Role& RoleOf(Which w);
   struct Block {
-    Role* role;
+    Which role;
     // What the role reads in lockstep, as the slot it comes from and whether of this step (lag
     // 0) or the one before (a clock only, the vessel's lead, is not read).
     std::vector<std::pair<StepSlot, bool>> inputs;

@@ -14,7 +14,8 @@
 
 namespace shipland::sim {
 struct Scenario;
-}
+struct StandbySettings;
+}  // namespace shipland::sim
 
 namespace shipland::sim::topology {
 
@@ -134,7 +135,9 @@ std::vector<InputSpec> InputsOf(const std::string& role, Mode mode, const Scenar
 // The topics a role writes.
 std::vector<TopicSpec> OutputsOf(const std::string& role);
 // The roles that read a topic in a mode in a run of scenario s (the recorder not counted).
-int ReaderCount(const std::string& topic, Mode mode, const Scenario* s);
+// A reader with a standby (standby, where given) reads it twice.
+int ReaderCount(const std::string& topic, Mode mode, const Scenario* s,
+                const StandbySettings* standby = nullptr);
 // Whether role reads topic in mode in a run of scenario s (nullptr if not).
 const InputSpec* FindInput(const std::string& role, const std::string& topic, Mode mode,
                            const Scenario* s);

@@ -18,6 +18,7 @@ class VesselMotionRole final : public Role {
  public:
   // stream, where given, must outlive the role; the model is then not run.
   explicit VesselMotionRole(const Scenario& s, const VesselStream* stream = nullptr);
+  explicit VesselMotionRole(VesselRoleParams params, const VesselStream* stream = nullptr);
   void Reset() override;
   // Step k: t_k-1 -> t_k, then the vessel at step k.
   bool Step(std::int64_t k, const StepSamples& in, StepSamples& out) override;
@@ -44,7 +45,7 @@ class VesselMotionRole final : public Role {
   // steps before), held from history_ (m < k) or truth itself (m == k).
   VesselSample Measured(const VesselSample& truth) const;
 
-  const Scenario& s_;
+  VesselRoleParams p_;
   const VesselStream* stream_;
   core::VesselPlant plant_;
   std::optional<core::WaveDeck> waves_;  // vessel.waves: the deck's heave and attitude

@@ -202,8 +202,8 @@ class Component {
   // a component of the run has a standby (a lockstep failover is decided at a poll: no sample
   // of the standby's comes to prompt it while the run waits for the step).
   std::chrono::nanoseconds PollPeriod() const {
-    const auto& s = config_.scenario;
-    const double period_s = s.standby.components.empty() ? 0.1 : std::min(0.1, s.FailoverS() / 2);
+    const double period_s =
+        config_.standby.components.empty() ? 0.1 : std::min(0.1, config_.FailoverS() / 2);
     return std::chrono::nanoseconds(static_cast<std::int64_t>(period_s * 1e9));
   }
   // A trigger input holds samples not yet taken.

@@ -70,7 +70,7 @@ class Ports {
           std::move(tap), signal,
           // A rejoiner joins a lockstep run late: its first live samples may skip steps (kAny);
           // it goes on from a state after them (RejoinIfAsked).
-          dds::MakeStepGate<Sample>(topic, scenario(),
+          dds::MakeStepGate<Sample>(topic, scenario(), config_.standby,
                                     !lockstep() ? dds::StepRule::kRealtime
                                     : rejoin_   ? dds::StepRule::kAny
                                                 : dds::StepRule::kLockstep),
@@ -104,7 +104,7 @@ class Ports {
     std::unique_ptr<dds::SampleWriter<Sample>> w = transport_.MakeWriter<PubSubType>(
         topic,
         dds::topics::StepProfile(dds::topics::StepEndpoint::kWriter, mode_,
-                                 !scenario().standby.components.empty()),
+                                 !config_.standby.components.empty()),
         StepDeadlineS(topic));
     // The schedule's faults on this topic are applied here, where it is written.
     std::vector<config::FaultSpec> faults;
@@ -113,8 +113,8 @@ class Ports {
     }
     if (!faults.empty()) w = std::make_unique<FaultyWriter<Sample>>(std::move(w), faults);
     auto* raw = w.get();
-    const int readers =
-        sim::topology::ReaderCount(topic, mode_, &scenario()) + (with_recorder_ ? 1 : 0);
+    const int readers = sim::topology::ReaderCount(topic, mode_, &scenario(), &config_.standby) +
+                        (with_recorder_ ? 1 : 0);
     outputs_.push_back(OutputEntry{topic, &raw->counters(), readers,
                                    [raw](double s) { return raw->WaitForAcknowledgments(s); },
                                    Emitter<Sample>(raw)});

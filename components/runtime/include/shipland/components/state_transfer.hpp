@@ -14,6 +14,8 @@
 // per instance, keeps out a process without the credentials).
 #pragma once
 
+#include "shipland/sim/standby.hpp"
+
 #include <array>
 #include <cstdint>
 #include <functional>
@@ -48,7 +50,8 @@ class StateTransfer {
   // (every instance offers its state); rejoin: this process waits for the other's before its first
   // step.
   StateTransfer(dds::Transport& t, std::string component, int instance, std::string digest,
-                const sim::Scenario& s, bool lockstep, bool offers, bool rejoin);
+                const sim::Scenario& s, const sim::StandbySettings& standby, bool lockstep,
+                bool offers, bool rejoin);
   bool offers() const { return writer_ != nullptr; }
   bool rejoining() const { return rejoin_ && !restored_; }
   // The role whose state is offered and restored; set once, before the first step.
@@ -87,6 +90,7 @@ class StateTransfer {
   std::string digest_;
   const sim::Scenario& s_;
   std::int64_t period_steps_;
+  double rejoin_timeout_s_;  // standby.rejoin_timeout_s
   bool lockstep_;
   bool rejoin_;
   bool restored_ = false;
