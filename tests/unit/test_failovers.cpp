@@ -22,8 +22,7 @@ recording::ReaderSwitch Switch(const std::string& consumer, const std::string& t
 TEST(Failovers, AnEarlyLateSwitchOfOneReaderIsItsOwnEventAndTheKillsFailoverKeepsItsReaders) {
   // The controller killed at step 4000 (fault 0); the observer's reader of ControlCommand had
   // switched at step 3477, 523 steps before, because one command came a deadline late.
-  const std::vector<recording::InstanceFault> faults = {
-      {0, "kill", "landing_controller", 0, 4000}};
+  const std::vector<recording::InstanceFault> faults = {{0, "kill", "landing_controller", 0, 4000}};
   const auto events = recording::GroupFailovers(
       {Switch("quadrotor_plant", "shipland/control_command", 4030, 3999),
        Switch("disturbance_observer", "shipland/control_command", 3477, 3476),

@@ -41,7 +41,7 @@ struct PlantRoleParams {
   bool above_waves = false;
   core::QuadrotorDisturbanceParams quadrotor_disturbance;
   GearSettings gear;
-  double command_timeout_s = 0.1;  // failsafe.plant_command_timeout_s
+  double command_timeout_s = 0.1;           // failsafe.plant_command_timeout_s
   double point_x_m = 0.0, point_y_m = 0.0;  // landing.point_m
   TouchdownLimits limits;                   // landing.limits
   static PlantRoleParams Of(const Scenario& s);
@@ -52,8 +52,9 @@ struct ObserverRoleParams {
   SimulationSettings sim;
   core::QuadrotorParams quadrotor;
   core::ObserverParams observer;
-  bool anti_windup = false;        // controller.anti_windup
-  double command_timeout_s = 0.1;  // failsafe.plant_command_timeout_s: how long its last state waits
+  bool anti_windup = false;  // controller.anti_windup
+  double command_timeout_s =
+      0.1;  // failsafe.plant_command_timeout_s: how long its last state waits
   static ObserverRoleParams Of(const Scenario& s);
 };
 
