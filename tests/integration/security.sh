@@ -193,7 +193,10 @@ ca_before=$(openssl x509 -in "$host/identity_ca.pem" -noout -fingerprint)
 [ "$(openssl x509 -in "$host/landing_controller/cert.pem" -noout -serial)" != "$before" ] || fail "renew kept the old certificate"
 [ "$(openssl x509 -in "$host/identity_ca.pem" -noout -fingerprint)" = "$ca_before" ] || fail "renew changed the CA"
 "$shipland" security check "$sec" --within 400 > "$work/check_renewed.txt" 2>&1 || { cat "$work/check_renewed.txt"; fail "renewed certificates still expire within 400 days"; }
-scenario_variant "$paper" "$work/short.yaml" 2.0
+# A secure discovery of six participants is many handshakes: with two busy loops beside the
+# suite one of the message-encrypt runs had not discovered every reader within 10 s; the time
+# allowed for it is a setting, not what the test is about.
+scenario_variant "$paper" "$work/short.yaml" 2.0 30.0
 "$shipland" launch "$work/short.yaml" --domain $domain --security "$sec" --out "$work/renewed" --no-progress --no-plot > "$work/renewed.log" 2>&1 \
   || { cat "$work/renewed.log"; fail "the run with renewed credentials failed"; }
 grep -q "recording: every seq of every per-step topic, 0-2000" "$work/renewed.log" || fail "the renewed run did not record every step"
