@@ -56,6 +56,16 @@ for component, t_kill in (("landing_controller", 4.0), ("disturbance_observer", 
     # The kill's failover: its readers' switches, each after the kill and caused by it (a reader
     # that changed over earlier under load, its instance a deadline late, is an event of its own).
     at_kill = [e for e in events if e["component"] == component and e["cause"].startswith("kill")]
+    if not at_kill:
+        # The launch kills the instance the last statuses showed in use; where every reader had
+        # changed over to the other one since (a late switch under load, seen 36 ms before a
+        # kill), the kill moves nobody: the readers are on the survivor already.
+        before = [e for e in events
+                  if e["component"] == component and e["switched_at_step"] < round(t_kill * 1000)]
+        assert before and before[-1]["to"] == name(component, 1 - killed[component]), \
+            f"not one failover of {component} caused by its kill, nor its readers on the survivor before it: {events}"
+        print(f"{mode}: {component}'s readers were on the survivor from step {before[-1]['switched_at_step']}, before the kill")
+        continue
     assert len(at_kill) == 1, f"not one failover of {component} caused by its kill: {events}"
     e = at_kill[0]
     assert t_kill <= e["t_s"] <= t_kill + 0.5, f"the kill's failover at {e['t_s']} s: {e}"
