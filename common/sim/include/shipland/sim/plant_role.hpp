@@ -72,7 +72,6 @@ class QuadrotorPlantRole final : public Role {
   };
   void Take(std::int64_t command_k, const core::QuadrotorInput& input, double received_s);
   Watch AdvanceWatched(std::int64_t k, double now_s);
-  std::int64_t held_command() const { return held_k_; }
   std::int64_t hold_engagements() const { return hold_engagements_; }
   std::int64_t hold_steps() const { return hold_steps_; }
 

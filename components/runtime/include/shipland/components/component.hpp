@@ -160,8 +160,6 @@ class Component {
   // Step n is done and its outputs published: the loop's progress, and (a component that
   // restarts) its role's state offered every standby.state_period_s (StateTransfer).
   void Answered(std::int64_t n);
-  // The first step this process computes: 0, or after a rejoin the step after its state's.
-  std::int64_t first_step() const { return first_step_; }
   // The end of a RunWoken step of a role that answers the samples of `trigger` (its view):
   // kDone once the last step is answered, or once the trigger's last step has waited
   // last_wait_s for what answers it (its peer is gone); kFailed once the trigger has been

@@ -66,8 +66,6 @@ class InputBase {
   virtual std::size_t Pending() const = 0;
   virtual std::int64_t PendingSeq() const = 0;
   virtual void PopPending() = 0;
-  // Pending samples passed over (a newer one came first, or the partner was lost).
-  std::uint64_t passed_over() const { return passed_over_; }
   // InputSpec::round_trip: the latency from the answered state's publish to each sample's
   // receipt, over the samples used.
   dds::LatencyHistogram& round_trip() { return round_trip_; }
@@ -79,7 +77,6 @@ class InputBase {
  protected:
   explicit InputBase(const sim::topology::InputSpec& spec)
       : spec_(spec), slot_(sim::SlotOf(spec.topic)) {}
-  std::uint64_t passed_over_ = 0;
   dds::LatencyHistogram round_trip_;
 
  private:
@@ -153,11 +150,6 @@ class Input final : public InputBase {
   }
   // A ring to take the backlog into.
   static core::Ring<Received> BacklogRing() { return core::Ring<Received>(kBacklogCapacity); }
-  // Trigger samples dropped because the loop fell kBacklogCapacity steps behind.
-  std::uint64_t dropped() const {
-    std::lock_guard<std::mutex> lock(mutex_);
-    return dropped_;
-  }
   void MarkUsed(const Received& r) { reader_->MarkUsed(r); }
   bool GatherForStep(std::int64_t n, sim::StepSamples& in, std::string* why) override {
     const std::int64_t want = n - spec().lag;
@@ -213,12 +205,9 @@ class Input final : public InputBase {
   void TakePending(bool newest_only) override {
     TakeBacklog(batch_);
     for (std::size_t i = 0; i < batch_.size(); ++i) {
-      if (!pending_.push_back(batch_[i])) ++passed_over_;  // two backlogs behind: the oldest
+      pending_.push_back(batch_[i]);  // two backlogs behind: the oldest is passed over
     }
-    while (newest_only && pending_.size() > 1) {
-      pending_.pop_front();
-      ++passed_over_;
-    }
+    while (newest_only && pending_.size() > 1) pending_.pop_front();
   }
   std::size_t Pending() const override { return pending_.size(); }
   std::int64_t PendingSeq() const override {
@@ -279,7 +268,8 @@ class Input final : public InputBase {
   void Keep(const Received& r) {
     if (!keep_backlog_ && history_.empty()) return;
     std::lock_guard<std::mutex> lock(mutex_);
-    if (keep_backlog_ && !backlog_.push_back(r)) ++dropped_;
+    // A loop kBacklogCapacity steps behind: the ring refuses the newest (the loop is stalled).
+    if (keep_backlog_) backlog_.push_back(r);
     if (!history_.empty()) history_[r.sample.stamp().seq() % history_.size()] = r;
     const auto seq = static_cast<std::int64_t>(r.sample.stamp().seq());
     if (last_kept_ < 0 || seq > last_kept_ + 1) contiguous_from_ = seq;  // a run begins
@@ -293,7 +283,6 @@ class Input final : public InputBase {
   // of its residue; AtSeq checks the seq).
   std::vector<std::optional<Received>> history_;
   std::int64_t contiguous_from_ = -1, last_kept_ = -1;
-  std::uint64_t dropped_ = 0;
   // Realtime, a trigger's: the backlog taken, and the samples not yet stepped (the loop's thread).
   core::Ring<Received> batch_, pending_;
   std::optional<Received> given_;  // the sample given last (the loop's thread)
