@@ -10,7 +10,8 @@ add_library(shipland_component runtime/src/component.cpp runtime/src/loops.cpp
                                disturbance_observer/binding.cpp landing_controller/binding.cpp)
 target_include_directories(shipland_component PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/runtime/include)
 target_link_libraries(shipland_component PUBLIC shipland_dds shipland_config shipland_sim
-                                                shipland_recording CLI11::CLI11 spdlog::spdlog
+                                                shipland_recording shipland_vessels CLI11::CLI11
+                                                spdlog::spdlog
                                          PRIVATE shipland_security)
 target_compile_definitions(shipland_component PRIVATE SHIPLAND_VERSION_STRING="${PROJECT_VERSION}")
 

@@ -20,7 +20,7 @@ add_executable(shipland_unit_tests
   unit/test_replay.cpp
   unit/test_roles.cpp
   unit/test_role_state.cpp)
-target_link_libraries(shipland_unit_tests PRIVATE shipland_config shipland_io shipland_sim shipland_replay
+target_link_libraries(shipland_unit_tests PRIVATE shipland_config shipland_io shipland_sim shipland_motion
                                                   GTest::gtest_main)
 target_compile_definitions(shipland_unit_tests PRIVATE ${SHIPLAND_TEST_DEFS})
 gtest_discover_tests(shipland_unit_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)

@@ -6,22 +6,22 @@
 #include <cstdlib>
 #include <string>
 
-#include "shipland/replay/motion_stream.hpp"
+#include "shipland/vessels/motion_stream.hpp"
 
-namespace replay = shipland::replay;
+namespace vessels = shipland::vessels;
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string text(reinterpret_cast<const char*>(data), size);
-  replay::MotionStream s;
+  vessels::MotionStream s;
   try {
-    s = replay::ParseMotionCsv(text, "fuzz.csv");
-  } catch (const replay::StreamError&) {
+    s = vessels::ParseMotionCsv(text, "fuzz.csv");
+  } catch (const vessels::StreamError&) {
     return 0;
   }
   if (s.samples.empty()) std::abort();  // a stream without samples must have been refused
   for (const auto interpolation :
-       {replay::Interpolation::kLinear, replay::Interpolation::kHermite}) {
-    const replay::MotionPlayer player(s, interpolation, replay::EndPolicy::kLoop);
+       {vessels::Interpolation::kLinear, vessels::Interpolation::kHermite}) {
+    const vessels::MotionPlayer player(s, interpolation, vessels::EndPolicy::kLoop);
     const double t0 = s.samples.front().t_s, t1 = s.samples.back().t_s;
     for (int i = 0; i <= 16; ++i) {
       const auto m = player.At(t0 + (t1 - t0) * 1.25 * i / 16.0);

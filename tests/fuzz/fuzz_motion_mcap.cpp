@@ -8,25 +8,25 @@
 #include <vector>
 
 #include "shipland/mcap/mcap.hpp"
-#include "shipland/recording/vessel_replay.hpp"
+#include "shipland/vessels/vessel_replay.hpp"
 
 namespace mcap = shipland::mcap;
-namespace recording = shipland::recording;
-namespace replay = shipland::replay;
+namespace vessels = shipland::vessels;
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::vector<std::uint8_t> bytes(data, data + size);
-  recording::McapVessel v;
+  vessels::McapVessel v;
   try {
-    v = recording::McapVesselOf(mcap::ReadBytes(bytes, "fuzz.mcap"), "fuzz.mcap", "");
+    v = vessels::McapVesselOf(mcap::ReadBytes(bytes, "fuzz.mcap"), "fuzz.mcap", "");
   } catch (const mcap::McapError&) {
     return 0;
-  } catch (const replay::StreamError&) {
+  } catch (const vessels::StreamError&) {
     return 0;
   }
   const auto& s = v.stream;
   if (s.samples.size() < 2) std::abort();  // a replay of fewer must have been refused
-  const replay::MotionPlayer player(s, replay::Interpolation::kHermite, replay::EndPolicy::kLoop);
+  const vessels::MotionPlayer player(s, vessels::Interpolation::kHermite,
+                                     vessels::EndPolicy::kLoop);
   const double t0 = s.samples.front().t_s, t1 = s.samples.back().t_s;
   for (int i = 0; i <= 16; ++i) {
     const auto m = player.At(t0 + (t1 - t0) * 1.25 * i / 16.0);

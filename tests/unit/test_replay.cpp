@@ -5,9 +5,9 @@
 #include <cmath>
 #include <sstream>
 
-#include "shipland/replay/motion_stream.hpp"
+#include "shipland/vessels/motion_stream.hpp"
 
-using namespace shipland::replay;
+using namespace shipland::vessels;
 
 namespace {
 

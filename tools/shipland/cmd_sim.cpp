@@ -10,9 +10,9 @@
 #include "shipland/io/summary_json.hpp"
 #include "shipland/io/trajectory_csv.hpp"
 #include "shipland/launch/progress.hpp"
-#include "shipland/recording/vessel_replay.hpp"
 #include "shipland/sim/simulator.hpp"
 #include "shipland/sim/summary.hpp"
+#include "shipland/vessels/vessel_replay.hpp"
 
 namespace shipland::tools {
 
@@ -60,10 +60,10 @@ int RunSim(const SimOptions& o) {
     return 2;
   }
   // A replay scenario's stream, opened and checked as vessel_motion does.
-  std::optional<recording::VesselReplay> replay;
+  std::optional<vessels::VesselReplay> replay;
   if (cfg.vessel_source.kind == config::VesselSourceConfig::Kind::kReplay) {
     try {
-      replay.emplace(recording::OpenVesselReplay(cfg.vessel_source));
+      replay.emplace(vessels::OpenVesselReplay(cfg.vessel_source));
     } catch (const std::exception& e) {
       spdlog::error("{}", e.what());
       return 2;

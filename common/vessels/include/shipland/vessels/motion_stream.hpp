@@ -24,7 +24,7 @@
 #include <string>
 #include <vector>
 
-namespace shipland::replay {
+namespace shipland::vessels {
 
 // A refused stream; the message names the file, the line and the column.
 class StreamError : public std::runtime_error {
@@ -109,4 +109,4 @@ class MotionPlayer {
   EndPolicy end_;
 };
 
-}  // namespace shipland::replay
+}  // namespace shipland::vessels

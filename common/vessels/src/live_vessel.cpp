@@ -1,4 +1,4 @@
-#include "shipland/recording/live_vessel.hpp"
+#include "shipland/vessels/live_vessel.hpp"
 
 #include <fmt/format.h>
 #include <fastdds/dds/subscriber/DataReader.hpp>
@@ -10,9 +10,9 @@
 #include <thread>
 
 #include "Ros2OdometryPubSubTypes.h"
-#include "shipland/recording/vessel_replay.hpp"
+#include "shipland/vessels/vessel_replay.hpp"
 
-namespace shipland::recording {
+namespace shipland::vessels {
 
 namespace fdds = eprosima::fastdds::dds;
 using Odometry = nav_msgs::msg::dds_::Odometry_;
@@ -46,11 +46,11 @@ struct LiveVessel::Impl final : fdds::DataReaderListener {
       const std::int64_t stamp_ns =
           std::int64_t{o.header().stamp().sec()} * 1000000000 + o.header().stamp().nanosec();
       try {
-        replay::MotionSample m = MotionOfOdometry(f, owner->topic_);
-        const std::string outside = replay::OutsideEnvelope(m);
-        if (!outside.empty()) throw replay::StreamError(owner->topic_ + ": " + outside);
+        vessels::MotionSample m = MotionOfOdometry(f, owner->topic_);
+        const std::string outside = vessels::OutsideEnvelope(m);
+        if (!outside.empty()) throw vessels::StreamError(owner->topic_ + ": " + outside);
         owner->Take(m, stamp_ns);
-      } catch (const replay::StreamError& e) {
+      } catch (const vessels::StreamError& e) {
         ++owner->refused_;
         std::lock_guard<std::mutex> lock(owner->mutex_);
         owner->last_refusal_ = e.what();
@@ -82,8 +82,8 @@ LiveVessel::~LiveVessel() {
   }
 }
 
-void LiveVessel::Take(const replay::MotionSample& in, std::int64_t stamp_ns) {
-  replay::MotionSample m = in;
+void LiveVessel::Take(const vessels::MotionSample& in, std::int64_t stamp_ns) {
+  vessels::MotionSample m = in;
   std::lock_guard<std::mutex> lock(mutex_);
   if (latest_) {
     // The heading across +-pi as one turn more; accelerations from the rates' change.
@@ -115,7 +115,7 @@ bool LiveVessel::WaitForFirst(double timeout_s) const {
 }
 
 std::optional<sim::VesselSample> LiveVessel::At(double) const {
-  replay::MotionSample m;
+  vessels::MotionSample m;
   double age = 0.0;
   {
     std::lock_guard<std::mutex> lock(mutex_);
@@ -154,4 +154,4 @@ std::string LiveVessel::last_refusal() const {
   return last_refusal_;
 }
 
-}  // namespace shipland::recording
+}  // namespace shipland::vessels

@@ -1,13 +1,13 @@
-#include "shipland/recording/vessel_source.hpp"
+#include "shipland/vessels/vessel_source.hpp"
 
 #include <spdlog/spdlog.h>
 
 #include <stdexcept>
 
-#include "shipland/recording/live_vessel.hpp"
-#include "shipland/recording/vessel_replay.hpp"
+#include "shipland/vessels/live_vessel.hpp"
+#include "shipland/vessels/vessel_replay.hpp"
 
-namespace shipland::recording {
+namespace shipland::vessels {
 
 namespace {
 
@@ -66,4 +66,4 @@ std::unique_ptr<sim::VesselStream> OpenVesselSource(const config::VesselSourceCo
   return nullptr;
 }
 
-}  // namespace shipland::recording
+}  // namespace shipland::vessels

@@ -15,9 +15,9 @@
 #include "ShiplandTypesPubSubTypes.h"
 #include "shipland/dds/conversions.hpp"
 #include "shipland/mcap/mcap.hpp"
-#include "shipland/recording/vessel_replay.hpp"
+#include "shipland/vessels/vessel_replay.hpp"
 
-namespace shipland::recording {
+namespace shipland::vessels {
 
 namespace {
 
@@ -33,7 +33,7 @@ class CdrIn {
   CdrIn(const std::vector<std::uint8_t>& d, std::string where, const char* type)
       : d_(d), where_(std::move(where)), type_(type) {
     if (d_.size() < 4 || d_[0] != 0x00 || d_[1] != 0x01) {
-      throw replay::StreamError(
+      throw vessels::StreamError(
           where_ + ": not a little-endian CDR message (encapsulation " +
           (d_.size() < 2 ? std::string("missing") : fmt::format("{:02x}{:02x}", d_[0], d_[1])) +
           ")");
@@ -60,7 +60,7 @@ class CdrIn {
  private:
   void Need(std::size_t n) const {
     if (4 + at_ + n > d_.size()) {
-      throw replay::StreamError(
+      throw vessels::StreamError(
           fmt::format("{}: the message ends at byte {} of a field of {} (it does not decode as {})",
                       where_, d_.size(), n, type_));
     }
@@ -109,15 +109,15 @@ void DecodeStamped(const mcap::Message& m, const std::string& where, bool pose, 
 
 }  // namespace
 
-replay::MotionSample MotionOfOdometry(const OdometryFields& o, const std::string& where) {
+vessels::MotionSample MotionOfOdometry(const OdometryFields& o, const std::string& where) {
   Eigen::Quaterniond q(o.orientation[3], o.orientation[0], o.orientation[1], o.orientation[2]);
   if (!(std::abs(q.norm() - 1.0) < 1e-3)) {
-    throw replay::StreamError(
+    throw vessels::StreamError(
         fmt::format("{}: pose.orientation is not a unit quaternion (norm {})", where, q.norm()));
   }
   q.normalize();
   const Eigen::Matrix3d R = q.toRotationMatrix();  // FLU body to ENU
-  replay::MotionSample s;
+  vessels::MotionSample s;
   // Z-Y-X Euler angles: R = Rz(psi) Ry(theta) Rx(phi), as shipland's deck attitude (L4).
   s.psi2_rad = std::atan2(R(1, 0), R(0, 0));
   s.pitch_rad = std::asin(std::clamp(-R(2, 0), -1.0, 1.0));
@@ -143,14 +143,14 @@ namespace {
 
 // Odometry carries no accelerations: the heave's and the yaw's by central differences of
 // the rates (one-sided at the ends), as the CSV reader derives them (without its average).
-void DifferentiateRates(std::vector<replay::MotionSample>& v) {
+void DifferentiateRates(std::vector<vessels::MotionSample>& v) {
   std::vector<double> t, w, r;
   for (const auto& m : v) {
     t.push_back(m.t_s);
     w.push_back(m.w2_mps);
     r.push_back(m.r2_radps);
   }
-  const auto heave_acc = replay::Derivative(t, w, 0.0), yaw_acc = replay::Derivative(t, r, 0.0);
+  const auto heave_acc = vessels::Derivative(t, w, 0.0), yaw_acc = vessels::Derivative(t, r, 0.0);
   for (std::size_t i = 0; i < v.size(); ++i) {
     v[i].heave_acc_mps2 = heave_acc[i];
     v[i].yaw_acc_radps2 = yaw_acc[i];
@@ -185,14 +185,14 @@ const mcap::Channel& ChooseChannel(const std::string& file, const mcap::ReadResu
     std::string t;
     if (!topic.empty() && c.topic == topic) {
       if (!Replayable(r, c, &t)) {
-        throw replay::StreamError(fmt::format(
+        throw vessels::StreamError(fmt::format(
             "{}: topic {} is {} ({}); shipland replays {}. The file's topics:{}", file, topic,
             t.empty() ? "without a schema" : t, c.message_encoding, kinds, Listing(r)));
       }
       chosen = &c;
     } else if (topic.empty() && Replayable(r, c, &t)) {
       if (chosen != nullptr) {
-        throw replay::StreamError(fmt::format(
+        throw vessels::StreamError(fmt::format(
             "{}: more than one topic is {}; name one (vessel.source.topic, --replay-topic). "
             "The file's topics:{}",
             file, kinds, Listing(r)));
@@ -201,7 +201,7 @@ const mcap::Channel& ChooseChannel(const std::string& file, const mcap::ReadResu
     }
   }
   if (chosen == nullptr) {
-    throw replay::StreamError(
+    throw vessels::StreamError(
         topic.empty()
             ? fmt::format("{}: no topic is {}. The file's topics:{}", file, kinds, Listing(r))
             : fmt::format("{}: no topic {}. The file's topics:{}", file, topic, Listing(r)));
@@ -243,7 +243,7 @@ const mcap::Channel& TwistBeside(const mcap::ReadResult& r, const mcap::Channel&
     twists = near;
   }
   if (twists.size() != 1) {
-    throw replay::StreamError(fmt::format(
+    throw vessels::StreamError(fmt::format(
         "{}: {} is {}: its motion needs the one {} topic beside it ({} found{}). The file's "
         "topics:{}",
         file, pose.topic, kPoseStamped, kTwistStamped, twists.size(),
@@ -254,10 +254,10 @@ const mcap::Channel& TwistBeside(const mcap::ReadResult& r, const mcap::Channel&
 
 // Odometry, or PoseStamped with the TwistStamped at or before each pose: motion samples by
 // header.stamp (a bag without stamps: the log time), in seconds from the first.
-std::vector<std::pair<double, replay::MotionSample>> RosMotion(const mcap::ReadResult& r,
-                                                               const mcap::Channel& channel,
-                                                               const std::string& file,
-                                                               const std::string& type) {
+std::vector<std::pair<double, vessels::MotionSample>> RosMotion(const mcap::ReadResult& r,
+                                                                const mcap::Channel& channel,
+                                                                const std::string& file,
+                                                                const std::string& type) {
   std::vector<std::pair<Odometry, std::string>> decoded;
   for (const auto& [m, where] : MessagesOf(r, channel, file)) {
     Odometry o = type == kOdometry ? DecodeOdometry(*m, where) : Odometry{};
@@ -281,12 +281,12 @@ std::vector<std::pair<double, replay::MotionSample>> RosMotion(const mcap::ReadR
         return t.sec < o.sec || (t.sec == o.sec && t.nanosec <= o.nanosec);
       };
       while (k + 1 < twists.size() && before(twists[k + 1])) ++k;
-      if (twists.empty()) throw replay::StreamError(file + ": the twist topic has no message");
+      if (twists.empty()) throw vessels::StreamError(file + ": the twist topic has no message");
       std::copy(twists[k].linear, twists[k].linear + 3, o.linear);
       std::copy(twists[k].angular, twists[k].angular + 3, o.angular);
     }
   }
-  std::vector<std::pair<double, replay::MotionSample>> out;
+  std::vector<std::pair<double, vessels::MotionSample>> out;
   for (const auto& [o, where] : decoded) {
     // In integers first: a 1.7e9 s stamp as a double is 0.2 us coarse.
     const Odometry& first = decoded.front().first;
@@ -298,11 +298,11 @@ std::vector<std::pair<double, replay::MotionSample>> RosMotion(const mcap::ReadR
 }
 
 // shipland's own export: VesselState with the truth it carried (into out).
-std::vector<std::pair<double, replay::MotionSample>> VesselStates(const mcap::ReadResult& r,
-                                                                  const mcap::Channel& channel,
-                                                                  const std::string& file,
-                                                                  McapVessel& out) {
-  std::vector<std::pair<double, replay::MotionSample>> samples;
+std::vector<std::pair<double, vessels::MotionSample>> VesselStates(const mcap::ReadResult& r,
+                                                                   const mcap::Channel& channel,
+                                                                   const std::string& file,
+                                                                   McapVessel& out) {
+  std::vector<std::pair<double, vessels::MotionSample>> samples;
   for (const auto& [m, where] : MessagesOf(r, channel, file)) {
     msg::VesselStatePubSubType pst;
     msg::VesselState v;
@@ -315,8 +315,8 @@ std::vector<std::pair<double, replay::MotionSample>> VesselStates(const mcap::Re
       ok = pst.deserialize(&payload, &v);
     } catch (const std::exception&) {
     }
-    if (!ok) throw replay::StreamError(where + ": does not decode as " + kVesselState);
-    const replay::MotionSample s = MotionOf(v);
+    if (!ok) throw vessels::StreamError(where + ": does not decode as " + kVesselState);
+    const vessels::MotionSample s = MotionOf(v);
     out.truth.emplace_back(s.t_s, dds::VesselTruthFromMsg(dds::TruthOf(v)));
     out.sensor_error.emplace_back(s.t_s, dds::SensorErrorFromMsg(dds::TruthOf(v)));
     samples.emplace_back(s.t_s, s);
@@ -331,7 +331,7 @@ McapVessel LoadMcapVessel(const std::string& file, const std::string& topic) {
   try {
     r = mcap::Read(file);
   } catch (const mcap::McapError& e) {
-    throw replay::StreamError(e.what());
+    throw vessels::StreamError(e.what());
   }
   return McapVesselOf(r, file, topic);
 }
@@ -339,9 +339,9 @@ McapVessel LoadMcapVessel(const std::string& file, const std::string& topic) {
 McapVessel McapVesselOf(const mcap::ReadResult& r, const std::string& file,
                         const std::string& topic) {
   if (!r.complete) {
-    throw replay::StreamError(file +
-                              ": the MCAP file is cut short (no data end and footer: a "
-                              "writer that did not close it, or a truncated copy)");
+    throw vessels::StreamError(file +
+                               ": the MCAP file is cut short (no data end and footer: a "
+                               "writer that did not close it, or a truncated copy)");
   }
   std::string type;
   const mcap::Channel& channel = ChooseChannel(file, r, topic, &type);
@@ -349,45 +349,45 @@ McapVessel McapVesselOf(const mcap::ReadResult& r, const std::string& file,
   out.stream.source = file + " " + channel.topic;
   out.topic = channel.topic;
   out.type = type;
-  const std::vector<std::pair<double, replay::MotionSample>> samples =
+  const std::vector<std::pair<double, vessels::MotionSample>> samples =
       type == kVesselState ? VesselStates(r, channel, file, out)
                            : RosMotion(r, channel, file, type);
   for (std::size_t i = 0; i < samples.size(); ++i) {
-    replay::MotionSample s = samples[i].second;
+    vessels::MotionSample s = samples[i].second;
     s.t_s = samples[i].first;
     const std::string where = fmt::format("{}: {} message {}", file, channel.topic, i);
     for (const double x : {s.t_s, s.x2_m, s.y2_m, s.z2_m, s.psi2_rad, s.u2_mps, s.v2_mps, s.w2_mps,
                            s.r2_radps, s.heave_acc_mps2, s.yaw_acc_radps2, s.roll_rad, s.pitch_rad,
                            s.roll_rate_radps, s.pitch_rate_radps}) {
-      if (!std::isfinite(x)) throw replay::StreamError(where + ": a value is not finite");
+      if (!std::isfinite(x)) throw vessels::StreamError(where + ": a value is not finite");
     }
     if (!out.stream.samples.empty() && s.t_s <= out.stream.samples.back().t_s) {
       if (s.t_s == out.stream.samples.back().t_s) continue;  // a repeated sample
-      throw replay::StreamError(fmt::format("{}: time {} s goes back from {} s", where, s.t_s,
-                                            out.stream.samples.back().t_s));
+      throw vessels::StreamError(fmt::format("{}: time {} s goes back from {} s", where, s.t_s,
+                                             out.stream.samples.back().t_s));
     }
     out.stream.samples.push_back(s);
   }
   if (out.stream.samples.size() < 2) {
-    throw replay::StreamError(fmt::format("{}: topic {} has {} message(s); a replay needs two",
-                                          file, channel.topic, out.stream.samples.size()));
+    throw vessels::StreamError(fmt::format("{}: topic {} has {} message(s); a replay needs two",
+                                           file, channel.topic, out.stream.samples.size()));
   }
   if (type != kVesselState) {
     // atan2's heading jumps at +-pi; the ship's does not.
-    if (const int wraps = replay::UnwrapHeading(out.stream.samples, out.stream.source)) {
+    if (const int wraps = vessels::UnwrapHeading(out.stream.samples, out.stream.source)) {
       out.stream.notes.push_back(
           fmt::format("heading unwrapped across +-pi at {} sample(s)", wraps));
     }
     DifferentiateRates(out.stream.samples);
   }
   for (std::size_t i = 0; i < out.stream.samples.size(); ++i) {
-    const std::string outside = replay::OutsideEnvelope(out.stream.samples[i]);
+    const std::string outside = vessels::OutsideEnvelope(out.stream.samples[i]);
     if (!outside.empty()) {
-      throw replay::StreamError(
+      throw vessels::StreamError(
           fmt::format("{}: {} sample {}: {}", file, channel.topic, i, outside));
     }
   }
   return out;
 }
 
-}  // namespace shipland::recording
+}  // namespace shipland::vessels

@@ -1,5 +1,5 @@
 // The ship side's motion from a recorded stream: a shipland recording (its VesselState and
-// VesselTruth samples) or a CSV motion log (see shipland/replay/motion_stream.hpp).
+// VesselTruth samples) or a CSV motion log (see shipland/vessels/motion_stream.hpp).
 #pragma once
 
 #include <optional>
@@ -10,36 +10,36 @@
 #include "shipland/config/scenario_config.hpp"
 #include "shipland/core/vessel.hpp"
 #include "shipland/mcap/mcap.hpp"
-#include "shipland/replay/motion_stream.hpp"
 #include "shipland/sim/roles.hpp"
+#include "shipland/vessels/motion_stream.hpp"
 
-namespace shipland::recording {
+namespace shipland::vessels {
 
 // A motion sample as the vessel role's sample (no truth: zero disturbance, no sensor error).
-sim::VesselSample VesselSampleOf(const replay::MotionSample& m);
+sim::VesselSample VesselSampleOf(const vessels::MotionSample& m);
 
 // An odometry (nav_msgs/msg/Odometry's pose and body twist, ENU world and FLU body) as a
-// motion sample (t_s left 0): docs/recording.md, "Frames". Throws replay::StreamError naming
+// motion sample (t_s left 0): docs/recording.md, "Frames". Throws vessels::StreamError naming
 // where for an orientation that is not a unit quaternion.
 struct OdometryFields {
   double position[3] = {0, 0, 0}, orientation[4] = {0, 0, 0, 1};  // orientation x, y, z, w
   double linear[3] = {0, 0, 0}, angular[3] = {0, 0, 0};           // in the body frame
 };
-replay::MotionSample MotionOfOdometry(const OdometryFields& o, const std::string& where);
+vessels::MotionSample MotionOfOdometry(const OdometryFields& o, const std::string& where);
 
 // A VesselState as a motion sample (t_s its sim_time_s).
-replay::MotionSample MotionOf(const msg::VesselState& v);
+vessels::MotionSample MotionOf(const msg::VesselState& v);
 // The VesselState stream of a recording, in step order.
-replay::MotionStream LoadRecordedVesselStream(const std::string& recording);
+vessels::MotionStream LoadRecordedVesselStream(const std::string& recording);
 
 // As a stream for the vessel role (sim::VesselStream): the motion at a run time.
 struct VesselReplay final : sim::VesselStream {
-  VesselReplay(replay::MotionPlayer p,
+  VesselReplay(vessels::MotionPlayer p,
                std::vector<std::pair<double, core::VesselDisturbanceTerms>> t, double start,
                double r, std::string f)
       : player(std::move(p)), truth(std::move(t)), start_s(start), rate(r), file(std::move(f)) {}
 
-  replay::MotionPlayer player;
+  vessels::MotionPlayer player;
   // The disturbance terms the recorded vessel applied, by stream time: a recording has them;
   // a CSV log has none, and its motion is taken whole (the vessel part of d is zero).
   std::vector<std::pair<double, core::VesselDisturbanceTerms>> truth;
@@ -63,11 +63,11 @@ struct VesselReplay final : sim::VesselStream {
 // The motion stream of one topic of an MCAP file: nav_msgs/msg/Odometry of a ROS 2 bag (time
 // from header.stamp, from the first message on; heave and yaw accelerations by central
 // differences) or shipland's own export (shipland::msg::VesselState, with the truth it
-// carried). topic empty: the file's only topic of those types. Throws replay::StreamError
+// carried). topic empty: the file's only topic of those types. Throws vessels::StreamError
 // naming the file, the topic and what is wrong (not MCAP, cut short, a topic of another type:
 // the file's topics and types listed; a message that does not decode, time going back).
 struct McapVessel {
-  replay::MotionStream stream;
+  vessels::MotionStream stream;
   std::string topic, type;
   std::vector<std::pair<double, core::VesselDisturbanceTerms>> truth;
   std::vector<std::pair<double, core::DeckSensorError>> sensor_error;
@@ -79,7 +79,7 @@ McapVessel McapVesselOf(const mcap::ReadResult& r, const std::string& file,
 
 // Opens the replay a scenario's vessel.source names (by extension: .sqlite or .db is a
 // recording, .mcap an MCAP file (vessel.source.topic), anything else a CSV log). Throws
-// replay::StreamError or RecordingError.
+// vessels::StreamError or RecordingError.
 VesselReplay OpenVesselReplay(const config::VesselSourceConfig& source);
 
-}  // namespace shipland::recording
+}  // namespace shipland::vessels

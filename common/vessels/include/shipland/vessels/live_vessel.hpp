@@ -15,10 +15,10 @@
 
 #include "shipland/config/scenario_config.hpp"
 #include "shipland/dds/participant.hpp"
-#include "shipland/replay/motion_stream.hpp"
 #include "shipland/sim/roles.hpp"
+#include "shipland/vessels/motion_stream.hpp"
 
-namespace shipland::recording {
+namespace shipland::vessels {
 
 class LiveVessel final : public sim::VesselStream {
  public:
@@ -42,13 +42,13 @@ class LiveVessel final : public sim::VesselStream {
   struct Impl;  // the DDS reader and its listener (live_vessel.cpp)
 
  private:
-  void Take(const replay::MotionSample& m, std::int64_t stamp_ns);
+  void Take(const vessels::MotionSample& m, std::int64_t stamp_ns);
   friend struct Impl;
 
   std::string topic_, wire_topic_;
   double max_age_s_;
   mutable std::mutex mutex_;
-  std::optional<replay::MotionSample> latest_;  // under mutex_
+  std::optional<vessels::MotionSample> latest_;  // under mutex_
   std::chrono::steady_clock::time_point latest_at_;
   std::int64_t latest_stamp_ns_ = 0;
   double raw_heading_ = 0.0, turns_ = 0.0;
@@ -57,4 +57,4 @@ class LiveVessel final : public sim::VesselStream {
   std::unique_ptr<Impl> impl_;
 };
 
-}  // namespace shipland::recording
+}  // namespace shipland::vessels

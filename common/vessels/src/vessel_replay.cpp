@@ -1,4 +1,4 @@
-#include "shipland/recording/vessel_replay.hpp"
+#include "shipland/vessels/vessel_replay.hpp"
 
 #include <algorithm>
 #include <filesystem>
@@ -9,34 +9,34 @@
 #include "shipland/recording/reader.hpp"
 #include "shipland/recording/recording.hpp"
 
-namespace shipland::recording {
+namespace shipland::vessels {
 
 namespace {
 
 // Keeps the samples that cover [start, end]: from the last one at or before start to the first
 // one at or after end.
-void Trim(replay::MotionStream& s, double start, double end) {
+void Trim(vessels::MotionStream& s, double start, double end) {
   auto& v = s.samples;
   auto first = std::upper_bound(v.begin(), v.end(), start,
-                                [](double t, const replay::MotionSample& m) { return t < m.t_s; });
+                                [](double t, const vessels::MotionSample& m) { return t < m.t_s; });
   if (first != v.begin()) --first;
   auto last = v.end();
   if (end >= 0.0) {
     last = std::lower_bound(first, v.end(), end,
-                            [](const replay::MotionSample& m, double t) { return m.t_s < t; });
+                            [](const vessels::MotionSample& m, double t) { return m.t_s < t; });
     if (last != v.end()) ++last;
   }
-  std::vector<replay::MotionSample> kept(first, last);
+  std::vector<vessels::MotionSample> kept(first, last);
   if (kept.empty()) {
-    throw replay::StreamError(s.source + ": no samples between start_s and end_s");
+    throw vessels::StreamError(s.source + ": no samples between start_s and end_s");
   }
   v.swap(kept);
 }
 
 }  // namespace
 
-replay::MotionSample MotionOf(const msg::VesselState& v) {
-  replay::MotionSample m;
+vessels::MotionSample MotionOf(const msg::VesselState& v) {
+  vessels::MotionSample m;
   m.t_s = v.stamp().sim_time_s();
   m.x2_m = v.x2_m();
   m.y2_m = v.y2_m();
@@ -55,17 +55,17 @@ replay::MotionSample MotionOf(const msg::VesselState& v) {
   return m;
 }
 
-replay::MotionStream LoadRecordedVesselStream(const std::string& recording) {
-  const RecordingReader rec(recording);
-  replay::MotionStream s;
+vessels::MotionStream LoadRecordedVesselStream(const std::string& recording) {
+  const recording::RecordingReader rec(recording);
+  vessels::MotionStream s;
   s.source = recording;
   for (const auto& [seq, v] : rec.Samples<msg::VesselState>()) {
-    const replay::MotionSample m = MotionOf(v);
+    const vessels::MotionSample m = MotionOf(v);
     if (!s.samples.empty() && m.t_s <= s.samples.back().t_s) continue;  // a repeated step
     s.samples.push_back(m);
   }
   if (s.samples.empty())
-    throw RecordingError(recording + ": the recording has no VesselState samples");
+    throw recording::RecordingError(recording + ": the recording has no VesselState samples");
   return s;
 }
 
@@ -100,8 +100,8 @@ std::optional<sim::VesselSample> VesselReplay::At(double t_run) const {
   return v;
 }
 
-sim::VesselSample VesselSampleOf(const replay::MotionSample& m) {
-  const replay::MotionSample* sample = &m;
+sim::VesselSample VesselSampleOf(const vessels::MotionSample& m) {
+  const vessels::MotionSample* sample = &m;
   sim::VesselSample v;
   v.state.x2_m = sample->x2_m;
   v.state.y2_m = sample->y2_m;
@@ -126,12 +126,12 @@ std::string VesselReplay::Gap(double t_run) const {
 VesselReplay OpenVesselReplay(const config::VesselSourceConfig& src) {
   const std::string ext = std::filesystem::path(src.file).extension().string();
   const bool is_recording = ext == ".sqlite" || ext == ".db";
-  replay::MotionStream stream;
+  vessels::MotionStream stream;
   std::vector<std::pair<double, core::VesselDisturbanceTerms>> truth;
   std::vector<std::pair<double, core::DeckSensorError>> sensor_error;
   if (is_recording) {
     stream = LoadRecordedVesselStream(src.file);
-    for (const auto& [seq, m] : RecordingReader(src.file).Samples<msg::VesselTruth>()) {
+    for (const auto& [seq, m] : recording::RecordingReader(src.file).Samples<msg::VesselTruth>()) {
       const double t = m.stamp().sim_time_s();
       if (truth.empty() || t > truth.back().first) {
         truth.emplace_back(t, dds::VesselTruthFromMsg(m));
@@ -144,20 +144,20 @@ VesselReplay OpenVesselReplay(const config::VesselSourceConfig& src) {
     truth = std::move(m.truth);
     sensor_error = std::move(m.sensor_error);
   } else {
-    replay::CsvOptions o;
+    vessels::CsvOptions o;
     o.max_gap_s = src.max_gap_s;
-    stream = replay::LoadMotionCsv(src.file, o);
+    stream = vessels::LoadMotionCsv(src.file, o);
   }
   Trim(stream, src.start_s, src.end_s);
-  const auto interp = src.interpolation == "linear" ? replay::Interpolation::kLinear
-                                                    : replay::Interpolation::kHermite;
-  const auto end = src.end == "hold"   ? replay::EndPolicy::kHold
-                   : src.end == "loop" ? replay::EndPolicy::kLoop
-                                       : replay::EndPolicy::kStop;
-  VesselReplay r(replay::MotionPlayer(std::move(stream), interp, end), std::move(truth),
+  const auto interp = src.interpolation == "linear" ? vessels::Interpolation::kLinear
+                                                    : vessels::Interpolation::kHermite;
+  const auto end = src.end == "hold"   ? vessels::EndPolicy::kHold
+                   : src.end == "loop" ? vessels::EndPolicy::kLoop
+                                       : vessels::EndPolicy::kStop;
+  VesselReplay r(vessels::MotionPlayer(std::move(stream), interp, end), std::move(truth),
                  src.start_s, src.rate, src.file);
   r.sensor_error = std::move(sensor_error);
   return r;
 }
 
-}  // namespace shipland::recording
+}  // namespace shipland::vessels

@@ -1,9 +1,9 @@
 #include <algorithm>
 #include <cmath>
 
-#include "shipland/replay/motion_stream.hpp"
+#include "shipland/vessels/motion_stream.hpp"
 
-namespace shipland::replay {
+namespace shipland::vessels {
 
 MotionPlayer::MotionPlayer(MotionStream stream, Interpolation interpolation, EndPolicy end)
     : stream_(std::move(stream)), interpolation_(interpolation), end_(end) {
@@ -77,4 +77,4 @@ MotionSample MotionPlayer::Between(std::size_t i, double t) const {
   return m;
 }
 
-}  // namespace shipland::replay
+}  // namespace shipland::vessels

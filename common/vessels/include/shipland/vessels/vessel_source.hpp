@@ -10,14 +10,14 @@
 #include "shipland/dds/participant.hpp"
 #include "shipland/sim/role.hpp"
 
-namespace shipland::recording {
+namespace shipland::vessels {
 
 // The stream for source, or null for the model. A live topic is subscribed on participant and
 // has its first valid sample in within startup_timeout_s. Throws config::ConfigError for a live
-// topic in lockstep (it has no steps), replay::StreamError for a stream that does not load,
+// topic in lockstep (it has no steps), vessels::StreamError for a stream that does not load,
 // std::runtime_error where no valid live sample came in time (saying what was refused).
 std::unique_ptr<sim::VesselStream> OpenVesselSource(const config::VesselSourceConfig& source,
                                                     bool lockstep, dds::Participant* participant,
                                                     double startup_timeout_s);
 
-}  // namespace shipland::recording
+}  // namespace shipland::vessels

@@ -5,9 +5,9 @@
 #include <functional>
 #include <sstream>
 
-#include "shipland/replay/motion_stream.hpp"
+#include "shipland/vessels/motion_stream.hpp"
 
-namespace shipland::replay {
+namespace shipland::vessels {
 
 namespace {
 
@@ -370,4 +370,4 @@ int UnwrapHeading(std::vector<MotionSample>& v, const std::string& source) {
   return wraps;
 }
 
-}  // namespace shipland::replay
+}  // namespace shipland::vessels
