@@ -30,7 +30,7 @@ add_executable(shipland_runtime_tests unit/test_runtime.cpp unit/test_realtime_b
   unit/test_aggregator.cpp unit/test_faults.cpp
   unit/test_recorder.cpp unit/test_mcap.cpp
   unit/test_launch_plan.cpp unit/test_supervision.cpp unit/test_run_figures.cpp
-  unit/test_state_transfer.cpp unit/test_failovers.cpp)
+  unit/test_state_transfer.cpp unit/test_failovers.cpp unit/test_fields.cpp)
 target_link_libraries(shipland_runtime_tests PRIVATE shipland_component shipland_recording
                                                      shipland_monitor shipland_launch GTest::gtest_main)
 target_compile_definitions(shipland_runtime_tests PRIVATE ${SHIPLAND_TEST_DEFS})

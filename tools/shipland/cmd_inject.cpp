@@ -2,7 +2,8 @@
 // second writer beside the real one would: for fault tests (the launch's second_writer fault
 // runs it) and for a user's own. By default each sample follows the topic's newest seq (one
 // ahead, at the control rate) with hostile content: full thrust for ControlCommand, NaN heave
-// for VesselState; --set FIELD=VALUE changes any field (the recording's column names), --seq
+// for VesselState; --set FIELD=VALUE changes any field of its table (dds/fields.hpp: the
+// recording's column names, and the truth fields a state carries, truth_d_f_N_0 ...), --seq
 // fixes the seq.
 #include <spdlog/spdlog.h>
 
@@ -21,6 +22,7 @@
 #include "shipland/dds/conversions.hpp"
 #include "shipland/dds/endpoints.hpp"
 #include "shipland/dds/fastdds_log.hpp"
+#include "shipland/dds/fields.hpp"
 #include "shipland/dds/participant.hpp"
 #include "shipland/dds/topics.hpp"
 #include "shipland/dds/validation.hpp"
@@ -64,17 +66,13 @@ int Inject(const InjectOptions& o, const config::ScenarioConfig& sc,
            const std::function<void(typename PubSubType::type&)>& hostile) {
   using Sample = typename PubSubType::type;
   // Field settings, checked before anything joins the domain.
-  std::vector<std::pair<const recording::Field<Sample>*, double>> sets;
+  std::vector<std::pair<const dds::Field<Sample>*, double>> sets;
   for (const auto& s : o.sets) {
     const auto eq = s.find('=');
-    const std::string name = s.substr(0, eq);
-    const recording::Field<Sample>* field = nullptr;
-    for (const auto& f : codec.fields) {
-      if (f.name == name) field = &f;
-    }
+    const dds::Field<Sample>* field = dds::FindField<Sample>(s.substr(0, eq));
     if (eq == std::string::npos || field == nullptr) {
       std::string names;
-      for (const auto& f : codec.fields) names += (names.empty() ? "" : ", ") + f.name;
+      for (const auto& f : dds::FieldsOf<Sample>()) names += (names.empty() ? "" : ", ") + f.name;
       spdlog::error("--set {}: expected FIELD=VALUE with FIELD one of {}", s, names);
       return 2;
     }

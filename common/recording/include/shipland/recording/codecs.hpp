@@ -1,30 +1,25 @@
 // How each per-step sample type is laid out as a table row: the stamp, then one column per
-// number (arrays as name_0, name_1, ...; booleans as 0 or 1). The one place that knows the
-// field lists; the recorder writes with it and the export reads back with it.
+// number of its field table (dds/fields.hpp: arrays as name_0, name_1, ...; booleans as 0 or
+// 1). The recorder writes with it and the export reads back with it.
 #pragma once
 
-#include <functional>
 #include <string>
 #include <vector>
 
 #include "ShiplandTypes.h"
+#include "shipland/dds/fields.hpp"
 
 namespace shipland::recording {
 
 template <typename T>
-struct Field {
-  std::string name;
-  std::function<double(const T&)> get;
-  std::function<void(T&, double)> set;
-  bool real = true;  // a floating-point member (else an integer or a boolean, stored as a number)
-};
+using Field = dds::Field<T>;
 
 template <typename T>
 struct Codec {
-  std::string table;      // SQLite table name
-  std::string topic;      // DDS topic name
-  std::string type_name;  // IDL type name
-  std::vector<Field<T>> fields;
+  std::string table;             // SQLite table name
+  std::string topic;             // DDS topic name
+  std::string type_name;         // IDL type name
+  std::vector<Field<T>> fields;  // those of the type's table that are its columns
 };
 
 const Codec<msg::VesselState>& VesselStateCodec();

@@ -18,21 +18,22 @@
 
 #include "ShiplandTypes.h"
 #include "shipland/config/scenario_config.hpp"
+#include "shipland/dds/fields.hpp"
 #include "shipland/dds/ports.hpp"
-#include "shipland/recording/codecs.hpp"
 
 namespace shipland::components {
 
 // The fields a corrupt fault can set to NaN, by the recording's column names ("z2_m", "U_0"):
-// the floating-point fields of the type's codec (recording/codecs.hpp), the one field list.
+// the floating-point fields of the type's table (dds/fields.hpp), the one field list.
 template <typename Sample>
 const std::map<std::string, std::function<void(Sample&)>>& NaNFields() {
   static const auto m = [] {
     std::map<std::string, std::function<void(Sample&)>> f;
-    for (const auto& field : recording::CodecFor(static_cast<const Sample*>(nullptr)).fields) {
+    for (const dds::Field<Sample>& field : dds::FieldsOf<Sample>()) {
       if (!field.real) continue;
-      const auto set = field.set;
-      f[field.name] = [set](Sample& s) { set(s, std::numeric_limits<double>::quiet_NaN()); };
+      f[field.name] = [&field](Sample& s) {
+        field.set(s, std::numeric_limits<double>::quiet_NaN());
+      };
     }
     return f;
   }();
