@@ -60,6 +60,57 @@ double ParseValue(const std::string& v) {
   return d;
 }
 
+// --set FIELD=VALUE settings as fields of the type's table; false (said) for a bad one.
+template <typename Sample>
+bool ParseSets(const std::vector<std::string>& settings,
+               std::vector<std::pair<const dds::Field<Sample>*, double>>& sets) {
+  for (const auto& s : settings) {
+    const auto eq = s.find('=');
+    const dds::Field<Sample>* field = dds::FindField<Sample>(s.substr(0, eq));
+    if (eq == std::string::npos || field == nullptr) {
+      std::string names;
+      for (const auto& f : dds::FieldsOf<Sample>()) names += (names.empty() ? "" : ", ") + f.name;
+      spdlog::error("--set {}: expected FIELD=VALUE with FIELD one of {}", s, names);
+      return false;
+    }
+    try {
+      sets.emplace_back(field, ParseValue(s.substr(eq + 1)));
+    } catch (const std::exception&) {
+      spdlog::error("--set {}: '{}' is not a number (nan, inf and -inf are allowed)", s,
+                    s.substr(eq + 1));
+      return false;
+    }
+  }
+  return true;
+}
+
+// Until `expected` readers of the topic have matched the writer, or --wait has passed; false
+// (said) when none has.
+template <typename Writer>
+bool WaitForReaders(const Writer& writer, int expected, const InjectOptions& o,
+                    const std::string& topic) {
+  const auto by = std::chrono::steady_clock::now() + std::chrono::duration<double>(o.wait_s);
+  // Its own reader (same participant, same QoS) matches the writer at once: not a reader.
+  const auto others = [&] { return std::max(0, writer.counters().matched.load() - 1); };
+  while (others() < expected && std::chrono::steady_clock::now() < by) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  const int seen = others();
+  if (seen == 0) {
+    spdlog::error("no reader of {} within {} s", topic, o.wait_s);
+    return false;
+  }
+  if (seen < expected) {
+    spdlog::warn("{} of the {} readers of {} matched within {} s: publishing anyway", seen,
+                 expected, topic, o.wait_s);
+  }
+  spdlog::info("{} reader(s) of {} matched", seen, topic);
+  // The writer sees a reader before that reader has matched the writer on its side, and
+  // until then the reader drops what it is sent: give discovery time to finish.
+  std::this_thread::sleep_for(std::chrono::duration<double>(o.settle_s));
+  return true;
+}
+
 template <typename PubSubType>
 int Inject(const InjectOptions& o, const config::ScenarioConfig& sc,
            const recording::Codec<typename PubSubType::type>& codec,
@@ -67,23 +118,7 @@ int Inject(const InjectOptions& o, const config::ScenarioConfig& sc,
   using Sample = typename PubSubType::type;
   // Field settings, checked before anything joins the domain.
   std::vector<std::pair<const dds::Field<Sample>*, double>> sets;
-  for (const auto& s : o.sets) {
-    const auto eq = s.find('=');
-    const dds::Field<Sample>* field = dds::FindField<Sample>(s.substr(0, eq));
-    if (eq == std::string::npos || field == nullptr) {
-      std::string names;
-      for (const auto& f : dds::FieldsOf<Sample>()) names += (names.empty() ? "" : ", ") + f.name;
-      spdlog::error("--set {}: expected FIELD=VALUE with FIELD one of {}", s, names);
-      return 2;
-    }
-    try {
-      sets.emplace_back(field, ParseValue(s.substr(eq + 1)));
-    } catch (const std::exception&) {
-      spdlog::error("--set {}: '{}' is not a number (nan, inf and -inf are allowed)", s,
-                    s.substr(eq + 1));
-      return 2;
-    }
-  }
+  if (!ParseSets(o.sets, sets)) return 2;
   const sim::TimingMode mode = sc.timing.mode;
   dds::Participant p(o.domain, dds::DefaultQosFile(), topics::kParticipantProfile);
   // The real writer's newest seq, to follow it.
@@ -118,30 +153,10 @@ int Inject(const InjectOptions& o, const config::ScenarioConfig& sc,
   }
   // Published before discovery, a sample reaches nobody: wait until the topic's readers (as
   // the topology declares them for the mode) have matched, or --wait has passed.
-  {
-    const int expected =
-        o.readers >= 0 ? o.readers
-                       : sim::topology::ReaderCount(codec.topic, mode, &sc.scenario, &sc.standby);
-    const auto by = std::chrono::steady_clock::now() + std::chrono::duration<double>(o.wait_s);
-    // Its own reader (same participant, same QoS) matches the writer at once: not a reader.
-    const auto others = [&] { return std::max(0, writer.counters().matched.load() - 1); };
-    while (others() < expected && std::chrono::steady_clock::now() < by) {
-      std::this_thread::sleep_for(std::chrono::milliseconds(10));
-    }
-    const int seen = others();
-    if (seen == 0) {
-      spdlog::error("no reader of {} within {} s", codec.topic, o.wait_s);
-      return 1;
-    }
-    if (seen < expected) {
-      spdlog::warn("{} of the {} readers of {} matched within {} s: publishing anyway", seen,
-                   expected, codec.topic, o.wait_s);
-    }
-    spdlog::info("{} reader(s) of {} matched", seen, codec.topic);
-    // The writer sees a reader before that reader has matched the writer on its side, and
-    // until then the reader drops what it is sent: give discovery time to finish.
-    std::this_thread::sleep_for(std::chrono::duration<double>(o.settle_s));
-  }
+  const int expected =
+      o.readers >= 0 ? o.readers
+                     : sim::topology::ReaderCount(codec.topic, mode, &sc.scenario, &sc.standby);
+  if (!WaitForReaders(writer, expected, o, codec.topic)) return 1;
   const std::int64_t count =
       o.count > 0 ? o.count : (o.duration_s > 0 ? static_cast<std::int64_t>(o.duration_s / dt) : 1);
   std::int64_t published = 0;

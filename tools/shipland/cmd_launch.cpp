@@ -128,6 +128,75 @@ int ExportRun(const launch::Plan& plan, const Display& show, double wall) {
   return failed ? 1 : 0;
 }
 
+// Every credential this host's processes will use, checked before anything starts, and the
+// launch's own identity; false (said) where one is refused.
+bool EnableSecurity(const launch::Plan& plan) {
+  try {
+    const security::Mode mode = security::ModeFromString(plan.security_mode);
+    // A credential that expires before the run could end is flown with, and said: the
+    // sessions made at the start go on, but a participant that joins later (a restarted
+    // component, a monitor, a host that comes late) is refused. The bound is generous: the
+    // peer timeout, twice the horizon (a secured lockstep run went at about half real time
+    // on the reference machine) and a minute.
+    const double may_last_s = plan.peer_timeout_s + 2.0 * plan.horizon_s + 60.0;
+    const std::time_t end = std::time(nullptr) + static_cast<std::time_t>(may_last_s);
+    for (const auto& p : plan.local) {
+      const security::Credentials c = security::Load(plan.security_dir, p, mode);
+      if (c.expires < end) {
+        spdlog::warn(
+            "{}: the credentials of {} expire before this run may end (within {:.0f} s): a "
+            "participant that joins after that (a restarted component, a monitor) is refused; "
+            "renew them with `shipland security renew`",
+            c.expiring, p, may_last_s);
+      }
+    }
+    security::Enable(plan.security_dir, plan.host, sim::topology::kLaunchTool, mode);
+  } catch (const security::SecurityError& e) {
+    spdlog::error("{}", e.what());
+    return false;
+  }
+  spdlog::info("DDS Security ({}): every process joins with its identity from {}",
+               plan.security_mode, plan.security_dir);
+  return true;
+}
+
+// This host's transport and discovery, as profiles every process here loads; false (said)
+// where they cannot be written.
+bool UseHostProfiles(const launch::Plan& plan, int domain) {
+  if (plan.host_profiles.empty()) return true;
+  const config::HostConfig& me = plan.me();
+  try {
+    launch::WriteHostProfiles(dds::DefaultQosFile(), me, plan.server_address, plan.host_profiles);
+  } catch (const std::exception& e) {
+    spdlog::error("{}", e.what());
+    return false;
+  }
+  setenv("SHIPLAND_QOS_FILE", plan.host_profiles.c_str(), 1);
+  spdlog::info(
+      "host {}: transport {}, discovery {}; profiles in {} (watch this host with "
+      "`shipland monitor --domain {} --qos {}`)",
+      me.name, config::ToString(me.transport),
+      me.discovery.kind == config::DiscoveryConfig::Kind::kServer
+          ? fmt::format("server {}:{}", plan.server_address, me.discovery.server_port)
+          : std::string("multicast"),
+      plan.host_profiles, domain, plan.host_profiles);
+  return true;
+}
+
+// What starts here, and what this host waits for.
+void SayWhatStarts(const launch::Plan& plan, const launch::Request& o, int domain) {
+  spdlog::info("launching {} in {} mode on domain {}: {} s in {} steps; logs in {}", o.scenario,
+               sim::ToString(plan.mode), domain, plan.horizon_s, plan.steps, plan.logs);
+  if (!plan.deployed) return;
+  std::string here, there;
+  for (const auto& p : plan.local) here += (here.empty() ? "" : ", ") + p;
+  for (const auto& c : plan.remote) there += (there.empty() ? "" : ", ") + plan.Where(c);
+  spdlog::info("host {} of {}: starting {}{}", plan.me().name, plan.deployment.file, here,
+               there.empty() ? ""
+                             : "; waiting up to " + fmt::format("{}", plan.peer_timeout_s) +
+                                   " s for " + there);
+}
+
 int RunLaunch(const launch::Request& o, const Display& show) {
   launch::Plan plan;
   try {
@@ -136,35 +205,7 @@ int RunLaunch(const launch::Request& o, const Display& show) {
     spdlog::error("{}", e.what());
     return 2;
   }
-  if (!plan.security_dir.empty()) {
-    // Every credential this host's processes will use, checked before anything starts.
-    try {
-      const security::Mode mode = security::ModeFromString(plan.security_mode);
-      // A credential that expires before the run could end is flown with, and said: the
-      // sessions made at the start go on, but a participant that joins later (a restarted
-      // component, a monitor, a host that comes late) is refused. The bound is generous: the
-      // peer timeout, twice the horizon (a secured lockstep run went at about half real time
-      // on the reference machine) and a minute.
-      const double may_last_s = plan.peer_timeout_s + 2.0 * plan.horizon_s + 60.0;
-      const std::time_t end = std::time(nullptr) + static_cast<std::time_t>(may_last_s);
-      for (const auto& p : plan.local) {
-        const security::Credentials c = security::Load(plan.security_dir, p, mode);
-        if (c.expires < end) {
-          spdlog::warn(
-              "{}: the credentials of {} expire before this run may end (within {:.0f} s): a "
-              "participant that joins after that (a restarted component, a monitor) is refused; "
-              "renew them with `shipland security renew`",
-              c.expiring, p, may_last_s);
-        }
-      }
-      security::Enable(plan.security_dir, plan.host, sim::topology::kLaunchTool, mode);
-    } catch (const security::SecurityError& e) {
-      spdlog::error("{}", e.what());
-      return 2;
-    }
-    spdlog::info("DDS Security ({}): every process joins with its identity from {}",
-                 plan.security_mode, plan.security_dir);
-  }
+  if (!plan.security_dir.empty() && !EnableSecurity(plan)) return 2;
   int lock_fd = -1;
   int domain = plan.domain;
   try {
@@ -176,25 +217,8 @@ int RunLaunch(const launch::Request& o, const Display& show) {
     return 1;
   }
   setenv("SKIP_DEFAULT_XML_FILE", "1", 1);  // a stray DEFAULT_FASTRTPS_PROFILES.xml changes nothing
+  if (!UseHostProfiles(plan, domain)) return 1;
   const config::HostConfig& me = plan.me();
-  // This host's transport and discovery, as profiles every process here loads.
-  if (!plan.host_profiles.empty()) {
-    try {
-      launch::WriteHostProfiles(dds::DefaultQosFile(), me, plan.server_address, plan.host_profiles);
-    } catch (const std::exception& e) {
-      spdlog::error("{}", e.what());
-      return 1;
-    }
-    setenv("SHIPLAND_QOS_FILE", plan.host_profiles.c_str(), 1);
-    spdlog::info(
-        "host {}: transport {}, discovery {}; profiles in {} (watch this host with "
-        "`shipland monitor --domain {} --qos {}`)",
-        me.name, config::ToString(me.transport),
-        me.discovery.kind == config::DiscoveryConfig::Kind::kServer
-            ? fmt::format("server {}:{}", plan.server_address, me.discovery.server_port)
-            : std::string("multicast"),
-        plan.host_profiles, domain, plan.host_profiles);
-  }
   WarnSmallSocketBuffers();
   // Told to `shipland monitor` on this machine, which then needs no --domain.
   const launch::LaunchRegistration registration(launch::LaunchRecord{
@@ -204,17 +228,7 @@ int RunLaunch(const launch::Request& o, const Display& show) {
   sigaction(SIGINT, &sa, nullptr);
   sigaction(SIGTERM, &sa, nullptr);
 
-  spdlog::info("launching {} in {} mode on domain {}: {} s in {} steps; logs in {}", o.scenario,
-               sim::ToString(plan.mode), domain, plan.horizon_s, plan.steps, plan.logs);
-  if (plan.deployed) {
-    std::string here, there;
-    for (const auto& p : plan.local) here += (here.empty() ? "" : ", ") + p;
-    for (const auto& c : plan.remote) there += (there.empty() ? "" : ", ") + plan.Where(c);
-    spdlog::info("host {} of {}: starting {}{}", me.name, plan.deployment.file, here,
-                 there.empty() ? ""
-                               : "; waiting up to " + fmt::format("{}", plan.peer_timeout_s) +
-                                     " s for " + there);
-  }
+  SayWhatStarts(plan, o, domain);
   const auto start = Clock::now();
   int rc = 1;
   try {
@@ -248,6 +262,41 @@ int RunLaunch(const launch::Request& o, const Display& show) {
   return rc;
 }
 
+// A replayed vessel stream instead of the scenario's vessel.source.
+void AddReplayOptions(CLI::App& app, launch::Request& o) {
+  app.add_option("--vessel-replay", o.vessel_replay,
+                 "replay this shipland recording (.sqlite), MCAP file (a ROS 2 bag's "
+                 "nav_msgs/msg/Odometry, shipland's export) or CSV motion log as the vessel's "
+                 "motion (overrides vessel.source)")
+      ->check(CLI::ExistingFile);
+  app.add_option("--replay-topic", o.replay_topic,
+                 "MCAP replay: the topic (default: the file's only Odometry or VesselState "
+                 "topic)");
+  app.add_option("--rate", o.rate,
+                 "realtime replay: stream seconds per run second (0.5, 2, ...; 0 = as fast as "
+                 "possible)")
+      ->check(CLI::Range(0.0, 1.0e9));
+  app.add_option("--start", o.start_s, "replay: stream time at run time 0 (s)")
+      ->check(CLI::Range(-1.0e9, 1.0e9));
+  app.add_option("--end", o.end_s, "replay: stream time where the stream ends (s)")
+      ->check(CLI::Range(-1.0e9, 1.0e9));
+  app.add_flag("--loop", o.loop, "replay: start the stream again at its end");
+}
+
+// A second instance of components, and their restart.
+void AddStandbyOptions(CLI::App& app, launch::Request& o) {
+  app.add_option("--standby", o.standby,
+                 "a second instance of each of these components (vessel_motion, "
+                 "disturbance_observer, landing_controller), on the same inputs: every reader "
+                 "changes over to it when the first sends nothing valid for one deadline "
+                 "(docs/standby.md); replaces the scenario's standby.components");
+  app.add_option("--restart", o.restart,
+                 "start the process of each of these components again when it dies (each has "
+                 "a --standby): it rejoins as the standby from the other instance's state and "
+                 "takes over at the next failover (docs/standby.md); replaces the scenario's "
+                 "standby.restart");
+}
+
 }  // namespace
 
 Action AddLaunchCommand(CLI::App& app) {
@@ -275,23 +324,7 @@ Action AddLaunchCommand(CLI::App& app) {
                   "stopped")
       ->capture_default_str()
       ->check(CLI::Range(1.0e-9, 1.0e9));
-  sub->add_option("--vessel-replay", o->vessel_replay,
-                  "replay this shipland recording (.sqlite), MCAP file (a ROS 2 bag's "
-                  "nav_msgs/msg/Odometry, shipland's export) or CSV motion log as the vessel's "
-                  "motion (overrides vessel.source)")
-      ->check(CLI::ExistingFile);
-  sub->add_option("--replay-topic", o->replay_topic,
-                  "MCAP replay: the topic (default: the file's only Odometry or VesselState "
-                  "topic)");
-  sub->add_option("--rate", o->rate,
-                  "realtime replay: stream seconds per run second (0.5, 2, ...; 0 = as fast as "
-                  "possible)")
-      ->check(CLI::Range(0.0, 1.0e9));
-  sub->add_option("--start", o->start_s, "replay: stream time at run time 0 (s)")
-      ->check(CLI::Range(-1.0e9, 1.0e9));
-  sub->add_option("--end", o->end_s, "replay: stream time where the stream ends (s)")
-      ->check(CLI::Range(-1.0e9, 1.0e9));
-  sub->add_flag("--loop", o->loop, "replay: start the stream again at its end");
+  AddReplayOptions(*sub, *o);
   sub->add_option("--deploy", o->deploy,
                   "deployment manifest (deploy/local.yaml, deploy/ship-air.yaml): which host runs "
                   "what, with which transport and discovery")
@@ -309,16 +342,7 @@ Action AddLaunchCommand(CLI::App& app) {
                   "the scenario's faults:; realtime only, but for a kill of a component that has "
                   "a standby (at the step of its at_s in lockstep)")
       ->check(CLI::ExistingFile);
-  sub->add_option("--standby", o->standby,
-                  "a second instance of each of these components (vessel_motion, "
-                  "disturbance_observer, landing_controller), on the same inputs: every reader "
-                  "changes over to it when the first sends nothing valid for one deadline "
-                  "(docs/standby.md); replaces the scenario's standby.components");
-  sub->add_option("--restart", o->restart,
-                  "start the process of each of these components again when it dies (each has "
-                  "a --standby): it rejoins as the standby from the other instance's state and "
-                  "takes over at the next failover (docs/standby.md); replaces the scenario's "
-                  "standby.restart");
+  AddStandbyOptions(*sub, *o);
   sub->add_flag("--stop-on-recorder-loss", o->stop_on_recorder_loss,
                 "realtime: end the run when the recorder dies (by default the flight goes on "
                 "and the launch fails at its end)");

@@ -43,8 +43,10 @@ void AddLanding(const sim::Scenario& scenario, const std::optional<sim::Touchdow
                t->within_limits() ? "within landing.limits" : "outside: " + t->outside);
 }
 
-int RunSim(const SimOptions& o) {
-  config::ScenarioConfig cfg;
+// The scenario with the command line's overrides, and a replay scenario's stream opened and
+// checked as vessel_motion does; 0, or the exit code (said).
+int LoadSim(const SimOptions& o, config::ScenarioConfig& cfg,
+            std::optional<vessels::VesselReplay>& replay) {
   try {
     cfg = config::LoadScenarioFile(o.config);
   } catch (const config::ConfigError& e) {
@@ -59,8 +61,6 @@ int RunSim(const SimOptions& o) {
         o.config);
     return 2;
   }
-  // A replay scenario's stream, opened and checked as vessel_motion does.
-  std::optional<vessels::VesselReplay> replay;
   if (cfg.vessel_source.kind == config::VesselSourceConfig::Kind::kReplay) {
     try {
       replay.emplace(vessels::OpenVesselReplay(cfg.vessel_source));
@@ -83,7 +83,37 @@ int RunSim(const SimOptions& o) {
       return 2;
     }
   }
+  return 0;
+}
 
+// The run's end: the tracking figure, and exit 1 for a run that diverged.
+int SayOutcome(const sim::Summary& s, const sim::SummaryOptions& sopt,
+               const sim::ControllerRole::Stats& cs) {
+  spdlog::info("final e1 = [{:.4g} m, {:.4g}, {:.4g}, {:.4g} rad]; |z_e| < {} m from t = {}",
+               s.e1_final[0], s.e1_final[1], s.e1_final[2], s.e1_final[3], sopt.settle_band_m,
+               s.z_settle_time_s ? fmt::format("{:.3f} s", *s.z_settle_time_s)
+                                 : std::string("never (outside at the end)"));
+  if (!s.finite) {
+    spdlog::error(
+        "the simulation diverged: a state, command or estimate became NaN or infinite at step "
+        "{} (t = {:.3f} s)",
+        s.first_non_finite_step.value_or(-1), s.first_non_finite_t_s);
+    return 1;
+  }
+  // As the landing_controller process: a loop that left the relative envelope flew ABORT
+  // from there on, and the run failed.
+  if (cs.diverged_at_step >= 0) {
+    spdlog::error("the loop diverged at step {}: {}", cs.diverged_at_step, cs.diverged_why);
+    return 1;
+  }
+  return 0;
+}
+
+int RunSim(const SimOptions& o) {
+  config::ScenarioConfig cfg;
+  std::optional<vessels::VesselReplay> replay;
+  if (const int rc = LoadSim(o, cfg, replay); rc != 0) return rc;
+  sim::Scenario& scenario = cfg.scenario;
   std::error_code ec;
   std::filesystem::create_directories(o.out, ec);
   if (ec) {
@@ -123,32 +153,14 @@ int RunSim(const SimOptions& o) {
     for (const auto& [name, value] : simulator.controller_figures()) j["controller"][name] = value;
     AddLanding(scenario, simulator.touchdown(), j);
     io::WriteJsonFile(summary_path, j);
-    const sim::ControllerRole::Stats& cs = simulator.controller_stats();
     spdlog::info("wrote {} ({:.3f} s wall, {:.0f}x real time)",
                  o.csv ? csv_path + " and " + summary_path : summary_path, wall,
                  sopt.horizon_s / wall);
-    spdlog::info("final e1 = [{:.4g} m, {:.4g}, {:.4g}, {:.4g} rad]; |z_e| < {} m from t = {}",
-                 s.e1_final[0], s.e1_final[1], s.e1_final[2], s.e1_final[3], sopt.settle_band_m,
-                 s.z_settle_time_s ? fmt::format("{:.3f} s", *s.z_settle_time_s)
-                                   : std::string("never (outside at the end)"));
-    if (!s.finite) {
-      spdlog::error(
-          "the simulation diverged: a state, command or estimate became NaN or infinite at step "
-          "{} (t = {:.3f} s)",
-          s.first_non_finite_step.value_or(-1), s.first_non_finite_t_s);
-      return 1;
-    }
-    // As the landing_controller process: a loop that left the relative envelope flew ABORT
-    // from there on, and the run failed.
-    if (cs.diverged_at_step >= 0) {
-      spdlog::error("the loop diverged at step {}: {}", cs.diverged_at_step, cs.diverged_why);
-      return 1;
-    }
+    return SayOutcome(s, sopt, simulator.controller_stats());
   } catch (const std::exception& e) {
     spdlog::error("{}", e.what());
     return 1;
   }
-  return 0;
 }
 
 }  // namespace

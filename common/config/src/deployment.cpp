@@ -49,45 +49,54 @@ bool IsIPv4(const std::string& text) {
   return inet_pton(AF_INET, text.c_str(), &a) == 1;
 }
 
-Deployment Parse(const YAML::Node& root, const std::string& file) {
-  if (!root.IsDefined() || root.IsNull()) throw ConfigError(file + ": the file is empty");
-  MapReader top(root, "", file);
-  Deployment d;
-  d.file = file;
-  if (top.Has("domain")) {
-    d.domain = static_cast<int>(top.Number("domain", [](double v) {
-      return v >= 0 && v <= 232 && v == static_cast<int>(v) ? std::string()
-                                                            : "must be a DDS domain id, 0..232";
-    }));
-  }
-  if (top.Has("clocks")) {
-    d.clocks_synchronised =
-        top.OneOf("clocks", {"synchronised", "unsynchronised"}) == "synchronised";
-  }
-  if (top.Has("security")) {
-    SecurityConfig sec;
-    if (root["security"].IsMap()) {
-      MapReader r = top.Map("security");
-      sec.dir = r.Text("dir");
-      if (r.Has("mode")) {
-        sec.mode =
-            r.OneOf("mode", {"encrypt", "sign", "message-encrypt", "message-sign", "clear-steps"});
-      }
-      r.Finish();
-    } else {
-      sec.dir = top.Text("security");
+// security: DIR, or {dir, mode}; a relative dir is the manifest's.
+SecurityConfig ParseSecurity(MapReader& top, const YAML::Node& root, const std::string& file) {
+  SecurityConfig sec;
+  if (root["security"].IsMap()) {
+    MapReader r = top.Map("security");
+    sec.dir = r.Text("dir");
+    if (r.Has("mode")) {
+      sec.mode =
+          r.OneOf("mode", {"encrypt", "sign", "message-encrypt", "message-sign", "clear-steps"});
     }
-    if (!sec.dir.empty() && sec.dir[0] != '/' && file.find('/') != std::string::npos) {
-      sec.dir = file.substr(0, file.rfind('/') + 1) + sec.dir;
-    }
-    d.security = sec;
+    r.Finish();
+  } else {
+    sec.dir = top.Text("security");
   }
-  if (top.Has("peer_timeout_s")) d.peer_timeout_s = top.Number("peer_timeout_s", Positive());
-  HostConfig defaults;
-  if (top.Has("transport")) defaults.transport = ParseTransport(top);
-  if (top.Has("discovery")) defaults.discovery = ParseDiscovery(top.Map("discovery"));
-  if (top.Has("log_dir")) defaults.log_dir = top.Text("log_dir");
+  if (!sec.dir.empty() && sec.dir[0] != '/' && file.find('/') != std::string::npos) {
+    sec.dir = file.substr(0, file.rfind('/') + 1) + sec.dir;
+  }
+  return sec;
+}
 
+// One host's section over the manifest's defaults.
+HostConfig ParseHost(MapReader& r, const HostConfig& defaults, const std::string& name) {
+  HostConfig h = defaults;
+  h.name = name;
+  if (r.Has("address")) {
+    h.address = r.Text("address");
+    if (!IsIPv4(h.address)) {
+      r.Fail(r.node()["address"], "address",
+             "'" + h.address + "' is not allowed: must be an IPv4 address such as 10.0.0.2");
+    }
+  }
+  if (r.Has("interface")) {
+    h.interface_name = r.Text("interface");
+    if (h.interface_name.size() > 15 ||
+        h.interface_name.find_first_of("/ \t:") != std::string::npos) {
+      r.Fail(r.node()["interface"], "interface",
+             "'" + h.interface_name + "' is not allowed: must be a network interface name");
+    }
+  }
+  if (r.Has("transport")) h.transport = ParseTransport(r);
+  if (r.Has("discovery")) h.discovery = ParseDiscovery(r.Map("discovery"));
+  if (r.Has("log_dir")) h.log_dir = r.Text("log_dir");
+  r.Finish();
+  return h;
+}
+
+void ParseHosts(MapReader& top, const HostConfig& defaults, const std::string& file,
+                Deployment& d) {
   MapReader hosts = top.Map("hosts");
   for (auto it = hosts.node().begin(); it != hosts.node().end(); ++it) {
     const std::string name = it->first.as<std::string>();
@@ -95,34 +104,16 @@ Deployment Parse(const YAML::Node& root, const std::string& file) {
     for (const auto& h : d.hosts) {
       if (h.name == name) hosts.Fail(it->first, name, "the host is named twice");
     }
-    HostConfig h = defaults;
-    h.name = name;
     // A host named with nothing under it (`local:`) keeps every default, like `local: {}`.
     const YAML::Node body = it->second.IsNull() ? YAML::Node(YAML::NodeType::Map) : it->second;
     MapReader r(body, hosts.KeyPath(name), file);
-    if (r.Has("address")) {
-      h.address = r.Text("address");
-      if (!IsIPv4(h.address)) {
-        r.Fail(r.node()["address"], "address",
-               "'" + h.address + "' is not allowed: must be an IPv4 address such as 10.0.0.2");
-      }
-    }
-    if (r.Has("interface")) {
-      h.interface_name = r.Text("interface");
-      if (h.interface_name.size() > 15 ||
-          h.interface_name.find_first_of("/ \t:") != std::string::npos) {
-        r.Fail(r.node()["interface"], "interface",
-               "'" + h.interface_name + "' is not allowed: must be a network interface name");
-      }
-    }
-    if (r.Has("transport")) h.transport = ParseTransport(r);
-    if (r.Has("discovery")) h.discovery = ParseDiscovery(r.Map("discovery"));
-    if (r.Has("log_dir")) h.log_dir = r.Text("log_dir");
-    r.Finish();
-    d.hosts.push_back(h);
+    d.hosts.push_back(ParseHost(r, defaults, name));
   }
   if (d.hosts.empty()) top.Fail(hosts.node(), "hosts", "name at least one host");
+}
 
+// components: each process (or NAME#standby) on a host of the manifest, every one somewhere.
+void ParsePlacement(MapReader& top, Deployment& d) {
   MapReader placed = top.Map("components");
   const auto& known = DeployableProcesses();
   for (auto it = placed.node().begin(); it != placed.node().end(); ++it) {
@@ -164,8 +155,10 @@ Deployment Parse(const YAML::Node& root, const std::string& file) {
     d.placement[sim::topology::kRecorder] = d.placement[sim::topology::kLandingController];
   }
   placed.Finish();
-  top.Finish();
+}
 
+// A discovery server is a host of the manifest with an address the others can reach.
+void CheckDiscoveryServers(const Deployment& d, const std::string& file) {
   for (const auto& h : d.hosts) {
     if (h.discovery.kind != DiscoveryConfig::Kind::kServer) continue;
     const HostConfig* server = d.FindHost(h.discovery.server_host);
@@ -179,6 +172,33 @@ Deployment Parse(const YAML::Node& root, const std::string& file) {
                         "connect to it)");
     }
   }
+}
+
+Deployment Parse(const YAML::Node& root, const std::string& file) {
+  if (!root.IsDefined() || root.IsNull()) throw ConfigError(file + ": the file is empty");
+  MapReader top(root, "", file);
+  Deployment d;
+  d.file = file;
+  if (top.Has("domain")) {
+    d.domain = static_cast<int>(top.Number("domain", [](double v) {
+      return v >= 0 && v <= 232 && v == static_cast<int>(v) ? std::string()
+                                                            : "must be a DDS domain id, 0..232";
+    }));
+  }
+  if (top.Has("clocks")) {
+    d.clocks_synchronised =
+        top.OneOf("clocks", {"synchronised", "unsynchronised"}) == "synchronised";
+  }
+  if (top.Has("security")) d.security = ParseSecurity(top, root, file);
+  if (top.Has("peer_timeout_s")) d.peer_timeout_s = top.Number("peer_timeout_s", Positive());
+  HostConfig defaults;
+  if (top.Has("transport")) defaults.transport = ParseTransport(top);
+  if (top.Has("discovery")) defaults.discovery = ParseDiscovery(top.Map("discovery"));
+  if (top.Has("log_dir")) defaults.log_dir = top.Text("log_dir");
+  ParseHosts(top, defaults, file, d);
+  ParsePlacement(top, d);
+  top.Finish();
+  CheckDiscoveryServers(d, file);
   return d;
 }
 

@@ -204,6 +204,68 @@ void AssignRoles(Snapshot& snap) {
   }
 }
 
+namespace {
+
+// Input k of a component's newest status, with its latency and age over the window's statuses
+// (and the counts of those not yet exported) and its rate over the window's span.
+InputView InputOf(const std::deque<Entry>& h, std::size_t k, const std::string& name,
+                  std::uint64_t exported, double span_s) {
+  const msg::ComponentStatus& s = h.back().status;
+  const msg::ComponentStatus& oldest = h.front().status;
+  const msg::InputStatus& in = s.inputs()[k];
+  InputView v;
+  v.topic = in.topic().to_string();
+  v.consumer = name;
+  v.received = in.received();
+  v.used = in.used();
+  v.deadline_missed = in.deadline_missed();
+  v.samples_lost = in.samples_lost();
+  v.liveliness_changes = in.liveliness_changes();
+  for (int r = 0; r < dds::kRefusalReasons; ++r) {
+    v.refused[r] = in.refused()[r];
+    v.refused_total += in.refused()[r];
+  }
+  v.last_refusal = in.last_refusal().to_string();
+  v.source_instance = in.source_instance();
+  v.failovers = in.failovers();
+  v.last_failover_seq = in.last_failover_seq();
+  v.last_failover_from_seq = in.last_failover_from_seq();
+  v.clocks_synchronised = s.clocks_synchronised();
+  // Each status's histograms cover the period before it: the oldest one's lies before the
+  // window, unless it is the only one.
+  std::array<std::uint64_t, dds::kLatencyBuckets> latency{}, age{};
+  for (std::size_t e = h.size() > 1 ? 1 : 0; e < h.size(); ++e) {
+    const auto& inputs = h[e].status.inputs();
+    if (k >= inputs.size() || inputs[k].topic() != in.topic()) continue;
+    const msg::InputStatus& i = inputs[k];
+    AddCounts(latency, i.latency_hist());
+    AddCounts(age, i.age_hist());
+    v.latency_max_us = std::max(v.latency_max_us, i.latency_max_us());
+    v.age_max_us = std::max(v.age_max_us, i.age_max_us());
+    v.latency_cross_host = v.latency_cross_host || i.latency_cross_host();
+    v.age_cross_host = v.age_cross_host || i.age_cross_host();
+  }
+  for (const auto& e : h) {
+    if (e.id <= exported) continue;
+    const auto& inputs = e.status.inputs();
+    if (k < inputs.size() && inputs[k].topic() == in.topic()) {
+      AddCounts(v.new_latency_counts, inputs[k].latency_hist());
+    }
+  }
+  const dds::LatencyCounts lat = Narrow(latency), ag = Narrow(age);
+  for (const auto n : lat) v.latency_measured = v.latency_measured || n > 0;
+  v.latency_p50_us = dds::LatencyQuantileUs(lat, 0.5, v.latency_max_us);
+  v.latency_p99_us = dds::LatencyQuantileUs(lat, 0.99, v.latency_max_us);
+  v.age_p50_us = dds::LatencyQuantileUs(ag, 0.5, v.age_max_us);
+  v.age_p99_us = dds::LatencyQuantileUs(ag, 0.99, v.age_max_us);
+  if (span_s > 0 && k < oldest.inputs().size() && oldest.inputs()[k].topic() == in.topic()) {
+    v.rate_hz = static_cast<double>(in.received() - oldest.inputs()[k].received()) / span_s;
+  }
+  return v;
+}
+
+}  // namespace
+
 Snapshot StatusAggregator::Take(std::int64_t now, bool consume_new) {
   Snapshot snap;
   snap.window_s = impl_->window_s;
@@ -260,57 +322,8 @@ Snapshot StatusAggregator::Take(std::int64_t now, bool consume_new) {
     snap.components.push_back(c);
 
     for (std::size_t k = 0; k < s.inputs().size(); ++k) {
-      const msg::InputStatus& in = s.inputs()[k];
-      InputView v;
-      v.topic = in.topic().to_string();
-      v.consumer = name;
-      v.received = in.received();
-      v.used = in.used();
-      v.deadline_missed = in.deadline_missed();
-      v.samples_lost = in.samples_lost();
-      v.liveliness_changes = in.liveliness_changes();
-      for (int r = 0; r < dds::kRefusalReasons; ++r) {
-        v.refused[r] = in.refused()[r];
-        v.refused_total += in.refused()[r];
-      }
-      v.last_refusal = in.last_refusal().to_string();
-      v.source_instance = in.source_instance();
-      v.failovers = in.failovers();
-      v.last_failover_seq = in.last_failover_seq();
-      v.last_failover_from_seq = in.last_failover_from_seq();
-      v.clocks_synchronised = s.clocks_synchronised();
-      if (in.deadline_missed() > 0) snap.any_deadline_missed = true;
-      // Each status's histograms cover the period before it: the oldest one's lies before
-      // the window, unless it is the only one.
-      std::array<std::uint64_t, dds::kLatencyBuckets> latency{}, age{};
-      for (std::size_t e = h.size() > 1 ? 1 : 0; e < h.size(); ++e) {
-        const auto& inputs = h[e].status.inputs();
-        if (k >= inputs.size() || inputs[k].topic() != in.topic()) continue;
-        const msg::InputStatus& i = inputs[k];
-        AddCounts(latency, i.latency_hist());
-        AddCounts(age, i.age_hist());
-        v.latency_max_us = std::max(v.latency_max_us, i.latency_max_us());
-        v.age_max_us = std::max(v.age_max_us, i.age_max_us());
-        v.latency_cross_host = v.latency_cross_host || i.latency_cross_host();
-        v.age_cross_host = v.age_cross_host || i.age_cross_host();
-      }
-      for (const auto& e : h) {
-        if (e.id <= exported) continue;
-        const auto& inputs = e.status.inputs();
-        if (k < inputs.size() && inputs[k].topic() == in.topic()) {
-          AddCounts(v.new_latency_counts, inputs[k].latency_hist());
-        }
-      }
-      const dds::LatencyCounts lat = Narrow(latency), ag = Narrow(age);
-      for (const auto n : lat) v.latency_measured = v.latency_measured || n > 0;
-      v.latency_p50_us = dds::LatencyQuantileUs(lat, 0.5, v.latency_max_us);
-      v.latency_p99_us = dds::LatencyQuantileUs(lat, 0.99, v.latency_max_us);
-      v.age_p50_us = dds::LatencyQuantileUs(ag, 0.5, v.age_max_us);
-      v.age_p99_us = dds::LatencyQuantileUs(ag, 0.99, v.age_max_us);
-      if (span_s > 0 && k < oldest.inputs().size() && oldest.inputs()[k].topic() == in.topic()) {
-        v.rate_hz = static_cast<double>(in.received() - oldest.inputs()[k].received()) / span_s;
-      }
-      snap.inputs.push_back(v);
+      snap.inputs.push_back(InputOf(h, k, name, exported, span_s));
+      if (s.inputs()[k].deadline_missed() > 0) snap.any_deadline_missed = true;
     }
   }
   AssignRoles(snap);
