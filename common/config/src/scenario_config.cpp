@@ -172,6 +172,50 @@ void ReadController(MapReader m, core::ControllerParams& c, core::Reference& ref
   m.Finish();
 }
 
+// monitoring: the Prometheus endpoint.
+void ReadMonitoring(MapReader m, MonitoringConfig& mon) {
+  if (m.Has("metrics_port")) {
+    const double port = m.Number("metrics_port", [](double v) {
+      return v >= 0 && v <= 65535 && v == static_cast<int>(v)
+                 ? std::string()
+                 : std::string("must be a whole number from 0 to 65535");
+    });
+    mon.metrics_port = static_cast<int>(port);
+  }
+  if (m.Has("metrics_bind")) {
+    const YAML::Node b = m.node()["metrics_bind"];
+    if (!b.IsScalar() || b.Scalar().empty())
+      m.Fail(b, "metrics_bind", "expected an address such as 127.0.0.1");
+    mon.metrics_bind = b.Scalar();
+  }
+  m.Finish();
+}
+
+// vessel: its source (a stream excludes the simulated sea and sensor), waves, sensor, model.
+void ReadVesselSection(MapReader vessel, const std::string& source, bool check_files,
+                       ScenarioConfig& out) {
+  if (vessel.Has("source")) {
+    ReadVesselSource(vessel.Map("source"), source, check_files, out.timing.mode, out.vessel_source);
+  }
+  if (vessel.Has("waves")) {
+    if (out.vessel_source.kind != VesselSourceConfig::Kind::kSim) {
+      vessel.Fail(vessel.node()["waves"], "waves",
+                  "is not allowed with vessel.source kind replay or ros2_topic: the deck's "
+                  "motion is the stream's (remove one of them)");
+    }
+    ReadWaves(vessel.Map("waves"), out.scenario.sim.seed, out.scenario.waves);
+  }
+  if (vessel.Has("sensor")) {
+    if (out.vessel_source.kind != VesselSourceConfig::Kind::kSim) {
+      vessel.Fail(vessel.node()["sensor"], "sensor",
+                  "is not allowed with vessel.source kind replay or ros2_topic: a recorded or "
+                  "live stream is what a ship measured already (remove one of them)");
+    }
+    ReadSensor(vessel.Map("sensor"), out.scenario.sim, out.scenario.sensor);
+  }
+  ReadVessel(vessel, out.scenario.vessel, out.scenario.vessel_initial);
+}
+
 // check_files: referenced files must exist (not so for a scenario read back from a recording).
 ScenarioConfig Parse(const YAML::Node& root, const std::string& source, bool check_files) {
   ScenarioConfig out;
@@ -181,24 +225,7 @@ ScenarioConfig Parse(const YAML::Node& root, const std::string& source, bool che
   sim::Scenario& s = out.scenario;
   ReadSimulation(top.Map("simulation"), s.sim);
   if (top.Has("timing")) ReadTiming(top.Map("timing"), s, out.timing);
-  if (top.Has("monitoring")) {
-    MapReader m = top.Map("monitoring");
-    if (m.Has("metrics_port")) {
-      const double port = m.Number("metrics_port", [](double v) {
-        return v >= 0 && v <= 65535 && v == static_cast<int>(v)
-                   ? std::string()
-                   : std::string("must be a whole number from 0 to 65535");
-      });
-      out.monitoring.metrics_port = static_cast<int>(port);
-    }
-    if (m.Has("metrics_bind")) {
-      const YAML::Node b = m.node()["metrics_bind"];
-      if (!b.IsScalar() || b.Scalar().empty())
-        m.Fail(b, "metrics_bind", "expected an address such as 127.0.0.1");
-      out.monitoring.metrics_bind = b.Scalar();
-    }
-    m.Finish();
-  }
+  if (top.Has("monitoring")) ReadMonitoring(top.Map("monitoring"), out.monitoring);
   ReadQuadrotor(top.Map("quadrotor"), s.quadrotor, s.quadrotor_initial, s.gear);
   if (s.gear.on) {
     try {
@@ -209,30 +236,7 @@ ScenarioConfig Parse(const YAML::Node& root, const std::string& source, bool che
                         ": quadrotor.gear: " + what.substr(what.find(':') + 2));
     }
   }
-  {
-    MapReader vessel = top.Map("vessel");
-    if (vessel.Has("source")) {
-      ReadVesselSource(vessel.Map("source"), source, check_files, out.timing.mode,
-                       out.vessel_source);
-    }
-    if (vessel.Has("waves")) {
-      if (out.vessel_source.kind != VesselSourceConfig::Kind::kSim) {
-        vessel.Fail(vessel.node()["waves"], "waves",
-                    "is not allowed with vessel.source kind replay or ros2_topic: the deck's "
-                    "motion is the stream's (remove one of them)");
-      }
-      ReadWaves(vessel.Map("waves"), s.sim.seed, s.waves);
-    }
-    if (vessel.Has("sensor")) {
-      if (out.vessel_source.kind != VesselSourceConfig::Kind::kSim) {
-        vessel.Fail(vessel.node()["sensor"], "sensor",
-                    "is not allowed with vessel.source kind replay or ros2_topic: a recorded or "
-                    "live stream is what a ship measured already (remove one of them)");
-      }
-      ReadSensor(vessel.Map("sensor"), s.sim, s.sensor);
-    }
-    ReadVessel(vessel, s.vessel, s.vessel_initial);
-  }
+  ReadVesselSection(top.Map("vessel"), source, check_files, out);
   ReadDisturbance(top.Map("disturbance"), s.vessel_disturbance, s.quadrotor_disturbance);
   ReadController(top.Map("controller"), s.controller, s.reference, s.anti_windup);
   if (top.Has("landing")) ReadLanding(top.Map("landing"), s.sim, s.landing);

@@ -60,6 +60,46 @@ void AddLanding(const sim::Scenario& s, const msg::LandingStatus* ls,
   r.landing_point_E = sim::LandingPointOf(s, r.vessel, r.deck);
 }
 
+// One trajectory row: the quadrotor's step with the samples its command was computed from.
+sim::StepRecord RecordOf(const sim::Scenario& s, std::int64_t seq, const msg::QuadrotorState& q,
+                         const msg::VesselState& v, const msg::VesselTruth& vt,
+                         const msg::DisturbanceEstimate& e, const msg::ControlCommand& c,
+                         const msg::QuadrotorTruth& qt, const msg::LandingStatus* ls,
+                         const msg::LandingStatus* before) {
+  sim::StepRecord r;
+  r.k = seq;
+  r.t_s = q.stamp().sim_time_s();
+  r.quadrotor = dds::QuadrotorStateFromMsg(q);
+  // The vessel as it was: what the air side received less its sensor's error.
+  sim::VesselSample vs = dds::VesselSampleFromMsg(v);
+  vs.sensor_error = dds::SensorErrorFromMsg(vt);
+  r.sensor_error = vs.sensor_error;
+  vs = sim::TrueVessel(vs);
+  r.vessel = vs.state;
+  r.vessel_kinematics = vs.kinematics;
+  r.deck = vs.deck;
+  r.rel = core::ComputeRelative(s.quadrotor, r.quadrotor, r.vessel_kinematics);
+  // Tracking, the controller's own e1 and e2 (in the holds it flies to a held deck: there
+  // the error to the deck it had is the one that matters); with a deck sensor, the errors as
+  // they were (the controller's are to the deck it measured), as `shipland sim` writes them.
+  const bool measured = vt.sensor_error() != std::array<double, 7>{};
+  if (ls != nullptr && ls->flight_mode() == 0 && !measured) {
+    for (int i = 0; i < 4; ++i) {
+      r.rel.e1[i] = ls->e1()[static_cast<std::size_t>(i)];
+      r.rel.e2[i] = ls->e2()[static_cast<std::size_t>(i)];
+    }
+  }
+  // The estimate the law used: the controller completes the observer's prediction with its
+  // own e2 (docs/modelling.md M12) and says what it used; without its status, the observer's.
+  r.Dhat = ls != nullptr ? dds::DhatFromMsg(*ls) : dds::DhatFromMsg(e);
+  r.control = dds::ControlOutputFromMsg(c);
+  r.input = dds::QuadrotorInputFromMsg(c);
+  AddLanding(s, ls, before, q, r);
+  r.D = sim::TrueLumpedDisturbance(s, r.quadrotor.eta_rad, dds::QuadrotorTruthFromMsg(qt),
+                                   dds::VesselTruthFromMsg(vt), r.control, &r.d);
+  return r;
+}
+
 // The trajectory: each quadrotor step with the samples its command was computed from.
 void WriteTrajectory(const RecordingReader& rec, const sim::Scenario& s, const std::string& path,
                      sim::SummaryAccumulator& summary, ExportResult& result) {
@@ -108,37 +148,7 @@ void WriteTrajectory(const RecordingReader& rec, const sim::Scenario& s, const s
     const auto* c = AtOrBefore(command, seq);
     const auto* qt = AtOrBefore(quad_truth, seq);
     if (!v || !e || !c || !qt || !vt) continue;  // realtime: before the loop closed
-    sim::StepRecord r;
-    r.k = seq;
-    r.t_s = q.stamp().sim_time_s();
-    r.quadrotor = dds::QuadrotorStateFromMsg(q);
-    // The vessel as it was: what the air side received less its sensor's error.
-    sim::VesselSample vs = dds::VesselSampleFromMsg(*v);
-    vs.sensor_error = dds::SensorErrorFromMsg(*vt);
-    r.sensor_error = vs.sensor_error;
-    vs = sim::TrueVessel(vs);
-    r.vessel = vs.state;
-    r.vessel_kinematics = vs.kinematics;
-    r.deck = vs.deck;
-    r.rel = core::ComputeRelative(s.quadrotor, r.quadrotor, r.vessel_kinematics);
-    // Tracking, the controller's own e1 and e2 (in the holds it flies to a held deck: there
-    // the error to the deck it had is the one that matters); with a deck sensor, the errors as
-    // they were (the controller's are to the deck it measured), as `shipland sim` writes them.
-    const bool measured = vt->sensor_error() != std::array<double, 7>{};
-    if (ls != nullptr && ls->flight_mode() == 0 && !measured) {
-      for (int i = 0; i < 4; ++i) {
-        r.rel.e1[i] = ls->e1()[static_cast<std::size_t>(i)];
-        r.rel.e2[i] = ls->e2()[static_cast<std::size_t>(i)];
-      }
-    }
-    // The estimate the law used: the controller completes the observer's prediction with its
-    // own e2 (docs/modelling.md M12) and says what it used; without its status, the observer's.
-    r.Dhat = ls != nullptr ? dds::DhatFromMsg(*ls) : dds::DhatFromMsg(*e);
-    r.control = dds::ControlOutputFromMsg(*c);
-    r.input = dds::QuadrotorInputFromMsg(*c);
-    AddLanding(s, ls, before, q, r);
-    r.D = sim::TrueLumpedDisturbance(s, r.quadrotor.eta_rad, dds::QuadrotorTruthFromMsg(*qt),
-                                     dds::VesselTruthFromMsg(*vt), r.control, &r.d);
+    const sim::StepRecord r = RecordOf(s, seq, q, *v, *vt, *e, *c, *qt, ls, before);
     csv.Write(io::RowFromRecord(r));
     summary.Add(r);
     ++result.rows;

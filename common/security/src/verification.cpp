@@ -95,6 +95,45 @@ void CheckModeKnown(const fs::path& dir, const std::string& governance, Mode mod
                       " mode existed; `shipland security renew` on its init directory writes "
                       "every mode's governance (then copy the host's directory again)");
 }
+// The identity's certificate: issued by the identity CA, and valid now.
+pki::Cert CheckCertificate(const Credentials& c, const pki::Cert& id_ca) {
+  CheckReadable(c.certificate);
+  pki::Cert cert = pki::ReadCert(c.certificate);
+  if (!pki::IssuedBy(cert.get(), id_ca.get())) {
+    throw SecurityError(c.certificate + ": not issued by the identity CA " +
+                        pki::SubjectOf(id_ca.get()) + " of " + c.identity_ca +
+                        " (its issuer: " + pki::IssuerOf(cert.get()) + ")");
+  }
+  const std::time_t now = std::time(nullptr);
+  if (now < pki::NotBefore(cert.get())) {
+    throw SecurityError(c.certificate + ": not valid before " + Date(pki::NotBefore(cert.get())) +
+                        " (now " + Date(now) + ")");
+  }
+  if (now > pki::NotAfter(cert.get())) {
+    throw SecurityError(c.certificate + ": expired on " + Date(pki::NotAfter(cert.get())) +
+                        " (now " + Date(now) + "): renew it with `shipland security renew`");
+  }
+  return cert;
+}
+
+// The identity's private key: the certificate's, and readable by its owner alone.
+void CheckPrivateKey(const Credentials& c, const pki::Cert& cert) {
+  CheckReadable(c.private_key);
+  struct stat st {};
+  ::stat(c.private_key.c_str(), &st);
+  if ((st.st_mode & 0077) != 0) {
+    char mode_text[8];
+    std::snprintf(mode_text, sizeof mode_text, "%04o", st.st_mode & 07777);
+    throw SecurityError(c.private_key + ": readable by other users (mode " + mode_text +
+                        "): chmod 600 it");
+  }
+  const pki::Key key = pki::ReadKey(c.private_key);
+  if (X509_check_private_key(cert.get(), key.get()) != 1) {
+    pki::OpenSslErrors();
+    throw SecurityError(c.private_key + ": not the key of " + c.certificate);
+  }
+}
+
 }  // namespace
 
 Credentials Load(const std::string& host_dir_arg, const std::string& identity, Mode mode) {
@@ -119,37 +158,8 @@ Credentials Load(const std::string& host_dir_arg, const std::string& identity, M
                         "permissions; use two (shipland security init does)");
   }
 
-  CheckReadable(c.certificate);
-  const pki::Cert cert = pki::ReadCert(c.certificate);
-  if (!pki::IssuedBy(cert.get(), id_ca.get())) {
-    throw SecurityError(c.certificate + ": not issued by the identity CA " +
-                        pki::SubjectOf(id_ca.get()) + " of " + c.identity_ca +
-                        " (its issuer: " + pki::IssuerOf(cert.get()) + ")");
-  }
-  const std::time_t now = std::time(nullptr);
-  if (now < pki::NotBefore(cert.get())) {
-    throw SecurityError(c.certificate + ": not valid before " + Date(pki::NotBefore(cert.get())) +
-                        " (now " + Date(now) + ")");
-  }
-  if (now > pki::NotAfter(cert.get())) {
-    throw SecurityError(c.certificate + ": expired on " + Date(pki::NotAfter(cert.get())) +
-                        " (now " + Date(now) + "): renew it with `shipland security renew`");
-  }
-
-  CheckReadable(c.private_key);
-  struct stat st {};
-  ::stat(c.private_key.c_str(), &st);
-  if ((st.st_mode & 0077) != 0) {
-    char mode_text[8];
-    std::snprintf(mode_text, sizeof mode_text, "%04o", st.st_mode & 07777);
-    throw SecurityError(c.private_key + ": readable by other users (mode " + mode_text +
-                        "): chmod 600 it");
-  }
-  const pki::Key key = pki::ReadKey(c.private_key);
-  if (X509_check_private_key(cert.get(), key.get()) != 1) {
-    pki::OpenSslErrors();
-    throw SecurityError(c.private_key + ": not the key of " + c.certificate);
-  }
+  const pki::Cert cert = CheckCertificate(c, id_ca);
+  CheckPrivateKey(c, cert);
 
   CheckModeKnown(dir, c.governance, mode);
   for (const std::string* doc : {&c.governance, &c.permissions}) {
