@@ -2,7 +2,7 @@
 #
 # shipland_motion: a recorded motion stream (CSV motion logs, validated, with derived rates where
 # absent) and its playback between samples. Pure: the standard library alone.
-add_library(shipland_motion src/motion_csv.cpp src/motion_player.cpp)
+add_library(shipland_motion src/motion_stream.cpp src/motion_csv.cpp src/motion_player.cpp)
 target_include_directories(shipland_motion PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 set_target_properties(shipland_motion PROPERTIES POSITION_INDEPENDENT_CODE ON)
 

@@ -1,6 +1,7 @@
 #include "bench_util.hpp"
 
 #include "ShiplandTypes.h"
+#include "shipland/monitor/monitor.hpp"
 #include "shipland/recording/reader.hpp"
 
 #include <spdlog/spdlog.h>
@@ -138,4 +139,16 @@ nlohmann::json LockstepCriticalPath(const std::string& recording) {
           {"estimate_ahead_of_state", Spread(slack)}};
 }
 
+// The recording's statuses as the run's figures take them (monitor/run_figures.hpp).
+std::vector<monitor::RecordedStatus> Recorded(const std::vector<recording::StatusRow>& rows) {
+  std::vector<monitor::RecordedStatus> out;
+  for (const auto& r : rows) {
+    out.push_back({r.component, r.state == monitor::ToString(monitor::State::kRunning),
+                   r.publish_system_ns, r.cpu_time_s, r.offered_deadline_missed, r.inputs,
+                   r.figures});
+  }
+  return out;
+}
+
+// (c) Realtime, with the monitor attached for the second half.
 }  // namespace shipland::tools

@@ -8,6 +8,8 @@
 #include <vector>
 
 #include "shipland/launch/process.hpp"
+#include "shipland/monitor/run_figures.hpp"
+#include "shipland/recording/reader.hpp"
 
 namespace shipland::tools {
 
@@ -35,5 +37,8 @@ std::string ScenarioWithWait(const std::string& scenario, const std::string& wai
 // state n that estimate was there (negative: the controller waited for it); and each
 // component's wake-ups of its loop thread per step (its final ComponentStatus).
 nlohmann::json LockstepCriticalPath(const std::string& recording);
+
+// The recording's statuses as the run's figures take them (monitor/run_figures.hpp).
+std::vector<monitor::RecordedStatus> Recorded(const std::vector<recording::StatusRow>& rows);
 
 }  // namespace shipland::tools

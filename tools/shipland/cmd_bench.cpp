@@ -191,17 +191,6 @@ json BenchWaits(const BenchOptions& o, const std::string& scenario,
   return out;
 }
 
-// The recording's statuses as the run's figures take them (monitor/run_figures.hpp).
-std::vector<monitor::RecordedStatus> Recorded(const std::vector<recording::StatusRow>& rows) {
-  std::vector<monitor::RecordedStatus> out;
-  for (const auto& r : rows) {
-    out.push_back({r.component, r.state == monitor::ToString(monitor::State::kRunning),
-                   r.publish_system_ns, r.cpu_time_s, r.offered_deadline_missed, r.inputs,
-                   r.figures});
-  }
-  return out;
-}
-
 // (c) Realtime, with the monitor attached for the second half.
 json BenchRealtime(const std::string& scenario, double horizon_s, int domain,
                    const std::filesystem::path& dir, ProcessSet& procs,

@@ -1,6 +1,9 @@
 #include "mcap_run.hpp"
 
+#include <filesystem>
+
 #include "shipland/recording/codecs.hpp"
+#include "shipland/recording/recording.hpp"
 #include "shipland/recording/schema.hpp"
 #include "shipland/sim/failsafe.hpp"
 #include "shipland/sim/landing.hpp"
@@ -188,6 +191,29 @@ void WriteTaken(McapRun& run, const std::vector<StoredTable>& tables,
   for (const auto& [t, received] : touchdowns) {
     run.Event(TouchdownTable().name, TouchdownJson(t, received), received,
               static_cast<std::int64_t>(t.publish_system_ns()));
+  }
+}
+
+void CreateStore(const std::string& out, const std::string& format,
+                 const std::vector<std::pair<std::string, std::string>>& meta,
+                 std::unique_ptr<Database>& db, std::unique_ptr<McapRun>& mcap) {
+  std::error_code ec;
+  std::filesystem::remove(out, ec);
+  if (format == "mcap") {
+    mcap::WriterOptions w;
+    w.library = std::string("shipland ") + SHIPLAND_VERSION_STRING;
+    mcap = std::make_unique<McapRun>(out, w,
+                                     std::map<std::string, std::string>(meta.begin(), meta.end()));
+  } else if (format == "sqlite") {
+    db = std::make_unique<Database>(out, true);
+    db->Exec("PRAGMA journal_mode=WAL; PRAGMA synchronous=NORMAL;");
+    for (const TableSchema* t : {&MetaTable(), &TopicsTable(), &ComponentStatusTable(),
+                                 &RefusedTable(), &FaultEventTable(), &TouchdownTable()}) {
+      db->Exec(t->Create());
+    }
+    StoreMeta(*db, meta);
+  } else {
+    throw RecordingError("recorder format '" + format + "': allowed are sqlite, mcap");
   }
 }
 

@@ -9,6 +9,7 @@
 
 #include <cstdint>
 #include <map>
+#include <memory>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
@@ -68,5 +69,11 @@ void WriteTaken(McapRun& run, const std::vector<StoredTable>& tables,
                 const std::vector<std::pair<msg::FaultEvent, std::int64_t>>& faults,
                 const std::vector<PendingRefusal>& refusals,
                 const std::vector<std::pair<msg::Touchdown, std::int64_t>>& touchdowns);
+
+// A new recording's file at `out` (any old one removed) in `format` (sqlite: its tables
+// created and its meta stored; mcap: the run's MCAP with the meta as metadata).
+void CreateStore(const std::string& out, const std::string& format,
+                 const std::vector<std::pair<std::string, std::string>>& meta,
+                 std::unique_ptr<Database>& db, std::unique_ptr<McapRun>& mcap);
 
 }  // namespace shipland::recording

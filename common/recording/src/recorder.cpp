@@ -1,25 +1,20 @@
 #include <spdlog/spdlog.h>
 #include <unistd.h>
 
-#include <array>
 #include <chrono>
-#include <filesystem>
-#include <fstream>
 #include <mutex>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <set>
-#include <sstream>
 #include <thread>
 #include <vector>
 
 #include "ShiplandTypesPubSubTypes.h"
 #include "mcap_run.hpp"
+#include "record_rows.hpp"
 #include "shipland/config/scenario_config.hpp"
 #include "shipland/dds/clock.hpp"
-#include "shipland/dds/conversions.hpp"
 #include "shipland/dds/endpoints.hpp"
-#include "shipland/dds/idl_bounds.hpp"
 #include "shipland/dds/participant.hpp"
 #include "shipland/dds/status_reporter.hpp"
 #include "shipland/dds/teardown.hpp"
@@ -42,13 +37,6 @@ namespace {
 
 namespace topics = shipland::dds::topics;
 
-// The standby components as the recording's meta keeps them: "a,b", or empty.
-std::string StandbyText(const sim::StandbySettings& s) {
-  std::string out;
-  for (const auto& c : s.components) out += (out.empty() ? "" : ",") + c;
-  return out;
-}
-
 class Recorder {
  public:
   Recorder(const RecorderOptions& o)
@@ -57,42 +45,26 @@ class Recorder {
         final_seq_(config_.scenario.ControlSteps()),
         host_(o.host_name.empty() ? dds::HostName() : o.host_name),
         teardown_bound_s_(o.teardown_bound_s) {
-    std::error_code ec;
-    std::filesystem::remove(o.out, ec);
-    const std::vector<std::pair<std::string, std::string>> meta = {
-        {"scenario_file", o.scenario_file},
-        {"scenario_yaml", ReadText(o.scenario_file)},
-        {"mode", sim::ToString(mode_)},
-        {"domain", std::to_string(o.domain)},
-        {"shipland_version", SHIPLAND_VERSION_STRING},
-        {"started_system_ns", std::to_string(dds::SystemNowNs())},
-        {"final_seq", std::to_string(final_seq_)},
-        {"standby", StandbyText(config_.standby)}};
-    if (o.format == "mcap") {
-      mcap::WriterOptions w;
-      w.library = std::string("shipland ") + SHIPLAND_VERSION_STRING;
-      mcap_ = std::make_unique<McapRun>(
-          o.out, w, std::map<std::string, std::string>(meta.begin(), meta.end()));
-    } else if (o.format == "sqlite") {
-      db_ = std::make_unique<Database>(o.out, true);
-      db_->Exec("PRAGMA journal_mode=WAL; PRAGMA synchronous=NORMAL;");
-      for (const TableSchema* t : {&MetaTable(), &TopicsTable(), &ComponentStatusTable(),
-                                   &RefusedTable(), &FaultEventTable(), &TouchdownTable()}) {
-        db_->Exec(t->Create());
-      }
-      StoreMeta(*db_, meta);
-    } else {
-      throw RecordingError("recorder format '" + o.format + "': allowed are sqlite, mcap");
-    }
+    CreateStore(o.out, o.format,
+                {{"scenario_file", o.scenario_file},
+                 {"scenario_yaml", ReadText(o.scenario_file)},
+                 {"mode", sim::ToString(mode_)},
+                 {"domain", std::to_string(o.domain)},
+                 {"shipland_version", SHIPLAND_VERSION_STRING},
+                 {"started_system_ns", std::to_string(dds::SystemNowNs())},
+                 {"final_seq", std::to_string(final_seq_)},
+                 {"standby", StandbyText(config_.standby)}},
+                db_, mcap_);
     const std::string qos = o.qos_file.empty() ? dds::DefaultQosFile() : o.qos_file;
     transport_ = o.loopback != nullptr ? std::make_unique<dds::Transport>(*o.loopback)
                                        : std::make_unique<dds::Transport>(
                                              o.domain, qos, topics::kRecorderParticipantProfile);
     // The simulation truth comes with the states (one sample a step where there were two) and
     // goes into its tables of old, row for row with its state's.
-    Add<msg::VesselStatePubSubType>(VesselStateCodec(), &VesselTruthCodec(), &VesselTruthOf);
+    Add<msg::VesselStatePubSubType>(VesselStateCodec(), &VesselTruthCodec(),
+                                    &TruthOfState<msg::VesselState, msg::VesselTruth>);
     Add<msg::QuadrotorStatePubSubType>(QuadrotorStateCodec(), &QuadrotorTruthCodec(),
-                                       &QuadrotorTruthOf);
+                                       &TruthOfState<msg::QuadrotorState, msg::QuadrotorTruth>);
     Add<msg::DisturbanceEstimatePubSubType>(DisturbanceEstimateCodec());
     Add<msg::ControlCommandPubSubType>(ControlCommandCodec());
     Add<msg::LandingStatusPubSubType>(LandingStatusCodec());
@@ -244,51 +216,6 @@ class Recorder {
     }
   }
 
-  // Refuses what the recorder does not store (a second writer, a repeated or backward seq),
-  // queued into table `refused` with its reason.
-  template <typename Sample>
-  class RecordGate final : public dds::SampleGate<Sample> {
-   public:
-    RecordGate(Recorder& r, int table, std::unique_ptr<dds::SampleGate<Sample>> inner)
-        : r_(r), table_(table), inner_(std::move(inner)) {}
-    std::optional<dds::Refusal> Check(const dds::Received<Sample>& s, std::string* field) override {
-      std::string detail;
-      const auto why = inner_->Check(s, &detail);
-      if (why) {
-        std::lock_guard<std::mutex> lock(r_.mutex_);
-        r_.refusal_queue_.push_back(
-            PendingRefusal{table_, dds::SeqOf(s.sample), s.receive_system_ns, *why, detail});
-      }
-      if (field != nullptr) *field = detail;
-      return why;
-    }
-    void WriterGone(const dds::WriterId& w) override { inner_->WriterGone(w); }
-    // A standby's samples: the recorder stores the instance its consumers would use (the same
-    // rule), each row with the instance that wrote it.
-    bool Use(const dds::Received<Sample>& s) override { return inner_->Use(s); }
-    std::optional<dds::Failover> TakeOver(std::int64_t now_ns,
-                                          std::vector<dds::Received<Sample>>& out) override {
-      return inner_->TakeOver(now_ns, out);
-    }
-
-   private:
-    Recorder& r_;
-    int table_;
-    std::unique_ptr<dds::SampleGate<Sample>> inner_;
-  };
-
-  static std::vector<std::uint8_t> Cdr(const msg::VesselTruth& m) {
-    return CdrOf<msg::VesselTruthPubSubType>(m);
-  }
-  static std::vector<std::uint8_t> Cdr(const msg::QuadrotorTruth& m) {
-    return CdrOf<msg::QuadrotorTruthPubSubType>(m);
-  }
-
-  static msg::VesselTruth VesselTruthOf(const msg::VesselState& m) { return dds::TruthOf(m); }
-  static msg::QuadrotorTruth QuadrotorTruthOf(const msg::QuadrotorState& m) {
-    return dds::TruthOf(m);
-  }
-
   // A table for the samples of codec's type (carried: they come with another table's); its
   // index.
   template <typename Sample>
@@ -313,26 +240,6 @@ class Recorder {
     return static_cast<int>(tables_.size()) - 1;
   }
 
-  // The row of a received sample (or of what it carries) for table `index`.
-  template <typename Sample, typename Of>
-  static PendingRow RowOf(int index, const Codec<Of>& codec, const Of& m,
-                          const dds::Received<Sample>& r, const dds::ValidationLimits& limits) {
-    PendingRow row;
-    row.table = index;
-    row.seq = static_cast<std::int64_t>(m.stamp().seq());
-    row.publish_system_ns = m.stamp().publish_system_ns();
-    row.publish_steady_ns = m.stamp().publish_steady_ns();
-    row.sim_time_s = m.stamp().sim_time_s();
-    row.receive_system_ns = r.receive_system_ns;
-    row.receive_steady_ns = r.receive_steady_ns;
-    row.values.reserve(codec.fields.size());
-    for (const auto& f : codec.fields) row.values.push_back(f.get(m));
-    if (const auto p = dds::CheckFields(m, limits)) {
-      row.refused_as = std::string(dds::ToString(p->reason)) + ": " + p->field;
-    }
-    return row;
-  }
-
   // A per-step topic's table and its reader; with `carried`, each sample also gives a row of
   // that table (carried_of: what the sample carries of it, the simulation truth of a state).
   template <typename PubSubType, typename Sample = typename PubSubType::type,
@@ -354,7 +261,7 @@ class Recorder {
             const Carried truth = carried_of(r.sample);
             extra = RowOf(carried_index, *carried, truth, r, limits);
             if constexpr (!std::is_same_v<Carried, Sample>) {
-              if (mcap_) extra->cdr = Cdr(truth);
+              if (mcap_) extra->cdr = TruthCdr(truth);
             }
           }
           std::lock_guard<std::mutex> lock(mutex_);
@@ -363,7 +270,11 @@ class Recorder {
         },
         nullptr,
         std::unique_ptr<dds::SampleGate<Sample>>(std::make_unique<RecordGate<Sample>>(
-            *this, index,
+            [this](PendingRefusal r) {
+              std::lock_guard<std::mutex> lock(mutex_);
+              refusal_queue_.push_back(std::move(r));
+            },
+            index,
             std::make_unique<dds::StepGate<Sample>>(
                 codec.topic, limits, dds::StepRule::kAny, /*check_fields=*/false,
                 dds::StandbyRule::ForRecorder(config_.scenario, config_.standby, codec.topic,
@@ -436,21 +347,7 @@ class Recorder {
     std::int64_t rows = 0;
     for (const auto& t : tables_) rows += t.count;
     s.samples_published(static_cast<std::uint64_t>(rows));  // rows stored
-    // One input per recorded topic: what is stored, and as samples_lost the seqs before the
-    // newest that are not (a gap: lost on the way, or never published; the writers'
-    // OutputStatus tells which).
-    for (const auto& t : tables_) {
-      if (t.carried) continue;  // not a topic: its state's input says it
-      msg::InputStatus i;
-      i.topic(t.topic);
-      i.heard(t.count > 0);
-      i.received(static_cast<std::uint64_t>(t.count));
-      i.last_seq(static_cast<std::uint64_t>(std::max<std::int64_t>(t.max_seq, 0)));
-      i.samples_lost(static_cast<std::uint32_t>(std::max<std::int64_t>(t.Missing(), 0)));
-      for (int k = 0; k < dds::kRefusalReasons; ++k) i.refused()[k] = t.refused[k];
-      i.last_refusal(t.last_refusal.substr(0, dds::kLastRefusalChars));
-      s.inputs().push_back(i);
-    }
+    AddTableInputs(tables_, s);
   }
 
   bool Complete() const {

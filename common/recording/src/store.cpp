@@ -272,4 +272,28 @@ void StoreStatuses(Database& db, const std::vector<PendingStatus>& statuses) {
   }
 }
 
+// One input per recorded topic of a recorder's ComponentStatus: what is stored, and as
+// samples_lost the seqs before the newest that are not (a gap: lost on the way, or never
+// published; the writers' OutputStatus tells which).
+void AddTableInputs(const std::vector<StoredTable>& tables, msg::ComponentStatus& s) {
+  for (const auto& t : tables) {
+    if (t.carried) continue;  // not a topic: its state's input says it
+    msg::InputStatus i;
+    i.topic(t.topic);
+    i.heard(t.count > 0);
+    i.received(static_cast<std::uint64_t>(t.count));
+    i.last_seq(static_cast<std::uint64_t>(std::max<std::int64_t>(t.max_seq, 0)));
+    i.samples_lost(static_cast<std::uint32_t>(std::max<std::int64_t>(t.Missing(), 0)));
+    for (int k = 0; k < dds::kRefusalReasons; ++k) i.refused()[k] = t.refused[k];
+    i.last_refusal(t.last_refusal.substr(0, dds::kLastRefusalChars));
+    s.inputs().push_back(i);
+  }
+}
+
+std::string StandbyText(const sim::StandbySettings& s) {
+  std::string out;
+  for (const auto& c : s.components) out += (out.empty() ? "" : ",") + c;
+  return out;
+}
+
 }  // namespace shipland::recording

@@ -14,8 +14,10 @@
 #include <nlohmann/json.hpp>
 
 #include "ShiplandTypes.h"
+#include "shipland/dds/idl_bounds.hpp"
 #include "shipland/dds/validation.hpp"
 #include "shipland/recording/database.hpp"
+#include "shipland/sim/standby.hpp"
 
 namespace shipland::recording {
 
@@ -71,6 +73,9 @@ struct StoredTable {
 // Keys and values into table meta (a key again replaces its value).
 void StoreMeta(Database& db, const std::vector<std::pair<std::string, std::string>>& rows);
 // A file's text (the scenario stored with the recording).
+// The standby components as the recording's meta keeps them: "a,b", or empty.
+std::string StandbyText(const sim::StandbySettings& s);
+
 std::string ReadText(const std::string& path);
 
 // What the recorder counts of the rows and refusals it takes, whatever the file's format.
@@ -91,6 +96,9 @@ void StoreRows(std::vector<StoredTable>& tables, const std::vector<PendingRow>& 
 void StoreStatuses(Database& db, const std::vector<PendingStatus>& statuses);
 
 // MCAP: the event rows as the columns of their SQLite tables (RecordingReader::EventRows).
+// The recorder's inputs in its ComponentStatus: one per recorded topic (store.cpp).
+void AddTableInputs(const std::vector<StoredTable>& tables, msg::ComponentStatus& s);
+
 nlohmann::json StatusJson(const PendingStatus& p);
 nlohmann::json FaultJson(const msg::FaultEvent& f, std::int64_t received);
 nlohmann::json TouchdownJson(const msg::Touchdown& t, std::int64_t received);
