@@ -12,6 +12,7 @@ add_executable(shipland_unit_tests
   unit/test_landing.cpp
   unit/test_landing_window.cpp
   unit/test_deck_predictor.cpp
+  unit/test_deck_estimator.cpp
   unit/test_controller.cpp
   unit/test_closed_loop.cpp
   unit/test_config.cpp

@@ -13,6 +13,7 @@ set(SHIPLAND_CORE_SOURCES
   src/deck_sensor.cpp
   src/descent.cpp
   src/deck_predictor.cpp
+  src/deck_estimator.cpp
   src/contact.cpp
   src/state_io.cpp)
 
