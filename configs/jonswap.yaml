@@ -31,6 +31,7 @@ vessel:
     file: vessel_jonswap_hs0.2_tp8.csv   # relative to this file
     interpolation: hermite
     end: stop                            # the log is 70 s long, the horizon 60 s
+    noise: clean                         # made from the model: no sensor noise in it
   inertia: {m11_kg: 200.0, m22_kg: 250.0, m33_kg: 90.0, m44_kgm2: 80.0}
   damping: {d11: 70.0, d22: 100.0, d33: 60.0, d44: 50.0}
   inputs: {tau_x_N: 15.0, tau_y_N: 10.0, tau_z_Nm: 5.0}   # Gamma1 = [15, 10, 0], Gamma2 = [0, 0, 5]

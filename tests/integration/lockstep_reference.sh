@@ -2,16 +2,17 @@
 # The four processes in lockstep over the whole of configs/paper.yaml (60 s) and the first 100 s
 # of configs/sea_state_4.yaml (the deck window's first fit at 60 s and its refits, the final
 # descent, the touchdown at 80.2 s and 20 s on the deck; the horizon changes no step before it)
-# give the trajectories the code gave before the roles' structure was redone
-# (tests/reference/), to 1e-9 in every column at every step the reference holds, and
-# `shipland sim`'s to 1e-9 at every step.
+# give `shipland sim`'s trajectory to 1e-9 at every step, and the paper's is the one the code
+# gave before the roles' structure was redone (tests/reference/) to 1e-9 in every column at
+# every step the reference holds. (Sea state 4's reference is from before the deck estimator:
+# cli.sim_reference_sea_state_4 holds sim to it with the estimator off.)
 source "$(dirname "$0")/lib.sh"
 shipland=$1 paper=$2 work=$3
 rm -rf "$work"; mkdir -p "$work"
 configs=$(cd "$(dirname "$paper")" && pwd)
 reference=$(cd "$(dirname "$0")/../reference" && pwd)
 for run in "paper.yaml 60.0 paper_trajectory_every50.csv" \
-           "sea_state_4.yaml 100.0 sea_state_4_trajectory_every100.csv.gz"; do
+           "sea_state_4.yaml 100.0 -"; do
   read -r scenario horizon ref <<<"$run"
   name=${scenario%.yaml}
   scenario_variant "$configs/$scenario" "$work/$scenario" "$horizon"
@@ -20,10 +21,12 @@ for run in "paper.yaml 60.0 paper_trajectory_every50.csv" \
     > "$work/$name.log" 2>&1 || { tail -30 "$work/$name.log"; fail "$scenario: the lockstep launch failed"; }
   "$shipland" compare "$work/$name/trajectory.csv" "$work/$name-sim/trajectory.csv" --tolerance 1e-9 ||
     fail "$scenario: lockstep differs from sim"
-  /usr/bin/python3 "$reference/match_reference.py" "$reference/$ref" "$work/$name/trajectory.csv" 1e-9 ||
-    fail "$scenario: lockstep differs from the reference $ref"
+  if [ "$ref" != - ]; then
+    /usr/bin/python3 "$reference/match_reference.py" "$reference/$ref" "$work/$name/trajectory.csv" 1e-9 ||
+      fail "$scenario: lockstep differs from the reference $ref"
+  fi
   # The recordings are large (about 64 MB a minute): what was checked need not stay.
   rm -f "$work/$name/recording.sqlite" "$work/$name-sim/trajectory.csv"
 done
 assert_no_leftovers "$work/"
-echo "lockstep gives the reference trajectories of the paper and of sea state 4"
+echo "lockstep gives sim's trajectories of the paper and of sea state 4, and the paper's reference"

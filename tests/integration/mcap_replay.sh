@@ -8,7 +8,8 @@
 # topic found beside the pose's, the bag's other twist topic left alone). shipland's own MCAP
 # export replays as its recording does. A topic of another type is refused with the file's
 # topics and types; a file that is not MCAP, one cut short and a message that does not decode
-# are refused with exit 2.
+# are refused with exit 2. (The bag is made from exact sines: its scenarios declare it clean,
+# vessel.source.noise, so the deck is the bag itself.)
 source "$(dirname "$0")/lib.sh"
 shipland=$1 paper=$2 work=$3 npm=$4
 bin=$(dirname "$shipland")
@@ -26,7 +27,7 @@ with_source() {
   sed -i "/^vessel:/a\\  source: $3" "$2"
   grep -q "^  source: " "$2" || fail "could not set vessel.source in $2"
 }
-with_source "$paper" "$work/bag.yaml" "{kind: replay, file: $work/bag.mcap, topic: /ship/odom}"
+with_source "$paper" "$work/bag.yaml" "{kind: replay, noise: clean, file: $work/bag.mcap, topic: /ship/odom}"
 "$shipland" launch "$work/bag.yaml" --out "$work/launch" --no-progress --no-plot \
   > "$work/launch.log" 2>&1 || { cat "$work/launch.log"; fail "the launch on the bag failed"; }
 grep -q "replaying $work/bag.mcap" "$work/launch/logs/vessel_motion.log" \
@@ -34,7 +35,7 @@ grep -q "replaying $work/bag.mcap" "$work/launch/logs/vessel_motion.log" \
 "$shipland" sim "$work/bag.yaml" --out "$work/sim" --no-progress > "$work/sim.log" 2>&1 \
   || { cat "$work/sim.log"; fail "sim on the bag"; }
 "$shipland" compare "$work/launch/trajectory.csv" "$work/sim/trajectory.csv" --tolerance 1e-9
-with_source "$paper" "$work/posetwist.yaml" "{kind: replay, file: $work/posetwist.mcap, topic: /ship/pose}"
+with_source "$paper" "$work/posetwist.yaml" "{kind: replay, noise: clean, file: $work/posetwist.mcap, topic: /ship/pose}"
 "$shipland" sim "$work/posetwist.yaml" --out "$work/posetwist" --no-progress > "$work/posetwist.log" 2>&1 \
   || { cat "$work/posetwist.log"; fail "sim on PoseStamped with TwistStamped"; }
 for run in launch posetwist; do

@@ -446,7 +446,8 @@ standby: {components: [landing_controller, disturbance_observer, vessel_motion],
   const std::string replay =
       shipland::testing::Replaced(every, "vessel:\n",
                                   "vessel:\n  source: {kind: replay, file: " + src +
-                                      "/configs/vessel_jonswap_hs0.2_tp8.csv}\n");
+                                      "/configs/vessel_jonswap_hs0.2_tp8.csv, noise: measured, "
+                                      "latency_s: 0.05, smoothing_hz: 0.5}\n");
   // A vessel in waves is not replayed: its keys in a second text.
   const std::string waves = shipland::testing::Replaced(every, "vessel:\n", R"(vessel:
   waves:
@@ -474,6 +475,20 @@ standby: {components: [landing_controller, disturbance_observer, vessel_motion],
     roll_bias_deg: 0.1
     pitch_bias_deg: -0.1
     seed: 9
+  estimator:
+    on: true
+    latency_s: 0.05
+    period_s: 0
+    damping: 0.3
+    adapt_window_s: 60
+    heave_noise_m: 0.05
+    heave_rate_noise_mps: 0.02
+    heave_acc_noise_mps2: 0.05
+    attitude_noise_deg: 0.05
+    attitude_rate_noise_degps: 0.1
+    fuse_heave_rate: true
+    fuse_heave_acc: true
+    fuse_attitude_rates: true
 )");
   shipland::config::KnownKeys known;
   shipland::config::LoadScenarioText(replay, src + "/configs/every_key.yaml");

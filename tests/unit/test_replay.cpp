@@ -78,8 +78,11 @@ TEST(MotionCsv, MissingRatesAreDerivedAndSaidSo) {
   // Centred differences and a 50 ms moving average: errors of order (w h)^2 and (w W)^2 / 24.
   EXPECT_LT(worst_rate, 1e-4);
   EXPECT_LT(worst_acc, 1e-4);
-  ASSERT_EQ(s.notes.size(), 4u);
+  // The four derivations, and the positions dead-reckoned (the log has no x and y).
+  ASSERT_EQ(s.notes.size(), 5u);
   EXPECT_NE(s.notes[0].find("heave_rate derived from heave by centred finite differences"),
+            std::string::npos);
+  EXPECT_NE(s.notes[4].find("x and y dead-reckoned from surge, sway and heading"),
             std::string::npos);
 }
 

@@ -191,6 +191,31 @@ void ReadMonitoring(MapReader m, MonitoringConfig& mon) {
   m.Finish();
 }
 
+// The rates and accelerations a CSV log has columns for are measured; the others are derived
+// from its positions (core/deck_estimator.hpp fuses only what is measured). A file that cannot
+// be read is left to the replay to refuse.
+void FuseWhatTheLogHas(const std::string& file, core::DeckEstimatorParams& p) {
+  std::ifstream in(file);
+  std::string header;
+  while (in && std::getline(in, header)) {
+    if (header.find_first_not_of(" \t\r") != std::string::npos) break;
+  }
+  if (header.empty()) return;
+  std::vector<std::string> cells;
+  std::stringstream row(header);
+  for (std::string cell; std::getline(row, cell, ',');) {
+    const auto a = cell.find_first_not_of(" \t\r"), b = cell.find_last_not_of(" \t\r");
+    if (a != std::string::npos) cells.push_back(cell.substr(a, b - a + 1));
+  }
+  auto has = [&](const std::string& quantity) {
+    return std::any_of(cells.begin(), cells.end(),
+                       [&](const std::string& c) { return c.rfind(quantity + "_", 0) == 0; });
+  };
+  p.fuse_heave_rate = has("heave_rate");
+  p.fuse_heave_acc = has("heave_acc");
+  p.fuse_attitude_rates = has("roll_rate") && has("pitch_rate");
+}
+
 // vessel: its source (a stream excludes the simulated sea and sensor), waves, sensor, model.
 void ReadVesselSection(MapReader vessel, const std::string& source, bool check_files,
                        ScenarioConfig& out) {
@@ -213,6 +238,21 @@ void ReadVesselSection(MapReader vessel, const std::string& source, bool check_f
     }
     ReadSensor(vessel.Map("sensor"), out.scenario.sim, out.scenario.sensor);
   }
+  // The estimator is on wherever the deck comes measured, unless the file says otherwise.
+  const VesselSourceConfig& src = out.vessel_source;
+  sim::DeckEstimatorSettings& est = out.scenario.estimator;
+  est.on = out.scenario.sensor.on || src.kind == VesselSourceConfig::Kind::kRos2Topic ||
+           (src.kind == VesselSourceConfig::Kind::kReplay && src.noise == "measured");
+  if (src.kind != VesselSourceConfig::Kind::kSim) est.params.latency_s = src.latency_s;
+  // A ROS 2 bag's odometry has no acceleration (the reader differences its rates); a CSV log
+  // may leave out rates and accelerations (the reader derives them).
+  const std::string ext = std::filesystem::path(src.file).extension().string();
+  if (src.kind == VesselSourceConfig::Kind::kRos2Topic || ext == ".mcap") {
+    est.params.fuse_heave_acc = false;
+  } else if (src.kind == VesselSourceConfig::Kind::kReplay && ext != ".sqlite" && ext != ".db") {
+    FuseWhatTheLogHas(src.file, est.params);
+  }
+  if (vessel.Has("estimator")) ReadEstimator(vessel.Map("estimator"), out.scenario.sim, est);
   ReadVessel(vessel, out.scenario.vessel, out.scenario.vessel_initial);
 }
 

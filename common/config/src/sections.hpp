@@ -32,6 +32,8 @@ void ReadVesselSource(MapReader m, const std::string& scenario_file, bool check_
 void ReadVessel(MapReader m, core::VesselParams& p, core::VesselState& x0);
 void ReadWaves(MapReader m, std::uint64_t default_seed, sim::WaveVesselSettings& w);
 void ReadSensor(MapReader m, const sim::SimulationSettings& sim, sim::DeckSensorSettings& out);
+void ReadEstimator(MapReader m, const sim::SimulationSettings& sim,
+                   sim::DeckEstimatorSettings& out);
 // The landing (landing_sections.cpp): `quadrotor.gear:`, `landing.window:`, `landing:`.
 void ReadGear(MapReader m, sim::GearSettings& out);
 void ReadWindow(MapReader w, const sim::SimulationSettings& sim, sim::LandingWindowSettings& out);

@@ -63,6 +63,13 @@ void ReadVesselSource(MapReader m, const std::string& scenario_file, bool check_
   if (m.Has("start_s")) v.start_s = m.Number("start_s", within);
   if (m.Has("end_s")) v.end_s = m.Number("end_s", within);
   if (m.Has("max_gap_s")) v.max_gap_s = m.Number("max_gap_s", Seconds());
+  if (m.Has("noise")) v.noise = m.OneOf("noise", {"measured", "clean"});
+  if (m.Has("latency_s")) v.latency_s = m.Number("latency_s", Seconds(true));
+  if (m.Has("smoothing_hz")) {
+    v.smoothing_hz = m.Number("smoothing_hz", [](double x) {
+      return x >= 0.05 && x <= 10.0 ? std::string() : std::string("must be within [0.05, 10] Hz");
+    });
+  }
   if (m.Has("topic")) {
     const YAML::Node t = m.node()["topic"];
     if (!t.IsScalar() || t.Scalar().empty())
@@ -184,6 +191,42 @@ void ReadSensor(MapReader m, const sim::SimulationSettings& sim, sim::DeckSensor
                " is not allowed: must be a whole number of control steps "
                "(control_dt_s " +
                Format(sim.control_dt_s) + ")");
+  }
+}
+
+// vessel.estimator (docs/scenario.md): on where the deck comes measured; every key optional.
+void ReadEstimator(MapReader m, const sim::SimulationSettings& sim,
+                   sim::DeckEstimatorSettings& out) {
+  core::DeckEstimatorParams& p = out.params;
+  if (m.Has("on")) out.on = m.Bool("on");
+  auto opt = [&m](const char* key, double& v, const NumberCheck& check, double unit = 1.0) {
+    if (!m.Has(key)) return false;
+    v = m.Number(key, check) * unit;
+    return true;
+  };
+  out.latency_given = opt("latency_s", p.latency_s, Seconds(true));
+  opt("period_s", p.period_s, [](double x) {
+    return x == 0.0 || (x >= 1.5 && x <= 30.0)
+               ? std::string()
+               : std::string("must be 0 (from the samples) or within [1.5, 30] s");
+  });
+  opt("damping", p.damping, [](double x) {
+    return x >= 0.02 && x <= 2.0 ? std::string() : std::string("must be within [0.02, 2]");
+  });
+  opt("adapt_window_s", p.adapt_window_s, Positive());
+  out.heave_noise_given = opt("heave_noise_m", p.heave_noise_m, Positive());
+  opt("heave_rate_noise_mps", p.heave_rate_noise_mps, Positive());
+  opt("heave_acc_noise_mps2", p.heave_acc_noise_mps2, Positive());
+  opt("attitude_noise_deg", p.attitude_noise_rad, Positive(), kDegToRad);
+  opt("attitude_rate_noise_degps", p.attitude_rate_noise_radps, Positive(), kDegToRad);
+  if (m.Has("fuse_heave_rate")) p.fuse_heave_rate = m.Bool("fuse_heave_rate");
+  if (m.Has("fuse_heave_acc")) p.fuse_heave_acc = m.Bool("fuse_heave_acc");
+  if (m.Has("fuse_attitude_rates")) p.fuse_attitude_rates = m.Bool("fuse_attitude_rates");
+  m.Finish();
+  if (p.latency_s > 0.0 && !IsMultiple(p.latency_s, sim.control_dt_s)) {
+    m.Fail(m.node()["latency_s"], "latency_s",
+           Format(p.latency_s) + " is not allowed: must be a whole number of control steps "
+                                 "(control_dt_s " + Format(sim.control_dt_s) + ")");
   }
 }
 

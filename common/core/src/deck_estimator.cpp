@@ -168,6 +168,9 @@ void WaveChannel::Save(StateWriter& w) const {
   w.Put(variance_);
   w.Put(x_);
   w.Put(P_);
+  w.Put(n_ahead_);
+  w.Put(x_ahead_);
+  w.Put(P_ahead_);
 }
 
 void WaveChannel::Restore(StateReader& r) {
@@ -177,6 +180,11 @@ void WaveChannel::Restore(StateReader& r) {
   SetModel(omega, damping, variance);
   r.Get(x_, "wave channel state");
   r.Get(P_, "wave channel covariance");
+  // Where Ahead had carried the posterior (a prediction made in one jump differs in its last
+  // bits from one made step by step).
+  r.Get(n_ahead_, "wave channel steps ahead");
+  r.Get(x_ahead_, "wave channel state ahead");
+  r.Get(P_ahead_, "wave channel covariance ahead");
 }
 
 // --- DeckEstimator ---------------------------------------------------------------------------

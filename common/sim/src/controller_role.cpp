@@ -25,6 +25,7 @@ ControllerRole::ControllerRole(const Scenario& s) : ControllerRole(ControllerRol
 
 ControllerRole::ControllerRole(ControllerRoleParams params)
     : p_(std::move(params)),
+      air_deck_(p_.estimator),
       controller_(p_.controller),
       hold_controller_(HoldParams(p_)),
       ladder_(p_.failsafe, p_.sim.control_dt_s),
@@ -71,6 +72,7 @@ std::optional<ModeTransition> ControllerRole::Watch(double now_s,
 }
 
 void ControllerRole::Reset() {
+  air_deck_.Reset();
   ladder_ = FlightModeLadder(p_.failsafe, p_.sim.control_dt_s);
   deck_ = DeckBound(p_.failsafe);
   last_good_Dhat_ = core::Vec4::Zero();
@@ -104,15 +106,16 @@ bool ControllerRole::StatusDue(const CommandSample& out) {
 }
 
 bool ControllerRole::Step(std::int64_t k, const StepSamples& in, StepSamples& out) {
+  const VesselSample& v = air_deck_.At(*in.vessel, in.quadrotor->k);
   Inputs step;
   step.now_s = StepTime(p_.sim, k);
   step.views = FreshViews(k);
   step.q = &*in.quadrotor;
-  step.vessel = &in.vessel->kinematics;
+  step.vessel = &v.kinematics;
   step.vessel_new = true;
   step.estimate = in.estimate ? &*in.estimate : nullptr;  // of step k - 1; none at step 0
-  step.vessel_state = &in.vessel->state;
-  step.deck = &in.vessel->deck;
+  step.vessel_state = &v.state;
+  step.deck = &v.deck;
   out.command = Step(step, &last_transition_);
   out.status_due = out.command->finite() && StatusDue(*out.command);
   Stepped(&*in.quadrotor);
@@ -132,7 +135,7 @@ bool ControllerRole::StepLive(const LiveSamples& in, LiveOut& out) {
     return true;
   }
   const QuadrotorSample& q = *in.in->quadrotor;
-  const VesselSample& v = *in.in->vessel;
+  const VesselSample& v = air_deck_.At(*in.in->vessel, q.k);
   const Inputs step{in.now_s,
                     views,
                     &q,

@@ -14,7 +14,7 @@ namespace shipland::sim {
 ObserverRole::ObserverRole(const Scenario& s) : ObserverRole(ObserverRoleParams::Of(s)) {}
 
 ObserverRole::ObserverRole(ObserverRoleParams params)
-    : p_(std::move(params)), observer_(p_.observer) {}
+    : p_(std::move(params)), observer_(p_.observer), air_deck_(p_.estimator) {}
 
 EstimateSample ObserverRole::Step(std::int64_t k, const core::RelativeState& rel,
                                   const core::Vec4& U0_prev, double dt_s, const core::Vec4& U0_next,
@@ -52,8 +52,8 @@ bool ObserverRole::Step(std::int64_t k, const StepSamples& in, StepSamples& out)
     last_U0_ = InputOf(in.command->control);
     next_k = in.command->k;
   }
-  out.estimate =
-      Step(*in.quadrotor, in.vessel->kinematics, U0_prev, p_.sim.control_dt_s, last_U0_, next_k);
+  const VesselSample& v = air_deck_.At(*in.vessel, in.quadrotor->k);
+  out.estimate = Step(*in.quadrotor, v.kinematics, U0_prev, p_.sim.control_dt_s, last_U0_, next_k);
   return true;
 }
 
@@ -93,7 +93,7 @@ bool ObserverRole::StepLive(const LiveSamples& in, LiveOut& out) {
   const core::Vec4 held_U0 = have_held ? InputOf(held.command->control) : core::Vec4::Zero();
   const core::Vec4 newest_U0 = have_newest ? InputOf(newest.command->control) : core::Vec4::Zero();
   const auto e =
-      StepRealtime(q, in.in->vessel->kinematics,
+      StepRealtime(q, air_deck_.At(*in.in->vessel, q.k).kinematics,
                    AssumedU0(q, have_held ? &held_U0 : nullptr, have_newest ? &newest_U0 : nullptr),
                    InputOf(command.control), command.k);
   out.Used(StepSlot::kCommand);

@@ -1,5 +1,6 @@
 #include "shipland/sim/role_params.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include "shipland/core/checks.hpp"
@@ -74,9 +75,25 @@ PlantRoleParams PlantRoleParams::Of(const Scenario& s) {
   return p;
 }
 
+DeckEstimatorSettings EstimatorOf(const Scenario& s) {
+  DeckEstimatorSettings e = s.estimator;
+  e.params.step_s = s.sim.control_dt_s;
+  if (!s.sensor.on) return e;
+  // What the ship's sensor is: its latency and noise, unless the file says otherwise.
+  const core::DeckSensorParams& sensor = s.sensor.params;
+  if (!e.latency_given) e.params.latency_s = sensor.latency_s;
+  if (!e.heave_noise_given) {
+    const double heave_rms =
+        s.waves.on ? std::sqrt(core::WaveDeck(s.waves.sea, s.waves.response).HeaveVariance())
+                   : 0.0;
+    e.params.heave_noise_m = std::max(core::HeaveNoiseRms(sensor, heave_rms), 1e-6);
+  }
+  return e;
+}
+
 ObserverRoleParams ObserverRoleParams::Of(const Scenario& s) {
   return {CheckedSteps(s.sim), s.quadrotor, s.observer, s.anti_windup,
-          s.failsafe.plant_command_timeout_s};
+          s.failsafe.plant_command_timeout_s, EstimatorOf(s)};
 }
 
 ControllerRoleParams ControllerRoleParams::Of(const Scenario& s) {
@@ -87,7 +104,10 @@ ControllerRoleParams ControllerRoleParams::Of(const Scenario& s) {
   p.reference = s.reference;
   p.failsafe = s.failsafe;
   p.landing = s.landing;
-  p.sensor_latency_s = s.sensor.on ? s.sensor.params.latency_s : 0.0;
+  p.estimator = EstimatorOf(s);
+  // The deck window's samples are as old as the sensor's latency, unless the estimator has
+  // brought them to the step already.
+  p.sensor_latency_s = s.sensor.on && !p.estimator.on ? s.sensor.params.latency_s : 0.0;
   p.status_rate_hz = s.status_rate_hz;
   return p;
 }

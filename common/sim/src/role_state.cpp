@@ -246,6 +246,7 @@ void ObserverRole::Save(StateWriter& w) const {
   w.Put(started_);
   w.Put(last_k_);
   w.Put(last_U0_);
+  air_deck_.Save(w);
 }
 
 void ObserverRole::Restore(StateReader& r, double) {
@@ -254,6 +255,7 @@ void ObserverRole::Restore(StateReader& r, double) {
   r.Get(started_, "disturbance_observer started");
   r.Get(last_k_, "disturbance_observer last_k");
   r.Get(last_U0_, "disturbance_observer last_U0");
+  air_deck_.Restore(r);
 }
 
 void ControllerRole::Save(StateWriter& w) const {
@@ -281,6 +283,7 @@ void ControllerRole::Save(StateWriter& w) const {
     w.Put(static_cast<std::uint8_t>(last_status_->first));
     w.Put(static_cast<std::uint8_t>(last_status_->second));
   }
+  air_deck_.Save(w);
 }
 
 void ControllerRole::Restore(StateReader& r, double clock_shift_s) {
@@ -316,6 +319,7 @@ void ControllerRole::Restore(StateReader& r, double clock_shift_s) {
         EnumOf<LandingPhase>(r, "landing_controller last_status phase", kLandingPhases);
     last_status_.emplace(mode, phase);
   }
+  air_deck_.Restore(r);
   last_transition_.reset();
   last_phase_transition_.reset();
 }

@@ -6,6 +6,7 @@
 #include <fstream>
 #include <functional>
 #include <sstream>
+#include <utility>
 
 #include "motion_quantities.hpp"
 #include "shipland/vessels/motion_stream.hpp"
@@ -198,10 +199,23 @@ void DeriveAbsent(Rows& r, const Columns& c, const std::vector<double>& psi,
   derive(kYawRate, psi, "heading");
   derive(kHeaveAcc, r.v[kHeaveRate], "heave rate");
   derive(kYawAcc, r.v[kYawRate], "yaw rate");
+  // The deck's attitude: level where the log has none; a rate derived where it has the angle.
+  for (const auto& [angle, rate] : {std::pair{kRoll, kRollRate}, std::pair{kPitch, kPitchRate}}) {
+    if (c.column_of[angle] < 0) {
+      if (c.column_of[rate] >= 0) {
+        throw StreamError(source + ": column " + specs[rate].name + " without " +
+                          specs[angle].name + ": a deck rate needs its angle");
+      }
+      r.v[angle].assign(t.size(), 0.0);
+      r.v[rate].assign(t.size(), 0.0);
+      continue;
+    }
+    derive(rate, r.v[angle], specs[angle].name);
+  }
   // A derived rate or acceleration inside the envelope too (a jump in heave between two rows
   // 1 ms apart is a heave rate no reader accepts).
-  for (const Quantity q : {kHeaveRate, kYawRate, kHeaveAcc, kYawAcc}) {
-    if (c.column_of[q] >= 0) continue;
+  for (const Quantity q : {kHeaveRate, kYawRate, kHeaveAcc, kYawAcc, kRollRate, kPitchRate}) {
+    if (c.column_of[q] >= 0 || r.v[q].empty()) continue;
     for (std::size_t i = 0; i < t.size(); ++i) {
       if (std::abs(r.v[q][i]) <= specs[q].max_abs) continue;
       std::ostringstream msg;
@@ -211,6 +225,45 @@ void DeriveAbsent(Rows& r, const Columns& c, const std::vector<double>& psi,
       throw StreamError(msg.str());
     }
   }
+}
+
+// A log without positions: x and y dead-reckoned from surge, sway and heading (the trapezoidal
+// rule over the rows, from 0 at the first), and noted; one of the two alone is refused.
+void DeadReckon(Rows& r, const Columns& c, const std::vector<double>& psi,
+                const std::string& source, MotionStream& s) {
+  const bool x = c.column_of[kX] >= 0, y = c.column_of[kY] >= 0;
+  if (x && y) return;
+  if (x != y) {
+    throw StreamError(source + ": column " + std::string(x ? "x" : "y") + " without " +
+                      (x ? "y" : "x") + ": give both horizontal positions, or neither (then "
+                      "they are dead-reckoned from surge, sway and heading)");
+  }
+  const auto& t = r.v[kT];
+  const auto& u = r.v[kSurge];
+  const auto& v = r.v[kSway];
+  std::vector<double>& X = r.v[kX];
+  std::vector<double>& Y = r.v[kY];
+  X.assign(t.size(), 0.0);
+  Y.assign(t.size(), 0.0);
+  auto vx = [&](std::size_t i) { return u[i] * std::cos(psi[i]) - v[i] * std::sin(psi[i]); };
+  auto vy = [&](std::size_t i) { return u[i] * std::sin(psi[i]) + v[i] * std::cos(psi[i]); };
+  for (std::size_t i = 1; i < t.size(); ++i) {
+    const double h = t[i] - t[i - 1];
+    X[i] = X[i - 1] + 0.5 * h * (vx(i - 1) + vx(i));
+    Y[i] = Y[i - 1] + 0.5 * h * (vy(i - 1) + vy(i));
+    const double limit = Specs()[kX].max_abs;
+    if (std::abs(X[i]) > limit || std::abs(Y[i]) > limit) {
+      std::ostringstream msg;
+      msg << source << ":" << r.line[i] << ": the position dead-reckoned here is (" << X[i] << ", "
+          << Y[i] << ") m; at most " << limit
+          << " m is allowed (failsafe.envelope): give x and y columns, or end the replay "
+             "earlier (vessel.source.end_s)";
+      throw StreamError(msg.str());
+    }
+  }
+  s.notes.push_back(
+      "x and y dead-reckoned from surge, sway and heading (the trapezoidal rule, from 0 at the "
+      "first row)");
 }
 
 }  // namespace
@@ -239,12 +292,17 @@ MotionStream ParseMotionCsv(const std::string& text, const std::string& source,
   if (wraps > 0)
     s.notes.push_back("heading unwrapped across +-pi at " + std::to_string(wraps) + " row(s)");
   DeriveAbsent(r, c, psi, source, options, s);
+  DeadReckon(r, c, psi, source, s);
   s.samples.resize(n);
   for (std::size_t i = 0; i < n; ++i) {
     MotionSample& m = s.samples[i];
     m.t_s = v[kT][i];
-    m.x2_m = c.column_of[kX] >= 0 ? v[kX][i] : 0.0;
-    m.y2_m = c.column_of[kY] >= 0 ? v[kY][i] : 0.0;
+    m.x2_m = v[kX][i];
+    m.y2_m = v[kY][i];
+    m.roll_rad = v[kRoll][i];
+    m.pitch_rad = v[kPitch][i];
+    m.roll_rate_radps = v[kRollRate][i];
+    m.pitch_rate_radps = v[kPitchRate][i];
     m.z2_m = v[kHeave][i];
     m.psi2_rad = psi[i];
     m.u2_mps = v[kSurge][i];

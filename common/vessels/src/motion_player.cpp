@@ -35,6 +35,23 @@ std::optional<MotionSample> MotionPlayer::At(double t) const {
   return m;
 }
 
+std::optional<MotionSample> MotionPlayer::Held(double t) const {
+  const auto& s = stream_.samples;
+  const double start = stream_.start_s(), end = stream_.end_s();
+  if (t < start) return std::nullopt;
+  double ts = t;
+  if (t > end) {
+    if (end_ == EndPolicy::kStop) return std::nullopt;
+    if (end_ == EndPolicy::kHold) return s.back();
+    const double period = end - start;
+    if (period <= 0.0) return s.front();
+    ts = start + std::fmod(t - start, period);
+  }
+  const auto it = std::upper_bound(s.begin(), s.end(), ts,
+                                   [](double x, const MotionSample& m) { return x < m.t_s; });
+  return *std::prev(it);
+}
+
 MotionSample MotionPlayer::Between(std::size_t i, double t) const {
   const MotionSample& a = stream_.samples[i];
   const MotionSample& b = stream_.samples[i + 1];

@@ -30,6 +30,10 @@ enum Quantity {
   kYawRate,
   kHeaveAcc,
   kYawAcc,
+  kRoll,
+  kPitch,
+  kRollRate,
+  kPitchRate,
   kCount
 };
 

@@ -1,5 +1,6 @@
 // What every vessel motion stream shares, whatever its file: its quantities and their
 // envelope, derivatives of logged series, and the heading's unwrapping.
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 #include <string>
@@ -25,6 +26,10 @@ const std::vector<QuantitySpec>& Specs() {
       {"yaw_rate", {{"radps", 1.0}, {"degps", kDeg}}, false, 50.0},
       {"heave_acc", {{"mps2", 1.0}, {"ftps2", kFt}}, false, 1.0e3},
       {"yaw_acc", {{"radps2", 1.0}, {"degps2", kDeg}}, false, 1.0e3},
+      {"roll", {{"rad", 1.0}, {"deg", kDeg}}, false, kPi / 2},
+      {"pitch", {{"rad", 1.0}, {"deg", kDeg}}, false, kPi / 2},
+      {"roll_rate", {{"radps", 1.0}, {"degps", kDeg}}, false, 50.0},
+      {"pitch_rate", {{"radps", 1.0}, {"degps", kDeg}}, false, 50.0},
   };
   return s;
 }
@@ -122,6 +127,58 @@ int UnwrapHeading(std::vector<MotionSample>& v, const std::string& source) {
   }
   for (std::size_t i = 0; i < v.size(); ++i) v[i].psi2_rad = psi[i];
   return wraps;
+}
+
+namespace {
+
+// A second-order Butterworth low-pass (the bilinear transform, prewarped) run forward over y
+// from rest at y[0], in place.
+void LowPass(std::vector<double>& y, double cutoff_hz, double fs_hz) {
+  if (y.empty()) return;
+  const double K = std::tan(kPi * std::min(cutoff_hz, 0.45 * fs_hz) / fs_hz);
+  const double norm = 1.0 / (1.0 + std::sqrt(2.0) * K + K * K);
+  const double b0 = K * K * norm, b1 = 2.0 * b0, b2 = b0;
+  const double a1 = 2.0 * (K * K - 1.0) * norm, a2 = (1.0 - std::sqrt(2.0) * K + K * K) * norm;
+  double x1 = y[0], x2 = y[0], y1 = y[0], y2 = y[0];
+  for (double& v : y) {
+    const double x0 = v;
+    const double out = b0 * x0 + b1 * x1 + b2 * x2 - a1 * y1 - a2 * y2;
+    x2 = x1;
+    x1 = x0;
+    y2 = y1;
+    y1 = out;
+    v = out;
+  }
+}
+
+}  // namespace
+
+MotionStream Smoothed(const MotionStream& s, double cutoff_hz) {
+  MotionStream out = s;
+  const std::size_t n = s.samples.size();
+  if (n < 3) return out;
+  std::vector<double> dt;
+  for (std::size_t i = 1; i < n; ++i) dt.push_back(s.samples[i].t_s - s.samples[i - 1].t_s);
+  std::nth_element(dt.begin(), dt.begin() + static_cast<std::ptrdiff_t>(dt.size() / 2), dt.end());
+  const double fs = 1.0 / dt[dt.size() / 2];
+  double MotionSample::*fields[] = {&MotionSample::z2_m,           &MotionSample::w2_mps,
+                                    &MotionSample::heave_acc_mps2, &MotionSample::roll_rad,
+                                    &MotionSample::pitch_rad,      &MotionSample::roll_rate_radps,
+                                    &MotionSample::pitch_rate_radps};
+  std::vector<double> y(n);
+  for (double MotionSample::*f : fields) {
+    for (std::size_t i = 0; i < n; ++i) y[i] = s.samples[i].*f;
+    LowPass(y, cutoff_hz, fs);
+    std::reverse(y.begin(), y.end());
+    LowPass(y, cutoff_hz, fs);
+    std::reverse(y.begin(), y.end());
+    for (std::size_t i = 0; i < n; ++i) out.samples[i].*f = y[i];
+  }
+  std::ostringstream note;
+  note << "the deck's truth: heave, roll, pitch and their rates low-passed at " << cutoff_hz
+       << " Hz, forward and backward (zero phase)";
+  out.notes.push_back(note.str());
+  return out;
 }
 
 }  // namespace shipland::vessels

@@ -92,11 +92,38 @@ core::DeckSensorError ErrorAt(const std::vector<std::pair<double, core::DeckSens
 
 std::optional<sim::VesselSample> VesselReplay::At(double t_run) const {
   const double ts = StreamTime(t_run);
+  if (deck_truth) return Measured(ts);
   const auto sample = player.At(ts);
   if (!sample) return std::nullopt;
   sim::VesselSample v = VesselSampleOf(*sample);
   v.truth = TruthAt(ts);
   v.sensor_error = ErrorAt(sensor_error, ts);
+  return v;
+}
+
+// The log as measured data: the deck quantities of the newest sample latency_s old (before the
+// run's first, its first), the rest of the sample and the truth behind the deck (the error)
+// from the smoothed log at ts.
+std::optional<sim::VesselSample> VesselReplay::Measured(double ts) const {
+  const auto truth = deck_truth->At(ts);
+  if (!truth) return std::nullopt;
+  const double first = player.stream().start_s();
+  const auto held = player.Held(std::max(ts - latency_s, std::min(ts, first)));
+  if (!held) return std::nullopt;
+  sim::VesselSample v = VesselSampleOf(*truth);
+  const sim::VesselSample m = VesselSampleOf(*held);
+  v.kinematics.z2_m = v.state.z2_m = m.state.z2_m;
+  v.kinematics.w2_mps = v.state.w2_mps = m.state.w2_mps;
+  v.kinematics.heave_acc_mps2 = m.kinematics.heave_acc_mps2;
+  v.deck = m.deck;
+  const sim::VesselSample t = VesselSampleOf(*truth);
+  v.sensor_error = {v.state.z2_m - t.state.z2_m,
+                    v.state.w2_mps - t.state.w2_mps,
+                    v.kinematics.heave_acc_mps2 - t.kinematics.heave_acc_mps2,
+                    v.deck.roll_rad - t.deck.roll_rad,
+                    v.deck.pitch_rad - t.deck.pitch_rad,
+                    v.deck.roll_rate_radps - t.deck.roll_rate_radps,
+                    v.deck.pitch_rate_radps - t.deck.pitch_rate_radps};
   return v;
 }
 
@@ -154,9 +181,17 @@ VesselReplay OpenVesselReplay(const config::VesselSourceConfig& src) {
   const auto end = src.end == "hold"   ? vessels::EndPolicy::kHold
                    : src.end == "loop" ? vessels::EndPolicy::kLoop
                                        : vessels::EndPolicy::kStop;
+  // A log with no truth of its own is measured data unless declared clean.
+  const bool measured = src.noise == "measured" && truth.empty() && sensor_error.empty();
+  std::optional<vessels::MotionPlayer> deck_truth;
+  if (measured) {
+    deck_truth.emplace(vessels::Smoothed(stream, src.smoothing_hz), interp, end);
+  }
   VesselReplay r(vessels::MotionPlayer(std::move(stream), interp, end), std::move(truth),
                  src.start_s, src.rate, src.file);
   r.sensor_error = std::move(sensor_error);
+  r.deck_truth = std::move(deck_truth);
+  r.latency_s = measured ? src.latency_s : 0.0;
   return r;
 }
 

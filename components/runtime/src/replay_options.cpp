@@ -27,6 +27,10 @@ void AddReplayOptions(CLI::App& app, ReplayOverrides& o) {
 config::VesselSourceConfig WithReplayOverrides(config::VesselSourceConfig src,
                                                const ReplayOverrides& o) {
   if (!o.file.empty()) {
+    // A replay the scenario does not name is taken as the deck itself (noise clean): the air
+    // side reads the scenario, not this command line, so its deck estimator is on only for a
+    // measured replay the scenario declares (vessel.source, docs/recording.md).
+    if (src.kind != config::VesselSourceConfig::Kind::kReplay) src.noise = "clean";
     src.kind = config::VesselSourceConfig::Kind::kReplay;
     src.file = o.file;
   }

@@ -67,6 +67,13 @@ struct VesselSourceConfig {
   std::string topic;       // MCAP: the topic to replay (empty: its only replayable one);
                            // ros2_topic: the ROS 2 topic ("/ship/odom", on the wire rt/ship/odom)
   double max_age_s = 0.5;  // ros2_topic: older than this, the stream has no sample (ends the run)
+  // replay: measured (the log is what a ship's sensor gave: the air side receives its samples
+  // as they are, held, latency_s late, and the plant's deck is the log smoothed, zero-phase,
+  // at smoothing_hz) or clean (the log is the deck: interpolated for both, as before).
+  // A shipland recording that carries its sensor's error replays as it was recorded.
+  std::string noise = "measured";
+  double latency_s = 0.05;     // measured: from a sample's time to its delivery to the air side
+  double smoothing_hz = 0.5;   // measured: the plant's deck, the log low-passed at this
 };
 
 // Metrics for existing dashboards (scenario key monitoring; off unless a port is given).

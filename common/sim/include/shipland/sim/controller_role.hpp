@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "shipland/core/controller.hpp"
+#include "shipland/sim/air_deck.hpp"
 #include "shipland/sim/failsafe.hpp"
 #include "shipland/sim/landing.hpp"
 #include "shipland/sim/over_deck.hpp"
@@ -119,6 +120,7 @@ class ControllerRole final : public Role {
   // with the scenario's last step).
   FlightModeLadder::Views Judge(const FlightModeLadder::Views& raw);
   ControllerRoleParams p_;
+  AirDeck air_deck_;  // vessel.estimator
   core::BacksteppingController controller_;
   core::BacksteppingController hold_controller_;
   std::optional<LandingGuidance> guidance_;  // landing: the phases and their reference

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "shipland/core/observer.hpp"
+#include "shipland/sim/air_deck.hpp"
 #include "shipland/sim/role.hpp"
 
 namespace shipland::sim {
@@ -23,6 +24,7 @@ class ObserverRole final : public Role {
     started_ = false;
     last_U0_ = core::Vec4::Zero();
     last_k_ = -1;
+    air_deck_.Reset();
   }
   // Step k: the estimate from the states of step k, integrated over a control period with U0
   // of the command of step k - 1 (the newest finite one; zero before any), and the prediction
@@ -67,6 +69,7 @@ class ObserverRole final : public Role {
                                              std::int64_t next_command_k);
   ObserverRoleParams p_;
   core::DisturbanceObserver observer_;
+  AirDeck air_deck_;  // vessel.estimator
   bool started_ = false;
   std::int64_t last_k_ = -1;  // the last state stepped
   core::Vec4 last_U0_ = core::Vec4::Zero();

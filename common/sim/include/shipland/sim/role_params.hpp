@@ -47,6 +47,11 @@ struct PlantRoleParams {
   static PlantRoleParams Of(const Scenario& s);
 };
 
+// vessel.estimator as the air side's roles run it: its step the control step, its latency and
+// heave noise the sensor's (vessel.sensor, the heave noise at the sea's heave RMS) where the
+// file gives no figures of its own.
+DeckEstimatorSettings EstimatorOf(const Scenario& s);
+
 // disturbance_observer: the observer (13) on the relative model, with its anti-windup.
 struct ObserverRoleParams {
   SimulationSettings sim;
@@ -55,6 +60,7 @@ struct ObserverRoleParams {
   bool anti_windup = false;  // controller.anti_windup
   double command_timeout_s =
       0.1;  // failsafe.plant_command_timeout_s: how long its last state waits
+  DeckEstimatorSettings estimator;  // vessel.estimator, completed by EstimatorOf
   static ObserverRoleParams Of(const Scenario& s);
 };
 
@@ -69,6 +75,7 @@ struct ControllerRoleParams {
   LandingSettings landing;
   double sensor_latency_s = 0.0;  // vessel.sensor's: how old a deck sample is when it arrives
   double status_rate_hz = 0.0;    // timing.status_rate_hz
+  DeckEstimatorSettings estimator;  // vessel.estimator, completed by EstimatorOf
   static ControllerRoleParams Of(const Scenario& s);
 };
 

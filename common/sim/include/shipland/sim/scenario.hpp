@@ -8,6 +8,7 @@
 
 #include "shipland/core/contact.hpp"
 #include "shipland/core/controller.hpp"
+#include "shipland/core/deck_estimator.hpp"
 #include "shipland/core/deck_predictor.hpp"
 #include "shipland/core/deck_sensor.hpp"
 #include "shipland/core/descent.hpp"
@@ -50,6 +51,18 @@ struct DeckSensorSettings {
   core::DeckSensorParams params;
   bool seed_given = false;  // else params.seed is simulation.seed + kSensorSeedOffset
   static constexpr std::uint64_t kSensorSeedOffset = 1000;
+};
+
+// vessel.estimator: the air side's deck-state estimator (core/deck_estimator.hpp) between the
+// deck samples and everything that reads them (the relative model of observer and law, the
+// deck window, the holds' deck bound). On by default wherever the deck comes measured
+// (vessel.sensor, a replay whose source.noise is measured, a live topic); off for the paper's
+// exact deck. Where the file does not give them, its latency and noise figures are the
+// sensor's (vessel.sensor), else the source's latency and a typical unit's figures.
+struct DeckEstimatorSettings {
+  bool on = false;
+  core::DeckEstimatorParams params;
+  bool latency_given = false, heave_noise_given = false;
 };
 
 // quadrotor.gear: the vehicle's landing gear touches the deck (core/contact.hpp); the plant then
@@ -119,6 +132,7 @@ struct Scenario {
   core::VesselDisturbanceParams vessel_disturbance;
   WaveVesselSettings waves;
   DeckSensorSettings sensor;
+  DeckEstimatorSettings estimator;
   LandingSettings landing;
   core::ControllerParams controller;
   core::ObserverParams observer;

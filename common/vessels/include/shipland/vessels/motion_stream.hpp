@@ -2,19 +2,24 @@
 //
 // CSV schema (one header row, one row per sample; every column name is a quantity and a unit,
 // so units are declared, never guessed):
-//   t_s                                   time, strictly increasing               required
-//   heave_m | heave_ft                    heave z2, up                            required
-//   heading_rad | heading_deg             heading psi2                            required
-//   surge_mps | surge_ftps | surge_kn     surge u2                                required
-//   sway_mps | sway_ftps | sway_kn        sway v2                                 required
-//   heave_rate_mps | heave_rate_ftps      heave rate w2               derived from heave if absent
-//   yaw_rate_radps | yaw_rate_degps       yaw rate r2                 derived from heading if
-//   absent heave_acc_mps2 | heave_acc_ftps2      heave acceleration          derived from heave
-//   rate if absent yaw_acc_radps2 | yaw_acc_degps2       yaw acceleration            derived from
-//   yaw rate if absent x_m | x_ft, y_m | y_ft                horizontal position in E    zero if
-//   absent
+//   t_s                                 time, strictly increasing                   required
+//   heave_m | heave_ft                  heave z2, up                                required
+//   heading_rad | heading_deg           heading psi2                                required
+//   surge_mps | surge_ftps | surge_kn   surge u2                                    required
+//   sway_mps | sway_ftps | sway_kn      sway v2                                     required
+//   heave_rate_mps | heave_rate_ftps    heave rate w2                 derived from heave if absent
+//   yaw_rate_radps | yaw_rate_degps     yaw rate r2                 derived from heading if absent
+//   heave_acc_mps2 | heave_acc_ftps2    heave acceleration       derived from heave rate if absent
+//   yaw_acc_radps2 | yaw_acc_degps2     yaw acceleration          derived from yaw rate if absent
+//   roll_rad | roll_deg                 deck roll phi2                        level (0) if absent
+//   pitch_rad | pitch_deg               deck pitch theta2                     level (0) if absent
+//   roll_rate_radps | roll_rate_degps   deck roll rate                 derived from roll if absent
+//   pitch_rate_radps | pitch_rate_degps deck pitch rate               derived from pitch if absent
+//   x_m | x_ft, y_m | y_ft              horizontal position in E    dead-reckoned if both absent
 // Derivation: a centred finite difference (one-sided at the two ends), then a centred moving
-// average over derive_window_s. Headings are unwrapped across +-pi on load.
+// average over derive_window_s. Dead-reckoning: the level-frame velocity of surge, sway and
+// heading integrated by the trapezoidal rule from (0, 0) at the first row. Headings are
+// unwrapped across +-pi on load.
 #pragma once
 
 #include <cstddef>
@@ -76,6 +81,13 @@ int UnwrapHeading(std::vector<MotionSample>& v, const std::string& source);
 std::vector<double> Derivative(const std::vector<double>& t, const std::vector<double>& y,
                                double window_s);
 
+// The stream with its deck quantities (heave, heave rate and acceleration, roll, pitch and
+// their rates) low-passed at cutoff_hz without phase: a second-order Butterworth filter run
+// forward and then backward over the whole stream (at its median sample spacing, each end
+// started at rest on its first value), so that each is attenuated by |H|^2 = 1 / (1 + (f /
+// cutoff)^4) and delayed by nothing. Everything else is as it was.
+MotionStream Smoothed(const MotionStream& s, double cutoff_hz);
+
 MotionStream LoadMotionCsv(const std::string& path, const CsvOptions& options = {});
 MotionStream ParseMotionCsv(const std::string& text, const std::string& source,
                             const CsvOptions& options = {});
@@ -99,6 +111,9 @@ class MotionPlayer {
 
   // The motion at stream time t; empty before the start, and past the end with kStop.
   std::optional<MotionSample> At(double t_s) const;
+  // The newest sample at or before stream time t, as it is (t_s its own time): a sensor's
+  // samples as they were delivered. Empty before the start, and past the end with kStop.
+  std::optional<MotionSample> Held(double t_s) const;
   const MotionStream& stream() const { return stream_; }
 
  private:

@@ -46,6 +46,11 @@ struct VesselReplay final : sim::VesselStream {
   // What the recorded run's deck sensor got wrong, by stream time (vessel.sensor): the
   // replayed samples are what its air side received, and this keeps their truth.
   std::vector<std::pair<double, core::DeckSensorError>> sensor_error;
+  // vessel.source.noise measured (a log with no truth of its own): the plant's deck, the log
+  // smoothed (vessels::Smoothed), and how late the air side receives each sample; the player
+  // then gives the samples as they were, held.
+  std::optional<vessels::MotionPlayer> deck_truth;
+  double latency_s = 0.0;
   double start_s = 0.0;  // stream time at run time 0
   double rate = 1.0;     // stream seconds per run second (realtime); 0: unpaced
   std::string file;      // where the stream came from, for messages
@@ -56,6 +61,9 @@ struct VesselReplay final : sim::VesselStream {
   core::VesselDisturbanceTerms TruthAt(double t_stream_s) const;
 
   std::optional<sim::VesselSample> At(double t_run_s) const override;
+  // deck_truth: the sample at stream time ts as the air side receives it, its error the
+  // difference from the smoothed log.
+  std::optional<sim::VesselSample> Measured(double ts) const;
   std::string Gap(double t_run_s) const override;
   bool paced() const override { return rate > 0.0; }
 };
