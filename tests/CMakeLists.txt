@@ -147,6 +147,7 @@ shipland_integration_test(recording_truth $<TARGET_FILE:shipland>)
 shipland_integration_test(mcap_export $<TARGET_FILE:shipland> ${CMAKE_BINARY_DIR}/npm)
 shipland_integration_test(mcap_record $<TARGET_FILE:shipland> ${CMAKE_BINARY_DIR}/npm)
 shipland_integration_test(mcap_replay $<TARGET_FILE:shipland> ${CMAKE_BINARY_DIR}/npm)
+shipland_integration_test(noisy_replay $<TARGET_FILE:shipland> ${CMAKE_BINARY_DIR}/npm)
 shipland_integration_test(ros2_live $<TARGET_FILE:shipland>)
 # The ROS 2 interface package: its messages are the IDL's (tools/ros2_msgs.py --check), and
 # bytes written from them decode in shipland and back (the ROS 2 libraries Foxglove uses).

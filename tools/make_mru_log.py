@@ -60,7 +60,7 @@ def main():
 
     def write(path, values):
         with open(path, "w", newline="") as f:
-            w = csv.writer(f)
+            w = csv.writer(f, lineterminator="\n")
             w.writerow(names)
             for i in range(len(idx)):
                 w.writerow([repr(float(values[n][i])) for n in names])

@@ -6,11 +6,15 @@
 // goes to OUT.csv (t, x, y, z, psi, roll, pitch, level-frame surge u and sway v, heave rate w:
 // heading rate r: what the replay must reproduce).
 //
-//   node write_ros2_bag.cjs OUT.mcap [DURATION] [--bad-message] [--pose-twist]
+//   node write_ros2_bag.cjs OUT.mcap [DURATION] [--bad-message] [--pose-twist] [--from LOG.csv]
 // --bad-message: the 10th Odometry message is cut to 40 bytes (it does not decode).
 // --pose-twist: the motion as geometry_msgs/msg/PoseStamped on /ship/pose with
 //               geometry_msgs/msg/TwistStamped on /ship/twist instead (the twist in the body
 //               frame, 2 ms before each pose; a second, unrelated twist topic /other/twist).
+// --from LOG.csv: the ship's motion is a CSV motion log's rows (tools/make_mru_log.py: t_s,
+//               x_m, y_m, heave_m, heave_rate_mps, roll_deg, pitch_deg, their rates in degps,
+//               heading_rad, yaw_rate_radps, surge_mps, sway_mps), one message per row, as
+//               they are (noise and all); DURATION is then the log's.
 "use strict";
 const path = require("path");
 const fs = require("fs");
@@ -95,12 +99,30 @@ function quaternion(psi, th, ph) {
   return { w: cr * cp * cy + sr * sp * sy, x: sr * cp * cy - cr * sp * sy, y: cr * sp * cy + sr * cp * sy, z: cr * cp * sy - sr * sp * cy };
 }
 
+// A motion log's rows as ship() samples, with their times and positions.
+function fromLog(file) {
+  const lines = fs.readFileSync(file, "utf8").trim().split(/\r?\n/);
+  const names = lines[0].split(",");
+  const deg = Math.PI / 180;
+  return lines.slice(1).map((line) => {
+    const c = Object.fromEntries(line.split(",").map((v, i) => [names[i], Number(v)]));
+    return {
+      t: c.t_s, x: c.x_m, y: c.y_m, psi: c.heading_rad, dpsi: c.yaw_rate_radps,
+      roll: c.roll_deg * deg, droll: c.roll_rate_degps * deg,
+      pitch: c.pitch_deg * deg, dpitch: c.pitch_rate_degps * deg,
+      z: c.heave_m, dz: c.heave_rate_mps, u: c.surge_mps, v: c.sway_mps,
+    };
+  });
+}
+
 async function main() {
   const args = process.argv.slice(2);
   const bad = args.includes("--bad-message");
   const poseTwist = args.includes("--pose-twist");
-  const [out, durationText] = args.filter((a) => !a.startsWith("--"));
-  const duration = Number(durationText || 20);
+  const fromAt = args.indexOf("--from");
+  const log = fromAt >= 0 ? fromLog(args[fromAt + 1]) : null;
+  const [out, durationText] = args.filter((a, i) => !a.startsWith("--") && (fromAt < 0 || i !== fromAt + 1));
+  const duration = log ? log[log.length - 1].t : Number(durationText || 20);
   const chunks = [];
   let position = 0n;
   const writable = {
@@ -132,10 +154,13 @@ async function main() {
   const truth = ["t,x,y,z,psi,roll,pitch,u,v,w,r"];
   let x = 0, y = 0;
   const dt = 0.05;
-  for (let k = 0; k * dt <= duration + 1e-9; ++k) {
-    const t = k * dt;
-    const s = ship(t);
-    if (k > 0) {  // the level-frame velocity, integrated exactly enough for a position
+  for (let k = 0; log ? k < log.length : k * dt <= duration + 1e-9; ++k) {
+    const t = log ? log[k].t : k * dt;
+    const s = log ? log[k] : ship(t);
+    if (log) {
+      x = s.x;
+      y = s.y;
+    } else if (k > 0) {  // the level-frame velocity, integrated exactly enough for a position
       x += (s.u * Math.cos(s.psi) - s.v * Math.sin(s.psi)) * dt;
       y += (s.u * Math.sin(s.psi) + s.v * Math.cos(s.psi)) * dt;
     }

@@ -86,8 +86,12 @@ int ExportRun(const launch::Plan& plan, const Display& show, double wall) {
     spdlog::info("run took {:.2f} s ({:.0f} steps/s); wrote {} rows to {}", wall,
                  static_cast<double>(plan.steps + 1) / wall, r.rows,
                  (std::filesystem::path(plan.out) / "trajectory.csv").string());
-    spdlog::info("final e1 = [{:.4g} m, {:.4g}, {:.4g}, {:.4g} rad]", r.summary.e1_final[0],
-                 r.summary.e1_final[1], r.summary.e1_final[2], r.summary.e1_final[3]);
+    const sim::Scenario& scenario = plan.scenario.scenario;
+    const bool landing = scenario.gear.on || scenario.landing.on;
+    if (!landing) {
+      spdlog::info("final e1 = [{:.4g} m, {:.4g}, {:.4g}, {:.4g} rad]", r.summary.e1_final[0],
+                   r.summary.e1_final[1], r.summary.e1_final[2], r.summary.e1_final[3]);
+    }
     bool warning = false;
     for (const auto& line : recording::ExportReport(r, &warning)) {
       spdlog::log(warning ? spdlog::level::warn : spdlog::level::info, "{}", line);
@@ -106,13 +110,15 @@ int ExportRun(const launch::Plan& plan, const Display& show, double wall) {
     summary["vessel_lead_s"] = report["vessel_lead_s"];
     summary["failovers"] = report["failovers"];
     summary["rejoins"] = RejoinsWithBound(plan.scenario, report["rejoins"]);
-    const sim::Scenario& scenario = plan.scenario.scenario;
-    if (scenario.gear.on || scenario.landing.on) {
+    if (landing) {
       std::vector<std::string> unmatched;
-      summary["landing"] =
-          io::LandingToJson(scenario, recording::FirstTouchdown(plan.recording, &unmatched));
+      summary["landing"] = io::LandingToJson(
+          scenario, recording::FirstTouchdown(plan.recording, &unmatched), r.summary);
       for (const auto& u : unmatched) spdlog::warn("recording: {}", u);
       if (!unmatched.empty()) summary["landing"]["unmatched_touchdowns"] = unmatched;
+      spdlog::log(
+          summary["landing"]["landed"].get<bool>() ? spdlog::level::info : spdlog::level::warn,
+          "{}", io::LandingLine(summary["landing"]));
     }
     std::ofstream(summary_path) << summary.dump(2, ' ', false,
                                                 nlohmann::json::error_handler_t::replace)

@@ -13,6 +13,7 @@
 #include "shipland/sim/simulator.hpp"
 #include "shipland/sim/summary.hpp"
 #include "shipland/vessels/vessel_replay.hpp"
+#include "shipland/vessels/vessel_source.hpp"
 
 namespace shipland::tools {
 
@@ -31,16 +32,9 @@ struct SimOptions {
 
 // summary.json's "landing", and a line for people, where the scenario lands.
 void AddLanding(const sim::Scenario& scenario, const std::optional<sim::TouchdownSample>& t,
-                nlohmann::json& j) {
+                const sim::Summary& s, nlohmann::json& j) {
   if (!scenario.gear.on && !scenario.landing.on) return;
-  j["landing"] = io::LandingToJson(scenario, t);
-  if (!t) {
-    spdlog::warn("no touchdown within the horizon");
-    return;
-  }
-  spdlog::info("touchdown at t = {:.3f} s: sink {:.3f} m/s, miss {:.3f} m, {}", t->t_s,
-               t->sink_speed_mps, t->miss_distance_m,
-               t->within_limits() ? "within landing.limits" : "outside: " + t->outside);
+  j["landing"] = io::LandingToJson(scenario, t, s);
 }
 
 // The scenario with the command line's overrides, and a replay scenario's stream opened and
@@ -68,9 +62,7 @@ int LoadSim(const SimOptions& o, config::ScenarioConfig& cfg,
       spdlog::error("{}", e.what());
       return 2;
     }
-    spdlog::info("replaying {} ({} samples, stream time {} to {} s)", cfg.vessel_source.file,
-                 replay->player.stream().samples.size(), replay->player.stream().start_s(),
-                 replay->player.stream().end_s());
+    vessels::SayReplay(cfg.vessel_source, *replay);
   }
   sim::Scenario& scenario = cfg.scenario;
   if (o.seed) scenario.Reseed(*o.seed);
@@ -86,13 +78,19 @@ int LoadSim(const SimOptions& o, config::ScenarioConfig& cfg,
   return 0;
 }
 
-// The run's end: the tracking figure, and exit 1 for a run that diverged.
+// The run's end: the landing line of a landing run, else the tracking figure; exit 1 for a run
+// that diverged.
 int SayOutcome(const sim::Summary& s, const sim::SummaryOptions& sopt,
-               const sim::ControllerRole::Stats& cs) {
-  spdlog::info("final e1 = [{:.4g} m, {:.4g}, {:.4g}, {:.4g} rad]; |z_e| < {} m from t = {}",
-               s.e1_final[0], s.e1_final[1], s.e1_final[2], s.e1_final[3], sopt.settle_band_m,
-               s.z_settle_time_s ? fmt::format("{:.3f} s", *s.z_settle_time_s)
-                                 : std::string("never (outside at the end)"));
+               const sim::ControllerRole::Stats& cs, const nlohmann::json& j) {
+  if (j.contains("landing")) {
+    spdlog::log(j["landing"]["landed"].get<bool>() ? spdlog::level::info : spdlog::level::warn,
+                "{}", io::LandingLine(j["landing"]));
+  } else {
+    spdlog::info("final e1 = [{:.4g} m, {:.4g}, {:.4g}, {:.4g} rad]; |z_e| < {} m from t = {}",
+                 s.e1_final[0], s.e1_final[1], s.e1_final[2], s.e1_final[3], sopt.settle_band_m,
+                 s.z_settle_time_s ? fmt::format("{:.3f} s", *s.z_settle_time_s)
+                                   : std::string("never (outside at the end)"));
+  }
   if (!s.finite) {
     spdlog::error(
         "the simulation diverged: a state, command or estimate became NaN or infinite at step "
@@ -151,12 +149,12 @@ int RunSim(const SimOptions& o) {
     nlohmann::json j = io::SummaryToJson(s, sopt, scenario, io::RunInfo{o.config, "sim", wall});
     // The controller role's figures, under the names the landing_controller process reports.
     for (const auto& [name, value] : simulator.controller_figures()) j["controller"][name] = value;
-    AddLanding(scenario, simulator.touchdown(), j);
+    AddLanding(scenario, simulator.touchdown(), s, j);
     io::WriteJsonFile(summary_path, j);
     spdlog::info("wrote {} ({:.3f} s wall, {:.0f}x real time)",
                  o.csv ? csv_path + " and " + summary_path : summary_path, wall,
                  sopt.horizon_s / wall);
-    return SayOutcome(s, sopt, simulator.controller_stats());
+    return SayOutcome(s, sopt, simulator.controller_stats(), j);
   } catch (const std::exception& e) {
     spdlog::error("{}", e.what());
     return 1;

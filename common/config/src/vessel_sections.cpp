@@ -225,8 +225,10 @@ void ReadEstimator(MapReader m, const sim::SimulationSettings& sim,
   m.Finish();
   if (p.latency_s > 0.0 && !IsMultiple(p.latency_s, sim.control_dt_s)) {
     m.Fail(m.node()["latency_s"], "latency_s",
-           Format(p.latency_s) + " is not allowed: must be a whole number of control steps "
-                                 "(control_dt_s " + Format(sim.control_dt_s) + ")");
+           Format(p.latency_s) +
+               " is not allowed: must be a whole number of control steps "
+               "(control_dt_s " +
+               Format(sim.control_dt_s) + ")");
   }
 }
 

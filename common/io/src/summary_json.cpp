@@ -1,5 +1,7 @@
 #include "shipland/io/summary_json.hpp"
 
+#include <fmt/format.h>
+
 #include <fstream>
 #include <stdexcept>
 
@@ -12,7 +14,8 @@ nlohmann::json Array4(const core::Vec4& v) {
 }  // namespace
 
 nlohmann::json LandingToJson(const sim::Scenario& scenario,
-                             const std::optional<sim::TouchdownSample>& t) {
+                             const std::optional<sim::TouchdownSample>& t,
+                             const sim::Summary& summary) {
   constexpr double kDeg = 180.0 / 3.14159265358979323846;
   const sim::TouchdownLimits& l = scenario.landing.limits;
   nlohmann::json j;
@@ -22,6 +25,8 @@ nlohmann::json LandingToJson(const sim::Scenario& scenario,
                  {"deck_pitch_deg", l.deck_pitch_rad * kDeg},
                  {"deck_heave_rate_mps", l.deck_heave_rate_mps}};
   j["landed"] = t.has_value() && t->within_limits();
+  j["descents"] = summary.descents;
+  j["wave_offs"] = summary.wave_offs;
   if (!t) {
     j["touchdown"] = nullptr;
     j["failure"] = scenario.gear.on ? "no touchdown" : "no gear (quadrotor.gear)";
@@ -39,6 +44,27 @@ nlohmann::json LandingToJson(const sim::Scenario& scenario,
                     {"within_limits", t->within_limits()}};
   j["failure"] = t->within_limits() ? nlohmann::json(nullptr) : nlohmann::json(t->outside);
   return j;
+}
+
+std::string LandingLine(const nlohmann::json& j) {
+  const std::int64_t waveoffs = j.value("wave_offs", std::int64_t{0});
+  const std::string tail = fmt::format("; {} wave-off{}", waveoffs, waveoffs == 1 ? "" : "s");
+  if (j["touchdown"].is_null()) {
+    return fmt::format("not landed: {}{}", j["failure"].get<std::string>(), tail);
+  }
+  const auto& t = j["touchdown"];
+  const auto& l = j["limits"];
+  const std::string how = fmt::format(
+      "at t = {:.3f} s: sink {:.3f} m/s (limit {}), {:.3f} m from the landing point ({}), deck "
+      "roll {:.2f} deg ({}), pitch {:.2f} deg ({}), heave rate {:.2f} m/s ({})",
+      t["t_s"].get<double>(), t["sink_speed_mps"].get<double>(), l["sink_speed_mps"].get<double>(),
+      t["miss_distance_m"].get<double>(), l["miss_distance_m"].get<double>(),
+      t["deck_roll_deg"].get<double>(), l["deck_roll_deg"].get<double>(),
+      t["deck_pitch_deg"].get<double>(), l["deck_pitch_deg"].get<double>(),
+      t["deck_heave_rate_mps"].get<double>(), l["deck_heave_rate_mps"].get<double>());
+  if (j["landed"].get<bool>()) return "landed " + how + tail;
+  return "not landed: touched down outside landing.limits (" + j["failure"].get<std::string>() +
+         ") " + how + tail;
 }
 
 nlohmann::json SummaryToJson(const sim::Summary& s, const sim::SummaryOptions& o,

@@ -3,12 +3,13 @@
 namespace shipland::sim {
 
 core::DeckValues DeckValuesOf(const VesselSample& v) {
-  return {v.kinematics.z2_m,  v.kinematics.w2_mps,     v.kinematics.heave_acc_mps2,
-          v.deck.roll_rad,    v.deck.pitch_rad,        v.deck.roll_rate_radps,
-          v.deck.pitch_rate_radps};
+  return {v.kinematics.z2_m, v.kinematics.w2_mps,    v.kinematics.heave_acc_mps2, v.deck.roll_rad,
+          v.deck.pitch_rad,  v.deck.roll_rate_radps, v.deck.pitch_rate_radps};
 }
 
-AirDeck::AirDeck(const DeckEstimatorSettings& s) : s_(s) { Reset(); }
+AirDeck::AirDeck(const DeckEstimatorSettings& s) : s_(s) {
+  Reset();
+}
 
 void AirDeck::Reset() {
   estimator_.reset();

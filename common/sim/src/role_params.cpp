@@ -84,16 +84,19 @@ DeckEstimatorSettings EstimatorOf(const Scenario& s) {
   if (!e.latency_given) e.params.latency_s = sensor.latency_s;
   if (!e.heave_noise_given) {
     const double heave_rms =
-        s.waves.on ? std::sqrt(core::WaveDeck(s.waves.sea, s.waves.response).HeaveVariance())
-                   : 0.0;
+        s.waves.on ? std::sqrt(core::WaveDeck(s.waves.sea, s.waves.response).HeaveVariance()) : 0.0;
     e.params.heave_noise_m = std::max(core::HeaveNoiseRms(sensor, heave_rms), 1e-6);
   }
   return e;
 }
 
 ObserverRoleParams ObserverRoleParams::Of(const Scenario& s) {
-  return {CheckedSteps(s.sim), s.quadrotor, s.observer, s.anti_windup,
-          s.failsafe.plant_command_timeout_s, EstimatorOf(s)};
+  return {CheckedSteps(s.sim),
+          s.quadrotor,
+          s.observer,
+          s.anti_windup,
+          s.failsafe.plant_command_timeout_s,
+          EstimatorOf(s)};
 }
 
 ControllerRoleParams ControllerRoleParams::Of(const Scenario& s) {

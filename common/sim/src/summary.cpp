@@ -37,6 +37,11 @@ void SummaryAccumulator::Add(const StepRecord& r) {
   const bool inside = std::abs(e1[0]) < options_.settle_band_m;
   if (inside && !inside_band_) entered_band_s_ = r.t_s;
   inside_band_ = inside;
+  if (r.phase != last_phase_) {
+    if (r.phase == LandingPhase::kDescend) ++s_.descents;
+    if (r.phase == LandingPhase::kWaveOff) ++s_.wave_offs;
+    last_phase_ = r.phase;
+  }
   if (r.control.saturated_mask != 0) ++saturated_steps_;
   for (int i = 0; i < 4; ++i) {
     if (r.control.saturated_mask & (1u << i)) ++saturated_per_input_[i];

@@ -235,7 +235,8 @@ void DeadReckon(Rows& r, const Columns& c, const std::vector<double>& psi,
   if (x && y) return;
   if (x != y) {
     throw StreamError(source + ": column " + std::string(x ? "x" : "y") + " without " +
-                      (x ? "y" : "x") + ": give both horizontal positions, or neither (then "
+                      (x ? "y" : "x") +
+                      ": give both horizontal positions, or neither (then "
                       "they are dead-reckoned from surge, sway and heading)");
   }
   const auto& t = r.v[kT];

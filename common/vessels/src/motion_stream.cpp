@@ -161,9 +161,12 @@ MotionStream Smoothed(const MotionStream& s, double cutoff_hz) {
   for (std::size_t i = 1; i < n; ++i) dt.push_back(s.samples[i].t_s - s.samples[i - 1].t_s);
   std::nth_element(dt.begin(), dt.begin() + static_cast<std::ptrdiff_t>(dt.size() / 2), dt.end());
   const double fs = 1.0 / dt[dt.size() / 2];
-  double MotionSample::*fields[] = {&MotionSample::z2_m,           &MotionSample::w2_mps,
-                                    &MotionSample::heave_acc_mps2, &MotionSample::roll_rad,
-                                    &MotionSample::pitch_rad,      &MotionSample::roll_rate_radps,
+  double MotionSample::*fields[] = {&MotionSample::z2_m,
+                                    &MotionSample::w2_mps,
+                                    &MotionSample::heave_acc_mps2,
+                                    &MotionSample::roll_rad,
+                                    &MotionSample::pitch_rad,
+                                    &MotionSample::roll_rate_radps,
                                     &MotionSample::pitch_rate_radps};
   std::vector<double> y(n);
   for (double MotionSample::*f : fields) {

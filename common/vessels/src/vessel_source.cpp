@@ -13,13 +13,7 @@ namespace {
 
 std::unique_ptr<sim::VesselStream> OpenReplay(const config::VesselSourceConfig& src) {
   auto replay = std::make_unique<VesselReplay>(OpenVesselReplay(src));
-  const auto& st = replay->player.stream();
-  spdlog::info(
-      "replaying {}: {} samples, stream time {} to {} s, from {} s at rate {}, {} "
-      "interpolation, at the end: {}",
-      src.file, st.samples.size(), st.start_s(), st.end_s(), src.start_s, src.rate,
-      src.interpolation, src.end);
-  for (const auto& n : st.notes) spdlog::info("{}: {}", src.file, n);
+  SayReplay(src, *replay);
   return replay;
 }
 
@@ -45,6 +39,24 @@ std::unique_ptr<sim::VesselStream> OpenLive(const config::VesselSourceConfig& sr
 }
 
 }  // namespace
+
+void SayReplay(const config::VesselSourceConfig& src, const VesselReplay& replay) {
+  const auto& st = replay.player.stream();
+  spdlog::info(
+      "replaying {}: {} samples, stream time {} to {} s, from {} s at rate {}, {} "
+      "interpolation, at the end: {}",
+      src.file, st.samples.size(), st.start_s(), st.end_s(), src.start_s, src.rate,
+      src.interpolation, src.end);
+  if (replay.deck_truth) {
+    spdlog::info(
+        "{}: measured data (vessel.source.noise): the air side receives the samples as "
+        "recorded, {} s late; the plant's deck is the log smoothed at {} Hz without phase",
+        src.file, replay.latency_s, src.smoothing_hz);
+  } else if (replay.truth.empty() && replay.sensor_error.empty()) {
+    spdlog::info("{}: declared clean (vessel.source.noise): the log is the deck", src.file);
+  }
+  for (const auto& n : st.notes) spdlog::info("{}: {}", src.file, n);
+}
 
 std::unique_ptr<sim::VesselStream> OpenVesselSource(const config::VesselSourceConfig& source,
                                                     bool lockstep, dds::Participant* participant,

@@ -72,8 +72,8 @@ struct VesselSourceConfig {
   // at smoothing_hz) or clean (the log is the deck: interpolated for both, as before).
   // A shipland recording that carries its sensor's error replays as it was recorded.
   std::string noise = "measured";
-  double latency_s = 0.05;     // measured: from a sample's time to its delivery to the air side
-  double smoothing_hz = 0.5;   // measured: the plant's deck, the log low-passed at this
+  double latency_s = 0.05;    // measured: from a sample's time to its delivery to the air side
+  double smoothing_hz = 0.5;  // measured: the plant's deck, the log low-passed at this
 };
 
 // Metrics for existing dashboards (scenario key monitoring; off unless a port is given).

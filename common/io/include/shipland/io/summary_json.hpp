@@ -20,9 +20,14 @@ struct RunInfo {
 nlohmann::json SummaryToJson(const sim::Summary& s, const sim::SummaryOptions& options,
                              const sim::Scenario& scenario, const RunInfo& info);
 // summary.json's "landing" (where the scenario has quadrotor.gear or landing:): whether and how
-// the quadrotor touched down, against landing.limits; touchdown null where it never did.
+// the quadrotor touched down, against landing.limits; touchdown null where it never did; the
+// descents begun and the wave-offs flown (sim::Summary's).
 nlohmann::json LandingToJson(const sim::Scenario& scenario,
-                             const std::optional<sim::TouchdownSample>& touchdown);
+                             const std::optional<sim::TouchdownSample>& touchdown,
+                             const sim::Summary& summary);
+// The line a landing run ends with, from its "landing": landed or not, when, how hard, where,
+// the deck's attitude and heave rate against each limit, and the wave-offs.
+std::string LandingLine(const nlohmann::json& landing);
 void WriteJsonFile(const std::string& path, const nlohmann::json& j);  // throws on failure
 nlohmann::json ReadJsonFile(const std::string& path);                  // throws on failure
 

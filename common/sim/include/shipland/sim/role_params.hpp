@@ -73,8 +73,8 @@ struct ControllerRoleParams {
   core::Reference reference;
   FailsafeSettings failsafe;
   LandingSettings landing;
-  double sensor_latency_s = 0.0;  // vessel.sensor's: how old a deck sample is when it arrives
-  double status_rate_hz = 0.0;    // timing.status_rate_hz
+  double sensor_latency_s = 0.0;    // vessel.sensor's: how old a deck sample is when it arrives
+  double status_rate_hz = 0.0;      // timing.status_rate_hz
   DeckEstimatorSettings estimator;  // vessel.estimator, completed by EstimatorOf
   static ControllerRoleParams Of(const Scenario& s);
 };

@@ -39,6 +39,9 @@ struct Summary {
     double heave_rms_m = 0.0, heave_rate_rms_mps = 0.0, roll_rms_rad = 0.0, pitch_rms_rad = 0.0;
   };
   std::optional<ForecastError> forecast_error;
+  // landing: the descents begun and the wave-offs flown (the phase's changes into DESCEND and
+  // into WAVE_OFF over the records).
+  std::int64_t descents = 0, wave_offs = 0;
 };
 
 class SummaryAccumulator {
@@ -62,6 +65,7 @@ class SummaryAccumulator {
   Summary::ForecastError fc_sum_sq_;
   void AddForecast(const StepRecord& r);
   bool inside_band_ = false;
+  LandingPhase last_phase_ = LandingPhase::kNone;
   double entered_band_s_ = 0.0;
 };
 

@@ -9,8 +9,13 @@
 #include "shipland/config/scenario_config.hpp"
 #include "shipland/dds/participant.hpp"
 #include "shipland/sim/role.hpp"
+#include "shipland/vessels/vessel_replay.hpp"
 
 namespace shipland::vessels {
+
+// Logs what a replay is (its samples and span, how it is played, whether as measured data, and
+// what its reader derived or adjusted), for the process and `shipland sim` alike.
+void SayReplay(const config::VesselSourceConfig& source, const VesselReplay& replay);
 
 // The stream for source, or null for the model. A live topic is subscribed on participant and
 // has its first valid sample in within startup_timeout_s. Throws config::ConfigError for a live
