@@ -43,12 +43,13 @@ WaveChannel::WaveChannel(const Noise& noise, double step_s) : noise_(noise), ste
   RequirePositive("the deck estimator's step", step_s);
 }
 
-void WaveChannel::SetModel(double omega, double damping, double variance) {
+void WaveChannel::SetModel(double omega, double damping, double variance, double gain) {
   omega_ = omega;
   damping_ = damping;
   variance_ = std::max(variance, 1e-12);
+  gain_ = gain;
   const Eigen::Matrix4d unit = UnitCovariance(omega_, damping_);
-  forcing_q_ = variance_ / unit(0, 0);
+  forcing_q_ = gain_ * variance_ / unit(0, 0);
   stationary_ = forcing_q_ * unit;
   for (Step& s : cache_) s.n = -1;
   n_ahead_ = -1;
@@ -121,20 +122,35 @@ WaveChannel::Vec Row(int i, int j = -1) {
 }
 }  // namespace
 
-void WaveChannel::Scalar(const Vec& h, double y, double r2) {
+double WaveChannel::Scalar(const Vec& h, double y, double r2) {
   const Vec Ph = P_ * h;
   const double S = h.dot(Ph) + r2;
-  if (!(S > 0.0)) return;
+  if (!(S > 0.0)) return 0.0;
   const Vec K = Ph / S;
-  x_ += K * (y - h.dot(x_));
+  const double innovation = y - h.dot(x_);
+  x_ += K * innovation;
   const Mat IKH = Mat::Identity() - K * h.transpose();
   P_ = IKH * P_ * IKH.transpose() + (r2 * K) * K.transpose();  // Joseph form
+  return innovation * innovation / S;
+}
+
+double WaveChannel::TakeInnovationRatio() {
+  const double r = nis_count_ > 0 ? nis_sum_ / static_cast<double>(nis_count_) : 0.0;
+  nis_sum_ = 0.0;
+  nis_count_ = 0;
+  return r;
 }
 
 void WaveChannel::Update(double position, double rate, double acc) {
   Scalar(Row(0, 1), position, noise_.position * noise_.position);
-  if (noise_.rate >= 0.0) Scalar(Row(2), rate, noise_.rate * noise_.rate);
-  if (noise_.acc >= 0.0) Scalar(AccRow(), acc, noise_.acc * noise_.acc);
+  if (noise_.rate >= 0.0) {
+    nis_sum_ += Scalar(Row(2), rate, noise_.rate * noise_.rate);
+    ++nis_count_;
+  }
+  if (noise_.acc >= 0.0) {
+    nis_sum_ += Scalar(AccRow(), acc, noise_.acc * noise_.acc);
+    ++nis_count_;
+  }
   n_ahead_ = -1;
 }
 
@@ -166,6 +182,9 @@ void WaveChannel::Save(StateWriter& w) const {
   w.Put(omega_);
   w.Put(damping_);
   w.Put(variance_);
+  w.Put(gain_);
+  w.Put(nis_sum_);
+  w.Put(nis_count_);
   w.Put(x_);
   w.Put(P_);
   w.Put(n_ahead_);
@@ -177,7 +196,10 @@ void WaveChannel::Restore(StateReader& r) {
   const double omega = r.Get<double>("wave channel omega");
   const double damping = r.Get<double>("wave channel damping");
   const double variance = r.Get<double>("wave channel variance");
-  SetModel(omega, damping, variance);
+  const double gain = r.Get<double>("wave channel gain");
+  SetModel(omega, damping, variance, gain);
+  r.Get(nis_sum_, "wave channel innovations");
+  r.Get(nis_count_, "wave channel innovations");
   r.Get(x_, "wave channel state");
   r.Get(P_, "wave channel covariance");
   // Where Ahead had carried the posterior (a prediction made in one jump differs in its last
@@ -273,7 +295,15 @@ void DeckEstimator::Adapt() {
       w = std::clamp(std::sqrt(rate_var / var) / frequency_ratio_, kTwoPi / kLongestPeriod_s,
                      kTwoPi / kShortestPeriod_s);
     }
-    channels_[c].SetModel(w, p_.damping, var);
+    // Covariance matching: where the rate and acceleration updates are larger than the model
+    // predicted (their mean normalised innovation squared above 1), the forcing is raised by
+    // the square root of the ratio each adaptation (never below the variance's own, at most
+    // 1e4 times it), so that a motion whose rates change faster than one oscillator's spectrum
+    // says is followed by its measurements rather than the model.
+    const double ratio = channels_[c].TakeInnovationRatio();
+    const double gain =
+        ratio > 0.0 ? std::clamp(channels_[c].gain() * std::sqrt(ratio), 1.0, 1e4) : 1.0;
+    channels_[c].SetModel(w, p_.damping, var, gain);
   }
 }
 

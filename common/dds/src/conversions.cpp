@@ -243,6 +243,11 @@ msg::LandingStatus StatusMsgOf(const sim::CommandSample& c) {
   m.forecast_heave_rate_mps(c.forecast.heave_rate_mps);
   m.forecast_deck_roll_rad(c.forecast.roll_rad);
   m.forecast_deck_pitch_rad(c.forecast.pitch_rad);
+  m.deck_estimated(c.deck_estimate.has_value());
+  if (c.deck_estimate) {
+    m.deck_estimate(c.deck_estimate->value);
+    m.deck_estimate_sd(c.deck_estimate->sd);
+  }
   m.estimate_seq(c.estimate_k == sim::kNoCommand ? kNoCommandSeq
                                                  : static_cast<std::uint64_t>(c.estimate_k));
   return Stamped(m, c.k, c.t_s);

@@ -221,6 +221,9 @@ std::vector<Field<msg::LandingStatus>> LandingStatusFields() {
   SHIPLAND_SCALAR(forecast_heave_rate_mps, Within(-kLarge, kLarge));
   SHIPLAND_SCALAR(forecast_deck_roll_rad, Within(-1e3, 1e3));
   SHIPLAND_SCALAR(forecast_deck_pitch_rad, Within(-1e3, 1e3));
+  SHIPLAND_SCALAR(deck_estimated, None());
+  SHIPLAND_ARRAY(deck_estimate, AbsAtMost(kLarge));
+  SHIPLAND_ARRAY(deck_estimate_sd, Within(0.0, kLarge));
   return t.Done();
 }
 

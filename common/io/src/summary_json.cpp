@@ -110,6 +110,23 @@ nlohmann::json SummaryToJson(const sim::Summary& s, const sim::SummaryOptions& o
   } else {
     j["deck_forecast_error"] = nullptr;
   }
+  if (const auto& e = s.estimate_error) {
+    // Heave, heave rate and acceleration in SI, roll and pitch and their rates in degrees.
+    const char* names[7] = {
+        "heave_m",        "heave_rate_mps",       "heave_acc_mps2",       "deck_roll_deg",
+        "deck_pitch_deg", "deck_roll_rate_degps", "deck_pitch_rate_degps"};
+    nlohmann::json rms, received, nees;
+    for (int i = 0; i < 7; ++i) {
+      const double unit = i >= core::kRoll ? kDeg : 1.0;
+      rms[names[i]] = e->rms[i] * unit;
+      received[names[i]] = e->received_rms[i] * unit;
+      nees[names[i]] = e->nees[i];
+    }
+    j["deck_estimate_error"] = {
+        {"steps", e->count}, {"rms", rms}, {"received_rms", received}, {"mean_nees", nees}};
+  } else {
+    j["deck_estimate_error"] = nullptr;
+  }
   j["wall_time_s"] = info.wall_time_s;
   j["real_time_factor"] = info.wall_time_s > 0 ? o.horizon_s / info.wall_time_s : 0.0;
   return j;

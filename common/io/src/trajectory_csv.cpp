@@ -33,7 +33,11 @@ const std::array<const char*, TrajectoryRow::kColumns>& TrajectoryColumns() {
       "x1", "y1", "xl", "yl", "phase", "on_deck",
       // landing.window: the deck forecast at t + fc_horizon (the final descent's touchdown
       // time), as the step made it; nan without one.
-      "fc_horizon", "fc_z2", "fc_w2", "fc_phi2", "fc_theta2"};
+      "fc_horizon", "fc_z2", "fc_w2", "fc_phi2", "fc_theta2",
+      // vessel.estimator: the deck the law used (the estimate at t) and the estimator's standard
+      // deviation of heave, roll and pitch; nan without the estimator.
+      "est_z2", "est_w2", "est_heave_acc2", "est_phi2", "est_theta2", "est_z2_sd", "est_phi2_sd",
+      "est_theta2_sd"};
   static_assert(std::size(kNames) == TrajectoryRow::kColumns);
   static const std::array<const char*, TrajectoryRow::kColumns> names = [] {
     std::array<const char*, TrajectoryRow::kColumns> a{};
@@ -94,6 +98,11 @@ TrajectoryRow RowFromRecord(const sim::StepRecord& r) {
   *p++ = f.valid ? f.heave_rate_mps : nan;
   *p++ = f.valid ? f.roll_rad : nan;
   *p++ = f.valid ? f.pitch_rad : nan;
+  const core::DeckEstimate* e = r.deck_estimate ? &*r.deck_estimate : nullptr;
+  for (int q : {core::kHeave, core::kHeaveRate, core::kHeaveAcc, core::kRoll, core::kPitch}) {
+    *p++ = e != nullptr ? e->value[q] : nan;
+  }
+  for (int q : {core::kHeave, core::kRoll, core::kPitch}) *p++ = e != nullptr ? e->sd[q] : nan;
   return row;
 }
 

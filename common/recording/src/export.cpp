@@ -58,6 +58,10 @@ void AddLanding(const sim::Scenario& s, const msg::LandingStatus* ls,
                   ls->forecast_deck_pitch_rad()};
   }
   r.landing_point_E = sim::LandingPointOf(s, r.vessel, r.deck);
+  r.deck_estimate.reset();
+  if (ls != nullptr && ls->deck_estimated()) {
+    r.deck_estimate = core::DeckEstimate{ls->deck_estimate(), ls->deck_estimate_sd()};
+  }
 }
 
 // One trajectory row: the quadrotor's step with the samples its command was computed from.

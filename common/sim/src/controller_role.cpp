@@ -323,6 +323,7 @@ CommandSample ControllerRole::Step(const Inputs& in, std::optional<ModeTransitio
     c.phase = guidance_->phase();
     c.forecast = guidance_->TouchdownForecast(StepTime(p_.sim, in.q->k));
   }
+  c.deck_estimate = air_deck_.last();
   if (!c.finite()) ++stats_.commands_not_finite;
   if (transition != nullptr) *transition = t;
   return c;

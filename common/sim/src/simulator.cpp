@@ -81,6 +81,7 @@ void Simulator::Close(std::int64_t k) {
   record_.input = c.input;
   record_.phase = c.phase;
   record_.forecast = c.forecast;
+  record_.deck_estimate = c.deck_estimate;
   record_.on_deck = q.on_deck;
   record_.landing_point_E = LandingPointOf(scenario_, v.state, v.deck);
   record_.D =

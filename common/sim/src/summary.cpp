@@ -24,8 +24,29 @@ void SummaryAccumulator::AddForecast(const StepRecord& r) {
   }
 }
 
+void SummaryAccumulator::AddEstimate(const StepRecord& r) {
+  if (!r.deck_estimate) return;
+  const core::DeckValues truth = {
+      r.vessel_kinematics.z2_m, r.vessel_kinematics.w2_mps, r.vessel_kinematics.heave_acc_mps2,
+      r.deck.roll_rad,          r.deck.pitch_rad,           r.deck.roll_rate_radps,
+      r.deck.pitch_rate_radps};
+  const core::DeckSensorError& s = r.sensor_error;
+  const core::DeckValues received_error = {
+      s.z2_m,      s.w2_mps,          s.heave_acc_mps2,  s.roll_rad,
+      s.pitch_rad, s.roll_rate_radps, s.pitch_rate_radps};
+  ++est_sum_.count;
+  for (int i = 0; i < 7; ++i) {
+    const double e = r.deck_estimate->value[i] - truth[i];
+    const double sd = r.deck_estimate->sd[i];
+    est_sum_.rms[i] += e * e;
+    est_sum_.received_rms[i] += received_error[i] * received_error[i];
+    est_sum_.nees[i] += sd > 0.0 ? e * e / (sd * sd) : 0.0;
+  }
+}
+
 void SummaryAccumulator::Add(const StepRecord& r) {
   AddForecast(r);
+  AddEstimate(r);
   const core::Vec4& e1 = r.rel.e1;
   s_.e1_final = e1;
   s_.e1_max_abs = s_.e1_max_abs.cwiseMax(e1.cwiseAbs());
@@ -75,6 +96,16 @@ Summary SummaryAccumulator::Result() const {
       *v = std::sqrt(*v / n);
     }
     out.forecast_error = e;
+  }
+  if (est_sum_.count > 0) {
+    Summary::EstimateError e = est_sum_;
+    const double n = static_cast<double>(e.count);
+    for (int i = 0; i < 7; ++i) {
+      e.rms[i] = std::sqrt(e.rms[i] / n);
+      e.received_rms[i] = std::sqrt(e.received_rms[i] / n);
+      e.nees[i] /= n;
+    }
+    out.estimate_error = e;
   }
   if (s_.steps > 0) {
     const double n = static_cast<double>(s_.steps);

@@ -63,8 +63,14 @@ class WaveChannel {
   };
   WaveChannel() = default;
   WaveChannel(const Noise& noise, double step_s);
-  // The oscillator at omega with the given damping and stationary variance of s.
-  void SetModel(double omega_radps, double damping, double variance);
+  // The oscillator at omega with the given damping and stationary variance of s, its forcing
+  // intensity times gain (1: the variance's own; more where the motion's rate and acceleration
+  // change faster than the oscillator's spectrum says).
+  void SetModel(double omega_radps, double damping, double variance, double gain = 1.0);
+  // The mean normalised innovation squared of the rate and acceleration updates since the last
+  // call (1 for a model whose covariance is right; 0 before any), and starts over.
+  double TakeInnovationRatio();
+  double gain() const { return gain_; }
   // Starts the filter from a first sample (position, and its rate where measured).
   void Start(double position, double rate);
   // The posterior moved n steps on (n >= 0).
@@ -93,12 +99,15 @@ class WaveChannel {
     Mat F = Mat::Identity(), Q = Mat::Zero();
   };
   const Step& Discrete(std::int64_t n);
-  void Scalar(const Vec& h, double y, double r2);
+  // One scalar update; returns its normalised innovation squared.
+  double Scalar(const Vec& h, double y, double r2);
   Vec AccRow() const;
 
   Noise noise_;
   double step_s_ = 0.001;
-  double omega_ = 1.0, damping_ = 0.3, variance_ = 1.0, forcing_q_ = 1.0;
+  double omega_ = 1.0, damping_ = 0.3, variance_ = 1.0, forcing_q_ = 1.0, gain_ = 1.0;
+  double nis_sum_ = 0.0;
+  std::int64_t nis_count_ = 0;
   Eigen::Matrix4d stationary_ = Eigen::Matrix4d::Identity();  // of [s, s', f, g]
   Vec x_ = Vec::Zero();
   Mat P_ = Mat::Identity();

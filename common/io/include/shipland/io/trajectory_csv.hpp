@@ -14,7 +14,7 @@ namespace shipland::io {
 
 // One row, column by column in file order.
 struct TrajectoryRow {
-  static constexpr int kColumns = 66;
+  static constexpr int kColumns = 74;
   std::array<double, kColumns> v{};
 };
 

@@ -123,6 +123,8 @@ struct CommandSample {
   LandingPhase phase = LandingPhase::kNone;  // the landing's (sim/landing.hpp)
   // landing.window: the forecast deck a final descent begun at t_s would touch down on.
   DeckForecast forecast;
+  // vessel.estimator: the deck the law used, as the estimator gave it at t_s.
+  std::optional<core::DeckEstimate> deck_estimate;
   std::string outside_envelope;  // where rel left failsafe.relative_envelope, or empty
   // U, U0, the thrust and the torques are all finite: a command that is not is never applied
   // (the vehicle keeps what it holds) and is counted (ControllerRole::Stats).

@@ -35,6 +35,8 @@ struct StepRecord {
   LandingPhase phase = LandingPhase::kNone;
   bool on_deck = false;
   DeckForecast forecast;  // landing.window: the command's (CommandSample::forecast)
+  // vessel.estimator: the deck the command's law used (CommandSample::deck_estimate).
+  std::optional<core::DeckEstimate> deck_estimate;
   core::Vec3 landing_point_E = core::Vec3::Zero();  // LandingPointOf the vessel as it was
 };
 

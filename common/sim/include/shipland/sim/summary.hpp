@@ -39,6 +39,14 @@ struct Summary {
     double heave_rms_m = 0.0, heave_rate_rms_mps = 0.0, roll_rms_rad = 0.0, pitch_rms_rad = 0.0;
   };
   std::optional<ForecastError> forecast_error;
+  // vessel.estimator: the deck the law used against the true deck at the same step, and the
+  // deck as received against it, by core::DeckQuantity: RMS errors, and the estimate's mean
+  // normalised error squared ((error / sd)^2: 1 for an estimator whose covariance is right).
+  struct EstimateError {
+    std::int64_t count = 0;
+    core::DeckValues rms{}, received_rms{}, nees{};
+  };
+  std::optional<EstimateError> estimate_error;
   // landing: the descents begun and the wave-offs flown (the phase's changes into DESCEND and
   // into WAVE_OFF over the records).
   std::int64_t descents = 0, wave_offs = 0;
@@ -64,8 +72,10 @@ class SummaryAccumulator {
   std::deque<Pending> forecasts_;  // made, their time not yet come
   Summary::ForecastError fc_sum_sq_;
   void AddForecast(const StepRecord& r);
+  void AddEstimate(const StepRecord& r);
   bool inside_band_ = false;
   LandingPhase last_phase_ = LandingPhase::kNone;
+  Summary::EstimateError est_sum_{};  // sums, made RMS and means by Result
   double entered_band_s_ = 0.0;
 };
 
