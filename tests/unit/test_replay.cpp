@@ -2,7 +2,10 @@
 // interpolation that never extrapolates, end policies, and refusals naming file, line, column.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <functional>
 #include <sstream>
 
 #include "shipland/vessels/motion_stream.hpp"
@@ -197,4 +200,133 @@ TEST(MotionCsv, AHeadingThatWrapsAtEveryRowIsUnwrappedInOnePass) {
   for (const auto& m : s.samples) ASSERT_LT(std::abs(m.psi2_rad), 4.0);
   EXPECT_NE(s.notes.front().find("unwrapped across +-pi at 199999 row(s)"), std::string::npos)
       << s.notes.front();
+}
+
+// Deck roll and pitch columns with units; rates derived where absent; level without them.
+TEST(MotionCsv, TheDecksRollAndPitchAreReadAndTheirRatesDerived) {
+  const double A = 2.0, w = 0.5, dt = 0.02;  // roll 2 deg at 0.5 rad/s
+  const std::string text =
+      Csv("t_s,heave_m,heading_rad,surge_mps,sway_mps,x_m,y_m,roll_deg,pitch_rad,pitch_rate_radps",
+          1001, dt, [&](double t) {
+            std::ostringstream r;
+            r.precision(17);
+            r << t << ",0,0,1,0," << t << ",0," << A * std::sin(w * t) << ",0.01,0.25";
+            return r.str();
+          });
+  const MotionStream s = ParseMotionCsv(text, "deck.csv");
+  const double deg = M_PI / 180.0;
+  for (std::size_t i = 10; i + 10 < s.samples.size(); ++i) {
+    const MotionSample& m = s.samples[i];
+    EXPECT_NEAR(m.roll_rad, A * deg * std::sin(w * m.t_s), 1e-12);
+    EXPECT_NEAR(m.roll_rate_radps, A * deg * w * std::cos(w * m.t_s), 1e-5);
+    EXPECT_DOUBLE_EQ(m.pitch_rad, 0.01);
+    EXPECT_DOUBLE_EQ(m.pitch_rate_radps, 0.25);  // given: not derived
+  }
+  bool said = false;
+  for (const auto& n : s.notes) said = said || n.find("roll_rate derived from roll") == 0;
+  EXPECT_TRUE(said);
+  // A rate without its angle is refused, naming both.
+  EXPECT_NE(ErrorOf("t_s,heave_m,heading_rad,surge_mps,sway_mps,x_m,y_m,roll_rate_degps\n"
+                    "0,0,0,1,0,0,0,1\n0.1,0,0,1,0,0,0,1\n")
+                .find("roll_rate without roll"),
+            std::string::npos);
+  // Angles beyond a quarter turn are outside the envelope.
+  EXPECT_NE(ErrorOf("t_s,heave_m,heading_rad,surge_mps,sway_mps,roll_deg\n0,0,0,1,0,95\n")
+                .find("roll_deg"),
+            std::string::npos);
+}
+
+// A log without positions: dead-reckoned from surge, sway and heading (here a turn at a
+// constant rate, whose track is a circle of radius u / r); one of x and y alone is refused.
+TEST(MotionCsv, ALogWithoutPositionsIsDeadReckoned) {
+  const double u = 5.0, r = 0.05, dt = 0.02;
+  const MotionStream s =
+      ParseMotionCsv(Csv("t_s,heave_m,heading_rad,yaw_rate_radps,surge_mps,sway_mps", 3001, dt,
+                         [&](double t) {
+                           std::ostringstream row;
+                           row.precision(17);
+                           row << t << ",0," << r * t << "," << r << "," << u << ",0";
+                           return row.str();
+                         }),
+                     "turn.csv");
+  const double R = u / r;
+  for (const MotionSample& m : s.samples) {
+    // x = R sin(r t), y = R (1 - cos(r t)); the trapezoidal rule errs by O(dt^2).
+    EXPECT_NEAR(m.x2_m, R * std::sin(r * m.t_s), 1e-3);
+    EXPECT_NEAR(m.y2_m, R * (1.0 - std::cos(r * m.t_s)), 1e-3);
+  }
+  EXPECT_NE(s.notes.back().find("x and y dead-reckoned from surge, sway and heading"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf("t_s,heave_m,heading_rad,surge_mps,sway_mps,x_m\n0,0,0,1,0,0\n")
+                .find("column x without y"),
+            std::string::npos);
+  // Beyond the envelope (10 km): refused at its row, saying what to do.
+  const std::string far =
+      ErrorOf(Csv("t_s,heave_m,heading_rad,surge_mps,sway_mps", 300, 1.0, [](double t) {
+        std::ostringstream row;
+        row << t << ",0,0,50,0";
+        return row.str();
+      }));
+  EXPECT_NE(far.find("the position dead-reckoned here is"), std::string::npos) << far;
+  EXPECT_NE(far.find("vessel.source.end_s"), std::string::npos) << far;
+}
+
+// The smoother: zero phase (a wave passes without delay, nearly whole), the noise above its
+// cutoff taken out, everything but the deck untouched.
+TEST(MotionStream, SmoothedIsZeroPhaseAndTakesTheNoiseOut) {
+  MotionStream s;
+  s.source = "noisy";
+  const double w = 0.8, dt = 0.02;
+  std::uint64_t x = 12345;
+  auto noise = [&x] {  // a small LCG: uniform in [-0.5, 0.5) (RMS 0.29)
+    x = x * 6364136223846793005ULL + 1442695040888963407ULL;
+    return static_cast<double>(x >> 11) / 9007199254740992.0 - 0.5;
+  };
+  for (int i = 0; i < 20000; ++i) {
+    MotionSample m;
+    m.t_s = i * dt;
+    m.z2_m = std::sin(w * m.t_s) + 0.1 * noise();
+    m.psi2_rad = 0.001 * i;
+    s.samples.push_back(m);
+  }
+  const MotionStream f = Smoothed(s, 0.5);
+  double worst = 0.0, sq = 0.0;
+  int n = 0;
+  for (std::size_t i = 2000; i + 2000 < f.samples.size(); ++i) {
+    const double t = f.samples[i].t_s;
+    // |H|^2 at 0.8 rad/s (0.127 Hz) for a 0.5 Hz cutoff: 0.9963; no delay.
+    const double err = f.samples[i].z2_m - 0.99632 * std::sin(w * t);
+    worst = std::max(worst, std::abs(err));
+    sq += err * err;
+    ++n;
+    EXPECT_DOUBLE_EQ(f.samples[i].psi2_rad, s.samples[i].psi2_rad);
+  }
+  // The noise: 0.029 m RMS white over 25 Hz, 0.5 Hz of it kept: about 0.0058 m.
+  EXPECT_LT(std::sqrt(sq / n), 0.008);
+  EXPECT_LT(worst, 0.03);
+  EXPECT_NE(f.notes.back().find("low-passed at 0.5 Hz"), std::string::npos);
+}
+
+// Held: the newest sample at or before a time, as it is (no interpolation), with the end
+// policies.
+TEST(MotionPlayer, HeldGivesTheSamplesAsTheyWere) {
+  MotionStream s;
+  s.source = "h";
+  for (int i = 0; i < 5; ++i) {
+    MotionSample m;
+    m.t_s = i * 0.1;
+    m.z2_m = i;
+    s.samples.push_back(m);
+  }
+  const MotionPlayer stop(s, Interpolation::kHermite, EndPolicy::kStop);
+  EXPECT_FALSE(stop.Held(-0.01));
+  EXPECT_DOUBLE_EQ(stop.Held(0.0)->z2_m, 0.0);
+  EXPECT_DOUBLE_EQ(stop.Held(0.19)->z2_m, 1.0);
+  EXPECT_DOUBLE_EQ(stop.Held(0.19)->t_s, 0.1);
+  EXPECT_DOUBLE_EQ(stop.Held(0.4)->z2_m, 4.0);
+  EXPECT_FALSE(stop.Held(0.41));
+  const MotionPlayer hold(s, Interpolation::kHermite, EndPolicy::kHold);
+  EXPECT_DOUBLE_EQ(hold.Held(7.0)->z2_m, 4.0);
+  const MotionPlayer loop(s, Interpolation::kHermite, EndPolicy::kLoop);
+  EXPECT_DOUBLE_EQ(loop.Held(0.45)->z2_m, 0.0);  // 0.05 into the second pass
 }

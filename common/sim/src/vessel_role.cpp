@@ -133,15 +133,19 @@ VesselSample VesselMotionRole::Measured(const VesselSample& truth) const {
   v.deck.pitch_rad = at->deck.pitch_rad + e.pitch_rad;
   v.deck.roll_rate_radps = at->deck.roll_rate_radps + e.roll_rate_radps;
   v.deck.pitch_rate_radps = at->deck.pitch_rate_radps + e.pitch_rate_radps;
-  // Measured less true, at this step.
-  v.sensor_error = {v.state.z2_m - truth.state.z2_m,
-                    v.state.w2_mps - truth.state.w2_mps,
-                    v.kinematics.heave_acc_mps2 - truth.kinematics.heave_acc_mps2,
-                    v.deck.roll_rad - truth.deck.roll_rad,
-                    v.deck.pitch_rad - truth.deck.pitch_rad,
-                    v.deck.roll_rate_radps - truth.deck.roll_rate_radps,
-                    v.deck.pitch_rate_radps - truth.deck.pitch_rate_radps};
+  v.sensor_error = DeckErrorOf(v, truth);  // at this step
   return v;
+}
+
+core::DeckSensorError DeckErrorOf(const VesselSample& measured, const VesselSample& truth) {
+  const VesselSample& v = measured;
+  return {v.state.z2_m - truth.state.z2_m,
+          v.state.w2_mps - truth.state.w2_mps,
+          v.kinematics.heave_acc_mps2 - truth.kinematics.heave_acc_mps2,
+          v.deck.roll_rad - truth.deck.roll_rad,
+          v.deck.pitch_rad - truth.deck.pitch_rad,
+          v.deck.roll_rate_radps - truth.deck.roll_rate_radps,
+          v.deck.pitch_rate_radps - truth.deck.pitch_rate_radps};
 }
 
 VesselSample TrueVessel(const VesselSample& measured) {

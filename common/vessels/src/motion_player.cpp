@@ -10,46 +10,38 @@ MotionPlayer::MotionPlayer(MotionStream stream, Interpolation interpolation, End
   if (stream_.samples.empty()) throw StreamError(stream_.source + ": the stream has no samples");
 }
 
-std::optional<MotionSample> MotionPlayer::At(double t) const {
-  const auto& s = stream_.samples;
+std::optional<double> MotionPlayer::StreamTimeOf(double t) const {
   const double start = stream_.start_s(), end = stream_.end_s();
   if (t < start) return std::nullopt;
-  double ts = t;
-  if (t > end) {
-    if (end_ == EndPolicy::kStop) return std::nullopt;
-    if (end_ == EndPolicy::kHold) {
-      MotionSample last = s.back();
-      last.t_s = t;
-      return last;
-    }
-    const double period = end - start;
-    if (period <= 0.0) return s.front();
-    ts = start + std::fmod(t - start, period);
-  }
-  // The last sample at or before ts.
+  if (t <= end) return t;
+  if (end_ == EndPolicy::kStop) return std::nullopt;
+  if (end_ == EndPolicy::kHold) return end;
+  const double period = end - start;
+  if (period <= 0.0) return start;
+  return start + std::fmod(t - start, period);
+}
+
+std::size_t MotionPlayer::AtOrBefore(double ts) const {
+  const auto& s = stream_.samples;
   const auto it = std::upper_bound(s.begin(), s.end(), ts,
                                    [](double x, const MotionSample& m) { return x < m.t_s; });
-  const std::size_t i = static_cast<std::size_t>(it - s.begin()) - 1;
-  MotionSample m = (i + 1 == s.size() || s[i].t_s == ts) ? s[i] : Between(i, ts);
+  return static_cast<std::size_t>(it - s.begin()) - 1;
+}
+
+std::optional<MotionSample> MotionPlayer::At(double t) const {
+  const std::optional<double> ts = StreamTimeOf(t);
+  if (!ts) return std::nullopt;
+  const auto& s = stream_.samples;
+  const std::size_t i = AtOrBefore(*ts);
+  MotionSample m = (i + 1 == s.size() || s[i].t_s == *ts) ? s[i] : Between(i, *ts);
   m.t_s = t;
   return m;
 }
 
 std::optional<MotionSample> MotionPlayer::Held(double t) const {
-  const auto& s = stream_.samples;
-  const double start = stream_.start_s(), end = stream_.end_s();
-  if (t < start) return std::nullopt;
-  double ts = t;
-  if (t > end) {
-    if (end_ == EndPolicy::kStop) return std::nullopt;
-    if (end_ == EndPolicy::kHold) return s.back();
-    const double period = end - start;
-    if (period <= 0.0) return s.front();
-    ts = start + std::fmod(t - start, period);
-  }
-  const auto it = std::upper_bound(s.begin(), s.end(), ts,
-                                   [](double x, const MotionSample& m) { return x < m.t_s; });
-  return *std::prev(it);
+  const std::optional<double> ts = StreamTimeOf(t);
+  if (!ts) return std::nullopt;
+  return stream_.samples[AtOrBefore(*ts)];
 }
 
 MotionSample MotionPlayer::Between(std::size_t i, double t) const {

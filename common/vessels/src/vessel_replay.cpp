@@ -116,14 +116,7 @@ std::optional<sim::VesselSample> VesselReplay::Measured(double ts) const {
   v.kinematics.w2_mps = v.state.w2_mps = m.state.w2_mps;
   v.kinematics.heave_acc_mps2 = m.kinematics.heave_acc_mps2;
   v.deck = m.deck;
-  const sim::VesselSample t = VesselSampleOf(*truth);
-  v.sensor_error = {v.state.z2_m - t.state.z2_m,
-                    v.state.w2_mps - t.state.w2_mps,
-                    v.kinematics.heave_acc_mps2 - t.kinematics.heave_acc_mps2,
-                    v.deck.roll_rad - t.deck.roll_rad,
-                    v.deck.pitch_rad - t.deck.pitch_rad,
-                    v.deck.roll_rate_radps - t.deck.roll_rate_radps,
-                    v.deck.pitch_rate_radps - t.deck.pitch_rate_radps};
+  v.sensor_error = sim::DeckErrorOf(v, VesselSampleOf(*truth));
   return v;
 }
 

@@ -58,6 +58,8 @@ struct VesselSample {
 
 // The vessel as it was, not as its deck sensor measured it (the sample less its sensor error).
 VesselSample TrueVessel(const VesselSample& measured);
+// What a sample's deck sensor got wrong: its seven deck quantities less the truth's.
+core::DeckSensorError DeckErrorOf(const VesselSample& measured, const VesselSample& truth);
 
 // A touchdown as the plant records it, once (quadrotor.gear): the quadrotor at the last plant
 // instant before its gear met the deck, and the deck then (docs/modelling.md L4).

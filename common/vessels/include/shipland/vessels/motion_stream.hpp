@@ -118,6 +118,10 @@ class MotionPlayer {
 
  private:
   MotionSample Between(std::size_t i, double t_s) const;
+  // The stream time a play time t comes to (the end policy applied), or none.
+  std::optional<double> StreamTimeOf(double t_s) const;
+  // The index of the last sample at or before stream time ts (within the stream).
+  std::size_t AtOrBefore(double ts) const;
 
   MotionStream stream_;
   Interpolation interpolation_;
