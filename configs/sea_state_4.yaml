@@ -19,6 +19,9 @@ timing:
 
 quadrotor:
   gear: {}                                       # landing gear: it touches the deck (defaults)
+  rotor_lag:                                     # the rotors' first-order lag (docs/modelling.md M13)
+    thrust_time_constant_s: 0.03
+    torque_time_constant_s: [0.03, 0.03, 0.05]
   mass_kg: 2.0                                   # m1
   inertia_kgm2: [1.2416, 1.2416, 2.4832]         # Ix, Iy, Iz
   translational_friction_Ns_per_m: [0.01, 0.01, 0.01]    # K_t1..K_t3

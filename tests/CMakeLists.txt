@@ -13,6 +13,7 @@ add_executable(shipland_unit_tests
   unit/test_landing_window.cpp
   unit/test_deck_predictor.cpp
   unit/test_deck_estimator.cpp
+  unit/test_rotor_lag.cpp
   unit/test_controller.cpp
   unit/test_closed_loop.cpp
   unit/test_config.cpp
@@ -71,7 +72,7 @@ add_test(NAME cli.sim_reference
 add_test(NAME cli.sim_reference_sea_state_4
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/sim_reference.sh $<TARGET_FILE:shipland>
           ${PROJECT_SOURCE_DIR}/configs/sea_state_4.yaml ${CMAKE_CURRENT_BINARY_DIR}/cli_sim_reference_ss4
-          ${CMAKE_CURRENT_SOURCE_DIR}/reference/sea_state_4_trajectory_every100.csv.gz raw-deck)
+          ${CMAKE_CURRENT_SOURCE_DIR}/reference/sea_state_4_trajectory_every100.csv.gz idealised)
 add_test(NAME cli.sweep
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/sweep.sh $<TARGET_FILE:shipland>
           ${PROJECT_SOURCE_DIR}/configs ${CMAKE_CURRENT_BINARY_DIR}/cli_sweep)

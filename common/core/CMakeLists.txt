@@ -14,6 +14,7 @@ set(SHIPLAND_CORE_SOURCES
   src/descent.cpp
   src/deck_predictor.cpp
   src/deck_estimator.cpp
+  src/rotor_lag.cpp
   src/contact.cpp
   src/state_io.cpp)
 

@@ -4,8 +4,8 @@
 # descent, the touchdown at 80.2 s and 20 s on the deck; the horizon changes no step before it)
 # give `shipland sim`'s trajectory to 1e-9 at every step, and the paper's is the one the code
 # gave before the roles' structure was redone (tests/reference/) to 1e-9 in every column at
-# every step the reference holds. (Sea state 4's reference is from before the deck estimator:
-# cli.sim_reference_sea_state_4 holds sim to it with the estimator off.)
+# every step the reference holds. (Sea state 4's reference is from before the deck estimator
+# and the rotor lag: cli.sim_reference_sea_state_4 holds sim to it with both off.)
 source "$(dirname "$0")/lib.sh"
 shipland=$1 paper=$2 work=$3
 rm -rf "$work"; mkdir -p "$work"

@@ -440,6 +440,7 @@ standby: {components: [landing_controller, disturbance_observer, vessel_motion],
   every =
       shipland::testing::Replaced(every, "controller:\n", "controller:\n  anti_windup: false\n");
   every = shipland::testing::Replaced(every, "quadrotor:\n", R"(quadrotor:
+  rotor_lag: {thrust_time_constant_s: 0.03, torque_time_constant_s: [0.03, 0.03, 0.05]}
   gear: {height_m: 0.2, half_span_m: 0.25, stiffness_N_per_m: 2000, damping_Ns_per_m: 45,
          friction_Ns_per_m: 20, friction_coefficient: 0.8}
 )");

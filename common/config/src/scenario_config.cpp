@@ -103,8 +103,23 @@ void ReadTiming(MapReader m, sim::Scenario& s, TimingConfig& t) {
 }
 
 void ReadQuadrotor(MapReader m, core::QuadrotorParams& p, core::QuadrotorState& x0,
-                   sim::GearSettings& gear) {
+                   sim::GearSettings& gear, sim::RotorLagSettings& lag) {
   if (m.Has("gear")) ReadGear(m.Map("gear"), gear);
+  if (m.Has("rotor_lag")) {
+    // quadrotor.rotor_lag (docs/scenario.md): every key optional, a typical small rotor's.
+    MapReader r = m.Map("rotor_lag");
+    lag.on = true;
+    const NumberCheck tau = [](double v) {
+      return v >= 0.0 && v <= 1.0 ? std::string() : std::string("must be within [0, 1] s");
+    };
+    if (r.Has("thrust_time_constant_s")) {
+      lag.params.thrust_s = r.Number("thrust_time_constant_s", tau);
+    }
+    if (r.Has("torque_time_constant_s")) {
+      lag.params.torque_s = r.Vector<3>("torque_time_constant_s", tau);
+    }
+    r.Finish();
+  }
   p.mass_kg = m.Number("mass_kg", Positive());
   p.inertia_kgm2 = m.Vector<3>("inertia_kgm2", Positive());
   p.Kt_Ns_per_m = m.Vector<3>("translational_friction_Ns_per_m", NonNegative());
@@ -266,7 +281,7 @@ ScenarioConfig Parse(const YAML::Node& root, const std::string& source, bool che
   ReadSimulation(top.Map("simulation"), s.sim);
   if (top.Has("timing")) ReadTiming(top.Map("timing"), s, out.timing);
   if (top.Has("monitoring")) ReadMonitoring(top.Map("monitoring"), out.monitoring);
-  ReadQuadrotor(top.Map("quadrotor"), s.quadrotor, s.quadrotor_initial, s.gear);
+  ReadQuadrotor(top.Map("quadrotor"), s.quadrotor, s.quadrotor_initial, s.gear, s.rotor_lag);
   if (s.gear.on) {
     try {
       core::GearContact check(s.gear.params, s.quadrotor, s.sim.plant_dt_s);

@@ -18,6 +18,7 @@ QuadrotorPlantRole::QuadrotorPlantRole(PlantRoleParams params)
     : p_(std::move(params)),
       plant_(p_.quadrotor, p_.quadrotor_disturbance, PlantStepsPerNoiseDraw(p_.sim), p_.sim.seed) {
   if (p_.gear.on) gear_.emplace(p_.gear.params, p_.quadrotor, p_.sim.plant_dt_s);
+  if (p_.rotor_lag.on) lag_.emplace(p_.rotor_lag.params);
   Reset();
 }
 
@@ -99,6 +100,7 @@ void QuadrotorPlantRole::Reset() {
   core::QuadrotorState x = p_.quadrotor_initial;
   if (p_.above_waves) x.p_E_m.z() += p_.initial_deck_offset_m;
   plant_.Reset(x);
+  if (lag_) lag_->Reset();
   command_k_ = kNoCommand;
   autopilot_hold_ = false;
   held_ = HoverInput();
@@ -167,15 +169,17 @@ void QuadrotorPlantRole::Advance(std::int64_t k, const core::QuadrotorInput& inp
                                  std::int64_t command_k, bool autopilot_hold) {
   const int sub = PlantStepsPerControlStep(p_.sim);
   const double dt = p_.sim.plant_dt_s;
+  // What the rotors give over each plant step (quadrotor.rotor_lag), else the command itself.
+  auto rotors = [&](const core::QuadrotorInput& u) { return lag_ ? lag_->Step(u, dt) : u; };
   if (!gear_ || !deck_) {
-    for (int j = 0; j < sub; ++j) plant_.Step(PlantTime(p_.sim, k, j), dt, input);
+    for (int j = 0; j < sub; ++j) plant_.Step(PlantTime(p_.sim, k, j), dt, rotors(input));
   } else {
     // On the deck the motors are off (the vehicle's land detector disarms at contact).
     const core::QuadrotorInput off;
     for (int j = 0; j < sub; ++j) {
       const double t = PlantTime(p_.sim, k, j);
       const core::QuadrotorState before = plant_.state();
-      plant_.Step(t, dt, on_deck_ ? off : input, *gear_, *deck_, !on_deck_);
+      plant_.Step(t, dt, rotors(on_deck_ ? off : input), *gear_, *deck_, !on_deck_);
       if (!on_deck_ && gear_->Clearance(plant_.state(), deck_->At(t + dt)) < 0.0) {
         on_deck_ = true;
         touchdown_ = TouchdownAt(k + 1, t, before);

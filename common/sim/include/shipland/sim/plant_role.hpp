@@ -77,6 +77,7 @@ class QuadrotorPlantRole final : public Role {
 
   PlantRoleParams p_;
   core::QuadrotorPlant plant_;
+  std::optional<core::RotorLag> lag_;  // quadrotor.rotor_lag
   std::int64_t command_k_ = kNoCommand;
   bool autopilot_hold_ = false;
   // The command watch (realtime).

@@ -41,6 +41,7 @@ struct PlantRoleParams {
   bool above_waves = false;
   core::QuadrotorDisturbanceParams quadrotor_disturbance;
   GearSettings gear;
+  RotorLagSettings rotor_lag;
   double command_timeout_s = 0.1;           // failsafe.plant_command_timeout_s
   double point_x_m = 0.0, point_y_m = 0.0;  // landing.point_m
   TouchdownLimits limits;                   // landing.limits

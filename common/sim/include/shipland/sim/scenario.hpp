@@ -15,6 +15,7 @@
 #include "shipland/core/disturbances.hpp"
 #include "shipland/core/observer.hpp"
 #include "shipland/core/quadrotor.hpp"
+#include "shipland/core/rotor_lag.hpp"
 #include "shipland/core/vessel.hpp"
 #include "shipland/core/waves.hpp"
 #include "shipland/sim/failsafe.hpp"
@@ -63,6 +64,13 @@ struct DeckEstimatorSettings {
   bool on = false;
   core::DeckEstimatorParams params;
   bool latency_given = false, heave_noise_given = false;
+};
+
+// quadrotor.rotor_lag: the thrust and torques follow the command with first-order lags
+// (core/rotor_lag.hpp). Off: the paper's instant thrust.
+struct RotorLagSettings {
+  bool on = false;
+  core::RotorLagParams params;
 };
 
 // quadrotor.gear: the vehicle's landing gear touches the deck (core/contact.hpp); the plant then
@@ -127,6 +135,7 @@ struct Scenario {
   core::QuadrotorState quadrotor_initial;
   core::QuadrotorDisturbanceParams quadrotor_disturbance;
   GearSettings gear;
+  RotorLagSettings rotor_lag;
   core::VesselParams vessel;
   core::VesselState vessel_initial;
   core::VesselDisturbanceParams vessel_disturbance;
