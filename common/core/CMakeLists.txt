@@ -15,6 +15,7 @@ set(SHIPLAND_CORE_SOURCES
   src/deck_predictor.cpp
   src/deck_estimator.cpp
   src/rotor_lag.cpp
+  src/wind.cpp
   src/contact.cpp
   src/state_io.cpp)
 

@@ -439,8 +439,12 @@ standby: {components: [landing_controller, disturbance_observer, vessel_motion],
 )";
   every =
       shipland::testing::Replaced(every, "controller:\n", "controller:\n  anti_windup: false\n");
+  every = shipland::testing::Replaced(every, "disturbance:\n", R"(disturbance:
+  wind: {speed_mps: 10, from_deg: 30, height_m: 10, turbulence_intensity: 1, seed: 4}
+)");
   every = shipland::testing::Replaced(every, "quadrotor:\n", R"(quadrotor:
   rotor_lag: {thrust_time_constant_s: 0.03, torque_time_constant_s: [0.03, 0.03, 0.05]}
+  drag: {cd_area_m2: [0.03, 0.03, 0.05], air_density_kgpm3: 1.225, center_of_pressure_m: [0, 0, 0.02]}
   gear: {height_m: 0.2, half_span_m: 0.25, stiffness_N_per_m: 2000, damping_Ns_per_m: 45,
          friction_Ns_per_m: 20, friction_coefficient: 0.8}
 )");

@@ -103,7 +103,7 @@ void ReadTiming(MapReader m, sim::Scenario& s, TimingConfig& t) {
 }
 
 void ReadQuadrotor(MapReader m, core::QuadrotorParams& p, core::QuadrotorState& x0,
-                   sim::GearSettings& gear, sim::RotorLagSettings& lag) {
+                   sim::GearSettings& gear, sim::RotorLagSettings& lag, sim::DragSettings& drag) {
   if (m.Has("gear")) ReadGear(m.Map("gear"), gear);
   if (m.Has("rotor_lag")) {
     // quadrotor.rotor_lag (docs/scenario.md): every key optional, a typical small rotor's.
@@ -119,6 +119,19 @@ void ReadQuadrotor(MapReader m, core::QuadrotorParams& p, core::QuadrotorState& 
       lag.params.torque_s = r.Vector<3>("torque_time_constant_s", tau);
     }
     r.Finish();
+  }
+  if (m.Has("drag")) {
+    // quadrotor.drag (docs/scenario.md): every key optional, a 2 kg quadrotor's.
+    MapReader d = m.Map("drag");
+    drag.on = true;
+    if (d.Has("cd_area_m2")) drag.params.cd_area_m2 = d.Vector<3>("cd_area_m2", NonNegative());
+    if (d.Has("air_density_kgpm3")) {
+      drag.params.air_density_kgpm3 = d.Number("air_density_kgpm3", Positive());
+    }
+    if (d.Has("center_of_pressure_m")) {
+      drag.params.center_of_pressure_m = d.Vector<3>("center_of_pressure_m", Any());
+    }
+    d.Finish();
   }
   p.mass_kg = m.Number("mass_kg", Positive());
   p.inertia_kgm2 = m.Vector<3>("inertia_kgm2", Positive());
@@ -145,8 +158,35 @@ void ReadQuadrotor(MapReader m, core::QuadrotorParams& p, core::QuadrotorState& 
   m.Finish();
 }
 
+// disturbance.wind (docs/scenario.md): the mean wind and its turbulence.
+void ReadWind(MapReader w, std::uint64_t default_seed, sim::WindSettings& out) {
+  out.on = true;
+  core::WindParams& p = out.params;
+  p.speed_mps = w.Number("speed_mps", [](double v) {
+    return v >= 0.0 && v <= 60.0 ? std::string() : std::string("must be within [0, 60] m/s");
+  });
+  p.from_rad = w.Number("from_deg", [](double v) {
+    return v >= -360.0 && v <= 360.0 ? std::string() : std::string("must be within [-360, 360]");
+  }) * kDegToRad;
+  if (w.Has("height_m")) {
+    p.height_m = w.Number("height_m", [](double v) {
+      return v >= 1.0 && v <= 300.0 ? std::string() : std::string("must be within [1, 300] m");
+    });
+  }
+  if (w.Has("turbulence_intensity")) {
+    p.intensity = w.Number("turbulence_intensity", [](double v) {
+      return v >= 0.0 && v <= 5.0 ? std::string() : std::string("must be within [0, 5]");
+    });
+  }
+  out.seed_given = w.Has("seed");
+  p.seed = out.seed_given ? w.Unsigned("seed") : default_seed + sim::WindSettings::kWindSeedOffset;
+  w.Finish();
+}
+
 void ReadDisturbance(MapReader m, core::VesselDisturbanceParams& vd,
-                     core::QuadrotorDisturbanceParams& qd) {
+                     core::QuadrotorDisturbanceParams& qd, std::uint64_t seed,
+                     sim::WindSettings& wind) {
+  if (m.Has("wind")) ReadWind(m.Map("wind"), seed, wind);
   MapReader v = m.Map("vessel");
   vd.alpha = v.Vector<3>("alpha", Any());
   vd.beta = v.Vector<3>("beta", Positive());
@@ -281,7 +321,8 @@ ScenarioConfig Parse(const YAML::Node& root, const std::string& source, bool che
   ReadSimulation(top.Map("simulation"), s.sim);
   if (top.Has("timing")) ReadTiming(top.Map("timing"), s, out.timing);
   if (top.Has("monitoring")) ReadMonitoring(top.Map("monitoring"), out.monitoring);
-  ReadQuadrotor(top.Map("quadrotor"), s.quadrotor, s.quadrotor_initial, s.gear, s.rotor_lag);
+  ReadQuadrotor(top.Map("quadrotor"), s.quadrotor, s.quadrotor_initial, s.gear, s.rotor_lag,
+                s.drag);
   if (s.gear.on) {
     try {
       core::GearContact check(s.gear.params, s.quadrotor, s.sim.plant_dt_s);
@@ -292,7 +333,8 @@ ScenarioConfig Parse(const YAML::Node& root, const std::string& source, bool che
     }
   }
   ReadVesselSection(top.Map("vessel"), source, check_files, out);
-  ReadDisturbance(top.Map("disturbance"), s.vessel_disturbance, s.quadrotor_disturbance);
+  ReadDisturbance(top.Map("disturbance"), s.vessel_disturbance, s.quadrotor_disturbance, s.sim.seed,
+                  s.wind);
   ReadController(top.Map("controller"), s.controller, s.reference, s.anti_windup);
   if (top.Has("landing")) ReadLanding(top.Map("landing"), s.sim, s.landing);
   if (top.Has("failsafe")) ReadFailsafe(top.Map("failsafe"), s.failsafe);

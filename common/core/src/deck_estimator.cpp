@@ -3,9 +3,9 @@
 #include <Eigen/LU>
 #include <algorithm>
 #include <cmath>
-#include <unsupported/Eigen/MatrixFunctions>
 
 #include "shipland/core/checks.hpp"
+#include "shipland/core/lti.hpp"
 
 namespace shipland::core {
 
@@ -59,7 +59,6 @@ const WaveChannel::Step& WaveChannel::Discrete(std::int64_t n) {
   for (const Step& s : cache_) {
     if (s.n == n) return s;
   }
-  // Van Loan: exp([[-A, Qc], [0, A^T]] dt) holds F^-1 Q above and F^T below.
   Mat A = Mat::Zero();
   A(1, 2) = 1.0;
   A(2, 1) = -omega_ * omega_;
@@ -71,17 +70,10 @@ const WaveChannel::Step& WaveChannel::Discrete(std::int64_t n) {
   Mat Qc = Mat::Zero();
   Qc(0, 0) = noise_.mean_drift * noise_.mean_drift;
   Qc(4, 4) = forcing_q_;
-  Eigen::Matrix<double, 10, 10> M = Eigen::Matrix<double, 10, 10>::Zero();
-  M.block<5, 5>(0, 0) = -A;
-  M.block<5, 5>(0, 5) = Qc;
-  M.block<5, 5>(5, 5) = A.transpose();
-  const Eigen::Matrix<double, 10, 10> E = (M * (static_cast<double>(n) * step_s_)).exp();
   Step& s = cache_[next_slot_];
   next_slot_ = (next_slot_ + 1) % cache_.size();
   s.n = n;
-  s.F = E.block<5, 5>(5, 5).transpose();
-  s.Q = s.F * E.block<5, 5>(0, 5);
-  s.Q = 0.5 * (s.Q + s.Q.transpose());
+  DiscretiseLti<5>(A, Qc, static_cast<double>(n) * step_s_, s.F, s.Q);
   return s;
 }
 

@@ -29,8 +29,32 @@ QuadrotorPlant::QuadrotorPlant(const QuadrotorParams& params,
   RequireNonNegative("QuadrotorDisturbanceParams.noise_variance", dist.noise_variance);
 }
 
+void QuadrotorPlant::SetAir(const std::optional<WindParams>& wind,
+                            const std::optional<DragParams>& drag, double noise_dt_s) {
+  wind_.reset();
+  if (wind) wind_.emplace(*wind, noise_dt_s);
+  drag_ = drag;
+  if (drag_) {
+    RequireNonNegative("quadrotor.drag.cd_area_m2", drag_->cd_area_m2);
+    RequirePositive("quadrotor.drag.air_density_kgpm3", drag_->air_density_kgpm3);
+  }
+}
+
+QuadrotorDisturbanceTerms QuadrotorPlant::Disturbance(double t,
+                                                      const QuadrotorState::Packed& x) const {
+  QuadrotorDisturbanceTerms d = EvalQuadrotorDisturbance(dist_, t, x.segment<3>(9), zeta1_, zeta2_);
+  if (drag_) {
+    const QuadrotorDisturbanceTerms a =
+        DragOf(*drag_, x.segment<3>(3), x.segment<3>(6), AirVelocityE());
+    d.d_f_N += a.d_f_N;
+    d.d_m_Nm += a.d_m_Nm;
+  }
+  return d;
+}
+
 void QuadrotorPlant::Reset(const QuadrotorState& x0) {
   state_ = x0;
+  if (wind_) wind_->Reset();
   noise_.Seed(seed_);
   steps_ = 0;
   zeta1_ = noise_.Next3(noise_stddev_);
@@ -39,8 +63,7 @@ void QuadrotorPlant::Reset(const QuadrotorState& x0) {
 
 void QuadrotorPlant::Step(double t, double dt, const QuadrotorInput& input) {
   const auto rhs = [&](double tau, const QuadrotorState::Packed& x) {
-    const QuadrotorDisturbanceTerms d =
-        EvalQuadrotorDisturbance(dist_, tau, x.segment<3>(9), zeta1_, zeta2_);
+    const QuadrotorDisturbanceTerms d = Disturbance(tau, x);
     return model_.Derivative(x, input, d.d_f_N, d.d_m_Nm);
   };
   state_ = QuadrotorState::Unpack(Rk4Step(rhs, t, state_.Pack(), dt));
@@ -51,7 +74,7 @@ void QuadrotorPlant::Step(double t, double dt, const QuadrotorInput& input, cons
                           const DeckTrack& deck, bool airborne) {
   const auto rhs = [&](double tau, const QuadrotorState::Packed& x) {
     QuadrotorDisturbanceTerms d;
-    if (airborne) d = EvalQuadrotorDisturbance(dist_, tau, x.segment<3>(9), zeta1_, zeta2_);
+    if (airborne) d = Disturbance(tau, x);
     const Wrench w = gear.At(x, deck.At(tau));
     return model_.Derivative(x, input, d.d_f_N + w.F_B_N, d.d_m_Nm + w.M_B_Nm);
   };
@@ -64,11 +87,12 @@ void QuadrotorPlant::DrawNoise() {
   if (steps_ % noise_period_steps_ == 0) {
     zeta1_ = noise_.Next3(noise_stddev_);
     zeta2_ = noise_.Next3(noise_stddev_);
+    if (wind_) wind_->Advance();
   }
 }
 
 QuadrotorDisturbanceTerms QuadrotorPlant::DisturbanceAt(double t) const {
-  return EvalQuadrotorDisturbance(dist_, t, state_.Omega_B_radps, zeta1_, zeta2_);
+  return Disturbance(t, state_.Pack());
 }
 
 VesselPlant::VesselPlant(const VesselParams& params, const VesselDisturbanceParams& dist)

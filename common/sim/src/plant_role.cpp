@@ -19,6 +19,9 @@ QuadrotorPlantRole::QuadrotorPlantRole(PlantRoleParams params)
       plant_(p_.quadrotor, p_.quadrotor_disturbance, PlantStepsPerNoiseDraw(p_.sim), p_.sim.seed) {
   if (p_.gear.on) gear_.emplace(p_.gear.params, p_.quadrotor, p_.sim.plant_dt_s);
   if (p_.rotor_lag.on) lag_.emplace(p_.rotor_lag.params);
+  plant_.SetAir(p_.wind.on ? std::optional<core::WindParams>(p_.wind.params) : std::nullopt,
+                p_.drag.on ? std::optional<core::DragParams>(p_.drag.params) : std::nullopt,
+                p_.sim.noise_dt_s);
   Reset();
 }
 

@@ -69,6 +69,8 @@ PlantRoleParams PlantRoleParams::Of(const Scenario& s) {
   p.quadrotor_disturbance = s.quadrotor_disturbance;
   p.gear = s.gear;
   p.rotor_lag = s.rotor_lag;
+  p.drag = s.drag;
+  p.wind = s.wind;
   p.command_timeout_s = s.failsafe.plant_command_timeout_s;
   p.point_x_m = s.landing.point_x_m;
   p.point_y_m = s.landing.point_y_m;

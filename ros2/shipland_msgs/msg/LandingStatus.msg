@@ -16,3 +16,6 @@ float64 forecast_heave_m
 float64 forecast_heave_rate_mps
 float64 forecast_deck_roll_rad
 float64 forecast_deck_pitch_rad
+bool deck_estimated
+float64[7] deck_estimate
+float64[7] deck_estimate_sd

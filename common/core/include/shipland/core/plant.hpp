@@ -4,12 +4,14 @@
 #pragma once
 
 #include <cstdint>
+#include <optional>
 
 #include "shipland/core/contact.hpp"
 #include "shipland/core/disturbances.hpp"
 #include "shipland/core/quadrotor.hpp"
 #include "shipland/core/relative_model.hpp"
 #include "shipland/core/vessel.hpp"
+#include "shipland/core/wind.hpp"
 
 namespace shipland::core {
 
@@ -18,8 +20,14 @@ class QuadrotorPlant {
   QuadrotorPlant(const QuadrotorParams& params, const QuadrotorDisturbanceParams& dist,
                  int noise_period_steps, std::uint64_t seed);
 
+  // The air (docs/modelling.md M14): drag on the vehicle from its velocity relative to the air,
+  // the air moving with the wind where there is one (drawn every noise period). Before Reset.
+  void SetAir(const std::optional<WindParams>& wind, const std::optional<DragParams>& drag,
+              double noise_dt_s);
   // Sets the state at t = 0, reseeds the noise and draws the first sample.
   void Reset(const QuadrotorState& x0);
+  // The air's velocity in E now (zero without wind).
+  Vec3 AirVelocityE() const { return wind_ ? wind_->VelocityE() : Vec3::Zero(); }
   // Advances from t over dt with the input held (zero-order hold).
   void Step(double t_s, double dt_s, const QuadrotorInput& input);
   // The same with the landing gear pressed against the deck (core/contact.hpp): its wrench
@@ -44,7 +52,11 @@ class QuadrotorPlant {
   Vec3 zeta1_ = Vec3::Zero();
   Vec3 zeta2_ = Vec3::Zero();
   std::int64_t steps_ = 0;
+  std::optional<WindField> wind_;
+  std::optional<DragParams> drag_;
   void DrawNoise();
+  // Section IV's d_f, d_m and the air's drag at a state x (Packed) and time t.
+  QuadrotorDisturbanceTerms Disturbance(double t_s, const QuadrotorState::Packed& x) const;
 };
 
 class VesselPlant {

@@ -42,6 +42,8 @@ struct PlantRoleParams {
   core::QuadrotorDisturbanceParams quadrotor_disturbance;
   GearSettings gear;
   RotorLagSettings rotor_lag;
+  DragSettings drag;
+  WindSettings wind;
   double command_timeout_s = 0.1;           // failsafe.plant_command_timeout_s
   double point_x_m = 0.0, point_y_m = 0.0;  // landing.point_m
   TouchdownLimits limits;                   // landing.limits

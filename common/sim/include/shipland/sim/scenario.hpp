@@ -18,6 +18,7 @@
 #include "shipland/core/rotor_lag.hpp"
 #include "shipland/core/vessel.hpp"
 #include "shipland/core/waves.hpp"
+#include "shipland/core/wind.hpp"
 #include "shipland/sim/failsafe.hpp"
 
 namespace shipland::sim {
@@ -71,6 +72,21 @@ struct DeckEstimatorSettings {
 struct RotorLagSettings {
   bool on = false;
   core::RotorLagParams params;
+};
+
+// disturbance.wind: a mean wind with Dryden turbulence at the quadrotor (core/wind.hpp); it acts
+// through quadrotor.drag. Off: still air.
+struct WindSettings {
+  bool on = false;
+  core::WindParams params;
+  bool seed_given = false;  // else params.seed is simulation.seed + kWindSeedOffset
+  static constexpr std::uint64_t kWindSeedOffset = 2000;
+};
+// quadrotor.drag: the air's drag on the vehicle (core/wind.hpp). Off: the paper's friction
+// K_t alone.
+struct DragSettings {
+  bool on = false;
+  core::DragParams params;
 };
 
 // quadrotor.gear: the vehicle's landing gear touches the deck (core/contact.hpp); the plant then
@@ -136,6 +152,8 @@ struct Scenario {
   core::QuadrotorDisturbanceParams quadrotor_disturbance;
   GearSettings gear;
   RotorLagSettings rotor_lag;
+  DragSettings drag;
+  WindSettings wind;
   core::VesselParams vessel;
   core::VesselState vessel_initial;
   core::VesselDisturbanceParams vessel_disturbance;
@@ -161,6 +179,7 @@ struct Scenario {
     sim.seed = seed;
     if (!waves.seed_given) waves.sea.seed = seed;
     if (!sensor.seed_given) sensor.params.seed = seed + DeckSensorSettings::kSensorSeedOffset;
+    if (!wind.seed_given) wind.params.seed = seed + WindSettings::kWindSeedOffset;
   }
 
   // Derived step counts (the settings are validated to be whole multiples).
