@@ -105,34 +105,8 @@ void ReadTiming(MapReader m, sim::Scenario& s, TimingConfig& t) {
 void ReadQuadrotor(MapReader m, core::QuadrotorParams& p, core::QuadrotorState& x0,
                    sim::GearSettings& gear, sim::RotorLagSettings& lag, sim::DragSettings& drag) {
   if (m.Has("gear")) ReadGear(m.Map("gear"), gear);
-  if (m.Has("rotor_lag")) {
-    // quadrotor.rotor_lag (docs/scenario.md): every key optional, a typical small rotor's.
-    MapReader r = m.Map("rotor_lag");
-    lag.on = true;
-    const NumberCheck tau = [](double v) {
-      return v >= 0.0 && v <= 1.0 ? std::string() : std::string("must be within [0, 1] s");
-    };
-    if (r.Has("thrust_time_constant_s")) {
-      lag.params.thrust_s = r.Number("thrust_time_constant_s", tau);
-    }
-    if (r.Has("torque_time_constant_s")) {
-      lag.params.torque_s = r.Vector<3>("torque_time_constant_s", tau);
-    }
-    r.Finish();
-  }
-  if (m.Has("drag")) {
-    // quadrotor.drag (docs/scenario.md): every key optional, a 2 kg quadrotor's.
-    MapReader d = m.Map("drag");
-    drag.on = true;
-    if (d.Has("cd_area_m2")) drag.params.cd_area_m2 = d.Vector<3>("cd_area_m2", NonNegative());
-    if (d.Has("air_density_kgpm3")) {
-      drag.params.air_density_kgpm3 = d.Number("air_density_kgpm3", Positive());
-    }
-    if (d.Has("center_of_pressure_m")) {
-      drag.params.center_of_pressure_m = d.Vector<3>("center_of_pressure_m", Any());
-    }
-    d.Finish();
-  }
+  if (m.Has("rotor_lag")) ReadRotorLag(m.Map("rotor_lag"), lag);
+  if (m.Has("drag")) ReadDrag(m.Map("drag"), drag);
   p.mass_kg = m.Number("mass_kg", Positive());
   p.inertia_kgm2 = m.Vector<3>("inertia_kgm2", Positive());
   p.Kt_Ns_per_m = m.Vector<3>("translational_friction_Ns_per_m", NonNegative());
@@ -156,31 +130,6 @@ void ReadQuadrotor(MapReader m, core::QuadrotorParams& p, core::QuadrotorState& 
   x0.Omega_B_radps = init.Vector<3>("body_rate_degps", Any()) * kDegToRad;
   init.Finish();
   m.Finish();
-}
-
-// disturbance.wind (docs/scenario.md): the mean wind and its turbulence.
-void ReadWind(MapReader w, std::uint64_t default_seed, sim::WindSettings& out) {
-  out.on = true;
-  core::WindParams& p = out.params;
-  p.speed_mps = w.Number("speed_mps", [](double v) {
-    return v >= 0.0 && v <= 60.0 ? std::string() : std::string("must be within [0, 60] m/s");
-  });
-  p.from_rad = w.Number("from_deg", [](double v) {
-    return v >= -360.0 && v <= 360.0 ? std::string() : std::string("must be within [-360, 360]");
-  }) * kDegToRad;
-  if (w.Has("height_m")) {
-    p.height_m = w.Number("height_m", [](double v) {
-      return v >= 1.0 && v <= 300.0 ? std::string() : std::string("must be within [1, 300] m");
-    });
-  }
-  if (w.Has("turbulence_intensity")) {
-    p.intensity = w.Number("turbulence_intensity", [](double v) {
-      return v >= 0.0 && v <= 5.0 ? std::string() : std::string("must be within [0, 5]");
-    });
-  }
-  out.seed_given = w.Has("seed");
-  p.seed = out.seed_given ? w.Unsigned("seed") : default_seed + sim::WindSettings::kWindSeedOffset;
-  w.Finish();
 }
 
 void ReadDisturbance(MapReader m, core::VesselDisturbanceParams& vd,
@@ -246,31 +195,6 @@ void ReadMonitoring(MapReader m, MonitoringConfig& mon) {
   m.Finish();
 }
 
-// The rates and accelerations a CSV log has columns for are measured; the others are derived
-// from its positions (core/deck_estimator.hpp fuses only what is measured). A file that cannot
-// be read is left to the replay to refuse.
-void FuseWhatTheLogHas(const std::string& file, core::DeckEstimatorParams& p) {
-  std::ifstream in(file);
-  std::string header;
-  while (in && std::getline(in, header)) {
-    if (header.find_first_not_of(" \t\r") != std::string::npos) break;
-  }
-  if (header.empty()) return;
-  std::vector<std::string> cells;
-  std::stringstream row(header);
-  for (std::string cell; std::getline(row, cell, ',');) {
-    const auto a = cell.find_first_not_of(" \t\r"), b = cell.find_last_not_of(" \t\r");
-    if (a != std::string::npos) cells.push_back(cell.substr(a, b - a + 1));
-  }
-  auto has = [&](const std::string& quantity) {
-    return std::any_of(cells.begin(), cells.end(),
-                       [&](const std::string& c) { return c.rfind(quantity + "_", 0) == 0; });
-  };
-  p.fuse_heave_rate = has("heave_rate");
-  p.fuse_heave_acc = has("heave_acc");
-  p.fuse_attitude_rates = has("roll_rate") && has("pitch_rate");
-}
-
 // vessel: its source (a stream excludes the simulated sea and sensor), waves, sensor, model.
 void ReadVesselSection(MapReader vessel, const std::string& source, bool check_files,
                        ScenarioConfig& out) {
@@ -293,21 +217,10 @@ void ReadVesselSection(MapReader vessel, const std::string& source, bool check_f
     }
     ReadSensor(vessel.Map("sensor"), out.scenario.sim, out.scenario.sensor);
   }
-  // The estimator is on wherever the deck comes measured, unless the file says otherwise.
-  const VesselSourceConfig& src = out.vessel_source;
-  sim::DeckEstimatorSettings& est = out.scenario.estimator;
-  est.on = out.scenario.sensor.on || src.kind == VesselSourceConfig::Kind::kRos2Topic ||
-           (src.kind == VesselSourceConfig::Kind::kReplay && src.noise == "measured");
-  if (src.kind != VesselSourceConfig::Kind::kSim) est.params.latency_s = src.latency_s;
-  // A ROS 2 bag's odometry has no acceleration (the reader differences its rates); a CSV log
-  // may leave out rates and accelerations (the reader derives them).
-  const std::string ext = std::filesystem::path(src.file).extension().string();
-  if (src.kind == VesselSourceConfig::Kind::kRos2Topic || ext == ".mcap") {
-    est.params.fuse_heave_acc = false;
-  } else if (src.kind == VesselSourceConfig::Kind::kReplay && ext != ".sqlite" && ext != ".db") {
-    FuseWhatTheLogHas(src.file, est.params);
+  EstimatorDefaults(out.vessel_source, out.scenario.sensor.on, out.scenario.estimator);
+  if (vessel.Has("estimator")) {
+    ReadEstimator(vessel.Map("estimator"), out.scenario.sim, out.scenario.estimator);
   }
-  if (vessel.Has("estimator")) ReadEstimator(vessel.Map("estimator"), out.scenario.sim, est);
   ReadVessel(vessel, out.scenario.vessel, out.scenario.vessel_initial);
 }
 

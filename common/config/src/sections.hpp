@@ -34,6 +34,14 @@ void ReadWaves(MapReader m, std::uint64_t default_seed, sim::WaveVesselSettings&
 void ReadSensor(MapReader m, const sim::SimulationSettings& sim, sim::DeckSensorSettings& out);
 void ReadEstimator(MapReader m, const sim::SimulationSettings& sim,
                    sim::DeckEstimatorSettings& out);
+// vessel.estimator's defaults for the vessel's source (before the file's own keys).
+void EstimatorDefaults(const VesselSourceConfig& src, bool sensor_on,
+                       sim::DeckEstimatorSettings& est);
+// The air and the rotors (air_sections.cpp): `quadrotor.rotor_lag`, `quadrotor.drag`,
+// `disturbance.wind` (its seed simulation.seed + WindSettings::kWindSeedOffset unless given).
+void ReadRotorLag(MapReader r, sim::RotorLagSettings& lag);
+void ReadDrag(MapReader d, sim::DragSettings& drag);
+void ReadWind(MapReader w, std::uint64_t default_seed, sim::WindSettings& out);
 // The landing (landing_sections.cpp): `quadrotor.gear:`, `landing.window:`, `landing:`.
 void ReadGear(MapReader m, sim::GearSettings& out);
 void ReadWindow(MapReader w, const sim::SimulationSettings& sim, sim::LandingWindowSettings& out);

@@ -1,9 +1,11 @@
-// The scenario's `vessel:` section: the hull, its source (model or stream), its sea and its
-// deck sensor.
+// The scenario's `vessel:` section: the hull, its source (model or stream), its sea, its deck
+// sensor and the air side's deck estimator.
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
+#include <sstream>
 #include <string>
 
 #include "sections.hpp"
@@ -229,6 +231,50 @@ void ReadEstimator(MapReader m, const sim::SimulationSettings& sim,
                " is not allowed: must be a whole number of control steps "
                "(control_dt_s " +
                Format(sim.control_dt_s) + ")");
+  }
+}
+
+// The rates and accelerations a CSV log has columns for are measured; the others are derived
+// from its positions (core/deck_estimator.hpp fuses only what is measured). A file that cannot
+// be read is left to the replay to refuse.
+namespace {
+void FuseWhatTheLogHas(const std::string& file, core::DeckEstimatorParams& p) {
+  std::ifstream in(file);
+  std::string header;
+  while (in && std::getline(in, header)) {
+    if (header.find_first_not_of(" \t\r") != std::string::npos) break;
+  }
+  if (header.empty()) return;
+  std::vector<std::string> cells;
+  std::stringstream row(header);
+  for (std::string cell; std::getline(row, cell, ',');) {
+    const auto a = cell.find_first_not_of(" \t\r"), b = cell.find_last_not_of(" \t\r");
+    if (a != std::string::npos) cells.push_back(cell.substr(a, b - a + 1));
+  }
+  auto has = [&](const std::string& quantity) {
+    return std::any_of(cells.begin(), cells.end(),
+                       [&](const std::string& c) { return c.rfind(quantity + "_", 0) == 0; });
+  };
+  p.fuse_heave_rate = has("heave_rate");
+  p.fuse_heave_acc = has("heave_acc");
+  p.fuse_attitude_rates = has("roll_rate") && has("pitch_rate");
+}
+}  // namespace
+
+// vessel.estimator's defaults for a source (docs/scenario.md): on wherever the deck comes
+// measured; the source's latency; which rates and accelerations the source measures.
+void EstimatorDefaults(const VesselSourceConfig& src, bool sensor_on,
+                       sim::DeckEstimatorSettings& est) {
+  est.on = sensor_on || src.kind == VesselSourceConfig::Kind::kRos2Topic ||
+           (src.kind == VesselSourceConfig::Kind::kReplay && src.noise == "measured");
+  if (src.kind != VesselSourceConfig::Kind::kSim) est.params.latency_s = src.latency_s;
+  // A ROS 2 bag's odometry has no acceleration (the reader differences its rates); a CSV log
+  // may leave out rates and accelerations (the reader derives them).
+  const std::string ext = std::filesystem::path(src.file).extension().string();
+  if (src.kind == VesselSourceConfig::Kind::kRos2Topic || ext == ".mcap") {
+    est.params.fuse_heave_acc = false;
+  } else if (src.kind == VesselSourceConfig::Kind::kReplay && ext != ".sqlite" && ext != ".db") {
+    FuseWhatTheLogHas(src.file, est.params);
   }
 }
 
