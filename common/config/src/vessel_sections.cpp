@@ -239,9 +239,16 @@ void ReadEstimator(MapReader m, const sim::SimulationSettings& sim,
 // be read is left to the replay to refuse.
 namespace {
 void FuseWhatTheLogHas(const std::string& file, core::DeckEstimatorParams& p) {
-  std::ifstream in(file);
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(file, ec)) return;
+  // The header is the first non-empty line, within the file's first 64 KiB.
+  std::ifstream in(file, std::ios::binary);
+  std::string text(std::size_t{1} << 16, '\0');
+  in.read(&text[0], static_cast<std::streamsize>(text.size()));
+  text.resize(static_cast<std::size_t>(in.gcount()));
   std::string header;
-  while (in && std::getline(in, header)) {
+  std::stringstream lines(text);
+  while (std::getline(lines, header)) {
     if (header.find_first_not_of(" \t\r") != std::string::npos) break;
   }
   if (header.empty()) return;
