@@ -49,7 +49,7 @@ DrydenScales DrydenOf(const WindParams& p) {
 }
 
 WindField::WindField(const WindParams& p, double dt_s)
-    : p_(p), dt_s_(dt_s), scales_(DrydenOf(p)), noise_(p.seed) {
+    : p_(p), scales_(DrydenOf(p)), noise_(p.seed) {
   RequireNonNegative("disturbance.wind.speed_mps", p.speed_mps);
   RequireNonNegative("disturbance.wind.intensity", p.intensity);
   RequirePositive("disturbance.wind.height_m", p.height_m);

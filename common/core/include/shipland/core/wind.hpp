@@ -48,7 +48,6 @@ class WindField {
 
  private:
   WindParams p_;
-  double dt_s_;
   DrydenScales scales_;
   GaussianNoise noise_;
   // u: x' = -x / T + noise; v, w: two states each of (1 + sqrt(3) T s) / (1 + T s)^2.
