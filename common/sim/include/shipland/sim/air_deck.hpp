@@ -24,7 +24,6 @@ class AirDeck {
   // with its deck the estimate at step k. A sample whose deck differs from the last one's is a
   // new measurement, taken k - latency; the same deck again is a sample held.
   const VesselSample& At(const VesselSample& v, std::int64_t k);
-  bool on() const { return estimator_.has_value(); }
   // The estimate the last At gave (none with the estimator off or before a sample).
   const std::optional<core::DeckEstimate>& last() const { return last_; }
   void Save(core::StateWriter& w) const;
