@@ -107,6 +107,9 @@ void ReadLanding(MapReader m, const sim::SimulationSettings& sim, sim::LandingSe
       o.max_tilt_rad = h.Number("max_tilt_deg", OpenInterval(0.0, 60.0, "degrees")) * kDegToRad;
     }
     if (h.Has("filter_radps")) o.filter_radps = h.Number("filter_radps", Positive());
+    if (h.Has("observer_gain_per_s")) {
+      o.observer_gain_per_s = h.Number("observer_gain_per_s", NonNegative());
+    }
     if (o.filter_radps * sim.control_dt_s > 0.5) {
       const YAML::Node at = h.node()["filter_radps"];
       h.Fail(at.IsDefined() ? at : h.node(), "filter_radps",

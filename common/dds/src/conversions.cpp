@@ -243,6 +243,7 @@ msg::LandingStatus StatusMsgOf(const sim::CommandSample& c) {
   m.forecast_heave_rate_mps(c.forecast.heave_rate_mps);
   m.forecast_deck_roll_rad(c.forecast.roll_rad);
   m.forecast_deck_pitch_rad(c.forecast.pitch_rad);
+  m.horizontal_dhat(c.horizontal_dhat);
   m.deck_estimated(c.deck_estimate.has_value());
   if (c.deck_estimate) {
     m.deck_estimate(c.deck_estimate->value);

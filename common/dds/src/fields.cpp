@@ -224,6 +224,7 @@ std::vector<Field<msg::LandingStatus>> LandingStatusFields() {
   SHIPLAND_SCALAR(deck_estimated, None());
   SHIPLAND_ARRAY(deck_estimate, AbsAtMost(kLarge));
   SHIPLAND_ARRAY(deck_estimate_sd, Within(0.0, kLarge));
+  SHIPLAND_ARRAY(horizontal_dhat, AbsAtMost(kLarge));
   return t.Done();
 }
 

@@ -127,6 +127,18 @@ nlohmann::json SummaryToJson(const sim::Summary& s, const sim::SummaryOptions& o
   } else {
     j["deck_estimate_error"] = nullptr;
   }
+  {
+    // D's channels in the units of (12), the horizontal loop's in m/s^2.
+    const char* names[6] = {"D_1_mps2",   "D_2_radps2",        "D_3_radps2",
+                            "D_4_radps2", "horizontal_x_mps2", "horizontal_y_mps2"};
+    const sim::Summary::DisturbanceError& e = s.disturbance_error;
+    nlohmann::json rms, truth;
+    for (int i = 0; i < 6; ++i) {
+      rms[names[i]] = e.rms[i];
+      truth[names[i]] = e.true_rms[i];
+    }
+    j["disturbance_error"] = {{"steps", e.count}, {"rms", rms}, {"true_rms", truth}};
+  }
   j["wall_time_s"] = info.wall_time_s;
   j["real_time_factor"] = info.wall_time_s > 0 ? o.horizon_s / info.wall_time_s : 0.0;
   return j;

@@ -37,7 +37,10 @@ const std::array<const char*, TrajectoryRow::kColumns>& TrajectoryColumns() {
       // vessel.estimator: the deck the law used (the estimate at t) and the estimator's standard
       // deviation of heave, roll and pitch; nan without the estimator.
       "est_z2", "est_w2", "est_heave_acc2", "est_phi2", "est_theta2", "est_z2_sd", "est_phi2_sd",
-      "est_theta2_sd"};
+      "est_theta2_sd",
+      // landing.horizontal: the horizontal disturbance acceleration in E, true and as the loop's
+      // observer had it (zero without the loop).
+      "dh_x", "dh_y", "dhat_h_x", "dhat_h_y"};
   static_assert(std::size(kNames) == TrajectoryRow::kColumns);
   static const std::array<const char*, TrajectoryRow::kColumns> names = [] {
     std::array<const char*, TrajectoryRow::kColumns> a{};
@@ -103,6 +106,8 @@ TrajectoryRow RowFromRecord(const sim::StepRecord& r) {
     *p++ = e != nullptr ? e->value[q] : nan;
   }
   for (int q : {core::kHeave, core::kRoll, core::kPitch}) *p++ = e != nullptr ? e->sd[q] : nan;
+  for (const double d : r.horizontal_D) *p++ = d;
+  for (const double d : r.horizontal_Dhat) *p++ = d;
   return row;
 }
 

@@ -58,6 +58,7 @@ void AddLanding(const sim::Scenario& s, const msg::LandingStatus* ls,
                   ls->forecast_deck_pitch_rad()};
   }
   r.landing_point_E = sim::LandingPointOf(s, r.vessel, r.deck);
+  r.horizontal_Dhat = ls != nullptr ? ls->horizontal_dhat() : std::array<double, 2>{};
   r.deck_estimate.reset();
   if (ls != nullptr && ls->deck_estimated()) {
     r.deck_estimate = core::DeckEstimate{ls->deck_estimate(), ls->deck_estimate_sd()};
@@ -99,8 +100,10 @@ sim::StepRecord RecordOf(const sim::Scenario& s, std::int64_t seq, const msg::Qu
   r.control = dds::ControlOutputFromMsg(c);
   r.input = dds::QuadrotorInputFromMsg(c);
   AddLanding(s, ls, before, q, r);
-  r.D = sim::TrueLumpedDisturbance(s, r.quadrotor.eta_rad, dds::QuadrotorTruthFromMsg(qt),
-                                   dds::VesselTruthFromMsg(vt), r.control, &r.d);
+  const core::QuadrotorDisturbanceTerms truth = dds::QuadrotorTruthFromMsg(qt);
+  r.D = sim::TrueLumpedDisturbance(s, r.quadrotor.eta_rad, truth, dds::VesselTruthFromMsg(vt),
+                                   r.control, &r.d);
+  r.horizontal_D = sim::TrueHorizontalDisturbance(s, r.quadrotor.eta_rad, truth);
   return r;
 }
 

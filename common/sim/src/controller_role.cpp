@@ -32,7 +32,7 @@ ControllerRole::ControllerRole(ControllerRoleParams params)
       deck_(p_.failsafe) {
   if (p_.landing.on) guidance_.emplace(p_);
   if (p_.landing.on && p_.landing.horizontal.on) {
-    over_deck_.emplace(p_.landing, p_.quadrotor.gravity_mps2);
+    over_deck_.emplace(p_.landing, p_.quadrotor);
   }
 }
 
@@ -279,7 +279,7 @@ CommandSample ControllerRole::Step(const Inputs& in, std::optional<ModeTransitio
     stats_.wave_offs = guidance_->wave_offs();
   }
   if (over_deck_ && in.vessel_state != nullptr) {
-    over_deck_->Update(StepTime(p_.sim, in.q->k), in.q->state, *in.vessel_state);
+    over_deck_->Update(StepTime(p_.sim, in.q->k), in.q->state, *in.vessel_state, in.q->on_deck);
   }
   auto holding = [](FlightMode m) {
     return m == FlightMode::kHoldClear || m == FlightMode::kAbort;
@@ -325,6 +325,10 @@ CommandSample ControllerRole::Step(const Inputs& in, std::optional<ModeTransitio
   }
   c.deck_estimate = air_deck_.last();
   if (!c.finite()) ++stats_.commands_not_finite;
+  if (over_deck_ && c.finite()) {
+    over_deck_->Applied(c.input.F_total_N);
+    c.horizontal_dhat = {over_deck_->disturbance_x(), over_deck_->disturbance_y()};
+  }
   if (transition != nullptr) *transition = t;
   return c;
 }
@@ -381,6 +385,12 @@ core::Vec4 TrueLumpedDisturbance(const Scenario& s, const core::Vec3& eta1_rad,
       core::ModelDisturbance(s.quadrotor, s.vessel, eta1_rad, quad_truth, vessel_truth);  // (8)
   if (d_out != nullptr) *d_out = d;
   return control.U - control.U0 + d;  // (12)
+}
+
+std::array<double, 2> TrueHorizontalDisturbance(const Scenario& s, const core::Vec3& eta1_rad,
+                                                const core::QuadrotorDisturbanceTerms& quad_truth) {
+  const core::Vec3 a = core::BodyToEarth(eta1_rad) * quad_truth.d_f_N / s.quadrotor.mass_kg;
+  return {a.x(), a.y()};
 }
 
 }  // namespace shipland::sim

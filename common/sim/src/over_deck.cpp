@@ -5,22 +5,58 @@
 
 namespace shipland::sim {
 
-OverDeck::OverDeck(const Scenario& s) : OverDeck(s.landing, s.quadrotor.gravity_mps2) {}
+OverDeck::OverDeck(const Scenario& s) : OverDeck(s.landing, s.quadrotor) {}
 
-OverDeck::OverDeck(const LandingSettings& landing, double gravity_mps2)
-    : landing_(landing), gravity_mps2_(gravity_mps2) {
+OverDeck::OverDeck(const LandingSettings& landing, const core::QuadrotorParams& quadrotor)
+    : landing_(landing), quadrotor_(quadrotor) {
   Reset();
 }
 
 void OverDeck::Reset() {
   started_ = false;
   t_s_ = 0.0;
-  for (int i = 0; i < 2; ++i) x_[i] = xd_[i] = xdd_[i] = 0.0;
+  thrust_N_ = 0.0;
+  for (int i = 0; i < 2; ++i) {
+    x_[i] = xd_[i] = xdd_[i] = 0.0;
+    z_[i] = dhat_[i] = tilt_[i] = damping_[i] = 0.0;
+  }
 }
 
-void OverDeck::Update(double t_s, const core::QuadrotorState& x1, const core::VesselState& v2) {
+void OverDeck::Observe(double dt, const core::QuadrotorState& x1, bool on_deck) {
+  const double L = landing_.horizontal.observer_gain_per_s;
+  if (L <= 0.0) return;
+  const core::Mat3 R = core::BodyToEarth(x1.eta_rad);
+  const core::Vec3 v = R * x1.V_B_mps;
+  if (started_ && dt > 0.0 && !on_deck) {
+    // z' = -L d_hat - L a_known (the form of (13)), Euler over the step with what held in it:
+    // the step before's attitude and velocity and the thrust its command held.
+    for (int i = 0; i < 2; ++i) {
+      const double known = tilt_[i] * thrust_N_ / quadrotor_.mass_kg - damping_[i];
+      z_[i] += dt * (-L * dhat_[i] - L * known);
+      dhat_[i] = z_[i] + L * v[i];
+    }
+    // Bounded to what the tilt can answer (no wind-up past it).
+    const double a_max = quadrotor_.gravity_mps2 * std::tan(landing_.horizontal.max_tilt_rad);
+    const double a = std::hypot(dhat_[0], dhat_[1]);
+    if (a > a_max) {
+      for (double& d : dhat_) d *= a_max / a;
+    }
+  }
+  // The estimate held (at the start: zero) whatever v is now.
+  for (int i = 0; i < 2; ++i) z_[i] = dhat_[i] - L * v[i];
+  const core::Vec3 tilt = R.col(2);
+  const core::Vec3 damping = R * quadrotor_.Kt_Ns_per_m.cwiseProduct(x1.V_B_mps);
+  for (int i = 0; i < 2; ++i) {
+    tilt_[i] = tilt[i];
+    damping_[i] = damping[i] / quadrotor_.mass_kg;
+  }
+}
+
+void OverDeck::Update(double t_s, const core::QuadrotorState& x1, const core::VesselState& v2,
+                      bool on_deck) {
   const HorizontalSettings& h = landing_.horizontal;
-  const double g = gravity_mps2_;
+  const double g = quadrotor_.gravity_mps2;
+  Observe(started_ ? t_s - t_s_ : 0.0, x1, on_deck);
   // The landing point and its velocity in E (the deck's roll and pitch move it by millimetres:
   // left out here), and its acceleration on a steady turn (centripetal).
   const double c = std::cos(v2.psi2_rad), sn = std::sin(v2.psi2_rad);
@@ -32,10 +68,11 @@ void OverDeck::Update(double t_s, const core::QuadrotorState& x1, const core::Ve
   const double ax_l = -v2.r2_radps * vy, ay_l = v2.r2_radps * vx;
   const core::Vec3 v1 = core::BodyToEarth(x1.eta_rad) * x1.V_B_mps;
   const double ex = x1.p_E_m.x() - px, ey = x1.p_E_m.y() - py;
-  // A PD law on the horizontal error, the landing point's acceleration fed forward, bounded to
-  // the acceleration the largest tilt gives with the altitude held.
-  double ax = ax_l - h.position_gain_per_s2 * ex - h.velocity_gain_per_s * (v1.x() - vx);
-  double ay = ay_l - h.position_gain_per_s2 * ey - h.velocity_gain_per_s * (v1.y() - vy);
+  // A PD law on the horizontal error, the landing point's acceleration fed forward and the
+  // observed disturbance taken off, bounded to the acceleration the largest tilt gives with the
+  // altitude held.
+  double ax = ax_l - h.position_gain_per_s2 * ex - h.velocity_gain_per_s * (v1.x() - vx) - dhat_[0];
+  double ay = ay_l - h.position_gain_per_s2 * ey - h.velocity_gain_per_s * (v1.y() - vy) - dhat_[1];
   const double a_max = g * std::tan(h.max_tilt_rad), a = std::hypot(ax, ay);
   if (a > a_max) {
     ax *= a_max / a;

@@ -207,7 +207,12 @@ void OverDeck::Save(StateWriter& w) const {
     w.Put(x_[i]);
     w.Put(xd_[i]);
     w.Put(xdd_[i]);
+    w.Put(z_[i]);
+    w.Put(dhat_[i]);
+    w.Put(tilt_[i]);
+    w.Put(damping_[i]);
   }
+  w.Put(thrust_N_);
 }
 
 void OverDeck::Restore(StateReader& r) {
@@ -218,7 +223,12 @@ void OverDeck::Restore(StateReader& r) {
     r.Get(x_[i], "over_deck x");
     r.Get(xd_[i], "over_deck xd");
     r.Get(xdd_[i], "over_deck xdd");
+    r.Get(z_[i], "over_deck z");
+    r.Get(dhat_[i], "over_deck dhat");
+    r.Get(tilt_[i], "over_deck tilt");
+    r.Get(damping_[i], "over_deck damping");
   }
+  r.Get(thrust_N_, "over_deck thrust_N");
 }
 
 // --- the roles -------------------------------------------------------------------------------

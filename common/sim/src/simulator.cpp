@@ -86,6 +86,8 @@ void Simulator::Close(std::int64_t k) {
   record_.landing_point_E = LandingPointOf(scenario_, v.state, v.deck);
   record_.D =
       TrueLumpedDisturbance(scenario_, q.state.eta_rad, q.truth, v.truth, c.control, &record_.d);
+  record_.horizontal_D = TrueHorizontalDisturbance(scenario_, q.state.eta_rad, q.truth);
+  record_.horizontal_Dhat = c.horizontal_dhat;
 }
 
 }  // namespace shipland::sim

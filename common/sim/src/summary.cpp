@@ -70,6 +70,17 @@ void SummaryAccumulator::Add(const StepRecord& r) {
   if (r.t_s >= options_.observer_transient_s - 1e-9) {
     s_.observer_error_max_after_transient =
         s_.observer_error_max_after_transient.cwiseMax((r.D - r.Dhat).cwiseAbs());
+    if (!r.on_deck) {
+      const double truth[6] = {r.D[0],           r.D[1], r.D[2], r.D[3], r.horizontal_D[0],
+                               r.horizontal_D[1]};
+      const double est[6] = {
+          r.Dhat[0], r.Dhat[1], r.Dhat[2], r.Dhat[3], r.horizontal_Dhat[0], r.horizontal_Dhat[1]};
+      ++dist_sum_.count;
+      for (int i = 0; i < 6; ++i) {
+        dist_sum_.rms[i] += (est[i] - truth[i]) * (est[i] - truth[i]);
+        dist_sum_.true_rms[i] += truth[i] * truth[i];
+      }
+    }
   }
   if (!r.quadrotor.Pack().allFinite() || !r.vessel.Pack().allFinite() ||
       !r.control.U0.allFinite() || !r.control.U.allFinite() || !r.Dhat.allFinite() ||
@@ -106,6 +117,14 @@ Summary SummaryAccumulator::Result() const {
       e.nees[i] /= n;
     }
     out.estimate_error = e;
+  }
+  out.disturbance_error = dist_sum_;
+  if (dist_sum_.count > 0) {
+    const double n = static_cast<double>(dist_sum_.count);
+    for (int i = 0; i < 6; ++i) {
+      out.disturbance_error.rms[i] = std::sqrt(dist_sum_.rms[i] / n);
+      out.disturbance_error.true_rms[i] = std::sqrt(dist_sum_.true_rms[i] / n);
+    }
   }
   if (s_.steps > 0) {
     const double n = static_cast<double>(s_.steps);

@@ -19,3 +19,4 @@ float64 forecast_deck_pitch_rad
 bool deck_estimated
 float64[7] deck_estimate
 float64[7] deck_estimate_sd
+float64[2] horizontal_dhat

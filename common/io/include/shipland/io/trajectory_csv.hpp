@@ -14,7 +14,7 @@ namespace shipland::io {
 
 // One row, column by column in file order.
 struct TrajectoryRow {
-  static constexpr int kColumns = 74;
+  static constexpr int kColumns = 78;
   std::array<double, kColumns> v{};
 };
 

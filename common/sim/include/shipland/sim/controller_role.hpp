@@ -2,6 +2,7 @@
 // phases and deck window, the loop over the deck.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -155,5 +156,9 @@ core::Vec4 TrueLumpedDisturbance(const Scenario& s, const core::Vec3& eta1_rad,
                                  const core::QuadrotorDisturbanceTerms& quad_truth,
                                  const core::VesselDisturbanceTerms& vessel_truth,
                                  const core::ControlOutput& control, core::Vec4* d_out);
+// The true horizontal disturbance acceleration in E [x, y] (m/s^2): the horizontal part of
+// R(eta1) d_f / m1, what the loop over the deck observes (docs/modelling.md L6a).
+std::array<double, 2> TrueHorizontalDisturbance(const Scenario& s, const core::Vec3& eta1_rad,
+                                                const core::QuadrotorDisturbanceTerms& quad_truth);
 
 }  // namespace shipland::sim

@@ -12,6 +12,7 @@
 // times (StepTime, PlantTime).
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -127,6 +128,8 @@ struct CommandSample {
   DeckForecast forecast;
   // vessel.estimator: the deck the law used, as the estimator gave it at t_s.
   std::optional<core::DeckEstimate> deck_estimate;
+  // landing.horizontal: the observed horizontal disturbance acceleration in E, m/s^2 (L6a).
+  std::array<double, 2> horizontal_dhat = {0.0, 0.0};
   std::string outside_envelope;  // where rel left failsafe.relative_envelope, or empty
   // U, U0, the thrust and the torques are all finite: a command that is not is never applied
   // (the vehicle keeps what it holds) and is counted (ControllerRole::Stats).

@@ -114,6 +114,8 @@ struct HorizontalSettings {
   double velocity_gain_per_s = 2.0;   // per m/s of velocity relative to it (critically damped)
   double max_tilt_rad = 15.0 * 3.14159265358979323846 / 180.0;
   double filter_radps = 10.0;  // of the second-order filter on the roll and pitch references
+  // The horizontal disturbance observer's bandwidth (docs/modelling.md L6a); 0: none.
+  double observer_gain_per_s = 3.0;
 };
 
 // landing.window: the final descent waits for a forecast calm deck (sim/deck_window.hpp,

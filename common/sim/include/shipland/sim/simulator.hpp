@@ -6,6 +6,7 @@
 // lockstep process runs the same Role::Step on the samples DDS brought it.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <utility>
 #include <vector>
@@ -38,6 +39,10 @@ struct StepRecord {
   // vessel.estimator: the deck the command's law used (CommandSample::deck_estimate).
   std::optional<core::DeckEstimate> deck_estimate;
   core::Vec3 landing_point_E = core::Vec3::Zero();  // LandingPointOf the vessel as it was
+  // landing.horizontal: the horizontal disturbance acceleration in E, true and as the loop's
+  // observer had it (CommandSample::horizontal_dhat), m/s^2 (docs/modelling.md L6a).
+  std::array<double, 2> horizontal_D = {0.0, 0.0};
+  std::array<double, 2> horizontal_Dhat = {0.0, 0.0};
 };
 
 class Simulator {

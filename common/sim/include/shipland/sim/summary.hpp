@@ -47,6 +47,14 @@ struct Summary {
     core::DeckValues rms{}, received_rms{}, nees{};
   };
   std::optional<EstimateError> estimate_error;
+  // The observers' estimates against the true disturbance, airborne steps after
+  // observer_transient_s: RMS of the error and of the truth, over D's four channels (12) and
+  // the horizontal loop's x and y (docs/modelling.md L6a; zero estimate without the loop).
+  struct DisturbanceError {
+    std::int64_t count = 0;
+    std::array<double, 6> rms{}, true_rms{};
+  };
+  DisturbanceError disturbance_error;
   // landing: the descents begun and the wave-offs flown (the phase's changes into DESCEND and
   // into WAVE_OFF over the records).
   std::int64_t descents = 0, wave_offs = 0;
@@ -75,7 +83,8 @@ class SummaryAccumulator {
   void AddEstimate(const StepRecord& r);
   bool inside_band_ = false;
   LandingPhase last_phase_ = LandingPhase::kNone;
-  Summary::EstimateError est_sum_{};  // sums, made RMS and means by Result
+  Summary::EstimateError est_sum_{};      // sums, made RMS and means by Result
+  Summary::DisturbanceError dist_sum_{};  // the same
   double entered_band_s_ = 0.0;
 };
 
