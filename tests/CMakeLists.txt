@@ -15,6 +15,7 @@ add_executable(shipland_unit_tests
   unit/test_deck_estimator.cpp
   unit/test_rotor_lag.cpp
   unit/test_wind.cpp
+  unit/test_wind_over_deck.cpp
   unit/test_controller.cpp
   unit/test_closed_loop.cpp
   unit/test_config.cpp

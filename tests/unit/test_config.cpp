@@ -440,7 +440,10 @@ standby: {components: [landing_controller, disturbance_observer, vessel_motion],
   every =
       shipland::testing::Replaced(every, "controller:\n", "controller:\n  anti_windup: false\n");
   every = shipland::testing::Replaced(every, "disturbance:\n", R"(disturbance:
-  wind: {speed_mps: 10, from_deg: 30, height_m: 10, turbulence_intensity: 1, seed: 4}
+  wind: {speed_mps: 10, from_deg: 30, height_m: 10, turbulence_intensity: 1, seed: 4, over_deck: true,
+         gust: {speed_mps: 3, from_deg: 90, start_s: 20, rise_s: 0.5}}
+  airwake: {hangar_ahead_m: 10, hangar_height_m: 6, hangar_width_m: 12, deficit: 0.5, recovery_heights: 2,
+            downwash: 0.1, intensity: 0.15, shear_heights: 0.3, seed: 5}
 )");
   every = shipland::testing::Replaced(every, "quadrotor:\n", R"(quadrotor:
   rotor_lag: {thrust_time_constant_s: 0.03, torque_time_constant_s: [0.03, 0.03, 0.05]}
@@ -515,4 +518,25 @@ standby: {components: [landing_controller, disturbance_observer, vessel_motion],
                                     << ::testing::PrintToString(undocumented);
   EXPECT_TRUE(unknown.empty()) << "keys docs/scenario.md lists that the reader does not know: "
                                << ::testing::PrintToString(unknown);
+}
+
+// disturbance.airwake is of a wind (refused without one, naming both), its numbers within their
+// ranges; a gust needs its speed, direction and start.
+TEST(Config, AnAirwakeOrAGustTheFileGetsWrongIsRefusedByName) {
+  ExpectRefused(With("disturbance:\n", "disturbance:\n  airwake: {}\n"),
+                {"disturbance.airwake", "needs disturbance.wind"});
+  const std::string wind = "disturbance:\n  wind: {speed_mps: 10, from_deg: 0}\n";
+  ExpectRefused(With("disturbance:\n", wind + "  airwake: {deficit: 1.5}\n"),
+                {"disturbance.airwake.deficit", "within [0, 1]"});
+  ExpectRefused(With("disturbance:\n", wind + "  airwake: {hangar_height_m: 0}\n"),
+                {"disturbance.airwake.hangar_height_m"});
+  ExpectRefused(With("disturbance:\n", wind + "  airwake: {hangar_widht_m: 3}\n"),
+                {"disturbance.airwake.hangar_widht_m", "unknown key"});
+  ExpectRefused(With("disturbance:\n",
+                     "disturbance:\n  wind: {speed_mps: 10, from_deg: 0, gust: {speed_mps: 3, "
+                     "from_deg: 0}}\n"),
+                {"disturbance.wind.gust.start_s"});
+  const auto ok = LoadScenarioText(With("disturbance:\n", wind + "  airwake: {}\n"), "ok.yaml");
+  EXPECT_TRUE(ok.scenario.airwake.on);
+  EXPECT_EQ(ok.scenario.airwake.params.seed, ok.scenario.sim.seed + 3000);
 }

@@ -1,6 +1,7 @@
 // Wind (core/wind.hpp): the Dryden turbulence has MIL-F-8785C's variances and correlation at
 // the given height and speed over a long run; one seed is one wind; drag is 0.5 rho CdA |v| v
-// in the body axes with its moment from the centre of pressure.
+// in the body axes with its moment from the centre of pressure; the discrete gust and the
+// ship's airwake have their documented forms.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -72,7 +73,7 @@ TEST(Wind, OneSeedIsOneWindAndTheMeanBlowsFromItsDirection) {
   p.from_rad = 3.14159265358979323846 / 2;  // from +y: blowing toward -y
   p.intensity = 0.0;
   WindField calm(p, 0.001);
-  const Vec3 v = calm.VelocityE();
+  const Vec3 v = calm.VelocityE(0.0);
   EXPECT_NEAR(v.x(), 0.0, 1e-12);
   EXPECT_NEAR(v.y(), -8.0, 1e-12);
   EXPECT_NEAR(v.z(), 0.0, 1e-12);
@@ -82,13 +83,13 @@ TEST(Wind, OneSeedIsOneWindAndTheMeanBlowsFromItsDirection) {
     a.Advance();
     b.Advance();
   }
-  EXPECT_EQ(a.VelocityE(), b.VelocityE());
+  EXPECT_EQ(a.VelocityE(0.0), b.VelocityE(0.0));
   a.Reset();
   WindField c(p, 0.001);
-  EXPECT_EQ(a.VelocityE(), c.VelocityE());
+  EXPECT_EQ(a.VelocityE(0.0), c.VelocityE(0.0));
   p.seed = 3;
   WindField d(p, 0.001);
-  EXPECT_NE(d.VelocityE(), c.VelocityE());
+  EXPECT_NE(d.VelocityE(0.0), c.VelocityE(0.0));
   p.speed_mps = -1.0;
   EXPECT_THROW(WindField bad(p, 0.001), ParameterError);
 }
@@ -110,6 +111,74 @@ TEST(Wind, DragIsHalfRhoCdAVSquaredWithItsMoment) {
   const Vec3 F_E = BodyToEarth(eta) * h.d_f_N;
   EXPECT_NEAR(F_E.y(), 0.5 * 1.225 * 0.03 * 100.0, 1e-9);  // body x points along E y
   EXPECT_NEAR(F_E.x(), 0.0, 1e-9);
+}
+
+// The airwake (docs/modelling.md M15) at given points against its form: a headwind of 15 m/s over
+// a ship heading +y at 5 m/s, the hangar's face 10 m forward of the reference point, 6 m high and
+// 12 m wide. Behind the face at hangar-top height the share is exp(-xi / 2) (the onset long
+// passed), beside the wake and above the roof it falls by the shear layers' Gaussian, ahead of
+// the face it is zero; the velocity it adds is -deficit f W less downwash f |W| upward plus the
+// turbulence's intensity f |W| n.
+TEST(Airwake, ItsShareAndVelocityFollowTheDocumentedForm) {
+  AirwakeParams p;
+  p.intensity = 0.0;  // the mean wake first
+  Airwake wake(p, 0.01);
+  ShipAir ship;
+  ship.origin_E = Vec3(100.0, 200.0, 0.4);    // the deck heaved 0.4 m
+  ship.psi_rad = 3.14159265358979323846 / 2;  // bow toward +y
+  ship.velocity_E = Vec3(0.0, 5.0, 0.0);
+  const Vec3 air(0.0, -10.0, 0.0);  // from ahead: 15 m/s over the deck toward the stern
+  const Vec3 face = ship.origin_E + Vec3(0.0, 10.0, 0.0);
+  const double H = 6.0;
+  auto at = [&](double aft_m, double port_m, double up_m) -> Vec3 {
+    // aft along -y, port along -x for a ship heading +y.
+    return face + Vec3(-port_m, -aft_m, up_m);
+  };
+  const double onset = 1.0 - std::exp(-(12.0 / H) / 0.05);
+  EXPECT_NEAR(wake.Share(at(12.0, 0.0, 3.0), ship, air), onset * std::exp(-1.0), 1e-12);
+  EXPECT_NEAR(wake.Share(at(6.0, 5.0, 6.0), ship, air),
+              (1.0 - std::exp(-1.0 / 0.05)) * std::exp(-0.5), 1e-12);
+  // 3 m beyond the wake's half-width (6 m) to port: (0.5 H) / (0.3 H) shear widths out.
+  EXPECT_NEAR(wake.Share(at(12.0, 9.0, 3.0), ship, air),
+              onset * std::exp(-1.0) * std::exp(-std::pow(0.5 / 0.3, 2)), 1e-12);
+  // 1.8 m above the roof: one shear width.
+  EXPECT_NEAR(wake.Share(at(12.0, 0.0, 7.8), ship, air), onset * std::exp(-1.0) * std::exp(-1.0),
+              1e-12);
+  EXPECT_EQ(wake.Share(at(-1.0, 0.0, 3.0), ship, air), 0.0) << "ahead of the face";
+  const double f = wake.Share(at(12.0, 0.0, 3.0), ship, air);
+  const Vec3 v = wake.VelocityE(at(12.0, 0.0, 3.0), ship, air);
+  EXPECT_NEAR(v.x(), 0.0, 1e-12);
+  EXPECT_NEAR(v.y(), -0.5 * f * -15.0, 1e-12);  // the deficit opposes the relative wind
+  EXPECT_NEAR(v.z(), -0.1 * f * 15.0, 1e-12);
+  // With intensity: the added turbulence has sd intensity f |W| per axis over a long run.
+  p.intensity = 0.15;
+  Airwake gusty(p, 0.01);
+  double sq = 0.0;
+  const int n = 200000;
+  for (int i = 0; i < n; ++i) {
+    gusty.Advance(15.0);
+    const Vec3 g = gusty.VelocityE(at(12.0, 0.0, 3.0), ship, air) - v;
+    sq += g.x() * g.x();
+  }
+  const double sd = std::sqrt(sq / n);
+  std::printf("wake turbulence sd %.4f m/s (form %.4f)\n", sd, 0.15 * f * 15.0);
+  EXPECT_NEAR(sd / (0.15 * f * 15.0), 1.0, 0.05);
+  p.deficit = 1.5;
+  EXPECT_THROW(Airwake bad(p, 0.01), ParameterError);
+}
+
+// The discrete gust: 1-cosine over its rise, then held, from its direction.
+TEST(Wind, TheDiscreteGustIsOneMinusCosineThenHeld) {
+  WindParams p;
+  p.gust_speed_mps = 4.0;
+  p.gust_from_rad = 0.0;  // from +x: toward -x
+  p.gust_start_s = 10.0;
+  p.gust_rise_s = 2.0;
+  EXPECT_EQ(DiscreteGustE(p, 9.0), Vec3::Zero());
+  EXPECT_NEAR(DiscreteGustE(p, 11.0).x(), -2.0, 1e-12);
+  EXPECT_NEAR(DiscreteGustE(p, 12.0).x(), -4.0, 1e-12);
+  EXPECT_NEAR(DiscreteGustE(p, 60.0).x(), -4.0, 1e-12);
+  EXPECT_NEAR(DiscreteGustE(p, 60.0).y(), 0.0, 1e-12);
 }
 
 }  // namespace

@@ -53,7 +53,43 @@ void ReadWind(MapReader w, std::uint64_t default_seed, sim::WindSettings& out) {
   }
   out.seed_given = w.Has("seed");
   p.seed = out.seed_given ? w.Unsigned("seed") : default_seed + sim::WindSettings::kWindSeedOffset;
+  if (w.Has("over_deck")) p.over_deck = w.Bool("over_deck");
+  if (w.Has("gust")) {
+    MapReader g = w.Map("gust");
+    p.gust_speed_mps = g.Number("speed_mps", [](double v) {
+      return v >= 0.0 && v <= 60.0 ? std::string() : std::string("must be within [0, 60] m/s");
+    });
+    p.gust_from_rad = g.Number("from_deg", [](double v) {
+      return v >= -360.0 && v <= 360.0 ? std::string() : std::string("must be within [-360, 360]");
+    }) * kDegToRad;
+    p.gust_start_s = g.Number("start_s", NonNegative());
+    if (g.Has("rise_s")) p.gust_rise_s = g.Number("rise_s", Positive());
+    g.Finish();
+  }
   w.Finish();
+}
+
+// disturbance.airwake (docs/scenario.md): the ship's wake in that wind.
+void ReadAirwake(MapReader a, std::uint64_t default_seed, sim::AirwakeSettings& out) {
+  out.on = true;
+  core::AirwakeParams& p = out.params;
+  auto opt = [&a](const char* key, double& v, const NumberCheck& check) {
+    if (a.Has(key)) v = a.Number(key, check);
+  };
+  opt("hangar_ahead_m", out.hangar_ahead_m, Any());
+  opt("hangar_height_m", p.hangar_height_m, Positive());
+  opt("hangar_width_m", p.hangar_width_m, Positive());
+  opt("deficit", p.deficit, [](double v) {
+    return v >= 0.0 && v <= 1.0 ? std::string() : std::string("must be within [0, 1]");
+  });
+  opt("recovery_heights", p.recovery_heights, Positive());
+  opt("downwash", p.downwash, NonNegative());
+  opt("intensity", p.intensity, NonNegative());
+  opt("shear_heights", p.shear_heights, Positive());
+  out.seed_given = a.Has("seed");
+  p.seed =
+      out.seed_given ? a.Unsigned("seed") : default_seed + sim::AirwakeSettings::kAirwakeSeedOffset;
+  a.Finish();
 }
 
 }  // namespace shipland::config

@@ -134,8 +134,13 @@ void ReadQuadrotor(MapReader m, core::QuadrotorParams& p, core::QuadrotorState& 
 
 void ReadDisturbance(MapReader m, core::VesselDisturbanceParams& vd,
                      core::QuadrotorDisturbanceParams& qd, std::uint64_t seed,
-                     sim::WindSettings& wind) {
+                     sim::WindSettings& wind, sim::AirwakeSettings& airwake) {
   if (m.Has("wind")) ReadWind(m.Map("wind"), seed, wind);
+  if (m.Has("airwake")) {
+    if (!wind.on)
+      m.Fail(m.node()["airwake"], "airwake", "needs disturbance.wind: the wake is of a wind");
+    ReadAirwake(m.Map("airwake"), seed, airwake);
+  }
   MapReader v = m.Map("vessel");
   vd.alpha = v.Vector<3>("alpha", Any());
   vd.beta = v.Vector<3>("beta", Positive());
@@ -247,7 +252,7 @@ ScenarioConfig Parse(const YAML::Node& root, const std::string& source, bool che
   }
   ReadVesselSection(top.Map("vessel"), source, check_files, out);
   ReadDisturbance(top.Map("disturbance"), s.vessel_disturbance, s.quadrotor_disturbance, s.sim.seed,
-                  s.wind);
+                  s.wind, s.airwake);
   ReadController(top.Map("controller"), s.controller, s.reference, s.anti_windup);
   if (top.Has("landing")) ReadLanding(top.Map("landing"), s.sim, s.landing);
   if (top.Has("failsafe")) ReadFailsafe(top.Map("failsafe"), s.failsafe);

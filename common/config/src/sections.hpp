@@ -42,6 +42,7 @@ void EstimatorDefaults(const VesselSourceConfig& src, bool sensor_on,
 void ReadRotorLag(MapReader r, sim::RotorLagSettings& lag);
 void ReadDrag(MapReader d, sim::DragSettings& drag);
 void ReadWind(MapReader w, std::uint64_t default_seed, sim::WindSettings& out);
+void ReadAirwake(MapReader a, std::uint64_t default_seed, sim::AirwakeSettings& out);
 // The landing (landing_sections.cpp): `quadrotor.gear:`, `landing.window:`, `landing:`.
 void ReadGear(MapReader m, sim::GearSettings& out);
 void ReadWindow(MapReader w, const sim::SimulationSettings& sim, sim::LandingWindowSettings& out);

@@ -40,12 +40,48 @@ void QuadrotorPlant::SetAir(const std::optional<WindParams>& wind,
   }
 }
 
+void QuadrotorPlant::SetAirwake(const std::optional<AirwakeParams>& airwake, double noise_dt_s) {
+  airwake_.reset();
+  if (airwake) airwake_.emplace(*airwake, noise_dt_s);
+}
+
+std::optional<ShipAir> QuadrotorPlant::ShipAt(double t_s) const {
+  if (!ship_) return std::nullopt;
+  const DeckPose pose = ship_->At(t_s);
+  // Rz(psi) Ry(theta) Rx(phi): R(1, 0) / R(0, 0) = tan(psi) whatever roll and pitch are.
+  return ShipAir{pose.origin_E, std::atan2(pose.R(1, 0), pose.R(0, 0)), pose.velocity_E};
+}
+
+Vec3 QuadrotorPlant::WindE(double t_s, const std::optional<ShipAir>& ship) const {
+  if (!wind_) return Vec3::Zero();
+  if (!wind_->params().over_deck) return wind_->VelocityE(t_s);
+  // Over the deck: in the ship's heading, moving with it (before its first sample, at rest).
+  if (!ship) return wind_->VelocityE(t_s);
+  Vec3 air = wind_->VelocityE(t_s, ship->psi_rad);
+  air.x() += ship->velocity_E.x();
+  air.y() += ship->velocity_E.y();
+  return air;
+}
+
+Vec3 QuadrotorPlant::AirVelocityE(double t_s, const Vec3& p_E) const {
+  const std::optional<ShipAir> ship = ShipAt(t_s);
+  Vec3 air = WindE(t_s, ship);
+  if (airwake_ && ship) air += airwake_->VelocityE(p_E, *ship, air);
+  return air;
+}
+
+double QuadrotorPlant::AirwakeShare(double t_s, const Vec3& p_E) const {
+  if (!airwake_ || !wind_) return 0.0;
+  const auto ship = ShipAt(t_s);
+  return ship ? airwake_->Share(p_E, *ship, WindE(t_s, ship)) : 0.0;
+}
+
 QuadrotorDisturbanceTerms QuadrotorPlant::Disturbance(double t,
                                                       const QuadrotorState::Packed& x) const {
   QuadrotorDisturbanceTerms d = EvalQuadrotorDisturbance(dist_, t, x.segment<3>(9), zeta1_, zeta2_);
   if (drag_) {
     const QuadrotorDisturbanceTerms a =
-        DragOf(*drag_, x.segment<3>(3), x.segment<3>(6), AirVelocityE());
+        DragOf(*drag_, x.segment<3>(3), x.segment<3>(6), AirVelocityE(t, x.segment<3>(0)));
     d.d_f_N += a.d_f_N;
     d.d_m_Nm += a.d_m_Nm;
   }
@@ -55,6 +91,8 @@ QuadrotorDisturbanceTerms QuadrotorPlant::Disturbance(double t,
 void QuadrotorPlant::Reset(const QuadrotorState& x0) {
   state_ = x0;
   if (wind_) wind_->Reset();
+  if (airwake_) airwake_->Reset();
+  ship_.reset();
   noise_.Seed(seed_);
   steps_ = 0;
   zeta1_ = noise_.Next3(noise_stddev_);
@@ -67,7 +105,7 @@ void QuadrotorPlant::Step(double t, double dt, const QuadrotorInput& input) {
     return model_.Derivative(x, input, d.d_f_N, d.d_m_Nm);
   };
   state_ = QuadrotorState::Unpack(Rk4Step(rhs, t, state_.Pack(), dt));
-  DrawNoise();
+  DrawNoise(t + dt);
 }
 
 void QuadrotorPlant::Step(double t, double dt, const QuadrotorInput& input, const GearContact& gear,
@@ -79,15 +117,20 @@ void QuadrotorPlant::Step(double t, double dt, const QuadrotorInput& input, cons
     return model_.Derivative(x, input, d.d_f_N + w.F_B_N, d.d_m_Nm + w.M_B_Nm);
   };
   state_ = QuadrotorState::Unpack(Rk4Step(rhs, t, state_.Pack(), dt));
-  DrawNoise();
+  DrawNoise(t + dt);
 }
 
-void QuadrotorPlant::DrawNoise() {
+void QuadrotorPlant::DrawNoise(double t_s) {
   ++steps_;
   if (steps_ % noise_period_steps_ == 0) {
     zeta1_ = noise_.Next3(noise_stddev_);
     zeta2_ = noise_.Next3(noise_stddev_);
     if (wind_) wind_->Advance();
+    if (airwake_ && wind_) {
+      const auto ship = ShipAt(t_s);
+      const Vec3 W = WindE(t_s, ship) - (ship ? ship->velocity_E : Vec3::Zero());
+      airwake_->Advance(std::hypot(W.x(), W.y()));
+    }
   }
 }
 

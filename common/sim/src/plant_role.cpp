@@ -22,6 +22,9 @@ QuadrotorPlantRole::QuadrotorPlantRole(PlantRoleParams params)
   plant_.SetAir(p_.wind.on ? std::optional<core::WindParams>(p_.wind.params) : std::nullopt,
                 p_.drag.on ? std::optional<core::DragParams>(p_.drag.params) : std::nullopt,
                 p_.sim.noise_dt_s);
+  plant_.SetAirwake(
+      p_.airwake.on ? std::optional<core::AirwakeParams>(p_.airwake.params) : std::nullopt,
+      p_.sim.noise_dt_s);
   Reset();
 }
 
@@ -74,9 +77,12 @@ core::Vec3 LandingPointOf(const Scenario& s, const core::VesselState& v,
 }
 
 void QuadrotorPlantRole::SeeDeck(const VesselSample& v, std::optional<double> as_of_s) {
-  if (!gear_) return;
-  deck_ = DeckTrackOf(TrueVessel(v));
-  if (as_of_s) deck_->t0_s = *as_of_s;
+  const bool air = p_.airwake.on || (p_.wind.on && p_.wind.params.over_deck);
+  if (!gear_ && !air) return;
+  core::DeckTrack track = DeckTrackOf(TrueVessel(v));
+  if (as_of_s) track.t0_s = *as_of_s;
+  if (air) plant_.SetShip(track);
+  if (gear_) deck_ = track;
 }
 
 TouchdownSample QuadrotorPlantRole::TouchdownAt(std::int64_t k, double t_s,

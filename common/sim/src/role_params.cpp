@@ -71,6 +71,9 @@ PlantRoleParams PlantRoleParams::Of(const Scenario& s) {
   p.rotor_lag = s.rotor_lag;
   p.drag = s.drag;
   p.wind = s.wind;
+  p.airwake = s.airwake;
+  p.airwake.params.hangar_x_m = s.landing.point_x_m + s.airwake.hangar_ahead_m;
+  p.airwake.params.hangar_y_m = s.landing.point_y_m;
   p.command_timeout_s = s.failsafe.plant_command_timeout_s;
   p.point_x_m = s.landing.point_x_m;
   p.point_y_m = s.landing.point_y_m;

@@ -66,9 +66,11 @@ const std::vector<InputSpec>& Inputs() {
       {kVesselState, kDisturbanceObserver, true, true, 0, P::kNewest, 0, ""},
       // The command held over the step a state names is looked up in the history.
       {kControlCommand, kDisturbanceObserver, true, true, 0, P::kEach, 4096, ""},
-      // The gear meets the deck of the step before, extrapolated over the step (in realtime the
-      // newest): off the critical path, as the vessel runs ahead.
-      {kVesselState, kQuadrotorPlant, true, true, 1, P::kNewest, 0, "with quadrotor.gear", true},
+      // The gear meets the deck (and the airwake follows the ship) of the step before,
+      // extrapolated over the step (in realtime the newest): off the critical path, as the
+      // vessel runs ahead.
+      {kVesselState, kQuadrotorPlant, true, true, 1, P::kNewest, 0,
+       "with quadrotor.gear, disturbance.airwake or a wind over_deck", true},
   };
   return inputs;
 }
@@ -128,7 +130,10 @@ std::string TypeOf(const char* topic) {
 }  // namespace
 
 bool Reads(const InputSpec& i, Mode mode, const Scenario* s) {
-  if (i.gear_only && s != nullptr && !s->gear.on) return false;
+  if (i.ship_only && s != nullptr && !s->gear.on && !s->airwake.on &&
+      !(s->wind.on && s->wind.params.over_deck)) {
+    return false;
+  }
   return mode == Mode::kLockstep ? i.lockstep : i.realtime;
 }
 

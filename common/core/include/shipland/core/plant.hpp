@@ -24,10 +24,17 @@ class QuadrotorPlant {
   // the air moving with the wind where there is one (drawn every noise period). Before Reset.
   void SetAir(const std::optional<WindParams>& wind, const std::optional<DragParams>& drag,
               double noise_dt_s);
+  // A ship's airwake in the wind (M15), from the ship's track set by SetShip. Before Reset.
+  void SetAirwake(const std::optional<AirwakeParams>& airwake, double noise_dt_s);
+  // The ship as the wake and a wind over the deck need it: its newest sample, extrapolated as
+  // the gear's deck is.
+  void SetShip(const DeckTrack& ship) { ship_ = ship; }
   // Sets the state at t = 0, reseeds the noise and draws the first sample.
   void Reset(const QuadrotorState& x0);
-  // The air's velocity in E now (zero without wind).
-  Vec3 AirVelocityE() const { return wind_ ? wind_->VelocityE() : Vec3::Zero(); }
+  // The air's velocity in E at t_s and p_E: the wind (zero without one) and the ship's airwake.
+  Vec3 AirVelocityE(double t_s, const Vec3& p_E) const;
+  // The airwake's share f at t_s, p_E (0 without one, M15).
+  double AirwakeShare(double t_s, const Vec3& p_E) const;
   // Advances from t over dt with the input held (zero-order hold).
   void Step(double t_s, double dt_s, const QuadrotorInput& input);
   // The same with the landing gear pressed against the deck (core/contact.hpp): its wrench
@@ -54,7 +61,13 @@ class QuadrotorPlant {
   std::int64_t steps_ = 0;
   std::optional<WindField> wind_;
   std::optional<DragParams> drag_;
-  void DrawNoise();
+  std::optional<Airwake> airwake_;
+  std::optional<DeckTrack> ship_;
+  std::optional<ShipAir> ShipAt(double t_s) const;
+  // The wind at t_s, without the wake (over_deck: with the ship's heading and velocity).
+  Vec3 WindE(double t_s, const std::optional<ShipAir>& ship) const;
+  // The noise's next draw, the airwake's turbulence with the relative wind at t_s.
+  void DrawNoise(double t_s);
   // Section IV's d_f, d_m and the air's drag at a state x (Packed) and time t.
   QuadrotorDisturbanceTerms Disturbance(double t_s, const QuadrotorState::Packed& x) const;
 };

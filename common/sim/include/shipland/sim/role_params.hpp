@@ -44,6 +44,7 @@ struct PlantRoleParams {
   RotorLagSettings rotor_lag;
   DragSettings drag;
   WindSettings wind;
+  AirwakeSettings airwake;                  // its hangar placed from the landing point
   double command_timeout_s = 0.1;           // failsafe.plant_command_timeout_s
   double point_x_m = 0.0, point_y_m = 0.0;  // landing.point_m
   TouchdownLimits limits;                   // landing.limits

@@ -82,6 +82,16 @@ struct WindSettings {
   bool seed_given = false;  // else params.seed is simulation.seed + kWindSeedOffset
   static constexpr std::uint64_t kWindSeedOffset = 2000;
 };
+// disturbance.airwake: the ship's airwake in the wind (core/wind.hpp, docs/modelling.md M15),
+// its hangar hangar_ahead_m forward of the landing point. Off: the wind is the same over the deck
+// as anywhere.
+struct AirwakeSettings {
+  bool on = false;
+  core::AirwakeParams params;  // hangar_x_m, hangar_y_m from the landing point (PlantRoleParams)
+  double hangar_ahead_m = 10.0;
+  bool seed_given = false;  // else params.seed is simulation.seed + kAirwakeSeedOffset
+  static constexpr std::uint64_t kAirwakeSeedOffset = 3000;
+};
 // quadrotor.drag: the air's drag on the vehicle (core/wind.hpp). Off: the paper's friction
 // K_t alone.
 struct DragSettings {
@@ -156,6 +166,7 @@ struct Scenario {
   RotorLagSettings rotor_lag;
   DragSettings drag;
   WindSettings wind;
+  AirwakeSettings airwake;
   core::VesselParams vessel;
   core::VesselState vessel_initial;
   core::VesselDisturbanceParams vessel_disturbance;
@@ -182,6 +193,7 @@ struct Scenario {
     if (!waves.seed_given) waves.sea.seed = seed;
     if (!sensor.seed_given) sensor.params.seed = seed + DeckSensorSettings::kSensorSeedOffset;
     if (!wind.seed_given) wind.params.seed = seed + WindSettings::kWindSeedOffset;
+    if (!airwake.seed_given) airwake.params.seed = seed + AirwakeSettings::kAirwakeSeedOffset;
   }
 
   // Derived step counts (the settings are validated to be whole multiples).

@@ -102,9 +102,10 @@ struct InputSpec {
   // belongs to its trigger's step (0: the newest only).
   int history;
   const char* note;  // for the README's table, e.g. "lockstep only, as its clock"
-  // Read only where the scenario has quadrotor.gear (the plant's gear meets the deck): no other
-  // run pays for the samples.
-  bool gear_only = false;
+  // Read only where the plant needs the ship: the scenario has quadrotor.gear (the gear meets
+  // the deck), disturbance.airwake (the wake follows the ship) or a wind over the deck; no
+  // other run pays for them.
+  bool ship_only = false;
   // The input's samples answer a state of the reader's (ControlCommand): the latency from that
   // state's publish to the sample's receipt is a figure of the reader (state_to_command_*).
   bool round_trip = false;

@@ -1,0 +1,142 @@
+// The quadrotor over a deck in wind (docs/modelling.md L6a, M14, M15): the loop's horizontal
+// disturbance observer follows a step gust within its bandwidth and holds the vehicle over the
+// landing point where the PD loop alone is blown off it; a wind over the deck blows from the
+// ship's bow whatever its heading.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <string>
+
+#include "shipland/config/scenario_config.hpp"
+#include "shipland/core/plant.hpp"
+#include "shipland/sim/simulator.hpp"
+#include "text_fixture.hpp"
+
+namespace sim = shipland::sim;
+
+namespace {
+
+// configs/sea_state_4.yaml in calm water, held over the landing point at 3 m (no descent within
+// the horizon), with drag and a still mean wind that a 6 m/s gust from the beam joins at 20 s
+// (rising over 0.3 s) when gust_mps is not 0.
+sim::Scenario HeldInAGust(double gust_mps, double observer_gain) {
+  const std::string src = SHIPLAND_SOURCE_DIR;
+  std::string text = shipland::testing::ReadText(src + "/configs/sea_state_4.yaml");
+  text = shipland::testing::Replaced(text, "horizon_s: 180.0", "horizon_s: 40.0");
+  text = shipland::testing::Replaced(text, "  gear: {}", "  gear: {}\n  drag: {}");
+  text = shipland::testing::Replaced(
+      text, "disturbance:\n",
+      "disturbance:\n  wind: {speed_mps: 0, from_deg: 0, turbulence_intensity: 0, gust: "
+      "{speed_mps: " +
+          std::to_string(gust_mps) + ", from_deg: 90, start_s: 20, rise_s: 0.3}}\n");
+  text = text.substr(0, text.find("\nlanding:") + 1);
+  text +=
+      "landing: {hold_height_m: 3.0, descent_start_s: 100.0, horizontal: "
+      "{observer_gain_per_s: " +
+      std::to_string(observer_gain) + "}}\n";
+  sim::Scenario s =
+      shipland::config::LoadScenarioText(text, src + "/configs/landing.yaml").scenario;
+  s.waves.on = false;
+  s.sensor.on = false;
+  s.estimator.on = false;
+  return s;
+}
+
+struct GustRun {
+  double step = 0.0;              // the truth's change over the gust, m/s^2 (E y)
+  double taken_at_tau = 0.0;      // the share of it the estimate has 1 / L after the rise
+  double error_after_5tau = 0.0;  // |d_hat - d| / step, 5 / L after the rise
+  double worst_offset_m = 0.0;    // from the landing point after the gust
+  double final_offset_m = 0.0;    // at the end
+};
+
+GustRun Fly(double gust_mps, double L) {
+  sim::Simulator simulator(HeldInAGust(gust_mps, L));
+  GustRun out;
+  double before = 0.0, before_hat = 0.0;
+  const double rise_end = 20.3;
+  for (;;) {
+    const sim::StepRecord& r = simulator.record();
+    const double offset = std::hypot(r.quadrotor.p_E_m.x() - r.landing_point_E.x(),
+                                     r.quadrotor.p_E_m.y() - r.landing_point_E.y());
+    if (std::abs(r.t_s - 19.9) < 1e-9) {
+      before = r.horizontal_D[1];
+      before_hat = r.horizontal_Dhat[1];
+    }
+    if (std::abs(r.t_s - 30.0) < 1e-9) out.step = r.horizontal_D[1] - before;
+    if (L > 0 && std::abs(r.t_s - (rise_end + 1.0 / L)) < 5e-4) {
+      out.taken_at_tau = r.horizontal_Dhat[1] - before_hat;
+    }
+    if (L > 0 && std::abs(r.t_s - (rise_end + 5.0 / L)) < 5e-4) {
+      out.error_after_5tau = r.horizontal_Dhat[1] - r.horizontal_D[1];
+    }
+    if (r.t_s > 20.0) out.worst_offset_m = std::max(out.worst_offset_m, offset);
+    out.final_offset_m = offset;
+    if (simulator.Done()) break;
+    simulator.Advance();
+  }
+  out.taken_at_tau /= out.step;
+  out.error_after_5tau = std::abs(out.error_after_5tau / out.step);
+  return out;
+}
+
+}  // namespace
+
+// A 6 m/s step gust from the beam on a quadrotor held over a ship under way: the observer has
+// taken 1 - exp(-1) of the truth's step one time constant after the gust's rise (within 0.5 to
+// 0.8 for the rise and the loop's own motion), is within 10 % of the truth five time constants
+// on, and keeps the vehicle within 0.3 m of the landing point (measured 0.20), back within 5 cm
+// at the end (0.022: the turn's own residual); without the observer the same gust pushes it off
+// by more than 0.3 m for good (1.02).
+TEST(WindOverDeck, TheHorizontalObserverFollowsAStepGustWithinItsBandwidth) {
+  const GustRun with = Fly(6.0, 3.0), without = Fly(6.0, 0.0);
+  std::printf(
+      "step gust: truth +%.3f m/s^2; observed %.2f of it at 1/L, error %.3f of it at 5/L; "
+      "offset worst %.3f m, final %.3f m (without the observer: worst %.3f m, final %.3f m)\n",
+      with.step, with.taken_at_tau, with.error_after_5tau, with.worst_offset_m, with.final_offset_m,
+      without.worst_offset_m, without.final_offset_m);
+  EXPECT_GT(std::abs(with.step), 0.3) << "the gust must push the vehicle";
+  EXPECT_GT(with.taken_at_tau, 0.5);
+  EXPECT_LT(with.taken_at_tau, 0.8);
+  EXPECT_LT(with.error_after_5tau, 0.1);
+  EXPECT_LT(with.worst_offset_m, 0.3);
+  EXPECT_LT(with.final_offset_m, 0.05);
+  EXPECT_GT(without.final_offset_m, 0.3);
+}
+
+// A wind over the deck of 12 m/s from 30 deg to port of the bow, turbulence off: the air less the
+// ship's velocity is 12 m/s from there in the ship's frame for any heading, and before the
+// ship's first sample it is the same in E.
+TEST(WindOverDeck, AWindOverTheDeckBlowsFromTheShipsBowWhateverItsHeading) {
+  namespace core = shipland::core;
+  core::QuadrotorParams q;
+  core::QuadrotorPlant plant(q, core::QuadrotorDisturbanceParams{}, 1, 1);
+  core::WindParams w;
+  w.speed_mps = 12.0;
+  w.from_rad = 30.0 * M_PI / 180.0;
+  w.intensity = 0.0;
+  w.over_deck = true;
+  plant.SetAir(w, core::DragParams{}, 0.001);
+  plant.Reset(core::QuadrotorState{});
+  const core::Vec3 p(1.0, 2.0, 3.0);
+  core::Vec3 air = plant.AirVelocityE(0.0, p);
+  EXPECT_NEAR(air.x(), -12.0 * std::cos(w.from_rad), 1e-12);
+  EXPECT_NEAR(air.y(), -12.0 * std::sin(w.from_rad), 1e-12);
+  for (const double heading : {0.0, 1.0, -2.5}) {
+    core::DeckTrack ship;
+    ship.psi2_rad = heading;
+    ship.u2_mps = 5.0;
+    ship.v2_mps = 0.5;
+    plant.SetShip(ship);
+    air = plant.AirVelocityE(0.0, p);
+    const double c = std::cos(heading), s = std::sin(heading);
+    const core::Vec3 ship_v(c * 5.0 - s * 0.5, s * 5.0 + c * 0.5, 0.0);
+    const core::Vec3 rel = air - ship_v;
+    // In the ship's frame: along the bow and to port.
+    const double fwd = c * rel.x() + s * rel.y(), port = -s * rel.x() + c * rel.y();
+    EXPECT_NEAR(fwd, -12.0 * std::cos(w.from_rad), 1e-9) << heading;
+    EXPECT_NEAR(port, -12.0 * std::sin(w.from_rad), 1e-9) << heading;
+    EXPECT_NEAR(rel.z(), 0.0, 1e-12);
+  }
+}
