@@ -27,6 +27,10 @@ install(FILES ${PROJECT_SOURCE_DIR}/configs/paper.yaml ${PROJECT_SOURCE_DIR}/con
               ${PROJECT_SOURCE_DIR}/configs/sea_state_4.yaml
               ${PROJECT_SOURCE_DIR}/configs/sea_state_5.yaml
               ${PROJECT_SOURCE_DIR}/configs/sea_state_6.yaml
+              ${PROJECT_SOURCE_DIR}/configs/sea_state_3_wind.yaml
+              ${PROJECT_SOURCE_DIR}/configs/sea_state_4_wind.yaml
+              ${PROJECT_SOURCE_DIR}/configs/sea_state_5_wind.yaml
+              ${PROJECT_SOURCE_DIR}/configs/sea_state_6_wind.yaml
         DESTINATION ${SHIPLAND_DATADIR}/configs)
 install(FILES ${PROJECT_SOURCE_DIR}/deploy/local.yaml ${PROJECT_SOURCE_DIR}/deploy/ship-air.yaml
         DESTINATION ${SHIPLAND_DATADIR}/deploy)

@@ -13,7 +13,8 @@ grep -q "first_fit_s: 30" "$ss4" || fail "could not move the first fit"
 "$shipland" sweep "$ss4" --seeds 3..5 --set vessel.waves.hs_m=1.25,4.0 --horizon 45 \
   --jobs 2 --out "$work/sweep" --no-progress > "$work/sweep.log" 2>&1 \
   || { cat "$work/sweep.log"; fail "the sweep failed"; }
-for f in sweep.csv sweep.json sweep_success.png sweep_touchdown_speed.png; do
+for f in sweep.csv sweep.json sweep_success.png sweep_touchdown_speed.png sweep_deck_attitude.png \
+         sweep_time_to_land.png; do
   [ -s "$work/sweep/$f" ] || fail "no $f"
 done
 # The run of seed 4 at Hs 4 m, alone.
@@ -40,6 +41,13 @@ for v in j["variants"]:
     mine = [r for r in rows if r["vessel.waves.hs_m"] == v["set"]["vessel.waves.hs_m"]]
     ok = sum(int(r["success"]) for r in mine)
     assert v["runs"] == 3 and v["successes"] == ok and abs(v["success_rate"] - ok / 3) < 1e-12, v
+    # Wilson's 95 % interval of ok in 3, and the limits the runs were judged by.
+    z, n, p = 1.959963984540054, 3, ok / 3
+    mid, half = (p + z * z / (2 * n)) / (1 + z * z / n), z * (p * (1 - p) / n + z * z / (4 * n * n)) ** 0.5 / (1 + z * z / n)
+    lo, hi = v["success_rate_ci95"]
+    assert abs(lo - max(0, mid - half)) < 1e-12 and abs(hi - min(1, mid + half)) < 1e-12, v
+    assert lo <= v["success_rate"] <= hi, v
+    assert v["limits"]["sink_speed_mps"] == 0.5 and abs(v["limits"]["deck_pitch_deg"] - 1.5) < 1e-12, v
     speeds = sorted(float(r["touchdown_speed_mps"]) for r in mine if r["touchdown_speed_mps"])
     assert abs(v["touchdown_speed_mps"]["max"] - speeds[-1]) < 1e-8, v
 PY

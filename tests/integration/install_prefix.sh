@@ -17,6 +17,7 @@ for f in bin/shipland bin/vessel_motion bin/quadrotor_plant bin/disturbance_obse
          share/shipland/configs/jonswap.yaml share/shipland/configs/vessel_jonswap_hs0.2_tp8.csv \
          share/shipland/configs/sea_state_3.yaml share/shipland/configs/sea_state_4.yaml \
          share/shipland/configs/sea_state_5.yaml share/shipland/configs/sea_state_6.yaml \
+         share/shipland/configs/sea_state_4_wind.yaml share/shipland/configs/sea_state_6_wind.yaml \
          share/shipland/deploy/local.yaml share/shipland/deploy/ship-air.yaml \
          share/shipland/idl/ShiplandTypes.idl lib/systemd/system/shipland@.service \
          lib/sysctl.d/50-shipland.conf; do

@@ -50,42 +50,101 @@ def finish(fig, axes, path):
 
 
 def plot_sweep(run_dir):
-    """Success rate per variant, and the touchdown-speed distribution of each."""
+    """What an engineer judges landings by: success per variant with its 95 % interval, the
+    touchdown-speed distribution against its limit, the deck's roll against its pitch at each
+    touchdown inside the limits' box (failures marked by cause), and the time to land."""
     import csv
 
     with open(os.path.join(run_dir, "sweep.json")) as f:
         sweep = json.load(f)
     variants = sweep["variants"]
     labels = [v["label"] for v in variants]
+    limits = variants[0].get("limits", {}) if variants else {}
+    rows = {i: [] for i in range(len(variants))}
+    with open(os.path.join(run_dir, "sweep.csv")) as f:
+        for row in csv.DictReader(f):
+            rows[int(row["variant"])].append(row)
+    title = f"shipland sweep of {os.path.basename(sweep['scenario'])}, seeds {sweep['seeds']}"
+
     fig, ax = plt.subplots(figsize=(8, 1.5 + 0.4 * len(variants)))
     rates = [100.0 * v["success_rate"] for v in variants]
-    ax.barh(range(len(variants)), rates)
+    ci = [v.get("success_rate_ci95", [v["success_rate"]] * 2) for v in variants]
+    err = [[r - 100.0 * c[0] for r, c in zip(rates, ci)], [100.0 * c[1] - r for r, c in zip(rates, ci)]]
+    ax.barh(range(len(variants)), rates, xerr=err, capsize=3)
     ax.set_yticks(range(len(variants)))
     ax.set_yticklabels(labels, fontsize=7)
-    ax.set_xlabel("landed within landing.limits [%]")
+    ax.set_xlabel("landed within landing.limits [%] (bars: Wilson 95 % interval)")
     ax.set_xlim(0, 100)
     for i, v in enumerate(variants):
-        ax.text(min(rates[i], 90), i, f" {v['successes']}/{v['runs']}", va="center", fontsize=7)
-    ax.set_title(f"shipland sweep of {os.path.basename(sweep['scenario'])}, seeds {sweep['seeds']}")
+        ax.text(min(rates[i], 80), i, f" {v['successes']}/{v['runs']}", va="center", fontsize=7)
+    ax.set_title(title)
     fig.tight_layout()
     fig.savefig(os.path.join(run_dir, "sweep_success.png"), dpi=110)
     plt.close(fig)
-    speeds = {i: [] for i in range(len(variants))}
-    with open(os.path.join(run_dir, "sweep.csv")) as f:
-        for row in csv.DictReader(f):
-            if row["touchdown_speed_mps"]:
-                speeds[int(row["variant"])].append(float(row["touchdown_speed_mps"]))
+
+    def column(i, name):
+        return [float(r[name]) for r in rows[i] if r.get(name)]
+
     fig, ax = plt.subplots(figsize=(8, 4.5))
     for i, v in enumerate(variants):
-        if speeds[i]:
-            ax.hist(speeds[i], bins=30, histtype="step", label=v["label"])
+        if column(i, "touchdown_speed_mps"):
+            ax.hist(column(i, "touchdown_speed_mps"), bins=30, histtype="step", label=v["label"])
+    if "sink_speed_mps" in limits:
+        ax.axvline(limits["sink_speed_mps"], color="r", ls=":", label="limit")
     ax.set_xlabel("touchdown vertical speed relative to the deck [m/s]")
     ax.set_ylabel("runs")
-    if any(speeds.values()):
-        ax.legend(fontsize=7)
+    ax.legend(fontsize=7)
     ax.set_title("touchdown-speed distribution")
     fig.tight_layout()
     fig.savefig(os.path.join(run_dir, "sweep_touchdown_speed.png"), dpi=110)
+    plt.close(fig)
+
+    # Deck roll against pitch at touchdown: successes as dots, failures by their first cause.
+    fig, ax = plt.subplots(figsize=(7, 6))
+    markers = iter("xs^vD*P")
+    causes = {}
+    for i, v in enumerate(variants):
+        good = [r for r in rows[i] if r["success"] == "1" and r["deck_roll_deg"]]
+        ax.plot([float(r["deck_roll_deg"]) for r in good], [float(r["deck_pitch_deg"]) for r in good],
+                ".", ms=4, label=f"{v['label']}: landed")
+        for r in rows[i]:
+            if r["success"] == "1" or not r["deck_roll_deg"]:
+                continue
+            cause = (r["failure"].split() or ["failed"])[0]
+            if cause not in causes:
+                causes[cause] = next(markers, "o")
+                ax.plot([], [], causes[cause], color="r", label=f"failed: {cause}")
+            ax.plot(float(r["deck_roll_deg"]), float(r["deck_pitch_deg"]), causes[cause], color="r")
+    if "deck_roll_deg" in limits:
+        lr, lp = limits["deck_roll_deg"], limits["deck_pitch_deg"]
+        ax.plot([-lr, lr, lr, -lr, -lr], [-lp, -lp, lp, lp, -lp], "r:", label="landing.limits")
+    ax.set_xlabel("deck roll at touchdown [deg]")
+    ax.set_ylabel("deck pitch at touchdown [deg]")
+    ax.legend(fontsize=7)
+    ax.set_title("the deck at each touchdown")
+    fig.tight_layout()
+    fig.savefig(os.path.join(run_dir, "sweep_deck_attitude.png"), dpi=110)
+    plt.close(fig)
+
+    # Time to land: the share of runs landed by each time.
+    fig, ax = plt.subplots(figsize=(8, 4.5))
+    for i, v in enumerate(variants):
+        times = sorted(float(r["time_to_land_s"]) for r in rows[i]
+                       if r["success"] == "1" and r["time_to_land_s"])
+        if not times:
+            continue
+        share = [100.0 * (k + 1) / len(rows[i]) for k in range(len(times))]
+        p = v.get("time_to_land_s", {})
+        ax.step(times, share, where="post",
+                label=f"{v['label']} (p50 {p.get('p50') or float('nan'):.0f} s, "
+                      f"p95 {p.get('p95') or float('nan'):.0f} s)")
+    ax.set_xlabel("time to land [s]")
+    ax.set_ylabel("runs landed within the limits by then [%]")
+    ax.set_ylim(0, 100)
+    ax.legend(fontsize=7)
+    ax.set_title("time to land")
+    fig.tight_layout()
+    fig.savefig(os.path.join(run_dir, "sweep_time_to_land.png"), dpi=110)
     plt.close(fig)
 
 
@@ -107,11 +166,17 @@ def main():
     ax[0].plot(t, d["z1"], label="quadrotor $z_1$")
     ax[0].plot(t, d["z2"], "--", label="vessel $z_2$")
     ax[0].set_ylabel("altitude [m]")
+    # The deck's roll and pitch where it moves (a sea, a replay with them), else the paper's
+    # level vessel.
+    moves = "phi2" in d.dtype.names and bool(np.any(d["phi2"] != 0) or np.any(d["theta2"] != 0))
+    level = " (level)" if not moves else ""
+    phi2 = d["phi2"] if moves else 0 * t
+    theta2 = d["theta2"] if moves else 0 * t
     ax[1].plot(t, d["phi1"] * deg, label=r"quadrotor $\phi_1$")
-    ax[1].plot(t, 0 * t, "--", label=r"vessel $\phi_2$ (zero)")
+    ax[1].plot(t, phi2 * deg, "--", label=r"deck $\phi_2$" + level)
     ax[1].set_ylabel("roll [deg]")
     ax[2].plot(t, d["theta1"] * deg, label=r"quadrotor $\theta_1$")
-    ax[2].plot(t, 0 * t, "--", label=r"vessel $\theta_2$ (zero)")
+    ax[2].plot(t, theta2 * deg, "--", label=r"deck $\theta_2$" + level)
     ax[2].set_ylabel("pitch [deg]")
     ax[3].plot(t, d["psi1"], label=r"quadrotor $\psi_1$")
     ax[3].plot(t, d["psi2"], "--", label=r"vessel $\psi_2$")
@@ -165,7 +230,8 @@ def main():
 
 def plot_forecast(run_dir, d):
     """The landing window's deck forecast (trajectory.csv fc_*) against the deck as it was at
-    the time each forecast was made for, with the limits and the final descents shaded."""
+    the time each forecast was made for, with the limits and the final descents shaded, and the
+    deck estimator's estimate at t (est_*) where there is one."""
     names = d.dtype.names
     if "fc_horizon" not in names or not np.isfinite(d["fc_horizon"]).any():
         return
@@ -178,14 +244,18 @@ def plot_forecast(run_dir, d):
     at = np.clip(np.searchsorted(t, target - 1e-9), 0, len(t) - 1)
     inside = target <= t[-1] + 1e-9
     channels = (
-        ("fc_w2", "w2", 1.0, "heave rate [m/s]", 1.0),
-        ("fc_phi2", "phi2", deg, "deck roll [deg]", 2.5),
-        ("fc_theta2", "theta2", deg, "deck pitch [deg]", 1.5),
+        ("fc_w2", "w2", 1.0, "heave rate [m/s]", 1.0, "est_w2"),
+        ("fc_phi2", "phi2", deg, "deck roll [deg]", 2.5, "est_phi2"),
+        ("fc_theta2", "theta2", deg, "deck pitch [deg]", 1.5, "est_theta2"),
     )
+    estimated = "est_w2" in names and np.isfinite(d["est_w2"]).any()
     fig, ax = figure(4, f"Deck forecast {horizon:.2f} s ahead (the final descent's touchdown time)")
     final = d["phase"] == 3
-    for i, (fc, truth, scale, label, limit) in enumerate(channels):
+    for i, (fc, truth, scale, label, limit, est) in enumerate(channels):
         ax[i].plot(t, d[truth] * scale, color="0.4", label="deck (true)")
+        if estimated:
+            # vessel.estimator: the deck the law used at t (what the forecast starts from).
+            ax[i].plot(t, d[est] * scale, color="tab:orange", lw=0.8, label="estimate at t")
         ax[i].plot(target, d[fc][ok] * scale, "--", label=f"forecast made {horizon:.2f} s before")
         ax[i].axhline(limit, color="r", ls=":", label="limit")
         ax[i].axhline(-limit, color="r", ls=":")

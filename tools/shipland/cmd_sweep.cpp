@@ -13,6 +13,7 @@
 #include <mutex>
 #include <nlohmann/json.hpp>
 #include <thread>
+#include <utility>
 
 #include "commands.hpp"
 #include "shipland/config/scenario_config.hpp"
@@ -199,6 +200,24 @@ nlohmann::json Num(double v) {
 
 constexpr double kDeg = 180.0 / 3.14159265358979323846;
 
+// The Wilson score interval of k successes in n runs at 95 % (z = 1.96): [low, high].
+std::pair<double, double> Wilson(double k, double n) {
+  if (n <= 0) return {0.0, 1.0};
+  const double z = 1.959963984540054, p = k / n, z2n = z * z / n;
+  const double mid = (p + z2n / 2.0) / (1.0 + z2n);
+  const double half = z * std::sqrt(p * (1.0 - p) / n + z2n / (4.0 * n)) / (1.0 + z2n);
+  return {std::max(0.0, mid - half), std::min(1.0, mid + half)};
+}
+
+// The limits a variant's touchdowns are judged by (landing.limits), in sweep.csv's units.
+nlohmann::json LimitsOf(const sim::TouchdownLimits& l) {
+  return {{"sink_speed_mps", l.sink_speed_mps},
+          {"miss_distance_m", l.miss_distance_m},
+          {"deck_roll_deg", l.deck_roll_rad * kDeg},
+          {"deck_pitch_deg", l.deck_pitch_rad * kDeg},
+          {"deck_heave_rate_mps", l.deck_heave_rate_mps}};
+}
+
 // The figures of one variant's runs.
 nlohmann::json Figures(const std::vector<const Run*>& runs) {
   std::vector<double> sink, miss, roll, pitch, land;
@@ -216,10 +235,12 @@ nlohmann::json Figures(const std::vector<const Run*>& runs) {
     land.push_back(r->outcome.time_to_land_s);
   }
   const double n = static_cast<double>(runs.size());
+  const auto [low, high] = Wilson(static_cast<double>(ok), n);
   return {
       {"runs", runs.size()},
       {"successes", ok},
       {"success_rate", n > 0 ? static_cast<double>(ok) / n : 0.0},
+      {"success_rate_ci95", {low, high}},
       {"touchdowns", touched},
       {"touchdown_speed_mps",
        {{"p50", Num(Quantile(sink, 0.5))},
@@ -309,6 +330,7 @@ int RunSweep(const SweepOptions& o) {
     nlohmann::json f = Figures(mine);
     f["variant"] = v;
     f["label"] = grid[v].label;
+    f["limits"] = LimitsOf(grid[v].config.scenario.landing.limits);
     for (std::size_t i = 0; i < axes.size(); ++i) f["set"][axes[i].key] = grid[v].values[i];
     spdlog::info("{}: {}/{} landed ({:.1f} %), touchdown speed p99 {} m/s", grid[v].label,
                  f["successes"].get<std::int64_t>(), mine.size(),
