@@ -4,7 +4,8 @@
 # the ship's way), its Dryden turbulence, the ship's airwake behind a 6 m hangar 10 m forward of
 # the landing point, and the quadrotor's drag. The loop over the deck observes the horizontal
 # disturbance (L6a), is stiffer (1.5 rad/s) than the idealised scenario's and may tilt to 25
-# degrees. Not yet here: the quadrotor's own sensors (its state is exact).
+# degrees; the observer's bandwidth on z is 3 1/s, not 0.3 (the drag's gusts are at about 1 Hz).
+# Not yet here: the quadrotor's own sensors (its state is exact).
 simulation:
   horizon_s: 180.0         # time for a few landing windows at sea state 5
   plant_dt_s: 0.001        # RK4 step of both vehicles
@@ -85,7 +86,7 @@ controller:
     upper: [19.6, 6.0, 6.0, 6.0]                 # thrust-to-weight 2
 
 observer:
-  L: [0.3, 0.3, 0.3, 0.3]                        # diagonal; Theorem 1 asks >= 0.5 (docs/modelling.md M6)
+  L: [3.0, 0.3, 0.3, 0.3]                        # diagonal (M6); 3 1/s on z: the drag's ~1 Hz gusts (L6a)
 
 landing:                                         # from the hold over the deck to touchdown
   hold_height_m: 3.0
