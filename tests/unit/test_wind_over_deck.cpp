@@ -1,7 +1,7 @@
 // The quadrotor over a deck in wind (docs/modelling.md L6a, M14, M15): the loop's horizontal
 // disturbance observer follows a step gust within its bandwidth and holds the vehicle over the
 // landing point where the PD loop alone is blown off it; a wind over the deck blows from the
-// ship's bow whatever its heading.
+// ship's bow whatever its heading; the shipped sea state 4 in wind lands.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -11,6 +11,7 @@
 #include "shipland/config/scenario_config.hpp"
 #include "shipland/core/plant.hpp"
 #include "shipland/sim/simulator.hpp"
+#include "shipland/sim/summary.hpp"
 #include "text_fixture.hpp"
 
 namespace sim = shipland::sim;
@@ -138,5 +139,42 @@ TEST(WindOverDeck, AWindOverTheDeckBlowsFromTheShipsBowWhateverItsHeading) {
     EXPECT_NEAR(fwd, -12.0 * std::cos(w.from_rad), 1e-9) << heading;
     EXPECT_NEAR(port, -12.0 * std::sin(w.from_rad), 1e-9) << heading;
     EXPECT_NEAR(rel.z(), 0.0, 1e-12);
+  }
+}
+
+// configs/sea_state_4_wind.yaml as shipped (10 m/s over the deck, turbulence, airwake, drag):
+// seeds 1-3 land within the limits, and over each flight the loop's observer's error is under a
+// third of the horizontal disturbance it observes (RMS over the airborne steps after 10 s).
+TEST(WindOverDeck, TheShippedSeaState4InWindLandsWithItsDisturbanceObserved) {
+  const std::string src = SHIPLAND_SOURCE_DIR;
+  for (const std::uint64_t seed : {1u, 2u, 3u}) {
+    sim::Scenario s =
+        shipland::config::LoadScenarioFile(src + "/configs/sea_state_4_wind.yaml").scenario;
+    s.Reseed(seed);
+    ASSERT_TRUE(s.wind.on && s.wind.params.over_deck && s.airwake.on && s.drag.on);
+    sim::Simulator simulator(s);
+    sim::SummaryOptions opt;
+    opt.horizon_s = s.sim.horizon_s;
+    sim::SummaryAccumulator acc(opt);
+    for (;;) {
+      acc.Add(simulator.record());
+      if (simulator.Done() ||
+          (simulator.touchdown() && simulator.record().t_s > simulator.touchdown()->t_s + 1.0)) {
+        break;
+      }
+      simulator.Advance();
+    }
+    const sim::Summary::DisturbanceError e = acc.Result().disturbance_error;
+    ASSERT_TRUE(simulator.touchdown().has_value()) << seed;
+    std::printf(
+        "seed %d: touchdown %.3f m/s, %.3f m off; horizontal disturbance RMS %.3f / %.3f m/s^2, "
+        "observer error %.3f / %.3f\n",
+        static_cast<int>(seed), simulator.touchdown()->sink_speed_mps,
+        simulator.touchdown()->miss_distance_m, e.true_rms[4], e.true_rms[5], e.rms[4], e.rms[5]);
+    EXPECT_TRUE(simulator.touchdown()->within_limits())
+        << seed << ": " << simulator.touchdown()->outside;
+    EXPECT_GT(e.true_rms[4], 0.2) << "the wind must push the vehicle";
+    EXPECT_LT(e.rms[4], e.true_rms[4] / 3.0) << seed;
+    EXPECT_LT(e.rms[5], e.true_rms[5] / 3.0) << seed;
   }
 }
