@@ -49,6 +49,15 @@ def finish(fig, axes, path):
     print(path)
 
 
+def save_sweep_figure(fig, ax, run_dir, name, title):
+    """A sweep figure with its legend and title, written as RUN_DIR/name."""
+    ax.legend(fontsize=7)
+    ax.set_title(title)
+    fig.tight_layout()
+    fig.savefig(os.path.join(run_dir, name), dpi=110)
+    plt.close(fig)
+
+
 def plot_sweep(run_dir):
     """What an engineer judges landings by: success per variant with its 95 % interval, the
     touchdown-speed distribution against its limit, the deck's roll against its pitch at each
@@ -93,11 +102,7 @@ def plot_sweep(run_dir):
         ax.axvline(limits["sink_speed_mps"], color="r", ls=":", label="limit")
     ax.set_xlabel("touchdown vertical speed relative to the deck [m/s]")
     ax.set_ylabel("runs")
-    ax.legend(fontsize=7)
-    ax.set_title("touchdown-speed distribution")
-    fig.tight_layout()
-    fig.savefig(os.path.join(run_dir, "sweep_touchdown_speed.png"), dpi=110)
-    plt.close(fig)
+    save_sweep_figure(fig, ax, run_dir, "sweep_touchdown_speed.png", "touchdown-speed distribution")
 
     # Deck roll against pitch at touchdown: successes as dots, failures by their first cause.
     fig, ax = plt.subplots(figsize=(7, 6))
@@ -120,11 +125,7 @@ def plot_sweep(run_dir):
         ax.plot([-lr, lr, lr, -lr, -lr], [-lp, -lp, lp, lp, -lp], "r:", label="landing.limits")
     ax.set_xlabel("deck roll at touchdown [deg]")
     ax.set_ylabel("deck pitch at touchdown [deg]")
-    ax.legend(fontsize=7)
-    ax.set_title("the deck at each touchdown")
-    fig.tight_layout()
-    fig.savefig(os.path.join(run_dir, "sweep_deck_attitude.png"), dpi=110)
-    plt.close(fig)
+    save_sweep_figure(fig, ax, run_dir, "sweep_deck_attitude.png", "the deck at each touchdown")
 
     # Time to land: the share of runs landed by each time.
     fig, ax = plt.subplots(figsize=(8, 4.5))
@@ -141,11 +142,7 @@ def plot_sweep(run_dir):
     ax.set_xlabel("time to land [s]")
     ax.set_ylabel("runs landed within the limits by then [%]")
     ax.set_ylim(0, 100)
-    ax.legend(fontsize=7)
-    ax.set_title("time to land")
-    fig.tight_layout()
-    fig.savefig(os.path.join(run_dir, "sweep_time_to_land.png"), dpi=110)
-    plt.close(fig)
+    save_sweep_figure(fig, ax, run_dir, "sweep_time_to_land.png", "time to land")
 
 
 def main():
