@@ -10,6 +10,7 @@
 
 #include "shipland/config/scenario_config.hpp"
 #include "shipland/core/plant.hpp"
+#include "shipland/sim/over_deck.hpp"
 #include "shipland/sim/simulator.hpp"
 #include "shipland/sim/summary.hpp"
 #include "text_fixture.hpp"
@@ -177,4 +178,46 @@ TEST(WindOverDeck, TheShippedSeaState4InWindLandsWithItsDisturbanceObserved) {
     EXPECT_LT(e.rms[4], e.true_rms[4] / 3.0) << seed;
     EXPECT_LT(e.rms[5], e.true_rms[5] / 3.0) << seed;
   }
+}
+
+// The loop's observer alone (sim/over_deck.hpp, L6a), level and at hover thrust: a velocity that
+// grows at 1.2 m/s^2 in x that nothing it knows explains is a disturbance of 1.2 m/s^2 (within
+// 1 % five time constants on, and nothing in y); on the deck the estimate is held whatever the
+// velocity does (the gear's friction is not taken off); a push beyond what the largest tilt
+// answers is bounded to g tan(max_tilt).
+TEST(WindOverDeck, TheLoopsObserverSeesAnUnexplainedAccelerationHoldsOnTheDeckAndIsBounded) {
+  namespace core = shipland::core;
+  sim::LandingSettings landing;
+  landing.on = true;
+  landing.horizontal.on = true;
+  core::QuadrotorParams q;
+  q.Kt_Ns_per_m.setZero();  // what the vehicle's own friction explains is then nothing
+  sim::OverDeck loop(landing, q);
+  const core::VesselState ship;
+  core::QuadrotorState x;
+  const double dt = 0.001, L = landing.horizontal.observer_gain_per_s;
+  double t = 0.0;
+  auto step = [&](double ax, bool on_deck) {
+    loop.Update(t, x, ship, on_deck);
+    loop.Applied(q.mass_kg * q.gravity_mps2);
+    x.V_B_mps.x() += ax * dt;  // level: body x is E x
+    t += dt;
+  };
+  const int five_tau = static_cast<int>(5.0 / L / dt);
+  for (int i = 0; i < five_tau; ++i) step(1.2, false);
+  EXPECT_NEAR(loop.disturbance_x(), 1.2, 0.012);
+  EXPECT_NEAR(loop.disturbance_y(), 0.0, 1e-12);
+  const double held = loop.disturbance_x();
+  for (int i = 0; i < 2000; ++i) step(i % 2 ? 50.0 : -80.0, true);
+  EXPECT_EQ(loop.disturbance_x(), held) << "on the deck the estimate is held";
+  for (int i = 0; i < five_tau; ++i) step(20.0, false);
+  const double a_max = q.gravity_mps2 * std::tan(landing.horizontal.max_tilt_rad);
+  EXPECT_NEAR(std::hypot(loop.disturbance_x(), loop.disturbance_y()), a_max, 1e-9);
+  landing.horizontal.observer_gain_per_s = 0.0;
+  sim::OverDeck off(landing, q);
+  off.Update(0.0, x, ship);
+  off.Applied(20.0);
+  x.V_B_mps.x() += 1.0;
+  off.Update(dt, x, ship);
+  EXPECT_EQ(off.disturbance_x(), 0.0) << "observer_gain_per_s 0: no observer";
 }

@@ -77,7 +77,7 @@ core::Vec3 LandingPointOf(const Scenario& s, const core::VesselState& v,
 }
 
 void QuadrotorPlantRole::SeeDeck(const VesselSample& v, std::optional<double> as_of_s) {
-  const bool air = p_.airwake.on || (p_.wind.on && p_.wind.params.over_deck);
+  const bool air = AirFollowsShip(p_.wind, p_.airwake);
   if (!gear_ && !air) return;
   core::DeckTrack track = DeckTrackOf(TrueVessel(v));
   if (as_of_s) track.t0_s = *as_of_s;

@@ -56,6 +56,10 @@ VesselRoleParams VesselRoleParams::Of(const Scenario& s) {
   return {CheckedSteps(s.sim), s.vessel, s.vessel_initial, s.vessel_disturbance, s.waves, s.sensor};
 }
 
+bool AirFollowsShip(const WindSettings& wind, const AirwakeSettings& airwake) {
+  return airwake.on || (wind.on && wind.params.over_deck);
+}
+
 PlantRoleParams PlantRoleParams::Of(const Scenario& s) {
   PlantRoleParams p;
   p.sim = CheckedSteps(s.sim);

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <stdexcept>
 
+#include "shipland/sim/role_params.hpp"
 #include "shipland/sim/scenario.hpp"
 #include "shipland/sim/standby.hpp"
 
@@ -130,8 +131,7 @@ std::string TypeOf(const char* topic) {
 }  // namespace
 
 bool Reads(const InputSpec& i, Mode mode, const Scenario* s) {
-  if (i.ship_only && s != nullptr && !s->gear.on && !s->airwake.on &&
-      !(s->wind.on && s->wind.params.over_deck)) {
+  if (i.ship_only && s != nullptr && !s->gear.on && !AirFollowsShip(s->wind, s->airwake)) {
     return false;
   }
   return mode == Mode::kLockstep ? i.lockstep : i.realtime;

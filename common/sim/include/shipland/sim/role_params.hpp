@@ -51,6 +51,10 @@ struct PlantRoleParams {
   static PlantRoleParams Of(const Scenario& s);
 };
 
+// Whether the plant's air follows the ship (disturbance.airwake, or a wind over_deck), so that
+// the plant reads the ship's samples for it (as for quadrotor.gear).
+bool AirFollowsShip(const WindSettings& wind, const AirwakeSettings& airwake);
+
 // vessel.estimator as the air side's roles run it: its step the control step, its latency and
 // heave noise the sensor's (vessel.sensor, the heave noise at the sea's heave RMS) where the
 // file gives no figures of its own.
